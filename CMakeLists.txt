@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(glissando VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GLS_WERROR "Treat warnings as errors" OFF)
+option(GLS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GLS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+add_compile_definitions(_DEFAULT_SOURCE)
+set(GLS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(GLS_WERROR)
+  list(APPEND GLS_WARNINGS -Werror)
+endif()
+if(GLS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+
+add_library(glissando STATIC
+  src/status.c
+  src/model.c
+  src/schedule.c
+  src/integrate.c
+  src/simulate.c
+  src/io.c
+)
+target_include_directories(glissando PUBLIC include)
+target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
+target_link_libraries(glissando PUBLIC PkgConfig::GSL PkgConfig::FFTW
+                      PkgConfig::SNDFILE PkgConfig::CJSON m)
+
+add_executable(glissando_cli
+  cli/main.c
+  cli/opts.c
+  cli/cmd_simulate.c
+)
+set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
+target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
+target_link_libraries(glissando_cli PRIVATE glissando)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,340 @@
+/* glissando simulate: the forward model as a synthetic recording. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/io.h"
+#include "glissando/simulate.h"
+
+const char cmd_simulate_usage[] =
+    "usage: glissando simulate [options] -o TRAJ.csv\n"
+    "\n"
+    "Simulates the time-dependent two-mass model and writes the vocal-fold\n"
+    "edge trajectories (distance from the glottal midline, mm) as a camera\n"
+    "would see them, with upper-mass edges, glottal areas and flow.\n"
+    "\n"
+    "  --duration S     recorded time in s (default 0.5; with --schedule,\n"
+    "                   the last knot time)\n"
+    "  --fs HZ          output (camera) rate (default 4000)\n"
+    "  --rate HZ        RK4 rate, an integer multiple of fs (default: the\n"
+    "                   smallest with a step of at most 10 us)\n"
+    "  --q A[:B]        tension factor Q, constant or ramp A -> B (default 1)\n"
+    "  --ps A[:B]       subglottal pressure, cm H2O (default 8)\n"
+    "  --ramp SHAPE     linear or cosine (default linear)\n"
+    "  --schedule F     CSV time_s,Q,ps_cmH2O[,q_asym] instead of --q/--ps\n"
+    "  --q-asym X       right/left tension ratio (default 1: symmetric)\n"
+    "  --warmup S       seconds simulated before t = 0 and discarded, so the\n"
+    "                   recording starts in steady oscillation (default 0.2)\n"
+    "  --theta KIND     hard or smooth unit step, SH95 Eq. 9 (default hard)\n"
+    "  --noise MM       Gaussian camera noise on the edges (default 0)\n"
+    "  --quant MM       pixel size: edges rounded to multiples (default 0)\n"
+    "  --seed N         noise seed (default 1)\n"
+    "  -o, --output F   trajectory CSV to write\n";
+
+typedef struct {
+    double duration_s, fs_hz, rate_hz, q0, q1, ps0, ps1, q_asym, warmup_s;
+    double noise_mm, quant_mm;
+    unsigned long seed;
+    const char *ramp, *schedule, *output, *theta;
+    int have_duration, have_q, have_ps, have_qasym;
+    const char *q_text, *ps_text;
+} sim_args;
+
+static int parse_args(int argc, char **argv, sim_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->duration_s = 0.5;
+    a->fs_hz = 4000.0;
+    a->q0 = a->q1 = 1.0;
+    a->ps0 = a->ps1 = 8.0;
+    a->q_asym = 1.0;
+    a->warmup_s = 0.2;
+    a->seed = 1;
+    a->ramp = "linear";
+    a->theta = "hard";
+    a->q_text = "1";
+    a->ps_text = "8";
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        int m, bad = 0;
+#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
+        if (OPT("--duration")) {
+            bad = m < 0 || cli_parse_double("--duration", v, &a->duration_s);
+            a->have_duration = 1;
+        } else if (OPT("--fs")) {
+            bad = m < 0 || cli_parse_double("--fs", v, &a->fs_hz);
+        } else if (OPT("--rate")) {
+            bad = m < 0 || cli_parse_double("--rate", v, &a->rate_hz);
+            if (!bad && a->rate_hz <= 0.0) {
+                cli_error("--rate %g must be > 0", a->rate_hz);
+                bad = 1;
+            }
+        } else if (OPT("--q")) {
+            bad = m < 0 || cli_parse_pair("--q", v, &a->q0, &a->q1);
+            a->have_q = 1;
+            a->q_text = v;
+        } else if (OPT("--ps")) {
+            bad = m < 0 || cli_parse_pair("--ps", v, &a->ps0, &a->ps1);
+            a->have_ps = 1;
+            a->ps_text = v;
+        } else if (OPT("--ramp")) {
+            bad = m < 0;
+            a->ramp = v;
+        } else if (OPT("--schedule")) {
+            bad = m < 0;
+            a->schedule = v;
+        } else if (OPT("--q-asym")) {
+            bad = m < 0 || cli_parse_double("--q-asym", v, &a->q_asym);
+            a->have_qasym = 1;
+        } else if (OPT("--warmup")) {
+            bad = m < 0 || cli_parse_double("--warmup", v, &a->warmup_s);
+        } else if (OPT("--theta")) {
+            bad = m < 0;
+            a->theta = v;
+        } else if (OPT("--noise")) {
+            bad = m < 0 || cli_parse_double("--noise", v, &a->noise_mm);
+        } else if (OPT("--quant")) {
+            bad = m < 0 || cli_parse_double("--quant", v, &a->quant_mm);
+        } else if (OPT("--seed")) {
+            bad = m < 0 || cli_parse_ulong("--seed", v, &a->seed);
+        } else if (OPT("--output") || OPT("-o")) {
+            bad = m < 0;
+            a->output = v;
+        } else {
+            cli_error("simulate: unknown option '%s' (see 'glissando help "
+                      "simulate')", argv[i]);
+            return 1;
+        }
+#undef OPT
+        if (bad)
+            return 1;
+    }
+    if (!a->output) {
+        cli_error("simulate: no output file; give -o TRAJ.csv");
+        return 1;
+    }
+    if (a->schedule && (a->have_q || a->have_ps)) {
+        cli_error("simulate: --schedule replaces --q and --ps; give one or "
+                  "the other");
+        return 1;
+    }
+    if (a->schedule && a->have_qasym) {
+        cli_error("simulate: with --schedule, put q_asym in the schedule's "
+                  "q_asym column");
+        return 1;
+    }
+    if (a->duration_s <= 0.0) {
+        cli_error("--duration %g must be > 0", a->duration_s);
+        return 1;
+    }
+    if (a->fs_hz <= 0.0 || a->fs_hz > 1e7) {
+        cli_error("--fs %g must be > 0 and at most 1e7 Hz", a->fs_hz);
+        return 1;
+    }
+    if (a->q0 <= 0.0 || a->q1 <= 0.0) {
+        cli_error("--q %s: Q must be > 0", a->q_text);
+        return 1;
+    }
+    if (a->ps0 < 0.0 || a->ps1 < 0.0) {
+        cli_error("--ps %s: pressure must be >= 0 cm H2O", a->ps_text);
+        return 1;
+    }
+    if (a->q_asym <= 0.0) {
+        cli_error("--q-asym %g must be > 0", a->q_asym);
+        return 1;
+    }
+    if (a->warmup_s < 0.0) {
+        cli_error("--warmup %g must be >= 0", a->warmup_s);
+        return 1;
+    }
+    if (a->noise_mm < 0.0 || a->quant_mm < 0.0) {
+        cli_error("--noise and --quant must be >= 0 mm");
+        return 1;
+    }
+    return 0;
+}
+
+static gls_status write_csv(const char *path, const sim_args *a,
+                            const gls_schedule *s, const gls_sim_output *out,
+                            const gls_sim_stats *st, const double *edge_mm[2],
+                            gls_diag *diag)
+{
+    gls_output o;
+    gls_status rc = gls_output_open(&o, path, diag);
+    if (rc != GLS_OK)
+        return rc;
+    FILE *fp = o.fp;
+    const gls_model_params p = gls_model_params_standard();
+    fprintf(fp, "# glissando simulate: two-mass model (Steinecke & Herzel 1995),"
+                " time-dependent Q(t), Ps(t)\n");
+    fprintf(fp, "# fs_hz=%.10g\n# rate_hz=%.10g\n# step_s=%.6g\n"
+                "# steps_per_sample=%u\n",
+            out->fs_hz, st->rate_hz, st->step_s, st->steps_per_sample);
+    fprintf(fp, "# duration_s=%.10g\n# warmup_s=%.10g\n", a->duration_s,
+            a->warmup_s);
+    if (a->schedule)
+        fprintf(fp, "# schedule=%s\n", a->schedule);
+    else
+        fprintf(fp, "# schedule=%s\n# q=%.10g:%.10g\n# ps_cmH2O=%.10g:%.10g\n"
+                    "# ramp=%s\n# q_asym=%.10g\n",
+                gls_schedule_kind(s), a->q0, a->q1, a->ps0, a->ps1, a->ramp,
+                a->q_asym);
+    fprintf(fp, "# theta=%s\n# noise_mm=%.6g\n# quant_mm=%.6g\n# seed=%lu\n",
+            a->theta, a->noise_mm, a->quant_mm, a->seed);
+    fprintf(fp, "# rk4_steps=%llu\n# rhs_evals=%llu\n", st->work.steps,
+            st->work.rhs_evals);
+    fprintf(fp, "# m1_g=%.6g\n# m2_g=%.6g\n# k1_N_per_m=%.6g\n# k2_N_per_m=%.6g\n"
+                "# kc_N_per_m=%.6g\n# r_kg_per_s=%.6g\n# d1_mm=%.6g\n"
+                "# d2_mm=%.6g\n# l_mm=%.6g\n# a0_mm2=%.6g\n",
+            p.m1_kg * 1e3, p.m2_kg * 1e3, p.k1_n_per_m, p.k2_n_per_m,
+            p.kc_n_per_m, p.r1_kg_per_s, p.d1_m * 1e3, p.d2_m * 1e3,
+            p.l_m * 1e3, p.a01_m2 * 1e6);
+    fprintf(fp, "# columns: left_mm/right_mm lower-mass edge distance from the"
+                " midline (the observable, with camera noise if asked);"
+                " *_upper_mm upper-mass edges; area1/area2 lower/upper glottal"
+                " areas, negative while the folds overlap; glottal_area ="
+                " max(0, a_min); flow = glottal volume flow\n");
+    fprintf(fp, "time_s,left_mm,right_mm,left_upper_mm,right_upper_mm,"
+                "area1_mm2,area2_mm2,glottal_area_mm2,flow_ml_per_s,Q,"
+                "ps_cmH2O\n");
+    for (size_t k = 0; k < out->n; k++) {
+        fprintf(fp, "%.7f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.5f\n",
+                out->t_s[k], edge_mm[0][k], edge_mm[1][k],
+                out->edge2_m[0][k] * 1e3, out->edge2_m[1][k] * 1e3,
+                out->a1_m2[k] * 1e6, out->a2_m2[k] * 1e6,
+                fmax(0.0, out->amin_m2[k]) * 1e6, out->flow_m3_per_s[k] * 1e6,
+                out->q[k], out->ps_pa[k] / GLS_PA_PER_CMH2O);
+    }
+    return gls_output_commit(&o, diag);
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    sim_args a;
+    if (parse_args(argc, argv, &a))
+        return CLI_USAGE;
+    gls_ramp shape;
+    if (gls_ramp_parse(a.ramp, &shape) != GLS_OK) {
+        cli_error("--ramp '%s': use linear or cosine", a.ramp);
+        return CLI_USAGE;
+    }
+    gls_sim_options o = gls_sim_default_options();
+    if (strcmp(a.theta, "hard") == 0) {
+        o.theta = GLS_THETA_HARD;
+    } else if (strcmp(a.theta, "smooth") == 0) {
+        o.theta = GLS_THETA_SMOOTH;
+    } else {
+        cli_error("--theta '%s': use hard or smooth", a.theta);
+        return CLI_USAGE;
+    }
+    if (a.rate_hz > 0.0) {
+        const double ratio = a.rate_hz / a.fs_hz;
+        const double whole = nearbyint(ratio);
+        if (whole < 1.0 || fabs(ratio - whole) > 1e-9 * ratio ||
+            whole > 1e6) {
+            cli_error("--rate %g Hz must be an integer multiple of --fs %g Hz "
+                      "(for example %g)", a.rate_hz, a.fs_hz,
+                      a.fs_hz * (double)gls_sim_default_steps_per_sample(a.fs_hz));
+            return CLI_USAGE;
+        }
+        o.steps_per_sample = (unsigned)whole;
+    }
+    if (a.schedule && gls_same_file(a.schedule, a.output)) {
+        cli_error("simulate: output %s is the input schedule; choose another "
+                  "name", a.output);
+        return CLI_USAGE;
+    }
+
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_schedule *s = NULL;
+    gls_status st;
+    if (a.schedule) {
+        st = gls_schedule_read_csv(a.schedule, &s, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, NULL);
+            return CLI_DATA;
+        }
+        if (!a.have_duration) {
+            /* The knots span the recording. */
+            a.duration_s = gls_schedule_end_s(s);
+            if (!(a.duration_s > 0.0)) {
+                cli_error("simulate: %s ends at t = %g s; give --duration",
+                          a.schedule, a.duration_s);
+                gls_schedule_free(s);
+                return CLI_DATA;
+            }
+        }
+    } else {
+        st = gls_schedule_alloc_ramp(&s, a.duration_s, a.q0, a.q1,
+                                     a.ps0 * GLS_PA_PER_CMH2O,
+                                     a.ps1 * GLS_PA_PER_CMH2O, a.q_asym, shape,
+                                     &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "simulate");
+            gls_schedule_free(s);
+            return CLI_USAGE;
+        }
+    }
+    o.fs_hz = a.fs_hz;
+    o.duration_s = a.duration_s;
+    o.warmup_s = a.warmup_s;
+    st = gls_sim_options_check(&o, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "simulate");
+        gls_schedule_free(s);
+        return CLI_USAGE;
+    }
+
+    gls_sim_output *out = NULL;
+    st = gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    if (st != GLS_OK) {
+        cli_error("simulate: cannot hold %zu samples: %s", gls_sim_samples(&o),
+                  gls_strerror(st));
+        gls_schedule_free(s);
+        return CLI_DATA;
+    }
+    const gls_model_params p = gls_model_params_standard();
+    gls_sim_stats stats;
+    st = gls_simulate(&p, s, &o, out, &stats, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "simulate");
+        gls_sim_output_free(out);
+        gls_schedule_free(s);
+        return CLI_DATA;
+    }
+    /* The observable as the camera sees it (mm); clean copies stay in out. */
+    double *edge_mm[2] = {malloc(out->n * sizeof(double)),
+                          malloc(out->n * sizeof(double))};
+    int rc = CLI_OK;
+    if (!edge_mm[0] || !edge_mm[1]) {
+        cli_error("simulate: out of memory");
+        rc = CLI_DATA;
+    }
+    for (int side = 0; side < 2 && rc == CLI_OK; side++) {
+        for (size_t k = 0; k < out->n; k++)
+            edge_mm[side][k] = out->edge_m[side][k] * 1e3;
+        st = gls_camera_apply(edge_mm[side], out->n, a.noise_mm, a.quant_mm,
+                              a.seed * 2 + (unsigned long)side);
+        if (st != GLS_OK) {
+            cli_error("simulate: camera model: %s", gls_strerror(st));
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK) {
+        const double *cols[2] = {edge_mm[0], edge_mm[1]};
+        st = write_csv(a.output, &a, s, out, &stats, cols, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, NULL);
+            rc = CLI_DATA;
+        }
+    }
+    free(edge_mm[0]);
+    free(edge_mm[1]);
+    gls_sim_output_free(out);
+    gls_schedule_free(s);
+    return rc;
+}

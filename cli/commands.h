@@ -1,0 +1,8 @@
+/* Entry points of the subcommands, one cmd_<name>.c each. */
+#ifndef GLISSANDO_COMMANDS_H
+#define GLISSANDO_COMMANDS_H
+
+int cmd_simulate(int argc, char **argv);
+extern const char cmd_simulate_usage[];
+
+#endif

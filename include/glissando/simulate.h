@@ -1,0 +1,101 @@
+/* glissando — forward simulation: a schedule in, a recording out.
+ *
+ * The driver integrates the model with gls_rk4 at an integer number of
+ * steps per output sample, discards a warm-up, and samples the observables
+ * (edge distances, areas, flow) at the camera rate. gls_camera_apply then
+ * makes the edge trajectories look like a camera's. */
+#ifndef GLISSANDO_SIMULATE_H
+#define GLISSANDO_SIMULATE_H
+
+#include <stddef.h>
+
+#include "glissando/integrate.h"
+#include "glissando/model.h"
+#include "glissando/schedule.h"
+#include "glissando/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The default integration step is at most this (s): SPEC §2. */
+#define GLS_SIM_MAX_DEFAULT_STEP_S 1e-5
+
+typedef struct {
+    double fs_hz;              /* output (camera) rate, Hz */
+    unsigned steps_per_sample; /* RK4 steps per output sample; 0: default */
+    double duration_s;         /* recorded span after the warm-up, s */
+    double warmup_s;           /* simulated and discarded before t = 0, s */
+    gls_theta theta;           /* unit step used in the model */
+    int mass_rate_term;        /* 1: Newton's law with dm/dt (seed Eq. 1) */
+    double y0[GLS_STATE_DIM];  /* state at the start of the warm-up */
+} gls_sim_options;
+
+/* Returns the defaults: fs 4000 Hz, default steps, 0.5 s, no warm-up,
+ * hard Theta, dm/dt on, and a start 0.1 mm open on both lower masses. */
+gls_sim_options gls_sim_default_options(void);
+
+/* Returns the smallest number of steps per sample that keeps the step at or
+ * below GLS_SIM_MAX_DEFAULT_STEP_S for output rate fs_hz (> 0). */
+unsigned gls_sim_default_steps_per_sample(double fs_hz);
+
+/* Returns the steps per sample o will use (its own or the default). */
+unsigned gls_sim_steps_per_sample(const gls_sim_options *o);
+
+/* Returns GLS_OK if o is usable, else GLS_ERANGE with diag set. */
+gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag);
+
+/* Returns the number of output samples o produces: round(duration fs). */
+size_t gls_sim_samples(const gls_sim_options *o);
+
+/* A simulated recording: n samples at fs_hz, time 0 after the warm-up. One
+ * allocation; the arrays point into it. */
+typedef struct {
+    size_t n;
+    double fs_hz;
+    double *t_s;
+    double *edge_m[2];   /* lower-mass edge distance from the midline, per
+                            side (GLS_SIDE_*): the observable xi (m) */
+    double *edge2_m[2];  /* same for the upper mass (m) */
+    double *a1_m2, *a2_m2, *amin_m2; /* glottal areas (m^2), SH95 Eq. 10 */
+    double *flow_m3_per_s;           /* glottal volume flow (m^3/s) */
+    double *q;           /* Q(t) (left side) */
+    double *ps_pa;       /* Ps(t) (Pa) */
+} gls_sim_output;
+
+/* Allocates an output for n samples in *out. Returns GLS_OK, GLS_ENOMEM or
+ * GLS_ERANGE (n = 0 or too large). Free with gls_sim_output_free. */
+gls_status gls_sim_output_alloc(gls_sim_output **out, size_t n);
+
+/* Frees o; NULL is allowed. */
+void gls_sim_output_free(gls_sim_output *o);
+
+/* What a run did. */
+typedef struct {
+    double rate_hz;            /* integration rate = fs * steps_per_sample */
+    double step_s;             /* integration step */
+    unsigned steps_per_sample;
+    gls_rk4_stats work;        /* RK4 steps and right-hand-side calls */
+} gls_sim_stats;
+
+/* Simulates model p under schedule s with options o into out (which must
+ * hold at least gls_sim_samples(o) samples; out->n is set to that). stats
+ * may be NULL. Returns GLS_OK; GLS_ERANGE for bad options; GLS_EDIVERGE if
+ * the state blows up, with the model time in diag. */
+gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
+                        const gls_sim_options *o, gls_sim_output *out,
+                        gls_sim_stats *stats, gls_diag *diag);
+
+/* Makes a trajectory (m, n samples) look like a camera's: adds Gaussian
+ * noise of standard deviation noise_m, rounds to multiples of quant_m
+ * (pixel size; 0 disables), and clips at zero. Deterministic for a seed.
+ * Returns GLS_OK, GLS_ERANGE for negative or non-finite noise or quant,
+ * or GLS_ENOMEM. */
+gls_status gls_camera_apply(double *x_m, size_t n, double noise_m,
+                            double quant_m, unsigned long seed);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,193 @@
+/* Forward simulation driver and camera model (see glissando/simulate.h). */
+#include "glissando/simulate.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { N_COLUMNS = 12 };
+
+gls_sim_options gls_sim_default_options(void)
+{
+    gls_sim_options o;
+    memset(&o, 0, sizeof o);
+    o.fs_hz = 4000.0;
+    o.steps_per_sample = 0;
+    o.duration_s = 0.5;
+    o.warmup_s = 0.0;
+    o.theta = GLS_THETA_HARD;
+    o.mass_rate_term = 1;
+    /* Rest is an exact equilibrium for a01 = a02 (SPEC §1): start open. */
+    o.y0[GLS_IDX(GLS_SIDE_LEFT, GLS_STATE_X1)] = 1e-4;
+    o.y0[GLS_IDX(GLS_SIDE_RIGHT, GLS_STATE_X1)] = 1e-4;
+    return o;
+}
+
+unsigned gls_sim_default_steps_per_sample(double fs_hz)
+{
+    const double n = ceil(1.0 / (fs_hz * GLS_SIM_MAX_DEFAULT_STEP_S) - 1e-9);
+    return n < 1.0 ? 1u : (unsigned)n;
+}
+
+unsigned gls_sim_steps_per_sample(const gls_sim_options *o)
+{
+    return o->steps_per_sample ? o->steps_per_sample
+                               : gls_sim_default_steps_per_sample(o->fs_hz);
+}
+
+gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag)
+{
+    if (!isfinite(o->fs_hz) || o->fs_hz <= 0.0 || o->fs_hz > 1e7) {
+        gls_diag_set(diag, "sampling rate %g Hz must be > 0 and <= 1e7", o->fs_hz);
+        return GLS_ERANGE;
+    }
+    if (!isfinite(o->duration_s) || o->duration_s <= 0.0) {
+        gls_diag_set(diag, "duration %g s must be > 0", o->duration_s);
+        return GLS_ERANGE;
+    }
+    if (!isfinite(o->warmup_s) || o->warmup_s < 0.0) {
+        gls_diag_set(diag, "warm-up %g s must be >= 0", o->warmup_s);
+        return GLS_ERANGE;
+    }
+    const double samples = o->duration_s * o->fs_hz;
+    const double steps = (samples + o->warmup_s * o->fs_hz) *
+                         (double)gls_sim_steps_per_sample(o);
+    if (samples < 0.5 || samples > 1e9 || steps > 1e13) {
+        gls_diag_set(diag, "duration %g s at %g Hz gives %.0f samples: "
+                     "need 1 to 1e9", o->duration_s, o->fs_hz, samples);
+        return GLS_ERANGE;
+    }
+    for (int i = 0; i < GLS_STATE_DIM; i++) {
+        if (!isfinite(o->y0[i])) {
+            gls_diag_set(diag, "initial state is not finite");
+            return GLS_ERANGE;
+        }
+    }
+    return GLS_OK;
+}
+
+size_t gls_sim_samples(const gls_sim_options *o)
+{
+    return (size_t)llround(o->duration_s * o->fs_hz);
+}
+
+gls_status gls_sim_output_alloc(gls_sim_output **out, size_t n)
+{
+    *out = NULL;
+    if (n == 0 || n > SIZE_MAX / (sizeof(double) * N_COLUMNS) - 1)
+        return GLS_ERANGE;
+    gls_sim_output *o = malloc(sizeof *o + n * N_COLUMNS * sizeof(double));
+    if (!o)
+        return GLS_ENOMEM;
+    double *base = (double *)(o + 1);
+    double **cols[N_COLUMNS] = {
+        &o->t_s,     &o->edge_m[0], &o->edge_m[1], &o->edge2_m[0],
+        &o->edge2_m[1], &o->a1_m2,  &o->a2_m2,     &o->amin_m2,
+        &o->flow_m3_per_s, &o->q,   &o->ps_pa,     NULL,
+    };
+    for (size_t c = 0; c < N_COLUMNS && cols[c]; c++)
+        *cols[c] = base + c * n;
+    o->n = n;
+    o->fs_hz = 0.0;
+    *out = o;
+    return GLS_OK;
+}
+
+void gls_sim_output_free(gls_sim_output *o) { free(o); }
+
+static void record(const gls_model_params *p, const gls_schedule *s,
+                   gls_theta theta, const gls_rk4 *r, size_t *cursor,
+                   gls_sim_output *out, size_t k, double t)
+{
+    const double *y = gls_rk4_state(r);
+    gls_schedule_value v;
+    gls_schedule_eval(s, gls_rk4_time(r), cursor, &v);
+    out->t_s[k] = t;
+    for (int a = 0; a < 2; a++) {
+        out->edge_m[a][k] = gls_model_edge_m(p, y[GLS_IDX(a, GLS_STATE_X1)]);
+        out->edge2_m[a][k] = gls_model_edge2_m(p, y[GLS_IDX(a, GLS_STATE_X2)]);
+    }
+    const gls_areas ar = gls_model_areas(p, y);
+    out->a1_m2[k] = ar.a1_m2;
+    out->a2_m2[k] = ar.a2_m2;
+    out->amin_m2[k] = ar.amin_m2;
+    out->flow_m3_per_s[k] = gls_model_flow(p, theta, v.ps_pa, y);
+    out->q[k] = v.q;
+    out->ps_pa[k] = v.ps_pa;
+}
+
+gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
+                        const gls_sim_options *o, gls_sim_output *out,
+                        gls_sim_stats *stats, gls_diag *diag)
+{
+    gls_status st = gls_sim_options_check(o, diag);
+    if (st != GLS_OK)
+        return st;
+    const size_t n = gls_sim_samples(o);
+    if (out->n < n) {
+        gls_diag_set(diag, "output holds %zu samples, need %zu", out->n, n);
+        return GLS_ERANGE;
+    }
+    const unsigned sps = gls_sim_steps_per_sample(o);
+    const double h = 1.0 / (o->fs_hz * (double)sps);
+    gls_rk4 *r = NULL;
+    st = gls_rk4_alloc(&r, p, s, o->theta, o->mass_rate_term, h, diag);
+    if (st != GLS_OK)
+        return st;
+
+    const unsigned long long warm_steps =
+        (unsigned long long)llround(o->warmup_s * o->fs_hz) * sps;
+    gls_rk4_reset(r, -(double)warm_steps * h, o->y0);
+    /* Warm-up in chunks of one sample, so a blow-up is caught near where
+     * it happens. */
+    for (unsigned long long i = 0; i < warm_steps && st == GLS_OK; i += sps)
+        st = gls_rk4_advance(r, sps);
+    size_t cursor = 0;
+    for (size_t k = 0; k < n && st == GLS_OK; k++) {
+        if (k > 0)
+            st = gls_rk4_advance(r, sps);
+        if (st == GLS_OK)
+            record(p, s, o->theta, r, &cursor, out, k, (double)k / o->fs_hz);
+    }
+    if (st == GLS_EDIVERGE)
+        gls_diag_set(diag, "the model blew up (non-finite or absurd state) at "
+                     "model time %.6f s; check Q and Ps", gls_rk4_time(r));
+    out->n = n;
+    out->fs_hz = o->fs_hz;
+    if (stats) {
+        stats->steps_per_sample = sps;
+        stats->rate_hz = o->fs_hz * (double)sps;
+        stats->step_s = h;
+        stats->work = gls_rk4_get_stats(r);
+    }
+    gls_rk4_free(r);
+    return st;
+}
+
+gls_status gls_camera_apply(double *x_m, size_t n, double noise_m,
+                            double quant_m, unsigned long seed)
+{
+    if (!(noise_m >= 0.0) || !(quant_m >= 0.0) || !isfinite(noise_m) ||
+        !isfinite(quant_m))
+        return GLS_ERANGE;
+    gsl_rng *rng = NULL;
+    if (noise_m > 0.0) {
+        rng = gsl_rng_alloc(gsl_rng_mt19937);
+        if (!rng)
+            return GLS_ENOMEM;
+        gsl_rng_set(rng, seed);
+    }
+    for (size_t i = 0; i < n; i++) {
+        double x = x_m[i];
+        if (rng)
+            x += gsl_ran_gaussian(rng, noise_m);
+        if (quant_m > 0.0)
+            x = quant_m * nearbyint(x / quant_m);
+        x_m[i] = x > 0.0 ? x : 0.0;
+    }
+    gsl_rng_free(rng);
+    return GLS_OK;
+}

@@ -1,0 +1,20 @@
+# One test program per module; shared checks in testutil.h.
+set(GLS_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
+    "Real measurements beside the checkout (read, never copied)")
+function(gls_test name)
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${GLS_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    GLS_SHARED_DATA="${GLS_SHARED_DATA}"
+    GLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GLS_CLI="$<TARGET_FILE:glissando_cli>")
+  target_link_libraries(${name} PRIVATE glissando)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+gls_test(test_model)
+gls_test(test_schedule)
+gls_test(test_integrate)
+add_test(NAME test_cli_simulate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
+                 $<TARGET_FILE:glissando_cli>)
