@@ -201,7 +201,7 @@ static gls_status write_csv(const char *path, const sim_args *a,
                 "area1_mm2,area2_mm2,glottal_area_mm2,flow_ml_per_s,Q,"
                 "ps_cmH2O\n");
     for (size_t k = 0; k < out->n; k++) {
-        fprintf(fp, "%.7f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.5f\n",
+        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.5f\n",
                 out->t_s[k], edge_mm[0][k], edge_mm[1][k],
                 out->edge2_m[0][k] * 1e3, out->edge2_m[1][k] * 1e3,
                 out->a1_m2[k] * 1e6, out->a2_m2[k] * 1e6,

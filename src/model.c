@@ -115,7 +115,7 @@ double gls_model_flow(const gls_model_params *p, gls_theta theta,
     const gls_areas a = gls_model_areas(p, y);
     const double th = gls__theta(theta == GLS_THETA_SMOOTH, 50.0 / p->a01_m2,
                                  a.amin_m2);
-    if (ps_pa <= 0.0)
+    if (ps_pa <= 0.0 || th == 0.0)
         return 0.0;
     return sqrt(2.0 * ps_pa / p->rho_kg_per_m3) * a.amin_m2 * th;
 }

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs what glissando needs from Debian 12's packages, and nothing
+# else. Idempotent: packages already present are left alone, and apt is
+# only asked when something is missing. Run as root (or with sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libgsl-dev          # splines, statistics, optimisation, random numbers
+  libfftw3-dev        # short-term Fourier analysis
+  libsndfile1-dev     # WAV input and output
+  libcjson-dev        # summary JSON
+  libcairo2-dev       # figures (PNG, SVG, PDF)
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # video
+  clang libclang-rt-14-dev  # libFuzzer and sanitizer runtimes (CI)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done" >&2
