@@ -29,18 +29,37 @@ pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
-add_library(glissando STATIC
+# The physics and numerics, which the build-time table generator needs.
+add_library(glissando_core STATIC
   src/status.c
   src/model.c
   src/schedule.c
   src/integrate.c
   src/simulate.c
+  src/similarity.c
+)
+target_include_directories(glissando_core PUBLIC include)
+target_compile_options(glissando_core PRIVATE ${GLS_WARNINGS})
+target_link_libraries(glissando_core PUBLIC PkgConfig::GSL m)
+
+# The similarity law's table F(p), H(p), measured once at build time.
+add_executable(gen_similarity tools/gen_similarity.c)
+target_compile_options(gen_similarity PRIVATE ${GLS_WARNINGS})
+target_link_libraries(gen_similarity PRIVATE glissando_core)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
+  COMMAND gen_similarity ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
+  DEPENDS gen_similarity
+  COMMENT "Measuring the standard model's steady states (similarity table)")
+
+add_library(glissando STATIC
   src/io.c
+  ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
 target_include_directories(glissando PUBLIC include)
 target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
-target_link_libraries(glissando PUBLIC PkgConfig::GSL PkgConfig::FFTW
-                      PkgConfig::SNDFILE PkgConfig::CJSON m)
+target_link_libraries(glissando PUBLIC glissando_core PkgConfig::GSL
+                      PkgConfig::FFTW PkgConfig::SNDFILE PkgConfig::CJSON m)
 
 add_executable(glissando_cli
   cli/main.c
