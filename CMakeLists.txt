@@ -28,6 +28,9 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# Figures (PNG, SVG, PDF) need cairo; without it the build still works and
+# --plot says that it cannot draw.
+pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
 
 # The physics and numerics, which the build-time table generator needs.
 add_library(glissando_core STATIC
@@ -54,17 +57,24 @@ add_custom_command(
 
 add_library(glissando STATIC
   src/io.c
+  src/plot.c
+  src/wav.c
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
 target_include_directories(glissando PUBLIC include)
 target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando PUBLIC glissando_core PkgConfig::GSL
                       PkgConfig::FFTW PkgConfig::SNDFILE PkgConfig::CJSON m)
+if(CAIRO_FOUND)
+  target_link_libraries(glissando PUBLIC PkgConfig::CAIRO)
+  target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
+endif()
 
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
   cli/cmd_simulate.c
+  cli/cmd_plot.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})

@@ -7,7 +7,9 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/io.h"
+#include "glissando/plot.h"
 #include "glissando/simulate.h"
+#include "glissando/wav.h"
 
 const char cmd_simulate_usage[] =
     "usage: glissando simulate [options] -o TRAJ.csv\n"
@@ -32,6 +34,14 @@ const char cmd_simulate_usage[] =
     "  --noise MM       Gaussian camera noise on the edges (default 0)\n"
     "  --quant MM       pixel size: edges rounded to multiples (default 0)\n"
     "  --seed N         noise seed (default 1)\n"
+    "  --plot DIR       also draw DIR/simulation.png, .svg and .pdf:\n"
+    "                   trajectories, glottal flow, Q(t) and Ps(t)\n"
+    "                   (DIR is created if missing; needs cairo)\n"
+    "  --wav FILE       also write the model's voice: a 2-channel WAV at\n"
+    "                   44.1 kHz (1: glottal flow minus its mean, 2: its\n"
+    "                   time derivative, a crude radiated sound), each\n"
+    "                   normalised to peak 0.9; the model is simulated\n"
+    "                   again at 44.1 kHz with the same schedule\n"
     "  -o, --output F   trajectory CSV to write\n";
 
 typedef struct {
@@ -39,6 +49,7 @@ typedef struct {
     double noise_mm, quant_mm;
     unsigned long seed;
     const char *ramp, *schedule, *output, *theta;
+    const char *plot_dir, *wav;
     int have_duration, have_q, have_ps, have_qasym;
     const char *q_text, *ps_text;
 } sim_args;
@@ -100,6 +111,12 @@ static int parse_args(int argc, char **argv, sim_args *a)
             bad = m < 0 || cli_parse_double("--quant", v, &a->quant_mm);
         } else if (OPT("--seed")) {
             bad = m < 0 || cli_parse_ulong("--seed", v, &a->seed);
+        } else if (OPT("--plot")) {
+            bad = m < 0;
+            a->plot_dir = v;
+        } else if (OPT("--wav")) {
+            bad = m < 0;
+            a->wav = v;
         } else if (OPT("--output") || OPT("-o")) {
             bad = m < 0;
             a->output = v;
@@ -114,6 +131,17 @@ static int parse_args(int argc, char **argv, sim_args *a)
     }
     if (!a->output) {
         cli_error("simulate: no output file; give -o TRAJ.csv");
+        return 1;
+    }
+    if (a->wav && (strcmp(a->wav, a->output) == 0 ||
+                   gls_same_file(a->wav, a->output))) {
+        cli_error("simulate: --wav %s is the trajectory output; choose "
+                  "another name", a->wav);
+        return 1;
+    }
+    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
+        cli_error("simulate: --wav %s is the input schedule; choose another "
+                  "name", a->wav);
         return 1;
     }
     if (a->schedule && (a->have_q || a->have_ps)) {
@@ -211,6 +239,42 @@ static gls_status write_csv(const char *path, const sim_args *a,
     return gls_output_commit(&o, diag);
 }
 
+/* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */
+static int plot_simulation(const char *dir, const gls_sim_output *out,
+                           const double *edge_mm[2])
+{
+    double *edge_m = malloc(2 * out->n * sizeof *edge_m);
+    if (!edge_m) {
+        cli_error("simulate: out of memory for the figure");
+        return CLI_DATA;
+    }
+    gls_plot_sim_data d;
+    memset(&d, 0, sizeof d);
+    d.n = out->n;
+    d.t_s = out->t_s;
+    for (int side = 0; side < 2; side++) {
+        for (size_t k = 0; k < out->n; k++)
+            edge_m[(size_t)side * out->n + k] = edge_mm[side][k] * 1e-3;
+        d.edge_m[side] = edge_m + (size_t)side * out->n;
+    }
+    d.flow_m3_per_s = out->flow_m3_per_s;
+    d.q = out->q;
+    d.ps_pa = out->ps_pa;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_figure *fig = NULL;
+    gls_status st = gls_plot_simulation(&d, &fig, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+    gls_figure_free(fig);
+    free(edge_m);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--plot");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     sim_args a;
@@ -252,6 +316,13 @@ int cmd_simulate(int argc, char **argv)
     gls_diag_clear(&diag);
     gls_schedule *s = NULL;
     gls_status st;
+    if (a.plot_dir) {
+        st = gls_plot_prepare_dir(a.plot_dir, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "--plot");
+            return CLI_DATA;
+        }
+    }
     if (a.schedule) {
         st = gls_schedule_read_csv(a.schedule, &s, &diag);
         if (st != GLS_OK) {
@@ -329,6 +400,18 @@ int cmd_simulate(int argc, char **argv)
         st = write_csv(a.output, &a, s, out, &stats, cols, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK && a.plot_dir) {
+        /* What the CSV holds: the camera's edges, the clean flow. */
+        const double *cols[2] = {edge_mm[0], edge_mm[1]};
+        rc = plot_simulation(a.plot_dir, out, cols);
+    }
+    if (rc == CLI_OK && a.wav) {
+        st = gls_wav_simulate_voice(a.wav, &p, s, &o, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "--wav");
             rc = CLI_DATA;
         }
     }

@@ -8,6 +8,8 @@
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)",
      cmd_simulate_usage},
+    {"plot", cmd_plot, "redraw the figures from saved CSV files",
+     cmd_plot_usage},
 };
 const size_t cli_command_count = sizeof cli_commands / sizeof cli_commands[0];
 

@@ -11,6 +11,7 @@ packages=(
   libsndfile1-dev     # WAV input and output
   libcjson-dev        # summary JSON
   libcairo2-dev       # figures (PNG, SVG, PDF)
+  fonts-dejavu-core   # the figures' typeface
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # video
   clang libclang-rt-14-dev  # libFuzzer and sanitizer runtimes (CI)
 )

@@ -18,3 +18,12 @@ gls_test(test_integrate)
 add_test(NAME test_cli_simulate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
                  $<TARGET_FILE:glissando_cli>)
+# Figures (cairo) and voice files (libsndfile); the figures' CLI.
+gls_test(test_plot)
+add_test(NAME test_cli_plot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_plot.sh
+                 $<TARGET_FILE:glissando_cli>)
+# cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
+# would report it, so only that library's allocations are suppressed.
+set_tests_properties(test_plot test_cli_plot PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")

@@ -1,0 +1,427 @@
+/* glissando plot: the figures again, from saved CSV files. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/io.h"
+#include "glissando/model.h"
+#include "glissando/plot.h"
+#include "glissando/schedule.h"
+
+const char cmd_plot_usage[] =
+    "usage: glissando plot [--traj T.csv] [--params P.csv] [--fit F.csv]\n"
+    "                      [--truth S.csv] [--formats LIST] -o DIR\n"
+    "\n"
+    "Redraws the figures of simulate, invert and verify from their CSV\n"
+    "files into DIR (created if missing), as DIR/NAME.png, .svg and .pdf.\n"
+    "Columns are found by name; docs/figures.md lists the figures.\n"
+    "\n"
+    "  --traj T       trajectory CSV: time_s, left_mm and/or right_mm ->\n"
+    "                 trajectories (with envelope env_exp_mm and f0_exp_hz\n"
+    "                 from --params, on the side named by its '# side='\n"
+    "                 metadata, else left); with flow_ml_per_s (and Q,\n"
+    "                 ps_cmH2O) as simulate writes -> simulation too\n"
+    "  --params P     parameter CSV of invert: time_s and any of\n"
+    "                 f0_exp_hz, f0_model_hz -> f0; Q or m1_g and\n"
+    "                 k1_N_per_m -> mass_tension; ps_cmH2O [ps_mean_cmH2O]\n"
+    "                 -> pressure\n"
+    "  --fit F        fit CSV: time_s, exp_mm, model_mm -> fit (r from its\n"
+    "                 '# correlation=' metadata, else computed; zoom from\n"
+    "                 --zoom)\n"
+    "  --truth S      the truth of a synthetic run, a schedule or simulate's\n"
+    "                 CSV (time_s, Q, ps_cmH2O); with --params ->\n"
+    "                 verify_truth_vs_estimate\n"
+    "  --zoom A:B     the fit figure's zoom, ms (default: 38 ms mid-record)\n"
+    "  --formats L    comma-separated png, svg, pdf or all (default all)\n"
+    "  -o, --out DIR  folder for the figures\n";
+
+typedef struct {
+    const char *traj, *params, *fit, *truth, *out, *formats_text;
+    unsigned formats;
+    int have_zoom;
+    double zoom0_ms, zoom1_ms;
+} plot_args;
+
+static int parse_args(int argc, char **argv, plot_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->formats = GLS_PLOT_ALL_FORMATS;
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        int m, bad = 0;
+#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
+        if (OPT("--traj")) {
+            bad = m < 0;
+            a->traj = v;
+        } else if (OPT("--params")) {
+            bad = m < 0;
+            a->params = v;
+        } else if (OPT("--fit")) {
+            bad = m < 0;
+            a->fit = v;
+        } else if (OPT("--truth")) {
+            bad = m < 0;
+            a->truth = v;
+        } else if (OPT("--zoom")) {
+            bad = m < 0 || cli_parse_pair("--zoom", v, &a->zoom0_ms, &a->zoom1_ms);
+            if (!bad && !(a->zoom1_ms > a->zoom0_ms)) {
+                cli_error("--zoom %s: give START:END in ms with END > START", v);
+                bad = 1;
+            }
+            a->have_zoom = 1;
+        } else if (OPT("--formats")) {
+            bad = m < 0;
+            a->formats_text = v;
+            if (!bad && gls_plot_parse_formats(v, &a->formats) != GLS_OK) {
+                cli_error("--formats '%s': use a comma-separated list of png, "
+                          "svg, pdf, or all", v);
+                bad = 1;
+            }
+        } else if (OPT("--out") || OPT("-o")) {
+            bad = m < 0;
+            a->out = v;
+        } else {
+            cli_error("plot: unknown option '%s' (see 'glissando help plot')",
+                      argv[i]);
+            return 1;
+        }
+#undef OPT
+        if (bad)
+            return 1;
+    }
+    if (!a->out) {
+        cli_error("plot: no output folder; give -o DIR");
+        return 1;
+    }
+    if (!a->traj && !a->params && !a->fit) {
+        cli_error("plot: nothing to draw; give --traj, --params and/or --fit");
+        return 1;
+    }
+    if (a->truth && !a->params) {
+        cli_error("plot: --truth needs --params (the estimate to compare)");
+        return 1;
+    }
+    return 0;
+}
+
+/* Reads path asking for names (none required but the first); reports
+ * and returns NULL on failure. */
+static gls_table *read_table(const char *path, const char *const *names,
+                             size_t n)
+{
+    int *req = calloc(n, sizeof *req);
+    if (!req) {
+        cli_error("plot: out of memory");
+        return NULL;
+    }
+    req[0] = 1;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_table *t = NULL;
+    const gls_status st = gls_table_read(path, names, req, n, &t, &diag);
+    free(req);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return NULL;
+    }
+    return t;
+}
+
+/* Column c of t times scale, freshly allocated; NULL if absent (or out of
+ * memory, which sets *oom). */
+static double *column(const gls_table *t, size_t c, double scale, int *oom)
+{
+    if (!t->present[c] || t->rows == 0)
+        return NULL;
+    double *x = malloc(t->rows * sizeof *x);
+    if (!x) {
+        *oom = 1;
+        return NULL;
+    }
+    for (size_t r = 0; r < t->rows; r++)
+        x[r] = t->data[r * t->cols + c] * scale;
+    return x;
+}
+
+/* Saves fig (taking it) and reports. Returns 0 or 1 (error printed). */
+static int save(gls_figure *fig, gls_status built, const plot_args *a,
+                gls_diag *diag, int *count)
+{
+    gls_status st = built;
+    if (st == GLS_OK)
+        st = gls_figure_save(fig, a->out, a->formats, diag);
+    if (st == GLS_OK) {
+        (*count)++;
+        printf("wrote %s/%s (%s)\n", a->out, gls_figure_name(fig),
+               a->formats_text ? a->formats_text : "png, svg, pdf");
+    }
+    gls_figure_free(fig);
+    if (st != GLS_OK) {
+        cli_diag_error(st, diag, "plot");
+        return 1;
+    }
+    return 0;
+}
+
+enum { P_T, P_F0E, P_F0M, P_ENVE, P_ENVM, P_Q, P_PS, P_PSM, P_M1, P_K1, P_N };
+static const char *const params_names[P_N] = {
+    "time_s", "f0_exp_hz", "f0_model_hz", "env_exp_mm", "env_model_mm",
+    "Q", "ps_cmH2O", "ps_mean_cmH2O", "m1_g", "k1_N_per_m"};
+
+typedef struct {
+    gls_table *t;
+    double *col[P_N]; /* SI */
+    int side;         /* GLS_SIDE_* the parameters are of */
+} params_file;
+
+static void params_free(params_file *p)
+{
+    for (int c = 0; c < P_N; c++)
+        free(p->col[c]);
+    gls_table_free(p->t);
+}
+
+static int params_read(const char *path, params_file *p)
+{
+    memset(p, 0, sizeof *p);
+    p->t = read_table(path, params_names, P_N);
+    if (!p->t)
+        return 1;
+    static const double scale[P_N] = {1.0,  1.0,  1.0,  1e-3,
+                                      1e-3, 1.0,  GLS_PA_PER_CMH2O,
+                                      GLS_PA_PER_CMH2O, 1e-3, 1.0};
+    int oom = 0;
+    for (int c = 0; c < P_N; c++)
+        p->col[c] = column(p->t, (size_t)c, scale[c], &oom);
+    if (oom) {
+        cli_error("plot: out of memory");
+        return 1;
+    }
+    const char *side = gls_table_meta(p->t, "side");
+    p->side = side && strcmp(side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
+    return 0;
+}
+
+static int plot_traj(const plot_args *a, const params_file *pf, int *count)
+{
+    enum { T_T, T_L, T_R, T_FLOW, T_Q, T_PS, T_N };
+    static const char *const names[T_N] = {"time_s", "left_mm", "right_mm",
+                                           "flow_ml_per_s", "Q", "ps_cmH2O"};
+    gls_table *t = read_table(a->traj, names, T_N);
+    if (!t)
+        return 1;
+    if (!t->present[T_L] && !t->present[T_R]) {
+        cli_error("%s: no column left_mm or right_mm; a trajectory CSV needs "
+                  "at least one", a->traj);
+        gls_table_free(t);
+        return 1;
+    }
+    static const double scale[T_N] = {1.0, 1e-3, 1e-3, 1e-6, 1.0,
+                                      GLS_PA_PER_CMH2O};
+    double *col[T_N];
+    int oom = 0, rc = 0;
+    for (int c = 0; c < T_N; c++)
+        col[c] = column(t, (size_t)c, scale[c], &oom);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (oom) {
+        cli_error("plot: out of memory");
+        rc = 1;
+    }
+    if (!rc) {
+        gls_plot_traj_data d;
+        memset(&d, 0, sizeof d);
+        for (int side = 0; side < 2; side++)
+            d.edge[side] = (gls_plot_curve){t->rows, col[T_T], col[T_L + side]};
+        if (pf && pf->t) {
+            const size_t nf = pf->t->rows;
+            d.env[pf->side] = (gls_plot_curve){nf, pf->col[P_T], pf->col[P_ENVE]};
+            d.f0[pf->side] = (gls_plot_curve){nf, pf->col[P_T], pf->col[P_F0E]};
+        }
+        gls_figure *fig = NULL;
+        const gls_status st = gls_plot_trajectories(&d, &fig, &diag);
+        rc = save(fig, st, a, &diag, count);
+    }
+    if (!rc && col[T_FLOW]) {
+        gls_plot_sim_data d;
+        memset(&d, 0, sizeof d);
+        d.n = t->rows;
+        d.t_s = col[T_T];
+        d.edge_m[0] = col[T_L];
+        d.edge_m[1] = col[T_R];
+        d.flow_m3_per_s = col[T_FLOW];
+        if (col[T_Q] && col[T_PS]) {
+            d.q = col[T_Q];
+            d.ps_pa = col[T_PS];
+        }
+        gls_figure *fig = NULL;
+        const gls_status st = gls_plot_simulation(&d, &fig, &diag);
+        rc = save(fig, st, a, &diag, count);
+    }
+    for (int c = 0; c < T_N; c++)
+        free(col[c]);
+    gls_table_free(t);
+    return rc;
+}
+
+static int plot_params(const plot_args *a, const params_file *pf, int *count)
+{
+    gls_plot_params_data d;
+    memset(&d, 0, sizeof d);
+    d.n = pf->t->rows;
+    d.t_s = pf->col[P_T];
+    d.f0_exp_hz = pf->col[P_F0E];
+    d.f0_model_hz = pf->col[P_F0M];
+    d.q = pf->col[P_Q];
+    d.m1_kg = pf->col[P_M1];
+    d.k1_n_per_m = pf->col[P_K1];
+    d.ps_pa = pf->col[P_PS];
+    d.ps_mean_pa = pf->col[P_PSM];
+    gls_status (*const build[3])(const gls_plot_params_data *, gls_figure **,
+                                 gls_diag *) = {gls_plot_f0,
+                                                gls_plot_mass_tension,
+                                                gls_plot_pressure};
+    const int have[3] = {d.f0_exp_hz || d.f0_model_hz,
+                         (d.m1_kg && d.k1_n_per_m) || d.q, d.ps_pa != NULL};
+    int any = 0;
+    for (int k = 0; k < 3; k++) {
+        if (!have[k])
+            continue;
+        any = 1;
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        gls_figure *fig = NULL;
+        const gls_status st = build[k](&d, &fig, &diag);
+        if (save(fig, st, a, &diag, count))
+            return 1;
+    }
+    if (!any) {
+        cli_error("%s: no column to plot: expected f0_exp_hz, f0_model_hz, Q, "
+                  "m1_g with k1_N_per_m, or ps_cmH2O", a->params);
+        return 1;
+    }
+    return 0;
+}
+
+static int plot_verify(const plot_args *a, const params_file *pf, int *count)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_schedule *s = NULL;
+    gls_status st = gls_schedule_read_csv(a->truth, &s, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return 1;
+    }
+    /* The truth on a fine grid over the estimate's span, through the
+     * schedule's own interpolation (the Steffen spline of its knots). */
+    enum { NT = 400 };
+    double tt[NT], tq[NT], tps[NT];
+    const double *ft = pf->col[P_T];
+    const size_t nf = pf->t->rows;
+    const double t0 = fmin(0.0, ft[0]);
+    const double t1 = fmax(gls_schedule_end_s(s), ft[nf - 1]);
+    size_t cursor = 0;
+    for (size_t i = 0; i < NT; i++) {
+        tt[i] = t0 + (t1 - t0) * (double)i / (double)(NT - 1);
+        gls_schedule_value v;
+        gls_schedule_eval(s, tt[i], &cursor, &v);
+        tq[i] = v.q;
+        tps[i] = v.ps_pa;
+    }
+    gls_schedule_free(s);
+    gls_plot_verify_data d;
+    memset(&d, 0, sizeof d);
+    /* f0: the synthetic recording's against the fitted model's. */
+    d.truth_f0 = (gls_plot_curve){nf, ft, pf->col[P_F0E]};
+    d.est_f0 = (gls_plot_curve){nf, ft, pf->col[P_F0M]};
+    d.truth_q = (gls_plot_curve){NT, tt, tq};
+    d.est_q = (gls_plot_curve){nf, ft, pf->col[P_Q]};
+    d.truth_ps = (gls_plot_curve){NT, tt, tps};
+    d.est_ps = (gls_plot_curve){nf, ft, pf->col[P_PS]};
+    gls_figure *fig = NULL;
+    st = gls_plot_verify(&d, &fig, &diag);
+    return save(fig, st, a, &diag, count);
+}
+
+static int plot_fit(const plot_args *a, int *count)
+{
+    enum { F_T, F_EXP, F_MODEL, F_N };
+    static const char *const names[F_N] = {"time_s", "exp_mm", "model_mm"};
+    gls_table *t = read_table(a->fit, names, F_N);
+    if (!t)
+        return 1;
+    int rc = 0;
+    if (!t->present[F_EXP] || !t->present[F_MODEL]) {
+        cli_error("%s: a fit CSV needs columns exp_mm and model_mm", a->fit);
+        rc = 1;
+    }
+    double *col[F_N] = {NULL, NULL, NULL};
+    int oom = 0;
+    for (int c = 0; c < F_N && !rc; c++)
+        col[c] = column(t, (size_t)c, c == F_T ? 1.0 : 1e-3, &oom);
+    if (!rc && oom) {
+        cli_error("plot: out of memory");
+        rc = 1;
+    }
+    if (!rc) {
+        gls_plot_fit_data d;
+        memset(&d, 0, sizeof d);
+        d.n = t->rows;
+        d.t_s = col[F_T];
+        d.exp_m = col[F_EXP];
+        d.model_m = col[F_MODEL];
+        d.correlation = NAN;
+        const char *r = gls_table_meta(t, "correlation");
+        if (r) {
+            char *end = NULL;
+            const double v = strtod(r, &end);
+            if (end != r && *end == '\0' && isfinite(v))
+                d.correlation = v;
+        }
+        d.zoom_start_s = a->have_zoom ? a->zoom0_ms * 1e-3 : NAN;
+        d.zoom_len_s = a->have_zoom ? (a->zoom1_ms - a->zoom0_ms) * 1e-3 : 0.0;
+        d.side = gls_table_meta(t, "side");
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        gls_figure *fig = NULL;
+        const gls_status st = gls_plot_fit(&d, &fig, &diag);
+        rc = save(fig, st, a, &diag, count);
+    }
+    for (int c = 0; c < F_N; c++)
+        free(col[c]);
+    gls_table_free(t);
+    return rc;
+}
+
+int cmd_plot(int argc, char **argv)
+{
+    plot_args a;
+    if (parse_args(argc, argv, &a))
+        return CLI_USAGE;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    const gls_status st = gls_plot_prepare_dir(a.out, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "plot");
+        return CLI_DATA;
+    }
+    int count = 0, rc = 0;
+    params_file pf;
+    memset(&pf, 0, sizeof pf);
+    if (a.params)
+        rc = params_read(a.params, &pf);
+    if (!rc && a.traj)
+        rc = plot_traj(&a, a.params ? &pf : NULL, &count);
+    if (!rc && a.params)
+        rc = plot_params(&a, &pf, &count);
+    if (!rc && a.truth)
+        rc = plot_verify(&a, &pf, &count);
+    if (!rc && a.fit)
+        rc = plot_fit(&a, &count);
+    params_free(&pf);
+    return rc ? CLI_DATA : CLI_OK;
+}
