@@ -23,6 +23,17 @@ if(GLS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz): everything instrumented for coverage and
+# checked by ASan + UBSan; scripts/fuzz.sh configures and runs this.
+if(GLS_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GLS_FUZZ=ON needs clang: configure with CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
@@ -59,6 +70,9 @@ add_library(glissando STATIC
   src/io.c
   src/plot.c
   src/wav.c
+  src/traj.c
+  src/audio.c
+  src/contours.c
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
 target_include_directories(glissando PUBLIC include)
@@ -75,6 +89,7 @@ add_executable(glissando_cli
   cli/opts.c
   cli/cmd_simulate.c
   cli/cmd_plot.c
+  cli/cmd_import_contours.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
@@ -82,4 +97,7 @@ target_link_libraries(glissando_cli PRIVATE glissando)
 
 enable_testing()
 add_subdirectory(tests)
+if(GLS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 add_subdirectory(bench)

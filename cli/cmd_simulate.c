@@ -1,5 +1,6 @@
 /* glissando simulate: the forward model as a synthetic recording. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,7 @@
 #include "glissando/plot.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
+#include "glissando/traj.h"
 
 const char cmd_simulate_usage[] =
     "usage: glissando simulate [options] -o TRAJ.csv\n"
@@ -185,58 +187,112 @@ static int parse_args(int argc, char **argv, sim_args *a)
     return 0;
 }
 
+/* Writes the recording through gls_traj_write_columns, which checks it
+ * (finite, non-negative, uniform) and writes it whole or not at all. The
+ * model's settings go first as comment lines so that the file reads as it
+ * always has: description, fs_hz, settings, column notes. */
 static gls_status write_csv(const char *path, const sim_args *a,
                             const gls_schedule *s, const gls_sim_output *out,
                             const gls_sim_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
 {
-    gls_output o;
-    gls_status rc = gls_output_open(&o, path, diag);
-    if (rc != GLS_OK)
-        return rc;
-    FILE *fp = o.fp;
+    enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 8 };
+    const size_t n = out->n;
     const gls_model_params p = gls_model_params_standard();
-    fprintf(fp, "# glissando simulate: two-mass model (Steinecke & Herzel 1995),"
-                " time-dependent Q(t), Ps(t)\n");
-    fprintf(fp, "# fs_hz=%.10g\n# rate_hz=%.10g\n# step_s=%.6g\n"
-                "# steps_per_sample=%u\n",
-            out->fs_hz, st->rate_hz, st->step_s, st->steps_per_sample);
-    fprintf(fp, "# duration_s=%.10g\n# warmup_s=%.10g\n", a->duration_s,
-            a->warmup_s);
-    if (a->schedule)
-        fprintf(fp, "# schedule=%s\n", a->schedule);
-    else
-        fprintf(fp, "# schedule=%s\n# q=%.10g:%.10g\n# ps_cmH2O=%.10g:%.10g\n"
-                    "# ramp=%s\n# q_asym=%.10g\n",
-                gls_schedule_kind(s), a->q0, a->q1, a->ps0, a->ps1, a->ramp,
-                a->q_asym);
-    fprintf(fp, "# theta=%s\n# noise_mm=%.6g\n# quant_mm=%.6g\n# seed=%lu\n",
-            a->theta, a->noise_mm, a->quant_mm, a->seed);
-    fprintf(fp, "# rk4_steps=%llu\n# rhs_evals=%llu\n", st->work.steps,
-            st->work.rhs_evals);
-    fprintf(fp, "# m1_g=%.6g\n# m2_g=%.6g\n# k1_N_per_m=%.6g\n# k2_N_per_m=%.6g\n"
-                "# kc_N_per_m=%.6g\n# r_kg_per_s=%.6g\n# d1_mm=%.6g\n"
-                "# d2_mm=%.6g\n# l_mm=%.6g\n# a0_mm2=%.6g\n",
-            p.m1_kg * 1e3, p.m2_kg * 1e3, p.k1_n_per_m, p.k2_n_per_m,
-            p.kc_n_per_m, p.r1_kg_per_s, p.d1_m * 1e3, p.d2_m * 1e3,
-            p.l_m * 1e3, p.a01_m2 * 1e6);
-    fprintf(fp, "# columns: left_mm/right_mm lower-mass edge distance from the"
-                " midline (the observable, with camera noise if asked);"
-                " *_upper_mm upper-mass edges; area1/area2 lower/upper glottal"
-                " areas, negative while the folds overlap; glottal_area ="
-                " max(0, a_min); flow = glottal volume flow\n");
-    fprintf(fp, "time_s,left_mm,right_mm,left_upper_mm,right_upper_mm,"
-                "area1_mm2,area2_mm2,glottal_area_mm2,flow_ml_per_s,Q,"
-                "ps_cmH2O\n");
-    for (size_t k = 0; k < out->n; k++) {
-        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%.5f\n",
-                out->t_s[k], edge_mm[0][k], edge_mm[1][k],
-                out->edge2_m[0][k] * 1e3, out->edge2_m[1][k] * 1e3,
-                out->a1_m2[k] * 1e6, out->a2_m2[k] * 1e6,
-                fmax(0.0, out->amin_m2[k]) * 1e6, out->flow_m3_per_s[k] * 1e6,
-                out->q[k], out->ps_pa[k] / GLS_PA_PER_CMH2O);
+    char(*lines)[LINE_CAP] = malloc(NLINES * sizeof *lines);
+    double *block = n <= SIZE_MAX / sizeof(double) / 9
+                        ? malloc(9 * n * sizeof *block)
+                        : NULL;
+    if (!lines || !block) {
+        free(lines);
+        free(block);
+        gls_diag_set(diag, "out of memory");
+        return GLS_ENOMEM;
     }
-    return gls_output_commit(&o, diag);
+    size_t nl = 0;
+#define LINE(...) snprintf(lines[nl++], LINE_CAP, __VA_ARGS__)
+    LINE("glissando simulate: two-mass model (Steinecke & Herzel 1995), "
+         "time-dependent Q(t), Ps(t)");
+    LINE("fs_hz=%.10g", out->fs_hz);
+    LINE("rate_hz=%.10g", st->rate_hz);
+    LINE("step_s=%.6g", st->step_s);
+    LINE("steps_per_sample=%u", st->steps_per_sample);
+    LINE("duration_s=%.10g", a->duration_s);
+    LINE("warmup_s=%.10g", a->warmup_s);
+    if (a->schedule) {
+        LINE("schedule=%s", a->schedule);
+        /* A line break in the file name must not end the comment. */
+        for (char *c = lines[nl - 1]; *c; c++)
+            if (*c == '\n' || *c == '\r')
+                *c = '?';
+    } else {
+        LINE("schedule=%s", gls_schedule_kind(s));
+        LINE("q=%.10g:%.10g", a->q0, a->q1);
+        LINE("ps_cmH2O=%.10g:%.10g", a->ps0, a->ps1);
+        LINE("ramp=%s", a->ramp);
+        LINE("q_asym=%.10g", a->q_asym);
+    }
+    LINE("theta=%s", a->theta);
+    LINE("noise_mm=%.6g", a->noise_mm);
+    LINE("quant_mm=%.6g", a->quant_mm);
+    LINE("seed=%lu", a->seed);
+    LINE("rk4_steps=%llu", st->work.steps);
+    LINE("rhs_evals=%llu", st->work.rhs_evals);
+    LINE("m1_g=%.6g", p.m1_kg * 1e3);
+    LINE("m2_g=%.6g", p.m2_kg * 1e3);
+    LINE("k1_N_per_m=%.6g", p.k1_n_per_m);
+    LINE("k2_N_per_m=%.6g", p.k2_n_per_m);
+    LINE("kc_N_per_m=%.6g", p.kc_n_per_m);
+    LINE("r_kg_per_s=%.6g", p.r1_kg_per_s);
+    LINE("d1_mm=%.6g", p.d1_m * 1e3);
+    LINE("d2_mm=%.6g", p.d2_m * 1e3);
+    LINE("l_mm=%.6g", p.l_m * 1e3);
+    LINE("a0_mm2=%.6g", p.a01_m2 * 1e6);
+    LINE("columns: left_mm/right_mm lower-mass edge distance from the midline "
+         "(the observable, with camera noise if asked); *_upper_mm upper-mass "
+         "edges; area1/area2 lower/upper glottal areas, negative while the "
+         "folds overlap; glottal_area = max(0, a_min); flow = glottal volume "
+         "flow");
+#undef LINE
+    const char *comments[NLINES];
+    for (size_t i = 0; i < nl; i++)
+        comments[i] = lines[i];
+
+    /* The camera's edges (mm) back in m for the trajectory, and the other
+     * observables in the file's units. */
+    double *side[2] = {block, block + n};
+    double *col[7];
+    for (size_t j = 0; j < 7; j++)
+        col[j] = block + (2 + j) * n;
+    for (size_t k = 0; k < n; k++) {
+        side[0][k] = edge_mm[0][k] * 1e-3;
+        side[1][k] = edge_mm[1][k] * 1e-3;
+        col[0][k] = out->edge2_m[0][k] * 1e3;
+        col[1][k] = out->edge2_m[1][k] * 1e3;
+        col[2][k] = out->a1_m2[k] * 1e6;
+        col[3][k] = out->a2_m2[k] * 1e6;
+        col[4][k] = fmax(0.0, out->amin_m2[k]) * 1e6;
+        col[5][k] = out->flow_m3_per_s[k] * 1e6;
+        col[6][k] = out->ps_pa[k] / GLS_PA_PER_CMH2O;
+    }
+    const gls_traj_column extra[NEXTRA] = {
+        {"left_upper_mm", col[0], "%.6f"},   {"right_upper_mm", col[1], "%.6f"},
+        {"area1_mm2", col[2], "%.6f"},       {"area2_mm2", col[3], "%.6f"},
+        {"glottal_area_mm2", col[4], "%.6f"}, {"flow_ml_per_s", col[5], "%.4f"},
+        {"Q", out->q, "%.6f"},               {"ps_cmH2O", col[6], "%.5f"},
+    };
+    gls_traj t;
+    memset(&t, 0, sizeof t);
+    t.n = n;
+    t.fs_hz = out->fs_hz;
+    t.t_s = out->t_s;
+    t.side_m[0] = side[0];
+    t.side_m[1] = side[1];
+    const gls_status rc =
+        gls_traj_write_columns(path, &t, comments, nl, extra, NEXTRA, diag);
+    free(block);
+    free(lines);
+    return rc;
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */

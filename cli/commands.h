@@ -6,5 +6,7 @@ int cmd_simulate(int argc, char **argv);
 extern const char cmd_simulate_usage[];
 int cmd_plot(int argc, char **argv);
 extern const char cmd_plot_usage[];
+int cmd_import_contours(int argc, char **argv);
+extern const char cmd_import_contours_usage[];
 
 #endif

@@ -10,6 +10,9 @@ const cli_command cli_commands[] = {
      cmd_simulate_usage},
     {"plot", cmd_plot, "redraw the figures from saved CSV files",
      cmd_plot_usage},
+    {"import-contours", cmd_import_contours,
+     "segmented glottal contours to a trajectory CSV",
+     cmd_import_contours_usage},
 };
 const size_t cli_command_count = sizeof cli_commands / sizeof cli_commands[0];
 

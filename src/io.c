@@ -63,6 +63,8 @@ void gls_table_free(gls_table *t)
     free(t->line);
     free(t->meta_key);
     free(t->meta_value);
+    free(t->meta_line);
+    free(t->column);
     free(t);
 }
 
@@ -74,7 +76,8 @@ const char *gls_table_meta(const gls_table *t, const char *key)
     return NULL;
 }
 
-static gls_status add_meta(gls_table *t, const char *text, size_t len)
+static gls_status add_meta(gls_table *t, const char *text, size_t len,
+                           size_t lineno)
 {
     const char *eq = memchr(text, '=', len);
     if (!eq)
@@ -95,6 +98,10 @@ static gls_status add_meta(gls_table *t, const char *text, size_t len)
     if (!nv)
         return GLS_ENOMEM;
     t->meta_value = nv;
+    size_t *nl = realloc(t->meta_line, (t->nmeta + 1) * sizeof *nl);
+    if (!nl)
+        return GLS_ENOMEM;
+    t->meta_line = nl;
     char *k = dup_range(kb, (size_t)(ke - kb));
     char *v = dup_range(vb, (size_t)(ve - vb));
     if (!k || !v) {
@@ -104,6 +111,7 @@ static gls_status add_meta(gls_table *t, const char *text, size_t len)
     }
     t->meta_key[t->nmeta] = k;
     t->meta_value[t->nmeta] = v;
+    t->meta_line[t->nmeta] = lineno;
     t->nmeta++;
     return GLS_OK;
 }
@@ -117,7 +125,8 @@ static int parse_number(const char *b, const char *e, double *v,
         *why = "empty cell";
         return -1;
     }
-    char buf[128];
+    /* Room for any finite double printed with %.17f (at most 328 chars). */
+    char buf[512];
     const size_t n = (size_t)(e - b);
     if (n >= sizeof buf) {
         *why = "cell too long to be a number";
@@ -132,16 +141,71 @@ static int parse_number(const char *b, const char *e, double *v,
         *why = "not a number";
         return -1;
     }
+    /* Overflow first: strtod turns 1e999 into HUGE_VAL, which is not a
+     * NaN/inf the file wrote but a number too large for a double.
+     * Underflow (1e-999) becomes 0 or a subnormal and is accepted. */
+    if (errno == ERANGE && fabs(x) > 1.0) {
+        *why = "number overflows (beyond the range of a double)";
+        return -1;
+    }
     if (!isfinite(x)) {
         *why = "not a finite number";
         return -1;
     }
-    if (errno == ERANGE && fabs(x) > 1.0) {
-        *why = "number overflows";
-        return -1;
-    }
     *v = x;
     return 0;
+}
+
+/* Reads one line of fp into *buf (grown as needed; *cap its size) without
+ * its end, which is "\n", "\r\n" or a lone "\r" (old Mac files): a CR
+ * never stays inside a line, so no cell or metadata value holds one.
+ * *len is the length (the line may hold NUL bytes; *buf is terminated).
+ * Returns 1 for a line, 0 at the end of the file with nothing read, -1 on a
+ * read error (errno set), -2 out of memory. */
+static int read_line(FILE *fp, char **buf, size_t *cap, size_t *len)
+{
+    size_t n = 0;
+    int c = EOF, any = 0;
+    errno = 0;
+    for (;;) {
+        /* Unlocked: the stream is ours alone while the table is read, and
+         * the locking getc is half the cost of reading a large file. */
+        c = getc_unlocked(fp);
+        if (c == EOF || c == '\n')
+            break;
+        any = 1;
+        if (c == '\r') {
+            const int next = getc_unlocked(fp);
+            if (next != '\n' && next != EOF)
+                ungetc(next, fp);
+            break;
+        }
+        if (n + 2 > *cap) {
+            const size_t nc = *cap ? 2 * *cap : 256;
+            if (nc < *cap)
+                return -2;
+            char *nb = realloc(*buf, nc);
+            if (!nb)
+                return -2;
+            *buf = nb;
+            *cap = nc;
+        }
+        (*buf)[n++] = (char)c;
+    }
+    if (c == EOF && ferror(fp))
+        return -1;
+    if (c == EOF && !any)
+        return 0;
+    if (!*buf) {
+        /* An empty line before anything was stored. */
+        *buf = malloc(1);
+        if (!*buf)
+            return -2;
+        *cap = 1;
+    }
+    (*buf)[n] = '\0';
+    *len = n;
+    return 1;
 }
 
 gls_status gls_table_read(const char *path, const char *const *names,
@@ -155,6 +219,63 @@ gls_status gls_table_read(const char *path, const char *const *names,
         gls_diag_set(diag, "cannot open: %s", strerror(errno));
         return GLS_EIO;
     }
+    const gls_status st =
+        gls_table_read_fp(fp, path, names, required, ncols, out, diag);
+    fclose(fp);
+    return st;
+}
+
+/* Returns non-zero if every comma-separated cell of [s, s + len) reads as
+ * a number: a first row of data where the header should be. */
+static int looks_numeric(const char *s, size_t len)
+{
+    const char *cb = s;
+    for (;;) {
+        const char *ce = memchr(cb, ',', (size_t)(s + len - cb));
+        const char *e = ce ? ce : s + len;
+        double v;
+        const char *why = NULL;
+        if (parse_number(cb, e, &v, &why) != 0)
+            return 0;
+        if (!ce)
+            return 1;
+        cb = ce + 1;
+    }
+}
+
+/* Says in diag why the header at line lineno lacks column name, with a
+ * hint at the likely mistake. */
+static void missing_column(gls_diag *diag, const char *path, size_t lineno,
+                           const char *name, const char *s, size_t len,
+                           size_t nf, const char *const *names, size_t ncols)
+{
+    diag_at(diag, path, lineno, 0, name);
+    char want[256] = "";
+    size_t w = 0;
+    for (size_t c = 0; c < ncols && w < sizeof want; c++)
+        w += (size_t)snprintf(want + w, sizeof want - w, "%s%s", c ? "," : "",
+                              names[c]);
+    if (looks_numeric(s, len)) {
+        gls_diag_set(diag, "this line holds numbers where the header row "
+                     "should be; a header naming the columns (%s) is required",
+                     want);
+    } else if (nf == 1 && (memchr(s, ';', len) || memchr(s, '\t', len))) {
+        gls_diag_set(diag, "no column named %s: cells must be separated by "
+                     "commas, and this header seems to use %s", name,
+                     memchr(s, ';', len) ? "semicolons" : "tabs");
+    } else {
+        const int shown = len > 120 ? 120 : (int)len;
+        gls_diag_set(diag, "no column named %s in the header '%.*s%s' "
+                     "(columns are found by name: %s)", name, shown, s,
+                     len > 120 ? "..." : "", want);
+    }
+}
+
+gls_status gls_table_read_fp(FILE *fp, const char *path,
+                             const char *const *names, const int *required,
+                             size_t ncols, gls_table **out, gls_diag *diag)
+{
+    *out = NULL;
     gls_table *t = calloc(1, sizeof *t);
     long *map = NULL; /* file column -> wanted column, or -1 */
     double *row = NULL;
@@ -162,9 +283,11 @@ gls_status gls_table_read(const char *path, const char *const *names,
     size_t cap = 0, rows_cap = 0, lineno = 0;
     gls_status st = GLS_OK;
     int have_header = 0;
-    if (!t || !(t->names = calloc(ncols ? ncols : 1, sizeof *t->names)) ||
-        !(t->present = calloc(ncols ? ncols : 1, sizeof *t->present)) ||
-        !(row = malloc((ncols ? ncols : 1) * sizeof *row))) {
+    const size_t nalloc = ncols ? ncols : 1;
+    if (!t || !(t->names = calloc(nalloc, sizeof *t->names)) ||
+        !(t->present = calloc(nalloc, sizeof *t->present)) ||
+        !(t->column = calloc(nalloc, sizeof *t->column)) ||
+        !(row = malloc(nalloc * sizeof *row))) {
         st = GLS_ENOMEM;
         goto fail;
     }
@@ -177,19 +300,22 @@ gls_status gls_table_read(const char *path, const char *const *names,
     }
 
     for (;;) {
-        errno = 0;
-        const ssize_t got = getline(&buf, &cap, fp);
+        size_t len = 0;
+        const int got = read_line(fp, &buf, &cap, &len);
         if (got < 0) {
-            if (ferror(fp)) {
-                diag_at(diag, path, lineno + 1, 0, NULL);
-                gls_diag_set(diag, "read error: %s", strerror(errno));
-                st = GLS_EIO;
+            diag_at(diag, path, lineno + 1, 0, NULL);
+            if (got == -2) {
+                st = GLS_ENOMEM;
                 goto fail;
             }
-            break;
+            gls_diag_set(diag, "read error: %s",
+                         errno ? strerror(errno) : "unknown");
+            st = GLS_EIO;
+            goto fail;
         }
+        if (got == 0)
+            break;
         lineno++;
-        size_t len = (size_t)got;
         const char *s = buf;
         if (memchr(s, '\0', len)) {
             diag_at(diag, path, lineno, 0, NULL);
@@ -202,14 +328,12 @@ gls_status gls_table_read(const char *path, const char *const *names,
             s += 3;
             len -= 3;
         }
-        while (len > 0 && (s[len - 1] == '\n' || s[len - 1] == '\r'))
-            len--;
         const char *b = s, *e = s + len;
         trim(&b, &e);
         if (b == e)
             continue;
         if (*b == '#') {
-            st = add_meta(t, b + 1, (size_t)(e - b - 1));
+            st = add_meta(t, b + 1, (size_t)(e - b - 1), lineno);
             if (st != GLS_OK)
                 goto fail;
             continue;
@@ -247,24 +371,25 @@ gls_status gls_table_read(const char *path, const char *const *names,
                         memcmp(names[c], nb, (size_t)(ne - nb)) == 0) {
                         if (t->present[c]) {
                             diag_at(diag, path, lineno, f + 1, names[c]);
-                            gls_diag_set(diag, "column %s appears twice",
-                                         names[c]);
+                            gls_diag_set(diag, "column %s appears twice "
+                                         "(first as column %zu)", names[c],
+                                         t->column[c]);
                             st = GLS_EFORMAT;
                             goto fail;
                         }
                         t->present[c] = 1;
+                        t->column[c] = f + 1;
                         map[f] = (long)c;
                     }
                 }
                 cb = ce + 1;
             }
             t->file_columns = nf;
+            t->header_line = lineno;
             for (size_t c = 0; c < ncols; c++) {
                 if (!t->present[c] && (!required || required[c])) {
-                    diag_at(diag, path, lineno, 0, names[c]);
-                    gls_diag_set(diag, "no column named %s in the header "
-                                 "(a header row naming the columns is "
-                                 "required)", names[c]);
+                    missing_column(diag, path, lineno, names[c], b,
+                                   (size_t)(e - b), nf, names, ncols);
                     st = GLS_EFORMAT;
                     goto fail;
                 }
@@ -313,11 +438,11 @@ gls_status gls_table_read(const char *path, const char *const *names,
         }
         if (t->rows == rows_cap) {
             const size_t nc = rows_cap ? 2 * rows_cap : 1024;
-            if (nc > SIZE_MAX / sizeof(double) / (ncols ? ncols : 1)) {
+            if (nc > SIZE_MAX / sizeof(double) / nalloc) {
                 st = GLS_ENOMEM;
                 goto fail;
             }
-            double *nd = realloc(t->data, nc * (ncols ? ncols : 1) * sizeof *nd);
+            double *nd = realloc(t->data, nc * nalloc * sizeof *nd);
             if (!nd) {
                 st = GLS_ENOMEM;
                 goto fail;
@@ -331,13 +456,16 @@ gls_status gls_table_read(const char *path, const char *const *names,
             t->line = nl;
             rows_cap = nc;
         }
-        memcpy(&t->data[t->rows * ncols], row, ncols * sizeof *row);
+        if (ncols)
+            memcpy(&t->data[t->rows * ncols], row, ncols * sizeof *row);
         t->line[t->rows] = lineno;
         t->rows++;
     }
     if (!have_header) {
         diag_at(diag, path, lineno, 0, NULL);
-        gls_diag_set(diag, lineno == 0 ? "empty file" : "no header row");
+        gls_diag_set(diag, lineno == 0 ? "empty file"
+                                       : "no header row (only comments or "
+                                         "blank lines)");
         st = GLS_ENODATA;
         goto fail;
     }
@@ -350,7 +478,6 @@ gls_status gls_table_read(const char *path, const char *const *names,
     free(buf);
     free(map);
     free(row);
-    fclose(fp);
     *out = t;
     return GLS_OK;
 fail:
@@ -361,7 +488,6 @@ fail:
     free(buf);
     free(map);
     free(row);
-    fclose(fp);
     gls_table_free(t);
     return st;
 }

@@ -18,6 +18,13 @@ gls_test(test_integrate)
 add_test(NAME test_cli_simulate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
                  $<TARGET_FILE:glissando_cli>)
+# Trajectory files, audio input and contour import (io helper).
+gls_test(test_traj)
+gls_test(test_audio)
+gls_test(test_contours)
+add_test(NAME test_cli_import_contours
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_import_contours.sh
+                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
 add_test(NAME test_cli_plot

@@ -3,8 +3,8 @@
  *
  * CSV as in SPEC §4: lines starting with '#' are comments, and
  * '# key=value' comments are metadata; the first other line is the header;
- * cells are separated by commas; CRLF line ends and a UTF-8 byte-order mark
- * are accepted; blank lines are skipped. Every error names the file, the
+ * cells are separated by commas; lines end in LF, CRLF or a lone CR, and
+ * a UTF-8 byte-order mark is accepted; blank lines are skipped. Every error names the file, the
  * line and (where there is one) the column in the caller's gls_diag. */
 #ifndef GLISSANDO_IO_H
 #define GLISSANDO_IO_H
@@ -31,6 +31,10 @@ typedef struct {
     char **meta_key;
     char **meta_value;
     size_t file_columns;  /* columns in the file's header */
+    size_t header_line;   /* 1-based line number of the header row */
+    size_t *column;       /* cols: 1-based column of each asked-for name in
+                             the file, 0 where absent */
+    size_t *meta_line;    /* nmeta: line number of each metadata pair */
 } gls_table;
 
 /* Reads the CSV file path into *out, parsing the ncols columns named in
@@ -42,6 +46,12 @@ typedef struct {
 gls_status gls_table_read(const char *path, const char *const *names,
                           const int *required, size_t ncols, gls_table **out,
                           gls_diag *diag);
+
+/* As gls_table_read, from the open stream fp (read to its end, not
+ * closed); name is what diag reports as the file (e.g. "<stdin>"). */
+gls_status gls_table_read_fp(FILE *fp, const char *name,
+                             const char *const *names, const int *required,
+                             size_t ncols, gls_table **out, gls_diag *diag);
 
 /* Frees t; NULL is allowed. */
 void gls_table_free(gls_table *t);

@@ -7,6 +7,7 @@
 #define GLISSANDO_TRAJ_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "glissando/status.h"
 
@@ -24,6 +25,81 @@ typedef struct {
     char **meta_key;
     char **meta_value;
 } gls_traj;
+
+/* Largest relative deviation of any time step from the mean step that a
+ * trajectory file may have (SPEC §4). */
+#define GLS_TRAJ_JITTER_TOL 1e-3
+
+/* Allocates a trajectory of n samples at fs_hz (> 0, finite) in *out, with
+ * t_s[k] = k / fs_hz and zeroed distances for the sides asked for
+ * (has_left, has_right: non-zero to allocate; at least one). No metadata.
+ * Returns GLS_OK, GLS_EINVAL (bad n, fs_hz or no side) or GLS_ENOMEM.
+ * Free with gls_traj_free. */
+gls_status gls_traj_alloc(gls_traj **out, size_t n, double fs_hz,
+                          int has_left, int has_right);
+
+/* Frees t and everything it owns; NULL is allowed. */
+void gls_traj_free(gls_traj *t);
+
+/* Returns the value of metadata key (the last one if repeated), or NULL if
+ * absent; owned by t, valid until t changes or is freed. */
+const char *gls_traj_meta(const gls_traj *t, const char *key);
+
+/* Sets metadata key to value in t (copies both), replacing an existing
+ * key in place or appending. Keys are non-empty and hold no blanks, '='
+ * or line breaks; values hold no line breaks (what the reader reads back
+ * as the same pair). Returns GLS_OK,
+ * GLS_EINVAL or GLS_ENOMEM (t unchanged). */
+gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value);
+
+/* Reads the trajectory CSV at path (SPEC §4) into *out: columns time_s
+ * (required) and left_mm and/or right_mm (at least one) found by name in
+ * any order, other columns ignored, '# key=value' metadata kept in file
+ * order. Distances are converted to m. Checks: every cell of those columns
+ * a finite number, distances >= 0, at least 2 samples, time strictly
+ * increasing and uniform (every step within GLS_TRAJ_JITTER_TOL of the mean
+ * step). fs_hz is (n - 1) / (t[n-1] - t[0]); if the file has '# fs_hz=',
+ * it must agree within GLS_TRAJ_JITTER_TOL and is then used as the exact
+ * rate. Returns GLS_OK; GLS_EIO (cannot read), GLS_EFORMAT, GLS_ERANGE or
+ * GLS_ENODATA with file, line, column and a message in diag (may be NULL);
+ * GLS_ENOMEM. *out is NULL on failure. Free with gls_traj_free. */
+gls_status gls_traj_read(const char *path, gls_traj **out, gls_diag *diag);
+
+/* As gls_traj_read from the open stream fp (read to its end, not closed);
+ * name is what diag reports as the file. */
+gls_status gls_traj_read_fp(FILE *fp, const char *name, gls_traj **out,
+                            gls_diag *diag);
+
+/* An extra column for gls_traj_write_columns: n values in the file's unit,
+ * printed with format (a printf conversion for one double, e.g. "%.6f";
+ * NULL: "%.9g"). */
+typedef struct {
+    const char *name;
+    const double *values;
+    const char *format;
+} gls_traj_column;
+
+/* Writes t to path as a trajectory CSV, atomically (temporary file renamed
+ * over path only when complete; nothing is left on failure). Layout:
+ * '# fs_hz=' (unless a comment line is itself fs_hz=..., which must then
+ * agree with t->fs_hz), t's metadata except fs_hz as '# key=value', then
+ * each of the ncomment comment_lines as '# line' (they may themselves be
+ * key=value metadata), the header time_s[,left_mm][,right_mm][,extra...],
+ * and one row per sample: time in s with at least 9 decimals (more if the
+ * step needs them to stay uniform to 5e-4 of a step), distances in mm with
+ * 6 decimals (1 nm), then the extra columns. Returns GLS_OK, GLS_EINVAL
+ * (no side, non-finite values, a line break in a comment or metadata, an
+ * extra name clashing with another column) or GLS_EIO with diag set. */
+gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
+                                  const char *const *comment_lines,
+                                  size_t ncomment,
+                                  const gls_traj_column *extra, size_t nextra,
+                                  gls_diag *diag);
+
+/* gls_traj_write_columns without extra columns. */
+gls_status gls_traj_write(const char *path, const gls_traj *t,
+                          const char *const *comment_lines, size_t ncomment,
+                          gls_diag *diag);
 
 #ifdef __cplusplus
 }
