@@ -42,6 +42,9 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 # Figures (PNG, SVG, PDF) need cairo; without it the build still works and
 # --plot says that it cannot draw.
 pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
+# Video decoding and encoding (extract, render): FFmpeg's libraries.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
+                  libswscale libavutil)
 
 # The physics and numerics, which the build-time table generator needs.
 add_library(glissando_core STATIC
@@ -68,6 +71,10 @@ add_custom_command(
 
 add_library(glissando STATIC
   src/io.c
+  src/video.c
+  src/glottis.c
+  src/glottis_draw.c
+  src/synthvideo.c
   src/plot.c
   src/wav.c
   src/traj.c
@@ -79,6 +86,7 @@ target_include_directories(glissando PUBLIC include)
 target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando PUBLIC glissando_core PkgConfig::GSL
                       PkgConfig::FFTW PkgConfig::SNDFILE PkgConfig::CJSON m)
+target_link_libraries(glissando PUBLIC PkgConfig::FFMPEG)
 if(CAIRO_FOUND)
   target_link_libraries(glissando PUBLIC PkgConfig::CAIRO)
   target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
@@ -88,6 +96,8 @@ add_executable(glissando_cli
   cli/main.c
   cli/opts.c
   cli/cmd_simulate.c
+  cli/cmd_extract.c
+  cli/cmd_render.c
   cli/cmd_plot.c
   cli/cmd_import_contours.c
 )

@@ -4,6 +4,10 @@
 
 int cmd_simulate(int argc, char **argv);
 extern const char cmd_simulate_usage[];
+int cmd_extract(int argc, char **argv);
+extern const char cmd_extract_usage[];
+int cmd_render(int argc, char **argv);
+extern const char cmd_render_usage[];
 int cmd_plot(int argc, char **argv);
 extern const char cmd_plot_usage[];
 int cmd_import_contours(int argc, char **argv);

@@ -8,6 +8,10 @@
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)",
      cmd_simulate_usage},
+    {"extract", cmd_extract, "vocal-fold edge trajectories from a high-speed "
+     "video", cmd_extract_usage},
+    {"render", cmd_render, "a synthetic high-speed video of a trajectory",
+     cmd_render_usage},
     {"plot", cmd_plot, "redraw the figures from saved CSV files",
      cmd_plot_usage},
     {"import-contours", cmd_import_contours,

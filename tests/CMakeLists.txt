@@ -15,6 +15,11 @@ endfunction()
 gls_test(test_model)
 gls_test(test_schedule)
 gls_test(test_integrate)
+gls_test(test_video)
+set_tests_properties(test_video PROPERTIES TIMEOUT 600)
+add_test(NAME test_cli_extract
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_extract.sh
+                 $<TARGET_FILE:glissando_cli>)
 add_test(NAME test_cli_simulate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
                  $<TARGET_FILE:glissando_cli>)

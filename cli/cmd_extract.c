@@ -1,0 +1,324 @@
+/* glissando extract: a high-speed video in, vocal-fold edge trajectories
+ * out (seed §2.2). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/glottis.h"
+#include "glissando/glottis_draw.h"
+#include "glissando/io.h"
+#include "glissando/video.h"
+
+const char cmd_extract_usage[] =
+    "usage: glissando extract VIDEO -o TRAJ.csv [options]\n"
+    "\n"
+    "Finds the glottis (the dark gap between the brighter vocal folds) in\n"
+    "every frame of a high-speed video, its midline from the anterior and\n"
+    "posterior ends, and writes the distance of the left and right fold's\n"
+    "edge from the midline, averaged over the medial third of the glottal\n"
+    "length, with the glottal area, as a trajectory CSV for 'invert'.\n"
+    "VIDEO is any file FFmpeg reads (AVI, MP4, MKV, ...) or an image\n"
+    "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n"
+    "\n"
+    "  -o, --output F     trajectory CSV to write\n"
+    "  --mm-per-px X      calibration (mm per pixel, e.g. from a laser\n"
+    "                     projection): distances in mm (left_mm, right_mm,\n"
+    "                     glottal_area_mm2); without it they are in pixels\n"
+    "                     (left_px, right_px, glottal_area_px2), which\n"
+    "                     'invert' does not take\n"
+    "  --fps HZ           the recording's frame rate; high-speed clips often\n"
+    "                     state a wrong one (30 fps for 4000); default: the\n"
+    "                     container's\n"
+    "  --roi x,y,w,h      search for the glottis only in this rectangle (px)\n"
+    "  --kymogram K.png   digital kymogram along the medial line, edges drawn\n"
+    "  --overlay DIR      PNG frames with the detected edges, for checking\n"
+    "  --overlay-frames N how many frames to overlay, spread over the clip\n"
+    "                     (default 12; 0: every frame)\n"
+    "  --swap-sides       exchange left and right (by default left is the\n"
+    "                     fold on the image's left of a near-vertical glottis)\n"
+    "  --drift-window N   frames either side over which the midline follows\n"
+    "                     camera drift (default 64; 0: one fixed midline)\n"
+    "  --margin PX        integration margin beside the gap, about 3 blur\n"
+    "                     widths (default 3)\n";
+
+typedef struct {
+    const char *video, *output, *kymogram, *overlay;
+    double mm_per_px, fps, margin;
+    int have_mm, have_fps, swap;
+    unsigned long overlay_frames, drift_window;
+    int have_roi;
+    unsigned long roi[4];
+} ext_args;
+
+static int parse_roi(const char *text, unsigned long roi[4])
+{
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", text);
+    char *p = buf;
+    for (int i = 0; i < 4; i++) {
+        char *end = NULL;
+        errno = 0;
+        if (*p == '-' || *p == '\0')
+            return 1;
+        roi[i] = strtoul(p, &end, 10);
+        if (end == p || errno == ERANGE || (i < 3 && *end != ',') ||
+            (i == 3 && *end != '\0'))
+            return 1;
+        p = end + 1;
+    }
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, ext_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->overlay_frames = 12;
+    a->drift_window = 64;
+    a->margin = 3.0;
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        int m, bad = 0;
+#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
+        if (argv[i][0] != '-' || strcmp(argv[i], "-") == 0) {
+            if (a->video) {
+                cli_error("extract: one VIDEO only (got '%s' and '%s')",
+                          a->video, argv[i]);
+                return 1;
+            }
+            a->video = argv[i];
+            continue;
+        }
+        if (OPT("--output") || OPT("-o")) {
+            bad = m < 0;
+            a->output = v;
+        } else if (OPT("--mm-per-px")) {
+            bad = m < 0 || cli_parse_double("--mm-per-px", v, &a->mm_per_px);
+            if (!bad && !(a->mm_per_px > 0.0 && a->mm_per_px < 100.0)) {
+                cli_error("--mm-per-px %g must be > 0 (and below 100)",
+                          a->mm_per_px);
+                bad = 1;
+            }
+            a->have_mm = 1;
+        } else if (OPT("--fps")) {
+            bad = m < 0 || cli_parse_double("--fps", v, &a->fps);
+            if (!bad && !(a->fps > 0.0 && a->fps <= 1e7)) {
+                cli_error("--fps %g must be > 0 and at most 1e7 Hz", a->fps);
+                bad = 1;
+            }
+            a->have_fps = 1;
+        } else if (OPT("--roi")) {
+            bad = m < 0;
+            if (!bad && parse_roi(v, a->roi)) {
+                cli_error("--roi needs x,y,w,h in whole pixels, got '%s'", v);
+                bad = 1;
+            }
+            a->have_roi = 1;
+        } else if (OPT("--kymogram")) {
+            bad = m < 0;
+            a->kymogram = v;
+        } else if (OPT("--overlay-frames")) {
+            bad = m < 0 ||
+                  cli_parse_ulong("--overlay-frames", v, &a->overlay_frames);
+        } else if (OPT("--overlay")) {
+            bad = m < 0;
+            a->overlay = v;
+        } else if (OPT("--drift-window")) {
+            bad = m < 0 ||
+                  cli_parse_ulong("--drift-window", v, &a->drift_window);
+        } else if (OPT("--margin")) {
+            bad = m < 0 || cli_parse_double("--margin", v, &a->margin);
+            if (!bad && !(a->margin >= 0.0 && a->margin <= 20.0)) {
+                cli_error("--margin %g must be between 0 and 20 px", a->margin);
+                bad = 1;
+            }
+        } else if (strcmp(argv[i], "--swap-sides") == 0) {
+            a->swap = 1;
+        } else {
+            cli_error("extract: unknown option '%s' (see 'glissando help "
+                      "extract')", argv[i]);
+            return 1;
+        }
+#undef OPT
+        if (bad)
+            return 1;
+    }
+    if (!a->video) {
+        cli_error("extract: no VIDEO given; 'glissando help extract' shows "
+                  "the usage");
+        return 1;
+    }
+    if (!a->output) {
+        cli_error("extract: no output file; give -o TRAJ.csv");
+        return 1;
+    }
+    return 0;
+}
+
+static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
+                            const char *fps_source, const gls_glottis *g,
+                            gls_diag *diag)
+{
+    const gls_glottis_series s = gls_glottis_get_series(g);
+    const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
+    gls_output o;
+    gls_status st = gls_output_open(&o, a->output, diag);
+    if (st != GLS_OK)
+        return st;
+    FILE *fp = o.fp;
+    const int mm = a->have_mm;
+    const double f = mm ? a->mm_per_px : 1.0;
+    const char *u = mm ? "mm" : "px";
+    fprintf(fp, "# glissando extract: vocal-fold edges from a high-speed "
+                "video: distance of each fold's edge from the glottal "
+                "midline, mean over the medial third (seed 2.2)\n");
+    fprintf(fp, "# source=%s\n# video_format=%s\n# video_codec=%s\n"
+                "# video_colour=%d\n# frames=%zu\n# frame_width_px=%zu\n"
+                "# frame_height_px=%zu\n",
+            a->video, c->format, c->codec, c->colour, c->n, c->width,
+            c->height);
+    fprintf(fp, "# fs_hz=%.10g\n# fps_source=%s\n# fps_container=%.10g\n", fps,
+            fps_source, c->fps_container);
+    fprintf(fp, "# units=%s\n", u);
+    if (mm)
+        fprintf(fp, "# mm_per_px=%.10g\n", a->mm_per_px);
+    else
+        fprintf(fp, "# mm_per_px=none (distances in pixels: give "
+                    "--mm-per-px for mm)\n");
+    fprintf(fp, "# sides=%s\n", a->swap ? "swapped: left_* is the +n (image "
+                                          "right) fold"
+                                        : "left_* is the -n (image left) fold");
+    fprintf(fp, "# midline_angle_deg=%.4f\n", geo->angle_deg);
+    fprintf(fp, "# midline_end_a_x_px=%.3f\n# midline_end_a_y_px=%.3f\n"
+                "# midline_end_b_x_px=%.3f\n# midline_end_b_y_px=%.3f\n",
+            geo->end_a_x, geo->end_a_y, geo->end_b_x, geo->end_b_y);
+    fprintf(fp, "# glottal_length_px=%.3f\n# medial_third_px=%.3f:%.3f\n",
+            geo->length_px, geo->medial_a_px, geo->medial_b_px);
+    fprintf(fp, "# gap_to_tissue_brightness=%.4f\n# midline_drift_px=%.3f\n"
+                "# open_frames=%zu\n# roi_px=%g,%g,%g,%g\n",
+            geo->gap_ratio, geo->drift_px, geo->open_frames, geo->roi_x,
+            geo->roi_y, geo->roi_w, geo->roi_h);
+    fprintf(fp, "# drift_window_frames=%lu\n# margin_px=%g\n", a->drift_window,
+            a->margin);
+    fprintf(fp, "# columns: left/right edge distance from the midline; "
+                "glottal_area = integrated width of the gap over the glottal "
+                "length; midline_offset = the midline's shift across the "
+                "glottis (camera drift)\n");
+    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,midline_offset_%s\n",
+            u, u, u, u);
+    const double *L = a->swap ? s.right_px : s.left_px;
+    const double *R = a->swap ? s.left_px : s.right_px;
+    for (size_t k = 0; k < s.n; k++)
+        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f\n", (double)k / fps, L[k] * f,
+                R[k] * f, s.area_px2[k] * f * f, s.offset_px[k] * f);
+    return gls_output_commit(&o, diag);
+}
+
+int cmd_extract(int argc, char **argv)
+{
+    ext_args a;
+    if (parse_args(argc, argv, &a))
+        return CLI_USAGE;
+    if (gls_same_file(a.video, a.output) ||
+        (a.kymogram && gls_same_file(a.video, a.kymogram))) {
+        cli_error("extract: output %s is the input video; choose another "
+                  "name", a.output);
+        return CLI_USAGE;
+    }
+    if ((a.kymogram || a.overlay) && !gls_glottis_draw_available()) {
+        cli_error("extract: this build has no cairo, so --kymogram and "
+                  "--overlay cannot draw; install libcairo2-dev and rebuild");
+        return CLI_USAGE;
+    }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_clip *c = NULL;
+    gls_status st = gls_video_read(a.video, NULL, &c, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    double fps = a.fps;
+    const char *fps_source = "--fps";
+    if (!a.have_fps) {
+        fps = c->fps_container;
+        fps_source = "container";
+        if (!(fps > 0.0)) {
+            cli_error("%s: the container states no frame rate; give --fps HZ",
+                      a.video);
+            gls_clip_free(c);
+            return CLI_DATA;
+        }
+    }
+    gls_glottis_options go = gls_glottis_default_options();
+    go.drift_window = a.drift_window;
+    go.edge_margin_px = a.margin;
+    if (a.have_roi) {
+        go.have_roi = 1;
+        go.roi_x = a.roi[0];
+        go.roi_y = a.roi[1];
+        go.roi_w = a.roi[2];
+        go.roi_h = a.roi[3];
+    }
+    gls_glottis *g = NULL;
+    st = gls_glottis_extract(c, &go, &g, &diag);
+    if (st != GLS_OK) {
+        char ctx[600];
+        snprintf(ctx, sizeof ctx, "%s", a.video);
+        cli_diag_error(st, &diag, ctx);
+        gls_clip_free(c);
+        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+    }
+    int rc = CLI_OK;
+    st = write_csv(&a, c, fps, fps_source, g, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        rc = CLI_DATA;
+    }
+    if (rc == CLI_OK && a.kymogram) {
+        st = gls_glottis_draw_kymogram(a.kymogram, g, c, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "kymogram");
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK && a.overlay) {
+        if (mkdir(a.overlay, 0755) != 0 && errno != EEXIST) {
+            cli_error("%s: cannot make the overlay folder: %s", a.overlay,
+                      strerror(errno));
+            rc = CLI_DATA;
+        }
+        const size_t want =
+            a.overlay_frames == 0 || a.overlay_frames > c->n ? c->n
+                                                             : a.overlay_frames;
+        for (size_t j = 0; j < want && rc == CLI_OK; j++) {
+            const size_t k = want > 1 ? j * (c->n - 1) / (want - 1) : 0;
+            char path[4200];
+            snprintf(path, sizeof path, "%s/overlay_%06zu.png", a.overlay, k);
+            st = gls_glottis_draw_overlay(path, g, c, k, &diag);
+            if (st != GLS_OK) {
+                cli_diag_error(st, &diag, "overlay");
+                rc = CLI_DATA;
+            }
+        }
+    }
+    if (rc == CLI_OK) {
+        const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
+        printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps from %s",
+               a.video, c->n, c->width, c->height, c->codec,
+               c->colour ? "colour" : "grey", fps, fps_source);
+        if (a.have_fps && c->fps_container > 0.0)
+            printf(" (the container states %.6g)", c->fps_container);
+        printf("\nextract: midline %.2f deg, glottal length %.1f px, "
+               "open in %zu frames, drift %.2f px; distances in %s -> %s\n",
+               geo->angle_deg, geo->length_px, geo->open_frames, geo->drift_px,
+               a.have_mm ? "mm" : "PIXELS (no --mm-per-px)", a.output);
+    }
+    gls_glottis_free(g);
+    gls_clip_free(c);
+    return rc;
+}

@@ -1,0 +1,153 @@
+/* glissando — the glottis in a high-speed video: segmentation, midline,
+ * medial-third edge distances, glottal area (seed §2.2).
+ *
+ * Plan once, measure every frame, finish once (as FFTW plans):
+ *
+ *   gls_glottis_locate   clip-wide: finds the glottis from the motion of
+ *                        the folds (flicker-normalised frame differences),
+ *                        its axis and extent, and lays out one sampling
+ *                        profile per pixel of glottal length, perpendicular
+ *                        to the axis, with bilinear weights precomputed;
+ *   gls_glottis_measure  per frame, allocation-free: on each profile finds
+ *                        the dark gap between the brighter folds and
+ *                        integrates its darkness (zeroth and first moments,
+ *                        relative to the tissue brightness measured beside
+ *                        the gap), which gives the gap's width and centre
+ *                        with sub-pixel precision whatever the blur;
+ *   gls_glottis_finish   clip-wide: the gap's darkness level, the midline
+ *                        through the glottal ends (where the gap's width
+ *                        goes to zero) followed through slow camera drift,
+ *                        the glottal ends and the medial third, and from
+ *                        them the left and right edge distances and the
+ *                        glottal area of every frame.
+ *
+ * gls_glottis_extract does all three. Sides: "right" is the fold on the +n
+ * side of the midline, n = (cos a, sin a) for the axis u = (sin a, -cos a)
+ * at angle a from the image vertical (clockwise): for a near-vertical
+ * glottis, right is the image's right. Which is the patient's right
+ * depends on the endoscope; callers may swap. Distances are in pixels. */
+#ifndef GLISSANDO_GLOTTIS_H
+#define GLISSANDO_GLOTTIS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "glissando/status.h"
+#include "glissando/video.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    int have_roi;             /* non-zero: search only inside the ROI */
+    size_t roi_x, roi_y, roi_w, roi_h; /* region of interest (px) */
+    size_t locate_pairs;      /* frame pairs sampled for the motion map
+                                 (default 256) */
+    double edge_margin_px;    /* integration margin beyond the dark run,
+                                 about 3 blur widths (default 3) */
+    size_t band_px;           /* width of the tissue bands beside the gap
+                                 that give the reference brightness (3) */
+    size_t drift_window;      /* half-width (frames) of the local fit that
+                                 follows the midline through camera drift;
+                                 0: one fixed midline (default 64) */
+    double end_fraction;      /* the glottal ends are where the 95th
+                                 percentile width falls to this fraction of
+                                 its peak, extrapolated to zero (0.1) */
+} gls_glottis_options;
+
+/* Returns the defaults documented above (no ROI). */
+gls_glottis_options gls_glottis_default_options(void);
+
+typedef struct gls_glottis gls_glottis;
+
+/* Locates the glottis in clip c (read-only; it must stay alive until
+ * gls_glottis_finish) and plans the measurement, in *out. Returns GLS_OK;
+ * GLS_ERANGE for a bad ROI or options; GLS_ENODATA if the clip has fewer
+ * than 2 frames or no oscillating dark gap is found (diag says so and
+ * suggests --roi); GLS_ENOMEM. Free with gls_glottis_free. */
+gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
+                              gls_glottis **out, gls_diag *diag);
+
+/* Frees g; NULL is allowed. */
+void gls_glottis_free(gls_glottis *g);
+
+/* Measures frame k (of the clip given to gls_glottis_locate; frames in
+ * increasing order). Never allocates. */
+void gls_glottis_measure(gls_glottis *g, size_t k);
+
+/* Where the glottis is and what was found, once finished. Coordinates in
+ * pixels of the frame (centres at integers, x right, y down). */
+typedef struct {
+    double angle_deg;         /* midline angle from the vertical (clockwise) */
+    double ux, uy, nx, ny;    /* axis (pointing up) and normal unit vectors */
+    double end_a_x, end_a_y;  /* glottal end at the axis's negative side
+                                 (lower in the image), mean over the clip */
+    double end_b_x, end_b_y;  /* the other end */
+    double length_px;         /* glottal length between the ends */
+    double medial_a_px, medial_b_px; /* the medial third, as distances from
+                                 end a along the axis */
+    double gap_ratio;         /* gap brightness / tissue brightness */
+    double drift_px;          /* largest midline shift across the clip */
+    size_t open_frames;       /* frames with an open medial glottis */
+    size_t profiles;          /* sampling profiles along the glottis */
+    double profile_half_px;   /* their half-length (px) */
+    int bright_gap;           /* non-zero: the gap is bright on a dark
+                                 ground (a segmentation mask), found by
+                                 inverting the frames */
+    double roi_x, roi_y, roi_w, roi_h; /* the region searched */
+} gls_glottis_geometry;
+
+/* Per-frame results, owned by g. */
+typedef struct {
+    size_t n;                 /* frames */
+    const double *left_px;    /* medial-third distance of the left (-n)
+                                 fold's edge from the midline (px, >= 0) */
+    const double *right_px;   /* same for the right (+n) fold */
+    const double *area_px2;   /* glottal area (px^2) */
+    const double *offset_px;  /* midline shift along n at the glottis
+                                 centre (camera drift; px) */
+} gls_glottis_series;
+
+/* Finishes the clip-wide steps after every frame was measured. Returns
+ * GLS_OK; GLS_ENODATA if no frame shows an open glottis (diag says so);
+ * GLS_EINVAL if frames were not all measured. */
+gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag);
+
+/* Returns the geometry (valid after gls_glottis_finish). */
+const gls_glottis_geometry *gls_glottis_get_geometry(const gls_glottis *g);
+
+/* Returns the per-frame series (valid after gls_glottis_finish). */
+gls_glottis_series gls_glottis_get_series(const gls_glottis *g);
+
+/* Writes the detected edges of frame k for overlays: for each profile
+ * along the glottis (at most max points), the image coordinates of the
+ * left edge (xy_left[2 i], xy_left[2 i + 1]) and the right edge, and a
+ * flag medial[i] set for the medial third (may be NULL). Rows where the
+ * glottis is closed give both edges on the midline. Returns the count. */
+size_t gls_glottis_edges(const gls_glottis *g, size_t k, double *xy_left,
+                         double *xy_right, int *medial, size_t max);
+
+/* Returns the midline of frame k (after drift) as two image points, at the
+ * glottal ends: (x[0], y[0]) end a, (x[1], y[1]) end b. */
+void gls_glottis_midline(const gls_glottis *g, size_t k, double x[2],
+                         double y[2]);
+
+/* Fills the digital kymogram: for every frame k, len luma samples (len
+ * from gls_glottis_kymogram_len) along the line through the centre of the
+ * medial third, perpendicular to the mean midline, from the left (-n) to
+ * the right (+n) end, into out[k * len + j]. */
+size_t gls_glottis_kymogram_len(const gls_glottis *g);
+void gls_glottis_kymogram(const gls_glottis *g, uint8_t *out);
+
+/* Locate, measure every frame, finish. On success *out holds the finished
+ * measurement; free it with gls_glottis_free. */
+gls_status gls_glottis_extract(const gls_clip *c,
+                               const gls_glottis_options *o,
+                               gls_glottis **out, gls_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

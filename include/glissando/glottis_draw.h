@@ -1,0 +1,50 @@
+/* glissando — pictures of an extraction for checking by eye: the digital
+ * kymogram along the medial line and overlays of the detected edges on
+ * frames, as PNG drawn with cairo.
+ *
+ * Built without cairo (GLS_HAVE_CAIRO undefined) both functions return
+ * GLS_EUNSUPPORTED. Outputs are written whole or not at all. */
+#ifndef GLISSANDO_GLOTTIS_DRAW_H
+#define GLISSANDO_GLOTTIS_DRAW_H
+
+#include <stddef.h>
+
+#include "glissando/glottis.h"
+#include "glissando/status.h"
+#include "glissando/video.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Returns 1 if this build can draw (it has cairo), else 0. */
+int gls_glottis_draw_available(void);
+
+/* Writes the digital kymogram of the finished extraction g of clip c to
+ * path (PNG): time runs to the right, one column per frame (every m-th
+ * frame for clips longer than 8192), the line across the glottis at the
+ * centre of the medial third runs down from the left (-n) fold to the
+ * right (+n) one, magnified to at least 300 px across (and short clips
+ * to at least 600 px of time); the detected medial-third left and
+ * right edges are drawn over it in red and green, the midline in yellow.
+ * Returns GLS_OK, GLS_EUNSUPPORTED (no cairo), GLS_EIO or GLS_ENOMEM. */
+gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
+                                     const gls_clip *c, gls_diag *diag);
+
+/* Writes frame k of clip c to path (PNG) with the extraction g drawn over
+ * it: the ROI (blue), the midline of that frame between the glottal ends
+ * (yellow), the medial third's limits (cyan), and the detected left (red)
+ * and right (green) edge on every profile, bold in the medial third.
+ * The picture shows a box around the glottis (its ends, the profiles'
+ * reach and 16 px), magnified by an integer factor (up to 8) to about
+ * 640 px. Returns as
+ * gls_glottis_draw_kymogram. */
+gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
+                                    const gls_clip *c, size_t k,
+                                    gls_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,275 @@
+/* Kymogram and edge overlays as PNG (see glissando/glottis_draw.h). */
+#include "glissando/glottis_draw.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "glissando/io.h"
+
+#ifdef GLS_HAVE_CAIRO
+#include <cairo.h>
+
+int gls_glottis_draw_available(void)
+{
+    return 1;
+}
+
+static cairo_status_t write_stream(void *closure, const unsigned char *data,
+                                   unsigned int length)
+{
+    FILE *fp = closure;
+    return fwrite(data, 1, length, fp) == length ? CAIRO_STATUS_SUCCESS
+                                                 : CAIRO_STATUS_WRITE_ERROR;
+}
+
+/* Writes surf to path atomically. */
+static gls_status save_png(cairo_surface_t *surf, const char *path,
+                           gls_diag *diag)
+{
+    gls_output o;
+    gls_status st = gls_output_open(&o, path, diag);
+    if (st != GLS_OK)
+        return st;
+    if (cairo_surface_write_to_png_stream(surf, write_stream, o.fp) !=
+        CAIRO_STATUS_SUCCESS) {
+        gls_output_abort(&o);
+        if (diag)
+            snprintf(diag->file, sizeof diag->file, "%s", path);
+        gls_diag_set(diag, "cannot write the PNG");
+        return GLS_EIO;
+    }
+    return gls_output_commit(&o, diag);
+}
+
+/* A cairo RGB24 surface holding the grey values src (w x h, stride w). */
+static cairo_surface_t *grey_surface(const uint8_t *src, size_t w, size_t h,
+                                     size_t stride)
+{
+    cairo_surface_t *s =
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)w, (int)h);
+    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS)
+        return s;
+    cairo_surface_flush(s);
+    unsigned char *d = cairo_image_surface_get_data(s);
+    const int ds = cairo_image_surface_get_stride(s);
+    for (size_t y = 0; y < h; y++) {
+        uint32_t *row = (uint32_t *)(void *)(d + (ptrdiff_t)y * ds);
+        for (size_t x = 0; x < w; x++) {
+            const uint32_t v = src[y * stride + x];
+            row[x] = (v << 16) | (v << 8) | v;
+        }
+    }
+    cairo_surface_mark_dirty(s);
+    return s;
+}
+
+gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
+                                     const gls_clip *c, gls_diag *diag)
+{
+    const gls_glottis_series ser = gls_glottis_get_series(g);
+    if (ser.n == 0 || ser.n != c->n)
+        return GLS_EINVAL;
+    const size_t len = gls_glottis_kymogram_len(g), n = c->n;
+    const size_t step = n > 8192 ? (n + 8191) / 8192 : 1;
+    const size_t cols = (n + step - 1) / step;
+    uint8_t *ky = malloc(n * len);
+    uint8_t *img = malloc(cols * len);
+    if (!ky || !img) {
+        free(ky);
+        free(img);
+        gls_diag_set(diag, "out of memory drawing the kymogram");
+        return GLS_ENOMEM;
+    }
+    gls_glottis_kymogram(g, ky);
+    /* Transpose: time to the right, position down. */
+    for (size_t q = 0; q < cols; q++)
+        for (size_t j = 0; j < len; j++)
+            img[j * cols + q] = ky[q * step * len + j];
+    free(ky);
+    /* Magnified to at least 600 px of time and 300 px across. */
+    const double mag = fmax(3.0, ceil(300.0 / (double)len));
+    const double tmag = fmin(20.0, fmax(1.0, floor(600.0 / (double)cols)));
+    const int W = (int)((double)cols * tmag), H = (int)((double)len * mag);
+    cairo_surface_t *src = grey_surface(img, cols, len, cols);
+    cairo_surface_t *out = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    gls_status st = GLS_OK;
+    if (cairo_surface_status(src) != CAIRO_STATUS_SUCCESS ||
+        cairo_surface_status(out) != CAIRO_STATUS_SUCCESS) {
+        gls_diag_set(diag, "cairo cannot make a %dx%d image", W, H);
+        st = GLS_ENOMEM;
+    } else {
+        cairo_t *cr = cairo_create(out);
+        cairo_save(cr);
+        cairo_scale(cr, tmag, mag);
+        cairo_set_source_surface(cr, src, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+        cairo_paint(cr);
+        cairo_restore(cr);
+        /* Sample j sits at r = j - half across the mean midline; row centre
+         * (j + 0.5) * mag. */
+        const double half = (double)(len - 1) / 2.0;
+        cairo_set_line_width(cr, 1.0);
+        for (int e = 0; e < 3; e++) {
+            if (e == 0)
+                cairo_set_source_rgba(cr, 1.0, 0.9, 0.0, 0.7);
+            else if (e == 1)
+                cairo_set_source_rgb(cr, 1.0, 0.15, 0.15);
+            else
+                cairo_set_source_rgb(cr, 0.1, 0.9, 0.1);
+            for (size_t q = 0; q < cols; q++) {
+                const size_t k = q * step;
+                double r = ser.offset_px[k];
+                if (e == 1)
+                    r -= ser.left_px[k];
+                else if (e == 2)
+                    r += ser.right_px[k];
+                const double y = (r + half + 0.5) * mag;
+                const double x = ((double)q + 0.5) * tmag;
+                if (q == 0)
+                    cairo_move_to(cr, x, y);
+                else
+                    cairo_line_to(cr, x, y);
+            }
+            cairo_stroke(cr);
+        }
+        cairo_destroy(cr);
+        cairo_surface_flush(out);
+        st = save_png(out, path, diag);
+    }
+    cairo_surface_destroy(src);
+    cairo_surface_destroy(out);
+    free(img);
+    return st;
+}
+
+gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
+                                    const gls_clip *c, size_t k,
+                                    gls_diag *diag)
+{
+    const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
+    const gls_glottis_series ser = gls_glottis_get_series(g);
+    if (ser.n == 0 || k >= c->n)
+        return GLS_EINVAL;
+    const size_t w = c->width, h = c->height;
+    /* A box around the glottis (its ends, the profiles' reach and a
+     * margin), magnified so that the edges can be judged pixel by pixel. */
+    const double pad = geo->profile_half_px + 16.0;
+    double bx0 = fmin(geo->end_a_x, geo->end_b_x) - pad;
+    double bx1 = fmax(geo->end_a_x, geo->end_b_x) + pad;
+    double by0 = fmin(geo->end_a_y, geo->end_b_y) - pad;
+    double by1 = fmax(geo->end_a_y, geo->end_b_y) + pad;
+    bx0 = fmax(0.0, floor(bx0));
+    by0 = fmax(0.0, floor(by0));
+    bx1 = fmin((double)w, ceil(bx1));
+    by1 = fmin((double)h, ceil(by1));
+    if (bx1 - bx0 < 16.0 || by1 - by0 < 16.0) {
+        bx0 = by0 = 0.0;
+        bx1 = (double)w;
+        by1 = (double)h;
+    }
+    const double big = fmax(bx1 - bx0, by1 - by0);
+    const double mag = fmin(8.0, fmax(1.0, floor(640.0 / big)));
+    const size_t maxp = geo->profiles;
+    double *pl = malloc(4 * maxp * sizeof *pl);
+    int *med = malloc(maxp * sizeof *med);
+    if (!pl || !med) {
+        free(pl);
+        free(med);
+        gls_diag_set(diag, "out of memory drawing an overlay");
+        return GLS_ENOMEM;
+    }
+    double *pr = pl + 2 * maxp;
+    const size_t np = gls_glottis_edges(g, k, pl, pr, med, maxp);
+    cairo_surface_t *src = grey_surface(gls_clip_frame(c, k), w, h, w);
+    const int W = (int)((bx1 - bx0) * mag), H = (int)((by1 - by0) * mag);
+    cairo_surface_t *out = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    gls_status st = GLS_OK;
+    if (cairo_surface_status(src) != CAIRO_STATUS_SUCCESS ||
+        cairo_surface_status(out) != CAIRO_STATUS_SUCCESS) {
+        gls_diag_set(diag, "cairo cannot make a %dx%d image", W, H);
+        st = GLS_ENOMEM;
+    } else {
+        cairo_t *cr = cairo_create(out);
+        cairo_scale(cr, mag, mag);
+        cairo_translate(cr, -bx0, -by0);
+        cairo_set_source_surface(cr, src, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+        cairo_paint(cr);
+        /* Pixel centres are at integers; cairo's at +0.5. */
+        cairo_translate(cr, 0.5, 0.5);
+        const double lw = 1.0 / mag;
+        cairo_set_line_width(cr, lw);
+        cairo_set_source_rgba(cr, 0.3, 0.5, 1.0, 0.8);
+        cairo_rectangle(cr, geo->roi_x - 0.5, geo->roi_y - 0.5, geo->roi_w,
+                        geo->roi_h);
+        cairo_stroke(cr);
+        double mx[2], my[2];
+        gls_glottis_midline(g, k, mx, my);
+        cairo_set_source_rgba(cr, 1.0, 0.9, 0.0, 0.8);
+        cairo_move_to(cr, mx[0], my[0]);
+        cairo_line_to(cr, mx[1], my[1]);
+        cairo_stroke(cr);
+        /* Medial third limits, across the midline. */
+        cairo_set_source_rgba(cr, 0.0, 0.9, 0.9, 0.8);
+        const double span = geo->profile_half_px;
+        const double dux = (mx[1] - mx[0]) / geo->length_px;
+        const double duy = (my[1] - my[0]) / geo->length_px;
+        const double m2[2] = {geo->medial_a_px, geo->medial_b_px};
+        for (int e = 0; e < 2; e++) {
+            const double px = mx[0] + m2[e] * dux, py = my[0] + m2[e] * duy;
+            cairo_move_to(cr, px - span * geo->nx, py - span * geo->ny);
+            cairo_line_to(cr, px + span * geo->nx, py + span * geo->ny);
+        }
+        cairo_stroke(cr);
+        for (size_t i = 0; i < np; i++) {
+            const double rad = med[i] ? 0.6 : 0.3; /* frame pixels */
+            cairo_set_source_rgb(cr, 1.0, 0.15, 0.15);
+            cairo_arc(cr, pl[2 * i], pl[2 * i + 1], rad, 0, 6.2832);
+            cairo_fill(cr);
+            cairo_set_source_rgb(cr, 0.1, 0.95, 0.1);
+            cairo_arc(cr, pr[2 * i], pr[2 * i + 1], rad, 0, 6.2832);
+            cairo_fill(cr);
+        }
+        cairo_destroy(cr);
+        cairo_surface_flush(out);
+        st = save_png(out, path, diag);
+    }
+    cairo_surface_destroy(src);
+    cairo_surface_destroy(out);
+    free(pl);
+    free(med);
+    return st;
+}
+
+#else
+
+int gls_glottis_draw_available(void)
+{
+    return 0;
+}
+
+gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
+                                     const gls_clip *c, gls_diag *diag)
+{
+    (void)path;
+    (void)g;
+    (void)c;
+    gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
+    return GLS_EUNSUPPORTED;
+}
+
+gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
+                                    const gls_clip *c, size_t k,
+                                    gls_diag *diag)
+{
+    (void)path;
+    (void)g;
+    (void)c;
+    (void)k;
+    gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
+    return GLS_EUNSUPPORTED;
+}
+
+#endif

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# glissando render and extract from the command line: simulate -> render ->
+# extract gives the simulated edges back; the frame rate used is stated;
+# pixels are labelled as pixels; and every bad video (missing, empty,
+# corrupt, truncated, unsupported codec, no frames, no glottis) or bad
+# option gives the right exit code, one 'glissando: ' line and no output.
+set -u
+bin="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+
+# expect CODE PATTERN VIDEO -- ARGS: exit code, one stderr line matching
+# PATTERN, no output file (nor a temporary one) left behind.
+expect() {
+  local code="$1" pat="$2" video="$3"; shift 4
+  rm -rf "$tmp/out.csv" "$tmp/k.png" "$tmp/ov"
+  "$bin" extract "$video" -o "$tmp/out.csv" "$@" 2>"$tmp/err" >/dev/null
+  local rc=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
+     && [ ! -e "$tmp/out.csv" ] && [ ! -e "$tmp/k.png" ] \
+     && [ -z "$(ls "$tmp" | grep tmp-)" ]; then
+    ok "exit $code for $(basename "$video") $* : $(cat "$tmp/err")"
+  else
+    bad "$(basename "$video") [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
+  fi
+}
+
+# RMS difference (px at 0.04 mm/px) between column COL of two CSVs.
+rms_px() {
+  awk -F, -v col="$3" '
+    FNR == 1 { file++ }
+    /^#/ { next }
+    !(file in hdr) { hdr[file] = 1; for (i = 1; i <= NF; i++) if ($i == col) c[file] = i; next }
+    file == 1 { a[FNR] = $c[1]; na++ ; order[na] = FNR; next }
+    file == 2 { b[++nb] = $c[2] }
+    END { s = 0; n = 0; for (i = 1; i <= na && i <= nb; i++) { d = (a[order[i]] - b[i]) / 0.04; s += d * d; n++ }
+          if (n == 0) print "nan"; else printf "%.4f\n", sqrt(s / n) }' "$1" "$2"
+}
+
+"$bin" simulate --duration 0.1 --q 1:1.4 --ps 8:10 --q-asym 0.85 -o "$tmp/sim.csv" 2>"$tmp/err" \
+  || bad "simulate: $(cat "$tmp/err")"
+
+# simulate -> render (MP4 keeps 4000 fps) -> extract.
+if "$bin" render "$tmp/sim.csv" -o "$tmp/v.mp4" --codec x264-lossless --tilt 17 \
+     --noise 2 >"$tmp/render.out" 2>"$tmp/err"; then
+  ok "render: $(cat "$tmp/render.out")"
+else
+  bad "render: $(cat "$tmp/err")"
+fi
+if "$bin" extract "$tmp/v.mp4" -o "$tmp/x.csv" --mm-per-px 0.04 --kymogram "$tmp/k.png" \
+     --overlay "$tmp/ov" --overlay-frames 3 >"$tmp/x.out" 2>"$tmp/err"; then
+  ok "extract: $(tr '\n' ' ' <"$tmp/x.out")"
+  for side in left_mm right_mm; do
+    e=$(rms_px "$tmp/sim.csv" "$tmp/x.csv" "$side")
+    if awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }'; then
+      ok "simulate -> render -> extract: $side RMS error $e px <= 0.3"
+    else
+      bad "simulate -> render -> extract: $side RMS error $e px"
+    fi
+  done
+  grep -q '^# fs_hz=4000$' "$tmp/x.csv" && grep -q '^# fps_source=container$' "$tmp/x.csv" \
+    && ok "MP4 keeps 4000 fps and the CSV says it came from the container" \
+    || bad "fps metadata: $(grep fps "$tmp/x.csv")"
+  grep -q '^time_s,left_mm,right_mm,glottal_area_mm2,' "$tmp/x.csv" \
+    && grep -q '^# mm_per_px=0.04$' "$tmp/x.csv" && grep -q '^# midline_angle_deg=' "$tmp/x.csv" \
+    && ok "columns in mm, calibration and midline in the metadata" \
+    || bad "header: $(grep -v '^#' "$tmp/x.csv" | head -1)"
+  [ "$(grep -vc '^#' "$tmp/x.csv")" -eq 401 ] && ok "400 frames, 400 rows" || bad "row count"
+  if [ -s "$tmp/k.png" ] && [ "$(ls "$tmp/ov" | wc -l)" -eq 3 ]; then
+    ok "kymogram and 3 overlays written"
+  else
+    bad "kymogram/overlays missing"
+  fi
+else
+  bad "extract: $(cat "$tmp/err")"
+fi
+
+# Matroska cannot hold 4000 fps: the container states 1000, --fps fixes it.
+"$bin" render "$tmp/sim.csv" -o "$tmp/v.mkv" >/dev/null 2>&1
+"$bin" extract "$tmp/v.mkv" -o "$tmp/a.csv" >"$tmp/a.out" 2>&1
+grep -q '^# fs_hz=1000$' "$tmp/a.csv" && grep -q '^time_s,left_px,right_px,glottal_area_px2' "$tmp/a.csv" \
+  && grep -q 'PIXELS' "$tmp/a.out" \
+  && ok "no --fps, no --mm-per-px: the container's 1000 fps, distances labelled px" \
+  || bad "container fps / px labels: $(cat "$tmp/a.out")"
+"$bin" extract "$tmp/v.mkv" -o "$tmp/b.csv" --fps 4000 --mm-per-px 0.04 >"$tmp/b.out" 2>&1
+grep -q '^# fs_hz=4000$' "$tmp/b.csv" && grep -q '^# fps_source=--fps$' "$tmp/b.csv" \
+  && grep -q 'container states 1000' "$tmp/b.out" \
+  && ok "--fps overrides the container and says so: $(head -1 "$tmp/b.out")" \
+  || bad "--fps override: $(cat "$tmp/b.out")"
+e=$(rms_px "$tmp/sim.csv" "$tmp/b.csv" left_mm)
+awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }' && ok "FFV1 Matroska: left RMS $e px" || bad "FFV1 left RMS $e px"
+
+"$bin" help extract | grep -q 'usage: glissando extract' && ok "help extract" || bad "help extract"
+"$bin" render --help | grep -q -- '--drift' && ok "render --help" || bad "render --help"
+
+# Bad usage: exit 2.
+expect 2 "needs a value" "$tmp/v.mkv" -- -o
+expect 2 "roi" "$tmp/v.mkv" -- --roi 1,2,3
+expect 2 "fps" "$tmp/v.mkv" -- --fps 0
+expect 2 "mm-per-px" "$tmp/v.mkv" -- --mm-per-px -1
+expect 2 "unknown option" "$tmp/v.mkv" -- --frobnicate
+expect 2 "does not fit" "$tmp/v.mkv" -- --roi 250,250,100,100
+rm -f "$tmp/out.csv"
+"$bin" extract "$tmp/v.mkv" -o "$tmp/v.mkv" 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q 'is the input' "$tmp/err" && [ -s "$tmp/v.mkv" ] \
+  && ok "refuses to write over its input" || bad "wrote over its input"
+
+# Bad data: exit 1.
+expect 1 "cannot open video" "$tmp/missing.mp4" --
+: >"$tmp/empty.avi"
+expect 1 "empty file" "$tmp/empty.avi" --
+head -c 5000 /dev/urandom >"$tmp/noise.mkv"
+expect 1 "not a video" "$tmp/noise.mkv" --
+size=$(wc -c <"$tmp/v.mp4")
+head -c $((size / 2)) "$tmp/v.mp4" >"$tmp/trunc.mp4"
+expect 1 "truncated" "$tmp/trunc.mp4" --
+"$bin" render "$tmp/sim.csv" -o "$tmp/v.avi" >/dev/null 2>&1
+size=$(wc -c <"$tmp/v.avi")
+head -c $((size * 2 / 3)) "$tmp/v.avi" >"$tmp/trunc.avi"
+expect 1 "truncated" "$tmp/trunc.avi" --
+perl -0777 -pe 's/FFV1/QQZ9/g' "$tmp/v.avi" >"$tmp/unsup.avi"
+expect 1 "unsupported codec" "$tmp/unsup.avi" --
+{ head -c 20000 "$tmp/v.avi"; head -c 3000 /dev/zero; tail -c +23001 "$tmp/v.avi"; } >"$tmp/corrupt.avi"
+expect 1 "corrupt" "$tmp/corrupt.avi" --
+expect 1 "no image matches" "$tmp/none_%04d.png" --
+mkdir -p "$tmp/dir.mkv"
+expect 1 "is a directory" "$tmp/dir.mkv" --
+# A still glottis (always closed): nothing oscillates.
+awk -F, '/^#/ { print; next } !h { print "time_s,left_mm,right_mm"; h = 1; next } { print $1 ",0,0" }' \
+  "$tmp/sim.csv" >"$tmp/still.csv"
+"$bin" render "$tmp/still.csv" -o "$tmp/still.mkv" --noise 3 >/dev/null 2>&1
+expect 1 "no glottis found" "$tmp/still.mkv" -- --fps 4000
+# A glottis outside the ROI.
+expect 1 "no glottis found" "$tmp/v.mkv" -- --roi 0,0,40,40
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
