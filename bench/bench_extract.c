@@ -103,8 +103,10 @@ int main(int argc, char **argv)
             continue;
         }
         gls_clip *b = NULL;
+        gls_video_read_options ro = gls_video_read_default_options();
+        ro.threads = 1; /* one core */
         t0 = now_s();
-        if (gls_video_read(files[i], NULL, &b, &d) != GLS_OK) {
+        if (gls_video_read(files[i], &ro, &b, &d) != GLS_OK) {
             printf("read failed: %s\n", d.message);
             unlink(files[i]);
             continue;

@@ -50,6 +50,22 @@ static int parse_size(const char *text, unsigned long *w, unsigned long *h)
            *h > 4096;
 }
 
+/* "DX,DY" as two finite numbers. */
+static int parse_xy(const char *text, double *x, double *y)
+{
+    char buf[128];
+    const char *comma = strchr(text, ',');
+    const size_t n = comma ? (size_t)(comma - text) : 0;
+    if (!comma || n >= sizeof buf) {
+        cli_error("--drift needs DX,DY in pixels, got '%s'", text);
+        return 1;
+    }
+    memcpy(buf, text, n);
+    buf[n] = '\0';
+    return cli_parse_double("--drift", buf, x) ||
+           cli_parse_double("--drift", comma + 1, y);
+}
+
 int cmd_render(int argc, char **argv)
 {
     const char *input = NULL, *output = NULL, *codec_name = "ffv1";
@@ -98,7 +114,7 @@ int cmd_render(int argc, char **argv)
         } else if (OPT("--vignette")) {
             bad = m < 0 || cli_parse_double("--vignette", v, &so.vignette);
         } else if (OPT("--drift")) {
-            bad = m < 0 || cli_parse_pair("--drift", v, &dx, &dy);
+            bad = m < 0 || parse_xy(v, &dx, &dy);
         } else if (OPT("--codec")) {
             bad = m < 0;
             codec_name = v;

@@ -96,6 +96,7 @@ gls_video_read_options gls_video_read_default_options(void)
     gls_video_read_options o;
     o.max_frames = 0;
     o.max_bytes = (size_t)4 << 30;
+    o.threads = 0;
     return o;
 }
 
@@ -404,7 +405,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
         st = GLS_ENOMEM;
         goto done;
     }
-    r.dec->thread_count = 1;
+    r.dec->thread_count = opt.threads > 0 ? opt.threads : 0;
     /* Strict: a damaged frame is an error, not concealed. The TIFF decoder
      * calls unknown tags errors, so it is spared the explode flag. */
     r.dec->err_recognition = AV_EF_CRCCHECK;

@@ -54,9 +54,10 @@ static inline uint8_t *gls_clip_frame(const gls_clip *c, size_t k)
 typedef struct {
     size_t max_frames;  /* stop after this many frames; 0: all */
     size_t max_bytes;   /* refuse clips larger than this in memory */
+    int threads;        /* decoder threads; 0: as many as FFmpeg likes */
 } gls_video_read_options;
 
-/* Returns the defaults: all frames, at most 4 GiB. */
+/* Returns the defaults: all frames, at most 4 GiB, threads 0. */
 gls_video_read_options gls_video_read_default_options(void);
 
 /* Decodes the video at path into a new greyscale clip in *out. A path with
