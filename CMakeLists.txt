@@ -80,6 +80,7 @@ add_library(glissando STATIC
   src/traj.c
   src/audio.c
   src/contours.c
+  src/signal.c
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
 target_include_directories(glissando PUBLIC include)
@@ -100,6 +101,7 @@ add_executable(glissando_cli
   cli/cmd_render.c
   cli/cmd_plot.c
   cli/cmd_import_contours.c
+  cli/cmd_analyze.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})

@@ -12,5 +12,7 @@ int cmd_plot(int argc, char **argv);
 extern const char cmd_plot_usage[];
 int cmd_import_contours(int argc, char **argv);
 extern const char cmd_import_contours_usage[];
+int cmd_analyze(int argc, char **argv);
+extern const char cmd_analyze_usage[];
 
 #endif

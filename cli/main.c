@@ -8,6 +8,8 @@
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)",
      cmd_simulate_usage},
+    {"analyze", cmd_analyze, "f0 contour, envelope and glottal cycles of a "
+     "trajectory", cmd_analyze_usage},
     {"extract", cmd_extract, "vocal-fold edge trajectories from a high-speed "
      "video", cmd_extract_usage},
     {"render", cmd_render, "a synthetic high-speed video of a trajectory",

@@ -27,6 +27,10 @@ add_test(NAME test_cli_simulate
 gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
+gls_test(test_signal)
+add_test(NAME test_cli_analyze
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_analyze.sh
+                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
 add_test(NAME test_cli_import_contours
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_import_contours.sh
                  $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})

@@ -1,0 +1,388 @@
+/* glissando analyze: f0 contour, envelope and glottal cycles of a
+ * trajectory (or of an audio recording such as an EGG). */
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/audio.h"
+#include "glissando/io.h"
+#include "glissando/signal.h"
+#include "glissando/traj.h"
+
+const char cmd_analyze_usage[] =
+    "usage: glissando analyze INPUT -o FRAMES.csv [options]\n"
+    "\n"
+    "Measures, per analysis frame, the fundamental frequency f0 of each fold's\n"
+    "trajectory (short-term Fourier analysis, refined against the glide) and\n"
+    "its envelope (the peak of the average cycle around the frame), and flags\n"
+    "frames without phonation. INPUT is a trajectory CSV (time_s, left_mm\n"
+    "and/or right_mm) or an audio file (.wav, .flac, .aiff: one signal, taken\n"
+    "as 'left', mean removed, envelope in full-scale units).\n"
+    "\n"
+    "  -o, --output F   frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm,\n"
+    "                   env_right_mm,voiced; 'nan' where a side is missing or\n"
+    "                   unvoiced; voiced is 1 if any side is\n"
+    "  --cycles F       also write the glottal cycles: start_s,end_s,side,\n"
+    "                   f0_hz,peak_mm,open_quotient, and the left/right phase\n"
+    "                   difference as metadata (works on clips of a few cycles)\n"
+    "  --window S       analysis window in s (default 4 periods of --fmin)\n"
+    "  --hop S          frame step in s (default 0.005)\n"
+    "  --fmin HZ        lowest f0 looked for (default 80)\n"
+    "  --fmax HZ        highest f0 (default 1000, at most 0.45 x sampling rate)\n"
+    "\n"
+    "Method, defaults and the voicing rule: docs/analysis.md.\n";
+
+typedef struct {
+    const char *input, *output, *cycles;
+    double window_s, hop_s, fmin_hz, fmax_hz;
+} analyze_args;
+
+static int parse_args(int argc, char **argv, analyze_args *a)
+{
+    const gls_signal_params d = gls_signal_default_params();
+    memset(a, 0, sizeof *a);
+    a->hop_s = d.hop_s;
+    a->fmin_hz = d.fmin_hz;
+    a->fmax_hz = d.fmax_hz;
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        int m, bad = 0;
+#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
+        if (OPT("--output") || OPT("-o")) {
+            bad = m < 0;
+            a->output = v;
+        } else if (OPT("--cycles")) {
+            bad = m < 0;
+            a->cycles = v;
+        } else if (OPT("--window")) {
+            bad = m < 0 || cli_parse_double("--window", v, &a->window_s);
+            if (!bad && !(a->window_s > 0.0)) {
+                cli_error("--window %g must be > 0 s", a->window_s);
+                bad = 1;
+            }
+        } else if (OPT("--hop")) {
+            bad = m < 0 || cli_parse_double("--hop", v, &a->hop_s);
+        } else if (OPT("--fmin")) {
+            bad = m < 0 || cli_parse_double("--fmin", v, &a->fmin_hz);
+        } else if (OPT("--fmax")) {
+            bad = m < 0 || cli_parse_double("--fmax", v, &a->fmax_hz);
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            cli_error("analyze: unknown option '%s' (see 'glissando help "
+                      "analyze')", argv[i]);
+            return 1;
+        } else if (a->input) {
+            cli_error("analyze: one input only ('%s' and '%s')", a->input,
+                      argv[i]);
+            return 1;
+        } else {
+            a->input = argv[i];
+        }
+#undef OPT
+        if (bad)
+            return 1;
+    }
+    if (!a->input) {
+        cli_error("analyze: no input; give a trajectory CSV or a WAV file");
+        return 1;
+    }
+    if (!a->output) {
+        cli_error("analyze: no output file; give -o FRAMES.csv");
+        return 1;
+    }
+    if (gls_same_file(a->input, a->output) ||
+        (a->cycles && gls_same_file(a->input, a->cycles))) {
+        cli_error("analyze: an output is the input %s; choose another name",
+                  a->input);
+        return 1;
+    }
+    if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
+                      gls_same_file(a->cycles, a->output))) {
+        cli_error("analyze: --cycles and -o name the same file %s", a->output);
+        return 1;
+    }
+    return 0;
+}
+
+/* Audio files by their extension (libsndfile reads them). */
+static int is_audio(const char *path)
+{
+    static const char *const ext[] = {".wav", ".flac", ".aiff", ".aif",
+                                      ".ogg"};
+    const size_t n = strlen(path);
+    for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++) {
+        const size_t e = strlen(ext[i]);
+        if (n <= e)
+            continue;
+        size_t j = 0;
+        while (j < e && tolower((unsigned char)path[n - e + j]) == ext[i][j])
+            j++;
+        if (j == e)
+            return 1;
+    }
+    return 0;
+}
+
+/* Progress of side `side` of `sides`, for cli_progress. */
+typedef struct {
+    int side, sides;
+} progress_ctx;
+
+static void on_progress(void *ctx, double fraction)
+{
+    const progress_ctx *p = ctx;
+    cli_progress("analyze", ((double)p->side + fraction) / (double)p->sides);
+}
+
+/* The signals to analyse: one or two sides, in the unit they are
+ * written in (mm for trajectories, full scale for audio). */
+typedef struct {
+    size_t n;
+    double fs_hz, t0_s;
+    double *x[2]; /* NULL where a side is missing */
+    int audio;
+} inputs;
+
+static void inputs_free(inputs *in)
+{
+    free(in->x[0]);
+    free(in->x[1]);
+}
+
+static gls_status read_inputs(const char *path, inputs *in, gls_diag *diag)
+{
+    memset(in, 0, sizeof *in);
+    if (is_audio(path)) {
+        in->audio = 1;
+        return gls_audio_read(path, &in->x[0], &in->n, &in->fs_hz, diag);
+    }
+    gls_traj *t = NULL;
+    gls_status st = gls_traj_read(path, &t, diag);
+    if (st != GLS_OK)
+        return st;
+    in->n = t->n;
+    in->fs_hz = t->fs_hz;
+    in->t0_s = t->t_s[0];
+    for (int s = 0; s < 2; s++) {
+        if (!t->side_m[s])
+            continue;
+        in->x[s] = malloc(t->n * sizeof(double));
+        if (!in->x[s]) {
+            gls_traj_free(t);
+            inputs_free(in);
+            gls_diag_set(diag, "out of memory for %zu samples", t->n);
+            return GLS_ENOMEM;
+        }
+        for (size_t k = 0; k < t->n; k++)
+            in->x[s][k] = t->side_m[s][k] * 1e3; /* m -> mm */
+    }
+    gls_traj_free(t);
+    return GLS_OK;
+}
+
+static void put_value(FILE *fp, const char *fmt, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, fmt, v);
+    else
+        fputs("nan", fp);
+}
+
+static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
+                       const gls_signal_params *p, int have_phase,
+                       double phase, size_t pairs)
+{
+    fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
+                "# fmin_hz=%.10g\n# fmax_hz=%.10g\n# source=%s\n",
+            in->fs_hz, p->window_s, p->hop_s, p->fmin_hz, p->fmax_hz,
+            a->input);
+    fprintf(fp, "# unit=%s\n", in->audio ? "full_scale" : "mm");
+    fprintf(fp, "# sides=%s%s%s\n", in->x[0] ? "left" : "",
+            in->x[0] && in->x[1] ? "," : "", in->x[1] ? "right" : "");
+    if (have_phase) {
+        fprintf(fp, "# phase_difference_cycles=%.6f\n"
+                    "# phase_difference_deg=%.3f\n# phase_pairs=%zu\n",
+                phase, 360.0 * phase, pairs);
+        fprintf(fp, "# phase difference: mean of (opening time right - "
+                    "opening time left) / period; positive: the right fold "
+                    "opens later (lags)\n");
+    }
+}
+
+static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
+                         const gls_signal_params *p,
+                         const gls_signal_workspace *w,
+                         gls_signal_track *const tr[2], int have_phase,
+                         double phase, size_t pairs)
+{
+    fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
+                "refined against the glide, envelope by synchronous folding "
+                "(docs/analysis.md)\n");
+    write_meta(fp, a, in, p, have_phase, phase, pairs);
+    fputs("time_s,f0_left_hz,f0_right_hz,env_left_mm,env_right_mm,voiced\n",
+          fp);
+    const size_t K = gls_signal_frames(w, in->n);
+    for (size_t k = 0; k < K; k++) {
+        int voiced = 0;
+        fprintf(fp, "%.7f", in->t0_s + gls_signal_frame_time(w, k));
+        for (int s = 0; s < 2; s++) {
+            fputc(',', fp);
+            put_value(fp, "%.4f", tr[s] ? tr[s]->f0_hz[k] : NAN);
+            voiced |= tr[s] && tr[s]->voiced[k];
+        }
+        for (int s = 0; s < 2; s++) {
+            fputc(',', fp);
+            put_value(fp, "%.6f", tr[s] ? tr[s]->env[k] : NAN);
+        }
+        fprintf(fp, ",%d\n", voiced);
+    }
+}
+
+static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
+                         const gls_signal_params *p,
+                         gls_signal_cycles *const cy[2], int have_phase,
+                         double phase, size_t pairs)
+{
+    fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
+                "to the next (docs/analysis.md); voiced cycles only\n");
+    write_meta(fp, a, in, p, have_phase, phase, pairs);
+    fprintf(fp, "# open_quotient: fraction of the cycle above %s + %.2f "
+                "(peak - closed)\n",
+            isnan(p->closed_level) ? "the cycle's minimum" : "0 (closed)",
+            p->oq_level);
+    fputs("start_s,end_s,side,f0_hz,peak_mm,open_quotient\n", fp);
+    for (int s = 0; s < 2; s++) {
+        for (size_t i = 0; cy[s] && i < cy[s]->n; i++) {
+            const gls_signal_cycle *c = &cy[s]->c[i];
+            if (!c->voiced)
+                continue;
+            fprintf(fp, "%.7f,%.7f,%s,%.4f,%.6f,%.4f\n", in->t0_s + c->start_s,
+                    in->t0_s + c->end_s, s ? "right" : "left", c->f0_hz,
+                    c->peak, c->open_quotient);
+        }
+    }
+}
+
+int cmd_analyze(int argc, char **argv)
+{
+    analyze_args a;
+    if (parse_args(argc, argv, &a))
+        return CLI_USAGE;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    inputs in;
+    gls_status st = read_inputs(a.input, &in, &diag);
+    if (st != GLS_OK) {
+        if (!diag.file[0])
+            snprintf(diag.file, sizeof diag.file, "%s", a.input);
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    gls_signal_params p = gls_signal_default_params();
+    p.window_s = a.window_s;
+    p.hop_s = a.hop_s;
+    p.fmin_hz = a.fmin_hz;
+    p.fmax_hz = a.fmax_hz;
+    if (in.audio) {
+        /* EGG and microphone signals are AC and not clipped at closure. */
+        p.remove_trend = 1;
+        p.closed_level = NAN;
+    }
+    progress_ctx pc = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
+    if (in.n > 200000) {
+        p.progress = on_progress;
+        p.progress_ctx = &pc;
+    }
+    gls_signal_workspace *w = NULL;
+    st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
+    if (st != GLS_OK) {
+        /* Bad settings are usage errors; a rate the settings cannot work
+         * with is the data's. */
+        cli_diag_error(st, &diag, "analyze");
+        inputs_free(&in);
+        return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
+    }
+    const gls_signal_params used = gls_signal_get_params(w);
+    const size_t K = gls_signal_frames(w, in.n);
+    gls_signal_track *tr[2] = {NULL, NULL};
+    gls_signal_cycles *cy[2] = {NULL, NULL};
+    int rc = CLI_OK;
+    for (int s = 0; s < 2 && rc == CLI_OK; s++) {
+        if (!in.x[s])
+            continue;
+        if (gls_signal_track_alloc(&tr[s], K) != GLS_OK ||
+            gls_signal_cycles_alloc(&cy[s], gls_signal_max_cycles(w, in.n)) !=
+                GLS_OK) {
+            cli_error("analyze: out of memory for %zu samples", in.n);
+            rc = CLI_DATA;
+            break;
+        }
+        st = gls_signal_analyze(w, in.x[s], in.n, tr[s], cy[s], &diag);
+        if (st != GLS_OK) {
+            snprintf(diag.file, sizeof diag.file, "%s", a.input);
+            cli_diag_error(st, &diag, s ? "right side" : "left side");
+            rc = CLI_DATA;
+        }
+        pc.side++;
+    }
+    if (p.progress)
+        cli_progress_done();
+    double phase = NAN;
+    size_t pairs = 0;
+    const int have_phase =
+        rc == CLI_OK && cy[0] && cy[1] &&
+        gls_signal_phase_difference(cy[0], cy[1], &phase, NULL, &pairs) ==
+            GLS_OK;
+
+    /* Both outputs are written to temporary files first and renamed only
+     * when both are complete. */
+    gls_output of, oc;
+    int of_open = 0, oc_open = 0;
+    if (rc == CLI_OK) {
+        st = gls_output_open(&of, a.output, &diag);
+        of_open = st == GLS_OK;
+        if (st == GLS_OK && a.cycles) {
+            st = gls_output_open(&oc, a.cycles, &diag);
+            oc_open = st == GLS_OK;
+        }
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, NULL);
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK) {
+        write_frames(of.fp, &a, &in, &used, w, tr, have_phase, phase, pairs);
+        if (oc_open)
+            write_cycles(oc.fp, &a, &in, &used, cy, have_phase, phase, pairs);
+        st = gls_output_commit(&of, &diag);
+        of_open = 0;
+        if (st == GLS_OK && oc_open) {
+            st = gls_output_commit(&oc, &diag);
+            oc_open = 0;
+        }
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, NULL);
+            rc = CLI_DATA;
+        }
+    }
+    if (of_open)
+        gls_output_abort(&of);
+    if (oc_open)
+        gls_output_abort(&oc);
+    if (rc == CLI_OK && K == 0)
+        cli_error("analyze: note: %s (%.4g s) is shorter than one analysis "
+                  "window (%.4g s): no frames%s", a.input,
+                  (double)in.n / in.fs_hz, used.window_s,
+                  a.cycles ? "; the cycles are in the --cycles file"
+                           : "; --cycles still measures its cycles");
+    for (int s = 0; s < 2; s++) {
+        gls_signal_track_free(tr[s]);
+        gls_signal_cycles_free(cy[s]);
+    }
+    gls_signal_free(w);
+    inputs_free(&in);
+    return rc;
+}
