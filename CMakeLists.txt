@@ -77,6 +77,7 @@ add_library(glissando STATIC
   src/synthvideo.c
   src/plot.c
   src/wav.c
+  src/invert.c
   src/traj.c
   src/audio.c
   src/contours.c
@@ -99,6 +100,9 @@ add_executable(glissando_cli
   cli/cmd_simulate.c
   cli/cmd_extract.c
   cli/cmd_render.c
+  cli/cmd_invert.c
+  cli/cmd_verify.c
+  cli/invert_out.c
   cli/cmd_plot.c
   cli/cmd_import_contours.c
   cli/cmd_analyze.c

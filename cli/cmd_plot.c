@@ -117,7 +117,10 @@ static gls_table *read_table(const char *path, const char *const *names,
         cli_error("plot: out of memory");
         return NULL;
     }
-    req[0] = 1;
+    /* Files glissando writes say "nan" where a frame has no value. */
+    req[0] = GLS_COL_REQUIRED;
+    for (size_t c = 1; c < n; c++)
+        req[c] = GLS_COL_OPTIONAL_NAN;
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_table *t = NULL;

@@ -15,4 +15,9 @@ extern const char cmd_import_contours_usage[];
 int cmd_analyze(int argc, char **argv);
 extern const char cmd_analyze_usage[];
 
+int cmd_invert(int argc, char **argv);
+extern const char cmd_invert_usage[];
+int cmd_verify(int argc, char **argv);
+extern const char cmd_verify_usage[];
+
 #endif

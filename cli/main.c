@@ -14,6 +14,10 @@ const cli_command cli_commands[] = {
      "video", cmd_extract_usage},
     {"render", cmd_render, "a synthetic high-speed video of a trajectory",
      cmd_render_usage},
+    {"invert", cmd_invert, "fit the model to a trajectory: Q(t), m, k, Ps(t)",
+     cmd_invert_usage},
+    {"verify", cmd_verify, "the seed's synthetic verification (invert known "
+     "glides)", cmd_verify_usage},
     {"plot", cmd_plot, "redraw the figures from saved CSV files",
      cmd_plot_usage},
     {"import-contours", cmd_import_contours,

@@ -117,6 +117,14 @@ static gls_status add_meta(gls_table *t, const char *text, size_t len,
 }
 
 /* Parses [b, e) as a finite number; returns 0 on success. */
+/* Returns non-zero if [b, e) is "nan" (any case, blanks around). */
+static int is_nan_cell(const char *b, const char *e)
+{
+    trim(&b, &e);
+    return e - b == 3 && (b[0] | 0x20) == 'n' && (b[1] | 0x20) == 'a' &&
+           (b[2] | 0x20) == 'n';
+}
+
 static int parse_number(const char *b, const char *e, double *v,
                         const char **why)
 {
@@ -387,7 +395,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
             t->file_columns = nf;
             t->header_line = lineno;
             for (size_t c = 0; c < ncols; c++) {
-                if (!t->present[c] && (!required || required[c])) {
+                if (!t->present[c] && (!required || required[c] == GLS_COL_REQUIRED)) {
                     missing_column(diag, path, lineno, names[c], b,
                                    (size_t)(e - b), nf, names, ncols);
                     st = GLS_EFORMAT;
@@ -417,7 +425,10 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
             }
             if (map[f] >= 0) {
                 const char *why = NULL;
-                if (parse_number(cb, ce, &row[map[f]], &why) != 0) {
+                if (required && required[map[f]] == GLS_COL_OPTIONAL_NAN &&
+                    is_nan_cell(cb, ce)) {
+                    row[map[f]] = NAN;
+                } else if (parse_number(cb, ce, &row[map[f]], &why) != 0) {
                     diag_at(diag, path, lineno, f + 1, names[map[f]]);
                     gls_diag_set(diag, "%s", why);
                     st = GLS_EFORMAT;

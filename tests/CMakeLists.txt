@@ -39,7 +39,17 @@ gls_test(test_plot)
 add_test(NAME test_cli_plot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_plot.sh
                  $<TARGET_FILE:glissando_cli>)
+gls_test(test_similarity)
+gls_test(test_invert)
+add_test(NAME test_verify_fast COMMAND glissando_cli verify)
+add_test(NAME test_verify_paper COMMAND glissando_cli verify --method paper --case fig3)
+add_test(NAME test_cli_invert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_invert.sh
+                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
 # cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
 # would report it, so only that library's allocations are suppressed.
 set_tests_properties(test_plot test_cli_plot PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
+add_test(NAME test_cli_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.sh
+                 $<TARGET_FILE:glissando_cli> ${CMAKE_SOURCE_DIR} analyze invert)

@@ -37,9 +37,19 @@ typedef struct {
     size_t *meta_line;    /* nmeta: line number of each metadata pair */
 } gls_table;
 
+/* Flags for gls_table_read's required array. */
+enum {
+    GLS_COL_OPTIONAL = 0,     /* may be absent */
+    GLS_COL_REQUIRED = 1,     /* must be present */
+    GLS_COL_OPTIONAL_NAN = 2  /* may be absent, and a cell may read "nan"
+                                 for "no value" (as glissando writes where
+                                 a frame has none, e.g. f0 when unvoiced) */
+};
+
 /* Reads the CSV file path into *out, parsing the ncols columns named in
  * names as finite numbers (columns in any order; other columns are only
- * counted). Columns flagged in required (NULL: all required) must exist.
+ * counted). Columns flagged GLS_COL_REQUIRED in required (NULL: all
+ * required) must exist; GLS_COL_OPTIONAL_NAN columns accept "nan".
  * Returns GLS_OK; GLS_EIO if the file cannot be read; GLS_EFORMAT or
  * GLS_ENODATA with file, line, column and message in diag for malformed
  * content; GLS_ENOMEM. Free *out with gls_table_free. */

@@ -1,0 +1,94 @@
+/* Inversion speed: a 1000-frame recording (270 ms at 3704 Hz), fast and
+ * paper methods side by side, and the fast method on 0.27, 2.7 and 27 s
+ * (the cost should grow linearly). One core; prints figures. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "glissando/invert.h"
+#include "glissando/simulate.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double *record(double fs, double dur, size_t *n)
+{
+    const gls_model_params p = gls_model_params_standard();
+    gls_schedule *s = NULL;
+    gls_diag d;
+    /* A glide that repeats every 0.27 s, so long recordings stay in range. */
+    const size_t knots = (size_t)(dur / 0.027) + 2;
+    double *t = malloc(knots * 3 * sizeof *t), *q = t + knots, *ps = t + 2 * knots;
+    for (size_t k = 0; k < knots; k++) {
+        t[k] = 0.027 * (double)k;
+        const double u = 0.5 - 0.5 * cos(2 * M_PI * t[k] / 0.54);
+        q[k] = 1.0 + u;
+        ps[k] = (8.0 + 7.0 * u) * GLS_PA_PER_CMH2O;
+    }
+    gls_schedule_alloc_knots(&s, knots, t, q, ps, NULL, &d);
+    gls_sim_options o = gls_sim_default_options();
+    o.fs_hz = fs;
+    o.duration_s = dur;
+    o.warmup_s = 0.2;
+    gls_sim_output *out = NULL;
+    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate(&p, s, &o, out, NULL, &d);
+    double *x = malloc(out->n * sizeof *x);
+    memcpy(x, out->edge_m[0], out->n * sizeof *x);
+    *n = out->n;
+    gls_camera_apply(x, out->n, 0.01e-3, 0.02e-3, 1);
+    gls_sim_output_free(out);
+    gls_schedule_free(s);
+    free(t);
+    return x;
+}
+
+static void run(const char *label, double dur, gls_invert_method method)
+{
+    const double fs = 3704.0;
+    size_t n = 0;
+    double *x = record(fs, dur, &n);
+    gls_diag d;
+    gls_signal_params sp = gls_signal_default_params();
+    if (method == GLS_INVERT_PAPER)
+        sp.hop_s = 0.5 * 4.0 / sp.fmin_hz;
+    const double t0 = now_s();
+    gls_invert_analyzer *an = NULL;
+    gls_invert_result *r = NULL;
+    if (gls_invert_analyzer_alloc(&an, fs, n, &sp, &d) == GLS_OK) {
+        size_t nk = 0;
+        const double *knots = gls_invert_analyzer_knots(an, &nk);
+        gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
+                               gls_invert_analyzer_local};
+        gls_invert_options o = gls_invert_default_options();
+        o.method = method;
+        gls_invert(&in, &o, &r, &d);
+    }
+    const double wall = now_s() - t0;
+    if (r)
+        printf("%-22s %8.2f %8zu %10.1f %12.2f %6lu %8.4f %s\n", label, dur, n,
+               1e3 * wall, 1e3 * wall / dur, r->simulations, r->correlation,
+               r->converged ? "yes" : "no");
+    else
+        printf("%-22s failed: %s\n", label, d.message);
+    gls_invert_result_free(r);
+    gls_invert_analyzer_free(an);
+    free(x);
+}
+
+int main(void)
+{
+    printf("%-22s %8s %8s %10s %12s %6s %8s %s\n", "case", "rec s", "samples",
+           "wall ms", "ms per rec s", "sims", "corr", "converged");
+    run("fast, 1000 frames", 0.27, GLS_INVERT_FAST);
+    run("paper, 1000 frames", 0.27, GLS_INVERT_PAPER);
+    run("fast", 2.7, GLS_INVERT_FAST);
+    run("fast", 27.0, GLS_INVERT_FAST);
+    return 0;
+}

@@ -1,0 +1,326 @@
+/* glissando verify: the seed's synthetic verification (its Fig. 3). A known
+ * pitch raise is simulated, made to look like a camera's recording,
+ * inverted, and the estimate compared with the truth. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/invert.h"
+#include "glissando/signal.h"
+#include "glissando/simulate.h"
+#include "glissando/plot.h"
+#include "invert_out.h"
+
+const char cmd_verify_usage[] =
+    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n"
+    "\n"
+    "Simulates known glides with camera-like noise and pixel quantisation,\n"
+    "inverts them, and compares Q(t) and Ps(t) with the truth over the\n"
+    "central 90 %% of each recording. Prints a table; exits 1 if a case\n"
+    "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n"
+    "\n"
+    "  --case NAME    one case (default: all): fig3, female, stationary,\n"
+    "                 coarse\n"
+    "  --method M     fast (default) or paper (the seed's scheme)\n"
+    "  --seed N       noise seed (default 1)\n"
+    "  --out DIR      write each case's parameters, fit and summary into\n"
+    "                 DIR/NAME/\n"
+    "  --plot         with --out, also the figures (the seed's Figs. 3-6)\n";
+
+typedef struct {
+    const char *name;
+    const char *what;
+    double fs_hz, duration_s;
+    double q0, q1, ps0, ps1;   /* cm H2O */
+    gls_ramp ramp;
+    double noise_mm, quant_mm;
+    double bar_q, bar_ps, bar_corr; /* fast method's bars */
+} verify_case;
+
+static const verify_case cases[] = {
+    {"fig3", "seed Fig. 3 analogue: Q 1 -> 2, Ps 8 -> 15 cm H2O, 3704 Hz",
+     3704.0, 0.27, 1.0, 2.0, 8.0, 15.0, GLS_RAMP_COSINE, 0.01, 0.02,
+     0.003, 0.015, 0.98},
+    {"female", "female-like raise 200 -> 500 Hz: Q 1.5 -> 3.7, Ps 8 -> 15",
+     3704.0, 0.27, 1.5, 3.7, 8.0, 15.0, GLS_RAMP_COSINE, 0.01, 0.02,
+     0.003, 0.015, 0.98},
+    {"stationary", "stationary segment: Q 1.3, Ps 10 cm H2O, 4000 Hz",
+     4000.0, 0.27, 1.3, 1.3, 10.0, 10.0, GLS_RAMP_LINEAR, 0.01, 0.02,
+     0.003, 0.015, 0.98},
+    {"coarse", "coarse noisy camera: the Fig. 3 glide at 2000 Hz, "
+     "0.03 mm noise, 0.05 mm pixels",
+     2000.0, 0.27, 1.0, 2.0, 8.0, 15.0, GLS_RAMP_COSINE, 0.03, 0.05,
+     0.005, 0.04, 0.95},
+};
+
+typedef struct {
+    double med_q, p95_q, med_ps, p95_ps, corr;
+    unsigned long sims;
+    double elapsed_s;
+    int converged, pass;
+} verify_result;
+
+/* The paper method's frames: windows overlapping by half (seed §2.4,
+ * "overlapping windows"), so that a knot spans several cycles. */
+static double paper_hop_s(const gls_signal_params *sp)
+{
+    return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
+}
+
+static int make_dir(const char *path)
+{
+    if (mkdir(path, 0755) == 0)
+        return 0;
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode) ? 0 : -1;
+}
+
+/* Seed Fig. 3: truth against estimate for f0, Q and Ps, into dir. */
+static int verify_figure(const char *dir, const gls_schedule *truth,
+                         const gls_invert_result *r)
+{
+    const size_t n = r->nframes;
+    double *tq = malloc(2 * n * sizeof *tq);
+    if (!tq) {
+        cli_error("verify: out of memory for the figure");
+        return CLI_DATA;
+    }
+    double *tps = tq + n;
+    for (size_t k = 0; k < n; k++) {
+        gls_schedule_value v;
+        gls_schedule_eval(truth, r->t_s[k], NULL, &v);
+        tq[k] = v.q;
+        tps[k] = v.ps_pa;
+    }
+    gls_plot_verify_data vd;
+    memset(&vd, 0, sizeof vd);
+    vd.truth_f0 = (gls_plot_curve){n, r->t_s, r->f0_exp_hz};
+    vd.est_f0 = (gls_plot_curve){n, r->t_s, r->f0_model_hz};
+    vd.truth_q = (gls_plot_curve){n, r->t_s, tq};
+    vd.est_q = (gls_plot_curve){n, r->t_s, r->q};
+    vd.truth_ps = (gls_plot_curve){n, r->t_s, tps};
+    vd.est_ps = (gls_plot_curve){n, r->t_s, r->ps_pa};
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_figure *f = NULL;
+    gls_status st = gls_plot_verify(&vd, &f, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_save(f, dir, GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF,
+                             &diag);
+    gls_figure_free(f);
+    free(tq);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "verify --plot");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+static int run_case(const verify_case *c, gls_invert_method method,
+                    unsigned long seed, const char *out_dir, int plot,
+                    verify_result *vr)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    const gls_model_params p = gls_model_params_standard();
+    gls_schedule *truth = NULL;
+    gls_sim_output *sim = NULL;
+    gls_invert_analyzer *an = NULL;
+    gls_invert_result *res = NULL;
+    double *x = NULL, *work = NULL, *eq = NULL, *ep = NULL;
+    int rc = CLI_DATA;
+    gls_status st = gls_schedule_alloc_ramp(
+        &truth, c->duration_s, c->q0, c->q1, c->ps0 * GLS_PA_PER_CMH2O,
+        c->ps1 * GLS_PA_PER_CMH2O, 1.0, c->ramp, &diag);
+    gls_sim_options so = gls_sim_default_options();
+    so.fs_hz = c->fs_hz;
+    so.duration_s = c->duration_s;
+    so.warmup_s = 0.2;
+    if (st == GLS_OK)
+        st = gls_sim_output_alloc(&sim, gls_sim_samples(&so));
+    if (st == GLS_OK)
+        st = gls_simulate(&p, truth, &so, sim, NULL, &diag);
+    if (st == GLS_OK) {
+        x = malloc(sim->n * sizeof *x);
+        if (!x)
+            st = GLS_ENOMEM;
+    }
+    if (st == GLS_OK) {
+        memcpy(x, sim->edge_m[GLS_SIDE_LEFT], sim->n * sizeof *x);
+        st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
+                              seed);
+    }
+    gls_signal_params sp = gls_signal_default_params();
+    if (method == GLS_INVERT_PAPER)
+        sp.hop_s = paper_hop_s(&sp);
+    if (st == GLS_OK)
+        st = gls_invert_analyzer_alloc(&an, c->fs_hz, sim->n, &sp, &diag);
+    if (st == GLS_OK) {
+        size_t nk = 0;
+        const double *knots = gls_invert_analyzer_knots(an, &nk);
+        gls_invert_input in = {sim->n, c->fs_hz, x, nk, knots,
+                               gls_invert_analyzer_run, an,
+                               gls_invert_analyzer_local};
+        gls_invert_options io = gls_invert_default_options();
+        io.method = method;
+        st = gls_invert(&in, &io, &res, &diag);
+    }
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, c->name);
+        goto out;
+    }
+    work = malloc(3 * res->nframes * sizeof *work);
+    if (!work) {
+        cli_error("verify: out of memory");
+        goto out;
+    }
+    eq = work + res->nframes;
+    ep = work + 2 * res->nframes;
+    size_t m = 0;
+    for (size_t k = 0; k < res->nframes; k++) {
+        const double t = res->t_s[k];
+        if (t < 0.05 * c->duration_s || t > 0.95 * c->duration_s)
+            continue;
+        gls_schedule_value v;
+        gls_schedule_eval(truth, t, NULL, &v);
+        /* An unfitted frame counts as a full miss. */
+        eq[m] = isfinite(res->q[k]) ? fabs(res->q[k] / v.q - 1.0) : INFINITY;
+        ep[m] = isfinite(res->ps_pa[k]) ? fabs(res->ps_pa[k] / v.ps_pa - 1.0)
+                                        : INFINITY;
+        m++;
+    }
+    if (gls_signal_median(eq, m, work, &vr->med_q) != GLS_OK ||
+        gls_signal_percentile(eq, m, 95.0, work, &vr->p95_q) != GLS_OK ||
+        gls_signal_median(ep, m, work, &vr->med_ps) != GLS_OK ||
+        gls_signal_percentile(ep, m, 95.0, work, &vr->p95_ps) != GLS_OK) {
+        cli_error("verify: %s: no frame in the central 90 %%", c->name);
+        goto out;
+    }
+    vr->corr = res->correlation;
+    vr->sims = res->simulations;
+    vr->elapsed_s = res->elapsed_s;
+    vr->converged = res->converged;
+    vr->pass = method == GLS_INVERT_FAST
+                   ? vr->med_q <= c->bar_q && vr->med_ps <= c->bar_ps &&
+                         vr->corr >= c->bar_corr
+                   : vr->corr >= 0.96;
+    rc = CLI_OK;
+    if (out_dir) {
+        char dir[1024], params[1100], fit[1100], sum[1100], rec[1100];
+        snprintf(dir, sizeof dir, "%s/%s", out_dir, c->name);
+        if (make_dir(out_dir) != 0 || make_dir(dir) != 0) {
+            cli_error("verify: cannot create %s", dir);
+            rc = CLI_DATA;
+            goto out;
+        }
+        snprintf(params, sizeof params, "%s/params.csv", dir);
+        snprintf(fit, sizeof fit, "%s/fit.csv", dir);
+        snprintf(sum, sizeof sum, "%s/summary.json", dir);
+        snprintf(rec, sizeof rec, "%s/recording.csv", dir);
+        const char *keys[] = {"median_rel_err_q", "p95_rel_err_q",
+                              "median_rel_err_ps", "p95_rel_err_ps"};
+        const double vals[] = {vr->med_q, vr->p95_q, vr->med_ps, vr->p95_ps};
+        const invert_extra extra = {4, keys, vals};
+        invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
+                            "left", method == GLS_INVERT_FAST ? "fast" : "paper"};
+        rc = invert_write_outputs(&o, res, &extra);
+        if (rc == CLI_OK && plot)
+            rc = invert_check_extras(&o);
+        if (rc == CLI_OK && plot)
+            rc = invert_write_extras(&o, res);
+        if (rc == CLI_OK && plot)
+            rc = verify_figure(dir, truth, res);
+    }
+out:
+    free(work);
+    free(x);
+    gls_invert_result_free(res);
+    gls_invert_analyzer_free(an);
+    gls_sim_output_free(sim);
+    gls_schedule_free(truth);
+    return rc;
+}
+
+int cmd_verify(int argc, char **argv)
+{
+    const char *only = NULL, *out_dir = NULL, *method_name = "fast";
+    unsigned long seed = 1;
+    int plot = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *v = NULL;
+        int m, bad = 0;
+#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
+        if (OPT("--case")) {
+            bad = m < 0;
+            only = v;
+        } else if (OPT("--out")) {
+            bad = m < 0;
+            out_dir = v;
+        } else if (OPT("--method")) {
+            bad = m < 0;
+            method_name = v;
+        } else if (strcmp(argv[i], "--plot") == 0) {
+            plot = 1;
+        } else if (OPT("--seed")) {
+            bad = m < 0 || cli_parse_ulong("--seed", v, &seed);
+        } else {
+            cli_error("verify: unknown argument '%s' (see 'glissando help "
+                      "verify')", argv[i]);
+            return CLI_USAGE;
+        }
+#undef OPT
+        if (bad)
+            return CLI_USAGE;
+    }
+    gls_invert_method method;
+    if (strcmp(method_name, "fast") == 0) {
+        method = GLS_INVERT_FAST;
+    } else if (strcmp(method_name, "paper") == 0) {
+        method = GLS_INVERT_PAPER;
+    } else {
+        cli_error("--method '%s': use fast or paper", method_name);
+        return CLI_USAGE;
+    }
+    const size_t ncase = sizeof cases / sizeof cases[0];
+    int found = 0, all_pass = 1;
+    printf("%-11s %9s %9s %9s %9s %8s %6s %9s  %s\n", "case", "med dQ/Q",
+           "p95 dQ/Q", "med dPs", "p95 dPs", "corr", "sims", "time ms",
+           "result");
+    for (size_t i = 0; i < ncase; i++) {
+        if (only && strcmp(only, cases[i].name) != 0)
+            continue;
+        found = 1;
+        verify_result vr;
+        memset(&vr, 0, sizeof vr);
+        if (run_case(&cases[i], method, seed, out_dir, plot, &vr) != CLI_OK)
+            return CLI_DATA;
+        printf("%-11s %8.3f%% %8.3f%% %8.3f%% %8.3f%% %8.4f %6lu %9.1f  %s%s\n",
+               cases[i].name, 100 * vr.med_q, 100 * vr.p95_q, 100 * vr.med_ps,
+               100 * vr.p95_ps, vr.corr, vr.sims, 1e3 * vr.elapsed_s,
+               vr.pass ? "pass" : "FAIL", vr.converged ? "" : " (not converged)");
+        fflush(stdout);
+        all_pass &= vr.pass;
+    }
+    if (plot && !out_dir) {
+        cli_error("verify: --plot needs --out DIR");
+        return CLI_USAGE;
+    }
+    if (!found) {
+        cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
+        return CLI_USAGE;
+    }
+    if (method == GLS_INVERT_FAST)
+        printf("bars (fast): median |dQ|/Q <= 0.3 %%, median |dPs|/Ps <= 1.5 %%, "
+               "corr >= 0.98; coarse: 0.5 %%, 4 %%, 0.95\n");
+    else
+        printf("bar (paper): corr >= 0.96 (the seed's figure)\n");
+    if (!all_pass) {
+        fprintf(stderr, "glissando: verify: a case missed its bars\n");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}

@@ -1,0 +1,310 @@
+/* Outputs of an inversion (see invert_out.h). */
+#include "invert_out.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "glissando/io.h"
+#include "glissando/model.h"
+#include "glissando/plot.h"
+#include "glissando/schedule.h"
+#include "glissando/simulate.h"
+#include "glissando/wav.h"
+
+/* Prints v with fmt, or "nan" where there is no value. */
+static void put(FILE *fp, const char *fmt, double v, int last)
+{
+    if (isfinite(v))
+        fprintf(fp, fmt, v);
+    else
+        fputs("nan", fp);
+    fputc(last ? '\n' : ',', fp);
+}
+
+static void flag_text(unsigned f, char *buf, size_t cap)
+{
+    static const struct {
+        unsigned bit;
+        const char *name;
+    } names[] = {
+        {GLS_FRAME_UNVOICED, "unvoiced"}, {GLS_FRAME_AMP_LOW, "amp_low"},
+        {GLS_FRAME_AMP_HIGH, "amp_high"}, {GLS_FRAME_Q_RANGE, "q_range"},
+        {GLS_FRAME_JUMP, "f0_jump"},      {GLS_FRAME_UNFIT, "unfit"},
+    };
+    buf[0] = '\0';
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (f & names[i].bit)
+            n += (size_t)snprintf(buf + n, n < cap ? cap - n : 0, "%s%s",
+                                  n ? "+" : "", names[i].name);
+    }
+    if (!n)
+        snprintf(buf, cap, "ok");
+}
+
+static void write_params(FILE *fp, const invert_outputs *o,
+                         const gls_invert_result *r)
+{
+    const gls_model_params p = gls_model_params_standard();
+    fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
+                " (%s side)\n", o->source, o->side);
+    fprintf(fp, "# side=%s\n", o->side);
+    fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
+                "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
+            o->method, r->converged ? "true" : "false", r->correlation,
+            r->simulations, r->fs_hz, r->steps_per_sample);
+    fprintf(fp, "# columns: f0 and envelope of the recording (exp) and of the "
+                "fitted model; Q tension factor (k = k0 Q, m = m0 / Q); "
+                "ps_mean_cmH2O sliding mean of Ps; flags: ok, or why a frame "
+                "is not to be trusted; nan where there is no value\n");
+    fprintf(fp, "time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,"
+                "ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,"
+                "kc_N_per_m,flags\n");
+    for (size_t k = 0; k < r->nframes; k++) {
+        const double q = r->q[k];
+        fprintf(fp, "%.6f,", r->t_s[k]);
+        put(fp, "%.4f", r->f0_exp_hz[k], 0);
+        put(fp, "%.4f", r->f0_model_hz[k], 0);
+        put(fp, "%.5f", r->env_exp_m[k] * 1e3, 0);
+        put(fp, "%.5f", r->env_model_m[k] * 1e3, 0);
+        put(fp, "%.6f", q, 0);
+        put(fp, "%.5f", r->ps_pa[k] / GLS_PA_PER_CMH2O, 0);
+        put(fp, "%.5f", r->ps_mean_pa[k] / GLS_PA_PER_CMH2O, 0);
+        put(fp, "%.6f", p.m1_kg / q * 1e3, 0);
+        put(fp, "%.6f", p.m2_kg / q * 1e3, 0);
+        put(fp, "%.4f", p.k1_n_per_m * q, 0);
+        put(fp, "%.4f", p.k2_n_per_m * q, 0);
+        put(fp, "%.4f", p.kc_n_per_m * q, 0);
+        char flags[96];
+        flag_text(r->flags[k], flags, sizeof flags);
+        fprintf(fp, "%s\n", flags);
+    }
+}
+
+static void write_fit(FILE *fp, const invert_outputs *o,
+                      const gls_invert_result *r)
+{
+    fprintf(fp, "# glissando invert: fitted model trajectory beside the "
+                "recording (%s, %s side)\n# fs_hz=%.10g\n# correlation=%.6f\n"
+            "# side=%s\n",
+            o->source, o->side, r->fs_hz, r->correlation, o->side);
+    fprintf(fp, "time_s,exp_mm,model_mm\n");
+    for (size_t k = 0; k < r->n; k++)
+        fprintf(fp, "%.9f,%.6f,%.6f\n", (double)k / r->fs_hz, r->exp_m[k] * 1e3,
+                r->fit_m[k] * 1e3);
+}
+
+cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
+                           const invert_extra *extra)
+{
+    cJSON *j = cJSON_CreateObject();
+    if (!j)
+        return NULL;
+    size_t flagged = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        flagged += r->flags[k] != 0;
+    cJSON_AddStringToObject(j, "method", o->method);
+    cJSON_AddBoolToObject(j, "converged", r->converged);
+    cJSON_AddNumberToObject(j, "iterations", r->iterations);
+    cJSON_AddNumberToObject(j, "simulations", (double)r->simulations);
+    cJSON_AddNumberToObject(j, "rk4_steps", (double)r->rk4_steps);
+    cJSON_AddNumberToObject(j, "correlation", isfinite(r->correlation) ? r->correlation : -2);
+    cJSON_AddNumberToObject(j, "f0_rel_rms", isfinite(r->f0_rel_rms) ? r->f0_rel_rms : -1);
+    cJSON_AddNumberToObject(j, "env_rel_rms", isfinite(r->env_rel_rms) ? r->env_rel_rms : -1);
+    if (isfinite(r->phase_rms_cycles))
+        cJSON_AddNumberToObject(j, "phase_rms_cycles", r->phase_rms_cycles);
+    cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
+    cJSON_AddNumberToObject(j, "samples", (double)r->n);
+    cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);
+    cJSON_AddNumberToObject(j, "frames", (double)r->nframes);
+    cJSON_AddNumberToObject(j, "frames_flagged", (double)flagged);
+    cJSON_AddNumberToObject(j, "steps_per_sample", r->steps_per_sample);
+    cJSON_AddStringToObject(j, "side", o->side);
+    if (o->source)
+        cJSON_AddStringToObject(j, "source", o->source);
+    cJSON_AddStringToObject(j, "note", r->note);
+    if (extra)
+        for (size_t i = 0; i < extra->n; i++)
+            cJSON_AddNumberToObject(j, extra->keys[i], extra->values[i]);
+    return j;
+}
+
+int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
+                         const invert_extra *extra)
+{
+    gls_output outs[3];
+    const char *paths[3] = {o->params, o->fit, o->summary};
+    int opened[3] = {0, 0, 0};
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    int rc = CLI_OK;
+    for (int i = 0; i < 3 && rc == CLI_OK; i++) {
+        if (!paths[i])
+            continue;
+        if (gls_output_open(&outs[i], paths[i], &diag) != GLS_OK) {
+            cli_diag_error(GLS_EIO, &diag, NULL);
+            rc = CLI_DATA;
+            break;
+        }
+        opened[i] = 1;
+    }
+    if (rc == CLI_OK && opened[0])
+        write_params(outs[0].fp, o, r);
+    if (rc == CLI_OK && opened[1])
+        write_fit(outs[1].fp, o, r);
+    if (rc == CLI_OK && opened[2]) {
+        cJSON *j = invert_summary_json(o, r, extra);
+        char *text = j ? cJSON_Print(j) : NULL;
+        if (!text) {
+            cli_error("invert: out of memory for the summary");
+            rc = CLI_DATA;
+        } else {
+            fprintf(outs[2].fp, "%s\n", text);
+        }
+        free(text);
+        cJSON_Delete(j);
+    }
+    for (int i = 0; i < 3; i++) {
+        if (!opened[i])
+            continue;
+        if (rc == CLI_OK) {
+            if (gls_output_commit(&outs[i], &diag) != GLS_OK) {
+                cli_diag_error(GLS_EIO, &diag, NULL);
+                rc = CLI_DATA;
+            }
+        } else {
+            gls_output_abort(&outs[i]);
+        }
+    }
+    return rc;
+}
+
+/* The figures of an inversion (seed Figs. 4-6) into dir. */
+static int write_figures(const invert_outputs *o, const gls_invert_result *r)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    double *t = malloc(r->n * sizeof *t);
+    if (!t) {
+        cli_error("invert: out of memory for the figures");
+        return CLI_DATA;
+    }
+    for (size_t k = 0; k < r->n; k++)
+        t[k] = (double)k / r->fs_hz;
+    const unsigned formats = GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF;
+    const int side = strcmp(o->side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
+    gls_plot_traj_data td;
+    memset(&td, 0, sizeof td);
+    td.edge[side] = (gls_plot_curve){r->n, t, r->exp_m};
+    td.env[side] = (gls_plot_curve){r->nframes, r->t_s, r->env_exp_m};
+    td.f0[side] = (gls_plot_curve){r->nframes, r->t_s, r->f0_exp_hz};
+    gls_plot_params_data pd;
+    memset(&pd, 0, sizeof pd);
+    pd.n = r->nframes;
+    pd.t_s = r->t_s;
+    pd.f0_exp_hz = r->f0_exp_hz;
+    pd.f0_model_hz = r->f0_model_hz;
+    pd.q = r->q;
+    pd.ps_pa = r->ps_pa;
+    pd.ps_mean_pa = r->ps_mean_pa;
+    gls_plot_fit_data fd;
+    memset(&fd, 0, sizeof fd);
+    fd.n = r->n;
+    fd.t_s = t;
+    fd.exp_m = r->exp_m;
+    fd.model_m = r->fit_m;
+    fd.correlation = r->correlation;
+    fd.zoom_start_s = NAN;
+    fd.side = o->side;
+    gls_figure *f = NULL;
+    gls_status st = gls_plot_trajectories(&td, &f, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_save(f, o->plot_dir, formats, &diag);
+    gls_figure_free(f);
+    f = NULL;
+    if (st == GLS_OK)
+        st = gls_plot_save_params(&pd, o->plot_dir, formats, &diag);
+    if (st == GLS_OK)
+        st = gls_plot_fit(&fd, &f, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_save(f, o->plot_dir, formats, &diag);
+    gls_figure_free(f);
+    free(t);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--plot");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+/* The fitted model's voice: the knot schedule re-simulated at 44.1 kHz. */
+static int write_voice(const invert_outputs *o, const gls_invert_result *r)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    double *buf = malloc(3 * r->nframes * sizeof *buf);
+    if (!buf) {
+        cli_error("invert: out of memory for --wav");
+        return CLI_DATA;
+    }
+    double *t = buf, *q = buf + r->nframes, *ps = buf + 2 * r->nframes;
+    size_t m = 0;
+    for (size_t k = 0; k < r->nframes; k++) {
+        if (isfinite(r->q[k]) && isfinite(r->ps_pa[k])) {
+            t[m] = r->t_s[k];
+            q[m] = r->q[k];
+            ps[m] = r->ps_pa[k];
+            m++;
+        }
+    }
+    gls_schedule *s = NULL;
+    gls_status st = gls_schedule_alloc_knots(&s, m, t, q, ps, NULL, &diag);
+    if (st == GLS_OK) {
+        const gls_model_params p = gls_model_params_standard();
+        gls_sim_options so = gls_sim_default_options();
+        so.duration_s = (double)r->n / r->fs_hz;
+        so.warmup_s = 0.1;
+        st = gls_wav_simulate_voice(o->wav, &p, s, &so, &diag);
+    }
+    gls_schedule_free(s);
+    free(buf);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--wav");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+int invert_write_extras(const invert_outputs *o, const gls_invert_result *r)
+{
+    int rc = CLI_OK;
+    if (o->plot_dir)
+        rc = write_figures(o, r);
+    if (rc == CLI_OK && o->wav)
+        rc = write_voice(o, r);
+    return rc;
+}
+
+int invert_check_extras(const invert_outputs *o)
+{
+    if (!o->plot_dir)
+        return CLI_OK;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (!gls_plot_available()) {
+        cli_error("--plot: figures need cairo, and this glissando was built "
+                  "without it: install libcairo2-dev (bash "
+                  "scripts/install-deps.sh) and rebuild");
+        return CLI_USAGE;
+    }
+    const gls_status st = gls_plot_prepare_dir(o->plot_dir, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--plot");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}

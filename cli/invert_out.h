@@ -1,0 +1,45 @@
+/* Writing what an inversion found: the parameter table, the fit, the
+ * summary JSON, figures and sound. Shared by invert and verify. */
+#ifndef GLISSANDO_INVERT_OUT_H
+#define GLISSANDO_INVERT_OUT_H
+
+#include "glissando/invert.h"
+
+typedef struct {
+    const char *params;   /* PARAMS.csv, or NULL */
+    const char *fit;      /* FIT.csv, or NULL */
+    const char *summary;  /* SUM.json, or NULL */
+    const char *plot_dir; /* figures, or NULL */
+    const char *wav;      /* the fitted model's voice, or NULL */
+    const char *source;   /* input file, for metadata */
+    const char *side;     /* left, right, mean */
+    const char *method;   /* fast, paper */
+} invert_outputs;
+
+/* Extra fields for the summary (verify's truth comparison); may be NULL. */
+typedef struct {
+    size_t n;
+    const char *const *keys;
+    const double *values;
+} invert_extra;
+
+/* Writes every output o names from r; all files are written to temporary
+ * names first and renamed only when all succeeded. Returns a CLI exit code
+ * (an error line is printed on failure). */
+int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
+                         const invert_extra *extra);
+
+/* Checks, before any work, that the figures o asks for can be made (and
+ * makes the folder). Returns a CLI exit code, with the error printed. */
+int invert_check_extras(const invert_outputs *o);
+
+/* Writes the figures and the voice o asks for. Returns a CLI exit code. */
+int invert_write_extras(const invert_outputs *o, const gls_invert_result *r);
+
+/* Returns the summary of r as a cJSON object (caller frees with
+ * cJSON_Delete), or NULL when out of memory. */
+struct cJSON *invert_summary_json(const invert_outputs *o,
+                                  const gls_invert_result *r,
+                                  const invert_extra *extra);
+
+#endif

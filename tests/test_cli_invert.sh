@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# glissando invert from the command line: outputs, summary, and bad input.
+set -u
+bin="$1"
+shared="${2:-}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+
+"$bin" simulate --duration 0.27 --fs 3704 --q 1:2 --ps 8:15 --ramp cosine \
+  --noise 0.01 --quant 0.02 -o "$tmp/rec.csv" 2>/dev/null || bad "simulate"
+if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
+     --summary "$tmp/sum.json" 2>"$tmp/err"; then
+  head=$(grep -v '^#' "$tmp/params.csv" | head -1)
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,flags"
+  [ "$head" = "$want" ] && ok "PARAMS header" || bad "PARAMS header: $head"
+  rows=$(grep -v '^#' "$tmp/params.csv" | tail -n +2 | wc -l)
+  [ "$rows" -ge 40 ] && ok "PARAMS has $rows frames" || bad "PARAMS rows $rows"
+  [ "$(grep -vc '^#' "$tmp/fit.csv")" -eq 1001 ] && ok "FIT has 1000 samples" || bad "FIT rows"
+  for key in method converged iterations simulations correlation f0_rel_rms env_rel_rms elapsed_s samples fs_hz; do
+    grep -q "\"$key\"" "$tmp/sum.json" || bad "summary lacks $key"
+  done
+  corr=$(sed -n 's/.*"correlation":[[:space:]]*\([0-9.]*\).*/\1/p' "$tmp/sum.json")
+  awk -v c="$corr" 'BEGIN{exit !(c >= 0.98)}' && ok "summary correlation $corr >= 0.98" \
+    || bad "correlation $corr"
+  # Q at mid-glide against the cosine ramp's truth 1 + (1 - cos(pi t / T)) / 2.
+  line=$(awk -F, '!/^#/ && $1+0 > 0.13 && $1+0 < 0.14 {print $1, $6; exit}' "$tmp/params.csv")
+  if awk -v l="$line" 'BEGIN { split(l, a, " "); q0 = 1 + (1 - cos(3.14159265358979 * a[1] / 0.27)) / 2;
+         printf "     t %s s: Q %s, truth %.5f\n", a[1], a[2], q0;
+         exit !(a[2] / q0 > 0.997 && a[2] / q0 < 1.003) }'; then
+    ok "Q at mid-glide within 0.3 % of the truth"
+  else
+    bad "Q at mid-glide: $line"
+  fi
+else
+  bad "invert failed: $(cat "$tmp/err")"
+fi
+
+expect() { # code pattern -- args
+  local code="$1" pat="$2"; shift 3
+  rm -f "$tmp/out.csv"
+  "$bin" invert "$@" 2>"$tmp/err" >/dev/null
+  local rc=$?
+  if [ "$rc" -eq "$code" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
+     && [ ! -e "$tmp/out.csv" ]; then
+    ok "exit $code: $(cat "$tmp/err")"
+  else
+    bad "invert $*: exit $rc (want $code): $(cat "$tmp/err")"
+  fi
+}
+expect 2 "give an input" -- -o "$tmp/out.csv"
+expect 2 "method" -- "$tmp/rec.csv" -o "$tmp/out.csv" --method best
+expect 2 "side" -- "$tmp/rec.csv" -o "$tmp/out.csv" --side both
+expect 2 "is the input" -- "$tmp/rec.csv" -o "$tmp/rec.csv"
+expect 1 "cannot open" -- "$tmp/none.csv" -o "$tmp/out.csv"
+printf 'time_s,left_mm\n0,0.2\n0.00025,0.2\n0.0005,0.2\n' >"$tmp/short.csv"
+expect 1 "shorter than one analysis window" -- "$tmp/short.csv" -o "$tmp/out.csv"
+awk 'BEGIN{print "time_s,left_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/flat.csv"
+expect 1 "no phonation" -- "$tmp/flat.csv" -o "$tmp/out.csv"
+awk 'BEGIN{print "time_s,right_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/right.csv"
+expect 1 "no left trajectory" -- "$tmp/right.csv" -o "$tmp/out.csv" --side left
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,202 @@
+/* The inversion: both methods on a known glide, the cost ratio between
+ * them, and recordings the model cannot or should not fit. */
+#include <string.h>
+
+#include "glissando/invert.h"
+#include "glissando/simulate.h"
+#include "testutil.h"
+
+/* A camera-like recording of the model under a ramp (left side, m). */
+static double *record(double fs, double dur, double q0, double q1, double ps0,
+                      double ps1, double noise_mm, size_t *n)
+{
+    const gls_model_params p = gls_model_params_standard();
+    gls_schedule *s = NULL;
+    gls_diag d;
+    gls_schedule_alloc_ramp(&s, dur, q0, q1, ps0 * GLS_PA_PER_CMH2O,
+                            ps1 * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_COSINE, &d);
+    gls_sim_options o = gls_sim_default_options();
+    o.fs_hz = fs;
+    o.duration_s = dur;
+    o.warmup_s = 0.2;
+    gls_sim_output *out = NULL;
+    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    double *x = NULL;
+    if (gls_simulate(&p, s, &o, out, NULL, &d) == GLS_OK) {
+        x = malloc(out->n * sizeof *x);
+        memcpy(x, out->edge_m[0], out->n * sizeof *x);
+        *n = out->n;
+        gls_camera_apply(x, out->n, noise_mm * 1e-3, 0.02e-3, 7);
+    }
+    gls_sim_output_free(out);
+    gls_schedule_free(s);
+    return x;
+}
+
+/* Inverts x; returns the status and the result in *res. */
+static gls_status invert_fmax(const double *x, size_t n, double fs,
+                              gls_invert_method method, double fmax_hz,
+                              gls_invert_result **res, gls_diag *d)
+{
+    gls_invert_analyzer *an = NULL;
+    gls_signal_params sp = gls_signal_default_params();
+    if (fmax_hz > 0)
+        sp.fmax_hz = fmax_hz;
+    if (method == GLS_INVERT_PAPER)
+        sp.hop_s = 0.5 * 4.0 / sp.fmin_hz;
+    *res = NULL;
+    gls_status st = gls_invert_analyzer_alloc(&an, fs, n, &sp, d);
+    if (st != GLS_OK)
+        return st;
+    size_t nk = 0;
+    const double *knots = gls_invert_analyzer_knots(an, &nk);
+    gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
+                           gls_invert_analyzer_local};
+    gls_invert_options o = gls_invert_default_options();
+    o.method = method;
+    st = gls_invert(&in, &o, res, d);
+    gls_invert_analyzer_free(an);
+    return st;
+}
+
+static gls_status invert(const double *x, size_t n, double fs,
+                         gls_invert_method method, gls_invert_result **res,
+                         gls_diag *d)
+{
+    return invert_fmax(x, n, fs, method, 0.0, res, d);
+}
+
+static size_t count_flag(const gls_invert_result *r, unsigned bit)
+{
+    size_t c = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        c += (r->flags[k] & bit) != 0;
+    return c;
+}
+
+int main(void)
+{
+    gls_diag d;
+    gls_diag_clear(&d);
+    size_t n = 0;
+
+    /* 1. The seed's Fig. 3 glide, both methods on the same recording. */
+    double *x = record(3704, 0.27, 1.0, 2.0, 8.0, 15.0, 0.01, &n);
+    CHECK(x != NULL, "glide recording");
+    gls_invert_result *fast = NULL, *paper = NULL;
+    CHECK(invert(x, n, 3704, GLS_INVERT_FAST, &fast, &d) == GLS_OK && fast->converged,
+          "fast method converges (%s)", d.message);
+    CHECK(invert(x, n, 3704, GLS_INVERT_PAPER, &paper, &d) == GLS_OK,
+          "paper method runs (%s)", d.message);
+    if (fast && paper) {
+        CHECK(fast->correlation >= 0.98, "fast: correlation %.4f >= 0.98",
+              fast->correlation);
+        CHECK(paper->correlation >= 0.96, "paper: correlation %.4f >= 0.96 (seed)",
+              paper->correlation);
+        CHECK(paper->simulations >= 50 * fast->simulations,
+              "fast needs %lu simulations, paper %lu: at most 1/50",
+              fast->simulations, paper->simulations);
+        CHECK(fast->f0_rel_rms < 0.01 && fast->env_rel_rms < 0.03,
+              "fast: f0 rms %.4f, envelope rms %.4f of the recording's",
+              fast->f0_rel_rms, fast->env_rel_rms);
+        /* m and k follow from Q: the parameters stay physiological. */
+        int sane = 1;
+        for (size_t k = 0; k < fast->nframes; k++)
+            if (isfinite(fast->q[k]))
+                sane &= fast->q[k] > 0.9 && fast->q[k] < 2.1 &&
+                        fast->ps_pa[k] > 7 * GLS_PA_PER_CMH2O &&
+                        fast->ps_pa[k] < 16 * GLS_PA_PER_CMH2O;
+        CHECK(sane, "fast: Q within 0.9..2.1, Ps within 7..16 cm H2O");
+    }
+    gls_invert_result_free(fast);
+    gls_invert_result_free(paper);
+    free(x);
+
+    /* 2. A flat input and noise only: no phonation, said clearly. */
+    const size_t m = 1000;
+    double *flat = malloc(m * sizeof *flat);
+    for (size_t k = 0; k < m; k++)
+        flat[k] = 0.2e-3;
+    gls_invert_result *r = NULL;
+    gls_diag_clear(&d);
+    CHECK(invert(flat, m, 3704, GLS_INVERT_FAST, &r, &d) == GLS_ENODATA &&
+              strstr(d.message, "phonation"), "flat input: %s", d.message);
+    gls_invert_result_free(r);
+    for (size_t k = 0; k < m; k++)
+        flat[k] = 0.0;
+    gls_camera_apply(flat, m, 0.05e-3, 0.0, 3);
+    gls_diag_clear(&d);
+    CHECK(invert(flat, m, 3704, GLS_INVERT_FAST, &r, &d) == GLS_ENODATA,
+          "noise only: %s", d.message);
+    gls_invert_result_free(r);
+    free(flat);
+
+    /* 3. An octave jump in the middle: halves of a glide at f and 2f. */
+    {
+        size_t n1 = 0, n2 = 0;
+        double *a = record(4000, 0.15, 1.2, 1.2, 10, 10, 0.01, &n1);
+        double *b = record(4000, 0.15, 2.4, 2.4, 20, 20, 0.01, &n2);
+        double *j = malloc((n1 + n2) * sizeof *j);
+        memcpy(j, a, n1 * sizeof *j);
+        memcpy(j + n1, b, n2 * sizeof *j);
+        gls_diag_clear(&d);
+        const gls_status st = invert(j, n1 + n2, 4000, GLS_INVERT_FAST, &r, &d);
+        CHECK(st == GLS_OK, "octave jump: inverts (%s)", d.message);
+        if (st == GLS_OK) {
+            /* Q before and after the jump, away from it. */
+            double q_lo = NAN, q_hi = NAN;
+            for (size_t k = 0; k < r->nframes; k++) {
+                if (fabs(r->t_s[k] - 0.06) < 0.003 && isfinite(r->q[k]))
+                    q_lo = r->q[k];
+                if (fabs(r->t_s[k] - 0.24) < 0.003 && isfinite(r->q[k]))
+                    q_hi = r->q[k];
+            }
+            CHECK(fabs(q_lo / 1.2 - 1) < 0.02 && fabs(q_hi / 2.4 - 1) < 0.02,
+                  "octave jump: Q %.3f before (1.2) and %.3f after (2.4)", q_lo, q_hi);
+            printf("     octave jump: %zu frames flagged, correlation %.3f, "
+                   "note: %s\n", count_flag(r, ~0u), r->correlation, r->note);
+        }
+        gls_invert_result_free(r);
+        free(a);
+        free(b);
+        free(j);
+    }
+
+    /* 4. f0 beyond the model's reach: a clipped 1.6 kHz sinusoid needs
+     * Q > 8 (the default q_max), and an amplitude of 8 mm is beyond H. */
+    {
+        const double fs = 20000;
+        const size_t nn = 6000;
+        double *s = malloc(nn * sizeof *s);
+        for (size_t k = 0; k < nn; k++)
+            s[k] = fmax(0.0, 0.35e-3 * sin(2 * M_PI * 1600.0 * (double)k / fs) + 0.1e-3);
+        gls_diag_clear(&d);
+        gls_status st = invert_fmax(s, nn, fs, GLS_INVERT_FAST, 2500.0, &r, &d);
+        CHECK(st == GLS_OK && count_flag(r, GLS_FRAME_Q_RANGE) > r->nframes / 2 &&
+                  strstr(r->note, "reach"),
+              "1.6 kHz: frames flagged beyond reach: %s", r ? r->note : d.message);
+        gls_invert_result_free(r);
+        for (size_t k = 0; k < nn; k++)
+            s[k] = fmax(0.0, 8e-3 * sin(2 * M_PI * 200.0 * (double)k / fs));
+        gls_diag_clear(&d);
+        st = invert(s, nn, fs, GLS_INVERT_FAST, &r, &d);
+        CHECK(st == GLS_ENODATA && strstr(d.message, "reach"),
+              "8 mm amplitude: %s", d.message);
+        gls_invert_result_free(r);
+        free(s);
+    }
+
+    /* 5. Ten times longer (2.7 s): finishes, fits, within the pass bound. */
+    x = record(3704, 2.7, 1.0, 2.0, 8.0, 15.0, 0.01, &n);
+    gls_diag_clear(&d);
+    CHECK(x && invert(x, n, 3704, GLS_INVERT_FAST, &r, &d) == GLS_OK,
+          "2.7 s recording inverts (%s)", d.message);
+    if (r) {
+        CHECK(r->correlation > 0.95 && r->iterations <= 12,
+              "2.7 s: correlation %.4f after %u passes", r->correlation,
+              r->iterations);
+    }
+    gls_invert_result_free(r);
+    free(x);
+    return tu_finish();
+}
