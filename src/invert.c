@@ -95,7 +95,27 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
     gls_signal_params sp = p ? *p : gls_signal_default_params();
     if (!(sp.min_amplitude > 0.0))
         sp.min_amplitude = 1e-6;
-    gls_status st = gls_signal_alloc(&a->ws, fs_hz, n, &sp, diag);
+    /* A clip shorter than the automatic window (4 periods of fmin, 50 ms
+     * at 80 Hz) is analysed with a window of 90 % of its length, and fmin
+     * raised to what that window resolves (two periods), so the few
+     * cycles of a short high-speed clip still give frames. */
+    const double dur_s = (double)n / fs_hz;
+    gls_status st = GLS_OK;
+    if (!(sp.window_s > 0.0) && 4.0 / sp.fmin_hz > 0.9 * dur_s) {
+        sp.window_s = 0.9 * dur_s;
+        sp.fmin_hz = fmax(sp.fmin_hz, 2.05 / sp.window_s);
+        if (sp.hop_s > 0.25 * sp.window_s)
+            sp.hop_s = 0.25 * sp.window_s;
+        if (sp.fmin_hz >= 0.9 * fmin(sp.fmax_hz, 0.45 * fs_hz)) {
+            gls_diag_set(diag, "the recording (%.4f s) is too short to "
+                         "analyse: a window needs two periods of the lowest "
+                         "f0, and %.0f Hz is beyond the highest (--fmax)",
+                         dur_s, sp.fmin_hz);
+            st = GLS_ENODATA;
+        }
+    }
+    if (st == GLS_OK)
+        st = gls_signal_alloc(&a->ws, fs_hz, n, &sp, diag);
     if (st == GLS_OK) {
         a->nframes = gls_signal_frames(a->ws, n);
         if (a->nframes == 0) {
@@ -290,6 +310,7 @@ typedef struct {
     double y_limit[GLS_STATE_DIM]; /* state on the first knot's limit cycle */
     int have_limit;
     double start_shift_s;      /* extra warm-up: the start phase */
+    double gain;               /* fast: fraction of the step applied */
     unsigned long simulations;
 } inv_ws;
 
@@ -741,15 +762,16 @@ static gls_status fast_step(inv_ws *w, double *phase_rms, double *amp_rms,
                 r++;
             }
         }
-        w->start_shift_s += sum_c / (double)nrows / knot_f0(w, 0);
+        w->start_shift_s += w->gain * sum_c / (double)nrows / knot_f0(w, 0);
     }
     double sq = 0.0, spp = 0.0;
     size_t nu = 0;
     for (size_t k = 0; k < nk; k++) {
         if (!w->usable[k])
             continue;
-        double dq = gsl_vector_get(bq.sol, k) - dlnf[k] * dlp[k];
+        double dq = w->gain * (gsl_vector_get(bq.sol, k) - dlnf[k] * dlp[k]);
         dq = fmax(-0.2, fmin(0.2, dq));
+        dlp[k] *= w->gain;
         sq += dq * dq;
         spp += dlp[k] * dlp[k];
         nu++;
@@ -795,34 +817,84 @@ static gls_status analyze_local(inv_ws *w, const double *x, double *f0,
     return f(in->analyze_user, x, in->n, in->fs_hz, w->nk, in->t_s, f0, env);
 }
 
+static gls_status analyze_model(inv_ws *w);
+
+/* Pearson r of the model against the recording, raw samples. */
+static double model_correlation(const inv_ws *w)
+{
+    double r = NAN;
+    if (gls_signal_correlation(w->in->x_m, w->x_model, w->in->n, &r) != GLS_OK)
+        return NAN;
+    return r;
+}
+
 static gls_status run_fast(inv_ws *w, gls_invert_result *res, gls_diag *diag)
 {
     double phase_rms = NAN, amp_rms = NAN, step_q = 0.0, step_p = 0.0;
+    double prev_phase = INFINITY, best_r = -INFINITY, best_shift = 0.0;
     unsigned pass = 0;
     gls_status st = GLS_OK;
+    const size_t nk = w->nk;
+    double *best = malloc(2 * nk * sizeof *best);
+    if (!best)
+        return GLS_ENOMEM;
     res->converged = 0;
+    w->gain = 1.0;
     for (pass = 0; pass < w->o->max_passes; pass++) {
         st = simulate(w, diag);
+        if (st == GLS_OK)
+            st = analyze_model(w);
         if (st != GLS_OK)
-            return st;
+            break;
+        /* Keep the best parameters seen: a recording the model cannot
+         * fit closely (a real waveform) may leave the passes circling. */
+        const double r = model_correlation(w);
+        if (r > best_r) {
+            best_r = r;
+            memcpy(best, w->q, nk * sizeof *best);
+            memcpy(best + nk, w->ps, nk * sizeof *best);
+            best_shift = w->start_shift_s;
+        }
         measure_lags(w);
+        /* The amplitude the fit matches is the envelope, measured alike on
+         * model and recording; the lag window's regression keeps giving
+         * each knot's precision (its standard error). */
+        for (size_t k = 0; k < nk; k++)
+            w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod[k]) &&
+                                      isfinite(w->env_exp[k]) && w->env_mod[k] > 0.0
+                                  ? w->env_exp[k] / w->env_mod[k]
+                                  : NAN;
         st = fast_step(w, &phase_rms, &amp_rms, 0, &step_q, &step_p);
         if (st != GLS_OK || pass + 1 == w->o->max_passes)
             break;
+        /* Halve the step when the phase error grew: damping for fits that
+         * overshoot. */
+        if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13)
+            w->gain *= 0.5;
+        prev_phase = phase_rms;
         st = fast_step(w, &phase_rms, &amp_rms, 1, &step_q, &step_p);
         if (st != GLS_OK)
             break;
         progress(w, (double)(pass + 1) / (double)w->o->max_passes);
-        /* Converged when the phase is matched and the step no longer moves
-         * the parameters: the amplitude residual itself cannot reach zero
-         * on a noisy recording. */
-        if (phase_rms < w->o->phase_tol_cycles && step_q < STEP_TOL_Q &&
-            step_p < w->o->amp_tol) {
+        /* Converged when the step no longer moves the parameters (after
+         * the first two passes; at once if the phase is already matched):
+         * the residuals themselves cannot reach zero on a noisy recording,
+         * nor on a real one whose waveform the model does not share. The
+         * residual is reported as the fit's quality (correlation, RMS
+         * phase error). */
+        if (step_q < STEP_TOL_Q && step_p < w->o->amp_tol &&
+            (phase_rms < w->o->phase_tol_cycles || pass >= 2)) {
             res->converged = 1;
             pass++;
             break;
         }
     }
+    if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
+        memcpy(w->q, best, nk * sizeof *best);
+        memcpy(w->ps, best + nk, nk * sizeof *best);
+        w->start_shift_s = best_shift;
+    }
+    free(best);
     res->iterations = pass;
     res->phase_rms_cycles = phase_rms;
     if (st == GLS_ENODATA)

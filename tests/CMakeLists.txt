@@ -53,3 +53,6 @@ set_tests_properties(test_plot test_cli_plot PROPERTIES ENVIRONMENT
 add_test(NAME test_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.sh
                  $<TARGET_FILE:glissando_cli> ${CMAKE_SOURCE_DIR} analyze invert)
+add_test(NAME test_cli_real_invert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_real_invert.sh
+                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})

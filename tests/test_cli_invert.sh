@@ -56,7 +56,7 @@ expect 2 "side" -- "$tmp/rec.csv" -o "$tmp/out.csv" --side both
 expect 2 "is the input" -- "$tmp/rec.csv" -o "$tmp/rec.csv"
 expect 1 "cannot open" -- "$tmp/none.csv" -o "$tmp/out.csv"
 printf 'time_s,left_mm\n0,0.2\n0.00025,0.2\n0.0005,0.2\n' >"$tmp/short.csv"
-expect 1 "shorter than one analysis window" -- "$tmp/short.csv" -o "$tmp/out.csv"
+expect 1 "too short to analyse" -- "$tmp/short.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,left_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/flat.csv"
 expect 1 "no phonation" -- "$tmp/flat.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,right_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/right.csv"
