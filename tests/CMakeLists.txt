@@ -48,7 +48,7 @@ add_test(NAME test_cli_invert
                  $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
 # cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
 # would report it, so only that library's allocations are suppressed.
-set_tests_properties(test_plot test_cli_plot PROPERTIES ENVIRONMENT
+set_tests_properties(test_plot test_cli_plot test_cli_invert PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
 add_test(NAME test_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.sh

@@ -38,6 +38,26 @@ else
   bad "invert failed: $(cat "$tmp/err")"
 fi
 
+# Figures and voice of the fit.
+if "$bin" invert "$tmp/rec.csv" -o "$tmp/p2.csv" --plot "$tmp/fig" --wav "$tmp/v.wav" 2>/dev/null; then
+  for f in trajectories f0 mass_tension pressure fit; do
+    for ext in png svg pdf; do
+      [ -s "$tmp/fig/$f.$ext" ] || bad "no figure $f.$ext"
+    done
+    head -c 8 "$tmp/fig/$f.png" | od -An -c | grep -q 'P   N   G' || bad "$f.png is not a PNG"
+  done
+  ok "invert --plot writes trajectories, f0, mass_tension, pressure, fit (PNG, SVG, PDF)"
+  [ "$(head -c 4 "$tmp/v.wav")" = "RIFF" ] && ok "invert --wav writes a WAV" || bad "no WAV"
+else
+  bad "invert --plot --wav failed"
+fi
+if "$bin" verify --case stationary --out "$tmp/ver" --plot >/dev/null 2>&1 \
+   && [ -s "$tmp/ver/stationary/verify_truth_vs_estimate.png" ] && [ -s "$tmp/ver/stationary/summary.json" ]; then
+  ok "verify --out --plot writes the truth-vs-estimate figure and the summary"
+else
+  bad "verify --out --plot"
+fi
+
 expect() { # code pattern -- args
   local code="$1" pat="$2"; shift 3
   rm -f "$tmp/out.csv"
