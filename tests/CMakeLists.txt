@@ -56,3 +56,6 @@ add_test(NAME test_cli_bad_input
 add_test(NAME test_cli_real_invert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_real_invert.sh
                  $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
+add_test(NAME test_cli_video_e2e
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_video_e2e.sh
+                 $<TARGET_FILE:glissando_cli>)
