@@ -331,6 +331,12 @@ static int plot_simulation(const char *dir, const gls_sim_output *out,
     return CLI_OK;
 }
 
+static void on_progress(void *user, double f)
+{
+    (void)user;
+    cli_progress("simulate", f);
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     sim_args a;
@@ -426,7 +432,9 @@ int cmd_simulate(int argc, char **argv)
     }
     const gls_model_params p = gls_model_params_standard();
     gls_sim_stats stats;
+    o.progress = on_progress;
     st = gls_simulate(&p, s, &o, out, &stats, &diag);
+    cli_progress_done();
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "simulate");
         gls_sim_output_free(out);

@@ -146,7 +146,10 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
     for (unsigned long long i = 0; i < warm_steps && st == GLS_OK; i += sps)
         st = gls_rk4_advance(r, sps);
     size_t cursor = 0;
+    const size_t every = n / 100 + 1;
     for (size_t k = 0; k < n && st == GLS_OK; k++) {
+        if (o->progress && k % every == 0)
+            o->progress(o->progress_user, (double)k / (double)n);
         if (k > 0)
             st = gls_rk4_advance(r, sps);
         if (st == GLS_OK)

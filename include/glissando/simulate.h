@@ -29,6 +29,10 @@ typedef struct {
     gls_theta theta;           /* unit step used in the model */
     int mass_rate_term;        /* 1: Newton's law with dm/dt (seed Eq. 1) */
     double y0[GLS_STATE_DIM];  /* state at the start of the warm-up */
+    /* Optional progress report, fraction done in [0, 1], called about a
+     * hundred times a run; NULL for none. */
+    void (*progress)(void *user, double fraction);
+    void *progress_user;
 } gls_sim_options;
 
 /* Returns the defaults: fs 4000 Hz, default steps, 0.5 s, no warm-up,
