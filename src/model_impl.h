@@ -80,8 +80,10 @@ static inline void gls__forces(const gls__coef *c, const double *y,
     const double a2r = c->half_a02 + c->l * y[GLS_IDX(1, GLS_STATE_X2)];
     const double a1 = a1l + a1r;
     const double a2 = a2l + a2r;
-    /* SH95 Eq. 10: the narrowest passage, side by side. */
-    const double amin = fmin(a1l, a2l) + fmin(a1r, a2r);
+    /* SH95 Eq. 10: the narrowest passage, side by side. (A comparison,
+     * not fmin: without -ffinite-math-only fmin is a library call, four a
+     * step in the hot loop; a NaN state is caught after the step.) */
+    const double amin = (a1l < a2l ? a1l : a2l) + (a1r < a2r ? a1r : a2r);
 
     /* P1 = Ps [1 - Theta(amin) (amin/a1)^2] Theta(a1); P2 = 0. amin <= a1
      * always, so the ratio is at most one where it is used. */
