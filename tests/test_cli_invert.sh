@@ -51,6 +51,14 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/p2.csv" --plot "$tmp/fig" --wav "$tmp/v
 else
   bad "invert --plot --wav failed"
 fi
+# plot redraws from invert's own tables, 'nan' cells included.
+grep -q ',nan,' "$tmp/params.csv" || bad "expected nan cells in PARAMS (edge frames)"
+if "$bin" plot --params "$tmp/params.csv" --fit "$tmp/fit.csv" -o "$tmp/replot" >/dev/null 2>&1 \
+   && [ -s "$tmp/replot/pressure.png" ] && [ -s "$tmp/replot/fit.png" ]; then
+  ok "plot redraws invert's PARAMS (with nan cells) and FIT"
+else
+  bad "plot --params on invert's output"
+fi
 if "$bin" verify --case stationary --out "$tmp/ver" --plot >/dev/null 2>&1 \
    && [ -s "$tmp/ver/stationary/verify_truth_vs_estimate.png" ] && [ -s "$tmp/ver/stationary/summary.json" ]; then
   ok "verify --out --plot writes the truth-vs-estimate figure and the summary"
