@@ -198,12 +198,13 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
             geo->end_a_x, geo->end_a_y, geo->end_b_x, geo->end_b_y);
     fprintf(fp, "# glottal_length_px=%.3f\n# medial_third_px=%.3f:%.3f\n",
             geo->length_px, geo->medial_a_px, geo->medial_b_px);
+    fprintf(fp, "# midline_drift_along_px=%.3f\n", geo->drift_along_px);
     fprintf(fp, "# gap_to_tissue_brightness=%.4f\n# midline_drift_px=%.3f\n"
                 "# open_frames=%zu\n# roi_px=%g,%g,%g,%g\n",
             geo->gap_ratio, geo->drift_px, geo->open_frames, geo->roi_x,
             geo->roi_y, geo->roi_w, geo->roi_h);
-    fprintf(fp, "# drift_window_frames=%lu\n# margin_px=%g\n", a->drift_window,
-            a->margin);
+    fprintf(fp, "# drift_window_frames=%lu\n# margin_px=%g\n# edge_blur_px=%.3f\n",
+            a->drift_window, geo->margin_px, geo->blur_px);
     fprintf(fp, "# columns: left/right edge distance from the midline; "
                 "glottal_area = integrated width of the gap over the glottal "
                 "length; midline_offset = the midline's shift across the "

@@ -29,6 +29,8 @@ struct gls_glottis {
     float *wt;                   /* rows * plen * 4 bilinear weights */
     double contrast_open;        /* 1 - gap/tissue of a wide-open gap */
     int invert;                  /* bright gap on dark (a mask): 255 - v */
+    double rmax;                 /* reach of the moving region across */
+    double blur;                 /* estimated edge blur (px) */
     float *wsum;                 /* n * rows: gap width (then px) */
     float *msum;                 /* n * rows: first moment (then px^2) */
     float *rho_mean;             /* n: plateau gap/tissue ratio, or -1 */
@@ -39,6 +41,7 @@ struct gls_glottis {
     /* results */
     double *res;                 /* one block for the arrays below */
     double *left, *right, *area, *offset, *d0s, *d1s;
+    double *ds;                  /* n: drift along the axis (px) */
     double sa, sb, ma, mb, rho, d0m, d1m;
     gls_glottis_geometry geo;
 };
@@ -257,6 +260,110 @@ static double calibrate(gls_glottis *g, float *calib)
     return nc ? (double)quantile(calib, nc, 0.9) : 0.0;
 }
 
+/* Lays out the profiles for the current margin and band: half-length,
+ * bilinear offsets and weights, scratch. Returns GLS_OK or GLS_ENOMEM. */
+static gls_status layout(gls_glottis *g)
+{
+    const size_t rw = g->rx1 - g->rx0, rh = g->ry1 - g->ry0;
+    double half = ceil(g->rmax + (double)g->margin + (double)g->band + 4.0);
+    half = fmin(half, 0.5 * (double)(rw > rh ? rw : rh));
+    g->half = (size_t)half;
+    g->plen = 2 * g->half + 1;
+    free(g->off);
+    free(g->wt);
+    free(g->prof);
+    free(g->last_centre);
+    g->off = NULL;
+    g->wt = NULL;
+    g->prof = NULL;
+    g->last_centre = NULL;
+    if (g->rows > SIZE_MAX / g->plen / 4 / sizeof(float))
+        return GLS_ENOMEM;
+    g->off = malloc(g->rows * g->plen * sizeof *g->off);
+    g->wt = malloc(g->rows * g->plen * 4 * sizeof *g->wt);
+    g->last_centre = malloc(g->rows * sizeof *g->last_centre);
+    g->prof = malloc(g->plen * sizeof *g->prof);
+    if (!g->off || !g->wt || !g->last_centre || !g->prof)
+        return GLS_ENOMEM;
+    const double xlo = (double)g->rx0, xhi = (double)(g->rx1 - 1);
+    const double ylo = (double)g->ry0, yhi = (double)(g->ry1 - 1);
+    for (size_t i = 0; i < g->rows; i++) {
+        const double s = g->s_first + (double)i;
+        for (size_t j = 0; j < g->plen; j++) {
+            const double r = (double)j - (double)g->half;
+            double x = g->cx + s * g->ux + r * g->nx;
+            double y = g->cy + s * g->uy + r * g->ny;
+            x = fmin(fmax(x, xlo), xhi);
+            y = fmin(fmax(y, ylo), yhi);
+            double x0 = floor(x), y0 = floor(y);
+            if (x0 > xhi - 1.0)
+                x0 = xhi - 1.0;
+            if (y0 > yhi - 1.0)
+                y0 = yhi - 1.0;
+            const double fx = x - x0, fy = y - y0;
+            g->off[i * g->plen + j] = (int32_t)((size_t)y0 * g->w + (size_t)x0);
+            float *q = g->wt + (i * g->plen + j) * 4;
+            q[0] = (float)((1.0 - fx) * (1.0 - fy));
+            q[1] = (float)(fx * (1.0 - fy));
+            q[2] = (float)((1.0 - fx) * fy);
+            q[3] = (float)(fx * fy);
+        }
+        g->last_centre[i] = (float)g->half;
+    }
+    return GLS_OK;
+}
+
+/* The blur of the gap's edges (px, a Gaussian's standard deviation): the
+ * median over wide-open profiles of some frames of the distance between
+ * the 20 % and 80 % levels of each edge, over 1.683. Returns 0 if no
+ * profile is wide open. buf holds CALIB_FRAMES * (rows / 2 + 1) * 2. */
+static double estimate_blur(gls_glottis *g, float *buf)
+{
+    const size_t cf = g->n < CALIB_FRAMES ? g->n : CALIB_FRAMES;
+    const size_t r0 = g->rows / 4, r1 = 3 * g->rows / 4;
+    const size_t band = g->band, plen = g->plen;
+    size_t nb = 0;
+    for (size_t j = 0; j < cf; j++) {
+        const size_t k = cf > 1 ? j * (g->n - 1) / (cf - 1) : 0;
+        const uint8_t *f = gls_clip_frame(g->clip, k);
+        for (size_t i = r0; i < r1; i++) {
+            float *p = g->prof;
+            sample_profile(g, f, i, p);
+            size_t jm = band;
+            for (size_t q = band; q < plen - band; q++)
+                if (p[q] < p[jm])
+                    jm = q;
+            const float mn = p[jm], lv = fold_level(p, plen, jm);
+            if (!(lv > 1.0f) || 1.0f - mn / lv < 0.75f * (float)g->contrast_open)
+                continue;
+            const float lo = mn + 0.2f * (lv - mn), hi = mn + 0.8f * (lv - mn);
+            for (int side = -1; side <= 1; side += 2) {
+                double x20 = -1.0, x80 = -1.0;
+                size_t q = jm, steps = 0;
+                for (;;) {
+                    if ((side < 0 && q == 0) || (side > 0 && q + 1 >= plen))
+                        break;
+                    const size_t qn = side < 0 ? q - 1 : q + 1;
+                    const float a = p[q], b = p[qn];
+                    if (x20 < 0.0 && a <= lo && b > lo)
+                        x20 = (double)q + (double)side * (lo - a) / (b - a);
+                    if (x20 >= 0.0 && a <= hi && b > hi) {
+                        x80 = (double)q + (double)side * (hi - a) / (b - a);
+                        break;
+                    }
+                    q = qn;
+                    if (++steps > plen)
+                        break;
+                }
+                /* Only edges with a dark plateau behind them. */
+                if (x20 >= 0.0 && x80 >= 0.0 && fabs(x20 - (double)jm) >= 3.0)
+                    buf[nb++] = (float)(fabs(x80 - x20) / 1.683);
+            }
+        }
+    }
+    return nb >= 8 ? (double)quantile(buf, nb, 0.5) : 0.0;
+}
+
 gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
                               gls_glottis **out, gls_diag *diag)
 {
@@ -415,56 +522,22 @@ gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
     g->rows = (size_t)(ceil(smax + ms) - g->s_first) + 1;
     g->margin = (size_t)ceil(opt.edge_margin_px);
     g->band = opt.band_px;
-    double half = ceil(rmax + (double)g->margin + (double)g->band + 4.0);
-    half = fmin(half, 0.5 * (double)(rw > rh ? rw : rh));
-    g->half = (size_t)half;
-    g->plen = 2 * g->half + 1;
-    if (g->rows > SIZE_MAX / g->plen / 4 / sizeof(float) ||
-        g->rows > SIZE_MAX / g->n / sizeof(float)) {
+    g->rmax = rmax;
+    if (g->rows > SIZE_MAX / g->n / sizeof(float)) {
         st = GLS_ENOMEM;
         goto done;
     }
-    g->off = malloc(g->rows * g->plen * sizeof *g->off);
-    g->wt = malloc(g->rows * g->plen * 4 * sizeof *g->wt);
     g->wsum = malloc(g->n * g->rows * sizeof *g->wsum);
     g->msum = malloc(g->n * g->rows * sizeof *g->msum);
     g->rho_mean = malloc(g->n * sizeof *g->rho_mean);
-    g->last_centre = malloc(g->rows * sizeof *g->last_centre);
-    g->prof = malloc(g->plen * sizeof *g->prof);
-    if (!g->off || !g->wt || !g->wsum || !g->msum || !g->rho_mean ||
-        !g->last_centre || !g->prof) {
+    if (!g->wsum || !g->msum || !g->rho_mean || layout(g) != GLS_OK) {
         st = GLS_ENOMEM;
         goto done;
-    }
-    const double xlo = (double)g->rx0, xhi = (double)(g->rx1 - 1);
-    const double ylo = (double)g->ry0, yhi = (double)(g->ry1 - 1);
-    for (size_t i = 0; i < g->rows; i++) {
-        const double s = g->s_first + (double)i;
-        for (size_t j = 0; j < g->plen; j++) {
-            const double r = (double)j - (double)g->half;
-            double x = g->cx + s * ux + r * g->nx;
-            double y = g->cy + s * uy + r * g->ny;
-            x = fmin(fmax(x, xlo), xhi);
-            y = fmin(fmax(y, ylo), yhi);
-            double x0 = floor(x), y0 = floor(y);
-            if (x0 > xhi - 1.0)
-                x0 = xhi - 1.0;
-            if (y0 > yhi - 1.0)
-                y0 = yhi - 1.0;
-            const double fx = x - x0, fy = y - y0;
-            g->off[i * g->plen + j] = (int32_t)((size_t)y0 * g->w + (size_t)x0);
-            float *q = g->wt + (i * g->plen + j) * 4;
-            q[0] = (float)((1.0 - fx) * (1.0 - fy));
-            q[1] = (float)(fx * (1.0 - fy));
-            q[2] = (float)((1.0 - fx) * fy);
-            q[3] = (float)(fx * fy);
-        }
-        g->last_centre[i] = (float)g->half;
     }
 
     /* The contrast of a wide-open gap; a bright gap on a dark ground (a
      * segmentation mask) is measured inverted. */
-    const size_t ncal = (g->n < CALIB_FRAMES ? g->n : CALIB_FRAMES) *
+    const size_t ncal = 2 * (g->n < CALIB_FRAMES ? g->n : CALIB_FRAMES) *
                         (3 * g->rows / 4 - g->rows / 4);
     calib = malloc((ncal ? ncal : 1) * sizeof *calib);
     if (!calib) {
@@ -487,6 +560,11 @@ gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
     }
     if (g->contrast_open > 0.98)
         g->contrast_open = 0.98;
+    /* The edges' apparent blur, reported so that a user can widen the
+     * margin for blurred video (on real folds it mostly measures the
+     * rounded fold edge, and widening the window there by default pulled
+     * in shadows beside the folds). */
+    g->blur = estimate_blur(g, calib);
 done:
     free(m);
     free(tmp);
@@ -675,6 +753,71 @@ static double find_end(const double *wp, size_t rows, size_t ipk, int dir,
     return dir < 0 ? fmax(e, 0.0) : fmin(e, (double)(rows - 1));
 }
 
+/* Smooths x (n frames, weights w, total weight wsum) in time by a weighted
+ * local quadratic fit over +-K frames into out (a straight line would bend
+ * a curved drift path by about x'' K^2 / 6); windows with too little
+ * weight take their weighted mean, empty ones the fallback. */
+static void smooth_time(const double *x, const double *w, size_t n, size_t K,
+                        double wsum, double fallback, double *out)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (K == 0) {
+            out[k] = fallback;
+            continue;
+        }
+        const size_t lo = k > K ? k - K : 0, hi = k + K < n ? k + K : n - 1;
+        double A[3][3] = {{0}}, b[3] = {0}, c[3] = {0, 0, 0};
+        for (size_t j = lo; j <= hi; j++) {
+            const double t = ((double)j - (double)k) / (double)K, wq = w[j];
+            const double ph[3] = {1.0, t, t * t};
+            for (int r = 0; r < 3; r++) {
+                for (int cc = 0; cc < 3; cc++)
+                    A[r][cc] += wq * ph[r] * ph[cc];
+                b[r] += wq * x[j] * ph[r];
+            }
+        }
+        const double S = A[0][0], Sx = b[0];
+        if (S > 0.05 * wsum * (double)(hi - lo + 1) / (double)n &&
+            solve3(A, b, c) == 0)
+            out[k] = c[0];
+        else if (S > 0.0)
+            out[k] = Sx / S;
+        else
+            out[k] = fallback;
+    }
+}
+
+/* The glottal ends from the 95th percentile over frames of the width on
+ * each profile, frame k's profiles shifted by -shift[k] (drift along the
+ * axis; NULL: none). Returns the peak width; sets *sa, *sb. */
+static double glottal_ends(gls_glottis *g, const double *shift, float *col,
+                           double *wp, double *sa, double *sb)
+{
+    const size_t n = g->n, rows = g->rows;
+    for (size_t i = 0; i < rows; i++) {
+        for (size_t k = 0; k < n; k++) {
+            long src = (long)i + (shift ? lrint(shift[k]) : 0);
+            src = src < 0 ? 0 : src >= (long)rows ? (long)rows - 1 : src;
+            col[k] = g->wsum[k * rows + (size_t)src];
+        }
+        wp[i] = quantile(col, n, 0.95);
+    }
+    double prev = wp[0];
+    for (size_t i = 0; i < rows; i++) {
+        const double next = i + 1 < rows ? wp[i + 1] : wp[i];
+        const double cur = wp[i];
+        wp[i] = 0.25 * prev + 0.5 * cur + 0.25 * next;
+        prev = cur;
+    }
+    size_t ipk = 0;
+    for (size_t i = 1; i < rows; i++)
+        if (wp[i] > wp[ipk])
+            ipk = i;
+    *sa = g->s_first + find_end(wp, rows, ipk, -1, g->o.end_fraction);
+    *sb = g->s_first + find_end(wp, rows, ipk, +1, g->o.end_fraction);
+    return wp[ipk];
+}
+
 gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
 {
     if (g->measured < g->n) {
@@ -686,7 +829,7 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
         return GLS_OK;
     const size_t n = g->n, rows = g->rows;
     free(g->res);
-    g->res = calloc(7 * n + rows, sizeof *g->res);
+    g->res = calloc(9 * n + rows, sizeof *g->res);
     float *col = malloc((n > rows ? n : rows) * sizeof *col);
     if (!g->res || !col) {
         free(col);
@@ -701,6 +844,8 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
     g->d1s = g->d0s + n;
     double *wp = g->d1s + n;       /* rows: 95th percentile width */
     double *q = wp + rows;         /* n: frame weights of the midline fit */
+    g->ds = q + n;                 /* n: drift along the axis (px) */
+    double *scratch = g->ds + n;   /* n */
 
     /* The gap's brightness relative to the tissue: from plateaus of wide
      * gaps, else from the calibration contrast. */
@@ -719,36 +864,47 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
     }
 
     /* Glottal ends: where the 95th percentile of the width along the
-     * glottis falls to zero. */
-    for (size_t i = 0; i < rows; i++) {
-        for (size_t k = 0; k < n; k++)
-            col[k] = g->wsum[k * rows + i];
-        wp[i] = quantile(col, n, 0.95);
-    }
-    {
-        double prev = wp[0];
-        for (size_t i = 0; i < rows; i++) {
-            const double next = i + 1 < rows ? wp[i + 1] : wp[i];
-            const double cur = wp[i];
-            wp[i] = 0.25 * prev + 0.5 * cur + 0.25 * next;
-            prev = cur;
-        }
-    }
-    size_t ipk = 0;
-    for (size_t i = 1; i < rows; i++)
-        if (wp[i] > wp[ipk])
-            ipk = i;
-    if (!(wp[ipk] >= 1.0)) {
+     * glottis falls to zero; then again with each frame's profiles shifted
+     * by the drift along the axis (the width-weighted centre of the gap
+     * along the glottis, followed in time as the midline is). */
+    const double peak = glottal_ends(g, NULL, col, wp, &g->sa, &g->sb);
+    /* Drift is followed only over clips longer than two windows: in a
+     * shorter one a window holds so few cycles that the fit would follow
+     * the opening pattern itself. */
+    const size_t K =
+        n >= 4 * g->o.drift_window + 1 ? g->o.drift_window : 0;
+    if (!(peak >= 1.0)) {
         free(col);
         gls_diag_set(diag, "no glottis found: the gap never opens by more "
                      "than %.2f px; check the clip or give --roi x,y,w,h",
-                     wp[ipk]);
+                     peak);
         return GLS_ENODATA;
     }
-    const double ia = find_end(wp, rows, ipk, -1, g->o.end_fraction);
-    const double ib = find_end(wp, rows, ipk, +1, g->o.end_fraction);
-    g->sa = g->s_first + ia;
-    g->sb = g->s_first + ib;
+    {
+        double wsum = 0.0, csum = 0.0;
+        const double lo = g->sa - 10.0, hi = g->sb + 10.0;
+        for (size_t k = 0; k < n; k++) {
+            double sw = 0.0, sws = 0.0;
+            for (size_t i = 0; i < rows; i++) {
+                const double si = g->s_first + (double)i;
+                const double wv = g->wsum[k * rows + i];
+                if (si < lo || si > hi || wv <= FIT_MIN_W_PX)
+                    continue;
+                sw += wv;
+                sws += wv * si;
+            }
+            q[k] = sw;
+            scratch[k] = sw > 0.0 ? sws / sw : 0.0;
+            wsum += sw;
+            csum += sw * scratch[k];
+        }
+        const double cmean = wsum > 0.0 ? csum / wsum : 0.0;
+        smooth_time(scratch, q, n, K, wsum, cmean, g->ds);
+        for (size_t k = 0; k < n; k++)
+            g->ds[k] -= cmean;
+        if (K > 0)
+            (void)glottal_ends(g, g->ds, col, wp, &g->sa, &g->sb);
+    }
     const double len_s = g->sb - g->sa;
     g->ma = g->sa + len_s / 3.0;
     g->mb = g->sa + 2.0 * len_s / 3.0;
@@ -764,7 +920,7 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
         size_t used = 0;
         for (size_t i = 0; i < rows; i++) {
             const double s = g->s_first + (double)i;
-            if (s < g->sa || s > g->sb)
+            if (s < g->sa + g->ds[k] || s > g->sb + g->ds[k])
                 continue;
             const double W = g->wsum[k * rows + i];
             if (W < FIT_MIN_W_PX)
@@ -817,48 +973,10 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
     }
     g->d0m = s0m / sq;
     g->d1m = s1m / sq;
-    const size_t K = g->o.drift_window;
-    double *sm0 = malloc(2 * n * sizeof *sm0);
-    if (!sm0) {
-        free(col);
-        gls_diag_set(diag, "out of memory finishing the extraction");
-        return GLS_ENOMEM;
-    }
-    double *sm1 = sm0 + n;
-    for (size_t k = 0; k < n; k++) {
-        if (K == 0) {
-            sm0[k] = g->d0m;
-            sm1[k] = g->d1m;
-            continue;
-        }
-        const size_t lo = k > K ? k - K : 0, hi = k + K < n ? k + K : n - 1;
-        double S = 0, St = 0, Stt = 0, S0 = 0, S0t = 0, S1 = 0, S1t = 0;
-        for (size_t j = lo; j <= hi; j++) {
-            const double t = (double)j - (double)k, wq = q[j];
-            S += wq;
-            St += wq * t;
-            Stt += wq * t * t;
-            S0 += wq * g->d0s[j];
-            S0t += wq * g->d0s[j] * t;
-            S1 += wq * g->d1s[j];
-            S1t += wq * g->d1s[j] * t;
-        }
-        const double det = S * Stt - St * St;
-        if (S > 0.02 * sq * (double)(hi - lo + 1) / (double)n &&
-            det > 1e-9 * S * Stt) {
-            sm0[k] = (S0 * Stt - S0t * St) / det;
-            sm1[k] = (S1 * Stt - S1t * St) / det;
-        } else if (S > 0.0) {
-            sm0[k] = S0 / S;
-            sm1[k] = S1 / S;
-        } else {
-            sm0[k] = g->d0m;
-            sm1[k] = g->d1m;
-        }
-    }
-    memcpy(g->d0s, sm0, n * sizeof *sm0);
-    memcpy(g->d1s, sm1, n * sizeof *sm1);
-    free(sm0);
+    smooth_time(g->d0s, q, n, K, sq, g->d0m, scratch);
+    memcpy(g->d0s, scratch, n * sizeof *scratch);
+    smooth_time(g->d1s, q, n, K, sq, g->d1m, scratch);
+    memcpy(g->d1s, scratch, n * sizeof *scratch);
 
     /* Distances and area of every frame. */
     const double sc = 0.5 * (g->sa + g->sb);
@@ -870,8 +988,9 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
         double sw = 0.0, sW = 0.0, sd = 0.0, area = 0.0;
         for (size_t i = 0; i < rows; i++) {
             const double s = g->s_first + (double)i;
-            area += overlap(s, g->sa, g->sb) * W[i];
-            const double om = overlap(s, g->ma, g->mb);
+            const double dk = g->ds[k];
+            area += overlap(s, g->sa + dk, g->sb + dk) * W[i];
+            const double om = overlap(s, g->ma + dk, g->mb + dk);
             if (om <= 0.0)
                 continue;
             const double delta = g->d0s[k] + g->d1s[k] * s;
@@ -889,7 +1008,8 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
         if (wbar > GAP_MIN_W_PX)
             open++;
         wmax = fmax(wmax, wbar);
-        const double off = g->d0s[k] + g->d1s[k] * sc - (g->d0m + g->d1m * sc);
+        const double sk = sc + g->ds[k];
+        const double off = g->d0s[k] + g->d1s[k] * sk - (g->d0m + g->d1m * sc);
         g->offset[k] = off;
         omin = fmin(omin, off);
         omax = fmax(omax, off);
@@ -922,10 +1042,20 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
     geo->medial_b_px = (g->mb - g->sa) * nrm;
     geo->gap_ratio = rho;
     geo->drift_px = omax - omin;
+    {
+        double amin = INFINITY, amax = -INFINITY;
+        for (size_t k = 0; k < n; k++) {
+            amin = fmin(amin, g->ds[k]);
+            amax = fmax(amax, g->ds[k]);
+        }
+        geo->drift_along_px = amax - amin;
+    }
     geo->open_frames = open;
     geo->profiles = rows;
     geo->profile_half_px = (double)g->half;
     geo->bright_gap = g->invert;
+    geo->blur_px = g->blur;
+    geo->margin_px = (double)g->margin;
     g->finished = 1;
     return GLS_OK;
 }
@@ -955,7 +1085,8 @@ size_t gls_glottis_edges(const gls_glottis *g, size_t k, double *xy_left,
     const size_t rows = g->rows;
     for (size_t i = 0; i < rows && cnt < max; i++) {
         const double s = g->s_first + (double)i;
-        if (s < g->sa || s > g->sb)
+        const double dk = g->ds[k];
+        if (s < g->sa + dk || s > g->sb + dk)
             continue;
         const double W = g->wsum[k * rows + i], M = g->msum[k * rows + i];
         const double delta = g->d0s[k] + g->d1s[k] * s;
@@ -969,7 +1100,7 @@ size_t gls_glottis_edges(const gls_glottis *g, size_t k, double *xy_left,
         xy_right[2 * cnt] = bx + rr * g->nx;
         xy_right[2 * cnt + 1] = by + rr * g->ny;
         if (medial)
-            medial[cnt] = s >= g->ma && s <= g->mb;
+            medial[cnt] = s >= g->ma + dk && s <= g->mb + dk;
         cnt++;
     }
     return cnt;
@@ -978,7 +1109,8 @@ size_t gls_glottis_edges(const gls_glottis *g, size_t k, double *xy_left,
 void gls_glottis_midline(const gls_glottis *g, size_t k, double x[2],
                          double y[2])
 {
-    const double sv[2] = {g->sa, g->sb};
+    const double dk = k < g->n && g->finished ? g->ds[k] : 0.0;
+    const double sv[2] = {g->sa + dk, g->sb + dk};
     for (int e = 0; e < 2; e++) {
         const double s = sv[e];
         const double r = k < g->n && g->finished

@@ -388,9 +388,14 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
         const char *name = avcodec_get_name(vs->codecpar->codec_id);
         char tag[AV_FOURCC_MAX_STRING_SIZE];
         av_fourcc_make_string(tag, vs->codecpar->codec_tag);
-        gls_diag_set(diag, "unsupported codec '%s' (tag %s): this FFmpeg "
-                     "cannot decode it; convert the video to FFV1, H.264 or "
-                     "PNG frames", name ? name : "?", tag);
+        if (vs->codecpar->codec_id == AV_CODEC_ID_NONE)
+            gls_diag_set(diag, "unsupported codec: FFmpeg knows no codec with "
+                         "the tag %s; convert the video to FFV1, H.264 or PNG "
+                         "frames", tag);
+        else
+            gls_diag_set(diag, "unsupported codec '%s' (tag %s): this FFmpeg "
+                         "cannot decode it; convert the video to FFV1, H.264 "
+                         "or PNG frames", name ? name : "?", tag);
         st = GLS_EUNSUPPORTED;
         goto done;
     }

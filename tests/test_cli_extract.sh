@@ -94,6 +94,24 @@ grep -q '^# fs_hz=4000$' "$tmp/b.csv" && grep -q '^# fps_source=--fps$' "$tmp/b.
 e=$(rms_px "$tmp/sim.csv" "$tmp/b.csv" left_mm)
 awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }' && ok "FFV1 Matroska: left RMS $e px" || bad "FFV1 left RMS $e px"
 
+# An image sequence (PNG frames by pattern and by glob).
+mkdir -p "$tmp/seq"
+if "$bin" render "$tmp/sim.csv" -o "$tmp/seq/f_%04d.png" --codec png >/dev/null 2>"$tmp/err" \
+   && [ "$(ls "$tmp/seq" | wc -l)" -eq 400 ]; then
+  ok "render writes 400 PNG frames"
+else
+  bad "render PNG frames: $(cat "$tmp/err")"
+fi
+for pat in "$tmp/seq/f_%04d.png" "$tmp/seq/*.png"; do
+  if "$bin" extract "$pat" -o "$tmp/s.csv" --fps 4000 --mm-per-px 0.04 >/dev/null 2>"$tmp/err"; then
+    e=$(rms_px "$tmp/sim.csv" "$tmp/s.csv" right_mm)
+    awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }' && ok "image sequence $(basename "$pat"): right RMS $e px" \
+      || bad "image sequence $(basename "$pat"): right RMS $e px"
+  else
+    bad "extract $(basename "$pat"): $(cat "$tmp/err")"
+  fi
+done
+
 "$bin" help extract | grep -q 'usage: glissando extract' && ok "help extract" || bad "help extract"
 "$bin" render --help | grep -q -- '--drift' && ok "render --help" || bad "render --help"
 

@@ -63,7 +63,7 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
 
 typedef struct {
     double rms_left, rms_right, rms, max_abs, angle_err, closed_max;
-    double area_corr;
+    double area_corr, length;
 } accuracy;
 
 static double corr(const double *a, const double *b, size_t n)
@@ -159,6 +159,7 @@ static int run_case(const char *name, const gls_synth_options *o, int codec,
     acc->angle_err = fabs(da);
     acc->closed_max = cmax;
     acc->area_corr = corr(s.area_px2, area_true, n);
+    acc->length = geo->length_px;
     printf("case %-26s rms L %.3f R %.3f px, max %.2f px, angle %+.3f deg "
            "(err %.3f), length %.1f px, closed max %.3f px, area r %.5f, "
            "drift %.2f px, gap ratio %.3f\n",
@@ -197,6 +198,8 @@ static void test_accuracy(void)
         {"flicker+vignette", -12, 1.0, 2, 0.15, 0.5, 0, 0, GLS_VCODEC_FFV1, 0, 0,
          1.0},
         {"drift 10,6 px", 15, 1.0, 2, 0, 0, 10, 6, GLS_VCODEC_FFV1, 0, 1, 1.0},
+        {"drift 3,25 px (along)", 5, 1.0, 2, 0, 0, 3, 25, GLS_VCODEC_FFV1, 0, 0,
+         1.0},
         {"mpeg4 q4", 10, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_MPEG4, 4, 0, 1.0},
         {"x264 crf23", -30, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_X264, 23, 1, 1.0},
         {"all at once, tilt 40", 40, 1.2, 5, 0.1, 0.4, -8, 5, GLS_VCODEC_X264,
@@ -233,6 +236,8 @@ static void test_accuracy(void)
               cases[i].name, a.closed_max, cases[i].tol + 0.2);
         CHECK(a.area_corr >= 0.995, "%s: glottal area tracks the truth (r = "
               "%.5f >= 0.995)", cases[i].name, a.area_corr);
+        CHECK(fabs(a.length - 160.0) <= 3.2, "%s: glottal length %.1f px "
+              "(160 within 2 %%)", cases[i].name, a.length);
     }
     free(lmm);
     free(rmm);
@@ -667,6 +672,15 @@ static void test_real_clips(void)
             }
             if (i == 3)
                 CHECK(geo->bright_gap, "the segmentation mask is a bright gap");
+            /* By eye in the overlays: BAGLS 0 near vertical, leaning a
+             * little clockwise; BAGLS 42 a spindle leaning about 20 deg. */
+            if (i == 1)
+                CHECK(geo->angle_deg > 0.0 && geo->angle_deg < 12.0,
+                      "BAGLS 0: midline %.1f deg (by eye 0-12)", geo->angle_deg);
+            if (i == 2)
+                CHECK(geo->angle_deg > 12.0 && geo->angle_deg < 28.0,
+                      "BAGLS 42: midline %.1f deg (by eye 12-28)",
+                      geo->angle_deg);
         }
         gls_glottis_free(g);
         gls_clip_free(c);

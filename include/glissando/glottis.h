@@ -45,12 +45,14 @@ typedef struct {
     size_t locate_pairs;      /* frame pairs sampled for the motion map
                                  (default 256) */
     double edge_margin_px;    /* integration margin beyond the dark run,
-                                 about 3 blur widths (default 3) */
+                                 about 3 blur widths (default 3 px) */
     size_t band_px;           /* width of the tissue bands beside the gap
                                  that give the reference brightness (3) */
     size_t drift_window;      /* half-width (frames) of the local fit that
-                                 follows the midline through camera drift;
-                                 0: one fixed midline (default 64) */
+                                 follows the glottis through camera drift,
+                                 across and along its axis; 0, or a clip
+                                 shorter than 4 windows: one fixed midline
+                                 (default 64) */
     double end_fraction;      /* the glottal ends are where the 95th
                                  percentile width falls to this fraction of
                                  its peak, extrapolated to zero (0.1) */
@@ -88,10 +90,19 @@ typedef struct {
     double medial_a_px, medial_b_px; /* the medial third, as distances from
                                  end a along the axis */
     double gap_ratio;         /* gap brightness / tissue brightness */
-    double drift_px;          /* largest midline shift across the clip */
+    double drift_px;          /* largest midline shift across the glottis
+                                 over the clip (camera drift, px) */
+    double drift_along_px;    /* largest shift along the glottis (px);
+                                 drift is followed only in clips longer
+                                 than 4 drift windows */
     size_t open_frames;       /* frames with an open medial glottis */
     size_t profiles;          /* sampling profiles along the glottis */
     double profile_half_px;   /* their half-length (px) */
+    double blur_px;           /* the edges' apparent blur, as a Gaussian's
+                                 standard deviation (20-80 % rise / 1.683,
+                                 px; 0 if no gap opens wide): a margin of
+                                 3 blur widths suits optical blur */
+    double margin_px;         /* integration margin used (px) */
     int bright_gap;           /* non-zero: the gap is bright on a dark
                                  ground (a segmentation mask), found by
                                  inverting the frames */
