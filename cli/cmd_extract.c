@@ -35,6 +35,9 @@ const char cmd_extract_usage[] =
     "                     state a wrong one (30 fps for 4000); default: the\n"
     "                     container's\n"
     "  --roi x,y,w,h      search for the glottis only in this rectangle (px)\n"
+    "  --midline x1,y1,x2,y2  the glottal midline through these two points\n"
+    "                     (px), fixed over the clip, instead of the one\n"
+    "                     fitted through the glottal ends\n"
     "  --kymogram K.png   digital kymogram along the medial line, edges drawn\n"
     "  --overlay DIR      PNG frames with the detected edges, for checking\n"
     "  --overlay-frames N how many frames to overlay, spread over the clip\n"
@@ -53,6 +56,8 @@ typedef struct {
     unsigned long overlay_frames, drift_window;
     int have_roi;
     unsigned long roi[4];
+    int have_midline;
+    double midline[4];
 } ext_args;
 
 static int parse_roi(const char *text, unsigned long roi[4])
@@ -68,6 +73,22 @@ static int parse_roi(const char *text, unsigned long roi[4])
         roi[i] = strtoul(p, &end, 10);
         if (end == p || errno == ERANGE || (i < 3 && *end != ',') ||
             (i == 3 && *end != '\0'))
+            return 1;
+        p = end + 1;
+    }
+    return 0;
+}
+
+/* "x1,y1,x2,y2" as four finite numbers. */
+static int parse_line(const char *text, double v[4])
+{
+    const char *p = text;
+    for (int i = 0; i < 4; i++) {
+        char *end = NULL;
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (end == p || errno == ERANGE || !isfinite(v[i]) ||
+            (i < 3 && *end != ',') || (i == 3 && *end != '\0'))
             return 1;
         p = end + 1;
     }
@@ -118,6 +139,13 @@ static int parse_args(int argc, char **argv, ext_args *a)
                 bad = 1;
             }
             a->have_roi = 1;
+        } else if (OPT("--midline")) {
+            bad = m < 0;
+            if (!bad && parse_line(v, a->midline)) {
+                cli_error("--midline needs x1,y1,x2,y2 in pixels, got '%s'", v);
+                bad = 1;
+            }
+            a->have_midline = 1;
         } else if (OPT("--kymogram")) {
             bad = m < 0;
             a->kymogram = v;
@@ -192,7 +220,8 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
     fprintf(fp, "# sides=%s\n", a->swap ? "swapped: left_* is the +n (image "
                                           "right) fold"
                                         : "left_* is the -n (image left) fold");
-    fprintf(fp, "# midline_angle_deg=%.4f\n", geo->angle_deg);
+    fprintf(fp, "# midline_angle_deg=%.4f\n# midline_source=%s\n",
+            geo->angle_deg, a->have_midline ? "--midline" : "fitted");
     fprintf(fp, "# midline_end_a_x_px=%.3f\n# midline_end_a_y_px=%.3f\n"
                 "# midline_end_b_x_px=%.3f\n# midline_end_b_y_px=%.3f\n",
             geo->end_a_x, geo->end_a_y, geo->end_b_x, geo->end_b_y);
@@ -258,6 +287,13 @@ int cmd_extract(int argc, char **argv)
     gls_glottis_options go = gls_glottis_default_options();
     go.drift_window = a.drift_window;
     go.edge_margin_px = a.margin;
+    if (a.have_midline) {
+        go.have_midline = 1;
+        go.midline_x[0] = a.midline[0];
+        go.midline_y[0] = a.midline[1];
+        go.midline_x[1] = a.midline[2];
+        go.midline_y[1] = a.midline[3];
+    }
     if (a.have_roi) {
         go.have_roi = 1;
         go.roi_x = a.roi[0];

@@ -387,6 +387,14 @@ gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
                      "band 1-20 px, end fraction 0-0.3)");
         return GLS_ERANGE;
     }
+    if (opt.have_midline &&
+        (!isfinite(opt.midline_x[0]) || !isfinite(opt.midline_y[0]) ||
+         !isfinite(opt.midline_x[1]) || !isfinite(opt.midline_y[1]) ||
+         hypot(opt.midline_x[1] - opt.midline_x[0],
+               opt.midline_y[1] - opt.midline_y[0]) < 4.0)) {
+        gls_diag_set(diag, "the midline needs two points at least 4 px apart");
+        return GLS_ERANGE;
+    }
     if (opt.have_roi &&
         (opt.roi_w < 16 || opt.roi_h < 16 || opt.roi_x >= c->width ||
          opt.roi_y >= c->height || opt.roi_w > c->width - opt.roi_x ||
@@ -955,6 +963,31 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
                 g->d1s[k] = (A2[0][0] * b2[1] - A2[1][0] * b2[0]) / det;
                 q[k] = wsum_k;
             }
+        }
+    }
+    if (g->o.have_midline) {
+        /* A given midline, in the profiles' frame: r = d0 + d1 s. */
+        double ss[2], rr[2];
+        for (int e = 0; e < 2; e++) {
+            const double dx = g->o.midline_x[e] - g->cx;
+            const double dy = g->o.midline_y[e] - g->cy;
+            ss[e] = dx * g->ux + dy * g->uy;
+            rr[e] = dx * g->nx + dy * g->ny;
+        }
+        if (fabs(ss[1] - ss[0]) <
+            0.5 * hypot(ss[1] - ss[0], rr[1] - rr[0])) {
+            free(col);
+            gls_diag_set(diag, "the given midline runs more than 60 degrees "
+                         "off the glottis found (%.1f deg from the vertical); "
+                         "give two points along the glottis",
+                         atan2(g->ux, -g->uy) * 180.0 / M_PI);
+            return GLS_ERANGE;
+        }
+        const double d1 = (rr[1] - rr[0]) / (ss[1] - ss[0]);
+        for (size_t k = 0; k < n; k++) {
+            g->d0s[k] = rr[0] - d1 * ss[0];
+            g->d1s[k] = d1;
+            q[k] = q[k] > 0.0 ? q[k] : 1e-9;
         }
     }
     /* The clip's mean midline, and its path through drift: a weighted local

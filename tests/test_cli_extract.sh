@@ -121,6 +121,8 @@ expect 2 "roi" "$tmp/v.mkv" -- --roi 1,2,3
 expect 2 "fps" "$tmp/v.mkv" -- --fps 0
 expect 2 "mm-per-px" "$tmp/v.mkv" -- --mm-per-px -1
 expect 2 "unknown option" "$tmp/v.mkv" -- --frobnicate
+expect 2 "midline needs" "$tmp/v.mkv" -- --midline 1,2,3
+expect 2 "4 px apart" "$tmp/v.mkv" -- --midline 10,10,11,10
 expect 2 "does not fit" "$tmp/v.mkv" -- --roi 250,250,100,100
 rm -f "$tmp/out.csv"
 "$bin" extract "$tmp/v.mkv" -o "$tmp/v.mkv" 2>"$tmp/err"

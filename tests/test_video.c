@@ -417,6 +417,60 @@ static void test_round_trips(void)
         CHECK(memcmp(s.left_px, s2.left_px, s.n * sizeof(double)) == 0,
               "plan/measure/finish equals gls_glottis_extract");
         gls_glottis_free(h);
+        /* A given midline: the true one gives the same edges; one moved 2
+         * px to the right (+n) moves 2 px from the right edge to the left;
+         * one across the glottis is refused. */
+        const double th = 12.0 * M_PI / 180.0;
+        const double ux = sin(th), uy = -cos(th), nx = cos(th), ny = sin(th);
+        for (int shift = 0; shift <= 2; shift += 2) {
+            gls_glottis_options mo = gls_glottis_default_options();
+            mo.have_midline = 1;
+            for (int end = 0; end < 2; end++) {
+                const double sv = end ? 40.0 : -40.0;
+                mo.midline_x[end] = 47.5 + sv * ux + shift * nx;
+                mo.midline_y[end] = 63.5 + sv * uy + shift * ny;
+            }
+            gls_glottis *m = NULL;
+            gls_diag_clear(&d);
+            CHECK(gls_glottis_extract(c, &mo, &m, &d) == GLS_OK,
+                  "given midline (shift %d px) extracts (%s)", shift, d.message);
+            if (!m)
+                continue;
+            const gls_glottis_series sm = gls_glottis_get_series(m);
+            double dl = 0.0, dr = 0.0;
+            size_t cnt = 0;
+            for (size_t k = 0; k < sm.n; k++) {
+                if (sm.right_px[k] < 3.0 || sm.left_px[k] < 3.0)
+                    continue; /* the clip at zero would bend the difference */
+                dl += sm.left_px[k] - s.left_px[k];
+                dr += sm.right_px[k] - s.right_px[k];
+                cnt++;
+            }
+            dl /= (double)cnt;
+            dr /= (double)cnt;
+            CHECK(fabs(dl - shift) < 0.1 && fabs(dr + shift) < 0.1,
+                  "midline moved %d px: left %+.3f px, right %+.3f px", shift,
+                  dl, dr);
+            CHECK(fabs(gls_glottis_get_geometry(m)->angle_deg - 12.0) < 1e-6,
+                  "given midline's angle kept: %.6f deg",
+                  gls_glottis_get_geometry(m)->angle_deg);
+            gls_glottis_free(m);
+        }
+        gls_glottis_options mo = gls_glottis_default_options();
+        mo.have_midline = 1;
+        mo.midline_x[0] = 47.5 - 30 * nx;
+        mo.midline_y[0] = 63.5 - 30 * ny;
+        mo.midline_x[1] = 47.5 + 30 * nx;
+        mo.midline_y[1] = 63.5 + 30 * ny;
+        gls_glottis *m = NULL;
+        gls_diag_clear(&d);
+        CHECK(gls_glottis_extract(c, &mo, &m, &d) == GLS_ERANGE && !m,
+              "a midline across the glottis is refused: %s", d.message);
+        mo.midline_x[1] = mo.midline_x[0] + 1.0;
+        mo.midline_y[1] = mo.midline_y[0];
+        gls_diag_clear(&d);
+        CHECK(gls_glottis_extract(c, &mo, &m, &d) == GLS_ERANGE && !m,
+              "a midline of two close points is refused: %s", d.message);
     }
     gls_glottis_free(g);
     gls_clip_free(c);

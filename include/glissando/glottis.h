@@ -53,6 +53,11 @@ typedef struct {
                                  across and along its axis; 0, or a clip
                                  shorter than 4 windows: one fixed midline
                                  (default 64) */
+    int have_midline;         /* non-zero: the midline is given, through
+                                 (midline_x[0], midline_y[0]) and
+                                 (midline_x[1], midline_y[1]) (px), fixed
+                                 over the clip, instead of being fitted */
+    double midline_x[2], midline_y[2];
     double end_fraction;      /* the glottal ends are where the 95th
                                  percentile width falls to this fraction of
                                  its peak, extrapolated to zero (0.1) */
