@@ -14,8 +14,9 @@
 #include "glissando/similarity.h"
 #include "glissando/simulate.h"
 
-/* Frames whose f0 differs from both neighbours by more than this ratio are
- * flagged as jumps (an octave jump is a ratio of 2). */
+/* Frames whose f0 differs from a neighbour by more than this ratio are
+ * flagged as jumps (an octave jump is a ratio of 2; a glide of an octave
+ * in 100 ms changes f0 by 3.5 % between 5 ms frames). */
 #define JUMP_RATIO 1.25
 /* Warm-up before t = 0, in periods of the first knot's oscillation. */
 #define WARMUP_PERIODS_FIRST 30
@@ -1155,8 +1156,13 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
                 const double r = f / w.f0_exp[k + 1];
                 jump_next = r > JUMP_RATIO || r < 1.0 / JUMP_RATIO;
             }
-            if ((has_prev || has_next) && (!has_prev || jump_prev) &&
-                (!has_next || jump_next))
+            /* Either side: an octave error flags itself and its two
+             * neighbours, a step (a register break) the two frames
+             * around it; none of them is fitted, and the note names the
+             * span. */
+            (void)has_prev;
+            (void)has_next;
+            if (jump_prev || jump_next)
                 w.flags[k] |= GLS_FRAME_JUMP;
         }
         for (size_t k = 0; k < nk; k++) {

@@ -33,7 +33,7 @@ enum {
     GLS_FRAME_AMP_LOW = 1u << 1,  /* envelope below the model's reach */
     GLS_FRAME_AMP_HIGH = 1u << 2, /* envelope above the model's reach */
     GLS_FRAME_Q_RANGE = 1u << 3,  /* f0 would need Q outside [q_min, q_max] */
-    GLS_FRAME_JUMP = 1u << 4,     /* f0 jumps > 25 % from a neighbour */
+    GLS_FRAME_JUMP = 1u << 4,     /* f0 differs > 25 % from a neighbour */
     GLS_FRAME_UNFIT = 1u << 5     /* thresholds not met at this frame */
 };
 
