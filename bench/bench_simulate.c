@@ -1,5 +1,7 @@
 /* Forward-model speed: RK4 steps per second and model seconds per wall
- * second, asymmetric model (q_asym = 0.8) at the default rate. */
+ * second, asymmetric model (q_asym = 0.8) at the default rate (4000 Hz
+ * output, 25 steps of 10 us per sample), through gls_simulate with all its
+ * output columns. */
 #include <stdio.h>
 #include <time.h>
 
@@ -31,8 +33,14 @@ int main(void)
             gls_sim_output *out = NULL;
             gls_sim_output_alloc(&out, gls_sim_samples(&o));
             gls_sim_stats st;
+            /* Twice into the same output, timing the second run: the first
+             * touch of a fresh output's pages (38 MB for 100 s) costs this
+             * virtual machine about a fifth of the run in page faults, which
+             * is memory, not integration; an inversion reuses its buffers. */
+            gls_status rc = gls_simulate(&p, s, &o, out, &st, &d);
             const double t0 = now_s();
-            const gls_status rc = gls_simulate(&p, s, &o, out, &st, &d);
+            if (rc == GLS_OK)
+                rc = gls_simulate(&p, s, &o, out, &st, &d);
             const double wall = now_s() - t0;
             if (rc != GLS_OK) {
                 printf("failed: %s\n", d.message);
