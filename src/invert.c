@@ -841,8 +841,10 @@ static gls_status run_fast(inv_ws *w, gls_invert_result *res, gls_diag *diag)
         return GLS_ENOMEM;
     res->converged = 0;
     w->gain = 1.0;
+    unsigned simulated = 0;
     for (pass = 0; pass < w->o->max_passes; pass++) {
         st = simulate(w, diag);
+        simulated++;
         if (st == GLS_OK)
             st = analyze_model(w);
         if (st != GLS_OK)
@@ -886,7 +888,6 @@ static gls_status run_fast(inv_ws *w, gls_invert_result *res, gls_diag *diag)
         if (step_q < STEP_TOL_Q && step_p < w->o->amp_tol &&
             (phase_rms < w->o->phase_tol_cycles || pass >= 2)) {
             res->converged = 1;
-            pass++;
             break;
         }
     }
@@ -896,7 +897,7 @@ static gls_status run_fast(inv_ws *w, gls_invert_result *res, gls_diag *diag)
         w->start_shift_s = best_shift;
     }
     free(best);
-    res->iterations = pass;
+    res->iterations = simulated; /* refinement passes, one simulation each */
     res->phase_rms_cycles = phase_rms;
     if (st == GLS_ENODATA)
         gls_diag_set(diag, "the model and the recording could not be aligned "
