@@ -1238,17 +1238,29 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     }
     res->f0_rel_rms = nf ? sqrt(sf / (double)nf) : NAN;
     res->env_rel_rms = nf ? sqrt(se / (double)nf) : NAN;
-    /* Sliding mean of Ps over usable frames within half a window. */
-    for (size_t k = 0; k < nk; k++) {
-        double s = 0.0;
-        size_t c = 0;
-        for (size_t i = 0; i < nk; i++) {
-            if (w.usable[i] && fabs(in->t_s[i] - in->t_s[k]) <= 0.5 * o->ps_mean_window_s) {
-                s += w.ps[i];
-                c++;
+    /* Sliding mean of Ps over the fitted frames within half a window
+     * (seed Fig. 5c); the window's ends move forward only, so O(frames). */
+    {
+        const double half = 0.5 * o->ps_mean_window_s;
+        size_t lo = 0, hi = 0, c = 0;
+        double sum = 0.0;
+        for (size_t k = 0; k < nk; k++) {
+            while (hi < nk && in->t_s[hi] <= in->t_s[k] + half) {
+                if (w.usable[hi]) {
+                    sum += w.ps[hi];
+                    c++;
+                }
+                hi++;
             }
+            while (in->t_s[lo] < in->t_s[k] - half) {
+                if (w.usable[lo]) {
+                    sum -= w.ps[lo];
+                    c--;
+                }
+                lo++;
+            }
+            res->ps_mean_pa[k] = w.usable[k] && c ? sum / (double)c : NAN;
         }
-        res->ps_mean_pa[k] = w.usable[k] && c ? s / (double)c : NAN;
     }
     memcpy(res->flags, w.flags, nk * sizeof(unsigned));
     if (gls_signal_correlation(res->exp_m, res->fit_m, in->n, &res->correlation) != GLS_OK)
