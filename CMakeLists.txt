@@ -48,14 +48,14 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
 
 # The physics and numerics, which the build-time table generator needs.
 add_library(glissando_core STATIC
-  src/status.c
-  src/model.c
-  src/schedule.c
-  src/integrate.c
-  src/simulate.c
-  src/similarity.c
+  src/common/status.c
+  src/model/model.c
+  src/model/schedule.c
+  src/model/integrate.c
+  src/model/simulate.c
+  src/model/similarity.c
 )
-target_include_directories(glissando_core PUBLIC include)
+target_include_directories(glissando_core PUBLIC include PRIVATE src)
 target_compile_options(glissando_core PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando_core PUBLIC PkgConfig::GSL m)
 
@@ -69,22 +69,39 @@ add_custom_command(
   DEPENDS gen_similarity
   COMMENT "Measuring the standard model's steady states (similarity table)")
 
+# The rest of the library, by pipeline stage (the folders of src/):
+# I/O, extraction from video, signal analysis, inversion, figures.
+set(GLS_IO_SOURCES
+  src/io/io.c
+  src/io/traj.c
+  src/io/audio.c
+  src/io/wav.c
+  src/io/contours.c
+)
+set(GLS_EXTRACT_SOURCES
+  src/extract/video.c
+  src/extract/glottis.c
+  src/extract/glottis_draw.c
+  src/extract/synthvideo.c
+)
+set(GLS_ANALYSIS_SOURCES
+  src/analysis/signal.c
+)
+set(GLS_INVERSION_SOURCES
+  src/inversion/invert.c
+)
+set(GLS_FIGURES_SOURCES
+  src/figures/plot.c
+)
 add_library(glissando STATIC
-  src/io.c
-  src/video.c
-  src/glottis.c
-  src/glottis_draw.c
-  src/synthvideo.c
-  src/plot.c
-  src/wav.c
-  src/invert.c
-  src/traj.c
-  src/audio.c
-  src/contours.c
-  src/signal.c
+  ${GLS_IO_SOURCES}
+  ${GLS_EXTRACT_SOURCES}
+  ${GLS_ANALYSIS_SOURCES}
+  ${GLS_INVERSION_SOURCES}
+  ${GLS_FIGURES_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
-target_include_directories(glissando PUBLIC include)
+target_include_directories(glissando PUBLIC include PRIVATE src)
 target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando PUBLIC glissando_core PkgConfig::GSL
                       PkgConfig::FFTW PkgConfig::SNDFILE PkgConfig::CJSON m)

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_impl.h"
+#include "model/model_impl.h"
 
 struct gls_rk4 {
     gls__coef coef_t0;   /* drive folded in at the step's start */

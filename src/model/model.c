@@ -4,7 +4,7 @@
 
 #include <math.h>
 
-#include "model_impl.h"
+#include "model/model_impl.h"
 
 gls_model_params gls_model_params_standard(void)
 {

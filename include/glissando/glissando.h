@@ -1,0 +1,35 @@
+/* glissando — the whole public API in one include.
+ *
+ * The headers follow the pipeline: the two-mass model and its numerics
+ * (model, schedule, integrate, simulate, similarity), trajectories and
+ * files (traj, io, audio, wav, contours), extraction from high-speed video
+ * (video, glottis, glottis_draw, synthvideo), signal analysis (signal),
+ * inversion (invert) and figures (plot). Each can also be included on its
+ * own; docs/architecture.md maps them to the folders of src/. */
+#ifndef GLISSANDO_GLISSANDO_H
+#define GLISSANDO_GLISSANDO_H
+
+#include "glissando/status.h"
+
+#include "glissando/model.h"
+#include "glissando/schedule.h"
+#include "glissando/integrate.h"
+#include "glissando/simulate.h"
+#include "glissando/similarity.h"
+
+#include "glissando/traj.h"
+#include "glissando/io.h"
+#include "glissando/audio.h"
+#include "glissando/wav.h"
+#include "glissando/contours.h"
+
+#include "glissando/video.h"
+#include "glissando/glottis.h"
+#include "glissando/glottis_draw.h"
+#include "glissando/synthvideo.h"
+
+#include "glissando/signal.h"
+#include "glissando/invert.h"
+#include "glissando/plot.h"
+
+#endif
