@@ -49,6 +49,8 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
 # The physics and numerics, which the build-time table generator needs.
 add_library(glissando_core STATIC
   src/common/status.c
+  src/common/grow.c
+  src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
   src/model/integrate.c

@@ -20,6 +20,7 @@
 
 #include "glissando/model.h"
 #include "glissando/plot.h"
+#include "glissando/signal.h"
 #include "glissando/schedule.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
@@ -589,18 +590,26 @@ static void test_helpers(void)
         x[i] = 3.0 + 2.0 * t[i];
     }
     x[50] = NAN;
-    CHECK(gls_plot_sliding_mean(t, x, 101, 0.010, m) == GLS_OK, "sliding mean");
+    CHECK(gls_signal_sliding_mean(t, x, 101, 0.010, m) == GLS_OK, "sliding mean");
     CHECK(fabs(m[30] - x[30]) < 1e-12 && fabs(m[50] - (3.0 + 2.0 * 0.05)) < 1e-12,
           "sliding mean of a line: %.12g at 30, %.12g at the NaN", m[30], m[50]);
     CHECK(fabs(m[0] - (3.0 + 2.0 * 0.0025)) < 1e-12,
           "sliding mean shrinks at the start: %.12g", m[0]);
     t[3] = t[2];
-    CHECK(gls_plot_sliding_mean(t, x, 101, 0.01, m) == GLS_EINVAL,
+    CHECK(gls_signal_sliding_mean(t, x, 101, 0.01, m) == GLS_EINVAL,
           "sliding mean refuses non-increasing times");
     double a[5] = {1, 2, 3, 4, 5}, b[5] = {2, 4, 6, 8, 10}, c[5] = {5, 4, 3, 2, 1};
-    CHECK(fabs(gls_plot_correlation(a, b, 5) - 1.0) < 1e-12, "correlation +1");
-    CHECK(fabs(gls_plot_correlation(a, c, 5) + 1.0) < 1e-12, "correlation -1");
-    CHECK(isnan(gls_plot_correlation(a, flat, 5)), "correlation with a constant: NaN");
+    double r = 0.0;
+    CHECK(gls_signal_correlation(a, b, 5, &r) == GLS_OK && fabs(r - 1.0) < 1e-12,
+          "correlation +1");
+    CHECK(gls_signal_correlation(a, c, 5, &r) == GLS_OK && fabs(r + 1.0) < 1e-12,
+          "correlation -1");
+    CHECK(gls_signal_correlation(a, flat, 5, &r) == GLS_ENODATA,
+          "correlation with a constant: no value");
+    /* A NaN pair is skipped, not propagated: (1,2),(3,6),(4,8),(5,10). */
+    double an[5] = {1, 2, 3, 4, 5}, bn[5] = {2, NAN, 6, 8, 10};
+    CHECK(gls_signal_correlation(an, bn, 5, &r) == GLS_OK && fabs(r - 1.0) < 1e-12,
+          "correlation skips the NaN pair: %.15g", r);
 }
 
 /* ---- A realistic pitch raise, to look at ----------------------------- */

@@ -25,6 +25,10 @@
 extern "C" {
 #endif
 
+/* The window of Ps's sliding mean (seed Fig. 5c), in s: the inversion's
+ * default and the pressure figure's when a table lacks the mean. */
+#define GLS_PS_MEAN_WINDOW_S 0.05
+
 typedef enum { GLS_INVERT_FAST = 0, GLS_INVERT_PAPER = 1 } gls_invert_method;
 
 /* Per-frame flags: why a frame's estimate is not to be trusted. */
@@ -57,7 +61,8 @@ typedef struct {
     double paper_env_tol;      /* paper: per-frame relative envelope (0.01) */
     double q_min, q_max;       /* physiological reach of Q (0.3, 8) */
     unsigned steps_per_sample; /* RK4 steps per sample; 0: at most 10 us */
-    double ps_mean_window_s;   /* sliding mean of Ps (seed Fig. 5c) (0.05) */
+    double ps_mean_window_s;   /* sliding mean of Ps (seed Fig. 5c)
+                                  (GLS_PS_MEAN_WINDOW_S) */
     /* Optional progress report, fraction in [0, 1]; may be NULL. */
     void (*progress)(void *user, double fraction);
     void *progress_user;

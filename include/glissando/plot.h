@@ -214,8 +214,6 @@ gls_status gls_figure_frame(const gls_figure *f, size_t panel, double *left,
 #define GLS_PLOT_NAME_VERIFY "verify_truth_vs_estimate"
 #define GLS_PLOT_NAME_SIMULATION "simulation"
 
-/* Default sliding-mean window of the pressure figure (s). */
-#define GLS_PLOT_PS_MEAN_WINDOW_S 0.040
 /* Default zoom of the fit figure (s): the 38 ms of seed Fig. 6. */
 #define GLS_PLOT_ZOOM_S 0.038
 
@@ -250,8 +248,8 @@ typedef struct {
     const double *k1_n_per_m; /* lower stiffness k1(t) */
     const double *ps_pa;      /* subglottal pressure Ps(t) */
     const double *ps_mean_pa; /* its sliding mean; NULL: computed with
-                                 gls_plot_sliding_mean over the window */
-    double ps_mean_window_s;  /* 0: GLS_PLOT_PS_MEAN_WINDOW_S */
+                                 gls_signal_sliding_mean over the window */
+    double ps_mean_window_s;  /* 0: GLS_PS_MEAN_WINDOW_S (invert.h) */
     const char *title;        /* NULL: a default per figure */
 } gls_plot_params_data;
 
@@ -331,19 +329,6 @@ gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
 gls_status gls_plot_save_params(const gls_plot_params_data *d,
                                 const char *dir, unsigned formats,
                                 gls_diag *diag);
-
-/* ---- Helpers -------------------------------------------------------- */
-
-/* Centred sliding mean of x over a window of window_s seconds (at least
- * the point itself), skipping non-finite values, on strictly increasing
- * times t_s; writes n values to out (NaN where the window holds no finite
- * value). O(n). Returns GLS_OK or GLS_EINVAL. */
-gls_status gls_plot_sliding_mean(const double *t_s, const double *x,
-                                 size_t n, double window_s, double *out);
-
-/* Returns Pearson's correlation of a and b over the n points where both
- * are finite, or NaN if fewer than two or either is constant. */
-double gls_plot_correlation(const double *a, const double *b, size_t n);
 
 #ifdef __cplusplus
 }

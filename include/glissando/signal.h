@@ -192,10 +192,21 @@ gls_status gls_signal_phase_difference(const gls_signal_cycles *left,
 
 /* Metrics for comparing model and experiment. */
 
-/* Pearson correlation of a and b (n samples each) in *r. Returns GLS_OK,
- * GLS_ENODATA if n < 2 or either signal is constant, GLS_EINVAL for NULL. */
+/* Pearson correlation of a and b in *r over the n points where both are
+ * finite (non-finite pairs are skipped, so gaps in a recording or frames
+ * without a value do not poison it). Returns GLS_OK, GLS_ENODATA if fewer
+ * than two finite pairs remain or either is constant there, GLS_EINVAL
+ * for NULL. */
 gls_status gls_signal_correlation(const double *a, const double *b, size_t n,
                                   double *r);
+
+/* Centred sliding mean of x over a window of window_s seconds (at least
+ * the point itself), skipping non-finite values, on strictly increasing
+ * times t_s; writes n values to out (NaN where the window holds no finite
+ * value). O(n): the window's ends only move forward. Returns GLS_OK or
+ * GLS_EINVAL. Used for Ps (seed Fig. 5c) with GLS_PS_MEAN_WINDOW_S. */
+gls_status gls_signal_sliding_mean(const double *t_s, const double *x,
+                                   size_t n, double window_s, double *out);
 
 /* Relative RMS error of est against ref: sqrt(sum (est - ref)^2 /
  * sum ref^2) in *err, over the indices where both are finite (NaN entries,

@@ -48,6 +48,12 @@ typedef struct {
 /* Clears diag (which may be NULL). */
 void gls_diag_clear(gls_diag *diag);
 
+/* Records where bad data sit: file (NULL: ""), 1-based line and column (0:
+ * not applicable) and the column's header name (NULL: ""); the message is
+ * left alone. diag may be NULL. */
+void gls_diag_at(gls_diag *diag, const char *file, size_t line, size_t column,
+                 const char *column_name);
+
 /* Fills diag->message from a printf-style format; diag may be NULL. */
 void gls_diag_set(gls_diag *diag, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -22,6 +22,8 @@
  * rising crossings of a level between the running minimum and maximum. */
 #include "glissando/signal.h"
 
+#include "common/linsolve.h"
+
 #include <fftw3.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
@@ -1156,49 +1158,6 @@ static void build_phase(gls_signal_workspace *w, size_t a, size_t b,
     }
 }
 
-/* Solves the m x m symmetric positive system A c = r (m <= 4) in place by
- * Gaussian elimination with partial pivoting. Returns 0, or -1 if A is
- * singular relative to its diagonal. */
-static int solve_small(double A[4][4], double r[4], int m)
-{
-    double scale = 0.0;
-    for (int i = 0; i < m; i++)
-        scale = fmax(scale, fabs(A[i][i]));
-    if (!(scale > 0.0))
-        return -1;
-    for (int col = 0; col < m; col++) {
-        int piv = col;
-        for (int i = col + 1; i < m; i++)
-            if (fabs(A[i][col]) > fabs(A[piv][col]))
-                piv = i;
-        if (!(fabs(A[piv][col]) > 1e-13 * scale))
-            return -1;
-        if (piv != col) {
-            for (int j = 0; j < m; j++) {
-                const double t = A[col][j];
-                A[col][j] = A[piv][j];
-                A[piv][j] = t;
-            }
-            const double t = r[col];
-            r[col] = r[piv];
-            r[piv] = t;
-        }
-        for (int i = col + 1; i < m; i++) {
-            const double f = A[i][col] / A[col][col];
-            for (int j = col; j < m; j++)
-                A[i][j] -= f * A[col][j];
-            r[i] -= f * r[col];
-        }
-    }
-    for (int i = m - 1; i >= 0; i--) {
-        double v = r[i];
-        for (int j = i + 1; j < m; j++)
-            v -= A[i][j] * r[j];
-        r[i] = v / A[i][i];
-    }
-    return 0;
-}
-
 /* Envelope of frame k by synchronous folding. The samples within
  * +-FOLD_WINDOWS/2 analysis windows of the frame centre (fewer near the
  * ends of a voiced run, keeping the span symmetric so that a linear change
@@ -1286,8 +1245,8 @@ static double fold_peak(const gls_signal_workspace *w, const double *y,
     double Acopy[4][4], rhs[4], e1[4] = {0.0, 1.0, 0.0, 0.0};
     memcpy(Acopy, A, sizeof A);
     memcpy(rhs, r, sizeof r);
-    if (cnt < 6.0 || solve_small(A, r, 4) != 0 ||
-        solve_small(Acopy, e1, 4) != 0)
+    if (cnt < 6.0 || gls_linsolve_small(&A[0][0], r, 4, 1e-13) != 0 ||
+        gls_linsolve_small(&Acopy[0][0], e1, 4, 1e-13) != 0)
         return NAN;
     const double c0 = r[0], c1 = r[1] / reach, c2 = r[2] / (reach * reach);
     const double c3 = r[3] / (reach * reach * reach);
@@ -1665,13 +1624,65 @@ gls_status gls_signal_correlation(const double *a, const double *b, size_t n,
 {
     if (!a || !b || !r)
         return GLS_EINVAL;
-    if (n < 2)
+    /* Two passes over the finite pairs: the means, then the centred sums
+     * (no cancellation for signals far from zero, such as areas). */
+    double ma = 0.0, mb = 0.0;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (isfinite(a[i]) && isfinite(b[i])) {
+            ma += a[i];
+            mb += b[i];
+            m++;
+        }
+    }
+    if (m < 2)
         return GLS_ENODATA;
-    const double sa = gsl_stats_sd(a, 1, n), sb = gsl_stats_sd(b, 1, n);
-    if (!(sa > 0.0) || !(sb > 0.0))
+    ma /= (double)m;
+    mb /= (double)m;
+    double sab = 0.0, saa = 0.0, sbb = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        if (isfinite(a[i]) && isfinite(b[i])) {
+            sab += (a[i] - ma) * (b[i] - mb);
+            saa += (a[i] - ma) * (a[i] - ma);
+            sbb += (b[i] - mb) * (b[i] - mb);
+        }
+    }
+    if (!(saa > 0.0) || !(sbb > 0.0))
         return GLS_ENODATA;
-    *r = gsl_stats_correlation(a, 1, b, 1, n);
+    *r = sab / sqrt(saa * sbb);
     return isfinite(*r) ? GLS_OK : GLS_ENODATA;
+}
+
+gls_status gls_signal_sliding_mean(const double *t_s, const double *x, size_t n,
+                                 double window_s, double *out)
+{
+    if (!t_s || !x || !out || !isfinite(window_s) || window_s < 0.0)
+        return GLS_EINVAL;
+    for (size_t i = 1; i < n; i++)
+        if (!(t_s[i] > t_s[i - 1]))
+            return GLS_EINVAL;
+    const double half = 0.5 * window_s;
+    size_t lo = 0, hi = 0; /* window [lo, hi) */
+    double sum = 0.0;
+    size_t cnt = 0;
+    for (size_t i = 0; i < n; i++) {
+        while (hi < n && t_s[hi] <= t_s[i] + half * (1.0 + 1e-12)) {
+            if (isfinite(x[hi])) {
+                sum += x[hi];
+                cnt++;
+            }
+            hi++;
+        }
+        while (lo < i && t_s[lo] < t_s[i] - half * (1.0 + 1e-12)) {
+            if (isfinite(x[lo])) {
+                sum -= x[lo];
+                cnt--;
+            }
+            lo++;
+        }
+        out[i] = cnt ? sum / (double)cnt : NAN;
+    }
+    return GLS_OK;
 }
 
 gls_status gls_signal_rel_rms(const double *est, const double *ref, size_t n,

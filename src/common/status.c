@@ -32,3 +32,15 @@ void gls_diag_set(gls_diag *diag, const char *fmt, ...)
     vsnprintf(diag->message, sizeof diag->message, fmt, ap);
     va_end(ap);
 }
+
+void gls_diag_at(gls_diag *diag, const char *file, size_t line, size_t column,
+                 const char *column_name)
+{
+    if (!diag)
+        return;
+    snprintf(diag->file, sizeof diag->file, "%s", file ? file : "");
+    diag->line = line;
+    diag->column = column;
+    snprintf(diag->column_name, sizeof diag->column_name, "%s",
+             column_name ? column_name : "");
+}

@@ -2,6 +2,8 @@
  * (see glissando/glottis.h and docs/extract.md). */
 #include "glissando/glottis.h"
 
+#include "common/linsolve.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -678,50 +680,6 @@ void gls_glottis_measure(gls_glottis *g, size_t k)
 
 /* ---- finish ----------------------------------------------------------- */
 
-/* Solves the symmetric 3x3 system A x = b (Gaussian elimination with
- * partial pivoting). Returns 0, or -1 if A is singular relative to its
- * scale. */
-static int solve3(double A[3][3], double b[3], double x[3])
-{
-    double scale = 0.0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            scale = fmax(scale, fabs(A[i][j]));
-    if (scale <= 0.0)
-        return -1;
-    for (int c = 0; c < 3; c++) {
-        int p = c;
-        for (int r = c + 1; r < 3; r++)
-            if (fabs(A[r][c]) > fabs(A[p][c]))
-                p = r;
-        if (fabs(A[p][c]) < 1e-9 * scale)
-            return -1;
-        if (p != c) {
-            for (int j = 0; j < 3; j++) {
-                const double t = A[c][j];
-                A[c][j] = A[p][j];
-                A[p][j] = t;
-            }
-            const double t = b[c];
-            b[c] = b[p];
-            b[p] = t;
-        }
-        for (int r = c + 1; r < 3; r++) {
-            const double f = A[r][c] / A[c][c];
-            for (int j = c; j < 3; j++)
-                A[r][j] -= f * A[c][j];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int r = 2; r >= 0; r--) {
-        double s = b[r];
-        for (int j = r + 1; j < 3; j++)
-            s -= A[r][j] * x[j];
-        x[r] = s / A[r][r];
-    }
-    return 0;
-}
-
 /* Overlap of profile i's pixel [s - 1/2, s + 1/2] with [lo, hi]. */
 static double overlap(double s, double lo, double hi)
 {
@@ -786,7 +744,7 @@ static void smooth_time(const double *x, const double *w, size_t n, size_t K,
         }
         const double S = A[0][0], Sx = b[0];
         if (S > 0.05 * wsum * (double)(hi - lo + 1) / (double)n &&
-            solve3(A, b, c) == 0)
+            gls_linsolve_small(&A[0][0], memcpy(c, b, sizeof c), 3, 1e-9) == 0)
             out[k] = c[0];
         else if (S > 0.0)
             out[k] = Sx / S;
@@ -952,7 +910,7 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
         if (used < 6)
             continue;
         const double wsum_k = A[0][0];
-        if (solve3(A, b, x) == 0) {
+        if (gls_linsolve_small(&A[0][0], memcpy(x, b, sizeof x), 3, 1e-9) == 0) {
             g->d0s[k] = x[0];
             g->d1s[k] = x[1];
             q[k] = wsum_k;

@@ -42,12 +42,6 @@ static void ff_quiet(void)
     ff_last_message[0] = '\0';
 }
 
-static void diag_file(gls_diag *diag, const char *path)
-{
-    if (diag)
-        snprintf(diag->file, sizeof diag->file, "%s", path);
-}
-
 /* FFmpeg's description of err, with its last logged error if any. */
 static const char *ff_err(int err, char *buf, size_t n)
 {
@@ -189,7 +183,7 @@ static gls_status take_frame(reader *r, const char *path, gls_diag *diag)
 {
     AVFrame *f = r->frame;
     if (f->width != r->width || f->height != r->height) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "frame %zu is %dx%d, the first was %dx%d: a clip "
                      "must keep one size", r->store.n + 1, f->width,
                      f->height, r->width, r->height);
@@ -200,7 +194,7 @@ static gls_status take_frame(reader *r, const char *path, gls_diag *diag)
     uint8_t *dst = NULL;
     gls_status st = store_next(&r->store, &dst);
     if (st == GLS_ERANGE) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "clip larger than %zu bytes in memory after %zu "
                      "frames: cut it or raise the limit", r->store.max_bytes,
                      r->store.n);
@@ -248,7 +242,7 @@ static gls_status take_frame(reader *r, const char *path, gls_diag *diag)
                                 NULL);
         r->sws_fmt = pf;
         if (!r->sws) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "cannot convert pixel format %s to greyscale",
                          av_get_pix_fmt_name(pf) ? av_get_pix_fmt_name(pf)
                                                  : "?");
@@ -270,14 +264,14 @@ static gls_status drain(reader *r, const char *path, gls_diag *diag)
         if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF)
             return GLS_OK;
         if (ret < 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "corrupt video: frame %zu does not decode (%s)",
                          r->store.n + 1, ff_err(ret, eb, sizeof eb));
             return GLS_EFORMAT;
         }
         if (r->frame->decode_error_flags ||
             (r->frame->flags & AV_FRAME_FLAG_CORRUPT)) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "corrupt video: frame %zu is damaged",
                          r->store.n + 1);
             av_frame_unref(r->frame);
@@ -314,23 +308,23 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     if (!pattern) {
         struct stat sb;
         if (stat(path, &sb) != 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "cannot open video: %s", strerror(errno));
             return GLS_EIO;
         }
         if (S_ISDIR(sb.st_mode)) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "is a directory; give a video file or an image "
                          "pattern such as DIR/frame_%%04d.png");
             return GLS_EIO;
         }
         if (sb.st_size == 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "empty file: no video in it");
             return GLS_ENODATA;
         }
         if (access(path, R_OK) != 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "cannot open video: %s", strerror(errno));
             return GLS_EIO;
         }
@@ -347,7 +341,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     int ret = avformat_open_input(&r.fmt, path, ifmt, &fopts);
     av_dict_free(&fopts);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         if (pattern && (ret == AVERROR(ENOENT) || ret == AVERROR(EIO)))
             gls_diag_set(diag, "no image matches this pattern (%s)",
                          ff_err(ret, eb, sizeof eb));
@@ -362,7 +356,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     }
     ret = avformat_find_stream_info(r.fmt, NULL);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot read the video's streams: %s",
                      ff_err(ret, eb, sizeof eb));
         st = GLS_EFORMAT;
@@ -375,7 +369,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
             break;
         }
     if (vstream < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "no video stream in this file");
         st = GLS_ENODATA;
         goto done;
@@ -384,7 +378,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     AVStream *vs = r.fmt->streams[vstream];
     const AVCodec *codec = avcodec_find_decoder(vs->codecpar->codec_id);
     if (!codec) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         const char *name = avcodec_get_name(vs->codecpar->codec_id);
         char tag[AV_FOURCC_MAX_STRING_SIZE];
         av_fourcc_make_string(tag, vs->codecpar->codec_tag);
@@ -418,7 +412,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
         r.dec->err_recognition |= AV_EF_EXPLODE;
     ret = avcodec_open2(r.dec, codec, NULL);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot open the %s decoder: %s", codec->name,
                      ff_err(ret, eb, sizeof eb));
         st = GLS_EUNSUPPORTED;
@@ -427,7 +421,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     r.width = vs->codecpar->width;
     r.height = vs->codecpar->height;
     if (r.width <= 0 || r.height <= 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "video stream has no frame size (%dx%d)", r.width,
                      r.height);
         st = GLS_EFORMAT;
@@ -447,7 +441,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
         if (ret == AVERROR_EOF)
             break;
         if (ret < 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "corrupt or truncated video after %zu frames "
                          "(%s)", r.store.n, ff_err(ret, eb, sizeof eb));
             st = GLS_EFORMAT;
@@ -458,7 +452,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
             continue;
         }
         if (r.pkt->flags & AV_PKT_FLAG_CORRUPT) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "corrupt or truncated video: packet %zu is "
                          "damaged", r.store.n + 1);
             st = GLS_EFORMAT;
@@ -467,7 +461,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
         ret = avcodec_send_packet(r.dec, r.pkt);
         av_packet_unref(r.pkt);
         if (ret < 0 && ret != AVERROR(EAGAIN)) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "corrupt video: frame %zu does not decode (%s)",
                          r.store.n + 1, ff_err(ret, eb, sizeof eb));
             st = GLS_EFORMAT;
@@ -487,14 +481,14 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
             goto done;
     }
     if (r.store.n == 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "the video has no frames");
         st = GLS_ENODATA;
         goto done;
     }
     if (!r.max_frames && vs->nb_frames > 0 &&
         (int64_t)r.store.n < vs->nb_frames) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "truncated video: its header promises %lld frames, "
                      "only %zu decode", (long long)vs->nb_frames, r.store.n);
         st = GLS_EFORMAT;
@@ -522,7 +516,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     *out = c;
 done:
     if (st == GLS_ENOMEM) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory while decoding");
     }
     reader_close(&r);
@@ -591,20 +585,20 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     if (!c || c->n == 0 || c->width == 0 || c->height == 0 ||
         c->width > 16384 || c->height > 16384 || !(o->fps > 0.0) ||
         o->fps > 1e7) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "nothing to write or bad frame rate");
         return GLS_ERANGE;
     }
     const AVOutputFormat *ofmt = av_guess_format(NULL, path, NULL);
     if (!ofmt) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "no container for this file name; use .mkv, .avi "
                      "or .mp4");
         return GLS_EUNSUPPORTED;
     }
     const AVCodec *enc = avcodec_find_encoder_by_name(encoder_name(o->codec));
     if (!enc) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "this FFmpeg has no %s encoder",
                      encoder_name(o->codec));
         return GLS_EUNSUPPORTED;
@@ -613,7 +607,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
      * are written in place; a single file goes through a temporary. */
     const int nofile = (ofmt->flags & AVFMT_NOFILE) != 0;
     if (nofile && !strchr(path, '%') && c->n > 1) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "an image sequence needs a %%d pattern in its "
                      "name, such as frame_%%04d.png");
         return GLS_ERANGE;
@@ -628,7 +622,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
         snprintf(tmp, n + 16, "%s.tmp-XXXXXX", path);
         const int fd = mkstemp(tmp);
         if (fd < 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "cannot create output: %s", strerror(errno));
             free(tmp);
             return GLS_EIO;
@@ -699,7 +693,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     ret = avcodec_open2(ec, enc, &eopts);
     av_dict_free(&eopts);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot open the %s encoder: %s", enc->name,
                      ff_err(ret, eb, sizeof eb));
         st = GLS_EUNSUPPORTED;
@@ -715,7 +709,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     vs->r_frame_rate = rate;
     ret = nofile ? 0 : avio_open(&oc->pb, tmp, AVIO_FLAG_WRITE);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot write output: %s",
                      ff_err(ret, eb, sizeof eb));
         st = GLS_EIO;
@@ -727,7 +721,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     ret = avformat_write_header(oc, &mopts);
     av_dict_free(&mopts);
     if (ret < 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "the %s container refuses this stream: %s",
                      ofmt->name, ff_err(ret, eb, sizeof eb));
         st = GLS_EUNSUPPORTED;
@@ -785,7 +779,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
         }
         ret = avcodec_send_frame(ec, send);
         if (ret < 0) {
-            diag_file(diag, path);
+            gls_diag_at(diag, path, 0, 0, NULL);
             gls_diag_set(diag, "encoding frame %zu failed: %s", k + 1,
                          ff_err(ret, eb, sizeof eb));
             st = GLS_EIO;
@@ -808,7 +802,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
             pkt->stream_index = vs->index;
             ret = av_interleaved_write_frame(oc, pkt);
             if (ret < 0) {
-                diag_file(diag, path);
+                gls_diag_at(diag, path, 0, 0, NULL);
                 gls_diag_set(diag, "cannot write output: %s",
                              ff_err(ret, eb, sizeof eb));
                 st = GLS_EIO;
@@ -819,13 +813,13 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     ret = av_write_trailer(oc);
     header_written = 0;
     if (ret < 0 || (!nofile && avio_closep(&oc->pb) < 0)) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot finish output");
         st = GLS_EIO;
         goto fail;
     }
     if (!nofile && rename(tmp, path) != 0) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot write output: %s", strerror(errno));
         st = GLS_EIO;
         goto fail;
@@ -838,7 +832,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     return GLS_OK;
 fail:
     if (st == GLS_ENOMEM) {
-        diag_file(diag, path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory while encoding");
     }
     if (oc && header_written)

@@ -15,7 +15,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "glissando/invert.h"
 #include "glissando/io.h"
+#include "glissando/signal.h"
 #include "glissando/model.h"
 
 #ifdef GLS_HAVE_CAIRO
@@ -1336,70 +1338,6 @@ gls_status gls_figure_save(const gls_figure *f, const char *dir,
     return GLS_OK;
 }
 
-/* ---- Helpers -------------------------------------------------------- */
-
-gls_status gls_plot_sliding_mean(const double *t_s, const double *x, size_t n,
-                                 double window_s, double *out)
-{
-    if (!t_s || !x || !out || !isfinite(window_s) || window_s < 0.0)
-        return GLS_EINVAL;
-    for (size_t i = 1; i < n; i++)
-        if (!(t_s[i] > t_s[i - 1]))
-            return GLS_EINVAL;
-    const double half = 0.5 * window_s;
-    size_t lo = 0, hi = 0; /* window [lo, hi) */
-    double sum = 0.0;
-    size_t cnt = 0;
-    for (size_t i = 0; i < n; i++) {
-        while (hi < n && t_s[hi] <= t_s[i] + half * (1.0 + 1e-12)) {
-            if (isfinite(x[hi])) {
-                sum += x[hi];
-                cnt++;
-            }
-            hi++;
-        }
-        while (lo < i && t_s[lo] < t_s[i] - half * (1.0 + 1e-12)) {
-            if (isfinite(x[lo])) {
-                sum -= x[lo];
-                cnt--;
-            }
-            lo++;
-        }
-        out[i] = cnt ? sum / (double)cnt : NAN;
-    }
-    return GLS_OK;
-}
-
-double gls_plot_correlation(const double *a, const double *b, size_t n)
-{
-    if (!a || !b)
-        return NAN;
-    double ma = 0.0, mb = 0.0;
-    size_t m = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (isfinite(a[i]) && isfinite(b[i])) {
-            ma += a[i];
-            mb += b[i];
-            m++;
-        }
-    }
-    if (m < 2)
-        return NAN;
-    ma /= (double)m;
-    mb /= (double)m;
-    double sab = 0.0, saa = 0.0, sbb = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        if (isfinite(a[i]) && isfinite(b[i])) {
-            sab += (a[i] - ma) * (b[i] - mb);
-            saa += (a[i] - ma) * (a[i] - ma);
-            sbb += (b[i] - mb) * (b[i] - mb);
-        }
-    }
-    if (!(saa > 0.0) || !(sbb > 0.0))
-        return NAN;
-    return sab / sqrt(saa * sbb);
-}
-
 /* ---- The seed's figures --------------------------------------------- */
 
 #define CM_H2O "cm H\xE2\x82\x82O"  /* cm H2O with a subscript two */
@@ -1668,14 +1606,14 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
         return GLS_ENODATA;
     }
     const double window = d->ps_mean_window_s > 0.0 ? d->ps_mean_window_s
-                                                    : GLS_PLOT_PS_MEAN_WINDOW_S;
+                                                    : GLS_PS_MEAN_WINDOW_S;
     double *mean = NULL;
     const double *use_mean = d->ps_mean_pa;
     if (!use_mean) {
         mean = malloc(d->n * sizeof *mean);
         if (!mean)
             return GLS_ENOMEM;
-        if (gls_plot_sliding_mean(d->t_s, d->ps_pa, d->n, window, mean) !=
+        if (gls_signal_sliding_mean(d->t_s, d->ps_pa, d->n, window, mean) !=
             GLS_OK) {
             free(mean);
             gls_diag_set(diag, "pressure figure: frame times must increase");
@@ -1731,7 +1669,8 @@ gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
     }
     double r = d->correlation;
     if (!isfinite(r))
-        r = gls_plot_correlation(d->exp_m, d->model_m, d->n);
+        if (gls_signal_correlation(d->exp_m, d->model_m, d->n, &r) != GLS_OK)
+            r = NAN;
     double len = d->zoom_len_s > 0.0 ? d->zoom_len_s : GLS_PLOT_ZOOM_S;
     len = fmin(len, t1 - t0);
     double z0 = isfinite(d->zoom_start_s) ? d->zoom_start_s

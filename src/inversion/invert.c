@@ -56,7 +56,7 @@ gls_invert_options gls_invert_default_options(void)
     o.q_min = 0.3;
     o.q_max = 8.0;
     o.steps_per_sample = 0;
-    o.ps_mean_window_s = 0.05;
+    o.ps_mean_window_s = GLS_PS_MEAN_WINDOW_S;
     return o;
 }
 
@@ -1238,30 +1238,15 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     }
     res->f0_rel_rms = nf ? sqrt(sf / (double)nf) : NAN;
     res->env_rel_rms = nf ? sqrt(se / (double)nf) : NAN;
-    /* Sliding mean of Ps over the fitted frames within half a window
-     * (seed Fig. 5c); the window's ends move forward only, so O(frames). */
-    {
-        const double half = 0.5 * o->ps_mean_window_s;
-        size_t lo = 0, hi = 0, c = 0;
-        double sum = 0.0;
-        for (size_t k = 0; k < nk; k++) {
-            while (hi < nk && in->t_s[hi] <= in->t_s[k] + half) {
-                if (w.usable[hi]) {
-                    sum += w.ps[hi];
-                    c++;
-                }
-                hi++;
-            }
-            while (in->t_s[lo] < in->t_s[k] - half) {
-                if (w.usable[lo]) {
-                    sum -= w.ps[lo];
-                    c--;
-                }
-                lo++;
-            }
-            res->ps_mean_pa[k] = w.usable[k] && c ? sum / (double)c : NAN;
-        }
-    }
+    /* Sliding mean of Ps over the fitted frames (seed Fig. 5c): frames not
+     * fitted are NaN in ps_pa, so the mean skips them. */
+    if (gls_signal_sliding_mean(in->t_s, res->ps_pa, nk, o->ps_mean_window_s,
+                                res->ps_mean_pa) != GLS_OK)
+        for (size_t k = 0; k < nk; k++)
+            res->ps_mean_pa[k] = NAN;
+    for (size_t k = 0; k < nk; k++)
+        if (!w.usable[k])
+            res->ps_mean_pa[k] = NAN;
     memcpy(res->flags, w.flags, nk * sizeof(unsigned));
     if (gls_signal_correlation(res->exp_m, res->fit_m, in->n, &res->correlation) != GLS_OK)
         res->correlation = NAN;

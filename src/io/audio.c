@@ -17,23 +17,13 @@
 /* libsndfile allows up to 1024 channels; a sane recording has far fewer. */
 #define MAX_CHANNELS 1024
 
-static void fail_diag(gls_diag *diag, const char *path)
-{
-    if (!diag)
-        return;
-    snprintf(diag->file, sizeof diag->file, "%s", path);
-    diag->line = 0;
-    diag->column = 0;
-    diag->column_name[0] = '\0';
-}
-
 gls_status gls_audio_read(const char *path, double **samples, size_t *n,
                           double *fs_hz, gls_diag *diag)
 {
     *samples = NULL;
     *n = 0;
     *fs_hz = 0.0;
-    fail_diag(diag, path);
+    gls_diag_at(diag, path, 0, 0, NULL);
     /* libsndfile says "System error" for a missing file; the OS says it
      * better, and a directory is not a recording. */
     struct stat sb;

@@ -19,16 +19,6 @@
  * quantisation, not evidence. */
 #define MIN_SCALE_PX 0.25
 
-static void diag_at(gls_diag *diag, const char *path, size_t line)
-{
-    if (!diag)
-        return;
-    snprintf(diag->file, sizeof diag->file, "%s", path);
-    diag->line = line;
-    diag->column = 0;
-    diag->column_name[0] = '\0';
-}
-
 void gls_contours_free(gls_contours *c)
 {
     if (!c)
@@ -110,7 +100,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
     *out = NULL;
     FILE *fp = fopen(path, "rb");
     if (!fp) {
-        diag_at(diag, path, 0);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot open: %s", strerror(errno));
         return GLS_EIO;
     }
@@ -129,7 +119,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
         const ssize_t got = getline(&buf, &cap, fp);
         if (got < 0) {
             if (ferror(fp)) {
-                diag_at(diag, path, lineno + 1);
+                gls_diag_at(diag, path, lineno + 1, 0, NULL);
                 gls_diag_set(diag, "read error: %s",
                              errno ? strerror(errno) : "unknown");
                 st = GLS_EIO;
@@ -140,7 +130,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
         lineno++;
         size_t len = (size_t)got;
         if (memchr(buf, '\0', len)) {
-            diag_at(diag, path, lineno);
+            gls_diag_at(diag, path, lineno, 0, NULL);
             gls_diag_set(diag, "binary data (NUL byte): not a contour text "
                          "file");
             st = GLS_EFORMAT;
@@ -181,7 +171,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
             lines_cap = nc;
         }
         if (parse_line(s, len, c->x_px + nlines * GLS_CONTOUR_ROWS, diag)) {
-            diag_at(diag, path, lineno);
+            gls_diag_at(diag, path, lineno, 0, NULL);
             st = GLS_EFORMAT;
             goto fail;
         }
@@ -189,7 +179,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
         last_data = lineno;
     }
     if (nlines % 2) {
-        diag_at(diag, path, last_data);
+        gls_diag_at(diag, path, last_data, 0, NULL);
         gls_diag_set(diag, "odd number of contour lines (%zu): each frame "
                      "needs a left and a right line, and the last frame's "
                      "right line is missing", nlines);
@@ -198,7 +188,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
     }
     c->frames = nlines / 2;
     if (c->frames < 2) {
-        diag_at(diag, path, lineno);
+        gls_diag_at(diag, path, lineno, 0, NULL);
         gls_diag_set(diag, "%zu frame%s of contours; a trajectory needs at "
                      "least 2", c->frames, c->frames == 1 ? "" : "s");
         st = GLS_ENODATA;
@@ -210,7 +200,7 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
     return GLS_OK;
 fail:
     if (st == GLS_ENOMEM) {
-        diag_at(diag, path, lineno);
+        gls_diag_at(diag, path, lineno, 0, NULL);
         gls_diag_set(diag, "out of memory");
     }
     free(buf);

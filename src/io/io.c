@@ -15,18 +15,6 @@
  * not a trajectory. */
 #define GLS_MAX_COLUMNS 4096
 
-static void diag_at(gls_diag *diag, const char *path, size_t line,
-                    size_t column, const char *column_name)
-{
-    if (!diag)
-        return;
-    snprintf(diag->file, sizeof diag->file, "%s", path);
-    diag->line = line;
-    diag->column = column;
-    snprintf(diag->column_name, sizeof diag->column_name, "%s",
-             column_name ? column_name : "");
-}
-
 static char *dup_range(const char *s, size_t n)
 {
     char *d = malloc(n + 1);
@@ -223,7 +211,7 @@ gls_status gls_table_read(const char *path, const char *const *names,
     *out = NULL;
     FILE *fp = fopen(path, "rb");
     if (!fp) {
-        diag_at(diag, path, 0, 0, NULL);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot open: %s", strerror(errno));
         return GLS_EIO;
     }
@@ -257,7 +245,7 @@ static void missing_column(gls_diag *diag, const char *path, size_t lineno,
                            const char *name, const char *s, size_t len,
                            size_t nf, const char *const *names, size_t ncols)
 {
-    diag_at(diag, path, lineno, 0, name);
+    gls_diag_at(diag, path, lineno, 0, name);
     char want[256] = "";
     size_t w = 0;
     for (size_t c = 0; c < ncols && w < sizeof want; c++)
@@ -311,7 +299,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
         size_t len = 0;
         const int got = read_line(fp, &buf, &cap, &len);
         if (got < 0) {
-            diag_at(diag, path, lineno + 1, 0, NULL);
+            gls_diag_at(diag, path, lineno + 1, 0, NULL);
             if (got == -2) {
                 st = GLS_ENOMEM;
                 goto fail;
@@ -326,7 +314,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
         lineno++;
         const char *s = buf;
         if (memchr(s, '\0', len)) {
-            diag_at(diag, path, lineno, 0, NULL);
+            gls_diag_at(diag, path, lineno, 0, NULL);
             gls_diag_set(diag, "binary data (NUL byte): not a CSV text file");
             st = GLS_EFORMAT;
             goto fail;
@@ -351,7 +339,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
             for (const char *c = s; c < s + len; c++)
                 nf += *c == ',';
             if (nf > GLS_MAX_COLUMNS) {
-                diag_at(diag, path, lineno, 0, NULL);
+                gls_diag_at(diag, path, lineno, 0, NULL);
                 gls_diag_set(diag, "header has %zu columns, more than %d", nf,
                              GLS_MAX_COLUMNS);
                 st = GLS_EFORMAT;
@@ -378,7 +366,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
                     if (strlen(names[c]) == (size_t)(ne - nb) &&
                         memcmp(names[c], nb, (size_t)(ne - nb)) == 0) {
                         if (t->present[c]) {
-                            diag_at(diag, path, lineno, f + 1, names[c]);
+                            gls_diag_at(diag, path, lineno, f + 1, names[c]);
                             gls_diag_set(diag, "column %s appears twice "
                                          "(first as column %zu)", names[c],
                                          t->column[c]);
@@ -417,7 +405,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
             if (!ce)
                 ce = s + len;
             if (f >= t->file_columns) {
-                diag_at(diag, path, lineno, f + 1, NULL);
+                gls_diag_at(diag, path, lineno, f + 1, NULL);
                 gls_diag_set(diag, "row has more cells than the header's %zu",
                              t->file_columns);
                 st = GLS_EFORMAT;
@@ -429,7 +417,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
                     is_nan_cell(cb, ce)) {
                     row[map[f]] = NAN;
                 } else if (parse_number(cb, ce, &row[map[f]], &why) != 0) {
-                    diag_at(diag, path, lineno, f + 1, names[map[f]]);
+                    gls_diag_at(diag, path, lineno, f + 1, names[map[f]]);
                     gls_diag_set(diag, "%s", why);
                     st = GLS_EFORMAT;
                     goto fail;
@@ -441,7 +429,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
             cb = ce + 1;
         }
         if (f < t->file_columns) {
-            diag_at(diag, path, lineno, f + 1, NULL);
+            gls_diag_at(diag, path, lineno, f + 1, NULL);
             gls_diag_set(diag, "row has %zu cells, the header %zu (short or "
                          "truncated row)", f, t->file_columns);
             st = GLS_EFORMAT;
@@ -473,7 +461,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
         t->rows++;
     }
     if (!have_header) {
-        diag_at(diag, path, lineno, 0, NULL);
+        gls_diag_at(diag, path, lineno, 0, NULL);
         gls_diag_set(diag, lineno == 0 ? "empty file"
                                        : "no header row (only comments or "
                                          "blank lines)");
@@ -481,7 +469,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
         goto fail;
     }
     if (t->rows == 0) {
-        diag_at(diag, path, lineno, 0, NULL);
+        gls_diag_at(diag, path, lineno, 0, NULL);
         gls_diag_set(diag, "header but no data rows");
         st = GLS_ENODATA;
         goto fail;
@@ -493,7 +481,7 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
     return GLS_OK;
 fail:
     if (st == GLS_ENOMEM) {
-        diag_at(diag, path, lineno, 0, NULL);
+        gls_diag_at(diag, path, lineno, 0, NULL);
         gls_diag_set(diag, "out of memory");
     }
     free(buf);
@@ -532,7 +520,7 @@ gls_status gls_schedule_read_csv(const char *path, gls_schedule **out,
     if (st != GLS_OK && diag) {
         const size_t knot = local.line;
         const size_t line = knot >= 1 && knot <= n ? t->line[knot - 1] : 0;
-        diag_at(diag, path, line, 0, NULL);
+        gls_diag_at(diag, path, line, 0, NULL);
         /* Ps was converted to Pa for the check; say it in the file's unit. */
         if (strncmp(local.message, "Ps = ", 5) == 0)
             gls_diag_set(diag, "ps_cmH2O = %g must be finite and >= 0",
@@ -561,7 +549,7 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
     snprintf(o->tmp_path, n + 16, "%s.tmp-XXXXXX", path);
     const int fd = mkstemp(o->tmp_path);
     if (fd < 0) {
-        diag_at(diag, path, 0, 0, NULL);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot create output: %s", strerror(errno));
         free(o->tmp_path);
         o->tmp_path = NULL;
@@ -572,7 +560,7 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
     o->fp = fdopen(fd, "w");
     if (!o->fp) {
         close(fd);
-        diag_at(diag, path, 0, 0, NULL);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot write output: %s", strerror(errno));
         gls_output_abort(o);
         return GLS_EIO;
@@ -593,7 +581,7 @@ gls_status gls_output_commit(gls_output *o, gls_diag *diag)
         memset(o, 0, sizeof *o);
         return GLS_OK;
     }
-    diag_at(diag, o->path, 0, 0, NULL);
+    gls_diag_at(diag, o->path, 0, 0, NULL);
     gls_diag_set(diag, "cannot write output: %s", strerror(errno));
     gls_output_abort(o);
     return GLS_EIO;

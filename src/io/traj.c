@@ -13,18 +13,6 @@
 enum { COL_TIME = 0, COL_LEFT = 1, COL_RIGHT = 2, NCOLS = 3 };
 static const char *const col_names[NCOLS] = {"time_s", "left_mm", "right_mm"};
 
-static void diag_at(gls_diag *diag, const char *path, size_t line,
-                    size_t column, const char *column_name)
-{
-    if (!diag)
-        return;
-    snprintf(diag->file, sizeof diag->file, "%s", path ? path : "");
-    diag->line = line;
-    diag->column = column;
-    snprintf(diag->column_name, sizeof diag->column_name, "%s",
-             column_name ? column_name : "");
-}
-
 gls_status gls_traj_alloc(gls_traj **out, size_t n, double fs_hz,
                           int has_left, int has_right)
 {
@@ -179,13 +167,13 @@ static gls_status from_table(const gls_table *tb, const char *name,
     const double *d = tb->data;
     const int has[2] = {tb->present[COL_LEFT], tb->present[COL_RIGHT]};
     if (!has[0] && !has[1]) {
-        diag_at(diag, name, tb->header_line, 0, NULL);
+        gls_diag_at(diag, name, tb->header_line, 0, NULL);
         gls_diag_set(diag, "no column named left_mm or right_mm in the header "
                      "(at least one side's distance is needed)");
         return GLS_EFORMAT;
     }
     if (n < 2) {
-        diag_at(diag, name, tb->line[0], 0, NULL);
+        gls_diag_at(diag, name, tb->line[0], 0, NULL);
         gls_diag_set(diag, "only one sample; a trajectory needs at least 2");
         return GLS_ENODATA;
     }
@@ -195,14 +183,14 @@ static gls_status from_table(const gls_table *tb, const char *name,
         for (int s = 0; s < 2; s++) {
             const size_t c = (size_t)(COL_LEFT + s);
             if (has[s] && d[i * NCOLS + c] < 0.0) {
-                diag_at(diag, name, tb->line[i], tb->column[c], col_names[c]);
+                gls_diag_at(diag, name, tb->line[i], tb->column[c], col_names[c]);
                 gls_diag_set(diag, "negative distance %g mm (distances from "
                              "the midline are >= 0)", d[i * NCOLS + c]);
                 return GLS_ERANGE;
             }
         }
         if (i > 0 && !(d[i * NCOLS] > d[(i - 1) * NCOLS])) {
-            diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
+            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
             gls_diag_set(diag, "time %.10g s does not increase (previous row, "
                          "line %zu: %.10g s); time_s must be strictly "
                          "increasing", d[i * NCOLS], tb->line[i - 1],
@@ -213,7 +201,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
     /* Uniform sampling: every step against the median step. */
     double *steps = malloc((n - 1) * sizeof *steps);
     if (!steps) {
-        diag_at(diag, name, 0, 0, NULL);
+        gls_diag_at(diag, name, 0, 0, NULL);
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
@@ -223,7 +211,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
         const size_t i = nonuniform_step(d, NCOLS, n, med);
         if (i > 0) {
             const double h = d[i * NCOLS] - d[(i - 1) * NCOLS];
-            diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
+            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
             gls_diag_set(diag, "time step %.6g s (from line %zu) differs from "
                          "the typical step %.6g s by %.3g%%, more than %g%%: "
                          "samples must be uniform in time (no gaps or dropped "
@@ -236,7 +224,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
     const double span = d[(n - 1) * NCOLS] - d[0];
     double fs_hz = (double)(n - 1) / span;
     if (!isfinite(fs_hz) || !(fs_hz > 0.0)) {
-        diag_at(diag, name, tb->line[n - 1], tb->column[COL_TIME], "time_s");
+        gls_diag_at(diag, name, tb->line[n - 1], tb->column[COL_TIME], "time_s");
         gls_diag_set(diag, "time span %g s gives no usable sampling rate",
                      span);
         return GLS_ERANGE;
@@ -251,13 +239,13 @@ static gls_status from_table(const gls_table *tb, const char *name,
         const double fs_meta = strtod(v, &end);
         if (end == v || *end != '\0' || !isfinite(fs_meta) ||
             !(fs_meta > 0.0)) {
-            diag_at(diag, name, tb->meta_line[m], 0, NULL);
+            gls_diag_at(diag, name, tb->meta_line[m], 0, NULL);
             gls_diag_set(diag, "metadata fs_hz=%s is not a positive number "
                          "(Hz)", v);
             return GLS_EFORMAT;
         }
         if (fabs(fs_meta - fs_hz) > GLS_TRAJ_JITTER_TOL * fs_meta) {
-            diag_at(diag, name, tb->meta_line[m], 0, NULL);
+            gls_diag_at(diag, name, tb->meta_line[m], 0, NULL);
             gls_diag_set(diag, "metadata fs_hz=%s disagrees with the time "
                          "column's %.6g Hz (by %.3g%%, more than %g%%): fix "
                          "one or the other", v, fs_hz,
@@ -272,7 +260,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
     gls_traj *t = NULL;
     gls_status st = gls_traj_alloc(&t, n, fs_hz, has[0], has[1]);
     if (st != GLS_OK) {
-        diag_at(diag, name, 0, 0, NULL);
+        gls_diag_at(diag, name, 0, 0, NULL);
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
@@ -297,7 +285,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
         }
         if (st != GLS_OK) {
             gls_traj_free(t);
-            diag_at(diag, name, 0, 0, NULL);
+            gls_diag_at(diag, name, 0, 0, NULL);
             gls_diag_set(diag, "out of memory");
             return st;
         }
@@ -447,7 +435,7 @@ static gls_status choose_time_format(const gls_traj *t, double fs,
 
 static gls_status bad_arg(gls_diag *diag, const char *path, const char *what)
 {
-    diag_at(diag, path, 0, 0, NULL);
+    gls_diag_at(diag, path, 0, 0, NULL);
     gls_diag_set(diag, "cannot write trajectory: %s", what);
     return GLS_EINVAL;
 }
@@ -528,7 +516,7 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
     int decimals = 0;
     const gls_status vt = choose_time_format(t, fs_written, &decimals);
     if (vt == GLS_ENOMEM) {
-        diag_at(diag, path, 0, 0, NULL);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory");
         return vt;
     }
