@@ -113,9 +113,13 @@ if(CAIRO_FOUND)
   target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
 endif()
 
+# The program's version, from project() above, as a configured header.
+configure_file(cli/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/glissando_version.h @ONLY)
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
+  cli/messages.c
   cli/cmd_simulate.c
   cli/cmd_extract.c
   cli/cmd_render.c
@@ -127,6 +131,8 @@ add_executable(glissando_cli
   cli/cmd_analyze.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
+target_include_directories(glissando_cli PRIVATE
+                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando_cli PRIVATE glissando)
 

@@ -5,23 +5,15 @@
 #define GLISSANDO_CLI_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "glissando/status.h"
 
 /* Exit codes (SPEC §5). */
 enum { CLI_OK = 0, CLI_DATA = 1, CLI_USAGE = 2 };
 
-/* A subcommand: its entry point, a one-line summary and its usage text. */
-typedef struct {
-    const char *name;
-    int (*run)(int argc, char **argv);
-    const char *summary;
-    const char *usage;
-} cli_command;
-
-/* The command table (cli/main.c). */
-extern const cli_command cli_commands[];
-extern const size_t cli_command_count;
+/* cli_parse's "go on": neither help was shown nor a usage error found. */
+enum { CLI_CONTINUE = -1 };
 
 /* Prints "glissando: <message>" as one line on stderr. */
 void cli_error(const char *fmt, ...)
@@ -37,26 +29,84 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context);
 /* Maps a library status to an exit code (data errors are 1). */
 int cli_exit_for(gls_status st);
 
-/* Prints the usage of command name to stdout. Returns CLI_OK, or
- * CLI_USAGE if there is no such command. */
-int cli_print_usage(const char *name);
+/* ---- Options from a table (as git's parse-options) ----
+ *
+ * Each subcommand describes its options in a table of cli_option, ended
+ * by an entry with name NULL, and hands it to cli_parse in a
+ * cli_command_spec. The same table gives the values (through target) and
+ * the help text ('glissando help CMD', 'CMD --help'). */
 
-/* Option parsing helpers: each prints one error line and returns non-zero
- * if text is not what the option needs. */
+typedef enum {
+    CLI_OPT_FLAG,    /* no value; int *target set to 1 */
+    CLI_OPT_STRING,  /* const char **target = the value */
+    CLI_OPT_DOUBLE,  /* double *target, a finite number */
+    CLI_OPT_ULONG,   /* unsigned long *target, a whole number >= 0 */
+    CLI_OPT_RANGE,   /* "A" or "A:B" to double target[2] (B = A if absent) */
+    CLI_OPT_DOUBLES, /* exactly count finite numbers, sep between them, to
+                      * double target[count] */
+    CLI_OPT_ULONGS,  /* the same with whole numbers, unsigned long[count] */
+    CLI_OPT_CHOICE   /* one of choices (NULL-terminated); int *target = its
+                      * index */
+} cli_opt_kind;
+
+typedef struct {
+    const char *name;        /* long name, "--fs"; NULL ends a table */
+    cli_opt_kind kind;
+    void *target;            /* where the value goes (type: see the kind) */
+    const char *placeholder; /* the value in the help, "HZ"; NULL for flags */
+    const char *help;        /* one paragraph, wrapped when printed; a '\n'
+                              * starts a new line */
+    /* Optional, by designated initialiser: */
+    const char *alias;       /* a short name, "-o" */
+    int *seen;               /* set to 1 when the option is given */
+    const char **text;       /* set to the value's text when given */
+    const char *const *choices; /* CLI_OPT_CHOICE */
+    unsigned count;          /* CLI_OPT_DOUBLES, CLI_OPT_ULONGS */
+    char sep;                /* their separator, ',' if 0 */
+    const char *what;        /* their error's wording after the placeholder:
+                              * "--roi needs x,y,w,h <what>, got '...'" */
+} cli_option;
+
+/* A table entry's five common fields, designated so that the optional
+ * ones may follow: {CLI_OPTION("--fs", CLI_OPT_DOUBLE, &fs, "HZ", "help"),
+ * .seen = &have_fs}. */
+#define CLI_OPTION(name_, kind_, target_, placeholder_, help_)               \
+    .name = (name_), .kind = (kind_), .target = (target_),                   \
+    .placeholder = (placeholder_), .help = (help_)
+/* The end of a table. */
+#define CLI_OPTIONS_END {.name = NULL}
+
+typedef struct {
+    const char *name;        /* the subcommand, "invert" */
+    const char *usage;       /* synopsis line(s), "usage: glissando ..." */
+    const char *description; /* paragraph(s) between usage and options */
+    const cli_option *options;
+    const char *epilogue;    /* printed after the options, or NULL */
+    /* Arguments that are not options ("-" is one): at most this many, */
+    size_t max_positional;
+    /* named so in "NAME: one <positional_name> only ('X' is extra)". */
+    const char *positional_name;
+} cli_command_spec;
+
+/* Parses argv[1..argc-1] (argv[0] is the subcommand's name) against
+ * spec's table: "--name V", "--name=V", the alias, flags alone; other
+ * arguments go to positional[0..max_positional-1] in order, their count to
+ * *npositional (both may be NULL when max_positional is 0). "--help" or
+ * "-h" anywhere prints the help to stdout. Returns CLI_CONTINUE to go on,
+ * CLI_OK after help, CLI_USAGE after one error line (unknown option,
+ * missing value, bad number, too many arguments). Targets of options not
+ * given are left as they were: set the defaults first. */
+int cli_parse(const cli_command_spec *spec, int argc, char **argv,
+              const char **positional, size_t *npositional);
+
+/* Prints spec's help (usage, description, options, epilogue) to fp. */
+void cli_print_help(const cli_command_spec *spec, FILE *fp);
+
+/* Number parsing: each prints one error line naming opt and returns
+ * non-zero if text is not what the option needs. */
 int cli_parse_double(const char *opt, const char *text, double *out);
 int cli_parse_pair(const char *opt, const char *text, double *a, double *b);
 int cli_parse_ulong(const char *opt, const char *text, unsigned long *out);
-
-/* Matches argv[*i] against option name ("--fs"), as "--fs V" or "--fs=V".
- * Returns 1 and sets *value (advancing *i past a separate value) on a
- * match, 0 if argv[*i] is another option, -1 (error printed) if the value
- * is missing. */
-int cli_match(const char *name, int argc, char **argv, int *i,
-              const char **value);
-
-/* Handles the "--help"/"-h" convention for command name: returns 1 if argv
- * asks for help (usage is then printed), else 0. */
-int cli_wants_help(const char *name, int argc, char **argv);
 
 /* Progress on stderr, only when stderr is a terminal: fraction in [0, 1];
  * call cli_progress_done at the end. */

@@ -13,34 +13,23 @@
 #include "glissando/signal.h"
 #include "glissando/traj.h"
 
-const char cmd_analyze_usage[] =
-    "usage: glissando analyze INPUT -o FRAMES.csv [options]\n"
-    "\n"
-    "Measures, per analysis frame, the fundamental frequency f0 of each fold's\n"
-    "trajectory (short-term Fourier analysis, refined against the glide) and\n"
-    "its envelope (the peak of the average cycle around the frame), and flags\n"
-    "frames without phonation. INPUT is a trajectory CSV (time_s, left_mm\n"
-    "and/or right_mm) or an audio file (.wav, .flac, .aiff: one signal, taken\n"
-    "as 'left', mean removed, envelope in full-scale units).\n"
-    "\n"
-    "  -o, --output F   frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm,\n"
-    "                   env_right_mm,voiced; 'nan' where a side is missing or\n"
-    "                   unvoiced; voiced is 1 if any side is\n"
-    "  --cycles F       also write the glottal cycles: start_s,end_s,side,\n"
-    "                   f0_hz,peak_mm,open_quotient, and the left/right phase\n"
-    "                   difference as metadata (works on clips of a few cycles)\n"
-    "  --window S       analysis window in s (default 4 periods of --fmin)\n"
-    "  --hop S          frame step in s (default 0.005)\n"
-    "  --fmin HZ        lowest f0 looked for (default 80)\n"
-    "  --fmax HZ        highest f0 (default 1000, at most 0.45 x sampling rate)\n"
-    "\n"
-    "Method, defaults and the voicing rule: docs/analysis.md.\n";
-
 typedef struct {
     const char *input, *output, *cycles;
     double window_s, hop_s, fmin_hz, fmax_hz;
 } analyze_args;
 
+static const char analyze_usage[] =
+    "usage: glissando analyze INPUT -o FRAMES.csv [options]\n";
+
+static const char analyze_description[] =
+    "Measures, per analysis frame, the fundamental frequency f0 of each fold's\n"
+    "trajectory (short-term Fourier analysis, refined against the glide) and\n"
+    "its envelope (the peak of the average cycle around the frame), and flags\n"
+    "frames without phonation. INPUT is a trajectory CSV (time_s, left_mm\n"
+    "and/or right_mm) or an audio file (.wav, .flac, .aiff: one signal, taken\n"
+    "as 'left', mean removed, envelope in full-scale units).\n";
+
+/* Parses and checks the command line: CLI_CONTINUE or the exit code. */
 static int parse_args(int argc, char **argv, analyze_args *a)
 {
     const gls_signal_params d = gls_signal_default_params();
@@ -48,63 +37,58 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     a->hop_s = d.hop_s;
     a->fmin_hz = d.fmin_hz;
     a->fmax_hz = d.fmax_hz;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            a->output = v;
-        } else if (OPT("--cycles")) {
-            bad = m < 0;
-            a->cycles = v;
-        } else if (OPT("--window")) {
-            bad = m < 0 || cli_parse_double("--window", v, &a->window_s);
-            if (!bad && !(a->window_s > 0.0)) {
-                cli_error("--window %g must be > 0 s", a->window_s);
-                bad = 1;
-            }
-        } else if (OPT("--hop")) {
-            bad = m < 0 || cli_parse_double("--hop", v, &a->hop_s);
-        } else if (OPT("--fmin")) {
-            bad = m < 0 || cli_parse_double("--fmin", v, &a->fmin_hz);
-        } else if (OPT("--fmax")) {
-            bad = m < 0 || cli_parse_double("--fmax", v, &a->fmax_hz);
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error("analyze: unknown option '%s' (see 'glissando help "
-                      "analyze')", argv[i]);
-            return 1;
-        } else if (a->input) {
-            cli_error("analyze: one input only ('%s' and '%s')", a->input,
-                      argv[i]);
-            return 1;
-        } else {
-            a->input = argv[i];
-        }
-#undef OPT
-        if (bad)
-            return 1;
+    int have_window = 0;
+    const cli_option options[] = {
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F",
+         "frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm, "
+         "env_right_mm,voiced; 'nan' where a side is missing or unvoiced; "
+         "voiced is 1 if any side is"), .alias = "-o"},
+        {CLI_OPTION("--cycles", CLI_OPT_STRING, &a->cycles, "F",
+         "also write the glottal cycles: start_s,end_s,side, "
+         "f0_hz,peak_mm,open_quotient, and the left/right phase difference "
+         "as metadata (works on clips of a few cycles)")},
+        {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->window_s, "S",
+         "analysis window in s (default 4 periods of --fmin)"),
+         .seen = &have_window},
+        {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->hop_s, "S",
+         "frame step in s (default 0.005)")},
+        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->fmin_hz, "HZ",
+         "lowest f0 looked for (default 80)")},
+        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->fmax_hz, "HZ",
+         "highest f0 (default 1000, at most 0.45 x sampling rate)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {
+        "analyze", analyze_usage, analyze_description, options,
+        "Method, defaults and the voicing rule: docs/analysis.md.\n", 1,
+        "input"};
+    const int rc = cli_parse(&spec, argc, argv, &a->input, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (have_window && !(a->window_s > 0.0)) {
+        cli_error("--window %g must be > 0 s", a->window_s);
+        return CLI_USAGE;
     }
     if (!a->input) {
         cli_error("analyze: no input; give a trajectory CSV or a WAV file");
-        return 1;
+        return CLI_USAGE;
     }
     if (!a->output) {
         cli_error("analyze: no output file; give -o FRAMES.csv");
-        return 1;
+        return CLI_USAGE;
     }
     if (gls_same_file(a->input, a->output) ||
         (a->cycles && gls_same_file(a->input, a->cycles))) {
         cli_error("analyze: an output is the input %s; choose another name",
                   a->input);
-        return 1;
+        return CLI_USAGE;
     }
     if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
                       gls_same_file(a->cycles, a->output))) {
         cli_error("analyze: --cycles and -o name the same file %s", a->output);
-        return 1;
+        return CLI_USAGE;
     }
-    return 0;
+    return CLI_CONTINUE;
 }
 
 /* Audio files by their extension (libsndfile reads them). */
@@ -269,8 +253,9 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
 int cmd_analyze(int argc, char **argv)
 {
     analyze_args a;
-    if (parse_args(argc, argv, &a))
-        return CLI_USAGE;
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
     inputs in;

@@ -14,41 +14,6 @@
 #include "glissando/io.h"
 #include "glissando/video.h"
 
-const char cmd_extract_usage[] =
-    "usage: glissando extract VIDEO -o TRAJ.csv [options]\n"
-    "\n"
-    "Finds the glottis (the dark gap between the brighter vocal folds) in\n"
-    "every frame of a high-speed video, its midline from the anterior and\n"
-    "posterior ends, and writes the distance of the left and right fold's\n"
-    "edge from the midline, averaged over the medial third of the glottal\n"
-    "length, with the glottal area, as a trajectory CSV for 'invert'.\n"
-    "VIDEO is any file FFmpeg reads (AVI, MP4, MKV, ...) or an image\n"
-    "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n"
-    "\n"
-    "  -o, --output F     trajectory CSV to write\n"
-    "  --mm-per-px X      calibration (mm per pixel, e.g. from a laser\n"
-    "                     projection): distances in mm (left_mm, right_mm,\n"
-    "                     glottal_area_mm2); without it they are in pixels\n"
-    "                     (left_px, right_px, glottal_area_px2), which\n"
-    "                     'invert' does not take\n"
-    "  --fps HZ           the recording's frame rate; high-speed clips often\n"
-    "                     state a wrong one (30 fps for 4000); default: the\n"
-    "                     container's\n"
-    "  --roi x,y,w,h      search for the glottis only in this rectangle (px)\n"
-    "  --midline x1,y1,x2,y2  the glottal midline through these two points\n"
-    "                     (px), fixed over the clip, instead of the one\n"
-    "                     fitted through the glottal ends\n"
-    "  --kymogram K.png   digital kymogram along the medial line, edges drawn\n"
-    "  --overlay DIR      PNG frames with the detected edges, for checking\n"
-    "  --overlay-frames N how many frames to overlay, spread over the clip\n"
-    "                     (default 12; 0: every frame)\n"
-    "  --swap-sides       exchange left and right (by default left is the\n"
-    "                     fold on the image's left of a near-vertical glottis)\n"
-    "  --drift-window N   frames either side over which the midline follows\n"
-    "                     camera drift (default 64; 0: one fixed midline)\n"
-    "  --margin PX        integration margin beside the gap, about 3 blur\n"
-    "                     widths (default 3)\n";
-
 typedef struct {
     const char *video, *output, *kymogram, *overlay;
     double mm_per_px, fps, margin;
@@ -60,131 +25,89 @@ typedef struct {
     double midline[4];
 } ext_args;
 
-static int parse_roi(const char *text, unsigned long roi[4])
-{
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", text);
-    char *p = buf;
-    for (int i = 0; i < 4; i++) {
-        char *end = NULL;
-        errno = 0;
-        if (*p == '-' || *p == '\0')
-            return 1;
-        roi[i] = strtoul(p, &end, 10);
-        if (end == p || errno == ERANGE || (i < 3 && *end != ',') ||
-            (i == 3 && *end != '\0'))
-            return 1;
-        p = end + 1;
-    }
-    return 0;
-}
+static const char extract_usage[] =
+    "usage: glissando extract VIDEO -o TRAJ.csv [options]\n";
 
-/* "x1,y1,x2,y2" as four finite numbers. */
-static int parse_line(const char *text, double v[4])
-{
-    const char *p = text;
-    for (int i = 0; i < 4; i++) {
-        char *end = NULL;
-        errno = 0;
-        v[i] = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(v[i]) ||
-            (i < 3 && *end != ',') || (i == 3 && *end != '\0'))
-            return 1;
-        p = end + 1;
-    }
-    return 0;
-}
+static const char extract_description[] =
+    "Finds the glottis (the dark gap between the brighter vocal folds) in\n"
+    "every frame of a high-speed video, its midline from the anterior and\n"
+    "posterior ends, and writes the distance of the left and right fold's\n"
+    "edge from the midline, averaged over the medial third of the glottal\n"
+    "length, with the glottal area, as a trajectory CSV for 'invert'.\n"
+    "VIDEO is any file FFmpeg reads (AVI, MP4, MKV, ...) or an image\n"
+    "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n";
 
+/* Parses and checks the command line: CLI_CONTINUE or the exit code. */
 static int parse_args(int argc, char **argv, ext_args *a)
 {
     memset(a, 0, sizeof *a);
     a->overlay_frames = 12;
     a->drift_window = 64;
     a->margin = 3.0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (argv[i][0] != '-' || strcmp(argv[i], "-") == 0) {
-            if (a->video) {
-                cli_error("extract: one VIDEO only (got '%s' and '%s')",
-                          a->video, argv[i]);
-                return 1;
-            }
-            a->video = argv[i];
-            continue;
-        }
-        if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            a->output = v;
-        } else if (OPT("--mm-per-px")) {
-            bad = m < 0 || cli_parse_double("--mm-per-px", v, &a->mm_per_px);
-            if (!bad && !(a->mm_per_px > 0.0 && a->mm_per_px < 100.0)) {
-                cli_error("--mm-per-px %g must be > 0 (and below 100)",
-                          a->mm_per_px);
-                bad = 1;
-            }
-            a->have_mm = 1;
-        } else if (OPT("--fps")) {
-            bad = m < 0 || cli_parse_double("--fps", v, &a->fps);
-            if (!bad && !(a->fps > 0.0 && a->fps <= 1e7)) {
-                cli_error("--fps %g must be > 0 and at most 1e7 Hz", a->fps);
-                bad = 1;
-            }
-            a->have_fps = 1;
-        } else if (OPT("--roi")) {
-            bad = m < 0;
-            if (!bad && parse_roi(v, a->roi)) {
-                cli_error("--roi needs x,y,w,h in whole pixels, got '%s'", v);
-                bad = 1;
-            }
-            a->have_roi = 1;
-        } else if (OPT("--midline")) {
-            bad = m < 0;
-            if (!bad && parse_line(v, a->midline)) {
-                cli_error("--midline needs x1,y1,x2,y2 in pixels, got '%s'", v);
-                bad = 1;
-            }
-            a->have_midline = 1;
-        } else if (OPT("--kymogram")) {
-            bad = m < 0;
-            a->kymogram = v;
-        } else if (OPT("--overlay-frames")) {
-            bad = m < 0 ||
-                  cli_parse_ulong("--overlay-frames", v, &a->overlay_frames);
-        } else if (OPT("--overlay")) {
-            bad = m < 0;
-            a->overlay = v;
-        } else if (OPT("--drift-window")) {
-            bad = m < 0 ||
-                  cli_parse_ulong("--drift-window", v, &a->drift_window);
-        } else if (OPT("--margin")) {
-            bad = m < 0 || cli_parse_double("--margin", v, &a->margin);
-            if (!bad && !(a->margin >= 0.0 && a->margin <= 20.0)) {
-                cli_error("--margin %g must be between 0 and 20 px", a->margin);
-                bad = 1;
-            }
-        } else if (strcmp(argv[i], "--swap-sides") == 0) {
-            a->swap = 1;
-        } else {
-            cli_error("extract: unknown option '%s' (see 'glissando help "
-                      "extract')", argv[i]);
-            return 1;
-        }
-#undef OPT
-        if (bad)
-            return 1;
+    const cli_option options[] = {
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F", "trajectory CSV to write"),
+         .alias = "-o"},
+        {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &a->mm_per_px, "X",
+         "calibration (mm per pixel, e.g. from a laser projection): "
+         "distances in mm (left_mm, right_mm, glottal_area_mm2); without it "
+         "they are in pixels (left_px, right_px, glottal_area_px2), which "
+         "'invert' does not take"), .seen = &a->have_mm},
+        {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &a->fps, "HZ",
+         "the recording's frame rate; high-speed clips often state a wrong "
+         "one (30 fps for 4000); default: the container's"),
+         .seen = &a->have_fps},
+        {CLI_OPTION("--roi", CLI_OPT_ULONGS, a->roi, "x,y,w,h",
+         "search for the glottis only in this rectangle (px)"),
+         .seen = &a->have_roi, .count = 4, .what = "in whole pixels"},
+        {CLI_OPTION("--midline", CLI_OPT_DOUBLES, a->midline, "x1,y1,x2,y2",
+         "the glottal midline through these two points (px), fixed over the "
+         "clip, instead of the one fitted through the glottal ends"),
+         .seen = &a->have_midline, .count = 4, .what = "in pixels"},
+        {CLI_OPTION("--kymogram", CLI_OPT_STRING, &a->kymogram, "K.png",
+         "digital kymogram along the medial line, edges drawn")},
+        {CLI_OPTION("--overlay", CLI_OPT_STRING, &a->overlay, "DIR",
+         "PNG frames with the detected edges, for checking")},
+        {CLI_OPTION("--overlay-frames", CLI_OPT_ULONG, &a->overlay_frames, "N",
+         "how many frames to overlay, spread over the clip (default 12; 0: "
+         "every frame)")},
+        {CLI_OPTION("--swap-sides", CLI_OPT_FLAG, &a->swap, NULL,
+         "exchange left and right (by default left is the fold on the "
+         "image's left of a near-vertical glottis)")},
+        {CLI_OPTION("--drift-window", CLI_OPT_ULONG, &a->drift_window, "N",
+         "frames either side over which the midline follows camera drift "
+         "(default 64; 0: one fixed midline)")},
+        {CLI_OPTION("--margin", CLI_OPT_DOUBLE, &a->margin, "PX",
+         "integration margin beside the gap, about 3 blur widths (default 3)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"extract", extract_usage,
+                                   extract_description, options, NULL, 1,
+                                   "VIDEO"};
+    const int rc = cli_parse(&spec, argc, argv, &a->video, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (a->have_mm && !(a->mm_per_px > 0.0 && a->mm_per_px < 100.0)) {
+        cli_error("--mm-per-px %g must be > 0 (and below 100)", a->mm_per_px);
+        return CLI_USAGE;
+    }
+    if (a->have_fps && !(a->fps > 0.0 && a->fps <= 1e7)) {
+        cli_error("--fps %g must be > 0 and at most 1e7 Hz", a->fps);
+        return CLI_USAGE;
+    }
+    if (!(a->margin >= 0.0 && a->margin <= 20.0)) {
+        cli_error("--margin %g must be between 0 and 20 px", a->margin);
+        return CLI_USAGE;
     }
     if (!a->video) {
         cli_error("extract: no VIDEO given; 'glissando help extract' shows "
                   "the usage");
-        return 1;
+        return CLI_USAGE;
     }
     if (!a->output) {
         cli_error("extract: no output file; give -o TRAJ.csv");
-        return 1;
+        return CLI_USAGE;
     }
-    return 0;
+    return CLI_CONTINUE;
 }
 
 static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
@@ -251,8 +174,9 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
 int cmd_extract(int argc, char **argv)
 {
     ext_args a;
-    if (parse_args(argc, argv, &a))
-        return CLI_USAGE;
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     if (gls_same_file(a.video, a.output) ||
         (a.kymogram && gls_same_file(a.video, a.kymogram))) {
         cli_error("extract: output %s is the input video; choose another "

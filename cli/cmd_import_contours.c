@@ -14,10 +14,11 @@
  * the larynx, and the assumption is written into the output. */
 #define DEFAULT_MM_PER_PX 0.1
 
-const char cmd_import_contours_usage[] =
+static const char import_contours_usage[] =
     "usage: glissando import-contours CONTOURS.txt [--fps HZ] [--mm-per-px X]\n"
-    "                                 -o TRAJ.csv\n"
-    "\n"
+    "                                 -o TRAJ.csv\n";
+
+static const char import_contours_description[] =
     "Turns glottal contours segmented from a high-speed video into vocal-fold\n"
     "edge trajectories (the GIE_segdata text format: '#' comment lines, then\n"
     "per frame a left and a right line of 256 edge columns, one per image\n"
@@ -30,17 +31,7 @@ const char cmd_import_contours_usage[] =
     "per-row centres over the whole clip; the glottal length is the span of\n"
     "rows open in at least 5 % of the frames of the most often open row.\n"
     "left_mm is the fold at the image's left (smaller x); whether that is the\n"
-    "patient's left depends on the endoscope's view.\n"
-    "\n"
-    "  --fps HZ          video frame rate. If omitted and the file name ends in\n"
-    "                    _segdata.txt, it is assumed from the GIE_segdata\n"
-    "                    convention: 8000 for names with _pre, _lombard or\n"
-    "                    _adapt, else 10000 (a note on stderr and fps_source in\n"
-    "                    the metadata say so); otherwise required\n"
-    "  --mm-per-px X     pixel size in mm (default 0.1, an assumption: the\n"
-    "                    files carry no calibration; mm_per_px_source in the\n"
-    "                    metadata says which)\n"
-    "  -o, --output F    trajectory CSV to write\n";
+    "patient's left depends on the endoscope's view.\n";
 
 /* The frame rate the GIE_segdata naming implies for path, or 0 if path is
  * not named that way. */
@@ -73,34 +64,27 @@ int cmd_import_contours(int argc, char **argv)
     const char *input = NULL, *output = NULL;
     double fps = 0.0, mm_per_px = DEFAULT_MM_PER_PX;
     int have_fps = 0, have_mm = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--fps")) {
-            bad = m < 0 || cli_parse_double("--fps", v, &fps);
-            have_fps = 1;
-        } else if (OPT("--mm-per-px")) {
-            bad = m < 0 || cli_parse_double("--mm-per-px", v, &mm_per_px);
-            have_mm = 1;
-        } else if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            output = v;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error("import-contours: unknown option '%s' (see 'glissando "
-                      "help import-contours')", argv[i]);
-            return CLI_USAGE;
-        } else if (input) {
-            cli_error("import-contours: one input file only, got '%s' and "
-                      "'%s'", input, argv[i]);
-            return CLI_USAGE;
-        } else {
-            input = argv[i];
-        }
-#undef OPT
-        if (bad)
-            return CLI_USAGE;
-    }
+    const cli_option options[] = {
+        {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &fps, "HZ",
+         "video frame rate. If omitted and the file name ends in "
+         "_segdata.txt, it is assumed from the GIE_segdata convention: 8000 "
+         "for names with _pre, _lombard or _adapt, else 10000 (a note on "
+         "stderr and fps_source in the metadata say so); otherwise required"),
+         .seen = &have_fps},
+        {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &mm_per_px, "X",
+         "pixel size in mm (default 0.1, an assumption: the files carry no "
+         "calibration; mm_per_px_source in the metadata says which)"),
+         .seen = &have_mm},
+        {CLI_OPTION("--output", CLI_OPT_STRING, &output, "F", "trajectory CSV to write"),
+         .alias = "-o"},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {
+        "import-contours", import_contours_usage, import_contours_description,
+        options, NULL, 1, "input file"};
+    const int parsed = cli_parse(&spec, argc, argv, &input, NULL);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     if (!input) {
         cli_error("import-contours: no input; give CONTOURS.txt");
         return CLI_USAGE;

@@ -12,30 +12,145 @@
 #include "glissando/traj.h"
 #include "invert_out.h"
 
-const char cmd_invert_usage[] =
+/* What the command line asked for. */
+typedef struct {
+    const char *input, *output, *fit, *summary, *method, *plot_dir, *wav;
+    int side;     /* index into side_names, or -1: left when present */
+    int have_hop; /* --hop given (else the method's default) */
+    gls_invert_options io;
+    gls_signal_params sp;
+} invert_args;
+
+enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN };
+static const char *const side_names[] = {"left", "right", "mean", NULL};
+
+static const char invert_usage[] =
     "usage: glissando invert TRAJ.csv -o PARAMS.csv [--fit FIT.csv]\n"
     "                        [--summary SUM.json] [--method fast|paper]\n"
-    "                        [--side left|right|mean] [--plot DIR] [--wav F]\n"
-    "\n"
+    "                        [--side left|right|mean] [--plot DIR] [--wav F]\n";
+
+static const char invert_description[] =
     "Fits the time-dependent two-mass model to the recording's edge\n"
     "trajectory and writes, per analysis frame, the recording's and the\n"
     "model's f0 and envelope, the tension factor Q, the subglottal pressure\n"
     "(and its sliding mean), the masses m1, m2 (g) and stiffnesses k1, k2, kc\n"
-    "(N/m) of the fitted model (k = k0 Q, m = m0 / Q).\n"
-    "\n"
-    "  --method M        fast (default): similarity-law start and a few\n"
-    "                    least-squares refinements; paper: the seed's scheme\n"
-    "  --side S          which trajectory to fit: left (default when present),\n"
-    "                    right, or mean (of both)\n"
-    "  --fit F           CSV of the fitted model trajectory beside the recording\n"
-    "  --summary F       JSON summary (method, convergence, correlation, ...)\n"
-    "  --plot DIR        figures (PNG, SVG, PDF) into DIR\n"
-    "  --wav F           the fitted model's voice (flow and its derivative)\n"
-    "  --max-passes N    fast: refinement simulations at most (default 12)\n"
-    "  --max-iterations N paper: iterations at most (default 4000)\n"
-    "  --window S, --hop S, --fmin HZ, --fmax HZ   analysis settings\n"
-    "                    (see 'glissando help analyze')\n"
-    "  -o, --output F    parameter CSV to write\n";
+    "(N/m) of the fitted model (k = k0 Q, m = m0 / Q).\n";
+
+/* Parses and checks the command line before any work. Returns
+ * CLI_CONTINUE or the exit code. */
+static int parse_args(int argc, char **argv, invert_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->method = "fast";
+    a->side = -1;
+    a->io = gls_invert_default_options();
+    a->sp = gls_signal_default_params();
+    unsigned long passes = a->io.max_passes, iterations = a->io.max_iterations;
+    const cli_option options[] = {
+        {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
+         "fast (default): similarity-law start and a few least-squares "
+         "refinements; paper: the seed's scheme")},
+        {CLI_OPTION("--side", CLI_OPT_CHOICE, &a->side, "S",
+         "which trajectory to fit: left (default when present), right, or "
+         "mean (of both)"), .choices = side_names},
+        {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
+         "CSV of the fitted model trajectory beside the recording")},
+        {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
+         "JSON summary (method, convergence, correlation, ...)")},
+        {CLI_OPTION("--plot", CLI_OPT_STRING, &a->plot_dir, "DIR",
+         "figures (PNG, SVG, PDF) into DIR")},
+        {CLI_OPTION("--wav", CLI_OPT_STRING, &a->wav, "F",
+         "the fitted model's voice (flow and its derivative)")},
+        {CLI_OPTION("--max-passes", CLI_OPT_ULONG, &passes, "N",
+         "fast: refinement simulations at most (default 12)")},
+        {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
+         "paper: iterations at most (default 4000)")},
+        {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->sp.window_s, "S",
+         "analysis window in s (default 4 periods of --fmin; see 'glissando "
+         "help analyze')")},
+        {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->sp.hop_s, "S",
+         "frame step in s (default 0.005; paper: half the window)"),
+         .seen = &a->have_hop},
+        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->sp.fmin_hz, "HZ",
+         "lowest f0 looked for (default 80)")},
+        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->sp.fmax_hz, "HZ",
+         "highest f0 (default 1000)")},
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F", "parameter CSV to write"),
+         .alias = "-o"},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"invert", invert_usage, invert_description,
+                                   options, NULL, 1, "input trajectory"};
+    size_t npos = 0;
+    int rc = cli_parse(&spec, argc, argv, &a->input, &npos);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (passes < 1 || passes > 1000) {
+        cli_error("--max-passes %lu: use 1 to 1000", passes);
+        return CLI_USAGE;
+    }
+    if (iterations < 1 || iterations > 1000000) {
+        cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
+        return CLI_USAGE;
+    }
+    a->io.max_passes = (unsigned)passes;
+    a->io.max_iterations = (unsigned)iterations;
+    if (!a->input || !a->output) {
+        cli_error("invert: give an input trajectory and -o PARAMS.csv");
+        return CLI_USAGE;
+    }
+    if (strcmp(a->method, "fast") == 0) {
+        a->io.method = GLS_INVERT_FAST;
+    } else if (strcmp(a->method, "paper") == 0) {
+        a->io.method = GLS_INVERT_PAPER;
+    } else {
+        cli_error("--method '%s': use fast or paper", a->method);
+        return CLI_USAGE;
+    }
+    const char *outs[] = {a->output, a->fit, a->summary, a->wav};
+    for (size_t k = 0; k < 4; k++) {
+        if (outs[k] && gls_same_file(outs[k], a->input)) {
+            cli_error("invert: output %s is the input; choose another name",
+                      outs[k]);
+            return CLI_USAGE;
+        }
+    }
+    const invert_outputs pre = {a->output, a->fit, a->summary, a->plot_dir,
+                                a->wav, a->input, "left", a->method};
+    rc = invert_check_extras(&pre);
+    return rc == CLI_OK ? CLI_CONTINUE : rc;
+}
+
+/* The side to fit (a->side, or left when present) as a freshly allocated
+ * signal in m; NULL after an error line. */
+static double *side_signal(const invert_args *a, const gls_traj *traj,
+                           const char **side_name)
+{
+    int side = a->side;
+    if (side < 0)
+        side = traj->side_m[GLS_SIDE_LEFT] ? SIDE_LEFT : SIDE_RIGHT;
+    *side_name = side_names[side];
+    if ((side == SIDE_LEFT && !traj->side_m[GLS_SIDE_LEFT]) ||
+        (side == SIDE_RIGHT && !traj->side_m[GLS_SIDE_RIGHT]) ||
+        (side == SIDE_MEAN &&
+         (!traj->side_m[GLS_SIDE_LEFT] || !traj->side_m[GLS_SIDE_RIGHT]))) {
+        cli_error("%s: no %s trajectory to fit (--side)", a->input,
+                  side == SIDE_MEAN ? "left and right" : side_names[side]);
+        return NULL;
+    }
+    double *x = malloc(traj->n * sizeof *x);
+    if (!x) {
+        cli_error("invert: out of memory");
+        return NULL;
+    }
+    for (size_t k = 0; k < traj->n; k++) {
+        if (side == SIDE_MEAN)
+            x[k] = 0.5 * (traj->side_m[0][k] + traj->side_m[1][k]);
+        else
+            x[k] = traj->side_m[side == SIDE_LEFT ? 0 : 1][k];
+    }
+    return x;
+}
 
 static void on_progress(void *user, double f)
 {
@@ -43,187 +158,76 @@ static void on_progress(void *user, double f)
     cli_progress("invert", f);
 }
 
-int cmd_invert(int argc, char **argv)
+/* Analyses x and inverts it into *res. Returns a CLI exit code (an error
+ * line printed on failure). */
+static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
+                         gls_invert_result **res)
 {
-    const char *input = NULL, *output = NULL, *fit = NULL, *summary = NULL;
-    const char *method = "fast", *side_name = NULL, *plot_dir = NULL, *wav = NULL;
-    gls_invert_options io = gls_invert_default_options();
-    gls_signal_params sp = gls_signal_default_params();
-    int have_hop = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-        unsigned long u = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            output = v;
-        } else if (OPT("--fit")) {
-            bad = m < 0;
-            fit = v;
-        } else if (OPT("--summary")) {
-            bad = m < 0;
-            summary = v;
-        } else if (OPT("--method")) {
-            bad = m < 0;
-            method = v;
-        } else if (OPT("--side")) {
-            bad = m < 0;
-            side_name = v;
-        } else if (OPT("--plot")) {
-            bad = m < 0;
-            plot_dir = v;
-        } else if (OPT("--wav")) {
-            bad = m < 0;
-            wav = v;
-        } else if (OPT("--max-passes")) {
-            bad = m < 0 || cli_parse_ulong("--max-passes", v, &u);
-            if (!bad && (u < 1 || u > 1000)) {
-                cli_error("--max-passes %lu: use 1 to 1000", u);
-                bad = 1;
-            }
-            io.max_passes = (unsigned)u;
-        } else if (OPT("--max-iterations")) {
-            bad = m < 0 || cli_parse_ulong("--max-iterations", v, &u);
-            if (!bad && (u < 1 || u > 1000000)) {
-                cli_error("--max-iterations %lu: use 1 to 1000000", u);
-                bad = 1;
-            }
-            io.max_iterations = (unsigned)u;
-        } else if (OPT("--window")) {
-            bad = m < 0 || cli_parse_double("--window", v, &sp.window_s);
-        } else if (OPT("--hop")) {
-            bad = m < 0 || cli_parse_double("--hop", v, &sp.hop_s);
-            have_hop = 1;
-        } else if (OPT("--fmin")) {
-            bad = m < 0 || cli_parse_double("--fmin", v, &sp.fmin_hz);
-        } else if (OPT("--fmax")) {
-            bad = m < 0 || cli_parse_double("--fmax", v, &sp.fmax_hz);
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error("invert: unknown option '%s' (see 'glissando help invert')",
-                      argv[i]);
-            return CLI_USAGE;
-        } else if (!input) {
-            input = argv[i];
-        } else {
-            cli_error("invert: one input trajectory only ('%s' is extra)", argv[i]);
-            return CLI_USAGE;
-        }
-#undef OPT
-        if (bad)
-            return CLI_USAGE;
-    }
-    if (!input || !output) {
-        cli_error("invert: give an input trajectory and -o PARAMS.csv");
-        return CLI_USAGE;
-    }
-    if (strcmp(method, "fast") == 0) {
-        io.method = GLS_INVERT_FAST;
-    } else if (strcmp(method, "paper") == 0) {
-        io.method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", method);
-        return CLI_USAGE;
-    }
-    if (side_name && strcmp(side_name, "left") && strcmp(side_name, "right") &&
-        strcmp(side_name, "mean")) {
-        cli_error("--side '%s': use left, right or mean", side_name);
-        return CLI_USAGE;
-    }
-    const char *outs[] = {output, fit, summary, wav};
-    for (size_t k = 0; k < 4; k++) {
-        if (outs[k] && gls_same_file(outs[k], input)) {
-            cli_error("invert: output %s is the input; choose another name",
-                      outs[k]);
-            return CLI_USAGE;
-        }
-    }
-
-    {
-        const invert_outputs pre = {output, fit, summary, plot_dir, wav, input,
-                                    "left", method};
-        const int prc = invert_check_extras(&pre);
-        if (prc != CLI_OK)
-            return prc;
-    }
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    gls_traj *traj = NULL;
-    gls_status st = gls_traj_read(input, &traj, &diag);
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, NULL);
-        return CLI_DATA;
-    }
-    int rc = CLI_OK;
-    double *x = NULL;
-    gls_invert_analyzer *an = NULL;
-    gls_invert_result *res = NULL;
-    const char *side = side_name;
-    if (!side)
-        side = traj->side_m[GLS_SIDE_LEFT] ? "left" : "right";
-    if ((strcmp(side, "left") == 0 && !traj->side_m[GLS_SIDE_LEFT]) ||
-        (strcmp(side, "right") == 0 && !traj->side_m[GLS_SIDE_RIGHT]) ||
-        (strcmp(side, "mean") == 0 &&
-         (!traj->side_m[GLS_SIDE_LEFT] || !traj->side_m[GLS_SIDE_RIGHT]))) {
-        cli_error("%s: no %s trajectory to fit (--side)", input,
-                  strcmp(side, "mean") == 0 ? "left and right" : side);
-        gls_traj_free(traj);
-        return CLI_DATA;
-    }
-    x = malloc(traj->n * sizeof *x);
-    if (!x) {
-        cli_error("invert: out of memory");
-        gls_traj_free(traj);
-        return CLI_DATA;
-    }
-    for (size_t k = 0; k < traj->n; k++) {
-        if (strcmp(side, "mean") == 0)
-            x[k] = 0.5 * (traj->side_m[0][k] + traj->side_m[1][k]);
-        else
-            x[k] = traj->side_m[strcmp(side, "left") == 0 ? 0 : 1][k];
-    }
-    if (io.method == GLS_INVERT_PAPER && !have_hop) {
+    if (a->io.method == GLS_INVERT_PAPER && !a->have_hop) {
         /* The paper method's frames: windows overlapping by half (seed
          * §2.4), so that each knot spans several cycles; its per-knot sign
          * rules are unstable with knots closer than the amplitude's
          * response time. */
-        sp.hop_s = 0.5 * (sp.window_s > 0.0 ? sp.window_s : 4.0 / sp.fmin_hz);
+        a->sp.hop_s = 0.5 * (a->sp.window_s > 0.0 ? a->sp.window_s
+                                                  : 4.0 / a->sp.fmin_hz);
     }
-    st = gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &sp, &diag);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_invert_analyzer *an = NULL;
+    gls_status st =
+        gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &a->sp, &diag);
     if (st != GLS_OK) {
-        cli_diag_error(st, &diag, input);
-        rc = st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
-        goto out;
+        cli_diag_error(st, &diag, a->input);
+        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
     }
     size_t nk = 0;
     const double *knots = gls_invert_analyzer_knots(an, &nk);
     gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
                            gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local};
-    io.progress = on_progress;
-    st = gls_invert(&in, &io, &res, &diag);
+                           gls_invert_analyzer_local};
+    a->io.progress = on_progress;
+    st = gls_invert(&in, &a->io, res, &diag);
     cli_progress_done();
+    gls_invert_analyzer_free(an);
     if (st != GLS_OK) {
-        cli_diag_error(st, &diag, input);
-        rc = CLI_DATA;
-        goto out;
+        cli_diag_error(st, &diag, a->input);
+        return CLI_DATA;
     }
-    {
-        invert_outputs o = {output, fit, summary, plot_dir, wav, input, side,
-                            method};
+    return CLI_OK;
+}
+
+int cmd_invert(int argc, char **argv)
+{
+    invert_args a;
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_traj *traj = NULL;
+    gls_status st = gls_traj_read(a.input, &traj, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    const char *side = NULL;
+    double *x = side_signal(&a, traj, &side);
+    gls_invert_result *res = NULL;
+    int rc = x ? run_inversion(&a, traj, x, &res) : CLI_DATA;
+    if (rc == CLI_OK) {
+        invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
+                            a.input, side, a.method};
         rc = invert_write_outputs(&o, res, NULL);
         if (rc == CLI_OK)
             rc = invert_write_extras(&o, res);
     }
     if (rc == CLI_OK && !res->converged)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
-                "results written, frames flagged\n", method, res->iterations,
-                io.method == GLS_INVERT_FAST ? "passes" : "iterations");
+                "results written, frames flagged\n", a.method, res->iterations,
+                a.io.method == GLS_INVERT_FAST ? "passes" : "iterations");
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
-out:
     gls_invert_result_free(res);
-    gls_invert_analyzer_free(an);
     free(x);
     gls_traj_free(traj);
     return rc;

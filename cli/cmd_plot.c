@@ -11,100 +11,81 @@
 #include "glissando/plot.h"
 #include "glissando/schedule.h"
 
-const char cmd_plot_usage[] =
-    "usage: glissando plot [--traj T.csv] [--params P.csv] [--fit F.csv]\n"
-    "                      [--truth S.csv] [--formats LIST] -o DIR\n"
-    "\n"
-    "Redraws the figures of simulate, invert and verify from their CSV\n"
-    "files into DIR (created if missing), as DIR/NAME.png, .svg and .pdf.\n"
-    "Columns are found by name; docs/figures.md lists the figures.\n"
-    "\n"
-    "  --traj T       trajectory CSV: time_s, left_mm and/or right_mm ->\n"
-    "                 trajectories (with envelope env_exp_mm and f0_exp_hz\n"
-    "                 from --params, on the side named by its '# side='\n"
-    "                 metadata, else left); with flow_ml_per_s (and Q,\n"
-    "                 ps_cmH2O) as simulate writes -> simulation too\n"
-    "  --params P     parameter CSV of invert: time_s and any of\n"
-    "                 f0_exp_hz, f0_model_hz -> f0; Q or m1_g and\n"
-    "                 k1_N_per_m -> mass_tension; ps_cmH2O [ps_mean_cmH2O]\n"
-    "                 -> pressure\n"
-    "  --fit F        fit CSV: time_s, exp_mm, model_mm -> fit (r from its\n"
-    "                 '# correlation=' metadata, else computed; zoom from\n"
-    "                 --zoom)\n"
-    "  --truth S      the truth of a synthetic run, a schedule or simulate's\n"
-    "                 CSV (time_s, Q, ps_cmH2O); with --params ->\n"
-    "                 verify_truth_vs_estimate\n"
-    "  --zoom A:B     the fit figure's zoom, ms (default: 38 ms mid-record)\n"
-    "  --formats L    comma-separated png, svg, pdf or all (default all)\n"
-    "  -o, --out DIR  folder for the figures\n";
-
 typedef struct {
     const char *traj, *params, *fit, *truth, *out, *formats_text;
     unsigned formats;
     int have_zoom;
-    double zoom0_ms, zoom1_ms;
+    double zoom_ms[2];
 } plot_args;
 
+static const char plot_usage[] =
+    "usage: glissando plot [--traj T.csv] [--params P.csv] [--fit F.csv]\n"
+    "                      [--truth S.csv] [--formats LIST] -o DIR\n";
+
+static const char plot_description[] =
+    "Redraws the figures of simulate, invert and verify from their CSV\n"
+    "files into DIR (created if missing), as DIR/NAME.png, .svg and .pdf.\n"
+    "Columns are found by name; docs/figures.md lists the figures.\n";
+
+/* Parses and checks the command line: CLI_CONTINUE or the exit code. */
 static int parse_args(int argc, char **argv, plot_args *a)
 {
     memset(a, 0, sizeof *a);
     a->formats = GLS_PLOT_ALL_FORMATS;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--traj")) {
-            bad = m < 0;
-            a->traj = v;
-        } else if (OPT("--params")) {
-            bad = m < 0;
-            a->params = v;
-        } else if (OPT("--fit")) {
-            bad = m < 0;
-            a->fit = v;
-        } else if (OPT("--truth")) {
-            bad = m < 0;
-            a->truth = v;
-        } else if (OPT("--zoom")) {
-            bad = m < 0 || cli_parse_pair("--zoom", v, &a->zoom0_ms, &a->zoom1_ms);
-            if (!bad && !(a->zoom1_ms > a->zoom0_ms)) {
-                cli_error("--zoom %s: give START:END in ms with END > START", v);
-                bad = 1;
-            }
-            a->have_zoom = 1;
-        } else if (OPT("--formats")) {
-            bad = m < 0;
-            a->formats_text = v;
-            if (!bad && gls_plot_parse_formats(v, &a->formats) != GLS_OK) {
-                cli_error("--formats '%s': use a comma-separated list of png, "
-                          "svg, pdf, or all", v);
-                bad = 1;
-            }
-        } else if (OPT("--out") || OPT("-o")) {
-            bad = m < 0;
-            a->out = v;
-        } else {
-            cli_error("plot: unknown option '%s' (see 'glissando help plot')",
-                      argv[i]);
-            return 1;
-        }
-#undef OPT
-        if (bad)
-            return 1;
+    const char *zoom_text = NULL;
+    const cli_option options[] = {
+        {CLI_OPTION("--traj", CLI_OPT_STRING, &a->traj, "T",
+         "trajectory CSV: time_s, left_mm and/or right_mm -> trajectories "
+         "(with envelope env_exp_mm and f0_exp_hz from --params, on the side "
+         "named by its side= metadata line, else left); with flow_ml_per_s "
+         "(and Q, ps_cmH2O) as simulate writes -> simulation too")},
+        {CLI_OPTION("--params", CLI_OPT_STRING, &a->params, "P",
+         "parameter CSV of invert: time_s and any of f0_exp_hz, f0_model_hz "
+         "-> f0; Q or m1_g and k1_N_per_m -> mass_tension; ps_cmH2O "
+         "[ps_mean_cmH2O] -> pressure")},
+        {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
+         "fit CSV: time_s, exp_mm, model_mm -> fit (r from its "
+         "correlation= metadata line, else computed; zoom from --zoom)")},
+        {CLI_OPTION("--truth", CLI_OPT_STRING, &a->truth, "S",
+         "the truth of a synthetic run, a schedule or simulate's CSV (time_s, "
+         "Q, ps_cmH2O); with --params -> verify_truth_vs_estimate")},
+        {CLI_OPTION("--zoom", CLI_OPT_RANGE, a->zoom_ms, "A:B",
+         "the fit figure's zoom, ms (default: 38 ms mid-record)"),
+         .seen = &a->have_zoom, .text = &zoom_text},
+        {CLI_OPTION("--formats", CLI_OPT_STRING, &a->formats_text, "L",
+         "comma-separated png, svg, pdf or all (default all)")},
+        {CLI_OPTION("--out", CLI_OPT_STRING, &a->out, "DIR", "folder for the figures"),
+         .alias = "-o"},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"plot", plot_usage, plot_description,
+                                   options, NULL, 0, NULL};
+    const int rc = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (a->have_zoom && !(a->zoom_ms[1] > a->zoom_ms[0])) {
+        cli_error("--zoom %s: give START:END in ms with END > START", zoom_text);
+        return CLI_USAGE;
+    }
+    if (a->formats_text &&
+        gls_plot_parse_formats(a->formats_text, &a->formats) != GLS_OK) {
+        cli_error("--formats '%s': use a comma-separated list of png, "
+                  "svg, pdf, or all", a->formats_text);
+        return CLI_USAGE;
     }
     if (!a->out) {
         cli_error("plot: no output folder; give -o DIR");
-        return 1;
+        return CLI_USAGE;
     }
     if (!a->traj && !a->params && !a->fit) {
         cli_error("plot: nothing to draw; give --traj, --params and/or --fit");
-        return 1;
+        return CLI_USAGE;
     }
     if (a->truth && !a->params) {
         cli_error("plot: --truth needs --params (the estimate to compare)");
-        return 1;
+        return CLI_USAGE;
     }
-    return 0;
+    return CLI_CONTINUE;
 }
 
 /* Reads path asking for names (none required but the first); reports
@@ -385,8 +366,8 @@ static int plot_fit(const plot_args *a, int *count)
             if (end != r && *end == '\0' && isfinite(v))
                 d.correlation = v;
         }
-        d.zoom_start_s = a->have_zoom ? a->zoom0_ms * 1e-3 : NAN;
-        d.zoom_len_s = a->have_zoom ? (a->zoom1_ms - a->zoom0_ms) * 1e-3 : 0.0;
+        d.zoom_start_s = a->have_zoom ? a->zoom_ms[0] * 1e-3 : NAN;
+        d.zoom_len_s = a->have_zoom ? (a->zoom_ms[1] - a->zoom_ms[0]) * 1e-3 : 0.0;
         d.side = gls_table_meta(t, "side");
         gls_diag diag;
         gls_diag_clear(&diag);
@@ -403,8 +384,9 @@ static int plot_fit(const plot_args *a, int *count)
 int cmd_plot(int argc, char **argv)
 {
     plot_args a;
-    if (parse_args(argc, argv, &a))
-        return CLI_USAGE;
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
     const gls_status st = gls_plot_prepare_dir(a.out, &diag);

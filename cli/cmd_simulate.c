@@ -13,178 +13,182 @@
 #include "glissando/wav.h"
 #include "glissando/traj.h"
 
-const char cmd_simulate_usage[] =
-    "usage: glissando simulate [options] -o TRAJ.csv\n"
-    "\n"
-    "Simulates the time-dependent two-mass model and writes the vocal-fold\n"
-    "edge trajectories (distance from the glottal midline, mm) as a camera\n"
-    "would see them, with upper-mass edges, glottal areas and flow.\n"
-    "\n"
-    "  --duration S     recorded time in s (default 0.5; with --schedule,\n"
-    "                   the last knot time)\n"
-    "  --fs HZ          output (camera) rate (default 4000)\n"
-    "  --rate HZ        RK4 rate, an integer multiple of fs (default: the\n"
-    "                   smallest with a step of at most 10 us)\n"
-    "  --q A[:B]        tension factor Q, constant or ramp A -> B (default 1)\n"
-    "  --ps A[:B]       subglottal pressure, cm H2O (default 8)\n"
-    "  --ramp SHAPE     linear or cosine (default linear)\n"
-    "  --schedule F     CSV time_s,Q,ps_cmH2O[,q_asym] instead of --q/--ps\n"
-    "  --q-asym X       right/left tension ratio (default 1: symmetric)\n"
-    "  --warmup S       seconds simulated before t = 0 and discarded, so the\n"
-    "                   recording starts in steady oscillation (default 0.2)\n"
-    "  --theta KIND     hard or smooth unit step, SH95 Eq. 9 (default hard)\n"
-    "  --noise MM       Gaussian camera noise on the edges (default 0)\n"
-    "  --quant MM       pixel size: edges rounded to multiples (default 0)\n"
-    "  --seed N         noise seed (default 1)\n"
-    "  --plot DIR       also draw DIR/simulation.png, .svg and .pdf:\n"
-    "                   trajectories, glottal flow, Q(t) and Ps(t)\n"
-    "                   (DIR is created if missing; needs cairo)\n"
-    "  --wav FILE       also write the model's voice: a 2-channel WAV at\n"
-    "                   44.1 kHz (1: glottal flow minus its mean, 2: its\n"
-    "                   time derivative, a crude radiated sound), each\n"
-    "                   normalised to peak 0.9; the model is simulated\n"
-    "                   again at 44.1 kHz with the same schedule\n"
-    "  -o, --output F   trajectory CSV to write\n";
-
 typedef struct {
-    double duration_s, fs_hz, rate_hz, q0, q1, ps0, ps1, q_asym, warmup_s;
+    double duration_s, fs_hz, rate_hz, q[2], ps[2], q_asym, warmup_s;
     double noise_mm, quant_mm;
     unsigned long seed;
-    const char *ramp, *schedule, *output, *theta;
+    const char *ramp, *schedule, *output;
+    int theta; /* index into theta_names */
     const char *plot_dir, *wav;
     int have_duration, have_q, have_ps, have_qasym;
     const char *q_text, *ps_text;
+    gls_ramp ramp_shape;
+    gls_sim_options options; /* theta and steps_per_sample from the above */
 } sim_args;
+
+static const char *const theta_names[] = {"hard", "smooth", NULL};
+
+static const char simulate_usage[] =
+    "usage: glissando simulate [options] -o TRAJ.csv\n";
+
+static const char simulate_description[] =
+    "Simulates the time-dependent two-mass model and writes the vocal-fold\n"
+    "edge trajectories (distance from the glottal midline, mm) as a camera\n"
+    "would see them, with upper-mass edges, glottal areas and flow.\n";
+
+/* The checks of the values given, before any work (CLI_USAGE after an
+ * error line, else CLI_CONTINUE). */
+static int check_args(sim_args *a)
+{
+    if (!a->output) {
+        cli_error("simulate: no output file; give -o TRAJ.csv");
+        return CLI_USAGE;
+    }
+    if (a->wav && (strcmp(a->wav, a->output) == 0 ||
+                   gls_same_file(a->wav, a->output))) {
+        cli_error("simulate: --wav %s is the trajectory output; choose "
+                  "another name", a->wav);
+        return CLI_USAGE;
+    }
+    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
+        cli_error("simulate: --wav %s is the input schedule; choose another "
+                  "name", a->wav);
+        return CLI_USAGE;
+    }
+    if (a->schedule && (a->have_q || a->have_ps)) {
+        cli_error("simulate: --schedule replaces --q and --ps; give one or "
+                  "the other");
+        return CLI_USAGE;
+    }
+    if (a->schedule && a->have_qasym) {
+        cli_error("simulate: with --schedule, put q_asym in the schedule's "
+                  "q_asym column");
+        return CLI_USAGE;
+    }
+    if (a->duration_s <= 0.0) {
+        cli_error("--duration %g must be > 0", a->duration_s);
+        return CLI_USAGE;
+    }
+    if (a->fs_hz <= 0.0 || a->fs_hz > 1e7) {
+        cli_error("--fs %g must be > 0 and at most 1e7 Hz", a->fs_hz);
+        return CLI_USAGE;
+    }
+    if (a->q[0] <= 0.0 || a->q[1] <= 0.0) {
+        cli_error("--q %s: Q must be > 0", a->q_text);
+        return CLI_USAGE;
+    }
+    if (a->ps[0] < 0.0 || a->ps[1] < 0.0) {
+        cli_error("--ps %s: pressure must be >= 0 cm H2O", a->ps_text);
+        return CLI_USAGE;
+    }
+    if (a->q_asym <= 0.0) {
+        cli_error("--q-asym %g must be > 0", a->q_asym);
+        return CLI_USAGE;
+    }
+    if (a->warmup_s < 0.0) {
+        cli_error("--warmup %g must be >= 0", a->warmup_s);
+        return CLI_USAGE;
+    }
+    if (a->noise_mm < 0.0 || a->quant_mm < 0.0) {
+        cli_error("--noise and --quant must be >= 0 mm");
+        return CLI_USAGE;
+    }
+    if (gls_ramp_parse(a->ramp, &a->ramp_shape) != GLS_OK) {
+        cli_error("--ramp '%s': use linear or cosine", a->ramp);
+        return CLI_USAGE;
+    }
+    a->options.theta = a->theta == 0 ? GLS_THETA_HARD : GLS_THETA_SMOOTH;
+    if (a->rate_hz > 0.0) {
+        const double ratio = a->rate_hz / a->fs_hz;
+        const double whole = nearbyint(ratio);
+        if (whole < 1.0 || fabs(ratio - whole) > 1e-9 * ratio ||
+            whole > 1e6) {
+            cli_error("--rate %g Hz must be an integer multiple of --fs %g Hz "
+                      "(for example %g)", a->rate_hz, a->fs_hz,
+                      a->fs_hz * (double)gls_sim_default_steps_per_sample(a->fs_hz));
+            return CLI_USAGE;
+        }
+        a->options.steps_per_sample = (unsigned)whole;
+    }
+    if (a->schedule && gls_same_file(a->schedule, a->output)) {
+        cli_error("simulate: output %s is the input schedule; choose another "
+                  "name", a->output);
+        return CLI_USAGE;
+    }
+    return CLI_CONTINUE;
+}
 
 static int parse_args(int argc, char **argv, sim_args *a)
 {
     memset(a, 0, sizeof *a);
     a->duration_s = 0.5;
     a->fs_hz = 4000.0;
-    a->q0 = a->q1 = 1.0;
-    a->ps0 = a->ps1 = 8.0;
+    a->q[0] = a->q[1] = 1.0;
+    a->ps[0] = a->ps[1] = 8.0;
     a->q_asym = 1.0;
     a->warmup_s = 0.2;
     a->seed = 1;
     a->ramp = "linear";
-    a->theta = "hard";
     a->q_text = "1";
     a->ps_text = "8";
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--duration")) {
-            bad = m < 0 || cli_parse_double("--duration", v, &a->duration_s);
-            a->have_duration = 1;
-        } else if (OPT("--fs")) {
-            bad = m < 0 || cli_parse_double("--fs", v, &a->fs_hz);
-        } else if (OPT("--rate")) {
-            bad = m < 0 || cli_parse_double("--rate", v, &a->rate_hz);
-            if (!bad && a->rate_hz <= 0.0) {
-                cli_error("--rate %g must be > 0", a->rate_hz);
-                bad = 1;
-            }
-        } else if (OPT("--q")) {
-            bad = m < 0 || cli_parse_pair("--q", v, &a->q0, &a->q1);
-            a->have_q = 1;
-            a->q_text = v;
-        } else if (OPT("--ps")) {
-            bad = m < 0 || cli_parse_pair("--ps", v, &a->ps0, &a->ps1);
-            a->have_ps = 1;
-            a->ps_text = v;
-        } else if (OPT("--ramp")) {
-            bad = m < 0;
-            a->ramp = v;
-        } else if (OPT("--schedule")) {
-            bad = m < 0;
-            a->schedule = v;
-        } else if (OPT("--q-asym")) {
-            bad = m < 0 || cli_parse_double("--q-asym", v, &a->q_asym);
-            a->have_qasym = 1;
-        } else if (OPT("--warmup")) {
-            bad = m < 0 || cli_parse_double("--warmup", v, &a->warmup_s);
-        } else if (OPT("--theta")) {
-            bad = m < 0;
-            a->theta = v;
-        } else if (OPT("--noise")) {
-            bad = m < 0 || cli_parse_double("--noise", v, &a->noise_mm);
-        } else if (OPT("--quant")) {
-            bad = m < 0 || cli_parse_double("--quant", v, &a->quant_mm);
-        } else if (OPT("--seed")) {
-            bad = m < 0 || cli_parse_ulong("--seed", v, &a->seed);
-        } else if (OPT("--plot")) {
-            bad = m < 0;
-            a->plot_dir = v;
-        } else if (OPT("--wav")) {
-            bad = m < 0;
-            a->wav = v;
-        } else if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            a->output = v;
-        } else {
-            cli_error("simulate: unknown option '%s' (see 'glissando help "
-                      "simulate')", argv[i]);
-            return 1;
-        }
-#undef OPT
-        if (bad)
-            return 1;
+    a->options = gls_sim_default_options();
+    int have_rate = 0;
+    const cli_option options[] = {
+        {CLI_OPTION("--duration", CLI_OPT_DOUBLE, &a->duration_s, "S",
+         "recorded time in s (default 0.5; with --schedule, the last knot "
+         "time)"), .seen = &a->have_duration},
+        {CLI_OPTION("--fs", CLI_OPT_DOUBLE, &a->fs_hz, "HZ",
+         "output (camera) rate (default 4000)")},
+        {CLI_OPTION("--rate", CLI_OPT_DOUBLE, &a->rate_hz, "HZ",
+         "RK4 rate, an integer multiple of fs (default: the smallest with a "
+         "step of at most 10 us)"), .seen = &have_rate},
+        {CLI_OPTION("--q", CLI_OPT_RANGE, a->q, "A[:B]",
+         "tension factor Q, constant or ramp A -> B (default 1)"),
+         .seen = &a->have_q, .text = &a->q_text},
+        {CLI_OPTION("--ps", CLI_OPT_RANGE, a->ps, "A[:B]",
+         "subglottal pressure, cm H2O (default 8)"), .seen = &a->have_ps,
+         .text = &a->ps_text},
+        {CLI_OPTION("--ramp", CLI_OPT_STRING, &a->ramp, "SHAPE",
+         "linear or cosine (default linear)")},
+        {CLI_OPTION("--schedule", CLI_OPT_STRING, &a->schedule, "F",
+         "CSV time_s,Q,ps_cmH2O[,q_asym] instead of --q/--ps")},
+        {CLI_OPTION("--q-asym", CLI_OPT_DOUBLE, &a->q_asym, "X",
+         "right/left tension ratio (default 1: symmetric)"),
+         .seen = &a->have_qasym},
+        {CLI_OPTION("--warmup", CLI_OPT_DOUBLE, &a->warmup_s, "S",
+         "seconds simulated before t = 0 and discarded, so the recording "
+         "starts in steady oscillation (default 0.2)")},
+        {CLI_OPTION("--theta", CLI_OPT_CHOICE, &a->theta, "KIND",
+         "hard or smooth unit step, SH95 Eq. 9 (default hard)"),
+         .choices = theta_names},
+        {CLI_OPTION("--noise", CLI_OPT_DOUBLE, &a->noise_mm, "MM",
+         "Gaussian camera noise on the edges (default 0)")},
+        {CLI_OPTION("--quant", CLI_OPT_DOUBLE, &a->quant_mm, "MM",
+         "pixel size: edges rounded to multiples (default 0)")},
+        {CLI_OPTION("--seed", CLI_OPT_ULONG, &a->seed, "N", "noise seed (default 1)")},
+        {CLI_OPTION("--plot", CLI_OPT_STRING, &a->plot_dir, "DIR",
+         "also draw DIR/simulation.png, .svg and .pdf: trajectories, glottal "
+         "flow, Q(t) and Ps(t) (DIR is created if missing; needs cairo)")},
+        {CLI_OPTION("--wav", CLI_OPT_STRING, &a->wav, "FILE",
+         "also write the model's voice: a 2-channel WAV at 44.1 kHz (1: "
+         "glottal flow minus its mean, 2: its time derivative, a crude "
+         "radiated sound), each normalised to peak 0.9; the model is "
+         "simulated again at 44.1 kHz with the same schedule")},
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F", "trajectory CSV to write"),
+         .alias = "-o"},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"simulate", simulate_usage,
+                                   simulate_description, options, NULL, 0,
+                                   NULL};
+    const int rc = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (have_rate && !(a->rate_hz > 0.0)) {
+        cli_error("--rate %g must be > 0", a->rate_hz);
+        return CLI_USAGE;
     }
-    if (!a->output) {
-        cli_error("simulate: no output file; give -o TRAJ.csv");
-        return 1;
-    }
-    if (a->wav && (strcmp(a->wav, a->output) == 0 ||
-                   gls_same_file(a->wav, a->output))) {
-        cli_error("simulate: --wav %s is the trajectory output; choose "
-                  "another name", a->wav);
-        return 1;
-    }
-    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
-        cli_error("simulate: --wav %s is the input schedule; choose another "
-                  "name", a->wav);
-        return 1;
-    }
-    if (a->schedule && (a->have_q || a->have_ps)) {
-        cli_error("simulate: --schedule replaces --q and --ps; give one or "
-                  "the other");
-        return 1;
-    }
-    if (a->schedule && a->have_qasym) {
-        cli_error("simulate: with --schedule, put q_asym in the schedule's "
-                  "q_asym column");
-        return 1;
-    }
-    if (a->duration_s <= 0.0) {
-        cli_error("--duration %g must be > 0", a->duration_s);
-        return 1;
-    }
-    if (a->fs_hz <= 0.0 || a->fs_hz > 1e7) {
-        cli_error("--fs %g must be > 0 and at most 1e7 Hz", a->fs_hz);
-        return 1;
-    }
-    if (a->q0 <= 0.0 || a->q1 <= 0.0) {
-        cli_error("--q %s: Q must be > 0", a->q_text);
-        return 1;
-    }
-    if (a->ps0 < 0.0 || a->ps1 < 0.0) {
-        cli_error("--ps %s: pressure must be >= 0 cm H2O", a->ps_text);
-        return 1;
-    }
-    if (a->q_asym <= 0.0) {
-        cli_error("--q-asym %g must be > 0", a->q_asym);
-        return 1;
-    }
-    if (a->warmup_s < 0.0) {
-        cli_error("--warmup %g must be >= 0", a->warmup_s);
-        return 1;
-    }
-    if (a->noise_mm < 0.0 || a->quant_mm < 0.0) {
-        cli_error("--noise and --quant must be >= 0 mm");
-        return 1;
-    }
-    return 0;
+    return check_args(a);
 }
 
 /* Writes the recording through gls_traj_write_columns, which checks it
@@ -227,12 +231,12 @@ static gls_status write_csv(const char *path, const sim_args *a,
                 *c = '?';
     } else {
         LINE("schedule=%s", gls_schedule_kind(s));
-        LINE("q=%.10g:%.10g", a->q0, a->q1);
-        LINE("ps_cmH2O=%.10g:%.10g", a->ps0, a->ps1);
+        LINE("q=%.10g:%.10g", a->q[0], a->q[1]);
+        LINE("ps_cmH2O=%.10g:%.10g", a->ps[0], a->ps[1]);
         LINE("ramp=%s", a->ramp);
         LINE("q_asym=%.10g", a->q_asym);
     }
-    LINE("theta=%s", a->theta);
+    LINE("theta=%s", theta_names[a->theta]);
     LINE("noise_mm=%.6g", a->noise_mm);
     LINE("quant_mm=%.6g", a->quant_mm);
     LINE("seed=%lu", a->seed);
@@ -337,111 +341,54 @@ static void on_progress(void *user, double f)
     cli_progress("simulate", f);
 }
 
-int cmd_simulate(int argc, char **argv)
+/* The schedule the command line names: --schedule's file or the ramp of
+ * --q and --ps. NULL after an error line, *rc its exit code. */
+static gls_schedule *make_schedule(sim_args *a, int *rc)
 {
-    sim_args a;
-    if (parse_args(argc, argv, &a))
-        return CLI_USAGE;
-    gls_ramp shape;
-    if (gls_ramp_parse(a.ramp, &shape) != GLS_OK) {
-        cli_error("--ramp '%s': use linear or cosine", a.ramp);
-        return CLI_USAGE;
-    }
-    gls_sim_options o = gls_sim_default_options();
-    if (strcmp(a.theta, "hard") == 0) {
-        o.theta = GLS_THETA_HARD;
-    } else if (strcmp(a.theta, "smooth") == 0) {
-        o.theta = GLS_THETA_SMOOTH;
-    } else {
-        cli_error("--theta '%s': use hard or smooth", a.theta);
-        return CLI_USAGE;
-    }
-    if (a.rate_hz > 0.0) {
-        const double ratio = a.rate_hz / a.fs_hz;
-        const double whole = nearbyint(ratio);
-        if (whole < 1.0 || fabs(ratio - whole) > 1e-9 * ratio ||
-            whole > 1e6) {
-            cli_error("--rate %g Hz must be an integer multiple of --fs %g Hz "
-                      "(for example %g)", a.rate_hz, a.fs_hz,
-                      a.fs_hz * (double)gls_sim_default_steps_per_sample(a.fs_hz));
-            return CLI_USAGE;
-        }
-        o.steps_per_sample = (unsigned)whole;
-    }
-    if (a.schedule && gls_same_file(a.schedule, a.output)) {
-        cli_error("simulate: output %s is the input schedule; choose another "
-                  "name", a.output);
-        return CLI_USAGE;
-    }
-
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_schedule *s = NULL;
     gls_status st;
-    if (a.plot_dir) {
-        st = gls_plot_prepare_dir(a.plot_dir, &diag);
-        if (st != GLS_OK) {
-            cli_diag_error(st, &diag, "--plot");
-            return CLI_DATA;
-        }
-    }
-    if (a.schedule) {
-        st = gls_schedule_read_csv(a.schedule, &s, &diag);
+    if (a->schedule) {
+        st = gls_schedule_read_csv(a->schedule, &s, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
-            return CLI_DATA;
+            *rc = CLI_DATA;
+            return NULL;
         }
-        if (!a.have_duration) {
+        if (!a->have_duration) {
             /* The knots span the recording. */
-            a.duration_s = gls_schedule_end_s(s);
-            if (!(a.duration_s > 0.0)) {
+            a->duration_s = gls_schedule_end_s(s);
+            if (!(a->duration_s > 0.0)) {
                 cli_error("simulate: %s ends at t = %g s; give --duration",
-                          a.schedule, a.duration_s);
+                          a->schedule, a->duration_s);
                 gls_schedule_free(s);
-                return CLI_DATA;
+                *rc = CLI_DATA;
+                return NULL;
             }
         }
-    } else {
-        st = gls_schedule_alloc_ramp(&s, a.duration_s, a.q0, a.q1,
-                                     a.ps0 * GLS_PA_PER_CMH2O,
-                                     a.ps1 * GLS_PA_PER_CMH2O, a.q_asym, shape,
-                                     &diag);
-        if (st != GLS_OK) {
-            cli_diag_error(st, &diag, "simulate");
-            gls_schedule_free(s);
-            return CLI_USAGE;
-        }
+        return s;
     }
-    o.fs_hz = a.fs_hz;
-    o.duration_s = a.duration_s;
-    o.warmup_s = a.warmup_s;
-    st = gls_sim_options_check(&o, &diag);
+    st = gls_schedule_alloc_ramp(&s, a->duration_s, a->q[0], a->q[1],
+                                 a->ps[0] * GLS_PA_PER_CMH2O,
+                                 a->ps[1] * GLS_PA_PER_CMH2O, a->q_asym,
+                                 a->ramp_shape, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "simulate");
         gls_schedule_free(s);
-        return CLI_USAGE;
+        *rc = CLI_USAGE;
+        return NULL;
     }
+    return s;
+}
 
-    gls_sim_output *out = NULL;
-    st = gls_sim_output_alloc(&out, gls_sim_samples(&o));
-    if (st != GLS_OK) {
-        cli_error("simulate: cannot hold %zu samples: %s", gls_sim_samples(&o),
-                  gls_strerror(st));
-        gls_schedule_free(s);
-        return CLI_DATA;
-    }
-    const gls_model_params p = gls_model_params_standard();
-    gls_sim_stats stats;
-    o.progress = on_progress;
-    st = gls_simulate(&p, s, &o, out, &stats, &diag);
-    cli_progress_done();
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, "simulate");
-        gls_sim_output_free(out);
-        gls_schedule_free(s);
-        return CLI_DATA;
-    }
-    /* The observable as the camera sees it (mm); clean copies stay in out. */
+/* The camera's view of out (edges in mm, with noise and pixels) into the
+ * trajectory CSV, then the figure and the voice if asked. */
+static int write_outputs(const sim_args *a, const gls_schedule *s,
+                         const gls_sim_output *out, const gls_sim_stats *stats)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
     double *edge_mm[2] = {malloc(out->n * sizeof(double)),
                           malloc(out->n * sizeof(double))};
     int rc = CLI_OK;
@@ -452,28 +399,30 @@ int cmd_simulate(int argc, char **argv)
     for (int side = 0; side < 2 && rc == CLI_OK; side++) {
         for (size_t k = 0; k < out->n; k++)
             edge_mm[side][k] = out->edge_m[side][k] * 1e3;
-        st = gls_camera_apply(edge_mm[side], out->n, a.noise_mm, a.quant_mm,
-                              a.seed * 2 + (unsigned long)side);
+        const gls_status st =
+            gls_camera_apply(edge_mm[side], out->n, a->noise_mm, a->quant_mm,
+                             a->seed * 2 + (unsigned long)side);
         if (st != GLS_OK) {
             cli_error("simulate: camera model: %s", gls_strerror(st));
             rc = CLI_DATA;
         }
     }
+    const double *cols[2] = {edge_mm[0], edge_mm[1]};
     if (rc == CLI_OK) {
-        const double *cols[2] = {edge_mm[0], edge_mm[1]};
-        st = write_csv(a.output, &a, s, out, &stats, cols, &diag);
+        const gls_status st =
+            write_csv(a->output, a, s, out, stats, cols, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
             rc = CLI_DATA;
         }
     }
-    if (rc == CLI_OK && a.plot_dir) {
-        /* What the CSV holds: the camera's edges, the clean flow. */
-        const double *cols[2] = {edge_mm[0], edge_mm[1]};
-        rc = plot_simulation(a.plot_dir, out, cols);
-    }
-    if (rc == CLI_OK && a.wav) {
-        st = gls_wav_simulate_voice(a.wav, &p, s, &o, &diag);
+    /* What the CSV holds: the camera's edges, the clean flow. */
+    if (rc == CLI_OK && a->plot_dir)
+        rc = plot_simulation(a->plot_dir, out, cols);
+    if (rc == CLI_OK && a->wav) {
+        const gls_model_params p = gls_model_params_standard();
+        const gls_status st =
+            gls_wav_simulate_voice(a->wav, &p, s, &a->options, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "--wav");
             rc = CLI_DATA;
@@ -481,6 +430,57 @@ int cmd_simulate(int argc, char **argv)
     }
     free(edge_mm[0]);
     free(edge_mm[1]);
+    return rc;
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    sim_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_status st;
+    if (a.plot_dir) {
+        st = gls_plot_prepare_dir(a.plot_dir, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "--plot");
+            return CLI_DATA;
+        }
+    }
+    gls_schedule *s = make_schedule(&a, &rc);
+    if (!s)
+        return rc;
+    gls_sim_options *o = &a.options;
+    o->fs_hz = a.fs_hz;
+    o->duration_s = a.duration_s;
+    o->warmup_s = a.warmup_s;
+    st = gls_sim_options_check(o, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "simulate");
+        gls_schedule_free(s);
+        return CLI_USAGE;
+    }
+    gls_sim_output *out = NULL;
+    st = gls_sim_output_alloc(&out, gls_sim_samples(o));
+    if (st != GLS_OK) {
+        cli_error("simulate: cannot hold %zu samples: %s", gls_sim_samples(o),
+                  gls_strerror(st));
+        gls_schedule_free(s);
+        return CLI_DATA;
+    }
+    const gls_model_params p = gls_model_params_standard();
+    gls_sim_stats stats;
+    o->progress = on_progress;
+    st = gls_simulate(&p, s, o, out, &stats, &diag);
+    cli_progress_done();
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "simulate");
+        rc = CLI_DATA;
+    } else {
+        rc = write_outputs(&a, s, out, &stats);
+    }
     gls_sim_output_free(out);
     gls_schedule_free(s);
     return rc;

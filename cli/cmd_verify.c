@@ -15,22 +15,6 @@
 #include "glissando/plot.h"
 #include "invert_out.h"
 
-const char cmd_verify_usage[] =
-    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n"
-    "\n"
-    "Simulates known glides with camera-like noise and pixel quantisation,\n"
-    "inverts them, and compares Q(t) and Ps(t) with the truth over the\n"
-    "central 90 %% of each recording. Prints a table; exits 1 if a case\n"
-    "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n"
-    "\n"
-    "  --case NAME    one case (default: all): fig3, female, stationary,\n"
-    "                 coarse\n"
-    "  --method M     fast (default) or paper (the seed's scheme)\n"
-    "  --seed N       noise seed (default 1)\n"
-    "  --out DIR      write each case's parameters, fit and summary into\n"
-    "                 DIR/NAME/\n"
-    "  --plot         with --out, also the figures (the seed's Figs. 3-6)\n";
-
 typedef struct {
     const char *name;
     const char *what;
@@ -245,37 +229,37 @@ out:
     return rc;
 }
 
+static const char verify_usage[] =
+    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n";
+
+static const char verify_description[] =
+    "Simulates known glides with camera-like noise and pixel quantisation,\n"
+    "inverts them, and compares Q(t) and Ps(t) with the truth over the\n"
+    "central 90 % of each recording. Prints a table; exits 1 if a case\n"
+    "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n";
+
 int cmd_verify(int argc, char **argv)
 {
     const char *only = NULL, *out_dir = NULL, *method_name = "fast";
     unsigned long seed = 1;
     int plot = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--case")) {
-            bad = m < 0;
-            only = v;
-        } else if (OPT("--out")) {
-            bad = m < 0;
-            out_dir = v;
-        } else if (OPT("--method")) {
-            bad = m < 0;
-            method_name = v;
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-        } else if (OPT("--seed")) {
-            bad = m < 0 || cli_parse_ulong("--seed", v, &seed);
-        } else {
-            cli_error("verify: unknown argument '%s' (see 'glissando help "
-                      "verify')", argv[i]);
-            return CLI_USAGE;
-        }
-#undef OPT
-        if (bad)
-            return CLI_USAGE;
-    }
+    const cli_option options[] = {
+        {CLI_OPTION("--case", CLI_OPT_STRING, &only, "NAME",
+         "one case (default: all): fig3, female, stationary, coarse")},
+        {CLI_OPTION("--method", CLI_OPT_STRING, &method_name, "M",
+         "fast (default) or paper (the seed's scheme)")},
+        {CLI_OPTION("--seed", CLI_OPT_ULONG, &seed, "N", "noise seed (default 1)")},
+        {CLI_OPTION("--out", CLI_OPT_STRING, &out_dir, "DIR",
+         "write each case's parameters, fit and summary into DIR/NAME/")},
+        {CLI_OPTION("--plot", CLI_OPT_FLAG, &plot, NULL,
+         "with --out, also the figures (the seed's Figs. 3-6)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"verify", verify_usage, verify_description,
+                                   options, NULL, 0, NULL};
+    const int parsed = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     gls_invert_method method;
     if (strcmp(method_name, "fast") == 0) {
         method = GLS_INVERT_FAST;
@@ -285,15 +269,25 @@ int cmd_verify(int argc, char **argv)
         cli_error("--method '%s': use fast or paper", method_name);
         return CLI_USAGE;
     }
+    if (plot && !out_dir) {
+        cli_error("verify: --plot needs --out DIR");
+        return CLI_USAGE;
+    }
     const size_t ncase = sizeof cases / sizeof cases[0];
-    int found = 0, all_pass = 1;
+    int found = !only;
+    for (size_t i = 0; i < ncase && !found; i++)
+        found = strcmp(only, cases[i].name) == 0;
+    if (!found) {
+        cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
+        return CLI_USAGE;
+    }
+    int all_pass = 1;
     printf("%-11s %9s %9s %9s %9s %8s %6s %9s  %s\n", "case", "med dQ/Q",
            "p95 dQ/Q", "med dPs", "p95 dPs", "corr", "sims", "time ms",
            "result");
     for (size_t i = 0; i < ncase; i++) {
         if (only && strcmp(only, cases[i].name) != 0)
             continue;
-        found = 1;
         verify_result vr;
         memset(&vr, 0, sizeof vr);
         if (run_case(&cases[i], method, seed, out_dir, plot, &vr) != CLI_OK)
@@ -304,14 +298,6 @@ int cmd_verify(int argc, char **argv)
                vr.pass ? "pass" : "FAIL", vr.converged ? "" : " (not converged)");
         fflush(stdout);
         all_pass &= vr.pass;
-    }
-    if (plot && !out_dir) {
-        cli_error("verify: --plot needs --out DIR");
-        return CLI_USAGE;
-    }
-    if (!found) {
-        cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
-        return CLI_USAGE;
     }
     if (method == GLS_INVERT_FAST)
         printf("bars (fast): median |dQ|/Q <= 0.3 %%, median |dPs|/Ps <= 1.5 %%, "

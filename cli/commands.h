@@ -1,23 +1,30 @@
-/* Entry points of the subcommands, one cmd_<name>.c each. */
+/* The subcommands: one cmd_<name>.c each, listed in main.c's table (as
+ * git.c's). Each parses its own options from its table (cli.h), so that
+ * 'glissando help NAME' is 'glissando NAME --help'. */
 #ifndef GLISSANDO_COMMANDS_H
 #define GLISSANDO_COMMANDS_H
 
-int cmd_simulate(int argc, char **argv);
-extern const char cmd_simulate_usage[];
-int cmd_extract(int argc, char **argv);
-extern const char cmd_extract_usage[];
-int cmd_render(int argc, char **argv);
-extern const char cmd_render_usage[];
-int cmd_plot(int argc, char **argv);
-extern const char cmd_plot_usage[];
-int cmd_import_contours(int argc, char **argv);
-extern const char cmd_import_contours_usage[];
-int cmd_analyze(int argc, char **argv);
-extern const char cmd_analyze_usage[];
+#include <stddef.h>
 
+/* A subcommand: its name, its entry point (argv[0] is the name) and a
+ * one-line summary for the overview. */
+typedef struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} cli_command;
+
+/* The table (cli/main.c). */
+extern const cli_command cli_commands[];
+extern const size_t cli_command_count;
+
+int cmd_simulate(int argc, char **argv);
+int cmd_analyze(int argc, char **argv);
+int cmd_extract(int argc, char **argv);
+int cmd_render(int argc, char **argv);
 int cmd_invert(int argc, char **argv);
-extern const char cmd_invert_usage[];
 int cmd_verify(int argc, char **argv);
-extern const char cmd_verify_usage[];
+int cmd_plot(int argc, char **argv);
+int cmd_import_contours(int argc, char **argv);
 
 #endif

@@ -1,28 +1,25 @@
 /* glissando: one program, subcommands from a table (as git.c does). */
+#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando_version.h"
 
 const cli_command cli_commands[] = {
-    {"simulate", cmd_simulate, "simulate the two-mass model (a recording)",
-     cmd_simulate_usage},
+    {"simulate", cmd_simulate, "simulate the two-mass model (a recording)"},
     {"analyze", cmd_analyze, "f0 contour, envelope and glottal cycles of a "
-     "trajectory", cmd_analyze_usage},
+     "trajectory"},
     {"extract", cmd_extract, "vocal-fold edge trajectories from a high-speed "
-     "video", cmd_extract_usage},
-    {"render", cmd_render, "a synthetic high-speed video of a trajectory",
-     cmd_render_usage},
-    {"invert", cmd_invert, "fit the model to a trajectory: Q(t), m, k, Ps(t)",
-     cmd_invert_usage},
+     "video"},
+    {"render", cmd_render, "a synthetic high-speed video of a trajectory"},
+    {"invert", cmd_invert, "fit the model to a trajectory: Q(t), m, k, Ps(t)"},
     {"verify", cmd_verify, "the seed's synthetic verification (invert known "
-     "glides)", cmd_verify_usage},
-    {"plot", cmd_plot, "redraw the figures from saved CSV files",
-     cmd_plot_usage},
+     "glides)"},
+    {"plot", cmd_plot, "redraw the figures from saved CSV files"},
     {"import-contours", cmd_import_contours,
-     "segmented glottal contours to a trajectory CSV",
-     cmd_import_contours_usage},
+     "segmented glottal contours to a trajectory CSV"},
 };
 const size_t cli_command_count = sizeof cli_commands / sizeof cli_commands[0];
 
@@ -39,8 +36,20 @@ static void print_overview(FILE *fp)
           fp);
 }
 
+static const cli_command *find_command(const char *name)
+{
+    for (size_t i = 0; i < cli_command_count; i++)
+        if (strcmp(cli_commands[i].name, name) == 0)
+            return &cli_commands[i];
+    cli_error("no command '%s'; 'glissando --help' lists them", name);
+    return NULL;
+}
+
 int main(int argc, char **argv)
 {
+    /* The library checks every GSL return itself; GSL's default handler
+     * would abort the program instead. */
+    gsl_set_error_handler_off();
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;
@@ -51,7 +60,7 @@ int main(int argc, char **argv)
         return CLI_OK;
     }
     if (strcmp(name, "--version") == 0) {
-        puts("glissando 0.1.0");
+        puts("glissando " GLISSANDO_VERSION);
         return CLI_OK;
     }
     if (strcmp(name, "help") == 0) {
@@ -59,19 +68,14 @@ int main(int argc, char **argv)
             print_overview(stdout);
             return CLI_OK;
         }
-        if (cli_print_usage(argv[2]) != CLI_OK) {
-            cli_error("no command '%s'; 'glissando --help' lists them", argv[2]);
+        const cli_command *c = find_command(argv[2]);
+        if (!c)
             return CLI_USAGE;
-        }
-        return CLI_OK;
+        /* The command prints its own help, from its option table. */
+        char help_flag[] = "--help";
+        char *help_argv[] = {argv[2], help_flag, NULL};
+        return c->run(2, help_argv);
     }
-    for (size_t i = 0; i < cli_command_count; i++) {
-        if (strcmp(cli_commands[i].name, name) == 0) {
-            if (cli_wants_help(name, argc - 1, argv + 1))
-                return CLI_OK;
-            return cli_commands[i].run(argc - 1, argv + 1);
-        }
-    }
-    cli_error("no command '%s'; 'glissando --help' lists them", name);
-    return CLI_USAGE;
+    const cli_command *c = find_command(name);
+    return c ? c->run(argc - 1, argv + 1) : CLI_USAGE;
 }

@@ -1,81 +1,12 @@
-/* Shared helpers of the subcommands: errors, numbers, progress. */
+/* The option parser of every subcommand, driven by its table (cli.h), and
+ * the help text generated from the same table. */
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli.h"
-
-void cli_error(const char *fmt, ...)
-{
-    char msg[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    /* One line, whatever the message holds. */
-    for (char *c = msg; *c; c++)
-        if (*c == '\n' || *c == '\r')
-            *c = ' ';
-    fprintf(stderr, "glissando: %s\n", msg);
-}
-
-void cli_diag_error(gls_status st, const gls_diag *diag, const char *context)
-{
-    char where[700] = "";
-    const char *msg = gls_strerror(st);
-    if (diag) {
-        size_t n = 0;
-        if (diag->file[0])
-            n += (size_t)snprintf(where + n, sizeof where - n, "%s:", diag->file);
-        if (diag->line && n < sizeof where)
-            n += (size_t)snprintf(where + n, sizeof where - n, "%zu:", diag->line);
-        if (diag->column && n < sizeof where)
-            n += (size_t)snprintf(where + n, sizeof where - n, "%zu:",
-                                  diag->column);
-        if (diag->column_name[0] && n < sizeof where)
-            n += (size_t)snprintf(where + n, sizeof where - n, " column %s:",
-                                  diag->column_name);
-        if (n > 0 && n < sizeof where)
-            snprintf(where + n, sizeof where - n, " ");
-        if (diag->message[0])
-            msg = diag->message;
-    }
-    if (context && context[0])
-        cli_error("%s%s: %s", where, context, msg);
-    else
-        cli_error("%s%s", where, msg);
-}
-
-int cli_exit_for(gls_status st)
-{
-    return st == GLS_OK ? CLI_OK : CLI_DATA;
-}
-
-int cli_print_usage(const char *name)
-{
-    for (size_t i = 0; i < cli_command_count; i++) {
-        if (strcmp(cli_commands[i].name, name) == 0) {
-            fputs(cli_commands[i].usage, stdout);
-            return CLI_OK;
-        }
-    }
-    return CLI_USAGE;
-}
-
-int cli_wants_help(const char *name, int argc, char **argv)
-{
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            cli_print_usage(name);
-            return 1;
-        }
-    }
-    return 0;
-}
 
 int cli_parse_double(const char *opt, const char *text, double *out)
 {
@@ -132,49 +63,265 @@ int cli_parse_ulong(const char *opt, const char *text, unsigned long *out)
     return 0;
 }
 
-static int progress_shown;
-
-void cli_progress(const char *label, double fraction)
+/* CLI_OPT_DOUBLES and CLI_OPT_ULONGS: exactly o->count numbers between
+ * separators, all or nothing. */
+static int parse_list(const cli_option *o, const char *text)
 {
-    if (!isatty(STDERR_FILENO))
-        return;
-    static int last = -1;
-    const int pct = (int)lrint(100.0 * fmin(1.0, fmax(0.0, fraction)));
-    if (pct == last && progress_shown)
-        return;
-    last = pct;
-    fprintf(stderr, "\r%s %3d%%", label, pct);
-    fflush(stderr);
-    progress_shown = 1;
-}
-
-void cli_progress_done(void)
-{
-    if (progress_shown && isatty(STDERR_FILENO)) {
-        fputs("\r\033[K", stderr);
-        fflush(stderr);
+    enum { MAX_COUNT = 8 };
+    const char sep = o->sep ? o->sep : ',';
+    double d[MAX_COUNT];
+    unsigned long u[MAX_COUNT];
+    const char *p = text;
+    int bad = o->count == 0 || o->count > MAX_COUNT;
+    for (unsigned i = 0; i < o->count && !bad; i++) {
+        char *end = NULL;
+        errno = 0;
+        if (o->kind == CLI_OPT_ULONGS) {
+            bad = *p < '0' || *p > '9';
+            if (!bad)
+                u[i] = strtoul(p, &end, 10);
+        } else {
+            d[i] = strtod(p, &end);
+            bad = !isfinite(d[i]);
+        }
+        bad = bad || end == p || errno == ERANGE ||
+              (i + 1 < o->count ? *end != sep : *end != '\0');
+        p = end + 1;
     }
-    progress_shown = 0;
+    if (bad) {
+        cli_error("%s needs %s%s%s, got '%s'", o->name, o->placeholder,
+                  o->what ? " " : "", o->what ? o->what : "", text);
+        return 1;
+    }
+    if (o->kind == CLI_OPT_ULONGS)
+        memcpy(o->target, u, o->count * sizeof u[0]);
+    else
+        memcpy(o->target, d, o->count * sizeof d[0]);
+    return 0;
 }
 
-int cli_match(const char *name, int argc, char **argv, int *i,
-              const char **value)
+static int parse_choice(const cli_option *o, const char *text)
 {
-    const char *arg = argv[*i];
-    const size_t n = strlen(name);
-    if (strncmp(arg, name, n) != 0)
+    size_t n = 0;
+    while (o->choices[n])
+        n++;
+    for (size_t i = 0; i < n; i++) {
+        if (strcmp(text, o->choices[i]) == 0) {
+            *(int *)o->target = (int)i;
+            return 0;
+        }
+    }
+    /* "use a, b or c" */
+    char list[256] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < n && len < sizeof list; i++)
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%s",
+                                i == 0 ? "" : i + 1 == n ? " or " : ", ",
+                                o->choices[i]);
+    cli_error("%s '%s': use %s", o->name, text, list);
+    return 1;
+}
+
+/* Stores text as option o's value. Returns 0, or 1 after an error line. */
+static int take_value(const cli_option *o, const char *text)
+{
+    switch (o->kind) {
+    case CLI_OPT_FLAG:
+        *(int *)o->target = 1;
         return 0;
+    case CLI_OPT_STRING:
+        *(const char **)o->target = text;
+        return 0;
+    case CLI_OPT_DOUBLE:
+        return cli_parse_double(o->name, text, o->target);
+    case CLI_OPT_ULONG:
+        return cli_parse_ulong(o->name, text, o->target);
+    case CLI_OPT_RANGE: {
+        double *ab = o->target;
+        return cli_parse_pair(o->name, text, &ab[0], &ab[1]);
+    }
+    case CLI_OPT_DOUBLES:
+    case CLI_OPT_ULONGS:
+        return parse_list(o, text);
+    case CLI_OPT_CHOICE:
+        return parse_choice(o, text);
+    }
+    return 1;
+}
+
+/* Whether arg is spelling ("--fs") alone (*value NULL) or "--fs=V". */
+static int spelled(const char *arg, const char *spelling, const char **value)
+{
+    const size_t n = strlen(spelling);
+    if (strncmp(arg, spelling, n) != 0)
+        return 0;
+    if (arg[n] == '\0') {
+        *value = NULL;
+        return 1;
+    }
     if (arg[n] == '=') {
         *value = arg + n + 1;
         return 1;
     }
-    if (arg[n] != '\0')
-        return 0;
-    if (*i + 1 >= argc) {
-        cli_error("%s needs a value", name);
-        return -1;
+    return 0;
+}
+
+static const cli_option *find_option(const cli_option *table, const char *arg,
+                                     const char **spelling, const char **value)
+{
+    for (const cli_option *o = table; o && o->name; o++) {
+        if (spelled(arg, o->name, value)) {
+            *spelling = o->name;
+            return o;
+        }
+        if (o->alias && spelled(arg, o->alias, value)) {
+            *spelling = o->alias;
+            return o;
+        }
     }
-    *i += 1;
-    *value = argv[*i];
-    return 1;
+    return NULL;
+}
+
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return 1;
+    return 0;
+}
+
+int cli_parse(const cli_command_spec *spec, int argc, char **argv,
+              const char **positional, size_t *npositional)
+{
+    if (wants_help(argc, argv)) {
+        cli_print_help(spec, stdout);
+        return CLI_OK;
+    }
+    size_t npos = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i];
+        if (arg[0] != '-' || arg[1] == '\0') {
+            if (npos < spec->max_positional) {
+                positional[npos++] = arg;
+                continue;
+            }
+            if (spec->max_positional == 0)
+                cli_error("%s: unknown argument '%s' (see 'glissando help "
+                          "%s')", spec->name, arg, spec->name);
+            else
+                cli_error("%s: one %s only ('%s' is extra)", spec->name,
+                          spec->positional_name, arg);
+            return CLI_USAGE;
+        }
+        const char *spelling = NULL, *value = NULL;
+        const cli_option *o = find_option(spec->options, arg, &spelling, &value);
+        if (!o) {
+            cli_error("%s: unknown option '%s' (see 'glissando help %s')",
+                      spec->name, arg, spec->name);
+            return CLI_USAGE;
+        }
+        if (o->kind == CLI_OPT_FLAG && value) {
+            cli_error("%s takes no value, got '%s'", spelling, arg);
+            return CLI_USAGE;
+        }
+        if (o->kind != CLI_OPT_FLAG && !value) {
+            if (i + 1 >= argc) {
+                cli_error("%s needs a value", spelling);
+                return CLI_USAGE;
+            }
+            value = argv[++i];
+        }
+        if (take_value(o, value))
+            return CLI_USAGE;
+        if (o->seen)
+            *o->seen = 1;
+        if (o->text)
+            *o->text = value;
+    }
+    if (npositional)
+        *npositional = npos;
+    return CLI_CONTINUE;
+}
+
+/* ---- Help ---- */
+
+enum {
+    HELP_WIDTH = 79, /* characters per line at most (but for long words) */
+    LEAD_MAX = 22    /* longer "  --name VALUE" leads do not set the column */
+};
+
+static size_t lead_width(const cli_option *o)
+{
+    size_t n = 2 + strlen(o->name);
+    if (o->alias)
+        n += strlen(o->alias) + 2;
+    if (o->placeholder)
+        n += 1 + strlen(o->placeholder);
+    return n;
+}
+
+/* Prints text wrapped into columns [column, HELP_WIDTH), the cursor being
+ * at column *at now; '\n' in text starts a new line. */
+static void print_wrapped(FILE *fp, const char *text, size_t column, size_t at)
+{
+    const char *p = text;
+    int first_word = 1;
+    while (*p) {
+        if (*p == '\n') {
+            fprintf(fp, "\n%*s", (int)column, "");
+            at = column;
+            first_word = 1;
+            p++;
+            continue;
+        }
+        if (*p == ' ') {
+            p++;
+            continue;
+        }
+        const size_t len = strcspn(p, " \n");
+        if (!first_word && at + 1 + len > HELP_WIDTH) {
+            fprintf(fp, "\n%*s", (int)column, "");
+            at = column;
+            first_word = 1;
+        }
+        if (!first_word) {
+            fputc(' ', fp);
+            at++;
+        }
+        fwrite(p, 1, len, fp);
+        at += len;
+        p += len;
+        first_word = 0;
+    }
+    fputc('\n', fp);
+}
+
+void cli_print_help(const cli_command_spec *spec, FILE *fp)
+{
+    fputs(spec->usage, fp);
+    if (spec->description)
+        fprintf(fp, "\n%s", spec->description);
+    size_t column = 0;
+    for (const cli_option *o = spec->options; o && o->name; o++) {
+        const size_t w = lead_width(o);
+        if (w <= LEAD_MAX && w > column)
+            column = w;
+    }
+    column += 2;
+    if (spec->options && spec->options->name)
+        fputc('\n', fp);
+    for (const cli_option *o = spec->options; o && o->name; o++) {
+        fputs("  ", fp);
+        if (o->alias)
+            fprintf(fp, "%s, ", o->alias);
+        fputs(o->name, fp);
+        if (o->placeholder)
+            fprintf(fp, " %s", o->placeholder);
+        const size_t w = lead_width(o);
+        const size_t pad = w + 2 <= column ? column - w : 2;
+        fprintf(fp, "%*s", (int)pad, "");
+        print_wrapped(fp, o->help, column, w + pad);
+    }
+    if (spec->epilogue)
+        fprintf(fp, "\n%s", spec->epilogue);
 }
