@@ -74,7 +74,9 @@ add_custom_command(
 # The rest of the library, by pipeline stage (the folders of src/):
 # I/O, extraction from video, signal analysis, inversion, figures.
 set(GLS_IO_SOURCES
-  src/io/io.c
+  src/io/table.c
+  src/io/output.c
+  src/io/schedule_csv.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c

@@ -71,7 +71,7 @@ static int run(double fs, double dur_s, int repeats)
     size_t voiced = 0;
     for (size_t k = 0; k < tr->n; k++)
         voiced += tr->voiced[k];
-    const gls_signal_params p = gls_signal_get_params(w);
+    const gls_signal_options p = gls_signal_get_options(w);
     printf("%7.0f Hz %5.1f s %8zu samples  window %4.1f ms hop %.1f ms  "
            "%5zu frames (%zu voiced) %5zu cycles\n", fs, dur_s, n,
            1e3 * p.window_s, 1e3 * p.hop_s, tr->n, voiced, cy->n);

@@ -55,7 +55,7 @@ static void run(const char *label, double dur, gls_invert_method method)
     size_t n = 0;
     double *x = record(fs, dur, &n);
     gls_diag d;
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     if (method == GLS_INVERT_PAPER)
         sp.hop_s = 0.5 * 4.0 / sp.fmin_hz;
     const double t0 = now_s();

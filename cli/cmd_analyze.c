@@ -9,7 +9,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/audio.h"
-#include "glissando/io.h"
+#include "glissando/output.h"
 #include "glissando/signal.h"
 #include "glissando/traj.h"
 
@@ -43,7 +43,7 @@ typedef struct {
 
 static int parse_args(int argc, char **argv, analyze_args *a)
 {
-    const gls_signal_params d = gls_signal_default_params();
+    const gls_signal_options d = gls_signal_default_options();
     memset(a, 0, sizeof *a);
     a->hop_s = d.hop_s;
     a->fmin_hz = d.fmin_hz;
@@ -93,14 +93,14 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         cli_error("analyze: no output file; give -o FRAMES.csv");
         return 1;
     }
-    if (gls_same_file(a->input, a->output) ||
-        (a->cycles && gls_same_file(a->input, a->cycles))) {
+    if (gls_output_same_file(a->input, a->output) ||
+        (a->cycles && gls_output_same_file(a->input, a->cycles))) {
         cli_error("analyze: an output is the input %s; choose another name",
                   a->input);
         return 1;
     }
     if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
-                      gls_same_file(a->cycles, a->output))) {
+                      gls_output_same_file(a->cycles, a->output))) {
         cli_error("analyze: --cycles and -o name the same file %s", a->output);
         return 1;
     }
@@ -192,7 +192,7 @@ static void put_value(FILE *fp, const char *fmt, double v)
 }
 
 static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
-                       const gls_signal_params *p, int have_phase,
+                       const gls_signal_options *p, int have_phase,
                        double phase, size_t pairs)
 {
     fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
@@ -213,7 +213,7 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
 }
 
 static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_params *p,
+                         const gls_signal_options *p,
                          const gls_signal_workspace *w,
                          gls_signal_track *const tr[2], int have_phase,
                          double phase, size_t pairs)
@@ -242,7 +242,7 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
 }
 
 static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_params *p,
+                         const gls_signal_options *p,
                          gls_signal_cycles *const cy[2], int have_phase,
                          double phase, size_t pairs)
 {
@@ -281,7 +281,7 @@ int cmd_analyze(int argc, char **argv)
         cli_diag_error(st, &diag, NULL);
         return CLI_DATA;
     }
-    gls_signal_params p = gls_signal_default_params();
+    gls_signal_options p = gls_signal_default_options();
     p.window_s = a.window_s;
     p.hop_s = a.hop_s;
     p.fmin_hz = a.fmin_hz;
@@ -294,7 +294,7 @@ int cmd_analyze(int argc, char **argv)
     progress_ctx pc = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
     if (in.n > 200000) {
         p.progress = on_progress;
-        p.progress_ctx = &pc;
+        p.progress_user = &pc;
     }
     gls_signal_workspace *w = NULL;
     st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
@@ -305,7 +305,7 @@ int cmd_analyze(int argc, char **argv)
         inputs_free(&in);
         return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
     }
-    const gls_signal_params used = gls_signal_get_params(w);
+    const gls_signal_options used = gls_signal_get_options(w);
     const size_t K = gls_signal_frames(w, in.n);
     gls_signal_track *tr[2] = {NULL, NULL};
     gls_signal_cycles *cy[2] = {NULL, NULL};

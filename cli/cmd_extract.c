@@ -253,8 +253,8 @@ int cmd_extract(int argc, char **argv)
     ext_args a;
     if (parse_args(argc, argv, &a))
         return CLI_USAGE;
-    if (gls_same_file(a.video, a.output) ||
-        (a.kymogram && gls_same_file(a.video, a.kymogram))) {
+    if (gls_output_same_file(a.video, a.output) ||
+        (a.kymogram && gls_output_same_file(a.video, a.kymogram))) {
         cli_error("extract: output %s is the input video; choose another "
                   "name", a.output);
         return CLI_USAGE;

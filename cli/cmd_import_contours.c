@@ -6,7 +6,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/contours.h"
-#include "glissando/io.h"
+#include "glissando/output.h"
 #include "glissando/traj.h"
 
 /* Pixel size assumed when none is given: the clips carry no calibration
@@ -125,7 +125,7 @@ int cmd_import_contours(int argc, char **argv)
             return CLI_USAGE;
         }
     }
-    if (gls_same_file(input, output)) {
+    if (gls_output_same_file(input, output)) {
         cli_error("import-contours: output %s is the input; choose another "
                   "name", output);
         return CLI_USAGE;

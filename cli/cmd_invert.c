@@ -48,7 +48,7 @@ int cmd_invert(int argc, char **argv)
     const char *input = NULL, *output = NULL, *fit = NULL, *summary = NULL;
     const char *method = "fast", *side_name = NULL, *plot_dir = NULL, *wav = NULL;
     gls_invert_options io = gls_invert_default_options();
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     int have_hop = 0;
     for (int i = 1; i < argc; i++) {
         const char *v = NULL;
@@ -132,7 +132,7 @@ int cmd_invert(int argc, char **argv)
     }
     const char *outs[] = {output, fit, summary, wav};
     for (size_t k = 0; k < 4; k++) {
-        if (outs[k] && gls_same_file(outs[k], input)) {
+        if (outs[k] && gls_output_same_file(outs[k], input)) {
             cli_error("invert: output %s is the input; choose another name",
                       outs[k]);
             return CLI_USAGE;

@@ -6,7 +6,8 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "glissando/io.h"
+#include "glissando/schedule_csv.h"
+#include "glissando/table.h"
 #include "glissando/model.h"
 #include "glissando/plot.h"
 #include "glissando/schedule.h"
@@ -314,7 +315,7 @@ static int plot_verify(const plot_args *a, const params_file *pf, int *count)
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_schedule *s = NULL;
-    gls_status st = gls_schedule_read_csv(a->truth, &s, &diag);
+    gls_status st = gls_schedule_csv_read(a->truth, &s, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
         return 1;

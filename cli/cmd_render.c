@@ -149,7 +149,7 @@ int cmd_render(int argc, char **argv)
     so.drift_x_px = dx;
     so.drift_y_px = dy;
     so.seed = seed;
-    if (gls_same_file(input, output)) {
+    if (gls_output_same_file(input, output)) {
         cli_error("render: output %s is the input; choose another name",
                   output);
         return CLI_USAGE;

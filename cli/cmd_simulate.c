@@ -136,12 +136,12 @@ static int parse_args(int argc, char **argv, sim_args *a)
         return 1;
     }
     if (a->wav && (strcmp(a->wav, a->output) == 0 ||
-                   gls_same_file(a->wav, a->output))) {
+                   gls_output_same_file(a->wav, a->output))) {
         cli_error("simulate: --wav %s is the trajectory output; choose "
                   "another name", a->wav);
         return 1;
     }
-    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
+    if (a->wav && a->schedule && gls_output_same_file(a->wav, a->schedule)) {
         cli_error("simulate: --wav %s is the input schedule; choose another "
                   "name", a->wav);
         return 1;
@@ -368,7 +368,7 @@ int cmd_simulate(int argc, char **argv)
         }
         o.steps_per_sample = (unsigned)whole;
     }
-    if (a.schedule && gls_same_file(a.schedule, a.output)) {
+    if (a.schedule && gls_output_same_file(a.schedule, a.output)) {
         cli_error("simulate: output %s is the input schedule; choose another "
                   "name", a.output);
         return CLI_USAGE;
@@ -386,7 +386,7 @@ int cmd_simulate(int argc, char **argv)
         }
     }
     if (a.schedule) {
-        st = gls_schedule_read_csv(a.schedule, &s, &diag);
+        st = gls_schedule_csv_read(a.schedule, &s, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
             return CLI_DATA;

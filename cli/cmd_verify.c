@@ -66,7 +66,7 @@ typedef struct {
 
 /* The paper method's frames: windows overlapping by half (seed §2.4,
  * "overlapping windows"), so that a knot spans several cycles. */
-static double paper_hop_s(const gls_signal_params *sp)
+static double paper_hop_s(const gls_signal_options *sp)
 {
     return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
 }
@@ -154,7 +154,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
         st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                               seed);
     }
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     if (method == GLS_INVERT_PAPER)
         sp.hop_s = paper_hop_s(&sp);
     if (st == GLS_OK)

@@ -39,7 +39,7 @@ static gls_status invert_fmax(const double *x, size_t n, double fs,
                               gls_invert_result **res, gls_diag *d)
 {
     gls_invert_analyzer *an = NULL;
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     if (fmax_hz > 0)
         sp.fmax_hz = fmax_hz;
     if (method == GLS_INVERT_PAPER)

@@ -361,7 +361,7 @@ static void test_acceptance(void)
 /* ---- STFT properties ------------------------------------------------- */
 
 static gls_signal_track *analyse(const double *x, size_t n, double fs,
-                                 const gls_signal_params *p,
+                                 const gls_signal_options *p,
                                  gls_signal_cycles **cyc)
 {
     gls_signal_workspace *w = NULL;
@@ -496,7 +496,7 @@ static void test_cycles(void)
         gls_signal_cycles *c = NULL;
         gls_signal_cycles_alloc(&c, gls_signal_max_cycles(w, n));
         const gls_status st = gls_signal_cycles_find(w, x, n, c, &dg);
-        const gls_signal_params p = gls_signal_get_params(w);
+        const gls_signal_options p = gls_signal_get_options(w);
         /* Open while above oq_level of the peak: asin(oq_level) of each
          * half-sine's ends are closed. */
         const double oq = d * (1.0 - 2.0 * asin(p.oq_level) / M_PI);
@@ -792,21 +792,21 @@ static void test_errors(void)
     printf("error paths:\n");
     gls_signal_workspace *w = NULL;
     gls_diag d;
-    gls_signal_params p = gls_signal_default_params();
+    gls_signal_options p = gls_signal_default_options();
     CHECK(gls_signal_alloc(&w, 0.0, 100, &p, &d) == GLS_ERANGE && !w,
           "fs 0: ERANGE (%s)", d.message);
     p.fmin_hz = 900.0;
     CHECK(gls_signal_alloc(&w, 1500.0, 100, &p, &d) == GLS_ERANGE && !w,
           "fmin above 0.45 fs: ERANGE (%s)", d.message);
-    p = gls_signal_default_params();
+    p = gls_signal_default_options();
     p.window_s = 0.01;
     CHECK(gls_signal_alloc(&w, 4000.0, 100, &p, &d) == GLS_ERANGE,
           "window of 0.8 periods of fmin: ERANGE (%s)", d.message);
-    p = gls_signal_default_params();
+    p = gls_signal_default_options();
     p.hop_s = 0.0;
     CHECK(gls_signal_alloc(&w, 4000.0, 100, &p, &d) == GLS_ERANGE,
           "hop 0: ERANGE (%s)", d.message);
-    p = gls_signal_default_params();
+    p = gls_signal_default_options();
     p.harmonics = 0;
     CHECK(gls_signal_alloc(&w, 4000.0, 100, &p, &d) == GLS_ERANGE,
           "no harmonics: ERANGE (%s)", d.message);
@@ -816,7 +816,7 @@ static void test_errors(void)
           "NULL out: EINVAL");
 
     CHECK(gls_signal_alloc(&w, 4000.0, 1000, NULL, &d) == GLS_OK, "alloc");
-    const gls_signal_params q = gls_signal_get_params(w);
+    const gls_signal_options q = gls_signal_get_options(w);
     CHECK(fabs(q.window_s - 201.0 / 4000.0) < 1e-12 &&
               fabs(q.hop_s - 0.005) < 1e-12 && q.fmax_hz == 1000.0,
           "applied window %.6f s (4 periods of 80 Hz, odd samples), hop "
@@ -885,7 +885,7 @@ static void test_egg(void)
     CHECK(st == GLS_OK, "read %s (%s)", path, st == GLS_OK ? "ok" : d.message);
     if (st != GLS_OK)
         return;
-    gls_signal_params p = gls_signal_default_params();
+    gls_signal_options p = gls_signal_default_options();
     p.remove_trend = 1;
     p.closed_level = NAN;
     gls_signal_track *t = analyse(x, n, fs, &p, NULL);

@@ -18,7 +18,9 @@
 #include "glissando/similarity.h"
 
 #include "glissando/traj.h"
-#include "glissando/io.h"
+#include "glissando/output.h"
+#include "glissando/schedule_csv.h"
+#include "glissando/table.h"
 #include "glissando/audio.h"
 #include "glissando/wav.h"
 #include "glissando/contours.h"

@@ -138,7 +138,7 @@ typedef struct gls_invert_analyzer gls_invert_analyzer;
  * (diag says which setting), GLS_ENODATA (the recording is shorter than
  * one analysis window) or GLS_ENOMEM. Free with gls_invert_analyzer_free. */
 gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
-                                     size_t n, const gls_signal_params *p,
+                                     size_t n, const gls_signal_options *p,
                                      gls_diag *diag);
 
 /* Frees a; NULL is allowed. */

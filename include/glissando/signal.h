@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-/* Analysis settings. Take gls_signal_default_params() and change fields. */
+/* Analysis settings. Take gls_signal_default_options() and change fields. */
 typedef struct {
     double fmin_hz;     /* lowest f0 looked for (Hz; default 80) */
     double fmax_hz;     /* highest f0 (Hz; default 1000, and at most
@@ -52,14 +52,14 @@ typedef struct {
     int remove_trend;   /* non-zero: cycles and envelope are measured on the
                            signal minus its running mean over one period of
                            fmin (for AC signals such as EGG; default 0) */
-    void (*progress)(void *ctx, double fraction); /* called now and then
+    void (*progress)(void *user, double fraction); /* called now and then
                            with the fraction done, or NULL (default) */
-    void *progress_ctx;
-} gls_signal_params;
+    void *progress_user;  /* passed to progress */
+} gls_signal_options;
 
 /* Returns the defaults described above (HGG trajectories: distances from
  * the glottal midline sampled at 2 to 20 kHz, f0 80 to 1000 Hz). */
-gls_signal_params gls_signal_default_params(void);
+gls_signal_options gls_signal_default_options(void);
 
 typedef struct gls_signal_workspace gls_signal_workspace;
 
@@ -69,7 +69,7 @@ typedef struct gls_signal_workspace gls_signal_workspace;
  * a window shorter than two periods of fmin_hz, or fmin_hz >= fmax_hz);
  * GLS_ENOMEM. Free with gls_signal_free. */
 gls_status gls_signal_alloc(gls_signal_workspace **out, double fs_hz,
-                            size_t max_samples, const gls_signal_params *p,
+                            size_t max_samples, const gls_signal_options *p,
                             gls_diag *diag);
 
 /* Frees w; NULL is allowed. */
@@ -78,7 +78,7 @@ void gls_signal_free(gls_signal_workspace *w);
 /* Returns the parameters in use, with window_s, hop_s and fmax_hz as
  * actually applied (window rounded to an odd number of samples, hop to a
  * whole number of samples). */
-gls_signal_params gls_signal_get_params(const gls_signal_workspace *w);
+gls_signal_options gls_signal_get_options(const gls_signal_workspace *w);
 
 /* Returns the sampling rate (Hz) and the largest signal length. */
 double gls_signal_fs_hz(const gls_signal_workspace *w);

@@ -59,7 +59,7 @@ enum { REFINE_PASSES = 2 };
 #define NYQ_FRACTION 0.45
 
 struct gls_signal_workspace {
-    gls_signal_params p;
+    gls_signal_options p;
     double fs_hz;
     size_t capacity;   /* largest signal (samples) */
     size_t max_frames; /* frames of a capacity-long signal */
@@ -100,9 +100,9 @@ struct gls_signal_workspace {
     size_t ncyc;
 };
 
-gls_signal_params gls_signal_default_params(void)
+gls_signal_options gls_signal_default_options(void)
 {
-    gls_signal_params p;
+    gls_signal_options p;
     memset(&p, 0, sizeof p);
     p.fmin_hz = 80.0;
     p.fmax_hz = 1000.0;
@@ -117,7 +117,7 @@ gls_signal_params gls_signal_default_params(void)
     p.harmonics = 8;
     p.remove_trend = 0;
     p.progress = NULL;
-    p.progress_ctx = NULL;
+    p.progress_user = NULL;
     return p;
 }
 
@@ -136,7 +136,7 @@ static int reserve(size_t *offset, size_t count, size_t size, size_t *at)
     return 0;
 }
 
-static gls_status check_params(const gls_signal_params *p, double fs_hz,
+static gls_status check_params(const gls_signal_options *p, double fs_hz,
                                gls_diag *diag)
 {
     if (!isfinite(fs_hz) || fs_hz <= 0.0 || fs_hz > 1e7) {
@@ -255,13 +255,13 @@ static void spectrum_and_acf(gls_signal_workspace *w)
 }
 
 gls_status gls_signal_alloc(gls_signal_workspace **out, double fs_hz,
-                            size_t max_samples, const gls_signal_params *pp,
+                            size_t max_samples, const gls_signal_options *pp,
                             gls_diag *diag)
 {
     if (!out)
         return GLS_EINVAL;
     *out = NULL;
-    gls_signal_params p = pp ? *pp : gls_signal_default_params();
+    gls_signal_options p = pp ? *pp : gls_signal_default_options();
     gls_status st = check_params(&p, fs_hz, diag);
     if (st != GLS_OK)
         return st;
@@ -425,7 +425,7 @@ void gls_signal_free(gls_signal_workspace *w)
     free(w);
 }
 
-gls_signal_params gls_signal_get_params(const gls_signal_workspace *w)
+gls_signal_options gls_signal_get_options(const gls_signal_workspace *w)
 {
     return w->p;
 }
@@ -754,7 +754,7 @@ static const double *cycle_signal(gls_signal_workspace *w, const double *x,
 /* The cycle finder on y (already validated), into w->cyc. */
 static void find_cycles(gls_signal_workspace *w, const double *y, size_t n)
 {
-    const gls_signal_params *p = &w->p;
+    const gls_signal_options *p = &w->p;
     const double fs = w->fs_hz;
     w->ncyc = 0;
     if (n < 3)
@@ -1463,14 +1463,14 @@ gls_status gls_signal_analyze(gls_signal_workspace *w, const double *x,
     gls_status st = check_samples(x, n, diag);
     if (st != GLS_OK)
         return st;
-    const gls_signal_params *p = &w->p;
+    const gls_signal_options *p = &w->p;
     /* Progress: stage 1 is most of the work. */
     const size_t every = 64;
 
     for (size_t k = 0; k < K; k++) {
         analyse_frame(w, x, k);
         if (p->progress && k % every == 0)
-            p->progress(p->progress_ctx, 0.8 * (double)k / (double)K);
+            p->progress(p->progress_user, 0.8 * (double)k / (double)K);
     }
     /* Voicing: loud enough and periodic enough (docs/analysis.md). An rms
      * below 1e-9 of the signal's largest magnitude is rounding noise (a
@@ -1506,7 +1506,7 @@ gls_status gls_signal_analyze(gls_signal_workspace *w, const double *x,
         a = b + 1;
     }
     if (p->progress)
-        p->progress(p->progress_ctx, 0.9);
+        p->progress(p->progress_user, 0.9);
 
     /* Cycles and the envelope. */
     find_cycles(w, y, n);
@@ -1542,7 +1542,7 @@ gls_status gls_signal_analyze(gls_signal_workspace *w, const double *x,
         cycles->n = w->ncyc;
     }
     if (p->progress)
-        p->progress(p->progress_ctx, 1.0);
+        p->progress(p->progress_user, 1.0);
     return GLS_OK;
 }
 

@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "glissando/invert.h"
-#include "glissando/io.h"
+#include "glissando/output.h"
 #include "glissando/signal.h"
 #include "glissando/model.h"
 

@@ -80,7 +80,7 @@ struct gls_invert_analyzer {
 };
 
 gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
-                                     size_t n, const gls_signal_params *p,
+                                     size_t n, const gls_signal_options *p,
                                      gls_diag *diag)
 {
     *out = NULL;
@@ -93,7 +93,7 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
      * rms, far below the smallest swing the model can make (about 10 um
      * at threshold) and what a camera resolves, so an exactly flat or
      * rounding-noise signal is not taken for phonation. */
-    gls_signal_params sp = p ? *p : gls_signal_default_params();
+    gls_signal_options sp = p ? *p : gls_signal_default_options();
     if (!(sp.min_amplitude > 0.0))
         sp.min_amplitude = 1e-6;
     /* A clip shorter than the automatic window (4 periods of fmin, 50 ms
@@ -123,7 +123,7 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
             gls_diag_set(diag, "the recording (%.4f s) is shorter than one "
                          "analysis window (%.4f s); give a shorter --window "
                          "or a longer recording", (double)n / fs_hz,
-                         gls_signal_get_params(a->ws).window_s);
+                         gls_signal_get_options(a->ws).window_s);
             st = GLS_ENODATA;
         }
     }
@@ -138,7 +138,7 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
         const double t1 = gls_signal_frame_time(a->ws, a->nframes - 1);
         const double hop = a->nframes > 1
                                ? gls_signal_frame_time(a->ws, 1) - t0
-                               : gls_signal_get_params(a->ws).hop_s;
+                               : gls_signal_get_options(a->ws).hop_s;
         const double t_end = (double)(n - 1) / fs_hz;
         const size_t before = (size_t)floor(t0 / hop + 0.5);
         const size_t after = (size_t)floor((t_end - t1) / hop + 0.5);

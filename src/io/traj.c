@@ -7,7 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "glissando/io.h"
+#include "glissando/output.h"
+#include "glissando/table.h"
 
 /* Columns of a trajectory file, and their place in gls_table. */
 enum { COL_TIME = 0, COL_LEFT = 1, COL_RIGHT = 2, NCOLS = 3 };

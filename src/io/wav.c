@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "glissando/io.h"
+#include "glissando/output.h"
 
 #define MAX_CHANNELS 8
 #define CHUNK_FRAMES 4096
