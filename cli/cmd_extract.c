@@ -177,8 +177,8 @@ int cmd_extract(int argc, char **argv)
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
-    if (gls_same_file(a.video, a.output) ||
-        (a.kymogram && gls_same_file(a.video, a.kymogram))) {
+    if (gls_output_same_file(a.video, a.output) ||
+        (a.kymogram && gls_output_same_file(a.video, a.kymogram))) {
         cli_error("extract: output %s is the input video; choose another "
                   "name", a.output);
         return CLI_USAGE;

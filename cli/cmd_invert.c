@@ -18,7 +18,7 @@ typedef struct {
     int side;     /* index into side_names, or -1: left when present */
     int have_hop; /* --hop given (else the method's default) */
     gls_invert_options io;
-    gls_signal_params sp;
+    gls_signal_options sp;
 } invert_args;
 
 enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN };
@@ -44,7 +44,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->method = "fast";
     a->side = -1;
     a->io = gls_invert_default_options();
-    a->sp = gls_signal_default_params();
+    a->sp = gls_signal_default_options();
     unsigned long passes = a->io.max_passes, iterations = a->io.max_iterations;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
@@ -109,7 +109,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     const char *outs[] = {a->output, a->fit, a->summary, a->wav};
     for (size_t k = 0; k < 4; k++) {
-        if (outs[k] && gls_same_file(outs[k], a->input)) {
+        if (outs[k] && gls_output_same_file(outs[k], a->input)) {
             cli_error("invert: output %s is the input; choose another name",
                       outs[k]);
             return CLI_USAGE;

@@ -45,12 +45,12 @@ static int check_args(sim_args *a)
         return CLI_USAGE;
     }
     if (a->wav && (strcmp(a->wav, a->output) == 0 ||
-                   gls_same_file(a->wav, a->output))) {
+                   gls_output_same_file(a->wav, a->output))) {
         cli_error("simulate: --wav %s is the trajectory output; choose "
                   "another name", a->wav);
         return CLI_USAGE;
     }
-    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
+    if (a->wav && a->schedule && gls_output_same_file(a->wav, a->schedule)) {
         cli_error("simulate: --wav %s is the input schedule; choose another "
                   "name", a->wav);
         return CLI_USAGE;
@@ -110,7 +110,7 @@ static int check_args(sim_args *a)
         }
         a->options.steps_per_sample = (unsigned)whole;
     }
-    if (a->schedule && gls_same_file(a->schedule, a->output)) {
+    if (a->schedule && gls_output_same_file(a->schedule, a->output)) {
         cli_error("simulate: output %s is the input schedule; choose another "
                   "name", a->output);
         return CLI_USAGE;
@@ -350,7 +350,7 @@ static gls_schedule *make_schedule(sim_args *a, int *rc)
     gls_schedule *s = NULL;
     gls_status st;
     if (a->schedule) {
-        st = gls_schedule_read_csv(a->schedule, &s, &diag);
+        st = gls_schedule_csv_read(a->schedule, &s, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
             *rc = CLI_DATA;
