@@ -53,7 +53,8 @@ add_library(glissando_core STATIC
   src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
-  src/model/integrate.c
+  src/model/rk4.c
+  src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c
 )

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "glissando/invert.h"
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 
 static double now_s(void)
@@ -32,18 +33,18 @@ static double *record(double fs, double dur, size_t *n)
         ps[k] = (8.0 + 7.0 * u) * GLS_PA_PER_CMH2O;
     }
     gls_schedule_alloc_knots(&s, knots, t, q, ps, NULL, &d);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs;
     o.duration_s = dur;
     o.warmup_s = 0.2;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate_output *out = NULL;
+    gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
     gls_simulate(&p, s, &o, out, NULL, &d);
     double *x = malloc(out->n * sizeof *x);
     memcpy(x, out->edge_m[0], out->n * sizeof *x);
     *n = out->n;
     gls_camera_apply(x, out->n, 0.01e-3, 0.02e-3, 1);
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
     free(t);
     return x;

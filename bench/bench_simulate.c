@@ -28,11 +28,11 @@ int main(void)
                                     10 * GLS_PA_PER_CMH2O,
                                     (ramp ? 16 : 10) * GLS_PA_PER_CMH2O, 0.8,
                                     GLS_RAMP_LINEAR, &d);
-            gls_sim_options o = gls_sim_default_options();
+            gls_simulate_options o = gls_simulate_default_options();
             o.duration_s = durations[i];
-            gls_sim_output *out = NULL;
-            gls_sim_output_alloc(&out, gls_sim_samples(&o));
-            gls_sim_stats st;
+            gls_simulate_output *out = NULL;
+            gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
+            gls_simulate_stats st;
             /* Twice into the same output, timing the second run: the first
              * touch of a fresh output's pages (38 MB for 100 s) costs this
              * virtual machine about a fifth of the run in page faults, which
@@ -49,7 +49,7 @@ int main(void)
             printf("%-28s %10.0f %14.2f %14.1f\n",
                    ramp ? "asym, Q/Ps ramp" : "asym, constant", durations[i],
                    (double)st.work.steps / wall / 1e6, durations[i] / wall);
-            gls_sim_output_free(out);
+            gls_simulate_output_free(out);
             gls_schedule_free(s);
         }
     }

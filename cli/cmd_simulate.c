@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "glissando/io.h"
 #include "glissando/plot.h"
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 #include "glissando/traj.h"
@@ -192,8 +193,8 @@ static int parse_args(int argc, char **argv, sim_args *a)
  * model's settings go first as comment lines so that the file reads as it
  * always has: description, fs_hz, settings, column notes. */
 static gls_status write_csv(const char *path, const sim_args *a,
-                            const gls_schedule *s, const gls_sim_output *out,
-                            const gls_sim_stats *st, const double *edge_mm[2],
+                            const gls_schedule *s, const gls_simulate_output *out,
+                            const gls_simulate_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
 {
     enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 8 };
@@ -296,7 +297,7 @@ static gls_status write_csv(const char *path, const sim_args *a,
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */
-static int plot_simulation(const char *dir, const gls_sim_output *out,
+static int plot_simulation(const char *dir, const gls_simulate_output *out,
                            const double *edge_mm[2])
 {
     double *edge_m = malloc(2 * out->n * sizeof *edge_m);
@@ -343,11 +344,11 @@ int cmd_simulate(int argc, char **argv)
     if (parse_args(argc, argv, &a))
         return CLI_USAGE;
     gls_ramp shape;
-    if (gls_ramp_parse(a.ramp, &shape) != GLS_OK) {
+    if (gls_schedule_ramp_parse(a.ramp, &shape) != GLS_OK) {
         cli_error("--ramp '%s': use linear or cosine", a.ramp);
         return CLI_USAGE;
     }
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     if (strcmp(a.theta, "hard") == 0) {
         o.theta = GLS_THETA_HARD;
     } else if (strcmp(a.theta, "smooth") == 0) {
@@ -363,7 +364,7 @@ int cmd_simulate(int argc, char **argv)
             whole > 1e6) {
             cli_error("--rate %g Hz must be an integer multiple of --fs %g Hz "
                       "(for example %g)", a.rate_hz, a.fs_hz,
-                      a.fs_hz * (double)gls_sim_default_steps_per_sample(a.fs_hz));
+                      a.fs_hz * (double)gls_simulate_default_steps_per_sample(a.fs_hz));
             return CLI_USAGE;
         }
         o.steps_per_sample = (unsigned)whole;
@@ -415,29 +416,29 @@ int cmd_simulate(int argc, char **argv)
     o.fs_hz = a.fs_hz;
     o.duration_s = a.duration_s;
     o.warmup_s = a.warmup_s;
-    st = gls_sim_options_check(&o, &diag);
+    st = gls_simulate_options_check(&o, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "simulate");
         gls_schedule_free(s);
         return CLI_USAGE;
     }
 
-    gls_sim_output *out = NULL;
-    st = gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate_output *out = NULL;
+    st = gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
     if (st != GLS_OK) {
-        cli_error("simulate: cannot hold %zu samples: %s", gls_sim_samples(&o),
+        cli_error("simulate: cannot hold %zu samples: %s", gls_simulate_samples(&o),
                   gls_strerror(st));
         gls_schedule_free(s);
         return CLI_DATA;
     }
     const gls_model_params p = gls_model_params_standard();
-    gls_sim_stats stats;
+    gls_simulate_stats stats;
     o.progress = on_progress;
     st = gls_simulate(&p, s, &o, out, &stats, &diag);
     cli_progress_done();
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "simulate");
-        gls_sim_output_free(out);
+        gls_simulate_output_free(out);
         gls_schedule_free(s);
         return CLI_DATA;
     }
@@ -481,7 +482,7 @@ int cmd_simulate(int argc, char **argv)
     }
     free(edge_mm[0]);
     free(edge_mm[1]);
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
     return rc;
 }

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "glissando/invert.h"
 #include "glissando/signal.h"
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "glissando/plot.h"
 #include "invert_out.h"
@@ -128,7 +129,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
     gls_diag_clear(&diag);
     const gls_model_params p = gls_model_params_standard();
     gls_schedule *truth = NULL;
-    gls_sim_output *sim = NULL;
+    gls_simulate_output *sim = NULL;
     gls_invert_analyzer *an = NULL;
     gls_invert_result *res = NULL;
     double *x = NULL, *work = NULL, *eq = NULL, *ep = NULL;
@@ -136,12 +137,12 @@ static int run_case(const verify_case *c, gls_invert_method method,
     gls_status st = gls_schedule_alloc_ramp(
         &truth, c->duration_s, c->q0, c->q1, c->ps0 * GLS_PA_PER_CMH2O,
         c->ps1 * GLS_PA_PER_CMH2O, 1.0, c->ramp, &diag);
-    gls_sim_options so = gls_sim_default_options();
+    gls_simulate_options so = gls_simulate_default_options();
     so.fs_hz = c->fs_hz;
     so.duration_s = c->duration_s;
     so.warmup_s = 0.2;
     if (st == GLS_OK)
-        st = gls_sim_output_alloc(&sim, gls_sim_samples(&so));
+        st = gls_simulate_output_alloc(&sim, gls_simulate_samples(&so));
     if (st == GLS_OK)
         st = gls_simulate(&p, truth, &so, sim, NULL, &diag);
     if (st == GLS_OK) {
@@ -240,7 +241,7 @@ out:
     free(x);
     gls_invert_result_free(res);
     gls_invert_analyzer_free(an);
-    gls_sim_output_free(sim);
+    gls_simulate_output_free(sim);
     gls_schedule_free(truth);
     return rc;
 }

@@ -265,7 +265,7 @@ static int write_voice(const invert_outputs *o, const gls_invert_result *r)
     gls_status st = gls_schedule_alloc_knots(&s, m, t, q, ps, NULL, &diag);
     if (st == GLS_OK) {
         const gls_model_params p = gls_model_params_standard();
-        gls_sim_options so = gls_sim_default_options();
+        gls_simulate_options so = gls_simulate_default_options();
         so.duration_s = (double)r->n / r->fs_hz;
         so.warmup_s = 0.1;
         st = gls_wav_simulate_voice(o->wav, &p, s, &so, &diag);

@@ -14,7 +14,7 @@ endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
-gls_test(test_integrate)
+gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 add_test(NAME test_cli_extract

@@ -7,7 +7,7 @@
 
 /* Simulates constant (q, ps_cmh2o, q_asym) for duration_s at fs_hz with
  * steps_per_sample; returns the output (caller frees). */
-static gls_sim_output *run(double q, double ps_cmh2o, double q_asym,
+static gls_simulate_output *run(double q, double ps_cmh2o, double q_asym,
                            double duration_s, double fs_hz, unsigned sps,
                            gls_theta theta, const double *y0)
 {
@@ -18,18 +18,18 @@ static gls_sim_output *run(double q, double ps_cmh2o, double q_asym,
                                 ps_cmh2o * GLS_PA_PER_CMH2O, q_asym,
                                 GLS_RAMP_LINEAR, &d) != GLS_OK)
         return NULL;
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs_hz;
     o.steps_per_sample = sps;
     o.duration_s = duration_s;
     o.theta = theta;
     if (y0)
         memcpy(o.y0, y0, sizeof o.y0);
-    gls_sim_output *out = NULL;
-    if (gls_sim_output_alloc(&out, gls_sim_samples(&o)) != GLS_OK ||
+    gls_simulate_output *out = NULL;
+    if (gls_simulate_output_alloc(&out, gls_simulate_samples(&o)) != GLS_OK ||
         gls_simulate(&p, s, &o, out, NULL, &d) != GLS_OK) {
         printf("simulation failed: %s\n", d.message);
-        gls_sim_output_free(out);
+        gls_simulate_output_free(out);
         out = NULL;
     }
     gls_schedule_free(s);
@@ -43,7 +43,7 @@ int main(void)
 
     /* 1. Standard set: f0 = 135.8 Hz (0.3 %), xi peak 0.723 mm (2 %). The
      * last half second of a one-second run is steady. */
-    gls_sim_output *std = run(1.0, 8.0, 1.0, 1.0, fs, sps, GLS_THETA_HARD, NULL);
+    gls_simulate_output *std = run(1.0, 8.0, 1.0, 1.0, fs, sps, GLS_THETA_HARD, NULL);
     CHECK(std != NULL, "standard simulation runs");
     if (!std)
         return tu_finish();
@@ -60,7 +60,7 @@ int main(void)
     const double qs[] = {1.7, 2.9};
     for (size_t i = 0; i < 2; i++) {
         const double q = qs[i];
-        gls_sim_output *o = run(q, 8.0 * q, 1.0, 1.0, fs, sps, GLS_THETA_HARD, NULL);
+        gls_simulate_output *o = run(q, 8.0 * q, 1.0, 1.0, fs, sps, GLS_THETA_HARD, NULL);
         CHECK(o != NULL, "similarity run Q = %g", q);
         if (!o)
             continue;
@@ -71,14 +71,14 @@ int main(void)
         snprintf(what, sizeof what, "peak xi at Q = %g (mm)", q);
         CHECK_REL(tu_max(o->edge_m[0], half, o->n) * 1e3, peak_std * 1e3,
                   0.005, what);
-        gls_sim_output_free(o);
+        gls_simulate_output_free(o);
     }
 
     /* 3. Threshold near 2.4 cm H2O: compare the swing of x1 early and late. */
     const double ps_thr[] = {2.0, 3.0};
     double swing_late[2] = {0, 0}, swing_early[2] = {0, 0};
     for (size_t i = 0; i < 2; i++) {
-        gls_sim_output *o = run(1.0, ps_thr[i], 1.0, 2.0, 4000.0, 25,
+        gls_simulate_output *o = run(1.0, ps_thr[i], 1.0, 2.0, 4000.0, 25,
                                 GLS_THETA_HARD, NULL);
         CHECK(o != NULL, "threshold run Ps = %g", ps_thr[i]);
         if (!o)
@@ -87,7 +87,7 @@ int main(void)
         swing_early[i] = tu_max(o->edge_m[0], 0, q1) - tu_min(o->edge_m[0], 0, q1);
         swing_late[i] = tu_max(o->edge_m[0], o->n - q1, o->n) -
                         tu_min(o->edge_m[0], o->n - q1, o->n);
-        gls_sim_output_free(o);
+        gls_simulate_output_free(o);
     }
     CHECK(swing_late[0] < 1e-3 * swing_early[0],
           "Ps = 2.0 cm H2O dies out: late swing %.3g mm vs early %.3g mm",
@@ -98,7 +98,7 @@ int main(void)
 
     /* Static equilibrium at rest is exact for a01 = a02 (SPEC §1). */
     const double rest[GLS_STATE_DIM] = {0};
-    gls_sim_output *still = run(1.0, 8.0, 1.0, 0.2, 4000.0, 25, GLS_THETA_HARD, rest);
+    gls_simulate_output *still = run(1.0, 8.0, 1.0, 0.2, 4000.0, 25, GLS_THETA_HARD, rest);
     if (still) {
         const double dev = tu_max(still->edge_m[0], 0, still->n) -
                            tu_min(still->edge_m[0], 0, still->n);
@@ -108,12 +108,12 @@ int main(void)
                               p.a01_m2;
         CHECK_REL(still->flow_m3_per_s[still->n - 1], u_rest, 1e-12,
                   "flow at rest = sqrt(2 Ps / rho) a0 (m^3/s)");
-        gls_sim_output_free(still);
+        gls_simulate_output_free(still);
     }
 
     /* 6. Symmetry. */
-    gls_sim_output *sym = run(1.3, 10.0, 1.0, 0.3, 4000.0, 25, GLS_THETA_HARD, NULL);
-    gls_sim_output *asy = run(1.3, 10.0, 0.8, 0.3, 4000.0, 25, GLS_THETA_HARD, NULL);
+    gls_simulate_output *sym = run(1.3, 10.0, 1.0, 0.3, 4000.0, 25, GLS_THETA_HARD, NULL);
+    gls_simulate_output *asy = run(1.3, 10.0, 0.8, 0.3, 4000.0, 25, GLS_THETA_HARD, NULL);
     CHECK(sym && asy, "symmetry runs");
     if (sym && asy) {
         CHECK(memcmp(sym->edge_m[0], sym->edge_m[1], sym->n * sizeof(double)) == 0,
@@ -139,8 +139,8 @@ int main(void)
         CHECK(best_lag != 0, "q_asym = 0.8: right lags left by %d samples",
               best_lag);
     }
-    gls_sim_output_free(sym);
-    gls_sim_output_free(asy);
-    gls_sim_output_free(std);
+    gls_simulate_output_free(sym);
+    gls_simulate_output_free(asy);
+    gls_simulate_output_free(std);
     return tu_finish();
 }

@@ -22,6 +22,7 @@
 #include "glissando/plot.h"
 #include "glissando/signal.h"
 #include "glissando/schedule.h"
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 #include "testutil.h"
@@ -621,12 +622,12 @@ static void keep_realistic(const char *dir)
     gls_schedule *s = NULL;
     gls_schedule_alloc_ramp(&s, dur, 1.5, 3.7, 8.0 * GLS_PA_PER_CMH2O,
                             15.0 * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_COSINE, &diag);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs;
     o.duration_s = dur;
     o.warmup_s = 0.1;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate_output *out = NULL;
+    gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
     const gls_model_params p = gls_model_params_standard();
     if (gls_simulate(&p, s, &o, out, NULL, &diag) != GLS_OK) {
         printf("note: realistic simulation failed: %s\n", diag.message);
@@ -714,7 +715,7 @@ static void keep_realistic(const char *dir)
     printf("note: realistic figures kept in %s\n", dir);
     free(cam[0]);
     free(cam[1]);
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
 }
 
@@ -732,7 +733,7 @@ static void check_voice(double q, double ps_cmh2o, double f0_want)
     gls_schedule_alloc_ramp(&s, 1.0, q, q, ps_cmh2o * GLS_PA_PER_CMH2O,
                             ps_cmh2o * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_LINEAR,
                             &diag);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = 4000.0;  /* ignored: the voice is simulated at 44.1 kHz */
     o.duration_s = 0.6;
     o.warmup_s = 0.4;

@@ -126,7 +126,7 @@ int main(void)
     CHECK(gls_schedule_alloc_ramp(&s, 1.0, 1, 1, -1, 0, 1, GLS_RAMP_LINEAR, &d) ==
               GLS_ERANGE, "negative pressure refused");
     gls_ramp shape;
-    CHECK(gls_ramp_parse("cosine", &shape) == GLS_OK && shape == GLS_RAMP_COSINE &&
-              gls_ramp_parse("sine", &shape) == GLS_EINVAL, "ramp names");
+    CHECK(gls_schedule_ramp_parse("cosine", &shape) == GLS_OK && shape == GLS_RAMP_COSINE &&
+              gls_schedule_ramp_parse("sine", &shape) == GLS_EINVAL, "ramp names");
     return tu_finish();
 }

@@ -303,12 +303,12 @@ static void test_model_glide(double fs, unsigned long seed)
     gls_diag d;
     gls_schedule_alloc_ramp(&s, 1.0, 0.8, 4.4, 16 * GLS_PA_PER_CMH2O,
                             16 * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_LINEAR, &d);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs * over;
     o.duration_s = 1.0;
     o.warmup_s = 0.2;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate_output *out = NULL;
+    gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
     const gls_status st = gls_simulate(&p, s, &o, out, NULL, &d);
     CHECK(st == GLS_OK, "model glide simulated (%s)", d.message);
     if (st != GLS_OK)
@@ -334,7 +334,7 @@ static void test_model_glide(double fs, unsigned long seed)
     free(m.f);
     free(m.te);
     free(m.e);
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
 }
 

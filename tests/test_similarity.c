@@ -14,18 +14,18 @@ static void steady(double q, double ps_pa, double *f0, double *peak)
     gls_schedule *s = NULL;
     gls_diag d;
     gls_schedule_alloc_ramp(&s, 1.0, q, q, ps_pa, ps_pa, 1.0, GLS_RAMP_LINEAR, &d);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = 20000;
     o.steps_per_sample = 20;
     o.duration_s = 1.0;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
+    gls_simulate_output *out = NULL;
+    gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
     *f0 = *peak = NAN;
     if (gls_simulate(&p, s, &o, out, NULL, &d) == GLS_OK) {
         *f0 = tu_crossing_f0(out->edge_m[0], out->n / 2, out->n, o.fs_hz);
         *peak = tu_max(out->edge_m[0], out->n / 2, out->n);
     }
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
 }
 

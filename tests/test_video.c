@@ -38,14 +38,14 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
                                 10 * GLS_PA_PER_CMH2O, q_asym,
                                 GLS_RAMP_LINEAR, &d) != GLS_OK)
         return -1;
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs;
     o.duration_s = dur;
     o.warmup_s = 0.1;
-    gls_sim_output *out = NULL;
-    if (gls_sim_output_alloc(&out, gls_sim_samples(&o)) != GLS_OK)
+    gls_simulate_output *out = NULL;
+    if (gls_simulate_output_alloc(&out, gls_simulate_samples(&o)) != GLS_OK)
         return -1;
-    gls_sim_stats st;
+    gls_simulate_stats st;
     const gls_model_params mp = gls_model_params_standard();
     if (gls_simulate(&mp, s, &o, out, &st, &d) != GLS_OK)
         return -1;
@@ -56,7 +56,7 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
         (*left_mm)[k] = out->edge_m[GLS_SIDE_LEFT][k] * 1e3;
         (*right_mm)[k] = out->edge_m[GLS_SIDE_RIGHT][k] * 1e3;
     }
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
     return 0;
 }

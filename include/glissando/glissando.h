@@ -1,7 +1,7 @@
 /* glissando — the whole public API in one include.
  *
  * The headers follow the pipeline: the two-mass model and its numerics
- * (model, schedule, integrate, simulate, similarity), trajectories and
+ * (model, schedule, rk4, simulate, camera, similarity), trajectories and
  * files (traj, io, audio, wav, contours), extraction from high-speed video
  * (video, glottis, glottis_draw, synthvideo), signal analysis (signal),
  * inversion (invert) and figures (plot). Each can also be included on its
@@ -13,8 +13,9 @@
 
 #include "glissando/model.h"
 #include "glissando/schedule.h"
-#include "glissando/integrate.h"
+#include "glissando/rk4.h"
 #include "glissando/simulate.h"
+#include "glissando/camera.h"
 #include "glissando/similarity.h"
 
 #include "glissando/traj.h"

@@ -84,7 +84,7 @@ const char *gls_schedule_kind(const gls_schedule *s);
 
 /* Returns the parsed ramp name in *shape: "linear" or "cosine". Returns
  * GLS_EINVAL for anything else. */
-gls_status gls_ramp_parse(const char *name, gls_ramp *shape);
+gls_status gls_schedule_ramp_parse(const char *name, gls_ramp *shape);
 
 #ifdef __cplusplus
 }

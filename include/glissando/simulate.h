@@ -2,14 +2,15 @@
  *
  * The driver integrates the model with gls_rk4 at an integer number of
  * steps per output sample, discards a warm-up, and samples the observables
- * (edge distances, areas, flow) at the camera rate. gls_camera_apply then
- * makes the edge trajectories look like a camera's. */
+ * (edge distances, areas, flow) at the camera rate; gls_camera_apply
+ * (glissando/camera.h) then makes the edge trajectories look like a
+ * camera's. */
 #ifndef GLISSANDO_SIMULATE_H
 #define GLISSANDO_SIMULATE_H
 
 #include <stddef.h>
 
-#include "glissando/integrate.h"
+#include "glissando/rk4.h"
 #include "glissando/model.h"
 #include "glissando/schedule.h"
 #include "glissando/status.h"
@@ -19,7 +20,7 @@ extern "C" {
 #endif
 
 /* The default integration step is at most this (s): SPEC §2. */
-#define GLS_SIM_MAX_DEFAULT_STEP_S 1e-5
+#define GLS_SIMULATE_MAX_DEFAULT_STEP_S 1e-5
 
 typedef struct {
     double fs_hz;              /* output (camera) rate, Hz */
@@ -33,24 +34,24 @@ typedef struct {
      * hundred times a run; NULL for none. */
     void (*progress)(void *user, double fraction);
     void *progress_user;
-} gls_sim_options;
+} gls_simulate_options;
 
 /* Returns the defaults: fs 4000 Hz, default steps, 0.5 s, no warm-up,
  * hard Theta, dm/dt on, and a start 0.1 mm open on both lower masses. */
-gls_sim_options gls_sim_default_options(void);
+gls_simulate_options gls_simulate_default_options(void);
 
 /* Returns the smallest number of steps per sample that keeps the step at or
- * below GLS_SIM_MAX_DEFAULT_STEP_S for output rate fs_hz (> 0). */
-unsigned gls_sim_default_steps_per_sample(double fs_hz);
+ * below GLS_SIMULATE_MAX_DEFAULT_STEP_S for output rate fs_hz (> 0). */
+unsigned gls_simulate_default_steps_per_sample(double fs_hz);
 
 /* Returns the steps per sample o will use (its own or the default). */
-unsigned gls_sim_steps_per_sample(const gls_sim_options *o);
+unsigned gls_simulate_steps_per_sample(const gls_simulate_options *o);
 
 /* Returns GLS_OK if o is usable, else GLS_ERANGE with diag set. */
-gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag);
+gls_status gls_simulate_options_check(const gls_simulate_options *o, gls_diag *diag);
 
 /* Returns the number of output samples o produces: round(duration fs). */
-size_t gls_sim_samples(const gls_sim_options *o);
+size_t gls_simulate_samples(const gls_simulate_options *o);
 
 /* A simulated recording: n samples at fs_hz, time 0 after the warm-up. One
  * allocation; the arrays point into it. */
@@ -65,14 +66,14 @@ typedef struct {
     double *flow_m3_per_s;           /* glottal volume flow (m^3/s) */
     double *q;           /* Q(t) (left side) */
     double *ps_pa;       /* Ps(t) (Pa) */
-} gls_sim_output;
+} gls_simulate_output;
 
 /* Allocates an output for n samples in *out. Returns GLS_OK, GLS_ENOMEM or
- * GLS_ERANGE (n = 0 or too large). Free with gls_sim_output_free. */
-gls_status gls_sim_output_alloc(gls_sim_output **out, size_t n);
+ * GLS_ERANGE (n = 0 or too large). Free with gls_simulate_output_free. */
+gls_status gls_simulate_output_alloc(gls_simulate_output **out, size_t n);
 
 /* Frees o; NULL is allowed. */
-void gls_sim_output_free(gls_sim_output *o);
+void gls_simulate_output_free(gls_simulate_output *o);
 
 /* What a run did. */
 typedef struct {
@@ -80,23 +81,15 @@ typedef struct {
     double step_s;             /* integration step */
     unsigned steps_per_sample;
     gls_rk4_stats work;        /* RK4 steps and right-hand-side calls */
-} gls_sim_stats;
+} gls_simulate_stats;
 
 /* Simulates model p under schedule s with options o into out (which must
- * hold at least gls_sim_samples(o) samples; out->n is set to that). stats
+ * hold at least gls_simulate_samples(o) samples; out->n is set to that). stats
  * may be NULL. Returns GLS_OK; GLS_ERANGE for bad options; GLS_EDIVERGE if
  * the state blows up, with the model time in diag. */
 gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
-                        const gls_sim_options *o, gls_sim_output *out,
-                        gls_sim_stats *stats, gls_diag *diag);
-
-/* Makes a trajectory (m, n samples) look like a camera's: adds Gaussian
- * noise of standard deviation noise_m, rounds to multiples of quant_m
- * (pixel size; 0 disables), and clips at zero. Deterministic for a seed.
- * Returns GLS_OK, GLS_ERANGE for negative or non-finite noise or quant,
- * or GLS_ENOMEM. */
-gls_status gls_camera_apply(double *x_m, size_t n, double noise_m,
-                            double quant_m, unsigned long seed);
+                        const gls_simulate_options *o, gls_simulate_output *out,
+                        gls_simulate_stats *stats, gls_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -58,7 +58,7 @@ gls_status gls_wav_write_voice(const char *path, const double *flow_m3_per_s,
  * Returns as gls_simulate or gls_wav_write. */
 gls_status gls_wav_simulate_voice(const char *path, const gls_model_params *p,
                                   const gls_schedule *s,
-                                  const gls_sim_options *o, gls_diag *diag);
+                                  const gls_simulate_options *o, gls_diag *diag);
 
 #ifdef __cplusplus
 }

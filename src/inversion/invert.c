@@ -9,7 +9,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "glissando/integrate.h"
+#include "glissando/rk4.h"
 #include "glissando/schedule.h"
 #include "glissando/similarity.h"
 #include "glissando/simulate.h"
@@ -1182,7 +1182,7 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     if (st == GLS_OK) {
         fill_unusable(&w);
         w.sps = o->steps_per_sample ? o->steps_per_sample
-                                    : gls_sim_default_steps_per_sample(in->fs_hz);
+                                    : gls_simulate_default_steps_per_sample(in->fs_hz);
         w.h = 1.0 / (in->fs_hz * (double)w.sps);
         st = gls_schedule_alloc_knots(&w.sched, nk, in->t_s, w.q, w.ps, NULL, diag);
         if (st == GLS_OK)

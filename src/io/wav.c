@@ -149,27 +149,27 @@ gls_status gls_wav_write_voice(const char *path, const double *flow, size_t n,
 
 gls_status gls_wav_simulate_voice(const char *path, const gls_model_params *p,
                                   const gls_schedule *s,
-                                  const gls_sim_options *o, gls_diag *diag)
+                                  const gls_simulate_options *o, gls_diag *diag)
 {
     if (!path || !p || !s || !o)
         return GLS_EINVAL;
-    gls_sim_options a = *o;
+    gls_simulate_options a = *o;
     a.fs_hz = GLS_WAV_RATE_HZ;
     a.steps_per_sample = 0;
-    gls_status st = gls_sim_options_check(&a, diag);
+    gls_status st = gls_simulate_options_check(&a, diag);
     if (st != GLS_OK)
         return st;
-    gls_sim_output *out = NULL;
-    st = gls_sim_output_alloc(&out, gls_sim_samples(&a));
+    gls_simulate_output *out = NULL;
+    st = gls_simulate_output_alloc(&out, gls_simulate_samples(&a));
     if (st != GLS_OK) {
         gls_diag_set(diag, "cannot hold %zu samples at %g Hz",
-                     gls_sim_samples(&a), a.fs_hz);
+                     gls_simulate_samples(&a), a.fs_hz);
         return st;
     }
     st = gls_simulate(p, s, &a, out, NULL, diag);
     if (st == GLS_OK)
         st = gls_wav_write_voice(path, out->flow_m3_per_s, out->n, out->fs_hz,
                                  diag);
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     return st;
 }

@@ -32,7 +32,7 @@ struct gls_schedule {
     char kind[48];
 };
 
-gls_status gls_ramp_parse(const char *name, gls_ramp *shape)
+gls_status gls_schedule_ramp_parse(const char *name, gls_ramp *shape)
 {
     if (strcmp(name, "linear") == 0) {
         *shape = GLS_RAMP_LINEAR;

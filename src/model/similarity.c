@@ -7,7 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "glissando/integrate.h"
+#include "glissando/rk4.h"
 #include "glissando/schedule.h"
 
 /* One window of a steady-state measurement. */

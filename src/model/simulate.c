@@ -1,8 +1,6 @@
-/* Forward simulation driver and camera model (see glissando/simulate.h). */
+/* Forward simulation driver (see glissando/simulate.h). */
 #include "glissando/simulate.h"
 
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -10,9 +8,9 @@
 
 enum { N_COLUMNS = 12 };
 
-gls_sim_options gls_sim_default_options(void)
+gls_simulate_options gls_simulate_default_options(void)
 {
-    gls_sim_options o;
+    gls_simulate_options o;
     memset(&o, 0, sizeof o);
     o.fs_hz = 4000.0;
     o.steps_per_sample = 0;
@@ -26,19 +24,19 @@ gls_sim_options gls_sim_default_options(void)
     return o;
 }
 
-unsigned gls_sim_default_steps_per_sample(double fs_hz)
+unsigned gls_simulate_default_steps_per_sample(double fs_hz)
 {
-    const double n = ceil(1.0 / (fs_hz * GLS_SIM_MAX_DEFAULT_STEP_S) - 1e-9);
+    const double n = ceil(1.0 / (fs_hz * GLS_SIMULATE_MAX_DEFAULT_STEP_S) - 1e-9);
     return n < 1.0 ? 1u : (unsigned)n;
 }
 
-unsigned gls_sim_steps_per_sample(const gls_sim_options *o)
+unsigned gls_simulate_steps_per_sample(const gls_simulate_options *o)
 {
     return o->steps_per_sample ? o->steps_per_sample
-                               : gls_sim_default_steps_per_sample(o->fs_hz);
+                               : gls_simulate_default_steps_per_sample(o->fs_hz);
 }
 
-gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag)
+gls_status gls_simulate_options_check(const gls_simulate_options *o, gls_diag *diag)
 {
     if (!isfinite(o->fs_hz) || o->fs_hz <= 0.0 || o->fs_hz > 1e7) {
         gls_diag_set(diag, "sampling rate %g Hz must be > 0 and <= 1e7", o->fs_hz);
@@ -54,7 +52,7 @@ gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag)
     }
     const double samples = o->duration_s * o->fs_hz;
     const double steps = (samples + o->warmup_s * o->fs_hz) *
-                         (double)gls_sim_steps_per_sample(o);
+                         (double)gls_simulate_steps_per_sample(o);
     if (samples < 0.5 || samples > 1e9 || steps > 1e13) {
         gls_diag_set(diag, "duration %g s at %g Hz gives %.0f samples: "
                      "need 1 to 1e9", o->duration_s, o->fs_hz, samples);
@@ -69,17 +67,17 @@ gls_status gls_sim_options_check(const gls_sim_options *o, gls_diag *diag)
     return GLS_OK;
 }
 
-size_t gls_sim_samples(const gls_sim_options *o)
+size_t gls_simulate_samples(const gls_simulate_options *o)
 {
     return (size_t)llround(o->duration_s * o->fs_hz);
 }
 
-gls_status gls_sim_output_alloc(gls_sim_output **out, size_t n)
+gls_status gls_simulate_output_alloc(gls_simulate_output **out, size_t n)
 {
     *out = NULL;
     if (n == 0 || n > SIZE_MAX / (sizeof(double) * N_COLUMNS) - 1)
         return GLS_ERANGE;
-    gls_sim_output *o = malloc(sizeof *o + n * N_COLUMNS * sizeof(double));
+    gls_simulate_output *o = malloc(sizeof *o + n * N_COLUMNS * sizeof(double));
     if (!o)
         return GLS_ENOMEM;
     double *base = (double *)(o + 1);
@@ -96,11 +94,11 @@ gls_status gls_sim_output_alloc(gls_sim_output **out, size_t n)
     return GLS_OK;
 }
 
-void gls_sim_output_free(gls_sim_output *o) { free(o); }
+void gls_simulate_output_free(gls_simulate_output *o) { free(o); }
 
 static void record(const gls_model_params *p, const gls_schedule *s,
                    gls_theta theta, const gls_rk4 *r, size_t *cursor,
-                   gls_sim_output *out, size_t k, double t)
+                   gls_simulate_output *out, size_t k, double t)
 {
     const double *y = gls_rk4_state(r);
     gls_schedule_value v;
@@ -120,18 +118,18 @@ static void record(const gls_model_params *p, const gls_schedule *s,
 }
 
 gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
-                        const gls_sim_options *o, gls_sim_output *out,
-                        gls_sim_stats *stats, gls_diag *diag)
+                        const gls_simulate_options *o, gls_simulate_output *out,
+                        gls_simulate_stats *stats, gls_diag *diag)
 {
-    gls_status st = gls_sim_options_check(o, diag);
+    gls_status st = gls_simulate_options_check(o, diag);
     if (st != GLS_OK)
         return st;
-    const size_t n = gls_sim_samples(o);
+    const size_t n = gls_simulate_samples(o);
     if (out->n < n) {
         gls_diag_set(diag, "output holds %zu samples, need %zu", out->n, n);
         return GLS_ERANGE;
     }
-    const unsigned sps = gls_sim_steps_per_sample(o);
+    const unsigned sps = gls_simulate_steps_per_sample(o);
     const double h = 1.0 / (o->fs_hz * (double)sps);
     gls_rk4 *r = NULL;
     st = gls_rk4_alloc(&r, p, s, o->theta, o->mass_rate_term, h, diag);
@@ -168,29 +166,4 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
     }
     gls_rk4_free(r);
     return st;
-}
-
-gls_status gls_camera_apply(double *x_m, size_t n, double noise_m,
-                            double quant_m, unsigned long seed)
-{
-    if (!(noise_m >= 0.0) || !(quant_m >= 0.0) || !isfinite(noise_m) ||
-        !isfinite(quant_m))
-        return GLS_ERANGE;
-    gsl_rng *rng = NULL;
-    if (noise_m > 0.0) {
-        rng = gsl_rng_alloc(gsl_rng_mt19937);
-        if (!rng)
-            return GLS_ENOMEM;
-        gsl_rng_set(rng, seed);
-    }
-    for (size_t i = 0; i < n; i++) {
-        double x = x_m[i];
-        if (rng)
-            x += gsl_ran_gaussian(rng, noise_m);
-        if (quant_m > 0.0)
-            x = quant_m * nearbyint(x / quant_m);
-        x_m[i] = x > 0.0 ? x : 0.0;
-    }
-    gsl_rng_free(rng);
-    return GLS_OK;
 }

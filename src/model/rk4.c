@@ -1,5 +1,5 @@
 /* Classical fourth-order Runge-Kutta with a fixed step (SPEC §2). */
-#include "glissando/integrate.h"
+#include "glissando/rk4.h"
 
 #include <math.h>
 #include <stdlib.h>

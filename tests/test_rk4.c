@@ -2,6 +2,7 @@
  * step, the dm/dt term against the momentum form, counters, blow-ups. */
 #include <string.h>
 
+#include "glissando/rk4.h"
 #include "glissando/simulate.h"
 #include "testutil.h"
 
@@ -130,14 +131,14 @@ int main(void)
         double f0[2];
         const unsigned sps[2] = {0, 100};
         for (int k = 0; k < 2; k++) {
-            gls_sim_options o = gls_sim_default_options();
+            gls_simulate_options o = gls_simulate_default_options();
             o.fs_hz = 4000;
             o.steps_per_sample = sps[k];
             o.duration_s = 1.0;
             o.warmup_s = 0.5;
-            gls_sim_output *out = NULL;
-            gls_sim_stats st;
-            gls_sim_output_alloc(&out, gls_sim_samples(&o));
+            gls_simulate_output *out = NULL;
+            gls_simulate_stats st;
+            gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
             CHECK(gls_simulate(&p, s, &o, out, &st, &d) == GLS_OK,
                   "run at %u steps per sample", st.steps_per_sample);
             if (k == 0) {
@@ -149,7 +150,7 @@ int main(void)
                       st.work.rhs_evals);
             }
             f0[k] = tu_crossing_f0(out->edge_m[0], 0, out->n, o.fs_hz);
-            gls_sim_output_free(out);
+            gls_simulate_output_free(out);
         }
         CHECK_REL(f0[0], f0[1], 5e-4, "f0 at the default step vs 4x finer (Hz)");
         gls_schedule_free(s);
@@ -205,36 +206,36 @@ int main(void)
         const gls_model_params p = gls_model_params_standard();
         gls_schedule *s = NULL;
         gls_schedule_alloc_ramp(&s, 1, 40, 40, 800, 800, 1, GLS_RAMP_LINEAR, &d);
-        gls_sim_options o = gls_sim_default_options();
+        gls_simulate_options o = gls_simulate_default_options();
         o.fs_hz = 200;
         o.steps_per_sample = 1;
         o.duration_s = 10;
-        gls_sim_output *out = NULL;
-        gls_sim_output_alloc(&out, gls_sim_samples(&o));
+        gls_simulate_output *out = NULL;
+        gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
         gls_diag_clear(&d);
         CHECK(gls_simulate(&p, s, &o, out, NULL, &d) == GLS_EDIVERGE &&
                   strstr(d.message, "model time") != NULL,
               "blow-up detected: %s", d.message);
-        gls_sim_output_free(out);
+        gls_simulate_output_free(out);
         gls_schedule_free(s);
     }
 
     /* Bad options. */
     {
-        gls_sim_options o = gls_sim_default_options();
+        gls_simulate_options o = gls_simulate_default_options();
         o.duration_s = 0;
-        CHECK(gls_sim_options_check(&o, &d) == GLS_ERANGE, "zero duration: %s",
+        CHECK(gls_simulate_options_check(&o, &d) == GLS_ERANGE, "zero duration: %s",
               d.message);
-        o = gls_sim_default_options();
+        o = gls_simulate_default_options();
         o.fs_hz = NAN;
-        CHECK(gls_sim_options_check(&o, &d) == GLS_ERANGE, "NaN rate: %s",
+        CHECK(gls_simulate_options_check(&o, &d) == GLS_ERANGE, "NaN rate: %s",
               d.message);
         gls_model_params p = gls_model_params_standard();
         p.m1_kg = -1;
         CHECK(gls_model_params_check(&p, &d) == GLS_ERANGE, "negative mass: %s",
               d.message);
-        CHECK(gls_sim_default_steps_per_sample(3704) == 27 &&
-                  gls_sim_default_steps_per_sample(100000) == 1,
+        CHECK(gls_simulate_default_steps_per_sample(3704) == 27 &&
+                  gls_simulate_default_steps_per_sample(100000) == 1,
               "default steps: 27 at 3704 Hz, 1 at 100 kHz");
     }
     return tu_finish();

@@ -3,8 +3,8 @@
  * Plan once, advance many times: a gls_rk4 holds the model constants, a
  * (borrowed) schedule, the step size and the state; it never allocates
  * after gls_rk4_alloc, so the hot loop is allocation-free. */
-#ifndef GLISSANDO_INTEGRATE_H
-#define GLISSANDO_INTEGRATE_H
+#ifndef GLISSANDO_RK4_H
+#define GLISSANDO_RK4_H
 
 #include "glissando/model.h"
 #include "glissando/schedule.h"
