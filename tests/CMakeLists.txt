@@ -14,6 +14,9 @@ endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
+# Counts the library's allocations (an update must not allocate).
+target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                    -Wl,--wrap=realloc)
 gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)

@@ -7,6 +7,32 @@
 #include "glissando/schedule.h"
 #include "testutil.h"
 
+/* Allocation counter: tests/CMakeLists.txt links this program with
+ * -Wl,--wrap=malloc,calloc,realloc, so every allocation of the library's
+ * (static) code goes through these. */
+static unsigned long allocations;
+void *__real_malloc(size_t size);
+void *__real_calloc(size_t nmemb, size_t size);
+void *__real_realloc(void *p, size_t size);
+void *__wrap_malloc(size_t size);
+void *__wrap_calloc(size_t nmemb, size_t size);
+void *__wrap_realloc(void *p, size_t size);
+void *__wrap_malloc(size_t size)
+{
+    allocations++;
+    return __real_malloc(size);
+}
+void *__wrap_calloc(size_t nmemb, size_t size)
+{
+    allocations++;
+    return __real_calloc(nmemb, size);
+}
+void *__wrap_realloc(void *p, size_t size)
+{
+    allocations++;
+    return __real_realloc(p, size);
+}
+
 int main(void)
 {
     /* A non-uniform, non-monotone set of knots. */
@@ -63,7 +89,10 @@ int main(void)
     double q2[7];
     for (size_t i = 0; i < n; i++)
         q2[i] = 2.0 * q[i];
+    const unsigned long before_update = allocations;
     CHECK(gls_schedule_update(s, q2, ps, NULL, &d) == GLS_OK, "update");
+    CHECK(allocations == before_update,
+          "update does not allocate (%lu allocations)", allocations - before_update);
     gls_schedule_value up;
     gls_schedule_eval(s, 0.123, NULL, &up);
     CHECK_REL(up.q, 2.0 * gsl_interp_eval(ref, t, q, 0.123, NULL), 1e-12,
@@ -79,6 +108,12 @@ int main(void)
     gls_schedule_eval(s, 0.25, NULL, &lin);
     CHECK(fabs(lin.q - 1.5) < 1e-14 && fabs(lin.dq_dt - 2.0) < 1e-12,
           "two knots interpolate linearly");
+    const double qq2[] = {2.0, 1.0};
+    const unsigned long before_update2 = allocations;
+    CHECK(gls_schedule_update(s, qq2, pp, NULL, &d) == GLS_OK &&
+              allocations == before_update2,
+          "two knots: update does not allocate (%lu allocations)",
+          allocations - before_update2);
     gls_schedule_free(s);
 
     /* Ramps: ends, midpoint, and slope against a central difference. */

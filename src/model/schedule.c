@@ -28,6 +28,11 @@ struct gls_schedule {
     double *t;     /* n knot times */
     double *val;   /* n x N_CH knot values */
     double *coef;  /* (n-1) x N_CH x 4 polynomial coefficients in (t - t_i) */
+    /* Scratch of build_coefficients, allocated with the schedule so that
+     * gls_schedule_update does not allocate: one channel's values and
+     * slopes, and GSL's spline (n >= 3; its init does not allocate). */
+    double *y, *slope;
+    gsl_interp *interp;
     int constant;
     char kind[48];
 };
@@ -59,7 +64,8 @@ static gls_status check_value(int ch, double v, size_t knot, gls_diag *diag)
     return GLS_ERANGE;
 }
 
-/* Recomputes the per-segment cubic coefficients from s->val. */
+/* Recomputes the per-segment cubic coefficients from s->val, in the
+ * scratch allocated with s (no allocation). */
 static gls_status build_coefficients(gls_schedule *s)
 {
     const size_t n = s->n;
@@ -71,24 +77,15 @@ static gls_status build_coefficients(gls_schedule *s)
     if (n < 2)
         return GLS_OK;
 
-    double *slope = malloc(n * sizeof *slope);
-    double *y = malloc(n * sizeof *y);
-    gsl_interp *interp = n >= 3 ? gsl_interp_alloc(gsl_interp_steffen, n) : NULL;
-    gls_status st = GLS_OK;
-    if (!slope || !y || (n >= 3 && !interp)) {
-        st = GLS_ENOMEM;
-        goto done;
-    }
+    double *slope = s->slope, *y = s->y;
     for (int c = 0; c < N_CH; c++) {
         for (size_t i = 0; i < n; i++)
             y[i] = s->val[i * N_CH + (size_t)c];
         if (n >= 3) {
-            if (gsl_interp_init(interp, s->t, y, n) != GSL_SUCCESS) {
-                st = GLS_EINVAL;
-                goto done;
-            }
+            if (gsl_interp_init(s->interp, s->t, y, n) != GSL_SUCCESS)
+                return GLS_EINVAL;
             for (size_t i = 0; i < n; i++)
-                slope[i] = gsl_interp_eval_deriv(interp, s->t, y, s->t[i], NULL);
+                slope[i] = gsl_interp_eval_deriv(s->interp, s->t, y, s->t[i], NULL);
         } else {
             slope[0] = slope[1] = (y[1] - y[0]) / (s->t[1] - s->t[0]);
         }
@@ -102,11 +99,7 @@ static gls_status build_coefficients(gls_schedule *s)
             k[3] = (slope[i] + slope[i + 1] - 2.0 * delta) / (h * h);
         }
     }
-done:
-    gsl_interp_free(interp);
-    free(y);
-    free(slope);
-    return st;
+    return GLS_OK;
 }
 
 gls_status gls_schedule_alloc_knots(gls_schedule **out, size_t n,
@@ -152,7 +145,12 @@ gls_status gls_schedule_alloc_knots(gls_schedule **out, size_t n,
     s->t = malloc(n * sizeof *s->t);
     s->val = malloc(n * N_CH * sizeof *s->val);
     s->coef = malloc((n > 1 ? n - 1 : 1) * N_CH * 4 * sizeof *s->coef);
-    if (!s->t || !s->val || !s->coef) {
+    s->y = malloc(n * sizeof *s->y);
+    s->slope = malloc(n * sizeof *s->slope);
+    if (n >= 3)
+        s->interp = gsl_interp_alloc(gsl_interp_steffen, n);
+    if (!s->t || !s->val || !s->coef || !s->y || !s->slope ||
+        (n >= 3 && !s->interp)) {
         gls_schedule_free(s);
         return GLS_ENOMEM;
     }
@@ -247,6 +245,9 @@ void gls_schedule_free(gls_schedule *s)
     free(s->t);
     free(s->val);
     free(s->coef);
+    free(s->y);
+    free(s->slope);
+    gsl_interp_free(s->interp);
     free(s);
 }
 
