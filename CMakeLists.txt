@@ -90,8 +90,18 @@ set(GLS_EXTRACT_SOURCES
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
 )
+# The inversion: the driver and the machinery every method shares, then
+# one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/methods.c
+  src/inversion/workspace.c
+  src/inversion/forward.c
+  src/inversion/measure.c
+  src/inversion/band.c
+  src/inversion/analyzer.c
+  src/inversion/fast.c
+  src/inversion/paper.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/plot.c

@@ -1,6 +1,7 @@
 /* Inversion speed: a 1000-frame recording (270 ms at 3704 Hz), fast and
  * paper methods side by side, and the fast method on 0.27, 2.7 and 27 s
  * (the cost should grow linearly). One core; prints figures. */
+#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,15 +51,14 @@ static double *record(double fs, double dur, size_t *n)
     return x;
 }
 
-static void run(const char *label, double dur, gls_invert_method method)
+static void run(const char *label, double dur, const gls_invert_method_type *method)
 {
     const double fs = 3704.0;
     size_t n = 0;
     double *x = record(fs, dur, &n);
     gls_diag d;
     gls_signal_params sp = gls_signal_default_params();
-    if (method == GLS_INVERT_PAPER)
-        sp.hop_s = 0.5 * 4.0 / sp.fmin_hz;
+    sp.hop_s = gls_invert_method_hop_s(method, &sp);
     const double t0 = now_s();
     gls_invert_analyzer *an = NULL;
     gls_invert_result *r = NULL;
@@ -85,11 +85,12 @@ static void run(const char *label, double dur, gls_invert_method method)
 
 int main(void)
 {
+    gsl_set_error_handler_off(); /* the library checks GSL's returns */
     printf("%-22s %8s %8s %10s %12s %6s %8s %s\n", "case", "rec s", "samples",
            "wall ms", "ms per rec s", "sims", "corr", "converged");
-    run("fast, 1000 frames", 0.27, GLS_INVERT_FAST);
-    run("paper, 1000 frames", 0.27, GLS_INVERT_PAPER);
-    run("fast", 2.7, GLS_INVERT_FAST);
-    run("fast", 27.0, GLS_INVERT_FAST);
+    run("fast, 1000 frames", 0.27, gls_invert_method_fast);
+    run("paper, 1000 frames", 0.27, gls_invert_method_paper);
+    run("fast", 2.7, gls_invert_method_fast);
+    run("fast", 27.0, gls_invert_method_fast);
     return 0;
 }

@@ -82,14 +82,14 @@ int cmd_invert(int argc, char **argv)
                 cli_error("--max-passes %lu: use 1 to 1000", u);
                 bad = 1;
             }
-            io.max_passes = (unsigned)u;
+            io.fast.max_passes = (unsigned)u;
         } else if (OPT("--max-iterations")) {
             bad = m < 0 || cli_parse_ulong("--max-iterations", v, &u);
             if (!bad && (u < 1 || u > 1000000)) {
                 cli_error("--max-iterations %lu: use 1 to 1000000", u);
                 bad = 1;
             }
-            io.max_iterations = (unsigned)u;
+            io.paper.max_iterations = (unsigned)u;
         } else if (OPT("--window")) {
             bad = m < 0 || cli_parse_double("--window", v, &sp.window_s);
         } else if (OPT("--hop")) {
@@ -117,14 +117,8 @@ int cmd_invert(int argc, char **argv)
         cli_error("invert: give an input trajectory and -o PARAMS.csv");
         return CLI_USAGE;
     }
-    if (strcmp(method, "fast") == 0) {
-        io.method = GLS_INVERT_FAST;
-    } else if (strcmp(method, "paper") == 0) {
-        io.method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", method);
+    if (invert_parse_method(method, &io.method) != CLI_OK)
         return CLI_USAGE;
-    }
     if (side_name && strcmp(side_name, "left") && strcmp(side_name, "right") &&
         strcmp(side_name, "mean")) {
         cli_error("--side '%s': use left, right or mean", side_name);
@@ -182,13 +176,8 @@ int cmd_invert(int argc, char **argv)
         else
             x[k] = traj->side_m[strcmp(side, "left") == 0 ? 0 : 1][k];
     }
-    if (io.method == GLS_INVERT_PAPER && !have_hop) {
-        /* The paper method's frames: windows overlapping by half (seed
-         * §2.4), so that each knot spans several cycles; its per-knot sign
-         * rules are unstable with knots closer than the amplitude's
-         * response time. */
-        sp.hop_s = 0.5 * (sp.window_s > 0.0 ? sp.window_s : 4.0 / sp.fmin_hz);
-    }
+    if (!have_hop) /* the method's frames (glissando/invert.h) */
+        sp.hop_s = gls_invert_method_hop_s(io.method, &sp);
     st = gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &sp, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, input);
@@ -218,7 +207,7 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && !res->converged)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", method, res->iterations,
-                io.method == GLS_INVERT_FAST ? "passes" : "iterations");
+                gls_invert_method_iterations_name(io.method));
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
 out:

@@ -65,13 +65,6 @@ typedef struct {
     int converged, pass;
 } verify_result;
 
-/* The paper method's frames: windows overlapping by half (seed §2.4,
- * "overlapping windows"), so that a knot spans several cycles. */
-static double paper_hop_s(const gls_signal_params *sp)
-{
-    return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
-}
-
 static int make_dir(const char *path)
 {
     if (mkdir(path, 0755) == 0)
@@ -121,7 +114,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
     return CLI_OK;
 }
 
-static int run_case(const verify_case *c, gls_invert_method method,
+static int run_case(const verify_case *c, const gls_invert_method_type *method,
                     unsigned long seed, const char *out_dir, int plot,
                     verify_result *vr)
 {
@@ -156,8 +149,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
                               seed);
     }
     gls_signal_params sp = gls_signal_default_params();
-    if (method == GLS_INVERT_PAPER)
-        sp.hop_s = paper_hop_s(&sp);
+    sp.hop_s = gls_invert_method_hop_s(method, &sp);
     if (st == GLS_OK)
         st = gls_invert_analyzer_alloc(&an, c->fs_hz, sim->n, &sp, &diag);
     if (st == GLS_OK) {
@@ -205,7 +197,9 @@ static int run_case(const verify_case *c, gls_invert_method method,
     vr->sims = res->simulations;
     vr->elapsed_s = res->elapsed_s;
     vr->converged = res->converged;
-    vr->pass = method == GLS_INVERT_FAST
+    /* The cases' bars hold the fast method to the truth; the others to
+     * the seed's figure (correlation). */
+    vr->pass = method == gls_invert_method_fast
                    ? vr->med_q <= c->bar_q && vr->med_ps <= c->bar_ps &&
                          vr->corr >= c->bar_corr
                    : vr->corr >= 0.96;
@@ -227,7 +221,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
         const double vals[] = {vr->med_q, vr->p95_q, vr->med_ps, vr->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
-                            "left", method == GLS_INVERT_FAST ? "fast" : "paper"};
+                            "left", gls_invert_method_name(method)};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);
@@ -277,15 +271,9 @@ int cmd_verify(int argc, char **argv)
         if (bad)
             return CLI_USAGE;
     }
-    gls_invert_method method;
-    if (strcmp(method_name, "fast") == 0) {
-        method = GLS_INVERT_FAST;
-    } else if (strcmp(method_name, "paper") == 0) {
-        method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", method_name);
+    const gls_invert_method_type *method = NULL;
+    if (invert_parse_method(method_name, &method) != CLI_OK)
         return CLI_USAGE;
-    }
     const size_t ncase = sizeof cases / sizeof cases[0];
     int found = 0, all_pass = 1;
     printf("%-11s %9s %9s %9s %9s %8s %6s %9s  %s\n", "case", "med dQ/Q",
@@ -314,7 +302,7 @@ int cmd_verify(int argc, char **argv)
         cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
         return CLI_USAGE;
     }
-    if (method == GLS_INVERT_FAST)
+    if (method == gls_invert_method_fast)
         printf("bars (fast): median |dQ|/Q <= 0.3 %%, median |dPs|/Ps <= 1.5 %%, "
                "corr >= 0.98; coarse: 0.5 %%, 4 %%, 0.95\n");
     else

@@ -308,3 +308,19 @@ int invert_check_extras(const invert_outputs *o)
     }
     return CLI_OK;
 }
+
+int invert_parse_method(const char *name, const gls_invert_method_type **m)
+{
+    if (gls_invert_method_parse(name, m) == GLS_OK)
+        return CLI_OK;
+    char names[256] = "";
+    const gls_invert_method_type *t;
+    for (size_t i = 0; (t = gls_invert_method_at(i)) != NULL; i++) {
+        const size_t len = strlen(names);
+        snprintf(names + len, sizeof names - len, "%s%s",
+                 i == 0 ? "" : gls_invert_method_at(i + 1) ? ", " : " or ",
+                 gls_invert_method_name(t));
+    }
+    cli_error("--method '%s': use %s", name, names);
+    return CLI_USAGE;
+}

@@ -16,6 +16,11 @@ typedef struct {
     const char *method;   /* fast, paper */
 } invert_outputs;
 
+/* Sets *m to the inversion method named name (as --method gives it).
+ * Returns a CLI exit code; for an unknown name the error line lists the
+ * library's methods. */
+int invert_parse_method(const char *name, const gls_invert_method_type **m);
+
 /* Extra fields for the summary (verify's truth comparison); may be NULL. */
 typedef struct {
     size_t n;

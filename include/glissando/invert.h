@@ -1,17 +1,28 @@
 /* glissando — the inversion: Q(t) and Ps(t) from an edge trajectory.
  *
- * Two methods (SPEC §3):
- *  - GLS_INVERT_PAPER, the seed's Fig. 2 scheme, faithfully: Q from seed
- *    Eq. 4, Ps = 16 cm H2O, then fixed relative increments (1e-3) of Q
- *    where the model's f0 is off and of Ps where its envelope is off, pitch
- *    re-matched after every envelope phase, until both thresholds hold.
- *  - GLS_INVERT_FAST, the default: the similarity law's closed form per
- *    frame, then a few passes of the full time-dependent simulation that
- *    correct Q for cycle phase (a least-squares step on the measured
+ * The methods (SPEC §3) are types in a table, as GSL's ODE steppers
+ * (gsl_odeiv2_step_type): each is one gls_invert_method_type, exported by
+ * its own source file, and gls_invert() runs whichever the options name.
+ * The table has, in this order:
+ *  - gls_invert_method_fast, the default: the similarity law's closed form
+ *    per frame, then a few passes of the full time-dependent simulation
+ *    that correct Q for cycle phase (a least-squares step on the measured
  *    model-vs-recording lag at every knot, and the start phase) and Ps for
  *    amplitude (a Newton step through d ln H / d ln p).
+ *  - gls_invert_method_paper, the seed's Fig. 2 scheme, faithfully: Q from
+ *    seed Eq. 4, Ps = 16 cm H2O, then fixed relative increments (1e-3) of
+ *    Q where the model's f0 is off and of Ps where its envelope is off,
+ *    pitch re-matched after every envelope phase, until both thresholds
+ *    hold.
  * Q(t) and Ps(t) live at the analysis frames and are interpolated by the
- * schedule's Steffen spline. The model is symmetric (q_asym = 1). */
+ * schedule's Steffen spline. The model is symmetric (q_asym = 1).
+ *
+ * GSL errors: the inversion checks the return of every GSL call it makes
+ * (a banded Cholesky that fails ends the run with GLS_ENOCONV), and never
+ * touches GSL's process-wide error handler. GSL's default handler aborts
+ * the process on such an error before the library sees the return, so a
+ * host program calls gsl_set_error_handler_off() once, at start-up (the
+ * glissando program does, in main). */
 #ifndef GLISSANDO_INVERT_H
 #define GLISSANDO_INVERT_H
 
@@ -29,7 +40,44 @@ extern "C" {
  * default and the pressure figure's when a table lacks the mean. */
 #define GLS_PS_MEAN_WINDOW_S 0.05
 
-typedef enum { GLS_INVERT_FAST = 0, GLS_INVERT_PAPER = 1 } gls_invert_method;
+/* An inversion method (opaque; read it with the gls_invert_method_*
+ * accessors below). The library owns them; they are constant, so threads
+ * may share them. */
+typedef struct gls_invert_method_type gls_invert_method_type;
+
+/* The methods, one per source file of src/inversion/. */
+extern const gls_invert_method_type *const gls_invert_method_fast;
+extern const gls_invert_method_type *const gls_invert_method_paper;
+
+/* Returns the number of methods in the table. */
+size_t gls_invert_method_count(void);
+
+/* Returns the i-th method of the table (0 is the default), or NULL for
+ * i >= gls_invert_method_count(): for (i = 0; (m = ..._at(i)); i++). */
+const gls_invert_method_type *gls_invert_method_at(size_t i);
+
+/* Sets *out to the method named name ("fast", "paper"). Returns GLS_OK, or
+ * GLS_EINVAL (and *out = NULL) for a name not in the table. */
+gls_status gls_invert_method_parse(const char *name,
+                                   const gls_invert_method_type **out);
+
+/* Returns the method's name, as gls_invert_method_parse takes it. */
+const char *gls_invert_method_name(const gls_invert_method_type *m);
+
+/* Returns a one-line description of the method (static string). */
+const char *gls_invert_method_description(const gls_invert_method_type *m);
+
+/* Returns what gls_invert_result.iterations counts for the method
+ * ("passes", "iterations"), for messages. */
+const char *gls_invert_method_iterations_name(const gls_invert_method_type *m);
+
+/* Returns the frame hop (s) the method wants with analysis settings sp:
+ * the fast method takes sp->hop_s; the paper method overlaps its windows
+ * by half (seed §2.4), so that each knot spans several cycles (its
+ * per-knot sign rules are unstable with knots closer than the
+ * amplitude's response time). A caller that chose its own hop keeps it. */
+double gls_invert_method_hop_s(const gls_invert_method_type *m,
+                               const gls_signal_params *sp);
 
 /* Per-frame flags: why a frame's estimate is not to be trusted. */
 enum {
@@ -50,25 +98,37 @@ typedef gls_status (*gls_frame_analyzer)(void *user, const double *x,
                                          size_t nframes, const double *t_s,
                                          double *f0_hz, double *env_m);
 
+/* The fast method's own options. */
 typedef struct {
-    gls_invert_method method;
-    unsigned max_passes;       /* fast: refinement simulations (12) */
-    double phase_tol_cycles;   /* fast: RMS phase error to stop (0.01) */
-    double amp_tol;            /* fast: RMS relative amplitude error (0.003) */
-    unsigned max_iterations;   /* paper: simulations at most (4000) */
-    double paper_step;         /* paper: relative increment of Q, Ps (1e-3) */
-    double paper_f0_tol;       /* paper: per-frame relative f0 threshold (0.002) */
-    double paper_env_tol;      /* paper: per-frame relative envelope (0.01) */
+    unsigned max_passes;       /* refinement simulations at most (12) */
+    double phase_tol_cycles;   /* RMS phase error to stop (0.01) */
+    double amp_tol;            /* RMS relative amplitude step to stop (0.003) */
+} gls_invert_fast_options;
+
+/* The paper method's own options. */
+typedef struct {
+    unsigned max_iterations;   /* simulations at most (4000) */
+    double step;               /* relative increment of Q, Ps (1e-3; < 0.5) */
+    double f0_tol;             /* per-frame relative f0 threshold (0.002) */
+    double env_tol;            /* per-frame relative envelope (0.01) */
+} gls_invert_paper_options;
+
+typedef struct {
+    /* The method (gls_invert_method_fast by default). Each method reads
+     * the options common to all below, and its own sub-struct. */
+    const gls_invert_method_type *method;
     double q_min, q_max;       /* physiological reach of Q (0.3, 8) */
     unsigned steps_per_sample; /* RK4 steps per sample; 0: at most 10 us */
     double ps_mean_window_s;   /* sliding mean of Ps (seed Fig. 5c)
                                   (GLS_PS_MEAN_WINDOW_S) */
+    gls_invert_fast_options fast;   /* used by gls_invert_method_fast */
+    gls_invert_paper_options paper; /* used by gls_invert_method_paper */
     /* Optional progress report, fraction in [0, 1]; may be NULL. */
     void (*progress)(void *user, double fraction);
     void *progress_user;
 } gls_invert_options;
 
-/* Returns the defaults above. */
+/* Returns the defaults above, for every method in the table. */
 gls_invert_options gls_invert_default_options(void);
 
 /* What the inversion is given: one trajectory (a side or the mean of both)
@@ -104,7 +164,8 @@ typedef struct {
     double *fit_m;                     /* the fitted model's trajectory */
     /* statistics */
     int converged;
-    unsigned iterations;               /* passes (fast) or iterations (paper) */
+    unsigned iterations;               /* what the method counts (see
+                                          gls_invert_method_iterations_name) */
     unsigned long simulations;         /* forward simulations run */
     unsigned long long rk4_steps;
     double correlation;                /* Pearson r, fit vs recording, raw */
@@ -118,9 +179,10 @@ typedef struct {
 /* Frees r; NULL is allowed. */
 void gls_invert_result_free(gls_invert_result *r);
 
-/* Inverts in into *out (free with gls_invert_result_free). Returns GLS_OK
- * (check out->converged), GLS_ENODATA if no frame is voiced (diag says so),
- * GLS_EINVAL for bad options or input, GLS_ENOMEM, or GLS_EDIVERGE. A run
+/* Inverts in into *out (free with gls_invert_result_free) with the method
+ * o->method. Returns GLS_OK (check out->converged), GLS_ENODATA if no frame
+ * is voiced (diag says so), GLS_EINVAL for bad options or input, GLS_ENOMEM,
+ * GLS_ENOCONV if a least-squares system is singular, or GLS_EDIVERGE. A run
  * that meets its bound without converging still returns GLS_OK with
  * converged = 0 and the frames flagged. */
 gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,

@@ -1,0 +1,401 @@
+/* The fast method (see glissando/invert.h, docs/inversion.md): from the
+ * similarity law's closed-form start, a few passes of the full simulation,
+ * each followed by a least-squares step on ln Q (phase) and ln p = ln(Ps /
+ * Q) (amplitude). GSL-style: fast_errors (test), fast_iterate (one step),
+ * fast_run (the driver). */
+#include <math.h>
+#include <string.h>
+
+#include "inversion/invert_impl.h"
+
+/* The fast step's regularisation and damping (docs/inversion.md).
+ * Phases measured at the knots cannot see a knot-to-knot zigzag of Q (its
+ * phase increments cancel between knots), so the fourth differences of the
+ * new ln Q are penalised with weight SMOOTH_Q (relative to a knot's phase
+ * sensitivity): zero on cubics, 16 on a zigzag, so smooth glides are not
+ * bent. D4 holds those weights. */
+#define SMOOTH_Q 0.3
+static const double D4[5] = {1.0, -4.0, 6.0, -4.0, 1.0};
+/* Prior on ln p = ln(Ps / Q): second differences of about this per knot;
+ * each knot's amplitude is weighted by its own standard error, so a noisy
+ * recording leans on the prior. */
+#define SMOOTH_P_TAU 0.001
+/* Fraction of the Newton step on ln p taken per pass: the amplitude of the
+ * limit cycle answers a change of pressure only over several cycles. */
+#define AMP_GAIN 0.4
+/* Small Tikhonov damping of the Q step, and convergence: RMS relative
+ * change of Q in the last step. */
+#define TIKHONOV 0.02
+#define STEP_TOL_Q 3e-4
+
+static void fast_default_options(gls_invert_options *o)
+{
+    o->fast.max_passes = 12;
+    o->fast.phase_tol_cycles = 0.01;
+    o->fast.amp_tol = 0.003;
+}
+
+static int fast_options_ok(const gls_invert_options *o)
+{
+    return o->fast.max_passes > 0;
+}
+
+/* A pass's per-knot work, in w->scratch. */
+typedef struct {
+    double *lq, *lp;   /* ln Q, ln p at the knots before the step */
+    double *dlp;       /* the step of ln p */
+    double *dlnf;      /* d ln F / d ln p at the knots */
+    double *span;      /* each knot's phase sensitivity (cycles) */
+    double *phi;       /* measured phase error (cycles) */
+} step_work;
+
+static step_work step_work_of(gls_invert_work *w)
+{
+    const size_t nk = w->nk;
+    double *b = w->scratch;
+    step_work s = {b, b + nk, b + 2 * nk, b + 3 * nk, b + 4 * nk, b + 5 * nk};
+    return s;
+}
+
+/* Phase integrals of one knot interval: with f and the hats linear between
+ * knots, the integral of f b_s over [t_s, t_s+1] is h (2 f_s + f_s+1) / 6
+ * and of f b_s+1 is h (f_s + 2 f_s+1) / 6 (exact). Before the first knot
+ * Q is constant, b_0 = 1 and the integral is f_0 t_0. */
+static void segment_weights(const gls_invert_work *w, size_t s, double *w0,
+                            double *w1)
+{
+    const double h = w->in->t_s[s + 1] - w->in->t_s[s];
+    const double f0 = gls__invert_knot_f0(w, s), f1 = gls__invert_knot_f0(w, s + 1);
+    *w0 = h * (2.0 * f0 + f1) / 6.0;
+    *w1 = h * (f0 + 2.0 * f1) / 6.0;
+}
+
+/* The test: the knots measured (into w->rows, *nrows), the widest gap
+ * between them, and the RMS phase error (cycles) and amplitude error
+ * (ln ratio). Returns GLS_ENODATA if no knot was measured. */
+static gls_status fast_errors(gls_invert_work *w, double *phase_rms,
+                              double *amp_rms, size_t *nrows_out,
+                              size_t *max_gap_out)
+{
+    size_t nrows = 0, max_gap = 1;
+    double sp = 0.0, sa = 0.0;
+    size_t *rows = w->rows;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k] || !isfinite(w->lag_s[k]) || !isfinite(w->amp_ratio[k]) ||
+            !(w->amp_ratio[k] > 0.0))
+            continue;
+        if (nrows > 0 && k - rows[nrows - 1] > max_gap)
+            max_gap = k - rows[nrows - 1];
+        rows[nrows++] = k;
+        const double ph = w->lag_s[k] * gls__invert_knot_f0(w, k);
+        sp += ph * ph;
+        sa += log(w->amp_ratio[k]) * log(w->amp_ratio[k]);
+    }
+    *nrows_out = nrows;
+    *max_gap_out = max_gap;
+    if (nrows == 0) {
+        *phase_rms = *amp_rms = NAN;
+        return GLS_ENODATA;
+    }
+    *phase_rms = sqrt(sp / (double)nrows);
+    *amp_rms = sqrt(sa / (double)nrows);
+    return GLS_OK;
+}
+
+/* Amplitude: Newton on ln p through the table's d ln H / d ln p, damped
+ * (AMP_GAIN), each knot weighted by its own precision, with a prior on
+ * the second differences of the new ln p. Sets s->dlp. */
+static gls_status amplitude_step(gls_invert_work *w, size_t nrows,
+                                 const step_work *s)
+{
+    const size_t nk = w->nk;
+    gls__band_ls *bl = &w->band_p;
+    size_t *idx = w->idx;
+    double *val = w->val;
+    gls_status st = gls__band_ls_begin(bl, 2);
+    if (st != GLS_OK)
+        return st;
+    for (size_t r = 0; r < nrows; r++) {
+        const size_t k = w->rows[r];
+        double sens = gls_similarity_dlnh_dlnp(w->sim, exp(s->lp[k]));
+        if (!(sens > 0.05))
+            sens = 0.05;
+        const double sigma = fmax(isfinite(w->amp_se[k]) ? w->amp_se[k] / sens : 1.0,
+                                  1e-3);
+        const double target = fmax(-0.3, fmin(0.3, AMP_GAIN * log(w->amp_ratio[k]) / sens));
+        idx[0] = k;
+        val[0] = 1.0 / sigma;
+        gls__band_ls_row(bl, idx, val, 1, target / sigma);
+    }
+    for (size_t k = 0; k < nk; k++) {
+        idx[0] = k;
+        val[0] = w->usable[k] ? 1e-3 : 1e4; /* unfit knots keep their value */
+        gls__band_ls_row(bl, idx, val, 1, 0.0);
+    }
+    for (size_t k = 1; k + 1 < nk; k++) {
+        const double mu = 1.0 / SMOOTH_P_TAU;
+        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
+        val[0] = mu, val[1] = -2.0 * mu, val[2] = mu;
+        gls__band_ls_row(bl, idx, val, 3,
+                         -mu * (s->lp[k - 1] - 2.0 * s->lp[k] + s->lp[k + 1]));
+    }
+    if (gls__band_ls_solve(bl) != 0)
+        return GLS_ENOCONV;
+    for (size_t k = 0; k < nk; k++)
+        s->dlp[k] = fmax(-0.3, fmin(0.3, gsl_vector_get(bl->sol, k)));
+    return GLS_OK;
+}
+
+/* Phase: the relative changes delta_i of Q at the knots must add, by
+ * the knot time t_j, the measured phase error (lag x f, cycles) minus
+ * what the amplitude step's own frequency change (d ln F / d ln p)
+ * adds. Fitted on the increments between consecutive measured knots
+ * (rows touch only the knots between them); the solution delta is left
+ * in w->band_q.sol. */
+static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
+                             const step_work *s)
+{
+    const size_t nk = w->nk;
+    const double *t = w->in->t_s;
+    gls__band_ls *bq = &w->band_q;
+    size_t *idx = w->idx;
+    double *val = w->val;
+    gls_status st = gls__band_ls_begin(bq, max_gap + 4);
+    if (st != GLS_OK)
+        return st;
+    for (size_t k = 0; k < nk; k++) {
+        s->span[k] = 0.0;
+        s->phi[k] = w->lag_s[k] * gls__invert_knot_f0(w, k);
+    }
+    s->span[0] += gls__invert_knot_f0(w, 0) * t[0];
+    for (size_t s2 = 0; s2 + 1 < nk; s2++) {
+        double w0, w1;
+        segment_weights(w, s2, &w0, &w1);
+        s->span[s2] += w0;
+        s->span[s2 + 1] += w1;
+    }
+    for (size_t r = 1; r < nrows; r++) {
+        const size_t j0 = w->rows[r - 1], j1 = w->rows[r];
+        size_t m = 0;
+        for (size_t i = j0; i <= j1; i++) {
+            idx[m] = i;
+            val[m++] = 0.0;
+        }
+        double y = s->phi[j1] - s->phi[j0];
+        for (size_t s2 = j0; s2 < j1; s2++) {
+            double w0, w1;
+            segment_weights(w, s2, &w0, &w1);
+            val[s2 - j0] += w0;
+            val[s2 - j0 + 1] += w1;
+        }
+        /* The amplitude step's frequency change is part of the target. */
+        for (size_t i = 0; i < m; i++)
+            y += val[i] * s->dlnf[idx[i]] * s->dlp[idx[i]];
+        gls__band_ls_row(bq, idx, val, m, y);
+    }
+    for (size_t k = 0; k < nk; k++) {
+        idx[0] = k;
+        val[0] = (w->usable[k] ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
+        gls__band_ls_row(bq, idx, val, 1,
+                         w->usable[k] ? 0.0 : val[0] * s->dlnf[k] * s->dlp[k]);
+    }
+    double span_max = 0.0;
+    for (size_t k = 0; k < nk; k++)
+        span_max = fmax(span_max, s->span[k]);
+    const double mu_q = SMOOTH_Q * (span_max > 0.0 ? span_max : 1.0);
+    for (size_t k = 2; k + 2 < nk; k++) {
+        double y = 0.0;
+        for (int d = -2; d <= 2; d++) {
+            const size_t i = (size_t)((long)k + d);
+            idx[d + 2] = i;
+            val[d + 2] = mu_q * D4[d + 2];
+            /* Penalise the fourth difference of the new ln Q = lq + dq,
+             * where dq = delta - dlnf dlp. */
+            y -= mu_q * D4[d + 2] * (s->lq[i] - s->dlnf[i] * s->dlp[i]);
+        }
+        gls__band_ls_row(bq, idx, val, 5, y);
+    }
+    return gls__band_ls_solve(bq) != 0 ? GLS_ENOCONV : GLS_OK;
+}
+
+/* The common start phase: the mean of the measured phase minus the knots'
+ * part of the phase step. */
+static void start_phase_step(gls_invert_work *w, size_t nrows, const step_work *s)
+{
+    const double *t = w->in->t_s;
+    const gsl_vector *sol = w->band_q.sol;
+    double cum = 0.0, sum_c = 0.0;
+    size_t r = 0;
+    for (size_t j = 0; j < w->nk && r < nrows; j++) {
+        if (j == 0)
+            cum = gls__invert_knot_f0(w, 0) * t[0] * gsl_vector_get(sol, 0);
+        else {
+            double w0, w1;
+            segment_weights(w, j - 1, &w0, &w1);
+            cum += w0 * gsl_vector_get(sol, j - 1) + w1 * gsl_vector_get(sol, j);
+        }
+        if (w->rows[r] == j) {
+            sum_c += s->phi[j] - cum;
+            r++;
+        }
+    }
+    w->start_shift_s += w->gain * sum_c / (double)nrows / gls__invert_knot_f0(w, 0);
+}
+
+/* Applies the steps (times the gain) to Q and Ps within the reach;
+ * returns the RMS relative steps of Q and p. */
+static void apply_step(gls_invert_work *w, const step_work *s, double *step_q,
+                       double *step_p)
+{
+    const gsl_vector *sol = w->band_q.sol;
+    double sq = 0.0, spp = 0.0;
+    size_t nu = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        double dq = w->gain * (gsl_vector_get(sol, k) - s->dlnf[k] * s->dlp[k]);
+        dq = fmax(-0.2, fmin(0.2, dq));
+        s->dlp[k] *= w->gain;
+        sq += dq * dq;
+        spp += s->dlp[k] * s->dlp[k];
+        nu++;
+        const double q_new = w->q[k] * exp(dq);
+        const double p_new = exp(s->lp[k] + s->dlp[k]);
+        w->q[k] = fmin(fmax(q_new, w->o->q_min), w->o->q_max);
+        w->ps[k] = w->q[k] * fmin(fmax(p_new, gls_similarity_p_min_pa(w->sim)),
+                                  gls_similarity_p_max_pa(w->sim));
+    }
+    gls__invert_fill_unusable(w);
+    *step_q = nu ? sqrt(sq / (double)nu) : 0.0;
+    *step_p = nu ? sqrt(spp / (double)nu) : 0.0;
+}
+
+/* One refinement step from the lags and amplitude ratios: returns the RMS
+ * phase and amplitude errors measured before it, changes Q, Ps and the
+ * start phase, and returns the RMS relative steps. */
+static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
+                               double *amp_rms, double *step_q, double *step_p)
+{
+    size_t nrows = 0, max_gap = 1;
+    gls_status st = fast_errors(w, phase_rms, amp_rms, &nrows, &max_gap);
+    if (st != GLS_OK)
+        return st;
+    const step_work s = step_work_of(w);
+    for (size_t k = 0; k < w->nk; k++) {
+        s.lq[k] = log(w->q[k]);
+        s.lp[k] = log(w->ps[k] / w->q[k]);
+        const double p = exp(s.lp[k]);
+        const double f1 = gls_similarity_f0_hz(w->sim, p * 1.01);
+        const double f2 = gls_similarity_f0_hz(w->sim, p / 1.01);
+        s.dlnf[k] = (log(f1) - log(f2)) / (2.0 * log(1.01));
+    }
+    st = amplitude_step(w, nrows, &s);
+    if (st == GLS_OK)
+        st = phase_step(w, nrows, max_gap, &s);
+    if (st != GLS_OK)
+        return st;
+    start_phase_step(w, nrows, &s);
+    apply_step(w, &s, step_q, step_p);
+    return GLS_OK;
+}
+
+/* Simulates the current parameters and measures them: the model's
+ * analysis, the lags, and the amplitude ratios the fit matches. Keeps the
+ * best parameters seen in w->best (by correlation, in *best_r). */
+static gls_status fast_measure(gls_invert_work *w, double *best_r,
+                               double *best_shift, gls_diag *diag)
+{
+    const size_t nk = w->nk;
+    gls_status st = gls__invert_simulate(w, diag);
+    if (st == GLS_OK)
+        st = gls__invert_analyze_model(w);
+    if (st != GLS_OK)
+        return st;
+    /* Keep the best parameters seen: a recording the model cannot
+     * fit closely (a real waveform) may leave the passes circling. */
+    const double r = gls__invert_correlation(w);
+    if (r > *best_r) {
+        *best_r = r;
+        memcpy(w->best, w->q, nk * sizeof *w->best);
+        memcpy(w->best + nk, w->ps, nk * sizeof *w->best);
+        *best_shift = w->start_shift_s;
+    }
+    gls__invert_measure_lags(w);
+    /* The amplitude the fit matches is the envelope, measured alike on
+     * model and recording; the lag window's regression keeps giving
+     * each knot's precision (its standard error). */
+    for (size_t k = 0; k < nk; k++)
+        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod[k]) &&
+                                  isfinite(w->env_exp[k]) && w->env_mod[k] > 0.0
+                              ? w->env_exp[k] / w->env_mod[k]
+                              : NAN;
+    return GLS_OK;
+}
+
+static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
+                           gls_diag *diag)
+{
+    const gls_invert_fast_options *fo = &w->o->fast;
+    double phase_rms = NAN, amp_rms = NAN, step_q = 0.0, step_p = 0.0;
+    double prev_phase = INFINITY, best_r = -INFINITY, best_shift = 0.0;
+    gls_status st = GLS_OK;
+    const size_t nk = w->nk;
+    res->converged = 0;
+    w->gain = 1.0;
+    unsigned simulated = 0;
+    for (unsigned pass = 0; pass < fo->max_passes; pass++) {
+        st = fast_measure(w, &best_r, &best_shift, diag);
+        simulated++;
+        if (st != GLS_OK)
+            break;
+        size_t nrows, max_gap;
+        st = fast_errors(w, &phase_rms, &amp_rms, &nrows, &max_gap);
+        if (st != GLS_OK || pass + 1 == fo->max_passes)
+            break;
+        /* Halve the step when the phase error grew: damping for fits that
+         * overshoot. */
+        if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13)
+            w->gain *= 0.5;
+        prev_phase = phase_rms;
+        st = fast_iterate(w, &phase_rms, &amp_rms, &step_q, &step_p);
+        if (st != GLS_OK)
+            break;
+        gls__invert_progress(w, (double)(pass + 1) / (double)fo->max_passes);
+        /* Converged when the step no longer moves the parameters (after
+         * the first two passes; at once if the phase is already matched):
+         * the residuals themselves cannot reach zero on a noisy recording,
+         * nor on a real one whose waveform the model does not share. The
+         * residual is reported as the fit's quality (correlation, RMS
+         * phase error). */
+        if (step_q < STEP_TOL_Q && step_p < fo->amp_tol &&
+            (phase_rms < fo->phase_tol_cycles || pass >= 2)) {
+            res->converged = 1;
+            break;
+        }
+    }
+    if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
+        memcpy(w->q, w->best, nk * sizeof *w->best);
+        memcpy(w->ps, w->best + nk, nk * sizeof *w->best);
+        w->start_shift_s = best_shift;
+    }
+    res->iterations = simulated; /* refinement passes, one simulation each */
+    res->phase_rms_cycles = phase_rms;
+    if (st == GLS_ENODATA)
+        gls_diag_set(diag, "the model and the recording could not be aligned "
+                     "at any frame");
+    return st;
+}
+
+static const gls_invert_method_type fast_type = {
+    "fast",
+    "similarity-law start, then a few least-squares passes on phase and "
+    "amplitude (the default)",
+    "passes",
+    NULL, /* the analysis hop as given */
+    fast_default_options,
+    fast_options_ok,
+    fast_run,
+    NULL, /* every measured frame counts as fitted */
+};
+
+const gls_invert_method_type *const gls_invert_method_fast = &fast_type;

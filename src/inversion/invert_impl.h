@@ -1,0 +1,148 @@
+/* The inversion's private interface: the method type, the workspace every
+ * method runs in, and the machinery the methods share (simulation of the
+ * knots, measurement of the model against the recording, banded least
+ * squares). See glissando/invert.h and docs/inversion.md.
+ *
+ * Files: invert.c (the driver gls_invert: checks, start, results),
+ * methods.c (the table), workspace.c, forward.c (simulation), measure.c
+ * (lags, amplitudes, analyses), band.c, analyzer.c (the standard
+ * analyzer), and one file per method (fast.c, paper.c). */
+#ifndef GLS_INVERSION_INVERT_IMPL_H
+#define GLS_INVERSION_INVERT_IMPL_H
+
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_vector.h>
+#include <stddef.h>
+
+#include "glissando/invert.h"
+#include "glissando/rk4.h"
+#include "glissando/schedule.h"
+#include "glissando/similarity.h"
+
+/* Least squares through banded normal equations: the rows of the fast
+ * step touch only a few neighbouring knots, so X'X is a band matrix and a
+ * recording of any length costs O(knots) (GSL's band Cholesky). The
+ * storage is allocated for a bandwidth capacity; each solve uses a view of
+ * the bandwidth it needs (so the numbers do not depend on the capacity). */
+typedef struct {
+    size_t n, p;       /* unknowns, lower bandwidth of the current system */
+    size_t cap;        /* bandwidth the storage holds */
+    gsl_matrix *store; /* n x (cap+1) */
+    gsl_matrix_view ab;  /* n x (p+1): ab(i, j) = (X'X)(i + j, i) */
+    gsl_vector *rhs;   /* X'y */
+    gsl_vector *sol;
+} gls__band_ls;
+
+/* Allocates b for n unknowns and bandwidths up to cap. Returns GLS_OK or
+ * GLS_ENOMEM. */
+gls_status gls__band_ls_alloc(gls__band_ls *b, size_t n, size_t cap);
+void gls__band_ls_free(gls__band_ls *b);
+/* Starts a system of bandwidth p (clamped to n - 1): zeroes it; grows the
+ * storage only if p exceeds every bandwidth before. Returns GLS_OK or
+ * GLS_ENOMEM. */
+gls_status gls__band_ls_begin(gls__band_ls *b, size_t p);
+/* Adds the row sum_a val[a] u[idx[a]] = y (indices increasing). */
+void gls__band_ls_row(gls__band_ls *b, const size_t *idx, const double *val,
+                      size_t m, double y);
+/* Solves into b->sol. Returns GSL's code (0: solved). */
+int gls__band_ls_solve(gls__band_ls *b);
+
+/* Everything one inversion needs, allocated once by gls__invert_work_alloc
+ * (nothing in the passes allocates). */
+struct gls_invert_work {
+    const gls_invert_input *in;
+    const gls_invert_options *o;
+    gls_model_params mp;
+    gls_similarity *sim;
+    gls_schedule *sched;       /* knots at the frame times */
+    gls_schedule *warm_sched;  /* one knot: the first knot's values */
+    gls_rk4 *rk4, *warm_rk4;
+    unsigned sps;
+    double h;
+    size_t nk;                 /* knots = frames */
+    size_t n_model;            /* samples simulated (n plus a margin) */
+    double *q, *ps;            /* knot values */
+    double *x_model;           /* n_model samples (m) */
+    double *f0_exp, *env_exp;  /* analysis of the recording */
+    double *f0_mod, *env_mod;  /* analysis of the model */
+    double *lag_s, *amp_ratio; /* per knot */
+    double *amp_se;            /* standard error of ln amp_ratio */
+    double *f0_loc, *env_loc;  /* local measures of the recording */
+    double *best;              /* 2 nk: best Q, Ps seen (fast) */
+    double *scratch;           /* 6 nk: a pass's per-knot work (fast) */
+    size_t *rows;              /* nk: knots measured in a pass (fast) */
+    size_t *idx;               /* nk + 6: one row's knots (fast) */
+    double *val;               /* nk + 6: one row's coefficients (fast) */
+    gls__band_ls band_p;       /* the amplitude step's system (fast) */
+    gls__band_ls band_q;       /* the phase step's system (fast) */
+    int *usable;               /* knot enters the fit */
+    unsigned *flags;
+    double y_limit[GLS_STATE_DIM]; /* state on the first knot's limit cycle */
+    int have_limit;
+    double start_shift_s;      /* extra warm-up: the start phase */
+    double gain;               /* fast: fraction of the step applied */
+    unsigned long simulations;
+};
+typedef struct gls_invert_work gls_invert_work;
+
+/* An inversion method: what gls_invert_method_type is. */
+struct gls_invert_method_type {
+    const char *name;
+    const char *description;
+    const char *iterations_name;   /* what result->iterations counts */
+    /* The frame hop (s) for analysis settings sp; NULL: sp->hop_s. */
+    double (*frame_hop_s)(const gls_signal_params *sp);
+    /* Sets the method's own options in o to their defaults. */
+    void (*default_options)(gls_invert_options *o);
+    /* Returns non-zero if the method's own options in o are usable. */
+    int (*options_ok)(const gls_invert_options *o);
+    /* Runs from the closed-form start in w (knot values, flags, usable,
+     * schedules and integrators ready) to the parameters to report, and
+     * sets res->converged, res->iterations (and what else it measures).
+     * gls_invert then simulates and measures those parameters once more. */
+    gls_status (*run)(gls_invert_work *w, gls_invert_result *res,
+                      gls_diag *diag);
+    /* Whether a frame whose model misses the recording's f0 and envelope
+     * by these relative errors meets the method's thresholds; NULL: every
+     * measured frame does. */
+    int (*frame_fitted)(const gls_invert_options *o, double f0_rel_err,
+                        double env_rel_err);
+};
+
+/* The workspace (workspace.c). Allocates everything for input in and
+ * options o into *w (zeroed first); the schedules and integrators come
+ * with gls__invert_work_plan, once the knot values are set. */
+gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in,
+                                  const gls_invert_options *o);
+gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag);
+void gls__invert_work_free(gls_invert_work *w);
+/* Model f0 expected at knot k by the similarity law. */
+double gls__invert_knot_f0(const gls_invert_work *w, size_t k);
+/* Knots that are not usable take values interpolated (linearly in time)
+ * from usable neighbours, or the nearest usable value at the ends. */
+void gls__invert_fill_unusable(gls_invert_work *w);
+/* Reports progress fraction f through the options' callback. */
+void gls__invert_progress(const gls_invert_work *w, double f);
+
+/* The simulation (forward.c): runs the symmetric model through the knots
+ * into w->x_model, starting on the first knot's limit cycle at the phase
+ * set by w->start_shift_s. */
+gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag);
+
+/* The measurements (measure.c). Lag (s; positive: the model is late) and
+ * amplitude ratio (recording / model) with its standard error, per usable
+ * knot, into w->lag_s, w->amp_ratio, w->amp_se (NaN where none). */
+void gls__invert_measure_lags(gls_invert_work *w);
+/* The analyzer on the model, into w->f0_mod, w->env_mod. */
+gls_status gls__invert_analyze_model(gls_invert_work *w);
+/* The local analyzer (or the analyzer) on x, into f0, env. */
+gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
+                                     double *f0, double *env);
+/* Pearson r of the model against the recording, raw samples (NaN if
+ * undefined). */
+double gls__invert_correlation(const gls_invert_work *w);
+/* Advances w->start_shift_s by the lag at the first measured knot, scaled
+ * by the ratio of that knot's period to the first knot's with scaled. */
+void gls__invert_align_start(gls_invert_work *w, int scaled);
+
+#endif

@@ -1,0 +1,187 @@
+/* The inversion's measurements of the model against the recording (see
+ * invert_impl.h). */
+#include <math.h>
+
+#include "inversion/invert_impl.h"
+
+/* The samples [lo, hi] of the recording around knot k and the lag search
+ * span (samples) around the previous knot's lag. */
+typedef struct {
+    long lo, hi, span;
+} lag_window;
+
+static lag_window knot_window(const gls_invert_work *w, size_t k)
+{
+    const gls_invert_input *in = w->in;
+    const double fs = in->fs_hz;
+    const double period = 1.0 / gls__invert_knot_f0(w, k);
+    double half = 1.25 * period;
+    if (w->nk > 1) {
+        const double spacing = k + 1 < w->nk ? in->t_s[k + 1] - in->t_s[k]
+                                             : in->t_s[k] - in->t_s[k - 1];
+        half = fmax(half, 0.5 * spacing);
+    }
+    const long c = lround(in->t_s[k] * fs);
+    const long hw = lround(half * fs);
+    lag_window win;
+    win.lo = c - hw < 0 ? 0 : c - hw;
+    win.hi = c + hw >= (long)in->n ? (long)in->n - 1 : c + hw;
+    win.span = lround(0.5 * period * fs) + 1;
+    return win;
+}
+
+/* The lag (samples, with a parabolic sub-sample part) maximising the
+ * normalised cross-correlation of recording and model over the window,
+ * within win.span of prev_lag_s; returns 0 if no lag had a defined
+ * correlation. *best_l is the integer lag. */
+static int best_lag(const gls_invert_work *w, lag_window win, double prev_lag_s,
+                    double *lag, long *best_l_out)
+{
+    const double fs = w->in->fs_hz;
+    const double *x = w->in->x_m;
+    const long l0 = lround(prev_lag_s * fs) - win.span;
+    const long l1 = lround(prev_lag_s * fs) + win.span;
+    double best = -2.0, bm1 = NAN, bp1 = NAN;
+    long best_l = 0;
+    double corr_prev = NAN;
+    for (long l = l0; l <= l1; l++) {
+        double se = 0, sm = 0, see = 0, smm = 0, sem = 0;
+        long cnt = 0;
+        for (long i = win.lo; i <= win.hi; i++) {
+            const long j = i + l;
+            if (j < 0 || j >= (long)w->n_model)
+                continue;
+            const double e = x[i], m = w->x_model[j];
+            se += e;
+            sm += m;
+            see += e * e;
+            smm += m * m;
+            sem += e * m;
+            cnt++;
+        }
+        double r = -2.0;
+        if (cnt > 4) {
+            const double ve = see - se * se / (double)cnt;
+            const double vm = smm - sm * sm / (double)cnt;
+            if (ve > 0 && vm > 0)
+                r = (sem - se * sm / (double)cnt) / sqrt(ve * vm);
+        }
+        if (r > best) {
+            best = r;
+            best_l = l;
+            bm1 = corr_prev;
+            bp1 = NAN;
+        } else if (l == best_l + 1) {
+            bp1 = r;
+        }
+        corr_prev = r;
+    }
+    if (best <= -1.5)
+        return 0;
+    double frac = 0.0;
+    if (isfinite(bm1) && isfinite(bp1) && bm1 > -1.5 && bp1 > -1.5) {
+        const double den = bm1 - 2.0 * best + bp1;
+        if (den < 0.0)
+            frac = 0.5 * (bm1 - bp1) / den;
+    }
+    *lag = (double)best_l + frac;
+    *best_l_out = best_l;
+    return 1;
+}
+
+/* Amplitude at knot k: regression slope of recording on model at integer
+ * lag best_l, over the samples where the model is well open: near closure
+ * the camera clips its noise at zero, which would bias the slope. Sets
+ * w->amp_ratio[k] and the relative standard error w->amp_se[k]. */
+static void amplitude(gls_invert_work *w, size_t k, lag_window win, long best_l)
+{
+    const double *x = w->in->x_m;
+    double mmax = 0.0;
+    for (long i = win.lo; i <= win.hi; i++) {
+        const long j = i + best_l;
+        if (j >= 0 && j < (long)w->n_model)
+            mmax = fmax(mmax, w->x_model[j]);
+    }
+    double se = 0, sm = 0, smm = 0, sem = 0, see = 0;
+    long cnt = 0;
+    for (long i = win.lo; i <= win.hi; i++) {
+        const long j = i + best_l;
+        if (j < 0 || j >= (long)w->n_model || w->x_model[j] < 0.3 * mmax)
+            continue;
+        see += x[i] * x[i];
+        se += x[i];
+        sm += w->x_model[j];
+        smm += w->x_model[j] * w->x_model[j];
+        sem += x[i] * w->x_model[j];
+        cnt++;
+    }
+    const double vm = cnt > 4 ? smm - sm * sm / (double)cnt : 0.0;
+    if (vm > 0.0) {
+        const double a = (sem - se * sm / (double)cnt) / vm;
+        const double ve = see - se * se / (double)cnt;
+        const double ssr = fmax(0.0, ve - a * a * vm);
+        w->amp_ratio[k] = a;
+        w->amp_se[k] = sqrt(ssr / (double)(cnt - 2) / vm) / fabs(a);
+    }
+}
+
+/* Each knot's lag is searched within half a period of the previous knot's
+ * lag, which unwraps the phase. */
+void gls__invert_measure_lags(gls_invert_work *w)
+{
+    const double fs = w->in->fs_hz;
+    double prev_lag = 0.0;
+    for (size_t k = 0; k < w->nk; k++) {
+        w->lag_s[k] = NAN;
+        w->amp_ratio[k] = NAN;
+        if (!w->usable[k])
+            continue;
+        const lag_window win = knot_window(w, k);
+        double lag = 0.0;
+        long best_l = 0;
+        if (!best_lag(w, win, prev_lag, &lag, &best_l))
+            continue;
+        w->lag_s[k] = lag / fs;
+        prev_lag = w->lag_s[k];
+        amplitude(w, k, win, best_l);
+    }
+}
+
+void gls__invert_align_start(gls_invert_work *w, int scaled)
+{
+    for (size_t k = 0; k < w->nk; k++) {
+        if (isfinite(w->lag_s[k])) {
+            if (scaled)
+                w->start_shift_s += w->lag_s[k] * gls__invert_knot_f0(w, k) /
+                                    gls__invert_knot_f0(w, 0);
+            else
+                w->start_shift_s += w->lag_s[k];
+            break;
+        }
+    }
+}
+
+gls_status gls__invert_analyze_model(gls_invert_work *w)
+{
+    const gls_invert_input *in = w->in;
+    return in->analyze(in->analyze_user, w->x_model, in->n, in->fs_hz, w->nk,
+                       in->t_s, w->f0_mod, w->env_mod);
+}
+
+/* The paper loop compares local (per-knot, cycle-based) measurements of
+ * model and recording, made the same way on both. */
+gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
+                                     double *f0, double *env)
+{
+    const gls_invert_input *in = w->in;
+    gls_frame_analyzer f = in->local ? in->local : in->analyze;
+    return f(in->analyze_user, x, in->n, in->fs_hz, w->nk, in->t_s, f0, env);
+}
+
+double gls__invert_correlation(const gls_invert_work *w)
+{
+    double r = NAN;
+    if (gls_signal_correlation(w->in->x_m, w->x_model, w->in->n, &r) != GLS_OK)
+        return NAN;
+    return r;
+}

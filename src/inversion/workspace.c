@@ -1,0 +1,148 @@
+/* The inversion's workspace: everything allocated once (see
+ * invert_impl.h). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "glissando/simulate.h"
+#include "inversion/invert_impl.h"
+
+/* The amplitude step's system couples each knot with its two neighbours
+ * (second differences of ln p). */
+#define BAND_P 2
+
+gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in,
+                                  const gls_invert_options *o)
+{
+    memset(w, 0, sizeof *w);
+    w->in = in;
+    w->o = o;
+    w->mp = gls_model_params_standard();
+    w->nk = in->nframes;
+    const size_t nk = w->nk;
+    if (nk > SIZE_MAX / (16 * sizeof(double)) - 1)
+        return GLS_ENOMEM;
+    gls_status st = gls_similarity_alloc(&w->sim, gls_similarity_builtin());
+    if (st != GLS_OK)
+        return st;
+    /* Beyond the recording, room for the lag search (half the longest
+     * period the reach allows). */
+    w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
+    w->q = malloc(19 * nk * sizeof(double));
+    w->x_model = malloc(w->n_model * sizeof(double));
+    w->usable = calloc(nk, sizeof *w->usable);
+    w->flags = calloc(nk, sizeof *w->flags);
+    w->rows = malloc(nk * sizeof *w->rows);
+    w->idx = malloc((nk + 6) * sizeof *w->idx);
+    w->val = malloc((nk + 6) * sizeof *w->val);
+    if (!w->q || !w->x_model || !w->usable || !w->flags || !w->rows ||
+        !w->idx || !w->val)
+        return GLS_ENOMEM;
+    w->ps = w->q + nk;
+    w->f0_exp = w->q + 2 * nk;
+    w->env_exp = w->q + 3 * nk;
+    w->f0_mod = w->q + 4 * nk;
+    w->env_mod = w->q + 5 * nk;
+    w->lag_s = w->q + 6 * nk;
+    w->amp_ratio = w->q + 7 * nk;
+    w->amp_se = w->q + 8 * nk;
+    w->f0_loc = w->q + 9 * nk;
+    w->env_loc = w->q + 10 * nk;
+    w->best = w->q + 11 * nk;
+    w->scratch = w->q + 13 * nk;
+    return GLS_OK;
+}
+
+gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
+{
+    const gls_invert_input *in = w->in;
+    const size_t nk = w->nk;
+    w->sps = w->o->steps_per_sample ? w->o->steps_per_sample
+                                    : gls_simulate_default_steps_per_sample(in->fs_hz);
+    w->h = 1.0 / (in->fs_hz * (double)w->sps);
+    /* The phase step's bandwidth is the widest gap between measured knots
+     * plus the fourth differences' reach: sized here for the usable knots
+     * (a pass that measures fewer grows it, once). */
+    size_t gap = 1, last = SIZE_MAX;
+    for (size_t k = 0; k < nk; k++) {
+        if (!w->usable[k])
+            continue;
+        if (last != SIZE_MAX && k - last > gap)
+            gap = k - last;
+        last = k;
+    }
+    gls_status st = gls__band_ls_alloc(&w->band_p, nk, BAND_P);
+    if (st == GLS_OK)
+        st = gls__band_ls_alloc(&w->band_q, nk, gap + 4);
+    if (st == GLS_OK)
+        st = gls_schedule_alloc_knots(&w->sched, nk, in->t_s, w->q, w->ps, NULL, diag);
+    /* The warm-up: one knot, so constant; its value follows the first
+     * knot's through gls_schedule_update. */
+    const double t0 = 0.0;
+    if (st == GLS_OK)
+        st = gls_schedule_alloc_knots(&w->warm_sched, 1, &t0, w->q, w->ps, NULL,
+                                      diag);
+    if (st == GLS_OK)
+        st = gls_rk4_alloc(&w->rk4, &w->mp, w->sched, GLS_THETA_HARD, 1, w->h, diag);
+    if (st == GLS_OK)
+        st = gls_rk4_alloc(&w->warm_rk4, &w->mp, w->warm_sched, GLS_THETA_HARD,
+                           1, w->h, diag);
+    return st;
+}
+
+void gls__invert_work_free(gls_invert_work *w)
+{
+    gls_similarity_free(w->sim);
+    gls_schedule_free(w->sched);
+    gls_schedule_free(w->warm_sched);
+    gls_rk4_free(w->rk4);
+    gls_rk4_free(w->warm_rk4);
+    gls__band_ls_free(&w->band_p);
+    gls__band_ls_free(&w->band_q);
+    free(w->q);
+    free(w->x_model);
+    free(w->usable);
+    free(w->flags);
+    free(w->rows);
+    free(w->idx);
+    free(w->val);
+}
+
+double gls__invert_knot_f0(const gls_invert_work *w, size_t k)
+{
+    return w->q[k] * gls_similarity_f0_hz(w->sim, w->ps[k] / w->q[k]);
+}
+
+void gls__invert_fill_unusable(gls_invert_work *w)
+{
+    const double *t = w->in->t_s;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (w->usable[k])
+            continue;
+        long a = (long)k - 1, b = (long)k + 1;
+        while (a >= 0 && !w->usable[a])
+            a--;
+        while (b < (long)w->nk && !w->usable[b])
+            b++;
+        if (a < 0 && b >= (long)w->nk)
+            return;
+        if (a < 0) {
+            w->q[k] = w->q[b];
+            w->ps[k] = w->ps[b];
+        } else if (b >= (long)w->nk) {
+            w->q[k] = w->q[a];
+            w->ps[k] = w->ps[a];
+        } else {
+            const double u = (t[k] - t[a]) / (t[b] - t[a]);
+            w->q[k] = w->q[a] + u * (w->q[b] - w->q[a]);
+            w->ps[k] = w->ps[a] + u * (w->ps[b] - w->ps[a]);
+        }
+    }
+}
+
+void gls__invert_progress(const gls_invert_work *w, double f)
+{
+    if (w->o->progress)
+        w->o->progress(w->o->progress_user, f);
+}
