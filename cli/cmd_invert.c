@@ -45,7 +45,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->side = -1;
     a->io = gls_invert_default_options();
     a->sp = gls_signal_default_options();
-    unsigned long passes = a->io.max_passes, iterations = a->io.max_iterations;
+    unsigned long passes = a->io.fast.max_passes,
+                  iterations = a->io.paper.max_iterations;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "
@@ -93,20 +94,14 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
         return CLI_USAGE;
     }
-    a->io.max_passes = (unsigned)passes;
-    a->io.max_iterations = (unsigned)iterations;
+    a->io.fast.max_passes = (unsigned)passes;
+    a->io.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
         cli_error("invert: give an input trajectory and -o PARAMS.csv");
         return CLI_USAGE;
     }
-    if (strcmp(a->method, "fast") == 0) {
-        a->io.method = GLS_INVERT_FAST;
-    } else if (strcmp(a->method, "paper") == 0) {
-        a->io.method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", a->method);
+    if (invert_parse_method(a->method, &a->io.method) != CLI_OK)
         return CLI_USAGE;
-    }
     const char *outs[] = {a->output, a->fit, a->summary, a->wav};
     for (size_t k = 0; k < 4; k++) {
         if (outs[k] && gls_output_same_file(outs[k], a->input)) {
@@ -163,14 +158,8 @@ static void on_progress(void *user, double f)
 static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
                          gls_invert_result **res)
 {
-    if (a->io.method == GLS_INVERT_PAPER && !a->have_hop) {
-        /* The paper method's frames: windows overlapping by half (seed
-         * §2.4), so that each knot spans several cycles; its per-knot sign
-         * rules are unstable with knots closer than the amplitude's
-         * response time. */
-        a->sp.hop_s = 0.5 * (a->sp.window_s > 0.0 ? a->sp.window_s
-                                                  : 4.0 / a->sp.fmin_hz);
-    }
+    if (!a->have_hop) /* the method's frames (glissando/invert.h) */
+        a->sp.hop_s = gls_invert_method_hop_s(a->io.method, &a->sp);
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_invert_analyzer *an = NULL;
@@ -224,7 +213,7 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && !res->converged)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", a.method, res->iterations,
-                a.io.method == GLS_INVERT_FAST ? "passes" : "iterations");
+                gls_invert_method_iterations_name(a.io.method));
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);
