@@ -90,12 +90,19 @@ set(GLS_EXTRACT_SOURCES
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
+  src/analysis/f0.c
+  src/analysis/envelope.c
+  src/analysis/cycles.c
+  src/analysis/metrics.c
 )
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
 )
 set(GLS_FIGURES_SOURCES
-  src/figures/plot.c
+  src/figures/figure.c
+  src/figures/figure_layout.c
+  src/figures/figure_draw.c
+  src/figures/seed_figures.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}

@@ -164,6 +164,14 @@ gls_status gls_figure_add_series(gls_figure *f, size_t panel,
                                  const double *y, size_t n,
                                  const gls_style *style);
 
+/* As gls_figure_add_series, with the points (x[i] xscale, y[i] yscale):
+ * SI arrays shown in display units without a copy of their own. */
+gls_status gls_figure_add_series_scaled(gls_figure *f, size_t panel,
+                                        const char *label, const double *x,
+                                        const double *y, size_t n,
+                                        double xscale, double yscale,
+                                        const gls_style *style);
+
 /* Adds a horizontal reference line at y across panel, counted in the y
  * range but not the x range. Returns as gls_figure_add_series. */
 gls_status gls_figure_add_hline(gls_figure *f, size_t panel,

@@ -1,0 +1,545 @@
+/* The seed paper's figures (see glissando/plot.h; docs/figures.md), built
+ * from SI arrays on the public figure API alone: trajectories (Figs. 1,
+ * 4), f0, mass and tension, pressure (Fig. 5), fit (Fig. 6), truth
+ * against estimate (Fig. 3) and a simulation. */
+#include "glissando/plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "glissando/invert.h"
+#include "glissando/model.h"
+#include "glissando/signal.h"
+
+/* Okabe-Ito colours (distinguishable with colour-vision deficiencies). */
+#define C_BLACK 0x000000u
+#define C_BLUE 0x0072B2u
+#define C_VERMILLION 0xD55E00u
+#define C_GREEN 0x009E73u
+#define C_ORANGE 0xE69F00u
+
+static gls_style style_with(unsigned rgb, double width, gls_dash dash)
+{
+    gls_style s = gls_style_line(rgb);
+    s.width_px = width;
+    s.dash = dash;
+    return s;
+}
+
+#define CM_H2O "cm H\xE2\x82\x82O"  /* cm H2O with a subscript two */
+#define EN_DASH "\xE2\x80\x93"
+#define MIDDOT "\xC2\xB7"
+
+/* Display unit of time: ms for records up to 2 s, else s. */
+typedef struct {
+    double scale;
+    const char *label;
+} time_unit;
+
+static time_unit pick_time_unit(double span_s)
+{
+    time_unit u = {1e3, "time (ms)"};
+    if (span_s > 2.0) {
+        u.scale = 1.0;
+        u.label = "time (s)";
+    }
+    return u;
+}
+
+static double curve_span(const gls_plot_curve *c)
+{
+    if (!c->t_s || !c->v || c->n == 0)
+        return 0.0;
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < c->n; i++) {
+        if (isfinite(c->t_s[i])) {
+            lo = fmin(lo, c->t_s[i]);
+            hi = fmax(hi, c->t_s[i]);
+        }
+    }
+    return hi > lo ? hi - lo : 0.0;
+}
+
+static int has_curve(const gls_plot_curve *c)
+{
+    return c->t_s && c->v && c->n > 0;
+}
+
+/* Adds (t * ts, v * vs) as a series; t or v NULL adds nothing. */
+static gls_status add_scaled(gls_figure *f, size_t i, const char *label,
+                             const double *t, const double *v, size_t n,
+                             double ts, double vs, const gls_style *st)
+{
+    if (!t || !v || n == 0)
+        return GLS_OK;
+    return gls_figure_add_series_scaled(f, i, label, t, v, n, ts, vs, st);
+}
+
+static gls_status add_curve(gls_figure *f, size_t i, const char *label,
+                            const gls_plot_curve *c, double ts, double vs,
+                            const gls_style *st)
+{
+    return add_scaled(f, i, label, c->t_s, c->v, c->n, ts, vs, st);
+}
+
+/* Marker spacing so that a curve of n points shows about want markers. */
+static size_t every_for(size_t n, size_t want)
+{
+    return n > want ? (n + want - 1) / want : 1;
+}
+
+/* Runs a builder step; on failure frees the figure and returns. */
+#define TRY(expr)                                                            \
+    do {                                                                     \
+        const gls_status st_ = (expr);                                       \
+        if (st_ != GLS_OK) {                                                 \
+            gls_figure_free(fig);                                            \
+            if (st_ == GLS_ENOMEM)                                           \
+                gls_diag_set(diag, "out of memory building a figure");       \
+            return st_;                                                      \
+        }                                                                    \
+    } while (0)
+
+static const char *side_name(int side)
+{
+    return side == GLS_SIDE_LEFT ? "left" : "right";
+}
+
+gls_status gls_plot_trajectories(const gls_plot_traj_data *d, gls_figure **out,
+                                 gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!has_curve(&d->edge[0]) && !has_curve(&d->edge[1])) {
+        gls_diag_set(diag, "trajectories figure: no left or right trajectory");
+        return GLS_ENODATA;
+    }
+    const int with_f0 = has_curve(&d->f0[0]) || has_curve(&d->f0[1]);
+    const int with_env = has_curve(&d->env[0]) || has_curve(&d->env[1]);
+    const time_unit tu =
+        pick_time_unit(fmax(curve_span(&d->edge[0]), curve_span(&d->edge[1])));
+    gls_figure *fig = NULL;
+    const char *title =
+        d->title ? d->title
+        : with_env ? "Vocal-fold edge trajectories with their envelopes"
+                   : "Vocal-fold edge trajectories";
+    TRY(gls_figure_alloc(&fig, with_f0 ? 2 : 1, title,
+                         GLS_PLOT_NAME_TRAJECTORIES));
+    TRY(gls_figure_panel(fig, 0, with_f0 ? "a) Edge distance from the midline"
+                                         : "Edge distance from the midline",
+                         tu.label, "distance (mm)", NULL));
+    TRY(gls_figure_share_x(fig, 1));
+    const unsigned col[2] = {C_BLUE, C_VERMILLION};
+    /* Left first and wider, right narrower on top: a symmetric pair
+     * shows both colours. */
+    for (int side = 0; side < 2; side++) {
+        gls_style st = style_with(col[side], side ? 1.2 : 2.2, GLS_DASH_SOLID);
+        TRY(add_curve(fig, 0, side_name(side), &d->edge[side], tu.scale, 1e3,
+                      &st));
+    }
+    for (int side = 0; side < 2; side++) {
+        char label[48];
+        snprintf(label, sizeof label, "%s envelope", side_name(side));
+        gls_style st = style_with(side ? 0x8A3B00u : 0x003F66u, 2.6,
+                                  side ? GLS_DASH_DOTTED : GLS_DASH_DASHED);
+        TRY(add_curve(fig, 0, label, &d->env[side], tu.scale, 1e3, &st));
+    }
+    if (with_f0) {
+        TRY(gls_figure_panel(fig, 1, "b) Fundamental frequency of each side",
+                             tu.label, "f0 (Hz)", NULL));
+        for (int side = 0; side < 2; side++) {
+            char label[48];
+            snprintf(label, sizeof label, "f0 %s", side_name(side));
+            gls_style st = style_with(col[side], 2.2,
+                                      side ? GLS_DASH_DASHED : GLS_DASH_SOLID);
+            TRY(add_curve(fig, 1, label, &d->f0[side], tu.scale, 1.0, &st));
+        }
+    }
+    *out = fig;
+    return GLS_OK;
+}
+
+static int params_ok(const gls_plot_params_data *d, gls_diag *diag,
+                     const char *what)
+{
+    if (!d->t_s || d->n == 0) {
+        gls_diag_set(diag, "%s figure: no frames", what);
+        return 0;
+    }
+    return 1;
+}
+
+gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
+                       gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!params_ok(d, diag, "f0"))
+        return GLS_ENODATA;
+    if (!d->f0_exp_hz && !d->f0_model_hz) {
+        gls_diag_set(diag, "f0 figure: neither the recording's nor the "
+                     "model's f0 is given");
+        return GLS_ENODATA;
+    }
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const time_unit tu = pick_time_unit(curve_span(&c));
+    gls_figure *fig = NULL;
+    TRY(gls_figure_alloc(&fig, 1,
+                         d->title ? d->title
+                                  : "Pitch: recording against the fitted model",
+                         GLS_PLOT_NAME_F0));
+    TRY(gls_figure_panel(fig, 0, "Fundamental frequency f0(t)", tu.label,
+                         "f0 (Hz)", NULL));
+    gls_style e = style_with(C_BLACK, 1.6, GLS_DASH_DOTTED);
+    e.mark = GLS_MARK_PLUS;
+    e.mark_px = 9.0;
+    e.mark_every = every_for(d->n, 80);
+    TRY(add_scaled(fig, 0, "recording f0", d->t_s, d->f0_exp_hz, d->n,
+                   tu.scale, 1.0, &e));
+    gls_style m = style_with(C_BLUE, 2.6, GLS_DASH_SOLID);
+    TRY(add_scaled(fig, 0, "model f0", d->t_s, d->f0_model_hz, d->n, tu.scale,
+                   1.0, &m));
+    *out = fig;
+    return GLS_OK;
+}
+
+gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
+                                 gls_figure **out, gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!params_ok(d, diag, "mass_tension"))
+        return GLS_ENODATA;
+    if ((!d->m1_kg || !d->k1_n_per_m) && !d->q) {
+        gls_diag_set(diag, "mass_tension figure: needs m1 and k1, or Q");
+        return GLS_ENODATA;
+    }
+    const gls_model_params p0 = gls_model_params_standard();
+    double *m = malloc(d->n * sizeof *m), *k = malloc(d->n * sizeof *k);
+    if (!m || !k) {
+        free(m);
+        free(k);
+        return GLS_ENOMEM;
+    }
+    for (size_t i = 0; i < d->n; i++) {
+        /* Seed Eq. 2: m = m0 / Q, k = k0 Q. */
+        m[i] = d->m1_kg ? d->m1_kg[i] : p0.m1_kg / d->q[i];
+        k[i] = d->k1_n_per_m ? d->k1_n_per_m[i] : p0.k1_n_per_m * d->q[i];
+    }
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const time_unit tu = pick_time_unit(curve_span(&c));
+    gls_figure *fig = NULL;
+    gls_status st = gls_figure_alloc(
+        &fig, 1,
+        d->title ? d->title
+                 : "Lower mass m1(t) and stiffness k1(t) (seed Eq. 2: m = m0/Q, "
+                   "k = k0" MIDDOT "Q)",
+        GLS_PLOT_NAME_MASS_TENSION);
+    if (st == GLS_OK)
+        st = gls_figure_panel(fig, 0, "Mass and stiffness", tu.label,
+                              "mass m1 (g)", "stiffness k1 (N/m)");
+    if (st == GLS_OK)
+        st = gls_figure_axis_color(fig, 0, 0, C_BLUE);
+    if (st == GLS_OK)
+        st = gls_figure_axis_color(fig, 0, 1, C_VERMILLION);
+    gls_style sm = style_with(C_BLUE, 2.6, GLS_DASH_SOLID);
+    gls_style sk = style_with(C_VERMILLION, 2.6, GLS_DASH_SOLID);
+    sk.y2 = 1;
+    if (st == GLS_OK)
+        st = add_scaled(fig, 0, "m1(t)", d->t_s, m, d->n, tu.scale, 1e3, &sm);
+    if (st == GLS_OK)
+        st = add_scaled(fig, 0, "k1(t)", d->t_s, k, d->n, tu.scale, 1.0, &sk);
+    free(m);
+    free(k);
+    char lm[64], lk[64];
+    snprintf(lm, sizeof lm, "standard m0 = %.3g g", p0.m1_kg * 1e3);
+    snprintf(lk, sizeof lk, "standard k0 = %.3g N/m", p0.k1_n_per_m);
+    gls_style hm = style_with(C_BLUE, 1.4, GLS_DASH_DASHED);
+    gls_style hk = style_with(C_VERMILLION, 1.4, GLS_DASH_DASHED);
+    hk.y2 = 1;
+    if (st == GLS_OK)
+        st = gls_figure_add_hline(fig, 0, lm, p0.m1_kg * 1e3, &hm);
+    if (st == GLS_OK)
+        st = gls_figure_add_hline(fig, 0, lk, p0.k1_n_per_m, &hk);
+    TRY(st);
+    *out = fig;
+    return GLS_OK;
+}
+
+gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
+                             gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!params_ok(d, diag, "pressure"))
+        return GLS_ENODATA;
+    if (!d->ps_pa) {
+        gls_diag_set(diag, "pressure figure: no Ps(t)");
+        return GLS_ENODATA;
+    }
+    const double window = d->ps_mean_window_s > 0.0 ? d->ps_mean_window_s
+                                                    : GLS_PS_MEAN_WINDOW_S;
+    double *mean = NULL;
+    const double *use_mean = d->ps_mean_pa;
+    if (!use_mean) {
+        mean = malloc(d->n * sizeof *mean);
+        if (!mean)
+            return GLS_ENOMEM;
+        if (gls_signal_sliding_mean(d->t_s, d->ps_pa, d->n, window, mean) !=
+            GLS_OK) {
+            free(mean);
+            gls_diag_set(diag, "pressure figure: frame times must increase");
+            return GLS_EINVAL;
+        }
+        use_mean = mean;
+    }
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const time_unit tu = pick_time_unit(curve_span(&c));
+    char mlabel[64];
+    if (d->ps_mean_pa)
+        snprintf(mlabel, sizeof mlabel, "sliding mean");
+    else
+        snprintf(mlabel, sizeof mlabel, "sliding mean (%.0f ms)", window * 1e3);
+    gls_figure *fig = NULL;
+    gls_status st = gls_figure_alloc(
+        &fig, 1, d->title ? d->title : "Subglottal pressure Ps(t)",
+        GLS_PLOT_NAME_PRESSURE);
+    if (st == GLS_OK)
+        st = gls_figure_panel(fig, 0, "Subglottal pressure and its sliding mean",
+                              tu.label, "Ps (" CM_H2O ")", NULL);
+    gls_style sp = style_with(C_VERMILLION, 1.4, GLS_DASH_SOLID);
+    sp.mark = GLS_MARK_DOT;
+    sp.mark_px = 5.0;
+    sp.mark_every = every_for(d->n, 150);
+    gls_style sm = style_with(C_BLACK, 3.0, GLS_DASH_SOLID);
+    const double k = 1.0 / GLS_PA_PER_CMH2O;
+    if (st == GLS_OK)
+        st = add_scaled(fig, 0, "Ps(t)", d->t_s, d->ps_pa, d->n, tu.scale, k, &sp);
+    if (st == GLS_OK)
+        st = add_scaled(fig, 0, mlabel, d->t_s, use_mean, d->n, tu.scale, k, &sm);
+    free(mean);
+    TRY(st);
+    *out = fig;
+    return GLS_OK;
+}
+
+gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
+                        gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!d->t_s || !d->exp_m || !d->model_m || d->n < 2) {
+        gls_diag_set(diag, "fit figure: needs time, experimental and model "
+                     "trajectories of at least two samples");
+        return GLS_ENODATA;
+    }
+    const double t0 = d->t_s[0], t1 = d->t_s[d->n - 1];
+    if (!(t1 > t0)) {
+        gls_diag_set(diag, "fit figure: times must increase");
+        return GLS_EINVAL;
+    }
+    double r = d->correlation;
+    if (!isfinite(r))
+        if (gls_signal_correlation(d->exp_m, d->model_m, d->n, &r) != GLS_OK)
+            r = NAN;
+    double len = d->zoom_len_s > 0.0 ? d->zoom_len_s : GLS_PLOT_ZOOM_S;
+    len = fmin(len, t1 - t0);
+    double z0 = isfinite(d->zoom_start_s) ? d->zoom_start_s
+                                          : 0.5 * (t0 + t1) - 0.5 * len;
+    z0 = fmax(t0, fmin(z0, t1 - len));
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const time_unit tu = pick_time_unit(curve_span(&c));
+
+    char title[160], ztitle[128];
+    const char *side = d->side && d->side[0] ? d->side : NULL;
+    if (d->title)
+        snprintf(title, sizeof title, "%s", d->title);
+    else if (isfinite(r))
+        snprintf(title, sizeof title,
+                 "Fitted model over the recording%s%s%s: correlation r = %.3f",
+                 side ? " (" : "", side ? side : "", side ? ")" : "", r);
+    else
+        snprintf(title, sizeof title,
+                 "Fitted model over the recording%s%s%s: correlation undefined",
+                 side ? " (" : "", side ? side : "", side ? ")" : "");
+    snprintf(ztitle, sizeof ztitle, "b) Zoom: %.1f" EN_DASH "%.1f ms (%.0f ms)",
+             z0 * 1e3, (z0 + len) * 1e3, len * 1e3);
+    char atitle[64];
+    snprintf(atitle, sizeof atitle, "a) Whole recording (%.0f ms)",
+             (t1 - t0) * 1e3);
+    gls_figure *fig = NULL;
+    TRY(gls_figure_alloc(&fig, 2, title, GLS_PLOT_NAME_FIT));
+    TRY(gls_figure_panel(fig, 0, atitle, tu.label, "distance (mm)", NULL));
+    TRY(gls_figure_panel(fig, 1, ztitle, tu.label, "distance (mm)", NULL));
+    TRY(gls_figure_add_xspan(fig, 0, "zoom", z0 * tu.scale,
+                             (z0 + len) * tu.scale, C_ORANGE, 0.22));
+    for (size_t i = 0; i < 2; i++) {
+        gls_style e = style_with(C_BLACK, i ? 2.0 : 1.3, GLS_DASH_SOLID);
+        e.alpha = 0.55;
+        gls_style m = style_with(C_BLUE, i ? 2.4 : 1.3, GLS_DASH_SOLID);
+        m.alpha = 0.9;
+        TRY(add_scaled(fig, i, "recording", d->t_s, d->exp_m, d->n, tu.scale,
+                       1e3, &e));
+        TRY(add_scaled(fig, i, "model", d->t_s, d->model_m, d->n, tu.scale,
+                       1e3, &m));
+    }
+    TRY(gls_figure_xrange(fig, 1, z0 * tu.scale, (z0 + len) * tu.scale));
+    *out = fig;
+    return GLS_OK;
+}
+
+gls_status gls_plot_verify(const gls_plot_verify_data *d, gls_figure **out,
+                           gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    const gls_plot_curve *tr[3] = {&d->truth_f0, &d->truth_q, &d->truth_ps};
+    const gls_plot_curve *es[3] = {&d->est_f0, &d->est_q, &d->est_ps};
+    size_t np = 0;
+    double span = 0.0;
+    for (int k = 0; k < 3; k++) {
+        if (has_curve(tr[k]) || has_curve(es[k]))
+            np++;
+        span = fmax(span, fmax(curve_span(tr[k]), curve_span(es[k])));
+    }
+    if (np == 0) {
+        gls_diag_set(diag, "verify figure: no truth or estimate given");
+        return GLS_ENODATA;
+    }
+    const time_unit tu = pick_time_unit(span);
+    static const char *const names[3] = {"Fundamental frequency f0",
+                                         "Tension factor Q = k/k0 = m0/m",
+                                         "Subglottal pressure Ps"};
+    static const char *const ylabels[3] = {"f0 (Hz)", "Q", "Ps (" CM_H2O ")"};
+    const double scale[3] = {1.0, 1.0, 1.0 / GLS_PA_PER_CMH2O};
+    gls_figure *fig = NULL;
+    TRY(gls_figure_alloc(&fig, np,
+                         d->title ? d->title
+                                  : "Synthetic pitch raise: predefined truth "
+                                    "against the inversion's estimate",
+                         GLS_PLOT_NAME_VERIFY));
+    TRY(gls_figure_share_x(fig, 1));
+    size_t i = 0;
+    for (int k = 0; k < 3; k++) {
+        if (!has_curve(tr[k]) && !has_curve(es[k]))
+            continue;
+        char t[96];
+        snprintf(t, sizeof t, "%c) %s", (char)('a' + i), names[k]);
+        TRY(gls_figure_panel(fig, i, t, tu.label, ylabels[k], NULL));
+        /* Seed Fig. 3: predefined as + and dashed, estimate solid. */
+        gls_style ts = style_with(C_BLACK, 1.5, GLS_DASH_DASHED);
+        ts.mark = GLS_MARK_PLUS;
+        ts.mark_px = 10.0;
+        ts.mark_every = every_for(tr[k]->n, 40);
+        gls_style ms = style_with(C_BLUE, 2.6, GLS_DASH_SOLID);
+        ms.alpha = 0.9;
+        TRY(add_curve(fig, i, "predefined (truth)", tr[k], tu.scale, scale[k],
+                      &ts));
+        TRY(add_curve(fig, i, "estimate", es[k], tu.scale, scale[k], &ms));
+        i++;
+    }
+    *out = fig;
+    return GLS_OK;
+}
+
+gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
+                               gls_diag *diag)
+{
+    if (!d || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    if (!d->t_s || d->n == 0 || (!d->edge_m[0] && !d->edge_m[1])) {
+        gls_diag_set(diag, "simulation figure: no trajectories");
+        return GLS_ENODATA;
+    }
+    if (!d->q != !d->ps_pa) {
+        gls_diag_set(diag, "simulation figure: give both Q and Ps, or neither");
+        return GLS_EINVAL;
+    }
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const time_unit tu = pick_time_unit(curve_span(&c));
+    const size_t np = 1 + (d->flow_m3_per_s ? 1u : 0u) + (d->q ? 1u : 0u);
+    gls_figure *fig = NULL;
+    TRY(gls_figure_alloc(&fig, np,
+                         d->title ? d->title : "Two-mass model simulation",
+                         GLS_PLOT_NAME_SIMULATION));
+    TRY(gls_figure_share_x(fig, 1));
+    size_t i = 0;
+    TRY(gls_figure_panel(fig, i, "a) Edge distance from the midline", tu.label,
+                         "distance (mm)", NULL));
+    const unsigned col[2] = {C_BLUE, C_VERMILLION};
+    for (int side = 0; side < 2; side++) {
+        /* As in the trajectories figure: left wide under a narrow right. */
+        gls_style st = style_with(col[side], side ? 1.2 : 2.2, GLS_DASH_SOLID);
+        TRY(add_scaled(fig, i, side_name(side), d->t_s, d->edge_m[side], d->n,
+                       tu.scale, 1e3, &st));
+    }
+    i++;
+    if (d->flow_m3_per_s) {
+        char t[48];
+        snprintf(t, sizeof t, "%c) Glottal volume flow", (char)('a' + i));
+        TRY(gls_figure_panel(fig, i, t, tu.label, "flow (ml/s)", NULL));
+        gls_style st = style_with(C_GREEN, 1.8, GLS_DASH_SOLID);
+        TRY(add_scaled(fig, i, "U(t)", d->t_s, d->flow_m3_per_s, d->n, tu.scale,
+                       1e6, &st));
+        i++;
+    }
+    if (d->q) {
+        char t[48];
+        snprintf(t, sizeof t, "%c) Schedule", (char)('a' + i));
+        TRY(gls_figure_panel(fig, i, t, tu.label, "tension factor Q",
+                             "Ps (" CM_H2O ")"));
+        TRY(gls_figure_axis_color(fig, i, 0, C_BLACK));
+        TRY(gls_figure_axis_color(fig, i, 1, C_VERMILLION));
+        gls_style sq = style_with(C_BLACK, 2.4, GLS_DASH_SOLID);
+        gls_style sp = style_with(C_VERMILLION, 2.4, GLS_DASH_DASHED);
+        sp.y2 = 1;
+        TRY(add_scaled(fig, i, "Q(t)", d->t_s, d->q, d->n, tu.scale, 1.0, &sq));
+        TRY(add_scaled(fig, i, "Ps(t)", d->t_s, d->ps_pa, d->n, tu.scale,
+                       1.0 / GLS_PA_PER_CMH2O, &sp));
+    }
+    *out = fig;
+    return GLS_OK;
+}
+
+#undef TRY
+
+gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
+                                unsigned formats, gls_diag *diag)
+{
+    if (!d || !dir)
+        return GLS_EINVAL;
+    gls_status (*const build[3])(const gls_plot_params_data *, gls_figure **,
+                                 gls_diag *) = {gls_plot_f0,
+                                                gls_plot_mass_tension,
+                                                gls_plot_pressure};
+    const int wanted[3] = {d->f0_exp_hz || d->f0_model_hz,
+                           (d->m1_kg && d->k1_n_per_m) || d->q, d->ps_pa != NULL};
+    int written = 0;
+    for (int k = 0; k < 3; k++) {
+        if (!wanted[k])
+            continue;
+        gls_figure *fig = NULL;
+        gls_status st = build[k](d, &fig, diag);
+        if (st == GLS_OK)
+            st = gls_figure_save(fig, dir, formats, diag);
+        gls_figure_free(fig);
+        if (st != GLS_OK)
+            return st;
+        written++;
+    }
+    if (!written) {
+        gls_diag_set(diag, "no f0, Q or Ps to plot");
+        return GLS_ENODATA;
+    }
+    return GLS_OK;
+}
+
