@@ -9,6 +9,7 @@
 #include "glissando/schedule_csv.h"
 #include "glissando/table.h"
 #include "glissando/model.h"
+#include "glissando/params.h"
 #include "glissando/plot.h"
 #include "glissando/schedule.h"
 
@@ -170,41 +171,25 @@ static int save(gls_figure *fig, gls_status built, const plot_args *a,
     return 0;
 }
 
-enum { P_T, P_F0E, P_F0M, P_ENVE, P_ENVM, P_Q, P_PS, P_PSM, P_M1, P_K1, P_N };
-static const char *const params_names[P_N] = {
-    "time_s", "f0_exp_hz", "f0_model_hz", "env_exp_mm", "env_model_mm",
-    "Q", "ps_cmH2O", "ps_mean_cmH2O", "m1_g", "k1_N_per_m"};
-
+/* The parameter table of --params and the side it is of. */
 typedef struct {
-    gls_table *t;
-    double *col[P_N]; /* SI */
-    int side;         /* GLS_SIDE_* the parameters are of */
+    gls_params *t;
+    int side;         /* GLS_SIDE_* */
 } params_file;
 
-static void params_free(params_file *p)
-{
-    for (int c = 0; c < P_N; c++)
-        free(p->col[c]);
-    gls_table_free(p->t);
-}
+static void params_free(params_file *p) { gls_params_free(p->t); }
 
 static int params_read(const char *path, params_file *p)
 {
     memset(p, 0, sizeof *p);
-    p->t = read_table(path, params_names, P_N);
-    if (!p->t)
-        return 1;
-    static const double scale[P_N] = {1.0,  1.0,  1.0,  1e-3,
-                                      1e-3, 1.0,  GLS_PA_PER_CMH2O,
-                                      GLS_PA_PER_CMH2O, 1e-3, 1.0};
-    int oom = 0;
-    for (int c = 0; c < P_N; c++)
-        p->col[c] = column(p->t, (size_t)c, scale[c], &oom);
-    if (oom) {
-        cli_error("plot: out of memory");
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    const gls_status st = gls_params_read(path, &p->t, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
         return 1;
     }
-    const char *side = gls_table_meta(p->t, "side");
+    const char *side = p->t->side;
     p->side = side && strcmp(side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
     return 0;
 }
@@ -241,9 +226,12 @@ static int plot_traj(const plot_args *a, const params_file *pf, int *count)
         for (int side = 0; side < 2; side++)
             d.edge[side] = (gls_plot_curve){t->rows, col[T_T], col[T_L + side]};
         if (pf && pf->t) {
-            const size_t nf = pf->t->rows;
-            d.env[pf->side] = (gls_plot_curve){nf, pf->col[P_T], pf->col[P_ENVE]};
-            d.f0[pf->side] = (gls_plot_curve){nf, pf->col[P_T], pf->col[P_F0E]};
+            const size_t nf = pf->t->n;
+            const double *ft = pf->t->col[GLS_PARAMS_TIME];
+            d.env[pf->side] =
+                (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_ENV_EXP]};
+            d.f0[pf->side] =
+                (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_F0_EXP]};
         }
         gls_figure *fig = NULL;
         const gls_status st = gls_plot_trajectories(&d, &fig, &diag);
@@ -275,15 +263,15 @@ static int plot_params(const plot_args *a, const params_file *pf, int *count)
 {
     gls_plot_params_data d;
     memset(&d, 0, sizeof d);
-    d.n = pf->t->rows;
-    d.t_s = pf->col[P_T];
-    d.f0_exp_hz = pf->col[P_F0E];
-    d.f0_model_hz = pf->col[P_F0M];
-    d.q = pf->col[P_Q];
-    d.m1_kg = pf->col[P_M1];
-    d.k1_n_per_m = pf->col[P_K1];
-    d.ps_pa = pf->col[P_PS];
-    d.ps_mean_pa = pf->col[P_PSM];
+    d.n = pf->t->n;
+    d.t_s = pf->t->col[GLS_PARAMS_TIME];
+    d.f0_exp_hz = pf->t->col[GLS_PARAMS_F0_EXP];
+    d.f0_model_hz = pf->t->col[GLS_PARAMS_F0_MODEL];
+    d.q = pf->t->col[GLS_PARAMS_Q];
+    d.m1_kg = pf->t->col[GLS_PARAMS_M1];
+    d.k1_n_per_m = pf->t->col[GLS_PARAMS_K1];
+    d.ps_pa = pf->t->col[GLS_PARAMS_PS];
+    d.ps_mean_pa = pf->t->col[GLS_PARAMS_PS_MEAN];
     gls_status (*const build[3])(const gls_plot_params_data *, gls_figure **,
                                  gls_diag *) = {gls_plot_f0,
                                                 gls_plot_mass_tension,
@@ -324,8 +312,8 @@ static int plot_verify(const plot_args *a, const params_file *pf, int *count)
      * schedule's own interpolation (the Steffen spline of its knots). */
     enum { NT = 400 };
     double tt[NT], tq[NT], tps[NT];
-    const double *ft = pf->col[P_T];
-    const size_t nf = pf->t->rows;
+    const double *ft = pf->t->col[GLS_PARAMS_TIME];
+    const size_t nf = pf->t->n;
     const double t0 = fmin(0.0, ft[0]);
     const double t1 = fmax(gls_schedule_end_s(s), ft[nf - 1]);
     size_t cursor = 0;
@@ -340,12 +328,12 @@ static int plot_verify(const plot_args *a, const params_file *pf, int *count)
     gls_plot_verify_data d;
     memset(&d, 0, sizeof d);
     /* f0: the synthetic recording's against the fitted model's. */
-    d.truth_f0 = (gls_plot_curve){nf, ft, pf->col[P_F0E]};
-    d.est_f0 = (gls_plot_curve){nf, ft, pf->col[P_F0M]};
+    d.truth_f0 = (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_F0_EXP]};
+    d.est_f0 = (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_F0_MODEL]};
     d.truth_q = (gls_plot_curve){NT, tt, tq};
-    d.est_q = (gls_plot_curve){nf, ft, pf->col[P_Q]};
+    d.est_q = (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_Q]};
     d.truth_ps = (gls_plot_curve){NT, tt, tps};
-    d.est_ps = (gls_plot_curve){nf, ft, pf->col[P_PS]};
+    d.est_ps = (gls_plot_curve){nf, ft, pf->t->col[GLS_PARAMS_PS]};
     gls_figure *fig = NULL;
     st = gls_plot_verify(&d, &fig, &diag);
     return save(fig, st, a, &diag, count);

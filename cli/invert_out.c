@@ -10,80 +10,11 @@
 #include "cli.h"
 #include "glissando/io.h"
 #include "glissando/model.h"
+#include "glissando/params.h"
 #include "glissando/plot.h"
 #include "glissando/schedule.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
-
-/* Prints v with fmt, or "nan" where there is no value. */
-static void put(FILE *fp, const char *fmt, double v, int last)
-{
-    if (isfinite(v))
-        fprintf(fp, fmt, v);
-    else
-        fputs("nan", fp);
-    fputc(last ? '\n' : ',', fp);
-}
-
-static void flag_text(unsigned f, char *buf, size_t cap)
-{
-    static const struct {
-        unsigned bit;
-        const char *name;
-    } names[] = {
-        {GLS_FRAME_UNVOICED, "unvoiced"}, {GLS_FRAME_AMP_LOW, "amp_low"},
-        {GLS_FRAME_AMP_HIGH, "amp_high"}, {GLS_FRAME_Q_RANGE, "q_range"},
-        {GLS_FRAME_JUMP, "f0_jump"},      {GLS_FRAME_UNFIT, "unfit"},
-    };
-    buf[0] = '\0';
-    size_t n = 0;
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (f & names[i].bit)
-            n += (size_t)snprintf(buf + n, n < cap ? cap - n : 0, "%s%s",
-                                  n ? "+" : "", names[i].name);
-    }
-    if (!n)
-        snprintf(buf, cap, "ok");
-}
-
-static void write_params(FILE *fp, const invert_outputs *o,
-                         const gls_invert_result *r)
-{
-    const gls_model_params p = gls_model_params_standard();
-    fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
-                " (%s side)\n", o->source, o->side);
-    fprintf(fp, "# side=%s\n", o->side);
-    fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
-                "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
-            o->method, r->converged ? "true" : "false", r->correlation,
-            r->simulations, r->fs_hz, r->steps_per_sample);
-    fprintf(fp, "# columns: f0 and envelope of the recording (exp) and of the "
-                "fitted model; Q tension factor (k = k0 Q, m = m0 / Q); "
-                "ps_mean_cmH2O sliding mean of Ps; flags: ok, or why a frame "
-                "is not to be trusted; nan where there is no value\n");
-    fprintf(fp, "time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,"
-                "ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,"
-                "kc_N_per_m,flags\n");
-    for (size_t k = 0; k < r->nframes; k++) {
-        const double q = r->q[k];
-        fprintf(fp, "%.6f,", r->t_s[k]);
-        put(fp, "%.4f", r->f0_exp_hz[k], 0);
-        put(fp, "%.4f", r->f0_model_hz[k], 0);
-        put(fp, "%.5f", r->env_exp_m[k] * 1e3, 0);
-        put(fp, "%.5f", r->env_model_m[k] * 1e3, 0);
-        put(fp, "%.6f", q, 0);
-        put(fp, "%.5f", r->ps_pa[k] / GLS_PA_PER_CMH2O, 0);
-        put(fp, "%.5f", r->ps_mean_pa[k] / GLS_PA_PER_CMH2O, 0);
-        put(fp, "%.6f", p.m1_kg / q * 1e3, 0);
-        put(fp, "%.6f", p.m2_kg / q * 1e3, 0);
-        put(fp, "%.4f", p.k1_n_per_m * q, 0);
-        put(fp, "%.4f", p.k2_n_per_m * q, 0);
-        put(fp, "%.4f", p.kc_n_per_m * q, 0);
-        char flags[96];
-        flag_text(r->flags[k], flags, sizeof flags);
-        fprintf(fp, "%s\n", flags);
-    }
-}
 
 static void write_fit(FILE *fp, const invert_outputs *o,
                       const gls_invert_result *r)
@@ -152,8 +83,13 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
         }
         opened[i] = 1;
     }
-    if (rc == CLI_OK && opened[0])
-        write_params(outs[0].fp, o, r);
+    if (rc == CLI_OK && opened[0]) {
+        const gls_params_info info = {o->source, o->side, o->method};
+        if (gls_params_write(outs[0].fp, r, &info) != GLS_OK) {
+            cli_error("invert: cannot write %s", o->params);
+            rc = CLI_DATA;
+        }
+    }
     if (rc == CLI_OK && opened[1])
         write_fit(outs[1].fp, o, r);
     if (rc == CLI_OK && opened[2]) {

@@ -19,6 +19,7 @@
 
 #include "glissando/traj.h"
 #include "glissando/output.h"
+#include "glissando/params.h"
 #include "glissando/schedule_csv.h"
 #include "glissando/table.h"
 #include "glissando/audio.h"

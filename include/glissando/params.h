@@ -1,0 +1,85 @@
+/* glissando — parameter tables: the per-frame result of an inversion as a
+ * CSV file (SPEC §4), which `invert` and `verify` write and `plot` reads
+ * back. One list of columns (src/io/params.c) serves both directions.
+ *
+ * The file: '#' comment lines with the title and the metadata side=,
+ * method=, converged=, correlation=, simulations=, fs_hz= and
+ * steps_per_sample=; the header; one row per analysis frame with the
+ * columns of gls_params_column in order (file units: s, Hz, mm, cm H2O,
+ * g, N/m), then flags (ok, or the frame's GLS_FRAME_* names joined by
+ * '+'); "nan" where a frame has no value. In memory everything is SI. */
+#ifndef GLISSANDO_PARAMS_H
+#define GLISSANDO_PARAMS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "glissando/invert.h"
+#include "glissando/status.h"
+#include "glissando/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The numeric columns, in file order. */
+typedef enum {
+    GLS_PARAMS_TIME = 0,   /* time_s: frame centre (s) */
+    GLS_PARAMS_F0_EXP,     /* f0_exp_hz: f0 of the recording (Hz) */
+    GLS_PARAMS_F0_MODEL,   /* f0_model_hz: f0 of the fitted model (Hz) */
+    GLS_PARAMS_ENV_EXP,    /* env_exp_mm: envelope of the recording (m) */
+    GLS_PARAMS_ENV_MODEL,  /* env_model_mm: envelope of the model (m) */
+    GLS_PARAMS_Q,          /* Q: tension factor (k = k0 Q, m = m0 / Q) */
+    GLS_PARAMS_PS,         /* ps_cmH2O: subglottal pressure (Pa) */
+    GLS_PARAMS_PS_MEAN,    /* ps_mean_cmH2O: its sliding mean (Pa) */
+    GLS_PARAMS_M1,         /* m1_g: lower mass (kg) */
+    GLS_PARAMS_M2,         /* m2_g: upper mass (kg) */
+    GLS_PARAMS_K1,         /* k1_N_per_m: lower stiffness (N/m) */
+    GLS_PARAMS_K2,         /* k2_N_per_m: upper stiffness (N/m) */
+    GLS_PARAMS_KC,         /* kc_N_per_m: coupling stiffness (N/m) */
+    GLS_PARAMS_COLUMNS     /* how many */
+} gls_params_column;
+
+/* Returns the header name of column c (e.g. "env_exp_mm"), or NULL if c
+ * is not a column. */
+const char *gls_params_column_name(gls_params_column c);
+
+/* What the title and metadata say besides the result itself. */
+typedef struct {
+    const char *source;    /* the recording's file */
+    const char *side;      /* left, right or mean */
+    const char *method;    /* fast or paper */
+} gls_params_info;
+
+/* Writes the parameter table of r to fp (not closed): masses and
+ * stiffnesses from Q and the standard model (gls_model_params_standard).
+ * Returns GLS_OK, GLS_EINVAL for NULL arguments, or GLS_EIO if the stream
+ * reports an error. */
+gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
+                            const gls_params_info *info);
+
+/* A parameter table read back, in SI. */
+typedef struct {
+    size_t n;                         /* frames */
+    double *col[GLS_PARAMS_COLUMNS];  /* n values each; NULL where the file
+                                         has no such column; NaN where a
+                                         cell says "nan" */
+    const char *side;                 /* the '# side=' metadata, or NULL */
+    gls_table *table;                 /* the file as read (metadata) */
+} gls_params;
+
+/* Reads the parameter table at path into *out: time_s is required, every
+ * other column optional (columns are found by name, in any order; flags
+ * and unknown columns are not read). Returns as gls_table_read. Free with
+ * gls_params_free. */
+gls_status gls_params_read(const char *path, gls_params **out,
+                           gls_diag *diag);
+
+/* Frees p; NULL is allowed. */
+void gls_params_free(gls_params *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

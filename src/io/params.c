@@ -1,0 +1,212 @@
+/* Parameter tables (see glissando/params.h): the one list of columns,
+ * with their names, units and printed precision. */
+#include "glissando/params.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "glissando/model.h"
+
+/* Units at the file boundary: what a column's SI value is multiplied by,
+ * or divided by, to give the file's number. */
+typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O } unit;
+
+static const struct {
+    const char *name;
+    const char *format; /* printf of the file's number */
+    unit u;
+} columns[GLS_PARAMS_COLUMNS] = {
+    [GLS_PARAMS_TIME] = {"time_s", "%.6f", UNIT_SI},
+    [GLS_PARAMS_F0_EXP] = {"f0_exp_hz", "%.4f", UNIT_SI},
+    [GLS_PARAMS_F0_MODEL] = {"f0_model_hz", "%.4f", UNIT_SI},
+    [GLS_PARAMS_ENV_EXP] = {"env_exp_mm", "%.5f", UNIT_MILLI},
+    [GLS_PARAMS_ENV_MODEL] = {"env_model_mm", "%.5f", UNIT_MILLI},
+    [GLS_PARAMS_Q] = {"Q", "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS] = {"ps_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_MEAN] = {"ps_mean_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_M1] = {"m1_g", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_M2] = {"m2_g", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_K1] = {"k1_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_K2] = {"k2_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_KC] = {"kc_N_per_m", "%.4f", UNIT_SI},
+};
+
+/* The flags column's words for the GLS_FRAME_* bits. */
+static const struct {
+    unsigned bit;
+    const char *name;
+} flag_names[] = {
+    {GLS_FRAME_UNVOICED, "unvoiced"}, {GLS_FRAME_AMP_LOW, "amp_low"},
+    {GLS_FRAME_AMP_HIGH, "amp_high"}, {GLS_FRAME_Q_RANGE, "q_range"},
+    {GLS_FRAME_JUMP, "f0_jump"},      {GLS_FRAME_UNFIT, "unfit"},
+};
+
+const char *gls_params_column_name(gls_params_column c)
+{
+    return (unsigned)c < GLS_PARAMS_COLUMNS ? columns[c].name : NULL;
+}
+
+static double to_file(unit u, double si)
+{
+    switch (u) {
+    case UNIT_MILLI:
+        return si * 1e3;
+    case UNIT_CMH2O:
+        return si / GLS_PA_PER_CMH2O;
+    case UNIT_SI:
+        break;
+    }
+    return si;
+}
+
+static double from_file(unit u, double v)
+{
+    switch (u) {
+    case UNIT_MILLI:
+        return v * 1e-3;
+    case UNIT_CMH2O:
+        return v * GLS_PA_PER_CMH2O;
+    case UNIT_SI:
+        break;
+    }
+    return v;
+}
+
+/* The SI value of column c at frame k of r. */
+static double value_at(const gls_invert_result *r, const gls_model_params *p,
+                       gls_params_column c, size_t k)
+{
+    const double q = r->q[k];
+    switch (c) {
+    case GLS_PARAMS_TIME:
+        return r->t_s[k];
+    case GLS_PARAMS_F0_EXP:
+        return r->f0_exp_hz[k];
+    case GLS_PARAMS_F0_MODEL:
+        return r->f0_model_hz[k];
+    case GLS_PARAMS_ENV_EXP:
+        return r->env_exp_m[k];
+    case GLS_PARAMS_ENV_MODEL:
+        return r->env_model_m[k];
+    case GLS_PARAMS_Q:
+        return q;
+    case GLS_PARAMS_PS:
+        return r->ps_pa[k];
+    case GLS_PARAMS_PS_MEAN:
+        return r->ps_mean_pa[k];
+    case GLS_PARAMS_M1:
+        return p->m1_kg / q;
+    case GLS_PARAMS_M2:
+        return p->m2_kg / q;
+    case GLS_PARAMS_K1:
+        return p->k1_n_per_m * q;
+    case GLS_PARAMS_K2:
+        return p->k2_n_per_m * q;
+    case GLS_PARAMS_KC:
+        return p->kc_n_per_m * q;
+    case GLS_PARAMS_COLUMNS:
+        break;
+    }
+    return NAN;
+}
+
+static void put_flags(FILE *fp, unsigned f)
+{
+    int any = 0;
+    for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0]; i++) {
+        if (f & flag_names[i].bit) {
+            fprintf(fp, "%s%s", any ? "+" : "", flag_names[i].name);
+            any = 1;
+        }
+    }
+    fputs(any ? "\n" : "ok\n", fp);
+}
+
+gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
+                            const gls_params_info *info)
+{
+    if (!fp || !r || !info || !info->side || !info->method)
+        return GLS_EINVAL;
+    const gls_model_params p = gls_model_params_standard();
+    fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
+                " (%s side)\n", info->source, info->side);
+    fprintf(fp, "# side=%s\n", info->side);
+    fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
+                "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
+            info->method, r->converged ? "true" : "false", r->correlation,
+            r->simulations, r->fs_hz, r->steps_per_sample);
+    fprintf(fp, "# columns: f0 and envelope of the recording (exp) and of the "
+                "fitted model; Q tension factor (k = k0 Q, m = m0 / Q); "
+                "ps_mean_cmH2O sliding mean of Ps; flags: ok, or why a frame "
+                "is not to be trusted; nan where there is no value\n");
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        fprintf(fp, "%s,", columns[c].name);
+    fputs("flags\n", fp);
+    for (size_t k = 0; k < r->nframes; k++) {
+        for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
+            const double v =
+                to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
+            if (isfinite(v))
+                fprintf(fp, columns[c].format, v);
+            else
+                fputs("nan", fp);
+            fputc(',', fp);
+        }
+        put_flags(fp, r->flags[k]);
+    }
+    return ferror(fp) ? GLS_EIO : GLS_OK;
+}
+
+void gls_params_free(gls_params *p)
+{
+    if (!p)
+        return;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        free(p->col[c]);
+    gls_table_free(p->table);
+    free(p);
+}
+
+gls_status gls_params_read(const char *path, gls_params **out,
+                           gls_diag *diag)
+{
+    if (!path || !out)
+        return GLS_EINVAL;
+    *out = NULL;
+    const char *names[GLS_PARAMS_COLUMNS];
+    int required[GLS_PARAMS_COLUMNS];
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
+        names[c] = columns[c].name;
+        /* Files glissando writes say "nan" where a frame has no value. */
+        required[c] = c == GLS_PARAMS_TIME ? GLS_COL_REQUIRED
+                                           : GLS_COL_OPTIONAL_NAN;
+    }
+    gls_params *p = calloc(1, sizeof *p);
+    if (!p)
+        return GLS_ENOMEM;
+    gls_status st = gls_table_read(path, names, required, GLS_PARAMS_COLUMNS,
+                                   &p->table, diag);
+    if (st != GLS_OK) {
+        gls_params_free(p);
+        return st;
+    }
+    const gls_table *t = p->table;
+    p->n = t->rows;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
+        if (!t->present[c])
+            continue;
+        double *x = malloc(t->rows * sizeof *x);
+        if (!x) {
+            gls_params_free(p);
+            gls_diag_set(diag, "out of memory");
+            return GLS_ENOMEM;
+        }
+        for (size_t i = 0; i < t->rows; i++)
+            x[i] = from_file(columns[c].u, t->data[i * t->cols + (size_t)c]);
+        p->col[c] = x;
+    }
+    p->side = gls_table_meta(t, "side");
+    *out = p;
+    return GLS_OK;
+}
