@@ -78,6 +78,7 @@ set(GLS_IO_SOURCES
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
+  src/io/params.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -91,6 +92,10 @@ set(GLS_EXTRACT_SOURCES
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
+  src/analysis/f0.c
+  src/analysis/envelope.c
+  src/analysis/cycles.c
+  src/analysis/metrics.c
 )
 # The inversion: the driver and the machinery every method shares, then
 # one file per method (the table is src/inversion/methods.c).
@@ -106,7 +111,10 @@ set(GLS_INVERSION_SOURCES
   src/inversion/paper.c
 )
 set(GLS_FIGURES_SOURCES
-  src/figures/plot.c
+  src/figures/figure.c
+  src/figures/figure_layout.c
+  src/figures/figure_draw.c
+  src/figures/seed_figures.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}
