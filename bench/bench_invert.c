@@ -57,7 +57,7 @@ static void run(const char *label, double dur, const gls_invert_method_type *met
     size_t n = 0;
     double *x = record(fs, dur, &n);
     gls_diag d;
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     sp.hop_s = gls_invert_method_hop_s(method, &sp);
     const double t0 = now_s();
     gls_invert_analyzer *an = NULL;

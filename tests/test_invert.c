@@ -43,7 +43,7 @@ static gls_status invert_fmax(const double *x, size_t n, double fs,
                               gls_invert_result **res, gls_diag *d)
 {
     gls_invert_analyzer *an = NULL;
-    gls_signal_params sp = gls_signal_default_params();
+    gls_signal_options sp = gls_signal_default_options();
     if (fmax_hz > 0)
         sp.fmax_hz = fmax_hz;
     sp.hop_s = gls_invert_method_hop_s(method, &sp);

@@ -77,7 +77,7 @@ const char *gls_invert_method_iterations_name(const gls_invert_method_type *m);
  * per-knot sign rules are unstable with knots closer than the
  * amplitude's response time). A caller that chose its own hop keeps it. */
 double gls_invert_method_hop_s(const gls_invert_method_type *m,
-                               const gls_signal_params *sp);
+                               const gls_signal_options *sp);
 
 /* Per-frame flags: why a frame's estimate is not to be trusted. */
 enum {
@@ -200,7 +200,7 @@ typedef struct gls_invert_analyzer gls_invert_analyzer;
  * (diag says which setting), GLS_ENODATA (the recording is shorter than
  * one analysis window) or GLS_ENOMEM. Free with gls_invert_analyzer_free. */
 gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
-                                     size_t n, const gls_signal_params *p,
+                                     size_t n, const gls_signal_options *p,
                                      gls_diag *diag);
 
 /* Frees a; NULL is allowed. */

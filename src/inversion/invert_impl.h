@@ -91,7 +91,7 @@ struct gls_invert_method_type {
     const char *description;
     const char *iterations_name;   /* what result->iterations counts */
     /* The frame hop (s) for analysis settings sp; NULL: sp->hop_s. */
-    double (*frame_hop_s)(const gls_signal_params *sp);
+    double (*frame_hop_s)(const gls_signal_options *sp);
     /* Sets the method's own options in o to their defaults. */
     void (*default_options)(gls_invert_options *o);
     /* Returns non-zero if the method's own options in o are usable. */

@@ -49,7 +49,7 @@ const char *gls_invert_method_iterations_name(const gls_invert_method_type *m)
 }
 
 double gls_invert_method_hop_s(const gls_invert_method_type *m,
-                               const gls_signal_params *sp)
+                               const gls_signal_options *sp)
 {
     return m->frame_hop_s ? m->frame_hop_s(sp) : sp->hop_s;
 }

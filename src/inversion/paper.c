@@ -23,7 +23,7 @@ static int paper_options_ok(const gls_invert_options *o)
 
 /* The frames: windows overlapping by half (seed §2.4, "overlapping
  * windows"), so that a knot spans several cycles. */
-static double paper_hop_s(const gls_signal_params *sp)
+static double paper_hop_s(const gls_signal_options *sp)
 {
     return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
 }
