@@ -165,6 +165,11 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
     gls_status st =
         gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &a->sp, &diag);
     if (st != GLS_OK) {
+        if (st == GLS_ENODATA) { /* the library names no flags: the hint */
+            const size_t len = strlen(diag.message);
+            snprintf(diag.message + len, sizeof diag.message - len,
+                     " (--window S, --fmax HZ)");
+        }
         cli_diag_error(st, &diag, a->input);
         return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
     }

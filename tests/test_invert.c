@@ -128,9 +128,11 @@ static void check_table(void)
 
 /* Every method of the table on the seed's Fig. 3 glide, against the truth:
  * what any method must reach (the seed's own figure: correlation 0.96;
- * Q within 1 % and Ps within 5 % at the median). The fast method's tighter
- * bars are checked below. */
-static void check_every_method(const double *x, size_t n)
+ * Q within 1 % and Ps within 5 % at the median). The fast and the paper
+ * method's results are kept in *fast, *paper for the checks below (the
+ * fast method's tighter bars, the cost ratio). */
+static void check_every_method(const double *x, size_t n, gls_invert_result **fast,
+                               gls_invert_result **paper)
 {
     const gls_invert_method_type *m;
     for (size_t i = 0; (m = gls_invert_method_at(i)) != NULL; i++) {
@@ -149,7 +151,12 @@ static void check_every_method(const double *x, size_t n)
               "after %u %s", gls_invert_method_name(m), r->correlation,
               100 * med_q, 100 * med_ps, r->iterations,
               gls_invert_method_iterations_name(m));
-        gls_invert_result_free(r);
+        if (m == gls_invert_method_fast)
+            *fast = r;
+        else if (m == gls_invert_method_paper)
+            *paper = r;
+        else
+            gls_invert_result_free(r);
     }
     /* Each method checks its own options. */
     gls_invert_input in = {n, 3704, x, 1, (const double[]){0.1}, gls_invert_analyzer_run,
@@ -178,15 +185,17 @@ int main(void)
     /* 1. The seed's Fig. 3 glide, both methods on the same recording. */
     double *x = record(3704, 0.27, 1.0, 2.0, 8.0, 15.0, 0.01, &n);
     CHECK(x != NULL, "glide recording");
-    check_every_method(x, n);
     gls_invert_result *fast = NULL, *paper = NULL;
-    CHECK(invert(x, n, 3704, gls_invert_method_fast, &fast, &d) == GLS_OK && fast->converged,
-          "fast method converges (%s)", d.message);
-    CHECK(invert(x, n, 3704, gls_invert_method_paper, &paper, &d) == GLS_OK,
-          "paper method runs (%s)", d.message);
+    check_every_method(x, n, &fast, &paper);
+    CHECK(fast && fast->converged, "fast method converges");
     if (fast && paper) {
         CHECK(fast->correlation >= 0.98, "fast: correlation %.4f >= 0.98",
               fast->correlation);
+        double med_q, med_ps;
+        truth_errors(fast, &med_q, &med_ps);
+        CHECK(med_q <= 0.003 && med_ps <= 0.015,
+              "fast: median |dQ|/Q %.3f %% <= 0.3 %%, |dPs|/Ps %.3f %% <= 1.5 %% "
+              "(verify's bars)", 100 * med_q, 100 * med_ps);
         CHECK(paper->correlation >= 0.96, "paper: correlation %.4f >= 0.96 (seed)",
               paper->correlation);
         CHECK(paper->simulations >= 50 * fast->simulations,

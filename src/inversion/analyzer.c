@@ -49,7 +49,8 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
         if (sp.fmin_hz >= 0.9 * fmin(sp.fmax_hz, 0.45 * fs_hz)) {
             gls_diag_set(diag, "the recording (%.4f s) is too short to "
                          "analyse: a window needs two periods of the lowest "
-                         "f0, and %.0f Hz is beyond the highest (--fmax)",
+                         "f0, and %.0f Hz is above the highest f0 analysed "
+                         "(fmax_hz)",
                          dur_s, sp.fmin_hz);
             st = GLS_ENODATA;
         }
@@ -60,8 +61,8 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
         a->nframes = gls_signal_frames(a->ws, n);
         if (a->nframes == 0) {
             gls_diag_set(diag, "the recording (%.4f s) is shorter than one "
-                         "analysis window (%.4f s); give a shorter --window "
-                         "or a longer recording", (double)n / fs_hz,
+                         "analysis window (%.4f s): a shorter window or a "
+                         "longer recording is needed", (double)n / fs_hz,
                          gls_signal_get_options(a->ws).window_s);
             st = GLS_ENODATA;
         }
