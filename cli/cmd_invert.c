@@ -45,8 +45,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->side = -1;
     a->io = gls_invert_default_options();
     a->sp = gls_signal_default_options();
-    unsigned long passes = a->io.fast.max_passes,
-                  iterations = a->io.paper.max_iterations;
+    unsigned long passes = a->io.fast.max_passes, iterations = a->io.paper.max_iterations;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "
@@ -166,6 +165,11 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
     gls_status st =
         gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &a->sp, &diag);
     if (st != GLS_OK) {
+        if (st == GLS_ENODATA) { /* the library names no flags: the hint */
+            const size_t len = strlen(diag.message);
+            snprintf(diag.message + len, sizeof diag.message - len,
+                     " (--window S, --fmax HZ)");
+        }
         cli_diag_error(st, &diag, a->input);
         return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
     }
