@@ -24,6 +24,8 @@ add_test(NAME test_cli_simulate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
                  $<TARGET_FILE:glissando_cli>)
 # Trajectory files, audio input and contour import (io helper).
+gls_test(test_table)
+gls_test(test_params)
 gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
@@ -36,6 +38,7 @@ add_test(NAME test_cli_import_contours
                  $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
+gls_test(test_wav)
 add_test(NAME test_cli_plot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_plot.sh
                  $<TARGET_FILE:glissando_cli>)

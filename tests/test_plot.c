@@ -1,13 +1,12 @@
-/* Figures and voice files: every figure decodes, has the documented size,
+/* Figures: every figure decodes, has the documented size,
  * is not blank, and draws a known curve where its data puts it; SVG and
- * PDF files are what they say; the WAV file has the stated rate, length,
- * peak and the model's f0.
+ * PDF files are what they say. (Voice files: test_wav.c.)
  *
  * Set GLS_PLOT_KEEP=DIR to keep realistic figures (a simulated pitch
  * raise) in DIR for looking at them. */
 #include <errno.h>
 #include <math.h>
-#include <sndfile.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,10 +19,8 @@
 
 #include "glissando/model.h"
 #include "glissando/plot.h"
-#include "glissando/signal.h"
 #include "glissando/schedule.h"
 #include "glissando/simulate.h"
-#include "glissando/wav.h"
 #include "testutil.h"
 
 /* Series colours of the builders, as documented in docs/figures.md. */
@@ -32,29 +29,6 @@
 #define GREEN 0x009E73u
 
 static char tmpdir[256];
-
-static void make_tmpdir(void)
-{
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/gls_test_plot_XXXXXX");
-    if (!mkdtemp(tmpdir)) {
-        perror("mkdtemp");
-        exit(1);
-    }
-}
-
-static void remove_tmpdir(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0)
-        printf("note: could not remove %s\n", tmpdir);
-}
-
-static long file_size(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 ? (long)st.st_size : -1;
-}
 
 /* Non-zero if the first 64 KiB of path contain text. */
 static int contains(const char *path, const char *text)
@@ -81,14 +55,6 @@ static int starts_with(const char *path, const char *magic)
     const size_t n = fread(buf, 1, sizeof buf - 1, fp);
     fclose(fp);
     return n >= strlen(magic) && strncmp(buf, magic, strlen(magic)) == 0;
-}
-
-/* No temporary file left behind in dir. */
-static int no_tmp_files(const char *dir)
-{
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "ls '%s' | grep -q 'tmp-'", dir);
-    return system(cmd) != 0;
 }
 
 #ifdef GLS_HAVE_CAIRO
@@ -195,18 +161,18 @@ static void check_files(const gls_figure *fig, const char *dir)
     }
 #endif
     snprintf(path, sizeof path, "%s/%s.svg", dir, name);
-    CHECK(file_size(path) > 1000 && starts_with(path, "<?xml") &&
+    CHECK(tu_file_size(path) > 1000 && starts_with(path, "<?xml") &&
               contains(path, "<svg"),
-          "%s.svg exists (%ld bytes) and is SVG", name, file_size(path));
+          "%s.svg exists (%ld bytes) and is SVG", name, tu_file_size(path));
     CHECK(contains(path, "width=\"1200px\" height=\"800px\"") ||
               contains(path, "width=\"1200pt\" height=\"800pt\""),
           "%s.svg is 1200 x 800", name);
     snprintf(path, sizeof path, "%s/%s.pdf", dir, name);
-    CHECK(file_size(path) > 1000 && starts_with(path, "%PDF-"),
-          "%s.pdf exists (%ld bytes) and is a PDF", name, file_size(path));
+    CHECK(tu_file_size(path) > 1000 && starts_with(path, "%PDF-"),
+          "%s.pdf exists (%ld bytes) and is a PDF", name, tu_file_size(path));
     CHECK(contains(path, "/MediaBox [ 0 0 1200 800 ]"),
           "%s.pdf page is 1200 x 800 pt", name);
-    CHECK(no_tmp_files(dir), "%s: no temporary files left", name);
+    CHECK(tu_no_tmp_files(dir), "%s: no temporary files left", name);
 }
 
 /* Where a curve of colour rgb peaks in panel of fig (saved in dir) against
@@ -491,9 +457,9 @@ static void test_layout(void)
                    "200001-point series");
         char path[400];
         snprintf(path, sizeof path, "%s/trajectories.svg", tmpdir);
-        CHECK(file_size(path) < 600000,
+        CHECK(tu_file_size(path) < 600000,
               "200001 points make a small SVG (%ld bytes < 600 kB)",
-              file_size(path));
+              tu_file_size(path));
     }
     gls_figure_free(fig);
     free(t);
@@ -557,7 +523,7 @@ static void test_errors(void)
     snprintf(path, sizeof path, "%s/empty.png", tmpdir);
     const gls_status want = gls_plot_available() ? GLS_ENODATA : GLS_EUNSUPPORTED;
     CHECK(gls_figure_write(fig, path, GLS_PLOT_PNG, &diag) == want &&
-              file_size(path) < 0,
+              tu_file_size(path) < 0,
           "writing an empty figure fails and writes nothing");
     CHECK(gls_figure_add_series(fig, 0, "x", bt, bump, NB, &st) == GLS_OK,
           "series added");
@@ -578,38 +544,6 @@ static void test_errors(void)
           "formats all");
     CHECK(gls_plot_parse_formats("png,gif", &f) == GLS_EINVAL, "format gif refused");
     CHECK(gls_plot_parse_formats("", &f) == GLS_EINVAL, "no format refused");
-}
-
-static void test_helpers(void)
-{
-    /* Sliding mean of a line is the line away from the ends; of a
-     * constant, the constant everywhere; NaN is skipped. */
-    double t[101], x[101], m[101];
-    for (int i = 0; i < 101; i++) {
-        t[i] = 0.001 * i;
-        x[i] = 3.0 + 2.0 * t[i];
-    }
-    x[50] = NAN;
-    CHECK(gls_signal_sliding_mean(t, x, 101, 0.010, m) == GLS_OK, "sliding mean");
-    CHECK(fabs(m[30] - x[30]) < 1e-12 && fabs(m[50] - (3.0 + 2.0 * 0.05)) < 1e-12,
-          "sliding mean of a line: %.12g at 30, %.12g at the NaN", m[30], m[50]);
-    CHECK(fabs(m[0] - (3.0 + 2.0 * 0.0025)) < 1e-12,
-          "sliding mean shrinks at the start: %.12g", m[0]);
-    t[3] = t[2];
-    CHECK(gls_signal_sliding_mean(t, x, 101, 0.01, m) == GLS_EINVAL,
-          "sliding mean refuses non-increasing times");
-    double a[5] = {1, 2, 3, 4, 5}, b[5] = {2, 4, 6, 8, 10}, c[5] = {5, 4, 3, 2, 1};
-    double r = 0.0;
-    CHECK(gls_signal_correlation(a, b, 5, &r) == GLS_OK && fabs(r - 1.0) < 1e-12,
-          "correlation +1");
-    CHECK(gls_signal_correlation(a, c, 5, &r) == GLS_OK && fabs(r + 1.0) < 1e-12,
-          "correlation -1");
-    CHECK(gls_signal_correlation(a, flat, 5, &r) == GLS_ENODATA,
-          "correlation with a constant: no value");
-    /* A NaN pair is skipped, not propagated: (1,2),(3,6),(4,8),(5,10). */
-    double an[5] = {1, 2, 3, 4, 5}, bn[5] = {2, NAN, 6, 8, 10};
-    CHECK(gls_signal_correlation(an, bn, 5, &r) == GLS_OK && fabs(r - 1.0) < 1e-12,
-          "correlation skips the NaN pair: %.15g", r);
 }
 
 /* ---- A realistic pitch raise, to look at ----------------------------- */
@@ -718,133 +652,20 @@ static void keep_realistic(const char *dir)
     gls_schedule_free(s);
 }
 
-/* ---- Voice files ----------------------------------------------------- */
-
-/* Simulates (Q, Ps) at steady state, writes the voice WAV, reads it back
- * and checks rate, length, peak, and f0 against the model's. */
-static void check_voice(double q, double ps_cmh2o, double f0_want)
-{
-    char path[400];
-    snprintf(path, sizeof path, "%s/voice_q%.1f.wav", tmpdir, q);
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    gls_schedule *s = NULL;
-    gls_schedule_alloc_ramp(&s, 1.0, q, q, ps_cmh2o * GLS_PA_PER_CMH2O,
-                            ps_cmh2o * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_LINEAR,
-                            &diag);
-    gls_sim_options o = gls_sim_default_options();
-    o.fs_hz = 4000.0;  /* ignored: the voice is simulated at 44.1 kHz */
-    o.duration_s = 0.6;
-    o.warmup_s = 0.4;
-    const gls_model_params p = gls_model_params_standard();
-    const gls_status st = gls_wav_simulate_voice(path, &p, s, &o, &diag);
-    CHECK(st == GLS_OK, "voice Q=%g Ps=%g written (%s)", q, ps_cmh2o,
-          st == GLS_OK ? "ok" : diag.message);
-    gls_schedule_free(s);
-    SF_INFO info;
-    memset(&info, 0, sizeof info);
-    SNDFILE *sf = sf_open(path, SFM_READ, &info);
-    CHECK(sf != NULL, "voice WAV decodes with libsndfile");
-    if (!sf)
-        return;
-    const sf_count_t want_frames = (sf_count_t)llround(0.6 * GLS_WAV_RATE_HZ);
-    CHECK(info.samplerate == 44100 && info.channels == 2 &&
-              info.frames == want_frames &&
-              (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_WAV &&
-              (info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_PCM_16,
-          "voice WAV: %d Hz, %d channels, %lld frames (want 44100, 2, %lld), "
-          "16-bit PCM", info.samplerate, info.channels,
-          (long long)info.frames, (long long)want_frames);
-    const size_t n = (size_t)info.frames;
-    double *buf = malloc(2 * n * sizeof *buf);
-    double *ch[2] = {malloc(n * sizeof(double)), malloc(n * sizeof(double))};
-    const sf_count_t got = sf_readf_double(sf, buf, info.frames);
-    sf_close(sf);
-    CHECK(got == info.frames, "read all %lld frames", (long long)got);
-    double peak[2] = {0.0, 0.0};
-    for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 2; c++) {
-            ch[c][i] = buf[2 * i + (size_t)c];
-            peak[c] = fmax(peak[c], fabs(ch[c][i]));
-        }
-    /* Peak GLS_WAV_PEAK to within one 16-bit step, never beyond. */
-    for (int c = 0; c < 2; c++)
-        CHECK(peak[c] <= GLS_WAV_PEAK + 1.0 / 32768.0 &&
-                  peak[c] >= GLS_WAV_PEAK - 2.0 / 32768.0,
-              "channel %d peaks at %.5f (normalised to %.2f, no clipping)",
-              c + 1, peak[c], GLS_WAV_PEAK);
-    /* f0 of the flow channel, independent of the library's analysis. */
-    const double f0 = tu_crossing_f0(ch[0], 0, n, 44100.0);
-    CHECK_REL(f0, f0_want, 0.005, "voice f0 (flow channel) vs the model's");
-    /* Channel 2 is the derivative of channel 1. */
-    double *d = calloc(n, sizeof(double));
-    for (size_t i = 1; i + 1 < n; i++)
-        d[i] = ch[0][i + 1] - ch[0][i - 1];
-    d[0] = d[1];
-    d[n - 1] = d[n - 2];
-    double sab = 0, saa = 0, sbb = 0;
-    for (size_t i = 0; i < n; i++) {
-        sab += d[i] * ch[1][i];
-        saa += d[i] * d[i];
-        sbb += ch[1][i] * ch[1][i];
-    }
-    const double r = sab / sqrt(saa * sbb);
-    CHECK(r > 0.99, "channel 2 is d(flow)/dt: correlation %.4f > 0.99", r);
-    free(d);
-    free(buf);
-    free(ch[0]);
-    free(ch[1]);
-}
-
-static void test_wav(void)
-{
-    /* SPEC §1: 135.8 Hz at Q = 1, Ps = 8; similarity f0 = Q F(Ps/Q). */
-    check_voice(1.0, 8.0, 135.8);
-    check_voice(2.0, 16.0, 2.0 * 135.8);
-
-    gls_diag diag;
-    char path[400];
-    snprintf(path, sizeof path, "%s/bad.wav", tmpdir);
-    double x[4] = {0.0, 1.0, NAN, 0.0};
-    const double *ch[1] = {x};
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, &diag) == GLS_ERANGE &&
-              file_size(path) < 0,
-          "a NaN sample is refused and nothing written (%s)", diag.message);
-    x[2] = 0.0;
-    CHECK(gls_wav_write(path, 44100.5, ch, 1, 4, 0.9, &diag) == GLS_ERANGE,
-          "a fractional rate is refused");
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 1.5, &diag) == GLS_ERANGE,
-          "a peak above full scale is refused");
-    CHECK(gls_wav_write_voice(path, x, 2, 44100.0, &diag) == GLS_ENODATA,
-          "a voice of two samples is refused");
-    snprintf(path, sizeof path, "%s/no/dir/v.wav", tmpdir);
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, &diag) == GLS_EIO,
-          "a WAV in a missing folder: GLS_EIO (%s)", diag.message);
-    /* A silent channel stays silent (no division by zero). */
-    double z[8] = {0};
-    const double *zc[1] = {z};
-    snprintf(path, sizeof path, "%s/silent.wav", tmpdir);
-    CHECK(gls_wav_write(path, 8000.0, zc, 1, 8, 0.9, &diag) == GLS_OK,
-          "a silent channel is written");
-    CHECK(no_tmp_files(tmpdir), "no temporary WAV files left");
-}
-
 int main(void)
 {
-    make_tmpdir();
+    tu_tmpdir_make(tmpdir, sizeof tmpdir, "test_plot");
     make_bump();
     printf("plotting %s\n", gls_plot_available() ? "available (cairo)"
                                                  : "NOT available (no cairo)");
-    test_helpers();
     test_known_curves();
     test_layout();
     test_errors();
-    test_wav();
     const char *keep = getenv("GLS_PLOT_KEEP");
     if (keep && keep[0] && gls_plot_available()) {
         mkdir(keep, 0755);
         keep_realistic(keep);
     }
-    remove_tmpdir();
+    tu_tmpdir_remove(tmpdir);
     return tu_finish();
 }

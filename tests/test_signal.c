@@ -787,6 +787,33 @@ static void test_metrics(void)
           "median of NaNs: ENODATA");
 }
 
+/* The sliding mean (Ps, seed Fig. 5c) and the NaN-skipping correlation. */
+static void test_sliding_mean(void)
+{
+    /* Sliding mean of a line is the line away from the ends; of a
+     * constant, the constant everywhere; NaN is skipped. */
+    double t[101], x[101], m[101];
+    for (int i = 0; i < 101; i++) {
+        t[i] = 0.001 * i;
+        x[i] = 3.0 + 2.0 * t[i];
+    }
+    x[50] = NAN;
+    CHECK(gls_signal_sliding_mean(t, x, 101, 0.010, m) == GLS_OK, "sliding mean");
+    CHECK(fabs(m[30] - x[30]) < 1e-12 && fabs(m[50] - (3.0 + 2.0 * 0.05)) < 1e-12,
+          "sliding mean of a line: %.12g at 30, %.12g at the NaN", m[30], m[50]);
+    CHECK(fabs(m[0] - (3.0 + 2.0 * 0.0025)) < 1e-12,
+          "sliding mean shrinks at the start: %.12g", m[0]);
+    t[3] = t[2];
+    CHECK(gls_signal_sliding_mean(t, x, 101, 0.01, m) == GLS_EINVAL,
+          "sliding mean refuses non-increasing times");
+    /* (+1, -1 and a constant: test_metrics.) */
+    double r = 0.0;
+    /* A NaN pair is skipped, not propagated: (1,2),(3,6),(4,8),(5,10). */
+    double an[5] = {1, 2, 3, 4, 5}, bn[5] = {2, NAN, 6, 8, 10};
+    CHECK(gls_signal_correlation(an, bn, 5, &r) == GLS_OK && fabs(r - 1.0) < 1e-12,
+          "correlation skips the NaN pair: %.15g", r);
+}
+
 static void test_errors(void)
 {
     printf("error paths:\n");
@@ -1056,6 +1083,7 @@ int main(void)
     test_octaves();
     test_unvoiced();
     test_metrics();
+    test_sliding_mean();
     test_errors();
     test_acceptance();
     test_egg();

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 static int tu_failures;
 static int tu_checks;
@@ -80,6 +81,42 @@ static inline double tu_min(const double *x, size_t from, size_t n)
     for (size_t i = from; i < n; i++)
         m = x[i] < m ? x[i] : m;
     return m;
+}
+
+/* Makes a fresh folder /tmp/gls_NAME_XXXXXX, its path in buf; exits if it
+ * cannot. Pair with tu_tmpdir_remove. */
+static inline void tu_tmpdir_make(char *buf, size_t size, const char *name)
+{
+    snprintf(buf, size, "/tmp/gls_%s_XXXXXX", name);
+    if (!mkdtemp(buf)) {
+        perror("mkdtemp");
+        exit(1);
+    }
+}
+
+/* Removes folder dir and everything in it (says so if it cannot). */
+static inline void tu_tmpdir_remove(const char *dir)
+{
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0)
+        printf("note: could not remove %s\n", dir);
+}
+
+/* Size of the file at path in bytes, or -1 if there is none. */
+static inline long tu_file_size(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 ? (long)st.st_size : -1;
+}
+
+/* Non-zero if no file in dir has a temporary name (gls_output's
+ * DEST.tmp-XXXXXX): an output written whole or not at all. */
+static inline int tu_no_tmp_files(const char *dir)
+{
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "ls '%s' | grep -q 'tmp-'", dir);
+    return system(cmd) != 0;
 }
 
 #endif

@@ -24,6 +24,8 @@ typedef struct {
     size_t nmeta;       /* '# key=value' metadata, in file order */
     char **meta_key;
     char **meta_value;
+    size_t meta_cap[2]; /* room in meta_key, meta_value: the library's
+                           bookkeeping (0 is always safe) */
 } gls_traj;
 
 /* Largest relative deviation of any time step from the mean step that a

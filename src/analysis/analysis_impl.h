@@ -133,10 +133,15 @@ void gls_analysis_find_cycles(gls_signal_workspace *w, const double *y,
  * its middle (K frames). */
 void gls_analysis_cycles_mark_voiced(gls_signal_workspace *w, size_t K);
 
-/* signal.c: GLS_OK, or GLS_ERANGE with diag->line the 1-based index of
- * the first sample of x that is not finite. */
-gls_status gls_analysis_check_samples(const double *x, size_t n,
-                                      gls_diag *diag);
+/* signal.c: checks an n-sample signal x against the workspace, the track
+ * and the cycle array (either may be NULL: not checked). Returns GLS_OK,
+ * or GLS_ERANGE with diag saying what does not fit (diag->line is the
+ * 1-based index of the first sample that is not finite). */
+gls_status gls_analysis_check_input(const gls_signal_workspace *w,
+                                    const double *x, size_t n,
+                                    const gls_signal_track *track,
+                                    const gls_signal_cycles *cycles,
+                                    gls_diag *diag);
 
 /* metrics.c: the pct-th percentile of the finite values of x[0..n) using
  * work (n doubles); NaN if none is finite. */

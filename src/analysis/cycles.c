@@ -319,17 +319,7 @@ gls_status gls_signal_cycles_find(gls_signal_workspace *w, const double *x,
     if (!w || !x || !out)
         return GLS_EINVAL;
     out->n = 0;
-    if (n > w->capacity) {
-        gls_diag_set(diag, "signal of %zu samples exceeds the workspace's "
-                     "%zu", n, w->capacity);
-        return GLS_ERANGE;
-    }
-    if (out->cap < gls_signal_max_cycles(w, n)) {
-        gls_diag_set(diag, "cycle array holds %zu, needs %zu", out->cap,
-                     gls_signal_max_cycles(w, n));
-        return GLS_ERANGE;
-    }
-    gls_status st = gls_analysis_check_samples(x, n, diag);
+    const gls_status st = gls_analysis_check_input(w, x, n, NULL, out, diag);
     if (st != GLS_OK)
         return st;
     gls_analysis_find_cycles(w, gls_analysis_cycle_signal(w, x, n), n);

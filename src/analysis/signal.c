@@ -427,9 +427,27 @@ gls_status gls_signal_cycles_alloc(gls_signal_cycles **out, size_t cap)
 
 void gls_signal_cycles_free(gls_signal_cycles *c) { free(c); }
 
-gls_status gls_analysis_check_samples(const double *x, size_t n,
-                                      gls_diag *diag)
+gls_status gls_analysis_check_input(const gls_signal_workspace *w,
+                                    const double *x, size_t n,
+                                    const gls_signal_track *track,
+                                    const gls_signal_cycles *cycles,
+                                    gls_diag *diag)
 {
+    if (n > w->capacity) {
+        gls_diag_set(diag, "signal of %zu samples exceeds the workspace's "
+                     "%zu", n, w->capacity);
+        return GLS_ERANGE;
+    }
+    const size_t K = gls_signal_frames(w, n);
+    if (track && track->cap < K) {
+        gls_diag_set(diag, "track holds %zu frames, needs %zu", track->cap, K);
+        return GLS_ERANGE;
+    }
+    if (cycles && cycles->cap < gls_signal_max_cycles(w, n)) {
+        gls_diag_set(diag, "cycle array holds %zu, needs %zu", cycles->cap,
+                     gls_signal_max_cycles(w, n));
+        return GLS_ERANGE;
+    }
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(x[i])) {
             if (diag) {
@@ -454,24 +472,11 @@ gls_status gls_signal_analyze(gls_signal_workspace *w, const double *x,
     track->n = 0;
     if (cycles)
         cycles->n = 0;
-    if (n > w->capacity) {
-        gls_diag_set(diag, "signal of %zu samples exceeds the workspace's "
-                     "%zu", n, w->capacity);
-        return GLS_ERANGE;
-    }
-    const size_t K = gls_signal_frames(w, n);
-    if (track->cap < K) {
-        gls_diag_set(diag, "track holds %zu frames, needs %zu", track->cap, K);
-        return GLS_ERANGE;
-    }
-    if (cycles && cycles->cap < gls_signal_max_cycles(w, n)) {
-        gls_diag_set(diag, "cycle array holds %zu, needs %zu", cycles->cap,
-                     gls_signal_max_cycles(w, n));
-        return GLS_ERANGE;
-    }
-    gls_status st = gls_analysis_check_samples(x, n, diag);
+    const gls_status st =
+        gls_analysis_check_input(w, x, n, track, cycles, diag);
     if (st != GLS_OK)
         return st;
+    const size_t K = gls_signal_frames(w, n);
     const gls_signal_options *p = &w->p;
     /* Progress: stage 1 is most of the work. */
     const size_t every = 64;

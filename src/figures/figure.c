@@ -4,6 +4,8 @@
  * draws them. */
 #include "figure_impl.h"
 
+#include "common/grow.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -12,23 +14,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static char *dup_str(const char *s)
-{
-    if (!s)
-        return NULL;
-    const size_t n = strlen(s);
-    char *d = malloc(n + 1);
-    if (d)
-        memcpy(d, s, n + 1);
-    return d;
-}
-
 /* Replaces *dst by a copy of src; returns 0 or -1 (out of memory). */
 static int set_str(char **dst, const char *src)
 {
     char *c = NULL;
     if (src && src[0]) {
-        c = dup_str(src);
+        c = strdup(src);
         if (!c)
             return -1;
     }
@@ -218,7 +209,7 @@ gls_status gls_figure_panel(gls_figure *f, size_t i, const char *title,
         return GLS_ENOMEM;
     if (y2label) {
         /* An empty label still asks for the axis. */
-        char *c = dup_str(y2label);
+        char *c = strdup(y2label);
         if (!c)
             return GLS_ENOMEM;
         free(p->y2label);
@@ -270,7 +261,8 @@ static int style_ok(const panel *p, const gls_style *st)
 
 static int add_legend(panel *p, int kind, size_t idx)
 {
-    struct legend_ref *l = realloc(p->leg, (p->nleg + 1) * sizeof *l);
+    struct legend_ref *l =
+        gls_grow(p->leg, &p->cap_leg, p->nleg + 1, sizeof *l);
     if (!l)
         return -1;
     p->leg = l;
@@ -287,7 +279,7 @@ static series *new_series(panel *p, const char *label, size_t n,
 {
     if (n > SIZE_MAX / sizeof(double))
         return NULL;
-    series *s = realloc(p->s, (p->ns + 1) * sizeof *s);
+    series *s = gls_grow(p->s, &p->cap_s, p->ns + 1, sizeof *s);
     if (!s)
         return NULL;
     p->s = s;
@@ -349,7 +341,7 @@ gls_status gls_figure_add_hline(gls_figure *f, size_t i, const char *label,
     panel *p = get_panel(f, i);
     if (!p || !isfinite(y) || !style_ok(p, style))
         return GLS_EINVAL;
-    hline *h = realloc(p->h, (p->nh + 1) * sizeof *h);
+    hline *h = gls_grow(p->h, &p->cap_h, p->nh + 1, sizeof *h);
     if (!h)
         return GLS_ENOMEM;
     p->h = h;
@@ -372,7 +364,7 @@ gls_status gls_figure_add_xspan(gls_figure *f, size_t i, const char *label,
     panel *p = get_panel(f, i);
     if (!p || !isfinite(x0) || !isfinite(x1) || !(x0 < x1) || !isfinite(alpha))
         return GLS_EINVAL;
-    xspan *sp = realloc(p->sp, (p->nsp + 1) * sizeof *sp);
+    xspan *sp = gls_grow(p->sp, &p->cap_sp, p->nsp + 1, sizeof *sp);
     if (!sp)
         return GLS_ENOMEM;
     p->sp = sp;

@@ -67,14 +67,14 @@ typedef struct {
     int fixed_x, fixed_y[2];
     double xr[2], yr[2][2];
     series *s;
-    size_t ns;
+    size_t ns, cap_s;
     hline *h;
-    size_t nh;
+    size_t nh, cap_h;
     xspan *sp;
-    size_t nsp;
+    size_t nsp, cap_sp;
     /* Legend order: kind 0 series, 1 hline, 2 span, with index. */
     struct legend_ref { int kind; size_t idx; } *leg;
-    size_t nleg;
+    size_t nleg, cap_leg;
 } panel;
 
 struct gls_figure {

@@ -1,6 +1,8 @@
 /* Audio input through libsndfile (see glissando/audio.h). */
 #include "glissando/audio.h"
 
+#include "common/grow.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -74,23 +76,12 @@ gls_status gls_audio_read(const char *path, double **samples, size_t *n,
         if (got <= 0)
             break;
         const size_t g = (size_t)got;
-        if (have + g > cap) {
-            size_t nc = cap ? cap : 65536;
-            while (nc < have + g) {
-                if (nc > SIZE_MAX / 2 / sizeof *out) {
-                    st = GLS_ENOMEM;
-                    goto done;
-                }
-                nc *= 2;
-            }
-            double *no = realloc(out, nc * sizeof *no);
-            if (!no) {
-                st = GLS_ENOMEM;
-                goto done;
-            }
-            out = no;
-            cap = nc;
+        double *no = gls_grow(out, &cap, have + g, sizeof *out);
+        if (!no) {
+            st = GLS_ENOMEM;
+            goto done;
         }
+        out = no;
         for (size_t f = 0; f < g; f++) {
             double sum = 0.0;
             for (int c = 0; c < ch; c++)

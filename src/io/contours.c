@@ -2,6 +2,8 @@
  * trajectories they give (see glissando/contours.h). */
 #include "glissando/contours.h"
 
+#include "common/grow.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -156,20 +158,13 @@ gls_status gls_contours_read(const char *path, gls_contours **out,
             }
             continue;
         }
-        if (nlines == lines_cap) {
-            const size_t nc = lines_cap ? 2 * lines_cap : 512;
-            if (nc > SIZE_MAX / GLS_CONTOUR_ROWS / sizeof(int)) {
-                st = GLS_ENOMEM;
-                goto fail;
-            }
-            int *nx = realloc(c->x_px, nc * GLS_CONTOUR_ROWS * sizeof *nx);
-            if (!nx) {
-                st = GLS_ENOMEM;
-                goto fail;
-            }
-            c->x_px = nx;
-            lines_cap = nc;
+        int *nx = gls_grow(c->x_px, &lines_cap, nlines + 1,
+                           GLS_CONTOUR_ROWS * sizeof *nx);
+        if (!nx) {
+            st = GLS_ENOMEM;
+            goto fail;
         }
+        c->x_px = nx;
         if (parse_line(s, len, c->x_px + nlines * GLS_CONTOUR_ROWS, diag)) {
             gls_diag_at(diag, path, lineno, 0, NULL);
             st = GLS_EFORMAT;

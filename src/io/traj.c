@@ -2,6 +2,8 @@
  * whole or not at all (see glissando/traj.h). */
 #include "glissando/traj.h"
 
+#include "common/grow.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -86,20 +88,12 @@ static int valid_key(const char *k)
     return 1;
 }
 
-static char *dup_str(const char *s)
-{
-    const size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
 
 gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value)
 {
     if (!t || !key || !value || !valid_key(key) || has_line_break(value))
         return GLS_EINVAL;
-    char *v = dup_str(value);
+    char *v = strdup(value);
     if (!v)
         return GLS_ENOMEM;
     for (size_t i = t->nmeta; i-- > 0;) {
@@ -109,11 +103,15 @@ gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value)
             return GLS_OK;
         }
     }
-    char *k = dup_str(key);
-    char **nk = k ? realloc(t->meta_key, (t->nmeta + 1) * sizeof *nk) : NULL;
+    char *k = strdup(key);
+    const size_t need = t->nmeta + 1;
+    char **nk = k ? gls_grow(t->meta_key, &t->meta_cap[0], need, sizeof *nk)
+                  : NULL;
     if (nk)
         t->meta_key = nk;
-    char **nv = nk ? realloc(t->meta_value, (t->nmeta + 1) * sizeof *nv) : NULL;
+    char **nv = nk ? gls_grow(t->meta_value, &t->meta_cap[1], need,
+                              sizeof *nv)
+                   : NULL;
     if (nv)
         t->meta_value = nv;
     if (!nv) {
@@ -277,9 +275,11 @@ static gls_status from_table(const gls_table *tb, const char *name,
         t->meta_value = calloc(tb->nmeta, sizeof *t->meta_value);
         if (!t->meta_key || !t->meta_value)
             st = GLS_ENOMEM;
+        else
+            t->meta_cap[0] = t->meta_cap[1] = tb->nmeta;
         for (size_t m = 0; m < tb->nmeta && st == GLS_OK; m++) {
-            t->meta_key[m] = dup_str(tb->meta_key[m]);
-            t->meta_value[m] = dup_str(tb->meta_value[m]);
+            t->meta_key[m] = strdup(tb->meta_key[m]);
+            t->meta_value[m] = strdup(tb->meta_value[m]);
             t->nmeta = m + 1;
             if (!t->meta_key[m] || !t->meta_value[m])
                 st = GLS_ENOMEM;
