@@ -53,7 +53,8 @@ add_library(glissando_core STATIC
   src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
-  src/model/integrate.c
+  src/model/rk4.c
+  src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c
 )
@@ -96,8 +97,18 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/cycles.c
   src/analysis/metrics.c
 )
+# The inversion: the driver and the machinery every method shares, then
+# one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/methods.c
+  src/inversion/workspace.c
+  src/inversion/forward.c
+  src/inversion/measure.c
+  src/inversion/band.c
+  src/inversion/analyzer.c
+  src/inversion/fast.c
+  src/inversion/paper.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c
@@ -123,9 +134,13 @@ if(CAIRO_FOUND)
   target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
 endif()
 
+# The program's version, from project() above, as a configured header.
+configure_file(cli/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/glissando_version.h @ONLY)
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
+  cli/messages.c
   cli/cmd_simulate.c
   cli/cmd_extract.c
   cli/cmd_render.c
@@ -137,6 +152,8 @@ add_executable(glissando_cli
   cli/cmd_analyze.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
+target_include_directories(glissando_cli PRIVATE
+                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando_cli PRIVATE glissando)
 

@@ -201,7 +201,7 @@ static int write_voice(const invert_outputs *o, const gls_invert_result *r)
     gls_status st = gls_schedule_alloc_knots(&s, m, t, q, ps, NULL, &diag);
     if (st == GLS_OK) {
         const gls_model_params p = gls_model_params_standard();
-        gls_sim_options so = gls_sim_default_options();
+        gls_simulate_options so = gls_simulate_default_options();
         so.duration_s = (double)r->n / r->fs_hz;
         so.warmup_s = 0.1;
         st = gls_wav_simulate_voice(o->wav, &p, s, &so, &diag);
@@ -243,4 +243,20 @@ int invert_check_extras(const invert_outputs *o)
         return CLI_DATA;
     }
     return CLI_OK;
+}
+
+int invert_parse_method(const char *name, const gls_invert_method_type **m)
+{
+    if (gls_invert_method_parse(name, m) == GLS_OK)
+        return CLI_OK;
+    char names[256] = "";
+    const gls_invert_method_type *t;
+    for (size_t i = 0; (t = gls_invert_method_at(i)) != NULL; i++) {
+        const size_t len = strlen(names);
+        snprintf(names + len, sizeof names - len, "%s%s",
+                 i == 0 ? "" : gls_invert_method_at(i + 1) ? ", " : " or ",
+                 gls_invert_method_name(t));
+    }
+    cli_error("--method '%s': use %s", name, names);
+    return CLI_USAGE;
 }

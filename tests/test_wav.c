@@ -28,7 +28,7 @@ static void check_voice(double q, double ps_cmh2o, double f0_want)
     gls_schedule_alloc_ramp(&s, 1.0, q, q, ps_cmh2o * GLS_PA_PER_CMH2O,
                             ps_cmh2o * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_LINEAR,
                             &diag);
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = 4000.0;  /* ignored: the voice is simulated at 44.1 kHz */
     o.duration_s = 0.6;
     o.warmup_s = 0.4;
