@@ -2,6 +2,7 @@
 function(gls_bench name)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${GLS_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE glissando)
 endfunction()
 gls_bench(bench_simulate)

@@ -9,6 +9,7 @@
 
 #include "glissando/invert.h"
 #include "glissando/simulate.h"
+#include "testutil.h"
 
 static double now_s(void)
 {
@@ -19,7 +20,6 @@ static double now_s(void)
 
 static double *record(double fs, double dur, size_t *n)
 {
-    const gls_model_params p = gls_model_params_standard();
     gls_schedule *s = NULL;
     gls_diag d;
     /* A glide that repeats every 0.27 s, so long recordings stay in range. */
@@ -32,18 +32,7 @@ static double *record(double fs, double dur, size_t *n)
         ps[k] = (8.0 + 7.0 * u) * GLS_PA_PER_CMH2O;
     }
     gls_schedule_alloc_knots(&s, knots, t, q, ps, NULL, &d);
-    gls_sim_options o = gls_sim_default_options();
-    o.fs_hz = fs;
-    o.duration_s = dur;
-    o.warmup_s = 0.2;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
-    gls_simulate(&p, s, &o, out, NULL, &d);
-    double *x = malloc(out->n * sizeof *x);
-    memcpy(x, out->edge_m[0], out->n * sizeof *x);
-    *n = out->n;
-    gls_camera_apply(x, out->n, 0.01e-3, 0.02e-3, 1);
-    gls_sim_output_free(out);
+    double *x = tu_record(s, fs, dur, 0.01, 0.02, 1, n);
     gls_schedule_free(s);
     free(t);
     return x;

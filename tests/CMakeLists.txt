@@ -11,51 +11,45 @@ function(gls_test name)
   target_link_libraries(${name} PRIVATE glissando)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+# A command-line test: tests/NAME.sh GLISSANDO [ARGS...], sourcing lib.sh.
+function(gls_cli_test name)
+  add_test(NAME ${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh
+                   $<TARGET_FILE:glissando_cli> ${ARGN})
+endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
 gls_test(test_integrate)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
-add_test(NAME test_cli_extract
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_extract.sh
-                 $<TARGET_FILE:glissando_cli>)
-add_test(NAME test_cli_simulate
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_simulate.sh
-                 $<TARGET_FILE:glissando_cli>)
+gls_cli_test(test_cli_extract)
+gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).
 gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
-add_test(NAME test_cli_analyze
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_analyze.sh
-                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
-add_test(NAME test_cli_import_contours
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_import_contours.sh
-                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_analyze ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
-add_test(NAME test_cli_plot
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_plot.sh
-                 $<TARGET_FILE:glissando_cli>)
+gls_cli_test(test_cli_plot)
 gls_test(test_similarity)
 gls_test(test_invert)
 add_test(NAME test_verify_fast COMMAND glissando_cli verify)
 add_test(NAME test_verify_paper COMMAND glissando_cli verify --method paper --case fig3)
-add_test(NAME test_cli_invert
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_invert.sh
-                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_invert)
 # cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
 # would report it, so only that library's allocations are suppressed.
 set_tests_properties(test_plot test_cli_plot test_cli_invert PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
-add_test(NAME test_cli_bad_input
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.sh
-                 $<TARGET_FILE:glissando_cli> ${CMAKE_SOURCE_DIR} analyze invert)
-add_test(NAME test_cli_real_invert
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_real_invert.sh
-                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA})
-add_test(NAME test_cli_video_e2e
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_video_e2e.sh
-                 $<TARGET_FILE:glissando_cli>)
+gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
+gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_video_e2e)
+
+# Every test may skip (keep this last): exit 77 says what it could not run (the real data of
+# ../shared/data/real absent, GLS_SHARED_DATA), and CTest lists it as
+# skipped, not failed, so that a clone without them passes.
+get_property(gls_all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)

@@ -148,15 +148,17 @@ int main(void)
 
     /* The real pitch glide (EGG, 50 kHz, 16-bit mono). */
     const char *egg = GLS_SHARED_DATA "/egg/svd_1022-a_lhl-egg.wav";
-    st = gls_audio_read(egg, &x, &n, &fs, &d);
-    double peak = 0.0;
-    for (size_t i = 0; st == GLS_OK && i < n; i++)
-        peak = fmax(peak, fabs(x[i]));
-    CHECK(st == GLS_OK && fs == 50000.0 && n > 50000 && peak > 0.01 &&
-              peak <= 1.0,
-          "real EGG glide: %zu samples (%.2f s) at %g Hz, peak %.3f full scale",
-          n, (double)n / fs, fs, peak);
-    free(x);
+    if (tu_have_real(egg, "real EGG glide")) {
+        st = gls_audio_read(egg, &x, &n, &fs, &d);
+        double peak = 0.0;
+        for (size_t i = 0; st == GLS_OK && i < n; i++)
+            peak = fmax(peak, fabs(x[i]));
+        CHECK(st == GLS_OK && fs == 50000.0 && n > 50000 && peak > 0.01 &&
+                  peak <= 1.0,
+              "real EGG glide: %zu samples (%.2f s) at %g Hz, peak %.3f full scale",
+              n, (double)n / fs, fs, peak);
+        free(x);
+    }
 
     const char *names[] = {"stereo.wav", "float.wav", "empty.wav", "text.wav",
                            "noframes.wav", "nan.wav", "cut.wav"};

@@ -3,14 +3,9 @@
 # (columns, metadata, values of a simulated glide), WAV input, a clip
 # shorter than one window, and every bad option or input gives the right
 # exit code, one 'glissando: ' line and no output file.
-set -u
 bin="$1"
 shared="$2"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # A simulated glide, Q 1 -> 2 (about 145 -> 260 Hz), with camera noise.
 "$bin" simulate --duration 0.5 --fs 4000 --q 1:2 --ps 12 --noise 0.01 \
@@ -91,7 +86,7 @@ fi
 
 # WAV input (EGG glide): one signal as left, right nan.
 wav="$shared/egg/svd_1022-a_lhl-egg.wav"
-if [ -r "$wav" ]; then
+if need_real "$wav" "WAV input"; then
   if "$bin" analyze "$wav" -o "$tmp/egg.csv" 2>"$tmp/err" && grep -q '^# unit=full_scale$' "$tmp/egg.csv" \
      && awk -F, '!/^#/ && $1 != "time_s" { n++; if ($3 != "nan") bad++; if ($6 == 1) v++ }
           END { exit !(n > 200 && v > 0.9 * n && !bad) }' "$tmp/egg.csv"; then
@@ -99,25 +94,13 @@ if [ -r "$wav" ]; then
   else
     bad "WAV input: $(cat "$tmp/err")"
   fi
-else
-  echo "skip WAV input: $wav not found"
 fi
 
 # expect CODE PATTERN -- ARGS: exit code, one stderr line matching PATTERN,
 # no output file.
 expect() {
   local code="$1" pat="$2"; shift 3
-  rm -f "$tmp/out.csv" "$tmp/outc.csv"
-  "$bin" analyze "$@" 2>"$tmp/err" >/dev/null
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ] && [ ! -e "$tmp/outc.csv" ] \
-     && [ -z "$(ls "$tmp" | grep tmp-)" ]; then
-    ok "exit $code for $* : $(cat "$tmp/err")"
-  else
-    bad "args [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" "$tmp/out.csv" "$tmp/outc.csv" -- "$bin" analyze "$@"
 }
 t="$tmp/traj.csv"
 expect 2 "no output" -- "$t"
@@ -145,5 +128,4 @@ else
   bad "frames file written although the cycles file failed"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -6,7 +6,6 @@
 # line applies) and saying what is wrong, and must leave no output file.
 # Usage: test_cli_bad_input.sh GLISSANDO SOURCE_DIR CMD [CMD...]
 #   e.g. test_cli_bad_input.sh build/glissando . analyze invert
-set -u
 bin="$1"
 src="$2"
 shift 2
@@ -16,11 +15,7 @@ if [ "$#" -eq 0 ]; then
 fi
 manifest="$src/tests/data/bad_expect.txt"
 corpus="$src/tests/data/bad"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # The corpus files too large to commit, as tests/test_traj.c makes them.
 mkdir -p "$tmp/gen"
@@ -71,5 +66,4 @@ for cmd in "$@"; do
     bad "$cmd: only $count of $stored stored corpus files are in the manifest"
   fi
 done
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

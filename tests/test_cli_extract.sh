@@ -4,29 +4,16 @@
 # pixels are labelled as pixels; and every bad video (missing, empty,
 # corrupt, truncated, unsupported codec, no frames, no glottis) or bad
 # option gives the right exit code, one 'glissando: ' line and no output.
-set -u
 bin="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # expect CODE PATTERN VIDEO -- ARGS: exit code, one stderr line matching
 # PATTERN, no output file (nor a temporary one) left behind.
 expect() {
   local code="$1" pat="$2" video="$3"; shift 4
-  rm -rf "$tmp/out.csv" "$tmp/k.png" "$tmp/ov"
-  "$bin" extract "$video" -o "$tmp/out.csv" "$@" 2>"$tmp/err" >/dev/null
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ] && [ ! -e "$tmp/k.png" ] \
-     && [ -z "$(ls "$tmp" | grep tmp-)" ]; then
-    ok "exit $code for $(basename "$video") $* : $(cat "$tmp/err")"
-  else
-    bad "$(basename "$video") [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
-  fi
+  rm -rf "$tmp/ov"
+  expect_fail "$code" "$pat" "$tmp/out.csv" "$tmp/k.png" -- \
+    "$bin" extract "$video" -o "$tmp/out.csv" "$@"
 }
 
 # RMS difference (px at 0.04 mm/px) between column COL of two CSVs.
@@ -157,5 +144,4 @@ expect 1 "no glottis found" "$tmp/still.mkv" -- --fps 4000
 # A glottis outside the ROI.
 expect 1 "no glottis found" "$tmp/v.mkv" -- --roi 0,0,40,40
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

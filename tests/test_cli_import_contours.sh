@@ -3,35 +3,20 @@
 # trajectory with its metadata; every bad input exits 1 with one
 # 'glissando: FILE:LINE: ' line and no output; bad usage exits 2.
 # Usage: test_cli_import_contours.sh GLISSANDO SHARED_DATA_DIR
-set -u
 bin="$1"
 data="$2/contours"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # expect CODE PATTERN ARGS...: exit code, exactly one stderr line
 # 'glissando: ...PATTERN', no output file or temporary left behind.
 expect() {
   local code="$1" pat="$2"; shift 2
-  rm -f "$tmp/out.csv"
-  "$bin" import-contours "$@" -o "$tmp/out.csv" 2>"$tmp/err" >/dev/null
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ] && [ -z "$(ls "$tmp" | grep tmp-)" ]; then
-    ok "exit $code: $(cat "$tmp/err")"
-  else
-    bad "args [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" "$tmp/out.csv" -- \
+    "$bin" import-contours "$@" -o "$tmp/out.csv"
 }
 
 clip="$data/FN003_segdata.txt"
-if [ ! -f "$clip" ]; then
-  bad "real contours missing: $clip (the shared data folder is needed)"
-else
+if need_real "$clip" "the real contour clip"; then
   if "$bin" import-contours "$clip" --fps 10000 -o "$tmp/fn003.csv" 2>"$tmp/err"; then
     rows=$(grep -v '^#' "$tmp/fn003.csv" | tail -n +2 | wc -l)
     if [ "$rows" -eq 127 ] && grep -q '^# fs_hz=10000$' "$tmp/fn003.csv" \
@@ -111,5 +96,4 @@ cp "$tmp/short.txt" "$tmp/self.txt"
 [ $? -eq 2 ] && grep -q 'is the input' "$tmp/err" && cmp -s "$tmp/short.txt" "$tmp/self.txt" \
   && ok "refuses to write over its input" || bad "wrote over its input"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # glissando invert from the command line: outputs, summary, and bad input.
-set -u
 bin="$1"
-shared="${2:-}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 "$bin" simulate --duration 0.27 --fs 3704 --q 1:2 --ps 8:15 --ramp cosine \
   --noise 0.01 --quant 0.02 -o "$tmp/rec.csv" 2>/dev/null || bad "simulate"
@@ -68,15 +62,7 @@ fi
 
 expect() { # code pattern -- args
   local code="$1" pat="$2"; shift 3
-  rm -f "$tmp/out.csv"
-  "$bin" invert "$@" 2>"$tmp/err" >/dev/null
-  local rc=$?
-  if [ "$rc" -eq "$code" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ]; then
-    ok "exit $code: $(cat "$tmp/err")"
-  else
-    bad "invert $*: exit $rc (want $code): $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" "$tmp/out.csv" -- "$bin" invert "$@"
 }
 expect 2 "give an input" -- -o "$tmp/out.csv"
 expect 2 "method" -- "$tmp/rec.csv" -o "$tmp/out.csv" --method best
@@ -89,5 +75,4 @@ awk 'BEGIN{print "time_s,left_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/40
 expect 1 "no phonation" -- "$tmp/flat.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,right_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/right.csv"
 expect 1 "no left trajectory" -- "$tmp/right.csv" -o "$tmp/out.csv" --side left
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -2,13 +2,8 @@
 # Figures and voice from the command line: simulate --plot/--wav, and
 # glissando plot from saved CSVs; every bad option or file gives the right
 # exit code, one 'glissando: ' line and no partial output.
-set -u
 bin="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 is_png() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
 is_svg() { head -c 5 "$1" | grep -q '<?xml' && grep -q '<svg' "$1"; }
@@ -21,14 +16,7 @@ no_tmp() { [ -z "$(ls -A "$1" | grep 'tmp-')" ]; }
 # expect CODE PATTERN -- ARGS: exit code, one stderr line matching PATTERN.
 expect() {
   local code="$1" pat="$2"; shift 3
-  "$bin" "$@" 2>"$tmp/err" >/dev/null
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err"; then
-    ok "exit $code for $* : $(cat "$tmp/err")"
-  else
-    bad "args [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" -- "$bin" "$@"
 }
 
 # simulate --plot --wav
@@ -120,5 +108,4 @@ expect 1 "not a folder" -- simulate --duration 0.05 -o "$tmp/y.csv" --plot "$tmp
 [ ! -e "$tmp/y.csv" ] && ok "a bad --plot fails before simulating (no CSV)" || bad "CSV written despite bad --plot"
 expect 1 "not a folder" -- plot --fit "$tmp/fit.csv" -o "$tmp/afile"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -5,30 +5,26 @@
 # Each must invert, and its fit must correlate with the recording at 0.75 or
 # more (the seed reports 0.91 on its real subject; these clips hold only
 # three to five cycles and a real waveform the model does not share).
-set -u
 bin="$1"
 data="$2/contours"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-[ -d "$data" ] || { echo "FAIL no real data at $data"; echo "0 passed, 1 failed"; exit 1; }
+. "$(dirname "$0")/lib.sh"
+need_real "$data" "real-recording inversions" || finish
 for f in "$data"/*_segdata.txt; do
   b=$(basename "$f" _segdata.txt)
   if ! "$bin" import-contours "$f" -o "$tmp/$b.csv" 2>/dev/null; then
-    fail=$((fail + 1)); echo "FAIL import $b"; continue
+    bad "import $b"; continue
   fi
   for side in left right; do
     if "$bin" invert "$tmp/$b.csv" --side "$side" -o "$tmp/p.csv" --summary "$tmp/s.json" 2>/dev/null; then
       r=$(sed -n 's/.*"correlation":[[:space:]]*\([-0-9.]*\).*/\1/p' "$tmp/s.json")
       if awk -v r="$r" 'BEGIN{exit !(r >= 0.75)}'; then
-        pass=$((pass + 1)); echo "ok   $b $side: correlation $r"
+        ok "$b $side: correlation $r"
       else
-        fail=$((fail + 1)); echo "FAIL $b $side: correlation $r < 0.75"
+        bad "$b $side: correlation $r < 0.75"
       fi
     else
-      fail=$((fail + 1)); echo "FAIL $b $side: invert failed"
+      bad "$b $side: invert failed"
     fi
   done
 done
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -2,28 +2,14 @@
 # glissando simulate from the command line: output format, and every bad
 # option or schedule gives the right exit code, one 'glissando: ' line and
 # no output file.
-set -u
 bin="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # expect CODE PATTERN -- ARGS: exit code, one stderr line matching PATTERN,
 # no output file.
 expect() {
   local code="$1" pat="$2"; shift 3
-  rm -f "$tmp/out.csv"
-  "$bin" simulate -o "$tmp/out.csv" "$@" 2>"$tmp/err" >/dev/null
-  local rc=$? lines
-  lines=$(wc -l <"$tmp/err")
-  if [ "$rc" -eq "$code" ] && [ "$lines" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ] && [ -z "$(ls "$tmp" | grep tmp-)" ]; then
-    ok "exit $code for $* : $(cat "$tmp/err")"
-  else
-    bad "args [$*]: exit $rc (want $code), $lines lines: $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" "$tmp/out.csv" -- "$bin" simulate -o "$tmp/out.csv" "$@"
 }
 
 # A good run.
@@ -97,5 +83,4 @@ expect_in() {
     && ok "refuses to write over its input" || bad "wrote over its input"
 }
 expect_in
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

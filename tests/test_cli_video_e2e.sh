@@ -5,13 +5,8 @@
 # tilted and lossy), the edges are extracted from the video, and the
 # inversion must give Q(t) back within 2 % (median over the analysis
 # frames) and Ps(t) within 5 %.
-set -u
 bin="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 # median_rel TRUTH PARAMS COLUMN: median over PARAMS rows of
 # |fitted - true| / true, the truth read at the row's time (4000 fps).
@@ -60,5 +55,4 @@ run clean --codec x264-lossless --tilt 12
 run hard --codec mpeg4 --tilt -35 --noise 6 --flicker 0.1 --vignette 0.4 \
   --drift 8,-5 --blur 1.3
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

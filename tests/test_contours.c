@@ -350,6 +350,8 @@ static void real_clips(void)
         char path[1024];
         snprintf(path, sizeof path, "%s/contours/%s", GLS_SHARED_DATA,
                  clips[i].name);
+        if (!tu_have_real(path, clips[i].name))
+            continue;
         gls_contours *c = NULL;
         gls_traj *t = NULL;
         gls_contour_geometry g;

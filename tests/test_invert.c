@@ -10,27 +10,7 @@
 static double *record(double fs, double dur, double q0, double q1, double ps0,
                       double ps1, double noise_mm, size_t *n)
 {
-    const gls_model_params p = gls_model_params_standard();
-    gls_schedule *s = NULL;
-    gls_diag d;
-    gls_schedule_alloc_ramp(&s, dur, q0, q1, ps0 * GLS_PA_PER_CMH2O,
-                            ps1 * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_COSINE, &d);
-    gls_sim_options o = gls_sim_default_options();
-    o.fs_hz = fs;
-    o.duration_s = dur;
-    o.warmup_s = 0.2;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
-    double *x = NULL;
-    if (gls_simulate(&p, s, &o, out, NULL, &d) == GLS_OK) {
-        x = malloc(out->n * sizeof *x);
-        memcpy(x, out->edge_m[0], out->n * sizeof *x);
-        *n = out->n;
-        gls_camera_apply(x, out->n, noise_mm * 1e-3, 0.02e-3, 7);
-    }
-    gls_sim_output_free(out);
-    gls_schedule_free(s);
-    return x;
+    return tu_glide(fs, dur, q0, q1, ps0, ps1, noise_mm, 0.02, 7, n);
 }
 
 /* Inverts x; returns the status and the result in *res. */

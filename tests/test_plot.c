@@ -621,15 +621,10 @@ static void keep_realistic(const char *dir)
     gls_schedule *s = NULL;
     gls_schedule_alloc_ramp(&s, dur, 1.5, 3.7, 8.0 * GLS_PA_PER_CMH2O,
                             15.0 * GLS_PA_PER_CMH2O, 1.0, GLS_RAMP_COSINE, &diag);
-    gls_sim_options o = gls_sim_default_options();
-    o.fs_hz = fs;
-    o.duration_s = dur;
-    o.warmup_s = 0.1;
-    gls_sim_output *out = NULL;
-    gls_sim_output_alloc(&out, gls_sim_samples(&o));
-    const gls_model_params p = gls_model_params_standard();
-    if (gls_simulate(&p, s, &o, out, NULL, &diag) != GLS_OK) {
-        printf("note: realistic simulation failed: %s\n", diag.message);
+    gls_sim_output *out = tu_simulate(s, fs, dur, 0.1);
+    if (!out) {
+        printf("note: realistic simulation failed\n");
+        gls_schedule_free(s);
         return;
     }
     const size_t n = out->n;

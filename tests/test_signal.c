@@ -878,6 +878,8 @@ static void test_egg(void)
 {
     printf("real EGG glide:\n");
     const char *path = GLS_SHARED_DATA "/egg/svd_1022-a_lhl-egg.wav";
+    if (!tu_have_real(path, "real EGG glide"))
+        return;
     double *x = NULL, fs = 0.0;
     size_t n = 0;
     gls_diag d;
@@ -981,6 +983,8 @@ static void test_clips(void)
         char path[1024];
         snprintf(path, sizeof path, "%s/contours/%s_segdata.txt",
                  GLS_SHARED_DATA, clips[i].name);
+        if (!tu_have_real(path, clips[i].name))
+            continue;
         gls_contours *c = NULL;
         gls_traj *tr = NULL;
         gls_diag d;

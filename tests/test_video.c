@@ -672,10 +672,8 @@ static void test_real_clips(void)
     for (size_t i = 0; i < sizeof clips / sizeof clips[0]; i++) {
         char path[1024];
         snprintf(path, sizeof path, "%s/video/%s", GLS_SHARED_DATA, clips[i]);
-        if (access(path, R_OK) != 0) {
-            printf("skip %s: not found beside the checkout\n", clips[i]);
+        if (!tu_have_real(path, clips[i]))
             continue;
-        }
         gls_clip *c = NULL;
         gls_diag d;
         gls_diag_clear(&d);

@@ -6,9 +6,14 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "glissando/simulate.h"
 
 static int tu_failures;
 static int tu_checks;
+static int tu_skips;
 
 #define CHECK(cond, ...)                                                     \
     do {                                                                     \
@@ -34,10 +39,28 @@ static int tu_checks;
               fabs(g_ - w_) / fabs(w_), (double)(rel));                      \
     } while (0)
 
+/* Whether path, real data beside the checkout (GLS_SHARED_DATA), can be
+ * read; if not, says that what is skipped and counts the skip. */
+static inline int tu_have_real(const char *path, const char *what)
+{
+    if (access(path, R_OK) == 0)
+        return 1;
+    tu_skips++;
+    printf("skip %s: %s not found (the real data, ../shared/data/real beside "
+           "the checkout, are absent)\n", what, path);
+    return 0;
+}
+
+/* The closing line and the exit status: 1 if a check failed, else 77
+ * (CTest's SKIP_RETURN_CODE) if real data were missing, else 0. */
 static inline int tu_finish(void)
 {
-    printf("%d checks, %d failed\n", tu_checks, tu_failures);
-    return tu_failures ? 1 : 0;
+    if (tu_skips)
+        printf("%d checks, %d failed, %d skipped\n", tu_checks, tu_failures,
+               tu_skips);
+    else
+        printf("%d checks, %d failed\n", tu_checks, tu_failures);
+    return tu_failures ? 1 : tu_skips ? 77 : 0;
 }
 
 /* Mean-crossing frequency of x[from..n) at fs: upward crossings of the
@@ -80,6 +103,68 @@ static inline double tu_min(const double *x, size_t from, size_t n)
     for (size_t i = from; i < n; i++)
         m = x[i] < m ? x[i] : m;
     return m;
+}
+
+/* ---- Recordings of the model, the tests' and benchmarks' input ---- */
+
+/* The standard model under schedule s, sampled at fs_hz for duration_s
+ * after warmup_s of warm-up. Returns the output (free it with
+ * gls_sim_output_free), or NULL if the run fails. */
+static inline gls_sim_output *tu_simulate(const gls_schedule *s, double fs_hz,
+                                          double duration_s, double warmup_s)
+{
+    const gls_model_params p = gls_model_params_standard();
+    gls_sim_options o = gls_sim_default_options();
+    o.fs_hz = fs_hz;
+    o.duration_s = duration_s;
+    o.warmup_s = warmup_s;
+    gls_sim_output *out = NULL;
+    gls_diag d;
+    if (gls_sim_output_alloc(&out, gls_sim_samples(&o)) != GLS_OK)
+        return NULL;
+    if (gls_simulate(&p, s, &o, out, NULL, &d) != GLS_OK) {
+        gls_sim_output_free(out);
+        return NULL;
+    }
+    return out;
+}
+
+/* What a camera records of the model under s (0.2 s of warm-up): the left
+ * edge (m) with noise_mm of Gaussian noise and quant_mm pixels
+ * (gls_camera_apply with seed). Returns *n samples (caller frees), or
+ * NULL. */
+static inline double *tu_record(const gls_schedule *s, double fs_hz,
+                                double duration_s, double noise_mm,
+                                double quant_mm, unsigned long seed, size_t *n)
+{
+    gls_sim_output *out = tu_simulate(s, fs_hz, duration_s, 0.2);
+    double *x = out ? malloc(out->n * sizeof *x) : NULL;
+    if (x) {
+        memcpy(x, out->edge_m[0], out->n * sizeof *x);
+        *n = out->n;
+        gls_camera_apply(x, out->n, noise_mm * 1e-3, quant_mm * 1e-3, seed);
+    }
+    gls_sim_output_free(out);
+    return x;
+}
+
+/* A glide: Q q0 -> q1 and Ps ps0 -> ps1 (cm H2O) on a cosine ramp over
+ * duration_s, recorded as tu_record does. */
+static inline double *tu_glide(double fs_hz, double duration_s, double q0,
+                               double q1, double ps0_cmh2o, double ps1_cmh2o,
+                               double noise_mm, double quant_mm,
+                               unsigned long seed, size_t *n)
+{
+    gls_schedule *s = NULL;
+    gls_diag d;
+    if (gls_schedule_alloc_ramp(&s, duration_s, q0, q1,
+                                ps0_cmh2o * GLS_PA_PER_CMH2O,
+                                ps1_cmh2o * GLS_PA_PER_CMH2O, 1.0,
+                                GLS_RAMP_COSINE, &d) != GLS_OK)
+        return NULL;
+    double *x = tu_record(s, fs_hz, duration_s, noise_mm, quant_mm, seed, n);
+    gls_schedule_free(s);
+    return x;
 }
 
 #endif
