@@ -53,7 +53,8 @@ add_library(glissando_core STATIC
   src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
-  src/model/integrate.c
+  src/model/rk4.c
+  src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c
 )
@@ -74,7 +75,9 @@ add_custom_command(
 # The rest of the library, by pipeline stage (the folders of src/):
 # I/O, extraction from video, signal analysis, inversion, figures.
 set(GLS_IO_SOURCES
-  src/io/io.c
+  src/io/table.c
+  src/io/output.c
+  src/io/schedule_csv.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando/camera.h"
 #include "glissando/io.h"
 #include "glissando/plot.h"
 #include "glissando/simulate.h"
@@ -23,7 +24,7 @@ typedef struct {
     int have_duration, have_q, have_ps, have_qasym;
     const char *q_text, *ps_text;
     gls_ramp ramp_shape;
-    gls_sim_options options; /* theta and steps_per_sample from the above */
+    gls_simulate_options options; /* theta and steps_per_sample from the above */
 } sim_args;
 
 static const char *const theta_names[] = {"hard", "smooth", NULL};
@@ -45,12 +46,12 @@ static int check_args(sim_args *a)
         return CLI_USAGE;
     }
     if (a->wav && (strcmp(a->wav, a->output) == 0 ||
-                   gls_same_file(a->wav, a->output))) {
+                   gls_output_same_file(a->wav, a->output))) {
         cli_error("simulate: --wav %s is the trajectory output; choose "
                   "another name", a->wav);
         return CLI_USAGE;
     }
-    if (a->wav && a->schedule && gls_same_file(a->wav, a->schedule)) {
+    if (a->wav && a->schedule && gls_output_same_file(a->wav, a->schedule)) {
         cli_error("simulate: --wav %s is the input schedule; choose another "
                   "name", a->wav);
         return CLI_USAGE;
@@ -93,7 +94,7 @@ static int check_args(sim_args *a)
         cli_error("--noise and --quant must be >= 0 mm");
         return CLI_USAGE;
     }
-    if (gls_ramp_parse(a->ramp, &a->ramp_shape) != GLS_OK) {
+    if (gls_schedule_ramp_parse(a->ramp, &a->ramp_shape) != GLS_OK) {
         cli_error("--ramp '%s': use linear or cosine", a->ramp);
         return CLI_USAGE;
     }
@@ -105,12 +106,12 @@ static int check_args(sim_args *a)
             whole > 1e6) {
             cli_error("--rate %g Hz must be an integer multiple of --fs %g Hz "
                       "(for example %g)", a->rate_hz, a->fs_hz,
-                      a->fs_hz * (double)gls_sim_default_steps_per_sample(a->fs_hz));
+                      a->fs_hz * (double)gls_simulate_default_steps_per_sample(a->fs_hz));
             return CLI_USAGE;
         }
         a->options.steps_per_sample = (unsigned)whole;
     }
-    if (a->schedule && gls_same_file(a->schedule, a->output)) {
+    if (a->schedule && gls_output_same_file(a->schedule, a->output)) {
         cli_error("simulate: output %s is the input schedule; choose another "
                   "name", a->output);
         return CLI_USAGE;
@@ -131,7 +132,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
     a->ramp = "linear";
     a->q_text = "1";
     a->ps_text = "8";
-    a->options = gls_sim_default_options();
+    a->options = gls_simulate_default_options();
     int have_rate = 0;
     const cli_option options[] = {
         {CLI_OPTION("--duration", CLI_OPT_DOUBLE, &a->duration_s, "S",
@@ -196,8 +197,8 @@ static int parse_args(int argc, char **argv, sim_args *a)
  * model's settings go first as comment lines so that the file reads as it
  * always has: description, fs_hz, settings, column notes. */
 static gls_status write_csv(const char *path, const sim_args *a,
-                            const gls_schedule *s, const gls_sim_output *out,
-                            const gls_sim_stats *st, const double *edge_mm[2],
+                            const gls_schedule *s, const gls_simulate_output *out,
+                            const gls_simulate_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
 {
     enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 8 };
@@ -300,7 +301,7 @@ static gls_status write_csv(const char *path, const sim_args *a,
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */
-static int plot_simulation(const char *dir, const gls_sim_output *out,
+static int plot_simulation(const char *dir, const gls_simulate_output *out,
                            const double *edge_mm[2])
 {
     double *edge_m = malloc(2 * out->n * sizeof *edge_m);
@@ -350,7 +351,7 @@ static gls_schedule *make_schedule(sim_args *a, int *rc)
     gls_schedule *s = NULL;
     gls_status st;
     if (a->schedule) {
-        st = gls_schedule_read_csv(a->schedule, &s, &diag);
+        st = gls_schedule_csv_read(a->schedule, &s, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, NULL);
             *rc = CLI_DATA;
@@ -385,7 +386,7 @@ static gls_schedule *make_schedule(sim_args *a, int *rc)
 /* The camera's view of out (edges in mm, with noise and pixels) into the
  * trajectory CSV, then the figure and the voice if asked. */
 static int write_outputs(const sim_args *a, const gls_schedule *s,
-                         const gls_sim_output *out, const gls_sim_stats *stats)
+                         const gls_simulate_output *out, const gls_simulate_stats *stats)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -452,26 +453,26 @@ int cmd_simulate(int argc, char **argv)
     gls_schedule *s = make_schedule(&a, &rc);
     if (!s)
         return rc;
-    gls_sim_options *o = &a.options;
+    gls_simulate_options *o = &a.options;
     o->fs_hz = a.fs_hz;
     o->duration_s = a.duration_s;
     o->warmup_s = a.warmup_s;
-    st = gls_sim_options_check(o, &diag);
+    st = gls_simulate_options_check(o, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "simulate");
         gls_schedule_free(s);
         return CLI_USAGE;
     }
-    gls_sim_output *out = NULL;
-    st = gls_sim_output_alloc(&out, gls_sim_samples(o));
+    gls_simulate_output *out = NULL;
+    st = gls_simulate_output_alloc(&out, gls_simulate_samples(o));
     if (st != GLS_OK) {
-        cli_error("simulate: cannot hold %zu samples: %s", gls_sim_samples(o),
+        cli_error("simulate: cannot hold %zu samples: %s", gls_simulate_samples(o),
                   gls_strerror(st));
         gls_schedule_free(s);
         return CLI_DATA;
     }
     const gls_model_params p = gls_model_params_standard();
-    gls_sim_stats stats;
+    gls_simulate_stats stats;
     o->progress = on_progress;
     st = gls_simulate(&p, s, o, out, &stats, &diag);
     cli_progress_done();
@@ -481,7 +482,7 @@ int cmd_simulate(int argc, char **argv)
     } else {
         rc = write_outputs(&a, s, out, &stats);
     }
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
     return rc;
 }

@@ -20,7 +20,7 @@ endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
-gls_test(test_integrate)
+gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_cli_test(test_cli_extract)

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 
 static int tu_failures;
@@ -109,21 +110,21 @@ static inline double tu_min(const double *x, size_t from, size_t n)
 
 /* The standard model under schedule s, sampled at fs_hz for duration_s
  * after warmup_s of warm-up. Returns the output (free it with
- * gls_sim_output_free), or NULL if the run fails. */
-static inline gls_sim_output *tu_simulate(const gls_schedule *s, double fs_hz,
+ * gls_simulate_output_free), or NULL if the run fails. */
+static inline gls_simulate_output *tu_simulate(const gls_schedule *s, double fs_hz,
                                           double duration_s, double warmup_s)
 {
     const gls_model_params p = gls_model_params_standard();
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs_hz;
     o.duration_s = duration_s;
     o.warmup_s = warmup_s;
-    gls_sim_output *out = NULL;
+    gls_simulate_output *out = NULL;
     gls_diag d;
-    if (gls_sim_output_alloc(&out, gls_sim_samples(&o)) != GLS_OK)
+    if (gls_simulate_output_alloc(&out, gls_simulate_samples(&o)) != GLS_OK)
         return NULL;
     if (gls_simulate(&p, s, &o, out, NULL, &d) != GLS_OK) {
-        gls_sim_output_free(out);
+        gls_simulate_output_free(out);
         return NULL;
     }
     return out;
@@ -137,14 +138,14 @@ static inline double *tu_record(const gls_schedule *s, double fs_hz,
                                 double duration_s, double noise_mm,
                                 double quant_mm, unsigned long seed, size_t *n)
 {
-    gls_sim_output *out = tu_simulate(s, fs_hz, duration_s, 0.2);
+    gls_simulate_output *out = tu_simulate(s, fs_hz, duration_s, 0.2);
     double *x = out ? malloc(out->n * sizeof *x) : NULL;
     if (x) {
         memcpy(x, out->edge_m[0], out->n * sizeof *x);
         *n = out->n;
         gls_camera_apply(x, out->n, noise_mm * 1e-3, quant_mm * 1e-3, seed);
     }
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     return x;
 }
 
