@@ -82,6 +82,8 @@ set(GLS_IO_SOURCES
 )
 set(GLS_EXTRACT_SOURCES
   src/extract/video.c
+  src/extract/video_read.c
+  src/extract/video_write.c
   src/extract/glottis.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c

@@ -1,8 +1,12 @@
-/* Extraction speed on 256 x 256 video, one core: frames per second of the
- * per-frame measurement, of the whole extraction (locate + measure +
- * finish), and of decoding (FFV1, lossless and lossy H.264), on a
- * synthetic clip with noise (a model pitch raise, 4000 fps). Aim: at
- * least 4000 frames/s for the extraction. */
+/* Extraction speed, one core, on synthetic clips with noise (a 150-250 Hz
+ * glide at 4000 fps, 15 degrees of tilt) of 256 x 256 and 512 x 256:
+ * the stages of the extraction on frames in memory (locate, measure per
+ * frame, finish), then, per codec, decoding alone and decoding plus the
+ * whole extraction, with one decoder thread and with FFmpeg's choice of
+ * threads. Aim (issue 10): 4000 frames/s at 256 x 256 and 2000 at
+ * 512 x 256 on one core, decoding included.
+ *
+ * usage: bench_extract [FRAMES]   (default 4000) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,10 +24,9 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int main(int argc, char **argv)
+/* The synthetic clip: n frames of w x h. */
+static gls_clip *render(size_t n, size_t w, size_t h)
 {
-    const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 4000;
-    /* Edges: a 150-250 Hz glide at 4000 fps, 18 px peak, closed 40 %. */
     double *l = malloc(n * sizeof *l), *r = malloc(n * sizeof *r);
     double ph = 0.0;
     for (size_t k = 0; k < n; k++) {
@@ -36,21 +39,28 @@ int main(int argc, char **argv)
     gls_synth_options o = gls_synth_default_options();
     o.noise = 4.0;
     o.tilt_deg = 15.0;
+    o.width = w;
+    o.height = h;
+    o.centre_x_px = 0.5 * (double)(w - 1);
+    o.centre_y_px = 0.5 * (double)(h - 1);
     gls_clip *c = NULL;
     gls_diag d;
-    double t0 = now_s();
-    if (gls_synth_render(&o, l, r, n, &c, &d) != GLS_OK) {
+    if (gls_synth_render(&o, l, r, n, &c, &d) != GLS_OK)
         printf("render failed: %s\n", d.message);
-        return 1;
-    }
-    const double t_render = now_s() - t0;
-    printf("clip: %zu frames 256x256, rendered in %.2f s (%.0f frames/s)\n", n,
-           t_render, (double)n / t_render);
+    free(l);
+    free(r);
+    return c;
+}
 
+/* The extraction's stages on c in memory, best of three. */
+static int bench_stages(const gls_clip *c)
+{
     gls_glottis *g = NULL;
+    gls_diag d;
+    const size_t n = c->n;
     double best_measure = INFINITY, best_total = INFINITY, t_loc = 0, t_fin = 0;
     for (int rep = 0; rep < 3; rep++) {
-        t0 = now_s();
+        const double t0 = now_s();
         if (gls_glottis_locate(c, NULL, &g, &d) != GLS_OK) {
             printf("locate failed: %s\n", d.message);
             return 1;
@@ -61,6 +71,7 @@ int main(int argc, char **argv)
         const double t2 = now_s();
         if (gls_glottis_finish(g, &d) != GLS_OK) {
             printf("finish failed: %s\n", d.message);
+            gls_glottis_free(g);
             return 1;
         }
         const double t3 = now_s();
@@ -71,53 +82,101 @@ int main(int argc, char **argv)
             t_loc = t1 - t0;
             t_fin = t3 - t2;
         }
-        if (rep < 2)
-            gls_glottis_free(g);
+        gls_glottis_free(g);
     }
-    const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
-    printf("profiles: %zu x %.0f samples\n", geo->profiles,
-           2.0 * geo->profile_half_px + 1.0);
-    printf("%-34s %12s %12s\n", "stage", "time (s)", "frames/s");
-    printf("%-34s %12.4f %12s\n", "locate (clip-wide, once)", t_loc, "");
-    printf("%-34s %12.4f %12.0f\n", "measure (per frame)", best_measure,
+    printf("%-40s %10s %10s\n", "stage (frames in memory)", "time (s)",
+           "frames/s");
+    printf("%-40s %10.4f %10s\n", "locate (clip-wide, once)", t_loc, "");
+    printf("%-40s %10.4f %10.0f\n", "measure (per frame)", best_measure,
            (double)n / best_measure);
-    printf("%-34s %12.4f %12s\n", "finish (clip-wide, once)", t_fin, "");
-    printf("%-34s %12.4f %12.0f\n", "extraction (all three)", best_total,
+    printf("%-40s %10.4f %10s\n", "finish (clip-wide, once)", t_fin, "");
+    printf("%-40s %10.4f %10.0f\n", "extraction (all three)", best_total,
            (double)n / best_total);
-    gls_glottis_free(g);
+    return 0;
+}
 
-    const gls_vcodec codecs[] = {GLS_VCODEC_FFV1, GLS_VCODEC_X264_LOSSLESS,
-                                 GLS_VCODEC_X264};
-    const char *names[] = {"decode ffv1 (.mkv)", "decode x264 qp 0 (.mp4)",
-                           "decode x264 crf 23 (.mp4)"};
-    const char *files[] = {"/tmp/gls_bench_extract.mkv",
-                           "/tmp/gls_bench_extract_q0.mp4",
-                           "/tmp/gls_bench_extract.mp4"};
-    for (int i = 0; i < 3; i++) {
-        if (!gls_vcodec_available(codecs[i]))
-            continue;
-        gls_video_write_options wo = gls_video_write_default_options();
-        wo.codec = codecs[i];
-        if (gls_video_write(files[i], c, &wo, NULL, &d) != GLS_OK) {
-            printf("write failed: %s\n", d.message);
-            continue;
-        }
-        gls_clip *b = NULL;
+/* Seconds to read path with threads decoder threads, then (extract) to
+ * extract the edges too; best of reps. Negative on failure. */
+static double timed_read(const char *path, int threads, int extract, int reps)
+{
+    double best = INFINITY;
+    for (int rep = 0; rep < reps; rep++) {
         gls_video_read_options ro = gls_video_read_default_options();
-        ro.threads = 1; /* one core */
-        t0 = now_s();
-        if (gls_video_read(files[i], &ro, &b, &d) != GLS_OK) {
-            printf("read failed: %s\n", d.message);
-            unlink(files[i]);
+        ro.threads = threads;
+        gls_clip *b = NULL;
+        gls_glottis *g = NULL;
+        gls_diag d;
+        const double t0 = now_s();
+        gls_status st = gls_video_read(path, &ro, &b, &d);
+        if (st == GLS_OK && extract)
+            st = gls_glottis_extract(b, NULL, &g, &d);
+        const double t = now_s() - t0;
+        gls_glottis_free(g);
+        gls_clip_free(b);
+        if (st != GLS_OK) {
+            printf("%s: %s\n", path, d.message);
+            return -1.0;
+        }
+        if (t < best)
+            best = t;
+    }
+    return best;
+}
+
+static void bench_codecs(const gls_clip *c)
+{
+    static const char *const names[] = {"x264", "x264-lossless", "ffv1",
+                                        "mpeg4"};
+    static const char *const ext[] = {".mp4", ".mp4", ".mkv", ".avi"};
+    const double n = (double)c->n;
+    printf("%-24s %11s %11s %11s %11s   (frames/s)\n", "codec", "decode 1t",
+           "+extract 1t", "decode mt", "+extract mt");
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        gls_video_write_options wo = gls_video_write_default_options();
+        if (gls_vcodec_parse(names[i], &wo.codec) != GLS_OK ||
+            !gls_vcodec_available(wo.codec))
+            continue;
+        char path[128];
+        snprintf(path, sizeof path, "/tmp/gls_bench_extract_%ld%s",
+                 (long)getpid(), ext[i]);
+        gls_diag d;
+        if (gls_video_write(path, c, &wo, NULL, &d) != GLS_OK) {
+            printf("write %s failed: %s\n", names[i], d.message);
             continue;
         }
-        const double t = now_s() - t0;
-        printf("%-34s %12.4f %12.0f\n", names[i], t, (double)n / t);
-        gls_clip_free(b);
-        unlink(files[i]);
+        const double t1 = timed_read(path, 1, 0, 3);
+        const double e1 = timed_read(path, 1, 1, 2);
+        const double tm = timed_read(path, 0, 0, 3);
+        const double em = timed_read(path, 0, 1, 2);
+        unlink(path);
+        if (t1 < 0 || e1 < 0 || tm < 0 || em < 0)
+            continue;
+        char label[64];
+        snprintf(label, sizeof label, "%s (%s)", names[i], ext[i] + 1);
+        printf("%-24s %11.0f %11.0f %11.0f %11.0f\n", label, n / t1, n / e1,
+               n / tm, n / em);
     }
-    gls_clip_free(c);
-    free(l);
-    free(r);
+}
+
+int main(int argc, char **argv)
+{
+    const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 4000;
+    gls_video_log_capture();
+    const size_t sizes[2][2] = {{256, 256}, {512, 256}};
+    for (int s = 0; s < 2; s++) {
+        const size_t w = sizes[s][0], h = sizes[s][1];
+        const double t0 = now_s();
+        gls_clip *c = render(n, w, h);
+        if (!c)
+            return 1;
+        printf("\n== %zu frames %zux%zu (rendered in %.2f s)\n", n, w, h,
+               now_s() - t0);
+        if (bench_stages(c) != 0) {
+            gls_clip_free(c);
+            return 1;
+        }
+        bench_codecs(c);
+        gls_clip_free(c);
+    }
     return 0;
 }

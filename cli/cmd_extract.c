@@ -317,7 +317,10 @@ int cmd_extract(int argc, char **argv)
         rc = CLI_DATA;
     }
     if (rc == CLI_OK && a.kymogram) {
-        st = gls_glottis_draw_kymogram(a.kymogram, g, c, &diag);
+        gls_glottis_draw_options dro = gls_glottis_draw_default_options();
+        dro.fps = fps;
+        dro.mm_per_px = a.have_mm ? a.mm_per_px : 0.0;
+        st = gls_glottis_draw_kymogram(a.kymogram, g, c, &dro, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "kymogram");
             rc = CLI_DATA;

@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando/video.h"
 
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)",
@@ -41,6 +42,9 @@ static void print_overview(FILE *fp)
 
 int main(int argc, char **argv)
 {
+    /* FFmpeg quiet, its last error quoted in the library's diagnostics:
+     * process-wide, so the program sets it, once. */
+    gls_video_log_capture();
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;

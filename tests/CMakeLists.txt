@@ -17,6 +17,7 @@ gls_test(test_schedule)
 gls_test(test_integrate)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
+gls_test(test_glottis_draw)
 add_test(NAME test_cli_extract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_extract.sh
                  $<TARGET_FILE:glissando_cli>)

@@ -84,9 +84,10 @@ static double corr(const double *a, const double *b, size_t n)
     return sab / sqrt(saa * sbb);
 }
 
-/* Renders the trajectories with o, encodes with codec (or not, codec < 0),
+/* Renders the trajectories with o, encodes with codec (or not, NULL),
  * extracts, and compares. Returns 0 on success. */
-static int run_case(const char *name, const gls_synth_options *o, int codec,
+static int run_case(const char *name, const gls_synth_options *o,
+                    const gls_vcodec_type *codec,
                     int quality, const double *lmm, const double *rmm,
                     size_t n, double mm_per_px, accuracy *acc)
 {
@@ -103,12 +104,12 @@ static int run_case(const char *name, const gls_synth_options *o, int codec,
         printf("render %s: %s\n", name, d.message);
         return -1;
     }
-    if (codec >= 0) {
+    if (codec) {
         char path[512];
         tmp_path(path, sizeof path,
-                 codec == GLS_VCODEC_MPEG4 ? "case.avi" : "case.mkv");
+                 codec == gls_vcodec_mpeg4 ? "case.avi" : "case.mkv");
         gls_video_write_options wo = gls_video_write_default_options();
-        wo.codec = (gls_vcodec)codec;
+        wo.codec = codec;
         wo.quality = quality;
         st = gls_video_write(path, clip, &wo, NULL, &d);
         gls_clip_free(clip);
@@ -186,23 +187,24 @@ static void test_accuracy(void)
     struct {
         const char *name;
         double tilt, blur, noise, flicker, vignette, drift_x, drift_y;
-        int codec, quality, asym;
+        const gls_vcodec_type *codec;
+        int quality, asym;
         double tol;
     } cases[] = {
-        {"clean ffv1", 0, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 0.3},
-        {"clean ffv1 tilt 23", 23, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 0.3},
+        {"clean ffv1", 0, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 0.3},
+        {"clean ffv1 tilt 23", 23, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 0.3},
         {"clean x264-lossless -61", -61, 1.5, 0, 0, 0, 0, 0,
-         GLS_VCODEC_X264_LOSSLESS, 0, 0, 0.3},
-        {"clean asym tilt 8", 8, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 1, 0.3},
-        {"noise 6", 5, 1.0, 6, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 1.0},
-        {"flicker+vignette", -12, 1.0, 2, 0.15, 0.5, 0, 0, GLS_VCODEC_FFV1, 0, 0,
+         gls_vcodec_x264_lossless, 0, 0, 0.3},
+        {"clean asym tilt 8", 8, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 1, 0.3},
+        {"noise 6", 5, 1.0, 6, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 1.0},
+        {"flicker+vignette", -12, 1.0, 2, 0.15, 0.5, 0, 0, gls_vcodec_ffv1, 0, 0,
          1.0},
-        {"drift 10,6 px", 15, 1.0, 2, 0, 0, 10, 6, GLS_VCODEC_FFV1, 0, 1, 1.0},
-        {"drift 3,25 px (along)", 5, 1.0, 2, 0, 0, 3, 25, GLS_VCODEC_FFV1, 0, 0,
+        {"drift 10,6 px", 15, 1.0, 2, 0, 0, 10, 6, gls_vcodec_ffv1, 0, 1, 1.0},
+        {"drift 3,25 px (along)", 5, 1.0, 2, 0, 0, 3, 25, gls_vcodec_ffv1, 0, 0,
          1.0},
-        {"mpeg4 q4", 10, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_MPEG4, 4, 0, 1.0},
-        {"x264 crf23", -30, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_X264, 23, 1, 1.0},
-        {"all at once, tilt 40", 40, 1.2, 5, 0.1, 0.4, -8, 5, GLS_VCODEC_X264,
+        {"mpeg4 q4", 10, 1.0, 2, 0, 0, 0, 0, gls_vcodec_mpeg4, 4, 0, 1.0},
+        {"x264 crf23", -30, 1.0, 2, 0, 0, 0, 0, gls_vcodec_x264, 23, 1, 1.0},
+        {"all at once, tilt 40", 40, 1.2, 5, 0.1, 0.4, -8, 5, gls_vcodec_x264,
          23, 1, 1.0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -215,7 +217,7 @@ static void test_accuracy(void)
         o.drift_x_px = cases[i].drift_x;
         o.drift_y_px = cases[i].drift_y;
         o.seed = 7 + i;
-        if (!gls_vcodec_available((gls_vcodec)cases[i].codec)) {
+        if (!gls_vcodec_available(cases[i].codec)) {
             printf("skip %s: no encoder\n", cases[i].name);
             continue;
         }
@@ -300,68 +302,147 @@ static double mean_abs_diff(const gls_clip *a, const gls_clip *b)
     return s / (double)n;
 }
 
-static void test_round_trips(void)
+/* Number of entries in folder dir (besides . and ..). */
+static size_t count_entries(const char *dir)
 {
-    gls_clip *c = small_clip();
-    CHECK(c != NULL, "small synthetic clip rendered");
-    if (!c)
-        return;
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | wc -l", dir);
+    FILE *fp = popen(cmd, "r");
+    unsigned long n = 0;
+    if (fp) {
+        if (fscanf(fp, "%lu", &n) != 1)
+            n = 0;
+        pclose(fp);
+    }
+    return (size_t)n;
+}
+
+/* Removes the images 1..n of a printf pattern. */
+static void unlink_images(const char *pattern, size_t n)
+{
+    for (size_t k = 1; k <= n; k++) {
+        char f[600];
+        snprintf(f, sizeof f, pattern, (int)k);
+        unlink(f);
+    }
+}
+
+/* Writes c with codec to name (in the temporary folder) at fps, reads it
+ * back and compares: frames equal for a lossless codec, within 3 grey
+ * levels on average for a lossy one; the stated rate is want_fps. */
+static void round_trip(const gls_clip *c, const gls_vcodec_type *codec,
+                       const char *name, double fps, double want_fps)
+{
+    char path[512];
+    tmp_path(path, sizeof path, name);
+    gls_video_write_options wo = gls_video_write_default_options();
+    wo.codec = codec;
+    wo.fps = fps;
+    gls_diag d;
+    gls_diag_clear(&d);
+    double stored = 0.0;
+    gls_status st = gls_video_write(path, c, &wo, &stored, &d);
+    CHECK(st == GLS_OK, "%s: %s written (%s)", codec->name, name, d.message);
+    gls_clip *b = NULL;
+    st = gls_video_read(path, NULL, &b, &d);
+    CHECK(st == GLS_OK && b && b->n == c->n && b->width == c->width &&
+              b->height == c->height,
+          "%s read back: %zu frames %zux%zu (%s)", name, b ? b->n : 0,
+          b ? b->width : 0, b ? b->height : 0, d.message);
+    if (st == GLS_OK && b->n == c->n) {
+        const double mad = mean_abs_diff(b, c);
+        if (codec->lossless)
+            CHECK(mad == 0.0, "%s is lossless (mean |diff| %.3g)", name, mad);
+        else
+            CHECK(mad < 3.0, "%s is close (mean |diff| %.3f grey levels < 3)",
+                  name, mad);
+        if (want_fps > 0.0)
+            CHECK(fabs(b->fps_container - want_fps) < 1e-3 * want_fps &&
+                      fabs(stored - want_fps) < 1e-3 * want_fps,
+                  "%s: container states %.6g fps, writer said %.6g (want "
+                  "%.6g)", name, b->fps_container, stored, want_fps);
+        CHECK(!b->colour, "%s: greyscale source seen as grey", name);
+    }
+    gls_clip_free(b);
+    if (strchr(path, '%'))
+        unlink_images(path, c->n);
+    else
+        unlink(path);
+}
+
+/* Every codec of the table, written in its usual container and read back,
+ * as GSL's test runs every stepper. */
+static void test_codec_table(const gls_clip *c)
+{
+    const size_t n = gls_vcodec_type_count();
+    CHECK(n >= 6 && gls_vcodec_type_at(n) == NULL, "%zu codecs in the table",
+          n);
+    for (size_t i = 0; i < n; i++) {
+        const gls_vcodec_type *t = gls_vcodec_type_at(i);
+        const gls_vcodec_type *p = NULL;
+        CHECK(gls_vcodec_parse(t->name, &p) == GLS_OK && p == t,
+              "'%s' parses to its entry", t->name);
+        if (!gls_vcodec_available(t)) {
+            printf("skip %s: this FFmpeg has no %s encoder\n", t->name,
+                   t->encoder);
+            continue;
+        }
+        char name[64];
+        snprintf(name, sizeof name, "table_%s%s", t->name, t->extension);
+        round_trip(c, t, name, 2000.0, 0.0);
+        if (t->quality_option) {
+            /* The far ends of the quality range are taken, beyond refused. */
+            gls_video_write_options wo = gls_video_write_default_options();
+            wo.codec = t;
+            char path[512];
+            snprintf(name, sizeof name, "q_%s%s", t->name, t->extension);
+            tmp_path(path, sizeof path, name);
+            gls_diag d;
+            gls_diag_clear(&d);
+            wo.quality = t->quality_max;
+            CHECK(gls_video_write(path, c, &wo, NULL, &d) == GLS_OK,
+                  "%s at quality %d (%s)", t->name, wo.quality, d.message);
+            unlink(path);
+            wo.quality = t->quality_max + 1;
+            CHECK(gls_video_write(path, c, &wo, NULL, &d) == GLS_ERANGE &&
+                      access(path, F_OK) != 0,
+                  "%s at quality %d refused, nothing written: %s", t->name,
+                  wo.quality, d.message);
+        }
+    }
+    const gls_vcodec_type *p = gls_vcodec_ffv1;
+    CHECK(gls_vcodec_parse("h265", &p) == GLS_EINVAL && p == gls_vcodec_ffv1,
+          "an unknown codec name is refused, the codec kept");
+    CHECK(!gls_vcodec_available(NULL), "no codec, no encoder");
+}
+
+/* Containers and their clocks; image sequences by pattern and glob. */
+static void test_containers(const gls_clip *c)
+{
     struct {
         const char *file;
-        gls_vcodec codec;
-        int lossless;
+        const gls_vcodec_type *codec;
         double fps, want_fps;
     } t[] = {
-        {"rt_ffv1.mkv", GLS_VCODEC_FFV1, 1, 4000, 1000},
-        {"rt_ffv1.avi", GLS_VCODEC_FFV1, 1, 4000, 600},
-        {"rt_png.avi", GLS_VCODEC_PNG, 1, 500, 500},
-        {"rt_x264q0.mkv", GLS_VCODEC_X264_LOSSLESS, 1, 4000, 1000},
-        {"rt_x264q0.mp4", GLS_VCODEC_X264_LOSSLESS, 1, 4000, 4000},
-        {"rt_x264.mp4", GLS_VCODEC_X264, 0, 3704, 3704},
-        {"rt_mpeg4.mp4", GLS_VCODEC_MPEG4, 0, 2000, 2000},
-        {"rt_ffv1_30.mkv", GLS_VCODEC_FFV1, 1, 30, 30},
+        {"rt_ffv1.mkv", gls_vcodec_ffv1, 4000, 1000},
+        {"rt_ffv1.avi", gls_vcodec_ffv1, 4000, 600},
+        {"rt_png.avi", gls_vcodec_png, 500, 500},
+        {"rt_x264q0.mkv", gls_vcodec_x264_lossless, 4000, 1000},
+        {"rt_x264q0.mp4", gls_vcodec_x264_lossless, 4000, 4000},
+        {"rt_x264.mp4", gls_vcodec_x264, 3704, 3704},
+        {"rt_mpeg4.mp4", gls_vcodec_mpeg4, 2000, 2000},
+        {"rt_ffv1_30.mkv", gls_vcodec_ffv1, 30, 30},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         if (!gls_vcodec_available(t[i].codec)) {
             printf("skip %s: no encoder\n", t[i].file);
             continue;
         }
-        char path[512];
-        tmp_path(path, sizeof path, t[i].file);
-        gls_video_write_options wo = gls_video_write_default_options();
-        wo.codec = t[i].codec;
-        wo.fps = t[i].fps;
-        gls_diag d;
-        gls_diag_clear(&d);
-        double stored = 0.0;
-        gls_status st = gls_video_write(path, c, &wo, &stored, &d);
-        CHECK(st == GLS_OK, "%s written (%s)", t[i].file, d.message);
-        gls_clip *b = NULL;
-        st = gls_video_read(path, NULL, &b, &d);
-        CHECK(st == GLS_OK && b && b->n == c->n && b->width == c->width &&
-                  b->height == c->height,
-              "%s read back: %zu frames %zux%zu (%s)", t[i].file,
-              b ? b->n : 0, b ? b->width : 0, b ? b->height : 0, d.message);
-        if (st == GLS_OK && b->n == c->n) {
-            const double mad = mean_abs_diff(b, c);
-            if (t[i].lossless)
-                CHECK(mad == 0.0, "%s is lossless (mean |diff| %.3g)",
-                      t[i].file, mad);
-            else
-                CHECK(mad < 3.0, "%s is close (mean |diff| %.3f grey levels "
-                      "< 3)", t[i].file, mad);
-            CHECK(fabs(b->fps_container - t[i].want_fps) < 1e-3 * t[i].want_fps &&
-                      fabs(stored - t[i].want_fps) < 1e-3 * t[i].want_fps,
-                  "%s: container states %.6g fps, writer said %.6g (want "
-                  "%.6g)", t[i].file, b->fps_container, stored, t[i].want_fps);
-            CHECK(!b->colour, "%s: greyscale source seen as grey", t[i].file);
-        }
-        gls_clip_free(b);
-        unlink(path);
+        round_trip(c, t[i].codec, t[i].file, t[i].fps, t[i].want_fps);
     }
     /* Image sequences: PNG and TIFF by printf pattern and by glob. */
     const char *pat[2] = {"seq_%04d.png", "seq_%03d.tif"};
-    const gls_vcodec pc[2] = {GLS_VCODEC_PNG, GLS_VCODEC_TIFF};
+    const gls_vcodec_type *const pc[2] = {gls_vcodec_png, gls_vcodec_tiff};
     const char *glob[2] = {"seq_*.png", "seq_*.tif"};
     for (int i = 0; i < 2; i++) {
         char path[512], gpath[512];
@@ -371,8 +452,11 @@ static void test_round_trips(void)
         wo.codec = pc[i];
         gls_diag d;
         gls_diag_clear(&d);
+        const size_t before = count_entries(tmpdir);
         gls_status st = gls_video_write(path, c, &wo, NULL, &d);
-        CHECK(st == GLS_OK, "image sequence %s written (%s)", pat[i], d.message);
+        CHECK(st == GLS_OK && count_entries(tmpdir) == before + c->n,
+              "image sequence %s written, %zu files and no temporary folder "
+              "left (%s)", pat[i], count_entries(tmpdir) - before, d.message);
         for (int how = 0; how < 2; how++) {
             gls_clip *b = NULL;
             st = gls_video_read(how ? gpath : path, NULL, &b, &d);
@@ -382,13 +466,125 @@ static void test_round_trips(void)
                   b ? b->n : 0, d.message);
             gls_clip_free(b);
         }
-        for (int k = 1; k <= 64; k++) {
-            char f[512], name[64];
-            snprintf(name, sizeof name, pat[i], k);
-            tmp_path(f, sizeof f, name);
-            unlink(f);
-        }
+        unlink_images(path, c->n);
     }
+}
+
+/* Failed writes leave nothing behind; bad requests are refused first. */
+static void test_write_failures(const gls_clip *c)
+{
+    char dir[512], path[600];
+    tmp_path(dir, sizeof dir, "fail");
+    mkdir(dir, 0755);
+    gls_video_write_options wo = gls_video_write_default_options();
+    gls_diag d;
+    struct {
+        const char *name;
+        const gls_vcodec_type *codec;
+        double fps;
+        gls_status want;
+    } t[] = {
+        {"zero_fps.mkv", gls_vcodec_ffv1, 0.0, GLS_ERANGE},
+        {"unknown.xyz", gls_vcodec_ffv1, 100.0, GLS_EUNSUPPORTED},
+        {"one.png", gls_vcodec_png, 100.0, GLS_ERANGE}, /* 64 frames */
+        {"two_%d_%d.png", gls_vcodec_png, 100.0, GLS_ERANGE},
+        {"ffv1.mp4", gls_vcodec_ffv1, 100.0, GLS_EUNSUPPORTED},
+        {"no/such/dir/x.mkv", gls_vcodec_ffv1, 100.0, GLS_EIO},
+        {"no/such/dir/f_%03d.png", gls_vcodec_png, 100.0, GLS_EIO},
+    };
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, t[i].name);
+        wo.codec = t[i].codec;
+        wo.fps = t[i].fps;
+        gls_diag_clear(&d);
+        const gls_status st = gls_video_write(path, c, &wo, NULL, &d);
+        CHECK(st == t[i].want && d.message[0] && count_entries(dir) == 0,
+              "%s refused (status %d, want %d), folder left empty: %s",
+              t[i].name, (int)st, (int)t[i].want, d.message);
+    }
+    rmdir(dir);
+}
+
+/* Masks: white on black, as a PNG sequence and as FFV1, bit-exact. */
+static void test_masks(const gls_clip *c)
+{
+    gls_clip *m = NULL;
+    CHECK(gls_clip_alloc(&m, c->width, c->height, c->n) == GLS_OK,
+          "mask clip allocated");
+    if (!m)
+        return;
+    for (size_t i = 0; i < c->n * c->width * c->height; i++)
+        m->data[i] = c->data[i] < 60 ? 255 : 0; /* the dark gap */
+    const char *names[] = {"mask_%04d.png", "mask.mkv", "mask.avi"};
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        tmp_path(path, sizeof path, names[i]);
+        gls_diag d;
+        gls_diag_clear(&d);
+        double stored = 0.0;
+        gls_status st = gls_video_write_mask(path, m, 4000.0, &stored, &d);
+        CHECK(st == GLS_OK, "mask %s written (%s)", names[i], d.message);
+        gls_clip *b = NULL;
+        st = gls_video_read(path, NULL, &b, &d);
+        CHECK(st == GLS_OK && b && b->n == m->n &&
+                  memcmp(b->data, m->data, m->n * m->width * m->height) == 0,
+              "mask %s read back bit-exactly (%s)", names[i], d.message);
+        if (b && strchr(path, '%') == NULL)
+            CHECK(fabs(stored - b->fps_container) < 1e-6 * stored,
+                  "mask %s: stated rate %.6g as the writer said", names[i],
+                  b->fps_container);
+        gls_clip_free(b);
+        if (strchr(path, '%'))
+            unlink_images(path, m->n);
+        else
+            unlink(path);
+    }
+    const char *bad[] = {"mask.mp4", "mask.png", "mask_%04d.jpg"};
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        tmp_path(path, sizeof path, bad[i]);
+        gls_diag d;
+        gls_diag_clear(&d);
+        CHECK(gls_video_write_mask(path, m, 4000.0, NULL, &d) == GLS_EINVAL &&
+                  access(path, F_OK) != 0,
+              "mask name %s refused: %s", bad[i], d.message);
+    }
+    gls_clip_free(m);
+}
+
+/* FFmpeg's messages: quoted only once the program captures them. */
+static void test_log_capture(void)
+{
+    char path[512];
+    tmp_path(path, sizeof path, "garbage.mkv");
+    unsigned char junk[2048];
+    for (size_t i = 0; i < sizeof junk; i++)
+        junk[i] = (unsigned char)(i * 37u + 11u);
+    junk[0] = 0x1a; /* an EBML start, so that Matroska tries and fails */
+    junk[1] = 0x45;
+    junk[2] = 0xdf;
+    junk[3] = 0xa3;
+    write_bytes(path, junk, sizeof junk);
+    gls_clip *c = NULL;
+    gls_diag d;
+    gls_diag_clear(&d);
+    const gls_status st = gls_video_read(path, NULL, &c, &d);
+    CHECK(st != GLS_OK && c == NULL && d.message[0] &&
+              strchr(d.message, '\n') == NULL,
+          "garbage Matroska refused in one line: %s", d.message);
+    unlink(path);
+}
+
+static void test_round_trips(void)
+{
+    gls_clip *c = small_clip();
+    CHECK(c != NULL, "small synthetic clip rendered");
+    if (!c)
+        return;
+    test_codec_table(c);
+    test_containers(c);
+    test_write_failures(c);
+    test_masks(c);
     /* Extraction of the small clip through FFV1 sees the 12-frame cycle. */
     gls_glottis *g = NULL;
     gls_diag d;
@@ -538,7 +734,7 @@ static void test_bad_input(void)
     /* Truncated and corrupted copies of a good FFV1 AVI and MP4. */
     gls_clip *c = small_clip();
     const char *kinds[2] = {"good.avi", "good.mp4"};
-    const gls_vcodec kc[2] = {GLS_VCODEC_FFV1, GLS_VCODEC_X264_LOSSLESS};
+    const gls_vcodec_type *const kc[2] = {gls_vcodec_ffv1, gls_vcodec_x264_lossless};
     for (int kind = 0; kind < 2; kind++) {
         tmp_path(good, sizeof good, kinds[kind]);
         gls_video_write_options wo = gls_video_write_default_options();
@@ -748,6 +944,8 @@ int main(void)
         printf("cannot make a temporary directory\n");
         return 1;
     }
+    gls_video_log_capture();
+    test_log_capture();
     test_round_trips();
     test_bad_input();
     test_real_clips();

@@ -20,6 +20,15 @@ extern "C" {
 /* Returns 1 if this build can draw (it has cairo), else 0. */
 int gls_glottis_draw_available(void);
 
+/* What the kymogram's axes say. */
+typedef struct {
+    double fps;       /* frame rate (Hz): the time axis in ms; 0: frames */
+    double mm_per_px; /* calibration: the scale bar in mm; 0: in pixels */
+} gls_glottis_draw_options;
+
+/* Returns the defaults: fps 0 and mm_per_px 0 (frames and pixels). */
+gls_glottis_draw_options gls_glottis_draw_default_options(void);
+
 /* Writes the digital kymogram of the finished extraction g of clip c to
  * path (PNG): time runs to the right, one column per frame (every m-th
  * frame for clips longer than 8192), the line across the glottis at the
@@ -27,9 +36,18 @@ int gls_glottis_draw_available(void);
  * right (+n) one, magnified to at least 300 px across (and short clips
  * to at least 600 px of time); the detected medial-third left and
  * right edges are drawn over it in red and green, the midline in yellow.
- * Returns GLS_OK, GLS_EUNSUPPORTED (no cairo), GLS_EIO or GLS_ENOMEM. */
+ * Below it a time axis: ticks every 1, 2 or 5 x 10^k ms (frames without
+ * o->fps), 4 to 10 of them, labelled; right of it a scale bar: the
+ * longest of 1, 2 or 5 x 10^k mm (px without o->mm_per_px) that is at
+ * most a third of the line across, labelled. Around the picture the
+ * background is (250, 250, 245), never a grey. o may be NULL (defaults).
+ * Returns GLS_OK, GLS_EINVAL (g not finished, or of another clip; a rate
+ * or scale below 0), GLS_EUNSUPPORTED (no cairo), GLS_EIO or
+ * GLS_ENOMEM. */
 gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
-                                     const gls_clip *c, gls_diag *diag);
+                                     const gls_clip *c,
+                                     const gls_glottis_draw_options *o,
+                                     gls_diag *diag);
 
 /* Writes frame k of clip c to path (PNG) with the extraction g drawn over
  * it: the ROI (blue), the midline of that frame between the glottal ends

@@ -3,10 +3,19 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "glissando/io.h"
+
+gls_glottis_draw_options gls_glottis_draw_default_options(void)
+{
+    gls_glottis_draw_options o;
+    o.fps = 0.0;
+    o.mm_per_px = 0.0;
+    return o;
+}
 
 #ifdef GLS_HAVE_CAIRO
 #include <cairo.h>
@@ -65,75 +74,194 @@ static cairo_surface_t *grey_surface(const uint8_t *src, size_t w, size_t h,
     return s;
 }
 
-gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
-                                     const gls_clip *c, gls_diag *diag)
+/* The kymogram's frame: margins (figure px) around the picture, for the
+ * time axis below and the scale bar to the right. */
+enum { KY_LEFT = 12, KY_TOP = 10, KY_BOTTOM = 46, KY_RIGHT = 84 };
+
+/* The largest of 1, 2, 5 x 10^k not above x (x > 0). */
+static double nice_floor(double x)
 {
-    const gls_glottis_series ser = gls_glottis_get_series(g);
-    if (ser.n == 0 || ser.n != c->n)
-        return GLS_EINVAL;
-    const size_t len = gls_glottis_kymogram_len(g), n = c->n;
-    const size_t step = n > 8192 ? (n + 8191) / 8192 : 1;
-    const size_t cols = (n + step - 1) / step;
-    uint8_t *ky = malloc(n * len);
-    uint8_t *img = malloc(cols * len);
-    if (!ky || !img) {
-        free(ky);
+    const double p = pow(10.0, floor(log10(x)));
+    const double m = x / p;
+    return (m >= 5.0 ? 5.0 : m >= 2.0 ? 2.0 : 1.0) * p;
+}
+
+/* The smallest of 1, 2, 5 x 10^k not below x (x > 0). */
+static double nice_ceil(double x)
+{
+    const double p = pow(10.0, floor(log10(x)));
+    const double m = x / p;
+    return (m <= 1.0 ? 1.0 : m <= 2.0 ? 2.0 : m <= 5.0 ? 5.0 : 10.0) * p;
+}
+
+/* The kymogram's picture and how it is laid out. */
+typedef struct {
+    size_t len, n, step, cols;
+    double mag, tmag; /* figure px per sample across, per column */
+    int W, H;         /* the picture, without margins */
+} ky_layout;
+
+/* Ticks and labels of the time axis under the picture (ms, or frames
+ * without fps): every nice_ceil(duration / 10). */
+static void draw_time_axis(cairo_t *cr, const ky_layout *L, double fps)
+{
+    const double per_frame = fps > 0.0 ? 1000.0 / fps : 1.0;
+    const double span = (double)L->n * per_frame;
+    const double tick = nice_ceil(span / 10.0);
+    const double y0 = KY_TOP + L->H;
+    cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+    cairo_set_line_width(cr, 1.0);
+    cairo_move_to(cr, KY_LEFT, y0 + 0.5);
+    cairo_line_to(cr, KY_LEFT + L->W, y0 + 0.5);
+    cairo_stroke(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 11.0);
+    char text[64];
+    for (double t = 0.0; t <= span - per_frame + 1e-9 * tick; t += tick) {
+        /* Frame t / per_frame sits at column centre (k / step + 0.5). */
+        const double col = t / per_frame / (double)L->step;
+        const double x = floor(KY_LEFT + (col + 0.5) * L->tmag) + 0.5;
+        cairo_move_to(cr, x, y0);
+        cairo_line_to(cr, x, y0 + 6.0);
+        cairo_stroke(cr);
+        snprintf(text, sizeof text, "%.6g", t);
+        cairo_text_extents_t e;
+        cairo_text_extents(cr, text, &e);
+        cairo_move_to(cr, x - e.width / 2.0 - e.x_bearing, y0 + 19.0);
+        cairo_show_text(cr, text);
+    }
+    snprintf(text, sizeof text, "time (%s)", fps > 0.0 ? "ms" : "frames");
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, text, &e);
+    cairo_move_to(cr, KY_LEFT + L->W / 2.0 - e.width / 2.0, y0 + 36.0);
+    cairo_show_text(cr, text);
+}
+
+/* A vertical bar right of the picture: nice_floor(a third of the line
+ * across), in mm with mm_per_px, else px. */
+static void draw_scale_bar(cairo_t *cr, const ky_layout *L, double mm_per_px)
+{
+    const double across_px = (double)L->len;
+    const double unit_px = mm_per_px > 0.0 ? 1.0 / mm_per_px : 1.0;
+    const double value = nice_floor(across_px / unit_px / 3.0);
+    const double bar = round(value * unit_px * L->mag); /* figure px */
+    const double x = KY_LEFT + L->W + 10.0;
+    const double y = KY_TOP + floor((L->H - bar) / 2.0);
+    cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+    cairo_rectangle(cr, x, y, 4.0, bar);
+    cairo_fill(cr);
+    char text[64];
+    snprintf(text, sizeof text, "%.6g %s", value, mm_per_px > 0.0 ? "mm" : "px");
+    cairo_set_font_size(cr, 11.0);
+    cairo_move_to(cr, x + 8.0, y + bar / 2.0 + 4.0);
+    cairo_show_text(cr, text);
+}
+
+/* The midline (yellow) and the left (red) and right (green) edges over
+ * the picture, in the picture's coordinates. */
+static void draw_kymogram_edges(cairo_t *cr, const ky_layout *L,
+                                const gls_glottis_series *ser)
+{
+    /* Sample j sits at r = j - half across the mean midline; row centre
+     * (j + 0.5) * mag. */
+    const double half = (double)(L->len - 1) / 2.0;
+    cairo_set_line_width(cr, 1.0);
+    for (int e = 0; e < 3; e++) {
+        if (e == 0)
+            cairo_set_source_rgba(cr, 1.0, 0.9, 0.0, 0.7);
+        else if (e == 1)
+            cairo_set_source_rgb(cr, 1.0, 0.15, 0.15);
+        else
+            cairo_set_source_rgb(cr, 0.1, 0.9, 0.1);
+        for (size_t q = 0; q < L->cols; q++) {
+            const size_t k = q * L->step;
+            double r = ser->offset_px[k];
+            if (e == 1)
+                r -= ser->left_px[k];
+            else if (e == 2)
+                r += ser->right_px[k];
+            const double y = (r + half + 0.5) * L->mag;
+            const double x = ((double)q + 0.5) * L->tmag;
+            if (q == 0)
+                cairo_move_to(cr, x, y);
+            else
+                cairo_line_to(cr, x, y);
+        }
+        cairo_stroke(cr);
+    }
+}
+
+/* The kymogram as a grey image, time to the right (cols x len). */
+static uint8_t *kymogram_image(const gls_glottis *g, const ky_layout *L)
+{
+    uint8_t *ky = malloc(L->n * L->len);
+    uint8_t *img = malloc(L->cols * L->len);
+    if (ky && img) {
+        gls_glottis_kymogram(g, ky);
+        for (size_t q = 0; q < L->cols; q++)
+            for (size_t j = 0; j < L->len; j++)
+                img[j * L->cols + q] = ky[q * L->step * L->len + j];
+    } else {
         free(img);
+        img = NULL;
+    }
+    free(ky);
+    return img;
+}
+
+gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
+                                     const gls_clip *c,
+                                     const gls_glottis_draw_options *o,
+                                     gls_diag *diag)
+{
+    const gls_glottis_draw_options opt =
+        o ? *o : gls_glottis_draw_default_options();
+    const gls_glottis_series ser = gls_glottis_get_series(g);
+    if (ser.n == 0 || ser.n != c->n || !(opt.fps >= 0.0) ||
+        !(opt.mm_per_px >= 0.0) || !isfinite(opt.fps) ||
+        !isfinite(opt.mm_per_px))
+        return GLS_EINVAL;
+    ky_layout L;
+    L.len = gls_glottis_kymogram_len(g);
+    L.n = c->n;
+    L.step = L.n > 8192 ? (L.n + 8191) / 8192 : 1;
+    L.cols = (L.n + L.step - 1) / L.step;
+    /* Magnified to at least 600 px of time and 300 px across. */
+    L.mag = fmax(3.0, ceil(300.0 / (double)L.len));
+    L.tmag = fmin(20.0, fmax(1.0, floor(600.0 / (double)L.cols)));
+    L.W = (int)((double)L.cols * L.tmag);
+    L.H = (int)((double)L.len * L.mag);
+    uint8_t *img = kymogram_image(g, &L);
+    if (!img) {
         gls_diag_set(diag, "out of memory drawing the kymogram");
         return GLS_ENOMEM;
     }
-    gls_glottis_kymogram(g, ky);
-    /* Transpose: time to the right, position down. */
-    for (size_t q = 0; q < cols; q++)
-        for (size_t j = 0; j < len; j++)
-            img[j * cols + q] = ky[q * step * len + j];
-    free(ky);
-    /* Magnified to at least 600 px of time and 300 px across. */
-    const double mag = fmax(3.0, ceil(300.0 / (double)len));
-    const double tmag = fmin(20.0, fmax(1.0, floor(600.0 / (double)cols)));
-    const int W = (int)((double)cols * tmag), H = (int)((double)len * mag);
-    cairo_surface_t *src = grey_surface(img, cols, len, cols);
-    cairo_surface_t *out = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    cairo_surface_t *src = grey_surface(img, L.cols, L.len, L.cols);
+    cairo_surface_t *out = cairo_image_surface_create(
+        CAIRO_FORMAT_RGB24, KY_LEFT + L.W + KY_RIGHT, KY_TOP + L.H + KY_BOTTOM);
     gls_status st = GLS_OK;
     if (cairo_surface_status(src) != CAIRO_STATUS_SUCCESS ||
         cairo_surface_status(out) != CAIRO_STATUS_SUCCESS) {
-        gls_diag_set(diag, "cairo cannot make a %dx%d image", W, H);
+        gls_diag_set(diag, "cairo cannot make a %dx%d image", L.W, L.H);
         st = GLS_ENOMEM;
     } else {
         cairo_t *cr = cairo_create(out);
+        cairo_set_source_rgb(cr, 250.0 / 255.0, 250.0 / 255.0, 245.0 / 255.0);
+        cairo_paint(cr);
         cairo_save(cr);
-        cairo_scale(cr, tmag, mag);
+        cairo_translate(cr, KY_LEFT, KY_TOP);
+        cairo_save(cr);
+        cairo_scale(cr, L.tmag, L.mag);
         cairo_set_source_surface(cr, src, 0, 0);
         cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-        cairo_paint(cr);
+        cairo_rectangle(cr, 0, 0, (double)L.cols, (double)L.len);
+        cairo_fill(cr);
         cairo_restore(cr);
-        /* Sample j sits at r = j - half across the mean midline; row centre
-         * (j + 0.5) * mag. */
-        const double half = (double)(len - 1) / 2.0;
-        cairo_set_line_width(cr, 1.0);
-        for (int e = 0; e < 3; e++) {
-            if (e == 0)
-                cairo_set_source_rgba(cr, 1.0, 0.9, 0.0, 0.7);
-            else if (e == 1)
-                cairo_set_source_rgb(cr, 1.0, 0.15, 0.15);
-            else
-                cairo_set_source_rgb(cr, 0.1, 0.9, 0.1);
-            for (size_t q = 0; q < cols; q++) {
-                const size_t k = q * step;
-                double r = ser.offset_px[k];
-                if (e == 1)
-                    r -= ser.left_px[k];
-                else if (e == 2)
-                    r += ser.right_px[k];
-                const double y = (r + half + 0.5) * mag;
-                const double x = ((double)q + 0.5) * tmag;
-                if (q == 0)
-                    cairo_move_to(cr, x, y);
-                else
-                    cairo_line_to(cr, x, y);
-            }
-            cairo_stroke(cr);
-        }
+        draw_kymogram_edges(cr, &L, &ser);
+        cairo_restore(cr);
+        draw_time_axis(cr, &L, opt.fps);
+        draw_scale_bar(cr, &L, opt.mm_per_px);
         cairo_destroy(cr);
         cairo_surface_flush(out);
         st = save_png(out, path, diag);
@@ -251,11 +379,14 @@ int gls_glottis_draw_available(void)
 }
 
 gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
-                                     const gls_clip *c, gls_diag *diag)
+                                     const gls_clip *c,
+                                     const gls_glottis_draw_options *o,
+                                     gls_diag *diag)
 {
     (void)path;
     (void)g;
     (void)c;
+    (void)o;
     gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
     return GLS_EUNSUPPORTED;
 }

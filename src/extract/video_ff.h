@@ -1,0 +1,22 @@
+/* Private to the video module (video.c, video_read.c, video_write.c):
+ * FFmpeg's error text and the clip's memory. */
+#ifndef GLS_EXTRACT_VIDEO_FF_H
+#define GLS_EXTRACT_VIDEO_FF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Forgets this thread's last FFmpeg message (at the start of each call
+ * into the module, so that a diagnostic quotes only its own). */
+void gls_ff_forget(void);
+
+/* FFmpeg's description of err in buf (n bytes), with its last logged
+ * error if gls_video_log_capture is installed and one was logged. */
+const char *gls_ff_err(int err, char *buf, size_t n);
+
+/* Asks the system to back bytes [p, p + n) of a frame block with large
+ * pages and to map them now (Linux; elsewhere nothing). Only the whole
+ * large pages inside the range are affected; the contents are kept. */
+void gls_frames_advise(uint8_t *p, size_t n);
+
+#endif
