@@ -156,7 +156,15 @@ int cmd_render(int argc, char **argv)
                   codec_name);
         return CLI_USAGE;
     }
-    wo.quality = (int)(quality > 63 ? 63 : quality);
+    const gls_vcodec_type *ct = wo.codec;
+    if (ct->quality_option && quality > 0 &&
+        (quality < (unsigned long)ct->quality_min ||
+         quality > (unsigned long)ct->quality_max)) {
+        cli_error("--quality %lu: %s takes %d to %d", quality, ct->name,
+                  ct->quality_min, ct->quality_max);
+        return CLI_USAGE;
+    }
+    wo.quality = ct->quality_option ? (int)quality : 0;
     so.width = (size_t)w;
     so.height = (size_t)h;
     so.centre_x_px = 0.5 * (double)(w - 1);

@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando_version.h"
+#include "glissando/video.h"
 
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)"},
@@ -50,6 +51,9 @@ int main(int argc, char **argv)
     /* The library checks every GSL return itself; GSL's default handler
      * would abort the program instead. */
     gsl_set_error_handler_off();
+    /* FFmpeg quiet, its last error quoted in the library's diagnostics:
+     * process-wide, so the program sets it, once. */
+    gls_video_log_capture();
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;
