@@ -11,25 +11,10 @@
 #include "commands.h"
 #include "glissando/invert.h"
 #include "glissando/signal.h"
+#include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "glissando/plot.h"
 #include "invert_out.h"
-
-const char cmd_verify_usage[] =
-    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n"
-    "\n"
-    "Simulates known glides with camera-like noise and pixel quantisation,\n"
-    "inverts them, and compares Q(t) and Ps(t) with the truth over the\n"
-    "central 90 %% of each recording. Prints a table; exits 1 if a case\n"
-    "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n"
-    "\n"
-    "  --case NAME    one case (default: all): fig3, female, stationary,\n"
-    "                 coarse\n"
-    "  --method M     fast (default) or paper (the seed's scheme)\n"
-    "  --seed N       noise seed (default 1)\n"
-    "  --out DIR      write each case's parameters, fit and summary into\n"
-    "                 DIR/NAME/\n"
-    "  --plot         with --out, also the figures (the seed's Figs. 3-6)\n";
 
 typedef struct {
     const char *name;
@@ -63,13 +48,6 @@ typedef struct {
     double elapsed_s;
     int converged, pass;
 } verify_result;
-
-/* The paper method's frames: windows overlapping by half (seed §2.4,
- * "overlapping windows"), so that a knot spans several cycles. */
-static double paper_hop_s(const gls_signal_params *sp)
-{
-    return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
-}
 
 static int make_dir(const char *path)
 {
@@ -120,7 +98,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
     return CLI_OK;
 }
 
-static int run_case(const verify_case *c, gls_invert_method method,
+static int run_case(const verify_case *c, const gls_invert_method_type *method,
                     unsigned long seed, const char *out_dir, int plot,
                     verify_result *vr)
 {
@@ -128,7 +106,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
     gls_diag_clear(&diag);
     const gls_model_params p = gls_model_params_standard();
     gls_schedule *truth = NULL;
-    gls_sim_output *sim = NULL;
+    gls_simulate_output *sim = NULL;
     gls_invert_analyzer *an = NULL;
     gls_invert_result *res = NULL;
     double *x = NULL, *work = NULL, *eq = NULL, *ep = NULL;
@@ -136,12 +114,12 @@ static int run_case(const verify_case *c, gls_invert_method method,
     gls_status st = gls_schedule_alloc_ramp(
         &truth, c->duration_s, c->q0, c->q1, c->ps0 * GLS_PA_PER_CMH2O,
         c->ps1 * GLS_PA_PER_CMH2O, 1.0, c->ramp, &diag);
-    gls_sim_options so = gls_sim_default_options();
+    gls_simulate_options so = gls_simulate_default_options();
     so.fs_hz = c->fs_hz;
     so.duration_s = c->duration_s;
     so.warmup_s = 0.2;
     if (st == GLS_OK)
-        st = gls_sim_output_alloc(&sim, gls_sim_samples(&so));
+        st = gls_simulate_output_alloc(&sim, gls_simulate_samples(&so));
     if (st == GLS_OK)
         st = gls_simulate(&p, truth, &so, sim, NULL, &diag);
     if (st == GLS_OK) {
@@ -154,9 +132,8 @@ static int run_case(const verify_case *c, gls_invert_method method,
         st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                               seed);
     }
-    gls_signal_params sp = gls_signal_default_params();
-    if (method == GLS_INVERT_PAPER)
-        sp.hop_s = paper_hop_s(&sp);
+    gls_signal_options sp = gls_signal_default_options();
+    sp.hop_s = gls_invert_method_hop_s(method, &sp);
     if (st == GLS_OK)
         st = gls_invert_analyzer_alloc(&an, c->fs_hz, sim->n, &sp, &diag);
     if (st == GLS_OK) {
@@ -204,7 +181,9 @@ static int run_case(const verify_case *c, gls_invert_method method,
     vr->sims = res->simulations;
     vr->elapsed_s = res->elapsed_s;
     vr->converged = res->converged;
-    vr->pass = method == GLS_INVERT_FAST
+    /* The cases' bars hold the fast method to the truth; the others to
+     * the seed's figure (correlation). */
+    vr->pass = method == gls_invert_method_fast
                    ? vr->med_q <= c->bar_q && vr->med_ps <= c->bar_ps &&
                          vr->corr >= c->bar_corr
                    : vr->corr >= 0.96;
@@ -226,7 +205,7 @@ static int run_case(const verify_case *c, gls_invert_method method,
         const double vals[] = {vr->med_q, vr->p95_q, vr->med_ps, vr->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
-                            "left", method == GLS_INVERT_FAST ? "fast" : "paper"};
+                            "left", gls_invert_method_name(method)};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);
@@ -240,60 +219,64 @@ out:
     free(x);
     gls_invert_result_free(res);
     gls_invert_analyzer_free(an);
-    gls_sim_output_free(sim);
+    gls_simulate_output_free(sim);
     gls_schedule_free(truth);
     return rc;
 }
+
+static const char verify_usage[] =
+    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n";
+
+static const char verify_description[] =
+    "Simulates known glides with camera-like noise and pixel quantisation,\n"
+    "inverts them, and compares Q(t) and Ps(t) with the truth over the\n"
+    "central 90 % of each recording. Prints a table; exits 1 if a case\n"
+    "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n";
 
 int cmd_verify(int argc, char **argv)
 {
     const char *only = NULL, *out_dir = NULL, *method_name = "fast";
     unsigned long seed = 1;
     int plot = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--case")) {
-            bad = m < 0;
-            only = v;
-        } else if (OPT("--out")) {
-            bad = m < 0;
-            out_dir = v;
-        } else if (OPT("--method")) {
-            bad = m < 0;
-            method_name = v;
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-        } else if (OPT("--seed")) {
-            bad = m < 0 || cli_parse_ulong("--seed", v, &seed);
-        } else {
-            cli_error("verify: unknown argument '%s' (see 'glissando help "
-                      "verify')", argv[i]);
-            return CLI_USAGE;
-        }
-#undef OPT
-        if (bad)
-            return CLI_USAGE;
-    }
-    gls_invert_method method;
-    if (strcmp(method_name, "fast") == 0) {
-        method = GLS_INVERT_FAST;
-    } else if (strcmp(method_name, "paper") == 0) {
-        method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", method_name);
+    const cli_option options[] = {
+        {CLI_OPTION("--case", CLI_OPT_STRING, &only, "NAME",
+         "one case (default: all): fig3, female, stationary, coarse")},
+        {CLI_OPTION("--method", CLI_OPT_STRING, &method_name, "M",
+         "fast (default) or paper (the seed's scheme)")},
+        {CLI_OPTION("--seed", CLI_OPT_ULONG, &seed, "N", "noise seed (default 1)")},
+        {CLI_OPTION("--out", CLI_OPT_STRING, &out_dir, "DIR",
+         "write each case's parameters, fit and summary into DIR/NAME/")},
+        {CLI_OPTION("--plot", CLI_OPT_FLAG, &plot, NULL,
+         "with --out, also the figures (the seed's Figs. 3-6)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {"verify", verify_usage, verify_description,
+                                   options, NULL, 0, NULL};
+    const int parsed = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
+    const gls_invert_method_type *method = NULL;
+    if (invert_parse_method(method_name, &method) != CLI_OK)
+        return CLI_USAGE;
+    if (plot && !out_dir) {
+        cli_error("verify: --plot needs --out DIR");
         return CLI_USAGE;
     }
     const size_t ncase = sizeof cases / sizeof cases[0];
-    int found = 0, all_pass = 1;
+    int found = !only;
+    for (size_t i = 0; i < ncase && !found; i++)
+        found = strcmp(only, cases[i].name) == 0;
+    if (!found) {
+        cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
+        return CLI_USAGE;
+    }
+    int all_pass = 1;
     printf("%-11s %9s %9s %9s %9s %8s %6s %9s  %s\n", "case", "med dQ/Q",
            "p95 dQ/Q", "med dPs", "p95 dPs", "corr", "sims", "time ms",
            "result");
     for (size_t i = 0; i < ncase; i++) {
         if (only && strcmp(only, cases[i].name) != 0)
             continue;
-        found = 1;
         verify_result vr;
         memset(&vr, 0, sizeof vr);
         if (run_case(&cases[i], method, seed, out_dir, plot, &vr) != CLI_OK)
@@ -305,15 +288,7 @@ int cmd_verify(int argc, char **argv)
         fflush(stdout);
         all_pass &= vr.pass;
     }
-    if (plot && !out_dir) {
-        cli_error("verify: --plot needs --out DIR");
-        return CLI_USAGE;
-    }
-    if (!found) {
-        cli_error("verify: no case '%s' (fig3, female, stationary, coarse)", only);
-        return CLI_USAGE;
-    }
-    if (method == GLS_INVERT_FAST)
+    if (method == gls_invert_method_fast)
         printf("bars (fast): median |dQ|/Q <= 0.3 %%, median |dPs|/Ps <= 1.5 %%, "
                "corr >= 0.98; coarse: 0.5 %%, 4 %%, 0.95\n");
     else

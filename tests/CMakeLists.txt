@@ -14,7 +14,10 @@ endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
-gls_test(test_integrate)
+# Counts the library's allocations (an update must not allocate).
+target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                    -Wl,--wrap=realloc)
+gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_test(test_glottis_draw)
