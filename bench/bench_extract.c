@@ -6,6 +6,10 @@
  * threads. Aim (issue 10): 4000 frames/s at 256 x 256 and 2000 at
  * 512 x 256 on one core, decoding included.
  *
+ * One-thread figures are the process's CPU time (user and system, so
+ * page faults count), which a busy shared machine inflates less than the
+ * wall clock; the threaded figures are wall-clock time.
+ *
  * usage: bench_extract [FRAMES]   (default 4000) */
 #include <math.h>
 #include <stdio.h>
@@ -21,6 +25,14 @@ static double now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of the whole process (every thread, user and system). */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -60,21 +72,21 @@ static int bench_stages(const gls_clip *c)
     const size_t n = c->n;
     double best_measure = INFINITY, best_total = INFINITY, t_loc = 0, t_fin = 0;
     for (int rep = 0; rep < 3; rep++) {
-        const double t0 = now_s();
+        const double t0 = cpu_s();
         if (gls_glottis_locate(c, NULL, &g, &d) != GLS_OK) {
             printf("locate failed: %s\n", d.message);
             return 1;
         }
-        const double t1 = now_s();
+        const double t1 = cpu_s();
         for (size_t k = 0; k < n; k++)
             gls_glottis_measure(g, k);
-        const double t2 = now_s();
+        const double t2 = cpu_s();
         if (gls_glottis_finish(g, &d) != GLS_OK) {
             printf("finish failed: %s\n", d.message);
             gls_glottis_free(g);
             return 1;
         }
-        const double t3 = now_s();
+        const double t3 = cpu_s();
         if (t2 - t1 < best_measure)
             best_measure = t2 - t1;
         if (t3 - t0 < best_total) {
@@ -84,8 +96,8 @@ static int bench_stages(const gls_clip *c)
         }
         gls_glottis_free(g);
     }
-    printf("%-40s %10s %10s\n", "stage (frames in memory)", "time (s)",
-           "frames/s");
+    printf("%-40s %10s %10s\n", "stage (frames in memory, CPU time)",
+           "time (s)", "frames/s");
     printf("%-40s %10.4f %10s\n", "locate (clip-wide, once)", t_loc, "");
     printf("%-40s %10.4f %10.0f\n", "measure (per frame)", best_measure,
            (double)n / best_measure);
@@ -96,7 +108,8 @@ static int bench_stages(const gls_clip *c)
 }
 
 /* Seconds to read path with threads decoder threads, then (extract) to
- * extract the edges too; best of reps. Negative on failure. */
+ * extract the edges too; best of reps; CPU time for one thread, else
+ * wall-clock time. Negative on failure. */
 static double timed_read(const char *path, int threads, int extract, int reps)
 {
     double best = INFINITY;
@@ -106,11 +119,11 @@ static double timed_read(const char *path, int threads, int extract, int reps)
         gls_clip *b = NULL;
         gls_glottis *g = NULL;
         gls_diag d;
-        const double t0 = now_s();
+        const double t0 = threads == 1 ? cpu_s() : now_s();
         gls_status st = gls_video_read(path, &ro, &b, &d);
         if (st == GLS_OK && extract)
             st = gls_glottis_extract(b, NULL, &g, &d);
-        const double t = now_s() - t0;
+        const double t = (threads == 1 ? cpu_s() : now_s()) - t0;
         gls_glottis_free(g);
         gls_clip_free(b);
         if (st != GLS_OK) {
@@ -129,8 +142,9 @@ static void bench_codecs(const gls_clip *c)
                                         "mpeg4"};
     static const char *const ext[] = {".mp4", ".mp4", ".mkv", ".avi"};
     const double n = (double)c->n;
-    printf("%-24s %11s %11s %11s %11s   (frames/s)\n", "codec", "decode 1t",
-           "+extract 1t", "decode mt", "+extract mt");
+    printf("%-24s %11s %11s %11s %11s   (frames/s; 1t: one decoder "
+           "thread, CPU time; mt: FFmpeg's threads, wall clock)\n", "codec",
+           "decode 1t", "+extract 1t", "decode mt", "+extract mt");
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         gls_video_write_options wo = gls_video_write_default_options();
         if (gls_vcodec_parse(names[i], &wo.codec) != GLS_OK ||

@@ -44,8 +44,7 @@ static gls_status save_png(cairo_surface_t *surf, const char *path,
     if (cairo_surface_write_to_png_stream(surf, write_stream, o.fp) !=
         CAIRO_STATUS_SUCCESS) {
         gls_output_abort(&o);
-        if (diag)
-            snprintf(diag->file, sizeof diag->file, "%s", path);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot write the PNG");
         return GLS_EIO;
     }
@@ -220,8 +219,12 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
     const gls_glottis_series ser = gls_glottis_get_series(g);
     if (ser.n == 0 || ser.n != c->n || !(opt.fps >= 0.0) ||
         !(opt.mm_per_px >= 0.0) || !isfinite(opt.fps) ||
-        !isfinite(opt.mm_per_px))
+        !isfinite(opt.mm_per_px)) {
+        gls_diag_at(diag, path, 0, 0, NULL);
+        gls_diag_set(diag, "a kymogram needs a finished extraction of this "
+                     "clip and a frame rate and scale of at least 0");
         return GLS_EINVAL;
+    }
     ky_layout L;
     L.len = gls_glottis_kymogram_len(g);
     L.n = c->n;
@@ -234,6 +237,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
     L.H = (int)((double)L.len * L.mag);
     uint8_t *img = kymogram_image(g, &L);
     if (!img) {
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory drawing the kymogram");
         return GLS_ENOMEM;
     }
@@ -243,6 +247,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
     gls_status st = GLS_OK;
     if (cairo_surface_status(src) != CAIRO_STATUS_SUCCESS ||
         cairo_surface_status(out) != CAIRO_STATUS_SUCCESS) {
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cairo cannot make a %dx%d image", L.W, L.H);
         st = GLS_ENOMEM;
     } else {
@@ -278,8 +283,12 @@ gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
 {
     const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
     const gls_glottis_series ser = gls_glottis_get_series(g);
-    if (ser.n == 0 || k >= c->n)
+    if (ser.n == 0 || k >= c->n) {
+        gls_diag_at(diag, path, 0, 0, NULL);
+        gls_diag_set(diag, "an overlay needs a finished extraction and a "
+                     "frame of the clip (frame %zu of %zu)", k, c->n);
         return GLS_EINVAL;
+    }
     const size_t w = c->width, h = c->height;
     /* A box around the glottis (its ends, the profiles' reach and a
      * margin), magnified so that the edges can be judged pixel by pixel. */
@@ -305,6 +314,7 @@ gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
     if (!pl || !med) {
         free(pl);
         free(med);
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory drawing an overlay");
         return GLS_ENOMEM;
     }
@@ -316,6 +326,7 @@ gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
     gls_status st = GLS_OK;
     if (cairo_surface_status(src) != CAIRO_STATUS_SUCCESS ||
         cairo_surface_status(out) != CAIRO_STATUS_SUCCESS) {
+        gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cairo cannot make a %dx%d image", W, H);
         st = GLS_ENOMEM;
     } else {
@@ -387,6 +398,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
     (void)g;
     (void)c;
     (void)o;
+    gls_diag_at(diag, path, 0, 0, NULL);
     gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
     return GLS_EUNSUPPORTED;
 }
@@ -399,6 +411,7 @@ gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
     (void)g;
     (void)c;
     (void)k;
+    gls_diag_at(diag, path, 0, 0, NULL);
     gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
     return GLS_EUNSUPPORTED;
 }
