@@ -93,6 +93,34 @@ static double *read_edges_px(const char *input, double mmpx, size_t *n_out,
     return lp;
 }
 
+/* The codec named name (from the library's table) and its quality in
+ * *wo; non-zero after a message. */
+static int parse_codec(const char *name, unsigned long quality,
+                       gls_video_write_options *wo)
+{
+    if (gls_vcodec_parse(name, &wo->codec) != GLS_OK) {
+        char list[256] = "";
+        size_t used = 0;
+        for (size_t i = 0; i < gls_vcodec_type_count() && used < sizeof list;
+             i++)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
+                                     i ? ", " : "",
+                                     gls_vcodec_type_at(i)->name);
+        cli_error("--codec '%s': use one of %s", name, list);
+        return 1;
+    }
+    const gls_vcodec_type *t = wo->codec;
+    if (t->quality_option && quality > 0 &&
+        (quality < (unsigned long)t->quality_min ||
+         quality > (unsigned long)t->quality_max)) {
+        cli_error("--quality %lu: %s takes %d to %d", quality, t->name,
+                  t->quality_min, t->quality_max);
+        return 1;
+    }
+    wo->quality = t->quality_option ? (int)quality : 0;
+    return 0;
+}
+
 int cmd_render(int argc, char **argv)
 {
     const char *input = NULL, *output = NULL, *codec_name = "ffv1";
@@ -151,20 +179,8 @@ int cmd_render(int argc, char **argv)
         return CLI_USAGE;
     }
     gls_video_write_options wo = gls_video_write_default_options();
-    if (gls_vcodec_parse(codec_name, &wo.codec) != GLS_OK) {
-        cli_error("--codec '%s': use ffv1, png, x264-lossless, x264 or mpeg4",
-                  codec_name);
+    if (parse_codec(codec_name, quality, &wo))
         return CLI_USAGE;
-    }
-    const gls_vcodec_type *ct = wo.codec;
-    if (ct->quality_option && quality > 0 &&
-        (quality < (unsigned long)ct->quality_min ||
-         quality > (unsigned long)ct->quality_max)) {
-        cli_error("--quality %lu: %s takes %d to %d", quality, ct->name,
-                  ct->quality_min, ct->quality_max);
-        return CLI_USAGE;
-    }
-    wo.quality = ct->quality_option ? (int)quality : 0;
     so.width = (size_t)w;
     so.height = (size_t)h;
     so.centre_x_px = 0.5 * (double)(w - 1);

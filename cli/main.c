@@ -5,8 +5,8 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "glissando_version.h"
 #include "glissando/video.h"
+#include "glissando_version.h"
 
 const cli_command cli_commands[] = {
     {"simulate", cmd_simulate, "simulate the two-mass model (a recording)"},
@@ -51,8 +51,8 @@ int main(int argc, char **argv)
     /* The library checks every GSL return itself; GSL's default handler
      * would abort the program instead. */
     gsl_set_error_handler_off();
-    /* FFmpeg quiet, its last error quoted in the library's diagnostics:
-     * process-wide, so the program sets it, once. */
+    /* FFmpeg quiet, its last error quoted in the library's diagnostics
+     * (FFmpeg's log callback is process-wide: the program sets it). */
     gls_video_log_capture();
     if (argc < 2) {
         print_overview(stderr);
