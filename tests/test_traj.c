@@ -215,6 +215,7 @@ static void good_files(void)
     }
 }
 
+/* Write then read: the same samples and metadata. */
 static void round_trip(const char *tmp)
 {
     char out[1024];
@@ -246,46 +247,19 @@ static void round_trip(const char *tmp)
         CHECK(fs_lines == 1, "one fs_hz line, not the read one repeated");
     }
     gls_traj_free(b);
-    b = NULL;
+    gls_traj_free(a);
+}
 
-    /* Extra columns, and a rate whose step (33.3 us) is no round decimal
-     * (at 7 decimals rounding would jitter it by 0.3 %, beyond the
-     * reader's 0.1 %). */
-    gls_traj *c = NULL;
-    st = gls_traj_alloc(&c, 1000, 30000.0, 0, 1);
-    CHECK(st == GLS_OK && c->side_m[0] == NULL && c->t_s[999] == 999.0 / 30000,
-          "alloc: right side only, t = k / fs");
-    double extra1[1000], extra2[1000];
-    for (size_t k = 0; k < 1000; k++) {
-        c->side_m[1][k] = 1e-4 * (1.0 + sin(0.01 * (double)k));
-        extra1[k] = (double)k;
-        extra2[k] = -0.5 * (double)k;
-    }
-    const gls_traj_column cols[] = {{"frame", extra1, "%.0f"},
-                                    {"area_mm2", extra2, NULL}};
-    st = gls_traj_write_columns(out, c, NULL, 0, cols, 2, &d);
-    CHECK(st == GLS_OK, "write_columns: %s %s", gls_strerror(st), d.message);
-    if (st == GLS_OK && read_ok(out, &b)) {
-        double worst = 0.0;
-        for (size_t k = 0; k < 1000; k++)
-            worst = fmax(worst, fabs(b->side_m[1][k] - c->side_m[1][k]));
-        CHECK(b->n == 1000 && b->side_m[0] == NULL && b->fs_hz == 30000.0 &&
-                  worst <= 0.5e-9,
-              "30 kHz with extra columns reads back, distances within 0.5 nm "
-              "(%.3g m)", worst);
-    }
-    FILE *fp = fopen(out, "r");
-    char header[256] = "";
-    while (fp && fgets(header, sizeof header, fp) && header[0] == '#')
-        ;
-    if (fp)
-        fclose(fp);
-    CHECK(strcmp(header, "time_s,right_mm,frame,area_mm2\n") == 0,
-          "header lists the extra columns after the sides");
-    gls_traj_free(b);
-    b = NULL;
-
-    /* Writer refusals: nothing is written, not even a temporary file. */
+/* Refusals of the writer, on c (1000 samples at 30 kHz, right side):
+ * nothing is written, not even a temporary file. extra1, extra2: 1000
+ * values each. */
+static void writer_refusals(const char *tmp, gls_traj *c, const double *extra1,
+                            const double *extra2)
+{
+    char out[1024];
+    snprintf(out, sizeof out, "%s/rt.csv", tmp);
+    gls_diag d;
+    gls_status st;
     char bad_out[1024];
     snprintf(bad_out, sizeof bad_out, "%s/refused.csv", tmp);
     const gls_traj_column clash[] = {{"right_mm", extra1, NULL}};
@@ -353,6 +327,15 @@ static void round_trip(const char *tmp)
     st = gls_traj_write(bad_out, c, fs_unit, 1, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out),
           "refused: a comment 'fs_hz=30000 Hz' the reader would not parse");
+}
+
+/* What the writer writes at the edges of the format reads back. */
+static void writer_edges(const char *tmp)
+{
+    char out[1024];
+    snprintf(out, sizeof out, "%s/rt.csv", tmp);
+    gls_diag d;
+    gls_status st;
     /* Times at the edge of the tolerance (steps alternately 0.9e-3 long and
      * short, around 1 us, from t = 1000 s: 9 decimals would round them
      * off) and distances of 1e300 mm (a 308-digit cell): still read back. */
@@ -374,6 +357,55 @@ static void round_trip(const char *tmp)
         gls_traj_free(e);
     }
 
+}
+
+/* Extra columns, and a rate whose step (33.3 us) is no round decimal
+ * (at 7 decimals rounding would jitter it by 0.3 %, beyond the reader's
+ * 0.1 %); then the writer's refusals and the metadata setters on the
+ * same trajectory. */
+static void extra_columns(const char *tmp)
+{
+    char out[1024];
+    snprintf(out, sizeof out, "%s/rt.csv", tmp);
+    gls_traj *b = NULL;
+    gls_diag d;
+    gls_diag_clear(&d);
+    gls_traj *c = NULL;
+    gls_status st = gls_traj_alloc(&c, 1000, 30000.0, 0, 1);
+    CHECK(st == GLS_OK && c->side_m[0] == NULL && c->t_s[999] == 999.0 / 30000,
+          "alloc: right side only, t = k / fs");
+    double extra1[1000], extra2[1000];
+    for (size_t k = 0; k < 1000; k++) {
+        c->side_m[1][k] = 1e-4 * (1.0 + sin(0.01 * (double)k));
+        extra1[k] = (double)k;
+        extra2[k] = -0.5 * (double)k;
+    }
+    const gls_traj_column cols[] = {{"frame", extra1, "%.0f"},
+                                    {"area_mm2", extra2, NULL}};
+    st = gls_traj_write_columns(out, c, NULL, 0, cols, 2, &d);
+    CHECK(st == GLS_OK, "write_columns: %s %s", gls_strerror(st), d.message);
+    if (st == GLS_OK && read_ok(out, &b)) {
+        double worst = 0.0;
+        for (size_t k = 0; k < 1000; k++)
+            worst = fmax(worst, fabs(b->side_m[1][k] - c->side_m[1][k]));
+        CHECK(b->n == 1000 && b->side_m[0] == NULL && b->fs_hz == 30000.0 &&
+                  worst <= 0.5e-9,
+              "30 kHz with extra columns reads back, distances within 0.5 nm "
+              "(%.3g m)", worst);
+    }
+    FILE *fp = fopen(out, "r");
+    char header[256] = "";
+    while (fp && fgets(header, sizeof header, fp) && header[0] == '#')
+        ;
+    if (fp)
+        fclose(fp);
+    CHECK(strcmp(header, "time_s,right_mm,frame,area_mm2\n") == 0,
+          "header lists the extra columns after the sides");
+    gls_traj_free(b);
+    b = NULL;
+
+    writer_refusals(tmp, c, extra1, extra2);
+    writer_edges(tmp);
     /* Metadata setters. */
     CHECK(gls_traj_meta_set(c, "k", "1") == GLS_OK &&
               gls_traj_meta_set(c, "k", "2") == GLS_OK && c->nmeta == 1 &&
@@ -385,8 +417,23 @@ static void round_trip(const char *tmp)
               gls_traj_meta_set(c, "k", "x\ny") == GLS_EINVAL &&
               c->nmeta == 1,
           "meta_set refuses keys the reader would not read back");
+    /* Many keys: the metadata arrays grow and keep every pair. */
+    int all = 1;
+    for (int k = 0; k < 40; k++) {
+        char key[16], value[16];
+        snprintf(key, sizeof key, "key%d", k);
+        snprintf(value, sizeof value, "%d", k * k);
+        all &= gls_traj_meta_set(c, key, value) == GLS_OK;
+    }
+    for (int k = 0; k < 40 && all; k++) {
+        char key[16], value[16];
+        snprintf(key, sizeof key, "key%d", k);
+        snprintf(value, sizeof value, "%d", k * k);
+        all &= gls_traj_meta(c, key) && strcmp(gls_traj_meta(c, key), value) == 0;
+    }
+    CHECK(all && c->nmeta == 41, "40 keys set one by one, all kept (%zu pairs)",
+          c->nmeta);
     gls_traj_free(c);
-    gls_traj_free(a);
 
     gls_traj *z = (gls_traj *)1;
     CHECK(gls_traj_alloc(&z, 0, 1000.0, 1, 1) == GLS_EINVAL && z == NULL &&
@@ -435,6 +482,7 @@ int main(void)
     bad_corpus(tmp);
     good_files();
     round_trip(tmp);
+    extra_columns(tmp);
     streams();
     char p[1024];
     snprintf(p, sizeof p, "%s/rt.csv", tmp);

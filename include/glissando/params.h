@@ -46,7 +46,7 @@ const char *gls_params_column_name(gls_params_column c);
 
 /* What the title and metadata say besides the result itself. */
 typedef struct {
-    const char *source;    /* the recording's file */
+    const char *source;    /* the recording's file (all three required) */
     const char *side;      /* left, right or mean */
     const char *method;    /* fast or paper */
 } gls_params_info;

@@ -126,7 +126,7 @@ static void put_flags(FILE *fp, unsigned f)
 gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                             const gls_params_info *info)
 {
-    if (!fp || !r || !info || !info->side || !info->method)
+    if (!fp || !r || !info || !info->source || !info->side || !info->method)
         return GLS_EINVAL;
     const gls_model_params p = gls_model_params_standard();
     fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
