@@ -113,11 +113,11 @@ static int is_audio(const char *path)
 /* Progress of side `side` of `sides`, for cli_progress. */
 typedef struct {
     int side, sides;
-} progress_ctx;
+} progress_state;
 
-static void on_progress(void *ctx, double fraction)
+static void on_progress(void *user, double fraction)
 {
-    const progress_ctx *p = ctx;
+    const progress_state *p = user;
     cli_progress("analyze", ((double)p->side + fraction) / (double)p->sides);
 }
 
@@ -199,7 +199,7 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
 static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
                          const gls_signal_options *p,
                          const gls_signal_workspace *w,
-                         gls_signal_track *const tr[2], int have_phase,
+                         gls_signal_track *const tracks[2], int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
@@ -208,18 +208,18 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
     write_meta(fp, a, in, p, have_phase, phase, pairs);
     fputs("time_s,f0_left_hz,f0_right_hz,env_left_mm,env_right_mm,voiced\n",
           fp);
-    const size_t K = gls_signal_frames(w, in->n);
-    for (size_t k = 0; k < K; k++) {
+    const size_t nframes = gls_signal_frames(w, in->n);
+    for (size_t k = 0; k < nframes; k++) {
         int voiced = 0;
         fprintf(fp, "%.7f", in->t0_s + gls_signal_frame_time(w, k));
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.4f", tr[s] ? tr[s]->f0_hz[k] : NAN);
-            voiced |= tr[s] && tr[s]->voiced[k];
+            put_value(fp, "%.4f", tracks[s] ? tracks[s]->f0_hz[k] : NAN);
+            voiced |= tracks[s] && tracks[s]->voiced[k];
         }
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.6f", tr[s] ? tr[s]->env[k] : NAN);
+            put_value(fp, "%.6f", tracks[s] ? tracks[s]->env[k] : NAN);
         }
         fprintf(fp, ",%d\n", voiced);
     }
@@ -227,7 +227,7 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
 
 static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
                          const gls_signal_options *p,
-                         gls_signal_cycles *const cy[2], int have_phase,
+                         gls_signal_cycles *const cycles[2], int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
@@ -239,8 +239,8 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
             p->oq_level);
     fputs("start_s,end_s,side,f0_hz,peak_mm,open_quotient\n", fp);
     for (int s = 0; s < 2; s++) {
-        for (size_t i = 0; cy[s] && i < cy[s]->n; i++) {
-            const gls_signal_cycle *c = &cy[s]->c[i];
+        for (size_t i = 0; cycles[s] && i < cycles[s]->n; i++) {
+            const gls_signal_cycle *c = &cycles[s]->c[i];
             if (!c->voiced)
                 continue;
             fprintf(fp, "%.7f,%.7f,%s,%.4f,%.6f,%.4f\n", in->t0_s + c->start_s,
@@ -276,10 +276,10 @@ int cmd_analyze(int argc, char **argv)
         p.remove_trend = 1;
         p.closed_level = NAN;
     }
-    progress_ctx pc = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
+    progress_state progress = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
     if (in.n > 200000) {
         p.progress = on_progress;
-        p.progress_user = &pc;
+        p.progress_user = &progress;
     }
     gls_signal_workspace *w = NULL;
     st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
@@ -291,35 +291,35 @@ int cmd_analyze(int argc, char **argv)
         return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
     }
     const gls_signal_options used = gls_signal_get_options(w);
-    const size_t K = gls_signal_frames(w, in.n);
-    gls_signal_track *tr[2] = {NULL, NULL};
-    gls_signal_cycles *cy[2] = {NULL, NULL};
+    const size_t nframes = gls_signal_frames(w, in.n);
+    gls_signal_track *tracks[2] = {NULL, NULL};
+    gls_signal_cycles *cycles[2] = {NULL, NULL};
     int rc = CLI_OK;
     for (int s = 0; s < 2 && rc == CLI_OK; s++) {
         if (!in.x[s])
             continue;
-        if (gls_signal_track_alloc(&tr[s], K) != GLS_OK ||
-            gls_signal_cycles_alloc(&cy[s], gls_signal_max_cycles(w, in.n)) !=
+        if (gls_signal_track_alloc(&tracks[s], nframes) != GLS_OK ||
+            gls_signal_cycles_alloc(&cycles[s], gls_signal_max_cycles(w, in.n)) !=
                 GLS_OK) {
             cli_error("analyze: out of memory for %zu samples", in.n);
             rc = CLI_DATA;
             break;
         }
-        st = gls_signal_analyze(w, in.x[s], in.n, tr[s], cy[s], &diag);
+        st = gls_signal_analyze(w, in.x[s], in.n, tracks[s], cycles[s], &diag);
         if (st != GLS_OK) {
             snprintf(diag.file, sizeof diag.file, "%s", a.input);
             cli_diag_error(st, &diag, s ? "right side" : "left side");
             rc = CLI_DATA;
         }
-        pc.side++;
+        progress.side++;
     }
     if (p.progress)
         cli_progress_done();
     double phase = NAN;
     size_t pairs = 0;
     const int have_phase =
-        rc == CLI_OK && cy[0] && cy[1] &&
-        gls_signal_phase_difference(cy[0], cy[1], &phase, NULL, &pairs) ==
+        rc == CLI_OK && cycles[0] && cycles[1] &&
+        gls_signal_phase_difference(cycles[0], cycles[1], &phase, NULL, &pairs) ==
             GLS_OK;
 
     /* Both outputs are written to temporary files first and renamed only
@@ -339,9 +339,9 @@ int cmd_analyze(int argc, char **argv)
         }
     }
     if (rc == CLI_OK) {
-        write_frames(of.fp, &a, &in, &used, w, tr, have_phase, phase, pairs);
+        write_frames(of.fp, &a, &in, &used, w, tracks, have_phase, phase, pairs);
         if (oc_open)
-            write_cycles(oc.fp, &a, &in, &used, cy, have_phase, phase, pairs);
+            write_cycles(oc.fp, &a, &in, &used, cycles, have_phase, phase, pairs);
         st = gls_output_commit(&of, &diag);
         of_open = 0;
         if (st == GLS_OK && oc_open) {
@@ -357,15 +357,15 @@ int cmd_analyze(int argc, char **argv)
         gls_output_abort(&of);
     if (oc_open)
         gls_output_abort(&oc);
-    if (rc == CLI_OK && K == 0)
+    if (rc == CLI_OK && nframes == 0)
         cli_error("analyze: note: %s (%.4g s) is shorter than one analysis "
                   "window (%.4g s): no frames%s", a.input,
                   (double)in.n / in.fs_hz, used.window_s,
                   a.cycles ? "; the cycles are in the --cycles file"
                            : "; --cycles still measures its cycles");
     for (int s = 0; s < 2; s++) {
-        gls_signal_track_free(tr[s]);
-        gls_signal_cycles_free(cy[s]);
+        gls_signal_track_free(tracks[s]);
+        gls_signal_cycles_free(cycles[s]);
     }
     gls_signal_free(w);
     inputs_free(&in);

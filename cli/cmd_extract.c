@@ -23,7 +23,7 @@ typedef struct {
     unsigned long roi[4];
     int have_midline;
     double midline[4];
-} ext_args;
+} extract_args;
 
 static const char extract_usage[] =
     "usage: glissando extract VIDEO -o TRAJ.csv [options]\n";
@@ -38,7 +38,7 @@ static const char extract_description[] =
     "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n";
 
 /* Parses and checks the command line: CLI_CONTINUE or the exit code. */
-static int parse_args(int argc, char **argv, ext_args *a)
+static int parse_args(int argc, char **argv, extract_args *a)
 {
     memset(a, 0, sizeof *a);
     a->overlay_frames = 12;
@@ -110,7 +110,7 @@ static int parse_args(int argc, char **argv, ext_args *a)
     return CLI_CONTINUE;
 }
 
-static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
+static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps,
                             const char *fps_source, const gls_glottis *g,
                             gls_diag *diag)
 {
@@ -173,7 +173,7 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
 
 int cmd_extract(int argc, char **argv)
 {
-    ext_args a;
+    extract_args a;
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;

@@ -21,7 +21,7 @@ static const char render_description[] =
     "with a lens-shaped opening along the glottis. 'extract' should give\n"
     "the trajectory back. The container follows VIDEO's extension (.mkv,\n"
     ".avi, .mp4; 'f_%04d.png' for PNG frames); Matroska and AVI cannot\n"
-    "state rates above 1000 fps, so give extract --fps (or use .mp4).\n";
+    "state rates above 1000 fps, synth give extract --fps (or use .mp4).\n";
 
 static int parse_size(const char *text, unsigned long *w, unsigned long *h)
 {
@@ -38,7 +38,7 @@ static int parse_size(const char *text, unsigned long *w, unsigned long *h)
 /* The trajectory's left and right edges in pixels (one block of 2 n, the
  * right side from n; a missing side copies the other), its sample count
  * and rate. NULL after an error line. */
-static double *read_edges_px(const char *input, double mmpx, size_t *n_out,
+static double *read_edges_px(const char *input, double mm_per_px, size_t *n_out,
                              double *fps_out)
 {
     static const char *const names[] = {"time_s", "left_mm", "right_mm"};
@@ -68,59 +68,59 @@ static double *read_edges_px(const char *input, double mmpx, size_t *n_out,
         gls_table_free(t);
         return NULL;
     }
-    double *lp = malloc(2 * n * sizeof *lp);
-    if (!lp) {
+    double *left_px = malloc(2 * n * sizeof *left_px);
+    if (!left_px) {
         cli_error("render: out of memory");
         gls_table_free(t);
         return NULL;
     }
-    double *rp = lp + n;
+    double *right_px = left_px + n;
     for (size_t k = 0; k < n; k++) {
         const double l = t->present[1] ? t->data[k * 3 + 1] : t->data[k * 3 + 2];
         const double r = t->present[2] ? t->data[k * 3 + 2] : l;
         if (!(l >= 0.0) || !(r >= 0.0)) {
             cli_error("%s:%zu: distances must be >= 0 mm", input, t->line[k]);
-            free(lp);
+            free(left_px);
             gls_table_free(t);
             return NULL;
         }
-        lp[k] = l / mmpx;
-        rp[k] = r / mmpx;
+        left_px[k] = l / mm_per_px;
+        right_px[k] = r / mm_per_px;
     }
     gls_table_free(t);
     *n_out = n;
     *fps_out = fps;
-    return lp;
+    return left_px;
 }
 
 int cmd_render(int argc, char **argv)
 {
     const char *input = NULL, *output = NULL, *codec_name = "ffv1";
-    double mmpx = 0.04;
+    double mm_per_px = 0.04;
     unsigned long w = 256, h = 256, seed = 1, quality = 0;
-    gls_synth_options so = gls_synth_default_options();
+    gls_synth_options synth = gls_synth_default_options();
     const char *size_text = NULL;
     double drift[2] = {0.0, 0.0};
     const cli_option options[] = {
         {CLI_OPTION("--output", CLI_OPT_STRING, &output, "F", "video to write"),
          .alias = "-o"},
-        {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &mmpx, "X",
+        {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &mm_per_px, "X",
          "scale (default 0.04: 0.72 mm is 18 px)")},
         {CLI_OPTION("--size", CLI_OPT_STRING, &size_text, "WxH",
          "frame size (default 256x256)")},
-        {CLI_OPTION("--length", CLI_OPT_DOUBLE, &so.length_px, "PX",
+        {CLI_OPTION("--length", CLI_OPT_DOUBLE, &synth.length_px, "PX",
          "glottal length (default 160)")},
-        {CLI_OPTION("--tilt", CLI_OPT_DOUBLE, &so.tilt_deg, "DEG",
+        {CLI_OPTION("--tilt", CLI_OPT_DOUBLE, &synth.tilt_deg, "DEG",
          "glottal axis from the vertical, clockwise (default 0)")},
-        {CLI_OPTION("--lens", CLI_OPT_DOUBLE, &so.lens_kappa, "K",
+        {CLI_OPTION("--lens", CLI_OPT_DOUBLE, &synth.lens_kappa, "K",
          "lens profile exponent along the glottis (default 1)")},
-        {CLI_OPTION("--blur", CLI_OPT_DOUBLE, &so.blur_px, "PX",
+        {CLI_OPTION("--blur", CLI_OPT_DOUBLE, &synth.blur_px, "PX",
          "Gaussian blur standard deviation (default 1)")},
-        {CLI_OPTION("--noise", CLI_OPT_DOUBLE, &so.noise, "SD",
+        {CLI_OPTION("--noise", CLI_OPT_DOUBLE, &synth.noise, "SD",
          "sensor noise, grey levels (default 0)")},
-        {CLI_OPTION("--flicker", CLI_OPT_DOUBLE, &so.flicker, "F",
+        {CLI_OPTION("--flicker", CLI_OPT_DOUBLE, &synth.flicker, "F",
          "relative brightness flicker (default 0)")},
-        {CLI_OPTION("--vignette", CLI_OPT_DOUBLE, &so.vignette, "V",
+        {CLI_OPTION("--vignette", CLI_OPT_DOUBLE, &synth.vignette, "V",
          "relative darkening at the corners (default 0)")},
         {CLI_OPTION("--drift", CLI_OPT_DOUBLES, drift, "DX,DY",
          "camera drift over the clip, px (default 0,0)"), .count = 2,
@@ -138,8 +138,8 @@ int cmd_render(int argc, char **argv)
     const int parsed = cli_parse(&spec, argc, argv, &input, NULL);
     if (parsed != CLI_CONTINUE)
         return parsed;
-    if (!(mmpx > 0.0)) {
-        cli_error("--mm-per-px %g must be > 0", mmpx);
+    if (!(mm_per_px > 0.0)) {
+        cli_error("--mm-per-px %g must be > 0", mm_per_px);
         return CLI_USAGE;
     }
     if (size_text && parse_size(size_text, &w, &h)) {
@@ -150,20 +150,20 @@ int cmd_render(int argc, char **argv)
         cli_error("render: give TRAJ.csv and -o VIDEO");
         return CLI_USAGE;
     }
-    gls_video_write_options wo = gls_video_write_default_options();
-    if (gls_vcodec_parse(codec_name, &wo.codec) != GLS_OK) {
+    gls_video_write_options write_options = gls_video_write_default_options();
+    if (gls_vcodec_parse(codec_name, &write_options.codec) != GLS_OK) {
         cli_error("--codec '%s': use ffv1, png, x264-lossless, x264 or mpeg4",
                   codec_name);
         return CLI_USAGE;
     }
-    wo.quality = (int)(quality > 63 ? 63 : quality);
-    so.width = (size_t)w;
-    so.height = (size_t)h;
-    so.centre_x_px = 0.5 * (double)(w - 1);
-    so.centre_y_px = 0.5 * (double)(h - 1);
-    so.drift_x_px = drift[0];
-    so.drift_y_px = drift[1];
-    so.seed = seed;
+    write_options.quality = (int)(quality > 63 ? 63 : quality);
+    synth.width = (size_t)w;
+    synth.height = (size_t)h;
+    synth.centre_x_px = 0.5 * (double)(w - 1);
+    synth.centre_y_px = 0.5 * (double)(h - 1);
+    synth.drift_x_px = drift[0];
+    synth.drift_y_px = drift[1];
+    synth.seed = seed;
     if (gls_output_same_file(input, output)) {
         cli_error("render: output %s is the input; choose another name",
                   output);
@@ -172,22 +172,22 @@ int cmd_render(int argc, char **argv)
 
     size_t n = 0;
     double fps = 0.0;
-    double *lp = read_edges_px(input, mmpx, &n, &fps);
-    if (!lp)
+    double *left_px = read_edges_px(input, mm_per_px, &n, &fps);
+    if (!left_px)
         return CLI_DATA;
-    double *rp = lp + n;
+    double *right_px = left_px + n;
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_clip *c = NULL;
-    gls_status st = gls_synth_render(&so, lp, rp, n, &c, &diag);
-    free(lp);
+    gls_status st = gls_synth_render(&synth, left_px, right_px, n, &c, &diag);
+    free(left_px);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "render");
         return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
     }
-    wo.fps = fps;
+    write_options.fps = fps;
     double stored = 0.0;
-    st = gls_video_write(output, c, &wo, &stored, &diag);
+    st = gls_video_write(output, c, &write_options, &stored, &diag);
     gls_clip_free(c);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);

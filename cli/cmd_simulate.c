@@ -25,7 +25,7 @@ typedef struct {
     const char *q_text, *ps_text;
     gls_ramp ramp_shape;
     gls_simulate_options options; /* theta and steps_per_sample from the above */
-} sim_args;
+} simulate_args;
 
 static const char *const theta_names[] = {"hard", "smooth", NULL};
 
@@ -39,7 +39,7 @@ static const char simulate_description[] =
 
 /* The checks of the values given, before any work (CLI_USAGE after an
  * error line, else CLI_CONTINUE). */
-static int check_args(sim_args *a)
+static int check_args(simulate_args *a)
 {
     if (!a->output) {
         cli_error("simulate: no output file; give -o TRAJ.csv");
@@ -119,7 +119,7 @@ static int check_args(sim_args *a)
     return CLI_CONTINUE;
 }
 
-static int parse_args(int argc, char **argv, sim_args *a)
+static int parse_args(int argc, char **argv, simulate_args *a)
 {
     memset(a, 0, sizeof *a);
     a->duration_s = 0.5;
@@ -196,7 +196,7 @@ static int parse_args(int argc, char **argv, sim_args *a)
  * (finite, non-negative, uniform) and writes it whole or not at all. The
  * model's settings go first as comment lines so that the file reads as it
  * always has: description, fs_hz, settings, column notes. */
-static gls_status write_csv(const char *path, const sim_args *a,
+static gls_status write_csv(const char *path, const simulate_args *a,
                             const gls_schedule *s, const gls_simulate_output *out,
                             const gls_simulate_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
@@ -344,7 +344,7 @@ static void on_progress(void *user, double f)
 
 /* The schedule the command line names: --schedule's file or the ramp of
  * --q and --ps. NULL after an error line, *rc its exit code. */
-static gls_schedule *make_schedule(sim_args *a, int *rc)
+static gls_schedule *make_schedule(simulate_args *a, int *rc)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -385,7 +385,7 @@ static gls_schedule *make_schedule(sim_args *a, int *rc)
 
 /* The camera's view of out (edges in mm, with noise and pixels) into the
  * trajectory CSV, then the figure and the voice if asked. */
-static int write_outputs(const sim_args *a, const gls_schedule *s,
+static int write_outputs(const simulate_args *a, const gls_schedule *s,
                          const gls_simulate_output *out, const gls_simulate_stats *stats)
 {
     gls_diag diag;
@@ -436,7 +436,7 @@ static int write_outputs(const sim_args *a, const gls_schedule *s,
 
 int cmd_simulate(int argc, char **argv)
 {
-    sim_args a;
+    simulate_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc != CLI_CONTINUE)
         return rc;
