@@ -20,12 +20,17 @@ endfunction()
 
 gls_test(test_model)
 gls_test(test_schedule)
+# Counts the library's allocations (an update must not allocate).
+target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                    -Wl,--wrap=realloc)
 gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_cli_test(test_cli_extract)
 gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).
+gls_test(test_table)
+gls_test(test_params)
 gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
@@ -34,6 +39,7 @@ gls_cli_test(test_cli_analyze ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
+gls_test(test_wav)
 gls_cli_test(test_cli_plot)
 gls_test(test_similarity)
 gls_test(test_invert)
