@@ -53,9 +53,11 @@ set_tests_properties(test_plot test_cli_plot test_cli_invert PROPERTIES ENVIRONM
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_video_e2e)
+gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 
-# Every test may skip (keep this last): exit 77 says what it could not run (the real data of
-# ../shared/data/real absent, GLS_SHARED_DATA), and CTest lists it as
-# skipped, not failed, so that a clone without them passes.
+# Every test may skip (keep this last): exit 77 says what it could not
+# run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and
+# CTest lists it as skipped, not failed, so that a clone without them
+# passes.
 get_property(gls_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)
