@@ -108,8 +108,8 @@ static int bench_stages(const gls_clip *c)
 }
 
 /* Seconds to read path with threads decoder threads, then (extract) to
- * extract the edges too; best of reps; CPU time for one thread, else
- * wall-clock time. Negative on failure. */
+ * extract the edges too; best of reps (one if it takes over 2 s); CPU
+ * time for one thread, else wall-clock time. Negative on failure. */
 static double timed_read(const char *path, int threads, int extract, int reps)
 {
     double best = INFINITY;
@@ -132,6 +132,8 @@ static double timed_read(const char *path, int threads, int extract, int reps)
         }
         if (t < best)
             best = t;
+        if (best > 2.0)
+            break; /* slow codecs (FFV1 on noise) are timed once */
     }
     return best;
 }
@@ -175,6 +177,7 @@ static void bench_codecs(const gls_clip *c)
 int main(int argc, char **argv)
 {
     const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 4000;
+    setvbuf(stdout, NULL, _IOLBF, 0); /* figures as they come */
     gls_video_log_capture();
     const size_t sizes[2][2] = {{256, 256}, {512, 256}};
     for (int s = 0; s < 2; s++) {
