@@ -50,7 +50,6 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
 add_library(glissando_core STATIC
   src/common/status.c
   src/common/grow.c
-  src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
