@@ -21,7 +21,7 @@ static const char render_description[] =
     "with a lens-shaped opening along the glottis. 'extract' should give\n"
     "the trajectory back. The container follows VIDEO's extension (.mkv,\n"
     ".avi, .mp4; 'f_%04d.png' for PNG frames); Matroska and AVI cannot\n"
-    "state rates above 1000 fps, synth give extract --fps (or use .mp4).\n";
+    "state rates above 1000 fps, so give extract --fps (or use .mp4).\n";
 
 static int parse_size(const char *text, unsigned long *w, unsigned long *h)
 {

@@ -1,6 +1,20 @@
 /* The subcommands: one cmd_<name>.c each, listed in main.c's table (as
  * git.c's). Each parses its own options from its table (cli.h), so that
- * 'glissando help NAME' is 'glissando NAME --help'. */
+ * 'glissando help NAME' is 'glissando NAME --help'.
+ *
+ * A new subcommand: cli/cmd_<name>.c with int cmd_<name>(int argc, char
+ * **argv), which sets its defaults, describes its options in a cli_option
+ * table inside a cli_command_spec (usage, description, options,
+ * positional arguments) and calls cli_parse first; its declaration below;
+ * {name, cmd_<name>, summary} in main.c's table; the file in
+ * CMakeLists.txt's glissando_cli sources.
+ *
+ * A new option: one entry in its command's table,
+ *   {CLI_OPTION("--name", CLI_OPT_DOUBLE, &target, "VALUE",
+ *               "what it does, in which unit (default X)")},
+ * with .alias, .seen, .text, .choices or .count/.sep/.what as needed;
+ * range checks that need the value follow cli_parse. The help follows the
+ * table by itself. */
 #ifndef GLISSANDO_COMMANDS_H
 #define GLISSANDO_COMMANDS_H
 
