@@ -45,7 +45,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->side = -1;
     a->io = gls_invert_default_options();
     a->sp = gls_signal_default_options();
-    unsigned long passes = a->io.fast.max_passes, iterations = a->io.paper.max_iterations;
+    unsigned long passes = a->io.fast.max_passes,
+                  iterations = a->io.paper.max_iterations;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "

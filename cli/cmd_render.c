@@ -93,6 +93,34 @@ static double *read_edges_px(const char *input, double mm_per_px, size_t *n_out,
     return left_px;
 }
 
+/* The codec named name (from the library's table) and its quality in
+ * *wo; non-zero after a message. */
+static int parse_codec(const char *name, unsigned long quality,
+                       gls_video_write_options *wo)
+{
+    if (gls_vcodec_parse(name, &wo->codec) != GLS_OK) {
+        char list[256] = "";
+        size_t used = 0;
+        for (size_t i = 0; i < gls_vcodec_type_count() && used < sizeof list;
+             i++)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
+                                     i ? ", " : "",
+                                     gls_vcodec_type_at(i)->name);
+        cli_error("--codec '%s': use one of %s", name, list);
+        return 1;
+    }
+    const gls_vcodec_type *t = wo->codec;
+    if (t->quality_option && quality > 0 &&
+        (quality < (unsigned long)t->quality_min ||
+         quality > (unsigned long)t->quality_max)) {
+        cli_error("--quality %lu: %s takes %d to %d", quality, t->name,
+                  t->quality_min, t->quality_max);
+        return 1;
+    }
+    wo->quality = t->quality_option ? (int)quality : 0;
+    return 0;
+}
+
 int cmd_render(int argc, char **argv)
 {
     const char *input = NULL, *output = NULL, *codec_name = "ffv1";
@@ -151,12 +179,8 @@ int cmd_render(int argc, char **argv)
         return CLI_USAGE;
     }
     gls_video_write_options write_options = gls_video_write_default_options();
-    if (gls_vcodec_parse(codec_name, &write_options.codec) != GLS_OK) {
-        cli_error("--codec '%s': use ffv1, png, x264-lossless, x264 or mpeg4",
-                  codec_name);
+    if (parse_codec(codec_name, quality, &write_options))
         return CLI_USAGE;
-    }
-    write_options.quality = (int)(quality > 63 ? 63 : quality);
     synth.width = (size_t)w;
     synth.height = (size_t)h;
     synth.centre_x_px = 0.5 * (double)(w - 1);

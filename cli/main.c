@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando/video.h"
 #include "glissando_version.h"
 
 const cli_command cli_commands[] = {
@@ -50,6 +51,9 @@ int main(int argc, char **argv)
     /* The library checks every GSL return itself; GSL's default handler
      * would abort the program instead. */
     gsl_set_error_handler_off();
+    /* FFmpeg quiet, its last error quoted in the library's diagnostics
+     * (FFmpeg's log callback is process-wide: the program sets it). */
+    gls_video_log_capture();
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;

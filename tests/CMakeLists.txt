@@ -26,6 +26,7 @@ target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
 gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
+gls_test(test_glottis_draw)
 gls_cli_test(test_cli_extract)
 gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).
