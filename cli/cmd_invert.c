@@ -17,8 +17,8 @@ typedef struct {
     const char *input, *output, *fit, *summary, *method, *plot_dir, *wav;
     int side;     /* index into side_names, or -1: left when present */
     int have_hop; /* --hop given (else the method's default) */
-    gls_invert_options io;
-    gls_signal_options sp;
+    gls_invert_options options;
+    gls_signal_options analysis;
 } invert_args;
 
 enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN };
@@ -43,10 +43,10 @@ static int parse_args(int argc, char **argv, invert_args *a)
     memset(a, 0, sizeof *a);
     a->method = "fast";
     a->side = -1;
-    a->io = gls_invert_default_options();
-    a->sp = gls_signal_default_options();
-    unsigned long passes = a->io.fast.max_passes,
-                  iterations = a->io.paper.max_iterations;
+    a->options = gls_invert_default_options();
+    a->analysis = gls_signal_default_options();
+    unsigned long passes = a->options.fast.max_passes,
+                  iterations = a->options.paper.max_iterations;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "
@@ -66,15 +66,15 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "fast: refinement simulations at most (default 12)")},
         {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
          "paper: iterations at most (default 4000)")},
-        {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->sp.window_s, "S",
+        {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->analysis.window_s, "S",
          "analysis window in s (default 4 periods of --fmin; see 'glissando "
          "help analyze')")},
-        {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->sp.hop_s, "S",
+        {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->analysis.hop_s, "S",
          "frame step in s (default 0.005; paper: half the window)"),
          .seen = &a->have_hop},
-        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->sp.fmin_hz, "HZ",
+        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->analysis.fmin_hz, "HZ",
          "lowest f0 looked for (default 80)")},
-        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->sp.fmax_hz, "HZ",
+        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->analysis.fmax_hz, "HZ",
          "highest f0 (default 1000)")},
         {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F", "parameter CSV to write"),
          .alias = "-o"},
@@ -94,13 +94,13 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
         return CLI_USAGE;
     }
-    a->io.fast.max_passes = (unsigned)passes;
-    a->io.paper.max_iterations = (unsigned)iterations;
+    a->options.fast.max_passes = (unsigned)passes;
+    a->options.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
         cli_error("invert: give an input trajectory and -o PARAMS.csv");
         return CLI_USAGE;
     }
-    if (invert_parse_method(a->method, &a->io.method) != CLI_OK)
+    if (invert_parse_method(a->method, &a->options.method) != CLI_OK)
         return CLI_USAGE;
     const char *outs[] = {a->output, a->fit, a->summary, a->wav};
     for (size_t k = 0; k < 4; k++) {
@@ -159,12 +159,12 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
                          gls_invert_result **res)
 {
     if (!a->have_hop) /* the method's frames (glissando/invert.h) */
-        a->sp.hop_s = gls_invert_method_hop_s(a->io.method, &a->sp);
+        a->analysis.hop_s = gls_invert_method_hop_s(a->options.method, &a->analysis);
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_invert_analyzer *an = NULL;
+    gls_invert_analyzer *analyzer = NULL;
     gls_status st =
-        gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &a->sp, &diag);
+        gls_invert_analyzer_alloc(&analyzer, traj->fs_hz, traj->n, &a->analysis, &diag);
     if (st != GLS_OK) {
         if (st == GLS_ENODATA) { /* the library names no flags: the hint */
             const size_t len = strlen(diag.message);
@@ -175,14 +175,14 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
         return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
     }
     size_t nk = 0;
-    const double *knots = gls_invert_analyzer_knots(an, &nk);
+    const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
     gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
-                           gls_invert_analyzer_run, an,
+                           gls_invert_analyzer_run, analyzer,
                            gls_invert_analyzer_local};
-    a->io.progress = on_progress;
-    st = gls_invert(&in, &a->io, res, &diag);
+    a->options.progress = on_progress;
+    st = gls_invert(&in, &a->options, res, &diag);
     cli_progress_done();
-    gls_invert_analyzer_free(an);
+    gls_invert_analyzer_free(analyzer);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, a->input);
         return CLI_DATA;
@@ -218,7 +218,7 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && !res->converged)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", a.method, res->iterations,
-                gls_invert_method_iterations_name(a.io.method));
+                gls_invert_method_iterations_name(a.options.method));
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);

@@ -62,35 +62,35 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
                          const gls_invert_result *r)
 {
     const size_t n = r->nframes;
-    double *tq = malloc(2 * n * sizeof *tq);
-    if (!tq) {
+    double *truth_q = malloc(2 * n * sizeof *truth_q);
+    if (!truth_q) {
         cli_error("verify: out of memory for the figure");
         return CLI_DATA;
     }
-    double *tps = tq + n;
+    double *truth_ps = truth_q + n;
     for (size_t k = 0; k < n; k++) {
         gls_schedule_value v;
         gls_schedule_eval(truth, r->t_s[k], NULL, &v);
-        tq[k] = v.q;
-        tps[k] = v.ps_pa;
+        truth_q[k] = v.q;
+        truth_ps[k] = v.ps_pa;
     }
-    gls_plot_verify_data vd;
-    memset(&vd, 0, sizeof vd);
-    vd.truth_f0 = (gls_plot_curve){n, r->t_s, r->f0_exp_hz};
-    vd.est_f0 = (gls_plot_curve){n, r->t_s, r->f0_model_hz};
-    vd.truth_q = (gls_plot_curve){n, r->t_s, tq};
-    vd.est_q = (gls_plot_curve){n, r->t_s, r->q};
-    vd.truth_ps = (gls_plot_curve){n, r->t_s, tps};
-    vd.est_ps = (gls_plot_curve){n, r->t_s, r->ps_pa};
+    gls_plot_verify_data figure_data;
+    memset(&figure_data, 0, sizeof figure_data);
+    figure_data.truth_f0 = (gls_plot_curve){n, r->t_s, r->f0_exp_hz};
+    figure_data.est_f0 = (gls_plot_curve){n, r->t_s, r->f0_model_hz};
+    figure_data.truth_q = (gls_plot_curve){n, r->t_s, truth_q};
+    figure_data.est_q = (gls_plot_curve){n, r->t_s, r->q};
+    figure_data.truth_ps = (gls_plot_curve){n, r->t_s, truth_ps};
+    figure_data.est_ps = (gls_plot_curve){n, r->t_s, r->ps_pa};
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_figure *f = NULL;
-    gls_status st = gls_plot_verify(&vd, &f, &diag);
+    gls_status st = gls_plot_verify(&figure_data, &f, &diag);
     if (st == GLS_OK)
         st = gls_figure_save(f, dir, GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF,
                              &diag);
     gls_figure_free(f);
-    free(tq);
+    free(truth_q);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "verify --plot");
         return CLI_DATA;
@@ -100,16 +100,16 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
 
 static int run_case(const verify_case *c, const gls_invert_method_type *method,
                     unsigned long seed, const char *out_dir, int plot,
-                    verify_result *vr)
+                    verify_result *scores)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
     const gls_model_params p = gls_model_params_standard();
     gls_schedule *truth = NULL;
     gls_simulate_output *sim = NULL;
-    gls_invert_analyzer *an = NULL;
+    gls_invert_analyzer *analyzer = NULL;
     gls_invert_result *res = NULL;
-    double *x = NULL, *work = NULL, *eq = NULL, *ep = NULL;
+    double *x = NULL, *work = NULL, *err_q = NULL, *err_ps = NULL;
     int rc = CLI_DATA;
     gls_status st = gls_schedule_alloc_ramp(
         &truth, c->duration_s, c->q0, c->q1, c->ps0 * GLS_PA_PER_CMH2O,
@@ -132,19 +132,19 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                               seed);
     }
-    gls_signal_options sp = gls_signal_default_options();
-    sp.hop_s = gls_invert_method_hop_s(method, &sp);
+    gls_signal_options analysis = gls_signal_default_options();
+    analysis.hop_s = gls_invert_method_hop_s(method, &analysis);
     if (st == GLS_OK)
-        st = gls_invert_analyzer_alloc(&an, c->fs_hz, sim->n, &sp, &diag);
+        st = gls_invert_analyzer_alloc(&analyzer, c->fs_hz, sim->n, &analysis, &diag);
     if (st == GLS_OK) {
         size_t nk = 0;
-        const double *knots = gls_invert_analyzer_knots(an, &nk);
+        const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
         gls_invert_input in = {sim->n, c->fs_hz, x, nk, knots,
-                               gls_invert_analyzer_run, an,
+                               gls_invert_analyzer_run, analyzer,
                                gls_invert_analyzer_local};
-        gls_invert_options io = gls_invert_default_options();
-        io.method = method;
-        st = gls_invert(&in, &io, &res, &diag);
+        gls_invert_options options = gls_invert_default_options();
+        options.method = method;
+        st = gls_invert(&in, &options, &res, &diag);
     }
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, c->name);
@@ -155,8 +155,8 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         cli_error("verify: out of memory");
         goto out;
     }
-    eq = work + res->nframes;
-    ep = work + 2 * res->nframes;
+    err_q = work + res->nframes;
+    err_ps = work + 2 * res->nframes;
     size_t m = 0;
     for (size_t k = 0; k < res->nframes; k++) {
         const double t = res->t_s[k];
@@ -165,28 +165,28 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         gls_schedule_value v;
         gls_schedule_eval(truth, t, NULL, &v);
         /* An unfitted frame counts as a full miss. */
-        eq[m] = isfinite(res->q[k]) ? fabs(res->q[k] / v.q - 1.0) : INFINITY;
-        ep[m] = isfinite(res->ps_pa[k]) ? fabs(res->ps_pa[k] / v.ps_pa - 1.0)
+        err_q[m] = isfinite(res->q[k]) ? fabs(res->q[k] / v.q - 1.0) : INFINITY;
+        err_ps[m] = isfinite(res->ps_pa[k]) ? fabs(res->ps_pa[k] / v.ps_pa - 1.0)
                                         : INFINITY;
         m++;
     }
-    if (gls_signal_median(eq, m, work, &vr->med_q) != GLS_OK ||
-        gls_signal_percentile(eq, m, 95.0, work, &vr->p95_q) != GLS_OK ||
-        gls_signal_median(ep, m, work, &vr->med_ps) != GLS_OK ||
-        gls_signal_percentile(ep, m, 95.0, work, &vr->p95_ps) != GLS_OK) {
+    if (gls_signal_median(err_q, m, work, &scores->med_q) != GLS_OK ||
+        gls_signal_percentile(err_q, m, 95.0, work, &scores->p95_q) != GLS_OK ||
+        gls_signal_median(err_ps, m, work, &scores->med_ps) != GLS_OK ||
+        gls_signal_percentile(err_ps, m, 95.0, work, &scores->p95_ps) != GLS_OK) {
         cli_error("verify: %s: no frame in the central 90 %%", c->name);
         goto out;
     }
-    vr->corr = res->correlation;
-    vr->sims = res->simulations;
-    vr->elapsed_s = res->elapsed_s;
-    vr->converged = res->converged;
+    scores->corr = res->correlation;
+    scores->sims = res->simulations;
+    scores->elapsed_s = res->elapsed_s;
+    scores->converged = res->converged;
     /* The cases' bars hold the fast method to the truth; the others to
      * the seed's figure (correlation). */
-    vr->pass = method == gls_invert_method_fast
-                   ? vr->med_q <= c->bar_q && vr->med_ps <= c->bar_ps &&
-                         vr->corr >= c->bar_corr
-                   : vr->corr >= 0.96;
+    scores->pass = method == gls_invert_method_fast
+                   ? scores->med_q <= c->bar_q && scores->med_ps <= c->bar_ps &&
+                         scores->corr >= c->bar_corr
+                   : scores->corr >= 0.96;
     rc = CLI_OK;
     if (out_dir) {
         char dir[1024], params[1100], fit[1100], sum[1100], rec[1100];
@@ -202,7 +202,7 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         snprintf(rec, sizeof rec, "%s/recording.csv", dir);
         const char *keys[] = {"median_rel_err_q", "p95_rel_err_q",
                               "median_rel_err_ps", "p95_rel_err_ps"};
-        const double vals[] = {vr->med_q, vr->p95_q, vr->med_ps, vr->p95_ps};
+        const double vals[] = {scores->med_q, scores->p95_q, scores->med_ps, scores->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
                             "left", gls_invert_method_name(method)};
@@ -218,7 +218,7 @@ out:
     free(work);
     free(x);
     gls_invert_result_free(res);
-    gls_invert_analyzer_free(an);
+    gls_invert_analyzer_free(analyzer);
     gls_simulate_output_free(sim);
     gls_schedule_free(truth);
     return rc;
@@ -277,16 +277,16 @@ int cmd_verify(int argc, char **argv)
     for (size_t i = 0; i < ncase; i++) {
         if (only && strcmp(only, cases[i].name) != 0)
             continue;
-        verify_result vr;
-        memset(&vr, 0, sizeof vr);
-        if (run_case(&cases[i], method, seed, out_dir, plot, &vr) != CLI_OK)
+        verify_result scores;
+        memset(&scores, 0, sizeof scores);
+        if (run_case(&cases[i], method, seed, out_dir, plot, &scores) != CLI_OK)
             return CLI_DATA;
         printf("%-11s %8.3f%% %8.3f%% %8.3f%% %8.3f%% %8.4f %6lu %9.1f  %s%s\n",
-               cases[i].name, 100 * vr.med_q, 100 * vr.p95_q, 100 * vr.med_ps,
-               100 * vr.p95_ps, vr.corr, vr.sims, 1e3 * vr.elapsed_s,
-               vr.pass ? "pass" : "FAIL", vr.converged ? "" : " (not converged)");
+               cases[i].name, 100 * scores.med_q, 100 * scores.p95_q, 100 * scores.med_ps,
+               100 * scores.p95_ps, scores.corr, scores.sims, 1e3 * scores.elapsed_s,
+               scores.pass ? "pass" : "FAIL", scores.converged ? "" : " (not converged)");
         fflush(stdout);
-        all_pass &= vr.pass;
+        all_pass &= scores.pass;
     }
     if (method == gls_invert_method_fast)
         printf("bars (fast): median |dQ|/Q <= 0.3 %%, median |dPs|/Ps <= 1.5 %%, "
