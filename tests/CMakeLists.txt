@@ -36,6 +36,7 @@ gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
+gls_test(test_metrics)
 gls_cli_test(test_cli_analyze ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
