@@ -64,6 +64,18 @@ static gls_status check_value(int ch, double v, size_t knot, gls_diag *diag)
     return GLS_ERANGE;
 }
 
+/* Checks knot i (0-based) of the three channels; q_asym may be NULL. */
+static gls_status check_knot(const double *q, const double *ps_pa,
+                             const double *q_asym, size_t i, gls_diag *diag)
+{
+    gls_status st = check_value(CH_Q, q[i], i + 1, diag);
+    if (st == GLS_OK)
+        st = check_value(CH_PS, ps_pa[i], i + 1, diag);
+    if (st == GLS_OK && q_asym)
+        st = check_value(CH_QA, q_asym[i], i + 1, diag);
+    return st;
+}
+
 /* Recomputes the per-segment cubic coefficients from s->val, in the
  * scratch allocated with s (no allocation). */
 static gls_status build_coefficients(gls_schedule *s)
@@ -130,11 +142,7 @@ gls_status gls_schedule_alloc_knots(gls_schedule **out, size_t n,
                          t_s[i], t_s[i - 1]);
             return GLS_ERANGE;
         }
-        gls_status st = check_value(CH_Q, q[i], i + 1, diag);
-        if (st == GLS_OK)
-            st = check_value(CH_PS, ps_pa[i], i + 1, diag);
-        if (st == GLS_OK && q_asym)
-            st = check_value(CH_QA, q_asym[i], i + 1, diag);
+        const gls_status st = check_knot(q, ps_pa, q_asym, i, diag);
         if (st != GLS_OK)
             return st;
     }
@@ -221,11 +229,7 @@ gls_status gls_schedule_update(gls_schedule *s, const double *q,
     if (s->is_ramp)
         return GLS_EINVAL;
     for (size_t i = 0; i < s->n; i++) {
-        gls_status st = check_value(CH_Q, q[i], i + 1, diag);
-        if (st == GLS_OK)
-            st = check_value(CH_PS, ps_pa[i], i + 1, diag);
-        if (st == GLS_OK && q_asym)
-            st = check_value(CH_QA, q_asym[i], i + 1, diag);
+        const gls_status st = check_knot(q, ps_pa, q_asym, i, diag);
         if (st != GLS_OK)
             return st;
     }
