@@ -83,6 +83,9 @@ set(GLS_IO_SOURCES
 set(GLS_EXTRACT_SOURCES
   src/extract/video.c
   src/extract/glottis.c
+  src/extract/glottis_locate.c
+  src/extract/glottis_segment.c
+  src/extract/glottis_finish.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
 )

@@ -37,7 +37,7 @@ const char cmd_extract_usage[] =
     "  --roi x,y,w,h      search for the glottis only in this rectangle (px)\n"
     "  --midline x1,y1,x2,y2  the glottal midline through these two points\n"
     "                     (px), fixed over the clip, instead of the one\n"
-    "                     fitted through the glottal ends\n"
+    "                     fitted as the principal axis of the glottis\n"
     "  --kymogram K.png   digital kymogram along the medial line, edges drawn\n"
     "  --overlay DIR      PNG frames with the detected edges, for checking\n"
     "  --overlay-frames N how many frames to overlay, spread over the clip\n"
@@ -46,12 +46,13 @@ const char cmd_extract_usage[] =
     "                     fold on the image's left of a near-vertical glottis)\n"
     "  --drift-window N   frames either side over which the midline follows\n"
     "                     camera drift (default 64; 0: one fixed midline)\n"
-    "  --margin PX        integration margin beside the gap, about 3 blur\n"
-    "                     widths (default 3)\n";
+    "  --mask OUT         the segmentation of every frame (white = glottis):\n"
+    "                     a lossless video (.mkv, .avi) or PNG frames\n"
+    "                     ('masks/m_%04d.png')\n";
 
 typedef struct {
-    const char *video, *output, *kymogram, *overlay;
-    double mm_per_px, fps, margin;
+    const char *video, *output, *kymogram, *overlay, *mask;
+    double mm_per_px, fps;
     int have_mm, have_fps, swap;
     unsigned long overlay_frames, drift_window;
     int have_roi;
@@ -100,7 +101,6 @@ static int parse_args(int argc, char **argv, ext_args *a)
     memset(a, 0, sizeof *a);
     a->overlay_frames = 12;
     a->drift_window = 64;
-    a->margin = 3.0;
     for (int i = 1; i < argc; i++) {
         const char *v = NULL;
         int m, bad = 0;
@@ -158,12 +158,9 @@ static int parse_args(int argc, char **argv, ext_args *a)
         } else if (OPT("--drift-window")) {
             bad = m < 0 ||
                   cli_parse_ulong("--drift-window", v, &a->drift_window);
-        } else if (OPT("--margin")) {
-            bad = m < 0 || cli_parse_double("--margin", v, &a->margin);
-            if (!bad && !(a->margin >= 0.0 && a->margin <= 20.0)) {
-                cli_error("--margin %g must be between 0 and 20 px", a->margin);
-                bad = 1;
-            }
+        } else if (OPT("--mask")) {
+            bad = m < 0;
+            a->mask = v;
         } else if (strcmp(argv[i], "--swap-sides") == 0) {
             a->swap = 1;
         } else {
@@ -232,20 +229,77 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
                 "# open_frames=%zu\n# roi_px=%g,%g,%g,%g\n",
             geo->gap_ratio, geo->drift_px, geo->open_frames, geo->roi_x,
             geo->roi_y, geo->roi_w, geo->roi_h);
-    fprintf(fp, "# drift_window_frames=%lu\n# margin_px=%g\n# edge_blur_px=%.3f\n",
-            a->drift_window, geo->margin_px, geo->blur_px);
-    fprintf(fp, "# columns: left/right edge distance from the midline; "
-                "glottal_area = integrated width of the gap over the glottal "
-                "length; midline_offset = the midline's shift across the "
+    fprintf(fp, "# drift_window_frames=%lu\n", a->drift_window);
+    fprintf(fp, "# quality_contrast=%.4f\n# quality_segmented_fraction=%.4f\n"
+                "# quality_midline_stability_deg=%.3f\n"
+                "# quality_midline_stability_px=%.3f\n",
+            geo->contrast, (double)geo->segmented_frames / (double)c->n,
+            geo->midline_stability_deg, geo->midline_stability_px);
+    fprintf(fp, "# columns: left/right edge distance from the midline, mean "
+                "over the medial third; glottal_area = the segmented gap's "
+                "area, left/right_area = its parts either side of the "
+                "midline; glottal_length = the gap's extent along the "
+                "midline; midline_offset = the midline's shift across the "
                 "glottis (camera drift)\n");
-    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,midline_offset_%s\n",
-            u, u, u, u);
+    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,left_area_%s2,"
+                "right_area_%s2,glottal_length_%s,midline_offset_%s\n",
+            u, u, u, u, u, u, u);
     const double *L = a->swap ? s.right_px : s.left_px;
     const double *R = a->swap ? s.left_px : s.right_px;
+    const double *AL = a->swap ? s.area_right_px2 : s.area_left_px2;
+    const double *AR = a->swap ? s.area_left_px2 : s.area_right_px2;
     for (size_t k = 0; k < s.n; k++)
-        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f\n", (double)k / fps, L[k] * f,
-                R[k] * f, s.area_px2[k] * f * f, s.offset_px[k] * f);
+        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                (double)k / fps, L[k] * f, R[k] * f, s.area_px2[k] * f * f,
+                AL[k] * f * f, AR[k] * f * f, s.length_px[k] * f,
+                s.offset_px[k] * f);
     return gls_output_commit(&o, diag);
+}
+
+/* The segmentation of every frame, white on black, written losslessly
+ * (FFV1 for video containers, PNG frames for a .png pattern). */
+static int write_mask(const ext_args *a, const gls_clip *c, double fps,
+                      const gls_glottis *g)
+{
+    gls_clip *m = NULL;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_status st = gls_clip_alloc(&m, c->width, c->height, c->n);
+    if (st != GLS_OK) {
+        cli_error("%s: cannot hold the masks (%s)", a->mask, gls_strerror(st));
+        return CLI_DATA;
+    }
+    for (size_t k = 0; k < c->n; k++)
+        gls_glottis_mask(g, k, gls_clip_frame(m, k));
+    gls_video_write_options wo = gls_video_write_default_options();
+    const size_t len = strlen(a->mask);
+    wo.codec = len > 4 && strcmp(a->mask + len - 4, ".png") == 0
+                   ? GLS_VCODEC_PNG : GLS_VCODEC_FFV1;
+    wo.fps = fps;
+    st = gls_video_write(a->mask, m, &wo, NULL, &diag);
+    gls_clip_free(m);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--mask");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+/* One warning line per poor quality figure (the output is still written:
+ * the user decides). */
+static void warn_quality(const gls_glottis_geometry *geo, size_t n)
+{
+    if (geo->contrast < 0.3)
+        fprintf(stderr, "glissando: warning: the glottis is only %.0f %% "
+                "darker than the folds; check the overlays (--overlay)\n",
+                100.0 * geo->contrast);
+    if ((double)geo->segmented_frames < 0.2 * (double)n)
+        fprintf(stderr, "glissando: warning: a gap was segmented in only "
+                "%zu of %zu frames\n", geo->segmented_frames, n);
+    if (geo->midline_stability_deg > 3.0 || geo->midline_stability_px > 2.0)
+        fprintf(stderr, "glissando: warning: the midlines of the clip's two "
+                "halves differ by %.1f deg and %.1f px; consider --midline\n",
+                geo->midline_stability_deg, geo->midline_stability_px);
 }
 
 int cmd_extract(int argc, char **argv)
@@ -254,7 +308,8 @@ int cmd_extract(int argc, char **argv)
     if (parse_args(argc, argv, &a))
         return CLI_USAGE;
     if (gls_same_file(a.video, a.output) ||
-        (a.kymogram && gls_same_file(a.video, a.kymogram))) {
+        (a.kymogram && gls_same_file(a.video, a.kymogram)) ||
+        (a.mask && gls_same_file(a.video, a.mask))) {
         cli_error("extract: output %s is the input video; choose another "
                   "name", a.output);
         return CLI_USAGE;
@@ -286,7 +341,6 @@ int cmd_extract(int argc, char **argv)
     }
     gls_glottis_options go = gls_glottis_default_options();
     go.drift_window = a.drift_window;
-    go.edge_margin_px = a.margin;
     if (a.have_midline) {
         go.have_midline = 1;
         go.midline_x[0] = a.midline[0];
@@ -306,6 +360,12 @@ int cmd_extract(int argc, char **argv)
     if (st != GLS_OK) {
         char ctx[600];
         snprintf(ctx, sizeof ctx, "%s", a.video);
+        if (st == GLS_ENODATA && !a.have_roi && diag.message[0]) {
+            /* The library says why; the program says what to try. */
+            const size_t len = strlen(diag.message);
+            snprintf(diag.message + len, sizeof diag.message - len,
+                     "; check the clip or give --roi x,y,w,h");
+        }
         cli_diag_error(st, &diag, ctx);
         gls_clip_free(c);
         return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
@@ -343,8 +403,11 @@ int cmd_extract(int argc, char **argv)
             }
         }
     }
+    if (rc == CLI_OK && a.mask)
+        rc = write_mask(&a, c, fps, g);
     if (rc == CLI_OK) {
         const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
+        warn_quality(geo, c->n);
         printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps from %s",
                a.video, c->n, c->width, c->height, c->codec,
                c->colour ? "colour" : "grey", fps, fps_source);

@@ -17,6 +17,10 @@ gls_test(test_schedule)
 gls_test(test_integrate)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
+gls_test(test_glottis)
+set_tests_properties(test_glottis PROPERTIES TIMEOUT 600)
+add_test(NAME test_glottis_stability COMMAND test_glottis stability)
+set_tests_properties(test_glottis_stability PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME test_cli_extract
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_extract.sh
                  $<TARGET_FILE:glissando_cli>)

@@ -29,6 +29,28 @@ expect() {
   fi
 }
 
+# RMS error (px at 0.04 mm/px) of extract's COL (left_mm or right_mm) in
+# CSV 2 against the simulated edges in CSV 1, measured from the midline
+# extract uses: the principal axis of the gap, which for asymmetric folds
+# lies off the line where they meet by delta = 0.8308 * sum (R^2 - L^2) / 2
+# / sum (L + R) (0.8308 = the ratio of the integrals of p^2 and p of the
+# renderer's parabolic lens), with one midline for the clip.
+rms_side() {
+  awk -F, -v col="$3" '
+    FNR == 1 { file++ }
+    /^#/ { next }
+    !(file in hdr) { hdr[file] = 1; for (i = 1; i <= NF; i++) { if ($i == col) c[file] = i;
+                     if ($i == "left_mm") lc[file] = i; if ($i == "right_mm") rc[file] = i }; next }
+    file == 1 { n1++; L[n1] = $lc[1] / 0.04; R[n1] = $rc[1] / 0.04; num += (R[n1]^2 - L[n1]^2) / 2; den += L[n1] + R[n1]; next }
+    file == 2 { b[++nb] = $c[2] / 0.04 }
+    END { d = den > 0 ? 0.8308 * num / den : 0; s = 0; n = 0
+          for (i = 1; i <= n1 && i <= nb; i++) {
+            open = L[i] + R[i] > 0; w = col == "left_mm" ? L[i] + d : R[i] - d
+            if (w < 0 || !open) w = 0
+            e = b[i] - w; s += e * e; n++ }
+          if (n == 0) print "nan"; else printf "%.4f\n", sqrt(s / n) }' "$1" "$2"
+}
+
 # RMS difference (px at 0.04 mm/px) between column COL of two CSVs.
 rms_px() {
   awk -F, -v col="$3" '
@@ -52,10 +74,11 @@ else
   bad "render: $(cat "$tmp/err")"
 fi
 if "$bin" extract "$tmp/v.mp4" -o "$tmp/x.csv" --mm-per-px 0.04 --kymogram "$tmp/k.png" \
-     --overlay "$tmp/ov" --overlay-frames 3 >"$tmp/x.out" 2>"$tmp/err"; then
+     --overlay "$tmp/ov" --overlay-frames 3 --drift-window 0 --mask "$tmp/m.mkv" \
+     >"$tmp/x.out" 2>"$tmp/err"; then
   ok "extract: $(tr '\n' ' ' <"$tmp/x.out")"
   for side in left_mm right_mm; do
-    e=$(rms_px "$tmp/sim.csv" "$tmp/x.csv" "$side")
+    e=$(rms_side "$tmp/sim.csv" "$tmp/x.csv" "$side")
     if awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }'; then
       ok "simulate -> render -> extract: $side RMS error $e px <= 0.3"
     else
@@ -65,11 +88,18 @@ if "$bin" extract "$tmp/v.mp4" -o "$tmp/x.csv" --mm-per-px 0.04 --kymogram "$tmp
   grep -q '^# fs_hz=4000$' "$tmp/x.csv" && grep -q '^# fps_source=container$' "$tmp/x.csv" \
     && ok "MP4 keeps 4000 fps and the CSV says it came from the container" \
     || bad "fps metadata: $(grep fps "$tmp/x.csv")"
-  grep -q '^time_s,left_mm,right_mm,glottal_area_mm2,' "$tmp/x.csv" \
+  grep -q '^time_s,left_mm,right_mm,glottal_area_mm2,left_area_mm2,right_area_mm2,glottal_length_mm,' "$tmp/x.csv" \
+    && grep -q '^# quality_contrast=' "$tmp/x.csv" \
     && grep -q '^# mm_per_px=0.04$' "$tmp/x.csv" && grep -q '^# midline_angle_deg=' "$tmp/x.csv" \
     && ok "columns in mm, calibration and midline in the metadata" \
     || bad "header: $(grep -v '^#' "$tmp/x.csv" | head -1)"
   [ "$(grep -vc '^#' "$tmp/x.csv")" -eq 401 ] && ok "400 frames, 400 rows" || bad "row count"
+  # The partial areas add up to the area (columns 4, 5, 6).
+  awk -F, '!/^#/ && NR > 1 && $1 != "time_s" { d = $4 - $5 - $6; if (d < 0) d = -d; if (d > 1e-5) bad++ }
+           END { exit bad > 0 }' "$tmp/x.csv" \
+    && ok "left and right partial areas add up to the glottal area" \
+    || bad "partial areas do not add up"
+  if [ -s "$tmp/m.mkv" ]; then ok "--mask wrote the segmentation"; else bad "--mask missing"; fi
   if [ -s "$tmp/k.png" ] && [ "$(ls "$tmp/ov" | wc -l)" -eq 3 ]; then
     ok "kymogram and 3 overlays written"
   else
@@ -86,12 +116,12 @@ grep -q '^# fs_hz=1000$' "$tmp/a.csv" && grep -q '^time_s,left_px,right_px,glott
   && grep -q 'PIXELS' "$tmp/a.out" \
   && ok "no --fps, no --mm-per-px: the container's 1000 fps, distances labelled px" \
   || bad "container fps / px labels: $(cat "$tmp/a.out")"
-"$bin" extract "$tmp/v.mkv" -o "$tmp/b.csv" --fps 4000 --mm-per-px 0.04 >"$tmp/b.out" 2>&1
+"$bin" extract "$tmp/v.mkv" -o "$tmp/b.csv" --fps 4000 --mm-per-px 0.04 --drift-window 0 >"$tmp/b.out" 2>&1
 grep -q '^# fs_hz=4000$' "$tmp/b.csv" && grep -q '^# fps_source=--fps$' "$tmp/b.csv" \
   && grep -q 'container states 1000' "$tmp/b.out" \
   && ok "--fps overrides the container and says so: $(head -1 "$tmp/b.out")" \
   || bad "--fps override: $(cat "$tmp/b.out")"
-e=$(rms_px "$tmp/sim.csv" "$tmp/b.csv" left_mm)
+e=$(rms_side "$tmp/sim.csv" "$tmp/b.csv" left_mm)
 awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }' && ok "FFV1 Matroska: left RMS $e px" || bad "FFV1 left RMS $e px"
 
 # An image sequence (PNG frames by pattern and by glob).
@@ -103,8 +133,8 @@ else
   bad "render PNG frames: $(cat "$tmp/err")"
 fi
 for pat in "$tmp/seq/f_%04d.png" "$tmp/seq/*.png"; do
-  if "$bin" extract "$pat" -o "$tmp/s.csv" --fps 4000 --mm-per-px 0.04 >/dev/null 2>"$tmp/err"; then
-    e=$(rms_px "$tmp/sim.csv" "$tmp/s.csv" right_mm)
+  if "$bin" extract "$pat" -o "$tmp/s.csv" --fps 4000 --mm-per-px 0.04 --drift-window 0 >/dev/null 2>"$tmp/err"; then
+    e=$(rms_side "$tmp/sim.csv" "$tmp/s.csv" right_mm)
     awk -v e="$e" 'BEGIN { exit !(e <= 0.3) }' && ok "image sequence $(basename "$pat"): right RMS $e px" \
       || bad "image sequence $(basename "$pat"): right RMS $e px"
   else

@@ -3,23 +3,25 @@
  *
  * Plan once, measure every frame, finish once (as FFTW plans):
  *
- *   gls_glottis_locate   clip-wide: finds the glottis from the motion of
- *                        the folds (flicker-normalised frame differences),
- *                        its axis and extent, and lays out one sampling
- *                        profile per pixel of glottal length, perpendicular
- *                        to the axis, with bilinear weights precomputed;
- *   gls_glottis_measure  per frame, allocation-free: on each profile finds
- *                        the dark gap between the brighter folds and
- *                        integrates its darkness (zeroth and first moments,
- *                        relative to the tissue brightness measured beside
- *                        the gap), which gives the gap's width and centre
- *                        with sub-pixel precision whatever the blur;
- *   gls_glottis_finish   clip-wide: the gap's darkness level, the midline
- *                        through the glottal ends (where the gap's width
- *                        goes to zero) followed through slow camera drift,
- *                        the glottal ends and the medial third, and from
- *                        them the left and right edge distances and the
- *                        glottal area of every frame.
+ *   gls_glottis_locate   clip-wide: finds the glottis as what it is, the
+ *                        dark, elongated, connected gap between brighter
+ *                        folds whose size changes over the clip (not the
+ *                        brightest motion: highlights flicker, shadows
+ *                        stay), lays out one sampling profile per pixel of
+ *                        length across it, and learns from sample frames
+ *                        the gap's and the folds' brightness;
+ *   gls_glottis_measure  per frame, allocation-free: segments the gap by
+ *                        region growing from its darkest seeds through
+ *                        pixels darker than the level half-way from the
+ *                        gap to the folds (relative to the local tissue
+ *                        brightness of that frame), with sub-pixel
+ *                        boundaries where the profile crosses that level;
+ *   gls_glottis_finish   clip-wide: the midline (principal axis of all
+ *                        frames' masks, following slow drift), the glottal
+ *                        ends (the masks' measured extent) and the medial
+ *                        third, and from them the left and right edge
+ *                        distances, partial areas and glottal area of
+ *                        every frame, with quality figures.
  *
  * gls_glottis_extract does all three. Sides: "right" is the fold on the +n
  * side of the midline, n = (cos a, sin a) for the axis u = (sin a, -cos a)
@@ -42,12 +44,15 @@ extern "C" {
 typedef struct {
     int have_roi;             /* non-zero: search only inside the ROI */
     size_t roi_x, roi_y, roi_w, roi_h; /* region of interest (px) */
-    size_t locate_pairs;      /* frame pairs sampled for the motion map
-                                 (default 256) */
-    double edge_margin_px;    /* integration margin beyond the dark run,
-                                 about 3 blur widths (default 3 px) */
-    size_t band_px;           /* width of the tissue bands beside the gap
-                                 that give the reference brightness (3) */
+    size_t locate_frames;     /* frames sampled to find the glottis and
+                                 learn its brightness (default 64) */
+    double edge_level;        /* where the edge lies between the gap's
+                                 brightness (its 10th percentile, 0) and
+                                 the folds' (a ring 4-8 px outside, 1):
+                                 0.47, about the half level of a blurred
+                                 step, the level at which seeded growth
+                                 matched the BAGLS U-Net masks of BAGLS
+                                 clip 0 (IoU 0.94) */
     size_t drift_window;      /* half-width (frames) of the local fit that
                                  follows the glottis through camera drift,
                                  across and along its axis; 0, or a clip
@@ -58,9 +63,6 @@ typedef struct {
                                  (midline_x[1], midline_y[1]) (px), fixed
                                  over the clip, instead of being fitted */
     double midline_x[2], midline_y[2];
-    double end_fraction;      /* the glottal ends are where the 95th
-                                 percentile width falls to this fraction of
-                                 its peak, extrapolated to zero (0.1) */
 } gls_glottis_options;
 
 /* Returns the defaults documented above (no ROI). */
@@ -71,8 +73,8 @@ typedef struct gls_glottis gls_glottis;
 /* Locates the glottis in clip c (read-only; it must stay alive until
  * gls_glottis_finish) and plans the measurement, in *out. Returns GLS_OK;
  * GLS_ERANGE for a bad ROI or options; GLS_ENODATA if the clip has fewer
- * than 2 frames or no oscillating dark gap is found (diag says so and
- * suggests --roi); GLS_ENOMEM. Free with gls_glottis_free. */
+ * than 2 frames or holds no dark, elongated gap whose size changes (diag
+ * says why, in one sentence); GLS_ENOMEM. Free with gls_glottis_free. */
 gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
                               gls_glottis **out, gls_diag *diag);
 
@@ -94,20 +96,21 @@ typedef struct {
     double length_px;         /* glottal length between the ends */
     double medial_a_px, medial_b_px; /* the medial third, as distances from
                                  end a along the axis */
-    double gap_ratio;         /* gap brightness / tissue brightness */
+    double gap_ratio;         /* gap brightness / fold brightness */
+    double contrast;          /* 1 - gap_ratio: the gap's contrast to the
+                                 folds beside it (quality; poor below 0.3) */
     double drift_px;          /* largest midline shift across the glottis
                                  over the clip (camera drift, px) */
     double drift_along_px;    /* largest shift along the glottis (px);
                                  drift is followed only in clips longer
                                  than 4 drift windows */
     size_t open_frames;       /* frames with an open medial glottis */
+    size_t segmented_frames;  /* frames in which a gap was segmented */
+    double midline_stability_deg; /* angle between the midlines of the
+                                 clip's first and second half (quality) */
+    double midline_stability_px;  /* their distance at the medial centre */
     size_t profiles;          /* sampling profiles along the glottis */
     double profile_half_px;   /* their half-length (px) */
-    double blur_px;           /* the edges' apparent blur, as a Gaussian's
-                                 standard deviation (20-80 % rise / 1.683,
-                                 px; 0 if no gap opens wide): a margin of
-                                 3 blur widths suits optical blur */
-    double margin_px;         /* integration margin used (px) */
     int bright_gap;           /* non-zero: the gap is bright on a dark
                                  ground (a segmentation mask), found by
                                  inverting the frames */
@@ -120,14 +123,20 @@ typedef struct {
     const double *left_px;    /* medial-third distance of the left (-n)
                                  fold's edge from the midline (px, >= 0) */
     const double *right_px;   /* same for the right (+n) fold */
-    const double *area_px2;   /* glottal area (px^2) */
+    const double *area_px2;   /* glottal area: the mask's area (px^2) */
+    const double *area_left_px2;  /* the part of it on the -n side of the
+                                 midline (the left GAW) */
+    const double *area_right_px2; /* on the +n side */
+    const double *length_px;  /* the mask's extent along the midline (px;
+                                 0 when closed) */
     const double *offset_px;  /* midline shift along n at the glottis
                                  centre (camera drift; px) */
 } gls_glottis_series;
 
 /* Finishes the clip-wide steps after every frame was measured. Returns
  * GLS_OK; GLS_ENODATA if no frame shows an open glottis (diag says so);
- * GLS_EINVAL if frames were not all measured. */
+ * GLS_ERANGE if a given midline runs across the glottis; GLS_EINVAL if
+ * frames were not all measured. */
 gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag);
 
 /* Returns the geometry (valid after gls_glottis_finish). */
@@ -148,6 +157,11 @@ size_t gls_glottis_edges(const gls_glottis *g, size_t k, double *xy_left,
  * glottal ends: (x[0], y[0]) end a, (x[1], y[1]) end b. */
 void gls_glottis_midline(const gls_glottis *g, size_t k, double x[2],
                          double y[2]);
+
+/* Writes the segmentation of frame k as a w x h image (the clip's frame
+ * size) into out: 255 where the glottis is, 0 elsewhere. Each profile's
+ * mask spans from its leftmost to its rightmost gap boundary. */
+void gls_glottis_mask(const gls_glottis *g, size_t k, uint8_t *out);
 
 /* Fills the digital kymogram: for every frame k, len luma samples (len
  * from gls_glottis_kymogram_len) along the line through the centre of the

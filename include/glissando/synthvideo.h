@@ -40,12 +40,22 @@ typedef struct {
     double flicker;        /* relative brightness flicker amplitude */
     double vignette;       /* relative darkening at the frame corners */
     double drift_x_px, drift_y_px; /* camera drift over the clip (px) */
+    double shadow;         /* relative darkening of a band of tissue beside
+                              the folds (ventricular shadow; 0 none) */
+    double shadow_px;      /* its distance from the glottal axis (px) */
+    size_t highlights;     /* specular highlights on the folds: small
+                              saturating spots that flicker on and off */
+    double chink_px;       /* width of a posterior gap that never closes:
+                              the edges stay apart by up to this much over
+                              the posterior third (0 none) */
     unsigned long seed;    /* noise and flicker seed */
 } gls_synth_options;
 
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
- * flicker, vignetting or drift; seed 1. */
+ * flicker, vignetting, drift, shadow (at 40 px), highlights or chink;
+ * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
+ * medial third as given. */
 gls_synth_options gls_synth_default_options(void);
 
 /* Returns the lens profile p(s) of o at s_px along the axis (0 outside). */

@@ -21,6 +21,7 @@ gls_synth_options gls_synth_default_options(void)
     o.tissue = 170.0;
     o.gap = 25.0;
     o.texture = 0.05;
+    o.shadow_px = 40.0;
     o.seed = 1;
     return o;
 }
@@ -106,7 +107,9 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
         !isfinite(o->drift_x_px) || !isfinite(o->drift_y_px) ||
         !isfinite(o->centre_x_px) || !isfinite(o->centre_y_px) ||
         !(o->tissue >= 0.0 && o->tissue <= 255.0) ||
-        !(o->gap >= 0.0 && o->gap <= 255.0)) {
+        !(o->gap >= 0.0 && o->gap <= 255.0) || !(o->shadow >= 0.0) ||
+        o->shadow >= 1.0 || !(o->shadow_px >= 0.0) || !(o->chink_px >= 0.0) ||
+        o->highlights > 64) {
         gls_diag_set(diag, "synthetic video: option out of range");
         return GLS_ERANGE;
     }
@@ -160,6 +163,17 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
     const double px[3] = {0.3, 1.7, 2.9}, py[3] = {1.1, 0.4, 2.2};
     const double amp[3] = {0.5, 0.35, 0.15};
     double flick_slow = 0.0;
+    /* Highlights: fixed spots on the folds, beyond the widest opening,
+     * each on (at a random strength) in 60 % of the frames. */
+    double hl_s[64], hl_r[64], hl_on[64];
+    double amax = 0.0;
+    for (size_t k = 0; k < n; k++)
+        amax = fmax(amax, fmax(left_px[k], right_px[k]) * norm);
+    for (size_t hi = 0; hi < o->highlights; hi++) {
+        hl_s[hi] = (rng_uniform(&r) - 0.5) * 0.9 * o->length_px;
+        const double side = rng_uniform(&r) < 0.5 ? -1.0 : 1.0;
+        hl_r[hi] = side * (amax + 4.0 + 8.0 * rng_uniform(&r));
+    }
 
     for (size_t k = 0; k < n; k++) {
         double dx, dy;
@@ -178,8 +192,11 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
             1.0 + o->flicker * (0.4 * sin(2.0 * M_PI * (double)k / 37.0) +
                                 0.3 * flick_slow +
                                 0.3 * (2.0 * rng_uniform(&r) - 1.0));
+        for (size_t hi = 0; hi < o->highlights; hi++)
+            hl_on[hi] = rng_uniform(&r) < 0.6 ? 0.5 + 0.5 * rng_uniform(&r) : 0.0;
         const double aL = left_px[k], aR = right_px[k];
-        const double reach = fmax(aL, aR) * norm + 5.0 * sig + 1.0;
+        const double reach = fmax(fmax(aL, aR) * norm, 0.5 * o->chink_px) +
+                             5.0 * sig + 1.0;
         memset(gapmap, 0, w * h * sizeof *gapmap);
         for (size_t y = 0; y < h; y++) {
             for (size_t x = 0; x < w; x++) {
@@ -191,7 +208,11 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 if (fabs(rr) > reach)
                     continue;
                 const double p = profile_raw(o->lens_kappa, half, s) * norm;
-                const double eR = aR * p, eL = -aL * p;
+                /* The posterior chink: over the posterior third the
+                 * edges stay at least chink(s) / 2 from the axis. */
+                const double ch = 0.5 * o->chink_px *
+                                  fmax(0.0, (s - half / 3.0) / (2.0 * half / 3.0));
+                const double eR = fmax(aR * p, ch), eL = -fmax(aL * p, ch);
                 if (eR - eL <= 0.0)
                     continue;
                 gapmap[y * w + x] = phi((eR - rr) / sig) - phi((eL - rr) / sig);
@@ -203,10 +224,27 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 double t = 0.0;
                 for (int j = 0; j < 3; j++)
                     t += amp[j] * tex_x[(size_t)j * w + x] * tex_y[(size_t)j * h + y];
-                const double tissue = o->tissue * (1.0 + o->texture * t);
+                double tissue = o->tissue * (1.0 + o->texture * t);
+                if (o->shadow > 0.0) {
+                    const double X = (double)x - ox, Y = (double)y - oy;
+                    const double s = X * ux + Y * uy, rr = X * nx + Y * ny;
+                    const double dd = (fabs(rr) - o->shadow_px) / 4.0;
+                    if (fabs(s) < half + 10.0)
+                        tissue *= 1.0 - o->shadow * exp(-dd * dd);
+                }
                 const double g = gapmap[y * w + x];
                 double v = base[y * w + x] * gain *
                            (tissue * (1.0 - g) + o->gap * g);
+                for (size_t hi = 0; hi < o->highlights; hi++) {
+                    if (!hl_on[hi])
+                        continue;
+                    const double hx = ox + hl_s[hi] * ux + hl_r[hi] * nx;
+                    const double hy = oy + hl_s[hi] * uy + hl_r[hi] * ny;
+                    const double d2 = ((double)x - hx) * ((double)x - hx) +
+                                      ((double)y - hy) * ((double)y - hy);
+                    if (d2 < 25.0)
+                        v += (255.0 - v) * hl_on[hi] * exp(-d2 / 2.88);
+                }
                 if (o->noise > 0.0)
                     v += o->noise * rng_normal(&r);
                 v = nearbyint(v);

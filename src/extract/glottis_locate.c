@@ -1,0 +1,651 @@
+/* Finding the glottis in a clip (see glottis_private.h, docs/extract.md):
+ * the dark, elongated, connected gap between brighter folds whose size
+ * changes over the clip; and learning its brightness and the folds'. */
+#include "glottis_private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef GLS_GLOTTIS_DEBUG
+#include <stdio.h>
+#endif
+
+/* A pixel is dark when it is this much darker than the tissue around it
+ * (1 - I / tissue): the gap reaches 0.6-0.85 in real clips, shading on
+ * the folds 0.1-0.25. The regions are looked for at several such levels
+ * (a component tree, as MSER): at a low one the glottis may merge with a
+ * dark surround, at a high one its faint parts drop out. */
+static const double DARK_LEVELS[] = {0.35, 0.45, 0.55, 0.65, 0.75};
+#define N_DARK_LEVELS (sizeof DARK_LEVELS / sizeof DARK_LEVELS[0])
+/* Side of the blocks whose 70th percentile gives the tissue level. */
+#define BLOCK_PX 16
+/* Components smaller than this (px) are not candidates. */
+#define MIN_AREA_PX 12
+/* At most this many candidate components are followed over the frames. */
+#define MAX_CANDIDATES 512
+/* A glottis changes its dark area over the clip at least this much
+ * ((90th - 10th percentile) / 90th percentile of the area over frames):
+ * static shadows and the field's edge stay near 0, noise near 0.1. */
+#define MIN_AREA_CHANGE 0.25
+/* and is at least this elongated (square root of the ratio of its
+ * principal moments). */
+#define MIN_ELONGATION 1.8
+
+typedef struct {
+    size_t area, border, label;
+    double sdark;             /* sum of the deepest darkness */
+    double m[6];              /* weighted moments: w, wx, wy, wxx, wxy, wyy */
+    double u[5];              /* unweighted: x, y, xx, xy, yy */
+    double change, elong, score;
+} candidate;
+
+/* Scratch of the search, over the region searched (rw x rh = np px). */
+typedef struct {
+    size_t rw, rh, np, K;
+    size_t *frames;           /* K sampled frame indices */
+    float *gain;              /* K: frame brightness */
+    float *a, *t1, *t2;       /* np: a smoothed frame, scratch */
+    float *tissue;            /* np: tissue level */
+    float *dmax;              /* np: deepest darkness over the frames */
+    uint16_t *ndark;          /* np: frames in which the pixel is dark */
+    int32_t *label;           /* np: component (-1 none) */
+    uint32_t *queue;          /* np */
+    candidate *cand;          /* MAX_CANDIDATES */
+    size_t ncand;
+    uint32_t *counts;         /* MAX_CANDIDATES * K dark areas */
+    uint8_t *best;            /* np: the best candidate's pixels */
+    candidate best_cand;
+} search;
+
+static void search_free(search *s)
+{
+    free(s->frames);
+    free(s->gain);
+    free(s->a);
+    free(s->t1);
+    free(s->t2);
+    free(s->tissue);
+    free(s->dmax);
+    free(s->ndark);
+    free(s->label);
+    free(s->queue);
+    free(s->cand);
+    free(s->counts);
+    free(s->best);
+}
+
+static gls_status search_alloc(search *s, const gls_glottis *g)
+{
+    memset(s, 0, sizeof *s);
+    s->rw = g->rx1 - g->rx0;
+    s->rh = g->ry1 - g->ry0;
+    s->np = s->rw * s->rh;
+    const size_t want = g->o.locate_frames ? g->o.locate_frames : 64;
+    s->K = g->n < want ? g->n : want;
+    s->frames = malloc(s->K * sizeof *s->frames);
+    s->gain = malloc(s->K * sizeof *s->gain);
+    s->a = malloc(s->np * sizeof *s->a);
+    s->t1 = malloc(s->np * sizeof *s->t1);
+    s->t2 = malloc(s->np * sizeof *s->t2);
+    s->tissue = malloc(s->np * sizeof *s->tissue);
+    s->dmax = malloc(s->np * sizeof *s->dmax);
+    s->ndark = malloc(s->np * sizeof *s->ndark);
+    s->label = malloc(s->np * sizeof *s->label);
+    s->queue = malloc(s->np * sizeof *s->queue);
+    s->cand = malloc(MAX_CANDIDATES * sizeof *s->cand);
+    s->counts = malloc(MAX_CANDIDATES * s->K * sizeof *s->counts);
+    s->best = calloc(s->np, 1);
+    if (!s->best || !s->frames || !s->gain || !s->a || !s->t1 || !s->t2 || !s->tissue ||
+        !s->dmax || !s->ndark || !s->label || !s->queue || !s->cand ||
+        !s->counts)
+        return GLS_ENOMEM;
+    for (size_t j = 0; j < s->K; j++)
+        s->frames[j] = s->K > 1 ? j * (g->n - 1) / (s->K - 1) : 0;
+    return GLS_OK;
+}
+
+/* Frame f over the region, inverted if asked, smoothed by the 3 x 3
+ * binomial, into s->a; returns its mean. */
+static double smooth_frame(const gls_glottis *g, search *s, const uint8_t *f)
+{
+    const size_t rw = s->rw, rh = s->rh;
+    for (size_t y = 0; y < rh; y++) {
+        const uint8_t *p = f + (y + g->ry0) * g->w + g->rx0;
+        float *o = s->t1 + y * rw;
+        for (size_t x = 0; x < rw; x++)
+            o[x] = g->invert ? 255.0f - (float)p[x] : (float)p[x];
+    }
+    glottis_smooth3(s->t1, s->a, rw, rh);
+    double sum = 0.0;
+    for (size_t i = 0; i < s->np; i++)
+        sum += s->a[i];
+    const double m = sum / (double)s->np;
+    return m > 1.0 ? m : 1.0;
+}
+
+/* The tissue level of every pixel from the clip's mean image (in s->t2):
+ * the 70th percentile of each block, raised to the brightest of its 3 x 3
+ * neighbouring blocks (so that a gap wider than a block still sees the
+ * folds beside it; a block's 70th percentile ignores small highlights),
+ * interpolated bilinearly between block centres. */
+static void tissue_level(search *s)
+{
+    const size_t rw = s->rw, rh = s->rh;
+    const size_t bw = (rw + BLOCK_PX - 1) / BLOCK_PX;
+    const size_t bh = (rh + BLOCK_PX - 1) / BLOCK_PX;
+    float *blk = s->t1, *blk2 = s->t1 + bw * bh;
+    float *buf = s->a; /* scratch for one block */
+    for (size_t by = 0; by < bh; by++)
+        for (size_t bx = 0; bx < bw; bx++) {
+            size_t c = 0;
+            for (size_t y = by * BLOCK_PX; y < (by + 1) * BLOCK_PX && y < rh; y++)
+                for (size_t x = bx * BLOCK_PX; x < (bx + 1) * BLOCK_PX && x < rw; x++)
+                    buf[c++] = s->t2[y * rw + x];
+            blk[by * bw + bx] = glottis_quantile(buf, c, 0.7);
+        }
+    for (size_t by = 0; by < bh; by++)
+        for (size_t bx = 0; bx < bw; bx++) {
+            float m = 0.0f;
+            for (size_t yy = by > 0 ? by - 1 : 0; yy <= by + 1 && yy < bh; yy++)
+                for (size_t xx = bx > 0 ? bx - 1 : 0; xx <= bx + 1 && xx < bw; xx++)
+                    m = fmaxf(m, blk[yy * bw + xx]);
+            blk2[by * bw + bx] = m;
+        }
+    for (size_t y = 0; y < rh; y++) {
+        double fy = ((double)y + 0.5) / BLOCK_PX - 0.5;
+        fy = fmin(fmax(fy, 0.0), (double)(bh - 1));
+        const size_t y0 = (size_t)fy, y1 = y0 + 1 < bh ? y0 + 1 : y0;
+        const double wy = fy - (double)y0;
+        for (size_t x = 0; x < rw; x++) {
+            double fx = ((double)x + 0.5) / BLOCK_PX - 0.5;
+            fx = fmin(fmax(fx, 0.0), (double)(bw - 1));
+            const size_t x0 = (size_t)fx, x1 = x0 + 1 < bw ? x0 + 1 : x0;
+            const double wx = fx - (double)x0;
+            const double v =
+                (1 - wy) * ((1 - wx) * blk2[y0 * bw + x0] + wx * blk2[y0 * bw + x1]) +
+                wy * ((1 - wx) * blk2[y1 * bw + x0] + wx * blk2[y1 * bw + x1]);
+            s->tissue[y * rw + x] = (float)v;
+        }
+    }
+}
+
+/* Darkness 1 - I / tissue of pixel i of the smoothed frame in s->a, with
+ * the frame's brightness normalised to the clip's (flicker). */
+static float darkness(const search *s, size_t i, float norm)
+{
+    const float t = s->tissue[i];
+    if (!(t >= 4.0f))
+        return 0.0f;
+    const float d = 1.0f - s->a[i] * norm / t;
+    return d > 0.0f ? d : 0.0f;
+}
+
+/* The deepest darkness of every pixel and how often it is dark. */
+static void darkness_maps(const gls_glottis *g, search *s)
+{
+    const size_t np = s->np;
+    memset(s->t2, 0, np * sizeof *s->t2);
+    double gsum = 0.0;
+    for (size_t j = 0; j < s->K; j++) {
+        s->gain[j] = (float)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        gsum += s->gain[j];
+        const float inv = (float)(1.0 / (double)s->gain[j]);
+        for (size_t i = 0; i < np; i++)
+            s->t2[i] += s->a[i] * inv;
+    }
+    const float scale = (float)(gsum / (double)s->K / (double)s->K);
+    for (size_t i = 0; i < np; i++)
+        s->t2[i] *= scale;
+    tissue_level(s);
+    memset(s->dmax, 0, np * sizeof *s->dmax);
+    const double gmean = gsum / (double)s->K;
+    for (size_t j = 0; j < s->K; j++) {
+        (void)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        const float norm = (float)(gmean / (double)s->gain[j]);
+        for (size_t i = 0; i < np; i++) {
+            const float d = darkness(s, i, norm);
+            s->dmax[i] = fmaxf(s->dmax[i], d);
+        }
+    }
+}
+
+/* Labels the 8-connected components of pixels that are darker than tau
+ * in some frame, and keeps the largest MAX_CANDIDATES of at least
+ * MIN_AREA_PX. */
+static void label_components(search *s, float tau)
+{
+    const size_t rw = s->rw, rh = s->rh, np = s->np;
+    for (size_t i = 0; i < np; i++)
+        s->label[i] = -1;
+    s->ncand = 0;
+    int32_t next = 0;
+    for (size_t i0 = 0; i0 < np; i0++) {
+        if (s->label[i0] != -1 || s->dmax[i0] < tau)
+            continue;
+        size_t head = 0, tail = 0;
+        s->queue[tail++] = (uint32_t)i0;
+        s->label[i0] = next;
+        while (head < tail) {
+            const size_t i = s->queue[head++], x = i % rw, y = i / rw;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    if ((x == 0 && dx < 0) || (y == 0 && dy < 0) ||
+                        (x + 1 == rw && dx > 0) || (y + 1 == rh && dy > 0))
+                        continue;
+                    const size_t q = (size_t)((ptrdiff_t)i + dy * (ptrdiff_t)rw + dx);
+                    if (s->label[q] == -1 && s->dmax[q] >= tau) {
+                        s->label[q] = next;
+                        s->queue[tail++] = (uint32_t)q;
+                    }
+                }
+        }
+        if (tail >= MIN_AREA_PX) {
+            size_t slot = s->ncand;
+            if (slot == MAX_CANDIDATES) { /* replace the smallest */
+                slot = 0;
+                for (size_t c = 1; c < s->ncand; c++)
+                    if (s->cand[c].area < s->cand[slot].area)
+                        slot = c;
+                if (s->cand[slot].area >= tail)
+                    slot = MAX_CANDIDATES;
+            } else {
+                s->ncand++;
+            }
+            if (slot < MAX_CANDIDATES) {
+                memset(&s->cand[slot], 0, sizeof s->cand[slot]);
+                s->cand[slot].area = tail;
+                s->cand[slot].label = (size_t)next;
+            }
+        }
+        next++;
+    }
+}
+
+/* Shape, depth and change over the frames of every candidate at level
+ * tau; the best one's index, or -1 if none is a glottis. */
+static ptrdiff_t score_candidates(const gls_glottis *g, search *s, float tau)
+{
+    const size_t rw = s->rw, rh = s->rh, np = s->np, K = s->K;
+    int32_t *slot_of = (int32_t *)s->queue; /* label -> candidate slot */
+    int32_t maxlabel = 0;
+    for (size_t i = 0; i < np; i++)
+        maxlabel = s->label[i] > maxlabel ? s->label[i] : maxlabel;
+    for (int32_t l = 0; l <= maxlabel && (size_t)l < np; l++)
+        slot_of[l] = -1;
+    for (size_t c = 0; c < s->ncand; c++)
+        slot_of[s->cand[c].label] = (int32_t)c;
+    memset(s->counts, 0, s->ncand * K * sizeof *s->counts);
+    memset(s->ndark, 0, np * sizeof *s->ndark);
+    double gsum = 0.0;
+    for (size_t j = 0; j < K; j++)
+        gsum += s->gain[j];
+    for (size_t j = 0; j < K; j++) {
+        (void)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        const float norm = (float)(gsum / (double)K / (double)s->gain[j]);
+        for (size_t i = 0; i < np; i++) {
+            if (s->label[i] < 0 || slot_of[s->label[i]] < 0)
+                continue;
+            if (darkness(s, i, norm) >= tau) {
+                s->counts[(size_t)slot_of[s->label[i]] * K + j]++;
+                s->ndark[i]++;
+            }
+        }
+    }
+    for (size_t i = 0; i < np; i++) {
+        if (s->label[i] < 0 || slot_of[s->label[i]] < 0)
+            continue;
+        candidate *c = &s->cand[slot_of[s->label[i]]];
+        const double x = (double)(i % rw), y = (double)(i / rw);
+        /* Pixels dark in some frames and not in others weigh most: the
+         * moving edges, not a static shadow joined to them. */
+        const double nd = (double)s->ndark[i];
+        const double wgt = fmin(nd, (double)K - nd) + 0.25;
+        c->m[0] += wgt;
+        c->m[1] += wgt * x;
+        c->m[2] += wgt * y;
+        c->m[3] += wgt * x * x;
+        c->m[4] += wgt * x * y;
+        c->m[5] += wgt * y * y;
+        c->u[0] += x;
+        c->u[1] += y;
+        c->u[2] += x * x;
+        c->u[3] += x * y;
+        c->u[4] += y * y;
+        c->sdark += s->dmax[i];
+        if (x < 2 || y < 2 || x + 3 > (double)rw || y + 3 > (double)rh)
+            c->border++;
+    }
+    ptrdiff_t best = -1;
+    float *buf = s->t1;
+    for (size_t ci = 0; ci < s->ncand; ci++) {
+        candidate *c = &s->cand[ci];
+        const double A = (double)c->area;
+        const double mx = c->u[0] / A, my = c->u[1] / A;
+        const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
+        const double syy = c->u[4] / A - my * my;
+        const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+        const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
+        const double l1 = 0.5 * tr + disc, l2 = fmax(0.5 * tr - disc, 1e-3);
+        c->elong = sqrt(l1 / l2);
+        for (size_t j = 0; j < K; j++)
+            buf[j] = (float)s->counts[ci * K + j];
+        const double q90 = glottis_quantile(buf, K, 0.9);
+        const double q10 = glottis_quantile(buf, K, 0.1);
+        c->change = q90 > 0.0 ? (q90 - q10) / q90 : 0.0;
+        const double depth = c->sdark / A;
+        const double edge = 1.0 - fmin(1.0, 4.0 * (double)c->border / sqrt(A));
+        c->score = c->change * depth * sqrt(A) * fmin(c->elong, 6.0) * edge;
+#ifdef GLS_GLOTTIS_DEBUG
+        if (getenv("GLS_DEBUG"))
+            fprintf(stderr, "tau %.2f cand %zu: area %zu at %.0f,%.0f change %.2f depth %.2f elong %.1f edge %.2f score %.1f\n",
+                    tau, ci, c->area, mx + (double)g->rx0, my + (double)g->ry0, c->change, depth, c->elong, edge, c->score);
+#endif
+        if (c->change < MIN_AREA_CHANGE || c->elong < MIN_ELONGATION ||
+            !(edge > 0.0))
+            continue;
+        if (best < 0 || c->score > s->cand[best].score)
+            best = (ptrdiff_t)ci;
+    }
+    return best;
+}
+
+/* The profiles' frame, rows and corridor from the chosen component. */
+static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
+{
+    const size_t rw = s->rw, np = s->np;
+    const double mx = c->m[1] / c->m[0], my = c->m[2] / c->m[0];
+    const double sxx = c->m[3] / c->m[0] - mx * mx;
+    const double sxy = c->m[4] / c->m[0] - mx * my;
+    const double syy = c->m[5] / c->m[0] - my * my;
+    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
+    double ux = cos(phi), uy = sin(phi);
+    if (uy > 0.0 || (uy == 0.0 && ux < 0.0)) {
+        ux = -ux;
+        uy = -uy;
+    }
+    g->cx = mx + (double)g->rx0;
+    g->cy = my + (double)g->ry0;
+    g->ux = ux;
+    g->uy = uy;
+    g->nx = -uy;
+    g->ny = ux;
+    double smin = INFINITY, smax = -INFINITY;
+    for (size_t i = 0; i < np; i++) {
+        if (!s->best[i])
+            continue;
+        const double dx = (double)(i % rw) - mx, dy = (double)(i / rw) - my;
+        const double sv = dx * ux + dy * uy;
+        smin = fmin(smin, sv);
+        smax = fmax(smax, sv);
+    }
+    const double pad = 8.0 + 0.1 * (smax - smin);
+    g->s_first = floor(smin - pad);
+    g->rows = (size_t)(ceil(smax + pad) - g->s_first) + 1;
+    /* Footprint of the component on every profile (r, px). */
+    float *lo = s->t1, *hi = s->t2;
+    for (size_t i = 0; i < g->rows; i++) {
+        lo[i] = INFINITY;
+        hi[i] = -INFINITY;
+    }
+    double rmax = 0.0;
+    for (size_t i = 0; i < np; i++) {
+        if (!s->best[i])
+            continue;
+        const double dx = (double)(i % rw) - mx, dy = (double)(i / rw) - my;
+        const double sv = dx * ux + dy * uy, rv = dx * g->nx + dy * g->ny;
+        const size_t row = (size_t)floor(sv - g->s_first + 0.5);
+        if (row >= g->rows)
+            continue;
+        lo[row] = fminf(lo[row], (float)rv);
+        hi[row] = fmaxf(hi[row], (float)rv);
+        rmax = fmax(rmax, fabs(rv));
+    }
+    g->half = (size_t)ceil(rmax) + 14;
+    const size_t maxhalf = (rw > s->rh ? rw : s->rh) / 2 + 14;
+    if (g->half > maxhalf)
+        g->half = maxhalf;
+    if (g->half > 4000)
+        return GLS_ENOMEM;
+    g->plen = 2 * g->half + 1;
+    gls_status st = glottis_layout(g);
+    if (st != GLS_OK)
+        return st;
+    /* Seeds on the footprint; growth within 3 px of it, over 3 profiles
+     * either side, and in the padding past the ends as at the last
+     * profile of the footprint. */
+    const int half = (int)g->half, top = (int)g->plen - 1;
+    ptrdiff_t first = -1, last = -1;
+    for (size_t i = 0; i < g->rows; i++)
+        if (lo[i] <= hi[i]) {
+            if (first < 0)
+                first = (ptrdiff_t)i;
+            last = (ptrdiff_t)i;
+        }
+    for (size_t i = 0; i < g->rows; i++) {
+        if (lo[i] <= hi[i]) {
+            g->seed_lo[i] = (int16_t)(int)fmax(0.0, floor(lo[i]) + half);
+            g->seed_hi[i] = (int16_t)(int)fmin((double)top, ceil(hi[i]) + half);
+        } else {
+            g->seed_lo[i] = 1;
+            g->seed_hi[i] = 0;
+        }
+    }
+    for (size_t i = 0; i < g->rows; i++) {
+        const ptrdiff_t ii = (ptrdiff_t)i < first ? first
+                             : (ptrdiff_t)i > last ? last : (ptrdiff_t)i;
+        float l = INFINITY, h = -INFINITY;
+        for (ptrdiff_t d = -3; d <= 3; d++) {
+            const ptrdiff_t q = ii + d;
+            if (q < 0 || q >= (ptrdiff_t)g->rows || !(lo[q] <= hi[q]))
+                continue;
+            l = fminf(l, lo[q]);
+            h = fmaxf(h, hi[q]);
+        }
+        if (!(l <= h)) {
+            l = 0.0f;
+            h = 0.0f;
+        }
+        g->corridor_lo[i] = (int16_t)(int)fmax(1.0, floor(l) - 3.0 + half);
+        g->corridor_hi[i] = (int16_t)(int)fmin((double)(top - 1), ceil(h) + 3.0 + half);
+    }
+    return GLS_OK;
+}
+
+/* The best candidate b and the other changing candidates that lie on
+ * its axis (their centre within a third of its half-width of it, or 3 px;
+ * within its length past either end) and are at least a tenth its size: the
+ * separate openings of an hourglass glottis, or an anterior slit apart
+ * from a posterior chink. Into s->best and s->best_cand. */
+static void merge_collinear(search *s, size_t b)
+{
+    const candidate *c = &s->cand[b];
+    const double A = (double)c->area;
+    const double mx = c->u[0] / A, my = c->u[1] / A;
+    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
+    const double syy = c->u[4] / A - my * my;
+    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
+    const double ux = cos(phi), uy = sin(phi);
+    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
+    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
+    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
+    uint8_t *take = (uint8_t *)s->t1; /* per candidate */
+    for (size_t k = 0; k < s->ncand; k++) {
+        const candidate *o = &s->cand[k];
+        const double oa = (double)o->area;
+        const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
+        const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
+        take[k] = k == b ||
+                  (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
+                   fabs(along) <= 2.0 * half_len &&
+                   fabs(across) <= fmax(3.0, 0.35 * half_wid) &&
+                   oa >= 0.1 * A);
+#ifdef GLS_GLOTTIS_DEBUG
+        if (take[k] && k != b && getenv("GLS_DEBUG"))
+            fprintf(stderr, "merge cand %zu (area %zu change %.2f elong %.1f) along %.1f across %.1f (half len %.1f wid %.1f)\n", k, o->area, o->change, o->elong, along, across, half_len, half_wid);
+#endif
+        if (take[k] && k != b) {
+            for (int q = 0; q < 6; q++)
+                s->best_cand.m[q] += o->m[q];
+            s->best_cand.score += o->score;
+        }
+    }
+    const int32_t *slot_of = (const int32_t *)s->queue; /* from scoring */
+    for (size_t i = 0; i < s->np; i++) {
+        const int32_t l = s->label[i];
+        s->best[i] = l >= 0 && slot_of[l] >= 0 && take[slot_of[l]];
+    }
+}
+
+gls_status glottis_find(gls_glottis *g, gls_diag *diag)
+{
+    search s;
+    gls_status st = search_alloc(&s, g);
+    int found = 0;
+    for (int pass = 0; pass < 2 && st == GLS_OK && !found; pass++) {
+        /* A bright gap on a dark ground (a segmentation mask) is found in
+         * the inverted frames. */
+        g->invert = pass;
+        darkness_maps(g, &s);
+        for (size_t lv = 0; lv < N_DARK_LEVELS; lv++) {
+            const float tau = (float)DARK_LEVELS[lv];
+            label_components(&s, tau);
+            const ptrdiff_t b = score_candidates(g, &s, tau);
+            if (b < 0 || (found && !(s.cand[b].score > s.best_cand.score)))
+                continue;
+            found = 1;
+            s.best_cand = s.cand[b];
+            merge_collinear(&s, (size_t)b);
+        }
+    }
+    if (st == GLS_OK && !found) {
+        g->invert = 0;
+        gls_diag_set(diag, "no glottis found: nothing in the %s is a dark, "
+                     "elongated region whose size changes over the clip",
+                     g->o.have_roi ? "region searched" : "frames");
+        st = GLS_ENODATA;
+    }
+    if (st == GLS_OK)
+        st = plan_profiles(g, &s, &s.best_cand);
+    search_free(&s);
+    return st;
+}
+
+/* The gap's level (10th percentile inside the mask) and the folds' (the
+ * median of a ring 4-8 px outside it, across), as fractions of the tissue
+ * reference, in one segmented frame; returns 0 if nothing segmented. */
+static int frame_levels(const gls_glottis *g, const glottis_rows *r,
+                        float *buf, double *gap, double *fold)
+{
+    const size_t plen = g->plen;
+    size_t ng = 0;
+    for (size_t i = 0; i < g->rows; i++)
+        for (size_t j = 0; j < plen; j++)
+            if (g->cell[i * plen + j] == CELL_GAP)
+                buf[ng++] = g->img[i * plen + j] / g->ref[i];
+    if (ng < 3)
+        return 0;
+    *gap = glottis_quantile(buf, ng, 0.1);
+    size_t nf = 0;
+    const double half = (double)g->half;
+    for (size_t i = 0; i < g->rows; i++) {
+        if (!(r->width[i] > 0.0f))
+            continue;
+        const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
+        for (int e = 0; e < 2; e++)
+            for (int d = 4; d <= 8; d++) {
+                const double x = ends[e] + (e ? d : -d);
+                const ptrdiff_t j = (ptrdiff_t)floor(x + 0.5);
+                if (j < 0 || j >= (ptrdiff_t)plen)
+                    continue;
+                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->ref[i];
+            }
+    }
+    if (nf < 3)
+        return 0;
+    *fold = glottis_quantile(buf + ng, nf, 0.5);
+    return 1;
+}
+
+gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
+{
+    const size_t want = g->o.locate_frames ? g->o.locate_frames : 64;
+    const size_t K = g->n < want ? g->n : want, rows = g->rows;
+    float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
+    float *buf = malloc(2 * rows * g->plen * sizeof *buf);
+    float *gaps = malloc(2 * K * sizeof *gaps);
+    if (!rowbuf || !buf || !gaps) {
+        free(rowbuf);
+        free(buf);
+        free(gaps);
+        return GLS_ENOMEM;
+    }
+    const glottis_rows r = {rowbuf, rowbuf + rows, rowbuf + 2 * rows,
+                            rowbuf + 3 * rows};
+    double k = g->o.edge_level;
+#ifdef GLS_GLOTTIS_DEBUG
+    if (getenv("EDGEK"))
+        k = atof(getenv("EDGEK"));
+#endif
+    /* Start half-way between a black gap and the tissue reference; then
+     * the thresholds from the levels found, until they settle. */
+    glottis_levels lev = {0.0, 1.0, 0.55, 0.45};
+    gls_status st = GLS_OK;
+    for (int it = 0; it < 4; it++) {
+        size_t m = 0;
+        for (size_t j = 0; j < K; j++) {
+            const size_t f = K > 1 ? j * (g->n - 1) / (K - 1) : 0;
+            (void)glottis_segment(g, gls_clip_frame(g->clip, f), &lev, &r);
+            double gp, fl;
+            if (frame_levels(g, &r, buf, &gp, &fl)) {
+                gaps[m] = (float)gp;
+                gaps[K + m] = (float)fl;
+                m++;
+            }
+        }
+#ifdef GLS_GLOTTIS_DEBUG
+        if (getenv("GLS_DEBUG"))
+            fprintf(stderr, "it %d: %zu frames segmented; rows %zu plen %zu centre %.1f,%.1f u %.2f,%.2f\n", it, m, g->rows, g->plen, g->cx, g->cy, g->ux, g->uy);
+#endif
+        if (m == 0 && it == 0 && lev.grow < 0.8) {
+            /* A low-contrast gap: start nearer the tissue. */
+            lev.grow += 0.1;
+            lev.seed = lev.grow;
+            it--;
+            continue;
+        }
+        if (m == 0) {
+            gls_diag_set(diag, "no glottis found: the dark region found is "
+                         "never darker than %.0f %% of the tissue beside it",
+                         100.0 * lev.grow);
+            st = GLS_ENODATA;
+            break;
+        }
+        const double gap = glottis_quantile(gaps, m, 0.5);
+        const double fold = glottis_quantile(gaps + K, m, 0.5);
+        if (!(fold - gap > 0.08)) {
+            gls_diag_set(diag, "no glottis found: the dark region is hardly "
+                         "darker than the folds (%.0f %% against %.0f %%)",
+                         100.0 * gap, 100.0 * fold);
+            st = GLS_ENODATA;
+            break;
+        }
+#ifdef GLS_GLOTTIS_DEBUG
+        if (getenv("GLS_DEBUG"))
+            fprintf(stderr, "levels it %d: gap %.3f fold %.3f (m %zu)\n", it, gap, fold, m);
+#endif
+        lev.gap = gap;
+        lev.fold = fold;
+        lev.grow = gap + k * (fold - gap);
+        /* Seeds need no deeper darkness than growth: a slit about as
+         * narrow as the blur never gets much darker than the half level
+         * (the seed zone, where the glottis was found, keeps shadows
+         * out). */
+        lev.seed = lev.grow;
+    }
+    g->lev = lev;
+    free(rowbuf);
+    free(buf);
+    free(gaps);
+    return st;
+}

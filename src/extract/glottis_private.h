@@ -1,0 +1,108 @@
+/* Private to the glottis extraction (src/extract/glottis*.c): the plan
+ * and results of one extraction, and the helpers its stages share.
+ *
+ * Coordinates of the plan: the profiles run across a first axis found by
+ * gls_glottis_locate, through (cx, cy) with unit vector u along the
+ * glottis and n across it (n to the image's right of u pointing up).
+ * Position s along u and r across it, in px from (cx, cy); profile i sits
+ * at s = s_first + i, its sample j at r = j - half. */
+#ifndef GLS_EXTRACT_GLOTTIS_PRIVATE_H
+#define GLS_EXTRACT_GLOTTIS_PRIVATE_H
+
+#include "glissando/glottis.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Cells of the segmentation grid (profile x sample). */
+enum { CELL_NONE = 0, CELL_DARK = 1, CELL_GAP = 2, CELL_REJECTED = 3 };
+
+/* Brightness levels of the gap and of the folds beside it, as fractions
+ * of the local tissue reference (the 70th percentile across a profile). */
+typedef struct {
+    double gap;               /* 10th percentile inside the masks */
+    double fold;              /* median in a ring 4-8 px outside them */
+    double grow;              /* growth threshold (fraction) */
+    double seed;              /* seed threshold (fraction) */
+} glottis_levels;
+
+/* One frame's segmentation, per profile. */
+typedef struct {
+    float *width;             /* gap width (px) */
+    float *moment1;           /* integral of r over the gap (px^2) */
+    float *edge_lo, *edge_hi; /* leftmost and rightmost boundary (r, px) */
+} glottis_rows;
+
+struct gls_glottis {
+    const gls_clip *clip;
+    gls_glottis_options o;
+    size_t w, h, n;
+    size_t rx0, ry0, rx1, ry1;   /* region searched, half-open */
+    int invert;                  /* bright gap on dark (a mask): 255 - v */
+    double cx, cy, ux, uy, nx, ny; /* the profiles' frame */
+    size_t rows;                 /* profiles, one per px along the axis */
+    double s_first;              /* s of profile 0 */
+    size_t half, plen;           /* profile half-length and length */
+    int32_t *off;                /* rows * plen top-left pixel offsets */
+    float *wt;                   /* rows * plen * 4 bilinear weights */
+    int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
+    int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
+    glottis_levels lev;
+    /* per-frame scratch (allocation-free measuring) */
+    float *img;                  /* rows * plen straightened frame */
+    float *tmp;                  /* rows * plen */
+    float *ref;                  /* rows: tissue reference */
+    uint8_t *cell;               /* rows * plen cell states */
+    uint32_t *queue;             /* rows * plen flood-fill queue */
+    /* per-frame results, n * rows each */
+    float *width, *moment1, *edge_lo, *edge_hi;
+    size_t measured;
+    int finished;
+    /* finished results */
+    double *res;                 /* one block for the arrays below */
+    double *left, *right, *area, *area_left, *area_right, *length;
+    double *offset;              /* n: midline shift across (px) */
+    double *drift_r, *drift_s;   /* n: drift across / along the axis (px) */
+    double mid_r0, mid_slope;    /* the mean midline: r = mid_r0 +
+                                    mid_slope * s */
+    double end_a_s, end_b_s;     /* glottal ends along s (mean frame) */
+    double medial_a_s, medial_b_s; /* the medial third */
+    gls_glottis_geometry geo;
+};
+
+/* k-th smallest of a[0..n) (reorders a). */
+float glottis_select(float *a, size_t n, size_t k);
+
+/* The q-quantile (0..1) of a[0..n) (reorders a). */
+float glottis_quantile(float *a, size_t n, double q);
+
+/* The 3 x 3 binomial smoothing (about a 0.7 px Gaussian) of the w x h
+ * image in into out (edges clamped; in != out). */
+void glottis_smooth3(const float *in, float *out, size_t w, size_t h);
+
+/* Bilinear sample of frame f (w x h) at (x, y), clamped to the frame. The
+ * one place where the extraction interpolates the image. */
+double glottis_bilinear(const uint8_t *f, size_t w, size_t h, double x,
+                        double y);
+
+/* Lays out the profiles of g for its frame, rows, s_first and half, with
+ * their bilinear weights, and the per-frame scratch. Returns GLS_OK or
+ * GLS_ENOMEM. */
+gls_status glottis_layout(gls_glottis *g);
+
+/* Segments frame f into the per-profile rows out (each rows long) with
+ * the levels lev; returns the number of gap cells. Fills g->img, g->ref
+ * and g->cell. Never allocates. */
+size_t glottis_segment(gls_glottis *g, const uint8_t *f,
+                       const glottis_levels *lev, const glottis_rows *out);
+
+/* Finds the glottis in the clip (steps of gls_glottis_locate): sets the
+ * profiles' frame, rows, corridor and seeds. Returns GLS_OK, GLS_ENODATA
+ * with diag, or GLS_ENOMEM. */
+gls_status glottis_find(gls_glottis *g, gls_diag *diag);
+
+/* Learns the gap and fold levels from sample frames. Returns GLS_OK,
+ * GLS_ENODATA with diag, or GLS_ENOMEM. */
+gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag);
+
+#endif

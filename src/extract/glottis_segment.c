@@ -1,0 +1,235 @@
+/* The glottis segmentation of one frame (see glottis_private.h): region
+ * growing from the darkest seeds through pixels darker than the level
+ * half-way from the gap to the folds, on the profiles across the glottis,
+ * with sub-pixel boundaries where the profile crosses that level. */
+#include "glottis_private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Half-width (profiles) of the running mean that smooths the tissue
+ * reference along the glottis: it follows vignetting, not the gap. */
+#define REF_SMOOTH_ROWS 8
+/* Quantile of a profile taken as its tissue reference: the profile
+ * reaches far enough past the widest gap that most of it is tissue. */
+#define REF_QUANTILE 0.7
+/* A segmented component needs this many cells and seeds (one dark
+ * pixel is noise). */
+#define MIN_CELLS 3
+#define MIN_SEEDS 2
+/* How far (px, across) the gap may reach beyond its dark core. */
+#define CORE_REACH_PX 4.0
+
+/* Samples every profile of frame f into g->tmp, then smooths with the
+ * 3 x 3 binomial (about the reference's 0.8 px Gaussian) into g->img. */
+static void sample_frame(gls_glottis *g, const uint8_t *f)
+{
+    const size_t rows = g->rows, plen = g->plen, w = g->w;
+    for (size_t i = 0; i < rows * plen; i++) {
+        const uint8_t *p = f + g->off[i];
+        const float *q = g->wt + 4 * i;
+        const float v = q[0] * (float)p[0] + q[1] * (float)p[1] +
+                        q[2] * (float)p[w] + q[3] * (float)p[w + 1];
+        g->tmp[i] = g->invert ? 255.0f - v : v;
+    }
+    glottis_smooth3(g->tmp, g->img, plen, rows);
+}
+
+/* The tissue reference of every profile: its 70th percentile, smoothed
+ * along the glottis. Uses g->tmp as scratch. */
+static void tissue_reference(gls_glottis *g)
+{
+    const size_t rows = g->rows, plen = g->plen;
+    memcpy(g->tmp, g->img, rows * plen * sizeof *g->tmp);
+    for (size_t i = 0; i < rows; i++)
+        g->tmp[i] = glottis_quantile(g->tmp + i * plen, plen, REF_QUANTILE);
+    /* tmp[0..rows) now holds the raw levels (row 0's block was reordered
+     * but its quantile was taken first). */
+    double sum = 0.0;
+    size_t lo = 0, hi = 0; /* window [lo, hi) */
+    for (size_t i = 0; i < rows; i++) {
+        const size_t want_hi = i + REF_SMOOTH_ROWS + 1 < rows
+                                   ? i + REF_SMOOTH_ROWS + 1 : rows;
+        const size_t want_lo = i > REF_SMOOTH_ROWS ? i - REF_SMOOTH_ROWS : 0;
+        while (hi < want_hi)
+            sum += g->tmp[hi++];
+        while (lo < want_lo)
+            sum -= g->tmp[lo++];
+        g->ref[i] = (float)(sum / (double)(hi - lo));
+    }
+}
+
+/* Grows the component from seed cell q0 through dark cells (8-neighbours)
+ * and keeps it if it is large enough and holds enough seeds. */
+static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
+{
+    const size_t plen = g->plen, rows = g->rows;
+    size_t head = 0, tail = 0, seeds = 0;
+    g->queue[tail++] = (uint32_t)q0;
+    g->cell[q0] = CELL_GAP;
+    while (head < tail) {
+        const size_t q = g->queue[head++];
+        const size_t i = q / plen, j = q % plen;
+        if ((int)j >= g->seed_lo[i] && (int)j <= g->seed_hi[i] &&
+            g->img[q] < (float)lev->seed * g->ref[i])
+            seeds++;
+        for (int di = -1; di <= 1; di++) {
+            if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
+                continue;
+            for (int dj = -1; dj <= 1; dj++) {
+                if ((j == 0 && dj < 0) || (j + 1 == plen && dj > 0))
+                    continue;
+                const size_t p = (size_t)((ptrdiff_t)q + di * (ptrdiff_t)plen + dj);
+                if (g->cell[p] == CELL_DARK) {
+                    g->cell[p] = CELL_GAP;
+                    g->queue[tail++] = (uint32_t)p;
+                }
+            }
+        }
+    }
+    if (tail < MIN_CELLS || seeds < MIN_SEEDS)
+        for (size_t t = 0; t < tail; t++)
+            g->cell[g->queue[t]] = CELL_REJECTED;
+}
+
+/* Keeps, on profiles where the gap has a dark core (below the level a
+ * third of the way from the gap to the folds), only the gap cells within
+ * CORE_REACH_PX of it: the half level of a blurred edge lies close to
+ * the dark interior, while a shadow joined to the gap (between the folds
+ * and the ventricular tissue) stays a little brighter than the gap over
+ * a long way. */
+static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
+{
+    const size_t plen = g->plen;
+    const double reach = CORE_REACH_PX;
+    for (size_t i = 0; i < g->rows; i++) {
+        const float *p = g->img + i * plen;
+        uint8_t *c = g->cell + i * plen;
+        const float deep = (float)(lev->gap + (lev->fold - lev->gap) / 3.0) * g->ref[i];
+        double last = -1e9;
+        int any = 0;
+        float *dist = g->tmp + i * plen;
+        for (size_t j = 0; j < plen; j++) {
+            if (c[j] == CELL_GAP && p[j] < deep) {
+                last = (double)j;
+                any = 1;
+            }
+            dist[j] = (float)((double)j - last);
+        }
+        if (!any)
+            continue;
+        last = 1e9;
+        for (size_t j = plen; j-- > 0;) {
+            if (c[j] == CELL_GAP && p[j] < deep)
+                last = (double)j;
+            const float d = (float)(last - (double)j);
+            if (d < dist[j])
+                dist[j] = d;
+            if (c[j] == CELL_GAP && dist[j] > reach)
+                c[j] = CELL_REJECTED;
+        }
+    }
+}
+
+/* Where the profile crosses level t between samples a (dark side) and b
+ * (its neighbour, at a + step): the boundary, in samples. */
+static double crossing(const float *p, size_t a, int step, size_t plen,
+                       float t, int open_side)
+{
+    const double half_px = 0.5 * (double)step;
+    if (!open_side)
+        return (double)a + half_px;
+    const ptrdiff_t bi = (ptrdiff_t)a + step;
+    if (bi < 0 || (size_t)bi >= plen)
+        return (double)a + half_px;
+    const float va = p[a], vb = p[bi];
+    if (!(vb >= t) || !(vb > va))
+        return (double)a + half_px;
+    return (double)a + (double)step * (double)((t - va) / (vb - va));
+}
+
+/* The runs of gap cells on each profile: width, first moment and the
+ * outermost boundaries, in px across (r). */
+static void measure_runs(const gls_glottis *g, const glottis_levels *lev,
+                         const glottis_rows *out)
+{
+    const size_t plen = g->plen;
+    const double half = (double)g->half;
+    for (size_t i = 0; i < g->rows; i++) {
+        const float *p = g->img + i * plen;
+        const uint8_t *c = g->cell + i * plen;
+        const float t = (float)lev->grow * g->ref[i];
+        double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
+        size_t j = 0;
+        while (j < plen) {
+            if (c[j] != CELL_GAP) {
+                j++;
+                continue;
+            }
+            size_t b = j;
+            while (b + 1 < plen && c[b + 1] == CELL_GAP)
+                b++;
+            /* A boundary is interpolated only against a brighter sample
+             * outside the gap (not against another dark cell). */
+            const int open_l = j > 0 && c[j - 1] != CELL_GAP;
+            const int open_r = b + 1 < plen && c[b + 1] != CELL_GAP;
+            const double xl = crossing(p, j, -1, plen, t, open_l) - half;
+            const double xr = crossing(p, b, +1, plen, t, open_r) - half;
+            if (xr > xl) {
+                wsum += xr - xl;
+                m1 += 0.5 * (xr * xr - xl * xl);
+                lo = fmin(lo, xl);
+                hi = fmax(hi, xr);
+            }
+            j = b + 1;
+        }
+        out->width[i] = (float)wsum;
+        out->moment1[i] = (float)m1;
+        out->edge_lo[i] = wsum > 0.0 ? (float)lo : 0.0f;
+        out->edge_hi[i] = wsum > 0.0 ? (float)hi : 0.0f;
+    }
+}
+
+size_t glottis_segment(gls_glottis *g, const uint8_t *f,
+                       const glottis_levels *lev, const glottis_rows *out)
+{
+    const size_t rows = g->rows, plen = g->plen;
+    sample_frame(g, f);
+    tissue_reference(g);
+    memset(g->cell, CELL_NONE, rows * plen);
+    for (size_t i = 0; i < rows; i++) {
+        const float t = (float)lev->grow * g->ref[i];
+        const float *p = g->img + i * plen;
+        uint8_t *c = g->cell + i * plen;
+        for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
+            if (p[j] < t)
+                c[j] = CELL_DARK;
+    }
+    for (size_t i = 0; i < rows; i++) {
+        const float ts = (float)lev->seed * g->ref[i];
+        for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
+            const size_t q = i * plen + (size_t)j;
+            if (g->cell[q] == CELL_DARK && g->img[q] < ts)
+                grow(g, q, lev);
+        }
+    }
+    trim_to_core(g, lev);
+    size_t cells = 0;
+    for (size_t q = 0; q < rows * plen; q++)
+        cells += g->cell[q] == CELL_GAP;
+    measure_runs(g, lev, out);
+    return cells;
+}
+
+void gls_glottis_measure(gls_glottis *g, size_t k)
+{
+    if (k >= g->n)
+        return;
+    const size_t off = k * g->rows;
+    const glottis_rows out = {g->width + off, g->moment1 + off,
+                              g->edge_lo + off, g->edge_hi + off};
+    (void)glottis_segment(g, gls_clip_frame(g->clip, k), &g->lev, &out);
+    if (k == g->measured)
+        g->measured++;
+}
