@@ -53,7 +53,8 @@ add_library(glissando_core STATIC
   src/common/linsolve.c
   src/model/model.c
   src/model/schedule.c
-  src/model/integrate.c
+  src/model/rk4.c
+  src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c
 )
@@ -74,7 +75,10 @@ add_custom_command(
 # The rest of the library, by pipeline stage (the folders of src/):
 # I/O, extraction from video, signal analysis, inversion, figures.
 set(GLS_IO_SOURCES
-  src/io/io.c
+  src/io/table.c
+  src/io/output.c
+  src/io/schedule_csv.c
+  src/io/params.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -82,6 +86,8 @@ set(GLS_IO_SOURCES
 )
 set(GLS_EXTRACT_SOURCES
   src/extract/video.c
+  src/extract/video_read.c
+  src/extract/video_write.c
   src/extract/glottis.c
   src/extract/glottis_locate.c
   src/extract/glottis_segment.c
@@ -91,12 +97,29 @@ set(GLS_EXTRACT_SOURCES
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
+  src/analysis/f0.c
+  src/analysis/envelope.c
+  src/analysis/cycles.c
+  src/analysis/metrics.c
 )
+# The inversion: the driver and the machinery every method shares, then
+# one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/methods.c
+  src/inversion/workspace.c
+  src/inversion/forward.c
+  src/inversion/measure.c
+  src/inversion/band.c
+  src/inversion/analyzer.c
+  src/inversion/fast.c
+  src/inversion/paper.c
 )
 set(GLS_FIGURES_SOURCES
-  src/figures/plot.c
+  src/figures/figure.c
+  src/figures/figure_layout.c
+  src/figures/figure_draw.c
+  src/figures/seed_figures.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}
@@ -116,9 +139,13 @@ if(CAIRO_FOUND)
   target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
 endif()
 
+# The program's version, from project() above, as a configured header.
+configure_file(cli/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/glissando_version.h @ONLY)
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
+  cli/messages.c
   cli/cmd_simulate.c
   cli/cmd_extract.c
   cli/cmd_render.c
@@ -130,6 +157,8 @@ add_executable(glissando_cli
   cli/cmd_analyze.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
+target_include_directories(glissando_cli PRIVATE
+                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando_cli PRIVATE glissando)
 

@@ -9,102 +9,86 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/audio.h"
-#include "glissando/io.h"
+#include "glissando/output.h"
 #include "glissando/signal.h"
 #include "glissando/traj.h"
-
-const char cmd_analyze_usage[] =
-    "usage: glissando analyze INPUT -o FRAMES.csv [options]\n"
-    "\n"
-    "Measures, per analysis frame, the fundamental frequency f0 of each fold's\n"
-    "trajectory (short-term Fourier analysis, refined against the glide) and\n"
-    "its envelope (the peak of the average cycle around the frame), and flags\n"
-    "frames without phonation. INPUT is a trajectory CSV (time_s, left_mm\n"
-    "and/or right_mm) or an audio file (.wav, .flac, .aiff: one signal, taken\n"
-    "as 'left', mean removed, envelope in full-scale units).\n"
-    "\n"
-    "  -o, --output F   frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm,\n"
-    "                   env_right_mm,voiced; 'nan' where a side is missing or\n"
-    "                   unvoiced; voiced is 1 if any side is\n"
-    "  --cycles F       also write the glottal cycles: start_s,end_s,side,\n"
-    "                   f0_hz,peak_mm,open_quotient, and the left/right phase\n"
-    "                   difference as metadata (works on clips of a few cycles)\n"
-    "  --window S       analysis window in s (default 4 periods of --fmin)\n"
-    "  --hop S          frame step in s (default 0.005)\n"
-    "  --fmin HZ        lowest f0 looked for (default 80)\n"
-    "  --fmax HZ        highest f0 (default 1000, at most 0.45 x sampling rate)\n"
-    "\n"
-    "Method, defaults and the voicing rule: docs/analysis.md.\n";
 
 typedef struct {
     const char *input, *output, *cycles;
     double window_s, hop_s, fmin_hz, fmax_hz;
 } analyze_args;
 
+static const char analyze_usage[] =
+    "usage: glissando analyze INPUT -o FRAMES.csv [options]\n";
+
+static const char analyze_description[] =
+    "Measures, per analysis frame, the fundamental frequency f0 of each fold's\n"
+    "trajectory (short-term Fourier analysis, refined against the glide) and\n"
+    "its envelope (the peak of the average cycle around the frame), and flags\n"
+    "frames without phonation. INPUT is a trajectory CSV (time_s, left_mm\n"
+    "and/or right_mm) or an audio file (.wav, .flac, .aiff: one signal, taken\n"
+    "as 'left', mean removed, envelope in full-scale units).\n";
+
+/* Parses and checks the command line: CLI_CONTINUE or the exit code. */
 static int parse_args(int argc, char **argv, analyze_args *a)
 {
-    const gls_signal_params d = gls_signal_default_params();
+    const gls_signal_options d = gls_signal_default_options();
     memset(a, 0, sizeof *a);
     a->hop_s = d.hop_s;
     a->fmin_hz = d.fmin_hz;
     a->fmax_hz = d.fmax_hz;
-    for (int i = 1; i < argc; i++) {
-        const char *v = NULL;
-        int m, bad = 0;
-#define OPT(name) ((m = cli_match(name, argc, argv, &i, &v)) != 0)
-        if (OPT("--output") || OPT("-o")) {
-            bad = m < 0;
-            a->output = v;
-        } else if (OPT("--cycles")) {
-            bad = m < 0;
-            a->cycles = v;
-        } else if (OPT("--window")) {
-            bad = m < 0 || cli_parse_double("--window", v, &a->window_s);
-            if (!bad && !(a->window_s > 0.0)) {
-                cli_error("--window %g must be > 0 s", a->window_s);
-                bad = 1;
-            }
-        } else if (OPT("--hop")) {
-            bad = m < 0 || cli_parse_double("--hop", v, &a->hop_s);
-        } else if (OPT("--fmin")) {
-            bad = m < 0 || cli_parse_double("--fmin", v, &a->fmin_hz);
-        } else if (OPT("--fmax")) {
-            bad = m < 0 || cli_parse_double("--fmax", v, &a->fmax_hz);
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            cli_error("analyze: unknown option '%s' (see 'glissando help "
-                      "analyze')", argv[i]);
-            return 1;
-        } else if (a->input) {
-            cli_error("analyze: one input only ('%s' and '%s')", a->input,
-                      argv[i]);
-            return 1;
-        } else {
-            a->input = argv[i];
-        }
-#undef OPT
-        if (bad)
-            return 1;
+    int have_window = 0;
+    const cli_option options[] = {
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F",
+         "frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm, "
+         "env_right_mm,voiced; 'nan' where a side is missing or unvoiced; "
+         "voiced is 1 if any side is"), .alias = "-o"},
+        {CLI_OPTION("--cycles", CLI_OPT_STRING, &a->cycles, "F",
+         "also write the glottal cycles: start_s,end_s,side, "
+         "f0_hz,peak_mm,open_quotient, and the left/right phase difference "
+         "as metadata (works on clips of a few cycles)")},
+        {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->window_s, "S",
+         "analysis window in s (default 4 periods of --fmin)"),
+         .seen = &have_window},
+        {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->hop_s, "S",
+         "frame step in s (default 0.005)")},
+        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->fmin_hz, "HZ",
+         "lowest f0 looked for (default 80)")},
+        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->fmax_hz, "HZ",
+         "highest f0 (default 1000, at most 0.45 x sampling rate)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {
+        "analyze", analyze_usage, analyze_description, options,
+        "Method, defaults and the voicing rule: docs/analysis.md.\n", 1,
+        "input"};
+    const int rc = cli_parse(&spec, argc, argv, &a->input, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (have_window && !(a->window_s > 0.0)) {
+        cli_error("--window %g must be > 0 s", a->window_s);
+        return CLI_USAGE;
     }
     if (!a->input) {
         cli_error("analyze: no input; give a trajectory CSV or a WAV file");
-        return 1;
+        return CLI_USAGE;
     }
     if (!a->output) {
         cli_error("analyze: no output file; give -o FRAMES.csv");
-        return 1;
+        return CLI_USAGE;
     }
-    if (gls_same_file(a->input, a->output) ||
-        (a->cycles && gls_same_file(a->input, a->cycles))) {
+    if (gls_output_same_file(a->input, a->output) ||
+        (a->cycles && gls_output_same_file(a->input, a->cycles))) {
         cli_error("analyze: an output is the input %s; choose another name",
                   a->input);
-        return 1;
+        return CLI_USAGE;
     }
     if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
-                      gls_same_file(a->cycles, a->output))) {
+                      gls_output_same_file(a->cycles, a->output))) {
         cli_error("analyze: --cycles and -o name the same file %s", a->output);
-        return 1;
+        return CLI_USAGE;
     }
-    return 0;
+    return CLI_CONTINUE;
 }
 
 /* Audio files by their extension (libsndfile reads them). */
@@ -129,11 +113,11 @@ static int is_audio(const char *path)
 /* Progress of side `side` of `sides`, for cli_progress. */
 typedef struct {
     int side, sides;
-} progress_ctx;
+} progress_state;
 
-static void on_progress(void *ctx, double fraction)
+static void on_progress(void *user, double fraction)
 {
-    const progress_ctx *p = ctx;
+    const progress_state *p = user;
     cli_progress("analyze", ((double)p->side + fraction) / (double)p->sides);
 }
 
@@ -192,7 +176,7 @@ static void put_value(FILE *fp, const char *fmt, double v)
 }
 
 static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
-                       const gls_signal_params *p, int have_phase,
+                       const gls_signal_options *p, int have_phase,
                        double phase, size_t pairs)
 {
     fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
@@ -213,9 +197,9 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
 }
 
 static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_params *p,
+                         const gls_signal_options *p,
                          const gls_signal_workspace *w,
-                         gls_signal_track *const tr[2], int have_phase,
+                         gls_signal_track *const tracks[2], int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
@@ -224,26 +208,26 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
     write_meta(fp, a, in, p, have_phase, phase, pairs);
     fputs("time_s,f0_left_hz,f0_right_hz,env_left_mm,env_right_mm,voiced\n",
           fp);
-    const size_t K = gls_signal_frames(w, in->n);
-    for (size_t k = 0; k < K; k++) {
+    const size_t nframes = gls_signal_frames(w, in->n);
+    for (size_t k = 0; k < nframes; k++) {
         int voiced = 0;
         fprintf(fp, "%.7f", in->t0_s + gls_signal_frame_time(w, k));
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.4f", tr[s] ? tr[s]->f0_hz[k] : NAN);
-            voiced |= tr[s] && tr[s]->voiced[k];
+            put_value(fp, "%.4f", tracks[s] ? tracks[s]->f0_hz[k] : NAN);
+            voiced |= tracks[s] && tracks[s]->voiced[k];
         }
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.6f", tr[s] ? tr[s]->env[k] : NAN);
+            put_value(fp, "%.6f", tracks[s] ? tracks[s]->env[k] : NAN);
         }
         fprintf(fp, ",%d\n", voiced);
     }
 }
 
 static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_params *p,
-                         gls_signal_cycles *const cy[2], int have_phase,
+                         const gls_signal_options *p,
+                         gls_signal_cycles *const cycles[2], int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
@@ -255,8 +239,8 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
             p->oq_level);
     fputs("start_s,end_s,side,f0_hz,peak_mm,open_quotient\n", fp);
     for (int s = 0; s < 2; s++) {
-        for (size_t i = 0; cy[s] && i < cy[s]->n; i++) {
-            const gls_signal_cycle *c = &cy[s]->c[i];
+        for (size_t i = 0; cycles[s] && i < cycles[s]->n; i++) {
+            const gls_signal_cycle *c = &cycles[s]->c[i];
             if (!c->voiced)
                 continue;
             fprintf(fp, "%.7f,%.7f,%s,%.4f,%.6f,%.4f\n", in->t0_s + c->start_s,
@@ -269,8 +253,9 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
 int cmd_analyze(int argc, char **argv)
 {
     analyze_args a;
-    if (parse_args(argc, argv, &a))
-        return CLI_USAGE;
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != CLI_CONTINUE)
+        return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
     inputs in;
@@ -281,7 +266,7 @@ int cmd_analyze(int argc, char **argv)
         cli_diag_error(st, &diag, NULL);
         return CLI_DATA;
     }
-    gls_signal_params p = gls_signal_default_params();
+    gls_signal_options p = gls_signal_default_options();
     p.window_s = a.window_s;
     p.hop_s = a.hop_s;
     p.fmin_hz = a.fmin_hz;
@@ -291,10 +276,10 @@ int cmd_analyze(int argc, char **argv)
         p.remove_trend = 1;
         p.closed_level = NAN;
     }
-    progress_ctx pc = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
+    progress_state progress = {0, (in.x[0] != NULL) + (in.x[1] != NULL)};
     if (in.n > 200000) {
         p.progress = on_progress;
-        p.progress_ctx = &pc;
+        p.progress_user = &progress;
     }
     gls_signal_workspace *w = NULL;
     st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
@@ -305,36 +290,36 @@ int cmd_analyze(int argc, char **argv)
         inputs_free(&in);
         return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
     }
-    const gls_signal_params used = gls_signal_get_params(w);
-    const size_t K = gls_signal_frames(w, in.n);
-    gls_signal_track *tr[2] = {NULL, NULL};
-    gls_signal_cycles *cy[2] = {NULL, NULL};
+    const gls_signal_options used = gls_signal_get_options(w);
+    const size_t nframes = gls_signal_frames(w, in.n);
+    gls_signal_track *tracks[2] = {NULL, NULL};
+    gls_signal_cycles *cycles[2] = {NULL, NULL};
     int rc = CLI_OK;
     for (int s = 0; s < 2 && rc == CLI_OK; s++) {
         if (!in.x[s])
             continue;
-        if (gls_signal_track_alloc(&tr[s], K) != GLS_OK ||
-            gls_signal_cycles_alloc(&cy[s], gls_signal_max_cycles(w, in.n)) !=
+        if (gls_signal_track_alloc(&tracks[s], nframes) != GLS_OK ||
+            gls_signal_cycles_alloc(&cycles[s], gls_signal_max_cycles(w, in.n)) !=
                 GLS_OK) {
             cli_error("analyze: out of memory for %zu samples", in.n);
             rc = CLI_DATA;
             break;
         }
-        st = gls_signal_analyze(w, in.x[s], in.n, tr[s], cy[s], &diag);
+        st = gls_signal_analyze(w, in.x[s], in.n, tracks[s], cycles[s], &diag);
         if (st != GLS_OK) {
             snprintf(diag.file, sizeof diag.file, "%s", a.input);
             cli_diag_error(st, &diag, s ? "right side" : "left side");
             rc = CLI_DATA;
         }
-        pc.side++;
+        progress.side++;
     }
     if (p.progress)
         cli_progress_done();
     double phase = NAN;
     size_t pairs = 0;
     const int have_phase =
-        rc == CLI_OK && cy[0] && cy[1] &&
-        gls_signal_phase_difference(cy[0], cy[1], &phase, NULL, &pairs) ==
+        rc == CLI_OK && cycles[0] && cycles[1] &&
+        gls_signal_phase_difference(cycles[0], cycles[1], &phase, NULL, &pairs) ==
             GLS_OK;
 
     /* Both outputs are written to temporary files first and renamed only
@@ -354,9 +339,9 @@ int cmd_analyze(int argc, char **argv)
         }
     }
     if (rc == CLI_OK) {
-        write_frames(of.fp, &a, &in, &used, w, tr, have_phase, phase, pairs);
+        write_frames(of.fp, &a, &in, &used, w, tracks, have_phase, phase, pairs);
         if (oc_open)
-            write_cycles(oc.fp, &a, &in, &used, cy, have_phase, phase, pairs);
+            write_cycles(oc.fp, &a, &in, &used, cycles, have_phase, phase, pairs);
         st = gls_output_commit(&of, &diag);
         of_open = 0;
         if (st == GLS_OK && oc_open) {
@@ -372,15 +357,15 @@ int cmd_analyze(int argc, char **argv)
         gls_output_abort(&of);
     if (oc_open)
         gls_output_abort(&oc);
-    if (rc == CLI_OK && K == 0)
+    if (rc == CLI_OK && nframes == 0)
         cli_error("analyze: note: %s (%.4g s) is shorter than one analysis "
                   "window (%.4g s): no frames%s", a.input,
                   (double)in.n / in.fs_hz, used.window_s,
                   a.cycles ? "; the cycles are in the --cycles file"
                            : "; --cycles still measures its cycles");
     for (int s = 0; s < 2; s++) {
-        gls_signal_track_free(tr[s]);
-        gls_signal_cycles_free(cy[s]);
+        gls_signal_track_free(tracks[s]);
+        gls_signal_cycles_free(cycles[s]);
     }
     gls_signal_free(w);
     inputs_free(&in);

@@ -38,14 +38,14 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
                                 10 * GLS_PA_PER_CMH2O, q_asym,
                                 GLS_RAMP_LINEAR, &d) != GLS_OK)
         return -1;
-    gls_sim_options o = gls_sim_default_options();
+    gls_simulate_options o = gls_simulate_default_options();
     o.fs_hz = fs;
     o.duration_s = dur;
     o.warmup_s = 0.1;
-    gls_sim_output *out = NULL;
-    if (gls_sim_output_alloc(&out, gls_sim_samples(&o)) != GLS_OK)
+    gls_simulate_output *out = NULL;
+    if (gls_simulate_output_alloc(&out, gls_simulate_samples(&o)) != GLS_OK)
         return -1;
-    gls_sim_stats st;
+    gls_simulate_stats st;
     const gls_model_params mp = gls_model_params_standard();
     if (gls_simulate(&mp, s, &o, out, &st, &d) != GLS_OK)
         return -1;
@@ -56,7 +56,7 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
         (*left_mm)[k] = out->edge_m[GLS_SIDE_LEFT][k] * 1e3;
         (*right_mm)[k] = out->edge_m[GLS_SIDE_RIGHT][k] * 1e3;
     }
-    gls_sim_output_free(out);
+    gls_simulate_output_free(out);
     gls_schedule_free(s);
     return 0;
 }
@@ -114,8 +114,8 @@ static double axis_offset(double ratio, const double *l, const double *r,
 
 /* Renders the trajectories with o, encodes with codec (or not, codec < 0),
  * extracts, and compares. Returns 0 on success. */
-static int run_case(const char *name, const gls_synth_options *o, int codec,
-                    int quality, const double *lmm, const double *rmm,
+static int run_case(const char *name, const gls_synth_options *o,
+                    const gls_vcodec_type *codec, int quality, const double *lmm, const double *rmm,
                     size_t n, double mm_per_px, accuracy *acc)
 {
     double *lp = malloc(n * sizeof *lp), *rp = malloc(n * sizeof *rp);
@@ -131,12 +131,12 @@ static int run_case(const char *name, const gls_synth_options *o, int codec,
         printf("render %s: %s\n", name, d.message);
         return -1;
     }
-    if (codec >= 0) {
+    if (codec) {
         char path[512];
         tmp_path(path, sizeof path,
-                 codec == GLS_VCODEC_MPEG4 ? "case.avi" : "case.mkv");
+                 codec == gls_vcodec_mpeg4 ? "case.avi" : "case.mkv");
         gls_video_write_options wo = gls_video_write_default_options();
-        wo.codec = (gls_vcodec)codec;
+        wo.codec = codec;
         wo.quality = quality;
         st = gls_video_write(path, clip, &wo, NULL, &d);
         gls_clip_free(clip);
@@ -228,26 +228,27 @@ static void test_accuracy(void)
     struct {
         const char *name;
         double tilt, blur, noise, flicker, vignette, drift_x, drift_y;
-        int codec, quality, asym;
+        const gls_vcodec_type *codec;
+        int quality, asym;
         double tol;   /* px: 0.3 clean and lossless, 1 otherwise; 0.4 for
                          the clean asymmetric clip, whose one-sided openings
                          narrower than about twice the blur never reach the
                          half level and read closed */
     } cases[] = {
-        {"clean ffv1", 0, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 0.3},
-        {"clean ffv1 tilt 23", 23, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 0.3},
+        {"clean ffv1", 0, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 0.3},
+        {"clean ffv1 tilt 23", 23, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 0.3},
         {"clean x264-lossless -61", -61, 1.5, 0, 0, 0, 0, 0,
-         GLS_VCODEC_X264_LOSSLESS, 0, 0, 0.3},
-        {"clean asym tilt 8", 8, 1.0, 0, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 1, 0.4},
-        {"noise 6", 5, 1.0, 6, 0, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0, 1.0},
-        {"flicker+vignette", -12, 1.0, 2, 0.15, 0.5, 0, 0, GLS_VCODEC_FFV1, 0, 0,
+         gls_vcodec_x264_lossless, 0, 0, 0.3},
+        {"clean asym tilt 8", 8, 1.0, 0, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 1, 0.4},
+        {"noise 6", 5, 1.0, 6, 0, 0, 0, 0, gls_vcodec_ffv1, 0, 0, 1.0},
+        {"flicker+vignette", -12, 1.0, 2, 0.15, 0.5, 0, 0, gls_vcodec_ffv1, 0, 0,
          1.0},
-        {"drift 10,6 px", 15, 1.0, 2, 0, 0, 10, 6, GLS_VCODEC_FFV1, 0, 1, 1.0},
-        {"drift 3,25 px (along)", 5, 1.0, 2, 0, 0, 3, 25, GLS_VCODEC_FFV1, 0, 0,
+        {"drift 10,6 px", 15, 1.0, 2, 0, 0, 10, 6, gls_vcodec_ffv1, 0, 1, 1.0},
+        {"drift 3,25 px (along)", 5, 1.0, 2, 0, 0, 3, 25, gls_vcodec_ffv1, 0, 0,
          1.0},
-        {"mpeg4 q4", 10, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_MPEG4, 4, 0, 1.0},
-        {"x264 crf23", -30, 1.0, 2, 0, 0, 0, 0, GLS_VCODEC_X264, 23, 1, 1.0},
-        {"all at once, tilt 40", 40, 1.2, 5, 0.1, 0.4, -8, 5, GLS_VCODEC_X264,
+        {"mpeg4 q4", 10, 1.0, 2, 0, 0, 0, 0, gls_vcodec_mpeg4, 4, 0, 1.0},
+        {"x264 crf23", -30, 1.0, 2, 0, 0, 0, 0, gls_vcodec_x264, 23, 1, 1.0},
+        {"all at once, tilt 40", 40, 1.2, 5, 0.1, 0.4, -8, 5, gls_vcodec_x264,
          23, 1, 1.0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -260,7 +261,7 @@ static void test_accuracy(void)
         o.drift_x_px = cases[i].drift_x;
         o.drift_y_px = cases[i].drift_y;
         o.seed = 7 + i;
-        if (!gls_vcodec_available((gls_vcodec)cases[i].codec)) {
+        if (!gls_vcodec_available(cases[i].codec)) {
             printf("skip %s: no encoder\n", cases[i].name);
             continue;
         }
@@ -294,15 +295,16 @@ static void test_accuracy(void)
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
         size_t highlights;
-        int codec, quality;
+        const gls_vcodec_type *codec;
+        int quality;
         double tol;
     } hard[] = {
-        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0.5},
-        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, GLS_VCODEC_FFV1, 0, 0.5},
-        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0.5},
-        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, GLS_VCODEC_FFV1, 0, 0.5},
-        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, GLS_VCODEC_FFV1, 0, 1.0},
-        {"all of them, H.264 crf 23", 20, 0.5, 60, 5, 3, 6, 4, 16, GLS_VCODEC_X264,
+        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
+        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5},
+        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
+        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
+        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0},
+        {"all of them, H.264 crf 23", 20, 0.5, 60, 5, 3, 6, 4, 16, gls_vcodec_x264,
          23, 1.0},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
@@ -319,7 +321,7 @@ static void test_accuracy(void)
         o.vignette = 0.3;
         o.flicker = 0.05;
         o.seed = 31 + i;
-        if (!gls_vcodec_available((gls_vcodec)hard[i].codec)) {
+        if (!gls_vcodec_available(hard[i].codec)) {
             printf("skip %s: no encoder\n", hard[i].name);
             continue;
         }
