@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(GLS_WERROR "Treat warnings as errors" OFF)
-option(GLS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GLS_SANITIZE "Build with AddressSanitizer and UBSan (with float-cast-overflow)" OFF)
 option(GLS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 add_compile_definitions(_DEFAULT_SOURCE)
@@ -18,9 +18,11 @@ if(GLS_WERROR)
   list(APPEND GLS_WARNINGS -Werror)
 endif()
 if(GLS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow (a double out of range converted to an integer) is
+  # not part of -fsanitize=undefined in GCC or clang; both support it.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # libFuzzer targets (tests/fuzz): everything instrumented for coverage and
@@ -29,9 +31,9 @@ if(GLS_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GLS_FUZZ=ON needs clang: configure with CC=clang")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -123,6 +125,7 @@ add_executable(glissando_cli
   cli/main.c
   cli/opts.c
   cli/messages.c
+  cli/paths.c
   cli/cmd_simulate.c
   cli/cmd_extract.c
   cli/cmd_render.c

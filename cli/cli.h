@@ -108,6 +108,54 @@ int cli_parse_double(const char *opt, const char *text, double *out);
 int cli_parse_pair(const char *opt, const char *text, double *a, double *b);
 int cli_parse_ulong(const char *opt, const char *text, unsigned long *out);
 
+/* ---- The files of a run ----
+ *
+ * Every command hands cli_check_paths all the files it will read and
+ * write before any work, so that no output replaces an input or another
+ * output of the same run, and no output replaces a FIFO, device or folder. */
+
+typedef enum {
+    CLI_PATH_INPUT,  /* a file read (an image-sequence pattern stands for
+                      * the frames it matches) */
+    CLI_PATH_OUTPUT, /* a file written */
+    CLI_PATH_FOLDER  /* a folder written into: the files names[] (with
+                      * .png, .svg, .pdf each if figures), or, with names
+                      * NULL, any file matching glob ("*" if NULL) */
+} cli_path_kind;
+
+typedef struct {
+    cli_path_kind kind;
+    const char *option;       /* how the command line gave it: "-o" */
+    const char *path;         /* NULL: not given, skipped */
+    const char *const *names; /* CLI_PATH_FOLDER: NULL-terminated */
+    int figures;
+    const char *glob;
+} cli_path;
+
+/* Table entries: an input, an output file, a figure folder, a folder of
+ * files matching glob. */
+#define CLI_IN(opt, path) {CLI_PATH_INPUT, (opt), (path), NULL, 0, NULL}
+#define CLI_OUT(opt, path) {CLI_PATH_OUTPUT, (opt), (path), NULL, 0, NULL}
+#define CLI_FIGURES(opt, path, names)                                        \
+    {CLI_PATH_FOLDER, (opt), (path), (names), 1, NULL}
+#define CLI_FILES(opt, path, glob) {CLI_PATH_FOLDER, (opt), (path), NULL, 0, (glob)}
+
+/* The figure names of each command's --plot folder (NULL-terminated). */
+extern const char *const cli_figures_invert[];
+extern const char *const cli_figures_simulate[];
+extern const char *const cli_figures_plot[];
+
+/* Checks paths[0..n-1]: no output (or file of an output folder) may be an
+ * input or another output, and none may be an existing non-regular file.
+ * Returns CLI_CONTINUE, or CLI_USAGE after one error line naming both. */
+int cli_check_paths(const char *cmd, const cli_path *paths, size_t n);
+
+/* s as one metadata line's text: a line break as \n, a carriage return as
+ * \r, a backslash as \\ (so that a file name with a line break cannot end
+ * the '# key=value' line), into buf of cap bytes (truncated). Returns
+ * buf. */
+const char *cli_meta_text(const char *s, char *buf, size_t cap);
+
 /* Progress on stderr, only when stderr is a terminal: fraction in [0, 1];
  * call cli_progress_done at the end. */
 void cli_progress(const char *label, double fraction);

@@ -41,12 +41,14 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     const cli_option options[] = {
         {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F",
          "frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm, "
-         "env_right_mm,voiced; 'nan' where a side is missing or unvoiced; "
-         "voiced is 1 if any side is"), .alias = "-o"},
+         "env_right_mm,voiced (env_*_fs, full scale, for audio); 'nan' where "
+         "a side is missing or unvoiced; voiced is 1 if any side is"),
+         .alias = "-o"},
         {CLI_OPTION("--cycles", CLI_OPT_STRING, &a->cycles, "F",
          "also write the glottal cycles: start_s,end_s,side, "
-         "f0_hz,peak_mm,open_quotient, and the left/right phase difference "
-         "as metadata (works on clips of a few cycles)")},
+         "f0_hz,peak_mm,open_quotient (peak_fs,contact_quotient for audio "
+         "such as EGG), and the left/right phase difference as metadata "
+         "(works on clips of a few cycles)")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->window_s, "S",
          "analysis window in s (default 4 periods of --fmin)"),
          .seen = &have_window},
@@ -77,17 +79,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         cli_error("analyze: no output file; give -o FRAMES.csv");
         return CLI_USAGE;
     }
-    if (gls_output_same_file(a->input, a->output) ||
-        (a->cycles && gls_output_same_file(a->input, a->cycles))) {
-        cli_error("analyze: an output is the input %s; choose another name",
-                  a->input);
+    const cli_path paths[] = {CLI_IN("INPUT", a->input),
+                              CLI_OUT("-o", a->output),
+                              CLI_OUT("--cycles", a->cycles)};
+    if (cli_check_paths("analyze", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
         return CLI_USAGE;
-    }
-    if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
-                      gls_output_same_file(a->cycles, a->output))) {
-        cli_error("analyze: --cycles and -o name the same file %s", a->output);
-        return CLI_USAGE;
-    }
     return CLI_CONTINUE;
 }
 
@@ -179,10 +176,11 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
                        const gls_signal_options *p, int have_phase,
                        double phase, size_t pairs)
 {
+    char source[4200];
     fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
                 "# fmin_hz=%.10g\n# fmax_hz=%.10g\n# source=%s\n",
             in->fs_hz, p->window_s, p->hop_s, p->fmin_hz, p->fmax_hz,
-            a->input);
+            cli_meta_text(a->input, source, sizeof source));
     fprintf(fp, "# unit=%s\n", in->audio ? "full_scale" : "mm");
     fprintf(fp, "# sides=%s%s%s\n", in->x[0] ? "left" : "",
             in->x[0] && in->x[1] ? "," : "", in->x[1] ? "right" : "");
@@ -206,8 +204,11 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
                 "refined against the glide, envelope by synchronous folding "
                 "(docs/analysis.md)\n");
     write_meta(fp, a, in, p, have_phase, phase, pairs);
-    fputs("time_s,f0_left_hz,f0_right_hz,env_left_mm,env_right_mm,voiced\n",
-          fp);
+    /* Named by what they are for the input: mm of a trajectory, full
+     * scale of an audio (EGG) signal. */
+    const char *u = in->audio ? "fs" : "mm";
+    fprintf(fp, "time_s,f0_left_hz,f0_right_hz,env_left_%s,env_right_%s,voiced\n",
+            u, u);
     const size_t K = gls_signal_frames(w, in->n);
     for (size_t k = 0; k < K; k++) {
         int voiced = 0;
@@ -233,11 +234,17 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
     fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
                 "to the next (docs/analysis.md); voiced cycles only\n");
     write_meta(fp, a, in, p, have_phase, phase, pairs);
-    fprintf(fp, "# open_quotient: fraction of the cycle above %s + %.2f "
-                "(peak - closed)\n",
+    /* A trajectory's cycle is open above the closed level; an EGG's (contact
+     * upwards) is in contact above its level: the same measure, named by
+     * what it means for the input. */
+    const char *quotient = in->audio ? "contact_quotient" : "open_quotient";
+    fprintf(fp, "# %s: fraction of the cycle above %s + %.2f "
+                "(peak - closed)%s\n", quotient,
             isnan(p->closed_level) ? "the cycle's minimum" : "0 (closed)",
-            p->oq_level);
-    fputs("start_s,end_s,side,f0_hz,peak_mm,open_quotient\n", fp);
+            p->oq_level, in->audio ? "; for an EGG with contact upwards, the "
+                                    "contact quotient" : "");
+    fprintf(fp, "start_s,end_s,side,f0_hz,peak_%s,%s\n",
+            in->audio ? "fs" : "mm", quotient);
     for (int s = 0; s < 2; s++) {
         for (size_t i = 0; cy[s] && i < cy[s]->n; i++) {
             const gls_signal_cycle *c = &cy[s]->c[i];

@@ -127,22 +127,27 @@ static gls_status write_csv(const ext_args *a, const gls_clip *c, double fps,
     fprintf(fp, "# glissando extract: vocal-fold edges from a high-speed "
                 "video: distance of each fold's edge from the glottal "
                 "midline, mean over the medial third (seed 2.2)\n");
+    char source[4200];
     fprintf(fp, "# source=%s\n# video_format=%s\n# video_codec=%s\n"
                 "# video_colour=%d\n# frames=%zu\n# frame_width_px=%zu\n"
                 "# frame_height_px=%zu\n",
-            a->video, c->format, c->codec, c->colour, c->n, c->width,
+            cli_meta_text(a->video, source, sizeof source), c->format, c->codec, c->colour, c->n, c->width,
             c->height);
     fprintf(fp, "# fs_hz=%.10g\n# fps_source=%s\n# fps_container=%.10g\n", fps,
             fps_source, c->fps_container);
     fprintf(fp, "# units=%s\n", u);
     if (mm)
-        fprintf(fp, "# mm_per_px=%.10g\n", a->mm_per_px);
+        fprintf(fp, "# mm_per_px=%.10g\n# mm_per_px_source=given\n",
+                a->mm_per_px);
     else
         fprintf(fp, "# mm_per_px=none (distances in pixels: give "
-                    "--mm-per-px for mm)\n");
-    fprintf(fp, "# sides=%s\n", a->swap ? "swapped: left_* is the +n (image "
-                                          "right) fold"
-                                        : "left_* is the -n (image left) fold");
+                    "--mm-per-px for mm)\n# mm_per_px_source=none\n");
+    fprintf(fp, "# left_side=%s\n",
+            a->swap ? "image_right_larger_x (--swap-sides)" : "image_left_smaller_x");
+    fprintf(fp, "# sides=%s; whether that is the patient's left depends on "
+                "the endoscope's view\n",
+            a->swap ? "left_* is the fold on the image's right (--swap-sides)"
+                    : "left_* is the fold on the image's left");
     fprintf(fp, "# midline_angle_deg=%.4f\n# midline_source=%s\n",
             geo->angle_deg, a->have_midline ? "--midline" : "fitted");
     fprintf(fp, "# midline_end_a_x_px=%.3f\n# midline_end_a_y_px=%.3f\n"
@@ -177,12 +182,14 @@ int cmd_extract(int argc, char **argv)
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
-    if (gls_output_same_file(a.video, a.output) ||
-        (a.kymogram && gls_output_same_file(a.video, a.kymogram))) {
-        cli_error("extract: output %s is the input video; choose another "
-                  "name", a.output);
+    const cli_path paths[] = {
+        CLI_IN("VIDEO", a.video),
+        CLI_OUT("-o", a.output),
+        CLI_OUT("--kymogram", a.kymogram),
+        CLI_FILES("--overlay", a.overlay, "overlay_*.png")};
+    if (cli_check_paths("extract", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
         return CLI_USAGE;
-    }
     if ((a.kymogram || a.overlay) && !gls_glottis_draw_available()) {
         cli_error("extract: this build has no cairo, so --kymogram and "
                   "--overlay cannot draw; install libcairo2-dev and rebuild");
@@ -197,7 +204,7 @@ int cmd_extract(int argc, char **argv)
         return CLI_DATA;
     }
     double fps = a.fps;
-    const char *fps_source = "--fps";
+    const char *fps_source = "given";
     if (!a.have_fps) {
         fps = c->fps_container;
         fps_source = "container";
@@ -207,6 +214,12 @@ int cmd_extract(int argc, char **argv)
             gls_clip_free(c);
             return CLI_DATA;
         }
+        if (fps < 1000.0)
+            fprintf(stderr, "glissando: warning: %s: the container states %g "
+                    "fps, too slow for high-speed video of the vocal folds "
+                    "(1000 fps or more; cameras often store a nominal rate): "
+                    "the times assume it; give --fps HZ, the camera's "
+                    "recording rate\n", a.video, fps);
     }
     gls_glottis_options go = gls_glottis_default_options();
     go.drift_window = a.drift_window;
@@ -269,7 +282,7 @@ int cmd_extract(int argc, char **argv)
     }
     if (rc == CLI_OK) {
         const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
-        printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps from %s",
+        printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps (%s)",
                a.video, c->n, c->width, c->height, c->codec,
                c->colour ? "colour" : "grey", fps, fps_source);
         if (a.have_fps && c->fps_container > 0.0)

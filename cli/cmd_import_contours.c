@@ -49,16 +49,6 @@ static double fps_from_name(const char *path)
     return 10000.0;
 }
 
-/* Copies s into buf (size cap) with line breaks replaced, for metadata. */
-static const char *one_line(const char *s, char *buf, size_t cap)
-{
-    snprintf(buf, cap, "%s", s);
-    for (char *c = buf; *c; c++)
-        if (*c == '\n' || *c == '\r')
-            *c = '?';
-    return buf;
-}
-
 int cmd_import_contours(int argc, char **argv)
 {
     const char *input = NULL, *output = NULL;
@@ -109,11 +99,10 @@ int cmd_import_contours(int argc, char **argv)
             return CLI_USAGE;
         }
     }
-    if (gls_output_same_file(input, output)) {
-        cli_error("import-contours: output %s is the input; choose another "
-                  "name", output);
+    const cli_path paths[] = {CLI_IN("CONTOURS.txt", input),
+                              CLI_OUT("-o", output)};
+    if (cli_check_paths("import-contours", paths, 2) != CLI_CONTINUE)
         return CLI_USAGE;
-    }
 
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -134,7 +123,7 @@ int cmd_import_contours(int argc, char **argv)
         return CLI_DATA;
     }
     char buf[600];
-    st = gls_traj_meta_set(t, "source", one_line(input, buf, sizeof buf));
+    st = gls_traj_meta_set(t, "source", cli_meta_text(input, buf, sizeof buf));
     if (st == GLS_OK)
         st = gls_traj_meta_set(t, "fps_source",
                                have_fps ? "given"
@@ -151,7 +140,7 @@ int cmd_import_contours(int argc, char **argv)
     }
     char source_comment[sizeof buf + 32];
     snprintf(source_comment, sizeof source_comment, "source comment: %s",
-             one_line(c->comment, buf, sizeof buf));
+             cli_meta_text(c->comment, buf, sizeof buf));
     const char *comments[] = {
         "glissando import-contours: per frame, each fold edge's distance from "
         "the glottal midline (perpendicular to it), averaged over the medial "
@@ -164,9 +153,15 @@ int cmd_import_contours(int argc, char **argv)
                         sizeof comments / sizeof comments[0], &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
-    } else if (!have_fps) {
-        fprintf(stderr, "glissando: note: --fps not given; assumed %g Hz from "
-                "the file name (GIE_segdata convention)\n", fps);
+    } else {
+        if (!have_fps)
+            fprintf(stderr, "glissando: note: --fps not given; assumed %g Hz "
+                    "from the file name (GIE_segdata convention)\n", fps);
+        if (!have_mm)
+            fprintf(stderr, "glissando: note: --mm-per-px not given; assumed "
+                    "%g mm per pixel (mm_per_px_source=assumed_default): the "
+                    "distances, and Ps inverted from them, scale with it\n",
+                    mm_per_px);
     }
     gls_traj_free(t);
     gls_contours_free(c);

@@ -107,16 +107,18 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--method '%s': use fast or paper", a->method);
         return CLI_USAGE;
     }
-    const char *outs[] = {a->output, a->fit, a->summary, a->wav};
-    for (size_t k = 0; k < 4; k++) {
-        if (outs[k] && gls_output_same_file(outs[k], a->input)) {
-            cli_error("invert: output %s is the input; choose another name",
-                      outs[k]);
-            return CLI_USAGE;
-        }
-    }
+    const cli_path paths[] = {
+        CLI_IN("TRAJ.csv", a->input),
+        CLI_OUT("-o", a->output),
+        CLI_OUT("--fit", a->fit),
+        CLI_OUT("--summary", a->summary),
+        CLI_OUT("--wav", a->wav),
+        CLI_FIGURES("--plot", a->plot_dir, cli_figures_invert)};
+    if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
+        return CLI_USAGE;
     const invert_outputs pre = {a->output, a->fit, a->summary, a->plot_dir,
-                                a->wav, a->input, "left", a->method};
+                                a->wav, a->input, "left", a->method, NULL};
     rc = invert_check_extras(&pre);
     return rc == CLI_OK ? CLI_CONTINUE : rc;
 }
@@ -216,7 +218,7 @@ int cmd_invert(int argc, char **argv)
     int rc = x ? run_inversion(&a, traj, x, &res) : CLI_DATA;
     if (rc == CLI_OK) {
         invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
-                            a.input, side, a.method};
+                            a.input, side, a.method, traj};
         rc = invert_write_outputs(&o, res, NULL);
         if (rc == CLI_OK)
             rc = invert_write_extras(&o, res);
@@ -225,6 +227,14 @@ int cmd_invert(int argc, char **argv)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", a.method, res->iterations,
                 a.io.method == GLS_INVERT_FAST ? "passes" : "iterations");
+    const char *mm_source = gls_traj_meta(traj, "mm_per_px_source");
+    if (rc == CLI_OK && mm_source && strncmp(mm_source, "assumed", 7) == 0)
+        fprintf(stderr, "glissando: note: %s: the calibration %s mm per pixel "
+                "is assumed (mm_per_px_source=%s), and the envelope and Ps "
+                "scale with it; give the true one (import-contours "
+                "--mm-per-px X)\n", a.input,
+                invert_carried(&(invert_outputs){.recording = traj}, "mm_per_px"),
+                mm_source);
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);

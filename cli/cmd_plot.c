@@ -86,6 +86,15 @@ static int parse_args(int argc, char **argv, plot_args *a)
         cli_error("plot: --truth needs --params (the estimate to compare)");
         return CLI_USAGE;
     }
+    const cli_path paths[] = {
+        CLI_IN("--traj", a->traj),
+        CLI_IN("--params", a->params),
+        CLI_IN("--fit", a->fit),
+        CLI_IN("--truth", a->truth),
+        CLI_FIGURES("-o", a->out, cli_figures_plot)};
+    if (cli_check_paths("plot", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
+        return CLI_USAGE;
     return CLI_CONTINUE;
 }
 

@@ -164,11 +164,16 @@ int cmd_render(int argc, char **argv)
     so.drift_x_px = drift[0];
     so.drift_y_px = drift[1];
     so.seed = seed;
-    if (gls_output_same_file(input, output)) {
-        cli_error("render: output %s is the input; choose another name",
-                  output);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_synth_options_check(&so, &diag) != GLS_OK) {
+        cli_diag_error(GLS_ERANGE, &diag, "render");
         return CLI_USAGE;
     }
+    const cli_path paths[] = {CLI_IN("TRAJ.csv", input),
+                              CLI_OUT("-o", output)};
+    if (cli_check_paths("render", paths, 2) != CLI_CONTINUE)
+        return CLI_USAGE;
 
     size_t n = 0;
     double fps = 0.0;
@@ -176,14 +181,14 @@ int cmd_render(int argc, char **argv)
     if (!lp)
         return CLI_DATA;
     double *rp = lp + n;
-    gls_diag diag;
-    gls_diag_clear(&diag);
     gls_clip *c = NULL;
     gls_status st = gls_synth_render(&so, lp, rp, n, &c, &diag);
     free(lp);
     if (st != GLS_OK) {
+        /* The options were checked above: what is left is the data's. */
+        snprintf(diag.file, sizeof diag.file, "%s", input);
         cli_diag_error(st, &diag, "render");
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        return CLI_DATA;
     }
     wo.fps = fps;
     double stored = 0.0;

@@ -35,7 +35,10 @@ static const char simulate_usage[] =
 static const char simulate_description[] =
     "Simulates the time-dependent two-mass model and writes the vocal-fold\n"
     "edge trajectories (distance from the glottal midline, mm) as a camera\n"
-    "would see them, with upper-mass edges, glottal areas and flow.\n";
+    "would see them, with upper-mass edges, glottal areas and flow.\n"
+    "Work is bounded: at most 1e9 samples and 1e9 RK4 steps (the warm-up\n"
+    "included; about three minutes), so --duration, --warmup, --fs and\n"
+    "--rate beyond that are refused before any work.\n";
 
 /* The checks of the values given, before any work (CLI_USAGE after an
  * error line, else CLI_CONTINUE). */
@@ -45,17 +48,14 @@ static int check_args(sim_args *a)
         cli_error("simulate: no output file; give -o TRAJ.csv");
         return CLI_USAGE;
     }
-    if (a->wav && (strcmp(a->wav, a->output) == 0 ||
-                   gls_output_same_file(a->wav, a->output))) {
-        cli_error("simulate: --wav %s is the trajectory output; choose "
-                  "another name", a->wav);
+    const cli_path paths[] = {
+        CLI_IN("--schedule", a->schedule),
+        CLI_OUT("-o", a->output),
+        CLI_OUT("--wav", a->wav),
+        CLI_FIGURES("--plot", a->plot_dir, cli_figures_simulate)};
+    if (cli_check_paths("simulate", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
         return CLI_USAGE;
-    }
-    if (a->wav && a->schedule && gls_output_same_file(a->wav, a->schedule)) {
-        cli_error("simulate: --wav %s is the input schedule; choose another "
-                  "name", a->wav);
-        return CLI_USAGE;
-    }
     if (a->schedule && (a->have_q || a->have_ps)) {
         cli_error("simulate: --schedule replaces --q and --ps; give one or "
                   "the other");
@@ -110,11 +110,6 @@ static int check_args(sim_args *a)
             return CLI_USAGE;
         }
         a->options.steps_per_sample = (unsigned)whole;
-    }
-    if (a->schedule && gls_output_same_file(a->schedule, a->output)) {
-        cli_error("simulate: output %s is the input schedule; choose another "
-                  "name", a->output);
-        return CLI_USAGE;
     }
     return CLI_CONTINUE;
 }
@@ -225,11 +220,8 @@ static gls_status write_csv(const char *path, const sim_args *a,
     LINE("duration_s=%.10g", a->duration_s);
     LINE("warmup_s=%.10g", a->warmup_s);
     if (a->schedule) {
-        LINE("schedule=%s", a->schedule);
-        /* A line break in the file name must not end the comment. */
-        for (char *c = lines[nl - 1]; *c; c++)
-            if (*c == '\n' || *c == '\r')
-                *c = '?';
+        char name[LINE_CAP - 16];
+        LINE("schedule=%s", cli_meta_text(a->schedule, name, sizeof name));
     } else {
         LINE("schedule=%s", gls_schedule_kind(s));
         LINE("q=%.10g:%.10g", a->q[0], a->q[1]);
@@ -237,6 +229,10 @@ static gls_status write_csv(const char *path, const sim_args *a,
         LINE("ramp=%s", a->ramp);
         LINE("q_asym=%.10g", a->q_asym);
     }
+    LINE("mm_per_px_source=simulation (the model's distances in mm%s)",
+         a->quant_mm > 0.0 ? ", rounded to --quant" : "");
+    LINE("fps_source=simulation (--fs)");
+    LINE("left_side=the model's left fold");
     LINE("theta=%s", theta_names[a->theta]);
     LINE("noise_mm=%.6g", a->noise_mm);
     LINE("quant_mm=%.6g", a->quant_mm);

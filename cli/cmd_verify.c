@@ -211,7 +211,8 @@ static int run_case(const verify_case *c, gls_invert_method method,
         const double vals[] = {vr->med_q, vr->p95_q, vr->med_ps, vr->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
-                            "left", method == GLS_INVERT_FAST ? "fast" : "paper"};
+                            "left", method == GLS_INVERT_FAST ? "fast" : "paper",
+                            NULL};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);

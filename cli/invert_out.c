@@ -46,13 +46,33 @@ static void flag_text(unsigned f, char *buf, size_t cap)
         snprintf(buf, cap, "ok");
 }
 
+const char *const invert_carried_keys[] = {"mm_per_px", "mm_per_px_source",
+                                           "fps_source", "left_side", NULL};
+
+const char *invert_carried(const invert_outputs *o, const char *key)
+{
+    const char *v = o->recording ? gls_traj_meta(o->recording, key) : NULL;
+    return v ? v : "unknown (not stated in the recording)";
+}
+
+/* The recording's assumptions as '# key=value' lines. */
+static void write_carried(FILE *fp, const invert_outputs *o)
+{
+    for (size_t i = 0; invert_carried_keys[i]; i++)
+        fprintf(fp, "# %s=%s\n", invert_carried_keys[i],
+                invert_carried(o, invert_carried_keys[i]));
+}
+
 static void write_params(FILE *fp, const invert_outputs *o,
                          const gls_invert_result *r)
 {
     const gls_model_params p = gls_model_params_standard();
+    char source[4200];
     fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
-                " (%s side)\n", o->source, o->side);
+                " (%s side)\n", cli_meta_text(o->source, source, sizeof source),
+            o->side);
     fprintf(fp, "# side=%s\n", o->side);
+    write_carried(fp, o);
     fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
                 "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
             o->method, r->converged ? "true" : "false", r->correlation,
@@ -88,10 +108,13 @@ static void write_params(FILE *fp, const invert_outputs *o,
 static void write_fit(FILE *fp, const invert_outputs *o,
                       const gls_invert_result *r)
 {
+    char source[4200];
     fprintf(fp, "# glissando invert: fitted model trajectory beside the "
                 "recording (%s, %s side)\n# fs_hz=%.10g\n# correlation=%.6f\n"
             "# side=%s\n",
-            o->source, o->side, r->fs_hz, r->correlation, o->side);
+            cli_meta_text(o->source, source, sizeof source), o->side, r->fs_hz,
+            r->correlation, o->side);
+    write_carried(fp, o);
     fprintf(fp, "time_s,exp_mm,model_mm\n");
     for (size_t k = 0; k < r->n; k++)
         fprintf(fp, "%.9f,%.6f,%.6f\n", (double)k / r->fs_hz, r->exp_m[k] * 1e3,
@@ -127,6 +150,10 @@ cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
     if (o->source)
         cJSON_AddStringToObject(j, "source", o->source);
     cJSON_AddStringToObject(j, "note", r->note);
+    cJSON *rec = cJSON_AddObjectToObject(j, "recording");
+    for (size_t i = 0; rec && invert_carried_keys[i]; i++)
+        cJSON_AddStringToObject(rec, invert_carried_keys[i],
+                                invert_carried(o, invert_carried_keys[i]));
     if (extra)
         for (size_t i = 0; i < extra->n; i++)
             cJSON_AddNumberToObject(j, extra->keys[i], extra->values[i]);

@@ -4,6 +4,7 @@
 #define GLISSANDO_INVERT_OUT_H
 
 #include "glissando/invert.h"
+#include "glissando/traj.h"
 
 typedef struct {
     const char *params;   /* PARAMS.csv, or NULL */
@@ -14,7 +15,17 @@ typedef struct {
     const char *source;   /* input file, for metadata */
     const char *side;     /* left, right, mean */
     const char *method;   /* fast, paper */
+    /* The recording read, whose assumptions (calibration, frame rate, side
+     * convention and their sources) every output repeats; NULL: none. */
+    const gls_traj *recording;
 } invert_outputs;
+
+/* The recording's metadata keys that every output of an inversion carries
+ * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
+extern const char *const invert_carried_keys[];
+
+/* The value of carried key in o's recording, or "unknown" with why. */
+const char *invert_carried(const invert_outputs *o, const char *key);
 
 /* Extra fields for the summary (verify's truth comparison); may be NULL. */
 typedef struct {

@@ -1,10 +1,12 @@
 /* glissando: one program, subcommands from a table (as git.c does). */
 #include <gsl/gsl_errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando/output.h"
 #include "glissando_version.h"
 
 const cli_command cli_commands[] = {
@@ -45,13 +47,46 @@ static const cli_command *find_command(const char *name)
     return NULL;
 }
 
+/* SIGINT, SIGTERM: no temporary file is left behind (the older outputs
+ * stay as they were), then the default action, so that the caller sees
+ * the signal. Only async-signal-safe calls. */
+static void on_signal(int sig)
+{
+    gls_output_remove_temporaries();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+/* Runs c: its outputs are renamed into place together when it succeeds
+ * and removed when it fails (a run writes all of its outputs or none). */
+static int run_command(const cli_command *c, int argc, char **argv)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    gls_output_hold();
+    int rc = c->run(argc, argv);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_output_release(rc == CLI_OK, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, NULL);
+        rc = CLI_DATA;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     /* The library checks every GSL return itself; GSL's default handler
      * would abort the program instead. */
     gsl_set_error_handler_off();
     if (argc < 2) {
-        print_overview(stderr);
+        /* As git: the overview where it can be read or paged, and the exit
+         * status of a usage error. */
+        print_overview(stdout);
         return CLI_USAGE;
     }
     const char *name = argv[1];
@@ -77,5 +112,5 @@ int main(int argc, char **argv)
         return c->run(2, help_argv);
     }
     const cli_command *c = find_command(name);
-    return c ? c->run(argc - 1, argv + 1) : CLI_USAGE;
+    return c ? run_command(c, argc - 1, argv + 1) : CLI_USAGE;
 }

@@ -53,6 +53,23 @@ int cli_exit_for(gls_status st)
     return st == GLS_OK ? CLI_OK : CLI_DATA;
 }
 
+const char *cli_meta_text(const char *s, char *buf, size_t cap)
+{
+    size_t n = 0;
+    for (; *s && n + 3 < cap; s++) {
+        const char c = *s;
+        if (c == '\n' || c == '\r' || c == '\\') {
+            buf[n++] = '\\';
+            buf[n++] = c == '\n' ? 'n' : c == '\r' ? 'r' : '\\';
+        } else {
+            buf[n++] = c;
+        }
+    }
+    if (cap)
+        buf[n < cap ? n : cap - 1] = '\0';
+    return buf;
+}
+
 static int progress_shown;
 
 void cli_progress(const char *label, double fraction)

@@ -59,3 +59,10 @@ add_test(NAME test_cli_real_invert
 add_test(NAME test_cli_video_e2e
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_video_e2e.sh
                  $<TARGET_FILE:glissando_cli>)
+# Issue 13's items (what users trip over), one section each.
+add_test(NAME test_cli_ux
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_ux.sh
+                 $<TARGET_FILE:glissando_cli> ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA}
+                 2 3 7 13 16 17 19 20)
+set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")

@@ -87,7 +87,7 @@ grep -q '^# fs_hz=1000$' "$tmp/a.csv" && grep -q '^time_s,left_px,right_px,glott
   && ok "no --fps, no --mm-per-px: the container's 1000 fps, distances labelled px" \
   || bad "container fps / px labels: $(cat "$tmp/a.out")"
 "$bin" extract "$tmp/v.mkv" -o "$tmp/b.csv" --fps 4000 --mm-per-px 0.04 >"$tmp/b.out" 2>&1
-grep -q '^# fs_hz=4000$' "$tmp/b.csv" && grep -q '^# fps_source=--fps$' "$tmp/b.csv" \
+grep -q '^# fs_hz=4000$' "$tmp/b.csv" && grep -q '^# fps_source=given$' "$tmp/b.csv" \
   && grep -q 'container states 1000' "$tmp/b.out" \
   && ok "--fps overrides the container and says so: $(head -1 "$tmp/b.out")" \
   || bad "--fps override: $(cat "$tmp/b.out")"

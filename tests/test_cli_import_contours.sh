@@ -41,8 +41,8 @@ else
        && grep -q '^# medial_rows=' "$tmp/fn003.csv" \
        && grep -q '^# midline_a_px=' "$tmp/fn003.csv" \
        && grep -q '^time_s,left_mm,right_mm$' "$tmp/fn003.csv" \
-       && [ ! -s "$tmp/err" ]; then
-      ok "FN003: 127 frames at 10 kHz with geometry metadata, silent"
+       && [ "$(grep -vc 'note: --mm-per-px not given; assumed 0.1' "$tmp/err")" -eq 0 ]; then
+      ok "FN003: 127 frames at 10 kHz with geometry metadata, only the assumed calibration noted"
     else
       bad "FN003 output: $rows rows; $(cat "$tmp/err")"
     fi

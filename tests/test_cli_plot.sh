@@ -103,7 +103,7 @@ expect 2 "unknown option" -- plot --frobnicate -o "$tmp/p"
 expect 2 "needs --params" -- plot --truth "$tmp/truth.csv" --fit "$tmp/fit.csv" -o "$tmp/p"
 expect 2 "formats" -- plot --fit "$tmp/fit.csv" --formats gif -o "$tmp/p"
 expect 2 "zoom" -- plot --fit "$tmp/fit.csv" --zoom 30:10 -o "$tmp/p"
-expect 2 "trajectory output" -- simulate --duration 0.05 -o "$tmp/x.csv" --wav "$tmp/x.csv"
+expect 2 "same file" -- simulate --duration 0.05 -o "$tmp/x.csv" --wav "$tmp/x.csv"
 
 # Data errors: exit 1, nothing written.
 expect 1 "cannot open" -- plot --traj "$tmp/missing.csv" -o "$tmp/e1"

@@ -20,16 +20,45 @@ typedef struct {
     char *tmp_path;       /* temporary file */
 } gls_output;
 
-/* Opens a temporary file for destination path. Returns GLS_OK or GLS_EIO
- * (diag says why). Pair with gls_output_commit or gls_output_abort. */
+/* Opens a temporary file for destination path (path.tmp-XXXXXX beside it,
+ * or .gls-tmp-XXXXXX in its folder where path's name is too long for
+ * that), mode 0666 less the umask. Returns GLS_OK or GLS_EIO (diag says
+ * why; also when path exists and is not a regular file: a FIFO, device or
+ * folder is never replaced). Pair with gls_output_commit or gls_output_abort. */
 gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag);
 
-/* Flushes, closes and renames the temporary file to its destination.
+/* Flushes, closes and renames the temporary file to its destination
+ * (under gls_output_hold: closes it, and gls_output_release renames it).
  * Returns GLS_OK or GLS_EIO (the temporary file is then removed). */
 gls_status gls_output_commit(gls_output *o, gls_diag *diag);
 
 /* Closes and removes the temporary file; safe after a failed open. */
 void gls_output_abort(gls_output *o);
+
+/* Holds the renames of every output committed from now on (a run whose
+ * outputs are all written or none): gls_output_commit then only closes the
+ * complete temporary file, and gls_output_release renames them all
+ * (commit non-zero) or removes them all (commit 0). Process-wide, for a
+ * program's run; not for use from several threads. */
+void gls_output_hold(void);
+
+/* Ends gls_output_hold: renames the held temporaries over their
+ * destinations in the order committed (commit non-zero; GLS_EIO with diag
+ * naming the file if one fails, the rest then removed) or removes them
+ * (commit 0). Returns GLS_OK or GLS_EIO. */
+gls_status gls_output_release(int commit, gls_diag *diag);
+
+/* Removes every temporary file of an output not yet committed or
+ * released. Async-signal-safe (only unlink(2)): for a SIGINT or SIGTERM
+ * handler, so that an interrupted run leaves no temporary behind while the
+ * older outputs stay intact. */
+void gls_output_remove_temporaries(void);
+
+/* Writers with temporaries of their own (video encoding) register them so
+ * that gls_output_remove_temporaries removes them too: tmp_path must stay
+ * valid until gls_output_temporary_remove(tmp_path). */
+void gls_output_temporary_add(char *tmp_path);
+void gls_output_temporary_remove(const char *tmp_path);
 
 /* Returns non-zero if paths a and b name the same existing file (an
  * output about to overwrite an input, say). */

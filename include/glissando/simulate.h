@@ -22,6 +22,12 @@ extern "C" {
 /* The default integration step is at most this (s): SPEC §2. */
 #define GLS_SIMULATE_MAX_DEFAULT_STEP_S 1e-5
 
+/* Work bounds of one simulation (gls_simulate_options_check): samples
+ * recorded, and RK4 steps including the warm-up (1e9 steps take about
+ * three minutes on one core). */
+#define GLS_SIMULATE_MAX_SAMPLES 1e9
+#define GLS_SIMULATE_MAX_STEPS 1e9
+
 typedef struct {
     double fs_hz;              /* output (camera) rate, Hz */
     unsigned steps_per_sample; /* RK4 steps per output sample; 0: default */

@@ -56,6 +56,14 @@ double gls_synth_profile(const gls_synth_options *o, double s_px);
 void gls_synth_drift(const gls_synth_options *o, size_t k, size_t n,
                      double *dx_px, double *dy_px);
 
+/* Largest lens profile exponent gls_synth_render takes. */
+#define GLS_SYNTH_MAX_LENS 50.0
+
+/* Returns GLS_OK if o's options can be rendered, else GLS_ERANGE with
+ * diag saying which ranges hold (tilt within +-90 deg, lens exponent in
+ * (0, GLS_SYNTH_MAX_LENS], ...). gls_synth_render checks the same. */
+gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag);
+
 /* Renders n frames whose left and right edges are left_px[k], right_px[k]
  * (medial-third distances from the midline, px, >= 0) into a new clip in
  * *out. Returns GLS_OK, GLS_ERANGE with diag for bad options or

@@ -94,22 +94,39 @@ static double phi(double z)
     return 0.5 * erfc(-z / M_SQRT2);
 }
 
+gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
+{
+    /* Beyond +-90 degrees the axis only turns back; a lens exponent past
+     * GLS_SYNTH_MAX_LENS leaves a medial third of width 0 (and its
+     * normalisation overflows). */
+    if (!(o->length_px > 4.0) || !(o->lens_kappa > 0.0) ||
+        !(o->lens_kappa <= GLS_SYNTH_MAX_LENS) || !(fabs(o->tilt_deg) <= 90.0) ||
+        !(o->blur_px >= 0.0) || !(o->noise >= 0.0) || !(o->flicker >= 0.0) ||
+        o->flicker >= 1.0 || !(o->vignette >= 0.0) || o->vignette >= 1.0 ||
+        !(o->texture >= 0.0) || o->texture >= 1.0 ||
+        !isfinite(o->drift_x_px) || !isfinite(o->drift_y_px) ||
+        !isfinite(o->centre_x_px) || !isfinite(o->centre_y_px) ||
+        !(o->tissue >= 0.0 && o->tissue <= 255.0) ||
+        !(o->gap >= 0.0 && o->gap <= 255.0) || !(o->blur_px <= 1e3) ||
+        !(o->noise <= 1e3) || !(fabs(o->drift_x_px) <= 1e5) ||
+        !(fabs(o->drift_y_px) <= 1e5) || !(o->length_px <= 1e5)) {
+        gls_diag_set(diag, "synthetic video: option out of range (tilt within "
+                     "+-90 deg, lens in (0, %g], length > 4 px, blur and "
+                     "noise in [0, 1000], flicker and vignette in [0, 1))",
+                     GLS_SYNTH_MAX_LENS);
+        return GLS_ERANGE;
+    }
+    return GLS_OK;
+}
+
 gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                             const double *right_px, size_t n, gls_clip **out,
                             gls_diag *diag)
 {
     *out = NULL;
-    if (!(o->length_px > 4.0) || !(o->lens_kappa > 0.0) ||
-        !(o->blur_px >= 0.0) || !(o->noise >= 0.0) || !(o->flicker >= 0.0) ||
-        o->flicker >= 1.0 || !(o->vignette >= 0.0) || o->vignette >= 1.0 ||
-        !(o->texture >= 0.0) || o->texture >= 1.0 || !isfinite(o->tilt_deg) ||
-        !isfinite(o->drift_x_px) || !isfinite(o->drift_y_px) ||
-        !isfinite(o->centre_x_px) || !isfinite(o->centre_y_px) ||
-        !(o->tissue >= 0.0 && o->tissue <= 255.0) ||
-        !(o->gap >= 0.0 && o->gap <= 255.0)) {
-        gls_diag_set(diag, "synthetic video: option out of range");
-        return GLS_ERANGE;
-    }
+    gls_status st = gls_synth_options_check(o, diag);
+    if (st != GLS_OK)
+        return st;
     for (size_t k = 0; k < n; k++) {
         if (!(left_px[k] >= 0.0) || !(right_px[k] >= 0.0) ||
             !isfinite(left_px[k]) || !isfinite(right_px[k])) {
@@ -119,7 +136,7 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
         }
     }
     gls_clip *c = NULL;
-    gls_status st = gls_clip_alloc(&c, o->width, o->height, n);
+    st = gls_clip_alloc(&c, o->width, o->height, n);
     if (st != GLS_OK) {
         gls_diag_set(diag, "synthetic video: cannot hold %zu frames", n);
         return st;
@@ -210,7 +227,9 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 if (o->noise > 0.0)
                     v += o->noise * rng_normal(&r);
                 v = nearbyint(v);
-                f[y * w + x] = (uint8_t)(v < 0.0 ? 0.0 : v > 255.0 ? 255.0 : v);
+                /* NaN (which the checks above keep out) would be undefined
+                 * in the cast: it goes to 0 with the negatives. */
+                f[y * w + x] = (uint8_t)(!(v > 0.0) ? 0.0 : v > 255.0 ? 255.0 : v);
             }
         }
     }

@@ -2,17 +2,119 @@
 #include "glissando/output.h"
 
 #include <errno.h>
+#include <limits.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "common/grow.h"
+
+/* The temporaries that exist now, for gls_output_remove_temporaries (a
+ * signal handler's): lock-free atomic slots, so that the handler may read
+ * them while the program adds or removes one. A program has a handful of
+ * outputs open at a time; past MAX_TEMPS they are still written, only not
+ * removed on a signal. */
+enum { MAX_TEMPS = 1024 };
+static char *_Atomic temps[MAX_TEMPS];
+
+void gls_output_temporary_add(char *tmp_path)
+{
+    for (size_t i = 0; i < MAX_TEMPS; i++) {
+        char *expected = NULL;
+        if (atomic_compare_exchange_strong(&temps[i], &expected, tmp_path))
+            return;
+    }
+}
+
+void gls_output_temporary_remove(const char *tmp_path)
+{
+    for (size_t i = 0; i < MAX_TEMPS; i++) {
+        char *expected = (char *)tmp_path;
+        if (atomic_compare_exchange_strong(&temps[i], &expected, NULL))
+            return;
+    }
+}
+
+void gls_output_remove_temporaries(void)
+{
+    /* unlink is async-signal-safe; nothing here allocates or locks. */
+    for (size_t i = 0; i < MAX_TEMPS; i++) {
+        char *p = atomic_exchange(&temps[i], NULL);
+        if (p)
+            (void)unlink(p);
+    }
+}
+
+/* Outputs committed while held (gls_output_hold): their temporaries,
+ * renamed by gls_output_release. Process-wide, as the temporaries are. */
+typedef struct {
+    char *path, *tmp_path;
+} held_output;
+static held_output *held;
+static size_t nheld, held_cap;
+static int holding;
+
+void gls_output_hold(void)
+{
+    holding = 1;
+}
+
+gls_status gls_output_release(int commit, gls_diag *diag)
+{
+    gls_status st = GLS_OK;
+    for (size_t i = 0; i < nheld; i++) {
+        if (commit && st == GLS_OK && rename(held[i].tmp_path, held[i].path) != 0) {
+            gls_diag_at(diag, held[i].path, 0, 0, NULL);
+            gls_diag_set(diag, "cannot write output: %s", strerror(errno));
+            st = GLS_EIO;
+        }
+        gls_output_temporary_remove(held[i].tmp_path);
+        if (!commit || st != GLS_OK)
+            (void)unlink(held[i].tmp_path);
+        free(held[i].tmp_path);
+        free(held[i].path);
+    }
+    free(held);
+    held = NULL;
+    nheld = held_cap = 0;
+    holding = 0;
+    return st;
+}
+
+/* The temporary's name for path: path.tmp-XXXXXX beside it, or, where that
+ * would exceed the file system's name length, .gls-tmp-XXXXXX in its
+ * folder. NULL when out of memory. */
+static char *temporary_name(const char *path)
+{
+    const size_t n = strlen(path);
+    const char *slash = strrchr(path, '/');
+    const size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;
+    char *tmp = malloc(n + 24);
+    if (!tmp)
+        return NULL;
+    if (n - dir_len + 11 <= NAME_MAX)
+        snprintf(tmp, n + 24, "%s.tmp-XXXXXX", path);
+    else
+        snprintf(tmp, n + 24, "%.*s.gls-tmp-XXXXXX", (int)dir_len, path);
+    return tmp;
+}
+
 gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
 {
     memset(o, 0, sizeof *o);
-    const size_t n = strlen(path);
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        /* Renaming over a FIFO, device or folder would replace it. */
+        gls_diag_at(diag, path, 0, 0, NULL);
+        gls_diag_set(diag, "not a regular file (%s); outputs are files",
+                     S_ISDIR(sb.st_mode) ? "a folder" : "a FIFO, socket or "
+                                                        "device");
+        return GLS_EIO;
+    }
     o->path = strdup(path);
-    o->tmp_path = malloc(n + 16);
+    o->tmp_path = temporary_name(path);
     if (!o->path || !o->tmp_path) {
         free(o->path);
         free(o->tmp_path);
@@ -20,7 +122,6 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
-    snprintf(o->tmp_path, n + 16, "%s.tmp-XXXXXX", path);
     const int fd = mkstemp(o->tmp_path);
     if (fd < 0) {
         gls_diag_at(diag, path, 0, 0, NULL);
@@ -30,7 +131,12 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
         gls_output_abort(o);
         return GLS_EIO;
     }
-    (void)fchmod(fd, 0644);
+    gls_output_temporary_add(o->tmp_path);
+    /* Outputs follow the umask, as files made by open(2) do (mkstemp makes
+     * them 0600). */
+    const mode_t mask = umask(0);
+    umask(mask);
+    (void)fchmod(fd, 0666 & ~mask);
     o->fp = fdopen(fd, "w");
     if (!o->fp) {
         close(fd);
@@ -49,7 +155,19 @@ gls_status gls_output_commit(gls_output *o, gls_diag *diag)
     bad |= fsync(fileno(o->fp)) != 0 && errno != EINVAL;
     bad |= fclose(o->fp) != 0;
     o->fp = NULL;
+    if (!bad && holding) {
+        held_output *h = gls_grow(held, &held_cap, nheld + 1, sizeof *held);
+        if (h) {
+            held = h;
+            held[nheld++] = (held_output){o->path, o->tmp_path};
+            memset(o, 0, sizeof *o);
+            return GLS_OK;
+        }
+        errno = ENOMEM;
+        bad = 1;
+    }
     if (!bad && rename(o->tmp_path, o->path) == 0) {
+        gls_output_temporary_remove(o->tmp_path);
         free(o->tmp_path);
         free(o->path);
         memset(o, 0, sizeof *o);
@@ -65,8 +183,10 @@ void gls_output_abort(gls_output *o)
 {
     if (o->fp)
         fclose(o->fp);
-    if (o->tmp_path)
+    if (o->tmp_path) {
+        gls_output_temporary_remove(o->tmp_path);
         unlink(o->tmp_path);
+    }
     free(o->tmp_path);
     free(o->path);
     memset(o, 0, sizeof *o);

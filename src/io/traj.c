@@ -167,6 +167,16 @@ static gls_status from_table(const gls_table *tb, const char *name,
     const size_t n = tb->rows;
     const double *d = tb->data;
     const int has[2] = {tb->present[COL_LEFT], tb->present[COL_RIGHT]};
+    const char *units = gls_table_meta(tb, "units");
+    if (!has[0] && !has[1] && units && strcmp(units, "px") == 0) {
+        /* What extract writes without a calibration. */
+        gls_diag_at(diag, name, tb->header_line, 0, NULL);
+        gls_diag_set(diag, "the distances are in pixels (units=px: left_px, "
+                     "right_px), and the model needs mm: run extract again "
+                     "with --mm-per-px X, the mm per pixel of the video (from "
+                     "a ruler, grid or laser projection in view)");
+        return GLS_EFORMAT;
+    }
     if (!has[0] && !has[1]) {
         gls_diag_at(diag, name, tb->header_line, 0, NULL);
         gls_diag_set(diag, "no column named left_mm or right_mm in the header "

@@ -1,6 +1,7 @@
 /* Forward simulation driver (see glissando/simulate.h). */
 #include "glissando/simulate.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -27,7 +28,9 @@ gls_simulate_options gls_simulate_default_options(void)
 unsigned gls_simulate_default_steps_per_sample(double fs_hz)
 {
     const double n = ceil(1.0 / (fs_hz * GLS_SIMULATE_MAX_DEFAULT_STEP_S) - 1e-9);
-    return n < 1.0 ? 1u : (unsigned)n;
+    /* Past UINT_MAX (fs below 1e-4 Hz) the cast would be undefined; such a
+     * rate is refused by gls_simulate_options_check's work bound. */
+    return !(n >= 1.0) ? 1u : n >= (double)UINT_MAX ? UINT_MAX : (unsigned)n;
 }
 
 unsigned gls_simulate_steps_per_sample(const gls_simulate_options *o)
@@ -53,9 +56,18 @@ gls_status gls_simulate_options_check(const gls_simulate_options *o, gls_diag *d
     const double samples = o->duration_s * o->fs_hz;
     const double steps = (samples + o->warmup_s * o->fs_hz) *
                          (double)gls_simulate_steps_per_sample(o);
-    if (samples < 0.5 || samples > 1e9 || steps > 1e13) {
+    if (samples < 0.5 || samples > GLS_SIMULATE_MAX_SAMPLES) {
         gls_diag_set(diag, "duration %g s at %g Hz gives %.0f samples: "
-                     "need 1 to 1e9", o->duration_s, o->fs_hz, samples);
+                     "need 1 to %.0e", o->duration_s, o->fs_hz, samples,
+                     GLS_SIMULATE_MAX_SAMPLES);
+        return GLS_ERANGE;
+    }
+    if (!(steps <= GLS_SIMULATE_MAX_STEPS)) {
+        gls_diag_set(diag, "%g s (warm-up %g s included) at %g RK4 steps per "
+                     "second is %.3g steps, beyond the limit of %.0e (about "
+                     "3 minutes)", o->duration_s + o->warmup_s, o->warmup_s,
+                     o->fs_hz * (double)gls_simulate_steps_per_sample(o), steps,
+                     GLS_SIMULATE_MAX_STEPS);
         return GLS_ERANGE;
     }
     for (int i = 0; i < GLS_STATE_DIM; i++) {

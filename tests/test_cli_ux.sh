@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# Issue 13, item by item: what a new user trips over and what an attack
+# found. Each item_N checks one numbered item of the issue against the
+# behaviour a careful user expects (not against numbers printed before).
+# Usage: test_cli_ux.sh GLISSANDO SOURCE_DIR [SHARED_DATA] [ITEM...]
+#   (items: numbers; default all)
+set -u
+bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+src="$(cd "$2" && pwd)"
+shared="${3:-}"
+shift $(( $# < 3 ? $# : 3 ))
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+# check NAME COMMAND...: ok if the command succeeds.
+check() { local name="$1"; shift; if "$@"; then ok "$name"; else bad "$name"; fi; }
+# rc_is WANT NAME CMD...: runs CMD (stderr to $tmp/err), wants exit WANT.
+rc_is() {
+  local want="$1" name="$2"; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then ok "$name: exit $rc: $(head -c 200 "$tmp/err" | head -n 1)"
+  else bad "$name: exit $rc (want $want): $(head -c 300 "$tmp/err" | head -n 1)"; fi
+}
+no_tmp() { ! find "$1" -name '*tmp-*' | grep -q .; }
+
+cd "$tmp" || exit 1
+# A short recording, phonating throughout (0.1 s at 4000 Hz).
+"$bin" simulate --duration 0.1 --fs 4000 --q 1.5 --ps 10 -o rec.csv 2>/dev/null \
+  || { echo "FAIL simulate"; exit 1; }
+
+# skip_shared WHAT: true (and says so) when the shared real data is absent.
+skip_shared() {
+  [ -n "$shared" ] && [ -d "$shared/$1" ] && return 1
+  echo "skip $1: no shared data at '${shared:-(none given)}/$1'"
+  return 0
+}
+
+item_1() {
+  skip_shared contours && return
+  "$bin" import-contours "$shared/contours/FN003_segdata.txt" -o fn.csv 2>imp.err
+  check "1 import-contours notes the assumed calibration" grep -q 'assumed 0.1 mm per pixel' imp.err
+  "$bin" invert fn.csv -o fnp.csv --summary fns.json --fit fnf.csv --plot fnfig 2>inv.err
+  for f in fnp.csv fnf.csv; do
+    check "1 $f: mm_per_px=0.1" grep -qx '# mm_per_px=0.1' $f
+    check "1 $f: mm_per_px_source=assumed_default" grep -qx '# mm_per_px_source=assumed_default' $f
+    check "1 $f: fps_source assumed from the file name" grep -q '^# fps_source=assumed_from_file_name' $f
+    check "1 $f: the side convention" grep -q '^# left_side=image_left' $f
+  done
+  check "1 summary.json: recording.mm_per_px_source" grep -q '"mm_per_px_source":[[:space:]]*"assumed_default"' fns.json
+  check "1 summary.json: recording.fps_source" grep -q '"fps_source":[[:space:]]*"assumed_from_file_name' fns.json
+  check "1 summary.json: recording.left_side" grep -q '"left_side":[[:space:]]*"image_left' fns.json
+  check "1 invert notes the assumed calibration" grep -q 'calibration 0.1 mm per pixel is assumed' inv.err
+  for fig in fit trajectories f0 pressure mass_tension; do
+    check "1 figure $fig's caption: calibration, fps and side with sources" \
+      grep -aq 'Subject (.*0.1 mm/px (assumed default).*10000 fps (assumed from the file name).*left = image left' fnfig/$fig.pdf
+  done
+  # The same with the calibration given: the figures say it was given.
+  "$bin" import-contours "$shared/contours/FN003_segdata.txt" --fps 10000 --mm-per-px 0.05 -o fn5.csv 2>/dev/null
+  "$bin" invert fn5.csv -o fn5p.csv 2>inv5.err
+  check "1 given calibration carried" grep -qx '# mm_per_px_source=given' fn5p.csv
+  check "1 given calibration: no note about it" sh -c "! grep -q 'calibration' inv5.err"
+}
+
+item_2() {
+  "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null
+  mkdir -p fr
+  "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1
+  "$bin" extract 'fr/f_%04d.png' --mm-per-px 0.04 -o e2.csv >/dev/null 2>e2.err
+  check "2 extract warns about a container rate under 1000 fps" grep -q 'warning: .*fps' e2.err
+  check "2 ... and names --fps" grep -q -- '--fps' e2.err
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o e3.csv >/dev/null 2>e3.err
+  check "2 no warning with --fps given" sh -c "! grep -q warning e3.err"
+  check "2 fps_source=given" grep -qx '# fps_source=given' e3.csv
+}
+
+item_3() {
+  mkdir -p fr
+  [ -e fr/f_0001.png ] || { "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null;
+    "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1; }
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 -o px.csv >/dev/null 2>&1
+  rc_is 1 "3 invert on a pixel trajectory fails" "$bin" invert px.csv -o ppx.csv
+  check "3 ... saying it is in pixels" grep -q 'pixels' "$tmp/err"
+  check "3 ... and how to calibrate (--mm-per-px)" grep -q -- '--mm-per-px' "$tmp/err"
+  check "3 ... not 'no column named left_mm'" sh -c "! grep -q 'no column named' '$tmp/err'"
+}
+
+item_7() {
+  "$bin" help verify >hv.txt
+  check "7 help verify has no '%%'" sh -c "! grep -q '%%' hv.txt"
+  for c in simulate analyze extract render invert verify plot import-contours; do
+    "$bin" help $c | grep -q '%%' && bad "7 help $c prints '%%'"
+  done
+  mkdir -p fr
+  [ -e fr/f_0001.png ] || { "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null;
+    "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1; }
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o e7.csv >/dev/null 2>&1
+  check "7 extract metadata free of '-n'/'+n' jargon" sh -c "! grep -q '[-+]n (image' e7.csv"
+  check "7 extract metadata say the fold on the image's left" grep -q "fold on the image's left" e7.csv
+  "$bin" simulate --duration 0.3 --q 1.3 --ps 10 -o v7.csv --wav v7.wav 2>/dev/null
+  "$bin" analyze v7.wav -o a7.csv --cycles c7.csv 2>/dev/null
+  head7=$(grep -v '^#' a7.csv | head -1); headc=$(grep -v '^#' c7.csv | head -1)
+  case "$head7" in *_mm*) bad "7 analyze on audio: frames columns in mm: $head7" ;;
+    *) ok "7 analyze on audio: frames columns $head7" ;; esac
+  case "$headc" in *peak_mm*|*open_quotient*) bad "7 analyze on audio: cycle columns $headc" ;;
+    *) ok "7 analyze on audio: cycle columns $headc" ;; esac
+  "$bin" analyze rec.csv -o a7t.csv --cycles c7t.csv 2>/dev/null
+  check "7 analyze on a trajectory keeps mm and open_quotient" grep -q '^start_s,end_s,side,f0_hz,peak_mm,open_quotient$' c7t.csv
+}
+
+item_14() {
+  { echo 'time_s,left_mm'; for k in $(seq 0 99); do echo "$((k * 1000)),0.$((k % 7))"; done; } >slow.csv
+  rc_is 1 "14 invert: 1000 s steps are bad data" "$bin" invert slow.csv -o p14.csv
+  check "14 ... the message speaks of the file's rate" grep -q 'slow.csv' "$tmp/err"
+  rc_is 1 "14 analyze: 1000 s steps are bad data" "$bin" analyze slow.csv -o a14.csv
+  { echo 'time_s,left_mm'; for k in $(seq 1 50); do echo "${k}e300,0.$((k % 7))"; done; } >huge.csv
+  rc_is 1 "14 invert: times near 1e300 are bad data" "$bin" invert huge.csv -o p14.csv
+  awk 'BEGIN { print "time_s,left_mm"; for (k = 0; k < 2000; k++) printf "%.12e,%.3f\n", k * 1e-9, 0.1 + 0.05 * sin(k / 5) }' >ns.csv
+  rc_is 1 "14 invert: 1 ns steps are bad data" "$bin" invert ns.csv -o p14.csv
+  rc_is 1 "14 analyze: 1 ns steps are bad data" "$bin" analyze ns.csv -o a14.csv
+  python3 - <<'PY'
+import struct
+def wav(name, rate, n=4000):
+    data = b''.join(struct.pack('<h', int(8000 * ((k // 20) % 2))) for k in range(n))
+    hdr = b'RIFF' + struct.pack('<I', 36 + len(data)) + b'WAVEfmt ' + struct.pack('<IHHIIHH', 16, 1, 1, rate, (rate * 2) & 0xffffffff, 2, 16) + b'data' + struct.pack('<I', len(data))
+    open(name, 'wb').write(hdr + data)
+wav('hz1.wav', 1)
+wav('hz2g.wav', 2**31)
+PY
+  rc_is 1 "14 analyze: a WAV at 1 Hz is bad data" "$bin" analyze hz1.wav -o a14.csv
+  rc_is 1 "14 analyze: a WAV at 2^31 Hz is bad data" "$bin" analyze hz2g.wav -o a14.csv
+  mkdir -p tiny
+  for k in 1 2 3 4 5 6; do printf 'P5\n1 1\n255\n\x80' >"tiny/t_00$k.pgm"; done
+  rc_is 1 "14 extract: 1x1 frames are bad data" "$bin" extract 'tiny/t_%03d.pgm' --fps 4000 -o e14.csv
+  { echo 'time_s,left_mm,right_mm'; for k in $(seq 0 9); do echo "0.000$k,1e308,0.1"; done; } >far.csv
+  rc_is 1 "14 render: distances of 1e308 mm are bad data" "$bin" render far.csv -o far.mkv
+  rc_is 2 "14 invert --fmin 0 is a usage error" "$bin" invert rec.csv -o p14.csv --fmin 0
+  rc_is 2 "14 invert --window 0 is refused" "$bin" invert rec.csv -o p14.csv --window 0
+  rc_is 2 "14 analyze --window 0 is refused the same way" "$bin" analyze rec.csv -o a14.csv --window 0
+  rc_is 2 "14 analyze --fmax below --fmin" "$bin" analyze rec.csv -o a14.csv --fmin 300 --fmax 200
+}
+
+item_13() {
+  mkdir -p fig
+  cp rec.csv fig/f0.png; cp fig/f0.png keep
+  rc_is 2 "13 plot --params fig/f0.png -o fig refused" "$bin" plot --params fig/f0.png -o fig
+  check "13 the input fig/f0.png intact" cmp -s fig/f0.png keep
+  cp rec.csv fig/trajectories.svg
+  rc_is 2 "13 plot --traj fig/trajectories.svg -o fig refused" "$bin" plot --traj fig/trajectories.svg -o fig
+  check "13 fig/trajectories.svg intact" cmp -s fig/trajectories.svg keep
+  cp rec.csv fig/fit.png
+  rc_is 2 "13 invert fig/fit.png --plot fig refused" "$bin" invert fig/fit.png -o p.csv --plot fig
+  check "13 fig/fit.png intact" cmp -s fig/fit.png keep
+  printf 'time_s,Q,ps_cmH2O\n0,1,8\n0.05,1.2,9\n' >fig/simulation.pdf
+  cp fig/simulation.pdf keep_s
+  rc_is 2 "13 simulate --schedule fig/simulation.pdf --plot fig refused" \
+    "$bin" simulate --schedule fig/simulation.pdf --plot fig -o s.csv
+  check "13 fig/simulation.pdf intact" cmp -s fig/simulation.pdf keep_s
+  mkdir -p ov
+  for k in 0 1 2; do printf 'P5\n4 4\n255\n0123456789abcdef' >"ov/overlay_00000$k.png"; done
+  cp ov/overlay_000001.png keep_o
+  rc_is 2 "13 extract 'ov/overlay_%06d.png' --overlay ov refused" \
+    "$bin" extract 'ov/overlay_%06d.png' --fps 4000 -o t.csv --overlay ov
+  check "13 the input frames intact" cmp -s ov/overlay_000001.png keep_o
+  rm -f p.csv
+  rc_is 2 "13 invert -o p.csv --summary p.csv refused" "$bin" invert rec.csv -o p.csv --summary p.csv
+  check "13 ... before any work (no p.csv)" test ! -e p.csv
+  rc_is 2 "13 extract -o t.csv --kymogram t.csv refused" \
+    "$bin" extract rec.csv -o t.csv --kymogram t.csv
+  rc_is 2 "13 analyze -o same as --cycles via ./ refused" \
+    "$bin" analyze rec.csv -o a.csv --cycles ./a.csv
+  rc_is 0 "13 outputs beside the figures are fine" "$bin" invert rec.csv -o fig/params.csv --plot fig
+}
+
+item_16() {
+  "$bin" help simulate >help.txt
+  check "16 help simulate states the work bound" grep -q "1e9 RK4 steps" help.txt
+  rc_is 2 "16 simulate --warmup 1e7 refused" timeout 20 "$bin" simulate --warmup 1e7 -o w.csv
+  grep -q "limit" "$tmp/err" && ok "16 ... naming the limit" || bad "16 no limit named"
+  rc_is 2 "16 simulate --rate 4e9 refused" timeout 20 "$bin" simulate --rate 4e9 -o w.csv
+  rc_is 2 "16 simulate --duration 1e6 refused" timeout 20 "$bin" simulate --duration 1e6 -o w.csv
+  rc_is 0 "16 a 2 s recording at 20 kHz still runs" timeout 120 "$bin" simulate --duration 2 --fs 20000 -o w.csv
+}
+
+item_19() {
+  # Under -fsanitize=float-cast-overflow these were undefined; in any build
+  # they must be refused as usage errors, not run.
+  rc_is 2 "19 simulate --fs 1e-6 --duration 1e6 refused" timeout 20 "$bin" simulate --fs 1e-6 --duration 1e6 -o u.csv
+  rc_is 2 "19 render --tilt 1e308 refused" timeout 60 "$bin" render rec.csv --tilt 1e308 -o u.mkv
+  rc_is 2 "19 render --lens 1e300 refused" timeout 60 "$bin" render rec.csv --lens 1e300 -o u.mkv
+  check "19 nothing written" test ! -e u.mkv -a ! -e u.csv
+}
+
+item_20() {
+  # All outputs of a run or none: a failed --wav leaves no trajectory.
+  rm -f a20.csv
+  rc_is 1 "20 simulate with a --wav that cannot be written fails" \
+    "$bin" simulate --duration 0.05 -o a20.csv --wav nodir/v.wav
+  check "20 ... and leaves no -o file" test ! -e a20.csv
+  rc_is 1 "20 invert with a --wav that cannot be written fails" \
+    "$bin" invert rec.csv -o p20.csv --summary s20.json --wav nodir/v.wav
+  check "20 ... and leaves no params or summary" test ! -e p20.csv -a ! -e s20.json
+  mkfifo fifo
+  rc_is 2 "20 a FIFO as -o refused" timeout 20 "$bin" invert rec.csv -o fifo
+  check "20 ... and stays a FIFO" test -p fifo
+  long=$(printf 'n%.0s' $(seq 1 245)).csv
+  rc_is 0 "20 a 249-byte output name works" "$bin" analyze rec.csv -o "$long"
+  check "20 ... written, no temporary left" test -s "$long"
+  nl_name=$'new\nline.csv'
+  cp rec.csv "$nl_name"
+  rc_is 0 "20 invert of a file named with a newline" "$bin" invert "$nl_name" -o pn.csv --fit fn.csv
+  rc_is 0 "20 ... its params are readable by plot" "$bin" plot --params pn.csv --fit fn.csv -o fign
+  rc_is 0 "20 analyze of it" "$bin" analyze "$nl_name" -o an.csv
+  if awk '/^#/ { next } { if (!h) { h = 1; ok = ($0 ~ /^time_s,/) } } END { exit !ok }' an.csv; then
+    ok "20 ... its frames: metadata lines then the header"
+  else
+    bad "20 ... its frames: a metadata line broken: $(grep -v '^#' an.csv | head -1)"
+  fi
+  "$bin" >stdout.txt 2>stderr.txt
+  rc=$?
+  if [ "$rc" -eq 2 ] && grep -q "usage: glissando" stdout.txt && [ ! -s stderr.txt ]; then
+    ok "20 glissando with no arguments: usage on stdout, exit 2"
+  else
+    bad "20 glissando with no arguments: exit $rc, stdout $(wc -l <stdout.txt) lines, stderr $(wc -l <stderr.txt)"
+  fi
+  check "20 no temporaries left" no_tmp .
+}
+
+item_17() {
+  # A long run with an output held while the voice is simulated: interrupt
+  # it with SIGTERM and SIGINT; no temporary may stay, the older output must.
+  for sig in TERM INT; do
+    printf 'older\n' >o17.csv
+    "$bin" simulate --duration 30 --fs 4000 -o o17.csv --wav o17.wav 2>/dev/null &
+    pid=$!
+    for _ in $(seq 1 600); do
+      ls | grep -q 'o17.csv.tmp-' && break
+      sleep 0.1
+    done
+    ls | grep -q 'o17.csv.tmp-' && ok "17 SIG$sig: temporary seen while running" \
+      || bad "17 SIG$sig: no temporary seen"
+    kill -s "$sig" "$pid"
+    wait "$pid" 2>/dev/null
+    sleep 0.2
+    check "17 SIG$sig: no temporary left" no_tmp .
+    check "17 SIG$sig: the older output intact" grep -qx older o17.csv
+    check "17 SIG$sig: no voice written" test ! -e o17.wav
+  done
+}
+
+items="${*:-1 2 3 7 13 14 16 17 19 20}"
+for i in $items; do "item_$i"; done
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
