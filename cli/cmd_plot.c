@@ -51,7 +51,8 @@ static int parse_args(int argc, char **argv, plot_args *a)
          "the truth of a synthetic run, a schedule or simulate's CSV (time_s, "
          "Q, ps_cmH2O); with --params -> verify_truth_vs_estimate")},
         {CLI_OPTION("--zoom", CLI_OPT_RANGE, a->zoom_ms, "A:B",
-         "the fit figure's zoom, ms (default: 38 ms mid-record)"),
+         "the fit figure's zoom, ms, within the recording (default: 38 ms "
+         "mid-record)"),
          .seen = &a->have_zoom, .text = &zoom_text},
         {CLI_OPTION("--formats", CLI_OPT_STRING, &a->formats_text, "L",
          "comma-separated png, svg, pdf or all (default all)")},
@@ -361,6 +362,18 @@ static int plot_fit(const plot_args *a, int *count)
         cli_error("plot: out of memory");
         rc = 1;
     }
+    if (!rc && a->have_zoom && t->rows > 0) {
+        /* The zoom must lie within the recording: drawing only the part
+         * that does would show another span than the one asked for. */
+        const double t0_ms = col[F_T][0] * 1e3;
+        const double t1_ms = col[F_T][t->rows - 1] * 1e3;
+        if (a->zoom_ms[0] < t0_ms - 1e-6 || a->zoom_ms[1] > t1_ms + 1e-6) {
+            cli_error("--zoom %g:%g ms: %s spans %g to %g ms; give a zoom "
+                      "inside it", a->zoom_ms[0], a->zoom_ms[1], a->fit, t0_ms,
+                      t1_ms);
+            rc = 2;
+        }
+    }
     if (!rc) {
         gls_plot_fit_data d;
         memset(&d, 0, sizeof d);
@@ -418,5 +431,5 @@ int cmd_plot(int argc, char **argv)
     if (!rc && a.fit)
         rc = plot_fit(&a, &count);
     params_free(&pf);
-    return rc ? CLI_DATA : CLI_OK;
+    return rc == 2 ? CLI_USAGE : rc ? CLI_DATA : CLI_OK;
 }
