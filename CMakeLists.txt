@@ -80,6 +80,7 @@ set(GLS_IO_SOURCES
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
+  src/io/params.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -93,12 +94,29 @@ set(GLS_EXTRACT_SOURCES
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
+  src/analysis/f0.c
+  src/analysis/envelope.c
+  src/analysis/cycles.c
+  src/analysis/metrics.c
 )
+# The inversion: the driver and the machinery every method shares, then
+# one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/methods.c
+  src/inversion/workspace.c
+  src/inversion/forward.c
+  src/inversion/measure.c
+  src/inversion/band.c
+  src/inversion/analyzer.c
+  src/inversion/fast.c
+  src/inversion/paper.c
 )
 set(GLS_FIGURES_SOURCES
-  src/figures/plot.c
+  src/figures/figure.c
+  src/figures/figure_layout.c
+  src/figures/figure_draw.c
+  src/figures/seed_figures.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "glissando/signal.h"
 #include "glissando/status.h"
 
 /* Exit codes (SPEC §5). */
@@ -149,6 +150,13 @@ extern const char *const cli_figures_plot[];
  * input or another output, and none may be an existing non-regular file.
  * Returns CLI_CONTINUE, or CLI_USAGE after one error line naming both. */
 int cli_check_paths(const char *cmd, const cli_path *paths, size_t n);
+
+/* The one rule of analyze and invert for the analysis options, before any
+ * work: --window, when given, is > 0 (0 is not "the default": leave it
+ * out), and the rest passes gls_signal_options_check. Returns
+ * CLI_CONTINUE, or CLI_USAGE after one error line. What depends on the
+ * recording's rate is checked later, as the data's (exit 1). */
+int cli_check_signal_options(const gls_signal_options *p, int have_window);
 
 /* s as one metadata line's text: a line break as \n, a carriage return as
  * \r, a backslash as \\ (so that a file name with a line break cannot end

@@ -67,10 +67,13 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     const int rc = cli_parse(&spec, argc, argv, &a->input, NULL);
     if (rc != CLI_CONTINUE)
         return rc;
-    if (have_window && !(a->window_s > 0.0)) {
-        cli_error("--window %g must be > 0 s", a->window_s);
+    gls_signal_options sp = gls_signal_default_options();
+    sp.window_s = a->window_s;
+    sp.hop_s = a->hop_s;
+    sp.fmin_hz = a->fmin_hz;
+    sp.fmax_hz = a->fmax_hz;
+    if (cli_check_signal_options(&sp, have_window) != CLI_CONTINUE)
         return CLI_USAGE;
-    }
     if (!a->input) {
         cli_error("analyze: no input; give a trajectory CSV or a WAV file");
         return CLI_USAGE;
@@ -291,11 +294,12 @@ int cmd_analyze(int argc, char **argv)
     gls_signal_workspace *w = NULL;
     st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
     if (st != GLS_OK) {
-        /* Bad settings are usage errors; a rate the settings cannot work
-         * with is the data's. */
-        cli_diag_error(st, &diag, "analyze");
+        /* The settings were checked before any work: what is left (a rate
+         * they cannot work with) is the data's. */
+        snprintf(diag.file, sizeof diag.file, "%s", a.input);
+        cli_diag_error(st, &diag, NULL);
         inputs_free(&in);
-        return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
+        return CLI_DATA;
     }
     const gls_signal_options used = gls_signal_get_options(w);
     const size_t K = gls_signal_frames(w, in.n);

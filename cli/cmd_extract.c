@@ -195,10 +195,42 @@ int cmd_extract(int argc, char **argv)
                   "--overlay cannot draw; install libcairo2-dev and rebuild");
         return CLI_USAGE;
     }
+    gls_glottis_options go = gls_glottis_default_options();
+    go.drift_window = a.drift_window;
+    go.edge_margin_px = a.margin;
+    if (a.have_midline) {
+        go.have_midline = 1;
+        go.midline_x[0] = a.midline[0];
+        go.midline_y[0] = a.midline[1];
+        go.midline_x[1] = a.midline[2];
+        go.midline_y[1] = a.midline[3];
+    }
+    if (a.have_roi) {
+        go.have_roi = 1;
+        go.roi_x = a.roi[0];
+        go.roi_y = a.roi[1];
+        go.roi_w = a.roi[2];
+        go.roi_h = a.roi[3];
+    }
     gls_diag diag;
     gls_diag_clear(&diag);
+    /* The options against the frame size, from the first frame, before
+     * the whole clip is decoded. */
+    gls_video_read_options first = gls_video_read_default_options();
+    first.max_frames = 1;
     gls_clip *c = NULL;
-    gls_status st = gls_video_read(a.video, NULL, &c, &diag);
+    gls_status st = gls_video_read(a.video, &first, &c, &diag);
+    if (st == GLS_OK) {
+        const gls_status ost =
+            gls_glottis_options_check(&go, c->width, c->height, &diag);
+        gls_clip_free(c);
+        c = NULL;
+        if (ost != GLS_OK) {
+            cli_diag_error(ost, &diag, a.video);
+            return CLI_USAGE;
+        }
+        st = gls_video_read(a.video, NULL, &c, &diag);
+    }
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
         return CLI_DATA;
@@ -221,23 +253,6 @@ int cmd_extract(int argc, char **argv)
                     "the times assume it; give --fps HZ, the camera's "
                     "recording rate\n", a.video, fps);
     }
-    gls_glottis_options go = gls_glottis_default_options();
-    go.drift_window = a.drift_window;
-    go.edge_margin_px = a.margin;
-    if (a.have_midline) {
-        go.have_midline = 1;
-        go.midline_x[0] = a.midline[0];
-        go.midline_y[0] = a.midline[1];
-        go.midline_x[1] = a.midline[2];
-        go.midline_y[1] = a.midline[3];
-    }
-    if (a.have_roi) {
-        go.have_roi = 1;
-        go.roi_x = a.roi[0];
-        go.roi_y = a.roi[1];
-        go.roi_w = a.roi[2];
-        go.roi_h = a.roi[3];
-    }
     gls_glottis *g = NULL;
     st = gls_glottis_extract(c, &go, &g, &diag);
     if (st != GLS_OK) {
@@ -245,7 +260,9 @@ int cmd_extract(int argc, char **argv)
         snprintf(ctx, sizeof ctx, "%s", a.video);
         cli_diag_error(st, &diag, ctx);
         gls_clip_free(c);
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        /* The options were checked against the frames above: what is
+         * left is the clip's. */
+        return CLI_DATA;
     }
     int rc = CLI_OK;
     st = write_csv(&a, c, fps, fps_source, g, &diag);

@@ -45,7 +45,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->side = -1;
     a->io = gls_invert_default_options();
     a->sp = gls_signal_default_options();
-    unsigned long passes = a->io.max_passes, iterations = a->io.max_iterations;
+    unsigned long passes = a->io.fast.max_passes, iterations = a->io.paper.max_iterations;
+    int have_window = 0;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "
@@ -66,8 +67,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
         {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
          "paper: iterations at most (default 4000)")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->sp.window_s, "S",
-         "analysis window in s (default 4 periods of --fmin; see 'glissando "
-         "help analyze')")},
+         "analysis window in s, > 0 (default 4 periods of --fmin; see "
+         "'glissando help analyze')"), .seen = &have_window},
         {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->sp.hop_s, "S",
          "frame step in s (default 0.005; paper: half the window)"),
          .seen = &a->have_hop},
@@ -85,6 +86,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     int rc = cli_parse(&spec, argc, argv, &a->input, &npos);
     if (rc != CLI_CONTINUE)
         return rc;
+    if (cli_check_signal_options(&a->sp, have_window) != CLI_CONTINUE)
+        return CLI_USAGE;
     if (passes < 1 || passes > 1000) {
         cli_error("--max-passes %lu: use 1 to 1000", passes);
         return CLI_USAGE;
@@ -93,20 +96,14 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
         return CLI_USAGE;
     }
-    a->io.max_passes = (unsigned)passes;
-    a->io.max_iterations = (unsigned)iterations;
+    a->io.fast.max_passes = (unsigned)passes;
+    a->io.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
         cli_error("invert: give an input trajectory and -o PARAMS.csv");
         return CLI_USAGE;
     }
-    if (strcmp(a->method, "fast") == 0) {
-        a->io.method = GLS_INVERT_FAST;
-    } else if (strcmp(a->method, "paper") == 0) {
-        a->io.method = GLS_INVERT_PAPER;
-    } else {
-        cli_error("--method '%s': use fast or paper", a->method);
+    if (invert_parse_method(a->method, &a->io.method) != CLI_OK)
         return CLI_USAGE;
-    }
     const cli_path paths[] = {
         CLI_IN("TRAJ.csv", a->input),
         CLI_OUT("-o", a->output),
@@ -165,22 +162,23 @@ static void on_progress(void *user, double f)
 static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
                          gls_invert_result **res)
 {
-    if (a->io.method == GLS_INVERT_PAPER && !a->have_hop) {
-        /* The paper method's frames: windows overlapping by half (seed
-         * §2.4), so that each knot spans several cycles; its per-knot sign
-         * rules are unstable with knots closer than the amplitude's
-         * response time. */
-        a->sp.hop_s = 0.5 * (a->sp.window_s > 0.0 ? a->sp.window_s
-                                                  : 4.0 / a->sp.fmin_hz);
-    }
+    if (!a->have_hop) /* the method's frames (glissando/invert.h) */
+        a->sp.hop_s = gls_invert_method_hop_s(a->io.method, &a->sp);
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_invert_analyzer *an = NULL;
     gls_status st =
         gls_invert_analyzer_alloc(&an, traj->fs_hz, traj->n, &a->sp, &diag);
     if (st != GLS_OK) {
+        if (st == GLS_ENODATA) { /* the library names no flags: the hint */
+            const size_t len = strlen(diag.message);
+            snprintf(diag.message + len, sizeof diag.message - len,
+                     " (--window S, --fmax HZ)");
+        }
+        /* The options were checked before any work: the recording's rate
+         * is what they cannot work with. */
         cli_diag_error(st, &diag, a->input);
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        return CLI_DATA;
     }
     size_t nk = 0;
     const double *knots = gls_invert_analyzer_knots(an, &nk);
@@ -226,7 +224,7 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && !res->converged)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", a.method, res->iterations,
-                a.io.method == GLS_INVERT_FAST ? "passes" : "iterations");
+                gls_invert_method_iterations_name(a.io.method));
     const char *mm_source = gls_traj_meta(traj, "mm_per_px_source");
     if (rc == CLI_OK && mm_source && strncmp(mm_source, "assumed", 7) == 0)
         fprintf(stderr, "glissando: note: %s: the calibration %s mm per pixel "

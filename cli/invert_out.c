@@ -10,44 +10,15 @@
 #include "cli.h"
 #include "glissando/io.h"
 #include "glissando/model.h"
+#include "glissando/params.h"
 #include "glissando/plot.h"
 #include "glissando/schedule.h"
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 
-/* Prints v with fmt, or "nan" where there is no value. */
-static void put(FILE *fp, const char *fmt, double v, int last)
-{
-    if (isfinite(v))
-        fprintf(fp, fmt, v);
-    else
-        fputs("nan", fp);
-    fputc(last ? '\n' : ',', fp);
-}
-
-static void flag_text(unsigned f, char *buf, size_t cap)
-{
-    static const struct {
-        unsigned bit;
-        const char *name;
-    } names[] = {
-        {GLS_FRAME_UNVOICED, "unvoiced"}, {GLS_FRAME_AMP_LOW, "amp_low"},
-        {GLS_FRAME_AMP_HIGH, "amp_high"}, {GLS_FRAME_Q_RANGE, "q_range"},
-        {GLS_FRAME_JUMP, "f0_jump"},      {GLS_FRAME_UNFIT, "unfit"},
-    };
-    buf[0] = '\0';
-    size_t n = 0;
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (f & names[i].bit)
-            n += (size_t)snprintf(buf + n, n < cap ? cap - n : 0, "%s%s",
-                                  n ? "+" : "", names[i].name);
-    }
-    if (!n)
-        snprintf(buf, cap, "ok");
-}
-
 const char *const invert_carried_keys[] = {"mm_per_px", "mm_per_px_source",
                                            "fps_source", "left_side", NULL};
+enum { NCARRIED = 4 };
 
 const char *invert_carried(const invert_outputs *o, const char *key)
 {
@@ -61,48 +32,6 @@ static void write_carried(FILE *fp, const invert_outputs *o)
     for (size_t i = 0; invert_carried_keys[i]; i++)
         fprintf(fp, "# %s=%s\n", invert_carried_keys[i],
                 invert_carried(o, invert_carried_keys[i]));
-}
-
-static void write_params(FILE *fp, const invert_outputs *o,
-                         const gls_invert_result *r)
-{
-    const gls_model_params p = gls_model_params_standard();
-    char source[4200];
-    fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
-                " (%s side)\n", cli_meta_text(o->source, source, sizeof source),
-            o->side);
-    fprintf(fp, "# side=%s\n", o->side);
-    write_carried(fp, o);
-    fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
-                "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
-            o->method, r->converged ? "true" : "false", r->correlation,
-            r->simulations, r->fs_hz, r->steps_per_sample);
-    fprintf(fp, "# columns: f0 and envelope of the recording (exp) and of the "
-                "fitted model; Q tension factor (k = k0 Q, m = m0 / Q); "
-                "ps_mean_cmH2O sliding mean of Ps; flags: ok, or why a frame "
-                "is not to be trusted; nan where there is no value\n");
-    fprintf(fp, "time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,"
-                "ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,"
-                "kc_N_per_m,flags\n");
-    for (size_t k = 0; k < r->nframes; k++) {
-        const double q = r->q[k];
-        fprintf(fp, "%.6f,", r->t_s[k]);
-        put(fp, "%.4f", r->f0_exp_hz[k], 0);
-        put(fp, "%.4f", r->f0_model_hz[k], 0);
-        put(fp, "%.5f", r->env_exp_m[k] * 1e3, 0);
-        put(fp, "%.5f", r->env_model_m[k] * 1e3, 0);
-        put(fp, "%.6f", q, 0);
-        put(fp, "%.5f", r->ps_pa[k] / GLS_PA_PER_CMH2O, 0);
-        put(fp, "%.5f", r->ps_mean_pa[k] / GLS_PA_PER_CMH2O, 0);
-        put(fp, "%.6f", p.m1_kg / q * 1e3, 0);
-        put(fp, "%.6f", p.m2_kg / q * 1e3, 0);
-        put(fp, "%.4f", p.k1_n_per_m * q, 0);
-        put(fp, "%.4f", p.k2_n_per_m * q, 0);
-        put(fp, "%.4f", p.kc_n_per_m * q, 0);
-        char flags[96];
-        flag_text(r->flags[k], flags, sizeof flags);
-        fprintf(fp, "%s\n", flags);
-    }
 }
 
 static void write_fit(FILE *fp, const invert_outputs *o,
@@ -179,8 +108,19 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
         }
         opened[i] = 1;
     }
-    if (rc == CLI_OK && opened[0])
-        write_params(outs[0].fp, o, r);
+    if (rc == CLI_OK && opened[0]) {
+        char source[4200];
+        const char *values[NCARRIED];
+        for (size_t i = 0; i < NCARRIED; i++)
+            values[i] = invert_carried(o, invert_carried_keys[i]);
+        const gls_params_info info = {
+            cli_meta_text(o->source, source, sizeof source), o->side,
+            o->method, NCARRIED, invert_carried_keys, values};
+        if (gls_params_write(outs[0].fp, r, &info) != GLS_OK) {
+            cli_error("invert: cannot write %s", o->params);
+            rc = CLI_DATA;
+        }
+    }
     if (rc == CLI_OK && opened[1])
         write_fit(outs[1].fp, o, r);
     if (rc == CLI_OK && opened[2]) {
@@ -210,6 +150,50 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
     return rc;
 }
 
+/* A source's words for a caption: "assumed_default" -> "assumed default",
+ * "assumed_from_file_name_GIE_segdata_convention" -> "assumed from the file
+ * name", "simulation (...)" -> "simulated". */
+static void source_words(const char *v, char *buf, size_t cap)
+{
+    if (strncmp(v, "assumed_from_file_name", 22) == 0)
+        v = "assumed from the file name";
+    else if (strncmp(v, "simulation", 10) == 0)
+        v = "simulated";
+    else if (strncmp(v, "unknown", 7) == 0)
+        v = "not stated";
+    else if (strcmp(v, "container") == 0)
+        v = "from the container";
+    snprintf(buf, cap, "%s", v);
+    for (char *c = buf; *c; c++)
+        if (*c == '_')
+            *c = ' ';
+}
+
+/* The caption of every figure: what the numbers rest on. ASCII without
+ * parentheses, so that it reads the same in the PDF's metadata. */
+static void figure_caption(const invert_outputs *o, const gls_invert_result *r,
+                           char *buf, size_t cap)
+{
+    char mm_src[128], fps_src[128], left[160];
+    source_words(invert_carried(o, "mm_per_px_source"), mm_src, sizeof mm_src);
+    source_words(invert_carried(o, "fps_source"), fps_src, sizeof fps_src);
+    const char *mm = invert_carried(o, "mm_per_px");
+    const char *ls = invert_carried(o, "left_side");
+    if (strncmp(ls, "image_left", 10) == 0)
+        snprintf(left, sizeof left, "left = image left, smaller x");
+    else if (strncmp(ls, "image_right", 11) == 0)
+        snprintf(left, sizeof left, "left = image right, --swap-sides");
+    else
+        source_words(ls, left, sizeof left);
+    char mm_text[320];
+    if (strtod(mm, NULL) > 0.0)
+        snprintf(mm_text, sizeof mm_text, "%s mm/px [%s]", mm, mm_src);
+    else
+        snprintf(mm_text, sizeof mm_text, "distances in mm [%s]", mm_src);
+    snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side",
+             mm_text, r->fs_hz, fps_src, left, o->side);
+}
+
 /* The figures of an inversion (seed Figs. 4-6) into dir. */
 static int write_figures(const invert_outputs *o, const gls_invert_result *r)
 {
@@ -224,9 +208,17 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
         t[k] = (double)k / r->fs_hz;
     const unsigned formats = GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF;
     const int side = strcmp(o->side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
+    char caption[1024];
+    figure_caption(o, r, caption, sizeof caption);
     gls_plot_traj_data td;
     memset(&td, 0, sizeof td);
+    /* Both sides of the recording (the figure is "each side"), the
+     * envelope and f0 on the side fitted. */
     td.edge[side] = (gls_plot_curve){r->n, t, r->exp_m};
+    for (int s = 0; s < 2 && o->recording; s++)
+        if (o->recording->side_m[s] && o->recording->n == r->n &&
+            (s != side || strcmp(o->side, "mean") == 0))
+            td.edge[s] = (gls_plot_curve){r->n, t, o->recording->side_m[s]};
     td.env[side] = (gls_plot_curve){r->nframes, r->t_s, r->env_exp_m};
     td.f0[side] = (gls_plot_curve){r->nframes, r->t_s, r->f0_exp_hz};
     gls_plot_params_data pd;
@@ -238,6 +230,7 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     pd.q = r->q;
     pd.ps_pa = r->ps_pa;
     pd.ps_mean_pa = r->ps_mean_pa;
+    pd.caption = caption;
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);
     fd.n = r->n;
@@ -250,6 +243,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     gls_figure *f = NULL;
     gls_status st = gls_plot_trajectories(&td, &f, &diag);
     if (st == GLS_OK)
+        st = gls_figure_caption(f, caption);
+    if (st == GLS_OK)
         st = gls_figure_save(f, o->plot_dir, formats, &diag);
     gls_figure_free(f);
     f = NULL;
@@ -257,6 +252,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
         st = gls_plot_save_params(&pd, o->plot_dir, formats, &diag);
     if (st == GLS_OK)
         st = gls_plot_fit(&fd, &f, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_caption(f, caption);
     if (st == GLS_OK)
         st = gls_figure_save(f, o->plot_dir, formats, &diag);
     gls_figure_free(f);
@@ -334,4 +331,20 @@ int invert_check_extras(const invert_outputs *o)
         return CLI_DATA;
     }
     return CLI_OK;
+}
+
+int invert_parse_method(const char *name, const gls_invert_method_type **m)
+{
+    if (gls_invert_method_parse(name, m) == GLS_OK)
+        return CLI_OK;
+    char names[256] = "";
+    const gls_invert_method_type *t;
+    for (size_t i = 0; (t = gls_invert_method_at(i)) != NULL; i++) {
+        const size_t len = strlen(names);
+        snprintf(names + len, sizeof names - len, "%s%s",
+                 i == 0 ? "" : gls_invert_method_at(i + 1) ? ", " : " or ",
+                 gls_invert_method_name(t));
+    }
+    cli_error("--method '%s': use %s", name, names);
+    return CLI_USAGE;
 }

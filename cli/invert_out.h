@@ -27,6 +27,11 @@ extern const char *const invert_carried_keys[];
 /* The value of carried key in o's recording, or "unknown" with why. */
 const char *invert_carried(const invert_outputs *o, const char *key);
 
+/* Sets *m to the inversion method named name (as --method gives it).
+ * Returns a CLI exit code; for an unknown name the error line lists the
+ * library's methods. */
+int invert_parse_method(const char *name, const gls_invert_method_type **m);
+
 /* Extra fields for the summary (verify's truth comparison); may be NULL. */
 typedef struct {
     size_t n;

@@ -70,6 +70,22 @@ const char *cli_meta_text(const char *s, char *buf, size_t cap)
     return buf;
 }
 
+int cli_check_signal_options(const gls_signal_options *p, int have_window)
+{
+    if (have_window && !(p->window_s > 0.0)) {
+        cli_error("--window %g must be > 0 s (leave it out for the default, "
+                  "4 periods of --fmin)", p->window_s);
+        return CLI_USAGE;
+    }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_signal_options_check(p, &diag) != GLS_OK) {
+        cli_diag_error(GLS_ERANGE, &diag, NULL);
+        return CLI_USAGE;
+    }
+    return CLI_CONTINUE;
+}
+
 static int progress_shown;
 
 void cli_progress(const char *label, double fraction)

@@ -11,7 +11,6 @@ mkdir -p out
 ./build/glissando invert examples/pitch_raise.csv -o out/params.csv \
   --fit out/fit.csv --summary out/summary.json --plot out/figures \
   --wav out/fit_voice.wav
-./build/glissando plot --traj examples/pitch_raise.csv -o out/figures >/dev/null
 cat out/summary.json
 echo "demo: wrote out/params.csv (Q, m, k, Ps per frame), out/fit.csv," \
      "out/summary.json, out/fit_voice.wav and the figures in out/figures" \

@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # glissando invert from the command line: outputs, summary, and bad input.
-set -u
 bin="$1"
-shared="${2:-}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok   $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+. "$(dirname "$0")/lib.sh"
 
 "$bin" simulate --duration 0.27 --fs 3704 --q 1:2 --ps 8:15 --ramp cosine \
   --noise 0.01 --quant 0.02 -o "$tmp/rec.csv" 2>/dev/null || bad "simulate"
@@ -51,9 +45,14 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/p2.csv" --plot "$tmp/fig" --wav "$tmp/v
 else
   bad "invert --plot --wav failed"
 fi
-# plot redraws from invert's own tables, 'nan' cells included.
-grep -q ',nan,' "$tmp/params.csv" || bad "expected nan cells in PARAMS (edge frames)"
-if "$bin" plot --params "$tmp/params.csv" --fit "$tmp/fit.csv" -o "$tmp/replot" >/dev/null 2>&1 \
+# plot redraws from invert's own tables, 'nan' cells included (an
+# unfitted frame's, as invert writes them: the last frame made one).
+awk -F, -v OFS=, '/^#/ || /^time_s/ { print; next } { rows[++n] = $0 }
+  END { for (i = 1; i < n; i++) print rows[i]; split(rows[n], c, ",");
+        line = c[1]; for (j = 2; j < 14; j++) line = line ",nan"; print line ",unvoiced" }' \
+  "$tmp/params.csv" >"$tmp/params_nan.csv"
+grep -q ',nan,' "$tmp/params_nan.csv" || bad "expected nan cells in the edited PARAMS"
+if "$bin" plot --params "$tmp/params_nan.csv" --fit "$tmp/fit.csv" -o "$tmp/replot" >/dev/null 2>&1 \
    && [ -s "$tmp/replot/pressure.png" ] && [ -s "$tmp/replot/fit.png" ]; then
   ok "plot redraws invert's PARAMS (with nan cells) and FIT"
 else
@@ -68,15 +67,7 @@ fi
 
 expect() { # code pattern -- args
   local code="$1" pat="$2"; shift 3
-  rm -f "$tmp/out.csv"
-  "$bin" invert "$@" 2>"$tmp/err" >/dev/null
-  local rc=$?
-  if [ "$rc" -eq "$code" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^glissando: .*$pat" "$tmp/err" \
-     && [ ! -e "$tmp/out.csv" ]; then
-    ok "exit $code: $(cat "$tmp/err")"
-  else
-    bad "invert $*: exit $rc (want $code): $(cat "$tmp/err")"
-  fi
+  expect_fail "$code" "$pat" "$tmp/out.csv" -- "$bin" invert "$@"
 }
 expect 2 "give an input" -- -o "$tmp/out.csv"
 expect 2 "method" -- "$tmp/rec.csv" -o "$tmp/out.csv" --method best
@@ -89,5 +80,4 @@ awk 'BEGIN{print "time_s,left_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/40
 expect 1 "no phonation" -- "$tmp/flat.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,right_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/right.csv"
 expect 1 "no left trajectory" -- "$tmp/right.csv" -o "$tmp/out.csv" --side left
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -55,7 +55,7 @@ item_1() {
   check "1 invert notes the assumed calibration" grep -q 'calibration 0.1 mm per pixel is assumed' inv.err
   for fig in fit trajectories f0 pressure mass_tension; do
     check "1 figure $fig's caption: calibration, fps and side with sources" \
-      grep -aq 'Subject (.*0.1 mm/px (assumed default).*10000 fps (assumed from the file name).*left = image left' fnfig/$fig.pdf
+      grep -aq 'Subject (Recording: 0.1 mm/px \[assumed default\]; 10000 fps \[assumed from the file name\]; left = image left' fnfig/$fig.pdf
   done
   # The same with the calibration given: the figures say it was given.
   "$bin" import-contours "$shared/contours/FN003_segdata.txt" --fps 10000 --mm-per-px 0.05 -o fn5.csv 2>/dev/null
@@ -85,6 +85,55 @@ item_3() {
   check "3 ... saying it is in pixels" grep -q 'pixels' "$tmp/err"
   check "3 ... and how to calibrate (--mm-per-px)" grep -q -- '--mm-per-px' "$tmp/err"
   check "3 ... not 'no column named left_mm'" sh -c "! grep -q 'no column named' '$tmp/err'"
+}
+
+item_4() {
+  # The bundled example phonates throughout: the demo's inversion says
+  # nothing on stderr (no note, no warning), and its last frame is fitted.
+  "$bin" invert "$src/examples/pitch_raise.csv" -o d4.csv --fit d4f.csv \
+    --summary d4.json --plot d4fig --wav d4.wav 2>d4.err
+  check "4 the demo's inversion prints no note or warning" test ! -s d4.err
+  [ -s d4.err ] && echo "     stderr: $(cat d4.err)"
+  last=$(grep -v '^#' d4.csv | tail -1)
+  case "$last" in *nan*|*unvoiced*) bad "4 last frame not fitted: $last" ;;
+    *) ok "4 last frame fitted: $last" ;; esac
+  "$bin" invert rec.csv -o d4r.csv 2>d4r.err
+  check "4 a short phonating clip: no 'no phonation' note" sh -c "! grep -q 'no phonation' d4r.err"
+  skip_shared contours && return
+  for f in "$shared"/contours/*_segdata.txt; do
+    b=$(basename "$f" _segdata.txt)
+    "$bin" import-contours "$f" -o "c4_$b.csv" 2>/dev/null
+    "$bin" invert "c4_$b.csv" -o "c4p_$b.csv" 2>c4.err
+    if grep -q 'no phonation' c4.err; then bad "4 $b: $(grep -o 'no phonation[^;]*' c4.err)"
+    else ok "4 $b: no spurious 'no phonation' note"; fi
+  done
+}
+
+item_5() {
+  # invert --plot draws the trajectories figure once, with both sides: the
+  # same inversion of the left side alone must give another figure.
+  awk -F, '/^#/ { print; next } { print $1 "," $2 }' rec.csv >left_only.csv
+  "$bin" invert rec.csv -o p5.csv --plot f5both 2>/dev/null
+  "$bin" invert left_only.csv -o p5l.csv --plot f5left 2>/dev/null
+  check "5 both trajectory figures written" test -s f5both/trajectories.svg -a -s f5left/trajectories.svg
+  check "5 the figure of a two-sided recording shows the right side too" \
+    sh -c "! cmp -s f5both/trajectories.svg f5left/trajectories.svg"
+  check "5 the demo draws each figure once (no second plot --traj)" \
+    sh -c "! grep -q 'plot --traj' '$src/scripts/demo.sh'"
+}
+
+item_6() {
+  # Usage is checked before any work: a ROI that does not fit the frames is
+  # refused from the first frame, before a clip whose end is damaged is
+  # decoded (which would fail as bad data, exit 1, after all the work).
+  "$bin" render rec.csv -o v6.avi >/dev/null 2>&1
+  head -c $(( $(stat -c %s v6.avi) * 2 / 3 )) v6.avi >t6.avi
+  rc_is 2 "6 extract --roi outside the frames: usage error before decoding" \
+    "$bin" extract t6.avi --fps 4000 -o e6.csv --roi 1000,1000,16,16
+  check "6 ... naming the ROI" grep -q 'ROI' "$tmp/err"
+  rc_is 2 "6 verify --plot without --out: at once" timeout 5 "$bin" verify --plot
+  rc_is 2 "6 invert --fmin 0 before reading the file" "$bin" invert missing.csv -o p6.csv --fmin 0
+  rc_is 2 "6 render --tilt 1e308 before reading the file" "$bin" render missing.csv -o v6b.mkv --tilt 1e308
 }
 
 item_7() {
@@ -140,6 +189,26 @@ PY
   rc_is 2 "14 invert --window 0 is refused" "$bin" invert rec.csv -o p14.csv --window 0
   rc_is 2 "14 analyze --window 0 is refused the same way" "$bin" analyze rec.csv -o a14.csv --window 0
   rc_is 2 "14 analyze --fmax below --fmin" "$bin" analyze rec.csv -o a14.csv --fmin 300 --fmax 200
+}
+
+item_10() {
+  "$bin" invert rec.csv -o p10.csv --fit f10.csv 2>/dev/null
+  rc_is 2 "10 plot --zoom 300:400 on a 100 ms recording is refused" "$bin" plot --fit f10.csv --zoom 300:400 -o fig10
+  check "10 ... saying the recording's span" grep -q 'spans 0 to 99.75 ms' "$tmp/err"
+  check "10 ... and drawing nothing" test ! -e fig10/fit.png
+  rc_is 2 "10 a zoom half outside is refused too" "$bin" plot --fit f10.csv --zoom 80:120 -o fig10
+  rc_is 0 "10 a zoom inside is drawn" "$bin" plot --fit f10.csv --zoom 20:40 -o fig10
+}
+
+item_12() {
+  # The tests that read the real data skip (exit 77, CTest's skip) when it
+  # is absent, saying why.
+  for t in test_cli_real_invert test_cli_import_contours test_cli_analyze; do
+    bash "$src/tests/$t.sh" "$bin" "$tmp/no-shared-data" >t12.out 2>&1
+    rc=$?
+    if [ "$rc" -eq 77 ] && grep -q '^skip' t12.out; then ok "12 $t without the real data: skipped (77)"
+    else bad "12 $t without the real data: exit $rc: $(grep -m1 -i 'fail\|skip' t12.out)"; fi
+  done
 }
 
 item_13() {
@@ -250,7 +319,7 @@ item_17() {
   done
 }
 
-items="${*:-1 2 3 7 13 14 16 17 19 20}"
+items="${*:-1 2 3 4 5 6 7 10 12 13 14 16 17 19 20}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -73,6 +73,15 @@ typedef struct gls_glottis gls_glottis;
  * GLS_ERANGE for a bad ROI or options; GLS_ENODATA if the clip has fewer
  * than 2 frames or no oscillating dark gap is found (diag says so and
  * suggests --roi); GLS_ENOMEM. Free with gls_glottis_free. */
+/* Returns GLS_OK if options o (NULL: defaults) suit frames of width x
+ * height px (the ROI fits them, the midline's points are 4 px apart, the
+ * margins in range), else GLS_ERANGE with diag saying which: what
+ * gls_glottis_locate checks of its options, for a caller that knows the
+ * frame size before decoding a whole clip. */
+gls_status gls_glottis_options_check(const gls_glottis_options *o,
+                                     size_t width, size_t height,
+                                     gls_diag *diag);
+
 gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
                               gls_glottis **out, gls_diag *diag);
 

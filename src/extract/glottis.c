@@ -366,22 +366,13 @@ static double estimate_blur(gls_glottis *g, float *buf)
     return nb >= 8 ? (double)quantile(buf, nb, 0.5) : 0.0;
 }
 
-gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
-                              gls_glottis **out, gls_diag *diag)
+gls_status gls_glottis_options_check(const gls_glottis_options *o,
+                                     size_t width, size_t height,
+                                     gls_diag *diag)
 {
-    *out = NULL;
     const gls_glottis_options opt = o ? *o : gls_glottis_default_options();
-    if (!c || c->n < 2) {
-        gls_diag_set(diag, "the clip has %zu frame%s; extraction needs at "
-                     "least 2 (better: several glottal cycles)",
-                     c ? c->n : 0, c && c->n == 1 ? "" : "s");
-        return GLS_ENODATA;
-    }
-    if (c->width < 16 || c->height < 16) {
-        gls_diag_set(diag, "frames of %zux%zu are too small (at least 16x16)",
-                     c->width, c->height);
-        return GLS_ERANGE;
-    }
+    const gls_clip frame = {.width = width, .height = height};
+    const gls_clip *c = &frame;
     if (!(opt.edge_margin_px >= 0.0 && opt.edge_margin_px <= 20.0) ||
         opt.band_px < 1 || opt.band_px > 20 ||
         !(opt.end_fraction > 0.0 && opt.end_fraction < 0.3)) {
@@ -406,6 +397,29 @@ gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
                      opt.roi_y, opt.roi_w, opt.roi_h, c->width, c->height);
         return GLS_ERANGE;
     }
+    return GLS_OK;
+}
+
+gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
+                              gls_glottis **out, gls_diag *diag)
+{
+    *out = NULL;
+    const gls_glottis_options opt = o ? *o : gls_glottis_default_options();
+    if (!c || c->n < 2) {
+        gls_diag_set(diag, "the clip has %zu frame%s; extraction needs at "
+                     "least 2 (better: several glottal cycles)",
+                     c ? c->n : 0, c && c->n == 1 ? "" : "s");
+        return GLS_ENODATA;
+    }
+    if (c->width < 16 || c->height < 16) {
+        gls_diag_set(diag, "frames of %zux%zu are too small (at least 16x16)",
+                     c->width, c->height);
+        return GLS_ERANGE;
+    }
+    const gls_status ost = gls_glottis_options_check(&opt, c->width, c->height,
+                                                     diag);
+    if (ost != GLS_OK)
+        return ost;
     gls_glottis *g = calloc(1, sizeof *g);
     if (!g)
         return GLS_ENOMEM;
