@@ -26,6 +26,7 @@ target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
 gls_test(test_rk4)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
+gls_test(test_glottis_draw)
 gls_cli_test(test_cli_extract)
 gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).
@@ -53,13 +54,15 @@ set_tests_properties(test_plot test_cli_plot test_cli_invert PROPERTIES ENVIRONM
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_video_e2e)
+gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 # Issue 13's items (what users trip over), one section each.
-gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA} 1 2 3 4 5 7 10 12 13 16 17 19 20)
+gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900 ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
 
-# Every test may skip (keep this last): exit 77 says what it could not run (the real data of
-# ../shared/data/real absent, GLS_SHARED_DATA), and CTest lists it as
-# skipped, not failed, so that a clone without them passes.
+# Every test may skip (keep this last): exit 77 says what it could not
+# run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and
+# CTest lists it as skipped, not failed, so that a clone without them
+# passes.
 get_property(gls_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)

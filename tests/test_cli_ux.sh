@@ -191,6 +191,40 @@ PY
   rc_is 2 "14 analyze --fmax below --fmin" "$bin" analyze rec.csv -o a14.csv --fmin 300 --fmax 200
 }
 
+item_8() {
+  rc_is 0 "8 render -o clip.mp4 without --codec works (codec follows the container)" \
+    "$bin" render rec.csv -o clip.mp4
+  check "8 ... clip.mp4 written" test -s clip.mp4
+  (umask 002; "$bin" render rec.csv -o um.mkv >/dev/null 2>&1)
+  mode=$(stat -c %a um.mkv 2>/dev/null)
+  [ "$mode" = 664 ] && ok "8 rendered files follow the umask (002 -> $mode)" \
+    || bad "8 rendered file mode $mode under umask 002 (want 664)"
+}
+
+item_18() {
+  # A full disk: a PNG-sequence render leaves no frame (not a 0-byte one).
+  mkdir -p full
+  if ! mount -t tmpfs -o size=200k tmpfs full 2>/dev/null; then
+    echo "skip 18: cannot mount a small tmpfs here (needs root)"; return
+  fi
+  rc_is 1 "18 render --codec png onto a full disk fails" "$bin" render rec.csv --codec png -o 'full/f_%04d.png'
+  n=$(find full -type f | wc -l)
+  [ "$n" -eq 0 ] && ok "18 ... and leaves no frame behind" || bad "18 left $n files: $(ls -la full | head -3 | tr '\n' ' ')"
+  umount full
+}
+
+item_9() {
+  # (analyze --plot and plot --params of its frames are not done: see the report.)
+  # A short clip (80 frames, 4 cycles): frames from its cycles.
+  "$bin" simulate --duration 0.02 --q 1.5 -o sc.csv 2>/dev/null
+  "$bin" analyze sc.csv -o scf.csv --cycles scc.csv 2>sc.err
+  nf=$(grep -vc '^#' scf.csv); nc=$(grep -v '^#' scc.csv | grep -c ',left,')
+  [ "$nf" -ge 3 ] && [ "$nf" -eq $((nc + 1)) ] && ok "9 short clip: $((nf - 1)) frames, one per left cycle" \
+    || bad "9 short clip: $((nf - 1)) frames for $nc cycles"
+  check "9 ... f0 near the model's 198 Hz" awk -F, '!/^#/ && $1 != "time_s" { if ($2 < 190 || $2 > 206) exit 1 }' scf.csv
+  check "9 ... the metadata say so" grep -q '^# frames_from=cycles' scf.csv
+}
+
 item_10() {
   "$bin" invert rec.csv -o p10.csv --fit f10.csv 2>/dev/null
   rc_is 2 "10 plot --zoom 300:400 on a 100 ms recording is refused" "$bin" plot --fit f10.csv --zoom 300:400 -o fig10
@@ -243,6 +277,20 @@ item_13() {
   rc_is 0 "13 outputs beside the figures are fine" "$bin" invert rec.csv -o fig/params.csv --plot fig
 }
 
+item_15() {
+  # render refuses the time columns invert and analyze refuse.
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.0002,0.1,0.1\n0.00075,0.1,0.1\n' >dec.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.00025,0.1,0.1\n0.00075,0.1,0.1\n' >dup.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.0005,0.1,0.1\n0.0010,0.1,0.1\n' >gap.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.00049,0.1,0.1\n0.00075,0.1,0.1\n' >irr.csv
+  for f in dec dup gap irr; do
+    rc_is 1 "15 render of a $f time column is bad data" "$bin" render $f.csv -o $f.mkv
+    "$bin" analyze $f.csv -o $f.a.csv >/dev/null 2>&1
+    [ $? -eq 1 ] && ok "15 ... as analyze says" || bad "15 analyze took $f"
+    check "15 ... no video written" test ! -e $f.mkv
+  done
+}
+
 item_16() {
   "$bin" help simulate >help.txt
   check "16 help simulate states the work bound" grep -q "1e9 RK4 steps" help.txt
@@ -263,6 +311,7 @@ item_19() {
 }
 
 item_20() {
+  [ -e short.csv ] || "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null
   # All outputs of a run or none: a failed --wav leaves no trajectory.
   rm -f a20.csv
   rc_is 1 "20 simulate with a --wav that cannot be written fails" \
@@ -287,6 +336,11 @@ item_20() {
   else
     bad "20 ... its frames: a metadata line broken: $(grep -v '^#' an.csv | head -1)"
   fi
+  rc_is 0 "20 render to a name with a colon" "$bin" render rec.csv -o 'a:b.mkv'
+  rc_is 0 "20 extract from a name with a colon" "$bin" extract 'a:b.mkv' --fps 4000 --mm-per-px 0.04 -o 'c:d.csv'
+  mkdir -p 'x:y'
+  rc_is 0 "20 a PNG sequence in a folder with a colon" "$bin" render short.csv --codec png -o 'x:y/f_%04d.png'
+  rc_is 0 "20 ... extracted" "$bin" extract 'x:y/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o xy.csv
   "$bin" >stdout.txt 2>stderr.txt
   rc=$?
   if [ "$rc" -eq 2 ] && grep -q "usage: glissando" stdout.txt && [ ! -s stderr.txt ]; then
@@ -317,9 +371,19 @@ item_17() {
     check "17 SIG$sig: the older output intact" grep -qx older o17.csv
     check "17 SIG$sig: no voice written" test ! -e o17.wav
   done
+  # render's own temporary (the video is encoded into it).
+  "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
+  printf 'older\n' >r17.mkv
+  "$bin" render long.csv -o r17.mkv >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do ls | grep -q 'r17.mkv.tmp-' && break; sleep 0.1; done
+  ls | grep -q 'r17.mkv.tmp-' && ok "17 render: temporary seen while encoding" || bad "17 render: no temporary seen"
+  kill -s TERM "$pid"; wait "$pid" 2>/dev/null; sleep 0.2
+  check "17 render SIGTERM: no temporary left" no_tmp .
+  check "17 render SIGTERM: the older video intact" grep -qx older r17.mkv
 }
 
-items="${*:-1 2 3 4 5 6 7 10 12 13 14 16 17 19 20}"
+items="${*:-1 2 3 4 5 6 7 8 9 10 12 13 14 15 16 17 18 19 20}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
