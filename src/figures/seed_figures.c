@@ -62,6 +62,47 @@ static double curve_span(const gls_plot_curve *c)
     return hi > lo ? hi - lo : 0.0;
 }
 
+/* Gives panel i's y axis a span of at least min_span (in the values'
+ * units times vs) about the data of a and b (either may be NULL), so that
+ * a short clip's 0.5 % wobble does not fill the axis. */
+static gls_status min_y_span(gls_figure *f, size_t i, const double *a,
+                             const double *b, size_t n, double vs,
+                             double min_span)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        const double v[2] = {a ? a[k] * vs : NAN, b ? b[k] * vs : NAN};
+        for (int j = 0; j < 2; j++) {
+            if (isfinite(v[j])) {
+                lo = fmin(lo, v[j]);
+                hi = fmax(hi, v[j]);
+            }
+        }
+    }
+    if (!(hi >= lo) || hi - lo >= min_span)
+        return GLS_OK;
+    const double mid = 0.5 * (lo + hi);
+    return gls_figure_yrange(f, i, 0, mid - 0.5 * min_span, mid + 0.5 * min_span);
+}
+
+/* The smallest f0 span drawn: 12 % of the mean f0 (two semitones), and the
+ * smallest Ps span, 2 cm H2O: changes below these are within what the
+ * inversion resolves on a short clip. */
+#define F0_MIN_SPAN_FRACTION 0.12
+#define PS_MIN_SPAN_CMH2O 2.0
+
+static double mean_finite(const double *x, size_t n)
+{
+    double s = 0.0;
+    size_t m = 0;
+    for (size_t k = 0; x && k < n; k++)
+        if (isfinite(x[k])) {
+            s += x[k];
+            m++;
+        }
+    return m ? s / (double)m : NAN;
+}
+
 static int has_curve(const gls_plot_curve *c)
 {
     return c->t_s && c->v && c->n > 0;
@@ -203,6 +244,11 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
     gls_style m = style_with(C_BLUE, 2.6, GLS_DASH_SOLID);
     TRY(add_scaled(fig, 0, "model f0", d->t_s, d->f0_model_hz, d->n, tu.scale,
                    1.0, &m));
+    const double f0_mean =
+        mean_finite(d->f0_exp_hz ? d->f0_exp_hz : d->f0_model_hz, d->n);
+    if (isfinite(f0_mean))
+        TRY(min_y_span(fig, 0, d->f0_exp_hz, d->f0_model_hz, d->n, 1.0,
+                       F0_MIN_SPAN_FRACTION * f0_mean));
     *out = fig;
     return GLS_OK;
 }
@@ -323,6 +369,8 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
         st = add_scaled(fig, 0, "Ps(t)", d->t_s, d->ps_pa, d->n, tu.scale, k, &sp);
     if (st == GLS_OK)
         st = add_scaled(fig, 0, mlabel, d->t_s, use_mean, d->n, tu.scale, k, &sm);
+    if (st == GLS_OK)
+        st = min_y_span(fig, 0, d->ps_pa, use_mean, d->n, k, PS_MIN_SPAN_CMH2O);
     free(mean);
     TRY(st);
     *out = fig;
