@@ -942,7 +942,7 @@ static void test_egg(void)
            "%.3f s, max %.1f Hz at %.3f s, %.1f Hz at %.3f s\n", n, fs, voiced,
            t->n, t->f0_hz[first], t->t_s[first], fhigh, tmax, t->f0_hz[last],
            t->t_s[last]);
-    CHECK(voiced >= 0.9 * (double)t->n, "EGG: %zu of %zu frames voiced", voiced,
+    CHECK((double)voiced >= 0.9 * (double)t->n, "EGG: %zu of %zu frames voiced", voiced,
           t->n);
     CHECK_REL(t->f0_hz[first], 215.0, 0.05, "EGG: f0 at the start ~215 Hz");
     CHECK_REL(fhigh, 303.0, 0.05, "EGG: highest f0 ~303 Hz");

@@ -17,7 +17,7 @@
 static gls_status status_of(const char *name)
 {
 #define GLS_STATUS_NAME(sym, value, text)                                    \
-    if (strcmp(name, #sym + 4) == 0)                                         \
+    if (strcmp(name, &(#sym)[4]) == 0) /* past "GLS_" */                 \
         return sym;
     GLS_STATUS_LIST(GLS_STATUS_NAME)
 #undef GLS_STATUS_NAME
