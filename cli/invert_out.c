@@ -16,13 +16,34 @@
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 
+const char *const invert_carried_keys[] = {"mm_per_px", "mm_per_px_source",
+                                           "fps_source", "left_side", NULL};
+enum { NCARRIED = 4 };
+
+const char *invert_carried(const invert_outputs *o, const char *key)
+{
+    const char *v = o->recording ? gls_traj_meta(o->recording, key) : NULL;
+    return v ? v : "unknown (not stated in the recording)";
+}
+
+/* The recording's assumptions as '# key=value' lines. */
+static void write_carried(FILE *fp, const invert_outputs *o)
+{
+    for (size_t i = 0; invert_carried_keys[i]; i++)
+        fprintf(fp, "# %s=%s\n", invert_carried_keys[i],
+                invert_carried(o, invert_carried_keys[i]));
+}
+
 static void write_fit(FILE *fp, const invert_outputs *o,
                       const gls_invert_result *r)
 {
+    char source[4200];
     fprintf(fp, "# glissando invert: fitted model trajectory beside the "
                 "recording (%s, %s side)\n# fs_hz=%.10g\n# correlation=%.6f\n"
             "# side=%s\n",
-            o->source, o->side, r->fs_hz, r->correlation, o->side);
+            cli_meta_text(o->source, source, sizeof source), o->side, r->fs_hz,
+            r->correlation, o->side);
+    write_carried(fp, o);
     fprintf(fp, "time_s,exp_mm,model_mm\n");
     for (size_t k = 0; k < r->n; k++)
         fprintf(fp, "%.9f,%.6f,%.6f\n", (double)k / r->fs_hz, r->exp_m[k] * 1e3,
@@ -58,6 +79,10 @@ cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
     if (o->source)
         cJSON_AddStringToObject(j, "source", o->source);
     cJSON_AddStringToObject(j, "note", r->note);
+    cJSON *rec = cJSON_AddObjectToObject(j, "recording");
+    for (size_t i = 0; rec && invert_carried_keys[i]; i++)
+        cJSON_AddStringToObject(rec, invert_carried_keys[i],
+                                invert_carried(o, invert_carried_keys[i]));
     if (extra)
         for (size_t i = 0; i < extra->n; i++)
             cJSON_AddNumberToObject(j, extra->keys[i], extra->values[i]);
@@ -84,7 +109,13 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
         opened[i] = 1;
     }
     if (rc == CLI_OK && opened[0]) {
-        const gls_params_info info = {o->source, o->side, o->method};
+        char source[4200];
+        const char *values[NCARRIED];
+        for (size_t i = 0; i < NCARRIED; i++)
+            values[i] = invert_carried(o, invert_carried_keys[i]);
+        const gls_params_info info = {
+            cli_meta_text(o->source, source, sizeof source), o->side,
+            o->method, NCARRIED, invert_carried_keys, values};
         if (gls_params_write(outs[0].fp, r, &info) != GLS_OK) {
             cli_error("invert: cannot write %s", o->params);
             rc = CLI_DATA;
@@ -119,6 +150,50 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
     return rc;
 }
 
+/* A source's words for a caption: "assumed_default" -> "assumed default",
+ * "assumed_from_file_name_GIE_segdata_convention" -> "assumed from the file
+ * name", "simulation (...)" -> "simulated". */
+static void source_words(const char *v, char *buf, size_t cap)
+{
+    if (strncmp(v, "assumed_from_file_name", 22) == 0)
+        v = "assumed from the file name";
+    else if (strncmp(v, "simulation", 10) == 0)
+        v = "simulated";
+    else if (strncmp(v, "unknown", 7) == 0)
+        v = "not stated";
+    else if (strcmp(v, "container") == 0)
+        v = "from the container";
+    snprintf(buf, cap, "%s", v);
+    for (char *c = buf; *c; c++)
+        if (*c == '_')
+            *c = ' ';
+}
+
+/* The caption of every figure: what the numbers rest on. ASCII without
+ * parentheses, so that it reads the same in the PDF's metadata. */
+static void figure_caption(const invert_outputs *o, const gls_invert_result *r,
+                           char *buf, size_t cap)
+{
+    char mm_src[128], fps_src[128], left[160];
+    source_words(invert_carried(o, "mm_per_px_source"), mm_src, sizeof mm_src);
+    source_words(invert_carried(o, "fps_source"), fps_src, sizeof fps_src);
+    const char *mm = invert_carried(o, "mm_per_px");
+    const char *ls = invert_carried(o, "left_side");
+    if (strncmp(ls, "image_left", 10) == 0)
+        snprintf(left, sizeof left, "left = image left, smaller x");
+    else if (strncmp(ls, "image_right", 11) == 0)
+        snprintf(left, sizeof left, "left = image right, --swap-sides");
+    else
+        source_words(ls, left, sizeof left);
+    char mm_text[320];
+    if (strtod(mm, NULL) > 0.0)
+        snprintf(mm_text, sizeof mm_text, "%s mm/px [%s]", mm, mm_src);
+    else
+        snprintf(mm_text, sizeof mm_text, "distances in mm [%s]", mm_src);
+    snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side",
+             mm_text, r->fs_hz, fps_src, left, o->side);
+}
+
 /* The figures of an inversion (seed Figs. 4-6) into dir. */
 static int write_figures(const invert_outputs *o, const gls_invert_result *r)
 {
@@ -133,9 +208,17 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
         t[k] = (double)k / r->fs_hz;
     const unsigned formats = GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF;
     const int side = strcmp(o->side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
+    char caption[1024];
+    figure_caption(o, r, caption, sizeof caption);
     gls_plot_traj_data td;
     memset(&td, 0, sizeof td);
+    /* Both sides of the recording (the figure is "each side"), the
+     * envelope and f0 on the side fitted. */
     td.edge[side] = (gls_plot_curve){r->n, t, r->exp_m};
+    for (int s = 0; s < 2 && o->recording; s++)
+        if (o->recording->side_m[s] && o->recording->n == r->n &&
+            (s != side || strcmp(o->side, "mean") == 0))
+            td.edge[s] = (gls_plot_curve){r->n, t, o->recording->side_m[s]};
     td.env[side] = (gls_plot_curve){r->nframes, r->t_s, r->env_exp_m};
     td.f0[side] = (gls_plot_curve){r->nframes, r->t_s, r->f0_exp_hz};
     gls_plot_params_data pd;
@@ -147,6 +230,7 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     pd.q = r->q;
     pd.ps_pa = r->ps_pa;
     pd.ps_mean_pa = r->ps_mean_pa;
+    pd.caption = caption;
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);
     fd.n = r->n;
@@ -159,6 +243,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     gls_figure *f = NULL;
     gls_status st = gls_plot_trajectories(&td, &f, &diag);
     if (st == GLS_OK)
+        st = gls_figure_caption(f, caption);
+    if (st == GLS_OK)
         st = gls_figure_save(f, o->plot_dir, formats, &diag);
     gls_figure_free(f);
     f = NULL;
@@ -166,6 +252,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
         st = gls_plot_save_params(&pd, o->plot_dir, formats, &diag);
     if (st == GLS_OK)
         st = gls_plot_fit(&fd, &f, &diag);
+    if (st == GLS_OK)
+        st = gls_figure_caption(f, caption);
     if (st == GLS_OK)
         st = gls_figure_save(f, o->plot_dir, formats, &diag);
     gls_figure_free(f);

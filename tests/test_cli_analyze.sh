@@ -74,12 +74,14 @@ else
   bad "flat input: $(cat "$tmp/err")"
 fi
 
-# A clip shorter than one window: no frames (a note on stderr), cycles.
+# A clip shorter than one window: one frame per cycle (a note on stderr),
+# as many as the left cycles measured.
 head -n 200 "$tmp/traj.csv" >"$tmp/clip.csv"
 if "$bin" analyze "$tmp/clip.csv" -o "$tmp/cf.csv" --cycles "$tmp/cc.csv" 2>"$tmp/err" \
-   && [ "$(grep -vc '^#' "$tmp/cf.csv")" -eq 1 ] && grep -q 'shorter than one analysis window' "$tmp/err" \
+   && [ "$(grep -vc '^#' "$tmp/cf.csv")" -eq $(( $(grep -v '^#' "$tmp/cc.csv" | grep -c ',left,') + 1 )) ] \
+   && grep -q 'shorter than one analysis window' "$tmp/err" \
    && [ "$(grep -v '^#' "$tmp/cc.csv" | grep -c ',left,')" -ge 2 ]; then
-  ok "short clip: header-only frames, a note, cycles measured"
+  ok "short clip: one frame per cycle, a note, cycles measured"
 else
   bad "short clip: $(cat "$tmp/err")"
 fi

@@ -45,9 +45,14 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/p2.csv" --plot "$tmp/fig" --wav "$tmp/v
 else
   bad "invert --plot --wav failed"
 fi
-# plot redraws from invert's own tables, 'nan' cells included.
-grep -q ',nan,' "$tmp/params.csv" || bad "expected nan cells in PARAMS (edge frames)"
-if "$bin" plot --params "$tmp/params.csv" --fit "$tmp/fit.csv" -o "$tmp/replot" >/dev/null 2>&1 \
+# plot redraws from invert's own tables, 'nan' cells included (an
+# unfitted frame's, as invert writes them: the last frame made one).
+awk -F, -v OFS=, '/^#/ || /^time_s/ { print; next } { rows[++n] = $0 }
+  END { for (i = 1; i < n; i++) print rows[i]; split(rows[n], c, ",");
+        line = c[1]; for (j = 2; j < 14; j++) line = line ",nan"; print line ",unvoiced" }' \
+  "$tmp/params.csv" >"$tmp/params_nan.csv"
+grep -q ',nan,' "$tmp/params_nan.csv" || bad "expected nan cells in the edited PARAMS"
+if "$bin" plot --params "$tmp/params_nan.csv" --fit "$tmp/fit.csv" -o "$tmp/replot" >/dev/null 2>&1 \
    && [ -s "$tmp/replot/pressure.png" ] && [ -s "$tmp/replot/fit.png" ]; then
   ok "plot redraws invert's PARAMS (with nan cells) and FIT"
 else

@@ -70,6 +70,15 @@ gls_glottis_options gls_glottis_default_options(void);
 
 typedef struct gls_glottis gls_glottis;
 
+/* Returns GLS_OK if options o (NULL: defaults) suit frames of width x
+ * height px (the ROI fits them, the midline's points are 4 px apart, the
+ * edge level in range), else GLS_ERANGE with diag saying which: what
+ * gls_glottis_locate checks of its options, for a caller that knows the
+ * frame size before decoding a whole clip. */
+gls_status gls_glottis_options_check(const gls_glottis_options *o,
+                                     size_t width, size_t height,
+                                     gls_diag *diag);
+
 /* Locates the glottis in clip c (read-only; it must stay alive until
  * gls_glottis_finish) and plans the measurement, in *out. Returns GLS_OK;
  * GLS_ERANGE for a bad ROI or options; GLS_ENODATA if the clip has fewer

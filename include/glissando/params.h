@@ -49,6 +49,12 @@ typedef struct {
     const char *source;    /* the recording's file (all three required) */
     const char *side;      /* left, right or mean */
     const char *method;    /* fast or paper */
+    /* Further '# key=value' lines after side= (the recording's calibration
+     * and conventions, say): nmeta keys and values, none holding a line
+     * break. */
+    size_t nmeta;
+    const char *const *meta_keys;
+    const char *const *meta_values;
 } gls_params_info;
 
 /* Writes the parameter table of r to fp (not closed): masses and

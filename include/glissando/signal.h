@@ -61,6 +61,11 @@ typedef struct {
  * the glottal midline sampled at 2 to 20 kHz, f0 80 to 1000 Hz). */
 gls_signal_options gls_signal_default_options(void);
 
+/* Returns GLS_OK if p's settings are usable at some sampling rate (f0
+ * range, window, hop, levels), else GLS_ERANGE with diag saying which:
+ * the checks of gls_signal_alloc that do not depend on the data. */
+gls_status gls_signal_options_check(const gls_signal_options *p, gls_diag *diag);
+
 typedef struct gls_signal_workspace gls_signal_workspace;
 
 /* Allocates a workspace in *out for signals sampled at fs_hz of at most

@@ -14,6 +14,11 @@ void gls_ff_forget(void);
  * error if gls_video_log_capture is installed and one was logged. */
 const char *gls_ff_err(int err, char *buf, size_t n);
 
+/* path as FFmpeg must be given a local file: "file:" before a name with a
+ * colon (else "a:b.mkv" is protocol "a"), into buf of n bytes; path
+ * itself otherwise. Not for globs (glob(3) would look for "file:"). */
+const char *gls_ff_local(const char *path, char *buf, size_t n);
+
 /* Asks the system to back bytes [p, p + n) of a frame block with large
  * pages and to map them now (Linux; elsewhere nothing). Only the whole
  * large pages inside the range are affected; the contents are kept. */

@@ -329,7 +329,11 @@ static gls_status probe(reader *r)
         av_dict_set(&fopts, "pattern_type",
                     strchr(r->path, '%') ? "sequence" : "glob", 0);
     }
-    int ret = avformat_open_input(&r->fmt, r->path, ifmt, &fopts);
+    char local[4200];
+    const int glob = pattern && !strchr(r->path, '%');
+    int ret = avformat_open_input(
+        &r->fmt, glob ? r->path : gls_ff_local(r->path, local, sizeof local),
+        ifmt, &fopts);
     av_dict_free(&fopts);
     if (ret < 0) {
         const int bad = ret == AVERROR_INVALIDDATA || ret == AVERROR_EOF;

@@ -2,6 +2,7 @@
  * codec table; then, per call, the target (a temporary file or folder),
  * the encoder and muxer, the frames, and the commit. */
 #include "glissando/video.h"
+#include "glissando/output.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -165,9 +166,14 @@ static gls_status make_target(writer *w)
             return FAIL(w, GLS_EIO, "cannot create output: %s",
                         strerror(errno));
         }
-        (void)fchmod(fd, 0644);
+        /* Mode 0666 less the umask, as every other output (mkstemp makes
+         * 0600). */
+        const mode_t mask = umask(0);
+        umask(mask);
+        (void)fchmod(fd, 0666 & ~mask);
         close(fd);
         w->tmp_made = 1;
+        gls_output_temporary_add(w->tmp); /* removed on SIGINT/SIGTERM */
         return GLS_OK;
     }
     w->tmp = malloc(n + 32);
@@ -198,8 +204,10 @@ static void drop_target(writer *w)
 {
     if (!w->tmp_made)
         return;
-    if (!w->tmp_dir)
+    if (!w->tmp_dir) {
+        gls_output_temporary_remove(w->tmp);
         unlink(w->tmp);
+    }
     else {
         char name[4200];
         for (size_t k = 1; k <= w->clip->n; k++)
@@ -216,6 +224,7 @@ static gls_status commit_target(writer *w)
         if (rename(w->tmp, w->path) != 0)
             return FAIL(w, GLS_EIO, "cannot write output: %s",
                         strerror(errno));
+        gls_output_temporary_remove(w->tmp);
         return GLS_OK;
     }
     char from[4200], to[4200];
@@ -272,7 +281,9 @@ static gls_status open_encoder(writer *w, double fps)
 static gls_status open_muxer(writer *w, double fps, double *fps_stored)
 {
     char eb[256];
-    int ret = avformat_alloc_output_context2(&w->oc, w->ofmt, NULL, w->tmp);
+    char local[4200];
+    int ret = avformat_alloc_output_context2(
+        &w->oc, w->ofmt, NULL, gls_ff_local(w->tmp, local, sizeof local));
     if (ret < 0 || !w->oc)
         return GLS_ENOMEM;
     w->vs = avformat_new_stream(w->oc, NULL);
@@ -286,7 +297,9 @@ static gls_status open_muxer(writer *w, double fps, double *fps_stored)
     w->vs->time_base = w->ec->time_base;
     w->vs->avg_frame_rate = w->rate;
     w->vs->r_frame_rate = w->rate;
-    ret = w->nofile ? 0 : avio_open(&w->oc->pb, w->tmp, AVIO_FLAG_WRITE);
+    ret = w->nofile ? 0
+                    : avio_open(&w->oc->pb, gls_ff_local(w->tmp, local, sizeof local),
+                                AVIO_FLAG_WRITE);
     if (ret < 0)
         return FAIL(w, GLS_EIO, "cannot write output: %s",
                     gls_ff_err(ret, eb, sizeof eb));

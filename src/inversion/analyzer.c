@@ -129,6 +129,49 @@ const double *gls_invert_analyzer_knots(const gls_invert_analyzer *a,
     return a->knots;
 }
 
+/* Non-zero if knot k of nk lies beyond the frames, on the side of a
+ * voiced outermost frame: the recording phonates there, and the knot
+ * lacks only a whole cycle of its own (the edge cuts it). */
+static int edge_knot_voiced(const gls_invert_analyzer *a, size_t nk, size_t k)
+{
+    if (nk != a->nk || a->nframes == 0)
+        return 0;
+    if (k < a->first)
+        return a->track->voiced[0] != 0;
+    if (k >= a->first + a->nframes)
+        return a->track->voiced[a->nframes - 1] != 0;
+    return 0;
+}
+
+/* f0 and envelope of an edge knot at t from the nearest voiced cycle: its
+ * f0, and the mean peak of the cycles within one of its periods. Leaves
+ * both NaN if there is no voiced cycle. */
+static void nearest_cycles(const gls_signal_cycles *cy, double t,
+                           double *f0_hz, double *env_m)
+{
+    *f0_hz = *env_m = NAN;
+    double best = INFINITY, at = 0.0;
+    for (size_t c = 0; c < cy->n; c++) {
+        const double d = fabs(cy->c[c].peak_s - t);
+        if (cy->c[c].voiced && d < best) {
+            best = d;
+            at = cy->c[c].peak_s;
+            *f0_hz = cy->c[c].f0_hz;
+        }
+    }
+    if (!isfinite(*f0_hz))
+        return;
+    double s = 0.0;
+    size_t m = 0;
+    for (size_t c = 0; c < cy->n; c++) {
+        if (cy->c[c].voiced && fabs(cy->c[c].peak_s - at) <= 1.0 / *f0_hz) {
+            s += cy->c[c].peak;
+            m++;
+        }
+    }
+    *env_m = s / (double)m; /* m >= 1: the nearest cycle itself */
+}
+
 gls_status gls_invert_analyzer_run(void *user, const double *x, size_t n,
                                    double fs_hz, size_t nframes,
                                    const double *t_s, double *f0_hz,
@@ -169,11 +212,9 @@ gls_status gls_invert_analyzer_run(void *user, const double *x, size_t n,
                 f0_hz[k] = cy->c[c].f0_hz;
             }
         }
-        if (!isfinite(f0_hz[k]))
-            continue;
         double s = 0.0;
         size_t m = 0;
-        for (size_t c = 0; c < cy->n; c++) {
+        for (size_t c = 0; isfinite(f0_hz[k]) && c < cy->n; c++) {
             if (cy->c[c].voiced && fabs(cy->c[c].peak_s - t) <= 1.0 / f0_hz[k]) {
                 s += cy->c[c].peak;
                 m++;
@@ -181,6 +222,8 @@ gls_status gls_invert_analyzer_run(void *user, const double *x, size_t n,
         }
         if (m > 0)
             env_m[k] = s / (double)m;
+        else if (edge_knot_voiced(a, nframes, k))
+            nearest_cycles(cy, t, &f0_hz[k], &env_m[k]);
         else
             f0_hz[k] = NAN;
     }

@@ -132,6 +132,8 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
                 " (%s side)\n", info->source, info->side);
     fprintf(fp, "# side=%s\n", info->side);
+    for (size_t i = 0; i < info->nmeta; i++)
+        fprintf(fp, "# %s=%s\n", info->meta_keys[i], info->meta_values[i]);
     fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
                 "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
             info->method, r->converged ? "true" : "false", r->correlation,
