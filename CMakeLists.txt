@@ -97,6 +97,7 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/envelope.c
   src/analysis/cycles.c
   src/analysis/metrics.c
+  src/analysis/measures.c
 )
 # The inversion: the driver and the machinery every method shares, then
 # one file per method (the table is src/inversion/methods.c).
@@ -151,6 +152,7 @@ add_executable(glissando_cli
   cli/cmd_plot.c
   cli/cmd_import_contours.c
   cli/cmd_analyze.c
+  cli/cmd_measure.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_include_directories(glissando_cli PRIVATE

@@ -40,5 +40,6 @@ int cmd_invert(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);
+int cmd_measure(int argc, char **argv);
 
 #endif

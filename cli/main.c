@@ -21,6 +21,8 @@ const cli_command cli_commands[] = {
     {"plot", cmd_plot, "redraw the figures from saved CSV files"},
     {"import-contours", cmd_import_contours,
      "segmented glottal contours to a trajectory CSV"},
+    {"measure", cmd_measure, "glottal-area-waveform measures per cycle "
+     "(open quotient, jitter, ...)"},
 };
 const size_t cli_command_count = sizeof cli_commands / sizeof cli_commands[0];
 

@@ -1,0 +1,329 @@
+/* glissando measure: glottal-area-waveform measures per cycle (CSV) and
+ * their medians (JSON) of an extract, simulate or invert --fit output. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/measures.h"
+#include "glissando/output.h"
+#include "glissando/table.h"
+
+typedef struct {
+    const char *input, *output, *summary, *column;
+    double level, fmin_hz, fmax_hz;
+} measure_args;
+
+static const char measure_usage[] =
+    "usage: glissando measure TRAJ -o MEASURES.csv [--summary M.json] "
+    "[options]\n";
+
+static const char measure_description[] =
+    "Measures the glottal area waveform cycle by cycle: f0, open, closing,\n"
+    "speed, rate and asymmetry quotients, speed index, amplitude symmetry and\n"
+    "phase asymmetry of the left and right folds, glottal gap index, jitter\n"
+    "and shimmer. TRAJ is an extract output (glottal_area_mm2 or _px2, and\n"
+    "the sides as glottal_area_left_*/glottal_area_right_* partial areas or\n"
+    "left_mm/right_mm, left_px/right_px edges), a simulate output (the same\n"
+    "names) or an invert --fit output (model_mm; no sides).\n";
+
+/* Area columns looked for, in order, unless --column names one. */
+static const char *const area_names[] = {"glottal_area_mm2",
+                                         "glottal_area_px2", "model_mm"};
+#define NAREA (sizeof area_names / sizeof area_names[0])
+/* Side pairs, in order: partial areas first, then edge distances. */
+static const char *const side_names[][2] = {
+    {"glottal_area_left_mm2", "glottal_area_right_mm2"},
+    {"glottal_area_left_px2", "glottal_area_right_px2"},
+    {"left_mm", "right_mm"},
+    {"left_px", "right_px"},
+};
+#define NSIDE (sizeof side_names / sizeof side_names[0])
+/* time_s, the areas, the sides, --column. */
+#define NCOLS (1 + NAREA + 2 * NSIDE + 1)
+
+static int parse_args(int argc, char **argv, measure_args *a)
+{
+    const gls_measures_options d = gls_measures_default_options();
+    memset(a, 0, sizeof *a);
+    a->level = d.level;
+    a->fmin_hz = d.signal.fmin_hz;
+    a->fmax_hz = d.signal.fmax_hz;
+    const cli_option options[] = {
+        {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F",
+         "cycles CSV: cycle,t_start_s,t_end_s,f0_hz,open_quotient,... "
+         "('nan' where a measure is not defined)"), .alias = "-o"},
+        {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
+         "JSON: the median of each measure under its name, and the "
+         "recording's jitter, shimmer and f0 statistics under 'recording'")},
+        {CLI_OPTION("--column", CLI_OPT_STRING, &a->column, "NAME",
+         "the area waveform's column (default: the first of "
+         "glottal_area_mm2, glottal_area_px2, model_mm)")},
+        {CLI_OPTION("--level", CLI_OPT_DOUBLE, &a->level, "F",
+         "open/closed threshold, fraction of each cycle's range above its "
+         "trough, in [0, 0.5) (default 0.05)")},
+        {CLI_OPTION("--fmin", CLI_OPT_DOUBLE, &a->fmin_hz, "HZ",
+         "lowest f0 looked for (default 80)")},
+        {CLI_OPTION("--fmax", CLI_OPT_DOUBLE, &a->fmax_hz, "HZ",
+         "highest f0 (default 1000)")},
+        CLI_OPTIONS_END,
+    };
+    const cli_command_spec spec = {
+        "measure", measure_usage, measure_description, options,
+        "Definitions and their sources: docs/measures.md.\n", 1, "input"};
+    const int rc = cli_parse(&spec, argc, argv, &a->input, NULL);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (!a->input) {
+        cli_error("measure: no input; give a trajectory CSV");
+        return CLI_USAGE;
+    }
+    if (!a->output) {
+        cli_error("measure: no output file; give -o MEASURES.csv");
+        return CLI_USAGE;
+    }
+    if (!(a->level >= 0.0 && a->level < 0.5)) {
+        cli_error("--level %g must be in [0, 0.5)", a->level);
+        return CLI_USAGE;
+    }
+    if (gls_output_same_file(a->input, a->output) ||
+        (a->summary && gls_output_same_file(a->input, a->summary))) {
+        cli_error("measure: an output is the input %s; choose another name",
+                  a->input);
+        return CLI_USAGE;
+    }
+    if (a->summary && (strcmp(a->summary, a->output) == 0 ||
+                       gls_output_same_file(a->summary, a->output))) {
+        cli_error("measure: --summary and -o name the same file %s",
+                  a->output);
+        return CLI_USAGE;
+    }
+    return CLI_CONTINUE;
+}
+
+/* The signals taken from the table. */
+typedef struct {
+    size_t n;
+    double fs_hz, t0_s;
+    double *area, *left, *right; /* left/right NULL if absent */
+    const char *area_name, *left_name, *right_name;
+} measure_input;
+
+static void column(const gls_table *t, size_t c, double *out)
+{
+    for (size_t k = 0; k < t->rows; k++)
+        out[k] = t->data[k * t->cols + c];
+}
+
+static int read_input(const measure_args *a, measure_input *in)
+{
+    const char *names[NCOLS];
+    int req[NCOLS];
+    size_t c = 0;
+    names[c++] = "time_s";
+    for (size_t i = 0; i < NAREA; i++)
+        names[c++] = area_names[i];
+    for (size_t i = 0; i < NSIDE; i++) {
+        names[c++] = side_names[i][0];
+        names[c++] = side_names[i][1];
+    }
+    if (a->column)
+        names[c++] = a->column;
+    for (size_t i = 0; i < NCOLS; i++)
+        req[i] = GLS_COL_OPTIONAL_NAN;
+    req[0] = GLS_COL_REQUIRED;
+    if (a->column)
+        req[NCOLS - 1] = GLS_COL_REQUIRED;
+    gls_table *t = NULL;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_status st = gls_table_read(a->input, names, req, c, &t, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return cli_exit_for(st);
+    }
+    memset(in, 0, sizeof *in);
+    size_t ca = a->column ? NCOLS - 1 : 0;
+    for (size_t i = 0; !ca && i < NAREA; i++)
+        if (t->present[1 + i])
+            ca = 1 + i;
+    const double *time = t->data;
+    const size_t n = t->rows;
+    if (!ca || n < 3 || !(time[(n - 1) * t->cols] > time[0])) {
+        cli_error("measure: %s: %s", a->input,
+                  !ca ? "no area column (glottal_area_mm2, glottal_area_px2, "
+                        "model_mm; or give --column)"
+                      : "fewer than 3 rows or time_s not increasing");
+        gls_table_free(t);
+        return CLI_DATA;
+    }
+    in->n = n;
+    in->t0_s = time[0];
+    in->fs_hz = (double)(n - 1) / (time[(n - 1) * t->cols] - time[0]);
+    in->area_name = a->column ? a->column : area_names[ca - 1];
+    size_t cs = 0;
+    for (size_t i = 0; !cs && i < NSIDE; i++)
+        if (t->present[1 + NAREA + 2 * i] && t->present[2 + NAREA + 2 * i])
+            cs = 1 + NAREA + 2 * i;
+    in->area = malloc(n * sizeof(double));
+    if (cs) {
+        in->left = malloc(n * sizeof(double));
+        in->right = malloc(n * sizeof(double));
+    }
+    if (!in->area || (cs && (!in->left || !in->right))) {
+        cli_error("measure: out of memory for %zu samples", n);
+        gls_table_free(t);
+        return CLI_DATA;
+    }
+    column(t, ca, in->area);
+    if (cs) {
+        column(t, cs, in->left);
+        column(t, cs + 1, in->right);
+        in->left_name = names[cs];
+        in->right_name = names[cs + 1];
+    }
+    gls_table_free(t);
+    return CLI_OK;
+}
+
+static void put_value(FILE *fp, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, ",%.6g", v);
+    else
+        fputs(",nan", fp);
+}
+
+static void write_csv(FILE *fp, const measure_args *a, const measure_input *in,
+                      const gls_measures_result *r)
+{
+    fprintf(fp, "# glissando measure: glottal-area-waveform measures per "
+                "cycle (docs/measures.md)\n# source=%s\n# area_column=%s\n"
+                "# sides=%s%s%s\n# fs_hz=%.10g\n# level=%.6g\n",
+            a->input, in->area_name, in->left_name ? in->left_name : "none",
+            in->left_name ? "," : "", in->right_name ? in->right_name : "",
+            in->fs_hz, a->level);
+    fputs("cycle,t_start_s,t_end_s", fp);
+    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
+        fprintf(fp, ",%s", gls_measures_name((gls_measure)m));
+    fputc('\n', fp);
+    for (size_t i = 0; i < r->n; i++) {
+        const gls_measures_cycle *c = &r->cycle[i];
+        fprintf(fp, "%zu,%.9f,%.9f", i + 1, c->t_start_s + in->t0_s,
+                c->t_end_s + in->t0_s);
+        for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
+            put_value(fp, c->value[m]);
+        fputc('\n', fp);
+    }
+}
+
+static void add_number(cJSON *j, const char *key, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(j, key, v);
+    else
+        cJSON_AddNullToObject(j, key);
+}
+
+static char *summary_text(const measure_args *a, const measure_input *in,
+                          const gls_measures_result *r)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON *rec = cJSON_CreateObject();
+    if (!j || !rec) {
+        cJSON_Delete(j);
+        cJSON_Delete(rec);
+        return NULL;
+    }
+    cJSON_AddStringToObject(j, "source", a->input);
+    cJSON_AddStringToObject(j, "area_column", in->area_name);
+    cJSON_AddNumberToObject(j, "fs_hz", in->fs_hz);
+    cJSON_AddNumberToObject(j, "level", a->level);
+    cJSON_AddNumberToObject(j, "cycles", (double)r->n);
+    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
+        add_number(j, gls_measures_name((gls_measure)m), r->median[m]);
+    add_number(rec, "jitter_percent", r->jitter_percent);
+    add_number(rec, "shimmer_percent", r->shimmer_percent);
+    add_number(rec, "f0_mean_hz", r->f0_mean_hz);
+    add_number(rec, "f0_sd_hz", r->f0_sd_hz);
+    add_number(rec, "f0_min_hz", r->f0_min_hz);
+    add_number(rec, "f0_max_hz", r->f0_max_hz);
+    cJSON_AddItemToObject(j, "recording", rec);
+    char *text = cJSON_Print(j);
+    cJSON_Delete(j);
+    return text;
+}
+
+/* Writes text (or the CSV when text is NULL) to path atomically. */
+static int write_file(const char *path, const char *text,
+                      const measure_args *a, const measure_input *in,
+                      const gls_measures_result *r)
+{
+    gls_output o;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_output_open(&o, path, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, NULL);
+        return CLI_DATA;
+    }
+    if (text)
+        fprintf(o.fp, "%s\n", text);
+    else
+        write_csv(o.fp, a, in, r);
+    if (gls_output_commit(&o, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, NULL);
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+int cmd_measure(int argc, char **argv)
+{
+    measure_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    measure_input in;
+    memset(&in, 0, sizeof in);
+    rc = read_input(&a, &in);
+    gls_measures_result *r = NULL;
+    if (rc == CLI_OK) {
+        gls_measures_options o = gls_measures_default_options();
+        o.level = a.level;
+        o.signal.fmin_hz = a.fmin_hz;
+        o.signal.fmax_hz = a.fmax_hz;
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        const gls_status st = gls_measures_compute(
+            in.area, in.left, in.right, in.n, in.fs_hz, &o, &r, &diag);
+        if (st != GLS_OK) {
+            cli_error("measure: %s: %s", a.input,
+                      diag.message[0] ? diag.message : gls_strerror(st));
+            rc = cli_exit_for(st);
+        } else if (r->n == 0) {
+            cli_error("measure: %s: no glottal cycle found in %s (f0 %g to "
+                      "%g Hz)", a.input, in.area_name, a.fmin_hz, a.fmax_hz);
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK)
+        rc = write_file(a.output, NULL, &a, &in, r);
+    if (rc == CLI_OK && a.summary) {
+        char *text = summary_text(&a, &in, r);
+        if (!text) {
+            cli_error("measure: out of memory for the summary");
+            rc = CLI_DATA;
+        } else {
+            rc = write_file(a.summary, text, &a, &in, r);
+        }
+        free(text);
+    }
+    gls_measures_free(r);
+    free(in.area);
+    free(in.left);
+    free(in.right);
+    return rc;
+}
