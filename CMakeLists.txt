@@ -98,6 +98,7 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/cycles.c
   src/analysis/metrics.c
   src/analysis/measures.c
+  src/analysis/pvg.c
 )
 # The inversion: the driver and the machinery every method shares, then
 # one file per method (the table is src/inversion/methods.c).
@@ -117,6 +118,7 @@ set(GLS_FIGURES_SOURCES
   src/figures/figure_layout.c
   src/figures/figure_draw.c
   src/figures/seed_figures.c
+  src/figures/pvg_draw.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}

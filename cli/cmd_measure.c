@@ -25,10 +25,11 @@ static const char measure_description[] =
     "Measures the glottal area waveform cycle by cycle: f0, open, closing,\n"
     "speed, rate and asymmetry quotients, speed index, amplitude symmetry and\n"
     "phase asymmetry of the left and right folds, glottal gap index, jitter\n"
-    "and shimmer. TRAJ is an extract output (glottal_area_mm2 or _px2, and\n"
-    "the sides as glottal_area_left_*/glottal_area_right_* partial areas or\n"
-    "left_mm/right_mm, left_px/right_px edges), a simulate output (the same\n"
-    "names) or an invert --fit output (model_mm; no sides).\n";
+    "and shimmer. TRAJ is an extract output (glottal_area_mm2 or _px2; the\n"
+    "sides as partial areas left_area_*/right_area_* or glottal_area_left_*/\n"
+    "glottal_area_right_*, else as edges left_mm/right_mm or left_px/\n"
+    "right_px), a simulate output (the same names) or an invert --fit output\n"
+    "(model_mm; no sides).\n";
 
 /* Area columns looked for, in order, unless --column names one. */
 static const char *const area_names[] = {"glottal_area_mm2",
@@ -36,6 +37,8 @@ static const char *const area_names[] = {"glottal_area_mm2",
 #define NAREA (sizeof area_names / sizeof area_names[0])
 /* Side pairs, in order: partial areas first, then edge distances. */
 static const char *const side_names[][2] = {
+    {"left_area_mm2", "right_area_mm2"},
+    {"left_area_px2", "right_area_px2"},
     {"glottal_area_left_mm2", "glottal_area_right_mm2"},
     {"glottal_area_left_px2", "glottal_area_right_px2"},
     {"left_mm", "right_mm"},

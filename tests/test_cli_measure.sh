@@ -71,12 +71,12 @@ else bad "open quotient against the model's open phase"; fi
 # so the amplitude symmetry index is 0.6; an invert --fit style file
 # through --column.
 awk -F, 'BEGIN { OFS = "," } /^#/ { next }
-  !h { h = 1; print "time_s,glottal_area_mm2,glottal_area_left_mm2,glottal_area_right_mm2,left_mm,right_mm,model_mm"; for (i = 1; i <= NF; i++) col[$i] = i; next }
+  !h { h = 1; print "time_s,glottal_area_mm2,left_area_mm2,right_area_mm2,left_mm,right_mm,model_mm"; for (i = 1; i <= NF; i++) col[$i] = i; next }
   { a = $col["glottal_area_mm2"]; print $1, a, 0.5 * a, 0.3 * a, $col["left_mm"], $col["right_mm"], $col["left_mm"] }' \
   "$tmp/sim.csv" >"$tmp/parts.csv"
 "$bin" measure "$tmp/parts.csv" -o "$tmp/p.csv" --summary "$tmp/p.json" 2>"$tmp/err" \
   || bad "measure parts: $(cat "$tmp/err")"
-check "partial areas chosen" grep -q '^# sides=glottal_area_left_mm2,glottal_area_right_mm2$' "$tmp/p.csv"
+check "partial areas chosen" grep -q "^# sides=left_area_mm2,right_area_mm2$" "$tmp/p.csv"
 check "amplitude symmetry index 0.6" python3 -c "
 import json, sys; j = json.load(open('$tmp/p.json'))
 sys.exit(abs(j['amplitude_symmetry_index'] - 0.6) > 1e-3)"

@@ -33,6 +33,8 @@
 #include "glissando/synthvideo.h"
 
 #include "glissando/signal.h"
+#include "glissando/measures.h"
+#include "glissando/pvg.h"
 #include "glissando/invert.h"
 #include "glissando/plot.h"
 
