@@ -88,6 +88,9 @@ set(GLS_EXTRACT_SOURCES
   src/extract/video_read.c
   src/extract/video_write.c
   src/extract/glottis.c
+  src/extract/glottis_locate.c
+  src/extract/glottis_segment.c
+  src/extract/glottis_finish.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
 )
