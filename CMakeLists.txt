@@ -93,6 +93,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_finish.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
+  src/extract/pvg_glottis.c
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c

@@ -9,6 +9,7 @@
 
 #include "glissando/pvg.h"
 #include "glissando/table.h"
+#include "synthclip.h"
 #include "testutil.h"
 
 #ifdef GLS_HAVE_CAIRO
@@ -159,8 +160,53 @@ static void test_errors(void)
     gls_pvg_free(NULL);
 }
 
+/* From a synthetic video: 64 frames, lens-shaped gap opening to 7 px on
+ * the left and 6 px on the right mid-glottis (tests/synthclip.h). */
+static void test_from_glottis(void)
+{
+    gls_clip *c = small_clip();
+    gls_glottis *g = NULL;
+    gls_diag d = {0};
+    const gls_glottis_options o = gls_glottis_default_options();
+    CHECK(c && gls_glottis_extract(c, &o, &g, &d) == GLS_OK,
+          "synthetic clip extracted (%s)", d.message);
+    gls_pvg *p = NULL;
+    CHECK(g && gls_pvg_from_glottis(g, 4000.0, 1.0, &p, &d) == GLS_OK && p &&
+              p->frames == 64,
+          "PVG from the glottis: %zu frames x %zu positions",
+          p ? p->frames : 0, p ? p->positions : 0);
+    if (p) {
+        /* The profiles span more than the gap, so look for the peak over
+         * positions; the ends of the profile range lie beyond the gap. */
+        const size_t P = p->positions;
+        double lmax = 0.0, rmax = 0.0, lend = 0.0, lclosed = 0.0;
+        for (size_t k = 0; k < p->frames; k++)
+            for (size_t j = 0; j < P; j++) {
+                const double l = p->left[k * P + j], r = p->right[k * P + j];
+                if (!isfinite(l) || !isfinite(r))
+                    continue;
+                lmax = fmax(lmax, l);
+                rmax = fmax(rmax, r);
+                if (j == 0 || j == P - 1)
+                    lend = fmax(lend, l);
+                if (k % 12 >= 7)
+                    lclosed = fmax(lclosed, fmax(l, r)); /* closed phase */
+            }
+        CHECK(fabs(lmax - 7.0) < 1.0 && fabs(rmax - 6.0) < 1.0 && lmax > rmax,
+              "peaks: left %.2f px (7), right %.2f px (6), within 1 px, "
+              "left wider", lmax, rmax);
+        CHECK(lend < 0.5 * lmax, "the lens: near 0 at the profile range's "
+              "ends (%.2f px)", lend);
+        CHECK(lclosed < 1.0, "closed phase: %.2f px (< 1)", lclosed);
+    }
+    gls_pvg_free(p);
+    gls_glottis_free(g);
+    gls_clip_free(c);
+}
+
 int main(void)
 {
+    test_from_glottis();
     test_raster();
     test_csv_png();
     test_errors();

@@ -20,6 +20,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "glissando/glottis.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -45,6 +46,18 @@ gls_status gls_pvg_alloc(gls_pvg **out, size_t frames, size_t positions,
 
 /* Frees p; NULL is allowed. */
 void gls_pvg_free(gls_pvg *p);
+
+/* Builds the PVG of a finished glottis measurement g (gls_glottis_finish
+ * done) in *out: one position per sampling profile, in the order
+ * gls_glottis_edges gives them (position 0 at the midline's end a, which
+ * extraction does not label anterior or posterior), each edge point's
+ * perpendicular distance from the frame's midline (gls_glottis_midline)
+ * times unit_per_px (1 for px, the calibration for mm); frames at
+ * fs_hz. Returns GLS_OK, GLS_EINVAL, GLS_ENODATA (no profiles), GLS_ENOMEM.
+ * Free with gls_pvg_free. */
+gls_status gls_pvg_from_glottis(const gls_glottis *g, double fs_hz,
+                                double unit_per_px, gls_pvg **out,
+                                gls_diag *diag);
 
 /* Returns the largest finite distance of p (either fold), 0 if none. */
 double gls_pvg_max(const gls_pvg *p);
