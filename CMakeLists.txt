@@ -95,6 +95,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_finish.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
+  src/extract/pvg_glottis.c
 )
 set(GLS_ANALYSIS_SOURCES
   src/analysis/signal.c
@@ -102,6 +103,8 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/envelope.c
   src/analysis/cycles.c
   src/analysis/metrics.c
+  src/analysis/measures.c
+  src/analysis/pvg.c
 )
 # The inversion: the driver and the machinery every method shares, then
 # one file per method (the table is src/inversion/methods.c).
@@ -121,6 +124,7 @@ set(GLS_FIGURES_SOURCES
   src/figures/figure_layout.c
   src/figures/figure_draw.c
   src/figures/seed_figures.c
+  src/figures/pvg_draw.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}
@@ -157,6 +161,7 @@ add_executable(glissando_cli
   cli/cmd_plot.c
   cli/cmd_import_contours.c
   cli/cmd_analyze.c
+  cli/cmd_measure.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_include_directories(glissando_cli PRIVATE
