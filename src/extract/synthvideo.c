@@ -123,14 +123,10 @@ gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
     return GLS_OK;
 }
 
-gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
-                            const double *right_px, size_t n, gls_clip **out,
-                            gls_diag *diag)
+/* Every edge distance a finite number >= 0, else GLS_ERANGE naming it. */
+static gls_status check_edges(const double *left_px, const double *right_px,
+                              size_t n, gls_diag *diag)
 {
-    *out = NULL;
-    gls_status st = gls_synth_options_check(o, diag);
-    if (st != GLS_OK)
-        return st;
     for (size_t k = 0; k < n; k++) {
         if (!(left_px[k] >= 0.0) || !(right_px[k] >= 0.0) ||
             !isfinite(left_px[k]) || !isfinite(right_px[k])) {
@@ -139,6 +135,20 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
             return GLS_ERANGE;
         }
     }
+    return GLS_OK;
+}
+
+gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
+                            const double *right_px, size_t n, gls_clip **out,
+                            gls_diag *diag)
+{
+    *out = NULL;
+    gls_status st = gls_synth_options_check(o, diag);
+    if (st != GLS_OK)
+        return st;
+    st = check_edges(left_px, right_px, n, diag);
+    if (st != GLS_OK)
+        return st;
     gls_clip *c = NULL;
     st = gls_clip_alloc(&c, o->width, o->height, n);
     if (st != GLS_OK) {
@@ -254,7 +264,7 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 double v = base[y * w + x] * gain *
                            (tissue * (1.0 - g) + o->gap * g);
                 for (size_t hi = 0; hi < o->highlights; hi++) {
-                    if (!hl_on[hi])
+                    if (!(hl_on[hi] > 0.0))
                         continue;
                     const double hx = ox + hl_s[hi] * ux + hl_r[hi] * nx;
                     const double hy = oy + hl_s[hi] * uy + hl_r[hi] * ny;
