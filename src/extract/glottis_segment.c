@@ -20,6 +20,12 @@
 #define MIN_SEEDS 2
 /* How far (px, across) the gap may reach beyond its dark core. */
 #define CORE_REACH_PX 4.0
+/* A gap this wide (px) or narrower may never reach the dark core level:
+ * the blur (about 0.8 px) lifts its darkest sample, so such a run (a
+ * tapering tip) may reach twice as far along the glottis beyond the
+ * core's ends; a wider run that stays above it is a shadow, not the
+ * gap. */
+#define SLIT_PX 3.0
 
 /* Samples every profile of frame f into g->tmp, then smooths with the
  * 3 x 3 binomial (about the reference's 0.8 px Gaussian) into g->img. */
@@ -93,40 +99,75 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
             g->cell[g->queue[t]] = CELL_REJECTED;
 }
 
-/* Keeps, on profiles where the gap has a dark core (below the level a
- * third of the way from the gap to the folds), only the gap cells within
- * CORE_REACH_PX of it: the half level of a blurred edge lies close to
- * the dark interior, while a shadow joined to the gap (between the folds
- * and the ventricular tissue) stays a little brighter than the gap over
- * a long way. */
+/* Keeps only the gap cells within CORE_REACH_PX of the gap's dark core
+ * (cells below the level a third of the way from the gap to the folds):
+ * the half level of a blurred edge lies close to the dark interior,
+ * while a shadow joined to the gap (between the folds and the ventricular
+ * tissue, or running on past the glottal ends) stays a little brighter
+ * than the gap over a long way. On a profile with a core the reach is
+ * measured across it; on a profile without one (an end of the gap, or a
+ * shadow band beyond it) beyond the frame's outermost cored profiles,
+ * in both directions from the core of the nearest profiles: within
+ * CORE_REACH_PX along the glottis, or twice that for a run no wider
+ * than SLIT_PX. Coreless profiles between cored ones and a frame with
+ * no core at all are kept whole. */
 static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
 {
-    const size_t plen = g->plen;
+    const size_t plen = g->plen, rows = g->rows;
     const double reach = CORE_REACH_PX;
-    for (size_t i = 0; i < g->rows; i++) {
+    const float far = 1e9f;
+    float *dist = g->tmp; /* across distance to the profile's core */
+    ptrdiff_t first_core = -1, last_core = -1;
+    for (size_t i = 0; i < rows; i++) {
         const float *p = g->img + i * plen;
-        uint8_t *c = g->cell + i * plen;
+        const uint8_t *c = g->cell + i * plen;
         const float deep = (float)(lev->gap + (lev->fold - lev->gap) / 3.0) * g->ref[i];
-        double last = -1e9;
-        int any = 0;
-        float *dist = g->tmp + i * plen;
+        float *d = dist + i * plen;
+        float last = -far;
         for (size_t j = 0; j < plen; j++) {
-            if (c[j] == CELL_GAP && p[j] < deep) {
-                last = (double)j;
-                any = 1;
-            }
-            dist[j] = (float)((double)j - last);
+            if (c[j] == CELL_GAP && p[j] < deep)
+                last = (float)j;
+            d[j] = (float)j - last;
         }
-        if (!any)
-            continue;
-        last = 1e9;
+        last = far;
         for (size_t j = plen; j-- > 0;) {
             if (c[j] == CELL_GAP && p[j] < deep)
-                last = (double)j;
-            const float d = (float)(last - (double)j);
-            if (d < dist[j])
-                dist[j] = d;
-            if (c[j] == CELL_GAP && dist[j] > reach)
+                last = (float)j;
+            if (last - (float)j < d[j])
+                d[j] = last - (float)j;
+        }
+        if (d[0] < far / 2) {
+            if (first_core < 0)
+                first_core = (ptrdiff_t)i;
+            last_core = (ptrdiff_t)i;
+        }
+    }
+    if (first_core < 0)
+        return;
+    const ptrdiff_t ra = (ptrdiff_t)(2.0 * reach);
+    for (size_t i = 0; i < rows; i++) {
+        /* Between cored profiles a coreless one is a narrow part of the
+         * gap (as in an opening phase) and stays whole. The reach along
+         * is scaled so that one disc test covers both reaches. */
+        uint8_t *c = g->cell + i * plen;
+        size_t count = 0;
+        for (size_t j = 0; j < plen; j++)
+            count += c[j] == CELL_GAP;
+        const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
+        const double r_along = (double)count > SLIT_PX ? reach : 2.0 * reach;
+        for (size_t j = 0; j < plen; j++) {
+            if (c[j] != CELL_GAP)
+                continue;
+            double best = dist[i * plen + j];
+            if (beyond)
+                for (ptrdiff_t di = -ra; di <= ra; di++) {
+                    const ptrdiff_t k = (ptrdiff_t)i + di;
+                    if (k < 0 || k >= (ptrdiff_t)rows || di == 0)
+                        continue;
+                    const double a = dist[(size_t)k * plen + j];
+                    best = fmin(best, hypot((double)di * reach / r_along, a));
+                }
+            if (best > reach && (beyond || dist[i * plen] < far / 2))
                 c[j] = CELL_REJECTED;
         }
     }
