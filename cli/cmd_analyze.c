@@ -41,12 +41,14 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     const cli_option options[] = {
         {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F",
          "frames CSV: time_s,f0_left_hz,f0_right_hz,env_left_mm, "
-         "env_right_mm,voiced; 'nan' where a side is missing or unvoiced; "
-         "voiced is 1 if any side is"), .alias = "-o"},
+         "env_right_mm,voiced (env_*_fs, full scale, for audio); 'nan' where "
+         "a side is missing or unvoiced; voiced is 1 if any side is"),
+         .alias = "-o"},
         {CLI_OPTION("--cycles", CLI_OPT_STRING, &a->cycles, "F",
          "also write the glottal cycles: start_s,end_s,side, "
-         "f0_hz,peak_mm,open_quotient, and the left/right phase difference "
-         "as metadata (works on clips of a few cycles)")},
+         "f0_hz,peak_mm,open_quotient (peak_fs,contact_quotient for audio "
+         "such as EGG), and the left/right phase difference as metadata "
+         "(works on clips of a few cycles)")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->window_s, "S",
          "analysis window in s (default 4 periods of --fmin)"),
          .seen = &have_window},
@@ -65,10 +67,13 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     const int rc = cli_parse(&spec, argc, argv, &a->input, NULL);
     if (rc != CLI_CONTINUE)
         return rc;
-    if (have_window && !(a->window_s > 0.0)) {
-        cli_error("--window %g must be > 0 s", a->window_s);
+    gls_signal_options sp = gls_signal_default_options();
+    sp.window_s = a->window_s;
+    sp.hop_s = a->hop_s;
+    sp.fmin_hz = a->fmin_hz;
+    sp.fmax_hz = a->fmax_hz;
+    if (cli_check_signal_options(&sp, have_window) != CLI_CONTINUE)
         return CLI_USAGE;
-    }
     if (!a->input) {
         cli_error("analyze: no input; give a trajectory CSV or a WAV file");
         return CLI_USAGE;
@@ -77,17 +82,12 @@ static int parse_args(int argc, char **argv, analyze_args *a)
         cli_error("analyze: no output file; give -o FRAMES.csv");
         return CLI_USAGE;
     }
-    if (gls_output_same_file(a->input, a->output) ||
-        (a->cycles && gls_output_same_file(a->input, a->cycles))) {
-        cli_error("analyze: an output is the input %s; choose another name",
-                  a->input);
+    const cli_path paths[] = {CLI_IN("INPUT", a->input),
+                              CLI_OUT("-o", a->output),
+                              CLI_OUT("--cycles", a->cycles)};
+    if (cli_check_paths("analyze", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
         return CLI_USAGE;
-    }
-    if (a->cycles && (strcmp(a->cycles, a->output) == 0 ||
-                      gls_output_same_file(a->cycles, a->output))) {
-        cli_error("analyze: --cycles and -o name the same file %s", a->output);
-        return CLI_USAGE;
-    }
     return CLI_CONTINUE;
 }
 
@@ -179,10 +179,11 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
                        const gls_signal_options *p, int have_phase,
                        double phase, size_t pairs)
 {
+    char source[4200];
     fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
                 "# fmin_hz=%.10g\n# fmax_hz=%.10g\n# source=%s\n",
             in->fs_hz, p->window_s, p->hop_s, p->fmin_hz, p->fmax_hz,
-            a->input);
+            cli_meta_text(a->input, source, sizeof source));
     fprintf(fp, "# unit=%s\n", in->audio ? "full_scale" : "mm");
     fprintf(fp, "# sides=%s%s%s\n", in->x[0] ? "left" : "",
             in->x[0] && in->x[1] ? "," : "", in->x[1] ? "right" : "");
@@ -196,19 +197,67 @@ static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
     }
 }
 
+/* The voiced cycle of c around time t (s), or NULL. */
+static const gls_signal_cycle *cycle_at(const gls_signal_cycles *c, double t)
+{
+    for (size_t i = 0; c && i < c->n; i++)
+        if (c->c[i].voiced && c->c[i].start_s <= t && t < c->c[i].end_s)
+            return &c->c[i];
+    return NULL;
+}
+
+/* A clip shorter than one analysis window (typical of real high-speed
+ * clips: 30 to 160 frames) has no window frames: one frame per voiced
+ * cycle of the first side instead, at the cycle's centre, with its f0 and
+ * peak, and the other side's cycle around that time. */
+static void write_cycle_frames(FILE *fp, const inputs *in,
+                               gls_signal_cycles *const cycles[2])
+{
+    const int first = cycles[0] ? 0 : 1;
+    for (size_t i = 0; cycles[first] && i < cycles[first]->n; i++) {
+        const gls_signal_cycle *c = &cycles[first]->c[i];
+        if (!c->voiced)
+            continue;
+        const double t = 0.5 * (c->start_s + c->end_s);
+        const gls_signal_cycle *side[2];
+        side[first] = c;
+        side[1 - first] = cycle_at(cycles[1 - first], t);
+        fprintf(fp, "%.7f", in->t0_s + t);
+        for (int s = 0; s < 2; s++) {
+            fputc(',', fp);
+            put_value(fp, "%.4f", side[s] ? side[s]->f0_hz : NAN);
+        }
+        for (int s = 0; s < 2; s++) {
+            fputc(',', fp);
+            put_value(fp, "%.6f", side[s] ? side[s]->peak : NAN);
+        }
+        fputs(",1\n", fp);
+    }
+}
+
 static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
                          const gls_signal_options *p,
                          const gls_signal_workspace *w,
-                         gls_signal_track *const tracks[2], int have_phase,
+                         gls_signal_track *const tracks[2],
+                         gls_signal_cycles *const cycles[2], int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
                 "refined against the glide, envelope by synchronous folding "
                 "(docs/analysis.md)\n");
     write_meta(fp, a, in, p, have_phase, phase, pairs);
-    fputs("time_s,f0_left_hz,f0_right_hz,env_left_mm,env_right_mm,voiced\n",
-          fp);
     const size_t nframes = gls_signal_frames(w, in->n);
+    if (nframes == 0)
+        fprintf(fp, "# frames_from=cycles (the clip is shorter than one "
+                    "analysis window: one frame per glottal cycle, at its "
+                    "centre, with its f0 and peak)\n");
+    /* Named by what they are for the input: mm of a trajectory, full
+     * scale of an audio (EGG) signal. */
+    const char *u = in->audio ? "fs" : "mm";
+    fprintf(fp, "time_s,f0_left_hz,f0_right_hz,env_left_%s,env_right_%s,voiced\n",
+            u, u);
+    if (nframes == 0)
+        write_cycle_frames(fp, in, cycles);
     for (size_t k = 0; k < nframes; k++) {
         int voiced = 0;
         fprintf(fp, "%.7f", in->t0_s + gls_signal_frame_time(w, k));
@@ -233,11 +282,17 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
     fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
                 "to the next (docs/analysis.md); voiced cycles only\n");
     write_meta(fp, a, in, p, have_phase, phase, pairs);
-    fprintf(fp, "# open_quotient: fraction of the cycle above %s + %.2f "
-                "(peak - closed)\n",
+    /* A trajectory's cycle is open above the closed level; an EGG's (contact
+     * upwards) is in contact above its level: the same measure, named by
+     * what it means for the input. */
+    const char *quotient = in->audio ? "contact_quotient" : "open_quotient";
+    fprintf(fp, "# %s: fraction of the cycle above %s + %.2f "
+                "(peak - closed)%s\n", quotient,
             isnan(p->closed_level) ? "the cycle's minimum" : "0 (closed)",
-            p->oq_level);
-    fputs("start_s,end_s,side,f0_hz,peak_mm,open_quotient\n", fp);
+            p->oq_level, in->audio ? "; for an EGG with contact upwards, the "
+                                    "contact quotient" : "");
+    fprintf(fp, "start_s,end_s,side,f0_hz,peak_%s,%s\n",
+            in->audio ? "fs" : "mm", quotient);
     for (int s = 0; s < 2; s++) {
         for (size_t i = 0; cycles[s] && i < cycles[s]->n; i++) {
             const gls_signal_cycle *c = &cycles[s]->c[i];
@@ -284,11 +339,12 @@ int cmd_analyze(int argc, char **argv)
     gls_signal_workspace *w = NULL;
     st = gls_signal_alloc(&w, in.fs_hz, in.n, &p, &diag);
     if (st != GLS_OK) {
-        /* Bad settings are usage errors; a rate the settings cannot work
-         * with is the data's. */
-        cli_diag_error(st, &diag, "analyze");
+        /* The settings were checked before any work: what is left (a rate
+         * they cannot work with) is the data's. */
+        snprintf(diag.file, sizeof diag.file, "%s", a.input);
+        cli_diag_error(st, &diag, NULL);
         inputs_free(&in);
-        return st == GLS_ENOMEM ? CLI_DATA : CLI_USAGE;
+        return CLI_DATA;
     }
     const gls_signal_options used = gls_signal_get_options(w);
     const size_t nframes = gls_signal_frames(w, in.n);
@@ -339,7 +395,8 @@ int cmd_analyze(int argc, char **argv)
         }
     }
     if (rc == CLI_OK) {
-        write_frames(of.fp, &a, &in, &used, w, tracks, have_phase, phase, pairs);
+        write_frames(of.fp, &a, &in, &used, w, tracks, cycles, have_phase,
+                     phase, pairs);
         if (oc_open)
             write_cycles(oc.fp, &a, &in, &used, cycles, have_phase, phase, pairs);
         st = gls_output_commit(&of, &diag);
@@ -359,10 +416,8 @@ int cmd_analyze(int argc, char **argv)
         gls_output_abort(&oc);
     if (rc == CLI_OK && nframes == 0)
         cli_error("analyze: note: %s (%.4g s) is shorter than one analysis "
-                  "window (%.4g s): no frames%s", a.input,
-                  (double)in.n / in.fs_hz, used.window_s,
-                  a.cycles ? "; the cycles are in the --cycles file"
-                           : "; --cycles still measures its cycles");
+                  "window (%.4g s): one frame per glottal cycle instead",
+                  a.input, (double)in.n / in.fs_hz, used.window_s);
     for (int s = 0; s < 2; s++) {
         gls_signal_track_free(tracks[s]);
         gls_signal_cycles_free(cycles[s]);

@@ -53,6 +53,39 @@ int cli_exit_for(gls_status st)
     return st == GLS_OK ? CLI_OK : CLI_DATA;
 }
 
+const char *cli_meta_text(const char *s, char *buf, size_t cap)
+{
+    size_t n = 0;
+    for (; *s && n + 3 < cap; s++) {
+        const char c = *s;
+        if (c == '\n' || c == '\r' || c == '\\') {
+            buf[n++] = '\\';
+            buf[n++] = c == '\n' ? 'n' : c == '\r' ? 'r' : '\\';
+        } else {
+            buf[n++] = c;
+        }
+    }
+    if (cap)
+        buf[n < cap ? n : cap - 1] = '\0';
+    return buf;
+}
+
+int cli_check_signal_options(const gls_signal_options *p, int have_window)
+{
+    if (have_window && !(p->window_s > 0.0)) {
+        cli_error("--window %g must be > 0 s (leave it out for the default, "
+                  "4 periods of --fmin)", p->window_s);
+        return CLI_USAGE;
+    }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_signal_options_check(p, &diag) != GLS_OK) {
+        cli_diag_error(GLS_ERANGE, &diag, NULL);
+        return CLI_USAGE;
+    }
+    return CLI_CONTINUE;
+}
+
 static int progress_shown;
 
 void cli_progress(const char *label, double fraction)

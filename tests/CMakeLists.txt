@@ -41,7 +41,10 @@ gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
 gls_test(test_metrics)
+gls_test(test_measures)
+gls_test(test_pvg)
 gls_cli_test(test_cli_analyze ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_measure)
 gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
@@ -60,6 +63,10 @@ gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_video_e2e)
 gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
+# Issue 13's items (what users trip over), one section each.
+gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
+set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
 
 # Every test may skip (keep this last): exit 77 says what it could not
 # run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and

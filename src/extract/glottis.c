@@ -166,6 +166,38 @@ gls_status glottis_layout(gls_glottis *g)
 
 /* ---- plan -------------------------------------------------------------- */
 
+gls_status gls_glottis_options_check(const gls_glottis_options *o,
+                                     size_t width, size_t height,
+                                     gls_diag *diag)
+{
+    const gls_glottis_options opt = o ? *o : gls_glottis_default_options();
+    if (!(opt.edge_level >= 0.2 && opt.edge_level <= 0.8) ||
+        opt.locate_frames > 4096) {
+        gls_diag_set(diag, "glottis options out of range (edge level "
+                     "0.2-0.8, at most 4096 frames sampled)");
+        return GLS_ERANGE;
+    }
+    if (opt.have_midline &&
+        (!isfinite(opt.midline_x[0]) || !isfinite(opt.midline_y[0]) ||
+         !isfinite(opt.midline_x[1]) || !isfinite(opt.midline_y[1]) ||
+         hypot(opt.midline_x[1] - opt.midline_x[0],
+               opt.midline_y[1] - opt.midline_y[0]) < 4.0)) {
+        gls_diag_set(diag, "the midline needs two points at least 4 px apart");
+        return GLS_ERANGE;
+    }
+    if (opt.have_roi &&
+        (opt.roi_w < 16 || opt.roi_h < 16 || opt.roi_x >= width ||
+         opt.roi_y >= height || opt.roi_w > width - opt.roi_x ||
+         opt.roi_h > height - opt.roi_y)) {
+        gls_diag_set(diag, "ROI %zu,%zu,%zu,%zu does not fit the %zux%zu "
+                     "frames with at least 16x16 pixels", opt.roi_x,
+                     opt.roi_y, opt.roi_w, opt.roi_h, width, height);
+        return GLS_ERANGE;
+    }
+    return GLS_OK;
+}
+
+/* The clip's own checks, then the options' against its frame size. */
 static gls_status check_options(const gls_clip *c,
                                 const gls_glottis_options *o, gls_diag *diag)
 {
@@ -175,35 +207,17 @@ static gls_status check_options(const gls_clip *c,
                      c ? c->n : 0, c && c->n == 1 ? "" : "s");
         return GLS_ENODATA;
     }
+    if (c->n > 65535 * 2) {
+        gls_diag_set(diag, "the clip has %zu frames; at most %d are "
+                     "extracted at once", c->n, 65535 * 2);
+        return GLS_ERANGE;
+    }
     if (c->width < 16 || c->height < 16) {
         gls_diag_set(diag, "frames of %zux%zu are too small (at least 16x16)",
                      c->width, c->height);
         return GLS_ERANGE;
     }
-    if (!(o->edge_level >= 0.2 && o->edge_level <= 0.8) ||
-        o->locate_frames > 4096 || c->n > 65535 * 2) {
-        gls_diag_set(diag, "glottis options out of range (edge level "
-                     "0.2-0.8, at most 4096 frames sampled)");
-        return GLS_ERANGE;
-    }
-    if (o->have_midline &&
-        (!isfinite(o->midline_x[0]) || !isfinite(o->midline_y[0]) ||
-         !isfinite(o->midline_x[1]) || !isfinite(o->midline_y[1]) ||
-         hypot(o->midline_x[1] - o->midline_x[0],
-               o->midline_y[1] - o->midline_y[0]) < 4.0)) {
-        gls_diag_set(diag, "the midline needs two points at least 4 px apart");
-        return GLS_ERANGE;
-    }
-    if (o->have_roi &&
-        (o->roi_w < 16 || o->roi_h < 16 || o->roi_x >= c->width ||
-         o->roi_y >= c->height || o->roi_w > c->width - o->roi_x ||
-         o->roi_h > c->height - o->roi_y)) {
-        gls_diag_set(diag, "ROI %zu,%zu,%zu,%zu does not fit the %zux%zu "
-                     "frames with at least 16x16 pixels", o->roi_x,
-                     o->roi_y, o->roi_w, o->roi_h, c->width, c->height);
-        return GLS_ERANGE;
-    }
-    return GLS_OK;
+    return gls_glottis_options_check(o, c->width, c->height, diag);
 }
 
 gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,

@@ -46,6 +46,14 @@ void gls_ff_forget(void)
     ff_last_message[0] = '\0';
 }
 
+const char *gls_ff_local(const char *path, char *buf, size_t n)
+{
+    if (!strchr(path, ':') || strncmp(path, "file:", 5) == 0)
+        return path;
+    snprintf(buf, n, "file:%s", path);
+    return buf;
+}
+
 const char *gls_ff_err(int err, char *buf, size_t n)
 {
     char e[64];

@@ -176,7 +176,20 @@ void gls_figure_free(gls_figure *f)
     }
     free(f->title);
     free(f->name);
+    free(f->caption);
     free(f);
+}
+
+gls_status gls_figure_caption(gls_figure *f, const char *caption)
+{
+    if (!f)
+        return GLS_EINVAL;
+    char *c = caption ? strdup(caption) : NULL;
+    if (caption && !c)
+        return GLS_ENOMEM;
+    free(f->caption);
+    f->caption = c;
+    return GLS_OK;
 }
 
 gls_status gls_figure_share_x(gls_figure *f, int on)

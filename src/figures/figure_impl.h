@@ -25,6 +25,8 @@
 #define TOP_WITH_TITLE 54.0  /* figure title band */
 #define TOP_NO_TITLE 14.0
 #define BOTTOM_MARGIN 12.0
+#define CAPTION_LINE 24.0    /* the caption's band under the panels */
+#define FS_CAPTION 13.0
 #define HEADER_LINE 28.0     /* one line of panel title / legend */
 #define BELOW_TICKS 28.0     /* x tick labels under a frame */
 #define BELOW_XLABEL 26.0    /* x axis label under the tick labels */
@@ -83,6 +85,7 @@ struct gls_figure {
     panel p[GLS_PLOT_MAX_PANELS];
     char *title;
     char *name;
+    char *caption;           /* one line under the panels, or NULL */
 };
 
 /* ---- Layout --------------------------------------------------------- */

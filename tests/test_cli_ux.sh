@@ -1,0 +1,389 @@
+#!/usr/bin/env bash
+# Issue 13, item by item: what a new user trips over and what an attack
+# found. Each item_N checks one numbered item of the issue against the
+# behaviour a careful user expects (not against numbers printed before).
+# Usage: test_cli_ux.sh GLISSANDO SOURCE_DIR [SHARED_DATA] [ITEM...]
+#   (items: numbers; default all)
+set -u
+bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+src="$(cd "$2" && pwd)"
+shared="${3:-}"
+shift $(( $# < 3 ? $# : 3 ))
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+# check NAME COMMAND...: ok if the command succeeds.
+check() { local name="$1"; shift; if "$@"; then ok "$name"; else bad "$name"; fi; }
+# rc_is WANT NAME CMD...: runs CMD (stderr to $tmp/err), wants exit WANT.
+rc_is() {
+  local want="$1" name="$2"; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then ok "$name: exit $rc: $(head -c 200 "$tmp/err" | head -n 1)"
+  else bad "$name: exit $rc (want $want): $(head -c 300 "$tmp/err" | head -n 1)"; fi
+}
+no_tmp() { ! find "$1" -name '*tmp-*' | grep -q .; }
+
+cd "$tmp" || exit 1
+# A short recording, phonating throughout (0.1 s at 4000 Hz).
+"$bin" simulate --duration 0.1 --fs 4000 --q 1.5 --ps 10 -o rec.csv 2>/dev/null \
+  || { echo "FAIL simulate"; exit 1; }
+
+# skip_shared WHAT: true (and says so) when the shared real data is absent.
+skip_shared() {
+  [ -n "$shared" ] && [ -d "$shared/$1" ] && return 1
+  echo "skip $1: no shared data at '${shared:-(none given)}/$1'"
+  return 0
+}
+
+item_1() {
+  skip_shared contours && return
+  "$bin" import-contours "$shared/contours/FN003_segdata.txt" -o fn.csv 2>imp.err
+  check "1 import-contours notes the assumed calibration" grep -q 'assumed 0.1 mm per pixel' imp.err
+  "$bin" invert fn.csv -o fnp.csv --summary fns.json --fit fnf.csv --plot fnfig 2>inv.err
+  for f in fnp.csv fnf.csv; do
+    check "1 $f: mm_per_px=0.1" grep -qx '# mm_per_px=0.1' $f
+    check "1 $f: mm_per_px_source=assumed_default" grep -qx '# mm_per_px_source=assumed_default' $f
+    check "1 $f: fps_source assumed from the file name" grep -q '^# fps_source=assumed_from_file_name' $f
+    check "1 $f: the side convention" grep -q '^# left_side=image_left' $f
+  done
+  check "1 summary.json: recording.mm_per_px_source" grep -q '"mm_per_px_source":[[:space:]]*"assumed_default"' fns.json
+  check "1 summary.json: recording.fps_source" grep -q '"fps_source":[[:space:]]*"assumed_from_file_name' fns.json
+  check "1 summary.json: recording.left_side" grep -q '"left_side":[[:space:]]*"image_left' fns.json
+  check "1 invert notes the assumed calibration" grep -q 'calibration 0.1 mm per pixel is assumed' inv.err
+  for fig in fit trajectories f0 pressure mass_tension; do
+    check "1 figure $fig's caption: calibration, fps and side with sources" \
+      grep -aq 'Subject (Recording: 0.1 mm/px \[assumed default\]; 10000 fps \[assumed from the file name\]; left = image left' fnfig/$fig.pdf
+  done
+  # The same with the calibration given: the figures say it was given.
+  "$bin" import-contours "$shared/contours/FN003_segdata.txt" --fps 10000 --mm-per-px 0.05 -o fn5.csv 2>/dev/null
+  "$bin" invert fn5.csv -o fn5p.csv 2>inv5.err
+  check "1 given calibration carried" grep -qx '# mm_per_px_source=given' fn5p.csv
+  check "1 given calibration: no note about it" sh -c "! grep -q 'calibration' inv5.err"
+}
+
+item_2() {
+  "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null
+  mkdir -p fr
+  "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1
+  "$bin" extract 'fr/f_%04d.png' --mm-per-px 0.04 -o e2.csv >/dev/null 2>e2.err
+  check "2 extract warns about a container rate under 1000 fps" grep -q 'warning: .*fps' e2.err
+  check "2 ... and names --fps" grep -q -- '--fps' e2.err
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o e3.csv >/dev/null 2>e3.err
+  check "2 no warning with --fps given" sh -c "! grep -q warning e3.err"
+  check "2 fps_source=given" grep -qx '# fps_source=given' e3.csv
+}
+
+item_3() {
+  mkdir -p fr
+  [ -e fr/f_0001.png ] || { "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null;
+    "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1; }
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 -o px.csv >/dev/null 2>&1
+  rc_is 1 "3 invert on a pixel trajectory fails" "$bin" invert px.csv -o ppx.csv
+  check "3 ... saying it is in pixels" grep -q 'pixels' "$tmp/err"
+  check "3 ... and how to calibrate (--mm-per-px)" grep -q -- '--mm-per-px' "$tmp/err"
+  check "3 ... not 'no column named left_mm'" sh -c "! grep -q 'no column named' '$tmp/err'"
+}
+
+item_4() {
+  # The bundled example phonates throughout: the demo's inversion says
+  # nothing on stderr (no note, no warning), and its last frame is fitted.
+  "$bin" invert "$src/examples/pitch_raise.csv" -o d4.csv --fit d4f.csv \
+    --summary d4.json --plot d4fig --wav d4.wav 2>d4.err
+  check "4 the demo's inversion prints no note or warning" test ! -s d4.err
+  [ -s d4.err ] && echo "     stderr: $(cat d4.err)"
+  last=$(grep -v '^#' d4.csv | tail -1)
+  case "$last" in *nan*|*unvoiced*) bad "4 last frame not fitted: $last" ;;
+    *) ok "4 last frame fitted: $last" ;; esac
+  "$bin" invert rec.csv -o d4r.csv 2>d4r.err
+  check "4 a short phonating clip: no 'no phonation' note" sh -c "! grep -q 'no phonation' d4r.err"
+  skip_shared contours && return
+  for f in "$shared"/contours/*_segdata.txt; do
+    b=$(basename "$f" _segdata.txt)
+    "$bin" import-contours "$f" -o "c4_$b.csv" 2>/dev/null
+    "$bin" invert "c4_$b.csv" -o "c4p_$b.csv" 2>c4.err
+    if grep -q 'no phonation' c4.err; then bad "4 $b: $(grep -o 'no phonation[^;]*' c4.err)"
+    else ok "4 $b: no spurious 'no phonation' note"; fi
+  done
+}
+
+item_5() {
+  # invert --plot draws the trajectories figure once, with both sides: the
+  # same inversion of the left side alone must give another figure.
+  awk -F, '/^#/ { print; next } { print $1 "," $2 }' rec.csv >left_only.csv
+  "$bin" invert rec.csv -o p5.csv --plot f5both 2>/dev/null
+  "$bin" invert left_only.csv -o p5l.csv --plot f5left 2>/dev/null
+  check "5 both trajectory figures written" test -s f5both/trajectories.svg -a -s f5left/trajectories.svg
+  check "5 the figure of a two-sided recording shows the right side too" \
+    sh -c "! cmp -s f5both/trajectories.svg f5left/trajectories.svg"
+  check "5 the demo draws each figure once (no second plot --traj)" \
+    sh -c "! grep -q 'plot --traj' '$src/scripts/demo.sh'"
+}
+
+item_6() {
+  # Usage is checked before any work: a ROI that does not fit the frames is
+  # refused from the first frame, before a clip whose end is damaged is
+  # decoded (which would fail as bad data, exit 1, after all the work).
+  "$bin" render rec.csv -o v6.avi >/dev/null 2>&1
+  head -c $(( $(stat -c %s v6.avi) * 2 / 3 )) v6.avi >t6.avi
+  rc_is 2 "6 extract --roi outside the frames: usage error before decoding" \
+    "$bin" extract t6.avi --fps 4000 -o e6.csv --roi 1000,1000,16,16
+  check "6 ... naming the ROI" grep -q 'ROI' "$tmp/err"
+  rc_is 2 "6 verify --plot without --out: at once" timeout 5 "$bin" verify --plot
+  rc_is 2 "6 invert --fmin 0 before reading the file" "$bin" invert missing.csv -o p6.csv --fmin 0
+  rc_is 2 "6 render --tilt 1e308 before reading the file" "$bin" render missing.csv -o v6b.mkv --tilt 1e308
+}
+
+item_7() {
+  "$bin" help verify >hv.txt
+  check "7 help verify has no '%%'" sh -c "! grep -q '%%' hv.txt"
+  for c in simulate analyze extract render invert verify plot import-contours; do
+    "$bin" help $c | grep -q '%%' && bad "7 help $c prints '%%'"
+  done
+  mkdir -p fr
+  [ -e fr/f_0001.png ] || { "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null;
+    "$bin" render short.csv --codec png -o 'fr/f_%04d.png' >/dev/null 2>&1; }
+  "$bin" extract 'fr/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o e7.csv >/dev/null 2>&1
+  check "7 extract metadata free of '-n'/'+n' jargon" sh -c "! grep -q '[-+]n (image' e7.csv"
+  check "7 extract metadata say the fold on the image's left" grep -q "fold on the image's left" e7.csv
+  "$bin" simulate --duration 0.3 --q 1.3 --ps 10 -o v7.csv --wav v7.wav 2>/dev/null
+  "$bin" analyze v7.wav -o a7.csv --cycles c7.csv 2>/dev/null
+  head7=$(grep -v '^#' a7.csv | head -1); headc=$(grep -v '^#' c7.csv | head -1)
+  case "$head7" in *_mm*) bad "7 analyze on audio: frames columns in mm: $head7" ;;
+    *) ok "7 analyze on audio: frames columns $head7" ;; esac
+  case "$headc" in *peak_mm*|*open_quotient*) bad "7 analyze on audio: cycle columns $headc" ;;
+    *) ok "7 analyze on audio: cycle columns $headc" ;; esac
+  "$bin" analyze rec.csv -o a7t.csv --cycles c7t.csv 2>/dev/null
+  check "7 analyze on a trajectory keeps mm and open_quotient" grep -q '^start_s,end_s,side,f0_hz,peak_mm,open_quotient$' c7t.csv
+}
+
+item_14() {
+  { echo 'time_s,left_mm'; for k in $(seq 0 99); do echo "$((k * 1000)),0.$((k % 7))"; done; } >slow.csv
+  rc_is 1 "14 invert: 1000 s steps are bad data" "$bin" invert slow.csv -o p14.csv
+  check "14 ... the message speaks of the file's rate" grep -q 'slow.csv' "$tmp/err"
+  rc_is 1 "14 analyze: 1000 s steps are bad data" "$bin" analyze slow.csv -o a14.csv
+  { echo 'time_s,left_mm'; for k in $(seq 1 50); do echo "${k}e300,0.$((k % 7))"; done; } >huge.csv
+  rc_is 1 "14 invert: times near 1e300 are bad data" "$bin" invert huge.csv -o p14.csv
+  awk 'BEGIN { print "time_s,left_mm"; for (k = 0; k < 2000; k++) printf "%.12e,%.3f\n", k * 1e-9, 0.1 + 0.05 * sin(k / 5) }' >ns.csv
+  rc_is 1 "14 invert: 1 ns steps are bad data" "$bin" invert ns.csv -o p14.csv
+  rc_is 1 "14 analyze: 1 ns steps are bad data" "$bin" analyze ns.csv -o a14.csv
+  python3 - <<'PY'
+import struct
+def wav(name, rate, n=4000):
+    data = b''.join(struct.pack('<h', int(8000 * ((k // 20) % 2))) for k in range(n))
+    hdr = b'RIFF' + struct.pack('<I', 36 + len(data)) + b'WAVEfmt ' + struct.pack('<IHHIIHH', 16, 1, 1, rate, (rate * 2) & 0xffffffff, 2, 16) + b'data' + struct.pack('<I', len(data))
+    open(name, 'wb').write(hdr + data)
+wav('hz1.wav', 1)
+wav('hz2g.wav', 2**31)
+PY
+  rc_is 1 "14 analyze: a WAV at 1 Hz is bad data" "$bin" analyze hz1.wav -o a14.csv
+  rc_is 1 "14 analyze: a WAV at 2^31 Hz is bad data" "$bin" analyze hz2g.wav -o a14.csv
+  mkdir -p tiny
+  for k in 1 2 3 4 5 6; do printf 'P5\n1 1\n255\n\x80' >"tiny/t_00$k.pgm"; done
+  rc_is 1 "14 extract: 1x1 frames are bad data" "$bin" extract 'tiny/t_%03d.pgm' --fps 4000 -o e14.csv
+  { echo 'time_s,left_mm,right_mm'; for k in $(seq 0 9); do echo "0.000$k,1e308,0.1"; done; } >far.csv
+  rc_is 1 "14 render: distances of 1e308 mm are bad data" "$bin" render far.csv -o far.mkv
+  rc_is 2 "14 invert --fmin 0 is a usage error" "$bin" invert rec.csv -o p14.csv --fmin 0
+  rc_is 2 "14 invert --window 0 is refused" "$bin" invert rec.csv -o p14.csv --window 0
+  rc_is 2 "14 analyze --window 0 is refused the same way" "$bin" analyze rec.csv -o a14.csv --window 0
+  rc_is 2 "14 analyze --fmax below --fmin" "$bin" analyze rec.csv -o a14.csv --fmin 300 --fmax 200
+}
+
+item_8() {
+  rc_is 0 "8 render -o clip.mp4 without --codec works (codec follows the container)" \
+    "$bin" render rec.csv -o clip.mp4
+  check "8 ... clip.mp4 written" test -s clip.mp4
+  (umask 002; "$bin" render rec.csv -o um.mkv >/dev/null 2>&1)
+  mode=$(stat -c %a um.mkv 2>/dev/null)
+  [ "$mode" = 664 ] && ok "8 rendered files follow the umask (002 -> $mode)" \
+    || bad "8 rendered file mode $mode under umask 002 (want 664)"
+}
+
+item_18() {
+  # A full disk: a PNG-sequence render leaves no frame (not a 0-byte one).
+  mkdir -p full
+  if ! mount -t tmpfs -o size=200k tmpfs full 2>/dev/null; then
+    echo "skip 18: cannot mount a small tmpfs here (needs root)"; return
+  fi
+  rc_is 1 "18 render --codec png onto a full disk fails" "$bin" render rec.csv --codec png -o 'full/f_%04d.png'
+  n=$(find full -type f | wc -l)
+  [ "$n" -eq 0 ] && ok "18 ... and leaves no frame behind" || bad "18 left $n files: $(ls -la full | head -3 | tr '\n' ' ')"
+  umount full
+}
+
+item_9() {
+  # (analyze --plot and plot --params of its frames are not done: see the report.)
+  # A short clip (80 frames, 4 cycles): frames from its cycles.
+  "$bin" simulate --duration 0.02 --q 1.5 -o sc.csv 2>/dev/null
+  "$bin" analyze sc.csv -o scf.csv --cycles scc.csv 2>sc.err
+  nf=$(grep -vc '^#' scf.csv); nc=$(grep -v '^#' scc.csv | grep -c ',left,')
+  [ "$nf" -ge 3 ] && [ "$nf" -eq $((nc + 1)) ] && ok "9 short clip: $((nf - 1)) frames, one per left cycle" \
+    || bad "9 short clip: $((nf - 1)) frames for $nc cycles"
+  check "9 ... f0 near the model's 198 Hz" awk -F, '!/^#/ && $1 != "time_s" { if ($2 < 190 || $2 > 206) exit 1 }' scf.csv
+  check "9 ... the metadata say so" grep -q '^# frames_from=cycles' scf.csv
+}
+
+item_10() {
+  "$bin" invert rec.csv -o p10.csv --fit f10.csv 2>/dev/null
+  rc_is 2 "10 plot --zoom 300:400 on a 100 ms recording is refused" "$bin" plot --fit f10.csv --zoom 300:400 -o fig10
+  check "10 ... saying the recording's span" grep -q 'spans 0 to 99.75 ms' "$tmp/err"
+  check "10 ... and drawing nothing" test ! -e fig10/fit.png
+  rc_is 2 "10 a zoom half outside is refused too" "$bin" plot --fit f10.csv --zoom 80:120 -o fig10
+  rc_is 0 "10 a zoom inside is drawn" "$bin" plot --fit f10.csv --zoom 20:40 -o fig10
+}
+
+item_12() {
+  # The tests that read the real data skip (exit 77, CTest's skip) when it
+  # is absent, saying why.
+  for t in test_cli_real_invert test_cli_import_contours test_cli_analyze; do
+    bash "$src/tests/$t.sh" "$bin" "$tmp/no-shared-data" >t12.out 2>&1
+    rc=$?
+    if [ "$rc" -eq 77 ] && grep -q '^skip' t12.out; then ok "12 $t without the real data: skipped (77)"
+    else bad "12 $t without the real data: exit $rc: $(grep -m1 -i 'fail\|skip' t12.out)"; fi
+  done
+}
+
+item_13() {
+  mkdir -p fig
+  cp rec.csv fig/f0.png; cp fig/f0.png keep
+  rc_is 2 "13 plot --params fig/f0.png -o fig refused" "$bin" plot --params fig/f0.png -o fig
+  check "13 the input fig/f0.png intact" cmp -s fig/f0.png keep
+  cp rec.csv fig/trajectories.svg
+  rc_is 2 "13 plot --traj fig/trajectories.svg -o fig refused" "$bin" plot --traj fig/trajectories.svg -o fig
+  check "13 fig/trajectories.svg intact" cmp -s fig/trajectories.svg keep
+  cp rec.csv fig/fit.png
+  rc_is 2 "13 invert fig/fit.png --plot fig refused" "$bin" invert fig/fit.png -o p.csv --plot fig
+  check "13 fig/fit.png intact" cmp -s fig/fit.png keep
+  printf 'time_s,Q,ps_cmH2O\n0,1,8\n0.05,1.2,9\n' >fig/simulation.pdf
+  cp fig/simulation.pdf keep_s
+  rc_is 2 "13 simulate --schedule fig/simulation.pdf --plot fig refused" \
+    "$bin" simulate --schedule fig/simulation.pdf --plot fig -o s.csv
+  check "13 fig/simulation.pdf intact" cmp -s fig/simulation.pdf keep_s
+  mkdir -p ov
+  for k in 0 1 2; do printf 'P5\n4 4\n255\n0123456789abcdef' >"ov/overlay_00000$k.png"; done
+  cp ov/overlay_000001.png keep_o
+  rc_is 2 "13 extract 'ov/overlay_%06d.png' --overlay ov refused" \
+    "$bin" extract 'ov/overlay_%06d.png' --fps 4000 -o t.csv --overlay ov
+  check "13 the input frames intact" cmp -s ov/overlay_000001.png keep_o
+  rm -f p.csv
+  rc_is 2 "13 invert -o p.csv --summary p.csv refused" "$bin" invert rec.csv -o p.csv --summary p.csv
+  check "13 ... before any work (no p.csv)" test ! -e p.csv
+  rc_is 2 "13 extract -o t.csv --kymogram t.csv refused" \
+    "$bin" extract rec.csv -o t.csv --kymogram t.csv
+  rc_is 2 "13 analyze -o same as --cycles via ./ refused" \
+    "$bin" analyze rec.csv -o a.csv --cycles ./a.csv
+  rc_is 0 "13 outputs beside the figures are fine" "$bin" invert rec.csv -o fig/params.csv --plot fig
+}
+
+item_15() {
+  # render refuses the time columns invert and analyze refuse.
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.0002,0.1,0.1\n0.00075,0.1,0.1\n' >dec.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.00025,0.1,0.1\n0.00075,0.1,0.1\n' >dup.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.0005,0.1,0.1\n0.0010,0.1,0.1\n' >gap.csv
+  printf 'time_s,left_mm,right_mm\n0,0.1,0.1\n0.00025,0.2,0.2\n0.00049,0.1,0.1\n0.00075,0.1,0.1\n' >irr.csv
+  for f in dec dup gap irr; do
+    rc_is 1 "15 render of a $f time column is bad data" "$bin" render $f.csv -o $f.mkv
+    "$bin" analyze $f.csv -o $f.a.csv >/dev/null 2>&1
+    [ $? -eq 1 ] && ok "15 ... as analyze says" || bad "15 analyze took $f"
+    check "15 ... no video written" test ! -e $f.mkv
+  done
+}
+
+item_16() {
+  "$bin" help simulate >help.txt
+  check "16 help simulate states the work bound" grep -q "1e9 RK4 steps" help.txt
+  rc_is 2 "16 simulate --warmup 1e7 refused" timeout 20 "$bin" simulate --warmup 1e7 -o w.csv
+  grep -q "limit" "$tmp/err" && ok "16 ... naming the limit" || bad "16 no limit named"
+  rc_is 2 "16 simulate --rate 4e9 refused" timeout 20 "$bin" simulate --rate 4e9 -o w.csv
+  rc_is 2 "16 simulate --duration 1e6 refused" timeout 20 "$bin" simulate --duration 1e6 -o w.csv
+  rc_is 0 "16 a 2 s recording at 20 kHz still runs" timeout 120 "$bin" simulate --duration 2 --fs 20000 -o w.csv
+}
+
+item_19() {
+  # Under -fsanitize=float-cast-overflow these were undefined; in any build
+  # they must be refused as usage errors, not run.
+  rc_is 2 "19 simulate --fs 1e-6 --duration 1e6 refused" timeout 20 "$bin" simulate --fs 1e-6 --duration 1e6 -o u.csv
+  rc_is 2 "19 render --tilt 1e308 refused" timeout 60 "$bin" render rec.csv --tilt 1e308 -o u.mkv
+  rc_is 2 "19 render --lens 1e300 refused" timeout 60 "$bin" render rec.csv --lens 1e300 -o u.mkv
+  check "19 nothing written" test ! -e u.mkv -a ! -e u.csv
+}
+
+item_20() {
+  [ -e short.csv ] || "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null
+  # All outputs of a run or none: a failed --wav leaves no trajectory.
+  rm -f a20.csv
+  rc_is 1 "20 simulate with a --wav that cannot be written fails" \
+    "$bin" simulate --duration 0.05 -o a20.csv --wav nodir/v.wav
+  check "20 ... and leaves no -o file" test ! -e a20.csv
+  rc_is 1 "20 invert with a --wav that cannot be written fails" \
+    "$bin" invert rec.csv -o p20.csv --summary s20.json --wav nodir/v.wav
+  check "20 ... and leaves no params or summary" test ! -e p20.csv -a ! -e s20.json
+  mkfifo fifo
+  rc_is 2 "20 a FIFO as -o refused" timeout 20 "$bin" invert rec.csv -o fifo
+  check "20 ... and stays a FIFO" test -p fifo
+  long=$(printf 'n%.0s' $(seq 1 245)).csv
+  rc_is 0 "20 a 249-byte output name works" "$bin" analyze rec.csv -o "$long"
+  check "20 ... written, no temporary left" test -s "$long"
+  nl_name=$'new\nline.csv'
+  cp rec.csv "$nl_name"
+  rc_is 0 "20 invert of a file named with a newline" "$bin" invert "$nl_name" -o pn.csv --fit fn.csv
+  rc_is 0 "20 ... its params are readable by plot" "$bin" plot --params pn.csv --fit fn.csv -o fign
+  rc_is 0 "20 analyze of it" "$bin" analyze "$nl_name" -o an.csv
+  if awk '/^#/ { next } { if (!h) { h = 1; ok = ($0 ~ /^time_s,/) } } END { exit !ok }' an.csv; then
+    ok "20 ... its frames: metadata lines then the header"
+  else
+    bad "20 ... its frames: a metadata line broken: $(grep -v '^#' an.csv | head -1)"
+  fi
+  rc_is 0 "20 render to a name with a colon" "$bin" render rec.csv -o 'a:b.mkv'
+  rc_is 0 "20 extract from a name with a colon" "$bin" extract 'a:b.mkv' --fps 4000 --mm-per-px 0.04 -o 'c:d.csv'
+  mkdir -p 'x:y'
+  rc_is 0 "20 a PNG sequence in a folder with a colon" "$bin" render short.csv --codec png -o 'x:y/f_%04d.png'
+  rc_is 0 "20 ... extracted" "$bin" extract 'x:y/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o xy.csv
+  "$bin" >stdout.txt 2>stderr.txt
+  rc=$?
+  if [ "$rc" -eq 2 ] && grep -q "usage: glissando" stdout.txt && [ ! -s stderr.txt ]; then
+    ok "20 glissando with no arguments: usage on stdout, exit 2"
+  else
+    bad "20 glissando with no arguments: exit $rc, stdout $(wc -l <stdout.txt) lines, stderr $(wc -l <stderr.txt)"
+  fi
+  check "20 no temporaries left" no_tmp .
+}
+
+item_17() {
+  # A long run with an output held while the voice is simulated: interrupt
+  # it with SIGTERM and SIGINT; no temporary may stay, the older output must.
+  for sig in TERM INT; do
+    printf 'older\n' >o17.csv
+    "$bin" simulate --duration 30 --fs 4000 -o o17.csv --wav o17.wav 2>/dev/null &
+    pid=$!
+    for _ in $(seq 1 600); do
+      ls | grep -q 'o17.csv.tmp-' && break
+      sleep 0.1
+    done
+    ls | grep -q 'o17.csv.tmp-' && ok "17 SIG$sig: temporary seen while running" \
+      || bad "17 SIG$sig: no temporary seen"
+    kill -s "$sig" "$pid"
+    wait "$pid" 2>/dev/null
+    sleep 0.2
+    check "17 SIG$sig: no temporary left" no_tmp .
+    check "17 SIG$sig: the older output intact" grep -qx older o17.csv
+    check "17 SIG$sig: no voice written" test ! -e o17.wav
+  done
+  # render's own temporary (the video is encoded into it).
+  "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
+  printf 'older\n' >r17.mkv
+  "$bin" render long.csv -o r17.mkv >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do ls | grep -q 'r17.mkv.tmp-' && break; sleep 0.1; done
+  ls | grep -q 'r17.mkv.tmp-' && ok "17 render: temporary seen while encoding" || bad "17 render: no temporary seen"
+  kill -s TERM "$pid"; wait "$pid" 2>/dev/null; sleep 0.2
+  check "17 render SIGTERM: no temporary left" no_tmp .
+  check "17 render SIGTERM: the older video intact" grep -qx older r17.mkv
+}
+
+items="${*:-1 2 3 4 5 6 7 8 9 10 12 13 14 15 16 17 18 19 20}"
+for i in $items; do "item_$i"; done
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
