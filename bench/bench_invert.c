@@ -55,7 +55,7 @@ static void run(const char *label, double dur, const gls_invert_method_type *met
         size_t nk = 0;
         const double *knots = gls_invert_analyzer_knots(an, &nk);
         gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local};
+                               gls_invert_analyzer_local, NULL};
         gls_invert_options o = gls_invert_default_options();
         o.method = method;
         gls_invert(&in, &o, &r, &d);

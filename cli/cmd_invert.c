@@ -178,7 +178,7 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
     const double *knots = gls_invert_analyzer_knots(an, &nk);
     gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
                            gls_invert_analyzer_run, an,
-                           gls_invert_analyzer_local};
+                           gls_invert_analyzer_local, NULL};
     a->io.progress = on_progress;
     st = gls_invert(&in, &a->io, res, &diag);
     cli_progress_done();

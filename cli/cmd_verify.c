@@ -141,7 +141,7 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         const double *knots = gls_invert_analyzer_knots(an, &nk);
         gls_invert_input in = {sim->n, c->fs_hz, x, nk, knots,
                                gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local};
+                               gls_invert_analyzer_local, NULL};
         gls_invert_options io = gls_invert_default_options();
         io.method = method;
         st = gls_invert(&in, &io, &res, &diag);

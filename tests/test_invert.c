@@ -34,7 +34,7 @@ static gls_status invert_fmax(const double *x, size_t n, double fs,
     size_t nk = 0;
     const double *knots = gls_invert_analyzer_knots(an, &nk);
     gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                           gls_invert_analyzer_local};
+                           gls_invert_analyzer_local, NULL};
     gls_invert_options o = gls_invert_default_options();
     o.method = method;
     st = gls_invert(&in, &o, res, d);
@@ -140,7 +140,7 @@ static void check_every_method(const double *x, size_t n, gls_invert_result **fa
     }
     /* Each method checks its own options. */
     gls_invert_input in = {n, 3704, x, 1, (const double[]){0.1}, gls_invert_analyzer_run,
-                           NULL, NULL};
+                           NULL, NULL, NULL};
     gls_invert_options o = gls_invert_default_options();
     gls_invert_result *r = NULL;
     gls_diag d;

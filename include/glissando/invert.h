@@ -15,7 +15,11 @@
  *    pitch re-matched after every envelope phase, until both thresholds
  *    hold.
  * Q(t) and Ps(t) live at the analysis frames and are interpolated by the
- * schedule's Steffen spline. The model is symmetric (q_asym = 1).
+ * schedule's Steffen spline. Given one trajectory the model is symmetric
+ * (q_asym = 1); given both sides (gls_invert_input.x_right_m), the fast
+ * method fits them jointly: one Ps(t), the left factor Q(t) and the ratio
+ * q_asym(t) (SPEC §1: Q_R = Q q_asym), q_asym from the right side's phase
+ * relative to the left (docs/inversion.md).
  *
  * GSL errors: the inversion checks the return of every GSL call it makes
  * (a banded Cholesky that fails ends the run with GLS_ENOCONV), and never
@@ -146,6 +150,11 @@ typedef struct {
      * matching loop (see docs/inversion.md: per-knot sign rules against
      * long-window measurements are unstable). Same user pointer. */
     gls_frame_analyzer local;
+    /* Optional (may be NULL: one side, symmetric model): the right side's
+     * trajectory (m), n samples like x_m, which is then the left side.
+     * The fast method fits both sides jointly; the paper method refuses
+     * it (GLS_EINVAL). */
+    const double *x_right_m;
 } gls_invert_input;
 
 /* The result: per frame and per sample, plus statistics. One allocation. */
@@ -173,6 +182,18 @@ typedef struct {
     double phase_rms_cycles;           /* fast: last measured phase error */
     double elapsed_s;
     unsigned steps_per_sample;
+    /* Both sides (the input had x_right_m): the ratio q_asym per frame
+     * (NaN where not fitted; 1 everywhere after a one-sided fit), the
+     * right recording and its model (NULL after a one-sided fit), each
+     * side's correlation and the left/right phase difference (degrees,
+     * positive: the right side leads; the median over the fitted frames)
+     * of the recording and of the model. correlation is then the mean of
+     * the two sides'. After a one-sided fit these are NaN. */
+    int two_sided;
+    double *q_asym;
+    double *exp_right_m, *fit_right_m;
+    double correlation_left, correlation_right;
+    double phase_lr_exp_deg, phase_lr_model_deg;
     char note[512];                    /* frames flagged, as time spans */
 } gls_invert_result;
 

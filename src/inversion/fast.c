@@ -27,6 +27,20 @@ static const double D4[5] = {1.0, -4.0, 6.0, -4.0, 1.0};
  * change of Q in the last step. */
 #define TIKHONOV 0.02
 #define STEP_TOL_Q 3e-4
+/* Two sides (docs/inversion.md, measured by simulating the standard model
+ * at Q = 1, Ps = 8 cm H2O): the sides lock to one frequency, the right
+ * leading the left by about ASYM_PHASE_SENS cycles per unit of ln q_asym
+ * (12.1 and -12.5 degrees at q_asym = 1.05 and 0.95, 43.8 and -51.5 at
+ * 1.2 and 0.8); the locked frequency moves by d ln f / d ln q_asym of
+ * about ASYM_F_SLOPE0 + ASYM_F_CURV ln q_asym (0.51 below 1, 0.40 above,
+ * 0.89 near 0.8, 0.15 near 1.2). The q_asym step is a Newton step on the
+ * relative phase, with a prior on the second differences of ln q_asym
+ * (weight ASYM_SMOOTH) and at most ASYM_MAX_STEP per pass. */
+#define ASYM_PHASE_SENS 0.66
+#define ASYM_F_SLOPE0 0.46
+#define ASYM_F_CURV (-2.2)
+#define ASYM_SMOOTH 2.0
+#define ASYM_MAX_STEP 0.15
 
 static void fast_default_options(gls_invert_options *o)
 {
@@ -47,13 +61,16 @@ typedef struct {
     double *dlnf;      /* d ln F / d ln p at the knots */
     double *span;      /* each knot's phase sensitivity (cycles) */
     double *phi;       /* measured phase error (cycles) */
+    double *dlqa;      /* the step of ln q_asym (two-sided; else 0) */
+    double *fshift;    /* the other steps' change of ln f0 */
 } step_work;
 
 static step_work step_work_of(gls_invert_work *w)
 {
     const size_t nk = w->nk;
     double *b = w->scratch;
-    step_work s = {b, b + nk, b + 2 * nk, b + 3 * nk, b + 4 * nk, b + 5 * nk};
+    step_work s = {b,          b + nk,     b + 2 * nk, b + 3 * nk,
+                   b + 4 * nk, b + 5 * nk, b + 6 * nk, b + 7 * nk};
     return s;
 }
 
@@ -190,14 +207,14 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
         }
         /* The amplitude step's frequency change is part of the target. */
         for (size_t i = 0; i < m; i++)
-            y += val[i] * s->dlnf[idx[i]] * s->dlp[idx[i]];
+            y += val[i] * s->fshift[idx[i]];
         gls__band_ls_row(bq, idx, val, m, y);
     }
     for (size_t k = 0; k < nk; k++) {
         idx[0] = k;
         val[0] = (w->usable[k] ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
         gls__band_ls_row(bq, idx, val, 1,
-                         w->usable[k] ? 0.0 : val[0] * s->dlnf[k] * s->dlp[k]);
+                         w->usable[k] ? 0.0 : val[0] * s->fshift[k]);
     }
     double span_max = 0.0;
     for (size_t k = 0; k < nk; k++)
@@ -210,8 +227,8 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
             idx[d + 2] = i;
             val[d + 2] = mu_q * D4[d + 2];
             /* Penalise the fourth difference of the new ln Q = lq + dq,
-             * where dq = delta - dlnf dlp. */
-            y -= mu_q * D4[d + 2] * (s->lq[i] - s->dlnf[i] * s->dlp[i]);
+             * where dq = delta - fshift. */
+            y -= mu_q * D4[d + 2] * (s->lq[i] - s->fshift[i]);
         }
         gls__band_ls_row(bq, idx, val, 5, y);
     }
@@ -242,6 +259,52 @@ static void start_phase_step(gls_invert_work *w, size_t nrows, const step_work *
     w->start_shift_s += w->gain * sum_c / (double)nrows / gls__invert_knot_f0(w, 0);
 }
 
+/* Two sides: Newton on ln q_asym from the right side's phase error
+ * relative to the left's (cycles; positive: the model's right side must
+ * lead more), with a prior on the second differences of the new
+ * ln q_asym. Sets s->dlqa (zero on one side). */
+static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s)
+{
+    const size_t nk = w->nk;
+    for (size_t k = 0; k < nk; k++)
+        s->dlqa[k] = 0.0;
+    if (!w->two_sided)
+        return GLS_OK;
+    gls__band_ls *bl = &w->band_p;
+    size_t *idx = w->idx;
+    double *val = w->val;
+    gls_status st = gls__band_ls_begin(bl, 2);
+    if (st != GLS_OK)
+        return st;
+    for (size_t r = 0; r < nrows; r++) {
+        const size_t k = w->rows[r];
+        if (!isfinite(w->lag_r[k]))
+            continue;
+        const double dphi = (w->lag_r[k] - w->lag_s[k]) * gls__invert_knot_f0(w, k);
+        idx[0] = k;
+        val[0] = 1.0;
+        gls__band_ls_row(bl, idx, val, 1,
+                         fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / ASYM_PHASE_SENS)));
+    }
+    for (size_t k = 0; k < nk; k++) {
+        idx[0] = k;
+        val[0] = w->usable[k] ? 1e-3 : 1e4;
+        gls__band_ls_row(bl, idx, val, 1, 0.0);
+    }
+    for (size_t k = 1; k + 1 < nk; k++) {
+        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
+        val[0] = ASYM_SMOOTH, val[1] = -2.0 * ASYM_SMOOTH, val[2] = ASYM_SMOOTH;
+        gls__band_ls_row(bl, idx, val, 3,
+                         -ASYM_SMOOTH * (log(w->qa[k - 1]) - 2.0 * log(w->qa[k]) +
+                                         log(w->qa[k + 1])));
+    }
+    if (gls__band_ls_solve(bl) != 0)
+        return GLS_ENOCONV;
+    for (size_t k = 0; k < nk; k++)
+        s->dlqa[k] = fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, gsl_vector_get(bl->sol, k)));
+    return GLS_OK;
+}
+
 /* Applies the steps (times the gain) to Q and Ps within the reach;
  * returns the RMS relative steps of Q and p. */
 static void apply_step(gls_invert_work *w, const step_work *s, double *step_q,
@@ -253,12 +316,17 @@ static void apply_step(gls_invert_work *w, const step_work *s, double *step_q,
     for (size_t k = 0; k < w->nk; k++) {
         if (!w->usable[k])
             continue;
-        double dq = w->gain * (gsl_vector_get(sol, k) - s->dlnf[k] * s->dlp[k]);
+        double dq = w->gain * (gsl_vector_get(sol, k) - s->fshift[k]);
         dq = fmax(-0.2, fmin(0.2, dq));
         s->dlp[k] *= w->gain;
         sq += dq * dq;
         spp += s->dlp[k] * s->dlp[k];
         nu++;
+        if (w->two_sided) {
+            const double da = w->gain * s->dlqa[k];
+            sq += da * da;
+            w->qa[k] = fmin(fmax(w->qa[k] * exp(da), 0.5), 2.0);
+        }
         const double q_new = w->q[k] * exp(dq);
         const double p_new = exp(s->lp[k] + s->dlp[k]);
         w->q[k] = fmin(fmax(q_new, w->o->q_min), w->o->q_max);
@@ -291,7 +359,17 @@ static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
     }
     st = amplitude_step(w, nrows, &s);
     if (st == GLS_OK)
-        st = phase_step(w, nrows, max_gap, &s);
+        st = asym_step(w, nrows, &s);
+    if (st != GLS_OK)
+        return st;
+    for (size_t k = 0; k < w->nk; k++) {
+        s.fshift[k] = s.dlnf[k] * s.dlp[k];
+        if (w->two_sided) {
+            const double slope = fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * log(w->qa[k]));
+            s.fshift[k] += slope * s.dlqa[k];
+        }
+    }
+    st = phase_step(w, nrows, max_gap, &s);
     if (st != GLS_OK)
         return st;
     start_phase_step(w, nrows, &s);
@@ -313,21 +391,34 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
         return st;
     /* Keep the best parameters seen: a recording the model cannot
      * fit closely (a real waveform) may leave the passes circling. */
-    const double r = gls__invert_correlation(w);
+    double r = gls__invert_correlation(w);
+    if (w->two_sided)
+        r = 0.5 * (r + gls__invert_correlation_right(w));
     if (r > *best_r) {
         *best_r = r;
         memcpy(w->best, w->q, nk * sizeof *w->best);
         memcpy(w->best + nk, w->ps, nk * sizeof *w->best);
+        memcpy(w->best + 2 * nk, w->qa, nk * sizeof *w->best);
         *best_shift = w->start_shift_s;
     }
     gls__invert_measure_lags(w);
+    if (w->two_sided) {
+        /* Ps answers both sides' amplitudes: the left envelope ratio below
+         * times the square root of the right's slope over the left's. */
+        gls__invert_measure_lags_right(w);
+        for (size_t k = 0; k < nk; k++)
+            w->amp_r[k] = w->amp_r[k] > 0.0 && w->amp_ratio[k] > 0.0
+                              ? sqrt(w->amp_r[k] / w->amp_ratio[k])
+                              : 1.0;
+    }
     /* The amplitude the fit matches is the envelope, measured alike on
      * model and recording; the lag window's regression keeps giving
      * each knot's precision (its standard error). */
     for (size_t k = 0; k < nk; k++)
         w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod[k]) &&
                                   isfinite(w->env_exp[k]) && w->env_mod[k] > 0.0
-                              ? w->env_exp[k] / w->env_mod[k]
+                              ? w->env_exp[k] / w->env_mod[k] *
+                                    (w->two_sided ? w->amp_r[k] : 1.0)
                               : NAN;
     return GLS_OK;
 }
@@ -376,6 +467,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
         memcpy(w->q, w->best, nk * sizeof *w->best);
         memcpy(w->ps, w->best + nk, nk * sizeof *w->best);
+        memcpy(w->qa, w->best + 2 * nk, nk * sizeof *w->best);
         w->start_shift_s = best_shift;
     }
     res->iterations = simulated; /* refinement passes, one simulation each */

@@ -14,8 +14,8 @@
  * from the kept state afterwards. */
 static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
 {
-    const double q0 = w->q[0], ps0 = w->ps[0];
-    gls_status st = gls_schedule_update(w->warm_sched, &q0, &ps0, NULL, diag);
+    const double q0 = w->q[0], ps0 = w->ps[0], qa0 = w->qa[0];
+    gls_status st = gls_schedule_update(w->warm_sched, &q0, &ps0, &qa0, diag);
     if (st != GLS_OK)
         return st;
     gls_rk4_set_schedule(w->warm_rk4, w->warm_sched);
@@ -50,7 +50,7 @@ static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
 
 gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag)
 {
-    gls_status st = gls_schedule_update(w->sched, w->q, w->ps, NULL, diag);
+    gls_status st = gls_schedule_update(w->sched, w->q, w->ps, w->qa, diag);
     if (st != GLS_OK)
         return st;
     gls_rk4_set_schedule(w->rk4, w->sched);
@@ -68,7 +68,11 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag)
                 return st;
             }
         }
-        w->x_model[k] = gls_model_edge_m(&w->mp, gls_rk4_state(w->rk4)[0]);
+        const double *y = gls_rk4_state(w->rk4);
+        w->x_model[k] = gls_model_edge_m(&w->mp, y[GLS_IDX(GLS_SIDE_LEFT, GLS_STATE_X1)]);
+        if (w->x_model_r)
+            w->x_model_r[k] =
+                gls_model_edge_m(&w->mp, y[GLS_IDX(GLS_SIDE_RIGHT, GLS_STATE_X1)]);
     }
     return GLS_OK;
 }

@@ -24,9 +24,9 @@ static double now_s(void)
 
 void gls_invert_result_free(gls_invert_result *r) { free(r); }
 
-static gls_invert_result *result_alloc(size_t nframes, size_t n)
+static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
 {
-    const size_t nd = 8 * nframes + 2 * n;
+    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n;
     if (nframes > SIZE_MAX / 16 || n > SIZE_MAX / 16)
         return NULL;
     gls_invert_result *r = calloc(1, sizeof *r + nd * sizeof(double) +
@@ -43,8 +43,14 @@ static gls_invert_result *result_alloc(size_t nframes, size_t n)
     r->q = d + 5 * nframes;
     r->ps_pa = d + 6 * nframes;
     r->ps_mean_pa = d + 7 * nframes;
-    r->exp_m = d + 8 * nframes;
-    r->fit_m = d + 8 * nframes + n;
+    r->q_asym = d + 8 * nframes;
+    r->exp_m = d + 9 * nframes;
+    r->fit_m = d + 9 * nframes + n;
+    if (two_sided) {
+        r->exp_right_m = d + 9 * nframes + 2 * n;
+        r->fit_right_m = d + 9 * nframes + 3 * n;
+    }
+    r->two_sided = two_sided;
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;
@@ -91,6 +97,11 @@ static gls_status check_input(const gls_invert_input *in,
     if (!o->method || !(o->q_min > 0.0) || !(o->q_max > o->q_min) ||
         !o->method->options_ok(o)) {
         gls_diag_set(diag, "bad inversion options");
+        return GLS_EINVAL;
+    }
+    if (in->x_right_m && o->method != gls_invert_method_fast) {
+        gls_diag_set(diag, "the %s method fits one side only",
+                     gls_invert_method_name(o->method));
         return GLS_EINVAL;
     }
     return GLS_OK;
@@ -192,6 +203,7 @@ static void fill_frames(gls_invert_work *w, gls_invert_result *res)
         res->env_model_m[k] = w->env_mod[k];
         res->q[k] = w->usable[k] ? w->q[k] : NAN;
         res->ps_pa[k] = w->usable[k] ? w->ps[k] : NAN;
+        res->q_asym[k] = w->usable[k] ? w->qa[k] : NAN;
         if (w->usable[k] && isfinite(w->f0_mod[k]) && isfinite(w->env_mod[k])) {
             const double df = (w->f0_mod[k] - w->f0_exp[k]) / w->f0_exp[k];
             const double de = (w->env_mod[k] - w->env_exp[k]) / w->env_exp[k];
@@ -231,6 +243,18 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     memcpy(res->flags, w->flags, nk * sizeof(unsigned));
     if (gls_signal_correlation(res->exp_m, res->fit_m, in->n, &res->correlation) != GLS_OK)
         res->correlation = NAN;
+    res->correlation_left = res->correlation_right = NAN;
+    res->phase_lr_exp_deg = res->phase_lr_model_deg = NAN;
+    if (w->two_sided) {
+        memcpy(res->exp_right_m, in->x_right_m, in->n * sizeof(double));
+        memcpy(res->fit_right_m, w->x_model_r, in->n * sizeof(double));
+        res->correlation_left = res->correlation;
+        res->correlation_right = gls__invert_correlation_right(w);
+        res->correlation = 0.5 * (res->correlation_left + res->correlation_right);
+        res->phase_lr_exp_deg = gls__invert_lr_phase_deg(w, in->x_m, in->x_right_m, in->n);
+        res->phase_lr_model_deg =
+            gls__invert_lr_phase_deg(w, w->x_model, w->x_model_r, w->n_model);
+    }
     res->simulations = w->simulations;
     res->rk4_steps = gls_rk4_get_stats(w->rk4).steps + gls_rk4_get_stats(w->warm_rk4).steps;
     static const struct {
@@ -258,7 +282,7 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     if (st != GLS_OK)
         return st;
     gls_invert_work w;
-    gls_invert_result *res = result_alloc(in->nframes, in->n);
+    gls_invert_result *res = result_alloc(in->nframes, in->n, in->x_right_m != NULL);
     st = res ? gls__invert_work_alloc(&w, in, o) : GLS_ENOMEM;
     if (st == GLS_OK)
         st = prepare(&w, diag);

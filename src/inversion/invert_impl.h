@@ -62,14 +62,18 @@ struct gls_invert_work {
     size_t nk;                 /* knots = frames */
     size_t n_model;            /* samples simulated (n plus a margin) */
     double *q, *ps;            /* knot values */
+    double *qa;                /* q_asym at the knots (1: symmetric) */
+    int two_sided;             /* in->x_right_m given: both sides fitted */
     double *x_model;           /* n_model samples (m) */
+    double *x_model_r;         /* the right side (two-sided), n_model */
     double *f0_exp, *env_exp;  /* analysis of the recording */
     double *f0_mod, *env_mod;  /* analysis of the model */
     double *lag_s, *amp_ratio; /* per knot */
     double *amp_se;            /* standard error of ln amp_ratio */
+    double *lag_r, *amp_r, *amp_se_r; /* the same on the right (two-sided) */
     double *f0_loc, *env_loc;  /* local measures of the recording */
-    double *best;              /* 2 nk: best Q, Ps seen (fast) */
-    double *scratch;           /* 6 nk: a pass's per-knot work (fast) */
+    double *best;              /* 3 nk: best Q, Ps, q_asym seen (fast) */
+    double *scratch;           /* 8 nk: a pass's per-knot work (fast) */
     size_t *rows;              /* nk: knots measured in a pass (fast) */
     size_t *idx;               /* nk + 6: one row's knots (fast) */
     double *val;               /* nk + 6: one row's coefficients (fast) */
@@ -124,8 +128,8 @@ void gls__invert_fill_unusable(gls_invert_work *w);
 /* Reports progress fraction f through the options' callback. */
 void gls__invert_progress(const gls_invert_work *w, double f);
 
-/* The simulation (forward.c): runs the symmetric model through the knots
- * into w->x_model, starting on the first knot's limit cycle at the phase
+/* The simulation (forward.c): runs the model through the knots into
+ * w->x_model (and the right side into w->x_model_r, two-sided), starting on the first knot's limit cycle at the phase
  * set by w->start_shift_s. */
 gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag);
 
@@ -133,6 +137,16 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag);
  * amplitude ratio (recording / model) with its standard error, per usable
  * knot, into w->lag_s, w->amp_ratio, w->amp_se (NaN where none). */
 void gls__invert_measure_lags(gls_invert_work *w);
+/* The same on the right (two-sided): right recording against the right
+ * model, each knot searched around its left lag, into w->lag_r, w->amp_r,
+ * w->amp_se_r. */
+void gls__invert_measure_lags_right(gls_invert_work *w);
+/* Pearson r of the right model against the right recording. */
+double gls__invert_correlation_right(const gls_invert_work *w);
+/* The median left/right phase difference (degrees, positive: right
+ * leads) of (l, r) over the usable knots, at the model's knot f0. */
+double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
+                                const double *r, size_t nr);
 /* The analyzer on the model, into w->f0_mod, w->env_mod. */
 gls_status gls__invert_analyze_model(gls_invert_work *w);
 /* The local analyzer (or the analyzer) on x, into f0, env. */

@@ -1,6 +1,7 @@
 /* The inversion's measurements of the model against the recording (see
  * invert_impl.h). */
 #include <math.h>
+#include <stdlib.h>
 
 #include "inversion/invert_impl.h"
 
@@ -34,11 +35,12 @@ static lag_window knot_window(const gls_invert_work *w, size_t k)
  * normalised cross-correlation of recording and model over the window,
  * within win.span of prev_lag_s; returns 0 if no lag had a defined
  * correlation. *best_l is the integer lag. */
-static int best_lag(const gls_invert_work *w, lag_window win, double prev_lag_s,
+static int best_lag(const gls_invert_work *w, const double *x,
+                    const double *model, size_t n_model, lag_window win,
+                    double prev_lag_s,
                     double *lag, long *best_l_out)
 {
     const double fs = w->in->fs_hz;
-    const double *x = w->in->x_m;
     const long l0 = lround(prev_lag_s * fs) - win.span;
     const long l1 = lround(prev_lag_s * fs) + win.span;
     double best = -2.0, bm1 = NAN, bp1 = NAN;
@@ -49,9 +51,9 @@ static int best_lag(const gls_invert_work *w, lag_window win, double prev_lag_s,
         long cnt = 0;
         for (long i = win.lo; i <= win.hi; i++) {
             const long j = i + l;
-            if (j < 0 || j >= (long)w->n_model)
+            if (j < 0 || j >= (long)n_model)
                 continue;
-            const double e = x[i], m = w->x_model[j];
+            const double e = x[i], m = model[j];
             se += e;
             sm += m;
             see += e * e;
@@ -93,26 +95,27 @@ static int best_lag(const gls_invert_work *w, lag_window win, double prev_lag_s,
  * lag best_l, over the samples where the model is well open: near closure
  * the camera clips its noise at zero, which would bias the slope. Sets
  * w->amp_ratio[k] and the relative standard error w->amp_se[k]. */
-static void amplitude(gls_invert_work *w, size_t k, lag_window win, long best_l)
+static void amplitude(const gls_invert_work *w, const double *x,
+                      const double *model, lag_window win, long best_l,
+                      double *ratio, double *se_out)
 {
-    const double *x = w->in->x_m;
     double mmax = 0.0;
     for (long i = win.lo; i <= win.hi; i++) {
         const long j = i + best_l;
         if (j >= 0 && j < (long)w->n_model)
-            mmax = fmax(mmax, w->x_model[j]);
+            mmax = fmax(mmax, model[j]);
     }
     double se = 0, sm = 0, smm = 0, sem = 0, see = 0;
     long cnt = 0;
     for (long i = win.lo; i <= win.hi; i++) {
         const long j = i + best_l;
-        if (j < 0 || j >= (long)w->n_model || w->x_model[j] < 0.3 * mmax)
+        if (j < 0 || j >= (long)w->n_model || model[j] < 0.3 * mmax)
             continue;
         see += x[i] * x[i];
         se += x[i];
-        sm += w->x_model[j];
-        smm += w->x_model[j] * w->x_model[j];
-        sem += x[i] * w->x_model[j];
+        sm += model[j];
+        smm += model[j] * model[j];
+        sem += x[i] * model[j];
         cnt++;
     }
     const double vm = cnt > 4 ? smm - sm * sm / (double)cnt : 0.0;
@@ -120,8 +123,8 @@ static void amplitude(gls_invert_work *w, size_t k, lag_window win, long best_l)
         const double a = (sem - se * sm / (double)cnt) / vm;
         const double ve = see - se * se / (double)cnt;
         const double ssr = fmax(0.0, ve - a * a * vm);
-        w->amp_ratio[k] = a;
-        w->amp_se[k] = sqrt(ssr / (double)(cnt - 2) / vm) / fabs(a);
+        *ratio = a;
+        *se_out = sqrt(ssr / (double)(cnt - 2) / vm) / fabs(a);
     }
 }
 
@@ -139,12 +142,67 @@ void gls__invert_measure_lags(gls_invert_work *w)
         const lag_window win = knot_window(w, k);
         double lag = 0.0;
         long best_l = 0;
-        if (!best_lag(w, win, prev_lag, &lag, &best_l))
+        if (!best_lag(w, w->in->x_m, w->x_model, w->n_model, win, prev_lag, &lag, &best_l))
             continue;
         w->lag_s[k] = lag / fs;
         prev_lag = w->lag_s[k];
-        amplitude(w, k, win, best_l);
+        amplitude(w, w->in->x_m, w->x_model, win, best_l, &w->amp_ratio[k],
+                  &w->amp_se[k]);
     }
+}
+
+void gls__invert_measure_lags_right(gls_invert_work *w)
+{
+    const double fs = w->in->fs_hz;
+    for (size_t k = 0; k < w->nk; k++) {
+        w->lag_r[k] = w->amp_r[k] = w->amp_se_r[k] = NAN;
+        if (!w->usable[k] || !isfinite(w->lag_s[k]))
+            continue;
+        const lag_window win = knot_window(w, k);
+        double lag = 0.0;
+        long best_l = 0;
+        if (!best_lag(w, w->in->x_right_m, w->x_model_r, w->n_model, win, w->lag_s[k], &lag,
+                      &best_l))
+            continue;
+        w->lag_r[k] = lag / fs;
+        amplitude(w, w->in->x_right_m, w->x_model_r, win, best_l, &w->amp_r[k],
+                  &w->amp_se_r[k]);
+    }
+}
+
+/* The lag (s) of r against l at knot k (positive: r is late), or NaN. */
+static double pair_lag_s(const gls_invert_work *w, const double *l,
+                         const double *r, size_t nr, size_t k)
+{
+    double lag = 0.0;
+    long best_l = 0;
+    if (!best_lag(w, l, r, nr, knot_window(w, k), 0.0, &lag, &best_l))
+        return NAN;
+    return lag / w->in->fs_hz;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
+                                const double *r, size_t nr)
+{
+    double *v = w->scratch; /* nk, free outside a step */
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        const double lag = pair_lag_s(w, l, r, nr, k);
+        if (isfinite(lag))
+            v[m++] = -360.0 * lag * gls__invert_knot_f0(w, k);
+    }
+    if (m == 0)
+        return NAN;
+    qsort(v, m, sizeof *v, cmp_double);
+    return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
 }
 
 void gls__invert_align_start(gls_invert_work *w, int scaled)
@@ -176,6 +234,14 @@ gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
     const gls_invert_input *in = w->in;
     gls_frame_analyzer f = in->local ? in->local : in->analyze;
     return f(in->analyze_user, x, in->n, in->fs_hz, w->nk, in->t_s, f0, env);
+}
+
+double gls__invert_correlation_right(const gls_invert_work *w)
+{
+    double r = NAN;
+    if (gls_signal_correlation(w->in->x_right_m, w->x_model_r, w->in->n, &r) != GLS_OK)
+        return NAN;
+    return r;
 }
 
 double gls__invert_correlation(const gls_invert_work *w)

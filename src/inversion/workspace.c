@@ -29,8 +29,9 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     /* Beyond the recording, room for the lag search (half the longest
      * period the reach allows). */
     w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
-    w->q = malloc(19 * nk * sizeof(double));
-    w->x_model = malloc(w->n_model * sizeof(double));
+    w->two_sided = in->x_right_m != NULL;
+    w->q = malloc(27 * nk * sizeof(double));
+    w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->flags = calloc(nk, sizeof *w->flags);
     w->rows = malloc(nk * sizeof *w->rows);
@@ -50,7 +51,14 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->f0_loc = w->q + 9 * nk;
     w->env_loc = w->q + 10 * nk;
     w->best = w->q + 11 * nk;
-    w->scratch = w->q + 13 * nk;
+    w->scratch = w->q + 14 * nk;
+    w->qa = w->q + 22 * nk;
+    w->lag_r = w->q + 23 * nk;
+    w->amp_r = w->q + 24 * nk;
+    w->amp_se_r = w->q + 25 * nk;
+    for (size_t k = 0; k < nk; k++)
+        w->qa[k] = 1.0;
+    w->x_model_r = w->two_sided ? w->x_model + w->n_model : NULL;
     return GLS_OK;
 }
 
@@ -76,12 +84,13 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
     if (st == GLS_OK)
         st = gls__band_ls_alloc(&w->band_q, nk, gap + 4);
     if (st == GLS_OK)
-        st = gls_schedule_alloc_knots(&w->sched, nk, in->t_s, w->q, w->ps, NULL, diag);
+        st = gls_schedule_alloc_knots(&w->sched, nk, in->t_s, w->q, w->ps, w->qa,
+                                      diag);
     /* The warm-up: one knot, so constant; its value follows the first
      * knot's through gls_schedule_update. */
     const double t0 = 0.0;
     if (st == GLS_OK)
-        st = gls_schedule_alloc_knots(&w->warm_sched, 1, &t0, w->q, w->ps, NULL,
+        st = gls_schedule_alloc_knots(&w->warm_sched, 1, &t0, w->q, w->ps, w->qa,
                                       diag);
     if (st == GLS_OK)
         st = gls_rk4_alloc(&w->rk4, &w->mp, w->sched, GLS_THETA_HARD, 1, w->h, diag);
@@ -130,13 +139,16 @@ void gls__invert_fill_unusable(gls_invert_work *w)
         if (a < 0) {
             w->q[k] = w->q[b];
             w->ps[k] = w->ps[b];
+            w->qa[k] = w->qa[b];
         } else if (b >= (long)w->nk) {
             w->q[k] = w->q[a];
             w->ps[k] = w->ps[a];
+            w->qa[k] = w->qa[a];
         } else {
             const double u = (t[k] - t[a]) / (t[b] - t[a]);
             w->q[k] = w->q[a] + u * (w->q[b] - w->q[a]);
             w->ps[k] = w->ps[a] + u * (w->ps[b] - w->ps[a]);
+            w->qa[k] = w->qa[a] + u * (w->qa[b] - w->qa[a]);
         }
     }
 }
