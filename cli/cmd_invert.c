@@ -15,14 +15,20 @@
 /* What the command line asked for. */
 typedef struct {
     const char *input, *output, *fit, *summary, *method, *plot_dir, *wav;
-    int side;     /* index into side_names, or -1: left when present */
+    int side;     /* index into side_names, or -1: both sides when
+                     present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
     gls_invert_options io;
     gls_signal_options sp;
 } invert_args;
 
-enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN };
+enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN, SIDE_BOTH };
 static const char *const side_names[] = {"left", "right", "mean", NULL};
+#define SIDE_BOTH_NAME "both"
+
+/* A recording whose sides differ by more than this phase (degrees) is
+ * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
+#define ASYM_WARN_DEG 5.0
 
 static const char invert_usage[] =
     "usage: glissando invert TRAJ.csv -o PARAMS.csv [--fit FIT.csv]\n"
@@ -52,8 +58,9 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "fast (default): similarity-law start and a few least-squares "
          "refinements; paper: the seed's scheme")},
         {CLI_OPTION("--side", CLI_OPT_CHOICE, &a->side, "S",
-         "which trajectory to fit: left (default when present), right, or "
-         "mean (of both)"), .choices = side_names},
+         "fit one side with the symmetric model: left, right, or mean (of "
+         "both); default: both sides jointly (Q, q_asym, Ps) when the "
+         "recording has both, else the one it has"), .choices = side_names},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},
         {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
@@ -122,9 +129,11 @@ static double *side_signal(const invert_args *a, const gls_traj *traj,
                            const char **side_name)
 {
     int side = a->side;
+    if (side < 0 && traj->side_m[GLS_SIDE_LEFT] && traj->side_m[GLS_SIDE_RIGHT])
+        side = a->io.method == gls_invert_method_fast ? SIDE_BOTH : SIDE_LEFT;
     if (side < 0)
         side = traj->side_m[GLS_SIDE_LEFT] ? SIDE_LEFT : SIDE_RIGHT;
-    *side_name = side_names[side];
+    *side_name = side == SIDE_BOTH ? SIDE_BOTH_NAME : side_names[side];
     if ((side == SIDE_LEFT && !traj->side_m[GLS_SIDE_LEFT]) ||
         (side == SIDE_RIGHT && !traj->side_m[GLS_SIDE_RIGHT]) ||
         (side == SIDE_MEAN &&
@@ -142,7 +151,7 @@ static double *side_signal(const invert_args *a, const gls_traj *traj,
         if (side == SIDE_MEAN)
             x[k] = 0.5 * (traj->side_m[0][k] + traj->side_m[1][k]);
         else
-            x[k] = traj->side_m[side == SIDE_LEFT ? 0 : 1][k];
+            x[k] = traj->side_m[side == SIDE_RIGHT ? 1 : 0][k];
     }
     return x;
 }
@@ -156,7 +165,7 @@ static void on_progress(void *user, double f)
 /* Analyses x and inverts it into *res. Returns a CLI exit code (an error
  * line printed on failure). */
 static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
-                         gls_invert_result **res)
+                         const char *side, gls_invert_result **res)
 {
     if (!a->have_hop) /* the method's frames (glissando/invert.h) */
         a->sp.hop_s = gls_invert_method_hop_s(a->io.method, &a->sp);
@@ -176,9 +185,11 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
     }
     size_t nk = 0;
     const double *knots = gls_invert_analyzer_knots(an, &nk);
+    const int both = strcmp(side, SIDE_BOTH_NAME) == 0;
     gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
                            gls_invert_analyzer_run, an,
-                           gls_invert_analyzer_local, NULL};
+                           gls_invert_analyzer_local,
+                           both ? traj->side_m[GLS_SIDE_RIGHT] : NULL};
     a->io.progress = on_progress;
     st = gls_invert(&in, &a->io, res, &diag);
     cli_progress_done();
@@ -207,7 +218,18 @@ int cmd_invert(int argc, char **argv)
     const char *side = NULL;
     double *x = side_signal(&a, traj, &side);
     gls_invert_result *res = NULL;
-    int rc = x ? run_inversion(&a, traj, x, &res) : CLI_DATA;
+    int rc = x ? run_inversion(&a, traj, x, side, &res) : CLI_DATA;
+    if (rc == CLI_OK && !res->two_sided && traj->side_m[GLS_SIDE_LEFT] &&
+        traj->side_m[GLS_SIDE_RIGHT]) {
+        const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
+                                                    traj->side_m[GLS_SIDE_RIGHT]);
+        if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG)
+            fprintf(stderr, "glissando: warning: %s: the right side %s the left "
+                    "by %.0f degrees; the symmetric one-sided fit (--side %s) "
+                    "misses each side's Q and Ps; leave out --side to fit both "
+                    "sides jointly\n", a.input, dphi > 0 ? "leads" : "lags",
+                    fabs(dphi), side);
+    }
     if (rc == CLI_OK) {
         invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
                             a.input, side, a.method};

@@ -322,20 +322,25 @@ static int plot_verify(const plot_args *a, const params_file *pf, int *count)
 
 static int plot_fit(const plot_args *a, int *count)
 {
-    enum { F_T, F_EXP, F_MODEL, F_N };
-    static const char *const names[F_N] = {"time_s", "exp_mm", "model_mm"};
+    /* One side (exp_mm, model_mm), or both (the left side is drawn). */
+    enum { F_T, F_EXP, F_MODEL, F_EXP_L, F_MODEL_L, F_N };
+    static const char *const names[F_N] = {"time_s", "exp_mm", "model_mm",
+                                           "exp_left_mm", "model_left_mm"};
     gls_table *t = read_table(a->fit, names, F_N);
     if (!t)
         return 1;
     int rc = 0;
-    if (!t->present[F_EXP] || !t->present[F_MODEL]) {
-        cli_error("%s: a fit CSV needs columns exp_mm and model_mm", a->fit);
+    const int left = !t->present[F_EXP] && t->present[F_EXP_L] && t->present[F_MODEL_L];
+    if (!left && (!t->present[F_EXP] || !t->present[F_MODEL])) {
+        cli_error("%s: a fit CSV needs columns exp_mm and model_mm (or "
+                  "exp_left_mm and model_left_mm)", a->fit);
         rc = 1;
     }
-    double *col[F_N] = {NULL, NULL, NULL};
+    double *col[3] = {NULL, NULL, NULL};
+    const size_t src[3] = {F_T, left ? F_EXP_L : F_EXP, left ? F_MODEL_L : F_MODEL};
     int oom = 0;
-    for (int c = 0; c < F_N && !rc; c++)
-        col[c] = column(t, (size_t)c, c == F_T ? 1.0 : 1e-3, &oom);
+    for (int c = 0; c < 3 && !rc; c++)
+        col[c] = column(t, src[c], c == F_T ? 1.0 : 1e-3, &oom);
     if (!rc && oom) {
         cli_error("plot: out of memory");
         rc = 1;
@@ -364,7 +369,7 @@ static int plot_fit(const plot_args *a, int *count)
         const gls_status st = gls_plot_fit(&d, &fig, &diag);
         rc = save(fig, st, a, &diag, count);
     }
-    for (int c = 0; c < F_N; c++)
+    for (int c = 0; c < 3; c++)
         free(col[c]);
     gls_table_free(t);
     return rc;

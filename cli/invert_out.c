@@ -20,9 +20,20 @@ static void write_fit(FILE *fp, const invert_outputs *o,
                       const gls_invert_result *r)
 {
     fprintf(fp, "# glissando invert: fitted model trajectory beside the "
-                "recording (%s, %s side)\n# fs_hz=%.10g\n# correlation=%.6f\n"
+                "recording (%s, %s side%s)\n# fs_hz=%.10g\n# correlation=%.6f\n"
             "# side=%s\n",
-            o->source, o->side, r->fs_hz, r->correlation, o->side);
+            o->source, o->side, r->two_sided ? "s" : "", r->fs_hz, r->correlation,
+            o->side);
+    if (r->two_sided) {
+        fprintf(fp, "# correlation_left=%.6f\n# correlation_right=%.6f\n"
+                    "time_s,exp_left_mm,model_left_mm,exp_right_mm,model_right_mm\n",
+                r->correlation_left, r->correlation_right);
+        for (size_t k = 0; k < r->n; k++)
+            fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f\n", (double)k / r->fs_hz,
+                    r->exp_m[k] * 1e3, r->fit_m[k] * 1e3, r->exp_right_m[k] * 1e3,
+                    r->fit_right_m[k] * 1e3);
+        return;
+    }
     fprintf(fp, "time_s,exp_mm,model_mm\n");
     for (size_t k = 0; k < r->n; k++)
         fprintf(fp, "%.9f,%.6f,%.6f\n", (double)k / r->fs_hz, r->exp_m[k] * 1e3,
@@ -48,6 +59,15 @@ cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
     cJSON_AddNumberToObject(j, "env_rel_rms", isfinite(r->env_rel_rms) ? r->env_rel_rms : -1);
     if (isfinite(r->phase_rms_cycles))
         cJSON_AddNumberToObject(j, "phase_rms_cycles", r->phase_rms_cycles);
+    if (r->two_sided) {
+        const double v[4] = {r->correlation_left, r->correlation_right,
+                             r->phase_lr_exp_deg, r->phase_lr_model_deg};
+        static const char *const keys[4] = {"correlation_left", "correlation_right",
+                                            "phase_lr_exp_deg", "phase_lr_model_deg"};
+        for (size_t i = 0; i < 4; i++)
+            if (isfinite(v[i]))
+                cJSON_AddNumberToObject(j, keys[i], v[i]);
+    }
     cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
     cJSON_AddNumberToObject(j, "samples", (double)r->n);
     cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);
@@ -138,6 +158,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     td.edge[side] = (gls_plot_curve){r->n, t, r->exp_m};
     td.env[side] = (gls_plot_curve){r->nframes, r->t_s, r->env_exp_m};
     td.f0[side] = (gls_plot_curve){r->nframes, r->t_s, r->f0_exp_hz};
+    if (r->two_sided) /* the frames' envelope and f0 are the left side's */
+        td.edge[GLS_SIDE_RIGHT] = (gls_plot_curve){r->n, t, r->exp_right_m};
     gls_plot_params_data pd;
     memset(&pd, 0, sizeof pd);
     pd.n = r->nframes;

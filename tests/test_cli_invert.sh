@@ -8,8 +8,14 @@ bin="$1"
 if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
      --summary "$tmp/sum.json" 2>"$tmp/err"; then
   head=$(grep -v '^#' "$tmp/params.csv" | head -1)
-  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,flags"
-  [ "$head" = "$want" ] && ok "PARAMS header" || bad "PARAMS header: $head"
+  # Both sides in the recording: fitted jointly by default.
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,Q_right,q_asym,m1_right_g,m2_right_g,k1_right_N_per_m,k2_right_N_per_m,kc_right_N_per_m,flags"
+  [ "$head" = "$want" ] && ok "PARAMS header (both sides)" || bad "PARAMS header: $head"
+  [ "$(grep -v '^#' "$tmp/fit.csv" | head -1)" = "time_s,exp_left_mm,model_left_mm,exp_right_mm,model_right_mm" ] \
+    && ok "FIT header (both sides)" || bad "FIT header: $(grep -v '^#' "$tmp/fit.csv" | head -1)"
+  for key in correlation_left correlation_right phase_lr_exp_deg phase_lr_model_deg; do
+    grep -q "\"$key\"" "$tmp/sum.json" || bad "summary lacks $key"
+  done
   rows=$(grep -v '^#' "$tmp/params.csv" | tail -n +2 | wc -l)
   [ "$rows" -ge 40 ] && ok "PARAMS has $rows frames" || bad "PARAMS rows $rows"
   [ "$(grep -vc '^#' "$tmp/fit.csv")" -eq 1001 ] && ok "FIT has 1000 samples" || bad "FIT rows"
@@ -30,6 +36,27 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
   fi
 else
   bad "invert failed: $(cat "$tmp/err")"
+fi
+
+# One side asked for: the symmetric model, SPEC's columns.
+if "$bin" invert "$tmp/rec.csv" --side left -o "$tmp/p1.csv" --fit "$tmp/f1.csv" 2>"$tmp/err"; then
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,flags"
+  [ "$(grep -v '^#' "$tmp/p1.csv" | head -1)" = "$want" ] && ok "PARAMS header (--side left)" \
+    || bad "PARAMS header (--side left): $(grep -v '^#' "$tmp/p1.csv" | head -1)"
+  [ "$(grep -v '^#' "$tmp/f1.csv" | head -1)" = "time_s,exp_mm,model_mm" ] && ok "FIT header (--side left)" \
+    || bad "FIT header (--side left)"
+  grep -q "warning.*degrees" "$tmp/err" && bad "a symmetric recording warned: $(cat "$tmp/err")" \
+    || ok "no asymmetry warning on a symmetric recording"
+else
+  bad "invert --side left failed: $(cat "$tmp/err")"
+fi
+"$bin" simulate --duration 0.27 --fs 3704 --q 1:1.3 --ps 8:12 --q-asym 0.85 \
+  -o "$tmp/asym.csv" 2>/dev/null || bad "simulate --q-asym"
+if "$bin" invert "$tmp/asym.csv" --side right -o "$tmp/p3.csv" 2>"$tmp/err"; then
+  grep -q "warning.*the right side lags the left by" "$tmp/err" \
+    && ok "one side of an asymmetric recording: warned" || bad "no asymmetry warning: $(cat "$tmp/err")"
+else
+  bad "invert --side right failed: $(cat "$tmp/err")"
 fi
 
 # Figures and voice of the fit.

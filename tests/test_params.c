@@ -18,7 +18,7 @@ static char tmpdir[256];
 
 static void test_round_trip(void)
 {
-    double t[N], fe[N], fm[N], ee[N], em[N], q[N], ps[N], psm[N];
+    double t[N], fe[N], fm[N], ee[N], em[N], q[N], ps[N], psm[N], qa[N];
     unsigned flags[N];
     for (int k = 0; k < N; k++) {
         t[k] = 0.025 + 0.005 * k;
@@ -29,6 +29,7 @@ static void test_round_trip(void)
         q[k] = 1.0 + 0.05 * k;
         ps[k] = (8.0 + 0.2 * k) * GLS_PA_PER_CMH2O;
         psm[k] = ps[k] - 3.0;
+        qa[k] = 0.9 + 0.03 * k;
         flags[k] = 0;
     }
     fe[2] = NAN; /* unvoiced: no f0 */
@@ -44,6 +45,8 @@ static void test_round_trip(void)
     r.env_exp_m = ee;
     r.env_model_m = em;
     r.q = q;
+    r.q_asym = qa;
+    r.two_sided = 1; /* every column, the right side's too */
     r.ps_pa = ps;
     r.ps_mean_pa = psm;
     r.flags = flags;
@@ -84,10 +87,12 @@ static void test_round_trip(void)
                               gls_params_column_name((gls_params_column)c));
     snprintf(want + w, sizeof want - w, "flags\n");
     CHECK(strcmp(header, want) == 0, "header is the column list: %s", header);
-    CHECK(strcmp(header, "time_s,f0_exp_hz,f0_model_hz,env_exp_mm,"
-                         "env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,"
-                         "k1_N_per_m,k2_N_per_m,kc_N_per_m,flags\n") == 0,
-          "the columns SPEC §4 names, in its order");
+    static const char spec_cols[] = "time_s,f0_exp_hz,f0_model_hz,env_exp_mm,"
+                                    "env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,"
+                                    "k1_N_per_m,k2_N_per_m,kc_N_per_m,";
+    CHECK(strncmp(header, spec_cols, strlen(spec_cols)) == 0 &&
+              strncmp(header + strlen(spec_cols), "Q_right,q_asym,", 15) == 0,
+          "the columns SPEC §4 names, in its order, then Q_right, q_asym");
     CHECK(flag_lines == 2, "flags spelled out: unvoiced, amp_low+f0_jump");
     CHECK(gls_params_column_name(GLS_PARAMS_COLUMNS) == NULL,
           "no name past the last column");
@@ -116,7 +121,10 @@ static void test_round_trip(void)
         const double want_si[GLS_PARAMS_COLUMNS] = {
             t[k], fe[k], fm[k], ee[k], em[k], q[k], ps[k], psm[k],
             m0.m1_kg / q[k], m0.m2_kg / q[k], m0.k1_n_per_m * q[k],
-            m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k]};
+            m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k], q[k] * qa[k], qa[k],
+            m0.m1_kg / (q[k] * qa[k]), m0.m2_kg / (q[k] * qa[k]),
+            m0.k1_n_per_m * q[k] * qa[k], m0.k2_n_per_m * q[k] * qa[k],
+            m0.kc_n_per_m * q[k] * qa[k]};
         for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
             const double got = p->col[c][k];
             if (isnan(want_si[c]))
@@ -130,6 +138,7 @@ static void test_round_trip(void)
     const double half_ulp[GLS_PARAMS_COLUMNS] = {
         0.5e-6, 0.5e-4, 0.5e-4, 0.5e-8, 0.5e-8, 0.5e-6,
         0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O,
+        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-6, 0.5e-6,
         0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4};
     for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
         CHECK(worst[c] <= half_ulp[c] * (1.0 + 1e-9),

@@ -209,6 +209,15 @@ void gls_invert_result_free(gls_invert_result *r);
 gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
                       gls_invert_result **out, gls_diag *diag);
 
+/* Returns the left/right phase difference (degrees, positive: the right
+ * side leads) of the recording (left, right; res->n samples each) at the
+ * frames of res with a measured f0: the median of the cross-correlation
+ * lag over each frame's window, times f0. NaN if no frame gives one (or
+ * out of memory). For the warning that a one-sided fit ignores an
+ * asymmetry. */
+double gls_invert_lr_phase_deg(const gls_invert_result *res, const double *left,
+                               const double *right);
+
 /* The standard analyzer, built on the signal module (glissando/signal.h):
  * f0 and envelope from the STFT track at its frames, and from the glottal
  * cycles at the extra knots before the first and after the last frame,

@@ -5,7 +5,8 @@
  * The file: '#' comment lines with the title and the metadata side=,
  * method=, converged=, correlation=, simulations=, fs_hz= and
  * steps_per_sample=; the header; one row per analysis frame with the
- * columns of gls_params_column in order (file units: s, Hz, mm, cm H2O,
+ * columns of gls_params_column in order (the right side's only after a
+ * two-sided fit; file units: s, Hz, mm, cm H2O,
  * g, N/m), then flags (ok, or the frame's GLS_FRAME_* names joined by
  * '+'); "nan" where a frame has no value. In memory everything is SI. */
 #ifndef GLISSANDO_PARAMS_H
@@ -37,6 +38,15 @@ typedef enum {
     GLS_PARAMS_K1,         /* k1_N_per_m: lower stiffness (N/m) */
     GLS_PARAMS_K2,         /* k2_N_per_m: upper stiffness (N/m) */
     GLS_PARAMS_KC,         /* kc_N_per_m: coupling stiffness (N/m) */
+    /* Written only after a two-sided fit (the right side: Q_R = Q q_asym,
+     * k = k0 Q_R, m = m0 / Q_R): */
+    GLS_PARAMS_Q_RIGHT,    /* Q_right: the right side's tension factor */
+    GLS_PARAMS_Q_ASYM,     /* q_asym: Q_right / Q */
+    GLS_PARAMS_M1_RIGHT,   /* m1_right_g (kg) */
+    GLS_PARAMS_M2_RIGHT,   /* m2_right_g (kg) */
+    GLS_PARAMS_K1_RIGHT,   /* k1_right_N_per_m (N/m) */
+    GLS_PARAMS_K2_RIGHT,   /* k2_right_N_per_m (N/m) */
+    GLS_PARAMS_KC_RIGHT,   /* kc_right_N_per_m (N/m) */
     GLS_PARAMS_COLUMNS     /* how many */
 } gls_params_column;
 

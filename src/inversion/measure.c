@@ -11,36 +11,40 @@ typedef struct {
     long lo, hi, span;
 } lag_window;
 
-static lag_window knot_window(const gls_invert_work *w, size_t k)
+/* The window at frame k of nk frames t_s for n samples at fs, f0_hz the
+ * frame's f0. */
+static lag_window frame_window(double fs, size_t n, const double *t_s,
+                               size_t nk, size_t k, double f0_hz)
 {
-    const gls_invert_input *in = w->in;
-    const double fs = in->fs_hz;
-    const double period = 1.0 / gls__invert_knot_f0(w, k);
+    const double period = 1.0 / f0_hz;
     double half = 1.25 * period;
-    if (w->nk > 1) {
-        const double spacing = k + 1 < w->nk ? in->t_s[k + 1] - in->t_s[k]
-                                             : in->t_s[k] - in->t_s[k - 1];
+    if (nk > 1) {
+        const double spacing = k + 1 < nk ? t_s[k + 1] - t_s[k] : t_s[k] - t_s[k - 1];
         half = fmax(half, 0.5 * spacing);
     }
-    const long c = lround(in->t_s[k] * fs);
+    const long c = lround(t_s[k] * fs);
     const long hw = lround(half * fs);
     lag_window win;
     win.lo = c - hw < 0 ? 0 : c - hw;
-    win.hi = c + hw >= (long)in->n ? (long)in->n - 1 : c + hw;
+    win.hi = c + hw >= (long)n ? (long)n - 1 : c + hw;
     win.span = lround(0.5 * period * fs) + 1;
     return win;
+}
+
+static lag_window knot_window(const gls_invert_work *w, size_t k)
+{
+    const gls_invert_input *in = w->in;
+    return frame_window(in->fs_hz, in->n, in->t_s, w->nk, k, gls__invert_knot_f0(w, k));
 }
 
 /* The lag (samples, with a parabolic sub-sample part) maximising the
  * normalised cross-correlation of recording and model over the window,
  * within win.span of prev_lag_s; returns 0 if no lag had a defined
  * correlation. *best_l is the integer lag. */
-static int best_lag(const gls_invert_work *w, const double *x,
-                    const double *model, size_t n_model, lag_window win,
-                    double prev_lag_s,
+static int best_lag(double fs, const double *x, const double *model,
+                    size_t n_model, lag_window win, double prev_lag_s,
                     double *lag, long *best_l_out)
 {
-    const double fs = w->in->fs_hz;
     const long l0 = lround(prev_lag_s * fs) - win.span;
     const long l1 = lround(prev_lag_s * fs) + win.span;
     double best = -2.0, bm1 = NAN, bp1 = NAN;
@@ -142,7 +146,7 @@ void gls__invert_measure_lags(gls_invert_work *w)
         const lag_window win = knot_window(w, k);
         double lag = 0.0;
         long best_l = 0;
-        if (!best_lag(w, w->in->x_m, w->x_model, w->n_model, win, prev_lag, &lag, &best_l))
+        if (!best_lag(fs, w->in->x_m, w->x_model, w->n_model, win, prev_lag, &lag, &best_l))
             continue;
         w->lag_s[k] = lag / fs;
         prev_lag = w->lag_s[k];
@@ -161,7 +165,7 @@ void gls__invert_measure_lags_right(gls_invert_work *w)
         const lag_window win = knot_window(w, k);
         double lag = 0.0;
         long best_l = 0;
-        if (!best_lag(w, w->in->x_right_m, w->x_model_r, w->n_model, win, w->lag_s[k], &lag,
+        if (!best_lag(fs, w->in->x_right_m, w->x_model_r, w->n_model, win, w->lag_s[k], &lag,
                       &best_l))
             continue;
         w->lag_r[k] = lag / fs;
@@ -170,39 +174,54 @@ void gls__invert_measure_lags_right(gls_invert_work *w)
     }
 }
 
-/* The lag (s) of r against l at knot k (positive: r is late), or NaN. */
-static double pair_lag_s(const gls_invert_work *w, const double *l,
-                         const double *r, size_t nr, size_t k)
-{
-    double lag = 0.0;
-    long best_l = 0;
-    if (!best_lag(w, l, r, nr, knot_window(w, k), 0.0, &lag, &best_l))
-        return NAN;
-    return lag / w->in->fs_hz;
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
 
-double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
-                                const double *r, size_t nr)
+/* The median over the frames with a finite f0 of the phase (degrees,
+ * positive: r leads) of r against l, v scratch for nk values. */
+static double lr_phase(double fs, size_t n, const double *t_s, size_t nk,
+                       const double *f0_hz, const int *usable, const double *l,
+                       const double *r, size_t nr, double *v)
 {
-    double *v = w->scratch; /* nk, free outside a step */
     size_t m = 0;
-    for (size_t k = 0; k < w->nk; k++) {
-        if (!w->usable[k])
+    for (size_t k = 0; k < nk; k++) {
+        if ((usable && !usable[k]) || !isfinite(f0_hz[k]) || !(f0_hz[k] > 0.0))
             continue;
-        const double lag = pair_lag_s(w, l, r, nr, k);
-        if (isfinite(lag))
-            v[m++] = -360.0 * lag * gls__invert_knot_f0(w, k);
+        double lag = 0.0;
+        long best_l = 0;
+        if (best_lag(fs, l, r, nr, frame_window(fs, n, t_s, nk, k, f0_hz[k]), 0.0,
+                     &lag, &best_l))
+            v[m++] = -360.0 * lag / fs * f0_hz[k];
     }
     if (m == 0)
         return NAN;
     qsort(v, m, sizeof *v, cmp_double);
     return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
+double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
+                                const double *r, size_t nr)
+{
+    const gls_invert_input *in = w->in;
+    double *f0 = w->scratch, *v = w->scratch + w->nk; /* free outside a step */
+    for (size_t k = 0; k < w->nk; k++)
+        f0[k] = gls__invert_knot_f0(w, k);
+    return lr_phase(in->fs_hz, in->n, in->t_s, w->nk, f0, w->usable, l, r, nr, v);
+}
+
+double gls_invert_lr_phase_deg(const gls_invert_result *res, const double *left,
+                               const double *right)
+{
+    double *v = malloc((res->nframes ? res->nframes : 1) * sizeof *v);
+    if (!v)
+        return NAN;
+    const double d = lr_phase(res->fs_hz, res->n, res->t_s, res->nframes,
+                              res->f0_exp_hz, NULL, left, right, res->n, v);
+    free(v);
+    return d;
 }
 
 void gls__invert_align_start(gls_invert_work *w, int scaled)

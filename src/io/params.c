@@ -30,7 +30,17 @@ static const struct {
     [GLS_PARAMS_K1] = {"k1_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_K2] = {"k2_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_KC] = {"kc_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT] = {"Q_right", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_ASYM] = {"q_asym", "%.6f", UNIT_SI},
+    [GLS_PARAMS_M1_RIGHT] = {"m1_right_g", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_M2_RIGHT] = {"m2_right_g", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_K1_RIGHT] = {"k1_right_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_K2_RIGHT] = {"k2_right_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
 };
+
+/* The columns written for a one-sided fit (the right side's follow). */
+#define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
 
 /* The flags column's words for the GLS_FRAME_* bits. */
 static const struct {
@@ -78,6 +88,7 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
                        gls_params_column c, size_t k)
 {
     const double q = r->q[k];
+    const double qr = q * r->q_asym[k];
     switch (c) {
     case GLS_PARAMS_TIME:
         return r->t_s[k];
@@ -105,6 +116,20 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return p->k2_n_per_m * q;
     case GLS_PARAMS_KC:
         return p->kc_n_per_m * q;
+    case GLS_PARAMS_Q_RIGHT:
+        return qr;
+    case GLS_PARAMS_Q_ASYM:
+        return r->q_asym[k];
+    case GLS_PARAMS_M1_RIGHT:
+        return p->m1_kg / qr;
+    case GLS_PARAMS_M2_RIGHT:
+        return p->m2_kg / qr;
+    case GLS_PARAMS_K1_RIGHT:
+        return p->k1_n_per_m * qr;
+    case GLS_PARAMS_K2_RIGHT:
+        return p->k2_n_per_m * qr;
+    case GLS_PARAMS_KC_RIGHT:
+        return p->kc_n_per_m * qr;
     case GLS_PARAMS_COLUMNS:
         break;
     }
@@ -130,7 +155,8 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         return GLS_EINVAL;
     const gls_model_params p = gls_model_params_standard();
     fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
-                " (%s side)\n", info->source, info->side);
+                " (%s side%s)\n", info->source, info->side,
+            strcmp(info->side, "both") == 0 ? "s" : "");
     fprintf(fp, "# side=%s\n", info->side);
     fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
                 "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
@@ -140,11 +166,15 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 "fitted model; Q tension factor (k = k0 Q, m = m0 / Q); "
                 "ps_mean_cmH2O sliding mean of Ps; flags: ok, or why a frame "
                 "is not to be trusted; nan where there is no value\n");
-    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+    if (r->two_sided)
+        fprintf(fp, "# both sides fitted: Q is the left side's, Q_right = Q "
+                    "q_asym the right side's (and their masses, stiffnesses)\n");
+    const int ncols = r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
+    for (int c = 0; c < ncols; c++)
         fprintf(fp, "%s,", columns[c].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
+        for (int c = 0; c < ncols; c++) {
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
