@@ -1,5 +1,6 @@
 /* Inversion speed: a 1000-frame recording (270 ms at 3704 Hz), fast and
- * paper methods side by side, and the fast method on 0.27, 2.7 and 27 s
+ * paper methods side by side, the fast method on both sides (q_asym 0.9),
+ * and the fast method on 0.27, 2.7 and 27 s
  * (the cost should grow linearly). One core; prints figures. */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -20,7 +21,9 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double *record(double fs, double dur, size_t *n)
+/* A glide; with right non-NULL both sides (q_asym 0.9, no noise beyond
+ * 0.01 um), the right side into *right (freed with the left). */
+static double *record_sides(double fs, double dur, size_t *n, double **right)
 {
     gls_schedule *s = NULL;
     gls_diag d;
@@ -33,18 +36,44 @@ static double *record(double fs, double dur, size_t *n)
         q[k] = 1.0 + u;
         ps[k] = (8.0 + 7.0 * u) * GLS_PA_PER_CMH2O;
     }
-    gls_schedule_alloc_knots(&s, knots, t, q, ps, NULL, &d);
-    double *x = tu_record(s, fs, dur, 0.01, 0.02, 1, n);
+    double *qa = malloc(knots * sizeof *qa);
+    for (size_t k = 0; k < knots; k++)
+        qa[k] = right ? 0.9 : 1.0;
+    gls_schedule_alloc_knots(&s, knots, t, q, ps, qa, &d);
+    free(qa);
+    double *x = NULL;
+    if (!right) {
+        x = tu_record(s, fs, dur, 0.01, 0.02, 1, n);
+    } else {
+        gls_simulate_output *out = tu_simulate(s, fs, dur, 0.2);
+        x = out ? malloc(2 * out->n * sizeof *x) : NULL;
+        if (x) {
+            *n = out->n;
+            *right = x + out->n;
+            memcpy(x, out->edge_m[0], out->n * sizeof *x);
+            memcpy(*right, out->edge_m[1], out->n * sizeof *x);
+            gls_camera_apply(x, out->n, 1e-5, 2e-5, 1);
+            gls_camera_apply(*right, out->n, 1e-5, 2e-5, 2);
+        }
+        gls_simulate_output_free(out);
+    }
     gls_schedule_free(s);
     free(t);
     return x;
 }
 
-static void run(const char *label, double dur, const gls_invert_method_type *method)
+static double *record(double fs, double dur, size_t *n)
+{
+    return record_sides(fs, dur, n, NULL);
+}
+
+static void run_sides(const char *label, double dur,
+                      const gls_invert_method_type *method, int both)
 {
     const double fs = 3704.0;
     size_t n = 0;
-    double *x = record(fs, dur, &n);
+    double *right = NULL;
+    double *x = both ? record_sides(fs, dur, &n, &right) : record(fs, dur, &n);
     gls_diag d;
     gls_signal_options sp = gls_signal_default_options();
     sp.hop_s = gls_invert_method_hop_s(method, &sp);
@@ -55,7 +84,7 @@ static void run(const char *label, double dur, const gls_invert_method_type *met
         size_t nk = 0;
         const double *knots = gls_invert_analyzer_knots(an, &nk);
         gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local, NULL};
+                               gls_invert_analyzer_local, right};
         gls_invert_options o = gls_invert_default_options();
         o.method = method;
         gls_invert(&in, &o, &r, &d);
@@ -72,12 +101,18 @@ static void run(const char *label, double dur, const gls_invert_method_type *met
     free(x);
 }
 
+static void run(const char *label, double dur, const gls_invert_method_type *method)
+{
+    run_sides(label, dur, method, 0);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off(); /* the library checks GSL's returns */
     printf("%-22s %8s %8s %10s %12s %6s %8s %s\n", "case", "rec s", "samples",
            "wall ms", "ms per rec s", "sims", "corr", "converged");
     run("fast, 1000 frames", 0.27, gls_invert_method_fast);
+    run_sides("fast, both sides, 1000", 0.27, gls_invert_method_fast, 1);
     run("paper, 1000 frames", 0.27, gls_invert_method_paper);
     run("fast", 2.7, gls_invert_method_fast);
     run("fast", 27.0, gls_invert_method_fast);
