@@ -119,6 +119,26 @@ static gls_status fast_errors(gls_invert_work *w, double *phase_rms,
     return GLS_OK;
 }
 
+/* The rows every per-knot step shares: a small pull to zero (unfit knots
+ * keep their value: a strong one), and a prior of weight mu on the second
+ * differences of the new value cur + step. */
+static void prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *cur,
+                       double mu)
+{
+    size_t *idx = w->idx;
+    double *val = w->val;
+    for (size_t k = 0; k < w->nk; k++) {
+        idx[0] = k;
+        val[0] = w->usable[k] ? 1e-3 : 1e4; /* unfit knots keep their value */
+        gls__band_ls_row(bl, idx, val, 1, 0.0);
+    }
+    for (size_t k = 1; k + 1 < w->nk; k++) {
+        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
+        val[0] = mu, val[1] = -2.0 * mu, val[2] = mu;
+        gls__band_ls_row(bl, idx, val, 3, -mu * (cur[k - 1] - 2.0 * cur[k] + cur[k + 1]));
+    }
+}
+
 /* Amplitude: Newton on ln p through the table's d ln H / d ln p, damped
  * (AMP_GAIN), each knot weighted by its own precision, with a prior on
  * the second differences of the new ln p. Sets s->dlp. */
@@ -144,18 +164,7 @@ static gls_status amplitude_step(gls_invert_work *w, size_t nrows,
         val[0] = 1.0 / sigma;
         gls__band_ls_row(bl, idx, val, 1, target / sigma);
     }
-    for (size_t k = 0; k < nk; k++) {
-        idx[0] = k;
-        val[0] = w->usable[k] ? 1e-3 : 1e4; /* unfit knots keep their value */
-        gls__band_ls_row(bl, idx, val, 1, 0.0);
-    }
-    for (size_t k = 1; k + 1 < nk; k++) {
-        const double mu = 1.0 / SMOOTH_P_TAU;
-        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
-        val[0] = mu, val[1] = -2.0 * mu, val[2] = mu;
-        gls__band_ls_row(bl, idx, val, 3,
-                         -mu * (s->lp[k - 1] - 2.0 * s->lp[k] + s->lp[k + 1]));
-    }
+    prior_rows(w, bl, s->lp, 1.0 / SMOOTH_P_TAU);
     if (gls__band_ls_solve(bl) != 0)
         return GLS_ENOCONV;
     for (size_t k = 0; k < nk; k++)
@@ -286,18 +295,10 @@ static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s
         gls__band_ls_row(bl, idx, val, 1,
                          fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / ASYM_PHASE_SENS)));
     }
-    for (size_t k = 0; k < nk; k++) {
-        idx[0] = k;
-        val[0] = w->usable[k] ? 1e-3 : 1e4;
-        gls__band_ls_row(bl, idx, val, 1, 0.0);
-    }
-    for (size_t k = 1; k + 1 < nk; k++) {
-        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
-        val[0] = ASYM_SMOOTH, val[1] = -2.0 * ASYM_SMOOTH, val[2] = ASYM_SMOOTH;
-        gls__band_ls_row(bl, idx, val, 3,
-                         -ASYM_SMOOTH * (log(w->qa[k - 1]) - 2.0 * log(w->qa[k]) +
-                                         log(w->qa[k + 1])));
-    }
+    /* s->dlqa holds ln q_asym until the solve overwrites it. */
+    for (size_t k = 0; k < nk; k++)
+        s->dlqa[k] = log(w->qa[k]);
+    prior_rows(w, bl, s->dlqa, ASYM_SMOOTH);
     if (gls__band_ls_solve(bl) != 0)
         return GLS_ENOCONV;
     for (size_t k = 0; k < nk; k++)
