@@ -15,8 +15,8 @@
 #include "glissando/video.h"
 
 typedef struct {
-    const char *video, *output, *kymogram, *overlay;
-    double mm_per_px, fps, margin;
+    const char *video, *output, *kymogram, *overlay, *mask;
+    double mm_per_px, fps;
     int have_mm, have_fps, swap;
     unsigned long overlay_frames, drift_window;
     int have_roi;
@@ -30,8 +30,8 @@ static const char extract_usage[] =
 
 static const char extract_description[] =
     "Finds the glottis (the dark gap between the brighter vocal folds) in\n"
-    "every frame of a high-speed video, its midline from the anterior and\n"
-    "posterior ends, and writes the distance of the left and right fold's\n"
+    "every frame of a high-speed video, its midline (the principal axis of\n"
+    "the gap over the clip), and writes the distance of the left and right fold's\n"
     "edge from the midline, averaged over the medial third of the glottal\n"
     "length, with the glottal area, as a trajectory CSV for 'invert'.\n"
     "VIDEO is any file FFmpeg reads (AVI, MP4, MKV, ...) or an image\n"
@@ -43,7 +43,6 @@ static int parse_args(int argc, char **argv, extract_args *a)
     memset(a, 0, sizeof *a);
     a->overlay_frames = 12;
     a->drift_window = 64;
-    a->margin = 3.0;
     const cli_option options[] = {
         {CLI_OPTION("--output", CLI_OPT_STRING, &a->output, "F", "trajectory CSV to write"),
          .alias = "-o"},
@@ -61,7 +60,7 @@ static int parse_args(int argc, char **argv, extract_args *a)
          .seen = &a->have_roi, .count = 4, .what = "in whole pixels"},
         {CLI_OPTION("--midline", CLI_OPT_DOUBLES, a->midline, "x1,y1,x2,y2",
          "the glottal midline through these two points (px), fixed over the "
-         "clip, instead of the one fitted through the glottal ends"),
+         "clip, instead of the fitted principal axis of the glottis"),
          .seen = &a->have_midline, .count = 4, .what = "in pixels"},
         {CLI_OPTION("--kymogram", CLI_OPT_STRING, &a->kymogram, "K.png",
          "digital kymogram along the medial line, edges drawn")},
@@ -76,8 +75,9 @@ static int parse_args(int argc, char **argv, extract_args *a)
         {CLI_OPTION("--drift-window", CLI_OPT_ULONG, &a->drift_window, "N",
          "frames either side over which the midline follows camera drift "
          "(default 64; 0: one fixed midline)")},
-        {CLI_OPTION("--margin", CLI_OPT_DOUBLE, &a->margin, "PX",
-         "integration margin beside the gap, about 3 blur widths (default 3)")},
+        {CLI_OPTION("--mask", CLI_OPT_STRING, &a->mask, "OUT",
+         "the segmentation of every frame (white = glottis): a lossless "
+         "video (.mkv, .avi) or PNG frames ('masks/m_%04d.png')")},
         CLI_OPTIONS_END,
     };
     const cli_command_spec spec = {"extract", extract_usage,
@@ -92,10 +92,6 @@ static int parse_args(int argc, char **argv, extract_args *a)
     }
     if (a->have_fps && !(a->fps > 0.0 && a->fps <= 1e7)) {
         cli_error("--fps %g must be > 0 and at most 1e7 Hz", a->fps);
-        return CLI_USAGE;
-    }
-    if (!(a->margin >= 0.0 && a->margin <= 20.0)) {
-        cli_error("--margin %g must be between 0 and 20 px", a->margin);
         return CLI_USAGE;
     }
     if (!a->video) {
@@ -127,22 +123,27 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
     fprintf(fp, "# glissando extract: vocal-fold edges from a high-speed "
                 "video: distance of each fold's edge from the glottal "
                 "midline, mean over the medial third (seed 2.2)\n");
+    char source[4200];
     fprintf(fp, "# source=%s\n# video_format=%s\n# video_codec=%s\n"
                 "# video_colour=%d\n# frames=%zu\n# frame_width_px=%zu\n"
                 "# frame_height_px=%zu\n",
-            a->video, c->format, c->codec, c->colour, c->n, c->width,
+            cli_meta_text(a->video, source, sizeof source), c->format, c->codec, c->colour, c->n, c->width,
             c->height);
     fprintf(fp, "# fs_hz=%.10g\n# fps_source=%s\n# fps_container=%.10g\n", fps,
             fps_source, c->fps_container);
     fprintf(fp, "# units=%s\n", u);
     if (mm)
-        fprintf(fp, "# mm_per_px=%.10g\n", a->mm_per_px);
+        fprintf(fp, "# mm_per_px=%.10g\n# mm_per_px_source=given\n",
+                a->mm_per_px);
     else
         fprintf(fp, "# mm_per_px=none (distances in pixels: give "
-                    "--mm-per-px for mm)\n");
-    fprintf(fp, "# sides=%s\n", a->swap ? "swapped: left_* is the +n (image "
-                                          "right) fold"
-                                        : "left_* is the -n (image left) fold");
+                    "--mm-per-px for mm)\n# mm_per_px_source=none\n");
+    fprintf(fp, "# left_side=%s\n",
+            a->swap ? "image_right_larger_x (--swap-sides)" : "image_left_smaller_x");
+    fprintf(fp, "# sides=%s; whether that is the patient's left depends on "
+                "the endoscope's view\n",
+            a->swap ? "left_* is the fold on the image's right (--swap-sides)"
+                    : "left_* is the fold on the image's left");
     fprintf(fp, "# midline_angle_deg=%.4f\n# midline_source=%s\n",
             geo->angle_deg, a->have_midline ? "--midline" : "fitted");
     fprintf(fp, "# midline_end_a_x_px=%.3f\n# midline_end_a_y_px=%.3f\n"
@@ -155,20 +156,72 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
                 "# open_frames=%zu\n# roi_px=%g,%g,%g,%g\n",
             geo->gap_ratio, geo->drift_px, geo->open_frames, geo->roi_x,
             geo->roi_y, geo->roi_w, geo->roi_h);
-    fprintf(fp, "# drift_window_frames=%lu\n# margin_px=%g\n# edge_blur_px=%.3f\n",
-            a->drift_window, geo->margin_px, geo->blur_px);
-    fprintf(fp, "# columns: left/right edge distance from the midline; "
-                "glottal_area = integrated width of the gap over the glottal "
-                "length; midline_offset = the midline's shift across the "
+    fprintf(fp, "# drift_window_frames=%lu\n", a->drift_window);
+    fprintf(fp, "# quality_contrast=%.4f\n# quality_segmented_fraction=%.4f\n"
+                "# quality_midline_stability_deg=%.3f\n"
+                "# quality_midline_stability_px=%.3f\n",
+            geo->contrast, (double)geo->segmented_frames / (double)c->n,
+            geo->midline_stability_deg, geo->midline_stability_px);
+    fprintf(fp, "# columns: left/right edge distance from the midline, mean "
+                "over the medial third; glottal_area = the segmented gap's "
+                "area, left/right_area = its parts either side of the "
+                "midline; glottal_length = the gap's extent along the "
+                "midline; midline_offset = the midline's shift across the "
                 "glottis (camera drift)\n");
-    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,midline_offset_%s\n",
-            u, u, u, u);
+    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,left_area_%s2,"
+                "right_area_%s2,glottal_length_%s,midline_offset_%s\n",
+            u, u, u, u, u, u, u);
     const double *L = a->swap ? s.right_px : s.left_px;
     const double *R = a->swap ? s.left_px : s.right_px;
+    const double *AL = a->swap ? s.area_right_px2 : s.area_left_px2;
+    const double *AR = a->swap ? s.area_left_px2 : s.area_right_px2;
     for (size_t k = 0; k < s.n; k++)
-        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f\n", (double)k / fps, L[k] * f,
-                R[k] * f, s.area_px2[k] * f * f, s.offset_px[k] * f);
+        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                (double)k / fps, L[k] * f, R[k] * f, s.area_px2[k] * f * f,
+                AL[k] * f * f, AR[k] * f * f, s.length_px[k] * f,
+                s.offset_px[k] * f);
     return gls_output_commit(&o, diag);
+}
+
+/* The segmentation of every frame, white on black, written losslessly
+ * (FFV1 for video containers, PNG frames for a .png pattern). */
+static int write_mask(const extract_args *a, const gls_clip *c, double fps,
+                      const gls_glottis *g)
+{
+    gls_clip *m = NULL;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_status st = gls_clip_alloc(&m, c->width, c->height, c->n);
+    if (st != GLS_OK) {
+        cli_error("%s: cannot hold the masks (%s)", a->mask, gls_strerror(st));
+        return CLI_DATA;
+    }
+    for (size_t k = 0; k < c->n; k++)
+        gls_glottis_mask(g, k, gls_clip_frame(m, k));
+    st = gls_video_write_mask(a->mask, m, fps, NULL, &diag);
+    gls_clip_free(m);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--mask");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+/* One warning line per poor quality figure (the output is still written:
+ * the user decides). */
+static void warn_quality(const gls_glottis_geometry *geo, size_t n)
+{
+    if (geo->contrast < 0.3)
+        fprintf(stderr, "glissando: warning: the glottis is only %.0f %% "
+                "darker than the folds; check the overlays (--overlay)\n",
+                100.0 * geo->contrast);
+    if ((double)geo->segmented_frames < 0.2 * (double)n)
+        fprintf(stderr, "glissando: warning: a gap was segmented in only "
+                "%zu of %zu frames\n", geo->segmented_frames, n);
+    if (geo->midline_stability_deg > 3.0 || geo->midline_stability_px > 2.0)
+        fprintf(stderr, "glissando: warning: the midlines of the clip's two "
+                "halves differ by %.1f deg and %.1f px; consider --midline\n",
+                geo->midline_stability_deg, geo->midline_stability_px);
 }
 
 int cmd_extract(int argc, char **argv)
@@ -177,40 +230,22 @@ int cmd_extract(int argc, char **argv)
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
-    if (gls_output_same_file(a.video, a.output) ||
-        (a.kymogram && gls_output_same_file(a.video, a.kymogram))) {
-        cli_error("extract: output %s is the input video; choose another "
-                  "name", a.output);
+    const cli_path paths[] = {
+        CLI_IN("VIDEO", a.video),
+        CLI_OUT("-o", a.output),
+        CLI_OUT("--kymogram", a.kymogram),
+        CLI_OUT("--mask", a.mask),
+        CLI_FILES("--overlay", a.overlay, "overlay_*.png")};
+    if (cli_check_paths("extract", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
         return CLI_USAGE;
-    }
     if ((a.kymogram || a.overlay) && !gls_glottis_draw_available()) {
         cli_error("extract: this build has no cairo, so --kymogram and "
                   "--overlay cannot draw; install libcairo2-dev and rebuild");
         return CLI_USAGE;
     }
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    gls_clip *c = NULL;
-    gls_status st = gls_video_read(a.video, NULL, &c, &diag);
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, NULL);
-        return CLI_DATA;
-    }
-    double fps = a.fps;
-    const char *fps_source = "--fps";
-    if (!a.have_fps) {
-        fps = c->fps_container;
-        fps_source = "container";
-        if (!(fps > 0.0)) {
-            cli_error("%s: the container states no frame rate; give --fps HZ",
-                      a.video);
-            gls_clip_free(c);
-            return CLI_DATA;
-        }
-    }
     gls_glottis_options go = gls_glottis_default_options();
     go.drift_window = a.drift_window;
-    go.edge_margin_px = a.margin;
     if (a.have_midline) {
         go.have_midline = 1;
         go.midline_x[0] = a.midline[0];
@@ -225,14 +260,63 @@ int cmd_extract(int argc, char **argv)
         go.roi_w = a.roi[2];
         go.roi_h = a.roi[3];
     }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    /* The options against the frame size, from the first frame, before
+     * the whole clip is decoded. */
+    gls_video_read_options first = gls_video_read_default_options();
+    first.max_frames = 1;
+    gls_clip *c = NULL;
+    gls_status st = gls_video_read(a.video, &first, &c, &diag);
+    if (st == GLS_OK) {
+        const gls_status ost =
+            gls_glottis_options_check(&go, c->width, c->height, &diag);
+        gls_clip_free(c);
+        c = NULL;
+        if (ost != GLS_OK) {
+            cli_diag_error(ost, &diag, a.video);
+            return CLI_USAGE;
+        }
+        st = gls_video_read(a.video, NULL, &c, &diag);
+    }
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    double fps = a.fps;
+    const char *fps_source = "given";
+    if (!a.have_fps) {
+        fps = c->fps_container;
+        fps_source = "container";
+        if (!(fps > 0.0)) {
+            cli_error("%s: the container states no frame rate; give --fps HZ",
+                      a.video);
+            gls_clip_free(c);
+            return CLI_DATA;
+        }
+        if (fps < 1000.0)
+            fprintf(stderr, "glissando: warning: %s: the container states %g "
+                    "fps, too slow for high-speed video of the vocal folds "
+                    "(1000 fps or more; cameras often store a nominal rate): "
+                    "the times assume it; give --fps HZ, the camera's "
+                    "recording rate\n", a.video, fps);
+    }
     gls_glottis *g = NULL;
     st = gls_glottis_extract(c, &go, &g, &diag);
     if (st != GLS_OK) {
         char ctx[600];
         snprintf(ctx, sizeof ctx, "%s", a.video);
+        if (st == GLS_ENODATA && !a.have_roi && diag.message[0]) {
+            /* The library says why; the program says what to try. */
+            const size_t len = strlen(diag.message);
+            snprintf(diag.message + len, sizeof diag.message - len,
+                     "; check the clip or give --roi x,y,w,h");
+        }
         cli_diag_error(st, &diag, ctx);
         gls_clip_free(c);
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        /* The options were checked against the frames above: what is
+         * left is the clip's. */
+        return CLI_DATA;
     }
     int rc = CLI_OK;
     st = write_csv(&a, c, fps, fps_source, g, &diag);
@@ -270,9 +354,12 @@ int cmd_extract(int argc, char **argv)
             }
         }
     }
+    if (rc == CLI_OK && a.mask)
+        rc = write_mask(&a, c, fps, g);
     if (rc == CLI_OK) {
         const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
-        printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps from %s",
+        warn_quality(geo, c->n);
+        printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps (%s)",
                a.video, c->n, c->width, c->height, c->codec,
                c->colour ? "colour" : "grey", fps, fps_source);
         if (a.have_fps && c->fps_container > 0.0)

@@ -53,6 +53,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->analysis = gls_signal_default_options();
     unsigned long passes = a->options.fast.max_passes,
                   iterations = a->options.paper.max_iterations;
+    int have_window = 0;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
          "fast (default): similarity-law start and a few least-squares "
@@ -74,8 +75,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
         {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
          "paper: iterations at most (default 4000)")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->analysis.window_s, "S",
-         "analysis window in s (default 4 periods of --fmin; see 'glissando "
-         "help analyze')")},
+         "analysis window in s, > 0 (default 4 periods of --fmin; see "
+         "'glissando help analyze')"), .seen = &have_window},
         {CLI_OPTION("--hop", CLI_OPT_DOUBLE, &a->analysis.hop_s, "S",
          "frame step in s (default 0.005; paper: half the window)"),
          .seen = &a->have_hop},
@@ -93,6 +94,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     int rc = cli_parse(&spec, argc, argv, &a->input, &npos);
     if (rc != CLI_CONTINUE)
         return rc;
+    if (cli_check_signal_options(&a->analysis, have_window) != CLI_CONTINUE)
+        return CLI_USAGE;
     if (passes < 1 || passes > 1000) {
         cli_error("--max-passes %lu: use 1 to 1000", passes);
         return CLI_USAGE;
@@ -109,16 +112,18 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     if (invert_parse_method(a->method, &a->options.method) != CLI_OK)
         return CLI_USAGE;
-    const char *outs[] = {a->output, a->fit, a->summary, a->wav};
-    for (size_t k = 0; k < 4; k++) {
-        if (outs[k] && gls_output_same_file(outs[k], a->input)) {
-            cli_error("invert: output %s is the input; choose another name",
-                      outs[k]);
-            return CLI_USAGE;
-        }
-    }
+    const cli_path paths[] = {
+        CLI_IN("TRAJ.csv", a->input),
+        CLI_OUT("-o", a->output),
+        CLI_OUT("--fit", a->fit),
+        CLI_OUT("--summary", a->summary),
+        CLI_OUT("--wav", a->wav),
+        CLI_FIGURES("--plot", a->plot_dir, cli_figures_invert)};
+    if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) !=
+        CLI_CONTINUE)
+        return CLI_USAGE;
     const invert_outputs pre = {a->output, a->fit, a->summary, a->plot_dir,
-                                a->wav, a->input, "left", a->method};
+                                a->wav, a->input, "left", a->method, NULL};
     rc = invert_check_extras(&pre);
     return rc == CLI_OK ? CLI_CONTINUE : rc;
 }
@@ -180,8 +185,10 @@ static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
             snprintf(diag.message + len, sizeof diag.message - len,
                      " (--window S, --fmax HZ)");
         }
+        /* The options were checked before any work: the recording's rate
+         * is what they cannot work with. */
         cli_diag_error(st, &diag, a->input);
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        return CLI_DATA;
     }
     size_t nk = 0;
     const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
@@ -232,7 +239,7 @@ int cmd_invert(int argc, char **argv)
     }
     if (rc == CLI_OK) {
         invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
-                            a.input, side, a.method};
+                            a.input, side, a.method, traj};
         rc = invert_write_outputs(&o, res, NULL);
         if (rc == CLI_OK)
             rc = invert_write_extras(&o, res);
@@ -241,6 +248,14 @@ int cmd_invert(int argc, char **argv)
         fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
                 "results written, frames flagged\n", a.method, res->iterations,
                 gls_invert_method_iterations_name(a.options.method));
+    const char *mm_source = gls_traj_meta(traj, "mm_per_px_source");
+    if (rc == CLI_OK && mm_source && strncmp(mm_source, "assumed", 7) == 0)
+        fprintf(stderr, "glissando: note: %s: the calibration %s mm per pixel "
+                "is assumed (mm_per_px_source=%s), and the envelope and Ps "
+                "scale with it; give the true one (import-contours "
+                "--mm-per-px X)\n", a.input,
+                invert_carried(&(invert_outputs){.recording = traj}, "mm_per_px"),
+                mm_source);
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);

@@ -4,10 +4,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 #include "commands.h"
 #include "glissando/io.h"
+#include "glissando/traj.h"
 #include "glissando/synthvideo.h"
 #include "glissando/video.h"
 
@@ -41,60 +43,55 @@ static int parse_size(const char *text, unsigned long *w, unsigned long *h)
 static double *read_edges_px(const char *input, double mm_per_px, size_t *n_out,
                              double *fps_out)
 {
-    static const char *const names[] = {"time_s", "left_mm", "right_mm"};
-    static const int required[] = {1, 0, 0};
+    /* The trajectory reader of invert and analyze, with their checks (time
+     * strictly increasing and uniform, distances finite and >= 0): a file
+     * they refuse is not rendered either. */
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_table *t = NULL;
-    gls_status st = gls_table_read(input, names, required, 3, &t, &diag);
+    gls_traj *t = NULL;
+    const gls_status st = gls_traj_read(input, &t, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
         return NULL;
     }
-    if (!t->present[1] && !t->present[2]) {
-        cli_error("%s: no left_mm or right_mm column", input);
-        gls_table_free(t);
-        return NULL;
-    }
-    const size_t n = t->rows;
-    if (n < 2) {
-        cli_error("%s: %zu sample; a video needs at least 2", input, n);
-        gls_table_free(t);
-        return NULL;
-    }
-    const double fps = (double)(n - 1) / (t->data[(n - 1) * 3] - t->data[0]);
-    if (!(fps > 0.0) || !isfinite(fps)) {
-        cli_error("%s: time_s must increase", input);
-        gls_table_free(t);
-        return NULL;
-    }
+    const size_t n = t->n;
     double *left_px = malloc(2 * n * sizeof *left_px);
     if (!left_px) {
         cli_error("render: out of memory");
-        gls_table_free(t);
+        gls_traj_free(t);
         return NULL;
     }
     double *right_px = left_px + n;
+    const double *l = t->side_m[0] ? t->side_m[0] : t->side_m[1];
+    const double *r = t->side_m[1] ? t->side_m[1] : l;
     for (size_t k = 0; k < n; k++) {
-        const double l = t->present[1] ? t->data[k * 3 + 1] : t->data[k * 3 + 2];
-        const double r = t->present[2] ? t->data[k * 3 + 2] : l;
-        if (!(l >= 0.0) || !(r >= 0.0)) {
-            cli_error("%s:%zu: distances must be >= 0 mm", input, t->line[k]);
-            free(left_px);
-            gls_table_free(t);
-            return NULL;
-        }
-        left_px[k] = l / mm_per_px;
-        right_px[k] = r / mm_per_px;
+        left_px[k] = l[k] * 1e3 / mm_per_px;
+        right_px[k] = r[k] * 1e3 / mm_per_px;
     }
-    gls_table_free(t);
     *n_out = n;
-    *fps_out = fps;
+    *fps_out = t->fs_hz;
+    gls_traj_free(t);
     return left_px;
 }
 
 /* The codec named name (from the library's table) and its quality in
  * *wo; non-zero after a message. */
+/* The codec a container takes when --codec is not given: PNG for image
+ * sequences, lossless H.264 for MP4 and MOV (which refuse FFV1), FFV1
+ * for the rest (Matroska, AVI). */
+static const char *default_codec(const char *output)
+{
+    const char *dot = strrchr(output, '.');
+    const char *slash = strrchr(output, '/');
+    if (strchr(output, '%') || (dot && strcasecmp(dot, ".png") == 0))
+        return "png";
+    if (dot && (!slash || dot > slash) &&
+        (strcasecmp(dot, ".mp4") == 0 || strcasecmp(dot, ".mov") == 0 ||
+         strcasecmp(dot, ".m4v") == 0))
+        return "x264-lossless";
+    return "ffv1";
+}
+
 static int parse_codec(const char *name, unsigned long quality,
                        gls_video_write_options *wo)
 {
@@ -123,7 +120,7 @@ static int parse_codec(const char *name, unsigned long quality,
 
 int cmd_render(int argc, char **argv)
 {
-    const char *input = NULL, *output = NULL, *codec_name = "ffv1";
+    const char *input = NULL, *output = NULL, *codec_name = NULL;
     double mm_per_px = 0.04;
     unsigned long w = 256, h = 256, seed = 1, quality = 0;
     gls_synth_options synth = gls_synth_default_options();
@@ -154,8 +151,9 @@ int cmd_render(int argc, char **argv)
          "camera drift over the clip, px (default 0,0)"), .count = 2,
          .what = "in pixels"},
         {CLI_OPTION("--codec", CLI_OPT_STRING, &codec_name, "C",
-         "ffv1, png, x264-lossless (lossless), x264, mpeg4 (lossy) (default "
-         "ffv1)")},
+         "ffv1, png, x264-lossless (lossless), x264, mpeg4 (lossy) (default: "
+         "what the container takes: png for image sequences, x264-lossless "
+         "for .mp4 and .mov, else ffv1)")},
         {CLI_OPTION("--quality", CLI_OPT_ULONG, &quality, "Q",
          "x264 crf (default 23) or mpeg4 qscale (default 4)")},
         {CLI_OPTION("--seed", CLI_OPT_ULONG, &seed, "N", "noise seed (default 1)")},
@@ -179,6 +177,8 @@ int cmd_render(int argc, char **argv)
         return CLI_USAGE;
     }
     gls_video_write_options write_options = gls_video_write_default_options();
+    if (!codec_name)
+        codec_name = default_codec(output);
     if (parse_codec(codec_name, quality, &write_options))
         return CLI_USAGE;
     synth.width = (size_t)w;
@@ -188,11 +188,16 @@ int cmd_render(int argc, char **argv)
     synth.drift_x_px = drift[0];
     synth.drift_y_px = drift[1];
     synth.seed = seed;
-    if (gls_output_same_file(input, output)) {
-        cli_error("render: output %s is the input; choose another name",
-                  output);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_synth_options_check(&synth, &diag) != GLS_OK) {
+        cli_diag_error(GLS_ERANGE, &diag, "render");
         return CLI_USAGE;
     }
+    const cli_path paths[] = {CLI_IN("TRAJ.csv", input),
+                              CLI_OUT("-o", output)};
+    if (cli_check_paths("render", paths, 2) != CLI_CONTINUE)
+        return CLI_USAGE;
 
     size_t n = 0;
     double fps = 0.0;
@@ -200,14 +205,14 @@ int cmd_render(int argc, char **argv)
     if (!left_px)
         return CLI_DATA;
     double *right_px = left_px + n;
-    gls_diag diag;
-    gls_diag_clear(&diag);
     gls_clip *c = NULL;
     gls_status st = gls_synth_render(&synth, left_px, right_px, n, &c, &diag);
     free(left_px);
     if (st != GLS_OK) {
+        /* The options were checked above: what is left is the data's. */
+        snprintf(diag.file, sizeof diag.file, "%s", input);
         cli_diag_error(st, &diag, "render");
-        return st == GLS_ERANGE ? CLI_USAGE : CLI_DATA;
+        return CLI_DATA;
     }
     write_options.fps = fps;
     double stored = 0.0;

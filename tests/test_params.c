@@ -59,7 +59,7 @@ static void test_round_trip(void)
     char path[400];
     snprintf(path, sizeof path, "%s/params.csv", tmpdir);
     FILE *fp = fopen(path, "w");
-    const gls_params_info info = {"rec.csv", "right", "fast"};
+    const gls_params_info info = {"rec.csv", "right", "fast", 0, NULL, NULL};
     CHECK(gls_params_write(fp, &r, &info) == GLS_OK, "parameter table written");
     fclose(fp);
 

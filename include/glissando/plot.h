@@ -122,6 +122,12 @@ gls_status gls_figure_alloc(gls_figure **out, size_t panels, const char *title,
 /* Frees f; NULL is allowed. */
 void gls_figure_free(gls_figure *f);
 
+/* Sets f's caption (copied; NULL: none): one line of small text under the
+ * panels, and the PDF's subject, for what the data rest on (the
+ * recording's calibration, say). Returns GLS_OK, GLS_EINVAL or
+ * GLS_ENOMEM. */
+gls_status gls_figure_caption(gls_figure *f, const char *caption);
+
 /* Makes the panels of f that have no fixed x range share one x range, the
  * union of their data (on non-zero) or not (0, the default). Returns
  * GLS_OK or GLS_EINVAL. */
@@ -259,6 +265,7 @@ typedef struct {
                                  gls_signal_sliding_mean over the window */
     double ps_mean_window_s;  /* 0: GLS_PS_MEAN_WINDOW_S (invert.h) */
     const char *title;        /* NULL: a default per figure */
+    const char *caption;      /* NULL: none (gls_figure_caption) */
 } gls_plot_params_data;
 
 /* Seed Fig. 6: the fitted model trajectory over the experimental one (m),

@@ -40,12 +40,22 @@ typedef struct {
     double flicker;        /* relative brightness flicker amplitude */
     double vignette;       /* relative darkening at the frame corners */
     double drift_x_px, drift_y_px; /* camera drift over the clip (px) */
+    double shadow;         /* relative darkening of a band of tissue beside
+                              the folds (ventricular shadow; 0 none) */
+    double shadow_px;      /* its distance from the glottal axis (px) */
+    size_t highlights;     /* specular highlights on the folds: small
+                              saturating spots that flicker on and off */
+    double chink_px;       /* width of a posterior gap that never closes:
+                              the edges stay apart by up to this much over
+                              the posterior third (0 none) */
     unsigned long seed;    /* noise and flicker seed */
 } gls_synth_options;
 
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
- * flicker, vignetting or drift; seed 1. */
+ * flicker, vignetting, drift, shadow (at 40 px), highlights or chink;
+ * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
+ * medial third as given. */
 gls_synth_options gls_synth_default_options(void);
 
 /* Returns the lens profile p(s) of o at s_px along the axis (0 outside). */
@@ -55,6 +65,14 @@ double gls_synth_profile(const gls_synth_options *o, double s_px);
  * (dx, dy) = drift * (1 - cos(pi k / (n - 1))) / 2. */
 void gls_synth_drift(const gls_synth_options *o, size_t k, size_t n,
                      double *dx_px, double *dy_px);
+
+/* Largest lens profile exponent gls_synth_render takes. */
+#define GLS_SYNTH_MAX_LENS 50.0
+
+/* Returns GLS_OK if o's options can be rendered, else GLS_ERANGE with
+ * diag saying which ranges hold (tilt within +-90 deg, lens exponent in
+ * (0, GLS_SYNTH_MAX_LENS], ...). gls_synth_render checks the same. */
+gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag);
 
 /* Renders n frames whose left and right edges are left_px[k], right_px[k]
  * (medial-third distances from the midline, px, >= 0) into a new clip in

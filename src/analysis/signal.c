@@ -46,28 +46,15 @@ static int reserve(size_t *offset, size_t count, size_t size, size_t *at)
     return 0;
 }
 
-static gls_status check_params(const gls_signal_options *p, double fs_hz,
-                               gls_diag *diag)
+gls_status gls_signal_options_check(const gls_signal_options *p, gls_diag *diag)
 {
-    if (!isfinite(fs_hz) || fs_hz <= 0.0 || fs_hz > 1e7) {
-        gls_diag_set(diag, "sampling rate %g Hz must be > 0 and <= 1e7",
-                     fs_hz);
-        return GLS_ERANGE;
-    }
     if (!isfinite(p->fmin_hz) || p->fmin_hz <= 0.0) {
         gls_diag_set(diag, "fmin %g Hz must be > 0", p->fmin_hz);
         return GLS_ERANGE;
     }
-    const double fmax = fmin(p->fmax_hz, NYQ_FRACTION * fs_hz);
-    if (!isfinite(p->fmax_hz) || !(fmax > p->fmin_hz * 1.05)) {
-        gls_diag_set(diag, "fmax %g Hz must exceed fmin %g Hz (and f0 up "
-                     "to 0.45 fs = %g Hz can be tracked)", p->fmax_hz,
-                     p->fmin_hz, NYQ_FRACTION * fs_hz);
-        return GLS_ERANGE;
-    }
-    if (fs_hz / p->fmin_hz > 1e6) {
-        gls_diag_set(diag, "fmin %g Hz is too low for %g Hz sampling: "
-                     "periods over 1e6 samples", p->fmin_hz, fs_hz);
+    if (!isfinite(p->fmax_hz) || !(p->fmax_hz > p->fmin_hz * 1.05)) {
+        gls_diag_set(diag, "fmax %g Hz must exceed fmin %g Hz by 5 %%",
+                     p->fmax_hz, p->fmin_hz);
         return GLS_ERANGE;
     }
     if (!isfinite(p->window_s) || p->window_s < 0.0) {
@@ -79,10 +66,6 @@ static gls_status check_params(const gls_signal_options *p, double fs_hz,
         gls_diag_set(diag, "window %g s holds less than two periods of "
                      "fmin %g Hz: make it at least %g s or raise fmin",
                      p->window_s, p->fmin_hz, 2.0 / p->fmin_hz);
-        return GLS_ERANGE;
-    }
-    if (p->window_s * fs_hz > 1e7) {
-        gls_diag_set(diag, "window %g s is over 1e7 samples", p->window_s);
         return GLS_ERANGE;
     }
     if (!isfinite(p->hop_s) || p->hop_s <= 0.0 || p->hop_s > 10.0) {
@@ -122,6 +105,38 @@ static gls_status check_params(const gls_signal_options *p, double fs_hz,
     }
     if (p->harmonics < 1 || p->harmonics > 64) {
         gls_diag_set(diag, "harmonics %u must be 1 to 64", p->harmonics);
+        return GLS_ERANGE;
+    }
+    return GLS_OK;
+}
+
+/* The checks that depend on the sampling rate: the data's, once the
+ * options are right. */
+static gls_status check_params(const gls_signal_options *p, double fs_hz,
+                               gls_diag *diag)
+{
+    gls_status st = gls_signal_options_check(p, diag);
+    if (st != GLS_OK)
+        return st;
+    if (!isfinite(fs_hz) || fs_hz <= 0.0 || fs_hz > 1e7) {
+        gls_diag_set(diag, "sampled at %g Hz, outside 0 to 1e7 Hz (is time "
+                     "in seconds?)", fs_hz);
+        return GLS_ERANGE;
+    }
+    if (!(fmin(p->fmax_hz, NYQ_FRACTION * fs_hz) > p->fmin_hz * 1.05)) {
+        gls_diag_set(diag, "sampled at %g Hz, too slow for f0 from %g Hz "
+                     "(fmin): f0 up to 0.45 x the rate = %g Hz can be "
+                     "tracked (is time in seconds?)", fs_hz, p->fmin_hz,
+                     NYQ_FRACTION * fs_hz);
+        return GLS_ERANGE;
+    }
+    if (fs_hz / p->fmin_hz > 1e6) {
+        gls_diag_set(diag, "sampled at %g Hz, periods of fmin %g Hz would "
+                     "span over 1e6 samples", fs_hz, p->fmin_hz);
+        return GLS_ERANGE;
+    }
+    if (p->window_s * fs_hz > 1e7) {
+        gls_diag_set(diag, "window %g s is over 1e7 samples", p->window_s);
         return GLS_ERANGE;
     }
     return GLS_OK;

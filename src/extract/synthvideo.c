@@ -21,6 +21,7 @@ gls_synth_options gls_synth_default_options(void)
     o.tissue = 170.0;
     o.gap = 25.0;
     o.texture = 0.05;
+    o.shadow_px = 40.0;
     o.seed = 1;
     return o;
 }
@@ -94,22 +95,42 @@ static double phi(double z)
     return 0.5 * erfc(-z / M_SQRT2);
 }
 
+gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
+{
+    /* Beyond +-90 degrees the axis only turns back; a lens exponent past
+     * GLS_SYNTH_MAX_LENS leaves a medial third of width 0 (and its
+     * normalisation overflows). */
+    if (!(o->length_px > 4.0) || !(o->lens_kappa > 0.0) ||
+        !(o->lens_kappa <= GLS_SYNTH_MAX_LENS) || !(fabs(o->tilt_deg) <= 90.0) ||
+        !(o->blur_px >= 0.0) || !(o->noise >= 0.0) || !(o->flicker >= 0.0) ||
+        o->flicker >= 1.0 || !(o->vignette >= 0.0) || o->vignette >= 1.0 ||
+        !(o->texture >= 0.0) || o->texture >= 1.0 ||
+        !isfinite(o->drift_x_px) || !isfinite(o->drift_y_px) ||
+        !isfinite(o->centre_x_px) || !isfinite(o->centre_y_px) ||
+        !(o->tissue >= 0.0 && o->tissue <= 255.0) ||
+        !(o->gap >= 0.0 && o->gap <= 255.0) || !(o->blur_px <= 1e3) ||
+        !(o->noise <= 1e3) || !(fabs(o->drift_x_px) <= 1e5) ||
+        !(fabs(o->drift_y_px) <= 1e5) || !(o->length_px <= 1e5) ||
+        !(o->shadow >= 0.0) || o->shadow >= 1.0 || !(o->shadow_px >= 0.0) ||
+        !(o->shadow_px <= 1e4) || !(o->chink_px >= 0.0) ||
+        !(o->chink_px <= 1e4) || o->highlights > 64) {
+        gls_diag_set(diag, "synthetic video: option out of range (tilt within "
+                     "+-90 deg, lens in (0, %g], length > 4 px, blur and "
+                     "noise in [0, 1000], flicker and vignette in [0, 1))",
+                     GLS_SYNTH_MAX_LENS);
+        return GLS_ERANGE;
+    }
+    return GLS_OK;
+}
+
 gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                             const double *right_px, size_t n, gls_clip **out,
                             gls_diag *diag)
 {
     *out = NULL;
-    if (!(o->length_px > 4.0) || !(o->lens_kappa > 0.0) ||
-        !(o->blur_px >= 0.0) || !(o->noise >= 0.0) || !(o->flicker >= 0.0) ||
-        o->flicker >= 1.0 || !(o->vignette >= 0.0) || o->vignette >= 1.0 ||
-        !(o->texture >= 0.0) || o->texture >= 1.0 || !isfinite(o->tilt_deg) ||
-        !isfinite(o->drift_x_px) || !isfinite(o->drift_y_px) ||
-        !isfinite(o->centre_x_px) || !isfinite(o->centre_y_px) ||
-        !(o->tissue >= 0.0 && o->tissue <= 255.0) ||
-        !(o->gap >= 0.0 && o->gap <= 255.0)) {
-        gls_diag_set(diag, "synthetic video: option out of range");
-        return GLS_ERANGE;
-    }
+    gls_status st = gls_synth_options_check(o, diag);
+    if (st != GLS_OK)
+        return st;
     for (size_t k = 0; k < n; k++) {
         if (!(left_px[k] >= 0.0) || !(right_px[k] >= 0.0) ||
             !isfinite(left_px[k]) || !isfinite(right_px[k])) {
@@ -119,7 +140,7 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
         }
     }
     gls_clip *c = NULL;
-    gls_status st = gls_clip_alloc(&c, o->width, o->height, n);
+    st = gls_clip_alloc(&c, o->width, o->height, n);
     if (st != GLS_OK) {
         gls_diag_set(diag, "synthetic video: cannot hold %zu frames", n);
         return st;
@@ -160,6 +181,17 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
     const double px[3] = {0.3, 1.7, 2.9}, py[3] = {1.1, 0.4, 2.2};
     const double amp[3] = {0.5, 0.35, 0.15};
     double flick_slow = 0.0;
+    /* Highlights: fixed spots on the folds, beyond the widest opening,
+     * each on (at a random strength) in 60 % of the frames. */
+    double hl_s[64], hl_r[64], hl_on[64];
+    double amax = 0.0;
+    for (size_t k = 0; k < n; k++)
+        amax = fmax(amax, fmax(left_px[k], right_px[k]) * norm);
+    for (size_t hi = 0; hi < o->highlights; hi++) {
+        hl_s[hi] = (rng_uniform(&r) - 0.5) * 0.9 * o->length_px;
+        const double side = rng_uniform(&r) < 0.5 ? -1.0 : 1.0;
+        hl_r[hi] = side * (amax + 4.0 + 8.0 * rng_uniform(&r));
+    }
 
     for (size_t k = 0; k < n; k++) {
         double dx, dy;
@@ -178,8 +210,11 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
             1.0 + o->flicker * (0.4 * sin(2.0 * M_PI * (double)k / 37.0) +
                                 0.3 * flick_slow +
                                 0.3 * (2.0 * rng_uniform(&r) - 1.0));
+        for (size_t hi = 0; hi < o->highlights; hi++)
+            hl_on[hi] = rng_uniform(&r) < 0.6 ? 0.5 + 0.5 * rng_uniform(&r) : 0.0;
         const double aL = left_px[k], aR = right_px[k];
-        const double reach = fmax(aL, aR) * norm + 5.0 * sig + 1.0;
+        const double reach = fmax(fmax(aL, aR) * norm, 0.5 * o->chink_px) +
+                             5.0 * sig + 1.0;
         memset(gapmap, 0, w * h * sizeof *gapmap);
         for (size_t y = 0; y < h; y++) {
             for (size_t x = 0; x < w; x++) {
@@ -191,7 +226,11 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 if (fabs(rr) > reach)
                     continue;
                 const double p = profile_raw(o->lens_kappa, half, s) * norm;
-                const double eR = aR * p, eL = -aL * p;
+                /* The posterior chink: over the posterior third the
+                 * edges stay at least chink(s) / 2 from the axis. */
+                const double ch = 0.5 * o->chink_px *
+                                  fmax(0.0, (s - half / 3.0) / (2.0 * half / 3.0));
+                const double eR = fmax(aR * p, ch), eL = -fmax(aL * p, ch);
                 if (eR - eL <= 0.0)
                     continue;
                 gapmap[y * w + x] = phi((eR - rr) / sig) - phi((eL - rr) / sig);
@@ -203,14 +242,33 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 double t = 0.0;
                 for (int j = 0; j < 3; j++)
                     t += amp[j] * tex_x[(size_t)j * w + x] * tex_y[(size_t)j * h + y];
-                const double tissue = o->tissue * (1.0 + o->texture * t);
+                double tissue = o->tissue * (1.0 + o->texture * t);
+                if (o->shadow > 0.0) {
+                    const double X = (double)x - ox, Y = (double)y - oy;
+                    const double s = X * ux + Y * uy, rr = X * nx + Y * ny;
+                    const double dd = (fabs(rr) - o->shadow_px) / 4.0;
+                    if (fabs(s) < half + 10.0)
+                        tissue *= 1.0 - o->shadow * exp(-dd * dd);
+                }
                 const double g = gapmap[y * w + x];
                 double v = base[y * w + x] * gain *
                            (tissue * (1.0 - g) + o->gap * g);
+                for (size_t hi = 0; hi < o->highlights; hi++) {
+                    if (!hl_on[hi])
+                        continue;
+                    const double hx = ox + hl_s[hi] * ux + hl_r[hi] * nx;
+                    const double hy = oy + hl_s[hi] * uy + hl_r[hi] * ny;
+                    const double d2 = ((double)x - hx) * ((double)x - hx) +
+                                      ((double)y - hy) * ((double)y - hy);
+                    if (d2 < 25.0)
+                        v += (255.0 - v) * hl_on[hi] * exp(-d2 / 2.88);
+                }
                 if (o->noise > 0.0)
                     v += o->noise * rng_normal(&r);
                 v = nearbyint(v);
-                f[y * w + x] = (uint8_t)(v < 0.0 ? 0.0 : v > 255.0 ? 255.0 : v);
+                /* NaN (which the checks above keep out) would be undefined
+                 * in the cast: it goes to 0 with the negatives. */
+                f[y * w + x] = (uint8_t)(!(v > 0.0) ? 0.0 : v > 255.0 ? 255.0 : v);
             }
         }
     }

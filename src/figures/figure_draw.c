@@ -426,6 +426,12 @@ static void draw_figure(cairo_t *cr, const gls_figure *f, const layout *Lo)
     }
     for (size_t i = 0; i < f->npanels; i++)
         draw_panel(cr, f, &f->p[i], &Lo->fr[i]);
+    if (f->caption) {
+        gls_fig_set_font(cr, FS_CAPTION, 0);
+        set_rgb(cr, C_TEXT, 1.0);
+        draw_text(cr, f->caption, GLS_PLOT_FRAME_LEFT_PX,
+                  Lo->height - BOTTOM_MARGIN - 6.0, 0.0, 0);
+    }
 }
 
 static cairo_status_t write_stream(void *closure, const unsigned char *data,
@@ -496,6 +502,9 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
                                            f->title);
         cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATOR,
                                        "glissando");
+        if (f->caption)
+            cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_SUBJECT,
+                                           f->caption);
 #endif
     }
 #endif

@@ -159,6 +159,7 @@ gls_status gls_fig_layout(const gls_figure *f, layout *L)
 
     /* Fixed heights first, then the frames share what is left. */
     double fixed = (f->title ? TOP_WITH_TITLE : TOP_NO_TITLE) + BOTTOM_MARGIN +
+                   (f->caption ? CAPTION_LINE : 0.0) +
                    PANEL_GAP * (double)(f->npanels - 1);
     for (size_t i = 0; i < f->npanels; i++) {
         const panel *p = &f->p[i];

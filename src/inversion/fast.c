@@ -172,10 +172,21 @@ static gls_status amplitude_step(gls_invert_work *w, size_t nrows,
     return GLS_OK;
 }
 
-/* Phase: the relative changes delta_i of Q at the knots must add, by
- * the knot time t_j, the measured phase error (lag x f, cycles) minus
- * what the amplitude step's own frequency change (d ln F / d ln p)
- * adds. Fitted on the increments between consecutive measured knots
+/* The change of ln f0 that knot k's q_asym step makes (0 on one side):
+ * the slope at the middle of the step. */
+static double asym_fshift(const gls_invert_work *w, const step_work *s, size_t k)
+{
+    if (!w->two_sided)
+        return 0.0;
+    const double mid = log(w->qa[k]) + 0.5 * s->dlqa[k];
+    return fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * mid) * s->dlqa[k];
+}
+
+/* Phase: the relative changes delta_i of f0 at the knots must add, by
+ * the knot time t_j, the measured phase error (lag x f, cycles); the Q
+ * step is delta minus what the amplitude and q_asym steps change f0 by
+ * (fshift: d ln F / d ln p and d ln f / d ln q_asym). Fitted on the
+ * increments between consecutive measured knots
  * (rows touch only the knots between them); the solution delta is left
  * in w->band_q.sol. */
 static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
@@ -214,9 +225,6 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
             val[s2 - j0] += w0;
             val[s2 - j0 + 1] += w1;
         }
-        /* The amplitude step's frequency change is part of the target. */
-        for (size_t i = 0; i < m; i++)
-            y += val[i] * s->fshift[idx[i]];
         gls__band_ls_row(bq, idx, val, m, y);
     }
     for (size_t k = 0; k < nk; k++) {
@@ -365,10 +373,7 @@ static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
         return st;
     for (size_t k = 0; k < w->nk; k++) {
         s.fshift[k] = s.dlnf[k] * s.dlp[k];
-        if (w->two_sided) {
-            const double slope = fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * log(w->qa[k]));
-            s.fshift[k] += slope * s.dlqa[k];
-        }
+        s.fshift[k] += asym_fshift(w, &s, k);
     }
     st = phase_step(w, nrows, max_gap, &s);
     if (st != GLS_OK)

@@ -158,6 +158,8 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 " (%s side%s)\n", info->source, info->side,
             strcmp(info->side, "both") == 0 ? "s" : "");
     fprintf(fp, "# side=%s\n", info->side);
+    for (size_t i = 0; i < info->nmeta; i++)
+        fprintf(fp, "# %s=%s\n", info->meta_keys[i], info->meta_values[i]);
     fprintf(fp, "# method=%s\n# converged=%s\n# correlation=%.6f\n"
                 "# simulations=%lu\n# fs_hz=%.10g\n# steps_per_sample=%u\n",
             info->method, r->converged ? "true" : "false", r->correlation,
