@@ -56,18 +56,13 @@ gls_test(test_invert_asym)
 add_test(NAME test_verify_fast COMMAND glissando_cli verify)
 add_test(NAME test_verify_paper COMMAND glissando_cli verify --method paper --case fig3)
 gls_cli_test(test_cli_invert)
-# cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
-# would report it, so only that library's allocations are suppressed.
-set_tests_properties(test_plot test_cli_plot test_cli_invert PROPERTIES ENVIRONMENT
-  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_video_e2e)
 gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 # Issue 13's items (what users trip over), one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
-set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900 ENVIRONMENT
-  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
+set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
 
 # Every test may skip (keep this last): exit 77 says what it could not
 # run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and
@@ -75,3 +70,10 @@ set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900 ENVIRONMENT
 # passes.
 get_property(gls_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)
+# cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
+# would report it, so only that library's allocations are suppressed, in
+# every test (figures, kymograms, phonovibrograms and overlays all draw
+# text), and without the suppression statistics LeakSanitizer would print
+# on stderr (tests check that some runs print nothing there).
+set_tests_properties(${gls_all_tests} PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp:print_suppressions=0")

@@ -97,7 +97,7 @@ static void test_csv_png(void)
     gls_pvg *p = make(0.8);
     if (!p)
         return;
-    char path[] = "/tmp/test_pvg_XXXXXX";
+    char path[64] = "/tmp/test_pvg_XXXXXX"; /* room for ".png" */
     const int fd = mkstemp(path);
     FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
     CHECK(fp && gls_pvg_write_csv(p, "mm", fp) == GLS_OK, "CSV written");
