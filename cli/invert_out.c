@@ -209,8 +209,9 @@ static void figure_caption(const invert_outputs *o, const gls_invert_result *r,
         snprintf(mm_text, sizeof mm_text, "%s mm/px [%s]", mm, mm_src);
     else
         snprintf(mm_text, sizeof mm_text, "distances in mm [%s]", mm_src);
-    snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side",
-             mm_text, r->fs_hz, fps_src, left, o->side);
+    const int both = strcmp(o->side, "both") == 0;
+    snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side%s",
+             mm_text, r->fs_hz, fps_src, left, o->side, both ? "s" : "");
 }
 
 /* The figures of an inversion (seed Figs. 4-6) into dir. */
