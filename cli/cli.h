@@ -144,6 +144,7 @@ typedef struct {
 /* The figure names of each command's --plot folder (NULL-terminated). */
 extern const char *const cli_figures_invert[];
 extern const char *const cli_figures_simulate[];
+extern const char *const cli_figures_analyze[];
 extern const char *const cli_figures_plot[];
 
 /* Checks paths[0..n-1]: no output (or file of an output folder) may be an
@@ -163,6 +164,12 @@ int cli_check_signal_options(const gls_signal_options *p, int have_window);
  * the '# key=value' line), into buf of cap bytes (truncated). Returns
  * buf. */
 const char *cli_meta_text(const char *s, char *buf, size_t cap);
+
+/* The caption of the analysis figures (analyze --plot, plot --params of
+ * its frames): the source as its metadata line has it, the rate, and
+ * whether the frames are the cycles'. */
+void cli_analysis_caption(char *buf, size_t cap, const char *source,
+                          double fs_hz, int from_cycles);
 
 /* Progress on stderr, only when stderr is a terminal: fraction in [0, 1];
  * call cli_progress_done at the end. */

@@ -10,11 +10,12 @@
 #include "commands.h"
 #include "glissando/audio.h"
 #include "glissando/output.h"
+#include "glissando/plot.h"
 #include "glissando/signal.h"
 #include "glissando/traj.h"
 
 typedef struct {
-    const char *input, *output, *cycles;
+    const char *input, *output, *cycles, *plot_dir;
     double window_s, hop_s, fmin_hz, fmax_hz;
 } analyze_args;
 
@@ -49,6 +50,11 @@ static int parse_args(int argc, char **argv, analyze_args *a)
          "f0_hz,peak_mm,open_quotient (peak_fs,contact_quotient for audio "
          "such as EGG), and the left/right phase difference as metadata "
          "(works on clips of a few cycles)")},
+        {CLI_OPTION("--plot", CLI_OPT_STRING, &a->plot_dir, "DIR",
+         "also draw the analysis into DIR (created if missing): "
+         "trajectories (the input with its envelopes; f0 of each side "
+         "below) and f0, as PNG, SVG and PDF; 'plot --params FRAMES.csv' "
+         "draws the same from the frames table")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->window_s, "S",
          "analysis window in s (default 4 periods of --fmin)"),
          .seen = &have_window},
@@ -84,10 +90,18 @@ static int parse_args(int argc, char **argv, analyze_args *a)
     }
     const cli_path paths[] = {CLI_IN("INPUT", a->input),
                               CLI_OUT("-o", a->output),
-                              CLI_OUT("--cycles", a->cycles)};
+                              CLI_OUT("--cycles", a->cycles),
+                              CLI_FIGURES("--plot", a->plot_dir,
+                                          cli_figures_analyze)};
     if (cli_check_paths("analyze", paths, sizeof paths / sizeof paths[0]) !=
         CLI_CONTINUE)
         return CLI_USAGE;
+    if (a->plot_dir && !gls_plot_available()) {
+        cli_error("--plot: figures need cairo, and this glissando was built "
+                  "without it: install libcairo2-dev (bash "
+                  "scripts/install-deps.sh) and rebuild");
+        return CLI_USAGE;
+    }
     return CLI_CONTINUE;
 }
 
@@ -206,40 +220,74 @@ static const gls_signal_cycle *cycle_at(const gls_signal_cycles *c, double t)
     return NULL;
 }
 
-/* A clip shorter than one analysis window (typical of real high-speed
- * clips: 30 to 160 frames) has no window frames: one frame per voiced
- * cycle of the first side instead, at the cycle's centre, with its f0 and
- * peak, and the other side's cycle around that time. */
-static void write_cycle_frames(FILE *fp, const inputs *in,
-                               gls_signal_cycles *const cycles[2])
+/* The frames: window frames, or on a clip shorter than one analysis
+ * window (typical of real high-speed clips: 30 to 160 frames) one frame
+ * per voiced cycle of the first side, at the cycle's centre, with its f0
+ * and peak, and the other side's cycle around that time. Times, and per
+ * side f0 and envelope in the input's unit (mm, or full scale for audio);
+ * one block of 5 n values (free t_s). Non-zero when out of memory. */
+typedef struct {
+    size_t n;
+    double *t_s, *f0[2], *env[2];
+} frame_values;
+
+static int frame_values_fill(frame_values *v, const inputs *in,
+                             const gls_signal_workspace *w,
+                             gls_signal_track *const tracks[2],
+                             gls_signal_cycles *const cycles[2])
 {
+    memset(v, 0, sizeof *v);
+    size_t n = gls_signal_frames(w, in->n);
     const int first = cycles[0] ? 0 : 1;
-    for (size_t i = 0; cycles[first] && i < cycles[first]->n; i++) {
+    if (n == 0)
+        for (size_t i = 0; cycles[first] && i < cycles[first]->n; i++)
+            n += cycles[first]->c[i].voiced != 0;
+    if (n == 0)
+        return 0;
+    double *block = malloc(5 * n * sizeof *block);
+    if (!block)
+        return 1;
+    v->n = n;
+    v->t_s = block;
+    for (int s = 0; s < 2; s++) {
+        v->f0[s] = tracks[s] ? block + (1 + (size_t)s) * n : NULL;
+        v->env[s] = tracks[s] ? block + (3 + (size_t)s) * n : NULL;
+    }
+    if (gls_signal_frames(w, in->n) > 0) {
+        for (size_t k = 0; k < n; k++) {
+            v->t_s[k] = in->t0_s + gls_signal_frame_time(w, k);
+            for (int s = 0; s < 2; s++)
+                if (tracks[s]) {
+                    v->f0[s][k] = tracks[s]->f0_hz[k];
+                    v->env[s][k] = tracks[s]->env[k];
+                }
+        }
+        return 0;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < cycles[first]->n; i++) {
         const gls_signal_cycle *c = &cycles[first]->c[i];
         if (!c->voiced)
             continue;
         const double t = 0.5 * (c->start_s + c->end_s);
-        const gls_signal_cycle *side[2];
-        side[first] = c;
-        side[1 - first] = cycle_at(cycles[1 - first], t);
-        fprintf(fp, "%.7f", in->t0_s + t);
+        v->t_s[k] = in->t0_s + t;
         for (int s = 0; s < 2; s++) {
-            fputc(',', fp);
-            put_value(fp, "%.4f", side[s] ? side[s]->f0_hz : NAN);
+            if (!tracks[s])
+                continue;
+            const gls_signal_cycle *cs = s == first ? c : cycle_at(cycles[s], t);
+            v->f0[s][k] = cs ? cs->f0_hz : NAN;
+            v->env[s][k] = cs ? cs->peak : NAN;
         }
-        for (int s = 0; s < 2; s++) {
-            fputc(',', fp);
-            put_value(fp, "%.6f", side[s] ? side[s]->peak : NAN);
-        }
-        fputs(",1\n", fp);
+        k++;
     }
+    return 0;
 }
 
 static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
                          const gls_signal_options *p,
                          const gls_signal_workspace *w,
                          gls_signal_track *const tracks[2],
-                         gls_signal_cycles *const cycles[2], int have_phase,
+                         const frame_values *v, int have_phase,
                          double phase, size_t pairs)
 {
     fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
@@ -250,25 +298,25 @@ static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
     if (nframes == 0)
         fprintf(fp, "# frames_from=cycles (the clip is shorter than one "
                     "analysis window: one frame per glottal cycle, at its "
-                    "centre, with its f0 and peak)\n");
+                    "centre, with its f0 and peak%s)\n",
+                v->n ? "" : "; it holds no whole cycle, so no frame");
     /* Named by what they are for the input: mm of a trajectory, full
      * scale of an audio (EGG) signal. */
     const char *u = in->audio ? "fs" : "mm";
     fprintf(fp, "time_s,f0_left_hz,f0_right_hz,env_left_%s,env_right_%s,voiced\n",
             u, u);
-    if (nframes == 0)
-        write_cycle_frames(fp, in, cycles);
-    for (size_t k = 0; k < nframes; k++) {
-        int voiced = 0;
-        fprintf(fp, "%.7f", in->t0_s + gls_signal_frame_time(w, k));
+    for (size_t k = 0; k < v->n; k++) {
+        /* A frame of a cycle is voiced (cycles are voiced ones only). */
+        int voiced = nframes == 0;
+        fprintf(fp, "%.7f", v->t_s[k]);
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.4f", tracks[s] ? tracks[s]->f0_hz[k] : NAN);
-            voiced |= tracks[s] && tracks[s]->voiced[k];
+            put_value(fp, "%.4f", v->f0[s] ? v->f0[s][k] : NAN);
+            voiced |= nframes > 0 && tracks[s] && tracks[s]->voiced[k];
         }
         for (int s = 0; s < 2; s++) {
             fputc(',', fp);
-            put_value(fp, "%.6f", tracks[s] ? tracks[s]->env[k] : NAN);
+            put_value(fp, "%.6f", v->env[s] ? v->env[s][k] : NAN);
         }
         fprintf(fp, ",%d\n", voiced);
     }
@@ -305,6 +353,66 @@ static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
     }
 }
 
+void cli_analysis_caption(char *buf, size_t cap, const char *source,
+                          double fs_hz, int from_cycles)
+{
+    snprintf(buf, cap, "Analysis of %s, sampled at %.10g Hz%s", source, fs_hz,
+             from_cycles ? "; the clip is shorter than one analysis window: "
+                           "one frame per glottal cycle"
+                         : "");
+}
+
+/* analyze --plot: the analysis figures (gls_plot_save_analysis) of the
+ * input and its frames. CLI_OK or CLI_DATA after a message. */
+static int plot_analysis(const analyze_args *a, const inputs *in,
+                         const gls_signal_workspace *w, frame_values *v)
+{
+    double *t = malloc(in->n * sizeof *t);
+    double *x = malloc(2 * in->n * sizeof *x);
+    if (!t || !x) {
+        free(t);
+        free(x);
+        cli_error("analyze: out of memory drawing the figures");
+        return CLI_DATA;
+    }
+    gls_plot_analysis_data d;
+    memset(&d, 0, sizeof d);
+    d.n = v->n;
+    d.t_s = v->t_s;
+    d.full_scale = in->audio;
+    const double unit = in->audio ? 1.0 : 1e-3;
+    for (size_t k = 0; k < in->n; k++)
+        t[k] = in->t0_s + (double)k / in->fs_hz;
+    for (int s = 0; s < 2; s++) {
+        if (!in->x[s])
+            continue;
+        for (size_t k = 0; k < in->n; k++)
+            x[(size_t)s * in->n + k] = in->x[s][k] * unit;
+        d.signal[s] = (gls_plot_curve){in->n, t, x + (size_t)s * in->n};
+        d.f0_hz[s] = v->n ? v->f0[s] : NULL;
+        /* The frames were written: the envelope goes to SI in place. */
+        for (size_t k = 0; k < v->n; k++)
+            v->env[s][k] *= unit;
+        d.env[s] = v->n ? v->env[s] : NULL;
+    }
+    char caption[4400], source[4200];
+    cli_analysis_caption(caption, sizeof caption,
+                         cli_meta_text(a->input, source, sizeof source),
+                         in->fs_hz, gls_signal_frames(w, in->n) == 0);
+    d.caption = caption;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    const gls_status st =
+        gls_plot_save_analysis(&d, a->plot_dir, GLS_PLOT_ALL_FORMATS, &diag);
+    free(t);
+    free(x);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "--plot");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
 int cmd_analyze(int argc, char **argv)
 {
     analyze_args a;
@@ -313,6 +421,10 @@ int cmd_analyze(int argc, char **argv)
         return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
+    if (a.plot_dir && gls_plot_prepare_dir(a.plot_dir, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, "--plot");
+        return CLI_DATA;
+    }
     inputs in;
     gls_status st = read_inputs(a.input, &in, &diag);
     if (st != GLS_OK) {
@@ -378,6 +490,12 @@ int cmd_analyze(int argc, char **argv)
         gls_signal_phase_difference(cycles[0], cycles[1], &phase, NULL, &pairs) ==
             GLS_OK;
 
+    frame_values v;
+    memset(&v, 0, sizeof v);
+    if (rc == CLI_OK && frame_values_fill(&v, &in, w, tracks, cycles)) {
+        cli_error("analyze: out of memory for the frames");
+        rc = CLI_DATA;
+    }
     /* Both outputs are written to temporary files first and renamed only
      * when both are complete. */
     gls_output of, oc;
@@ -395,8 +513,8 @@ int cmd_analyze(int argc, char **argv)
         }
     }
     if (rc == CLI_OK) {
-        write_frames(of.fp, &a, &in, &used, w, tracks, cycles, have_phase,
-                     phase, pairs);
+        write_frames(of.fp, &a, &in, &used, w, tracks, &v, have_phase, phase,
+                     pairs);
         if (oc_open)
             write_cycles(oc.fp, &a, &in, &used, cycles, have_phase, phase, pairs);
         st = gls_output_commit(&of, &diag);
@@ -410,14 +528,20 @@ int cmd_analyze(int argc, char **argv)
             rc = CLI_DATA;
         }
     }
+    if (rc == CLI_OK && a.plot_dir)
+        rc = plot_analysis(&a, &in, w, &v);
+    free(v.t_s);
     if (of_open)
         gls_output_abort(&of);
     if (oc_open)
         gls_output_abort(&oc);
     if (rc == CLI_OK && nframes == 0)
         cli_error("analyze: note: %s (%.4g s) is shorter than one analysis "
-                  "window (%.4g s): one frame per glottal cycle instead",
-                  a.input, (double)in.n / in.fs_hz, used.window_s);
+                  "window (%.4g s)%s", a.input, (double)in.n / in.fs_hz,
+                  used.window_s, v.n ? ": one frame per glottal cycle instead"
+                                     : " and holds no whole glottal cycle "
+                                       "(from one opening to the next): no "
+                                       "frame");
     for (int s = 0; s < 2; s++) {
         gls_signal_track_free(tracks[s]);
         gls_signal_cycles_free(cycles[s]);

@@ -44,7 +44,10 @@ static int parse_args(int argc, char **argv, plot_args *a)
         {CLI_OPTION("--params", CLI_OPT_STRING, &a->params, "P",
          "parameter CSV of invert: time_s and any of f0_exp_hz, f0_model_hz "
          "-> f0; Q or m1_g and k1_N_per_m -> mass_tension; ps_cmH2O "
-         "[ps_mean_cmH2O] -> pressure")},
+         "[ps_mean_cmH2O] -> pressure; or the frames CSV of analyze "
+         "(f0_left_hz, f0_right_hz, env_left_mm, env_right_mm or env_*_fs) "
+         "-> trajectories (envelopes, with --traj the trajectory too, and "
+         "f0 of each side) and f0, as analyze --plot draws them")},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "fit CSV: time_s, exp_mm, model_mm -> fit (r from its "
          "correlation= metadata line, else computed; zoom from --zoom)")},
@@ -162,17 +165,41 @@ static int save(gls_figure *fig, gls_status built, const plot_args *a,
     return 0;
 }
 
-/* The parameter table of --params and the side it is of. */
+/* The parameter table of --params and the side it is of, or analyze's
+ * frames table (frames non-NULL, t NULL). */
 typedef struct {
     gls_params *t;
     int side;         /* GLS_SIDE_* */
+    gls_table *frames;
 } params_file;
 
-static void params_free(params_file *p) { gls_params_free(p->t); }
+static void params_free(params_file *p)
+{
+    gls_params_free(p->t);
+    gls_table_free(p->frames);
+}
+
+/* Columns of analyze's frames table. */
+enum { A_T, A_F0L, A_F0R, A_ENVL, A_ENVR, A_ENVL_FS, A_ENVR_FS, A_N };
+static const char *const frame_names[A_N] = {
+    "time_s", "f0_left_hz", "f0_right_hz", "env_left_mm", "env_right_mm",
+    "env_left_fs", "env_right_fs"};
+
+static gls_table *read_table(const char *path, const char *const *names,
+                             size_t n);
 
 static int params_read(const char *path, params_file *p)
 {
     memset(p, 0, sizeof *p);
+    /* analyze's frames (f0 per side) or invert's parameters. */
+    gls_table *t = read_table(path, frame_names, A_N);
+    if (!t)
+        return 1;
+    if (t->present[A_F0L] || t->present[A_F0R]) {
+        p->frames = t;
+        return 0;
+    }
+    gls_table_free(t);
     gls_diag diag;
     gls_diag_clear(&diag);
     const gls_status st = gls_params_read(path, &p->t, &diag);
@@ -185,7 +212,10 @@ static int params_read(const char *path, params_file *p)
     return 0;
 }
 
-static int plot_traj(const plot_args *a, const params_file *pf, int *count)
+/* The trajectories figure (with_traj non-zero) and, for a simulation's
+ * CSV, the simulation figure. */
+static int plot_traj(const plot_args *a, const params_file *pf, int with_traj,
+                     int *count)
 {
     enum { T_T, T_L, T_R, T_FLOW, T_Q, T_PS, T_N };
     static const char *const names[T_N] = {"time_s", "left_mm", "right_mm",
@@ -211,7 +241,7 @@ static int plot_traj(const plot_args *a, const params_file *pf, int *count)
         cli_error("plot: out of memory");
         rc = 1;
     }
-    if (!rc) {
+    if (!rc && with_traj) {
         gls_plot_traj_data d;
         memset(&d, 0, sizeof d);
         for (int side = 0; side < 2; side++)
@@ -287,6 +317,75 @@ static int plot_params(const plot_args *a, const params_file *pf, int *count)
         return 1;
     }
     return 0;
+}
+
+/* The analysis figures of analyze's frames table (gls_plot_save_analysis),
+ * with the trajectory of --traj when given: what analyze --plot drew. */
+static int plot_frames(const plot_args *a, const params_file *pf, int *count)
+{
+    const gls_table *ft = pf->frames;
+    const int fs = !ft->present[A_ENVL] && !ft->present[A_ENVR];
+    const double env_scale = fs ? 1.0 : 1e-3; /* mm -> m */
+    double *col[A_N];
+    int oom = 0, rc = 0;
+    for (int c = 0; c < A_N; c++)
+        col[c] = column(ft, (size_t)c, c >= A_ENVL ? env_scale : 1.0, &oom);
+    enum { T_T, T_L, T_R, T_N };
+    static const char *const tnames[T_N] = {"time_s", "left_mm", "right_mm"};
+    gls_table *tt = a->traj ? read_table(a->traj, tnames, T_N) : NULL;
+    double *tc[T_N] = {NULL, NULL, NULL};
+    for (int c = 0; tt && c < T_N; c++)
+        tc[c] = column(tt, (size_t)c, c == T_T ? 1.0 : 1e-3, &oom);
+    if (a->traj && !tt)
+        rc = 1;
+    else if (oom) {
+        cli_error("plot: out of memory");
+        rc = 1;
+    }
+    if (!rc) {
+        gls_plot_analysis_data d;
+        memset(&d, 0, sizeof d);
+        d.n = ft->rows;
+        d.t_s = col[A_T];
+        d.full_scale = fs;
+        for (int s = 0; s < 2; s++) {
+            d.f0_hz[s] = col[A_F0L + s];
+            d.env[s] = col[(fs ? A_ENVL_FS : A_ENVL) + s];
+            if (tt)
+                d.signal[s] = (gls_plot_curve){tt->rows, tc[T_T], tc[T_L + s]};
+        }
+        const char *source = gls_table_meta(ft, "source");
+        const char *rate = gls_table_meta(ft, "fs_hz");
+        char caption[4400];
+        if (source && rate) {
+            cli_analysis_caption(caption, sizeof caption, source,
+                                 strtod(rate, NULL),
+                                 gls_table_meta(ft, "frames_from") != NULL);
+            d.caption = caption;
+        }
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        const gls_status st =
+            gls_plot_save_analysis(&d, a->out, a->formats, &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "plot");
+            rc = 1;
+        } else {
+            const char *fmt = a->formats_text ? a->formats_text : "png, svg, pdf";
+            printf("wrote %s/%s (%s)\n", a->out, GLS_PLOT_NAME_TRAJECTORIES, fmt);
+            (*count)++;
+            if (d.f0_hz[0] || d.f0_hz[1]) {
+                printf("wrote %s/%s (%s)\n", a->out, GLS_PLOT_NAME_F0, fmt);
+                (*count)++;
+            }
+        }
+    }
+    for (int c = 0; c < A_N; c++)
+        free(col[c]);
+    for (int c = 0; c < T_N; c++)
+        free(tc[c]);
+    gls_table_free(tt);
+    return rc;
 }
 
 static int plot_verify(const plot_args *a, const params_file *pf, int *count)
@@ -415,12 +514,25 @@ int cmd_plot(int argc, char **argv)
     memset(&pf, 0, sizeof pf);
     if (a.params)
         rc = params_read(a.params, &pf);
-    if (!rc && a.traj)
-        rc = plot_traj(&a, a.params ? &pf : NULL, &count);
-    if (!rc && a.params)
-        rc = plot_params(&a, &pf, &count);
-    if (!rc && a.truth)
-        rc = plot_verify(&a, &pf, &count);
+    if (!rc && pf.frames && a.truth) {
+        cli_error("plot: --truth compares invert's estimate; %s is analyze's "
+                  "frames table", a.params);
+        rc = 2;
+    }
+    if (!rc && pf.frames) {
+        /* The trajectory of --traj is drawn in the analysis figure; a
+         * simulation's (with its flow) gets its own figure too. */
+        rc = plot_frames(&a, &pf, &count);
+        if (!rc && a.traj)
+            rc = plot_traj(&a, NULL, 0, &count);
+    } else {
+        if (!rc && a.traj)
+            rc = plot_traj(&a, a.params ? &pf : NULL, 1, &count);
+        if (!rc && a.params)
+            rc = plot_params(&a, &pf, &count);
+        if (!rc && a.truth)
+            rc = plot_verify(&a, &pf, &count);
+    }
     if (!rc && a.fit)
         rc = plot_fit(&a, &count);
     params_free(&pf);

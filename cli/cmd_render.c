@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "commands.h"
@@ -74,8 +75,6 @@ static double *read_edges_px(const char *input, double mm_per_px, size_t *n_out,
     return left_px;
 }
 
-/* The codec named name (from the library's table) and its quality in
- * *wo; non-zero after a message. */
 /* The codec a container takes when --codec is not given: PNG for image
  * sequences, lossless H.264 for MP4 and MOV (which refuse FFV1), FFV1
  * for the rest (Matroska, AVI). */
@@ -92,6 +91,8 @@ static const char *default_codec(const char *output)
     return "ffv1";
 }
 
+/* The codec named name (from the library's table) and its quality in
+ * *wo; non-zero after a message. */
 static int parse_codec(const char *name, unsigned long quality,
                        gls_video_write_options *wo)
 {
@@ -116,6 +117,32 @@ static int parse_codec(const char *name, unsigned long quality,
     }
     wo->quality = t->quality_option ? (int)quality : 0;
     return 0;
+}
+
+/* Non-zero if the folder that path's file goes into exists. */
+static int folder_exists(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        return 1;
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    struct stat sb;
+    return slash == path || (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode));
+}
+
+/* Progress on a terminal: drawing the frames is the first half of the
+ * work, encoding them the second (they take about as long). */
+static void on_draw_progress(void *user, double f)
+{
+    (void)user;
+    cli_progress("render", 0.5 * f);
+}
+
+static void on_encode_progress(void *user, double f)
+{
+    (void)user;
+    cli_progress("render", 0.5 + 0.5 * f);
 }
 
 int cmd_render(int argc, char **argv)
@@ -198,6 +225,13 @@ int cmd_render(int argc, char **argv)
                               CLI_OUT("-o", output)};
     if (cli_check_paths("render", paths, 2) != CLI_CONTINUE)
         return CLI_USAGE;
+    if (!folder_exists(output)) {
+        /* Found now, not after the frames are drawn (a minute for a long
+         * clip); a file-system fault, as every unwritable output. */
+        cli_error("%s: cannot create output: its folder does not exist",
+                  output);
+        return CLI_DATA;
+    }
 
     size_t n = 0;
     double fps = 0.0;
@@ -206,17 +240,21 @@ int cmd_render(int argc, char **argv)
         return CLI_DATA;
     double *right_px = left_px + n;
     gls_clip *c = NULL;
+    synth.progress = on_draw_progress;
     gls_status st = gls_synth_render(&synth, left_px, right_px, n, &c, &diag);
     free(left_px);
     if (st != GLS_OK) {
+        cli_progress_done();
         /* The options were checked above: what is left is the data's. */
         snprintf(diag.file, sizeof diag.file, "%s", input);
         cli_diag_error(st, &diag, "render");
         return CLI_DATA;
     }
     write_options.fps = fps;
+    write_options.progress = on_encode_progress;
     double stored = 0.0;
     st = gls_video_write(output, c, &write_options, &stored, &diag);
+    cli_progress_done();
     gls_clip_free(c);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);

@@ -218,6 +218,8 @@ const char *const cli_figures_invert[] = {
     GLS_PLOT_NAME_TRAJECTORIES, GLS_PLOT_NAME_F0, GLS_PLOT_NAME_MASS_TENSION,
     GLS_PLOT_NAME_PRESSURE, GLS_PLOT_NAME_FIT, NULL};
 const char *const cli_figures_simulate[] = {GLS_PLOT_NAME_SIMULATION, NULL};
+const char *const cli_figures_analyze[] = {GLS_PLOT_NAME_TRAJECTORIES,
+                                           GLS_PLOT_NAME_F0, NULL};
 const char *const cli_figures_plot[] = {
     GLS_PLOT_NAME_TRAJECTORIES, GLS_PLOT_NAME_F0, GLS_PLOT_NAME_MASS_TENSION,
     GLS_PLOT_NAME_PRESSURE, GLS_PLOT_NAME_FIT, GLS_PLOT_NAME_VERIFY,

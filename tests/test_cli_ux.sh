@@ -25,6 +25,41 @@ rc_is() {
   else bad "$name: exit $rc (want $want): $(head -c 300 "$tmp/err" | head -n 1)"; fi
 }
 no_tmp() { ! find "$1" -name '*tmp-*' | grep -q .; }
+# interrupt SIG PATH -- CMD...: runs CMD in the background and sends it SIG
+# as soon as a file whose path matches PATH (find -path, from .) exists:
+# while it writes a temporary. True if caught so ($tmp/caught says what
+# was seen), false if CMD ended first.
+interrupt() {
+  local sig="$1" pat="$2" seen=""
+  shift 3
+  "$@" >/dev/null 2>&1 &
+  local pid=$!
+  while kill -0 "$pid" 2>/dev/null; do
+    seen=$(find . -path "$pat" -print -quit 2>/dev/null)
+    [ -n "$seen" ] && { kill -s "$sig" "$pid"; break; }
+    sleep 0.02
+  done
+  wait "$pid" 2>/dev/null
+  echo "$seen" >"$tmp/caught"
+  [ -n "$seen" ]
+}
+# interrupt_writer WHAT OUT PATTERN CMD...: with an older OUT in place, CMD
+# is interrupted (SIGTERM, then SIGINT) while a temporary named PATTERN
+# exists: none may stay, OUT must stay the older one.
+interrupt_writer() {
+  local what="$1" out="$2" pat="$3" sig
+  shift 3
+  for sig in TERM INT; do
+    printf 'older\n' >"$out"
+    if interrupt "$sig" "$pat" -- "$@"; then
+      ok "17 $what SIG$sig: caught while writing $(cat "$tmp/caught")"
+    else
+      bad "17 $what SIG$sig: the run ended before a temporary was seen"
+    fi
+    check "17 $what SIG$sig: no temporary left" no_tmp .
+    check "17 $what SIG$sig: the older $out intact" grep -qx older "$out"
+  done
+}
 
 cd "$tmp" || exit 1
 # A short recording, phonating throughout (0.1 s at 4000 Hz).
@@ -134,6 +169,12 @@ item_6() {
   rc_is 2 "6 verify --plot without --out: at once" timeout 5 "$bin" verify --plot
   rc_is 2 "6 invert --fmin 0 before reading the file" "$bin" invert missing.csv -o p6.csv --fmin 0
   rc_is 2 "6 render --tilt 1e308 before reading the file" "$bin" render missing.csv -o v6b.mkv --tilt 1e308
+  # A PNG sequence into a missing folder: refused at once, not after the
+  # 8000 frames are drawn.
+  [ -e long.csv ] || "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
+  start=$(date +%s)
+  rc_is 1 "6 render into a missing folder fails" "$bin" render long.csv --codec png -o 'nodir6/f_%04d.png'
+  [ $(( $(date +%s) - start )) -le 2 ] && ok "6 ... at once, before drawing" || bad "6 ... after $(( $(date +%s) - start )) s of work"
 }
 
 item_7() {
@@ -199,6 +240,20 @@ item_8() {
   mode=$(stat -c %a um.mkv 2>/dev/null)
   [ "$mode" = 664 ] && ok "8 rendered files follow the umask (002 -> $mode)" \
     || bad "8 rendered file mode $mode under umask 002 (want 664)"
+  # Progress of a long render (8000 frames) on a terminal (script gives
+  # the command a pseudo-terminal), and none into a file.
+  [ -e long.csv ] || "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
+  if command -v script >/dev/null; then
+    script -qec "'$bin' render long.csv --size 32x32 -o pr.mkv" /dev/null >pr.out 2>&1
+    n=$(tr '\r' '\n' <pr.out | grep -c '^render *[0-9]*%')
+    [ "$n" -ge 50 ] && ok "8 render of 8000 frames on a terminal: $n progress updates ($(tr '\r' '\n' <pr.out | grep '^render' | sed -n '2p;$p' | tr '\n' ' '))" \
+      || bad "8 render of 8000 frames on a terminal: $n progress updates"
+  else
+    echo "skip 8 progress: no 'script' to give render a terminal"
+  fi
+  "$bin" render long.csv --size 32x32 -o pr2.mkv >/dev/null 2>pr2.err
+  check "8 ... no progress when stderr is a file" sh -c "! grep -q '%' pr2.err"
+  check "8 ... the video written" test -s pr2.mkv
 }
 
 item_18() {
@@ -214,7 +269,6 @@ item_18() {
 }
 
 item_9() {
-  # (analyze --plot and plot --params of its frames are not done: see the report.)
   # A short clip (80 frames, 4 cycles): frames from its cycles.
   "$bin" simulate --duration 0.02 --q 1.5 -o sc.csv 2>/dev/null
   "$bin" analyze sc.csv -o scf.csv --cycles scc.csv 2>sc.err
@@ -223,6 +277,38 @@ item_9() {
     || bad "9 short clip: $((nf - 1)) frames for $nc cycles"
   check "9 ... f0 near the model's 198 Hz" awk -F, '!/^#/ && $1 != "time_s" { if ($2 < 190 || $2 > 206) exit 1 }' scf.csv
   check "9 ... the metadata say so" grep -q '^# frames_from=cycles' scf.csv
+  # 30 frames (7.5 ms, one whole cycle): one frame, from that cycle.
+  "$bin" simulate --duration 0.0075 --fs 4000 --q 1.5 -o c30.csv 2>/dev/null
+  "$bin" analyze c30.csv -o c30f.csv --cycles c30c.csv 2>c30.err
+  nf=$(grep -v '^#' c30f.csv | grep -vc '^time_s'); nc=$(grep -v '^#' c30c.csv | grep -c ',left,')
+  [ "$nc" -ge 1 ] && [ "$nf" -eq "$nc" ] && ok "9 30-frame clip: $nf frame for its $nc cycle" \
+    || bad "9 30-frame clip: $nf frames for $nc cycles"
+  # Less than a cycle (16 frames): no frame, and the note says why.
+  "$bin" simulate --duration 0.004 --fs 4000 --q 1.5 -o c16.csv 2>/dev/null
+  "$bin" analyze c16.csv -o c16f.csv 2>c16.err
+  check "9 16-frame clip: the note says it holds no whole cycle" grep -q 'no whole glottal cycle' c16.err
+  # analyze --plot: the analysis figure set.
+  rc_is 0 "9 analyze --plot on the short clip" "$bin" analyze sc.csv -o scp.csv --plot a9fig
+  for f in trajectories f0; do for e in png svg pdf; do
+    check "9 ... a9fig/$f.$e written" test -s a9fig/$f.$e
+  done; done
+  check "9 ... the caption names the analysis" grep -aq 'Subject (Analysis of sc.csv, sampled at 4000 Hz; the clip is shorter than one analysis window' a9fig/f0.pdf
+  rc_is 0 "9 analyze --plot on a 100 ms recording" "$bin" analyze rec.csv -o recf.csv --cycles recc.csv --plot a9rec
+  check "9 ... its figures" test -s a9rec/trajectories.png -a -s a9rec/f0.png
+  rc_is 2 "9 analyze --plot over its own input refused" "$bin" analyze a9fig/f0.png -o x9.csv --plot a9fig
+  # plot --params reads analyze's frames: the same figure set.
+  rc_is 0 "9 plot --params FRAMES.csv (analyze's frames)" "$bin" plot --params scp.csv -o p9fig
+  check "9 ... trajectories (envelopes) and f0 drawn" test -s p9fig/trajectories.png -a -s p9fig/f0.png
+  rc_is 0 "9 plot --params FRAMES.csv --traj INPUT" "$bin" plot --params scp.csv --traj sc.csv -o p9t
+  for f in trajectories f0; do
+    check "9 ... $f: the same caption as analyze --plot" sh -c \
+      "[ \"\$(grep -ao 'Subject ([^)]*)' a9fig/$f.pdf)\" = \"\$(grep -ao 'Subject ([^)]*)' p9t/$f.pdf)\" ]"
+  done
+  rc_is 0 "9 plot --params of a 100 ms analysis" "$bin" plot --params recf.csv -o p9rec
+  "$bin" simulate --duration 0.3 --q 1.3 -o v9.csv --wav v9.wav 2>/dev/null
+  rc_is 0 "9 analyze --plot of an audio file" "$bin" analyze v9.wav -o v9f.csv --plot a9wav
+  rc_is 0 "9 plot --params of its frames (full scale)" "$bin" plot --params v9f.csv -o p9wav
+  rc_is 2 "9 plot --params FRAMES --truth: a usage error" "$bin" plot --params scp.csv --truth sc.csv -o p9x
 }
 
 item_10() {
@@ -232,6 +318,40 @@ item_10() {
   check "10 ... and drawing nothing" test ! -e fig10/fit.png
   rc_is 2 "10 a zoom half outside is refused too" "$bin" plot --fit f10.csv --zoom 80:120 -o fig10
   rc_is 0 "10 a zoom inside is drawn" "$bin" plot --fit f10.csv --zoom 20:40 -o fig10
+}
+
+item_11() {
+  # Figures of short clips (7 to 20 ms): a real one (FN003, 15.9 ms of
+  # contours) when the shared data is here, else a simulated 15 ms clip.
+  if skip_shared contours; then
+    "$bin" simulate --duration 0.015 --fs 10000 --q 1.5 -o s11.csv 2>/dev/null
+  else
+    "$bin" import-contours "$shared/contours/FN003_segdata.txt" --fps 10000 --mm-per-px 0.1 -o s11.csv 2>/dev/null
+  fi
+  rc_is 0 "11 invert --plot of a short clip" "$bin" invert s11.csv -o p11.csv --fit f11.csv --plot fig11
+  # The zoom span (shaded orange, E69F00) of the fit figure: none on a
+  # short clip (it would be the whole clip again), one on 100 ms.
+  zoom='fill:rgb(90.196078%,62.352941%,0%)'
+  check "11 short clip: no zoom panel repeating the whole one" sh -c "! grep -q '$zoom' fig11/fit.svg"
+  "$bin" invert rec.csv -o p11r.csv --fit f11r.csv --plot fig11r 2>/dev/null
+  check "11 100 ms recording: the zoom is drawn" grep -q "$zoom" fig11r/fit.svg
+  rc_is 0 "11 plot --fit --zoom inside a short clip" "$bin" plot --fit f11.csv --zoom 2:6 -o fig11z
+  check "11 ... draws that zoom" grep -q "$zoom" fig11z/fit.svg
+  # The sliding mean of Ps (black, 3 px) is not drawn on a clip shorter
+  # than two of its 50 ms windows, and the panel says why; it is on 270 ms.
+  mean='stroke-width:3;stroke-linecap:round;stroke-linejoin:round;stroke:rgb(0%,0%,0%)'
+  check "11 short clip: no flat sliding mean of Ps" sh -c "! grep -q '$mean' fig11/pressure.svg"
+  "$bin" invert "$src/examples/pitch_raise.csv" -o p11e.csv --plot fig11e 2>/dev/null
+  check "11 the bundled 270 ms example: the sliding mean drawn" grep -q "$mean" fig11e/pressure.svg
+  # Minimum spans of the f0 and Ps axes: the tick labels of the short
+  # clip's axes (read from the SVG's glyph count is not possible; the
+  # library's test_plot checks the spans: 12 % of f0, 2 cm H2O).
+  # The kymogram of a 2 s clip: at most 3000 px wide (8000 frames).
+  [ -e long.csv ] || "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
+  "$bin" render long.csv --size 128x128 --length 80 -o long128.mkv >/dev/null 2>&1
+  rc_is 0 "11 extract --kymogram of a 2 s clip" "$bin" extract long128.mkv --fps 4000 --mm-per-px 0.04 -o k11.csv --kymogram k11.png
+  w=$(od -An -tu1 -j16 -N4 k11.png | awk '{ print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4 }')
+  [ "$w" -le 3000 ] && [ "$w" -ge 1000 ] && ok "11 ... $w px wide (8000 frames)" || bad "11 ... $w px wide (want 1000 to 3000)"
 }
 
 item_12() {
@@ -381,9 +501,39 @@ item_17() {
   kill -s TERM "$pid"; wait "$pid" 2>/dev/null; sleep 0.2
   check "17 render SIGTERM: no temporary left" no_tmp .
   check "17 render SIGTERM: the older video intact" grep -qx older r17.mkv
+  # A PNG sequence is written into a temporary folder: interrupted, the
+  # folder and its frames go, the older frames stay as they were.
+  [ -e short.csv ] || "$bin" simulate --duration 0.01 --fs 4000 --q 1.5 --ps 10 -o short.csv 2>/dev/null
+  for sig in TERM INT; do
+    rm -rf seq; mkdir seq
+    "$bin" render short.csv --codec png -o 'seq/f_%04d.png' >/dev/null 2>&1
+    old=$(cat seq/f_*.png | md5sum); nold=$(ls seq | wc -l)
+    if interrupt "$sig" './seq/.gls-tmp-*/f_*.png' -- "$bin" render long.csv --codec png -o 'seq/f_%04d.png'; then
+      ok "17 render PNG SIG$sig: caught while frames were written ($(cat "$tmp/caught"))"
+    else
+      bad "17 render PNG SIG$sig: the run ended before a frame was written"
+    fi
+    check "17 render PNG SIG$sig: no temporary folder or frame left" no_tmp seq
+    [ "$(ls seq | wc -l)" -eq "$nold" ] && [ "$(cat seq/f_*.png | md5sum)" = "$old" ] \
+      && ok "17 render PNG SIG$sig: the older $nold frames intact" || bad "17 render PNG SIG$sig: the older frames changed: $(ls seq | wc -l) files"
+  done
+  # Every other writer: interrupted while its temporaries exist (a 0.5 s
+  # clip of 128x128 frames, to keep the test short).
+  "$bin" simulate --duration 0.5 --fs 4000 -o mid.csv 2>/dev/null
+  "$bin" render mid.csv --size 128x128 --length 80 -o mid.mkv >/dev/null 2>&1
+  interrupt_writer "render mp4" r17.mp4 './r17.mp4.tmp-*' "$bin" render mid.csv -o r17.mp4
+  interrupt_writer "extract (PNG mask sequence)" x17.csv './.gls-tmp-*/x17m_*' \
+    "$bin" extract mid.mkv --fps 4000 -o x17.csv --mask 'x17m_%04d.png'
+  interrupt_writer "extract (kymogram and trajectory)" x17b.csv './x17b.*tmp-*' \
+    "$bin" extract mid.mkv --fps 4000 -o x17b.csv --kymogram x17b.png
+  interrupt_writer "invert (params, summary, figures)" i17.csv '*tmp-*' \
+    "$bin" invert rec.csv -o i17.csv --summary i17.json --fit i17f.csv --plot i17fig
+  interrupt_writer "analyze (frames, cycles, figures)" a17.csv '*tmp-*' \
+    "$bin" analyze rec.csv -o a17.csv --cycles a17c.csv --plot a17fig
+  interrupt_writer "simulate" s17.csv './s17.csv.tmp-*' "$bin" simulate --duration 10 -o s17.csv
 }
 
-items="${*:-1 2 3 4 5 6 7 8 9 10 12 13 14 15 16 17 18 19 20}"
+items="${*:-1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

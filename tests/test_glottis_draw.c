@@ -228,6 +228,51 @@ static void check_kymogram(size_t n, double fps, double mm_per_px)
     gls_clip_free(c);
 }
 
+/* A long clip (8000 frames, a 2 s recording at 4000 fps) is drawn at a
+ * readable width: every 4th frame, 2000 columns; and every kymogram has a
+ * legend of its lines (red, green, yellow) under the time axis. */
+static void check_long_kymogram(void)
+{
+    enum { N = 8000 };
+    gls_clip *c = clip_of(N);
+    gls_glottis *g = NULL;
+    gls_diag d;
+    gls_diag_clear(&d);
+    CHECK(c && gls_glottis_extract(c, NULL, &g, &d) == GLS_OK,
+          "%d frames extracted (%s)", N, d.message);
+    char path[512];
+    snprintf(path, sizeof path, "%s/long.png", tmpdir);
+    gls_glottis_draw_options o = gls_glottis_draw_default_options();
+    o.fps = 4000.0;
+    picture p = {0, 0, NULL};
+    CHECK(g && gls_glottis_draw_kymogram(path, g, c, &o, &d) == GLS_OK &&
+              read_png(path, &p) == 0,
+          "long kymogram drawn (%s)", d.message);
+    int x0, y0, W, H;
+    if (p.rgb && find_picture(&p, &x0, &y0, &W, &H) == 0) {
+        CHECK(W == 2000 && p.w <= 2200, "8000 frames: picture %d px wide "
+              "(2000: every 4th frame), image %d px", W, p.w);
+        /* Legend: the three colours under the axis labels. */
+        long red = 0, green = 0, yellow = 0;
+        for (int y = y0 + H + 38; y < p.h; y++)
+            for (int x = 0; x < p.w; x++) {
+                const uint8_t *q = px(&p, x, y);
+                red += q[0] > 200 && q[1] < 80 && q[2] < 80;
+                green += q[0] < 80 && q[1] > 180 && q[2] < 80;
+                yellow += q[0] > 200 && q[1] > 180 && q[2] < 80;
+            }
+        CHECK(red > 10 && green > 10 && yellow > 10,
+              "legend under the axis: %ld red, %ld green, %ld yellow pixels",
+              red, green, yellow);
+    } else {
+        CHECK(0, "the long kymogram's picture is found in the figure");
+    }
+    free(p.rgb);
+    unlink(path);
+    gls_glottis_free(g);
+    gls_clip_free(c);
+}
+
 static void test_refusals(void)
 {
     gls_clip *c = clip_of(60), *other = clip_of(50);
@@ -280,6 +325,7 @@ int main(void)
     check_kymogram(60, 4000.0, 0.04);   /* ms, mm; 10 px per frame */
     check_kymogram(400, 0.0, 0.0);      /* frames, px */
     check_kymogram(1000, 3704.0, 0.0);  /* ms, px; 1 px per frame */
+    check_long_kymogram();
     test_refusals();
     rmdir(tmpdir);
     return tu_finish();

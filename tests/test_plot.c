@@ -31,13 +31,16 @@
 
 static char tmpdir[256];
 
-/* Non-zero if the first 64 KiB of path contain text. */
-static int contains(const char *path, const char *text)
+/* Non-zero if the first 64 KiB of path (its last 64 KiB with at_end)
+ * contain text. */
+static int contains_at(const char *path, const char *text, int at_end)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return 0;
     static char buf[65536 + 1];
+    if (at_end && fseek(fp, -(long)(sizeof buf - 1), SEEK_END) != 0)
+        rewind(fp);
     const size_t n = fread(buf, 1, sizeof buf - 1, fp);
     fclose(fp);
     const size_t m = strlen(text);
@@ -45,6 +48,11 @@ static int contains(const char *path, const char *text)
         if (memcmp(buf + i, text, m) == 0)
             return 1;
     return 0;
+}
+
+static int contains(const char *path, const char *text)
+{
+    return contains_at(path, text, 0);
 }
 
 static int starts_with(const char *path, const char *magic)
@@ -648,6 +656,178 @@ static void keep_realistic(const char *dir)
     gls_schedule_free(s);
 }
 
+/* ---- Short clips (real ones are 7 to 40 ms) ------------------------- */
+
+/* Pixels near black inside panel's frame of fig saved in dir (the sliding
+ * mean of Ps is the only black series there); -1 if it cannot be read. */
+static long black_pixels(const gls_figure *fig, const char *dir, size_t panel)
+{
+#ifdef GLS_HAVE_CAIRO
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.png", dir, gls_figure_name(fig));
+    image im;
+    double left, top, w, h, col, row;
+    if (load_png(path, &im) != 0)
+        return -1;
+    gls_figure_frame(fig, panel, &left, &top, &w, &h, NULL, NULL, NULL);
+    const long n = find_extreme(&im, 0x000000u, left, top, w, h, 0, &col, &row);
+    cairo_surface_destroy(im.s);
+    return n;
+#else
+    (void)fig;
+    (void)dir;
+    (void)panel;
+    return -1;
+#endif
+}
+
+static void test_short_clips(void)
+{
+    enum { NS = 61 }; /* 15 ms at 4000 Hz: three cycles at 200 Hz */
+    double t[NS], x[NS], y[NS], f0[NS], ps[NS];
+    for (size_t i = 0; i < NS; i++) {
+        t[i] = (double)i / 4000.0;
+        x[i] = 0.3e-3 + 0.2e-3 * sin(2.0 * M_PI * 200.0 * t[i]);
+        y[i] = 0.9 * x[i];
+        f0[i] = 200.0 * (1.0 + 0.005 * sin(400.0 * t[i])); /* 0.5 % wobble */
+        ps[i] = (8.0 + 0.04 * sin(400.0 * t[i])) * GLS_PA_PER_CMH2O;
+    }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_figure *fig = NULL;
+    double xr[2], yr[2];
+
+    /* fit: the default zoom (38 ms) would repeat the 15 ms clip: one panel. */
+    gls_plot_fit_data fd;
+    memset(&fd, 0, sizeof fd);
+    fd.n = NS;
+    fd.t_s = t;
+    fd.exp_m = x;
+    fd.model_m = y;
+    fd.correlation = NAN;
+    fd.zoom_start_s = NAN;
+    CHECK(gls_plot_fit(&fd, &fig, &diag) == GLS_OK, "short fit built");
+    CHECK(gls_figure_frame(fig, 1, NULL, NULL, NULL, NULL, NULL, NULL, NULL) ==
+              GLS_EINVAL &&
+              gls_figure_frame(fig, 0, NULL, NULL, NULL, NULL, xr, NULL, NULL) ==
+                  GLS_OK &&
+              fabs(xr[0]) < 1e-9 && fabs(xr[1] - 15.0) < 1e-9,
+          "15 ms fit: one panel, the whole clip (%.3f..%.3f ms), no zoom "
+          "repeating it", xr[0], xr[1]);
+    gls_figure_free(fig);
+    /* A zoom asked for inside the clip is drawn. */
+    fd.zoom_start_s = 0.005;
+    fd.zoom_len_s = 0.005;
+    CHECK(gls_plot_fit(&fd, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 1, NULL, NULL, NULL, NULL, xr, NULL, NULL) ==
+                  GLS_OK &&
+              fabs(xr[0] - 5.0) < 1e-9 && fabs(xr[1] - 10.0) < 1e-9,
+          "15 ms fit, zoom 5-10 ms asked for: drawn (%.3f..%.3f ms)", xr[0],
+          xr[1]);
+    gls_figure_free(fig);
+    /* A 300 ms record keeps the default 38 ms zoom. */
+    fd.n = NB;
+    fd.t_s = bt;
+    fd.exp_m = flat;
+    fd.model_m = bump;
+    fd.zoom_start_s = NAN;
+    fd.zoom_len_s = 0.0;
+    CHECK(gls_plot_fit(&fd, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 1, NULL, NULL, NULL, NULL, xr, NULL, NULL) ==
+                  GLS_OK &&
+              fabs(xr[1] - xr[0] - 38.0) < 1e-9,
+          "300 ms fit: the default zoom of 38 ms (%.3f ms)", xr[1] - xr[0]);
+    gls_figure_free(fig);
+
+    /* f0 and Ps: a 0.5 % wobble does not fill the axis. */
+    gls_plot_params_data pd;
+    memset(&pd, 0, sizeof pd);
+    pd.n = NS;
+    pd.t_s = t;
+    pd.f0_exp_hz = f0;
+    pd.ps_pa = ps;
+    CHECK(gls_plot_f0(&pd, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 0, NULL, NULL, NULL, NULL, NULL, yr, NULL) ==
+                  GLS_OK &&
+              yr[1] - yr[0] >= 0.12 * 200.0 - 1e-9,
+          "f0 axis spans %.2f Hz >= 12 %% of 200 Hz", yr[1] - yr[0]);
+    gls_figure_free(fig);
+    /* The same for the f0 of each side (an analysis' frames). */
+    pd.f0_exp_hz = NULL;
+    pd.f0_side_hz[0] = f0;
+    pd.f0_side_hz[1] = f0;
+    CHECK(gls_plot_f0(&pd, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 0, NULL, NULL, NULL, NULL, NULL, yr, NULL) ==
+                  GLS_OK &&
+              yr[1] - yr[0] >= 0.12 * 200.0 - 1e-9,
+          "f0 of each side: axis spans %.2f Hz", yr[1] - yr[0]);
+    gls_figure_free(fig);
+    CHECK(gls_plot_pressure(&pd, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 0, NULL, NULL, NULL, NULL, NULL, yr, NULL) ==
+                  GLS_OK &&
+              yr[1] - yr[0] >= 2.0 - 1e-9,
+          "Ps axis spans %.2f cm H2O >= 2", yr[1] - yr[0]);
+    /* The sliding mean (50 ms) of a 15 ms clip would be flat: not drawn;
+     * on the 300 ms bump (six windows) it is. */
+    if (gls_plot_available() &&
+        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, &diag) == GLS_OK) {
+        const long n = black_pixels(fig, tmpdir, 0);
+        CHECK(n == 0, "15 ms Ps: no sliding mean drawn (%ld black pixels)", n);
+    }
+    gls_figure_free(fig);
+    memset(&pd, 0, sizeof pd);
+    pd.n = NB;
+    pd.t_s = bt;
+    pd.ps_pa = bump_ps;
+    if (gls_plot_available() && gls_plot_pressure(&pd, &fig, &diag) == GLS_OK &&
+        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, &diag) == GLS_OK) {
+        const long n = black_pixels(fig, tmpdir, 0);
+        CHECK(n > 500, "300 ms Ps: the sliding mean drawn (%ld black pixels)", n);
+    }
+    gls_figure_free(fig);
+
+    /* An analysis' figures: the signal with its envelopes, f0 of each side,
+     * and from the frames alone (no signal) the envelopes. */
+    double ft[3] = {0.0025, 0.0075, 0.0125}, fe[3] = {0.5e-3, 0.5e-3, 0.5e-3};
+    double ff[3] = {200.0, 200.5, 201.0};
+    gls_plot_analysis_data ad;
+    memset(&ad, 0, sizeof ad);
+    ad.n = 3;
+    ad.t_s = ft;
+    ad.f0_hz[0] = ff;
+    ad.env[0] = fe;
+    ad.signal[0] = (gls_plot_curve){NS, t, x};
+    ad.caption = "Analysis of x.csv, sampled at 4000 Hz";
+    char dir[600];
+    snprintf(dir, sizeof dir, "%s/analysis", tmpdir);
+    mkdir(dir, 0755);
+    const gls_status want = gls_plot_available() ? GLS_OK : GLS_EUNSUPPORTED;
+    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, &diag) == want,
+          "analysis figures saved (%s)", diag.message);
+    if (gls_plot_available()) {
+        char path[700];
+        snprintf(path, sizeof path, "%s/trajectories.pdf", dir);
+        CHECK(contains_at(path, "Analysis of x.csv", 1),
+              "trajectories.pdf: caption");
+        snprintf(path, sizeof path, "%s/f0.pdf", dir);
+        CHECK(contains_at(path, "Analysis of x.csv", 1), "f0.pdf: caption");
+    }
+    ad.signal[0] = (gls_plot_curve){0, NULL, NULL};
+    gls_plot_traj_data td;
+    memset(&td, 0, sizeof td);
+    td.env[0] = (gls_plot_curve){3, ft, fe};
+    td.f0[0] = (gls_plot_curve){3, ft, ff};
+    CHECK(gls_plot_trajectories(&td, &fig, &diag) == GLS_OK &&
+              gls_figure_frame(fig, 1, NULL, NULL, NULL, NULL, NULL, yr, NULL) ==
+                  GLS_OK &&
+              yr[1] - yr[0] >= 0.12 * 200.0,
+          "envelopes alone drawn; their f0 panel spans %.2f Hz", yr[1] - yr[0]);
+    gls_figure_free(fig);
+    memset(&ad, 0, sizeof ad);
+    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, &diag) ==
+              GLS_ENODATA, "an analysis with nothing: GLS_ENODATA");
+}
+
 int main(void)
 {
     tu_tmpdir_make(tmpdir, sizeof tmpdir, "test_plot");
@@ -657,6 +837,7 @@ int main(void)
     test_known_curves();
     test_layout();
     test_errors();
+    test_short_clips();
     const char *keep = getenv("GLS_PLOT_KEEP");
     if (keep && keep[0] && gls_plot_available()) {
         mkdir(keep, 0755);

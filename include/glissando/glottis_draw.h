@@ -31,7 +31,8 @@ gls_glottis_draw_options gls_glottis_draw_default_options(void);
 
 /* Writes the digital kymogram of the finished extraction g of clip c to
  * path (PNG): time runs to the right, one column per frame (every m-th
- * frame for clips longer than 8192), the line across the glottis at the
+ * frame for clips longer than 2000, so that the picture is at most 2000
+ * columns wide, and the time axis says so), the line across the glottis at the
  * centre of the medial third runs down from the left (-n) fold to the
  * right (+n) one, magnified to at least 300 px across (and short clips
  * to at least 600 px of time); the detected medial-third left and
@@ -39,7 +40,8 @@ gls_glottis_draw_options gls_glottis_draw_default_options(void);
  * Below it a time axis: ticks every 1, 2 or 5 x 10^k ms (frames without
  * o->fps), 4 to 10 of them, labelled; right of it a scale bar: the
  * longest of 1, 2 or 5 x 10^k mm (px without o->mm_per_px) that is at
- * most a third of the line across, labelled. Around the picture the
+ * most a third of the line across, labelled; under the axis a legend of
+ * the three lines. Around the picture the
  * background is (250, 250, 245), never a grey. o may be NULL (defaults).
  * Returns GLS_OK, GLS_EINVAL (g not finished, or of another clip; a rate
  * or scale below 0), GLS_EUNSUPPORTED (no cairo), GLS_EIO or

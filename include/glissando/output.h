@@ -49,7 +49,9 @@ void gls_output_hold(void);
 gls_status gls_output_release(int commit, gls_diag *diag);
 
 /* Removes every temporary file of an output not yet committed or
- * released. Async-signal-safe (only unlink(2)): for a SIGINT or SIGTERM
+ * released, and every registered temporary folder with its files.
+ * Async-signal-safe (unlink(2), and for folders open, getdents64,
+ * unlinkat, rmdir): for a SIGINT or SIGTERM
  * handler, so that an interrupted run leaves no temporary behind while the
  * older outputs stay intact. */
 void gls_output_remove_temporaries(void);
@@ -59,6 +61,13 @@ void gls_output_remove_temporaries(void);
  * valid until gls_output_temporary_remove(tmp_path). */
 void gls_output_temporary_add(char *tmp_path);
 void gls_output_temporary_remove(const char *tmp_path);
+
+/* The same for a temporary folder (an image sequence written before its
+ * frames are moved into place): gls_output_remove_temporaries removes the
+ * files in it and then the folder. dir_path must stay valid until
+ * gls_output_temporary_dir_remove(dir_path). */
+void gls_output_temporary_dir_add(char *dir_path);
+void gls_output_temporary_dir_remove(const char *dir_path);
 
 /* Returns non-zero if paths a and b name the same existing file (an
  * output about to overwrite an input, say). */

@@ -247,6 +247,10 @@ typedef struct {
     gls_plot_curve env[2];    /* envelopes, any time grid */
     gls_plot_curve f0[2];     /* per-side f0: adds panel b) */
     const char *title;        /* NULL: a default */
+    /* The unit of edge and env: 0 (the default) for metres, shown in mm;
+     * non-zero for full scale (an audio signal such as an EGG, shown as
+     * it is). */
+    int full_scale;
 } gls_plot_traj_data;
 
 /* Per-frame results of an inversion (SPEC §4's parameter CSV, in SI).
@@ -256,6 +260,9 @@ typedef struct {
     const double *t_s;        /* frame times */
     const double *f0_exp_hz;  /* f0 of the recording */
     const double *f0_model_hz;/* f0 of the fitted model */
+    const double *f0_side_hz[2]; /* f0 of each side of the recording (an
+                                 analysis' frames), drawn as "left f0" and
+                                 "right f0" */
     const double *q;          /* tension factor Q (used for m and k if
                                  m1_kg or k1_n_per_m is NULL) */
     const double *m1_kg;      /* lower mass m1(t) */
@@ -309,11 +316,13 @@ typedef struct {
  * GLS_ENODATA with diag saying which input is missing or empty,
  * GLS_EINVAL for inconsistent input, or GLS_ENOMEM. */
 
-/* trajectories: a) edges with envelopes [b) f0 per side]. */
+/* trajectories: a) edges with envelopes [b) f0 per side]. Envelopes
+ * without edges (an analysis' frames alone) are drawn too. */
 gls_status gls_plot_trajectories(const gls_plot_traj_data *d,
                                  gls_figure **out, gls_diag *diag);
 
-/* f0: f0 of the recording against the model's (seed Fig. 5a). */
+/* f0: f0 of the recording against the model's (seed Fig. 5a), and/or the
+ * f0 of each side; the f0 axis spans at least 12 % of the mean f0. */
 gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
                        gls_diag *diag);
 
@@ -322,11 +331,18 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
 gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
                                  gls_figure **out, gls_diag *diag);
 
-/* pressure: Ps(t) in cm H2O with its sliding mean (seed Fig. 5c). */
+/* pressure: Ps(t) in cm H2O with its sliding mean (seed Fig. 5c), the
+ * mean only where the frames span at least two of its windows (shorter
+ * clips: the panel title says why it is absent); the Ps axis spans at
+ * least 2 cm H2O. */
 gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
                              gls_diag *diag);
 
-/* fit: a) whole recording, the zoom shaded; b) the zoom (seed Fig. 6). */
+/* fit: a) whole recording, the zoom shaded; b) the zoom (seed Fig. 6).
+ * The default zoom is drawn on recordings longer than twice its length,
+ * one asked for (zoom_start_s or zoom_len_s given) when it leaves out at
+ * least 1 % of the recording; otherwise the figure is the whole recording
+ * alone, one panel (a short clip's zoom would repeat it). */
 gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
                         gls_diag *diag);
 
@@ -344,6 +360,27 @@ gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
 gls_status gls_plot_save_params(const gls_plot_params_data *d,
                                 const char *dir, unsigned formats,
                                 gls_diag *diag);
+
+/* An analysis (glissando analyze): per-frame f0 and envelope of each
+ * side, and optionally the signal analysed. */
+typedef struct {
+    size_t n;                 /* frames */
+    const double *t_s;        /* frame times */
+    const double *f0_hz[2];   /* per side; NULL: absent */
+    const double *env[2];     /* envelope per side, in the signal's unit */
+    gls_plot_curve signal[2]; /* the signal of each side (optional) */
+    int full_scale;           /* 0: signal and envelope in m (a
+                                 trajectory); non-zero: full scale (audio) */
+    const char *caption;      /* NULL: none */
+} gls_plot_analysis_data;
+
+/* The figures of an analysis, into dir: trajectories (the signal with
+ * its envelopes, f0 of each side in panel b) and f0 (f0 of each side), as
+ * far as d has their inputs; what glissando analyze --plot and glissando
+ * plot --params FRAMES.csv write. Returns as gls_plot_save_params. */
+gls_status gls_plot_save_analysis(const gls_plot_analysis_data *d,
+                                  const char *dir, unsigned formats,
+                                  gls_diag *diag);
 
 #ifdef __cplusplus
 }

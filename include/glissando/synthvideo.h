@@ -49,13 +49,17 @@ typedef struct {
                               the edges stay apart by up to this much over
                               the posterior third (0 none) */
     unsigned long seed;    /* noise and flicker seed */
+    /* Optional progress report, fraction of the frames rendered in [0, 1],
+     * called about every 1 % of them; may be NULL. */
+    void (*progress)(void *user, double fraction);
+    void *progress_user;
 } gls_synth_options;
 
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
  * flicker, vignetting, drift, shadow (at 40 px), highlights or chink;
  * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
- * medial third as given. */
+ * medial third as given; no progress report. */
 gls_synth_options gls_synth_default_options(void);
 
 /* Returns the lens profile p(s) of o at s_px along the axis (0 outside). */

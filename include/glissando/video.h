@@ -133,9 +133,14 @@ typedef struct {
     int quality;         /* the codec's quality (x264: crf 0-51, default 23;
                             mpeg4: qscale 1-31, default 4); 0: the codec's
                             default; ignored by codecs without quality */
+    /* Optional progress report, fraction of the frames encoded in [0, 1],
+     * called about every 1 % of them; may be NULL. */
+    void (*progress)(void *user, double fraction);
+    void *progress_user;
 } gls_video_write_options;
 
-/* Returns the defaults: FFV1, 4000 fps, quality 0 (codec default). */
+/* Returns the defaults: FFV1, 4000 fps, quality 0 (codec default), no
+ * progress report. */
 gls_video_write_options gls_video_write_default_options(void);
 
 /* Encodes clip c to path (container from its extension: .mkv, .avi, .mp4,

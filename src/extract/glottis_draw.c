@@ -74,8 +74,12 @@ static cairo_surface_t *grey_surface(const uint8_t *src, size_t w, size_t h,
 }
 
 /* The kymogram's frame: margins (figure px) around the picture, for the
- * time axis below and the scale bar to the right. */
-enum { KY_LEFT = 12, KY_TOP = 10, KY_BOTTOM = 46, KY_RIGHT = 84 };
+ * time axis and the legend below and the scale bar to the right. Longer
+ * clips show every step-th frame, so that the picture is at most
+ * KY_MAX_COLS px wide (a 2 s clip at 4000 fps, every 4th frame: still
+ * five columns per cycle at 200 Hz). */
+enum { KY_LEFT = 12, KY_TOP = 10, KY_BOTTOM = 64, KY_RIGHT = 84,
+       KY_MAX_COLS = 2000 };
 
 /* The largest of 1, 2, 5 x 10^k not above x (x > 0). */
 static double nice_floor(double x)
@@ -130,11 +134,39 @@ static void draw_time_axis(cairo_t *cr, const ky_layout *L, double fps)
         cairo_move_to(cr, x - e.width / 2.0 - e.x_bearing, y0 + 19.0);
         cairo_show_text(cr, text);
     }
-    snprintf(text, sizeof text, "time (%s)", fps > 0.0 ? "ms" : "frames");
+    if (L->step > 1)
+        snprintf(text, sizeof text, "time (%s; one frame in %zu shown)",
+                 fps > 0.0 ? "ms" : "frames", L->step);
+    else
+        snprintf(text, sizeof text, "time (%s)", fps > 0.0 ? "ms" : "frames");
     cairo_text_extents_t e;
     cairo_text_extents(cr, text, &e);
     cairo_move_to(cr, KY_LEFT + L->W / 2.0 - e.width / 2.0, y0 + 36.0);
     cairo_show_text(cr, text);
+}
+
+/* What the lines over the picture are, under the time axis. */
+static void draw_legend(cairo_t *cr, const ky_layout *L)
+{
+    static const char *const what[3] = {"left edge", "right edge", "midline"};
+    static const double rgb[3][3] = {
+        {1.0, 0.15, 0.15}, {0.1, 0.9, 0.1}, {1.0, 0.9, 0.0}};
+    double x = KY_LEFT;
+    const double y = KY_TOP + L->H + 54.0;
+    cairo_set_font_size(cr, 11.0);
+    for (int i = 0; i < 3; i++) {
+        cairo_set_source_rgb(cr, rgb[i][0], rgb[i][1], rgb[i][2]);
+        cairo_set_line_width(cr, 2.0);
+        cairo_move_to(cr, x, y - 4.0);
+        cairo_line_to(cr, x + 18.0, y - 4.0);
+        cairo_stroke(cr);
+        cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+        cairo_move_to(cr, x + 22.0, y);
+        cairo_show_text(cr, what[i]);
+        cairo_text_extents_t e;
+        cairo_text_extents(cr, what[i], &e);
+        x += 22.0 + e.x_advance + 14.0;
+    }
 }
 
 /* A vertical bar right of the picture: nice_floor(a third of the line
@@ -228,7 +260,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
     ky_layout L;
     L.len = gls_glottis_kymogram_len(g);
     L.n = c->n;
-    L.step = L.n > 8192 ? (L.n + 8191) / 8192 : 1;
+    L.step = L.n > KY_MAX_COLS ? (L.n + KY_MAX_COLS - 1) / KY_MAX_COLS : 1;
     L.cols = (L.n + L.step - 1) / L.step;
     /* Magnified to at least 600 px of time and 300 px across. */
     L.mag = fmax(3.0, ceil(300.0 / (double)L.len));
@@ -267,6 +299,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
         cairo_restore(cr);
         draw_time_axis(cr, &L, opt.fps);
         draw_scale_bar(cr, &L, opt.mm_per_px);
+        draw_legend(cr, &L);
         cairo_destroy(cr);
         cairo_surface_flush(out);
         st = save_png(out, path, diag);

@@ -203,7 +203,10 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
         hl_r[hi] = side * (amax + 4.0 + 8.0 * rng_uniform(&r));
     }
 
+    const size_t every = n > 100 ? n / 100 : 1;
     for (size_t k = 0; k < n; k++) {
+        if (o->progress && k % every == 0)
+            o->progress(o->progress_user, (double)k / (double)n);
         double dx, dy;
         gls_synth_drift(o, k, n, &dx, &dy);
         const double ox = o->centre_x_px + dx, oy = o->centre_y_px + dy;

@@ -74,6 +74,8 @@ gls_video_write_options gls_video_write_default_options(void)
     o.codec = gls_vcodec_ffv1;
     o.fps = 4000.0;
     o.quality = 0;
+    o.progress = NULL;
+    o.progress_user = NULL;
     return o;
 }
 
@@ -195,6 +197,7 @@ static gls_status make_target(writer *w)
         return FAIL(w, GLS_EIO, "cannot create output: %s", strerror(errno));
     }
     w->tmp_made = 1;
+    gls_output_temporary_dir_add(w->tmp_dir); /* removed on SIGINT/SIGTERM */
     snprintf(w->tmp, n + 32, "%s/%s", w->tmp_dir, w->path + dlen);
     return GLS_OK;
 }
@@ -214,6 +217,7 @@ static void drop_target(writer *w)
             if (!image_name(name, sizeof name, w->tmp, k))
                 unlink(name);
         rmdir(w->tmp_dir);
+        gls_output_temporary_dir_remove(w->tmp_dir);
     }
 }
 
@@ -235,6 +239,7 @@ static gls_status commit_target(writer *w)
                         strerror(errno));
     }
     rmdir(w->tmp_dir);
+    gls_output_temporary_dir_remove(w->tmp_dir);
     return GLS_OK;
 }
 
@@ -434,8 +439,12 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     st = make_target(&w);
     if (st == GLS_OK)
         st = open_muxer(&w, opt.fps, fps_stored);
-    for (size_t k = 0; st == GLS_OK && k <= c->n; k++)
+    const size_t every = c->n > 100 ? c->n / 100 : 1;
+    for (size_t k = 0; st == GLS_OK && k <= c->n; k++) {
+        if (opt.progress && k % every == 0)
+            opt.progress(opt.progress_user, (double)k / (double)c->n);
         st = encode_frame(&w, k);
+    }
     if (st == GLS_OK)
         st = flush_output(&w);
     if (st == GLS_ENOMEM)

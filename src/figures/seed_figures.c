@@ -65,17 +65,18 @@ static double curve_span(const gls_plot_curve *c)
 /* Gives panel i's y axis a span of at least min_span (in the values'
  * units times vs) about the data of a and b (either may be NULL), so that
  * a short clip's 0.5 % wobble does not fill the axis. */
-static gls_status min_y_span(gls_figure *f, size_t i, const double *a,
-                             const double *b, size_t n, double vs,
-                             double min_span)
+static gls_status min_y_span2(gls_figure *f, size_t i, const double *a,
+                              size_t na, const double *b, size_t nb,
+                              double vs, double min_span)
 {
     double lo = INFINITY, hi = -INFINITY;
-    for (size_t k = 0; k < n; k++) {
-        const double v[2] = {a ? a[k] * vs : NAN, b ? b[k] * vs : NAN};
-        for (int j = 0; j < 2; j++) {
-            if (isfinite(v[j])) {
-                lo = fmin(lo, v[j]);
-                hi = fmax(hi, v[j]);
+    for (int j = 0; j < 2; j++) {
+        const double *x = j ? b : a;
+        const size_t n = j ? nb : na;
+        for (size_t k = 0; x && k < n; k++) {
+            if (isfinite(x[k] * vs)) {
+                lo = fmin(lo, x[k] * vs);
+                hi = fmax(hi, x[k] * vs);
             }
         }
     }
@@ -83,6 +84,14 @@ static gls_status min_y_span(gls_figure *f, size_t i, const double *a,
         return GLS_OK;
     const double mid = 0.5 * (lo + hi);
     return gls_figure_yrange(f, i, 0, mid - 0.5 * min_span, mid + 0.5 * min_span);
+}
+
+/* min_y_span2 for two series on one grid of n. */
+static gls_status min_y_span(gls_figure *f, size_t i, const double *a,
+                             const double *b, size_t n, double vs,
+                             double min_span)
+{
+    return min_y_span2(f, i, a, n, b, n, vs, min_span);
 }
 
 /* The smallest f0 span drawn: 12 % of the mean f0 (two semitones), and the
@@ -143,6 +152,18 @@ static size_t every_for(size_t n, size_t want)
         }                                                                    \
     } while (0)
 
+/* A curve of a few points (an analysis of a short clip: one frame per
+ * cycle, perhaps one) gets a marker on each, so that even one point
+ * shows. */
+static void few_marks(gls_style *st, const gls_plot_curve *c)
+{
+    if (c->n <= 40) {
+        st->mark = GLS_MARK_DOT;
+        st->mark_px = 12.0;
+        st->mark_every = 1;
+    }
+}
+
 static const char *side_name(int side)
 {
     return side == GLS_SIDE_LEFT ? "left" : "right";
@@ -154,31 +175,48 @@ gls_status gls_plot_trajectories(const gls_plot_traj_data *d, gls_figure **out,
     if (!d || !out)
         return GLS_EINVAL;
     *out = NULL;
-    if (!has_curve(&d->edge[0]) && !has_curve(&d->edge[1])) {
-        gls_diag_set(diag, "trajectories figure: no left or right trajectory");
-        return GLS_ENODATA;
-    }
+    const int with_edge = has_curve(&d->edge[0]) || has_curve(&d->edge[1]);
     const int with_f0 = has_curve(&d->f0[0]) || has_curve(&d->f0[1]);
     const int with_env = has_curve(&d->env[0]) || has_curve(&d->env[1]);
-    const time_unit tu =
-        pick_time_unit(fmax(curve_span(&d->edge[0]), curve_span(&d->edge[1])));
+    if (!with_edge && !with_env) {
+        gls_diag_set(diag, "trajectories figure: no left or right trajectory "
+                     "or envelope");
+        return GLS_ENODATA;
+    }
+    double span = 0.0;
+    for (int side = 0; side < 2; side++)
+        span = fmax(span, curve_span(with_edge ? &d->edge[side] : &d->env[side]));
+    const time_unit tu = pick_time_unit(span);
+    /* Metres shown in mm; a full-scale signal (EGG) as it is. */
+    const double vs = d->full_scale ? 1.0 : 1e3;
+    const char *what = d->full_scale ? "Signal" : "Vocal-fold edge trajectories";
+    char title[128], ptitle[96];
+    if (d->title)
+        snprintf(title, sizeof title, "%s", d->title);
+    else if (!with_edge)
+        snprintf(title, sizeof title, "Envelopes of the %s",
+                 d->full_scale ? "signal" : "vocal-fold edge trajectories");
+    else
+        snprintf(title, sizeof title, "%s%s", what,
+                 !with_env        ? ""
+                 : d->full_scale ? " with its envelope"
+                                 : " with their envelopes");
+    snprintf(ptitle, sizeof ptitle, "%s%s%s", with_f0 ? "a) " : "",
+             d->full_scale ? "Signal" : "Edge distance from the midline",
+             with_edge ? "" : ": envelope");
     gls_figure *fig = NULL;
-    const char *title =
-        d->title ? d->title
-        : with_env ? "Vocal-fold edge trajectories with their envelopes"
-                   : "Vocal-fold edge trajectories";
     TRY(gls_figure_alloc(&fig, with_f0 ? 2 : 1, title,
                          GLS_PLOT_NAME_TRAJECTORIES));
-    TRY(gls_figure_panel(fig, 0, with_f0 ? "a) Edge distance from the midline"
-                                         : "Edge distance from the midline",
-                         tu.label, "distance (mm)", NULL));
+    TRY(gls_figure_panel(fig, 0, ptitle, tu.label,
+                         d->full_scale ? "signal (full scale)" : "distance (mm)",
+                         NULL));
     TRY(gls_figure_share_x(fig, 1));
     const unsigned col[2] = {C_BLUE, C_VERMILLION};
     /* Left first and wider, right narrower on top: a symmetric pair
      * shows both colours. */
     for (int side = 0; side < 2; side++) {
         gls_style st = style_with(col[side], side ? 1.2 : 2.2, GLS_DASH_SOLID);
-        TRY(add_curve(fig, 0, side_name(side), &d->edge[side], tu.scale, 1e3,
+        TRY(add_curve(fig, 0, side_name(side), &d->edge[side], tu.scale, vs,
                       &st));
     }
     for (int side = 0; side < 2; side++) {
@@ -186,18 +224,30 @@ gls_status gls_plot_trajectories(const gls_plot_traj_data *d, gls_figure **out,
         snprintf(label, sizeof label, "%s envelope", side_name(side));
         gls_style st = style_with(side ? 0x8A3B00u : 0x003F66u, 2.6,
                                   side ? GLS_DASH_DOTTED : GLS_DASH_DASHED);
-        TRY(add_curve(fig, 0, label, &d->env[side], tu.scale, 1e3, &st));
+        few_marks(&st, &d->env[side]);
+        TRY(add_curve(fig, 0, label, &d->env[side], tu.scale, vs, &st));
     }
     if (with_f0) {
-        TRY(gls_figure_panel(fig, 1, "b) Fundamental frequency of each side",
+        TRY(gls_figure_panel(fig, 1, d->full_scale
+                                         ? "b) Fundamental frequency"
+                                         : "b) Fundamental frequency of each side",
                              tu.label, "f0 (Hz)", NULL));
         for (int side = 0; side < 2; side++) {
             char label[48];
             snprintf(label, sizeof label, "f0 %s", side_name(side));
             gls_style st = style_with(col[side], 2.2,
                                       side ? GLS_DASH_DASHED : GLS_DASH_SOLID);
+            few_marks(&st, &d->f0[side]);
             TRY(add_curve(fig, 1, label, &d->f0[side], tu.scale, 1.0, &st));
         }
+        /* As the f0 figure: a span of at least 12 % of the mean f0. */
+        const gls_plot_curve *f0 = d->f0;
+        const double f0_mean = has_curve(&f0[0]) ? mean_finite(f0[0].v, f0[0].n)
+                                                 : mean_finite(f0[1].v, f0[1].n);
+        if (isfinite(f0_mean))
+            TRY(min_y_span2(fig, 1, has_curve(&f0[0]) ? f0[0].v : NULL, f0[0].n,
+                            has_curve(&f0[1]) ? f0[1].v : NULL, f0[1].n, 1.0,
+                            F0_MIN_SPAN_FRACTION * f0_mean));
     }
     *out = fig;
     return GLS_OK;
@@ -221,7 +271,8 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
     *out = NULL;
     if (!params_ok(d, diag, "f0"))
         return GLS_ENODATA;
-    if (!d->f0_exp_hz && !d->f0_model_hz) {
+    const int sides = d->f0_side_hz[0] || d->f0_side_hz[1];
+    if (!d->f0_exp_hz && !d->f0_model_hz && !sides) {
         gls_diag_set(diag, "f0 figure: neither the recording's nor the "
                      "model's f0 is given");
         return GLS_ENODATA;
@@ -229,10 +280,11 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
     const gls_plot_curve c = {d->n, d->t_s, d->t_s};
     const time_unit tu = pick_time_unit(curve_span(&c));
     gls_figure *fig = NULL;
-    TRY(gls_figure_alloc(&fig, 1,
-                         d->title ? d->title
-                                  : "Pitch: recording against the fitted model",
-                         GLS_PLOT_NAME_F0));
+    const char *title = d->title ? d->title
+                        : d->f0_exp_hz || d->f0_model_hz
+                            ? "Pitch: recording against the fitted model"
+                            : "Pitch of each side of the recording";
+    TRY(gls_figure_alloc(&fig, 1, title, GLS_PLOT_NAME_F0));
     TRY(gls_figure_panel(fig, 0, "Fundamental frequency f0(t)", tu.label,
                          "f0 (Hz)", NULL));
     gls_style e = style_with(C_BLACK, 1.6, GLS_DASH_DOTTED);
@@ -244,11 +296,27 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
     gls_style m = style_with(C_BLUE, 2.6, GLS_DASH_SOLID);
     TRY(add_scaled(fig, 0, "model f0", d->t_s, d->f0_model_hz, d->n, tu.scale,
                    1.0, &m));
-    const double f0_mean =
-        mean_finite(d->f0_exp_hz ? d->f0_exp_hz : d->f0_model_hz, d->n);
+    const unsigned col[2] = {C_BLUE, C_VERMILLION};
+    for (int side = 0; side < 2; side++) {
+        char label[32];
+        snprintf(label, sizeof label, "%s f0", side_name(side));
+        gls_style st = style_with(col[side], 2.2,
+                                  side ? GLS_DASH_DASHED : GLS_DASH_SOLID);
+        st.mark = GLS_MARK_PLUS;
+        st.mark_px = 9.0;
+        st.mark_every = every_for(d->n, 80);
+        TRY(add_scaled(fig, 0, label, d->t_s, d->f0_side_hz[side], d->n,
+                       tu.scale, 1.0, &st));
+    }
+    /* The span about every f0 drawn: the recording's and the model's, or
+     * the two sides'. */
+    const double *a = d->f0_exp_hz || d->f0_model_hz ? d->f0_exp_hz
+                                                      : d->f0_side_hz[0];
+    const double *b = d->f0_exp_hz || d->f0_model_hz ? d->f0_model_hz
+                                                      : d->f0_side_hz[1];
+    const double f0_mean = mean_finite(a ? a : b, d->n);
     if (isfinite(f0_mean))
-        TRY(min_y_span(fig, 0, d->f0_exp_hz, d->f0_model_hz, d->n, 1.0,
-                       F0_MIN_SPAN_FRACTION * f0_mean));
+        TRY(min_y_span(fig, 0, a, b, d->n, 1.0, F0_MIN_SPAN_FRACTION * f0_mean));
     *out = fig;
     return GLS_OK;
 }
@@ -331,9 +399,17 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
     }
     const double window = d->ps_mean_window_s > 0.0 ? d->ps_mean_window_s
                                                     : GLS_PS_MEAN_WINDOW_S;
+    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
+    const double span = curve_span(&c);
+    /* On a clip shorter than the window the sliding mean is the clip's
+     * mean, a flat line, and up to two windows it is little else (its
+     * ends only lean towards the clip's ends): it says nothing about the
+     * course of Ps, so it is drawn only when the frames span at least two
+     * windows, and else the panel says why. */
+    const int with_mean = span >= 2.0 * window;
     double *mean = NULL;
-    const double *use_mean = d->ps_mean_pa;
-    if (!use_mean) {
+    const double *use_mean = with_mean ? d->ps_mean_pa : NULL;
+    if (with_mean && !use_mean) {
         mean = malloc(d->n * sizeof *mean);
         if (!mean)
             return GLS_ENOMEM;
@@ -345,9 +421,15 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
         }
         use_mean = mean;
     }
-    const gls_plot_curve c = {d->n, d->t_s, d->t_s};
-    const time_unit tu = pick_time_unit(curve_span(&c));
-    char mlabel[64];
+    const time_unit tu = pick_time_unit(span);
+    char mlabel[64], ptitle[128];
+    if (with_mean)
+        snprintf(ptitle, sizeof ptitle,
+                 "Subglottal pressure and its sliding mean");
+    else
+        snprintf(ptitle, sizeof ptitle, "Subglottal pressure (no sliding "
+                 "mean: the %.1f ms of frames are less than two of its %.0f ms "
+                 "windows)", span * 1e3, window * 1e3);
     if (d->ps_mean_pa)
         snprintf(mlabel, sizeof mlabel, "sliding mean");
     else
@@ -357,8 +439,8 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
         &fig, 1, d->title ? d->title : "Subglottal pressure Ps(t)",
         GLS_PLOT_NAME_PRESSURE);
     if (st == GLS_OK)
-        st = gls_figure_panel(fig, 0, "Subglottal pressure and its sliding mean",
-                              tu.label, "Ps (" CM_H2O ")", NULL);
+        st = gls_figure_panel(fig, 0, ptitle, tu.label, "Ps (" CM_H2O ")",
+                              NULL);
     gls_style sp = style_with(C_VERMILLION, 1.4, GLS_DASH_SOLID);
     sp.mark = GLS_MARK_DOT;
     sp.mark_px = 5.0;
@@ -367,7 +449,7 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
     const double k = 1.0 / GLS_PA_PER_CMH2O;
     if (st == GLS_OK)
         st = add_scaled(fig, 0, "Ps(t)", d->t_s, d->ps_pa, d->n, tu.scale, k, &sp);
-    if (st == GLS_OK)
+    if (st == GLS_OK && use_mean)
         st = add_scaled(fig, 0, mlabel, d->t_s, use_mean, d->n, tu.scale, k, &sm);
     if (st == GLS_OK)
         st = min_y_span(fig, 0, d->ps_pa, use_mean, d->n, k, PS_MIN_SPAN_CMH2O);
@@ -397,7 +479,13 @@ gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
     if (!isfinite(r))
         if (gls_signal_correlation(d->exp_m, d->model_m, d->n, &r) != GLS_OK)
             r = NAN;
+    const int asked = isfinite(d->zoom_start_s) || d->zoom_len_s > 0.0;
     double len = d->zoom_len_s > 0.0 ? d->zoom_len_s : GLS_PLOT_ZOOM_S;
+    /* A zoom that shows (nearly) all of the recording would repeat panel
+     * a): the default zoom is drawn on recordings longer than twice its
+     * length, one asked for when it leaves out at least 1 % of the
+     * recording. Short clips (real ones are 7 to 40 ms) get one panel. */
+    const int zoom = asked ? len < 0.99 * (t1 - t0) : t1 - t0 > 2.0 * len;
     len = fmin(len, t1 - t0);
     double z0 = isfinite(d->zoom_start_s) ? d->zoom_start_s
                                           : 0.5 * (t0 + t1) - 0.5 * len;
@@ -419,16 +507,20 @@ gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
                  side ? " (" : "", side ? side : "", side ? ")" : "");
     snprintf(ztitle, sizeof ztitle, "b) Zoom: %.1f" EN_DASH "%.1f ms (%.0f ms)",
              z0 * 1e3, (z0 + len) * 1e3, len * 1e3);
-    char atitle[64];
-    snprintf(atitle, sizeof atitle, "a) Whole recording (%.0f ms)",
-             (t1 - t0) * 1e3);
+    char atitle[96];
+    snprintf(atitle, sizeof atitle, "%sWhole recording (%.*f ms)%s",
+             zoom ? "a) " : "", t1 - t0 < 0.02 ? 1 : 0, (t1 - t0) * 1e3,
+             zoom ? "" : ": short enough to need no zoom");
+    const size_t panels = zoom ? 2 : 1;
     gls_figure *fig = NULL;
-    TRY(gls_figure_alloc(&fig, 2, title, GLS_PLOT_NAME_FIT));
+    TRY(gls_figure_alloc(&fig, panels, title, GLS_PLOT_NAME_FIT));
     TRY(gls_figure_panel(fig, 0, atitle, tu.label, "distance (mm)", NULL));
-    TRY(gls_figure_panel(fig, 1, ztitle, tu.label, "distance (mm)", NULL));
-    TRY(gls_figure_add_xspan(fig, 0, "zoom", z0 * tu.scale,
-                             (z0 + len) * tu.scale, C_ORANGE, 0.22));
-    for (size_t i = 0; i < 2; i++) {
+    if (zoom) {
+        TRY(gls_figure_panel(fig, 1, ztitle, tu.label, "distance (mm)", NULL));
+        TRY(gls_figure_add_xspan(fig, 0, "zoom", z0 * tu.scale,
+                                 (z0 + len) * tu.scale, C_ORANGE, 0.22));
+    }
+    for (size_t i = 0; i < panels; i++) {
         gls_style e = style_with(C_BLACK, i ? 2.0 : 1.3, GLS_DASH_SOLID);
         e.alpha = 0.55;
         gls_style m = style_with(C_BLUE, i ? 2.4 : 1.3, GLS_DASH_SOLID);
@@ -438,7 +530,8 @@ gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
         TRY(add_scaled(fig, i, "model", d->t_s, d->model_m, d->n, tu.scale,
                        1e3, &m));
     }
-    TRY(gls_figure_xrange(fig, 1, z0 * tu.scale, (z0 + len) * tu.scale));
+    if (zoom)
+        TRY(gls_figure_xrange(fig, 1, z0 * tu.scale, (z0 + len) * tu.scale));
     *out = fig;
     return GLS_OK;
 }
@@ -569,7 +662,8 @@ gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
                                  gls_diag *) = {gls_plot_f0,
                                                 gls_plot_mass_tension,
                                                 gls_plot_pressure};
-    const int wanted[3] = {d->f0_exp_hz || d->f0_model_hz,
+    const int wanted[3] = {d->f0_exp_hz || d->f0_model_hz ||
+                               d->f0_side_hz[0] || d->f0_side_hz[1],
                            (d->m1_kg && d->k1_n_per_m) || d->q, d->ps_pa != NULL};
     int written = 0;
     for (int k = 0; k < 3; k++) {
@@ -593,3 +687,48 @@ gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
     return GLS_OK;
 }
 
+
+gls_status gls_plot_save_analysis(const gls_plot_analysis_data *d,
+                                  const char *dir, unsigned formats,
+                                  gls_diag *diag)
+{
+    if (!d || !dir)
+        return GLS_EINVAL;
+    gls_plot_traj_data td;
+    memset(&td, 0, sizeof td);
+    gls_plot_params_data pd;
+    memset(&pd, 0, sizeof pd);
+    pd.n = d->n;
+    pd.t_s = d->t_s;
+    td.full_scale = d->full_scale;
+    for (int side = 0; side < 2; side++) {
+        td.edge[side] = d->signal[side];
+        td.env[side] = (gls_plot_curve){d->n, d->t_s, d->env[side]};
+        td.f0[side] = (gls_plot_curve){d->n, d->t_s, d->f0_hz[side]};
+        pd.f0_side_hz[side] = d->f0_hz[side];
+    }
+    gls_figure *figs[2] = {NULL, NULL};
+    gls_status st = GLS_OK;
+    int written = 0;
+    const int wanted[2] = {
+        has_curve(&td.edge[0]) || has_curve(&td.edge[1]) ||
+            has_curve(&td.env[0]) || has_curve(&td.env[1]),
+        d->f0_hz[0] || d->f0_hz[1]};
+    for (int k = 0; k < 2 && st == GLS_OK; k++) {
+        if (!wanted[k])
+            continue;
+        st = k == 0 ? gls_plot_trajectories(&td, &figs[k], diag)
+                    : gls_plot_f0(&pd, &figs[k], diag);
+        if (st == GLS_OK && d->caption)
+            st = gls_figure_caption(figs[k], d->caption);
+        if (st == GLS_OK)
+            st = gls_figure_save(figs[k], dir, formats, diag);
+        gls_figure_free(figs[k]);
+        written += st == GLS_OK;
+    }
+    if (st == GLS_OK && !written) {
+        gls_diag_set(diag, "no signal, envelope or f0 to plot");
+        return GLS_ENODATA;
+    }
+    return st;
+}

@@ -2,12 +2,16 @@
 #include "glissando/output.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/syscall.h>
+#endif
 
 #include "common/grow.h"
 
@@ -37,6 +41,66 @@ void gls_output_temporary_remove(const char *tmp_path)
     }
 }
 
+/* Temporary folders (an image sequence's frames before they are moved
+ * into place), as the files above; a program writes one or two at once. */
+enum { MAX_TEMP_DIRS = 16 };
+static char *_Atomic temp_dirs[MAX_TEMP_DIRS];
+
+void gls_output_temporary_dir_add(char *dir_path)
+{
+    for (size_t i = 0; i < MAX_TEMP_DIRS; i++) {
+        char *expected = NULL;
+        if (atomic_compare_exchange_strong(&temp_dirs[i], &expected, dir_path))
+            return;
+    }
+}
+
+void gls_output_temporary_dir_remove(const char *dir_path)
+{
+    for (size_t i = 0; i < MAX_TEMP_DIRS; i++) {
+        char *expected = (char *)dir_path;
+        if (atomic_compare_exchange_strong(&temp_dirs[i], &expected, NULL))
+            return;
+    }
+}
+
+/* Removes the files in folder dir (one level: the writers put no folders
+ * there) and then dir, with async-signal-safe calls only: open(2),
+ * unlinkat(2), close(2), rmdir(2), and on Linux the getdents64 system
+ * call to list it (readdir may allocate). Elsewhere only an empty folder
+ * is removed. */
+static void remove_folder(const char *dir)
+{
+#if defined(__linux__) && defined(SYS_getdents64)
+    const int fd = open(dir, O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+        /* struct linux_dirent64: ino (8), off (8), reclen (2), type (1),
+         * then the name. */
+        _Alignas(8) char buf[4096];
+        for (int removed = 1; removed;) {
+            /* List the folder from its start until a pass removes
+             * nothing (entries removed while listing may be skipped). */
+            removed = 0;
+            (void)lseek(fd, 0, SEEK_SET);
+            long got;
+            while ((got = syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0) {
+                for (long at = 0; at < got;) {
+                    unsigned short reclen;
+                    memcpy(&reclen, buf + at + 16, sizeof reclen);
+                    const char *name = buf + at + 19;
+                    if (strcmp(name, ".") != 0 && strcmp(name, "..") != 0 &&
+                        unlinkat(fd, name, 0) == 0)
+                        removed = 1;
+                    at += reclen;
+                }
+            }
+        }
+        close(fd);
+    }
+#endif
+    (void)rmdir(dir);
+}
+
 void gls_output_remove_temporaries(void)
 {
     /* unlink is async-signal-safe; nothing here allocates or locks. */
@@ -44,6 +108,11 @@ void gls_output_remove_temporaries(void)
         char *p = atomic_exchange(&temps[i], NULL);
         if (p)
             (void)unlink(p);
+    }
+    for (size_t i = 0; i < MAX_TEMP_DIRS; i++) {
+        char *p = atomic_exchange(&temp_dirs[i], NULL);
+        if (p)
+            remove_folder(p);
     }
 }
 
