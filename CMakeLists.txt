@@ -48,8 +48,21 @@ pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
                   libswscale libavutil)
 
+include(GNUInstallDirs)
+
+# The library is compiled once, position-independent, into object
+# libraries; the static archives (glissando_core, glissando: the program,
+# the tests and the benchmarks link them) and the installed shared
+# library libglissando.so are both made from the same objects. GCC's
+# -fno-semantic-interposition keeps calls inside the library inlinable
+# under -fPIC (no one interposes the library's own functions).
+set(GLS_PIC_OPTIONS)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  list(APPEND GLS_PIC_OPTIONS -fno-semantic-interposition)
+endif()
+
 # The physics and numerics, which the build-time table generator needs.
-add_library(glissando_core STATIC
+add_library(glissando_core_objects OBJECT
   src/common/status.c
   src/common/grow.c
   src/model/model.c
@@ -59,8 +72,14 @@ add_library(glissando_core STATIC
   src/model/simulate.c
   src/model/similarity.c
 )
-target_include_directories(glissando_core PUBLIC include PRIVATE src)
-target_compile_options(glissando_core PRIVATE ${GLS_WARNINGS})
+set_target_properties(glissando_core_objects PROPERTIES
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(glissando_core_objects PUBLIC include PRIVATE src)
+target_compile_options(glissando_core_objects PRIVATE ${GLS_WARNINGS}
+                       ${GLS_PIC_OPTIONS})
+target_link_libraries(glissando_core_objects PUBLIC PkgConfig::GSL m)
+add_library(glissando_core STATIC $<TARGET_OBJECTS:glissando_core_objects>)
+target_include_directories(glissando_core PUBLIC include)
 target_link_libraries(glissando_core PUBLIC PkgConfig::GSL m)
 
 # The similarity law's table F(p), H(p), measured once at build time.
@@ -80,6 +99,7 @@ set(GLS_IO_SOURCES
   src/io/output.c
   src/io/schedule_csv.c
   src/io/params.c
+  src/io/summary.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -110,6 +130,7 @@ set(GLS_ANALYSIS_SOURCES
 # one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/invert_traj.c
   src/inversion/methods.c
   src/inversion/workspace.c
   src/inversion/forward.c
@@ -126,7 +147,7 @@ set(GLS_FIGURES_SOURCES
   src/figures/seed_figures.c
   src/figures/pvg_draw.c
 )
-add_library(glissando STATIC
+add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
   ${GLS_EXTRACT_SOURCES}
   ${GLS_ANALYSIS_SOURCES}
@@ -134,15 +155,51 @@ add_library(glissando STATIC
   ${GLS_FIGURES_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
 )
-target_include_directories(glissando PUBLIC include PRIVATE src)
-target_compile_options(glissando PRIVATE ${GLS_WARNINGS})
-target_link_libraries(glissando PUBLIC glissando_core PkgConfig::GSL
-                      PkgConfig::FFTW PkgConfig::SNDFILE PkgConfig::CJSON m)
-target_link_libraries(glissando PUBLIC PkgConfig::FFMPEG)
+set_target_properties(glissando_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(glissando_objects PUBLIC include PRIVATE src)
+target_compile_options(glissando_objects PRIVATE ${GLS_WARNINGS}
+                       ${GLS_PIC_OPTIONS})
+set(GLS_DEPENDENCIES PkgConfig::GSL PkgConfig::FFTW PkgConfig::SNDFILE
+    PkgConfig::CJSON PkgConfig::FFMPEG m)
+# pkg-config names of the same, for glissando.pc's Requires.private.
+set(GLS_PC_REQUIRES "gsl fftw3 sndfile libcjson libavformat libavcodec libswscale libavutil")
 if(CAIRO_FOUND)
-  target_link_libraries(glissando PUBLIC PkgConfig::CAIRO)
+  list(APPEND GLS_DEPENDENCIES PkgConfig::CAIRO)
+  string(APPEND GLS_PC_REQUIRES " cairo")
+  target_compile_definitions(glissando_objects PRIVATE GLS_HAVE_CAIRO=1)
+endif()
+target_link_libraries(glissando_objects PUBLIC ${GLS_DEPENDENCIES})
+
+# The static archive, for the program, the tests and the benchmarks.
+add_library(glissando STATIC $<TARGET_OBJECTS:glissando_objects>)
+target_include_directories(glissando PUBLIC include)
+target_link_libraries(glissando PUBLIC glissando_core ${GLS_DEPENDENCIES})
+if(CAIRO_FOUND)
   target_compile_definitions(glissando PUBLIC GLS_HAVE_CAIRO=1)
 endif()
+
+# The installed library: libglissando.so.X.Y.Z with the SONAME
+# libglissando.so.0.1 while the version is 0.x (every minor release may
+# change the ABI), libglissando.so.MAJOR from 1.0 on.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(GLS_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(GLS_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+add_library(glissando_shared SHARED $<TARGET_OBJECTS:glissando_objects>
+            $<TARGET_OBJECTS:glissando_core_objects>)
+set_target_properties(glissando_shared PROPERTIES
+  OUTPUT_NAME glissando
+  EXPORT_NAME glissando
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${GLS_SOVERSION})
+target_include_directories(glissando_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(glissando_shared PRIVATE ${GLS_DEPENDENCIES})
+# Every undefined symbol resolved at link time, not at a user's dlopen.
+target_link_options(glissando_shared PRIVATE -Wl,--no-undefined)
+add_library(glissando::glissando ALIAS glissando_shared)
 
 # The program's version, from project() above, as a configured header.
 configure_file(cli/version.h.in
@@ -150,6 +207,7 @@ configure_file(cli/version.h.in
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
+  cli/man.c
   cli/messages.c
   cli/paths.c
   cli/cmd_simulate.c
@@ -168,6 +226,10 @@ target_include_directories(glissando_cli PRIVATE
                            ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
 target_link_libraries(glissando_cli PRIVATE glissando)
+
+# Installation (GNUInstallDirs places), the man pages, pkg-config and
+# CMake package files, the Python package: cmake/install.cmake.
+include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -103,6 +103,10 @@ int cli_parse(const cli_command_spec *spec, int argc, char **argv,
 /* Prints spec's help (usage, description, options, epilogue) to fp. */
 void cli_print_help(const cli_command_spec *spec, FILE *fp);
 
+/* What cli_parse does on --help: spec's help, or its man page after
+ * cli_help_as_man (cli/man.c). Returns CLI_OK. */
+int cli_print_help_as_asked(const cli_command_spec *spec, FILE *fp);
+
 /* Number parsing: each prints one error line naming opt and returns
  * non-zero if text is not what the option needs. */
 int cli_parse_double(const char *opt, const char *text, double *out);

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/io.h"
 #include "glissando/traj.h"
 #include "invert_out.h"
@@ -22,9 +23,8 @@ typedef struct {
     gls_signal_options analysis;
 } invert_args;
 
-enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN, SIDE_BOTH };
+/* --side's choices, in the order of gls_invert_side (glissando/invert_traj.h). */
 static const char *const side_names[] = {"left", "right", "mean", NULL};
-#define SIDE_BOTH_NAME "both"
 
 /* A recording whose sides differ by more than this phase (degrees) is
  * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
@@ -128,84 +128,47 @@ static int parse_args(int argc, char **argv, invert_args *a)
     return rc == CLI_OK ? CLI_CONTINUE : rc;
 }
 
-/* The side to fit (a->side, or left when present) as a freshly allocated
- * signal in m; NULL after an error line. */
-static double *side_signal(const invert_args *a, const gls_traj *traj,
-                           const char **side_name)
-{
-    int side = a->side;
-    if (side < 0 && traj->side_m[GLS_SIDE_LEFT] && traj->side_m[GLS_SIDE_RIGHT])
-        side = a->options.method == gls_invert_method_fast ? SIDE_BOTH : SIDE_LEFT;
-    if (side < 0)
-        side = traj->side_m[GLS_SIDE_LEFT] ? SIDE_LEFT : SIDE_RIGHT;
-    *side_name = side == SIDE_BOTH ? SIDE_BOTH_NAME : side_names[side];
-    if ((side == SIDE_LEFT && !traj->side_m[GLS_SIDE_LEFT]) ||
-        (side == SIDE_RIGHT && !traj->side_m[GLS_SIDE_RIGHT]) ||
-        (side == SIDE_MEAN &&
-         (!traj->side_m[GLS_SIDE_LEFT] || !traj->side_m[GLS_SIDE_RIGHT]))) {
-        cli_error("%s: no %s trajectory to fit (--side)", a->input,
-                  side == SIDE_MEAN ? "left and right" : side_names[side]);
-        return NULL;
-    }
-    double *x = malloc(traj->n * sizeof *x);
-    if (!x) {
-        cli_error("invert: out of memory");
-        return NULL;
-    }
-    for (size_t k = 0; k < traj->n; k++) {
-        if (side == SIDE_MEAN)
-            x[k] = 0.5 * (traj->side_m[0][k] + traj->side_m[1][k]);
-        else
-            x[k] = traj->side_m[side == SIDE_RIGHT ? 1 : 0][k];
-    }
-    return x;
-}
-
 static void on_progress(void *user, double f)
 {
     (void)user;
     cli_progress("invert", f);
 }
 
-/* Analyses x and inverts it into *res. Returns a CLI exit code (an error
- * line printed on failure). */
-static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
-                         const char *side, gls_invert_result **res)
+/* Inverts the side(s) asked for into *res (gls_invert_traj: the side, the
+ * analyzer at the method's frames, the fit), *side its name. Returns a
+ * CLI exit code (an error line printed on failure, with the hint of the
+ * options that would help). */
+static int run_inversion(invert_args *a, const gls_traj *traj,
+                         const char **side, gls_invert_result **res)
 {
-    if (!a->have_hop) /* the method's frames (glissando/invert.h) */
-        a->analysis.hop_s = gls_invert_method_hop_s(a->options.method, &a->analysis);
+    if (!a->have_hop) /* the method's frames (glissando/invert_traj.h) */
+        a->analysis.hop_s = 0.0;
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_invert_analyzer *analyzer = NULL;
-    gls_status st =
-        gls_invert_analyzer_alloc(&analyzer, traj->fs_hz, traj->n, &a->analysis, &diag);
-    if (st != GLS_OK) {
-        if (st == GLS_ENODATA) { /* the library names no flags: the hint */
-            const size_t len = strlen(diag.message);
-            snprintf(diag.message + len, sizeof diag.message - len,
-                     " (--window S, --fmax HZ)");
-        }
-        /* The options were checked before any work: the recording's rate
-         * is what they cannot work with. */
-        cli_diag_error(st, &diag, a->input);
-        return CLI_DATA;
-    }
-    size_t nk = 0;
-    const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
-    const int both = strcmp(side, SIDE_BOTH_NAME) == 0;
-    gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
-                           gls_invert_analyzer_run, analyzer,
-                           gls_invert_analyzer_local,
-                           both ? traj->side_m[GLS_SIDE_RIGHT] : NULL};
     a->options.progress = on_progress;
-    st = gls_invert(&in, &a->options, res, &diag);
+    gls_invert_side fitted = GLS_INVERT_SIDE_AUTO;
+    gls_invert_stage stage = GLS_INVERT_STAGE_NONE;
+    const gls_status st =
+        gls_invert_traj(traj, (gls_invert_side)a->side, &a->options,
+                        &a->analysis, res, &fitted, &stage, &diag);
     cli_progress_done();
-    gls_invert_analyzer_free(analyzer);
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, a->input);
+    *side = gls_invert_side_name(fitted);
+    if (st == GLS_OK)
+        return CLI_OK;
+    if (stage == GLS_INVERT_STAGE_SIDE && st == GLS_EINVAL) {
+        cli_error("%s: %s (--side)", a->input, diag.message);
         return CLI_DATA;
     }
-    return CLI_OK;
+    if (stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
+        /* The library names no flags: the hint. */
+        const size_t len = strlen(diag.message);
+        snprintf(diag.message + len, sizeof diag.message - len,
+                 " (--window S, --fmax HZ)");
+    }
+    /* The options were checked before any work: what the analysis cannot
+     * work with is the recording's rate. */
+    cli_diag_error(st, &diag, a->input);
+    return CLI_DATA;
 }
 
 int cmd_invert(int argc, char **argv)
@@ -223,9 +186,8 @@ int cmd_invert(int argc, char **argv)
         return CLI_DATA;
     }
     const char *side = NULL;
-    double *x = side_signal(&a, traj, &side);
     gls_invert_result *res = NULL;
-    int rc = x ? run_inversion(&a, traj, x, side, &res) : CLI_DATA;
+    int rc = run_inversion(&a, traj, &side, &res);
     if (rc == CLI_OK && !res->two_sided && traj->side_m[GLS_SIDE_LEFT] &&
         traj->side_m[GLS_SIDE_RIGHT]) {
         const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
@@ -259,7 +221,6 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);
-    free(x);
     gls_traj_free(traj);
     return rc;
 }

@@ -19,6 +19,7 @@
 #define GLISSANDO_COMMANDS_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* A subcommand: its name, its entry point (argv[0] is the name) and a
  * one-line summary for the overview. */
@@ -31,6 +32,12 @@ typedef struct {
 /* The table (cli/main.c). */
 extern const cli_command cli_commands[];
 extern const size_t cli_command_count;
+
+/* Man pages (cli/man.c), from the same tables as the help: after
+ * cli_help_as_man(c), c's --help prints its page glissando-NAME(1)
+ * instead of the help; cli_print_man_overview prints glissando(1). */
+void cli_help_as_man(const cli_command *c);
+void cli_print_man_overview(FILE *fp);
 
 int cmd_simulate(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);

@@ -1,7 +1,6 @@
 /* Outputs of an inversion (see invert_out.h). */
 #include "invert_out.h"
 
-#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,22 +15,19 @@
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 
-const char *const invert_carried_keys[] = {"mm_per_px", "mm_per_px_source",
-                                           "fps_source", "left_side", NULL};
 enum { NCARRIED = 4 };
 
 const char *invert_carried(const invert_outputs *o, const char *key)
 {
-    const char *v = o->recording ? gls_traj_meta(o->recording, key) : NULL;
-    return v ? v : "unknown (not stated in the recording)";
+    return gls_traj_carried(o->recording, key);
 }
 
 /* The recording's assumptions as '# key=value' lines. */
 static void write_carried(FILE *fp, const invert_outputs *o)
 {
-    for (size_t i = 0; invert_carried_keys[i]; i++)
-        fprintf(fp, "# %s=%s\n", invert_carried_keys[i],
-                invert_carried(o, invert_carried_keys[i]));
+    for (size_t i = 0; gls_traj_carried_keys[i]; i++)
+        fprintf(fp, "# %s=%s\n", gls_traj_carried_keys[i],
+                invert_carried(o, gls_traj_carried_keys[i]));
 }
 
 static void write_fit(FILE *fp, const invert_outputs *o,
@@ -60,52 +56,18 @@ static void write_fit(FILE *fp, const invert_outputs *o,
                 r->fit_m[k] * 1e3);
 }
 
-cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
-                           const invert_extra *extra)
+/* The summary JSON (the library's gls_params_summary_json) of r. Returns
+ * the text (free with gls_params_summary_free), or NULL when out of
+ * memory. */
+static char *summary_text(const invert_outputs *o, const gls_invert_result *r,
+                          const invert_extra *extra)
 {
-    cJSON *j = cJSON_CreateObject();
-    if (!j)
-        return NULL;
-    size_t flagged = 0;
-    for (size_t k = 0; k < r->nframes; k++)
-        flagged += r->flags[k] != 0;
-    cJSON_AddStringToObject(j, "method", o->method);
-    cJSON_AddBoolToObject(j, "converged", r->converged);
-    cJSON_AddNumberToObject(j, "iterations", r->iterations);
-    cJSON_AddNumberToObject(j, "simulations", (double)r->simulations);
-    cJSON_AddNumberToObject(j, "rk4_steps", (double)r->rk4_steps);
-    cJSON_AddNumberToObject(j, "correlation", isfinite(r->correlation) ? r->correlation : -2);
-    cJSON_AddNumberToObject(j, "f0_rel_rms", isfinite(r->f0_rel_rms) ? r->f0_rel_rms : -1);
-    cJSON_AddNumberToObject(j, "env_rel_rms", isfinite(r->env_rel_rms) ? r->env_rel_rms : -1);
-    if (isfinite(r->phase_rms_cycles))
-        cJSON_AddNumberToObject(j, "phase_rms_cycles", r->phase_rms_cycles);
-    if (r->two_sided) {
-        const double v[4] = {r->correlation_left, r->correlation_right,
-                             r->phase_lr_exp_deg, r->phase_lr_model_deg};
-        static const char *const keys[4] = {"correlation_left", "correlation_right",
-                                            "phase_lr_exp_deg", "phase_lr_model_deg"};
-        for (size_t i = 0; i < 4; i++)
-            if (isfinite(v[i]))
-                cJSON_AddNumberToObject(j, keys[i], v[i]);
-    }
-    cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
-    cJSON_AddNumberToObject(j, "samples", (double)r->n);
-    cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);
-    cJSON_AddNumberToObject(j, "frames", (double)r->nframes);
-    cJSON_AddNumberToObject(j, "frames_flagged", (double)flagged);
-    cJSON_AddNumberToObject(j, "steps_per_sample", r->steps_per_sample);
-    cJSON_AddStringToObject(j, "side", o->side);
-    if (o->source)
-        cJSON_AddStringToObject(j, "source", o->source);
-    cJSON_AddStringToObject(j, "note", r->note);
-    cJSON *rec = cJSON_AddObjectToObject(j, "recording");
-    for (size_t i = 0; rec && invert_carried_keys[i]; i++)
-        cJSON_AddStringToObject(rec, invert_carried_keys[i],
-                                invert_carried(o, invert_carried_keys[i]));
-    if (extra)
-        for (size_t i = 0; i < extra->n; i++)
-            cJSON_AddNumberToObject(j, extra->keys[i], extra->values[i]);
-    return j;
+    const char *values[NCARRIED];
+    for (size_t i = 0; i < NCARRIED; i++)
+        values[i] = invert_carried(o, gls_traj_carried_keys[i]);
+    const gls_params_info info = {o->source, o->side, o->method, NCARRIED,
+                                  gls_traj_carried_keys, values};
+    return gls_params_summary_json(r, &info, extra);
 }
 
 int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
@@ -131,10 +93,10 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
         char source[4200];
         const char *values[NCARRIED];
         for (size_t i = 0; i < NCARRIED; i++)
-            values[i] = invert_carried(o, invert_carried_keys[i]);
+            values[i] = invert_carried(o, gls_traj_carried_keys[i]);
         const gls_params_info info = {
             cli_meta_text(o->source, source, sizeof source), o->side,
-            o->method, NCARRIED, invert_carried_keys, values};
+            o->method, NCARRIED, gls_traj_carried_keys, values};
         if (gls_params_write(outs[0].fp, r, &info) != GLS_OK) {
             cli_error("invert: cannot write %s", o->params);
             rc = CLI_DATA;
@@ -143,16 +105,14 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
     if (rc == CLI_OK && opened[1])
         write_fit(outs[1].fp, o, r);
     if (rc == CLI_OK && opened[2]) {
-        cJSON *j = invert_summary_json(o, r, extra);
-        char *text = j ? cJSON_Print(j) : NULL;
+        char *text = summary_text(o, r, extra);
         if (!text) {
             cli_error("invert: out of memory for the summary");
             rc = CLI_DATA;
         } else {
             fprintf(outs[2].fp, "%s\n", text);
         }
-        free(text);
-        cJSON_Delete(j);
+        gls_params_summary_free(text);
     }
     for (int i = 0; i < 3; i++) {
         if (!opened[i])

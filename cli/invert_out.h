@@ -4,6 +4,7 @@
 #define GLISSANDO_INVERT_OUT_H
 
 #include "glissando/invert.h"
+#include "glissando/params.h"
 #include "glissando/traj.h"
 
 typedef struct {
@@ -20,10 +21,6 @@ typedef struct {
     const gls_traj *recording;
 } invert_outputs;
 
-/* The recording's metadata keys that every output of an inversion carries
- * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
-extern const char *const invert_carried_keys[];
-
 /* The value of carried key in o's recording, or "unknown" with why. */
 const char *invert_carried(const invert_outputs *o, const char *key);
 
@@ -33,11 +30,7 @@ const char *invert_carried(const invert_outputs *o, const char *key);
 int invert_parse_method(const char *name, const gls_invert_method_type **m);
 
 /* Extra fields for the summary (verify's truth comparison); may be NULL. */
-typedef struct {
-    size_t n;
-    const char *const *keys;
-    const double *values;
-} invert_extra;
+typedef gls_params_extra invert_extra;
 
 /* Writes every output o names from r; all files are written to temporary
  * names first and renamed only when all succeeded. Returns a CLI exit code
@@ -51,11 +44,5 @@ int invert_check_extras(const invert_outputs *o);
 
 /* Writes the figures and the voice o asks for. Returns a CLI exit code. */
 int invert_write_extras(const invert_outputs *o, const gls_invert_result *r);
-
-/* Returns the summary of r as a cJSON object (caller frees with
- * cJSON_Delete), or NULL when out of memory. */
-struct cJSON *invert_summary_json(const invert_outputs *o,
-                                  const gls_invert_result *r,
-                                  const invert_extra *extra);
 
 #endif

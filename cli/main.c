@@ -81,6 +81,40 @@ static int run_command(const cli_command *c, int argc, char **argv)
     return rc;
 }
 
+/* 'glissando help [COMMAND]', and for the build (undocumented in the
+ * overview): 'help --commands' lists the commands one a line, 'help --man
+ * [COMMAND]' prints glissando(1) or glissando-COMMAND(1) (cli/man.c). */
+static int run_help(int argc, char **argv)
+{
+    int man = 0;
+    if (argc > 0 && strcmp(argv[0], "--commands") == 0) {
+        for (size_t i = 0; i < cli_command_count; i++)
+            puts(cli_commands[i].name);
+        return CLI_OK;
+    }
+    if (argc > 0 && strcmp(argv[0], "--man") == 0) {
+        man = 1;
+        argc--;
+        argv++;
+    }
+    if (argc < 1) {
+        if (man)
+            cli_print_man_overview(stdout);
+        else
+            print_overview(stdout);
+        return CLI_OK;
+    }
+    const cli_command *c = find_command(argv[0]);
+    if (!c)
+        return CLI_USAGE;
+    if (man)
+        cli_help_as_man(c);
+    /* The command prints its own help, from its option table. */
+    char help_flag[] = "--help";
+    char *help_argv[] = {argv[0], help_flag, NULL};
+    return c->run(2, help_argv);
+}
+
 int main(int argc, char **argv)
 {
     /* The library checks every GSL return itself; GSL's default handler
@@ -104,19 +138,8 @@ int main(int argc, char **argv)
         puts("glissando " GLISSANDO_VERSION);
         return CLI_OK;
     }
-    if (strcmp(name, "help") == 0) {
-        if (argc < 3) {
-            print_overview(stdout);
-            return CLI_OK;
-        }
-        const cli_command *c = find_command(argv[2]);
-        if (!c)
-            return CLI_USAGE;
-        /* The command prints its own help, from its option table. */
-        char help_flag[] = "--help";
-        char *help_argv[] = {argv[2], help_flag, NULL};
-        return c->run(2, help_argv);
-    }
+    if (strcmp(name, "help") == 0)
+        return run_help(argc - 2, argv + 2);
     const cli_command *c = find_command(name);
     return c ? run_command(c, argc - 1, argv + 1) : CLI_USAGE;
 }

@@ -193,10 +193,8 @@ static int wants_help(int argc, char **argv)
 int cli_parse(const cli_command_spec *spec, int argc, char **argv,
               const char **positional, size_t *npositional)
 {
-    if (wants_help(argc, argv)) {
-        cli_print_help(spec, stdout);
-        return CLI_OK;
-    }
+    if (wants_help(argc, argv))
+        return cli_print_help_as_asked(spec, stdout);
     size_t npos = 0;
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i];

@@ -14,6 +14,9 @@ packages=(
   fonts-dejavu-core   # the figures' typeface
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # video
   clang libclang-rt-14-dev  # libFuzzer and sanitizer runtimes (CI)
+  python3 python3-numpy     # the Python package (python/, ctypes over libglissando.so)
+  python3-pytest            # its tests
+  groff-base man-db         # rendering the man pages in their test
 )
 
 missing=()

@@ -64,6 +64,18 @@ gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
 
+# Installation and the man pages (issue 15).
+gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)
+gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+# The Python package (python/), from the build tree and installed.
+if(GLS_PYTHON)
+  gls_cli_test(test_python ${GLS_PYTHON} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} build)
+  add_test(NAME test_python_installed
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python.sh
+                   $<TARGET_FILE:glissando_cli> ${GLS_PYTHON} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} installed)
+endif()
+
 # Every test may skip (keep this last): exit 77 says what it could not
 # run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and
 # CTest lists it as skipped, not failed, so that a clone without them

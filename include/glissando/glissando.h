@@ -36,6 +36,7 @@
 #include "glissando/measures.h"
 #include "glissando/pvg.h"
 #include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/plot.h"
 
 #endif

@@ -74,6 +74,55 @@ typedef struct {
 gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                             const gls_params_info *info);
 
+/* Extra numbers for the summary (verify's comparison with the truth). */
+typedef struct {
+    size_t n;
+    const char *const *keys;
+    const double *values;
+} gls_params_extra;
+
+/* Returns the summary of r as JSON text (what `glissando invert --summary`
+ * writes): method, convergence, iterations, simulations, correlation,
+ * errors, timing, frames, info->side, info->source (left out if NULL), the
+ * note, info's nmeta keys and values under "recording" (the recording's
+ * carried metadata, gls_traj_carried), then extra's numbers (extra may be
+ * NULL). info->side and info->method are required. The text is the
+ * caller's: free it with gls_params_summary_free. NULL for bad arguments
+ * or when out of memory. */
+char *gls_params_summary_json(const gls_invert_result *r,
+                              const gls_params_info *info,
+                              const gls_params_extra *extra);
+
+/* Frees text from gls_params_summary_json; NULL is allowed. */
+void gls_params_summary_free(char *text);
+
+/* gls_params_write to the file path, atomically (glissando/output.h:
+ * nothing is left on failure). Returns GLS_OK, GLS_EINVAL or GLS_EIO with
+ * diag set. */
+gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
+                                 const gls_params_info *info, gls_diag *diag);
+
+/* Returns the number of numeric columns the table of r has (the first
+ * ones of gls_params_column): GLS_PARAMS_Q_RIGHT after a one-sided fit,
+ * GLS_PARAMS_COLUMNS after a two-sided one. */
+size_t gls_params_columns_of(const gls_invert_result *r);
+
+/* Fills out (r->nframes values) with column c of r in the file's unit (s,
+ * Hz, mm, cm H2O, g, N/m): the numbers gls_params_write prints with
+ * gls_params_column_format(c); NaN where a frame has none. Returns GLS_OK
+ * or GLS_EINVAL (NULL, or c not among gls_params_columns_of(r)). */
+gls_status gls_params_column_values(const gls_invert_result *r,
+                                    gls_params_column c, double *out);
+
+/* Returns the printf conversion column c is written with ("%.6f"), or
+ * NULL if c is not a column. */
+const char *gls_params_column_format(gls_params_column c);
+
+/* The flags column's text for a frame's GLS_FRAME_* bits: "ok", or their
+ * names joined by '+' ("unvoiced+unfit"), into buf of cap bytes
+ * (truncated). Returns buf. */
+const char *gls_params_flags_text(unsigned flags, char *buf, size_t cap);
+
 /* A parameter table read back, in SI. */
 typedef struct {
     size_t n;                         /* frames */

@@ -54,6 +54,23 @@ const char *gls_traj_meta(const gls_traj *t, const char *key);
  * GLS_EINVAL or GLS_ENOMEM (t unchanged). */
 gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value);
 
+/* Checks a trajectory made in memory as gls_traj_read checks a file's: at
+ * least 2 samples, fs_hz finite and > 0, at least one side, every
+ * distance finite and >= 0, times (if t_s is not NULL) finite and strictly
+ * increasing. Returns GLS_OK, or GLS_EINVAL, GLS_ENODATA, GLS_ERANGE or
+ * GLS_EFORMAT with the first bad sample's 1-based index in diag->line and
+ * the column's name. */
+gls_status gls_traj_check(const gls_traj *t, gls_diag *diag);
+
+/* The recording's metadata keys that every output of an inversion repeats
+ * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
+extern const char *const gls_traj_carried_keys[];
+
+/* Returns t's value of key, or "unknown (not stated in the recording)"
+ * where t (which may be NULL) has none: what the outputs of an inversion
+ * say of the recording's calibration, frame rate and side convention. */
+const char *gls_traj_carried(const gls_traj *t, const char *key);
+
 /* Reads the trajectory CSV at path (SPEC §4) into *out: columns time_s
  * (required) and left_mm and/or right_mm (at least one) found by name in
  * any order, other columns ignored, '# key=value' metadata kept in file

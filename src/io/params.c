@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "glissando/model.h"
+#include "glissando/output.h"
 
 /* Units at the file boundary: what a column's SI value is multiplied by,
  * or divided by, to give the file's number. */
@@ -136,16 +137,47 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
     return NAN;
 }
 
+const char *gls_params_column_format(gls_params_column c)
+{
+    return (unsigned)c < GLS_PARAMS_COLUMNS ? columns[c].format : NULL;
+}
+
+size_t gls_params_columns_of(const gls_invert_result *r)
+{
+    return r && r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
+}
+
+gls_status gls_params_column_values(const gls_invert_result *r,
+                                    gls_params_column c, double *out)
+{
+    if (!r || !out || (unsigned)c >= gls_params_columns_of(r))
+        return GLS_EINVAL;
+    const gls_model_params p = gls_model_params_standard();
+    for (size_t k = 0; k < r->nframes; k++)
+        out[k] = to_file(columns[c].u, value_at(r, &p, c, k));
+    return GLS_OK;
+}
+
+const char *gls_params_flags_text(unsigned flags, char *buf, size_t cap)
+{
+    if (!buf || cap == 0)
+        return buf;
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0]; i++) {
+        if ((flags & flag_names[i].bit) && len < cap)
+            len += (size_t)snprintf(buf + len, cap - len, "%s%s",
+                                    len ? "+" : "", flag_names[i].name);
+    }
+    if (len == 0)
+        snprintf(buf, cap, "ok");
+    return buf;
+}
+
 static void put_flags(FILE *fp, unsigned f)
 {
-    int any = 0;
-    for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0]; i++) {
-        if (f & flag_names[i].bit) {
-            fprintf(fp, "%s%s", any ? "+" : "", flag_names[i].name);
-            any = 1;
-        }
-    }
-    fputs(any ? "\n" : "ok\n", fp);
+    char text[128];
+    fprintf(fp, "%s\n", gls_params_flags_text(f, text, sizeof text));
 }
 
 gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
@@ -171,7 +203,7 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     if (r->two_sided)
         fprintf(fp, "# both sides fitted: Q is the left side's, Q_right = Q "
                     "q_asym the right side's (and their masses, stiffnesses)\n");
-    const int ncols = r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
+    const int ncols = (int)gls_params_columns_of(r);
     for (int c = 0; c < ncols; c++)
         fprintf(fp, "%s,", columns[c].name);
     fputs("flags\n", fp);
@@ -188,6 +220,26 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         put_flags(fp, r->flags[k]);
     }
     return ferror(fp) ? GLS_EIO : GLS_OK;
+}
+
+gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
+                                 const gls_params_info *info, gls_diag *diag)
+{
+    if (!path || !r || !info)
+        return GLS_EINVAL;
+    gls_output o;
+    gls_status st = gls_output_open(&o, path, diag);
+    if (st != GLS_OK)
+        return st;
+    st = gls_params_write(o.fp, r, info);
+    if (st != GLS_OK) {
+        gls_diag_set(diag, "%s", st == GLS_EINVAL
+                                     ? "the table needs a source, side and method"
+                                     : "cannot write the parameter table");
+        gls_output_abort(&o);
+        return st;
+    }
+    return gls_output_commit(&o, diag);
 }
 
 void gls_params_free(gls_params *p)

@@ -444,6 +444,49 @@ static gls_status choose_time_format(const gls_traj *t, double fs,
     return GLS_OK;
 }
 
+gls_status gls_traj_check(const gls_traj *t, gls_diag *diag)
+{
+    if (!t) {
+        gls_diag_set(diag, "no trajectory");
+        return GLS_EINVAL;
+    }
+    if (t->n < 2) {
+        gls_diag_set(diag, "%zu sample%s; a trajectory needs at least 2",
+                     t->n, t->n == 1 ? "" : "s");
+        return GLS_ENODATA;
+    }
+    if (!(t->fs_hz > 0.0) || !isfinite(t->fs_hz)) {
+        gls_diag_set(diag, "sampling rate %g Hz: it must be finite and > 0",
+                     t->fs_hz);
+        return GLS_ERANGE;
+    }
+    if (!t->side_m[0] && !t->side_m[1]) {
+        gls_diag_set(diag, "neither a left nor a right side (at least one "
+                     "side's distance is needed)");
+        return GLS_EINVAL;
+    }
+    for (size_t k = 0; k < t->n; k++) {
+        for (int s = 0; s < 2; s++) {
+            const double *x = t->side_m[s];
+            if (x && (!isfinite(x[k]) || x[k] < 0.0)) {
+                gls_diag_at(diag, NULL, k + 1, 0, col_names[COL_LEFT + s]);
+                gls_diag_set(diag, "%s distance %g mm at sample %zu: distances "
+                             "from the midline are finite and >= 0",
+                             s ? "right" : "left", x[k] * 1e3, k + 1);
+                return GLS_ERANGE;
+            }
+        }
+        if (t->t_s && (!isfinite(t->t_s[k]) ||
+                       (k > 0 && !(t->t_s[k] > t->t_s[k - 1])))) {
+            gls_diag_at(diag, NULL, k + 1, 0, "time_s");
+            gls_diag_set(diag, "time %g s at sample %zu: time_s must be finite "
+                         "and strictly increasing", t->t_s[k], k + 1);
+            return GLS_EFORMAT;
+        }
+    }
+    return GLS_OK;
+}
+
 static gls_status bad_arg(gls_diag *diag, const char *path, const char *what)
 {
     gls_diag_at(diag, path, 0, 0, NULL);

@@ -1,0 +1,871 @@
+"""glissando from Python: the vocal-fold two-mass model, its inversion from
+high-speed glottography, and the tools around it, over the C library
+libglissando (through ctypes; docs/python.md says why).
+
+The calls mirror the program's subcommands and their options::
+
+    import glissando
+    r = glissando.simulate(duration=0.5, fs=20000, q=1.0, ps=8.0)
+    r.left_mm, r['time_s'], r.meta['fs_hz']
+    a = glissando.analyze(r)                 # f0 contour, envelope, cycles
+    p = glissando.invert("examples/pitch_raise.csv")   # or invert(r)
+    p.Q, p.ps_cmH2O, p.time_s, p.summary['correlation'], p.fit.model_mm
+
+Every result is a Record: a read-only mapping of column name to a NumPy
+array (the names and units of the CSV file the program writes), whose
+columns are also attributes, with the file's metadata in .meta. Units are
+those of the files: s, Hz, mm, mm^2, cm H2O, g, N/m. Failures raise
+glissando.Error with the library's message (and file, line, column where
+they apply).
+"""
+import json
+import math
+import os
+from collections.abc import Mapping
+from ctypes import (POINTER, byref, c_char_p, c_double, c_int, c_size_t,
+                    c_void_p, cast, string_at, create_string_buffer)
+
+import numpy as np
+
+from . import _lib
+from ._lib import Error, lib
+
+__all__ = ["Error", "Record", "InvertResult", "simulate", "analyze",
+           "invert", "extract", "measure", "read_csv", "read_trajectory",
+           "write_trajectory", "read_params", "write_params", "methods",
+           "library_path", "PA_PER_CMH2O"]
+
+library_path = _lib.library_path
+try:
+    from ._config import VERSION as __version__
+except ImportError:  # the source tree without a build
+    __version__ = "unknown"
+
+#: Pa per cm H2O (GLS_PA_PER_CMH2O, glissando/model.h).
+PA_PER_CMH2O = 98.0665
+
+_EINVAL, _ERANGE, _ENODATA = -1, -3, -8
+_SIDES = ("left", "right")
+
+
+class Record(Mapping):
+    """Columns of equal length (NumPy arrays) by name, readable as a mapping
+    (r['left_mm']) and by attribute (r.left_mm), with metadata in .meta
+    (a dict of the file's '# key=value' lines, or what the call reports)."""
+
+    def __init__(self, columns, meta=None):
+        object.__setattr__(self, "_columns", dict(columns))
+        object.__setattr__(self, "meta", dict(meta or {}))
+
+    def __getitem__(self, name):
+        return self._columns[name]
+
+    def __iter__(self):
+        return iter(self._columns)
+
+    def __len__(self):
+        return len(self._columns)
+
+    def __getattr__(self, name):
+        try:
+            return self._columns[name]
+        except KeyError:
+            raise AttributeError(
+                "%s has no column %r (columns: %s)"
+                % (type(self).__name__, name, ", ".join(self._columns)))
+
+    def __dir__(self):
+        return list(super().__dir__()) + list(self._columns)
+
+    def __repr__(self):
+        n = len(next(iter(self._columns.values()))) if self._columns else 0
+        return "<%s: %d rows, columns %s>" % (type(self).__name__, n,
+                                               ", ".join(self._columns))
+
+
+# ---- helpers -------------------------------------------------------------
+
+
+def _b(s):
+    return None if s is None else os.fsencode(s) if isinstance(
+        s, (os.PathLike, bytes)) else str(s).encode()
+
+
+def _s(b):
+    return b.decode("utf-8", "replace") if b is not None else None
+
+
+def _fail(status, message):
+    raise Error(message, status)
+
+
+def _vector(x, name, n=None):
+    """x as a C-contiguous 1-D float64 array (a copy where needed)."""
+    try:
+        a = np.ascontiguousarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        _fail(_EINVAL, "%s: not an array of numbers (%s)" % (name, e))
+    if a.ndim != 1:
+        _fail(_EINVAL, "%s: a 1-D array is needed, got shape %s"
+              % (name, a.shape))
+    if n is not None and a.shape[0] != n:
+        _fail(_EINVAL, "%s: %d values, but %d are needed (as many as "
+              "time_s)" % (name, a.shape[0], n))
+    return a
+
+
+def _ptr(a):
+    return a.ctypes.data_as(_lib.DP)
+
+
+def _copy(p, n):
+    """n doubles at p as a new array (NaN for a NULL pointer)."""
+    if not p or n == 0:
+        return np.full(n, np.nan)
+    return np.ctypeslib.as_array(p, shape=(n,)).copy()
+
+
+def _is_path(x):
+    return isinstance(x, (str, bytes, os.PathLike))
+
+
+def _pair(v, name):
+    """A number or (A, B) or 'A:B' (the program's --q A[:B])."""
+    if isinstance(v, str):
+        parts = v.split(":")
+        if len(parts) > 2:
+            _fail(_EINVAL, "%s takes A or A:B, got '%s'" % (name, v))
+        v = [float(p) for p in parts]
+    if np.ndim(v) == 0:
+        return float(v), float(v)
+    v = list(v)
+    if len(v) == 1:
+        return float(v[0]), float(v[0])
+    if len(v) != 2:
+        _fail(_EINVAL, "%s takes a number or a pair (start, end), got %d "
+              "values" % (name, len(v)))
+    return float(v[0]), float(v[1])
+
+
+class _Traj:
+    """A gls_traj for one call: read from a path (checked by the reader) or
+    made from a Record or mapping with time_s and left_mm and/or right_mm
+    (checked by gls_traj_check). Frees itself on close()."""
+
+    def __init__(self, x):
+        self.ptr = POINTER(_lib.Traj)()
+        self.source = None
+        d = _lib.diag()
+        if _is_path(x):
+            self.source = os.fsdecode(x)
+            _lib.check(lib.gls_traj_read(_b(x), byref(self.ptr), byref(d)), d)
+            return
+        if not isinstance(x, Mapping):
+            _fail(_EINVAL, "a trajectory is a path or a mapping with "
+                  "time_s and left_mm and/or right_mm, not %s"
+                  % type(x).__name__)
+        meta = dict(getattr(x, "meta", {}) or {})
+        sides = [s for s in _SIDES if s + "_mm" in x]
+        if not sides:
+            _fail(_EINVAL, "no left_mm or right_mm: at least one side's "
+                  "distance (mm) is needed")
+        side = {s: _vector(x[s + "_mm"], s + "_mm") for s in sides}
+        n = len(side[sides[0]])
+        t = _vector(x["time_s"], "time_s", n) if "time_s" in x else None
+        for s in sides:
+            _vector(side[s], s + "_mm", n)
+        fs = meta.get("fs_hz")
+        if n < 2:
+            fs = 1.0  # gls_traj_check says what is wrong
+        if fs is None and t is not None:
+            fs = (n - 1) / (t[-1] - t[0]) if t[-1] != t[0] else float("nan")
+        if fs is None:
+            _fail(_EINVAL, "no sampling rate: give time_s or meta['fs_hz']")
+        fs = float(fs)
+        st = lib.gls_traj_alloc(byref(self.ptr), n, fs if n else 0.0,
+                                "left" in side, "right" in side)
+        if st != 0:
+            # The library's own check says what is wrong with n or fs.
+            probe = _lib.Traj(n=n, fs_hz=fs)
+            dummy = np.zeros(1)
+            probe.side_m[0] = _ptr(dummy)
+            _lib.check(lib.gls_traj_check(byref(probe), byref(d)), d)
+            _lib.check(st, None)
+        tr = self.ptr.contents
+        for i, s in enumerate(_SIDES):
+            if s in side:
+                np.ctypeslib.as_array(tr.side_m[i], shape=(n,))[:] = \
+                    side[s] * 1e-3
+        if t is not None:
+            np.ctypeslib.as_array(tr.t_s, shape=(n,))[:] = t
+        for k, v in meta.items():
+            if k != "fs_hz" and isinstance(v, str):
+                lib.gls_traj_meta_set(self.ptr, _b(k), _b(v))
+        st = lib.gls_traj_check(self.ptr, byref(d))
+        if st != 0:
+            self.close()
+            _lib.check(st, d)
+
+    @property
+    def t(self):
+        return self.ptr.contents
+
+    def side_mm(self, i):
+        tr = self.t
+        return _copy(tr.side_m[i], tr.n) * 1e3 if tr.side_m[i] else None
+
+    def meta(self):
+        tr = self.t
+        return {_s(tr.meta_key[i]): _s(tr.meta_value[i])
+                for i in range(tr.nmeta)}
+
+    def close(self):
+        if self.ptr:
+            lib.gls_traj_free(self.ptr)
+            self.ptr = POINTER(_lib.Traj)()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _signal_options(window=None, hop=0.005, fmin=80.0, fmax=1000.0):
+    p = lib.gls_signal_default_options()
+    if window is not None:
+        if not window > 0:
+            _fail(_ERANGE, "window %g s must be > 0 (leave it out for the "
+                  "default, 4 periods of fmin)" % window)
+        p.window_s = float(window)
+    if hop is not None:
+        p.hop_s = float(hop)
+    p.fmin_hz = float(fmin)
+    p.fmax_hz = float(fmax)
+    return p
+
+
+# ---- simulate ------------------------------------------------------------
+
+
+def _schedule(schedule, duration, q, ps, q_asym, ramp):
+    s = c_void_p()
+    d = _lib.diag()
+    if schedule is None:
+        shape = c_int()
+        if lib.gls_schedule_ramp_parse(_b(ramp), byref(shape)) != 0:
+            _fail(_EINVAL, "ramp '%s': use linear or cosine" % ramp)
+        q0, q1 = _pair(q, "q")
+        p0, p1 = _pair(ps, "ps")
+        _lib.check(lib.gls_schedule_alloc_ramp(
+            byref(s), duration, q0, q1, p0 * PA_PER_CMH2O, p1 * PA_PER_CMH2O,
+            float(q_asym), shape.value, byref(d)), d)
+    elif _is_path(schedule):
+        _lib.check(lib.gls_schedule_csv_read(_b(schedule), byref(s),
+                                             byref(d)), d)
+    else:
+        t = _vector(schedule["time_s"], "schedule time_s")
+        qq = _vector(schedule["Q"], "schedule Q", len(t))
+        pp = _vector(schedule["ps_cmH2O"], "schedule ps_cmH2O",
+                     len(t)) * PA_PER_CMH2O
+        qa = (_vector(schedule["q_asym"], "schedule q_asym", len(t))
+              if "q_asym" in schedule else None)
+        _lib.check(lib.gls_schedule_alloc_knots(
+            byref(s), len(t), _ptr(t), _ptr(qq), _ptr(pp),
+            _ptr(qa) if qa is not None else None, byref(d)), d)
+    return s
+
+
+def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
+             schedule=None, q_asym=1.0, warmup=0.2, theta="hard", noise=0.0,
+             quant=0.0, seed=1, rate=None):
+    """Simulates the time-dependent two-mass model (`glissando simulate`)
+    and returns the recording as a Record with the columns of the
+    program's CSV: time_s (s), left_mm, right_mm (lower-mass edge distance
+    from the midline as the camera sees it, mm), left_upper_mm,
+    right_upper_mm (mm), area1_mm2, area2_mm2, glottal_area_mm2 (mm^2),
+    flow_ml_per_s (ml/s), Q and ps_cmH2O (cm H2O); .meta has fs_hz,
+    rate_hz, step_s, steps_per_sample, rk4_steps and the settings.
+
+    duration: recorded time (s; None: 0.5, or with a schedule its last
+    knot's time).
+    fs: output (camera) rate (Hz). rate: the RK4 rate (Hz), an integer
+    multiple of fs (None: the smallest with steps of at most 10 us).
+    q: the tension factor Q, a number or a ramp (start, end) or 'A:B'.
+    ps: the subglottal pressure (cm H2O), the same way. ramp: 'linear' or
+    'cosine'. schedule: instead of q, ps and q_asym, a CSV path
+    (time_s,Q,ps_cmH2O[,q_asym]) or a mapping with those arrays (knots of
+    a monotone Steffen spline). q_asym: right/left tension ratio.
+    warmup: seconds simulated before t = 0 and discarded. theta: 'hard' or
+    'smooth' unit step (SH95 Eq. 9). noise: Gaussian camera noise (mm).
+    quant: pixel size (mm; edges rounded to its multiples). seed: noise
+    seed.
+    """
+    if duration is None and schedule is None:
+        duration = 0.5
+    s = _schedule(schedule, duration if duration is not None else 0.0, q, ps,
+                  q_asym, ramp)
+    out = POINTER(_lib.SimulateOutput)()
+    try:
+        if duration is None:
+            duration = lib.gls_schedule_end_s(s)
+        o = lib.gls_simulate_default_options()
+        if theta not in ("hard", "smooth"):
+            _fail(_EINVAL, "theta '%s': use hard or smooth" % theta)
+        o.theta = 0 if theta == "hard" else 1
+        o.fs_hz = float(fs)
+        o.duration_s = float(duration)
+        o.warmup_s = float(warmup)
+        if rate is not None:
+            ratio = float(rate) / float(fs)
+            whole = round(ratio) if math.isfinite(ratio) else 0
+            if whole < 1 or abs(ratio - whole) > 1e-9 * ratio or whole > 1e6:
+                _fail(_ERANGE, "rate %g Hz must be an integer multiple of fs "
+                      "%g Hz (for example %g)" % (
+                          rate, fs, fs * lib.gls_simulate_default_steps_per_sample(fs)))
+            o.steps_per_sample = int(whole)
+        d = _lib.diag()
+        _lib.check(lib.gls_simulate_options_check(byref(o), byref(d)), d)
+        _lib.check(lib.gls_simulate_output_alloc(
+            byref(out), lib.gls_simulate_samples(byref(o))))
+        p = lib.gls_model_params_standard()
+        stats = _lib.SimulateStats()
+        _lib.check(lib.gls_simulate(byref(p), s, byref(o), out, byref(stats),
+                                    byref(d)), d)
+        r = out.contents
+        n = r.n
+        cols = {"time_s": _copy(r.t_s, n)}
+        for i, side in enumerate(_SIDES):
+            mm = _copy(r.edge_m[i], n) * 1e3
+            # The camera: what `glissando simulate` does (seed 2 seed + side).
+            _lib.check(lib.gls_camera_apply(_ptr(mm), n, float(noise),
+                                            float(quant), 2 * int(seed) + i))
+            cols[side + "_mm"] = mm
+        for i, side in enumerate(_SIDES):
+            cols[side + "_upper_mm"] = _copy(r.edge2_m[i], n) * 1e3
+        cols["area1_mm2"] = _copy(r.a1_m2, n) * 1e6
+        cols["area2_mm2"] = _copy(r.a2_m2, n) * 1e6
+        cols["glottal_area_mm2"] = np.maximum(0.0, _copy(r.amin_m2, n)) * 1e6
+        cols["flow_ml_per_s"] = _copy(r.flow_m3_per_s, n) * 1e6
+        cols["Q"] = _copy(r.q, n)
+        cols["ps_cmH2O"] = _copy(r.ps_pa, n) / PA_PER_CMH2O
+        meta = {"fs_hz": r.fs_hz, "rate_hz": stats.rate_hz,
+                "step_s": stats.step_s,
+                "steps_per_sample": stats.steps_per_sample,
+                "duration_s": float(duration), "warmup_s": float(warmup),
+                "schedule": (os.fsdecode(schedule) if _is_path(schedule)
+                             else _s(lib.gls_schedule_kind(s))),
+                "theta": theta, "noise_mm": float(noise),
+                "quant_mm": float(quant), "seed": int(seed),
+                "rk4_steps": stats.work.steps,
+                "rhs_evals": stats.work.rhs_evals,
+                "mm_per_px_source": "simulation (the model's distances in mm%s)"
+                % (", rounded to --quant" if quant > 0 else ""),
+                "fps_source": "simulation (--fs)",
+                "left_side": "the model's left fold"}
+        if schedule is None:
+            meta.update(q="%.10g:%.10g" % _pair(q, "q"),
+                        ps_cmH2O="%.10g:%.10g" % _pair(ps, "ps"), ramp=ramp,
+                        q_asym=float(q_asym))
+        return Record(cols, meta)
+    finally:
+        lib.gls_simulate_output_free(out)
+        lib.gls_schedule_free(s)
+
+
+# ---- analyze -------------------------------------------------------------
+
+
+def analyze(x, window=None, hop=0.005, fmin=80.0, fmax=1000.0):
+    """The f0 contour, envelope and glottal cycles of a trajectory
+    (`glissando analyze`): x is a trajectory CSV path or a Record/mapping
+    with time_s and left_mm and/or right_mm (mm).
+
+    Returns a Record of the analysis frames: time_s (s, frame centres),
+    f0_left_hz, f0_right_hz (Hz; NaN where unvoiced or the side is
+    missing), env_left_mm, env_right_mm (the envelope, mm) and voiced
+    (bool, either side); .cycles is a Record of the glottal cycles
+    (start_s, end_s, side, f0_hz, peak_mm, open_quotient, voiced); .meta
+    has fs_hz, the window_s, hop_s, fmin_hz, fmax_hz as applied and, with
+    both sides, phase_difference_cycles (positive: the right fold opens
+    later). window: analysis window (s; None: 4 periods of fmin). hop:
+    frame step (s). fmin, fmax: the f0 range looked for (Hz). A clip
+    shorter than one window has no frames (the program then writes one
+    frame per cycle); its cycles are still measured.
+    """
+    p = _signal_options(window, hop, fmin, fmax)
+    d = _lib.diag()
+    _lib.check(lib.gls_signal_options_check(byref(p), byref(d)), d)
+    with _Traj(x) as tr:
+        t = tr.t
+        n, fs, t0 = t.n, t.fs_hz, t.t_s[0]
+        w = c_void_p()
+        _lib.check(lib.gls_signal_alloc(byref(w), fs, n, byref(p), byref(d)),
+                   d, tr.source)
+        tracks, cycles = [None, None], [None, None]
+        try:
+            used = lib.gls_signal_get_options(w)
+            nf = lib.gls_signal_frames(w, n)
+            frames = {"time_s": np.array(
+                [t0 + lib.gls_signal_frame_time(w, k) for k in range(nf)])}
+            voiced = np.zeros(nf, dtype=bool)
+            cyc = {k: [] for k in ("start_s", "end_s", "side", "f0_hz",
+                                   "peak_mm", "open_quotient", "voiced")}
+            for i, side in enumerate(_SIDES):
+                x_mm = tr.side_mm(i)
+                f0 = env = np.full(nf, np.nan)
+                if x_mm is not None:
+                    tracks[i] = POINTER(_lib.SignalTrack)()
+                    cycles[i] = POINTER(_lib.SignalCycles)()
+                    _lib.check(lib.gls_signal_track_alloc(byref(tracks[i]), nf))
+                    _lib.check(lib.gls_signal_cycles_alloc(
+                        byref(cycles[i]), lib.gls_signal_max_cycles(w, n)))
+                    _lib.check(lib.gls_signal_analyze(
+                        w, _ptr(x_mm), n, tracks[i], cycles[i], byref(d)),
+                        d, tr.source)
+                    tk = tracks[i].contents
+                    f0, env = _copy(tk.f0_hz, nf), _copy(tk.env, nf)
+                    if nf:
+                        voiced |= np.ctypeslib.as_array(
+                            tk.voiced, shape=(nf,)).astype(bool)
+                    for c in cycles[i].contents.c[:cycles[i].contents.n]:
+                        cyc["start_s"].append(t0 + c.start_s)
+                        cyc["end_s"].append(t0 + c.end_s)
+                        cyc["side"].append(side)
+                        cyc["f0_hz"].append(c.f0_hz)
+                        cyc["peak_mm"].append(c.peak)
+                        cyc["open_quotient"].append(c.open_quotient)
+                        cyc["voiced"].append(bool(c.voiced))
+                frames["f0_%s_hz" % side] = f0
+                frames["env_%s_mm" % side] = env
+            frames["voiced"] = voiced
+            meta = {"fs_hz": fs, "window_s": used.window_s,
+                    "hop_s": used.hop_s, "fmin_hz": used.fmin_hz,
+                    "fmax_hz": used.fmax_hz,
+                    "sides": "+".join(s for i, s in enumerate(_SIDES)
+                                      if tracks[i])}
+            if cycles[0] and cycles[1]:
+                phase, pairs = c_double(), c_size_t()
+                if lib.gls_signal_phase_difference(
+                        cycles[0], cycles[1], byref(phase), None,
+                        byref(pairs)) == 0:
+                    meta["phase_difference_cycles"] = phase.value
+                    meta["phase_pairs"] = pairs.value
+            out = Record(frames, meta)
+            out.__dict__["cycles"] = Record(
+                {k: np.array(v, dtype=object if k == "side" else
+                             bool if k == "voiced" else float)
+                 for k, v in cyc.items()})
+            return out
+        finally:
+            for i in range(2):
+                if tracks[i]:
+                    lib.gls_signal_track_free(tracks[i])
+                if cycles[i]:
+                    lib.gls_signal_cycles_free(cycles[i])
+            lib.gls_signal_free(w)
+
+
+# ---- invert --------------------------------------------------------------
+
+
+def methods():
+    """The inversion methods of the library's table, default first."""
+    names, i = [], 0
+    while True:
+        m = lib.gls_invert_method_at(i)
+        if not m:
+            return names
+        names.append(_s(lib.gls_invert_method_name(m)))
+        i += 1
+
+
+class InvertResult(Record):
+    """What an inversion found: per analysis frame, the columns of the
+    parameter table `glissando invert -o` writes, in its units: time_s (s),
+    f0_exp_hz, f0_model_hz (Hz), env_exp_mm, env_model_mm (mm), Q,
+    ps_cmH2O, ps_mean_cmH2O (cm H2O), m1_g, m2_g (g), k1_N_per_m,
+    k2_N_per_m, kc_N_per_m (N/m), after a two-sided fit also Q_right,
+    q_asym and the right side's masses and stiffnesses; flags (per frame:
+    'ok' or why it is not to be trusted, as the table's words). .fit is the
+    fitted model beside the recording per sample (time_s, exp_mm, model_mm;
+    after a two-sided fit exp_left_mm, model_left_mm, exp_right_mm,
+    model_right_mm), .summary the summary JSON as a dict, .meta the
+    table's metadata (side, method, converged, ...)."""
+
+    def __init__(self, columns, meta, fit, summary, handle):
+        super().__init__(columns, meta)
+        self.__dict__.update(fit=fit, summary=summary, _handle=handle)
+
+    def __del__(self):
+        h = self.__dict__.get("_handle")
+        if h and lib is not None:
+            lib.gls_invert_result_free(h)
+            self.__dict__["_handle"] = None
+
+
+def _params_info(source, side, method, carried):
+    keys = (c_char_p * len(carried))(*[_b(k) for k, _ in carried])
+    values = (c_char_p * len(carried))(*[_b(v) for _, v in carried])
+    info = _lib.ParamsInfo(_b(source), _b(side), _b(method), len(carried),
+                           keys, values)
+    return info, (keys, values)
+
+
+def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
+           window=None, hop=None, fmin=80.0, fmax=1000.0):
+    """Fits the time-dependent two-mass model to a recording (`glissando
+    invert`) and returns an InvertResult: Q(t), Ps(t) (cm H2O), the masses
+    (g) and stiffnesses (N/m) per analysis frame, the fit and the summary.
+
+    x: a trajectory CSV path, or a Record/mapping with time_s and left_mm
+    and/or right_mm (mm), such as simulate's. method: 'fast' (default; the
+    similarity-law start and a few least-squares refinements) or 'paper'
+    (the seed's scheme). side: None (both sides jointly when the recording
+    has both and the method fits both: one Ps(t), Q(t) and q_asym(t); else
+    the side there is), or 'left', 'right', 'mean' (one side with the
+    symmetric model). max_passes: fast's refinement simulations at most.
+    max_iterations: paper's iterations at most. window: analysis window
+    (s; None: 4 periods of fmin). hop: frame step (s; None: the method's,
+    0.005 s for fast, half the window for paper). fmin, fmax: f0 range
+    (Hz).
+    """
+    o = lib.gls_invert_default_options()
+    m = c_void_p()
+    if lib.gls_invert_method_parse(_b(method), byref(m)) != 0:
+        _fail(_EINVAL, "method '%s': use %s" % (method, " or ".join(methods())))
+    o.method = m
+    for value, lo, hi, what in ((max_passes, 1, 1000, "max_passes"),
+                                (max_iterations, 1, 1000000, "max_iterations")):
+        if not (isinstance(value, (int, np.integer)) and lo <= value <= hi):
+            _fail(_ERANGE, "%s %s: use %d to %d" % (what, value, lo, hi))
+    o.fast.max_passes = int(max_passes)
+    o.paper.max_iterations = int(max_iterations)
+    sp = _signal_options(window, 0.005 if hop is None else hop, fmin, fmax)
+    d = _lib.diag()
+    _lib.check(lib.gls_signal_options_check(byref(sp), byref(d)), d)
+    if hop is None:
+        sp.hop_s = 0.0  # the method's frames
+    want = c_int(-1)
+    if side is not None and lib.gls_invert_side_parse(_b(side),
+                                                      byref(want)) != 0:
+        _fail(_EINVAL, "side '%s': use left, right, mean or both" % side)
+    with _Traj(x) as tr:
+        res = POINTER(_lib.InvertResult)()
+        fitted, stage = c_int(), c_int()
+        st = lib.gls_invert_traj(tr.ptr, want.value, byref(o), byref(sp),
+                                 byref(res), byref(fitted), byref(stage),
+                                 byref(d))
+        _lib.check(st, d, tr.source)
+        carried = [(k, _s(lib.gls_traj_carried(tr.ptr, _b(k))))
+                   for k in _lib.CARRIED_KEYS]
+        return _result(res, _s(lib.gls_invert_side_name(fitted.value)),
+                       method, tr.source, carried)
+
+
+def _result(res, side, method, source, carried):
+    r = res.contents
+    nf = r.nframes
+    cols = {}
+    buf = np.empty(nf)
+    for c in range(lib.gls_params_columns_of(res)):
+        _lib.check(lib.gls_params_column_values(res, c, _ptr(buf)))
+        cols[_s(lib.gls_params_column_name(c))] = buf.copy()
+    text = create_string_buffer(128)
+    cols["flags"] = np.array([_s(lib.gls_params_flags_text(r.flags[k], text,
+                                                           128))
+                              for k in range(nf)], dtype=object)
+    n, fs = r.n, r.fs_hz
+    t = np.arange(n) / fs
+    if r.two_sided:
+        fit = {"time_s": t, "exp_left_mm": _copy(r.exp_m, n) * 1e3,
+               "model_left_mm": _copy(r.fit_m, n) * 1e3,
+               "exp_right_mm": _copy(r.exp_right_m, n) * 1e3,
+               "model_right_mm": _copy(r.fit_right_m, n) * 1e3}
+    else:
+        fit = {"time_s": t, "exp_mm": _copy(r.exp_m, n) * 1e3,
+               "model_mm": _copy(r.fit_m, n) * 1e3}
+    info, keep = _params_info(source, side, method, carried)
+    p = lib.gls_params_summary_json(res, byref(info), None)
+    if not p:
+        _fail(-2, "out of memory for the summary")
+    try:
+        summary = json.loads(string_at(p).decode())
+    finally:
+        lib.gls_params_summary_free(p)
+    meta = {"side": side, "method": method, "converged": bool(r.converged),
+            "correlation": r.correlation, "simulations": r.simulations,
+            "fs_hz": fs, "steps_per_sample": r.steps_per_sample,
+            "source": source, "note": _s(r.note)}
+    meta.update(carried)
+    return InvertResult(cols, meta, Record(fit, {"fs_hz": fs}), summary, res)
+
+
+def write_params(path, result, source=None):
+    """Writes an InvertResult as the parameter table `glissando invert -o`
+    writes (atomically: nothing is left on failure). source: the
+    recording's name in the title (default: the one inverted)."""
+    if not isinstance(result, InvertResult) or not result._handle:
+        _fail(_EINVAL, "write_params needs an InvertResult from invert()")
+    m = result.meta
+    src = source or m.get("source") or "(in memory)"
+    src = src.replace("\\", "\\\\").replace("\n", "\\n").replace("\r", "\\r")
+    carried = [(k, m[k]) for k in _lib.CARRIED_KEYS if k in m]
+    info, keep = _params_info(src, m["side"], m["method"], carried)
+    d = _lib.diag()
+    _lib.check(lib.gls_params_write_file(_b(path), result._handle,
+                                         byref(info), byref(d)), d)
+
+
+# ---- extract -------------------------------------------------------------
+
+
+def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
+            swap_sides=False, drift_window=None):
+    """Vocal-fold edge trajectories from a high-speed video (`glissando
+    extract`): path is a video FFmpeg reads or an image-sequence pattern.
+
+    Returns a Record: time_s (s), left_mm, right_mm (each fold's edge
+    distance from the glottal midline over the medial third), glottal_area_mm2,
+    left_area_mm2, right_area_mm2 (mm^2), glottal_length_mm,
+    midline_offset_mm (mm); without mm_per_px the same in px (left_px,
+    glottal_area_px2, ...). fps: the camera's frame rate (Hz; None: the
+    container's). mm_per_px: the calibration (mm per pixel). roi: (x, y, w,
+    h) px to search in. midline: (x1, y1, x2, y2) px, a fixed midline.
+    swap_sides: left_* is the fold on the image's right. drift_window:
+    half-width (frames) of the local fit that follows camera drift.
+    """
+    go = lib.gls_glottis_default_options()
+    if roi is not None:
+        v = [int(a) for a in roi]
+        if len(v) != 4 or min(v) < 0:
+            _fail(_EINVAL, "roi needs x, y, w, h (4 whole numbers >= 0)")
+        go.have_roi = 1
+        go.roi_x, go.roi_y, go.roi_w, go.roi_h = v
+    if midline is not None:
+        v = [float(a) for a in midline]
+        if len(v) != 4:
+            _fail(_EINVAL, "midline needs x1, y1, x2, y2 (4 numbers)")
+        go.have_midline = 1
+        go.midline_x[0], go.midline_y[0], go.midline_x[1], go.midline_y[1] = v
+    if drift_window is not None:
+        go.drift_window = int(drift_window)
+    if mm_per_px is not None and not (0 < mm_per_px <= 1000):
+        _fail(_ERANGE, "mm_per_px %g must be > 0 and at most 1000 mm"
+              % mm_per_px)
+    d = _lib.diag()
+    clip = POINTER(_lib.Clip)()
+    g = c_void_p()
+    _lib.check(lib.gls_video_read(_b(path), None, byref(clip), byref(d)), d)
+    try:
+        c = clip.contents
+        _lib.check(lib.gls_glottis_options_check(byref(go), c.width, c.height,
+                                                 byref(d)), d, os.fsdecode(path))
+        fps_source = "given"
+        if fps is None:
+            fps, fps_source = c.fps_container, "container"
+            if not fps > 0:
+                _fail(_ENODATA, "%s: the container states no frame rate; "
+                      "give fps" % os.fsdecode(path))
+        _lib.check(lib.gls_glottis_extract(clip, byref(go), byref(g),
+                                           byref(d)), d, os.fsdecode(path))
+        s = lib.gls_glottis_get_series(g)
+        n = s.n
+        f = float(mm_per_px) if mm_per_px is not None else 1.0
+        u = "mm" if mm_per_px is not None else "px"
+        L, R = (s.right_px, s.left_px) if swap_sides else (s.left_px,
+                                                           s.right_px)
+        AL, AR = ((s.area_right_px2, s.area_left_px2) if swap_sides else
+                  (s.area_left_px2, s.area_right_px2))
+        cols = {"time_s": np.arange(n) / fps,
+                "left_" + u: _copy(L, n) * f, "right_" + u: _copy(R, n) * f,
+                "glottal_area_%s2" % u: _copy(s.area_px2, n) * f * f,
+                "left_area_%s2" % u: _copy(AL, n) * f * f,
+                "right_area_%s2" % u: _copy(AR, n) * f * f,
+                "glottal_length_" + u: _copy(s.length_px, n) * f,
+                "midline_offset_" + u: _copy(s.offset_px, n) * f}
+        meta = {"source": os.fsdecode(path), "fs_hz": float(fps),
+                "fps_source": fps_source, "fps_container": c.fps_container,
+                "frames": c.n, "frame_width_px": c.width,
+                "frame_height_px": c.height, "units": u,
+                "mm_per_px": ("%.10g" % mm_per_px if mm_per_px is not None
+                              else "none"),
+                "mm_per_px_source": "given" if mm_per_px is not None
+                else "none",
+                "left_side": ("image_right_larger_x (--swap-sides)"
+                              if swap_sides else "image_left_smaller_x")}
+        return Record(cols, meta)
+    finally:
+        lib.gls_glottis_free(g)
+        lib.gls_clip_free(clip)
+
+
+# ---- measure -------------------------------------------------------------
+
+# The columns `glissando measure` looks for, in its order (cli/cmd_measure.c).
+_AREA_NAMES = ("glottal_area_mm2", "glottal_area_px2", "model_mm")
+_SIDE_NAMES = (("left_area_mm2", "right_area_mm2"),
+               ("left_area_px2", "right_area_px2"),
+               ("glottal_area_left_mm2", "glottal_area_right_mm2"),
+               ("glottal_area_left_px2", "glottal_area_right_px2"),
+               ("left_mm", "right_mm"), ("left_px", "right_px"))
+
+
+def measure(x, column=None, level=0.05, fmin=80.0, fmax=1000.0):
+    """The glottal area waveform's measures per cycle (`glissando
+    measure`): x is a CSV path (an extract, simulate or invert --fit
+    output) or a Record/mapping with time_s and an area column.
+
+    Returns a Record per cycle: cycle (1, 2, ...), t_start_s, t_end_s (s),
+    f0_hz, open_quotient, closing_quotient, speed_quotient, speed_index,
+    rate_quotient, asymmetry_quotient, amplitude_symmetry_index,
+    phase_asymmetry_index, glottal_gap_index, jitter_percent,
+    shimmer_percent (NaN where not defined); .summary has each measure's
+    median under its name and the recording's jitter, shimmer and f0
+    statistics under 'recording'. column: the area waveform's column
+    (default: the first of glottal_area_mm2, glottal_area_px2, model_mm).
+    level: open/closed threshold as a fraction of each cycle's range.
+    fmin, fmax: f0 range (Hz).
+    """
+    t = read_csv(x) if _is_path(x) else x
+    if "time_s" not in t:
+        _fail(_EINVAL, "no time_s column")
+    name = column or next((a for a in _AREA_NAMES if a in t), None)
+    if name is None or name not in t:
+        _fail(_EINVAL, "no area column (%s; or give column)"
+              % (column or ", ".join(_AREA_NAMES)))
+    time = _vector(t["time_s"], "time_s")
+    n = len(time)
+    if n < 3 or not time[-1] > time[0]:
+        _fail(_ENODATA, "fewer than 3 rows or time_s not increasing")
+    area = _vector(t[name], name, n)
+    pair = next((p for p in _SIDE_NAMES if p[0] in t and p[1] in t), None)
+    left = _vector(t[pair[0]], pair[0], n) if pair else None
+    right = _vector(t[pair[1]], pair[1], n) if pair else None
+    o = lib.gls_measures_default_options()
+    o.level = float(level)
+    o.signal.fmin_hz = float(fmin)
+    o.signal.fmax_hz = float(fmax)
+    res = POINTER(_lib.MeasuresResult)()
+    d = _lib.diag()
+    fs = (n - 1) / (time[-1] - time[0])
+    _lib.check(lib.gls_measures_compute(
+        _ptr(area), _ptr(left) if pair else None,
+        _ptr(right) if pair else None, n, fs, byref(o), byref(res),
+        byref(d)), d, os.fsdecode(x) if _is_path(x) else None)
+    try:
+        r = res.contents
+        names = [_s(lib.gls_measures_name(m)) for m in range(_lib.MEASURE_COUNT)]
+        cyc = [r.cycle[i] for i in range(r.n)]
+        cols = {"cycle": np.arange(1, r.n + 1),
+                "t_start_s": np.array([time[0] + c.t_start_s for c in cyc]),
+                "t_end_s": np.array([time[0] + c.t_end_s for c in cyc])}
+        for m, nm in enumerate(names):
+            cols[nm] = np.array([c.value[m] for c in cyc], dtype=float)
+        summary = {nm: r.median[m] for m, nm in enumerate(names)}
+        summary["recording"] = {
+            k: getattr(r, k) for k in ("jitter_percent", "shimmer_percent",
+                                       "f0_mean_hz", "f0_sd_hz", "f0_min_hz",
+                                       "f0_max_hz")}
+        summary["recording"]["cycles"] = r.n
+        out = Record(cols, {"area_column": name, "fs_hz": fs,
+                            "side_columns": ",".join(pair) if pair else ""})
+        out.__dict__["summary"] = summary
+        return out
+    finally:
+        lib.gls_measures_free(res)
+
+
+# ---- files ---------------------------------------------------------------
+
+# Columns glissando writes as words, not numbers.
+_TEXT_COLUMNS = ("flags", "side")
+
+
+def _header(path):
+    """The header row's names (after the '#' lines), for read_csv."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            for line in f:
+                s = line.strip()
+                if s and not s.startswith("#"):
+                    return [c.strip() for c in s.lstrip("\ufeff").split(",")]
+    except OSError:
+        return []  # the library says why
+    return []
+
+
+def read_csv(path, columns=None):
+    """Reads a CSV file glissando writes (any: trajectories, parameter
+    tables, frames, cycles, measures) through the library's table reader:
+    returns a Record of the numeric columns (default: every column but the
+    word columns flags and side; or those named in columns), NaN where a
+    cell says nan, with the '# key=value' metadata in .meta."""
+    names = list(columns) if columns is not None else [
+        c for c in _header(path) if c and c not in _TEXT_COLUMNS]
+    cnames = (c_char_p * max(1, len(names)))(*[_b(c) for c in names])
+    req = (c_int * max(1, len(names)))(*([2] * len(names)))
+    if columns is not None:
+        for i in range(len(names)):
+            req[i] = 1
+    t = POINTER(_lib.Table)()
+    d = _lib.diag()
+    _lib.check(lib.gls_table_read(_b(path), cnames, req, len(names), byref(t),
+                                  byref(d)), d, os.fsdecode(path))
+    try:
+        tb = t.contents
+        data = (np.ctypeslib.as_array(tb.data, shape=(tb.rows * tb.cols,))
+                .reshape(tb.rows, tb.cols).copy() if tb.rows and tb.cols
+                else np.zeros((0, len(names))))
+        cols = {nm: data[:, i] for i, nm in enumerate(names)
+                if tb.present[i]}
+        meta = {_s(tb.meta_key[i]): _s(tb.meta_value[i])
+                for i in range(tb.nmeta)}
+        return Record(cols, meta)
+    finally:
+        lib.gls_table_free(t)
+
+
+def read_trajectory(path):
+    """Reads a trajectory CSV as `glissando invert` and `analyze` do
+    (checked: uniform time, finite distances >= 0): a Record with time_s
+    (s), left_mm and/or right_mm (mm), .meta with fs_hz and the file's
+    metadata. Other columns: read_csv."""
+    with _Traj(path) as tr:
+        t = tr.t
+        cols = {"time_s": _copy(t.t_s, t.n)}
+        for i, side in enumerate(_SIDES):
+            x = tr.side_mm(i)
+            if x is not None:
+                cols[side + "_mm"] = x
+        meta = tr.meta()
+        meta["fs_hz"] = t.fs_hz
+        return Record(cols, meta)
+
+
+def write_trajectory(path, x, comments=()):
+    """Writes a Record or mapping with time_s, left_mm and/or right_mm (mm)
+    and any other numeric columns as a trajectory CSV, atomically, with its
+    string metadata as '# key=value' lines and comments as '# ' lines; the
+    library checks it (finite, distances >= 0, uniform time) and writes
+    the time to at least 9 decimals and distances to 1 nm."""
+    with _Traj(x) as tr:
+        n = tr.t.n
+        extra = [k for k in x if k not in ("time_s", "left_mm", "right_mm")]
+        arrays = [_vector(x[k], k, n) for k in extra]
+        cols = (_lib.TrajColumn * max(1, len(extra)))()
+        for i, (k, a) in enumerate(zip(extra, arrays)):
+            cols[i].name, cols[i].values, cols[i].format = _b(k), _ptr(a), None
+        lines = (c_char_p * max(1, len(comments)))(*[_b(c) for c in comments])
+        d = _lib.diag()
+        _lib.check(lib.gls_traj_write_columns(_b(path), tr.ptr, lines,
+                                              len(comments), cols, len(extra),
+                                              byref(d)), d)
+
+
+def read_params(path):
+    """Reads a parameter table (`glissando invert -o`) in its units: a
+    Record of its numeric columns (time_s, Q, ps_cmH2O, ...; NaN where a
+    frame has no value) with the metadata (side, method, converged, ...)
+    in .meta."""
+    return read_csv(path)

@@ -1,0 +1,82 @@
+/* The summary of an inversion as JSON (see glissando/params.h), and the
+ * recording's metadata every output of an inversion repeats (traj.h). */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "glissando/params.h"
+#include "glissando/traj.h"
+
+const char *const gls_traj_carried_keys[] = {"mm_per_px", "mm_per_px_source",
+                                             "fps_source", "left_side", NULL};
+
+const char *gls_traj_carried(const gls_traj *t, const char *key)
+{
+    const char *v = t && key ? gls_traj_meta(t, key) : NULL;
+    return v ? v : "unknown (not stated in the recording)";
+}
+
+static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
+                      const gls_params_extra *extra)
+{
+    cJSON *j = cJSON_CreateObject();
+    if (!j)
+        return NULL;
+    size_t flagged = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        flagged += r->flags[k] != 0;
+    cJSON_AddStringToObject(j, "method", info->method);
+    cJSON_AddBoolToObject(j, "converged", r->converged);
+    cJSON_AddNumberToObject(j, "iterations", r->iterations);
+    cJSON_AddNumberToObject(j, "simulations", (double)r->simulations);
+    cJSON_AddNumberToObject(j, "rk4_steps", (double)r->rk4_steps);
+    cJSON_AddNumberToObject(j, "correlation", isfinite(r->correlation) ? r->correlation : -2);
+    cJSON_AddNumberToObject(j, "f0_rel_rms", isfinite(r->f0_rel_rms) ? r->f0_rel_rms : -1);
+    cJSON_AddNumberToObject(j, "env_rel_rms", isfinite(r->env_rel_rms) ? r->env_rel_rms : -1);
+    if (isfinite(r->phase_rms_cycles))
+        cJSON_AddNumberToObject(j, "phase_rms_cycles", r->phase_rms_cycles);
+    if (r->two_sided) {
+        const double v[4] = {r->correlation_left, r->correlation_right,
+                             r->phase_lr_exp_deg, r->phase_lr_model_deg};
+        static const char *const keys[4] = {"correlation_left", "correlation_right",
+                                            "phase_lr_exp_deg", "phase_lr_model_deg"};
+        for (size_t i = 0; i < 4; i++)
+            if (isfinite(v[i]))
+                cJSON_AddNumberToObject(j, keys[i], v[i]);
+    }
+    cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
+    cJSON_AddNumberToObject(j, "samples", (double)r->n);
+    cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);
+    cJSON_AddNumberToObject(j, "frames", (double)r->nframes);
+    cJSON_AddNumberToObject(j, "frames_flagged", (double)flagged);
+    cJSON_AddNumberToObject(j, "steps_per_sample", r->steps_per_sample);
+    cJSON_AddStringToObject(j, "side", info->side);
+    if (info->source)
+        cJSON_AddStringToObject(j, "source", info->source);
+    cJSON_AddStringToObject(j, "note", r->note);
+    cJSON *rec = cJSON_AddObjectToObject(j, "recording");
+    for (size_t i = 0; rec && i < info->nmeta; i++)
+        cJSON_AddStringToObject(rec, info->meta_keys[i], info->meta_values[i]);
+    if (extra)
+        for (size_t i = 0; i < extra->n; i++)
+            cJSON_AddNumberToObject(j, extra->keys[i], extra->values[i]);
+    return j;
+}
+
+char *gls_params_summary_json(const gls_invert_result *r,
+                              const gls_params_info *info,
+                              const gls_params_extra *extra)
+{
+    if (!r || !info || !info->side || !info->method)
+        return NULL;
+    cJSON *j = summary(r, info, extra);
+    char *text = j ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
+    return text;
+}
+
+void gls_params_summary_free(char *text)
+{
+    /* cJSON_Print allocates with cJSON's allocator: the default, malloc. */
+    free(text);
+}
