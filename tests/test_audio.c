@@ -45,8 +45,32 @@ static void expect_fail(const char *path, gls_status want, const char *words,
           "%s: %s, '%s'", what, gls_strerror(st), d.message);
 }
 
-int main(void)
+/* The real pitch glide (EGG, 50 kHz, 16-bit mono). */
+static void real_egg(void)
 {
+    const char *egg = GLS_SHARED_DATA "/egg/svd_1022-a_lhl-egg.wav";
+    if (!tu_have_real(egg, "real EGG glide"))
+        return;
+    double *x = NULL, fs = 0.0;
+    size_t n = 0;
+    gls_diag d;
+    const gls_status st = gls_audio_read(egg, &x, &n, &fs, &d);
+    double peak = 0.0;
+    for (size_t i = 0; st == GLS_OK && i < n; i++)
+        peak = fmax(peak, fabs(x[i]));
+    CHECK(st == GLS_OK && fs == 50000.0 && n > 50000 && peak > 0.01 &&
+              peak <= 1.0,
+          "real EGG glide: %zu samples (%.2f s) at %g Hz, peak %.3f full scale",
+          n, (double)n / fs, fs, peak);
+    free(x);
+}
+
+int main(int argc, char **argv)
+{
+    if (tu_real_part(argc, argv)) {
+        real_egg();
+        return tu_finish();
+    }
     char tmp[] = "/tmp/test_audio_XXXXXX";
     if (!mkdtemp(tmp)) {
         perror("mkdtemp");
@@ -145,20 +169,6 @@ int main(void)
         fclose(fp);
     expect_fail(path, GLS_EFORMAT, "not a readable audio file",
                 "WAV cut inside its header");
-
-    /* The real pitch glide (EGG, 50 kHz, 16-bit mono). */
-    const char *egg = GLS_SHARED_DATA "/egg/svd_1022-a_lhl-egg.wav";
-    if (tu_have_real(egg, "real EGG glide")) {
-        st = gls_audio_read(egg, &x, &n, &fs, &d);
-        double peak = 0.0;
-        for (size_t i = 0; st == GLS_OK && i < n; i++)
-            peak = fmax(peak, fabs(x[i]));
-        CHECK(st == GLS_OK && fs == 50000.0 && n > 50000 && peak > 0.01 &&
-                  peak <= 1.0,
-              "real EGG glide: %zu samples (%.2f s) at %g Hz, peak %.3f full scale",
-              n, (double)n / fs, fs, peak);
-        free(x);
-    }
 
     const char *names[] = {"stereo.wav", "float.wav", "empty.wav", "text.wav",
                            "noframes.wav", "nan.wav", "cut.wav"};

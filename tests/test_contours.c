@@ -405,8 +405,12 @@ static void real_clips(void)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (tu_real_part(argc, argv)) {
+        real_clips();
+        return tu_finish();
+    }
     if (!mkdtemp(tmpdir)) {
         perror("mkdtemp");
         return 1;
@@ -414,7 +418,6 @@ int main(void)
     vertical();
     tilted();
     bad_files();
-    real_clips();
     const char *names[] = {"vertical_segdata.txt", "swapped.txt", "stray.txt",
                            "tilted.txt", "closed.txt"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {

@@ -1001,8 +1001,13 @@ static void test_clips(void)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (tu_real_part(argc, argv)) {
+        test_egg();
+        test_clips();
+        return tu_finish();
+    }
     test_pure_tone();
     test_shift_scale();
     test_cycles();
@@ -1011,7 +1016,5 @@ int main(void)
     test_unvoiced();
     test_errors();
     test_acceptance();
-    test_egg();
-    test_clips();
     return tu_finish();
 }

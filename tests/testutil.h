@@ -53,6 +53,14 @@ static inline int tu_have_real(const char *path, const char *what)
     return 0;
 }
 
+/* A test program with real-data parts runs them alone when called with
+ * the argument "real" (CTest's NAME_real, which skips as a whole when the
+ * data are absent) and only its synthetic parts otherwise. */
+static inline int tu_real_part(int argc, char **argv)
+{
+    return argc > 1 && strcmp(argv[1], "real") == 0;
+}
+
 /* The closing line and the exit status: 1 if a check failed, else 77
  * (CTest's SKIP_RETURN_CODE) if real data were missing, else 0. */
 static inline int tu_finish(void)
