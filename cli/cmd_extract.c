@@ -12,10 +12,11 @@
 #include "glissando/glottis.h"
 #include "glissando/glottis_draw.h"
 #include "glissando/io.h"
+#include "glissando/pvg.h"
 #include "glissando/video.h"
 
 typedef struct {
-    const char *video, *output, *kymogram, *overlay, *mask;
+    const char *video, *output, *kymogram, *overlay, *mask, *pvg, *pvg_plot;
     double mm_per_px, fps;
     int have_mm, have_fps, swap;
     unsigned long overlay_frames, drift_window;
@@ -64,6 +65,13 @@ static int parse_args(int argc, char **argv, extract_args *a)
          .seen = &a->have_midline, .count = 4, .what = "in pixels"},
         {CLI_OPTION("--kymogram", CLI_OPT_STRING, &a->kymogram, "K.png",
          "digital kymogram along the medial line, edges drawn")},
+        {CLI_OPTION("--pvg", CLI_OPT_STRING, &a->pvg, "P.csv",
+         "the phonovibrogram as a matrix CSV: one row a frame, time_s, "
+         "left_0..left_(P-1), right_0..right_(P-1), each fold's edge "
+         "distance from the midline along the glottis (docs/measures.md)")},
+        {CLI_OPTION("--pvg-plot", CLI_OPT_STRING, &a->pvg_plot, "P.png",
+         "the phonovibrogram as an image (left fold above, right fold "
+         "mirrored below), with a time axis and a colour bar")},
         {CLI_OPTION("--overlay", CLI_OPT_STRING, &a->overlay, "DIR",
          "PNG frames with the detected edges, for checking")},
         {CLI_OPTION("--overlay-frames", CLI_OPT_ULONG, &a->overlay_frames, "N",
@@ -207,6 +215,51 @@ static int write_mask(const extract_args *a, const gls_clip *c, double fps,
     return CLI_OK;
 }
 
+/* The phonovibrogram of the segmentation: its matrix (--pvg) and image
+ * (--pvg-plot), in mm with a calibration, else in px. */
+static int write_pvg(const extract_args *a, double fps, const gls_glottis *g)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_pvg *p = NULL;
+    const char *unit = a->have_mm ? "mm" : "px";
+    gls_status st = gls_pvg_from_glottis(g, fps, a->have_mm ? a->mm_per_px : 1.0,
+                                         &p, &diag);
+    if (st == GLS_OK && a->swap) { /* the sides as the CSV names them */
+        double *t = p->left;
+        p->left = p->right;
+        p->right = t;
+    }
+    if (st == GLS_OK && a->pvg) {
+        gls_output o;
+        st = gls_output_open(&o, a->pvg, &diag);
+        if (st == GLS_OK) {
+            char source[4200];
+            fprintf(o.fp, "# glissando extract: phonovibrogram of %s\n"
+                    "# position 0 is the midline's end a (midline_end_a_* of "
+                    "the trajectory CSV): extraction does not tell the "
+                    "anterior end from the posterior one\n",
+                    cli_meta_text(a->video, source, sizeof source));
+            st = gls_pvg_write_csv(p, unit, o.fp);
+            if (st == GLS_OK)
+                st = gls_output_commit(&o, &diag);
+            else
+                gls_output_abort(&o);
+        }
+    }
+    if (st == GLS_OK && a->pvg_plot) {
+        const double vmax = gls_pvg_max(p);
+        st = gls_pvg_draw_png(p, vmax > 0.0 ? vmax : 1.0, unit, a->pvg_plot,
+                              &diag);
+    }
+    gls_pvg_free(p);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "phonovibrogram");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
 /* One warning line per poor quality figure (the output is still written:
  * the user decides). */
 static void warn_quality(const gls_glottis_geometry *geo, size_t n)
@@ -235,13 +288,17 @@ int cmd_extract(int argc, char **argv)
         CLI_OUT("-o", a.output),
         CLI_OUT("--kymogram", a.kymogram),
         CLI_OUT("--mask", a.mask),
+        CLI_OUT("--pvg", a.pvg),
+        CLI_OUT("--pvg-plot", a.pvg_plot),
         CLI_FILES("--overlay", a.overlay, "overlay_*.png")};
     if (cli_check_paths("extract", paths, sizeof paths / sizeof paths[0]) !=
         CLI_CONTINUE)
         return CLI_USAGE;
-    if ((a.kymogram || a.overlay) && !gls_glottis_draw_available()) {
-        cli_error("extract: this build has no cairo, so --kymogram and "
-                  "--overlay cannot draw; install libcairo2-dev and rebuild");
+    if ((a.kymogram || a.overlay || a.pvg_plot) &&
+        !gls_glottis_draw_available()) {
+        cli_error("extract: this build has no cairo, so --kymogram, "
+                  "--overlay and --pvg-plot cannot draw; install "
+                  "libcairo2-dev and rebuild");
         return CLI_USAGE;
     }
     gls_glottis_options go = gls_glottis_default_options();
@@ -356,6 +413,8 @@ int cmd_extract(int argc, char **argv)
     }
     if (rc == CLI_OK && a.mask)
         rc = write_mask(&a, c, fps, g);
+    if (rc == CLI_OK && (a.pvg || a.pvg_plot))
+        rc = write_pvg(&a, fps, g);
     if (rc == CLI_OK) {
         const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
         warn_quality(geo, c->n);

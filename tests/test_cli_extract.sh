@@ -96,6 +96,30 @@ else
   bad "extract: $(cat "$tmp/err")"
 fi
 
+# The phonovibrogram: one matrix row a frame, time_s then P positions of
+# each fold; the fold that swings wider in the simulation (summed edge
+# distance) is the wider one in the matrix too (the sides are not swapped),
+# and the image is written.
+if "$bin" extract "$tmp/v.mp4" -o "$tmp/xp.csv" --mm-per-px 0.04 --pvg "$tmp/p.csv" \
+     --pvg-plot "$tmp/p.png" >/dev/null 2>"$tmp/err"; then
+  frames=$(grep -c '^[0-9]' "$tmp/xp.csv")
+  rows=$(grep -c '^[0-9]' "$tmp/p.csv")
+  P=$(sed -n 's/^# positions=//p' "$tmp/p.csv")
+  cols=$(grep '^time_s,' "$tmp/p.csv" | awk -F, '{ print NF }')
+  [ "$rows" = "$frames" ] && [ "$cols" = $((1 + 2 * P)) ] && grep -q '^# unit=mm$' "$tmp/p.csv" \
+    && ok "--pvg: $rows rows (the $frames frames) x $cols columns (time + 2 x $P positions), in mm" \
+    || bad "--pvg: $rows rows for $frames frames, $cols columns for P=$P"
+  wider=$(awk -F, -v P="$P" '/^[0-9]/ { for (i = 2; i <= P + 1; i++) if ($i != "nan") { l += $i; r += $(i + P) } }
+            END { print (l > r) ? "left" : "right" }' "$tmp/p.csv")
+  truth=$(awk -F, '/^[0-9]/ { l += $2; r += $3 } END { print (l > r) ? "left" : "right" }' "$tmp/sim.csv")
+  [ "$wider" = "$truth" ] && ok "--pvg: the $truth fold swings wider, as simulated" \
+    || bad "--pvg: the $wider fold swings wider, the simulation's $truth"
+  [ -s "$tmp/p.png" ] && [ "$(head -c 8 "$tmp/p.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] \
+    && ok "--pvg-plot writes a PNG" || bad "--pvg-plot: no PNG"
+else
+  bad "extract --pvg: $(cat "$tmp/err")"
+fi
+
 # Matroska cannot hold 4000 fps: the container states 1000, --fps fixes it.
 "$bin" render "$tmp/sim.csv" -o "$tmp/v.mkv" >/dev/null 2>&1
 "$bin" extract "$tmp/v.mkv" -o "$tmp/a.csv" >"$tmp/a.out" 2>&1

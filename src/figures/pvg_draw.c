@@ -137,7 +137,11 @@ gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
         cairo_set_source_surface(cr, img, 0, 0);
         cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
         cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
-        cairo_paint(cr);
+        /* The raster's rectangle only: a paint would pad its edge colours
+         * over the whole figure, labels and colour bar included. */
+        cairo_rectangle(cr, 0.0, 0.0, (double)p->frames,
+                        2.0 * (double)p->positions);
+        cairo_fill(cr);
         cairo_restore(cr);
         decorate(cr, p, vmax, unit, x0, y0, w, h);
         cairo_surface_flush(surf);
