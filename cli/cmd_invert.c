@@ -244,10 +244,15 @@ int cmd_invert(int argc, char **argv)
         if (rc == CLI_OK)
             rc = invert_write_extras(&o, res);
     }
-    if (rc == CLI_OK && !res->converged)
-        fprintf(stderr, "glissando: warning: %s did not converge within %u %s; "
-                "results written, frames flagged\n", a.method, res->iterations,
-                gls_invert_method_iterations_name(a.options.method));
+    if (rc == CLI_OK && !res->converged) {
+        /* The same count as the summary's frames_flagged. */
+        size_t flagged = 0;
+        for (size_t k = 0; k < res->nframes; k++)
+            flagged += res->flags[k] != 0;
+        fprintf(stderr, "glissando: warning: %s did not converge: %s; results "
+                "written, %zu of %zu frames flagged (flags column)\n", a.method,
+                res->status, flagged, res->nframes);
+    }
     const char *mm_source = gls_traj_meta(traj, "mm_per_px_source");
     if (rc == CLI_OK && mm_source && strncmp(mm_source, "assumed", 7) == 0)
         fprintf(stderr, "glissando: note: %s: the calibration %s mm per pixel "

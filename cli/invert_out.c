@@ -71,6 +71,8 @@ cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
         flagged += r->flags[k] != 0;
     cJSON_AddStringToObject(j, "method", o->method);
     cJSON_AddBoolToObject(j, "converged", r->converged);
+    if (!r->converged)
+        cJSON_AddStringToObject(j, "status", r->status);
     cJSON_AddNumberToObject(j, "iterations", r->iterations);
     cJSON_AddNumberToObject(j, "simulations", (double)r->simulations);
     cJSON_AddNumberToObject(j, "rk4_steps", (double)r->rk4_steps);

@@ -38,6 +38,26 @@ else
   bad "invert failed: $(cat "$tmp/err")"
 fi
 
+# Issue 12, honest status: stopped after one pass, the run is not
+# converged, and the warning's count of flagged frames is the summary's
+# frames_flagged and the flags column's.
+if "$bin" invert "$tmp/rec.csv" --side left --max-passes 1 -o "$tmp/p1.csv" \
+     --summary "$tmp/s1.json" 2>"$tmp/err1"; then
+  warn=$(grep 'did not converge' "$tmp/err1")
+  n_warn=$(echo "$warn" | sed -n 's/.* \([0-9]*\) of [0-9]* frames flagged.*/\1/p')
+  n_sum=$(sed -n 's/.*"frames_flagged":[[:space:]]*\([0-9]*\).*/\1/p' "$tmp/s1.json")
+  n_col=$(grep -v '^#' "$tmp/p1.csv" | tail -n +2 | awk -F, '$NF != "ok"' | wc -l)
+  conv=$(sed -n 's/.*"converged":[[:space:]]*\([a-z]*\).*/\1/p' "$tmp/s1.json")
+  if [ "$conv" = false ] && [ -n "$n_warn" ] && [ "$n_warn" = "$n_sum" ] && [ "$n_sum" = "$n_col" ] \
+     && grep -q '"status"' "$tmp/s1.json"; then
+    ok "one pass: not converged; warning, summary and flags all count $n_sum frames"
+  else
+    bad "one pass: converged=$conv, warning '$warn', frames_flagged $n_sum, flags column $n_col"
+  fi
+else
+  bad "invert --max-passes 1 failed: $(cat "$tmp/err1")"
+fi
+
 # One side asked for: the symmetric model, SPEC's columns.
 if "$bin" invert "$tmp/rec.csv" --side left -o "$tmp/p1.csv" --fit "$tmp/f1.csv" 2>"$tmp/err"; then
   want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,flags"

@@ -90,7 +90,12 @@ enum {
     GLS_FRAME_AMP_HIGH = 1u << 2, /* envelope above the model's reach */
     GLS_FRAME_Q_RANGE = 1u << 3,  /* f0 would need Q outside [q_min, q_max] */
     GLS_FRAME_JUMP = 1u << 4,     /* f0 differs > 25 % from a neighbour */
-    GLS_FRAME_UNFIT = 1u << 5     /* thresholds not met at this frame */
+    GLS_FRAME_UNFIT = 1u << 5,    /* the method's own thresholds not met */
+    /* The fit's bars (gls_invert_options.f0_bar, env_bar, phase_bar_cycles;
+     * every method): the fitted model misses the recording here. */
+    GLS_FRAME_F0_MISFIT = 1u << 6,    /* |f0 model / f0 recording - 1| */
+    GLS_FRAME_ENV_MISFIT = 1u << 7,   /* |env model / env recording - 1| */
+    GLS_FRAME_PHASE_MISFIT = 1u << 8  /* |phase error| (cycles) */
 };
 
 /* Measures, for signal x (n samples at fs_hz, in m), the f0 (Hz; NaN where
@@ -125,6 +130,14 @@ typedef struct {
     unsigned steps_per_sample; /* RK4 steps per sample; 0: at most 10 us */
     double ps_mean_window_s;   /* sliding mean of Ps (seed Fig. 5c)
                                   (GLS_PS_MEAN_WINDOW_S) */
+    /* The fit's bars, per fitted frame, for every method: relative f0
+     * misfit (0.05), relative envelope misfit (0.05, or three standard
+     * errors of the frame's amplitude if more) and phase error of the
+     * model against the recording (0.15 cycles). A frame beyond one is flagged
+     * (GLS_FRAME_*_MISFIT), and a run converges only when its method's
+     * own test holds and no fitted frame is beyond a bar
+     * (docs/inversion.md). */
+    double f0_bar, env_bar, phase_bar_cycles;
     gls_invert_fast_options fast;   /* used by gls_invert_method_fast */
     gls_invert_paper_options paper; /* used by gls_invert_method_paper */
     /* Optional progress report, fraction in [0, 1]; may be NULL. */
@@ -179,7 +192,12 @@ typedef struct {
     unsigned long long rk4_steps;
     double correlation;                /* Pearson r, fit vs recording, raw */
     double f0_rel_rms, env_rel_rms;    /* over usable frames */
-    double phase_rms_cycles;           /* fast: last measured phase error */
+    double phase_rms_cycles;           /* RMS phase error of the final model
+                                          over the fitted frames (cycles);
+                                          NaN if no frame's was measured */
+    double *phase_err_cycles;          /* per frame: the final model's phase
+                                          error (cycles, positive: the model
+                                          is late); NaN where not measured */
     double elapsed_s;
     unsigned steps_per_sample;
     /* Both sides (the input had x_right_m): the ratio q_asym per frame
@@ -195,6 +213,9 @@ typedef struct {
     double correlation_left, correlation_right;
     double phase_lr_exp_deg, phase_lr_model_deg;
     char note[512];                    /* frames flagged, as time spans */
+    /* Why converged is 0, in words ("" when converged): the method's own
+     * test, and/or how many frames miss which bar. */
+    char status[256];
 } gls_invert_result;
 
 /* Frees r; NULL is allowed. */

@@ -26,7 +26,8 @@ void gls_invert_result_free(gls_invert_result *r) { free(r); }
 
 static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
 {
-    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n;
+    /* Per frame: 9 columns, then the verdict's phase errors. */
+    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + nframes;
     if (nframes > SIZE_MAX / 16 || n > SIZE_MAX / 16)
         return NULL;
     gls_invert_result *r = calloc(1, sizeof *r + nd * sizeof(double) +
@@ -51,6 +52,7 @@ static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
         r->fit_right_m = d + 9 * nframes + 3 * n;
     }
     r->two_sided = two_sided;
+    r->phase_err_cycles = d + nd - nframes;
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;
@@ -95,6 +97,7 @@ static gls_status check_input(const gls_invert_input *in,
         }
     }
     if (!o->method || !(o->q_min > 0.0) || !(o->q_max > o->q_min) ||
+        !(o->f0_bar > 0.0) || !(o->env_bar > 0.0) || !(o->phase_bar_cycles > 0.0) ||
         !o->method->options_ok(o)) {
         gls_diag_set(diag, "bad inversion options");
         return GLS_EINVAL;
@@ -231,6 +234,7 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     memcpy(res->fit_m, w->x_model, in->n * sizeof(double));
     memcpy(res->t_s, in->t_s, nk * sizeof(double));
     fill_frames(w, res);
+    gls__invert_judge(w, res); /* after the method's flags: status.c */
     /* Sliding mean of Ps over the fitted frames (seed Fig. 5c): frames not
      * fitted are NaN in ps_pa, so the mean skips them. */
     if (gls_signal_sliding_mean(in->t_s, res->ps_pa, nk, w->o->ps_mean_window_s,
@@ -267,6 +271,9 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
         {GLS_FRAME_Q_RANGE, "f0 beyond the model's reach (Q clipped)"},
         {GLS_FRAME_JUMP, "f0 jump"},
         {GLS_FRAME_UNFIT, "not fitted to the thresholds"},
+        {GLS_FRAME_F0_MISFIT, "f0 beyond the bar"},
+        {GLS_FRAME_ENV_MISFIT, "envelope beyond the bar"},
+        {GLS_FRAME_PHASE_MISFIT, "phase beyond the bar"},
     };
     for (size_t i = 0; i < sizeof notes / sizeof notes[0]; i++)
         note_spans(res->note, sizeof res->note, in, w->flags, notes[i].bit,

@@ -137,6 +137,11 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag);
  * amplitude ratio (recording / model) with its standard error, per usable
  * knot, into w->lag_s, w->amp_ratio, w->amp_se (NaN where none). */
 void gls__invert_measure_lags(gls_invert_work *w);
+/* After gls__invert_measure_lags: the amplitude ratios and their errors
+ * again, with the model taken at each knot's sub-sample lag (at a few
+ * samples per cycle, the whole-sample lag misaligns the cycles by up to
+ * half a sample, which biases the slope low). */
+void gls__invert_measure_amp_at_lag(gls_invert_work *w);
 /* The same on the right (two-sided): right recording against the right
  * model, each knot searched around its left lag, into w->lag_r, w->amp_r,
  * w->amp_se_r. */
@@ -155,6 +160,13 @@ gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
 /* Pearson r of the model against the recording, raw samples (NaN if
  * undefined). */
 double gls__invert_correlation(const gls_invert_work *w);
+/* The verdict (status.c), after the final simulation and its analysis:
+ * measures the final model's phase error per frame, flags the fitted
+ * frames beyond the options' bars (GLS_FRAME_*_MISFIT), sets
+ * res->phase_rms_cycles and res->phase_err_cycles, and keeps
+ * res->converged (the method's own test) only if no fitted frame is
+ * flagged as misfit or unfit; res->status says why not. */
+void gls__invert_judge(gls_invert_work *w, gls_invert_result *res);
 /* Advances w->start_shift_s by the lag at the first measured knot, scaled
  * by the ratio of that knot's period to the first knot's with scaled. */
 void gls__invert_align_start(gls_invert_work *w, int scaled);

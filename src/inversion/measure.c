@@ -99,27 +99,40 @@ static int best_lag(double fs, const double *x, const double *model,
  * lag best_l, over the samples where the model is well open: near closure
  * the camera clips its noise at zero, which would bias the slope. Sets
  * w->amp_ratio[k] and the relative standard error w->amp_se[k]. */
+/* The model at sample i + lag (samples; linear between samples), or NaN
+ * outside it. With a whole lag it is the sample itself. */
+static double model_at(const gls_invert_work *w, const double *model, long i,
+                       double lag)
+{
+    const double fl = floor(lag);
+    const long j = i + (long)fl;
+    const double u = lag - fl;
+    if (j < 0 || j >= (long)w->n_model || (u > 0.0 && j + 1 >= (long)w->n_model))
+        return NAN;
+    return u > 0.0 ? model[j] + u * (model[j + 1] - model[j]) : model[j];
+}
+
 static void amplitude(const gls_invert_work *w, const double *x,
-                      const double *model, lag_window win, long best_l,
+                      const double *model, lag_window win, double lag,
                       double *ratio, double *se_out)
 {
     double mmax = 0.0;
     for (long i = win.lo; i <= win.hi; i++) {
-        const long j = i + best_l;
-        if (j >= 0 && j < (long)w->n_model)
-            mmax = fmax(mmax, model[j]);
+        const double m = model_at(w, model, i, lag);
+        if (isfinite(m))
+            mmax = fmax(mmax, m);
     }
     double se = 0, sm = 0, smm = 0, sem = 0, see = 0;
     long cnt = 0;
     for (long i = win.lo; i <= win.hi; i++) {
-        const long j = i + best_l;
-        if (j < 0 || j >= (long)w->n_model || model[j] < 0.3 * mmax)
+        const double m = model_at(w, model, i, lag);
+        if (!(m >= 0.3 * mmax))
             continue;
         see += x[i] * x[i];
         se += x[i];
-        sm += model[j];
-        smm += model[j] * model[j];
-        sem += x[i] * model[j];
+        sm += m;
+        smm += m * m;
+        sem += x[i] * m;
         cnt++;
     }
     const double vm = cnt > 4 ? smm - sm * sm / (double)cnt : 0.0;
@@ -150,7 +163,7 @@ void gls__invert_measure_lags(gls_invert_work *w)
             continue;
         w->lag_s[k] = lag / fs;
         prev_lag = w->lag_s[k];
-        amplitude(w, w->in->x_m, w->x_model, win, best_l, &w->amp_ratio[k],
+        amplitude(w, w->in->x_m, w->x_model, win, (double)best_l, &w->amp_ratio[k],
                   &w->amp_se[k]);
     }
 }
@@ -169,9 +182,18 @@ void gls__invert_measure_lags_right(gls_invert_work *w)
                       &best_l))
             continue;
         w->lag_r[k] = lag / fs;
-        amplitude(w, w->in->x_right_m, w->x_model_r, win, best_l, &w->amp_r[k],
+        amplitude(w, w->in->x_right_m, w->x_model_r, win, (double)best_l, &w->amp_r[k],
                   &w->amp_se_r[k]);
     }
+}
+
+void gls__invert_measure_amp_at_lag(gls_invert_work *w)
+{
+    const double fs = w->in->fs_hz;
+    for (size_t k = 0; k < w->nk; k++)
+        if (w->usable[k] && isfinite(w->lag_s[k]))
+            amplitude(w, w->in->x_m, w->x_model, knot_window(w, k), w->lag_s[k] * fs,
+                      &w->amp_ratio[k], &w->amp_se[k]);
 }
 
 static int cmp_double(const void *a, const void *b)

@@ -63,6 +63,9 @@ gls_invert_options gls_invert_default_options(void)
     o.q_max = 8.0;
     o.steps_per_sample = 0;
     o.ps_mean_window_s = GLS_PS_MEAN_WINDOW_S;
+    o.f0_bar = 0.05;
+    o.env_bar = 0.05;
+    o.phase_bar_cycles = 0.15;
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;

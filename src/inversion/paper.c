@@ -28,11 +28,20 @@ static double paper_hop_s(const gls_signal_options *sp)
     return 0.5 * (sp->window_s > 0.0 ? sp->window_s : 4.0 / sp->fmin_hz);
 }
 
-static int paper_frame_fitted(const gls_invert_options *o, double f0_rel_err,
-                              double env_rel_err)
+/* Flags the usable knots whose last local measurement (w->f0_mod,
+ * w->env_mod against w->f0_loc, w->env_loc: what the rules compare) misses
+ * a threshold, so that the flags say what the method's own test says. */
+static void paper_flag_unfit(gls_invert_work *w)
 {
-    return !(fabs(f0_rel_err) > o->paper.f0_tol ||
-             fabs(env_rel_err) > o->paper.env_tol);
+    const gls_invert_paper_options *po = &w->o->paper;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k] || !isfinite(w->f0_loc[k]) || !isfinite(w->env_loc[k]))
+            continue;
+        const double fm = w->f0_mod[k], em = w->env_mod[k];
+        if (!(fabs(fm - w->f0_loc[k]) <= po->f0_tol * w->f0_loc[k]) ||
+            !(fabs(em - w->env_loc[k]) <= po->env_tol * w->env_loc[k]))
+            w->flags[k] |= GLS_FRAME_UNFIT;
+    }
 }
 
 /* The start: seed Eq. 4, Q = 2 pi f0 sqrt(m0 / k0) with the lower mass's
@@ -142,6 +151,7 @@ static gls_status paper_run(gls_invert_work *w, gls_invert_result *res,
         gls__invert_fill_unusable(w);
     }
     res->converged = f0_ok && env_ok;
+    paper_flag_unfit(w);
     res->iterations = it < po->max_iterations ? it + 1 : po->max_iterations;
     return GLS_OK;
 }
@@ -155,7 +165,7 @@ static const gls_invert_method_type paper_type = {
     paper_default_options,
     paper_options_ok,
     paper_run,
-    paper_frame_fitted,
+    NULL, /* its own test flags the knots (paper_flag_unfit) */
 };
 
 const gls_invert_method_type *const gls_invert_method_paper = &paper_type;

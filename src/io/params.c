@@ -50,6 +50,8 @@ static const struct {
     {GLS_FRAME_UNVOICED, "unvoiced"}, {GLS_FRAME_AMP_LOW, "amp_low"},
     {GLS_FRAME_AMP_HIGH, "amp_high"}, {GLS_FRAME_Q_RANGE, "q_range"},
     {GLS_FRAME_JUMP, "f0_jump"},      {GLS_FRAME_UNFIT, "unfit"},
+    {GLS_FRAME_F0_MISFIT, "f0_misfit"}, {GLS_FRAME_ENV_MISFIT, "env_misfit"},
+    {GLS_FRAME_PHASE_MISFIT, "phase_misfit"},
 };
 
 const char *gls_params_column_name(gls_params_column c)

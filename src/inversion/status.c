@@ -1,0 +1,101 @@
+/* The fit's verdict, shared by every method (see invert_impl.h and
+ * docs/inversion.md, "Converged"): the final model's misfits per frame
+ * against the bars of gls_invert_options, the flags that say where, and
+ * whether the run converged. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "inversion/invert_impl.h"
+
+/* The bits this verdict sets (the method's own GLS_FRAME_UNFIT counts
+ * against convergence as they do). */
+#define MISFIT_BITS                                                          \
+    (GLS_FRAME_F0_MISFIT | GLS_FRAME_ENV_MISFIT | GLS_FRAME_PHASE_MISFIT |   \
+     GLS_FRAME_UNFIT)
+
+/* Appends to buf (capacity cap) "sep N frame(s) WHAT" if n > 0. */
+static void add_count(char *buf, size_t cap, size_t n, const char *what)
+{
+    if (n == 0)
+        return;
+    const size_t len = strlen(buf);
+    snprintf(buf + len, cap - len, "%s%zu frame%s %s", len ? "; " : "", n,
+             n == 1 ? "" : "s", what);
+}
+
+void gls__invert_judge(gls_invert_work *w, gls_invert_result *res)
+{
+    const gls_invert_options *o = w->o;
+    gls__invert_measure_lags(w);
+    gls__invert_measure_amp_at_lag(w);
+    /* The local measures (the scratch is free after the method's run). */
+    double *f0_mod_loc = w->scratch, *env_mod_loc = w->scratch + w->nk;
+    if (gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc) != GLS_OK ||
+        gls__invert_analyze_local(w, w->x_model, f0_mod_loc, env_mod_loc) != GLS_OK)
+        for (size_t k = 0; k < w->nk; k++)
+            w->env_loc[k] = NAN;
+    double sp = 0.0;
+    size_t np = 0, n_f0 = 0, n_env = 0, n_ph = 0, n_unfit = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        res->phase_err_cycles[k] = NAN;
+        if (!w->usable[k])
+            continue;
+        if (isfinite(w->lag_s[k])) {
+            const double ph = w->lag_s[k] * gls__invert_knot_f0(w, k);
+            res->phase_err_cycles[k] = ph;
+            sp += ph * ph;
+            np++;
+            if (fabs(ph) > o->phase_bar_cycles) {
+                w->flags[k] |= GLS_FRAME_PHASE_MISFIT;
+                n_ph++;
+            }
+        }
+        /* A frame whose model has no f0 or envelope there misses both. */
+        const double df = (w->f0_mod[k] - w->f0_exp[k]) / w->f0_exp[k];
+        const double de = (w->env_mod[k] - w->env_exp[k]) / w->env_exp[k];
+        if (!(fabs(df) <= o->f0_bar)) {
+            w->flags[k] |= GLS_FRAME_F0_MISFIT;
+            n_f0++;
+        }
+        /* The envelope, twice: the analyzer's (the frame's window, as
+         * env_rel_rms) and the local one, the mean peak of the cycles
+         * around the knot, measured alike on model and recording
+         * (gls_invert_analyzer_local), which sees what a 50 ms window
+         * averages away. Each bar widens to three standard errors of the
+         * knot's amplitude (the lag window's regression of recording on
+         * model: the camera's noise and the waveform the model does not
+         * share), so a coarse camera's noise is no misfit, but a model
+         * too small or too large for the cycles it faces is. */
+        const double se = isfinite(w->amp_se[k]) ? 3.0 * w->amp_se[k] : 0.0;
+        const double bar_env = fmax(o->env_bar, se);
+        const double dl = env_mod_loc[k] / w->env_loc[k] - 1.0;
+        if (!(fabs(de) <= bar_env) ||
+            (isfinite(w->env_loc[k]) && !(fabs(dl) <= bar_env))) {
+            w->flags[k] |= GLS_FRAME_ENV_MISFIT;
+            n_env++;
+        }
+        n_unfit += (w->flags[k] & GLS_FRAME_UNFIT) != 0;
+    }
+    res->phase_rms_cycles = np ? sqrt(sp / (double)np) : NAN;
+    char *s = res->status;
+    const size_t cap = sizeof res->status;
+    s[0] = '\0';
+    if (!res->converged)
+        snprintf(s, cap, "the %s method's own test did not hold within %u %s",
+                 gls_invert_method_name(o->method), res->iterations,
+                 gls_invert_method_iterations_name(o->method));
+    char bars[96];
+    snprintf(bars, sizeof bars, "beyond the f0 bar (%.3g)", o->f0_bar);
+    add_count(s, cap, n_f0, bars);
+    snprintf(bars, sizeof bars, "beyond the envelope bar (%.3g)", o->env_bar);
+    add_count(s, cap, n_env, bars);
+    snprintf(bars, sizeof bars, "beyond the phase bar (%.3g cycles)",
+             o->phase_bar_cycles);
+    add_count(s, cap, n_ph, bars);
+    add_count(s, cap, n_unfit, "outside the method's own thresholds");
+    size_t bad = 0;
+    for (size_t k = 0; k < w->nk; k++)
+        bad += w->usable[k] && (w->flags[k] & MISFIT_BITS);
+    res->converged = res->converged && bad == 0;
+}

@@ -1,0 +1,206 @@
+/* Issue 12 on synthetic recordings with known Q(t), Ps(t): honest status
+ * (converged means the fit's bars hold, the flags and the status agree),
+ * Ps tremor and steps, vibrato, phonation gaps. `test_invert_status
+ * report` prints every case's scores instead of checking. */
+#include <gsl/gsl_errno.h>
+#include <string.h>
+
+#include "invert_cases.h"
+
+static const ic_case cases[] = {
+    {"glide", ic_glide, {0.27}, 0.27, 3704, 0.01, 0.02},
+    {"tremor2", ic_tremor, {1.3, 10, 0.2, 2}, 0.6, 4000, 0.01, 0.02},
+    {"tremor5", ic_tremor, {1.3, 10, 0.2, 5}, 0.6, 4000, 0.01, 0.02},
+    {"tremor10", ic_tremor, {1.3, 10, 0.1, 10}, 0.6, 4000, 0.01, 0.02},
+    {"tremor10x20", ic_tremor, {1.3, 10, 0.2, 10}, 0.6, 4000, 0.01, 0.02},
+    {"step18", ic_step, {1.3, 8, 16, 0.2, 0.018}, 0.4, 4000, 0.01, 0.02},
+    {"step30", ic_step, {1.3, 8, 16, 0.2, 0.030}, 0.4, 4000, 0.01, 0.02},
+    {"vibrato5", ic_vibrato, {1.3, 10, 0.03, 5}, 0.6, 4000, 0.01, 0.02},
+    {"vibrato6", ic_vibrato, {1.3, 10, 0.03, 6}, 0.6, 4000, 0.01, 0.02},
+    {"gap20", ic_gap, {1.3, 10, 0.2, 0.020, 0.005}, 0.45, 4000, 0.01, 0.02},
+    {"gap30", ic_gap, {1.3, 10, 0.2, 0.030, 0.005}, 0.45, 4000, 0.01, 0.02},
+};
+#define NCASES (sizeof cases / sizeof cases[0])
+
+static size_t count_flagged(const gls_invert_result *r)
+{
+    size_t c = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        c += r->flags[k] != 0;
+    return c;
+}
+
+static void report(const char *only)
+{
+    printf("%-12s %7s %7s %7s %7s %6s %5s %4s %5s %s\n", "case", "med dQ", "p95 dQ",
+           "med dPs", "p95 dPs", "swing", "corr", "sims", "flag", "status");
+    for (size_t i = 0; i < NCASES; i++) {
+        const ic_case *c = &cases[i];
+        if (only && strcmp(only, c->name) != 0)
+            continue;
+        size_t n = 0;
+        double *x = ic_record(c, 1, &n);
+        gls_invert_result *r = NULL;
+        gls_diag d;
+        gls_diag_clear(&d);
+        if (!x || ic_invert(x, n, c->fs_hz, NULL, &r, &d) != GLS_OK) {
+            printf("%-12s failed: %s\n", c->name, d.message);
+            free(x);
+            continue;
+        }
+        const double T = c->duration_s;
+        double s0 = INFINITY, s1 = -INFINITY;
+        if (c->truth == ic_gap)
+            s0 = c->par[2] - 0.02, s1 = c->par[2] + c->par[3] + 2 * c->par[4] + 0.02;
+        const ic_scores sc = ic_score(c, r, 0.05 * T, 0.95 * T, s0, s1);
+        printf("%-12s %6.2f%% %6.2f%% %6.2f%% %6.2f%% %6.3f %5.3f %4lu %2zu/%zu %s%s\n",
+               c->name, 100 * sc.med_q, 100 * sc.p95_q, 100 * sc.med_ps,
+               100 * sc.p95_ps, sc.swing_ps, r->correlation, r->simulations,
+               count_flagged(r), r->nframes, r->converged ? "converged" : "NOT: ",
+               r->status);
+        if (getenv("IC_FRAMES"))
+            for (size_t k = 0; k < r->nframes; k++) {
+                double q, ps;
+                c->truth(c->par, r->t_s[k], &q, &ps);
+                printf("  %.4f Q %.4f/%.4f Ps %.3f/%.3f f0 %.1f/%.1f env %.4f/%.4f ph %.3f fl %u\n",
+                       r->t_s[k], r->q[k], q, r->ps_pa[k] / GLS_PA_PER_CMH2O, ps,
+                       r->f0_exp_hz[k], r->f0_model_hz[k], 1e3 * r->env_exp_m[k],
+                       1e3 * r->env_model_m[k], r->phase_err_cycles[k], r->flags[k]);
+            }
+        gls_invert_result_free(r);
+        free(x);
+    }
+}
+
+/* A recording whose envelope the model cannot follow: a stationary
+ * recording (Q 1.3, Ps 10) whose samples in [t0, t0 + len] are scaled by
+ * gain (the edges step from one sample to the next, faster than the
+ * limit cycle's amplitude can answer any pressure). */
+static double *burst_record(double gain, double t0, double len, size_t *n)
+{
+    const ic_case c = {"burst", ic_tremor, {1.3, 10, 0, 1}, 0.4, 4000, 0.01, 0.02};
+    double *x = ic_record(&c, 3, n);
+    for (size_t i = 0; x && i < *n; i++) {
+        const double t = (double)i / c.fs_hz;
+        if (t >= t0 && t <= t0 + len)
+            x[i] *= gain;
+    }
+    return x;
+}
+
+static void report_burst(double gain, double len)
+{
+    size_t n = 0;
+    double *x = burst_record(gain, 0.2, len, &n);
+    gls_invert_result *r = NULL;
+    gls_diag d;
+    if (ic_invert(x, n, 4000, NULL, &r, &d) == GLS_OK) {
+        printf("burst x%.2f %.0f ms: %s %s; %zu flagged; note %s\n", gain, 1e3 * len,
+               r->converged ? "converged" : "NOT", r->status, count_flagged(r), r->note);
+        gls_invert_result_free(r);
+    }
+    free(x);
+}
+
+/* The number N in the result's status "N frame(s) WHAT", or 0. */
+static size_t status_count(const gls_invert_result *r, const char *what)
+{
+    const char *p = strstr(r->status, what);
+    if (!p)
+        return 0;
+    while (p > r->status && p[-1] != ';')
+        p--;
+    return (size_t)strtoul(p[0] == ' ' ? p + 1 : p, NULL, 10);
+}
+
+static size_t count_bits(const gls_invert_result *r, unsigned bits)
+{
+    size_t c = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        c += (r->flags[k] & bits) != 0;
+    return c;
+}
+
+/* Item 3: converged means the bars hold; the status, the flags and
+ * phase_rms_cycles agree with what was measured. */
+static void check_status(void)
+{
+    gls_diag d;
+    gls_invert_result *r = NULL;
+    size_t n = 0;
+    double *x = ic_record(&cases[0], 7, &n);
+    /* A clean glide: converged, nothing flagged, the phase measured. */
+    gls_diag_clear(&d);
+    CHECK(x && ic_invert(x, n, 3704, NULL, &r, &d) == GLS_OK, "glide inverts (%s)",
+          d.message);
+    if (r) {
+        CHECK(r->converged && r->status[0] == '\0' && count_flagged(r) == 0,
+              "glide: converged, status '%s', %zu frames flagged", r->status,
+              count_flagged(r));
+        size_t measured = 0;
+        for (size_t k = 0; k < r->nframes; k++)
+            measured += isfinite(r->phase_err_cycles[k]);
+        CHECK(isfinite(r->phase_rms_cycles) && r->phase_rms_cycles > 0 &&
+                  r->phase_rms_cycles < 0.02 && measured > r->nframes * 9 / 10,
+              "glide: phase_rms_cycles %.5f measured at %zu of %zu frames",
+              r->phase_rms_cycles, measured, r->nframes);
+    }
+    gls_invert_result_free(r);
+    /* The paper method stopped early: not converged, its own test named,
+     * and as many frames flagged as the status counts. */
+    gls_invert_options o = gls_invert_default_options();
+    o.method = gls_invert_method_paper;
+    o.paper.max_iterations = 40;
+    gls_diag_clear(&d);
+    CHECK(ic_invert(x, n, 3704, &o, &r, &d) == GLS_OK, "paper, 40 iterations (%s)",
+          d.message);
+    if (r) {
+        CHECK(!r->converged && strstr(r->status, "paper method's own test") &&
+                  status_count(r, "outside the method's own thresholds") ==
+                      count_bits(r, GLS_FRAME_UNFIT) &&
+                  count_bits(r, GLS_FRAME_UNFIT) > 0 && isfinite(r->phase_rms_cycles),
+              "paper stopped early: status '%s', %zu frames unfit, phase rms %.4f",
+              r->status, count_bits(r, GLS_FRAME_UNFIT), r->phase_rms_cycles);
+    }
+    gls_invert_result_free(r);
+    free(x);
+    /* An envelope the model cannot follow: a 30 ms burst of 1.5 times the
+     * amplitude from 0.2 s. */
+    x = burst_record(1.5, 0.2, 0.03, &n);
+    gls_diag_clear(&d);
+    CHECK(x && ic_invert(x, n, 4000, NULL, &r, &d) == GLS_OK, "burst inverts (%s)",
+          d.message);
+    if (r) {
+        size_t near = 0, far = 0;
+        for (size_t k = 0; k < r->nframes; k++) {
+            if (!(r->flags[k] & GLS_FRAME_ENV_MISFIT))
+                continue;
+            if (r->t_s[k] > 0.1 && r->t_s[k] < 0.33)
+                near++;
+            else
+                far++;
+        }
+        CHECK(!r->converged && near >= 5 && far == 0 &&
+                  status_count(r, "beyond the envelope bar") ==
+                      count_bits(r, GLS_FRAME_ENV_MISFIT),
+              "burst: not converged (%s); %zu frames flagged within 0.1 s of "
+              "the burst, %zu elsewhere; note: %s", r->status, near, far, r->note);
+    }
+    gls_invert_result_free(r);
+    free(x);
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off();
+    if (argc > 1 && strcmp(argv[1], "report") == 0) {
+        report(argc > 2 ? argv[2] : NULL);
+        report_burst(1.5, 0.03);
+        report_burst(0.6, 0.03);
+        report_burst(1.5, 0.01);
+        report_burst(0.6, 0.01);
+        return 0;
+    }
+    check_status();
+    return tu_finish();
+}
