@@ -27,6 +27,8 @@ static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
         flagged += r->flags[k] != 0;
     cJSON_AddStringToObject(j, "method", info->method);
     cJSON_AddBoolToObject(j, "converged", r->converged);
+    if (!r->converged)
+        cJSON_AddStringToObject(j, "status", r->status);
     cJSON_AddNumberToObject(j, "iterations", r->iterations);
     cJSON_AddNumberToObject(j, "simulations", (double)r->simulations);
     cJSON_AddNumberToObject(j, "rk4_steps", (double)r->rk4_steps);
