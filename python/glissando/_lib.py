@@ -225,6 +225,8 @@ class InvertOptions(Structure):
     _fields_ = [("method", c_void_p), ("q_min", c_double),
                 ("q_max", c_double), ("steps_per_sample", c_uint),
                 ("ps_mean_window_s", c_double),
+                ("f0_bar", c_double), ("env_bar", c_double),
+                ("phase_bar_cycles", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
                 ("progress", PROGRESS), ("progress_user", c_void_p)]
 
@@ -240,12 +242,14 @@ class InvertResult(Structure):
                 ("simulations", c_ulong), ("rk4_steps", c_ulonglong),
                 ("correlation", c_double), ("f0_rel_rms", c_double),
                 ("env_rel_rms", c_double), ("phase_rms_cycles", c_double),
+                ("phase_err_cycles", DP),
                 ("elapsed_s", c_double), ("steps_per_sample", c_uint),
                 ("two_sided", c_int), ("q_asym", DP), ("exp_right_m", DP),
                 ("fit_right_m", DP), ("correlation_left", c_double),
                 ("correlation_right", c_double),
                 ("phase_lr_exp_deg", c_double),
-                ("phase_lr_model_deg", c_double), ("note", c_char * 512)]
+                ("phase_lr_model_deg", c_double), ("note", c_char * 512),
+                ("status", c_char * 256)]
 
 
 class ParamsInfo(Structure):
