@@ -52,6 +52,7 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
 add_library(glissando_core STATIC
   src/common/status.c
   src/common/grow.c
+  src/common/source_date.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
@@ -125,6 +126,8 @@ set(GLS_FIGURES_SOURCES
   src/figures/figure_draw.c
   src/figures/seed_figures.c
   src/figures/pvg_draw.c
+  src/figures/record_figures.c
+  src/figures/doc.c
 )
 add_library(glissando STATIC
   ${GLS_IO_SOURCES}
@@ -162,6 +165,11 @@ add_executable(glissando_cli
   cli/cmd_import_contours.c
   cli/cmd_analyze.c
   cli/cmd_measure.c
+  cli/pipeline.c
+  cli/report_pdf.c
+  cli/cmd_report.c
+  cli/cmd_run.c
+  cli/run_summary.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_include_directories(glissando_cli PRIVATE

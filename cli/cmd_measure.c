@@ -29,7 +29,8 @@ static const char measure_description[] =
     "sides as partial areas left_area_*/right_area_* or glottal_area_left_*/\n"
     "glottal_area_right_*, else as edges left_mm/right_mm or left_px/\n"
     "right_px), a simulate output (the same names) or an invert --fit output\n"
-    "(model_mm; no sides).\n";
+    "(model_mm; no sides). Without an area column (import-contours' output)\n"
+    "the waveform is the glottal width, left_mm + right_mm.\n";
 
 /* Area columns looked for, in order, unless --column names one. */
 static const char *const area_names[] = {"glottal_area_mm2",
@@ -155,10 +156,19 @@ static int read_input(const measure_args *a, measure_input *in)
             ca = 1 + i;
     const double *time = t->data;
     const size_t n = t->rows;
-    if (!ca || n < 3 || !(time[(n - 1) * t->cols] > time[0])) {
+    size_t cs = 0;
+    for (size_t i = 0; !cs && i < NSIDE; i++)
+        if (t->present[1 + NAREA + 2 * i] && t->present[2 + NAREA + 2 * i])
+            cs = 1 + NAREA + 2 * i;
+    /* Without an area (import-contours' trajectories), the glottal width
+     * at the medial third, left + right edge distance, is the waveform:
+     * every quotient is a ratio of times (docs/measures.md). */
+    const int width = !ca && cs >= 1 + NAREA + 2 * (NSIDE - 2);
+    if ((!ca && !width) || n < 3 || !(time[(n - 1) * t->cols] > time[0])) {
         cli_error("measure: %s: %s", a->input,
-                  !ca ? "no area column (glottal_area_mm2, glottal_area_px2, "
-                        "model_mm; or give --column)"
+                  !ca && !width ? "no area column (glottal_area_mm2, "
+                        "glottal_area_px2, model_mm) nor edges (left_mm, "
+                        "right_mm); give --column"
                       : "fewer than 3 rows or time_s not increasing");
         gls_table_free(t);
         return CLI_DATA;
@@ -166,11 +176,10 @@ static int read_input(const measure_args *a, measure_input *in)
     in->n = n;
     in->t0_s = time[0];
     in->fs_hz = (double)(n - 1) / (time[(n - 1) * t->cols] - time[0]);
-    in->area_name = a->column ? a->column : area_names[ca - 1];
-    size_t cs = 0;
-    for (size_t i = 0; !cs && i < NSIDE; i++)
-        if (t->present[1 + NAREA + 2 * i] && t->present[2 + NAREA + 2 * i])
-            cs = 1 + NAREA + 2 * i;
+    in->area_name = a->column ? a->column
+                    : width ? (cs == 1 + NAREA + 2 * (NSIDE - 2) ? "left_mm+right_mm"
+                                                                 : "left_px+right_px")
+                            : area_names[ca - 1];
     in->area = malloc(n * sizeof(double));
     if (cs) {
         in->left = malloc(n * sizeof(double));
@@ -181,7 +190,11 @@ static int read_input(const measure_args *a, measure_input *in)
         gls_table_free(t);
         return CLI_DATA;
     }
-    column(t, ca, in->area);
+    if (width)
+        for (size_t k = 0; k < n; k++)
+            in->area[k] = t->data[k * t->cols + cs] + t->data[k * t->cols + cs + 1];
+    else
+        column(t, ca, in->area);
     if (cs) {
         column(t, cs, in->left);
         column(t, cs + 1, in->right);

@@ -25,6 +25,10 @@ const cli_command cli_commands[] = {
      "segmented glottal contours to a trajectory CSV"},
     {"measure", cmd_measure, "glottal-area-waveform measures per cycle "
      "(open quotient, jitter, ...)"},
+    {"report", cmd_report, "one recording to a PDF report (extract, invert, "
+     "measure, figures)"},
+    {"run", cmd_run, "a batch of recordings to reports, a summary table and "
+     "an index page"},
 };
 const size_t cli_command_count = sizeof cli_commands / sizeof cli_commands[0];
 

@@ -14,6 +14,8 @@ packages=(
   fonts-dejavu-core   # the figures' typeface
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # video
   clang libclang-rt-14-dev  # libFuzzer and sanitizer runtimes (CI)
+  poppler-utils       # tests: pdftoppm, pdfimages, pdfinfo check the reports
+  chromium            # tests: index.html rendered headless (large, ~100 MB)
 )
 
 missing=()

@@ -84,6 +84,20 @@ sys.exit(abs(j['amplitude_symmetry_index'] - 0.6) > 1e-3)"
   || bad "measure --column: $(cat "$tmp/err")"
 check "--column model_mm used" grep -q '^# area_column=model_mm$' "$tmp/f.csv"
 
+# Edges without an area (import-contours' output): the glottal width
+# left + right is the waveform, and its f0 is the area's.
+awk -F, '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; print "time_s,left_mm,right_mm"; next }
+         { print $c["time_s"] "," $c["left_mm"] "," $c["right_mm"] }' "$tmp/sim.csv" >"$tmp/edges.csv"
+if "$bin" measure "$tmp/edges.csv" -o "$tmp/e.csv" --summary "$tmp/e.json" 2>"$tmp/err" \
+   && "$bin" measure "$tmp/sim.csv" -o "$tmp/a.csv" --summary "$tmp/a.json" 2>>"$tmp/err"; then
+  check "edges only: the waveform is left_mm+right_mm" grep -q '^# area_column=left_mm+right_mm$' "$tmp/e.csv"
+  check "edges only: the width's f0 is the area's within 1 %" python3 -c "
+import json, sys; e = json.load(open('$tmp/e.json')); a = json.load(open('$tmp/a.json'))
+sys.exit(abs(e['f0_hz'] - a['f0_hz']) > 0.01 * a['f0_hz'])"
+else
+  bad "measure of edges only: $(cat "$tmp/err")"
+fi
+
 # Bad input.
 printf 'time_s,x\n0,1\n0.001,1\n0.002,1\n' >"$tmp/noarea.csv"
 expect_fail 1 'no area column' "$tmp/o.csv" -- "$bin" measure "$tmp/noarea.csv" -o "$tmp/o.csv"

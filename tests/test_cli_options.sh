@@ -11,7 +11,7 @@ src="$2"
 . "$(dirname "$0")/lib.sh"
 
 commands=$("$bin" --help | awk '/^commands:/ { on = 1; next } on && /^  [a-z]/ && $1 != "help" { print $1 }')
-check "the overview lists the nine subcommands" [ "$(echo "$commands" | wc -w)" -eq 9 ]
+check "the overview lists the eleven subcommands" [ "$(echo "$commands" | wc -w)" -eq 11 ]
 
 for cmd in $commands; do
   "$bin" help "$cmd" >"$tmp/help1" 2>"$tmp/err1"

@@ -37,5 +37,7 @@
 #include "glissando/pvg.h"
 #include "glissando/invert.h"
 #include "glissando/plot.h"
+#include "glissando/plot_record.h"
+#include "glissando/doc.h"
 
 #endif

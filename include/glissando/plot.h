@@ -27,6 +27,10 @@
  * gls_figure_map returns the exact mapping; docs/figures.md lists the
  * figures and their files.
  *
+ * A PDF's creation date is SOURCE_DATE_EPOCH when the environment sets
+ * it (the reproducible-builds convention; glissando run sets it to the
+ * recording's time of change), else the time of writing.
+ *
  * Built without cairo (GLS_HAVE_CAIRO undefined) every function that draws
  * or writes returns GLS_EUNSUPPORTED and gls_plot_available returns 0;
  * building figures in memory still works. The library never prints. */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/source_date.h"
 #include "glissando/output.h"
 
 #ifdef GLS_HAVE_CAIRO
@@ -502,6 +503,10 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
                                            f->title);
         cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATOR,
                                        "glissando");
+        char date[32];
+        if (gls_source_date(date, sizeof date))
+            cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATE_DATE,
+                                           date);
         if (f->caption)
             cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_SUBJECT,
                                            f->caption);

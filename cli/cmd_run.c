@@ -1,0 +1,498 @@
+/* glissando run: a batch of recordings, each to DIR/NAME/ (pipeline.h),
+ * with DIR/summary.csv and DIR/index.html; resumable, in parallel. */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/output.h"
+#include "glissando/plot.h"
+#include "run.h"
+
+static const char run_usage[] =
+    "usage: glissando run INPUT... --out DIR [--jobs N] [--manifest FILE]\n"
+    "                     [--force] [--fps HZ] [--mm-per-px X] [--side S]\n";
+
+static const char run_description[] =
+    "Runs 'glissando report' over many recordings: for each INPUT (a video,\n"
+    "a trajectory .csv or segmented contours .txt; a folder stands for its\n"
+    "files of those kinds, in name order) extract or import-contours, invert,\n"
+    "measure and the report into DIR/NAME/ (NAME: the file's name without\n"
+    "its extension; DIR/NAME/report.pdf), then DIR/summary.csv (one row per\n"
+    "input: status, f0, Q and Ps ranges, open quotient, asymmetry indices,\n"
+    "correlation, warnings) and DIR/index.html (the table, each name linking\n"
+    "its report). An input that fails does not stop the others: its row\n"
+    "says where and why, and the exit status is 1. An input whose folder is\n"
+    "complete for the same file (path, size, time of change) and options is\n"
+    "not worked on again (a failure neither) unless --force, so an\n"
+    "interrupted run resumes. The results do not depend on --jobs; the only\n"
+    "time stamps are in DIR/run.log.\n";
+
+static const char run_epilogue[] =
+    "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
+    "recording a row; an empty cell means the command line's value (or the\n"
+    "default); a relative path is taken from the manifest's folder.\n";
+
+typedef struct {
+    run_item *items;
+    size_t n, cap;
+} run_list;
+
+static int list_add(run_list *l, const char *path, const pipeline_input *base)
+{
+    if (l->n == l->cap) {
+        const size_t cap = l->cap ? 2 * l->cap : 32;
+        run_item *t = realloc(l->items, cap * sizeof *t);
+        if (!t)
+            return -1;
+        l->items = t;
+        l->cap = cap;
+    }
+    run_item *it = &l->items[l->n];
+    memset(it, 0, sizeof *it);
+    it->in = *base;
+    it->input = strdup(path);
+    it->side = base->side ? strdup(base->side) : NULL;
+    if (!it->input || (base->side && !it->side))
+        return -1;
+    it->in.input = it->input;
+    it->in.side = it->side;
+    it->in.kind = pipeline_classify(path);
+    l->n++;
+    return 0;
+}
+
+static void list_free(run_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) {
+        free(l->items[i].input);
+        free(l->items[i].side);
+        free(l->items[i].name);
+    }
+    free(l->items);
+}
+
+/* A folder's files that are recordings: videos, .csv, .txt. */
+static int recording_name(const char *name)
+{
+    static const char *const ext[] = {
+        ".mp4", ".avi", ".mkv", ".mov", ".webm", ".m4v", ".mpg", ".mpeg",
+        ".wmv", ".flv", ".csv", ".txt", NULL};
+    const char *dot = strrchr(name, '.');
+    if (name[0] == '.' || !dot)
+        return 0;
+    for (size_t i = 0; ext[i]; i++)
+        if (strcasecmp(dot, ext[i]) == 0)
+            return 1;
+    return 0;
+}
+
+static int by_name(const struct dirent **a, const struct dirent **b)
+{
+    return strcmp((*a)->d_name, (*b)->d_name);
+}
+
+static int add_input(run_list *l, const char *path, const pipeline_input *base)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        return list_add(l, path, base); /* a missing file fails in its row */
+    struct dirent **e = NULL;
+    const int n = scandir(path, &e, NULL, by_name);
+    if (n < 0) {
+        cli_error("run: %s: %s", path, strerror(errno));
+        return -1;
+    }
+    int rc = 0;
+    for (int i = 0; i < n; i++) {
+        char full[PATH_MAX];
+        snprintf(full, sizeof full, "%s/%s", path, e[i]->d_name);
+        if (rc == 0 && recording_name(e[i]->d_name) && stat(full, &sb) == 0 &&
+            S_ISREG(sb.st_mode))
+            rc = list_add(l, full, base);
+        free(e[i]);
+    }
+    free(e);
+    return rc;
+}
+
+/* One manifest cell: a number > 0, or empty for the default. */
+static int manifest_number(const char *file, size_t line, const char *what,
+                           const char *cell, double *out)
+{
+    if (!*cell)
+        return 0;
+    char *end;
+    const double v = strtod(cell, &end);
+    if (*end || !(v > 0.0)) {
+        cli_error("%s:%zu: %s '%s' is not a number > 0", file, line, what, cell);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int read_manifest(run_list *l, const char *file, const pipeline_input *base)
+{
+    FILE *fp = fopen(file, "r");
+    if (!fp) {
+        cli_error("%s: %s", file, strerror(errno));
+        return -1;
+    }
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", file);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        dir[0] = '\0';
+    char line[PATH_MAX + 256];
+    size_t no = 0;
+    int rc = 0, header = 0;
+    while (rc == 0 && fgets(line, sizeof line, fp)) {
+        no++;
+        line[strcspn(line, "\r\n")] = '\0';
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        if (!header) {
+            header = 1;
+            if (strcmp(line, "path,fps,mm_per_px,side") != 0) {
+                cli_error("%s:%zu: the header must be path,fps,mm_per_px,side",
+                          file, no);
+                rc = -1;
+            }
+            continue;
+        }
+        char *cell[4] = {line, "", "", ""};
+        size_t k = 1;
+        for (char *p = line; *p && k < 4; p++)
+            if (*p == ',') {
+                *p = '\0';
+                cell[k++] = p + 1;
+            }
+        if (strchr(cell[3], ',')) {
+            cli_error("%s:%zu: more than four cells", file, no);
+            rc = -1;
+            break;
+        }
+        pipeline_input in = *base;
+        if (manifest_number(file, no, "fps", cell[1], &in.fps) != 0 ||
+            manifest_number(file, no, "mm_per_px", cell[2], &in.mm_per_px) != 0) {
+            rc = -1;
+            break;
+        }
+        if (*cell[3]) {
+            size_t s = 0;
+            while (cli_run_sides[s] && strcmp(cli_run_sides[s], cell[3]) != 0)
+                s++;
+            if (!cli_run_sides[s]) {
+                cli_error("%s:%zu: side '%s' is not both, left, right or mean",
+                          file, no, cell[3]);
+                rc = -1;
+                break;
+            }
+            in.side = cli_run_sides[s];
+        }
+        char path[2 * PATH_MAX];
+        snprintf(path, sizeof path, "%s%s", cell[0][0] == '/' ? "" : dir, cell[0]);
+        if (!cell[0][0]) {
+            cli_error("%s:%zu: no path", file, no);
+            rc = -1;
+        } else {
+            rc = list_add(l, path, &in);
+        }
+    }
+    fclose(fp);
+    if (rc == 0 && !header) {
+        cli_error("%s: no header path,fps,mm_per_px,side", file);
+        rc = -1;
+    }
+    return rc;
+}
+
+/* Each item's folder name: the file's name without its extension, other
+ * characters than letters, digits, '.', '-' and '_' as '_', "-2", "-3"
+ * after a name already taken (in input order). */
+static int name_items(run_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) {
+        const char *base = strrchr(l->items[i].input, '/');
+        base = base ? base + 1 : l->items[i].input;
+        char name[256];
+        snprintf(name, sizeof name, "%s", *base ? base : "input");
+        char *dot = strrchr(name, '.');
+        if (dot && dot != name)
+            *dot = '\0';
+        for (char *p = name; *p; p++)
+            if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+                  (*p >= '0' && *p <= '9') || *p == '.' || *p == '-' || *p == '_'))
+                *p = '_';
+        if (name[0] == '.')
+            name[0] = '_';
+        char unique[300];
+        snprintf(unique, sizeof unique, "%s", name);
+        for (unsigned k = 2;; k++) {
+            size_t j = 0;
+            while (j < i && strcmp(l->items[j].name, unique) != 0)
+                j++;
+            if (j == i)
+                break;
+            snprintf(unique, sizeof unique, "%s-%u", name, k);
+        }
+        l->items[i].name = strdup(unique);
+        if (!l->items[i].name)
+            return -1;
+    }
+    return 0;
+}
+
+/* The state of one item during the run. */
+typedef struct {
+    char stamp[PATH_MAX + 512];
+    char dir[PATH_MAX];
+    pid_t pid;
+    int todo, failed;
+    struct timespec started;
+    double seconds;
+} run_state;
+
+static double since(const struct timespec *t0)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
+}
+
+/* The batch's one place for time: a line per recording worked on. */
+static void log_times(const char *out, const run_item *items,
+                      const run_state *s, size_t n, unsigned long jobs,
+                      double total)
+{
+    char path[PATH_MAX], when[32];
+    snprintf(path, sizeof path, "%s/run.log", out);
+    FILE *fp = fopen(path, "a");
+    if (!fp)
+        return;
+    const time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    size_t done = 0;
+    for (size_t i = 0; i < n; i++)
+        if (s[i].todo) {
+            fprintf(fp, "%s %s %s %.3f s\n", when, items[i].name,
+                    s[i].failed ? "failed" : "ok", s[i].seconds);
+            done++;
+        }
+    fprintf(fp, "%s run: %zu of %zu inputs worked on with --jobs %lu in "
+                "%.3f s\n", when, done, n, jobs, total);
+    fclose(fp);
+}
+
+static void progress(size_t done, size_t total, size_t failed, const char *last)
+{
+    if (!isatty(2))
+        return;
+    fprintf(stderr, "\rrun: %zu/%zu done, %zu failed; last: %-40.40s", done,
+            total, failed, last);
+    if (done == total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+/* Works on every item marked todo, at most jobs at a time. */
+static void work(const run_item *items, run_state *s, size_t n,
+                 unsigned long jobs, size_t todo)
+{
+    size_t next = 0, running = 0, done = 0, failed = 0;
+    while (done < todo) {
+        while (running < jobs && next < n) {
+            if (!s[next].todo) {
+                next++;
+                continue;
+            }
+            clock_gettime(CLOCK_MONOTONIC, &s[next].started);
+            s[next].pid = pipeline_start(&items[next].in, s[next].dir, s[next].stamp);
+            if (s[next].pid < 0) {
+                cli_error("run: cannot start a worker: %s", strerror(errno));
+                s[next].failed = 1;
+                done++;
+            } else {
+                running++;
+            }
+            next++;
+        }
+        if (running == 0)
+            break;
+        int wstatus = 0;
+        const pid_t pid = waitpid(-1, &wstatus, 0);
+        if (pid < 0) {
+            if (errno == EINTR)
+                continue;
+            break;
+        }
+        for (size_t i = 0; i < n; i++)
+            if (s[i].todo && s[i].pid == pid) {
+                s[i].seconds = since(&s[i].started);
+                s[i].failed = pipeline_finish(s[i].dir, s[i].stamp, wstatus);
+                s[i].pid = 0;
+                failed += (size_t)s[i].failed;
+                running--;
+                done++;
+                progress(done, todo, failed, items[i].name);
+            }
+    }
+}
+
+int cmd_run(int argc, char **argv)
+{
+    const char *out = NULL, *manifest = NULL;
+    unsigned long jobs = 1;
+    int force = 0, side = 0;
+    pipeline_input base;
+    memset(&base, 0, sizeof base);
+    const cli_option options[] = {
+        {CLI_OPTION("--out", CLI_OPT_STRING, &out, "DIR",
+         "the batch's folder (made if missing)")},
+        {CLI_OPTION("--jobs", CLI_OPT_ULONG, &jobs, "N",
+         "recordings worked on at once, each in a process of its own "
+         "(default 1)"), .alias = "-j"},
+        {CLI_OPTION("--manifest", CLI_OPT_STRING, &manifest, "FILE",
+         "more recordings, with their own frame rate, calibration and side "
+         "(CSV: path,fps,mm_per_px,side)")},
+        {CLI_OPTION("--force", CLI_OPT_FLAG, &force, NULL,
+         "work on every input again, even where its folder is complete")},
+        {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &base.fps, "HZ",
+         "the videos' and contours' frame rate (default: the container's, "
+         "the file name's convention)")},
+        {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &base.mm_per_px, "X",
+         "their calibration (default: none for videos, distances in px)")},
+        {CLI_OPTION("--side", CLI_OPT_CHOICE, &side, "S",
+         "the fit: both (default), left, right or mean"),
+         .choices = cli_run_sides},
+        {CLI_OPTION("--swap-sides", CLI_OPT_FLAG, &base.swap, NULL,
+         "exchange left and right in the videos (extract --swap-sides)")},
+        CLI_OPTIONS_END,
+    };
+    const char **inputs = calloc((size_t)argc + 1, sizeof *inputs);
+    if (!inputs) {
+        cli_error("run: out of memory");
+        return CLI_DATA;
+    }
+    const cli_command_spec spec = {"run", run_usage, run_description, options,
+                                   run_epilogue, (size_t)argc, "INPUT"};
+    size_t ninputs = 0;
+    int rc = cli_parse(&spec, argc, argv, inputs, &ninputs);
+    if (rc == CLI_CONTINUE && !out) {
+        cli_error("run: give --out DIR");
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && ninputs == 0 && !manifest) {
+        cli_error("run: no INPUT and no --manifest");
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && (jobs < 1 || jobs > 256)) {
+        cli_error("--jobs %lu: use 1 to 256", jobs);
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && (base.fps < 0.0 || base.mm_per_px < 0.0)) {
+        cli_error("run: --fps and --mm-per-px must be > 0");
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && !gls_plot_available()) {
+        cli_error("run: this build has no cairo, so it cannot draw the "
+                  "reports; install libcairo2-dev and rebuild");
+        rc = CLI_USAGE;
+    }
+    if (rc != CLI_CONTINUE) {
+        free(inputs);
+        return rc;
+    }
+    base.side = cli_run_sides[side];
+    run_list l = {NULL, 0, 0};
+    int bad = 0;
+    for (size_t i = 0; !bad && i < ninputs; i++)
+        bad = add_input(&l, inputs[i], &base) != 0;
+    free(inputs);
+    if (!bad && manifest)
+        bad = read_manifest(&l, manifest, &base) != 0;
+    if (!bad && name_items(&l) != 0) {
+        cli_error("run: out of memory");
+        bad = 1;
+    }
+    if (bad || l.n == 0) {
+        if (!bad)
+            cli_error("run: no recordings among the inputs");
+        list_free(&l);
+        return CLI_USAGE;
+    }
+    /* Each recording's files are committed as it goes, so the command's
+     * hold on its outputs (main.c) ends here: a batch with failures still
+     * keeps its summary. */
+    gls_output_release(1, NULL);
+    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
+        cli_error("%s: cannot make the folder: %s", out, strerror(errno));
+        list_free(&l);
+        return CLI_DATA;
+    }
+    run_state *s = calloc(l.n, sizeof *s);
+    if (!s) {
+        cli_error("run: out of memory");
+        list_free(&l);
+        return CLI_DATA;
+    }
+    size_t todo = 0;
+    for (size_t i = 0; i < l.n; i++) {
+        snprintf(s[i].dir, sizeof s[i].dir, "%s/%s", out, l.items[i].name);
+        if (pipeline_stamp(&l.items[i].in, s[i].stamp, sizeof s[i].stamp) != 0) {
+            /* A missing input: its stamp says so and the worker fails it. */
+            char why[PATH_MAX + 64];
+            snprintf(why, sizeof why, "input=%s\nmissing=1\n", l.items[i].input);
+            snprintf(s[i].stamp, sizeof s[i].stamp, "%s", why);
+        }
+        if (!force && pipeline_complete(s[i].dir, s[i].stamp))
+            continue;
+        if (pipeline_clean(s[i].dir) != 0) {
+            cli_error("%s: cannot use the folder: %s", s[i].dir, strerror(errno));
+            free(s);
+            list_free(&l);
+            return CLI_DATA;
+        }
+        s[i].todo = 1;
+        todo++;
+    }
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    work(l.items, s, l.n, jobs, todo);
+    const double total = since(&t0);
+    if (todo)
+        log_times(out, l.items, s, l.n, jobs, total);
+    rc = run_summary_write(out, l.items, l.n);
+    size_t failed = 0;
+    for (size_t i = 0; i < l.n; i++) {
+        pipeline_status st;
+        if (pipeline_status_read(s[i].dir, &st) != 0 || strcmp(st.status, "ok") != 0) {
+            failed++;
+            cli_error("run: %s: %s%s%s", l.items[i].input, st.stage,
+                      st.stage[0] ? ": " : "", st.reason[0] ? st.reason : "no status");
+        }
+    }
+    printf("run: %zu inputs: %zu ok, %zu failed; %zu worked on (%.1f s, "
+           "--jobs %lu), %zu up to date -> %s/summary.csv, %s/index.html\n",
+           l.n, l.n - failed, failed, todo, total, jobs, l.n - todo, out, out);
+    free(s);
+    list_free(&l);
+    if (rc != CLI_OK)
+        return rc;
+    return failed ? CLI_DATA : CLI_OK;
+}

@@ -1,0 +1,434 @@
+/* One recording to a folder of outputs (see pipeline.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "pipeline.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "glissando/output.h"
+#include "glissando_version.h"
+#include "report.h"
+
+pipeline_kind pipeline_classify(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash))
+        return PIPELINE_VIDEO;
+    if (strcasecmp(dot, ".csv") == 0)
+        return PIPELINE_TRAJECTORY;
+    if (strcasecmp(dot, ".txt") == 0)
+        return PIPELINE_CONTOURS;
+    return PIPELINE_VIDEO;
+}
+
+const char *pipeline_kind_name(pipeline_kind k)
+{
+    return k == PIPELINE_TRAJECTORY ? "trajectory"
+           : k == PIPELINE_CONTOURS ? "contours"
+                                    : "video";
+}
+
+static const char *side_of(const pipeline_input *in)
+{
+    return in->side && *in->side && strcmp(in->side, "both") != 0 ? in->side
+                                                                   : "both";
+}
+
+int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap)
+{
+    char abs[PATH_MAX];
+    struct stat sb;
+    if (!realpath(in->input, abs) || stat(abs, &sb) != 0) {
+        snprintf(buf, cap, "%s: %s", in->input, strerror(errno));
+        return -1;
+    }
+    char text[PATH_MAX + 8];
+    snprintf(buf, cap,
+             "input=%s\nsize=%lld\nmtime=%lld.%09ld\nkind=%s\nfps=%.17g\n"
+             "mm_per_px=%.17g\nside=%s\nswap_sides=%d\nversion=%s\n",
+             cli_meta_text(abs, text, sizeof text), (long long)sb.st_size,
+             (long long)sb.st_mtim.tv_sec, (long)sb.st_mtim.tv_nsec,
+             pipeline_kind_name(in->kind), in->fps > 0.0 ? in->fps : 0.0,
+             in->mm_per_px > 0.0 ? in->mm_per_px : 0.0, side_of(in), in->swap,
+             GLISSANDO_VERSION);
+    return 0;
+}
+
+/* dir/name into buf. */
+static const char *join(char *buf, size_t cap, const char *dir,
+                        const char *name)
+{
+    snprintf(buf, cap, "%s/%s", dir, name);
+    return buf;
+}
+
+int pipeline_complete(const char *dir, const char *stamp)
+{
+    char path[PATH_MAX];
+    FILE *fp = fopen(join(path, sizeof path, dir, PIPELINE_STATUS), "r");
+    if (!fp)
+        return 0;
+    const size_t n = strlen(stamp);
+    char *head = malloc(n + 1);
+    const int same = head && fread(head, 1, n, fp) == n &&
+                     memcmp(head, stamp, n) == 0;
+    free(head);
+    fclose(fp);
+    return same;
+}
+
+/* Removes the regular files of dir (not its folders). */
+static int remove_files(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    struct dirent *e;
+    char path[PATH_MAX];
+    int rc = 0;
+    while ((e = readdir(d)) != NULL) {
+        struct stat sb;
+        join(path, sizeof path, dir, e->d_name);
+        if (lstat(path, &sb) == 0 && S_ISREG(sb.st_mode) && unlink(path) != 0)
+            rc = -1;
+    }
+    closedir(d);
+    return rc;
+}
+
+int pipeline_clean(const char *dir)
+{
+    char path[PATH_MAX];
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return -1;
+    if (remove_files(join(path, sizeof path, dir, "figures")) != 0)
+        return -1;
+    return remove_files(dir);
+}
+
+/* ---- The child: the stages ---- */
+
+/* Runs a subcommand in-process with the arguments args (NULL-ended).
+ * Returns its exit code. */
+static int stage(int (*cmd)(int, char **), const char *const *args)
+{
+    char *argv[40];
+    int argc = 0;
+    while (args[argc] && argc < 39) {
+        argv[argc] = (char *)(uintptr_t)args[argc];
+        argc++;
+    }
+    argv[argc] = NULL;
+    const int rc = cmd(argc, argv);
+    fflush(stdout);
+    fflush(stderr);
+    return rc;
+}
+
+/* Appends "name value" to args at *n when value > 0. */
+static void add_number(const char **args, int *n, const char *name,
+                       double value, char *buf, size_t cap)
+{
+    if (!(value > 0.0))
+        return;
+    snprintf(buf, cap, "%.17g", value);
+    args[(*n)++] = name;
+    args[(*n)++] = buf;
+}
+
+/* The run's time measurement is not a result: it goes to the run's log
+ * (glissando run), not into the folder, so that the folder's files depend
+ * on the recording only. */
+static void strip_elapsed(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return;
+    char *text = NULL;
+    size_t len = 0, cap = 0;
+    char chunk[4096];
+    size_t got;
+    while ((got = fread(chunk, 1, sizeof chunk, fp)) > 0) {
+        if (len + got + 1 > cap) {
+            cap = 2 * (len + got + 1);
+            char *t = realloc(text, cap);
+            if (!t) {
+                free(text);
+                fclose(fp);
+                return;
+            }
+            text = t;
+        }
+        memcpy(text + len, chunk, got);
+        len += got;
+    }
+    fclose(fp);
+    if (!text)
+        return;
+    text[len] = '\0';
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    if (!j)
+        return;
+    cJSON_DeleteItemFromObject(j, "elapsed_s");
+    char *out = cJSON_Print(j);
+    cJSON_Delete(j);
+    gls_output o;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (out && gls_output_open(&o, path, &diag) == GLS_OK) {
+        fprintf(o.fp, "%s\n", out);
+        gls_output_commit(&o, &diag);
+    }
+    free(out);
+}
+
+/* From the log: every warning and note (without "glissando: "), one a
+ * line, into warn; the last error line into reason. */
+static void scan_log(char *warn, size_t wcap, char *reason, size_t rcap)
+{
+    warn[0] = '\0';
+    reason[0] = '\0';
+    FILE *fp = fopen(PIPELINE_LOG, "r");
+    if (!fp)
+        return;
+    char line[2048];
+    size_t wl = 0;
+    while (fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = '\0';
+        if (strncmp(line, "glissando: ", 11) != 0)
+            continue;
+        const char *msg = line + 11;
+        if (strncmp(msg, "warning: ", 9) == 0 || strncmp(msg, "note: ", 6) == 0) {
+            if (strstr(warn, msg)) /* the same message from two stages */
+                continue;
+            const int k = snprintf(warn + wl, wcap - wl, "%s\n", msg);
+            if (k > 0 && (size_t)k < wcap - wl)
+                wl += (size_t)k;
+        } else {
+            size_t m = strlen(msg);
+            m = m < rcap ? m : rcap - 1;
+            memcpy(reason, msg, m);
+            reason[m] = '\0';
+        }
+    }
+    fclose(fp);
+}
+
+static void write_status(const char *stamp, const char *status,
+                         const char *stage_name, const char *reason,
+                         const char *warnings)
+{
+    gls_output o;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_output_open(&o, PIPELINE_STATUS, &diag) != GLS_OK)
+        return;
+    char r[2100];
+    fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=", stamp,
+            status, stage_name, cli_meta_text(reason, r, sizeof r));
+    /* One line: the warnings joined by " | ". */
+    for (const char *p = warnings; *p; p++) {
+        if (*p == '\n') {
+            if (p[1])
+                fputs(" | ", o.fp);
+        } else {
+            fputc(*p, o.fp);
+        }
+    }
+    fputc('\n', o.fp);
+    gls_output_commit(&o, &diag);
+}
+
+/* The stages, in dir (the current folder). Returns the exit code. */
+static int child_stages(const pipeline_input *in, const char *abs,
+                        const char *stamp)
+{
+    const char *args[40];
+    char fps[40], mm[40];
+    const char *failed = "";
+    int rc = CLI_OK, n = 0;
+    const char *traj = abs;
+    if (in->kind != PIPELINE_TRAJECTORY) {
+        const int video = in->kind == PIPELINE_VIDEO;
+        args[n++] = video ? "extract" : "import-contours";
+        args[n++] = abs;
+        args[n++] = "-o";
+        args[n++] = "traj.csv";
+        if (video) {
+            static const char *const extra[] = {
+                "--kymogram", "kymogram.png", "--pvg", "pvg.csv",
+                "--pvg-plot", "pvg.png", NULL};
+            for (size_t i = 0; extra[i]; i++)
+                args[n++] = extra[i];
+            if (in->swap)
+                args[n++] = "--swap-sides";
+        }
+        add_number(args, &n, "--fps", in->fps, fps, sizeof fps);
+        add_number(args, &n, "--mm-per-px", in->mm_per_px, mm, sizeof mm);
+        args[n] = NULL;
+        rc = stage(video ? cmd_extract : cmd_import_contours, args);
+        failed = args[0];
+        traj = "traj.csv";
+    } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap) {
+        fprintf(stderr, "glissando: note: %s is a trajectory: its frame rate, "
+                "calibration and sides are its own (fps, mm_per_px and swap "
+                "left out)\n", in->input);
+    }
+    if (rc == CLI_OK) {
+        n = 0;
+        static const char *const inv[] = {
+            "invert", NULL, "-o", "params.csv", "--fit", "fit.csv",
+            "--summary", "invert.json", "--plot", "figures", NULL};
+        for (size_t i = 0; inv[i] || i == 1; i++)
+            args[n++] = i == 1 ? traj : inv[i];
+        if (strcmp(side_of(in), "both") != 0) {
+            args[n++] = "--side";
+            args[n++] = in->side;
+        }
+        args[n] = NULL;
+        rc = stage(cmd_invert, args);
+        failed = "invert";
+        if (rc == CLI_OK)
+            strip_elapsed("invert.json");
+    }
+    if (rc == CLI_OK) {
+        const char *const meas[] = {"measure", traj, "-o", "measures.csv",
+                                    "--summary", "measures.json", NULL};
+        rc = stage(cmd_measure, meas);
+        failed = "measure";
+    }
+    char warn[8192], reason[1024];
+    if (rc == CLI_OK) {
+        scan_log(warn, sizeof warn, reason, sizeof reason);
+        rc = report_write(in, abs, traj, warn, PIPELINE_REPORT);
+        fflush(stdout);
+        fflush(stderr);
+        failed = "report";
+    }
+    scan_log(warn, sizeof warn, reason, sizeof reason);
+    if (rc == CLI_OK)
+        write_status(stamp, "ok", "", "", warn);
+    else
+        write_status(stamp, "failed", failed,
+                     reason[0] ? reason : "failed without a message", warn);
+    return rc;
+}
+
+pid_t pipeline_start(const pipeline_input *in, const char *dir,
+                     const char *stamp)
+{
+    fflush(stdout);
+    fflush(stderr);
+    const pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    /* The child. The program's run holds its outputs' renames until it
+     * ends (main.c); here each stage's outputs must be in place for the
+     * next, so the hold ends now (nothing is held yet). */
+    gls_output_release(1, NULL);
+    signal(SIGPIPE, SIG_DFL);
+    char abs[PATH_MAX];
+    const int found = realpath(in->input, abs) != NULL;
+    const int err = errno;
+    if (chdir(dir) != 0)
+        _exit(CLI_DATA);
+    const int fd = open(PIPELINE_LOG, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0)
+        _exit(CLI_DATA);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+    /* Every PDF of the folder (figures, report) dated by the recording's
+     * time of change, not the time of writing (SOURCE_DATE_EPOCH, the
+     * reproducible-builds convention), unless the caller set one. */
+    struct stat sb;
+    if (found && !getenv("SOURCE_DATE_EPOCH") && stat(abs, &sb) == 0) {
+        char epoch[32];
+        snprintf(epoch, sizeof epoch, "%lld", (long long)sb.st_mtime);
+        setenv("SOURCE_DATE_EPOCH", epoch, 1);
+    }
+    int rc;
+    if (!found) {
+        fprintf(stderr, "glissando: %s: %s\n", in->input, strerror(err));
+        fflush(stderr);
+        char warn[16], reason[1024];
+        scan_log(warn, sizeof warn, reason, sizeof reason);
+        write_status(stamp, "failed", "input", reason, "");
+        rc = CLI_DATA;
+    } else {
+        rc = child_stages(in, abs, stamp);
+    }
+    fflush(stdout);
+    fflush(stderr);
+    _exit(rc);
+}
+
+int pipeline_finish(const char *dir, const char *stamp, int wstatus)
+{
+    if (!(WIFEXITED(wstatus) && pipeline_complete(dir, stamp))) {
+        /* The child ended without its status (a crash, a kill). */
+        char path[PATH_MAX], reason[200];
+        if (WIFSIGNALED(wstatus))
+            snprintf(reason, sizeof reason, "the worker was ended by signal "
+                     "%d (%s)", WTERMSIG(wstatus), strsignal(WTERMSIG(wstatus)));
+        else
+            snprintf(reason, sizeof reason, "the worker ended (exit %d) "
+                     "without a status", WEXITSTATUS(wstatus));
+        gls_output o;
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        if (gls_output_open(&o, join(path, sizeof path, dir, PIPELINE_STATUS),
+                            &diag) == GLS_OK) {
+            fprintf(o.fp, "%sstatus=failed\nstage=worker\nreason=%s\n"
+                          "warnings=\n", stamp, reason);
+            gls_output_commit(&o, &diag);
+        }
+    }
+    pipeline_status s;
+    return pipeline_status_read(dir, &s) == 0 && strcmp(s.status, "ok") == 0
+               ? 0 : 1;
+}
+
+int pipeline_status_read(const char *dir, pipeline_status *s)
+{
+    memset(s, 0, sizeof *s);
+    char path[PATH_MAX];
+    FILE *fp = fopen(join(path, sizeof path, dir, PIPELINE_STATUS), "r");
+    if (!fp)
+        return -1;
+    char line[8192];
+    while (fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = '\0';
+        char *eq = strchr(line, '=');
+        if (!eq)
+            continue;
+        *eq = '\0';
+        const char *v = eq + 1;
+        if (strcmp(line, "status") == 0)
+            snprintf(s->status, sizeof s->status, "%s", v);
+        else if (strcmp(line, "stage") == 0)
+            snprintf(s->stage, sizeof s->stage, "%s", v);
+        else if (strcmp(line, "reason") == 0)
+            snprintf(s->reason, sizeof s->reason, "%s", v);
+        else if (strcmp(line, "warnings") == 0)
+            snprintf(s->warnings, sizeof s->warnings, "%s", v);
+    }
+    fclose(fp);
+    return s->status[0] ? 0 : -1;
+}

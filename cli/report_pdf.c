@@ -1,0 +1,431 @@
+/* The report of one recording (see report.h). */
+#define _POSIX_C_SOURCE 200809L
+#include "report.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "cli.h"
+#include "glissando/doc.h"
+#include "glissando/measures.h"
+#include "glissando/params.h"
+#include "glissando/plot_record.h"
+#include "glissando/table.h"
+
+cJSON *report_read_json(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *text = NULL;
+    size_t len = 0;
+    for (;;) {
+        char *t = realloc(text, len + 65537);
+        if (!t)
+            break;
+        text = t;
+        const size_t got = fread(text + len, 1, 65536, fp);
+        len += got;
+        if (got < 65536)
+            break;
+    }
+    fclose(fp);
+    if (!text)
+        return NULL;
+    text[len] = '\0';
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    return j;
+}
+
+static int exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0;
+}
+
+/* The trajectory's columns the report draws. */
+enum { T_TIME, T_AREA_MM, T_AREA_PX, T_LA_MM, T_RA_MM, T_LA_PX, T_RA_PX,
+       T_L_MM, T_R_MM, T_COLS };
+static const char *const traj_names[T_COLS] = {
+    "time_s", "glottal_area_mm2", "glottal_area_px2", "left_area_mm2",
+    "right_area_mm2", "left_area_px2", "right_area_px2", "left_mm", "right_mm"};
+
+static double *column_of(const gls_table *t, size_t c)
+{
+    if (!t->present[c])
+        return NULL;
+    double *v = malloc(t->rows * sizeof *v);
+    if (v)
+        for (size_t k = 0; k < t->rows; k++)
+            v[k] = t->data[k * t->cols + c];
+    return v;
+}
+
+/* figures/area.*: the area, or the glottal width where there is none. */
+static gls_status area_figure(const gls_table *t, gls_diag *diag)
+{
+    const int mm = t->present[T_AREA_MM] || !t->present[T_AREA_PX];
+    double *time = column_of(t, T_TIME);
+    double *area = column_of(t, mm ? T_AREA_MM : T_AREA_PX);
+    double *left = column_of(t, mm ? T_LA_MM : T_LA_PX);
+    double *right = column_of(t, mm ? T_RA_MM : T_RA_PX);
+    const char *unit = mm ? "mm\xC2\xB2" : "px\xC2\xB2";
+    const char *caption = NULL;
+    if (!area && t->present[T_L_MM] && t->present[T_R_MM]) {
+        area = column_of(t, T_L_MM);
+        double *r = column_of(t, T_R_MM);
+        if (area && r)
+            for (size_t k = 0; k < t->rows; k++)
+                area[k] += r[k];
+        free(r);
+        unit = "mm";
+        caption = "No area in the recording: the glottal width at the medial "
+                  "third (left + right edge distance) stands for it";
+    }
+    gls_status st = GLS_ENODATA;
+    if (time && area) {
+        const gls_plot_area_data d = {t->rows, time, area, left, right, unit,
+                                      0.0, caption ? "Glottal width" : NULL,
+                                      caption};
+        gls_figure *f = NULL;
+        st = gls_plot_area(&d, &f, diag);
+        if (st == GLS_OK)
+            st = gls_figure_save(f, "figures", GLS_PLOT_ALL_FORMATS, diag);
+        gls_figure_free(f);
+    }
+    free(time);
+    free(area);
+    free(left);
+    free(right);
+    return st;
+}
+
+/* figures/tension.*: Q(t) of params.csv, with bands where the inversion
+ * writes them (Q_lo/Q_hi, Q_right_lo/Q_right_hi). */
+static gls_status tension_figure(int *banded, gls_diag *diag)
+{
+    static const char *const names[] = {"time_s", "Q", "Q_right", "Q_lo",
+                                        "Q_hi", "Q_right_lo", "Q_right_hi"};
+    const int req[] = {GLS_COL_REQUIRED, GLS_COL_OPTIONAL_NAN,
+                       GLS_COL_OPTIONAL_NAN, GLS_COL_OPTIONAL_NAN,
+                       GLS_COL_OPTIONAL_NAN, GLS_COL_OPTIONAL_NAN,
+                       GLS_COL_OPTIONAL_NAN};
+    gls_table *t = NULL;
+    gls_status st = gls_table_read("params.csv", names, req, 7, &t, diag);
+    if (st != GLS_OK)
+        return st;
+    double *v[7];
+    for (size_t i = 0; i < 7; i++)
+        v[i] = column_of(t, i);
+    *banded = v[3] && v[4];
+    gls_status out = GLS_ENODATA;
+    if (v[0] && v[1]) {
+        const gls_plot_tension_data d = {
+            t->rows, v[0], v[1], v[3], v[4], v[2], v[5], v[6], NULL,
+            *banded ? NULL : "no uncertainty band: this inversion gives none"};
+        gls_figure *f = NULL;
+        out = gls_plot_tension(&d, &f, diag);
+        if (out == GLS_OK)
+            out = gls_figure_save(f, "figures", GLS_PLOT_ALL_FORMATS, diag);
+        gls_figure_free(f);
+    }
+    for (size_t i = 0; i < 7; i++)
+        free(v[i]);
+    gls_table_free(t);
+    return out;
+}
+
+/* A growing list of table cells (strings owned by the list). */
+typedef struct {
+    char *cell[256];
+    size_t n;
+} cells;
+
+static void cell_add(cells *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void cell_add(cells *c, const char *fmt, ...)
+{
+    if (c->n >= sizeof c->cell / sizeof c->cell[0])
+        return;
+    char buf[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    c->cell[c->n] = malloc(strlen(buf) + 1);
+    if (c->cell[c->n])
+        strcpy(c->cell[c->n++], buf);
+}
+
+static void cells_free(cells *c)
+{
+    for (size_t i = 0; i < c->n; i++)
+        free(c->cell[i]);
+    c->n = 0;
+}
+
+static const char *meta_or(const gls_table *t, const char *key,
+                           const char *fallback)
+{
+    const char *v = gls_table_meta(t, key);
+    return v ? v : fallback;
+}
+
+static double json_number(const cJSON *j, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(j, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static const char *json_string(const cJSON *j, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(j, key);
+    return cJSON_IsString(v) ? v->valuestring : "?";
+}
+
+/* The facts of the recording, as key/value rows. */
+static void recording_facts(cells *c, const pipeline_input *in,
+                            const char *date, const gls_table *t,
+                            const cJSON *inv, const cJSON *meas)
+{
+    const double t0 = t->data[0], t1 = t->data[(t->rows - 1) * t->cols];
+    cell_add(c, "item");
+    cell_add(c, "value");
+    cell_add(c, "file");
+    cell_add(c, "%s (%s)", in->input, pipeline_kind_name(in->kind));
+    cell_add(c, "file changed");
+    cell_add(c, "%s (the PDF's date)", *date ? date : "unknown");
+    if (gls_table_meta(t, "video_codec")) {
+        cell_add(c, "video");
+        cell_add(c, "%s, %s, %s x %s px, %s frames", meta_or(t, "video_format", "?"),
+                 meta_or(t, "video_codec", "?"), meta_or(t, "frame_width_px", "?"),
+                 meta_or(t, "frame_height_px", "?"), meta_or(t, "frames", "?"));
+    }
+    cell_add(c, "duration");
+    cell_add(c, "%.4f s, %zu samples", t1 - t0 + (t->rows > 1 ? (t1 - t0) / (double)(t->rows - 1) : 0.0),
+             t->rows);
+    cell_add(c, "frame rate");
+    cell_add(c, "%s Hz (source: %s%s%s)", meta_or(t, "fs_hz", "?"),
+             meta_or(t, "fps_source", "not stated"),
+             gls_table_meta(t, "fps_container") ? "; the container states " : "",
+             meta_or(t, "fps_container", ""));
+    cell_add(c, "calibration");
+    cell_add(c, "%s mm per pixel (source: %s)", meta_or(t, "mm_per_px", "?"),
+             meta_or(t, "mm_per_px_source", "not stated"));
+    cell_add(c, "side convention");
+    cell_add(c, "%s; fitted: %s", meta_or(t, "left_side", "not stated"),
+             json_string(inv, "side"));
+    if (gls_table_meta(t, "quality_contrast")) {
+        cell_add(c, "extraction quality");
+        cell_add(c, "contrast %s (gap %s of the folds' brightness), gap segmented "
+                 "in a fraction %s of the frames, midline stability %s deg / "
+                 "%s px, glottal length %s px, midline %s deg",
+                 meta_or(t, "quality_contrast", "?"),
+                 meta_or(t, "gap_to_tissue_brightness", "?"),
+                 meta_or(t, "quality_segmented_fraction", "?"),
+                 meta_or(t, "quality_midline_stability_deg", "?"),
+                 meta_or(t, "quality_midline_stability_px", "?"),
+                 meta_or(t, "glottal_length_px", "?"),
+                 meta_or(t, "midline_angle_deg", "?"));
+    }
+    cell_add(c, "model fit");
+    const cJSON *conv = cJSON_GetObjectItemCaseSensitive(inv, "converged");
+    cell_add(c, "method %s, %s, correlation %.3f (left %.3f, right %.3f), "
+             "%g of %g frames flagged", json_string(inv, "method"),
+             cJSON_IsTrue(conv) ? "converged" : "NOT converged",
+             json_number(inv, "correlation"), json_number(inv, "correlation_left"),
+             json_number(inv, "correlation_right"), json_number(inv, "frames_flagged"),
+             json_number(inv, "frames"));
+    cell_add(c, "GAW measures");
+    cell_add(c, "%g cycles of %s (level %g)", json_number(meas, "cycles"),
+             json_string(meas, "area_column"), json_number(meas, "level"));
+}
+
+static void put_number(cells *c, double v)
+{
+    if (isfinite(v))
+        cell_add(c, "%.4g", v);
+    else
+        cell_add(c, "-");
+}
+
+/* The GAW measures: median, minimum and maximum over the cycles. */
+static gls_status measures_table(cells *c, const cJSON *meas, gls_diag *diag)
+{
+    const char *names[GLS_MEASURE_COUNT + 1];
+    int req[GLS_MEASURE_COUNT + 1];
+    names[0] = "cycle";
+    req[0] = GLS_COL_REQUIRED;
+    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++) {
+        names[m + 1] = gls_measures_name((gls_measure)m);
+        req[m + 1] = GLS_COL_OPTIONAL_NAN;
+    }
+    gls_table *t = NULL;
+    gls_status st = gls_table_read("measures.csv", names, req,
+                                   GLS_MEASURE_COUNT + 1, &t, diag);
+    if (st != GLS_OK)
+        return st;
+    cell_add(c, "measure");
+    cell_add(c, "median");
+    cell_add(c, "min");
+    cell_add(c, "max");
+    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t k = 0; k < t->rows; k++) {
+            const double v = t->data[k * t->cols + m + 1];
+            if (isfinite(v)) {
+                lo = fmin(lo, v);
+                hi = fmax(hi, v);
+            }
+        }
+        cell_add(c, "%s", names[m + 1]);
+        put_number(c, json_number(meas, names[m + 1]));
+        put_number(c, lo);
+        put_number(c, hi);
+    }
+    gls_table_free(t);
+    const cJSON *rec = cJSON_GetObjectItemCaseSensitive(meas, "recording");
+    static const char *const whole[] = {"jitter_percent", "shimmer_percent",
+                                        "f0_mean_hz", "f0_sd_hz", "f0_min_hz",
+                                        "f0_max_hz"};
+    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
+        cell_add(c, "recording: %s", whole[i]);
+        put_number(c, json_number(rec, whole[i]));
+        cell_add(c, " ");
+        cell_add(c, " ");
+    }
+    return GLS_OK;
+}
+
+/* An image with its caption if its PNG is there. */
+static gls_status figure(gls_doc *d, const char *heading, const char *png,
+                         const char *caption, gls_diag *diag)
+{
+    if (!exists(png))
+        return GLS_OK;
+    gls_status st = heading ? gls_doc_heading(d, heading) : GLS_OK;
+    if (st == GLS_OK)
+        st = gls_doc_image(d, png, caption, diag);
+    return st;
+}
+
+static gls_status pages(gls_doc *d, const pipeline_input *in,
+                        const char *date, const gls_table *t,
+                        const cJSON *inv, const cJSON *meas,
+                        const char *warnings, int banded, gls_diag *diag)
+{
+    cells c = {{NULL}, 0};
+    recording_facts(&c, in, date, t, inv, meas);
+    gls_status st = gls_doc_heading(d, "Recording");
+    if (st == GLS_OK)
+        st = gls_doc_table(d, c.n / 2, 2, (const char *const *)c.cell, 1);
+    cells_free(&c);
+    if (st == GLS_OK)
+        st = gls_doc_heading(d, "Warnings and notes of the run");
+    if (st == GLS_OK)
+        st = gls_doc_paragraph(d, warnings && *warnings ? warnings : "none");
+    if (st == GLS_OK)
+        st = gls_doc_heading(d, "Glottal-area-waveform measures");
+    if (st == GLS_OK)
+        st = measures_table(&c, meas, diag);
+    if (st == GLS_OK)
+        st = gls_doc_table(d, c.n / 4, 4, (const char *const *)c.cell, 1);
+    cells_free(&c);
+    if (st == GLS_OK)
+        st = gls_doc_paragraph(d, "Per cycle in measures.csv; definitions and "
+                               "sources in docs/measures.md.");
+    if (st == GLS_OK)
+        st = gls_doc_page_break(d);
+    const char *q_caption = banded ? "Dotted: the inversion's uncertainty band."
+                                   : "This inversion gives no uncertainty band.";
+    struct {
+        const char *heading, *png, *caption;
+    } const figs[] = {
+        {"Kymogram", "kymogram.png", "Digital kymogram along the medial line, "
+         "time to the right, the detected edges drawn."},
+        {"Glottal area waveform", "figures/area.png", NULL},
+        {"Phonovibrogram", "pvg.png", "Each fold's edge distance from the "
+         "midline along the glottis over time: left fold above, right fold "
+         "mirrored below (grey: not measured)."},
+        {"Model fit", "figures/fit.png", NULL},
+        {NULL, "figures/trajectories.png", NULL},
+        {"Q(t)", "figures/tension.png", q_caption},
+        {"f0", "figures/f0.png", NULL},
+        {"m(t) and k(t)", "figures/mass_tension.png", NULL},
+        {"Ps(t)", "figures/pressure.png", NULL},
+    };
+    for (size_t i = 0; st == GLS_OK && i < sizeof figs / sizeof figs[0]; i++)
+        st = figure(d, figs[i].heading, figs[i].png, figs[i].caption, diag);
+    return st;
+}
+
+int report_write(const pipeline_input *in, const char *abs, const char *traj,
+                 const char *warnings, const char *pdf)
+{
+    char date[32] = "";
+    struct stat sb;
+    if (stat(abs, &sb) == 0) {
+        struct tm tm;
+        gmtime_r(&sb.st_mtime, &tm);
+        strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    }
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    int req[T_COLS];
+    for (size_t i = 0; i < T_COLS; i++)
+        req[i] = i == T_TIME ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
+    gls_table *t = NULL;
+    gls_status st = gls_table_read(traj, traj_names, req, T_COLS, &t, &diag);
+    if (st == GLS_OK && t->rows < 2) {
+        gls_diag_set(&diag, "%s: fewer than two samples", traj);
+        st = GLS_ENODATA;
+    }
+    if (st == GLS_OK)
+        st = area_figure(t, &diag);
+    int banded = 0;
+    if (st == GLS_OK)
+        st = tension_figure(&banded, &diag);
+    cJSON *inv = st == GLS_OK ? report_read_json("invert.json") : NULL;
+    cJSON *meas = st == GLS_OK ? report_read_json("measures.json") : NULL;
+    if (st == GLS_OK && (!inv || !meas)) {
+        gls_diag_set(&diag, "cannot read %s", inv ? "measures.json" : "invert.json");
+        st = GLS_EIO;
+    }
+    gls_doc *d = NULL;
+    char title[1200];
+    const char *base = strrchr(in->input, '/');
+    snprintf(title, sizeof title, "glissando report: %s", base ? base + 1 : in->input);
+    if (st == GLS_OK) {
+        gls_doc_options o = gls_doc_default_options();
+        o.title = title;
+        o.date = date[0] ? date : NULL;
+        o.subject = "High-speed video of the vocal folds: extraction, glottal-"
+                    "area-waveform measures, two-mass model inversion";
+        st = gls_doc_open(&d, pdf, &o, &diag);
+    }
+    if (st == GLS_OK)
+        st = pages(d, in, date, t, inv, meas, warnings, banded, &diag);
+    if (st == GLS_OK) {
+        st = gls_doc_close(d, &diag);
+    } else {
+        gls_doc_abort(d);
+    }
+    cJSON_Delete(inv);
+    cJSON_Delete(meas);
+    gls_table_free(t);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, "report");
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# glissando report: a video's and a trajectory's report open (pdftoppm
+# renders every page), have the pages their contents need (the facts and
+# measures on page 1, then two figures a page: 9 figures for a video, 7
+# for a trajectory), no page is blank, and every image in the PDF is,
+# pixel for pixel, one of the PNG figures written beside it; a bad input
+# gives exit 1, one error line and no PDF; two reports of the same input
+# are the same bytes.
+bin="$1" pngtool="$2"
+. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/batch.sh"
+
+make_batch "$tmp/in" 1 1 1 || finish
+if "$bin" report "$tmp/in/v1.mp4" -o "$tmp/v.pdf" --dir "$tmp/V" --mm-per-px 0.04 >"$tmp/out" 2>"$tmp/err"; then
+  ok "report of a video: $(tail -1 "$tmp/out")"
+else
+  bad "report of a video: $(cat "$tmp/err")"
+fi
+if "$bin" report "$tmp/in/t01.csv" -o "$tmp/t.pdf" --dir "$tmp/T" >"$tmp/out" 2>"$tmp/err"; then
+  ok "report of a trajectory: $(tail -1 "$tmp/out")"
+else
+  bad "report of a trajectory: $(cat "$tmp/err")"
+fi
+check "the report is the folder's report.pdf" cmp -s "$tmp/v.pdf" "$tmp/V/report.pdf"
+"$bin" report "$tmp/in/v1.mp4" -o "$tmp/v2.pdf" --mm-per-px 0.04 >/dev/null 2>&1
+check "two reports of the same video are the same bytes" cmp -s "$tmp/v.pdf" "$tmp/v2.pdf"
+expect_fail 1 'not a video FFmpeg can read' "$tmp/c.pdf" -- "$bin" report "$tmp/in/corrupt.mp4" -o "$tmp/c.pdf"
+expect_fail 1 'no glottis found' "$tmp/c.pdf" -- "$bin" report "$tmp/in/noglottis.mp4" -o "$tmp/c.pdf"
+expect_fail 2 'give INPUT and -o' -- "$bin" report "$tmp/in/t01.csv"
+
+if ! command -v pdftoppm >/dev/null || ! command -v pdfimages >/dev/null; then
+  skipped=$((skipped + 1))
+  echo "skip the PDF checks: pdftoppm and pdfimages (poppler-utils) not installed; scripts/install-deps.sh installs them"
+  finish
+fi
+# pdf_checks PDF DIR PAGES FIGURES
+pdf_checks() {
+  local pdf="$1" dir="$2" want="$3" nfig="$4" what="$5" pages p n=0 blank="" img miss=""
+  pages=$(pdfinfo "$pdf" 2>/dev/null | awk '/^Pages:/ { print $2 }')
+  check "$what: $pages pages (1 + $nfig figures two a page = $want)" [ "$pages" = "$want" ]
+  rm -rf "$tmp/pages" && mkdir "$tmp/pages"
+  pdftoppm -r 24 -png "$pdf" "$tmp/pages/p" 2>"$tmp/err" || bad "pdftoppm $pdf: $(cat "$tmp/err")"
+  for p in "$tmp/pages"/p-*.png; do
+    n=$((n + 1))
+    ink=$("$pngtool" ink "$p" 200 0.93)  # the footer left out
+    awk -v i="$ink" 'BEGIN { exit !(i > 0.003) }' || blank="$blank $(basename "$p"):$ink"
+  done
+  check "$what: pdftoppm renders all $n pages" [ "$n" = "$pages" ]
+  check "$what: no page blank (over 0.3 % of each page above its footer inked at 24 dpi)${blank:+; blank:$blank}" [ -z "$blank" ]
+  rm -rf "$tmp/img" && mkdir "$tmp/img"
+  pdfimages -png "$pdf" "$tmp/img/i" 2>"$tmp/err" || bad "pdfimages: $(cat "$tmp/err")"
+  find "$dir" -name "*.png" -exec "$pngtool" sum {} + | awk '{ print $1 }' | sort -u >"$tmp/figsums"
+  n=0
+  for img in "$tmp/img"/i-*.png; do
+    n=$((n + 1))
+    grep -qx "$("$pngtool" sum "$img" | awk '{ print $1 }')" "$tmp/figsums" || miss="$miss $(basename "$img")"
+  done
+  check "$what: $n images in the PDF ($nfig figures)" [ "$n" = "$nfig" ]
+  check "$what: each image is pixel for pixel a PNG figure of the folder${miss:+; not:$miss}" [ -z "$miss" ]
+}
+pdf_checks "$tmp/v.pdf" "$tmp/V" 6 9 "video report"
+pdf_checks "$tmp/t.pdf" "$tmp/T" 5 7 "trajectory report"
+check "the page text names the frame rate and its source" \
+  sh -c "pdftotext '$tmp/v.pdf' - | grep -q 'source: container'"
+finish
