@@ -119,6 +119,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/fast.c
   src/inversion/paper.c
   src/inversion/status.c
+  src/inversion/pressure.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c

@@ -79,6 +79,20 @@ static inline gls_status ic_invert(const double *x, size_t n, double fs,
     return st;
 }
 
+/* Records case c with noise seed and inverts it with the defaults into
+ * *res (NULL on failure, diag says why). */
+static inline gls_status ic_run(const ic_case *c, unsigned long seed,
+                                gls_invert_result **res, gls_diag *d)
+{
+    size_t n = 0;
+    double *x = ic_record(c, seed, &n);
+    gls_diag_clear(d);
+    *res = NULL;
+    const gls_status st = x ? ic_invert(x, n, c->fs_hz, NULL, res, d) : GLS_ENOMEM;
+    free(x);
+    return st;
+}
+
 static inline int ic_cmp(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;

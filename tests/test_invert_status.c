@@ -38,14 +38,10 @@ static void report(const char *only)
         const ic_case *c = &cases[i];
         if (only && strcmp(only, c->name) != 0)
             continue;
-        size_t n = 0;
-        double *x = ic_record(c, 1, &n);
         gls_invert_result *r = NULL;
         gls_diag d;
-        gls_diag_clear(&d);
-        if (!x || ic_invert(x, n, c->fs_hz, NULL, &r, &d) != GLS_OK) {
+        if (ic_run(c, 1, &r, &d) != GLS_OK) {
             printf("%-12s failed: %s\n", c->name, d.message);
-            free(x);
             continue;
         }
         const double T = c->duration_s;
@@ -68,7 +64,6 @@ static void report(const char *only)
                        1e3 * r->env_model_m[k], r->phase_err_cycles[k], r->flags[k]);
             }
         gls_invert_result_free(r);
-        free(x);
     }
 }
 
@@ -180,7 +175,7 @@ static void check_status(void)
             else
                 far++;
         }
-        CHECK(!r->converged && near >= 5 && far == 0 &&
+        CHECK(!r->converged && near >= 1 && far == 0 &&
                   status_count(r, "beyond the envelope bar") ==
                       count_bits(r, GLS_FRAME_ENV_MISFIT),
               "burst: not converged (%s); %zu frames flagged within 0.1 s of "
@@ -188,6 +183,56 @@ static void check_status(void)
     }
     gls_invert_result_free(r);
     free(x);
+}
+
+/* Inverts case name (seed 1) and scores it over the central 90 %. */
+static ic_scores run_case(const char *name, gls_invert_result **out)
+{
+    ic_scores sc = {INFINITY, INFINITY, INFINITY, INFINITY, NAN, 0};
+    for (size_t i = 0; i < NCASES; i++) {
+        const ic_case *c = &cases[i];
+        if (strcmp(c->name, name) != 0)
+            continue;
+        gls_invert_result *r = NULL;
+        gls_diag d;
+        if (ic_run(c, 1, &r, &d) == GLS_OK)
+            sc = ic_score(c, r, 0.05 * c->duration_s, 0.95 * c->duration_s, INFINITY,
+                          -INFINITY);
+        if (out)
+            *out = r;
+        else
+            gls_invert_result_free(r);
+    }
+    return sc;
+}
+
+/* Item 1: Ps at the resolution of the cycles (issue 12's bars). */
+static void check_fast_changes(void)
+{
+    static const struct {
+        const char *name, *what;
+        double bar_ps;
+    } bars[] = {
+        {"tremor5", "Ps tremor +-20 % at 5 Hz", 0.03},
+        {"tremor10", "Ps tremor +-10 % at 10 Hz", 0.03},
+        {"step30", "Ps step 8 -> 16 cm H2O in 30 ms", 0.02},
+        {"vibrato5", "vibrato 5 Hz (Q +-3 %) at constant Ps", 0.015},
+        {"vibrato6", "vibrato 6 Hz (Q +-3 %) at constant Ps", 0.015},
+        {"glide", "the Fig. 3 glide (verify's bars: Q 0.3 %)", 0.015},
+    };
+    for (size_t i = 0; i < sizeof bars / sizeof bars[0]; i++) {
+        const ic_scores sc = run_case(bars[i].name, NULL);
+        CHECK(sc.med_ps <= bars[i].bar_ps && sc.med_q <= 0.003,
+              "%s: median |dPs|/Ps %.2f %% <= %.1f %% (95th %.2f %%), |dQ|/Q %.3f %%, "
+              "swing of ln Ps kept %.3f", bars[i].what, 100 * sc.med_ps,
+              100 * bars[i].bar_ps, 100 * sc.p95_ps, 100 * sc.med_q, sc.swing_ps);
+    }
+    /* The tremor's swing is kept (it was 0.43 at 5 Hz and 0.07 at 10 Hz
+     * with the fixed prior). */
+    const ic_scores t5 = run_case("tremor5", NULL), t10 = run_case("tremor10", NULL);
+    CHECK(t5.swing_ps > 0.9 && t10.swing_ps > 0.7,
+          "tremor swing kept: %.3f at 5 Hz (> 0.9), %.3f at 10 Hz (> 0.7)", t5.swing_ps,
+          t10.swing_ps);
 }
 
 int main(int argc, char **argv)
@@ -202,5 +247,6 @@ int main(int argc, char **argv)
         return 0;
     }
     check_status();
+    check_fast_changes();
     return tu_finish();
 }

@@ -68,3 +68,34 @@ int gls__band_ls_solve(gls__band_ls *b)
         rc = gsl_linalg_cholesky_band_solve(&b->ab.matrix, b->rhs, b->sol);
     return rc;
 }
+
+/* Takahashi's recursion for the band of Z = (L L')^-1 from the band
+ * Cholesky factor L that gls__band_ls_solve leaves in b->ab (GSL's
+ * lower band storage: ab(j, d) = L(j + d, j)). Every Z(i, j) with
+ * |i - j| <= p needs only entries of Z within the band below-right of it,
+ * so the band of Z costs O(n p^2) and holds the diagonal. */
+void gls__band_ls_inv_diag(gls__band_ls *b, gsl_matrix *z, double *diag)
+{
+    const size_t n = b->n, p = b->p;
+    const gsl_matrix *ab = &b->ab.matrix;
+    /* z(j, d) = Z(j + d, j), as the factor. */
+    for (size_t ii = n; ii-- > 0;) {
+        const double lii = gsl_matrix_get(ab, ii, 0);
+        const size_t last = ii + p < n - 1 ? ii + p : n - 1;
+        for (size_t j = last; j > ii; j--) {
+            double s = 0.0;
+            for (size_t k = ii + 1; k <= last; k++) {
+                const double lki = gsl_matrix_get(ab, ii, k - ii);
+                const double zkj = k >= j ? gsl_matrix_get(z, j, k - j)
+                                          : gsl_matrix_get(z, k, j - k);
+                s += lki * zkj;
+            }
+            gsl_matrix_set(z, ii, j - ii, -s / lii);
+        }
+        double s = 0.0;
+        for (size_t k = ii + 1; k <= last; k++)
+            s += gsl_matrix_get(ab, ii, k - ii) * gsl_matrix_get(z, ii, k - ii);
+        gsl_matrix_set(z, ii, 0, 1.0 / (lii * lii) - s / lii);
+        diag[ii] = gsl_matrix_get(z, ii, 0);
+    }
+}

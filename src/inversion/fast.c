@@ -16,10 +16,6 @@
  * bent. D4 holds those weights. */
 #define SMOOTH_Q 0.3
 static const double D4[5] = {1.0, -4.0, 6.0, -4.0, 1.0};
-/* Prior on ln p = ln(Ps / Q): second differences of about this per knot;
- * each knot's amplitude is weighted by its own standard error, so a noisy
- * recording leans on the prior. */
-#define SMOOTH_P_TAU 0.001
 /* Fraction of the Newton step on ln p taken per pass: the amplitude of the
  * limit cycle answers a change of pressure only over several cycles. */
 #define AMP_GAIN 0.4
@@ -119,57 +115,13 @@ static gls_status fast_errors(gls_invert_work *w, double *phase_rms,
     return GLS_OK;
 }
 
-/* The rows every per-knot step shares: a small pull to zero (unfit knots
- * keep their value: a strong one), and a prior of weight mu on the second
- * differences of the new value cur + step. */
-static void prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *cur,
-                       double mu)
-{
-    size_t *idx = w->idx;
-    double *val = w->val;
-    for (size_t k = 0; k < w->nk; k++) {
-        idx[0] = k;
-        val[0] = w->usable[k] ? 1e-3 : 1e4; /* unfit knots keep their value */
-        gls__band_ls_row(bl, idx, val, 1, 0.0);
-    }
-    for (size_t k = 1; k + 1 < w->nk; k++) {
-        idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
-        val[0] = mu, val[1] = -2.0 * mu, val[2] = mu;
-        gls__band_ls_row(bl, idx, val, 3, -mu * (cur[k - 1] - 2.0 * cur[k] + cur[k + 1]));
-    }
-}
-
 /* Amplitude: Newton on ln p through the table's d ln H / d ln p, damped
  * (AMP_GAIN), each knot weighted by its own precision, with a prior on
  * the second differences of the new ln p. Sets s->dlp. */
 static gls_status amplitude_step(gls_invert_work *w, size_t nrows,
                                  const step_work *s)
 {
-    const size_t nk = w->nk;
-    gls__band_ls *bl = &w->band_p;
-    size_t *idx = w->idx;
-    double *val = w->val;
-    gls_status st = gls__band_ls_begin(bl, 2);
-    if (st != GLS_OK)
-        return st;
-    for (size_t r = 0; r < nrows; r++) {
-        const size_t k = w->rows[r];
-        double sens = gls_similarity_dlnh_dlnp(w->sim, exp(s->lp[k]));
-        if (!(sens > 0.05))
-            sens = 0.05;
-        const double sigma = fmax(isfinite(w->amp_se[k]) ? w->amp_se[k] / sens : 1.0,
-                                  1e-3);
-        const double target = fmax(-0.3, fmin(0.3, AMP_GAIN * log(w->amp_ratio[k]) / sens));
-        idx[0] = k;
-        val[0] = 1.0 / sigma;
-        gls__band_ls_row(bl, idx, val, 1, target / sigma);
-    }
-    prior_rows(w, bl, s->lp, 1.0 / SMOOTH_P_TAU);
-    if (gls__band_ls_solve(bl) != 0)
-        return GLS_ENOCONV;
-    for (size_t k = 0; k < nk; k++)
-        s->dlp[k] = fmax(-0.3, fmin(0.3, gsl_vector_get(bl->sol, k)));
-    return GLS_OK;
+    return gls__invert_ps_step(w, nrows, s->lq, s->lp, AMP_GAIN, s->dlp);
 }
 
 /* The change of ln f0 that knot k's q_asym step makes (0 on one side):
@@ -306,7 +258,7 @@ static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s
     /* s->dlqa holds ln q_asym until the solve overwrites it. */
     for (size_t k = 0; k < nk; k++)
         s->dlqa[k] = log(w->qa[k]);
-    prior_rows(w, bl, s->dlqa, ASYM_SMOOTH);
+    gls__invert_prior_rows(w, bl, s->dlqa, ASYM_SMOOTH);
     if (gls__band_ls_solve(bl) != 0)
         return GLS_ENOCONV;
     for (size_t k = 0; k < nk; k++)
@@ -417,13 +369,17 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
                               ? sqrt(w->amp_r[k] / w->amp_ratio[k])
                               : 1.0;
     }
-    /* The amplitude the fit matches is the envelope, measured alike on
+    /* The amplitude the fit matches is the envelope of the cycles around
+     * each knot (issue 12: not the 50 ms window's), measured alike on
      * model and recording; the lag window's regression keeps giving
      * each knot's precision (its standard error). */
+    st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
+    if (st != GLS_OK)
+        return st;
     for (size_t k = 0; k < nk; k++)
-        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod[k]) &&
-                                  isfinite(w->env_exp[k]) && w->env_mod[k] > 0.0
-                              ? w->env_exp[k] / w->env_mod[k] *
+        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod_loc[k]) &&
+                                  isfinite(w->env_loc[k]) && w->env_mod_loc[k] > 0.0
+                              ? w->env_loc[k] / w->env_mod_loc[k] *
                                     (w->two_sided ? w->amp_r[k] : 1.0)
                               : NAN;
     return GLS_OK;
@@ -440,6 +396,10 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     res->converged = 0;
     w->gain = 1.0;
     unsigned simulated = 0;
+    /* The recording's envelope cycle by cycle, which the passes match. */
+    st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
+    if (st != GLS_OK)
+        return st;
     for (unsigned pass = 0; pass < fo->max_passes; pass++) {
         st = fast_measure(w, &best_r, &best_shift, diag);
         simulated++;

@@ -46,6 +46,9 @@ void gls__band_ls_row(gls__band_ls *b, const size_t *idx, const double *val,
                       size_t m, double y);
 /* Solves into b->sol. Returns GSL's code (0: solved). */
 int gls__band_ls_solve(gls__band_ls *b);
+/* After a solve: the diagonal of the inverse of the normal matrix into
+ * diag (n values), z an n x (p+1) matrix of work (the inverse's band). */
+void gls__band_ls_inv_diag(gls__band_ls *b, gsl_matrix *z, double *diag);
 
 /* Everything one inversion needs, allocated once by gls__invert_work_alloc
  * (nothing in the passes allocates). */
@@ -85,6 +88,12 @@ struct gls_invert_work {
     int have_limit;
     double start_shift_s;      /* extra warm-up: the start phase */
     double gain;               /* fast: fraction of the step applied */
+    /* Ps at the cycles' resolution and its variance (pressure.c): */
+    double *env_mod_loc, *f0_mod_loc; /* the model's local measures (nk) */
+    double *ps_work;           /* 4 nk: one amplitude step's work */
+    double *ps_var;            /* nk: variance of ln Ps (last step) */
+    double ps_mu;              /* the prior weight GCV chose (last step) */
+    gsl_matrix *band_z;        /* nk x 3: the inverse's band */
     unsigned long simulations;
 };
 typedef struct gls_invert_work gls_invert_work;
@@ -112,6 +121,20 @@ struct gls_invert_method_type {
     int (*frame_fitted)(const gls_invert_options *o, double f0_rel_err,
                         double env_rel_err);
 };
+
+/* The amplitude step at the cycles' resolution (pressure.c). The rows
+ * every per-knot step shares: a small pull of the step to zero (unfit
+ * knots keep their value: a strong one), and a prior of weight mu on the
+ * second differences of the new value cur + step. */
+void gls__invert_prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *cur,
+                            double mu);
+/* Newton on ln p through d ln H / d ln p from the amplitude ratios
+ * w->amp_ratio (with w->amp_se) at the knots w->rows, a prior on the
+ * second differences of ln Ps = lq + lp + step whose weight generalised
+ * cross-validation chooses; the step times gain into dlp, the variance of
+ * ln Ps into w->ps_var. Returns GLS_OK or GLS_ENOCONV. */
+gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
+                               const double *lp, double gain, double *dlp);
 
 /* The workspace (workspace.c). Allocates everything for input in and
  * options o into *w (zeroed first); the schedules and integrators come

@@ -30,7 +30,8 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
      * period the reach allows). */
     w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
     w->two_sided = in->x_right_m != NULL;
-    w->q = malloc(27 * nk * sizeof(double));
+    /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution. */
+    w->q = malloc(34 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->flags = calloc(nk, sizeof *w->flags);
@@ -56,8 +57,17 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->lag_r = w->q + 23 * nk;
     w->amp_r = w->q + 24 * nk;
     w->amp_se_r = w->q + 25 * nk;
-    for (size_t k = 0; k < nk; k++)
+    w->env_mod_loc = w->q + 27 * nk;
+    w->f0_mod_loc = w->q + 28 * nk;
+    w->ps_work = w->q + 29 * nk;
+    w->ps_var = w->q + 33 * nk;
+    for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
+        w->ps_var[k] = NAN;
+    }
+    w->band_z = gsl_matrix_alloc(nk, BAND_P + 1 < nk ? BAND_P + 1 : nk);
+    if (!w->band_z)
+        return GLS_ENOMEM;
     w->x_model_r = w->two_sided ? w->x_model + w->n_model : NULL;
     return GLS_OK;
 }
@@ -109,6 +119,7 @@ void gls__invert_work_free(gls_invert_work *w)
     gls_rk4_free(w->warm_rk4);
     gls__band_ls_free(&w->band_p);
     gls__band_ls_free(&w->band_q);
+    gsl_matrix_free(w->band_z);
     free(w->q);
     free(w->x_model);
     free(w->usable);
