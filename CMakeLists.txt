@@ -118,6 +118,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/analyzer.c
   src/inversion/fast.c
   src/inversion/paper.c
+  src/inversion/rest.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c

@@ -15,6 +15,7 @@
 /* What the command line asked for. */
 typedef struct {
     const char *input, *output, *fit, *summary, *method, *plot_dir, *wav;
+    const char *rest; /* --rest-opening: "fit" or mm^2 */
     int side;     /* index into side_names, or -1: both sides when
                      present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
@@ -62,6 +63,10 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "fit one side with the symmetric model: left, right, or mean (of "
          "both); default: both sides jointly (Q, q_asym, Ps) when the "
          "recording has both, else the one it has"), .choices = side_names},
+        {CLI_OPTION("--rest-opening", CLI_OPT_STRING, &a->rest, "A0",
+         "the rest opening a01 = a02 (mm^2, both sides): fit (default; fast "
+         "method: fitted to the closed phase) or a number (<= 0: closed or "
+         "pressed at rest); paper: the standard 5 unless given")},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},
         {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
@@ -112,6 +117,16 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     if (invert_parse_method(a->method, &a->options.method) != CLI_OK)
         return CLI_USAGE;
+    if (a->rest && strcmp(a->rest, "fit") != 0) {
+        char *end = NULL;
+        const double v = strtod(a->rest, &end);
+        if (end == a->rest || *end || !(fabs(v) <= 50.0)) {
+            cli_error("--rest-opening '%s': give fit or a rest opening in mm^2 "
+                      "within +-50", a->rest);
+            return CLI_USAGE;
+        }
+        a->options.rest_opening_m2 = v * 1e-6;
+    }
     const cli_path paths[] = {
         CLI_IN("TRAJ.csv", a->input),
         CLI_OUT("-o", a->output),

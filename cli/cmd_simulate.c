@@ -17,6 +17,7 @@
 typedef struct {
     double duration_s, fs_hz, rate_hz, q[2], ps[2], q_asym, warmup_s;
     double noise_mm, quant_mm;
+    double a0_mm2; /* rest opening a01 = a02 (mm^2; may be <= 0: pressed) */
     unsigned long seed;
     const char *ramp, *schedule, *output;
     int theta; /* index into theta_names */
@@ -28,6 +29,14 @@ typedef struct {
 } simulate_args;
 
 static const char *const theta_names[] = {"hard", "smooth", NULL};
+
+/* The standard model (SPEC §1) with the rest opening of --a0. */
+static gls_model_params model_params(const simulate_args *a)
+{
+    gls_model_params p = gls_model_params_standard();
+    p.a01_m2 = p.a02_m2 = a->a0_mm2 * 1e-6;
+    return p;
+}
 
 static const char simulate_usage[] =
     "usage: glissando simulate [options] -o TRAJ.csv\n";
@@ -86,6 +95,10 @@ static int check_args(simulate_args *a)
         cli_error("--q-asym %g must be > 0", a->q_asym);
         return CLI_USAGE;
     }
+    if (!(fabs(a->a0_mm2) <= 50.0)) {
+        cli_error("--a0 %g must be a rest opening within +-50 mm^2", a->a0_mm2);
+        return CLI_USAGE;
+    }
     if (a->warmup_s < 0.0) {
         cli_error("--warmup %g must be >= 0", a->warmup_s);
         return CLI_USAGE;
@@ -122,6 +135,7 @@ static int parse_args(int argc, char **argv, simulate_args *a)
     a->q[0] = a->q[1] = 1.0;
     a->ps[0] = a->ps[1] = 8.0;
     a->q_asym = 1.0;
+    a->a0_mm2 = gls_model_params_standard().a01_m2 * 1e6;
     a->warmup_s = 0.2;
     a->seed = 1;
     a->ramp = "linear";
@@ -151,6 +165,9 @@ static int parse_args(int argc, char **argv, simulate_args *a)
         {CLI_OPTION("--q-asym", CLI_OPT_DOUBLE, &a->q_asym, "X",
          "right/left tension ratio (default 1: symmetric)"),
          .seen = &a->have_qasym},
+        {CLI_OPTION("--a0", CLI_OPT_DOUBLE, &a->a0_mm2, "MM2",
+         "rest opening a01 = a02, both sides together, mm^2 (default 5; "
+         "0 closed, negative pressed)")},
         {CLI_OPTION("--warmup", CLI_OPT_DOUBLE, &a->warmup_s, "S",
          "seconds simulated before t = 0 and discarded, so the recording "
          "starts in steady oscillation (default 0.2)")},
@@ -198,7 +215,7 @@ static gls_status write_csv(const char *path, const simulate_args *a,
 {
     enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 8 };
     const size_t n = out->n;
-    const gls_model_params p = gls_model_params_standard();
+    const gls_model_params p = model_params(a);
     char(*lines)[LINE_CAP] = malloc(NLINES * sizeof *lines);
     double *block = n <= SIZE_MAX / sizeof(double) / 9
                         ? malloc(9 * n * sizeof *block)
@@ -417,7 +434,7 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
     if (rc == CLI_OK && a->plot_dir)
         rc = plot_simulation(a->plot_dir, out, cols);
     if (rc == CLI_OK && a->wav) {
-        const gls_model_params p = gls_model_params_standard();
+        const gls_model_params p = model_params(a);
         const gls_status st =
             gls_wav_simulate_voice(a->wav, &p, s, &a->options, &diag);
         if (st != GLS_OK) {
@@ -467,7 +484,11 @@ int cmd_simulate(int argc, char **argv)
         gls_schedule_free(s);
         return CLI_DATA;
     }
-    const gls_model_params p = gls_model_params_standard();
+    const gls_model_params p = model_params(&a);
+    /* Pressed folds (a0 < 0) start 0.1 mm open, as open ones do, so that
+     * the air can set them going. */
+    o->y0[GLS_IDX(GLS_SIDE_LEFT, GLS_STATE_X1)] += fmax(0.0, -0.5 * p.a01_m2 / p.l_m);
+    o->y0[GLS_IDX(GLS_SIDE_RIGHT, GLS_STATE_X1)] += fmax(0.0, -0.5 * p.a01_m2 / p.l_m);
     gls_simulate_stats stats;
     o->progress = on_progress;
     st = gls_simulate(&p, s, o, out, &stats, &diag);

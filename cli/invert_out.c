@@ -60,6 +60,28 @@ static void write_fit(FILE *fp, const invert_outputs *o,
                 r->fit_m[k] * 1e3);
 }
 
+/* The rest opening (mm^2 and as a rest half-width, the edge's distance
+ * from the midline at rest, a0 / (2 l), in mm) and the open quotients. */
+static void add_rest_fields(cJSON *j, const gls_invert_result *r)
+{
+    const double l_m = gls_model_params_standard().l_m;
+    if (isfinite(r->rest_opening_m2)) {
+        cJSON_AddNumberToObject(j, "rest_opening_mm2", r->rest_opening_m2 * 1e6);
+        cJSON_AddNumberToObject(j, "rest_half_width_mm", 0.5 * r->rest_opening_m2 / l_m * 1e3);
+        cJSON_AddBoolToObject(j, "rest_opening_fitted", r->rest_fitted);
+    }
+    static const char *const keys[2][2] = {
+        {"open_quotient_exp_left", "open_quotient_model_left"},
+        {"open_quotient_exp_right", "open_quotient_model_right"}};
+    static const char *const one[2] = {"open_quotient_exp", "open_quotient_model"};
+    for (int a = 0; a < (r->two_sided ? 2 : 1); a++) {
+        const double v[2] = {r->open_quotient_exp[a], r->open_quotient_model[a]};
+        for (int i = 0; i < 2; i++)
+            if (isfinite(v[i]))
+                cJSON_AddNumberToObject(j, r->two_sided ? keys[a][i] : one[i], v[i]);
+    }
+}
+
 cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
                            const invert_extra *extra)
 {
@@ -88,6 +110,7 @@ cJSON *invert_summary_json(const invert_outputs *o, const gls_invert_result *r,
             if (isfinite(v[i]))
                 cJSON_AddNumberToObject(j, keys[i], v[i]);
     }
+    add_rest_fields(j, r);
     cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
     cJSON_AddNumberToObject(j, "samples", (double)r->n);
     cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);

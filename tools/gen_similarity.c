@@ -15,6 +15,77 @@
 /* A finer step than the default, so the table is the model's, not RK4's. */
 #define STEP_S 2.5e-6
 
+/* The rest table's sweep: a0 in steps of REST_STEP_M2 at P_REF. */
+#define N_REST 200
+#define P_REF_CMH2O 8.0
+#define REST_STEP_M2 0.125e-6 /* pressed */
+#define REST_STEP_OPEN_M2 0.2e-6
+
+/* One state of the rest sweep at rest opening a0 (continuing from y) into
+ * row i. Returns the measurement's status. */
+static gls_status rest_point(gls_model_params mp, double a0, double *y, size_t i,
+                             double *u, double *f, double *k, double *mn, double *oq)
+{
+    const double p = P_REF_CMH2O * GLS_PA_PER_CMH2O;
+    mp.a01_m2 = mp.a02_m2 = a0;
+    gls_similarity_point pt;
+    const gls_status st = gls_similarity_measure_point(&mp, p, STEP_S, 30.0, y, &pt);
+    if (st == GLS_OK) {
+        u[i] = a0 / p;
+        f[i] = pt.f0_hz;
+        k[i] = pt.peak_m / p;
+        mn[i] = pt.min_m / p;
+        oq[i] = pt.open_quotient;
+    }
+    return st;
+}
+
+static int rest_sweep(const gls_model_params *mp, double *u, double *f, double *k,
+                      double *mn, double *oq, size_t *n_out)
+{
+    const double p = P_REF_CMH2O * GLS_PA_PER_CMH2O;
+    const double u_max = mp->a01_m2 / (P_MIN_CMH2O * GLS_PA_PER_CMH2O);
+    double tu[N_REST], tf[N_REST], tk[N_REST], tm[N_REST], to[N_REST];
+    size_t nd = 0, nu = 0;
+    /* Pressed (a0 < 0): from 0 down until the oscillation dies. The folds
+     * start apart (0.1 mm), so the flow can start them. */
+    double y[GLS_STATE_DIM] = {0};
+    y[GLS_IDX(0, GLS_STATE_X1)] = y[GLS_IDX(1, GLS_STATE_X1)] = 1e-4;
+    for (size_t i = 0; nd < N_REST / 2; i++) {
+        const double a0 = -(double)i * REST_STEP_M2;
+        if (rest_point(*mp, a0, y, nd, tu, tf, tk, tm, to) != GLS_OK)
+            break;
+        nd++;
+    }
+    for (size_t i = 0; i < GLS_STATE_DIM; i++)
+        y[i] = 0.0;
+    y[GLS_IDX(0, GLS_STATE_X1)] = y[GLS_IDX(1, GLS_STATE_X1)] = 1e-4;
+    for (size_t i = 1; nu < N_REST / 2; i++) {
+        const double a0 = (double)i * REST_STEP_OPEN_M2;
+        if (a0 / p > u_max)
+            break;
+        const size_t j = N_REST / 2 + nu;
+        if (rest_point(*mp, a0, y, j, tu, tf, tk, tm, to) != GLS_OK)
+            break;
+        nu++;
+    }
+    if (nd < 8 || nu < 8) {
+        fprintf(stderr, "gen_similarity: rest sweep reached only %zu pressed and "
+                "%zu open states\n", nd, nu);
+        return 1;
+    }
+    size_t n = 0;
+    for (size_t i = nd; i-- > 0; n++) {
+        u[n] = tu[i], f[n] = tf[i], k[n] = tk[i], mn[n] = tm[i], oq[n] = to[i];
+    }
+    for (size_t i = 0; i < nu; i++, n++) {
+        const size_t j = N_REST / 2 + i;
+        u[n] = tu[j], f[n] = tf[j], k[n] = tk[j], mn[n] = tm[j], oq[n] = to[j];
+    }
+    *n_out = n;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -37,6 +108,17 @@ int main(int argc, char **argv)
             return 1;
         }
     }
+    /* The rest table: the model's equations are homogeneous of degree one
+     * in (x, a0, Ps) (hard or smooth step alike), so the steady state
+     * depends on the rest opening only through u = a0 / p, with f0 = F(u)
+     * and every distance proportional to p. Swept over a0 at P_REF, each
+     * state continuing from the last: from a0 = 0 up to the reach of the
+     * pressure table (u = a0_std / p_min) and down, pressed, until the
+     * oscillation dies. */
+    static double ru[N_REST], rf[N_REST], rk[N_REST], rmin[N_REST], roq[N_REST];
+    size_t nr = 0;
+    if (rest_sweep(&mp, ru, rf, rk, rmin, roq, &nr) != 0)
+        return 1;
     FILE *fp = fopen(argv[1], "w");
     if (!fp) {
         perror(argv[1]);
@@ -56,7 +138,20 @@ int main(int argc, char **argv)
     }
     fprintf(fp, "static const gls_similarity_table table = {%d, p_pa, f0_hz, "
                 "peak_m, min_m};\n\nconst gls_similarity_table *"
-                "gls_similarity_builtin(void) { return &table; }\n", N_POINTS);
+                "gls_similarity_builtin(void) { return &table; }\n\n", N_POINTS);
+    const char *rnames[5] = {"rest_u", "rest_f0_hz", "rest_peak", "rest_min",
+                             "rest_oq"};
+    const double *rcols[5] = {ru, rf, rk, rmin, roq};
+    for (int c = 0; c < 5; c++) {
+        fprintf(fp, "static const double %s[%zu] = {\n", rnames[c], nr);
+        for (size_t i = 0; i < nr; i++)
+            fprintf(fp, "    %.17g,\n", rcols[c][i]);
+        fprintf(fp, "};\n\n");
+    }
+    fprintf(fp, "static const gls_similarity_rest_table rest = {%zu, rest_u, "
+                "rest_f0_hz, rest_peak, rest_min, rest_oq};\n\n"
+                "const gls_similarity_rest_table *gls_similarity_rest_builtin(void)"
+                " { return &rest; }\n", nr);
     if (fclose(fp) != 0) {
         perror(argv[1]);
         return 1;

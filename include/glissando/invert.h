@@ -125,6 +125,11 @@ typedef struct {
     unsigned steps_per_sample; /* RK4 steps per sample; 0: at most 10 us */
     double ps_mean_window_s;   /* sliding mean of Ps (seed Fig. 5c)
                                   (GLS_PS_MEAN_WINDOW_S) */
+    /* The rest opening a0 = a01 = a02 (m^2, both sides together; zero or
+     * negative: closed or pressed at rest): NaN (the default) fits it, one
+     * value for the recording, to the closed phase (fast method; the
+     * paper method keeps the standard 5 mm^2); a number fixes it. */
+    double rest_opening_m2;
     gls_invert_fast_options fast;   /* used by gls_invert_method_fast */
     gls_invert_paper_options paper; /* used by gls_invert_method_paper */
     /* Optional progress report, fraction in [0, 1]; may be NULL. */
@@ -194,6 +199,14 @@ typedef struct {
     double *exp_right_m, *fit_right_m;
     double correlation_left, correlation_right;
     double phase_lr_exp_deg, phase_lr_model_deg;
+    /* The rest opening the model ran with (m^2; fitted or as given) and
+     * whether it was fitted; the open quotient (fraction of a period with
+     * xi above GLS_SIMILARITY_OQ_LEVEL of the period's peak; median over
+     * the fitted frames) of the recording and the model, [0] left (or the
+     * one side), [1] right (NaN after a one-sided fit). */
+    double rest_opening_m2;
+    int rest_fitted;
+    double open_quotient_exp[2], open_quotient_model[2];
     char note[512];                    /* frames flagged, as time spans */
 } gls_invert_result;
 

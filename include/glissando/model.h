@@ -28,7 +28,9 @@ typedef struct {
     double r1_kg_per_s, r2_kg_per_s; /* damping */
     double d1_m, d2_m;               /* mass thicknesses */
     double l_m;                      /* glottal length */
-    double a01_m2, a02_m2;           /* rest areas (both sides together) */
+    double a01_m2, a02_m2;           /* rest areas (both sides together);
+                                        zero or negative: closed or pressed
+                                        together at rest (adduction) */
     double rho_kg_per_m3;            /* air density */
 } gls_model_params;
 
@@ -36,7 +38,8 @@ typedef struct {
  * ..., a01 = a02 = 5 mm^2). */
 gls_model_params gls_model_params_standard(void);
 
-/* Returns GLS_OK if every parameter is finite and positive, else
+/* Returns GLS_OK if every parameter is finite and positive (the rest
+ * areas finite, of any sign), else
  * GLS_ERANGE with the offending parameter named in diag (may be NULL). */
 gls_status gls_model_params_check(const gls_model_params *p, gls_diag *diag);
 
@@ -44,7 +47,8 @@ gls_status gls_model_params_check(const gls_model_params *p, gls_diag *diag);
 typedef enum {
     GLS_THETA_HARD = 0,   /* exact step: 1 for x > 0, else 0 (the default) */
     GLS_THETA_SMOOTH = 1  /* SH95 Eq. 9: tanh(50 x / x0) for x > 0, else 0,
-                             with x0 the rest area a0i of that mass */
+                             with x0 the rest area a0i of that mass (its
+                             magnitude if a0i < 0) */
 } gls_theta;
 
 /* State vector layout: side-major, per side x1, x2 (m), v1, v2 (m/s). */

@@ -47,6 +47,10 @@ typedef enum {
     GLS_PARAMS_K1_RIGHT,   /* k1_right_N_per_m (N/m) */
     GLS_PARAMS_K2_RIGHT,   /* k2_right_N_per_m (N/m) */
     GLS_PARAMS_KC_RIGHT,   /* kc_right_N_per_m (N/m) */
+    /* Always written (after the right side's, if any): the rest opening
+     * the model ran with, fitted or given (constant over the recording): */
+    GLS_PARAMS_A0,         /* a0_mm2: a01 = a02, both sides (m^2) */
+    GLS_PARAMS_XI0,        /* xi0_mm: rest half-width a0 / (2 l) (m) */
     GLS_PARAMS_COLUMNS     /* how many */
 } gls_params_column;
 

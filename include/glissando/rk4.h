@@ -43,6 +43,13 @@ void gls_rk4_reset(gls_rk4 *r, double t_s, const double y[GLS_STATE_DIM]);
  * runs when the schedule's values were updated with gls_schedule_update. */
 void gls_rk4_set_schedule(gls_rk4 *r, const gls_schedule *s);
 
+/* Replaces the model constants with p (checked as in gls_rk4_alloc; the
+ * theta and mass-rate choices are kept), for example a new rest opening,
+ * and folds the drive again at the current time. Returns GLS_OK or
+ * GLS_ERANGE (r unchanged). */
+gls_status gls_rk4_set_params(gls_rk4 *r, const gls_model_params *p,
+                              gls_diag *diag);
+
 /* Advances nsteps steps. Returns GLS_OK, or GLS_EDIVERGE if the state is
  * no longer finite (or a displacement exceeds 1 m) at the end; the time of
  * the failure is then gls_rk4_time(). */

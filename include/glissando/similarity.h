@@ -35,6 +35,28 @@ typedef struct {
  * read-only, thread-safe). */
 const gls_similarity_table *gls_similarity_builtin(void);
 
+/* The rest opening. The model's equations are homogeneous of degree one in
+ * (x, a0, Ps) (hard and smooth step alike: SH95 Eq. 9 scales with a0), so
+ * at Q = 1 the steady state at rest opening a0 and pressure p depends on
+ * u = a0 / p alone: f0 = F(u), and every distance is p times a function of
+ * u. With the tension factor (tau = Q t), u = a0 Q / Ps. A table over u,
+ * increasing (negative: pressed folds), of f0 (Hz), peak / p and min / p
+ * of xi (m/Pa) and the open quotient (see GLS_SIMILARITY_OQ_LEVEL). Its
+ * ends are the model's reach: below u[0] pressed folds do not oscillate;
+ * above u[n-1] (the phonation threshold of the pressure table) neither. */
+typedef struct {
+    size_t n;
+    const double *u_m2_per_pa;
+    const double *f0_hz;
+    const double *peak_m_per_pa;
+    const double *min_m_per_pa;
+    const double *open_quotient;
+} gls_similarity_rest_table;
+
+/* Returns the built-in rest table for gls_model_params_standard() with
+ * a01 = a02 varied (static, read-only, thread-safe). */
+const gls_similarity_rest_table *gls_similarity_rest_builtin(void);
+
 /* Measures one steady state of model p at Q = 1 and pressure p_pa: from
  * state y (8 values; updated to the final state, so a sweep can continue
  * from it) integrates with step h_s until the peak of xi changes by less
@@ -48,6 +70,24 @@ gls_status gls_similarity_measure(const gls_model_params *p, double p_pa,
                                   double *f0_hz, double *peak_m,
                                   double *min_m);
 
+/* The open quotient's level: the glottis counts as open while xi exceeds
+ * this fraction of the cycle's peak (as `measure` counts the area above 5 %
+ * of its range; on a recording whose closed phase reads zero the two
+ * agree). */
+#define GLS_SIMILARITY_OQ_LEVEL 0.05
+
+/* One steady state: frequency (Hz), peak and minimum of xi (m), and the
+ * open quotient (fraction of the cycle with xi above
+ * GLS_SIMILARITY_OQ_LEVEL of the peak; 1 if the folds never close). */
+typedef struct {
+    double f0_hz, peak_m, min_m, open_quotient;
+} gls_similarity_point;
+
+/* As gls_similarity_measure, into *out, with the open quotient. */
+gls_status gls_similarity_measure_point(const gls_model_params *p, double p_pa,
+                                        double h_s, double max_s, double *y,
+                                        gls_similarity_point *out);
+
 /* An interpolator over a table (GSL Steffen splines). */
 typedef struct gls_similarity gls_similarity;
 
@@ -56,6 +96,42 @@ typedef struct gls_similarity gls_similarity;
  * GLS_OK, GLS_EINVAL or GLS_ENOMEM. Free with gls_similarity_free. */
 gls_status gls_similarity_alloc(gls_similarity **out,
                                 const gls_similarity_table *t);
+
+/* Allocates an interpolator over the rest table t (borrowed) in *out, set
+ * to rest opening a0_m2: every function below then evaluates the model at
+ * that rest opening (F(p) = F(a0 / p), H(p) = p K(a0 / p), its inverse by
+ * bisection), and the pressure reach follows a0 (gls_similarity_p_min_pa:
+ * the phonation threshold). pt (may be NULL; borrowed) is a pressure
+ * table of the same model at rest opening pt_a0_m2: at exactly that rest
+ * opening F, H, H^-1 and the reach come from it, so that the numbers are
+ * those of gls_similarity_alloc(pt). Returns GLS_OK, GLS_EINVAL (t not
+ * increasing in u, or not spanning u = 0; pt not usable) or GLS_ENOMEM. */
+gls_status gls_similarity_alloc_rest(gls_similarity **out,
+                                     const gls_similarity_rest_table *t,
+                                     const gls_similarity_table *pt,
+                                     double pt_a0_m2, double a0_m2);
+
+/* Sets the rest opening (m^2, both sides together; <= 0: closed or
+ * pressed) an interpolator from gls_similarity_alloc_rest evaluates at;
+ * nothing for one over a pressure table. Not thread-safe on a shared s. */
+void gls_similarity_set_rest(gls_similarity *s, double a0_m2);
+
+/* The rest opening s evaluates at (NaN over a pressure table). */
+double gls_similarity_rest_m2(const gls_similarity *s);
+
+/* The rest openings (m^2) the rest table reaches at pressure p_pa: from
+ * the pressed limit (the oscillation dies) to the phonation threshold.
+ * NaN over a pressure table. */
+void gls_similarity_rest_reach(const gls_similarity *s, double p_pa,
+                               double *a0_lo_m2, double *a0_hi_m2);
+
+/* The steady minimum of xi (m) at p_pa (0 while the folds close); NaN
+ * over a pressure table. */
+double gls_similarity_min_m(const gls_similarity *s, double p_pa);
+
+/* The steady open quotient at p_pa (GLS_SIMILARITY_OQ_LEVEL; 1 if the folds
+ * never close); NaN over a pressure table, which does not hold it. */
+double gls_similarity_open_quotient(const gls_similarity *s, double p_pa);
 
 /* Frees s; NULL is allowed. */
 void gls_similarity_free(gls_similarity *s);

@@ -406,6 +406,7 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
         memcpy(w->best + nk, w->ps, nk * sizeof *w->best);
         memcpy(w->best + 2 * nk, w->qa, nk * sizeof *w->best);
         *best_shift = w->start_shift_s;
+        w->rest.best_a0_m2 = w->rest.a0_m2;
     }
     gls__invert_measure_lags(w);
     if (w->two_sided) {
@@ -443,10 +444,16 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     for (unsigned pass = 0; pass < fo->max_passes; pass++) {
         st = fast_measure(w, &best_r, &best_shift, diag);
         simulated++;
-        if (st != GLS_OK)
-            break;
-        size_t nrows, max_gap;
-        st = fast_errors(w, &phase_rms, &amp_rms, &nrows, &max_gap);
+        size_t nrows = 0, max_gap = 1;
+        if (st == GLS_OK)
+            st = fast_errors(w, &phase_rms, &amp_rms, &nrows, &max_gap);
+        /* The rest opening's start (out of the standard's reach) may leave
+         * a model that does not align at all: start again without it. */
+        if ((st == GLS_ENODATA || st == GLS_EDIVERGE) && simulated == 1 &&
+            gls__rest_abandon(w) == GLS_OK) {
+            simulated = 0;
+            continue;
+        }
         if (st != GLS_OK || pass + 1 == fo->max_passes)
             break;
         /* Halve the step when the phase error grew: damping for fits that
@@ -455,6 +462,9 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
             w->gain *= 0.5;
         prev_phase = phase_rms;
         st = fast_iterate(w, &phase_rms, &amp_rms, &step_q, &step_p);
+        double step_a0 = 0.0;
+        if (st == GLS_OK)
+            st = gls__rest_step(w, w->gain, &step_a0);
         if (st != GLS_OK)
             break;
         gls__invert_progress(w, (double)(pass + 1) / (double)fo->max_passes);
@@ -465,16 +475,23 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
          * residual is reported as the fit's quality (correlation, RMS
          * phase error). */
         if (step_q < STEP_TOL_Q && step_p < fo->amp_tol &&
+            gls__rest_converged(w, step_a0) &&
             (phase_rms < fo->phase_tol_cycles || pass >= 2)) {
             res->converged = 1;
             break;
         }
     }
+    /* A pass that lost the recording (no knot aligned, or the model blew
+     * up: a step too far, the rest opening near its pressed limit) ends
+     * the passes; the best parameters before it are reported. */
+    if ((st == GLS_ENODATA || st == GLS_EDIVERGE) && best_r > -INFINITY && simulated > 1)
+        st = GLS_OK;
     if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
         memcpy(w->q, w->best, nk * sizeof *w->best);
         memcpy(w->ps, w->best + nk, nk * sizeof *w->best);
         memcpy(w->qa, w->best + 2 * nk, nk * sizeof *w->best);
         w->start_shift_s = best_shift;
+        st = gls__rest_restore(w, w->rest.best_a0_m2);
     }
     res->iterations = simulated; /* refinement passes, one simulation each */
     res->phase_rms_cycles = phase_rms;

@@ -25,7 +25,10 @@ static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
     if (w->have_limit) {
         memcpy(y0, w->y_limit, sizeof y0);
     } else {
-        y0[GLS_IDX(0, GLS_STATE_X1)] = y0[GLS_IDX(1, GLS_STATE_X1)] = 1e-4;
+        /* 0.1 mm open, pressed folds (a0 < 0) too, so the air can start
+         * them. */
+        y0[GLS_IDX(0, GLS_STATE_X1)] = y0[GLS_IDX(1, GLS_STATE_X1)] =
+            1e-4 + fmax(0.0, -0.5 * w->mp.a01_m2 / w->mp.l_m);
         periods = WARMUP_PERIODS_FIRST;
     }
     /* The limit cycle is periodic, so warming up longer by the shift

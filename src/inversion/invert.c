@@ -177,6 +177,9 @@ static gls_status prepare(gls_invert_work *w, gls_diag *diag)
         gls_diag_set(diag, "analysis of the recording failed");
         return st;
     }
+    st = gls__rest_start(w);
+    if (st != GLS_OK)
+        return st;
     closed_form_start(w);
     if (flag_jumps(w) == 0) {
         gls_diag_set(diag, "no frame can be fitted: %s",
@@ -255,6 +258,7 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
         res->phase_lr_model_deg =
             gls__invert_lr_phase_deg(w, w->x_model, w->x_model_r, w->n_model);
     }
+    gls__rest_report(w, res);
     res->simulations = w->simulations;
     res->rk4_steps = gls_rk4_get_stats(w->rk4).steps + gls_rk4_get_stats(w->warm_rk4).steps;
     static const struct {

@@ -47,6 +47,21 @@ void gls__band_ls_row(gls__band_ls *b, const size_t *idx, const double *val,
 /* Solves into b->sol. Returns GSL's code (0: solved). */
 int gls__band_ls_solve(gls__band_ls *b);
 
+/* The rest opening's fit (rest.c): its value, the bracket the passes
+ * have closed, and per knot the closure (open quotient, closure index) of
+ * recording and model, per side and their mean. */
+typedef struct {
+    double a0_m2;              /* current rest opening */
+    int fit;                   /* fitted (else fixed) */
+    double lo_m2, hi_m2;       /* bracket of the fit */
+    double best_a0_m2;         /* with the best pass's parameters (fast) */
+    double *c_exp, *c_mod;     /* closure index, mean of the sides, per knot */
+    double *oq_exp[2], *oq_mod[2], *ci_exp[2], *ci_mod[2]; /* per side */
+    double *win;               /* one period's samples */
+    size_t win_cap;
+    double *buf;               /* the one allocation */
+} gls__rest;
+
 /* Everything one inversion needs, allocated once by gls__invert_work_alloc
  * (nothing in the passes allocates). */
 struct gls_invert_work {
@@ -86,6 +101,7 @@ struct gls_invert_work {
     double start_shift_s;      /* extra warm-up: the start phase */
     double gain;               /* fast: fraction of the step applied */
     unsigned long simulations;
+    gls__rest rest;            /* the rest opening (rest.c) */
 };
 typedef struct gls_invert_work gls_invert_work;
 
@@ -158,5 +174,30 @@ double gls__invert_correlation(const gls_invert_work *w);
 /* Advances w->start_shift_s by the lag at the first measured knot, scaled
  * by the ratio of that knot's period to the first knot's with scaled. */
 void gls__invert_align_start(gls_invert_work *w, int scaled);
+
+/* The rest opening (rest.c). Allocation (from gls__invert_work_alloc) and
+ * release of w->rest. */
+gls_status gls__rest_alloc(gls_invert_work *w);
+void gls__rest_free(gls_invert_work *w);
+/* Measures the recording's closure at the knots and sets the start: the
+ * closed form of the extended similarity law (or the value given). Before
+ * the closed-form start of Q and Ps, which then read the tables at it. */
+gls_status gls__rest_start(gls_invert_work *w);
+/* One step of the rest opening from the last simulation (w->x_model): a
+ * safeguarded Newton step on the closure index, times gain; the knots are
+ * remapped to keep their steady f0 and amplitude. *step_m2 is the change.
+ * With a fixed rest opening it only measures the model. */
+gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2);
+/* Gives the fit up: back to the standard rest opening, knots remapped
+ * (after a first pass that could not align the model there). Returns
+ * GLS_OK, or GLS_ENODATA if there is nothing to give up. */
+gls_status gls__rest_abandon(gls_invert_work *w);
+/* Non-zero if a step of step_m2 counts as converged. */
+int gls__rest_converged(const gls_invert_work *w, double step_m2);
+/* Sets the rest opening back to a0_m2 (a pass's best parameters). */
+gls_status gls__rest_restore(gls_invert_work *w, double a0_m2);
+/* The rest opening and the open quotients of the final simulation into
+ * res. */
+void gls__rest_report(gls_invert_work *w, gls_invert_result *res);
 
 #endif

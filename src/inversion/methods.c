@@ -2,6 +2,7 @@
  * method: its own file (as fast.c) exporting a gls_invert_method_type,
  * a declaration in glissando/invert.h (and its options sub-struct, if it
  * has tunables), one line here, one line in CMakeLists.txt. */
+#include <math.h>
 #include <string.h>
 
 #include "inversion/invert_impl.h"
@@ -63,6 +64,7 @@ gls_invert_options gls_invert_default_options(void)
     o.q_max = 8.0;
     o.steps_per_sample = 0;
     o.ps_mean_window_s = GLS_PS_MEAN_WINDOW_S;
+    o.rest_opening_m2 = NAN; /* fitted */
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;

@@ -23,7 +23,13 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     const size_t nk = w->nk;
     if (nk > SIZE_MAX / (16 * sizeof(double)) - 1)
         return GLS_ENOMEM;
-    gls_status st = gls_similarity_alloc(&w->sim, gls_similarity_builtin());
+    /* The tables over u = a0 Q / Ps, at the standard rest opening until
+     * gls__rest_start sets the recording's. */
+    gls_status st = gls_similarity_alloc_rest(&w->sim, gls_similarity_rest_builtin(),
+                                              gls_similarity_builtin(), w->mp.a01_m2,
+                                              w->mp.a01_m2);
+    if (st == GLS_OK)
+        st = gls__rest_alloc(w);
     if (st != GLS_OK)
         return st;
     /* Beyond the recording, room for the lag search (half the longest
@@ -103,6 +109,7 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
 void gls__invert_work_free(gls_invert_work *w)
 {
     gls_similarity_free(w->sim);
+    gls__rest_free(w);
     gls_schedule_free(w->sched);
     gls_schedule_free(w->warm_sched);
     gls_rk4_free(w->rk4);

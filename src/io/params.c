@@ -10,7 +10,7 @@
 
 /* Units at the file boundary: what a column's SI value is multiplied by,
  * or divided by, to give the file's number. */
-typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O } unit;
+typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O, UNIT_MM2 } unit;
 
 static const struct {
     const char *name;
@@ -37,10 +37,14 @@ static const struct {
     [GLS_PARAMS_K1_RIGHT] = {"k1_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_K2_RIGHT] = {"k2_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
+    [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
 };
 
-/* The columns written for a one-sided fit (the right side's follow). */
+/* The columns written for a one-sided fit (the right side's follow, then
+ * the rest opening's). */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
+#define REST_COLUMNS GLS_PARAMS_A0
 
 /* The flags column's words for the GLS_FRAME_* bits. */
 static const struct {
@@ -64,6 +68,8 @@ static double to_file(unit u, double si)
         return si * 1e3;
     case UNIT_CMH2O:
         return si / GLS_PA_PER_CMH2O;
+    case UNIT_MM2:
+        return si * 1e6;
     case UNIT_SI:
         break;
     }
@@ -77,6 +83,8 @@ static double from_file(unit u, double v)
         return v * 1e-3;
     case UNIT_CMH2O:
         return v * GLS_PA_PER_CMH2O;
+    case UNIT_MM2:
+        return v * 1e-6;
     case UNIT_SI:
         break;
     }
@@ -130,6 +138,10 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return p->k2_n_per_m * qr;
     case GLS_PARAMS_KC_RIGHT:
         return p->kc_n_per_m * qr;
+    case GLS_PARAMS_A0:
+        return r->rest_opening_m2;
+    case GLS_PARAMS_XI0:
+        return 0.5 * r->rest_opening_m2 / p->l_m;
     case GLS_PARAMS_COLUMNS:
         break;
     }
@@ -171,12 +183,22 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     if (r->two_sided)
         fprintf(fp, "# both sides fitted: Q is the left side's, Q_right = Q "
                     "q_asym the right side's (and their masses, stiffnesses)\n");
-    const int ncols = r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
-    for (int c = 0; c < ncols; c++)
-        fprintf(fp, "%s,", columns[c].name);
+    fprintf(fp, "# rest opening: a0_mm2 (a01 = a02, both sides) %s, one value "
+                "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
+                "from the midline at rest (negative: pressed)\n",
+            r->rest_fitted ? "fitted to the closed phase" : "as given");
+    /* The columns: the one-sided ones, the right side's after a two-sided
+     * fit, the rest opening's. */
+    int cols[GLS_PARAMS_COLUMNS], ncols = 0;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        if (c < ONE_SIDED_COLUMNS || c >= REST_COLUMNS || r->two_sided)
+            cols[ncols++] = c;
+    for (int i = 0; i < ncols; i++)
+        fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int c = 0; c < ncols; c++) {
+        for (int i = 0; i < ncols; i++) {
+            const int c = cols[i];
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))

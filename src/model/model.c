@@ -40,7 +40,6 @@ gls_status gls_model_params_check(const gls_model_params *p, gls_diag *diag)
         {"c2", p->c2_n_per_m},     {"r1", p->r1_kg_per_s},
         {"r2", p->r2_kg_per_s},    {"d1", p->d1_m},
         {"d2", p->d2_m},           {"l", p->l_m},
-        {"a01", p->a01_m2},        {"a02", p->a02_m2},
         {"rho", p->rho_kg_per_m3},
     };
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
@@ -49,6 +48,13 @@ gls_status gls_model_params_check(const gls_model_params *p, gls_diag *diag)
                          v[i].name, v[i].value);
             return GLS_ERANGE;
         }
+    }
+    /* The rest areas may be zero or negative: folds closed or pressed
+     * together at rest (adduction). */
+    if (!isfinite(p->a01_m2) || !isfinite(p->a02_m2)) {
+        gls_diag_set(diag, "model rest areas a01 = %g, a02 = %g must be finite",
+                     p->a01_m2, p->a02_m2);
+        return GLS_ERANGE;
     }
     return GLS_OK;
 }
@@ -113,7 +119,7 @@ double gls_model_flow(const gls_model_params *p, gls_theta theta,
                       double ps_pa, const double y[GLS_STATE_DIM])
 {
     const gls_areas a = gls_model_areas(p, y);
-    const double th = gls__theta(theta == GLS_THETA_SMOOTH, 50.0 / p->a01_m2,
+    const double th = gls__theta(theta == GLS_THETA_SMOOTH, 50.0 / fabs(p->a01_m2),
                                  a.amin_m2);
     if (ps_pa <= 0.0 || th == 0.0)
         return 0.0;

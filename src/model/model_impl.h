@@ -44,8 +44,10 @@ static inline void gls__coef_fixed(gls__coef *c, const gls_model_params *p,
     c->half_a02 = 0.5 * p->a02_m2;
     c->l = p->l_m;
     c->inv_2l = 0.5 / p->l_m;
-    c->smooth_k1 = 50.0 / p->a01_m2;
-    c->smooth_k2 = 50.0 / p->a02_m2;
+    /* x0 of SH95 Eq. 9 is the rest area's size; for a closed or pressed
+     * rest (a0 <= 0) its magnitude (a0 = 0: the hard step). */
+    c->smooth_k1 = 50.0 / fabs(p->a01_m2);
+    c->smooth_k2 = 50.0 / fabs(p->a02_m2);
     c->smooth = theta == GLS_THETA_SMOOTH;
     c->mass_rate = mass_rate;
 }

@@ -64,6 +64,21 @@ void gls_rk4_set_schedule(gls_rk4 *r, const gls_schedule *s)
     fold_drive(r, r->t_start + (double)r->since_reset * r->h, &r->coef_t0);
 }
 
+gls_status gls_rk4_set_params(gls_rk4 *r, const gls_model_params *p,
+                              gls_diag *diag)
+{
+    const gls_status st = gls_model_params_check(p, diag);
+    if (st != GLS_OK)
+        return st;
+    const gls_theta theta = r->coef_t0.smooth ? GLS_THETA_SMOOTH : GLS_THETA_HARD;
+    r->params = *p;
+    gls__coef_fixed(&r->coef_t0, p, theta, r->coef_t0.mass_rate);
+    r->coef_mid = r->coef_t0;
+    r->coef_t1 = r->coef_t0;
+    fold_drive(r, r->t_start + (double)r->since_reset * r->h, &r->coef_t0);
+    return GLS_OK;
+}
+
 void gls_rk4_reset(gls_rk4 *r, double t_s, const double y[GLS_STATE_DIM])
 {
     r->t_start = t_s;

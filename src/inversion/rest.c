@@ -1,0 +1,404 @@
+/* The rest opening (adduction) in the inversion: a0 = a01 = a02 (SPEC §1),
+ * one value for the recording, fitted so that the model's closed phase
+ * matches the recording's (docs/inversion.md, "The closed phase").
+ *
+ * What identifies a0: the similarity law extended (glissando/similarity.h)
+ * says the steady waveform's shape depends on u = a0 Q / Ps alone, while
+ * f0 and the amplitude are carried by Q and Ps. The shape is measured by
+ * a closure index, the open quotient plus the trough over the peak of xi
+ * beyond GLS_SIMILARITY_OQ_LEVEL (the open quotient says how long the folds
+ * close while they do; the trough how far they stay apart when they do
+ * not; where they close, the trough is camera noise and does not count),
+ * which increases with u throughout the model's reach and is continuous
+ * (the open quotient reaches 1 where the trough passes the level). Per knot it is measured over one period
+ * of the recording, and the same way on the model, so that sampling and
+ * windowing cancel between the two. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "inversion/invert_impl.h"
+
+/* The trough of a window: the mean of its lowest REST_TROUGH_FRACTION of
+ * samples (noise averages out; the same on model and recording). */
+#define REST_TROUGH_FRACTION 0.1
+/* Stay this fraction inside the pressed limit (near it the oscillation of
+ * a time-varying model may die). */
+#define REST_MARGIN 0.9
+/* Largest change of a0 per pass (m^2), and the convergence test's. */
+#define REST_MAX_STEP_M2 2e-6
+#define REST_TOL_M2 0.02e-6
+/* The closure index's resolution on a camera's recording: camera noise
+ * near closure makes the recording look more open than the model
+ * (verify's cameras: by up to 0.01 with 0.01 mm noise and 0.02 mm pixels,
+ * by 0.07 with 0.03 mm and 0.05 mm at 2 kHz), and an extraction from video
+ * that misses the narrowest openings makes it look more closed (by about
+ * 0.025 on test_cli_video_e2e's clean video). A recording whose index is
+ * within REST_GATE + REST_GATE_NOISE (sigma / peak)^2 of the standard rest
+ * opening's keeps the standard (its closure says nothing more); beyond,
+ * a0 is fitted. sigma is the camera's noise (pixels included), from the
+ * residual of a 5-point quadratic smoothing (Savitzky-Golay), whose
+ * standard deviation is 0.72 sigma for white noise; the (sigma / peak)^2
+ * law is an empirical bound (the tail of the noise past the open level),
+ * fitted to verify's cameras. */
+#define REST_GATE 0.03
+#define REST_GATE_NOISE 40.0
+/* The start's search: a0 from REST_GRID_LO to REST_GRID_HI (m^2). */
+#define REST_GRID_LO (-8e-6)
+#define REST_GRID_HI (17e-6)
+#define REST_GRID_N 101
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+gls_status gls__rest_alloc(gls_invert_work *w)
+{
+    gls__rest *r = &w->rest;
+    const size_t nk = w->nk;
+    const gls_invert_options *o = w->o;
+    r->fit = o->method == gls_invert_method_fast && !isfinite(o->rest_opening_m2);
+    r->a0_m2 = isfinite(o->rest_opening_m2) ? o->rest_opening_m2 : w->mp.a01_m2;
+    r->lo_m2 = -INFINITY;
+    r->hi_m2 = INFINITY;
+    /* A period at the slowest f0 the analysis reports (50 Hz floor). */
+    r->win_cap = (size_t)ceil(w->in->fs_hz / 40.0) + 4;
+    if (w->in->n > SIZE_MAX / sizeof(double) - 10 * nk - r->win_cap)
+        return GLS_ENOMEM;
+    /* The window, then (at the start only) room for the noise estimate. */
+    r->buf = malloc((10 * nk + r->win_cap + w->in->n) * sizeof(double));
+    if (!r->buf)
+        return GLS_ENOMEM;
+    r->c_exp = r->buf;
+    r->c_mod = r->buf + nk;
+    for (int a = 0; a < 2; a++) {
+        r->oq_exp[a] = r->buf + (2 + 4 * (size_t)a) * nk;
+        r->oq_mod[a] = r->oq_exp[a] + nk;
+        r->ci_exp[a] = r->oq_exp[a] + 2 * nk;
+        r->ci_mod[a] = r->oq_exp[a] + 3 * nk;
+    }
+    r->win = r->buf + 10 * nk;
+    return GLS_OK;
+}
+
+void gls__rest_free(gls_invert_work *w) { free(w->rest.buf); }
+
+/* Open quotient and closure index of x (n samples at fs) over one period
+ * 1/f0 centred on t; NaN if the window holds too few samples. */
+static void window_closure(gls__rest *r, const double *x, size_t n, double fs,
+                           double t, double f0, double *oq, double *ci)
+{
+    *oq = *ci = NAN;
+    const double half = 0.5 / f0;
+    long lo = lround((t - half) * fs), hi = lround((t + half) * fs) - 1;
+    if (lo < 0)
+        lo = 0;
+    if (hi >= (long)n)
+        hi = (long)n - 1;
+    if (hi - lo + 1 < 6 || (size_t)(hi - lo + 1) > r->win_cap)
+        return;
+    const size_t m = (size_t)(hi - lo + 1);
+    /* A median of three first: it leaves monotone runs (a model's flanks
+     * and closed phase) exactly as they are and takes out the camera
+     * noise's isolated spikes in the closed phase, which would count as
+     * open (the same on model and recording). */
+    double peak = 0.0;
+    for (size_t i = 0; i < m; i++) {
+        const long j = lo + (long)i;
+        const double a = x[j > 0 ? j - 1 : j], b = x[j], c = x[j + 1 < (long)n ? j + 1 : j];
+        r->win[i] = fmax(fmin(a, b), fmin(fmax(a, b), c));
+        peak = fmax(peak, r->win[i]);
+    }
+    if (!(peak > 0.0))
+        return;
+    /* Time above the level, linear between samples (a count of samples
+     * would step by a whole sample per period). */
+    const double thr = GLS_SIMILARITY_OQ_LEVEL * peak;
+    double open = 0.0;
+    for (size_t i = 0; i + 1 < m; i++) {
+        const double a = r->win[i] - thr, b = r->win[i + 1] - thr;
+        if (a > 0.0 && b > 0.0)
+            open += 1.0;
+        else if (a > 0.0 || b > 0.0)
+            open += fmax(a, b) / fabs(b - a);
+    }
+    qsort(r->win, m, sizeof *r->win, cmp_double);
+    size_t nt = (size_t)ceil(REST_TROUGH_FRACTION * (double)m);
+    double trough = 0.0;
+    for (size_t i = 0; i < nt; i++)
+        trough += r->win[i];
+    trough /= (double)nt;
+    *oq = open / (double)(m - 1);
+    *ci = *oq + fmax(0.0, trough / peak - GLS_SIMILARITY_OQ_LEVEL);
+
+}
+
+/* The closure of one pair of trajectories (the model's, or the
+ * recording's) at the knots with a measured f0, into oq[side], ci[side]
+ * and their mean over the sides in c. */
+static void measure_pair(gls_invert_work *w, const double *l, const double *rt,
+                         size_t n, double *const oq[2], double *const ci[2],
+                         double *c)
+{
+    gls__rest *r = &w->rest;
+    const gls_invert_input *in = w->in;
+    for (size_t k = 0; k < w->nk; k++) {
+        const double f0 = w->f0_exp[k];
+        oq[0][k] = ci[0][k] = oq[1][k] = ci[1][k] = c[k] = NAN;
+        if (!(f0 > 0.0) || !isfinite(f0))
+            continue;
+        window_closure(r, l, n, in->fs_hz, in->t_s[k], f0, &oq[0][k], &ci[0][k]);
+        c[k] = ci[0][k];
+        if (rt) {
+            window_closure(r, rt, n, in->fs_hz, in->t_s[k], f0, &oq[1][k], &ci[1][k]);
+            c[k] = 0.5 * (ci[0][k] + ci[1][k]);
+        }
+    }
+}
+
+/* The camera noise (m) of x (n samples): the median absolute residual
+ * of a 5-point quadratic smoothing, as a Gaussian sigma; scratch holds n. */
+static double camera_noise(const double *x, size_t n, double *scratch)
+{
+    if (n < 8)
+        return 0.0;
+    size_t m = 0;
+    for (size_t i = 2; i + 2 < n; i++) {
+        const double s = (-3.0 * (x[i - 2] + x[i + 2]) + 12.0 * (x[i - 1] + x[i + 1]) +
+                          17.0 * x[i]) / 35.0;
+        scratch[m++] = fabs(x[i] - s);
+    }
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    return 1.4826 * scratch[m / 2] / 0.72;
+}
+
+/* The closure index the table predicts at knot pressure p_pa (the model at
+ * its current rest opening). */
+static double table_closure(const gls_similarity *s, double p_pa)
+{
+    const double pk = gls_similarity_peak_m(s, p_pa);
+    return gls_similarity_open_quotient(s, p_pa) +
+           (pk > 0.0 ? fmax(0.0, gls_similarity_min_m(s, p_pa) / pk - GLS_SIMILARITY_OQ_LEVEL)
+                     : 0.0);
+}
+
+/* Sets the rest opening everywhere the model reads it: the model's
+ * constants (the observable too), both integrators, the tables. */
+static gls_status rest_set(gls_invert_work *w, double a0_m2)
+{
+    gls__rest *r = &w->rest;
+    r->a0_m2 = a0_m2;
+    w->mp.a01_m2 = w->mp.a02_m2 = a0_m2;
+    gls_similarity_set_rest(w->sim, a0_m2);
+    gls_status st = GLS_OK;
+    if (w->rk4)
+        st = gls_rk4_set_params(w->rk4, &w->mp, NULL);
+    if (st == GLS_OK && w->warm_rk4)
+        st = gls_rk4_set_params(w->warm_rk4, &w->mp, NULL);
+    return st;
+}
+
+/* The median of the finite values of v (n), in scratch; NaN if none. */
+static double median_finite(const double *v, size_t n, double *scratch)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(v[i]))
+            scratch[m++] = v[i];
+    if (m == 0)
+        return NAN;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
+}
+
+/* The closure index the table gives a steady segment of peak env_m at
+ * rest opening a0 (p from H^-1 at a0); NaN if env is out of reach. */
+static double closure_at(gls_invert_work *w, double a0_m2, double env_m, double *p_pa)
+{
+    gls_similarity_set_rest(w->sim, a0_m2);
+    if (gls_similarity_pressure_for_peak(w->sim, env_m, p_pa) != GLS_OK)
+        return NAN;
+    return table_closure(w->sim, *p_pa);
+}
+
+gls_status gls__rest_start(gls_invert_work *w)
+{
+    gls__rest *r = &w->rest;
+    const gls_invert_input *in = w->in;
+    measure_pair(w, in->x_m, in->x_right_m, in->n, r->oq_exp, r->ci_exp, r->c_exp);
+    if (!r->fit)
+        return rest_set(w, r->a0_m2);
+    /* Closed form on the median knot: the a0 whose steady state at the
+     * median envelope has the median closure index. The index increases
+     * with u, and u with a0, so the grid's sign change brackets it. */
+    double *scratch = r->c_mod;
+    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
+    if (in->x_right_m)
+        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
+    const double c_med = median_finite(r->c_exp, w->nk, scratch);
+    const double env_med = median_finite(w->env_exp, w->nk, scratch);
+    if (!isfinite(c_med) || !isfinite(env_med))
+        return rest_set(w, r->a0_m2);
+    double p_std;
+    const double c_std = closure_at(w, r->a0_m2, env_med, &p_std);
+    const double rel = noise / env_med;
+    const double gate = REST_GATE + REST_GATE_NOISE * rel * rel;
+    if (isfinite(c_std) && fabs(c_med - c_std) < gate) {
+        r->fit = 0;
+        return rest_set(w, r->a0_m2);
+    }
+    double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
+    for (int i = 0; i < REST_GRID_N; i++) {
+        const double a0 = REST_GRID_LO + (REST_GRID_HI - REST_GRID_LO) * i / (REST_GRID_N - 1);
+        double p;
+        const double d = closure_at(w, a0, env_med, &p) - c_med;
+        if (!isfinite(d))
+            continue;
+        if (fabs(d) < best_err) {
+            best_err = fabs(d);
+            best = a0;
+        }
+        if (isfinite(prev_d) && (prev_d < 0.0) != (d < 0.0)) {
+            /* Linear between the grid points. */
+            best = prev_a0 + (a0 - prev_a0) * (-prev_d) / (d - prev_d);
+            break;
+        }
+        prev_a0 = a0;
+        prev_d = d;
+    }
+    /* Inside the pressed limit at the median pressure. */
+    double p_med = 0.0, a_lo, a_hi;
+    if (isfinite(closure_at(w, best, env_med, &p_med))) {
+        gls_similarity_rest_reach(w->sim, p_med, &a_lo, &a_hi);
+        best = fmax(best, REST_MARGIN * a_lo);
+    }
+    return rest_set(w, best);
+}
+
+/* Remaps every knot to rest opening a0_new keeping its steady f0 and
+ * amplitude (p from H^-1, Q by F's change), so that the phase and
+ * amplitude steps see only what they measured. */
+static gls_status remap_knots(gls_invert_work *w, double a0_old, double a0_new)
+{
+    for (size_t k = 0; k < w->nk; k++) {
+        gls_similarity_set_rest(w->sim, a0_old);
+        const double p_old = w->ps[k] / w->q[k];
+        const double h = gls_similarity_peak_m(w->sim, p_old);
+        const double f = gls_similarity_f0_hz(w->sim, p_old);
+        gls_similarity_set_rest(w->sim, a0_new);
+        double p_new = p_old;
+        if (gls_similarity_pressure_for_peak(w->sim, h, &p_new) != GLS_OK)
+            p_new = fmin(fmax(p_old, gls_similarity_p_min_pa(w->sim)),
+                         gls_similarity_p_max_pa(w->sim));
+        const double q_new = fmin(fmax(w->q[k] * f / gls_similarity_f0_hz(w->sim, p_new),
+                                       w->o->q_min), w->o->q_max);
+        w->q[k] = q_new;
+        w->ps[k] = q_new * p_new;
+    }
+    return rest_set(w, a0_new);
+}
+
+gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
+{
+    gls__rest *r = &w->rest;
+    *step_m2 = 0.0;
+    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    if (!r->fit)
+        return GLS_OK;
+    /* Newton on the mean closure error through the table's slope at each
+     * knot (d c / d a0 = c'(u) / p), kept within the bracket the signs of
+     * the errors so far have closed. */
+    const double a0 = r->a0_m2, da = 0.05e-6;
+    double se = 0.0, sg = 0.0;
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k] || !isfinite(r->c_exp[k]) || !isfinite(r->c_mod[k]))
+            continue;
+        const double p = w->ps[k] / w->q[k];
+        gls_similarity_set_rest(w->sim, a0 + da);
+        const double c1 = table_closure(w->sim, p);
+        gls_similarity_set_rest(w->sim, a0 - da);
+        const double c0 = table_closure(w->sim, p);
+        se += r->c_exp[k] - r->c_mod[k];
+        sg += (c1 - c0) / (2.0 * da);
+        m++;
+    }
+    gls_similarity_set_rest(w->sim, a0);
+    if (m == 0)
+        return GLS_OK;
+    const double err = se / (double)m, slope = sg / (double)m;
+    if (err > 0.0)
+        r->lo_m2 = fmax(r->lo_m2, a0);
+    else
+        r->hi_m2 = fmin(r->hi_m2, a0);
+    /* The slope is small where the folds close for long (the open
+     * quotient changes slowly with u there): at least 0.005 per mm^2. */
+    double step = gain * err / fmax(slope, 0.005e6);
+    step = fmax(-REST_MAX_STEP_M2, fmin(REST_MAX_STEP_M2, step));
+    double a_new = a0 + step;
+    if (a_new <= r->lo_m2 || a_new >= r->hi_m2)
+        a_new = isfinite(r->lo_m2) && isfinite(r->hi_m2) ? 0.5 * (r->lo_m2 + r->hi_m2) : a_new;
+    /* Within the model's reach at every knot (REST_MARGIN inside the
+     * pressed limit, below the phonation threshold). */
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        double lo, hi;
+        gls_similarity_rest_reach(w->sim, w->ps[k] / w->q[k], &lo, &hi);
+        a_new = fmin(fmax(a_new, REST_MARGIN * lo), REST_MARGIN * hi);
+    }
+    *step_m2 = a_new - a0;
+    if (fabs(*step_m2) < 1e-12)
+        return GLS_OK;
+    return remap_knots(w, a0, a_new);
+}
+
+gls_status gls__rest_abandon(gls_invert_work *w)
+{
+    gls__rest *r = &w->rest;
+    const double std = gls_model_params_standard().a01_m2;
+    if (!r->fit || r->a0_m2 == std)
+        return GLS_ENODATA;
+    r->fit = 0;
+    return remap_knots(w, r->a0_m2, std);
+}
+
+int gls__rest_converged(const gls_invert_work *w, double step_m2)
+{
+    return !w->rest.fit || fabs(step_m2) < REST_TOL_M2;
+}
+
+gls_status gls__rest_restore(gls_invert_work *w, double a0_m2)
+{
+    return rest_set(w, a0_m2);
+}
+
+/* The median over the fitted knots of v; NaN if none. */
+static double median_usable(gls_invert_work *w, const double *v, double *scratch)
+{
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++)
+        if (w->usable[k] && isfinite(v[k]))
+            scratch[m++] = v[k];
+    if (m == 0)
+        return NAN;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
+}
+
+void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
+{
+    gls__rest *r = &w->rest;
+    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    double *scratch = r->c_mod; /* c_mod is not needed past here */
+    res->rest_opening_m2 = r->a0_m2;
+    res->rest_fitted = r->fit;
+    for (int a = 0; a < 2; a++) {
+        const int have = a == 0 || w->two_sided;
+        res->open_quotient_exp[a] = have ? median_usable(w, r->oq_exp[a], scratch) : NAN;
+        res->open_quotient_model[a] = have ? median_usable(w, r->oq_mod[a], scratch) : NAN;
+    }
+}
