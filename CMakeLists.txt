@@ -142,6 +142,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/paper.c
   src/inversion/status.c
   src/inversion/pressure.c
+  src/inversion/rest.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c
