@@ -25,6 +25,21 @@ rc_is() {
   else bad "$name: exit $rc (want $want): $(head -c 300 "$tmp/err" | head -n 1)"; fi
 }
 no_tmp() { ! find "$1" -name '*tmp-*' | grep -q .; }
+# y_extent SVG COLOUR WIDTH [BELOW]: the vertical extent (px) of the curves
+# drawn with stroke COLOUR and WIDTH (round joins: series, not legend
+# swatches), counting points below row BELOW only (a lower panel).
+y_extent() {
+  python3 - "$@" <<'PY'
+import re, sys
+svg, colour, width = open(sys.argv[1]).read(), sys.argv[2], sys.argv[3]
+below = float(sys.argv[4]) if len(sys.argv) > 4 else 0.0
+ys = []
+for style, d in re.findall(r'<path style="([^"]*)" d="([^"]*)"', svg):
+    if f'stroke-width:{width};' in style and f'stroke:{colour}' in style and 'linejoin:round' in style:
+        ys += [y for y in map(float, re.findall(r'-?[0-9.]+', d)[1::2]) if y > below]
+print(f'{max(ys) - min(ys):.1f}' if ys else -1)
+PY
+}
 # interrupt SIG PATH -- CMD...: runs CMD in the background and sends it SIG
 # as soon as a file whose path matches PATH (find -path, from .) exists:
 # while it writes a temporary. True if caught so ($tmp/caught says what
@@ -343,9 +358,19 @@ item_11() {
   check "11 short clip: no flat sliding mean of Ps" sh -c "! grep -q '$mean' fig11/pressure.svg"
   "$bin" invert "$src/examples/pitch_raise.csv" -o p11e.csv --plot fig11e 2>/dev/null
   check "11 the bundled 270 ms example: the sliding mean drawn" grep -q "$mean" fig11e/pressure.svg
-  # Minimum spans of the f0 and Ps axes: the tick labels of the short
-  # clip's axes (read from the SVG's glyph count is not possible; the
-  # library's test_plot checks the spans: 12 % of f0, 2 cm H2O).
+  # Minimum spans of the f0 and Ps axes (12 % of the mean f0, 2 cm H2O;
+  # test_plot checks the axis ranges): a steady 20 ms voice, whose f0 and
+  # Ps wobble by 0.1 %, is drawn as a nearly flat line, not across the
+  # whole frame (about 600 px; 250 px in the trajectories' f0 panel).
+  "$bin" simulate --duration 0.02 --fs 10000 --q 1.5 --ps 10 -o st11.csv 2>/dev/null
+  "$bin" invert st11.csv -o st11p.csv --plot fig11s 2>/dev/null
+  blue='rgb(0%,44.705882%,69.803922%)' verm='rgb(83.529412%,36.862745%,0%)'
+  for f in "f0 $blue 2.6 0" "pressure $verm 1.4 0" "trajectories $blue 2.2 420"; do
+    set -- $f
+    e=$(y_extent "fig11s/$1.svg" "$2" "$3" "$4")
+    awk -v e="$e" 'BEGIN { exit !(e >= 0 && e < 60) }' && ok "11 steady short voice: $1 curve spans $e px (axis has a minimum span)" \
+      || bad "11 steady short voice: $1 curve spans $e px of the frame"
+  done
   # The kymogram of a 2 s clip: at most 3000 px wide (8000 frames).
   [ -e long.csv ] || "$bin" simulate --duration 2 --fs 4000 -o long.csv 2>/dev/null
   "$bin" render long.csv --size 128x128 --length 80 -o long128.mkv >/dev/null 2>&1
