@@ -105,7 +105,10 @@ gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *l
             best_mu = mu;
         }
     }
-    if (!isfinite(solve_at(w, bl, nrows, y, sig, cur, best_mu, diag, &rss, &tr)))
+    /* Too few rows for cross-validation (every score infinite: a clip of a
+     * few cycles) keep the strongest prior, a straight line in ln Ps; only
+     * a singular system (NaN) fails. */
+    if (isnan(solve_at(w, bl, nrows, y, sig, cur, best_mu, diag, &rss, &tr)))
         return GLS_ENOCONV;
     w->ps_mu = best_mu;
     /* Wahba's Bayesian variance of the smoothed ln Ps: the residual noise
