@@ -197,8 +197,11 @@ target_include_directories(glissando_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(glissando_shared PRIVATE ${GLS_DEPENDENCIES})
-# Every undefined symbol resolved at link time, not at a user's dlopen.
-target_link_options(glissando_shared PRIVATE -Wl,--no-undefined)
+# Every undefined symbol resolved at link time, not at a user's dlopen
+# (but for the sanitizers' runtime, which clang leaves to the program).
+if(NOT GLS_SANITIZE AND NOT GLS_FUZZ)
+  target_link_options(glissando_shared PRIVATE -Wl,--no-undefined)
+endif()
 add_library(glissando::glissando ALIAS glissando_shared)
 
 # The program's version, from project() above, as a configured header.

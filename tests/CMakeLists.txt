@@ -70,15 +70,29 @@ set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
 
 # Installation and the man pages (issue 15).
 gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)
-gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-# The Python package (python/), from the build tree and installed.
-if(GLS_PYTHON)
-  gls_cli_test(test_python ${GLS_PYTHON} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} build)
-  add_test(NAME test_python_installed
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python.sh
-                   $<TARGET_FILE:glissando_cli> ${GLS_PYTHON} ${CMAKE_BINARY_DIR}
-                   ${CMAKE_SOURCE_DIR} installed)
+# The outside program is compiled by the build's compiler, with the
+# sanitizers' flags in a GLS_SANITIZE build (the library then needs their
+# runtime in the program).
+set(GLS_TEST_CFLAGS "")
+if(GLS_SANITIZE)
+  set(GLS_TEST_CFLAGS "-fsanitize=address,undefined,float-cast-overflow")
 endif()
+gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+             ${CMAKE_C_COMPILER} "${GLS_TEST_CFLAGS}")
+# The Python package (python/), from the build tree and installed. An
+# uninstrumented python cannot load a sanitizer build's library: those
+# builds skip it (the plain build of the same CI run runs it).
+if(GLS_SANITIZE OR GLS_FUZZ)
+  set(GLS_PYTHON_MODE_SUFFIX ":sanitized")
+else()
+  set(GLS_PYTHON_MODE_SUFFIX "")
+endif()
+gls_cli_test(test_python "${GLS_PYTHON}" ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+             build${GLS_PYTHON_MODE_SUFFIX})
+add_test(NAME test_python_installed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python.sh
+                 $<TARGET_FILE:glissando_cli> "${GLS_PYTHON}" ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} installed${GLS_PYTHON_MODE_SUFFIX})
 
 # Every test may skip (keep this last): exit 77 says what it could not
 # run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and

@@ -7,7 +7,7 @@
 # runs against the installed library and gives the standard set's f0 as
 # the installed program does (simulate, then analyze: the mean f0 of the
 # voiced frames) and as SPEC says (135.8 Hz, within 0.3 %).
-bin="$1" build="$2" src="$3"
+bin="$1" build="$2" src="$3" cc="${4:-cc}" cflags="${5:-}"
 . "$(dirname "$0")/lib.sh"
 
 prefix="$tmp/prefix"
@@ -44,7 +44,7 @@ export PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig"
 flags=$(pkg-config --cflags --libs glissando 2>"$tmp/err")
 check "pkg-config --cflags --libs glissando: $flags" test -n "$flags"
 # shellcheck disable=SC2086
-if cc -std=c11 -Wall -Wextra -Werror -o "$tmp/f0_check" "$src/tests/install/f0_check.c" \
+if "$cc" -std=c11 -Wall -Wextra -Werror $cflags -o "$tmp/f0_check" "$src/tests/install/f0_check.c" \
      $flags -lm -Wl,-rpath,"$prefix/$libdir" 2>"$tmp/err"; then
   ok "f0_check builds through pkg-config"
 else
@@ -74,6 +74,8 @@ check "f0 $lib_f0 Hz is SPEC's 135.8 Hz within 0.3 %" \
 
 # The same program through the CMake package.
 if cmake -S "$src/tests/install" -B "$tmp/pkg" -DCMAKE_PREFIX_PATH="$prefix" \
+     -DCMAKE_C_COMPILER="$cc" -DCMAKE_C_FLAGS="$cflags" \
+     -DCMAKE_EXE_LINKER_FLAGS="$cflags" \
      -DCMAKE_BUILD_RPATH="$prefix/$libdir" >"$tmp/cmake.log" 2>&1 &&
    cmake --build "$tmp/pkg" >>"$tmp/cmake.log" 2>&1; then
   cmake_f0=$("$tmp/pkg/f0_check")

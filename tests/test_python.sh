@@ -5,11 +5,16 @@
 # dist-packages, nothing of the build tree on the path), after a plain
 # `python3 -c "import glissando; ..."` in the same place. Skips (77) when
 # the Python has no NumPy or pytest (bash scripts/install-deps.sh).
-# Usage: test_python.sh GLISSANDO PYTHON BUILD SOURCE MODE
+# Usage: test_python.sh GLISSANDO PYTHON BUILD SOURCE MODE (build or
+# installed; MODE:sanitized skips: see below)
 bin="$1" python="$2" build="$3" src="$4" mode="$5"
 . "$(dirname "$0")/lib.sh"
 
-if ! "$python" -c "import numpy, pytest" 2>/dev/null; then
+case "$mode" in *:sanitized)
+  echo "skip: a sanitizer build's libglissando.so needs the sanitizer runtime loaded first, which an uninstrumented python cannot do (the plain build runs these tests)"
+  exit 77 ;;
+esac
+if [ -z "$python" ] || ! "$python" -c "import numpy, pytest" 2>/dev/null; then
   echo "skip: $python lacks numpy or pytest (python3-numpy, python3-pytest: bash scripts/install-deps.sh)"
   exit 77
 fi
