@@ -65,6 +65,7 @@ endif()
 add_library(glissando_core_objects OBJECT
   src/common/status.c
   src/common/grow.c
+  src/common/source_date.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
@@ -139,6 +140,8 @@ set(GLS_INVERSION_SOURCES
   src/inversion/analyzer.c
   src/inversion/fast.c
   src/inversion/paper.c
+  src/inversion/status.c
+  src/inversion/pressure.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c
@@ -146,6 +149,8 @@ set(GLS_FIGURES_SOURCES
   src/figures/figure_draw.c
   src/figures/seed_figures.c
   src/figures/pvg_draw.c
+  src/figures/record_figures.c
+  src/figures/doc.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
@@ -223,6 +228,11 @@ add_executable(glissando_cli
   cli/cmd_import_contours.c
   cli/cmd_analyze.c
   cli/cmd_measure.c
+  cli/pipeline.c
+  cli/report_pdf.c
+  cli/cmd_report.c
+  cli/cmd_run.c
+  cli/run_summary.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_include_directories(glissando_cli PRIVATE

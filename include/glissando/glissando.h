@@ -38,5 +38,7 @@
 #include "glissando/invert.h"
 #include "glissando/invert_traj.h"
 #include "glissando/plot.h"
+#include "glissando/plot_record.h"
+#include "glissando/doc.h"
 
 #endif
