@@ -568,7 +568,9 @@ def _result(res, side, method, source, carried):
     nf = r.nframes
     cols = {}
     buf = np.empty(nf)
-    for c in range(lib.gls_params_columns_of(res)):
+    for c in range(_lib.PARAMS_COLUMNS):
+        if not lib.gls_params_column_present(res, c):
+            continue
         _lib.check(lib.gls_params_column_values(res, c, _ptr(buf)))
         cols[_s(lib.gls_params_column_name(c))] = buf.copy()
     text = create_string_buffer(128)
