@@ -40,6 +40,10 @@ gls_test(test_traj)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
+# Their real-data parts (../shared/data/real), as tests of their own.
+foreach(t test_audio test_contours test_signal)
+  add_test(NAME ${t}_real COMMAND ${t} real)
+endforeach()
 gls_test(test_metrics)
 gls_test(test_measures)
 gls_test(test_pvg)
@@ -53,6 +57,7 @@ gls_cli_test(test_cli_plot)
 gls_test(test_similarity)
 gls_test(test_invert)
 gls_test(test_invert_asym)
+gls_test(test_invert_status)
 add_test(NAME test_verify_fast COMMAND glissando_cli verify)
 add_test(NAME test_verify_paper COMMAND glissando_cli verify --method paper --case fig3)
 gls_cli_test(test_cli_invert)
@@ -71,6 +76,18 @@ gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # Issue 13's items (what users trip over), one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
+
+# Installation and the man pages (issue 15).
+gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)
+gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+# The Python package (python/), from the build tree and installed.
+if(GLS_PYTHON)
+  gls_cli_test(test_python ${GLS_PYTHON} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} build)
+  add_test(NAME test_python_installed
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_python.sh
+                   $<TARGET_FILE:glissando_cli> ${GLS_PYTHON} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} installed)
+endif()
 
 # Every test may skip (keep this last): exit 77 says what it could not
 # run (the real data of ../shared/data/real absent, GLS_SHARED_DATA), and
