@@ -246,6 +246,14 @@ static void recording_facts(cells *c, const pipeline_input *in,
              json_number(inv, "correlation"), json_number(inv, "correlation_left"),
              json_number(inv, "correlation_right"), json_number(inv, "frames_flagged"),
              json_number(inv, "frames"));
+    if (isfinite(json_number(inv, "rest_opening_mm2"))) {
+        const cJSON *fitted = cJSON_GetObjectItemCaseSensitive(inv, "rest_opening_fitted");
+        cell_add(c, "rest opening");
+        cell_add(c, "%.4g mm\xC2\xB2 (rest half-width %.4g mm; %s)",
+                 json_number(inv, "rest_opening_mm2"),
+                 json_number(inv, "rest_half_width_mm"),
+                 cJSON_IsTrue(fitted) ? "fitted to the closed phase" : "given, not fitted");
+    }
     cell_add(c, "GAW measures");
     cell_add(c, "%g cycles of %s (level %g)", json_number(meas, "cycles"),
              json_string(meas, "area_column"), json_number(meas, "level"));

@@ -47,6 +47,10 @@ typedef enum {
     GLS_PARAMS_K1_RIGHT,   /* k1_right_N_per_m (N/m) */
     GLS_PARAMS_K2_RIGHT,   /* k2_right_N_per_m (N/m) */
     GLS_PARAMS_KC_RIGHT,   /* kc_right_N_per_m (N/m) */
+    /* Always written (after the right side's, if any): the rest opening
+     * the model ran with, fitted or given (constant over the recording): */
+    GLS_PARAMS_A0,         /* a0_mm2: a01 = a02, both sides (m^2) */
+    GLS_PARAMS_XI0,        /* xi0_mm: rest half-width a0 / (2 l) (m) */
     GLS_PARAMS_COLUMNS     /* how many */
 } gls_params_column;
 
@@ -102,15 +106,17 @@ void gls_params_summary_free(char *text);
 gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
                                  const gls_params_info *info, gls_diag *diag);
 
-/* Returns the number of numeric columns the table of r has (the first
- * ones of gls_params_column): GLS_PARAMS_Q_RIGHT after a one-sided fit,
- * GLS_PARAMS_COLUMNS after a two-sided one. */
+/* Non-zero if the table of r has column c: the right side's columns
+ * only after a two-sided fit, every other column always. */
+int gls_params_column_present(const gls_invert_result *r, gls_params_column c);
+
+/* Returns the number of numeric columns the table of r has. */
 size_t gls_params_columns_of(const gls_invert_result *r);
 
 /* Fills out (r->nframes values) with column c of r in the file's unit (s,
  * Hz, mm, cm H2O, g, N/m): the numbers gls_params_write prints with
  * gls_params_column_format(c); NaN where a frame has none. Returns GLS_OK
- * or GLS_EINVAL (NULL, or c not among gls_params_columns_of(r)). */
+ * or GLS_EINVAL (NULL, or r has no column c). */
 gls_status gls_params_column_values(const gls_invert_result *r,
                                     gls_params_column c, double *out);
 

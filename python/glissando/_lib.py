@@ -225,6 +225,9 @@ class InvertOptions(Structure):
     _fields_ = [("method", c_void_p), ("q_min", c_double),
                 ("q_max", c_double), ("steps_per_sample", c_uint),
                 ("ps_mean_window_s", c_double),
+                ("f0_bar", c_double), ("env_bar", c_double),
+                ("phase_bar_cycles", c_double),
+                ("rest_opening_m2", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
                 ("progress", PROGRESS), ("progress_user", c_void_p)]
 
@@ -240,12 +243,18 @@ class InvertResult(Structure):
                 ("simulations", c_ulong), ("rk4_steps", c_ulonglong),
                 ("correlation", c_double), ("f0_rel_rms", c_double),
                 ("env_rel_rms", c_double), ("phase_rms_cycles", c_double),
+                ("phase_err_cycles", DP),
                 ("elapsed_s", c_double), ("steps_per_sample", c_uint),
                 ("two_sided", c_int), ("q_asym", DP), ("exp_right_m", DP),
                 ("fit_right_m", DP), ("correlation_left", c_double),
                 ("correlation_right", c_double),
                 ("phase_lr_exp_deg", c_double),
-                ("phase_lr_model_deg", c_double), ("note", c_char * 512)]
+                ("phase_lr_model_deg", c_double),
+                ("rest_opening_m2", c_double), ("rest_fitted", c_int),
+                ("open_quotient_exp", c_double * 2),
+                ("open_quotient_model", c_double * 2),
+                ("note", c_char * 512),
+                ("status", c_char * 256)]
 
 
 class ParamsInfo(Structure):
@@ -256,7 +265,7 @@ class ParamsInfo(Structure):
                 ("meta_values", POINTER(c_char_p))]
 
 
-PARAMS_COLUMNS = 20  # GLS_PARAMS_COLUMNS (params.h)
+PARAMS_COLUMNS = 22  # GLS_PARAMS_COLUMNS (params.h)
 
 
 class Params(Structure):
@@ -404,6 +413,7 @@ for _name, _res, _args in [
       _P(_P(InvertResult)), _P(c_int), _P(c_int), _DIAG]),
     ("gls_invert_result_free", None, [_P(InvertResult)]),
     ("gls_params_columns_of", c_size_t, [_P(InvertResult)]),
+    ("gls_params_column_present", c_int, [_P(InvertResult), c_int]),
     ("gls_params_column_name", c_char_p, [c_int]),
     ("gls_params_column_format", c_char_p, [c_int]),
     ("gls_params_column_values", _STATUS, [_P(InvertResult), c_int, DP]),

@@ -2,6 +2,7 @@
  * method: its own file (as fast.c) exporting a gls_invert_method_type,
  * a declaration in glissando/invert.h (and its options sub-struct, if it
  * has tunables), one line here, one line in CMakeLists.txt. */
+#include <math.h>
 #include <string.h>
 
 #include "inversion/invert_impl.h"
@@ -66,6 +67,7 @@ gls_invert_options gls_invert_default_options(void)
     o.f0_bar = 0.05;
     o.env_bar = 0.05;
     o.phase_bar_cycles = 0.15;
+    o.rest_opening_m2 = NAN; /* fitted */
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;
