@@ -120,6 +120,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/paper.c
   src/inversion/status.c
   src/inversion/pressure.c
+  src/inversion/gaps.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c

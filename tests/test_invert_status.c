@@ -40,8 +40,9 @@ static void report(const char *only)
             continue;
         gls_invert_result *r = NULL;
         gls_diag d;
-        if (ic_run(c, 1, &r, &d) != GLS_OK) {
-            printf("%-12s failed: %s\n", c->name, d.message);
+        const gls_status st = ic_run(c, 1, &r, &d);
+        if (st != GLS_OK) {
+            printf("%-12s failed: %s (%s)\n", c->name, gls_strerror(st), d.message);
             continue;
         }
         const double T = c->duration_s;
@@ -235,6 +236,68 @@ static void check_fast_changes(void)
           t10.swing_ps);
 }
 
+/* Item 2: a phonation gap (Ps 10 -> 0 in 5 ms, 0 for hold_s, back in 5
+ * ms from 0.2 s). The frames without phonation are those where the
+ * noise-free truth's swing within half a period of the frame is below a
+ * tenth of its median swing (the folds still): each must be flagged, no
+ * frame more than 20 ms from the gap may be, and outside the gap +- 20 ms
+ * Q and Ps must meet verify's bars (median 0.3 %, 1.5 %). */
+static void check_gap(const char *name)
+{
+    const ic_case *c = NULL;
+    for (size_t i = 0; i < NCASES; i++)
+        if (strcmp(cases[i].name, name) == 0)
+            c = &cases[i];
+    gls_invert_result *r = NULL;
+    gls_diag d;
+    if (!c || ic_run(c, 1, &r, &d) != GLS_OK) {
+        CHECK(0, "%s: inverts (%s)", name, d.message);
+        return;
+    }
+    gls_schedule *s = ic_schedule(c);
+    gls_simulate_output *truth = s ? tu_simulate(s, c->fs_hz, c->duration_s, 0.2) : NULL;
+    const double g0 = c->par[2], g1 = c->par[2] + c->par[3] + 2 * c->par[4];
+    size_t still = 0, missed = 0, far = 0;
+    if (truth) {
+        const double *x = truth->edge_m[0];
+        const long half = lround(0.5 * c->fs_hz / 176.0); /* Q 1.3: 176 Hz */
+        double *sw = malloc(2 * r->nframes * sizeof *sw), *srt = sw + r->nframes;
+        for (size_t k = 0; k < r->nframes; k++) {
+            const long i0 = lround(r->t_s[k] * c->fs_hz);
+            double lo = INFINITY, hi = -INFINITY;
+            for (long i = i0 - half; i <= i0 + half; i++)
+                if (i >= 0 && i < (long)truth->n)
+                    lo = fmin(lo, x[i]), hi = fmax(hi, x[i]);
+            sw[k] = srt[k] = hi - lo;
+        }
+        qsort(srt, r->nframes, sizeof *srt, ic_cmp);
+        const double bar = 0.1 * srt[r->nframes / 2];
+        for (size_t k = 0; k < r->nframes; k++) {
+            const int flagged = (r->flags[k] & GLS_FRAME_UNVOICED) != 0;
+            if (sw[k] < bar) {
+                still++;
+                missed += !flagged;
+            }
+            if (flagged && (r->t_s[k] < g0 - 0.02 || r->t_s[k] > g1 + 0.02))
+                far++;
+        }
+        free(sw);
+    }
+    CHECK(truth && still >= 2 && missed == 0 && far == 0,
+          "%s: %zu frames without phonation in the truth, %zu of them not flagged; "
+          "%zu frames flagged unvoiced beyond the gap +- 20 ms; note: %s", name, still,
+          missed, far, r->note);
+    const ic_scores sc = ic_score(c, r, 0.05 * c->duration_s, 0.95 * c->duration_s,
+                                  g0 - 0.02, g1 + 0.02);
+    CHECK(sc.med_q <= 0.003 && sc.med_ps <= 0.015,
+          "%s: outside the gap +- 20 ms, median |dQ|/Q %.3f %% <= 0.3 %%, |dPs|/Ps "
+          "%.2f %% <= 1.5 %% (95th %.2f %%, %.2f %%)", name, 100 * sc.med_q,
+          100 * sc.med_ps, 100 * sc.p95_q, 100 * sc.p95_ps);
+    gls_simulate_output_free(truth);
+    gls_schedule_free(s);
+    gls_invert_result_free(r);
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
@@ -248,5 +311,7 @@ int main(int argc, char **argv)
     }
     check_status();
     check_fast_changes();
+    check_gap("gap20");
+    check_gap("gap30");
     return tu_finish();
 }

@@ -38,7 +38,13 @@ gls_status gls__band_ls_begin(gls__band_ls *b, size_t p)
         b->cap = p;
     }
     b->p = p;
-    b->ab = gsl_matrix_submatrix(b->store, 0, 0, b->n, p + 1);
+    /* The band as a contiguous n x (p+1) block of the storage, not a
+     * submatrix view: GSL's band Cholesky steps along the diagonals with a
+     * row stride of p + 1 (it sets tda itself), so a view whose rows are
+     * cap + 1 apart, as after a wider system, was factored wrongly
+     * (GSL_EDOM on a positive definite system; issue 12, a phonation gap
+     * made a pass's bandwidth shrink). */
+    b->ab = gsl_matrix_view_array(b->store->data, b->n, p + 1);
     gsl_matrix_set_zero(&b->ab.matrix);
     gsl_vector_set_zero(b->rhs);
     return GLS_OK;

@@ -179,17 +179,21 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
         }
         gls__band_ls_row(bq, idx, val, m, y);
     }
+    /* A gap's knots are free (gaps.c): their Q carries the phase of the
+     * model's dying and restarting oscillation across the gap. */
     for (size_t k = 0; k < nk; k++) {
+        const int free_k = w->usable[k] || w->silent[k];
         idx[0] = k;
-        val[0] = (w->usable[k] ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
-        gls__band_ls_row(bq, idx, val, 1,
-                         w->usable[k] ? 0.0 : val[0] * s->fshift[k]);
+        val[0] = (free_k ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
+        gls__band_ls_row(bq, idx, val, 1, free_k ? 0.0 : val[0] * s->fshift[k]);
     }
     double span_max = 0.0;
     for (size_t k = 0; k < nk; k++)
         span_max = fmax(span_max, s->span[k]);
     const double mu_q = SMOOTH_Q * (span_max > 0.0 ? span_max : 1.0);
     for (size_t k = 2; k + 2 < nk; k++) {
+        if (gls__invert_gap_between(w, k - 3, k + 3))
+            continue; /* Q in a gap serves the phase only */
         double y = 0.0;
         for (int d = -2; d <= 2; d++) {
             const size_t i = (size_t)((long)k + d);
@@ -275,6 +279,9 @@ static void apply_step(gls_invert_work *w, const step_work *s, double *step_q,
     double sq = 0.0, spp = 0.0;
     size_t nu = 0;
     for (size_t k = 0; k < w->nk; k++) {
+        if (w->silent[k]) /* Q only (gaps.c) */
+            w->q[k] = fmin(fmax(w->q[k] * exp(fmax(-0.2, fmin(0.2, w->gain *
+                                    gsl_vector_get(sol, k)))), w->o->q_min), w->o->q_max);
         if (!w->usable[k])
             continue;
         double dq = w->gain * (gsl_vector_get(sol, k) - s->fshift[k]);
@@ -376,11 +383,13 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
     st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
     if (st != GLS_OK)
         return st;
+    /* Both sides: the analyzer's envelope still (pressure.c). */
+    const double *ee = w->two_sided ? w->env_exp : w->env_loc;
+    const double *em = w->two_sided ? w->env_mod : w->env_mod_loc;
     for (size_t k = 0; k < nk; k++)
-        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod_loc[k]) &&
-                                  isfinite(w->env_loc[k]) && w->env_mod_loc[k] > 0.0
-                              ? w->env_loc[k] / w->env_mod_loc[k] *
-                                    (w->two_sided ? w->amp_r[k] : 1.0)
+        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(em[k]) &&
+                                  isfinite(ee[k]) && em[k] > 0.0
+                              ? ee[k] / em[k] * (w->two_sided ? w->amp_r[k] : 1.0)
                               : NAN;
     return GLS_OK;
 }

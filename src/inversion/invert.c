@@ -181,7 +181,7 @@ static gls_status prepare(gls_invert_work *w, gls_diag *diag)
         return st;
     }
     closed_form_start(w);
-    if (flag_jumps(w) == 0) {
+    if (flag_jumps(w) == 0 || gls__invert_find_silence(w) == 0) {
         gls_diag_set(diag, "no frame can be fitted: %s",
                      w->flags[0] & GLS_FRAME_UNVOICED
                          ? "no phonation found in the recording"

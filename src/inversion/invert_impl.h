@@ -28,7 +28,8 @@ typedef struct {
     size_t n, p;       /* unknowns, lower bandwidth of the current system */
     size_t cap;        /* bandwidth the storage holds */
     gsl_matrix *store; /* n x (cap+1) */
-    gsl_matrix_view ab;  /* n x (p+1): ab(i, j) = (X'X)(i + j, i) */
+    gsl_matrix_view ab;  /* n x (p+1), contiguous in store:
+                            ab(i, j) = (X'X)(i + j, i) */
     gsl_vector *rhs;   /* X'y */
     gsl_vector *sol;
 } gls__band_ls;
@@ -94,6 +95,7 @@ struct gls_invert_work {
     double *ps_var;            /* nk: variance of ln Ps (last step) */
     double ps_mu;              /* the prior weight GCV chose (last step) */
     gsl_matrix *band_z;        /* nk x 3: the inverse's band */
+    int *silent;               /* nk: a knot inside a phonation gap (gaps.c) */
     unsigned long simulations;
 };
 typedef struct gls_invert_work gls_invert_work;
@@ -135,6 +137,17 @@ void gls__invert_prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *
  * ln Ps into w->ps_var. Returns GLS_OK or GLS_ENOCONV. */
 gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
                                const double *lp, double gain, double *dlp);
+
+/* Phonation gaps (gaps.c). Flags the knots where the recording does not
+ * vibrate (GLS_FRAME_UNVOICED, not usable) and marks those inside the
+ * recording in w->silent; returns the usable knots left. Before the run
+ * (uses w->scratch). */
+size_t gls__invert_find_silence(gls_invert_work *w);
+/* Sets the silent knots' Ps below the phonation threshold (after every
+ * change of the knots). */
+void gls__invert_silence_fill(gls_invert_work *w);
+/* Non-zero if a silent knot lies strictly between knots a < b. */
+int gls__invert_gap_between(const gls_invert_work *w, size_t a, size_t b);
 
 /* The workspace (workspace.c). Allocates everything for input in and
  * options o into *w (zeroed first); the schedules and integrators come

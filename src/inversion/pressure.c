@@ -34,6 +34,9 @@ void gls__invert_prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *
         gls__band_ls_row(bl, idx, val, 1, 0.0);
     }
     for (size_t k = 1; k + 1 < w->nk; k++) {
+        /* Not across a phonation gap: Ps falls there on purpose. */
+        if (w->silent[k - 1] || w->silent[k] || w->silent[k + 1])
+            continue;
         idx[0] = k - 1, idx[1] = k, idx[2] = k + 1;
         val[0] = mu, val[1] = -2.0 * mu, val[2] = mu;
         gls__band_ls_row(bl, idx, val, 3, -mu * (cur[k - 1] - 2.0 * cur[k] + cur[k + 1]));
@@ -74,9 +77,45 @@ static double solve_at(gls_invert_work *w, gls__band_ls *bl, size_t nrows,
     return dof > 0.5 ? (double)nrows * s / (dof * dof) : INFINITY;
 }
 
+/* Both sides (docs/inversion.md, "Both sides"): the step as it was before
+ * issue 12, on the analyzers' 50 ms envelopes with a fixed prior on the
+ * second differences of ln p (about 0.001 per knot): with the cycles'
+ * envelope and GCV the q_asym 1.2 glide kept a phase drift of 0.08
+ * cycles (correlation 0.91), so the two-sided fit keeps this until that
+ * is understood. */
+#define TWO_SIDED_P_TAU 0.001
+
+static gls_status ps_step_fixed(gls_invert_work *w, size_t nrows, const double *lp,
+                                double gain, double *dlp)
+{
+    gls__band_ls *bl = &w->band_p;
+    if (gls__band_ls_begin(bl, 2) != GLS_OK)
+        return GLS_ENOMEM;
+    for (size_t r = 0; r < nrows; r++) {
+        const size_t k = w->rows[r];
+        double sens = gls_similarity_dlnh_dlnp(w->sim, exp(lp[k]));
+        if (!(sens > 0.05))
+            sens = 0.05;
+        const double sigma = fmax(isfinite(w->amp_se[k]) ? w->amp_se[k] / sens : 1.0,
+                                  1e-3);
+        const double target = fmax(-0.3, fmin(0.3, gain * log(w->amp_ratio[k]) / sens));
+        w->idx[0] = k;
+        w->val[0] = 1.0 / sigma;
+        gls__band_ls_row(bl, w->idx, w->val, 1, target / sigma);
+    }
+    gls__invert_prior_rows(w, bl, lp, 1.0 / TWO_SIDED_P_TAU);
+    if (gls__band_ls_solve(bl) != 0)
+        return GLS_ENOCONV;
+    for (size_t k = 0; k < w->nk; k++)
+        dlp[k] = fmax(-0.3, fmin(0.3, gsl_vector_get(bl->sol, k)));
+    return GLS_OK;
+}
+
 gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
                                const double *lp, double gain, double *dlp)
 {
+    if (w->two_sided)
+        return ps_step_fixed(w, nrows, lp, gain, dlp);
     const size_t nk = w->nk;
     gls__band_ls *bl = &w->band_p;
     double *y = w->ps_work, *sig = w->ps_work + nk, *cur = w->ps_work + 2 * nk;
@@ -105,7 +144,9 @@ gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *l
             best_mu = mu;
         }
     }
-    if (!isfinite(solve_at(w, bl, nrows, y, sig, cur, best_mu, diag, &rss, &tr)))
+    /* Too few knots for any weight to leave residual degrees of freedom
+     * (a clip of a few cycles): the smoothest. NaN: singular. */
+    if (isnan(solve_at(w, bl, nrows, y, sig, cur, best_mu, diag, &rss, &tr)))
         return GLS_ENOCONV;
     w->ps_mu = best_mu;
     /* Wahba's Bayesian variance of the smoothed ln Ps: the residual noise

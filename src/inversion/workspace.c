@@ -34,11 +34,12 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->q = malloc(34 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
+    w->silent = calloc(nk, sizeof *w->silent);
     w->flags = calloc(nk, sizeof *w->flags);
     w->rows = malloc(nk * sizeof *w->rows);
     w->idx = malloc((nk + 6) * sizeof *w->idx);
     w->val = malloc((nk + 6) * sizeof *w->val);
-    if (!w->q || !w->x_model || !w->usable || !w->flags || !w->rows ||
+    if (!w->q || !w->x_model || !w->usable || !w->silent || !w->flags || !w->rows ||
         !w->idx || !w->val)
         return GLS_ENOMEM;
     w->ps = w->q + nk;
@@ -123,6 +124,7 @@ void gls__invert_work_free(gls_invert_work *w)
     free(w->q);
     free(w->x_model);
     free(w->usable);
+    free(w->silent);
     free(w->flags);
     free(w->rows);
     free(w->idx);
@@ -140,13 +142,14 @@ void gls__invert_fill_unusable(gls_invert_work *w)
     for (size_t k = 0; k < w->nk; k++) {
         if (w->usable[k])
             continue;
+        const double q_own = w->q[k];
         long a = (long)k - 1, b = (long)k + 1;
         while (a >= 0 && !w->usable[a])
             a--;
         while (b < (long)w->nk && !w->usable[b])
             b++;
         if (a < 0 && b >= (long)w->nk)
-            return;
+            break;
         if (a < 0) {
             w->q[k] = w->q[b];
             w->ps[k] = w->ps[b];
@@ -161,7 +164,12 @@ void gls__invert_fill_unusable(gls_invert_work *w)
             w->ps[k] = w->ps[a] + u * (w->ps[b] - w->ps[a]);
             w->qa[k] = w->qa[a] + u * (w->qa[b] - w->qa[a]);
         }
+        if (w->silent[k] > 1) /* a gap's Q is its own once set (gaps.c) */
+            w->q[k] = q_own;
+        else if (w->silent[k])
+            w->silent[k] = 2;
     }
+    gls__invert_silence_fill(w); /* gaps: the model stops there */
 }
 
 void gls__invert_progress(const gls_invert_work *w, double f)
