@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/io.h"
 #include "glissando/traj.h"
 #include "invert_out.h"
@@ -15,6 +16,7 @@
 /* What the command line asked for. */
 typedef struct {
     const char *input, *output, *fit, *summary, *method, *plot_dir, *wav;
+    const char *rest; /* --rest-opening: "fit" or mm^2 */
     int side;     /* index into side_names, or -1: both sides when
                      present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
@@ -22,9 +24,8 @@ typedef struct {
     gls_signal_options analysis;
 } invert_args;
 
-enum { SIDE_LEFT, SIDE_RIGHT, SIDE_MEAN, SIDE_BOTH };
+/* --side's choices, in the order of gls_invert_side (glissando/invert_traj.h). */
 static const char *const side_names[] = {"left", "right", "mean", NULL};
-#define SIDE_BOTH_NAME "both"
 
 /* A recording whose sides differ by more than this phase (degrees) is
  * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
@@ -62,6 +63,10 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "fit one side with the symmetric model: left, right, or mean (of "
          "both); default: both sides jointly (Q, q_asym, Ps) when the "
          "recording has both, else the one it has"), .choices = side_names},
+        {CLI_OPTION("--rest-opening", CLI_OPT_STRING, &a->rest, "A0",
+         "the rest opening a01 = a02 (mm^2, both sides): fit (default; fast "
+         "method: fitted to the closed phase) or a number (<= 0: closed or "
+         "pressed at rest); paper: the standard 5 unless given")},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},
         {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
@@ -112,6 +117,16 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     if (invert_parse_method(a->method, &a->options.method) != CLI_OK)
         return CLI_USAGE;
+    if (a->rest && strcmp(a->rest, "fit") != 0) {
+        char *end = NULL;
+        const double v = strtod(a->rest, &end);
+        if (end == a->rest || *end || !(fabs(v) <= 50.0)) {
+            cli_error("--rest-opening '%s': give fit or a rest opening in mm^2 "
+                      "within +-50", a->rest);
+            return CLI_USAGE;
+        }
+        a->options.rest_opening_m2 = v * 1e-6;
+    }
     const cli_path paths[] = {
         CLI_IN("TRAJ.csv", a->input),
         CLI_OUT("-o", a->output),
@@ -128,84 +143,47 @@ static int parse_args(int argc, char **argv, invert_args *a)
     return rc == CLI_OK ? CLI_CONTINUE : rc;
 }
 
-/* The side to fit (a->side, or left when present) as a freshly allocated
- * signal in m; NULL after an error line. */
-static double *side_signal(const invert_args *a, const gls_traj *traj,
-                           const char **side_name)
-{
-    int side = a->side;
-    if (side < 0 && traj->side_m[GLS_SIDE_LEFT] && traj->side_m[GLS_SIDE_RIGHT])
-        side = a->options.method == gls_invert_method_fast ? SIDE_BOTH : SIDE_LEFT;
-    if (side < 0)
-        side = traj->side_m[GLS_SIDE_LEFT] ? SIDE_LEFT : SIDE_RIGHT;
-    *side_name = side == SIDE_BOTH ? SIDE_BOTH_NAME : side_names[side];
-    if ((side == SIDE_LEFT && !traj->side_m[GLS_SIDE_LEFT]) ||
-        (side == SIDE_RIGHT && !traj->side_m[GLS_SIDE_RIGHT]) ||
-        (side == SIDE_MEAN &&
-         (!traj->side_m[GLS_SIDE_LEFT] || !traj->side_m[GLS_SIDE_RIGHT]))) {
-        cli_error("%s: no %s trajectory to fit (--side)", a->input,
-                  side == SIDE_MEAN ? "left and right" : side_names[side]);
-        return NULL;
-    }
-    double *x = malloc(traj->n * sizeof *x);
-    if (!x) {
-        cli_error("invert: out of memory");
-        return NULL;
-    }
-    for (size_t k = 0; k < traj->n; k++) {
-        if (side == SIDE_MEAN)
-            x[k] = 0.5 * (traj->side_m[0][k] + traj->side_m[1][k]);
-        else
-            x[k] = traj->side_m[side == SIDE_RIGHT ? 1 : 0][k];
-    }
-    return x;
-}
-
 static void on_progress(void *user, double f)
 {
     (void)user;
     cli_progress("invert", f);
 }
 
-/* Analyses x and inverts it into *res. Returns a CLI exit code (an error
- * line printed on failure). */
-static int run_inversion(invert_args *a, const gls_traj *traj, const double *x,
-                         const char *side, gls_invert_result **res)
+/* Inverts the side(s) asked for into *res (gls_invert_traj: the side, the
+ * analyzer at the method's frames, the fit), *side its name. Returns a
+ * CLI exit code (an error line printed on failure, with the hint of the
+ * options that would help). */
+static int run_inversion(invert_args *a, const gls_traj *traj,
+                         const char **side, gls_invert_result **res)
 {
-    if (!a->have_hop) /* the method's frames (glissando/invert.h) */
-        a->analysis.hop_s = gls_invert_method_hop_s(a->options.method, &a->analysis);
+    if (!a->have_hop) /* the method's frames (glissando/invert_traj.h) */
+        a->analysis.hop_s = 0.0;
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_invert_analyzer *analyzer = NULL;
-    gls_status st =
-        gls_invert_analyzer_alloc(&analyzer, traj->fs_hz, traj->n, &a->analysis, &diag);
-    if (st != GLS_OK) {
-        if (st == GLS_ENODATA) { /* the library names no flags: the hint */
-            const size_t len = strlen(diag.message);
-            snprintf(diag.message + len, sizeof diag.message - len,
-                     " (--window S, --fmax HZ)");
-        }
-        /* The options were checked before any work: the recording's rate
-         * is what they cannot work with. */
-        cli_diag_error(st, &diag, a->input);
-        return CLI_DATA;
-    }
-    size_t nk = 0;
-    const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
-    const int both = strcmp(side, SIDE_BOTH_NAME) == 0;
-    gls_invert_input in = {traj->n, traj->fs_hz, x, nk, knots,
-                           gls_invert_analyzer_run, analyzer,
-                           gls_invert_analyzer_local,
-                           both ? traj->side_m[GLS_SIDE_RIGHT] : NULL};
     a->options.progress = on_progress;
-    st = gls_invert(&in, &a->options, res, &diag);
+    gls_invert_side fitted = GLS_INVERT_SIDE_AUTO;
+    gls_invert_stage stage = GLS_INVERT_STAGE_NONE;
+    const gls_status st =
+        gls_invert_traj(traj, (gls_invert_side)a->side, &a->options,
+                        &a->analysis, res, &fitted, &stage, &diag);
     cli_progress_done();
-    gls_invert_analyzer_free(analyzer);
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, a->input);
+    *side = gls_invert_side_name(fitted);
+    if (st == GLS_OK)
+        return CLI_OK;
+    if (stage == GLS_INVERT_STAGE_SIDE && st == GLS_EINVAL) {
+        cli_error("%s: %s (--side)", a->input, diag.message);
         return CLI_DATA;
     }
-    return CLI_OK;
+    if (stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
+        /* The library names no flags: the hint. */
+        const size_t len = strlen(diag.message);
+        snprintf(diag.message + len, sizeof diag.message - len,
+                 " (--window S, --fmax HZ)");
+    }
+    /* The options were checked before any work: what the analysis cannot
+     * work with is the recording's rate. */
+    cli_diag_error(st, &diag, a->input);
+    return CLI_DATA;
 }
 
 int cmd_invert(int argc, char **argv)
@@ -223,9 +201,8 @@ int cmd_invert(int argc, char **argv)
         return CLI_DATA;
     }
     const char *side = NULL;
-    double *x = side_signal(&a, traj, &side);
     gls_invert_result *res = NULL;
-    int rc = x ? run_inversion(&a, traj, x, side, &res) : CLI_DATA;
+    int rc = run_inversion(&a, traj, &side, &res);
     if (rc == CLI_OK && !res->two_sided && traj->side_m[GLS_SIDE_LEFT] &&
         traj->side_m[GLS_SIDE_RIGHT]) {
         const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
@@ -264,7 +241,6 @@ int cmd_invert(int argc, char **argv)
     if (rc == CLI_OK && res->note[0])
         fprintf(stderr, "glissando: note: %s\n", res->note);
     gls_invert_result_free(res);
-    free(x);
     gls_traj_free(traj);
     return rc;
 }

@@ -19,6 +19,7 @@
 #define GLISSANDO_COMMANDS_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* A subcommand: its name, its entry point (argv[0] is the name) and a
  * one-line summary for the overview. */
@@ -32,6 +33,12 @@ typedef struct {
 extern const cli_command cli_commands[];
 extern const size_t cli_command_count;
 
+/* Man pages (cli/man.c), from the same tables as the help: after
+ * cli_help_as_man(c), c's --help prints its page glissando-NAME(1)
+ * instead of the help; cli_print_man_overview prints glissando(1). */
+void cli_help_as_man(const cli_command *c);
+void cli_print_man_overview(FILE *fp);
+
 int cmd_simulate(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_extract(int argc, char **argv);
@@ -41,5 +48,7 @@ int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);
 int cmd_measure(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+int cmd_run(int argc, char **argv);
 
 #endif

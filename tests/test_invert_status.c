@@ -298,11 +298,57 @@ static void check_gap(const char *name)
     gls_invert_result_free(r);
 }
 
+/* Item 4: on 50 noisy realisations of one glide (seeds 1-50), the
+ * fraction of the frames in the central 90 % whose truth lies inside the
+ * 95 % interval, for Q and for Ps. */
+static void coverage(const char *name, unsigned seeds, double *cov_q, double *cov_ps,
+                     double *width_q, double *width_ps)
+{
+    const ic_case *c = NULL;
+    for (size_t i = 0; i < NCASES; i++)
+        if (strcmp(cases[i].name, name) == 0)
+            c = &cases[i];
+    size_t nq = 0, np = 0, inq = 0, inp = 0;
+    double wq = 0.0, wp = 0.0;
+    for (unsigned seed = 1; c && seed <= seeds; seed++) {
+        gls_invert_result *r = NULL;
+        gls_diag d;
+        if (ic_run(c, seed, &r, &d) != GLS_OK)
+            continue;
+        for (size_t k = 0; k < r->nframes; k++) {
+            const double t = r->t_s[k];
+            if (t < 0.05 * c->duration_s || t > 0.95 * c->duration_s)
+                continue;
+            double q, ps;
+            c->truth(c->par, t, &q, &ps);
+            ps *= GLS_PA_PER_CMH2O;
+            nq++, np++; /* a frame without an interval counts as a miss */
+            if (r->q_lo[k] <= q && q <= r->q_hi[k]) {
+                inq++;
+                wq += 0.5 * (r->q_hi[k] - r->q_lo[k]) / r->q[k];
+            }
+            if (r->ps_lo_pa[k] <= ps && ps <= r->ps_hi_pa[k]) {
+                inp++;
+                wp += 0.5 * (r->ps_hi_pa[k] - r->ps_lo_pa[k]) / r->ps_pa[k];
+            }
+        }
+        gls_invert_result_free(r);
+    }
+    *cov_q = nq ? (double)inq / (double)nq : 0.0;
+    *cov_ps = np ? (double)inp / (double)np : 0.0;
+    *width_q = inq ? wq / (double)inq : NAN;
+    *width_ps = inp ? wp / (double)inp : NAN;
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     if (argc > 1 && strcmp(argv[1], "report") == 0) {
         report(argc > 2 ? argv[2] : NULL);
+        double cq, cp, wq, wp;
+        coverage("glide", argc > 3 ? (unsigned)atoi(argv[3]) : 10, &cq, &cp, &wq, &wp);
+        printf("coverage: Q %.5f (half-width %.3f %%), Ps %.5f (half-width %.3f %%)\n",
+               cq, 100 * wq, cp, 100 * wp);
         report_burst(1.5, 0.03);
         report_burst(0.6, 0.03);
         report_burst(1.5, 0.01);
@@ -313,5 +359,16 @@ int main(int argc, char **argv)
     check_fast_changes();
     check_gap("gap20");
     check_gap("gap30");
+    /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3
+     * glide, the 95 % intervals hold the truth at 90-98 % of the frames.
+     * The frames of one recording are correlated (the intervals come
+     * from one smoothing), so the fraction's own spread is about
+     * sqrt(0.05 0.95 / (50 x 5)) = 1.4 points: the band is 95 +- 2-3 of
+     * them, as the issue states it. */
+    double cq, cp, wq, wp;
+    coverage("glide", 50, &cq, &cp, &wq, &wp);
+    CHECK(cq >= 0.90 && cq <= 0.98 && cp >= 0.90 && cp <= 0.98,
+          "coverage of the 95 %% intervals over 50 seeds: Q %.4f, Ps %.4f (90-98 %%); "
+          "mean half-widths Q %.3f %%, Ps %.3f %%", cq, cp, 100 * wq, 100 * wp);
     return tu_finish();
 }

@@ -134,6 +134,68 @@ static double asym_fshift(const gls_invert_work *w, const step_work *s, size_t k
     return fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * mid) * s->dlqa[k];
 }
 
+/* The phase row between measured knots rows[r - 1] and rows[r]: its
+ * knots into idx and coefficients (the phase integrals) into val; returns
+ * how many. */
+static size_t phase_row(const gls_invert_work *w, size_t r, size_t *idx, double *val)
+{
+    const size_t j0 = w->rows[r - 1], j1 = w->rows[r];
+    size_t m = 0;
+    for (size_t i = j0; i <= j1; i++) {
+        idx[m] = i;
+        val[m++] = 0.0;
+    }
+    for (size_t s2 = j0; s2 < j1; s2++) {
+        double w0, w1;
+        segment_weights(w, s2, &w0, &w1);
+        val[s2 - j0] += w0;
+        val[s2 - j0 + 1] += w1;
+    }
+    return m;
+}
+
+/* The Bayesian (Wahba) variance of the phase step's solution delta, into
+ * w->q_var: the residual noise of the phase rows (their residual sum of
+ * squares over the residual degrees of freedom, N - tr A) times the
+ * diagonal of the inverse normal matrix (band_q's factor, after the
+ * solve), plus what the amplitude step's variance adds through
+ * d ln F / d ln p. */
+static void phase_variance(gls_invert_work *w, size_t nrows, const step_work *s)
+{
+    gls__band_ls *bq = &w->band_q;
+    const size_t nk = w->nk;
+    if (!w->band_zq || w->band_zq->size2 < bq->p + 1) {
+        gsl_matrix_free(w->band_zq); /* a wider band than before: once */
+        w->band_zq = gsl_matrix_alloc(nk, bq->p + 1);
+        if (!w->band_zq)
+            return;
+    }
+    gsl_matrix_view z = gsl_matrix_view_array(w->band_zq->data, nk, bq->p + 1);
+    gls__band_ls_inv_diag(bq, &z.matrix, w->q_var);
+    double rss = 0.0, tr = 0.0;
+    for (size_t r = 1; r < nrows; r++) {
+        const size_t m = phase_row(w, r, w->idx, w->val);
+        double fit = 0.0;
+        for (size_t a = 0; a < m; a++) {
+            fit += w->val[a] * gsl_vector_get(bq->sol, w->idx[a]);
+            for (size_t b = 0; b < m; b++) {
+                const size_t i = w->idx[a], j = w->idx[b];
+                const double zij = i >= j ? gsl_matrix_get(&z.matrix, j, i - j)
+                                          : gsl_matrix_get(&z.matrix, i, j - i);
+                tr += w->val[a] * w->val[b] * zij;
+            }
+        }
+        const double e = fit - (s->phi[w->rows[r]] - s->phi[w->rows[r - 1]]);
+        rss += e * e;
+    }
+    const double dof = (double)(nrows - 1) - tr;
+    const double s2 = dof > 0.5 ? rss / dof : NAN;
+    for (size_t k = 0; k < nk; k++) {
+        const double vp = isfinite(w->ps_var[k]) ? w->ps_var[k] : 0.0;
+        w->q_var[k] = s2 * w->q_var[k] + s->dlnf[k] * s->dlnf[k] * vp;
+    }
+}
+
 /* Phase: the relative changes delta_i of f0 at the knots must add, by
  * the knot time t_j, the measured phase error (lag x f, cycles); the Q
  * step is delta minus what the amplitude and q_asym steps change f0 by
@@ -164,20 +226,8 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
         s->span[s2 + 1] += w1;
     }
     for (size_t r = 1; r < nrows; r++) {
-        const size_t j0 = w->rows[r - 1], j1 = w->rows[r];
-        size_t m = 0;
-        for (size_t i = j0; i <= j1; i++) {
-            idx[m] = i;
-            val[m++] = 0.0;
-        }
-        double y = s->phi[j1] - s->phi[j0];
-        for (size_t s2 = j0; s2 < j1; s2++) {
-            double w0, w1;
-            segment_weights(w, s2, &w0, &w1);
-            val[s2 - j0] += w0;
-            val[s2 - j0 + 1] += w1;
-        }
-        gls__band_ls_row(bq, idx, val, m, y);
+        const size_t m = phase_row(w, r, idx, val);
+        gls__band_ls_row(bq, idx, val, m, s->phi[w->rows[r]] - s->phi[w->rows[r - 1]]);
     }
     /* A gap's knots are free (gaps.c): their Q carries the phase of the
      * model's dying and restarting oscillation across the gap. */
@@ -337,6 +387,7 @@ static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
     st = phase_step(w, nrows, max_gap, &s);
     if (st != GLS_OK)
         return st;
+    phase_variance(w, nrows, &s);
     start_phase_step(w, nrows, &s);
     apply_step(w, &s, step_q, step_p);
     return GLS_OK;
@@ -365,6 +416,7 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
         memcpy(w->best + nk, w->ps, nk * sizeof *w->best);
         memcpy(w->best + 2 * nk, w->qa, nk * sizeof *w->best);
         *best_shift = w->start_shift_s;
+        w->rest.best_a0_m2 = w->rest.a0_m2;
     }
     gls__invert_measure_lags(w);
     if (w->two_sided) {
@@ -412,10 +464,16 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     for (unsigned pass = 0; pass < fo->max_passes; pass++) {
         st = fast_measure(w, &best_r, &best_shift, diag);
         simulated++;
-        if (st != GLS_OK)
-            break;
-        size_t nrows, max_gap;
-        st = fast_errors(w, &phase_rms, &amp_rms, &nrows, &max_gap);
+        size_t nrows = 0, max_gap = 1;
+        if (st == GLS_OK)
+            st = fast_errors(w, &phase_rms, &amp_rms, &nrows, &max_gap);
+        /* The rest opening's start (out of the standard's reach) may leave
+         * a model that does not align at all: start again without it. */
+        if ((st == GLS_ENODATA || st == GLS_EDIVERGE) && simulated == 1 &&
+            gls__rest_abandon(w) == GLS_OK) {
+            simulated = 0;
+            continue;
+        }
         if (st != GLS_OK || pass + 1 == fo->max_passes)
             break;
         /* Halve the step when the phase error grew: damping for fits that
@@ -424,6 +482,9 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
             w->gain *= 0.5;
         prev_phase = phase_rms;
         st = fast_iterate(w, &phase_rms, &amp_rms, &step_q, &step_p);
+        double step_a0 = 0.0;
+        if (st == GLS_OK)
+            st = gls__rest_step(w, w->gain, &step_a0);
         if (st != GLS_OK)
             break;
         gls__invert_progress(w, (double)(pass + 1) / (double)fo->max_passes);
@@ -434,16 +495,23 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
          * residual is reported as the fit's quality (correlation, RMS
          * phase error). */
         if (step_q < STEP_TOL_Q && step_p < fo->amp_tol &&
+            gls__rest_converged(w, step_a0) &&
             (phase_rms < fo->phase_tol_cycles || pass >= 2)) {
             res->converged = 1;
             break;
         }
     }
+    /* A pass that lost the recording (no knot aligned, or the model blew
+     * up: a step too far, the rest opening near its pressed limit) ends
+     * the passes; the best parameters before it are reported. */
+    if ((st == GLS_ENODATA || st == GLS_EDIVERGE) && best_r > -INFINITY && simulated > 1)
+        st = GLS_OK;
     if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
         memcpy(w->q, w->best, nk * sizeof *w->best);
         memcpy(w->ps, w->best + nk, nk * sizeof *w->best);
         memcpy(w->qa, w->best + 2 * nk, nk * sizeof *w->best);
         w->start_shift_s = best_shift;
+        st = gls__rest_restore(w, w->rest.best_a0_m2);
     }
     res->iterations = simulated; /* refinement passes, one simulation each */
     res->phase_rms_cycles = phase_rms;

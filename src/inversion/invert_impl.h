@@ -51,6 +51,21 @@ int gls__band_ls_solve(gls__band_ls *b);
  * diag (n values), z an n x (p+1) matrix of work (the inverse's band). */
 void gls__band_ls_inv_diag(gls__band_ls *b, gsl_matrix *z, double *diag);
 
+/* The rest opening's fit (rest.c): its value, the bracket the passes
+ * have closed, and per knot the closure (open quotient, closure index) of
+ * recording and model, per side and their mean. */
+typedef struct {
+    double a0_m2;              /* current rest opening */
+    int fit;                   /* fitted (else fixed) */
+    double lo_m2, hi_m2;       /* bracket of the fit */
+    double best_a0_m2;         /* with the best pass's parameters (fast) */
+    double *c_exp, *c_mod;     /* closure index, mean of the sides, per knot */
+    double *oq_exp[2], *oq_mod[2], *ci_exp[2], *ci_mod[2]; /* per side */
+    double *win;               /* one period's samples */
+    size_t win_cap;
+    double *buf;               /* the one allocation */
+} gls__rest;
+
 /* Everything one inversion needs, allocated once by gls__invert_work_alloc
  * (nothing in the passes allocates). */
 struct gls_invert_work {
@@ -95,8 +110,11 @@ struct gls_invert_work {
     double *ps_var;            /* nk: variance of ln Ps (last step) */
     double ps_mu;              /* the prior weight GCV chose (last step) */
     gsl_matrix *band_z;        /* nk x 3: the inverse's band */
+    double *q_var;             /* nk: variance of ln Q (fast, last step) */
+    gsl_matrix *band_zq;       /* the phase step's inverse band (fast) */
     int *silent;               /* nk: a knot inside a phonation gap (gaps.c) */
     unsigned long simulations;
+    gls__rest rest;            /* the rest opening (rest.c) */
 };
 typedef struct gls_invert_work gls_invert_work;
 
@@ -148,6 +166,11 @@ size_t gls__invert_find_silence(gls_invert_work *w);
 void gls__invert_silence_fill(gls_invert_work *w);
 /* Non-zero if a silent knot lies strictly between knots a < b. */
 int gls__invert_gap_between(const gls_invert_work *w, size_t a, size_t b);
+
+/* The 95 % intervals of Q and Ps per frame from w->q_var and w->ps_var
+ * (NaN where a method gives none), and d ln Ps / d ln(mm per px) (the
+ * median over the fitted frames), into res (uncertainty.c). */
+void gls__invert_intervals(gls_invert_work *w, gls_invert_result *res);
 
 /* The workspace (workspace.c). Allocates everything for input in and
  * options o into *w (zeroed first); the schedules and integrators come
@@ -206,5 +229,30 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res);
 /* Advances w->start_shift_s by the lag at the first measured knot, scaled
  * by the ratio of that knot's period to the first knot's with scaled. */
 void gls__invert_align_start(gls_invert_work *w, int scaled);
+
+/* The rest opening (rest.c). Allocation (from gls__invert_work_alloc) and
+ * release of w->rest. */
+gls_status gls__rest_alloc(gls_invert_work *w);
+void gls__rest_free(gls_invert_work *w);
+/* Measures the recording's closure at the knots and sets the start: the
+ * closed form of the extended similarity law (or the value given). Before
+ * the closed-form start of Q and Ps, which then read the tables at it. */
+gls_status gls__rest_start(gls_invert_work *w);
+/* One step of the rest opening from the last simulation (w->x_model): a
+ * safeguarded Newton step on the closure index, times gain; the knots are
+ * remapped to keep their steady f0 and amplitude. *step_m2 is the change.
+ * With a fixed rest opening it only measures the model. */
+gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2);
+/* Gives the fit up: back to the standard rest opening, knots remapped
+ * (after a first pass that could not align the model there). Returns
+ * GLS_OK, or GLS_ENODATA if there is nothing to give up. */
+gls_status gls__rest_abandon(gls_invert_work *w);
+/* Non-zero if a step of step_m2 counts as converged. */
+int gls__rest_converged(const gls_invert_work *w, double step_m2);
+/* Sets the rest opening back to a0_m2 (a pass's best parameters). */
+gls_status gls__rest_restore(gls_invert_work *w, double a0_m2);
+/* The rest opening and the open quotients of the final simulation into
+ * res. */
+void gls__rest_report(gls_invert_work *w, gls_invert_result *res);
 
 #endif

@@ -114,12 +114,12 @@ static gls_status ps_step_fixed(gls_invert_work *w, size_t nrows, const double *
 gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
                                const double *lp, double gain, double *dlp)
 {
-    if (w->two_sided)
-        return ps_step_fixed(w, nrows, lp, gain, dlp);
+
     const size_t nk = w->nk;
     gls__band_ls *bl = &w->band_p;
     double *y = w->ps_work, *sig = w->ps_work + nk, *cur = w->ps_work + 2 * nk;
     double *diag = w->ps_work + 3 * nk;
+    double rss_f = 0.0, tr_f = 0.0;
     for (size_t k = 0; k < nk; k++) {
         cur[k] = lq[k] + lp[k]; /* ln Ps: its prior, not ln p's (vibrato) */
         y[k] = 0.0;
@@ -132,6 +132,20 @@ gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *l
             sens = 0.05;
         sig[k] = fmax(isfinite(w->amp_se[k]) ? w->amp_se[k] / sens : 1.0, 1e-3);
         y[k] = fmax(-0.5, fmin(0.5, log(w->amp_ratio[k]) / sens));
+    }
+    if (w->two_sided) {
+        /* The step as before; its variance from the same system at its
+         * fixed weight, on ln Ps. */
+        const gls_status st = ps_step_fixed(w, nrows, lp, gain, dlp);
+        if (st != GLS_OK)
+            return st;
+        const double mu = 1.0 / TWO_SIDED_P_TAU;
+        if (isfinite(solve_at(w, bl, nrows, y, sig, cur, mu, diag, &rss_f, &tr_f))) {
+            const double dof = (double)nrows - tr_f;
+            for (size_t k = 0; k < nk; k++)
+                w->ps_var[k] = (dof > 0.5 ? rss_f / dof : 1.0) * diag[k];
+        }
+        return GLS_OK;
     }
     /* GCV over the grid, then the best weight solved once more. */
     double best = INFINITY, best_mu = GCV_MU_MAX, rss = 0.0, tr = 0.0;

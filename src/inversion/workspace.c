@@ -23,15 +23,22 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     const size_t nk = w->nk;
     if (nk > SIZE_MAX / (16 * sizeof(double)) - 1)
         return GLS_ENOMEM;
-    gls_status st = gls_similarity_alloc(&w->sim, gls_similarity_builtin());
+    /* The tables over u = a0 Q / Ps, at the standard rest opening until
+     * gls__rest_start sets the recording's. */
+    gls_status st = gls_similarity_alloc_rest(&w->sim, gls_similarity_rest_builtin(),
+                                              gls_similarity_builtin(), w->mp.a01_m2,
+                                              w->mp.a01_m2);
+    if (st == GLS_OK)
+        st = gls__rest_alloc(w);
     if (st != GLS_OK)
         return st;
     /* Beyond the recording, room for the lag search (half the longest
      * period the reach allows). */
     w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
     w->two_sided = in->x_right_m != NULL;
-    /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution. */
-    w->q = malloc(34 * nk * sizeof(double));
+    /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution, nk for
+     * the variance of ln Q. */
+    w->q = malloc(35 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->silent = calloc(nk, sizeof *w->silent);
@@ -62,9 +69,10 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->f0_mod_loc = w->q + 28 * nk;
     w->ps_work = w->q + 29 * nk;
     w->ps_var = w->q + 33 * nk;
+    w->q_var = w->q + 34 * nk;
     for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
-        w->ps_var[k] = NAN;
+        w->ps_var[k] = w->q_var[k] = NAN;
     }
     w->band_z = gsl_matrix_alloc(nk, BAND_P + 1 < nk ? BAND_P + 1 : nk);
     if (!w->band_z)
@@ -114,6 +122,7 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
 void gls__invert_work_free(gls_invert_work *w)
 {
     gls_similarity_free(w->sim);
+    gls__rest_free(w);
     gls_schedule_free(w->sched);
     gls_schedule_free(w->warm_sched);
     gls_rk4_free(w->rk4);
@@ -121,6 +130,7 @@ void gls__invert_work_free(gls_invert_work *w)
     gls__band_ls_free(&w->band_p);
     gls__band_ls_free(&w->band_q);
     gsl_matrix_free(w->band_z);
+    gsl_matrix_free(w->band_zq);
     free(w->q);
     free(w->x_model);
     free(w->usable);

@@ -7,10 +7,11 @@
 #include <string.h>
 
 #include "glissando/model.h"
+#include "glissando/output.h"
 
 /* Units at the file boundary: what a column's SI value is multiplied by,
  * or divided by, to give the file's number. */
-typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O } unit;
+typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O, UNIT_MM2 } unit;
 
 static const struct {
     const char *name;
@@ -37,10 +38,18 @@ static const struct {
     [GLS_PARAMS_K1_RIGHT] = {"k1_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_K2_RIGHT] = {"k2_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
+    [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
+    [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_Q_LO] = {"Q_lo", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
 };
 
-/* The columns written for a one-sided fit (the right side's follow). */
+/* The columns written for a one-sided fit (the right side's follow, then
+ * the rest opening's). */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
+#define REST_COLUMNS GLS_PARAMS_A0
 
 /* The flags column's words for the GLS_FRAME_* bits. */
 static const struct {
@@ -66,6 +75,8 @@ static double to_file(unit u, double si)
         return si * 1e3;
     case UNIT_CMH2O:
         return si / GLS_PA_PER_CMH2O;
+    case UNIT_MM2:
+        return si * 1e6;
     case UNIT_SI:
         break;
     }
@@ -79,6 +90,8 @@ static double from_file(unit u, double v)
         return v * 1e-3;
     case UNIT_CMH2O:
         return v * GLS_PA_PER_CMH2O;
+    case UNIT_MM2:
+        return v * 1e-6;
     case UNIT_SI:
         break;
     }
@@ -132,22 +145,75 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return p->k2_n_per_m * qr;
     case GLS_PARAMS_KC_RIGHT:
         return p->kc_n_per_m * qr;
+    case GLS_PARAMS_A0:
+        return r->rest_opening_m2;
+    case GLS_PARAMS_XI0:
+        return 0.5 * r->rest_opening_m2 / p->l_m;
+    case GLS_PARAMS_Q_LO:
+        return r->q_lo ? r->q_lo[k] : NAN;
+    case GLS_PARAMS_Q_HI:
+        return r->q_hi ? r->q_hi[k] : NAN;
+    case GLS_PARAMS_PS_LO:
+        return r->ps_lo_pa ? r->ps_lo_pa[k] : NAN;
+    case GLS_PARAMS_PS_HI:
+        return r->ps_hi_pa ? r->ps_hi_pa[k] : NAN;
     case GLS_PARAMS_COLUMNS:
         break;
     }
     return NAN;
 }
 
+const char *gls_params_column_format(gls_params_column c)
+{
+    return (unsigned)c < GLS_PARAMS_COLUMNS ? columns[c].format : NULL;
+}
+
+int gls_params_column_present(const gls_invert_result *r, gls_params_column c)
+{
+    if (!r || (unsigned)c >= GLS_PARAMS_COLUMNS)
+        return 0;
+    return (int)c < ONE_SIDED_COLUMNS || (int)c >= REST_COLUMNS || r->two_sided;
+}
+
+size_t gls_params_columns_of(const gls_invert_result *r)
+{
+    size_t n = 0;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        n += (size_t)gls_params_column_present(r, (gls_params_column)c);
+    return n;
+}
+
+gls_status gls_params_column_values(const gls_invert_result *r,
+                                    gls_params_column c, double *out)
+{
+    if (!out || !gls_params_column_present(r, c))
+        return GLS_EINVAL;
+    const gls_model_params p = gls_model_params_standard();
+    for (size_t k = 0; k < r->nframes; k++)
+        out[k] = to_file(columns[c].u, value_at(r, &p, c, k));
+    return GLS_OK;
+}
+
+const char *gls_params_flags_text(unsigned flags, char *buf, size_t cap)
+{
+    if (!buf || cap == 0)
+        return buf;
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0]; i++) {
+        if ((flags & flag_names[i].bit) && len < cap)
+            len += (size_t)snprintf(buf + len, cap - len, "%s%s",
+                                    len ? "+" : "", flag_names[i].name);
+    }
+    if (len == 0)
+        snprintf(buf, cap, "ok");
+    return buf;
+}
+
 static void put_flags(FILE *fp, unsigned f)
 {
-    int any = 0;
-    for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0]; i++) {
-        if (f & flag_names[i].bit) {
-            fprintf(fp, "%s%s", any ? "+" : "", flag_names[i].name);
-            any = 1;
-        }
-    }
-    fputs(any ? "\n" : "ok\n", fp);
+    char text[128];
+    fprintf(fp, "%s\n", gls_params_flags_text(f, text, sizeof text));
 }
 
 gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
@@ -173,12 +239,22 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     if (r->two_sided)
         fprintf(fp, "# both sides fitted: Q is the left side's, Q_right = Q "
                     "q_asym the right side's (and their masses, stiffnesses)\n");
-    const int ncols = r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
-    for (int c = 0; c < ncols; c++)
-        fprintf(fp, "%s,", columns[c].name);
+    fprintf(fp, "# rest opening: a0_mm2 (a01 = a02, both sides) %s, one value "
+                "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
+                "from the midline at rest (negative: pressed)\n",
+            r->rest_fitted ? "fitted to the closed phase" : "as given");
+    /* The columns: the one-sided ones, the right side's after a two-sided
+     * fit, the rest opening's. */
+    int cols[GLS_PARAMS_COLUMNS], ncols = 0;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        if (gls_params_column_present(r, (gls_params_column)c))
+            cols[ncols++] = c;
+    for (int i = 0; i < ncols; i++)
+        fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int c = 0; c < ncols; c++) {
+        for (int i = 0; i < ncols; i++) {
+            const int c = cols[i];
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
@@ -190,6 +266,26 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         put_flags(fp, r->flags[k]);
     }
     return ferror(fp) ? GLS_EIO : GLS_OK;
+}
+
+gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
+                                 const gls_params_info *info, gls_diag *diag)
+{
+    if (!path || !r || !info)
+        return GLS_EINVAL;
+    gls_output o;
+    gls_status st = gls_output_open(&o, path, diag);
+    if (st != GLS_OK)
+        return st;
+    st = gls_params_write(o.fp, r, info);
+    if (st != GLS_OK) {
+        gls_diag_set(diag, "%s", st == GLS_EINVAL
+                                     ? "the table needs a source, side and method"
+                                     : "cannot write the parameter table");
+        gls_output_abort(&o);
+        return st;
+    }
+    return gls_output_commit(&o, diag);
 }
 
 void gls_params_free(gls_params *p)

@@ -1,0 +1,57 @@
+/* The 95 % intervals of Q(t) and Ps(t) and the calibration's leverage on
+ * Ps (issue 12, item 4; see invert_impl.h and docs/inversion.md,
+ * "Uncertainty"). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "inversion/invert_impl.h"
+
+/* The two-sided 95 % point of the normal distribution. */
+#define Z95 1.959964
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+void gls__invert_intervals(gls_invert_work *w, gls_invert_result *res)
+{
+    double *lever = w->scratch; /* free after the run */
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        res->q_lo[k] = res->q_hi[k] = res->ps_lo_pa[k] = res->ps_hi_pa[k] = NAN;
+        if (!w->usable[k])
+            continue;
+        /* Intervals in the logarithm (Q and Ps are positive, their steps
+         * relative), so they are asymmetric about the estimate. */
+        if (isfinite(w->q_var[k]) && w->q_var[k] >= 0.0) {
+            const double h = Z95 * sqrt(w->q_var[k]);
+            res->q_lo[k] = w->q[k] * exp(-h);
+            res->q_hi[k] = w->q[k] * exp(h);
+        }
+        if (isfinite(w->ps_var[k]) && w->ps_var[k] >= 0.0) {
+            const double h = Z95 * sqrt(w->ps_var[k]);
+            res->ps_lo_pa[k] = w->ps[k] * exp(-h);
+            res->ps_hi_pa[k] = w->ps[k] * exp(h);
+        }
+        /* A calibration c (mm per px) scales every amplitude: p = H^-1(env)
+         * moves by 1 / (d ln H / d ln p) per ln c, Q = f0 / F(p) by minus
+         * d ln F / d ln p of that, so Ps = Q p by (1 - d ln F / d ln p) /
+         * (d ln H / d ln p). */
+        const double p = w->ps[k] / w->q[k];
+        const double sh = gls_similarity_dlnh_dlnp(w->sim, p);
+        const double f1 = gls_similarity_f0_hz(w->sim, p * 1.01);
+        const double f2 = gls_similarity_f0_hz(w->sim, p / 1.01);
+        const double sf = (log(f1) - log(f2)) / (2.0 * log(1.01));
+        if (sh > 0.0)
+            lever[m++] = (1.0 - sf) / sh;
+    }
+    if (m > 0) {
+        qsort(lever, m, sizeof *lever, cmp_double);
+        res->d_ln_ps_d_ln_mm_per_px = m % 2 ? lever[m / 2]
+                                            : 0.5 * (lever[m / 2 - 1] + lever[m / 2]);
+    } else {
+        res->d_ln_ps_d_ln_mm_per_px = NAN;
+    }
+}
