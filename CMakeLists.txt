@@ -142,6 +142,8 @@ set(GLS_INVERSION_SOURCES
   src/inversion/paper.c
   src/inversion/status.c
   src/inversion/pressure.c
+  src/inversion/gaps.c
+  src/inversion/uncertainty.c
   src/inversion/rest.c
 )
 set(GLS_FIGURES_SOURCES

@@ -51,6 +51,11 @@ typedef enum {
      * the model ran with, fitted or given (constant over the recording): */
     GLS_PARAMS_A0,         /* a0_mm2: a01 = a02, both sides (m^2) */
     GLS_PARAMS_XI0,        /* xi0_mm: rest half-width a0 / (2 l) (m) */
+    /* 95 % intervals (issue 12; nan where the method gives none): */
+    GLS_PARAMS_Q_LO,       /* Q_lo */
+    GLS_PARAMS_Q_HI,       /* Q_hi */
+    GLS_PARAMS_PS_LO,      /* ps_lo_cmH2O (Pa) */
+    GLS_PARAMS_PS_HI,      /* ps_hi_cmH2O (Pa) */
     GLS_PARAMS_COLUMNS     /* how many */
 } gls_params_column;
 

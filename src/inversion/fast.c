@@ -134,6 +134,68 @@ static double asym_fshift(const gls_invert_work *w, const step_work *s, size_t k
     return fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * mid) * s->dlqa[k];
 }
 
+/* The phase row between measured knots rows[r - 1] and rows[r]: its
+ * knots into idx and coefficients (the phase integrals) into val; returns
+ * how many. */
+static size_t phase_row(const gls_invert_work *w, size_t r, size_t *idx, double *val)
+{
+    const size_t j0 = w->rows[r - 1], j1 = w->rows[r];
+    size_t m = 0;
+    for (size_t i = j0; i <= j1; i++) {
+        idx[m] = i;
+        val[m++] = 0.0;
+    }
+    for (size_t s2 = j0; s2 < j1; s2++) {
+        double w0, w1;
+        segment_weights(w, s2, &w0, &w1);
+        val[s2 - j0] += w0;
+        val[s2 - j0 + 1] += w1;
+    }
+    return m;
+}
+
+/* The Bayesian (Wahba) variance of the phase step's solution delta, into
+ * w->q_var: the residual noise of the phase rows (their residual sum of
+ * squares over the residual degrees of freedom, N - tr A) times the
+ * diagonal of the inverse normal matrix (band_q's factor, after the
+ * solve), plus what the amplitude step's variance adds through
+ * d ln F / d ln p. */
+static void phase_variance(gls_invert_work *w, size_t nrows, const step_work *s)
+{
+    gls__band_ls *bq = &w->band_q;
+    const size_t nk = w->nk;
+    if (!w->band_zq || w->band_zq->size2 < bq->p + 1) {
+        gsl_matrix_free(w->band_zq); /* a wider band than before: once */
+        w->band_zq = gsl_matrix_alloc(nk, bq->p + 1);
+        if (!w->band_zq)
+            return;
+    }
+    gsl_matrix_view z = gsl_matrix_view_array(w->band_zq->data, nk, bq->p + 1);
+    gls__band_ls_inv_diag(bq, &z.matrix, w->q_var);
+    double rss = 0.0, tr = 0.0;
+    for (size_t r = 1; r < nrows; r++) {
+        const size_t m = phase_row(w, r, w->idx, w->val);
+        double fit = 0.0;
+        for (size_t a = 0; a < m; a++) {
+            fit += w->val[a] * gsl_vector_get(bq->sol, w->idx[a]);
+            for (size_t b = 0; b < m; b++) {
+                const size_t i = w->idx[a], j = w->idx[b];
+                const double zij = i >= j ? gsl_matrix_get(&z.matrix, j, i - j)
+                                          : gsl_matrix_get(&z.matrix, i, j - i);
+                tr += w->val[a] * w->val[b] * zij;
+            }
+        }
+        const double e = fit - (s->phi[w->rows[r]] - s->phi[w->rows[r - 1]]);
+        rss += e * e;
+    }
+    const double dof = (double)(nrows - 1) - tr;
+    const double s2 = dof > 0.5 ? rss / dof : NAN;
+    for (size_t k = 0; k < nk; k++) {
+        const double vp = isfinite(w->ps_var[k]) ? w->ps_var[k] : 0.0;
+        w->q_var[k] = s2 * w->q_var[k] + s->dlnf[k] * s->dlnf[k] * vp;
+    }
+}
+
 /* Phase: the relative changes delta_i of f0 at the knots must add, by
  * the knot time t_j, the measured phase error (lag x f, cycles); the Q
  * step is delta minus what the amplitude and q_asym steps change f0 by
@@ -164,32 +226,24 @@ static gls_status phase_step(gls_invert_work *w, size_t nrows, size_t max_gap,
         s->span[s2 + 1] += w1;
     }
     for (size_t r = 1; r < nrows; r++) {
-        const size_t j0 = w->rows[r - 1], j1 = w->rows[r];
-        size_t m = 0;
-        for (size_t i = j0; i <= j1; i++) {
-            idx[m] = i;
-            val[m++] = 0.0;
-        }
-        double y = s->phi[j1] - s->phi[j0];
-        for (size_t s2 = j0; s2 < j1; s2++) {
-            double w0, w1;
-            segment_weights(w, s2, &w0, &w1);
-            val[s2 - j0] += w0;
-            val[s2 - j0 + 1] += w1;
-        }
-        gls__band_ls_row(bq, idx, val, m, y);
+        const size_t m = phase_row(w, r, idx, val);
+        gls__band_ls_row(bq, idx, val, m, s->phi[w->rows[r]] - s->phi[w->rows[r - 1]]);
     }
+    /* A gap's knots are free (gaps.c): their Q carries the phase of the
+     * model's dying and restarting oscillation across the gap. */
     for (size_t k = 0; k < nk; k++) {
+        const int free_k = w->usable[k] || w->silent[k];
         idx[0] = k;
-        val[0] = (w->usable[k] ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
-        gls__band_ls_row(bq, idx, val, 1,
-                         w->usable[k] ? 0.0 : val[0] * s->fshift[k]);
+        val[0] = (free_k ? TIKHONOV : 1e3) * (s->span[k] > 0 ? s->span[k] : 1.0);
+        gls__band_ls_row(bq, idx, val, 1, free_k ? 0.0 : val[0] * s->fshift[k]);
     }
     double span_max = 0.0;
     for (size_t k = 0; k < nk; k++)
         span_max = fmax(span_max, s->span[k]);
     const double mu_q = SMOOTH_Q * (span_max > 0.0 ? span_max : 1.0);
     for (size_t k = 2; k + 2 < nk; k++) {
+        if (gls__invert_gap_between(w, k - 3, k + 3))
+            continue; /* Q in a gap serves the phase only */
         double y = 0.0;
         for (int d = -2; d <= 2; d++) {
             const size_t i = (size_t)((long)k + d);
@@ -275,6 +329,9 @@ static void apply_step(gls_invert_work *w, const step_work *s, double *step_q,
     double sq = 0.0, spp = 0.0;
     size_t nu = 0;
     for (size_t k = 0; k < w->nk; k++) {
+        if (w->silent[k]) /* Q only (gaps.c) */
+            w->q[k] = fmin(fmax(w->q[k] * exp(fmax(-0.2, fmin(0.2, w->gain *
+                                    gsl_vector_get(sol, k)))), w->o->q_min), w->o->q_max);
         if (!w->usable[k])
             continue;
         double dq = w->gain * (gsl_vector_get(sol, k) - s->fshift[k]);
@@ -330,6 +387,7 @@ static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
     st = phase_step(w, nrows, max_gap, &s);
     if (st != GLS_OK)
         return st;
+    phase_variance(w, nrows, &s);
     start_phase_step(w, nrows, &s);
     apply_step(w, &s, step_q, step_p);
     return GLS_OK;
@@ -377,11 +435,13 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
     st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
     if (st != GLS_OK)
         return st;
+    /* Both sides: the analyzer's envelope still (pressure.c). */
+    const double *ee = w->two_sided ? w->env_exp : w->env_loc;
+    const double *em = w->two_sided ? w->env_mod : w->env_mod_loc;
     for (size_t k = 0; k < nk; k++)
-        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(w->env_mod_loc[k]) &&
-                                  isfinite(w->env_loc[k]) && w->env_mod_loc[k] > 0.0
-                              ? w->env_loc[k] / w->env_mod_loc[k] *
-                                    (w->two_sided ? w->amp_r[k] : 1.0)
+        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(em[k]) &&
+                                  isfinite(ee[k]) && em[k] > 0.0
+                              ? ee[k] / em[k] * (w->two_sided ? w->amp_r[k] : 1.0)
                               : NAN;
     return GLS_OK;
 }

@@ -40,6 +40,10 @@ static const struct {
     [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
     [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_Q_LO] = {"Q_lo", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
 };
 
 /* The columns written for a one-sided fit (the right side's follow, then
@@ -145,6 +149,14 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return r->rest_opening_m2;
     case GLS_PARAMS_XI0:
         return 0.5 * r->rest_opening_m2 / p->l_m;
+    case GLS_PARAMS_Q_LO:
+        return r->q_lo ? r->q_lo[k] : NAN;
+    case GLS_PARAMS_Q_HI:
+        return r->q_hi ? r->q_hi[k] : NAN;
+    case GLS_PARAMS_PS_LO:
+        return r->ps_lo_pa ? r->ps_lo_pa[k] : NAN;
+    case GLS_PARAMS_PS_HI:
+        return r->ps_hi_pa ? r->ps_hi_pa[k] : NAN;
     case GLS_PARAMS_COLUMNS:
         break;
     }
