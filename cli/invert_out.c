@@ -276,6 +276,15 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     pd.ps_pa = r->ps_pa;
     pd.ps_mean_pa = r->ps_mean_pa;
     pd.caption = caption;
+    double *q_right = NULL;
+    if (r->two_sided && (q_right = malloc(r->nframes * sizeof *q_right)) != NULL) {
+        for (size_t k = 0; k < r->nframes; k++)
+            q_right[k] = r->q[k] * r->q_asym[k];
+        pd.q_right = q_right;
+    }
+    pd.rest_opening_m2 = r->rest_opening_m2;
+    pd.rest_known = isfinite(r->rest_opening_m2);
+    pd.rest_fitted = r->rest_fitted;
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);
     fd.n = r->n;
@@ -285,6 +294,10 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     fd.correlation = r->correlation;
     fd.zoom_start_s = NAN;
     fd.side = o->side;
+    if (r->two_sided) {
+        fd.exp_right_m = r->exp_right_m;
+        fd.model_right_m = r->fit_right_m;
+    }
     gls_figure *f = NULL;
     gls_status st = gls_plot_trajectories(&td, &f, &diag);
     if (st == GLS_OK)
@@ -303,6 +316,7 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
         st = gls_figure_save(f, o->plot_dir, formats, &diag);
     gls_figure_free(f);
     free(t);
+    free(q_right);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "--plot");
         return CLI_DATA;

@@ -266,6 +266,14 @@ typedef struct {
     double ps_mean_window_s;  /* 0: GLS_PS_MEAN_WINDOW_S (invert.h) */
     const char *title;        /* NULL: a default per figure */
     const char *caption;      /* NULL: none (gls_figure_caption) */
+    /* Both sides fitted: the right side's tension factor Q_right (m1 and
+     * k1 of the right side are drawn beside the left's); NULL: one side. */
+    const double *q_right;
+    /* The rest opening a0 (m^2) the model ran with, named in the mass and
+     * stiffness panel (and whether it was fitted); NaN or 0 with
+     * rest_known 0: not said. */
+    double rest_opening_m2;
+    int rest_known, rest_fitted;
 } gls_plot_params_data;
 
 /* Seed Fig. 6: the fitted model trajectory over the experimental one (m),
@@ -281,6 +289,10 @@ typedef struct {
     double zoom_len_s;        /* 0: GLS_PLOT_ZOOM_S (cut to the record) */
     const char *side;         /* "left", "right" or NULL */
     const char *title;        /* NULL: a default */
+    /* Both sides fitted: the right recording and its model (m), drawn
+     * beside the left's; NULL: one side. */
+    const double *exp_right_m;
+    const double *model_right_m;
 } gls_plot_fit_data;
 
 /* Seed Fig. 3: the predefined truth of a synthetic pitch raise against

@@ -31,6 +31,7 @@ static gls_style style_with(unsigned rgb, double width, gls_dash dash)
 #define CM_H2O "cm H\xE2\x82\x82O"  /* cm H2O with a subscript two */
 #define EN_DASH "\xE2\x80\x93"
 #define MIDDOT "\xC2\xB7"
+#define SUP2 "\xC2\xB2"
 
 /* Display unit of time: ms for records up to 2 s, else s. */
 typedef struct {
@@ -253,6 +254,26 @@ gls_status gls_plot_f0(const gls_plot_params_data *d, gls_figure **out,
     return GLS_OK;
 }
 
+/* The right side's m1 = m0 / Q_right and k1 = k0 Q_right (dashed), into
+ * panel 0 of fig; m and k are scratch for d->n values. */
+static gls_status add_right_mass_tension(gls_figure *fig, const gls_plot_params_data *d,
+                                         double *m, double *k, double tscale)
+{
+    const gls_model_params p0 = gls_model_params_standard();
+    for (size_t i = 0; i < d->n; i++) {
+        m[i] = p0.m1_kg / d->q_right[i];
+        k[i] = p0.k1_n_per_m * d->q_right[i];
+    }
+    gls_style sm = style_with(C_BLUE, 1.8, GLS_DASH_DOTTED);
+    gls_style sk = style_with(C_VERMILLION, 1.8, GLS_DASH_DOTTED);
+    sk.y2 = 1;
+    gls_status st = add_scaled(fig, 0, "m1(t) right", d->t_s, m, d->n, tscale, 1e3, &sm);
+    if (st == GLS_OK)
+        st = add_scaled(fig, 0, "k1(t) right (k0 Q_right)", d->t_s, k, d->n, tscale, 1.0,
+                        &sk);
+    return st;
+}
+
 gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
                                  gls_figure **out, gls_diag *diag)
 {
@@ -286,8 +307,15 @@ gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
                  : "Lower mass m1(t) and stiffness k1(t) (seed Eq. 2: m = m0/Q, "
                    "k = k0" MIDDOT "Q)",
         GLS_PLOT_NAME_MASS_TENSION);
+    char ptitle[128] = "Mass and stiffness";
+    if (d->rest_known && isfinite(d->rest_opening_m2))
+        snprintf(ptitle, sizeof ptitle,
+                 "Mass and stiffness; rest opening a0 = %.2f mm" SUP2 " (%s), "
+                 "edge at rest %.3f mm", d->rest_opening_m2 * 1e6,
+                 d->rest_fitted ? "fitted" : "as given",
+                 0.5 * d->rest_opening_m2 / p0.l_m * 1e3);
     if (st == GLS_OK)
-        st = gls_figure_panel(fig, 0, "Mass and stiffness", tu.label,
+        st = gls_figure_panel(fig, 0, ptitle, tu.label,
                               "mass m1 (g)", "stiffness k1 (N/m)");
     if (st == GLS_OK)
         st = gls_figure_axis_color(fig, 0, 0, C_BLUE);
@@ -297,9 +325,13 @@ gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
     gls_style sk = style_with(C_VERMILLION, 2.6, GLS_DASH_SOLID);
     sk.y2 = 1;
     if (st == GLS_OK)
-        st = add_scaled(fig, 0, "m1(t)", d->t_s, m, d->n, tu.scale, 1e3, &sm);
+        st = add_scaled(fig, 0, d->q_right ? "m1(t) left" : "m1(t)", d->t_s, m, d->n,
+                        tu.scale, 1e3, &sm);
     if (st == GLS_OK)
-        st = add_scaled(fig, 0, "k1(t)", d->t_s, k, d->n, tu.scale, 1.0, &sk);
+        st = add_scaled(fig, 0, d->q_right ? "k1(t) left" : "k1(t)", d->t_s, k, d->n,
+                        tu.scale, 1.0, &sk);
+    if (st == GLS_OK && d->q_right)
+        st = add_right_mass_tension(fig, d, m, k, tu.scale);
     free(m);
     free(k);
     char lm[64], lk[64];
@@ -433,10 +465,22 @@ gls_status gls_plot_fit(const gls_plot_fit_data *d, gls_figure **out,
         e.alpha = 0.55;
         gls_style m = style_with(C_BLUE, i ? 2.4 : 1.3, GLS_DASH_SOLID);
         m.alpha = 0.9;
-        TRY(add_scaled(fig, i, "recording", d->t_s, d->exp_m, d->n, tu.scale,
-                       1e3, &e));
-        TRY(add_scaled(fig, i, "model", d->t_s, d->model_m, d->n, tu.scale,
-                       1e3, &m));
+        const int two = d->exp_right_m && d->model_right_m;
+        TRY(add_scaled(fig, i, two ? "recording left" : "recording", d->t_s, d->exp_m,
+                       d->n, tu.scale, 1e3, &e));
+        TRY(add_scaled(fig, i, two ? "model left" : "model", d->t_s, d->model_m, d->n,
+                       tu.scale, 1e3, &m));
+        if (two) {
+            /* The right side in warm colours, dashed recording. */
+            gls_style er = style_with(C_BLACK, i ? 1.6 : 1.0, GLS_DASH_DASHED);
+            er.alpha = 0.45;
+            gls_style mr = style_with(C_VERMILLION, i ? 2.0 : 1.1, GLS_DASH_SOLID);
+            mr.alpha = 0.85;
+            TRY(add_scaled(fig, i, "recording right", d->t_s, d->exp_right_m, d->n,
+                           tu.scale, 1e3, &er));
+            TRY(add_scaled(fig, i, "model right", d->t_s, d->model_right_m, d->n,
+                           tu.scale, 1e3, &mr));
+        }
     }
     TRY(gls_figure_xrange(fig, 1, z0 * tu.scale, (z0 + len) * tu.scale));
     *out = fig;
