@@ -34,7 +34,7 @@ static const char *const theta_names[] = {"hard", "smooth", NULL};
 static gls_model_params model_params(const simulate_args *a)
 {
     gls_model_params p = gls_model_params_standard();
-    p.a01_m2 = p.a02_m2 = a->a0_mm2 * 1e-6;
+    p.a01_m2 = p.a02_m2 = a->a0_mm2 / 1e6; /* 5 -> the standard to the bit */
     return p;
 }
 

@@ -9,7 +9,7 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
      --summary "$tmp/sum.json" 2>"$tmp/err"; then
   head=$(grep -v '^#' "$tmp/params.csv" | head -1)
   # Both sides in the recording: fitted jointly by default.
-  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,Q_right,q_asym,m1_right_g,m2_right_g,k1_right_N_per_m,k2_right_N_per_m,kc_right_N_per_m,a0_mm2,xi0_mm,flags"
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,a0_mm2,xi0_mm,Q_right,q_asym,m1_right_g,m2_right_g,k1_right_N_per_m,k2_right_N_per_m,kc_right_N_per_m,flags"
   [ "$head" = "$want" ] && ok "PARAMS header (both sides)" || bad "PARAMS header: $head"
   [ "$(grep -v '^#' "$tmp/fit.csv" | head -1)" = "time_s,exp_left_mm,model_left_mm,exp_right_mm,model_right_mm" ] \
     && ok "FIT header (both sides)" || bad "FIT header: $(grep -v '^#' "$tmp/fit.csv" | head -1)"
@@ -36,6 +36,26 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
   fi
 else
   bad "invert failed: $(cat "$tmp/err")"
+fi
+
+# Issue 12, honest status: stopped after one pass, the run is not
+# converged, and the warning's count of flagged frames is the summary's
+# frames_flagged and the flags column's.
+if "$bin" invert "$tmp/rec.csv" --side left --max-passes 1 -o "$tmp/p1.csv" \
+     --summary "$tmp/s1.json" 2>"$tmp/err1"; then
+  warn=$(grep 'did not converge' "$tmp/err1")
+  n_warn=$(echo "$warn" | sed -n 's/.* \([0-9]*\) of [0-9]* frames flagged.*/\1/p')
+  n_sum=$(sed -n 's/.*"frames_flagged":[[:space:]]*\([0-9]*\).*/\1/p' "$tmp/s1.json")
+  n_col=$(grep -v '^#' "$tmp/p1.csv" | tail -n +2 | awk -F, '$NF != "ok"' | wc -l)
+  conv=$(sed -n 's/.*"converged":[[:space:]]*\([a-z]*\).*/\1/p' "$tmp/s1.json")
+  if [ "$conv" = false ] && [ -n "$n_warn" ] && [ "$n_warn" = "$n_sum" ] && [ "$n_sum" = "$n_col" ] \
+     && grep -q '"status"' "$tmp/s1.json"; then
+    ok "one pass: not converged; warning, summary and flags all count $n_sum frames"
+  else
+    bad "one pass: converged=$conv, warning '$warn', frames_flagged $n_sum, flags column $n_col"
+  fi
+else
+  bad "invert --max-passes 1 failed: $(cat "$tmp/err1")"
 fi
 
 # One side asked for: the symmetric model, SPEC's columns.

@@ -36,6 +36,9 @@
 #include "glissando/measures.h"
 #include "glissando/pvg.h"
 #include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/plot.h"
+#include "glissando/plot_record.h"
+#include "glissando/doc.h"
 
 #endif

@@ -46,6 +46,9 @@ void gls__band_ls_row(gls__band_ls *b, const size_t *idx, const double *val,
                       size_t m, double y);
 /* Solves into b->sol. Returns GSL's code (0: solved). */
 int gls__band_ls_solve(gls__band_ls *b);
+/* After a solve: the diagonal of the inverse of the normal matrix into
+ * diag (n values), z an n x (p+1) matrix of work (the inverse's band). */
+void gls__band_ls_inv_diag(gls__band_ls *b, gsl_matrix *z, double *diag);
 
 /* The rest opening's fit (rest.c): its value, the bracket the passes
  * have closed, and per knot the closure (open quotient, closure index) of
@@ -100,6 +103,12 @@ struct gls_invert_work {
     int have_limit;
     double start_shift_s;      /* extra warm-up: the start phase */
     double gain;               /* fast: fraction of the step applied */
+    /* Ps at the cycles' resolution and its variance (pressure.c): */
+    double *env_mod_loc, *f0_mod_loc; /* the model's local measures (nk) */
+    double *ps_work;           /* 4 nk: one amplitude step's work */
+    double *ps_var;            /* nk: variance of ln Ps (last step) */
+    double ps_mu;              /* the prior weight GCV chose (last step) */
+    gsl_matrix *band_z;        /* nk x 3: the inverse's band */
     unsigned long simulations;
     gls__rest rest;            /* the rest opening (rest.c) */
 };
@@ -129,6 +138,20 @@ struct gls_invert_method_type {
                         double env_rel_err);
 };
 
+/* The amplitude step at the cycles' resolution (pressure.c). The rows
+ * every per-knot step shares: a small pull of the step to zero (unfit
+ * knots keep their value: a strong one), and a prior of weight mu on the
+ * second differences of the new value cur + step. */
+void gls__invert_prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *cur,
+                            double mu);
+/* Newton on ln p through d ln H / d ln p from the amplitude ratios
+ * w->amp_ratio (with w->amp_se) at the knots w->rows, a prior on the
+ * second differences of ln Ps = lq + lp + step whose weight generalised
+ * cross-validation chooses; the step times gain into dlp, the variance of
+ * ln Ps into w->ps_var. Returns GLS_OK or GLS_ENOCONV. */
+gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
+                               const double *lp, double gain, double *dlp);
+
 /* The workspace (workspace.c). Allocates everything for input in and
  * options o into *w (zeroed first); the schedules and integrators come
  * with gls__invert_work_plan, once the knot values are set. */
@@ -153,6 +176,11 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag);
  * amplitude ratio (recording / model) with its standard error, per usable
  * knot, into w->lag_s, w->amp_ratio, w->amp_se (NaN where none). */
 void gls__invert_measure_lags(gls_invert_work *w);
+/* After gls__invert_measure_lags: the amplitude ratios and their errors
+ * again, with the model taken at each knot's sub-sample lag (at a few
+ * samples per cycle, the whole-sample lag misaligns the cycles by up to
+ * half a sample, which biases the slope low). */
+void gls__invert_measure_amp_at_lag(gls_invert_work *w);
 /* The same on the right (two-sided): right recording against the right
  * model, each knot searched around its left lag, into w->lag_r, w->amp_r,
  * w->amp_se_r. */
@@ -171,6 +199,13 @@ gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
 /* Pearson r of the model against the recording, raw samples (NaN if
  * undefined). */
 double gls__invert_correlation(const gls_invert_work *w);
+/* The verdict (status.c), after the final simulation and its analysis:
+ * measures the final model's phase error per frame, flags the fitted
+ * frames beyond the options' bars (GLS_FRAME_*_MISFIT), sets
+ * res->phase_rms_cycles and res->phase_err_cycles, and keeps
+ * res->converged (the method's own test) only if no fitted frame is
+ * flagged as misfit or unfit; res->status says why not. */
+void gls__invert_judge(gls_invert_work *w, gls_invert_result *res);
 /* Advances w->start_shift_s by the lag at the first measured knot, scaled
  * by the ratio of that knot's period to the first knot's with scaled. */
 void gls__invert_align_start(gls_invert_work *w, int scaled);
