@@ -46,8 +46,9 @@ static const struct {
     [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
 };
 
-/* The columns written for a one-sided fit (the right side's follow, then
- * the rest opening's). */
+/* The columns written for a one-sided fit come first; the right side's
+ * (only after a two-sided fit) from ONE_SIDED_COLUMNS to REST_COLUMNS;
+ * from REST_COLUMNS on (rest opening, intervals) always. */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
 #define REST_COLUMNS GLS_PARAMS_A0
 
@@ -253,8 +254,7 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int i = 0; i < ncols; i++) {
-            const int c = cols[i];
+        for (int c = 0; c < ncols; c++) {
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
