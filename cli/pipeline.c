@@ -156,33 +156,7 @@ static void add_number(const char **args, int *n, const char *name,
  * on the recording only. */
 static void strip_elapsed(const char *path)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return;
-    char *text = NULL;
-    size_t len = 0, cap = 0;
-    char chunk[4096];
-    size_t got;
-    while ((got = fread(chunk, 1, sizeof chunk, fp)) > 0) {
-        if (len + got + 1 > cap) {
-            cap = 2 * (len + got + 1);
-            char *t = realloc(text, cap);
-            if (!t) {
-                free(text);
-                fclose(fp);
-                return;
-            }
-            text = t;
-        }
-        memcpy(text + len, chunk, got);
-        len += got;
-    }
-    fclose(fp);
-    if (!text)
-        return;
-    text[len] = '\0';
-    cJSON *j = cJSON_Parse(text);
-    free(text);
+    cJSON *j = report_read_json(path);
     if (!j)
         return;
     cJSON_DeleteItemFromObject(j, "elapsed_s");

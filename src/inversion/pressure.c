@@ -158,8 +158,9 @@ gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *l
             best_mu = mu;
         }
     }
-    /* Too few knots for any weight to leave residual degrees of freedom
-     * (a clip of a few cycles): the smoothest. NaN: singular. */
+    /* Too few rows for cross-validation (every score infinite: a clip of a
+     * few cycles) keep the strongest prior, a straight line in ln Ps; only
+     * a singular system (NaN) fails. */
     if (isnan(solve_at(w, bl, nrows, y, sig, cur, best_mu, diag, &rss, &tr)))
         return GLS_ENOCONV;
     w->ps_mu = best_mu;
