@@ -20,7 +20,7 @@
 static const char *const columns[] = {
     "name", "input", "kind", "status", "stage", "reason", "f0_min_hz",
     "f0_max_hz", "q_min", "q_max", "ps_mean_cmH2O", "ps_min_cmH2O",
-    "ps_max_cmH2O", "rest_opening_mm", "open_quotient",
+    "ps_max_cmH2O", "rest_opening_mm2", "open_quotient",
     "amplitude_symmetry_index", "phase_asymmetry_index", "correlation",
     "warnings", "report"};
 enum { NCOLUMNS = sizeof columns / sizeof columns[0] };
@@ -89,7 +89,7 @@ static void results(const char *dir, row *r)
     snprintf(path, sizeof path, "%s/invert.json", dir);
     cJSON *inv = report_read_json(path);
     /* The rest opening, where the inversion estimates one. */
-    number(r->cell[13], json_number(inv, "rest_opening_mm"), "%.4f");
+    number(r->cell[13], json_number(inv, "rest_opening_mm2"), "%.4f");
     number(r->cell[17], json_number(inv, "correlation"), "%.4f");
     cJSON_Delete(inv);
     snprintf(path, sizeof path, "%s/measures.json", dir);

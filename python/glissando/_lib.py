@@ -227,9 +227,9 @@ class InvertOptions(Structure):
                 ("ps_mean_window_s", c_double),
                 ("f0_bar", c_double), ("env_bar", c_double),
                 ("phase_bar_cycles", c_double),
+                ("rest_opening_m2", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
-                ("progress", PROGRESS), ("progress_user", c_void_p),
-                ("rest_opening_m2", c_double)]
+                ("progress", PROGRESS), ("progress_user", c_void_p)]
 
 
 class InvertResult(Structure):
@@ -249,10 +249,12 @@ class InvertResult(Structure):
                 ("fit_right_m", DP), ("correlation_left", c_double),
                 ("correlation_right", c_double),
                 ("phase_lr_exp_deg", c_double),
-                ("phase_lr_model_deg", c_double), ("note", c_char * 512),
-                ("status", c_char * 256), ("rest_opening_m2", c_double),
-                ("rest_fitted", c_int), ("open_quotient_exp", c_double * 2),
-                ("open_quotient_model", c_double * 2)]
+                ("phase_lr_model_deg", c_double),
+                ("rest_opening_m2", c_double), ("rest_fitted", c_int),
+                ("open_quotient_exp", c_double * 2),
+                ("open_quotient_model", c_double * 2),
+                ("note", c_char * 512),
+                ("status", c_char * 256)]
 
 
 class ParamsInfo(Structure):
@@ -411,6 +413,7 @@ for _name, _res, _args in [
       _P(_P(InvertResult)), _P(c_int), _P(c_int), _DIAG]),
     ("gls_invert_result_free", None, [_P(InvertResult)]),
     ("gls_params_columns_of", c_size_t, [_P(InvertResult)]),
+    ("gls_params_column_present", c_int, [_P(InvertResult), c_int]),
     ("gls_params_column_name", c_char_p, [c_int]),
     ("gls_params_column_format", c_char_p, [c_int]),
     ("gls_params_column_values", _STATUS, [_P(InvertResult), c_int, DP]),

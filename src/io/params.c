@@ -42,8 +42,10 @@ static const struct {
     [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
 };
 
-/* The columns written for a one-sided fit (the right side's follow). */
+/* The columns written for a one-sided fit (the right side's follow, then
+ * the rest opening's). */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
+#define REST_COLUMNS GLS_PARAMS_A0
 
 /* The flags column's words for the GLS_FRAME_* bits. */
 static const struct {
@@ -154,15 +156,25 @@ const char *gls_params_column_format(gls_params_column c)
     return (unsigned)c < GLS_PARAMS_COLUMNS ? columns[c].format : NULL;
 }
 
+int gls_params_column_present(const gls_invert_result *r, gls_params_column c)
+{
+    if (!r || (unsigned)c >= GLS_PARAMS_COLUMNS)
+        return 0;
+    return (int)c < ONE_SIDED_COLUMNS || (int)c >= REST_COLUMNS || r->two_sided;
+}
+
 size_t gls_params_columns_of(const gls_invert_result *r)
 {
-    return r && r->two_sided ? GLS_PARAMS_COLUMNS : ONE_SIDED_COLUMNS;
+    size_t n = 0;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        n += (size_t)gls_params_column_present(r, (gls_params_column)c);
+    return n;
 }
 
 gls_status gls_params_column_values(const gls_invert_result *r,
                                     gls_params_column c, double *out)
 {
-    if (!r || !out || (unsigned)c >= gls_params_columns_of(r))
+    if (!out || !gls_params_column_present(r, c))
         return GLS_EINVAL;
     const gls_model_params p = gls_model_params_standard();
     for (size_t k = 0; k < r->nframes; k++)
@@ -219,12 +231,18 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
                 "from the midline at rest (negative: pressed)\n",
             r->rest_fitted ? "fitted to the closed phase" : "as given");
-    const int ncols = (int)gls_params_columns_of(r);
-    for (int c = 0; c < ncols; c++)
-        fprintf(fp, "%s,", columns[c].name);
+    /* The columns: the one-sided ones, the right side's after a two-sided
+     * fit, the rest opening's. */
+    int cols[GLS_PARAMS_COLUMNS], ncols = 0;
+    for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
+        if (gls_params_column_present(r, (gls_params_column)c))
+            cols[ncols++] = c;
+    for (int i = 0; i < ncols; i++)
+        fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int c = 0; c < ncols; c++) {
+        for (int i = 0; i < ncols; i++) {
+            const int c = cols[i];
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
