@@ -55,8 +55,6 @@ static void test_round_trip(void)
     r.simulations = 9;
     r.fs_hz = 4000.0;
     r.steps_per_sample = 4;
-    r.rest_opening_m2 = -2.345e-6; /* pressed: a0 < 0 */
-    r.rest_fitted = 1;
 
     char path[400];
     snprintf(path, sizeof path, "%s/params.csv", tmpdir);
@@ -93,9 +91,8 @@ static void test_round_trip(void)
                                     "env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,"
                                     "k1_N_per_m,k2_N_per_m,kc_N_per_m,";
     CHECK(strncmp(header, spec_cols, strlen(spec_cols)) == 0 &&
-              strncmp(header + strlen(spec_cols), "a0_mm2,xi0_mm,Q_right,q_asym,", 29) == 0,
-          "the columns SPEC §4 names, in its order, then a0_mm2, xi0_mm (SPEC's "
-          "rest opening), Q_right, q_asym");
+              strncmp(header + strlen(spec_cols), "Q_right,q_asym,", 15) == 0,
+          "the columns SPEC §4 names, in its order, then Q_right, q_asym");
     CHECK(flag_lines == 2, "flags spelled out: unvoiced, amp_low+f0_jump");
     CHECK(gls_params_column_name(GLS_PARAMS_COLUMNS) == NULL,
           "no name past the last column");
@@ -124,8 +121,7 @@ static void test_round_trip(void)
         const double want_si[GLS_PARAMS_COLUMNS] = {
             t[k], fe[k], fm[k], ee[k], em[k], q[k], ps[k], psm[k],
             m0.m1_kg / q[k], m0.m2_kg / q[k], m0.k1_n_per_m * q[k],
-            m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k], r.rest_opening_m2,
-            0.5 * r.rest_opening_m2 / m0.l_m, q[k] * qa[k], qa[k],
+            m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k], q[k] * qa[k], qa[k],
             m0.m1_kg / (q[k] * qa[k]), m0.m2_kg / (q[k] * qa[k]),
             m0.k1_n_per_m * q[k] * qa[k], m0.k2_n_per_m * q[k] * qa[k],
             m0.kc_n_per_m * q[k] * qa[k]};
@@ -142,8 +138,8 @@ static void test_round_trip(void)
     const double half_ulp[GLS_PARAMS_COLUMNS] = {
         0.5e-6, 0.5e-4, 0.5e-4, 0.5e-8, 0.5e-8, 0.5e-6,
         0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O,
-        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-5 * 1e-6, 0.5e-6 * 1e-3,
-        0.5e-6, 0.5e-6, 0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4};
+        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-6, 0.5e-6,
+        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4};
     for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
         CHECK(worst[c] <= half_ulp[c] * (1.0 + 1e-9),
               "%s: read back within half the printed precision (%.3g <= %.3g)",

@@ -254,7 +254,8 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int c = 0; c < ncols; c++) {
+        for (int i = 0; i < ncols; i++) {
+            const int c = cols[i];
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
