@@ -125,7 +125,9 @@ static int parse_args(int argc, char **argv, invert_args *a)
                       "within +-50", a->rest);
             return CLI_USAGE;
         }
-        a->options.rest_opening_m2 = v * 1e-6;
+        /* Divided, not multiplied by 1e-6: 5 gives the standard 5e-6 to
+         * the last bit (which the similarity tables key on). */
+        a->options.rest_opening_m2 = v / 1e6;
     }
     const cli_path paths[] = {
         CLI_IN("TRAJ.csv", a->input),

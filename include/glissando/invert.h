@@ -225,6 +225,15 @@ typedef struct {
     double rest_opening_m2;
     int rest_fitted;
     double open_quotient_exp[2], open_quotient_model[2];
+    /* 95 % intervals per frame (NaN where the method gives none: the
+     * paper method, unfitted frames): Q from the phase step's and Ps from
+     * the amplitude step's least-squares system, each its Bayesian
+     * (Wahba) posterior variance with the residual noise measured on the
+     * recording (docs/inversion.md, "Uncertainty"). */
+    double *q_lo, *q_hi, *ps_lo_pa, *ps_hi_pa;
+    /* How Ps answers the spatial calibration: d ln Ps / d ln(mm per px),
+     * the median over the fitted frames (from the similarity law). */
+    double d_ln_ps_d_ln_mm_per_px;
     char note[512];                    /* frames flagged, as time spans */
     /* Why converged is 0, in words ("" when converged): the method's own
      * test, and/or how many frames miss which bar. */

@@ -253,6 +253,8 @@ class InvertResult(Structure):
                 ("rest_opening_m2", c_double), ("rest_fitted", c_int),
                 ("open_quotient_exp", c_double * 2),
                 ("open_quotient_model", c_double * 2),
+                ("q_lo", DP), ("q_hi", DP), ("ps_lo_pa", DP), ("ps_hi_pa", DP),
+                ("d_ln_ps_d_ln_mm_per_px", c_double),
                 ("note", c_char * 512),
                 ("status", c_char * 256)]
 
@@ -265,7 +267,7 @@ class ParamsInfo(Structure):
                 ("meta_values", POINTER(c_char_p))]
 
 
-PARAMS_COLUMNS = 22  # GLS_PARAMS_COLUMNS (params.h)
+PARAMS_COLUMNS = 26  # GLS_PARAMS_COLUMNS (params.h)
 
 
 class Params(Structure):

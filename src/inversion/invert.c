@@ -26,8 +26,9 @@ void gls_invert_result_free(gls_invert_result *r) { free(r); }
 
 static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
 {
-    /* Per frame: 9 columns, then the verdict's phase errors. */
-    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + nframes;
+    /* Per frame: 9 columns, then the verdict's phase errors and the four
+     * interval bounds. */
+    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + 5 * nframes;
     if (nframes > SIZE_MAX / 16 || n > SIZE_MAX / 16)
         return NULL;
     gls_invert_result *r = calloc(1, sizeof *r + nd * sizeof(double) +
@@ -52,7 +53,11 @@ static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
         r->fit_right_m = d + 9 * nframes + 3 * n;
     }
     r->two_sided = two_sided;
-    r->phase_err_cycles = d + nd - nframes;
+    r->phase_err_cycles = d + nd - 5 * nframes;
+    r->q_lo = d + nd - 4 * nframes;
+    r->q_hi = d + nd - 3 * nframes;
+    r->ps_lo_pa = d + nd - 2 * nframes;
+    r->ps_hi_pa = d + nd - nframes;
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;
@@ -184,7 +189,7 @@ static gls_status prepare(gls_invert_work *w, gls_diag *diag)
     if (st != GLS_OK)
         return st;
     closed_form_start(w);
-    if (flag_jumps(w) == 0) {
+    if (flag_jumps(w) == 0 || gls__invert_find_silence(w) == 0) {
         gls_diag_set(diag, "no frame can be fitted: %s",
                      w->flags[0] & GLS_FRAME_UNVOICED
                          ? "no phonation found in the recording"
@@ -238,6 +243,7 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     memcpy(res->t_s, in->t_s, nk * sizeof(double));
     fill_frames(w, res);
     gls__invert_judge(w, res); /* after the method's flags: status.c */
+    gls__invert_intervals(w, res);
     /* Sliding mean of Ps over the fitted frames (seed Fig. 5c): frames not
      * fitted are NaN in ps_pa, so the mean skips them. */
     if (gls_signal_sliding_mean(in->t_s, res->ps_pa, nk, w->o->ps_mean_window_s,

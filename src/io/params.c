@@ -40,10 +40,15 @@ static const struct {
     [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
     [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_Q_LO] = {"Q_lo", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
 };
 
-/* The columns written for a one-sided fit (the right side's follow, then
- * the rest opening's). */
+/* The columns written for a one-sided fit come first; the right side's
+ * (only after a two-sided fit) from ONE_SIDED_COLUMNS to REST_COLUMNS;
+ * from REST_COLUMNS on (rest opening, intervals) always. */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
 #define REST_COLUMNS GLS_PARAMS_A0
 
@@ -145,6 +150,14 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return r->rest_opening_m2;
     case GLS_PARAMS_XI0:
         return 0.5 * r->rest_opening_m2 / p->l_m;
+    case GLS_PARAMS_Q_LO:
+        return r->q_lo ? r->q_lo[k] : NAN;
+    case GLS_PARAMS_Q_HI:
+        return r->q_hi ? r->q_hi[k] : NAN;
+    case GLS_PARAMS_PS_LO:
+        return r->ps_lo_pa ? r->ps_lo_pa[k] : NAN;
+    case GLS_PARAMS_PS_HI:
+        return r->ps_hi_pa ? r->ps_hi_pa[k] : NAN;
     case GLS_PARAMS_COLUMNS:
         break;
     }
@@ -241,8 +254,7 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         fprintf(fp, "%s,", columns[cols[i]].name);
     fputs("flags\n", fp);
     for (size_t k = 0; k < r->nframes; k++) {
-        for (int i = 0; i < ncols; i++) {
-            const int c = cols[i];
+        for (int c = 0; c < ncols; c++) {
             const double v =
                 to_file(columns[c].u, value_at(r, &p, (gls_params_column)c, k));
             if (isfinite(v))
