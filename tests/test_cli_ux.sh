@@ -42,21 +42,28 @@ PY
 }
 # interrupt SIG PATH -- CMD...: runs CMD in the background and sends it SIG
 # as soon as a file whose path matches PATH (find -path, from .) exists:
-# while it writes a temporary. True if caught so ($tmp/caught says what
-# was seen), false if CMD ended first.
+# while it writes a temporary. Returns 0 if caught so ($tmp/caught says
+# what was seen), 1 if CMD ended first, 2 if the temporary was seen but
+# CMD had finished (renamed it and exited) before the signal arrived.
 interrupt() {
-  local sig="$1" pat="$2" seen=""
+  local sig="$1" pat="$2" seen="" rc=1
   shift 3
   "$@" >/dev/null 2>&1 &
   local pid=$!
   while kill -0 "$pid" 2>/dev/null; do
     seen=$(find . -path "$pat" -print -quit 2>/dev/null)
-    [ -n "$seen" ] && { kill -s "$sig" "$pid"; break; }
+    if [ -n "$seen" ]; then
+      if kill -s "$sig" "$pid" 2>/dev/null; then rc=0; else rc=2; fi
+      break
+    fi
     sleep 0.02
   done
-  wait "$pid" 2>/dev/null
+  local st=0
+  wait "$pid" 2>/dev/null || st=$?
+  # Exit 0 after a signal: the run had finished (a zombie takes signals).
+  [ $rc -eq 0 ] && [ $st -eq 0 ] && rc=2
   echo "$seen" >"$tmp/caught"
-  [ -n "$seen" ]
+  return $rc
 }
 # interrupt_writer WHAT OUT PATTERN CMD...: with an older OUT in place, CMD
 # is interrupted (SIGTERM, then SIGINT) while a temporary named PATTERN
@@ -65,8 +72,16 @@ interrupt_writer() {
   local what="$1" out="$2" pat="$3" sig
   shift 3
   for sig in TERM INT; do
-    printf 'older\n' >"$out"
-    if interrupt "$sig" "$pat" -- "$@"; then
+    # A signal that came too late (the run had just finished) says
+    # nothing: try again, a few times.
+    local try=0 rc=2
+    while [ $rc -eq 2 ] && [ $try -lt 5 ]; do
+      printf 'older\n' >"$out"
+      rc=0
+      interrupt "$sig" "$pat" -- "$@" || rc=$?
+      try=$((try + 1))
+    done
+    if [ $rc -eq 0 ]; then
       ok "17 $what SIG$sig: caught while writing $(cat "$tmp/caught")"
     else
       bad "17 $what SIG$sig: the run ended before a temporary was seen"
