@@ -135,7 +135,7 @@ static void check_status(void)
               count_flagged(r));
         size_t measured = 0;
         for (size_t k = 0; k < r->nframes; k++)
-            measured += isfinite(r->phase_err_cycles[k]);
+            measured += isfinite(r->phase_err_cycles[k]) ? 1u : 0u;
         CHECK(isfinite(r->phase_rms_cycles) && r->phase_rms_cycles > 0 &&
                   r->phase_rms_cycles < 0.02 && measured > r->nframes * 9 / 10,
               "glide: phase_rms_cycles %.5f measured at %zu of %zu frames",
