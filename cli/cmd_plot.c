@@ -293,6 +293,8 @@ static int plot_params(const plot_args *a, const params_file *pf, int *count)
     d.k1_n_per_m = pf->t->col[GLS_PARAMS_K1];
     d.ps_pa = pf->t->col[GLS_PARAMS_PS];
     d.ps_mean_pa = pf->t->col[GLS_PARAMS_PS_MEAN];
+    d.ps_lo_pa = pf->t->col[GLS_PARAMS_PS_LO];
+    d.ps_hi_pa = pf->t->col[GLS_PARAMS_PS_HI];
     gls_status (*const build[3])(const gls_plot_params_data *, gls_figure **,
                                  gls_diag *) = {gls_plot_f0,
                                                 gls_plot_mass_tension,

@@ -212,6 +212,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     pd.q = r->q;
     pd.ps_pa = r->ps_pa;
     pd.ps_mean_pa = r->ps_mean_pa;
+    pd.ps_lo_pa = r->ps_lo_pa;
+    pd.ps_hi_pa = r->ps_hi_pa;
     pd.caption = caption;
     double *q_right = NULL;
     if (r->two_sided && (q_right = malloc(r->nframes * sizeof *q_right)) != NULL) {

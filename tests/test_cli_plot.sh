@@ -101,6 +101,20 @@ expect 1 "needs columns exp_mm and model_mm" -- plot --fit "$tmp/nofit.csv" -o "
 printf 'time_s,Q\n0,1\n' >"$tmp/noside.csv"
 expect 1 "no column left_mm or right_mm" -- plot --traj "$tmp/noside.csv" -o "$tmp/e3"
 printf 'time_s,f0_exp_hz\n0,abc\n' >"$tmp/badp.csv"
+# The 95 % interval of Ps (ps_lo_cmH2O, ps_hi_cmH2O): drawn as two more
+# dotted curves in the pressure figure, and not drawn without the columns.
+awk -F, 'NR == 2 { print $0 ",ps_lo_cmH2O,ps_hi_cmH2O"; next }
+  NR > 2 { printf "%s,%.4f,%.4f\n", $0, $7 - 0.3, $7 + 0.3; next } { print }' \
+  "$tmp/params.csv" >"$tmp/params_band.csv"
+dotted() { grep -o '<path style="[^"]*stroke-dasharray[^"]*"' "$1" | wc -l; }
+if "$bin" plot --params "$tmp/params_band.csv" -o "$tmp/pband" >/dev/null 2>"$tmp/err" &&
+   "$bin" plot --params "$tmp/params.csv" -o "$tmp/pnoband" >/dev/null 2>>"$tmp/err"; then
+  nb=$(dotted "$tmp/pband/pressure.svg"); n0=$(dotted "$tmp/pnoband/pressure.svg")
+  [ "$nb" -ge $((n0 + 2)) ] && ok "plot --params: the Ps interval drawn ($nb dotted paths, $n0 without the columns)" \
+    || bad "plot --params: the Ps interval not drawn ($nb dotted paths, $n0 without the columns)"
+else
+  bad "plot --params with the Ps interval failed: $(cat "$tmp/err")"
+fi
 expect 1 "badp.csv:2:2: column f0_exp_hz: not a number" -- plot --params "$tmp/badp.csv" -o "$tmp/e4"
 : >"$tmp/afile"
 rm -f "$tmp/y.csv"

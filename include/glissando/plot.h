@@ -285,6 +285,9 @@ typedef struct {
      * rest_known 0: not said. */
     double rest_opening_m2;
     int rest_known, rest_fitted;
+    /* The 95 % interval of Ps(t) per frame (NaN where none), drawn dotted
+     * about it; NULL: none. */
+    const double *ps_lo_pa, *ps_hi_pa;
 } gls_plot_params_data;
 
 /* Seed Fig. 6: the fitted model trajectory over the experimental one (m),

@@ -483,6 +483,15 @@ gls_status gls_plot_pressure(const gls_plot_params_data *d, gls_figure **out,
         st = add_scaled(fig, 0, "Ps(t)", d->t_s, d->ps_pa, d->n, tu.scale, k, &sp);
     if (st == GLS_OK && use_mean)
         st = add_scaled(fig, 0, mlabel, d->t_s, use_mean, d->n, tu.scale, k, &sm);
+    if (d->ps_lo_pa && d->ps_hi_pa) {
+        const gls_style sb = style_with(C_VERMILLION, 1.0, GLS_DASH_DOTTED);
+        if (st == GLS_OK)
+            st = add_scaled(fig, 0, "95 % interval", d->t_s, d->ps_lo_pa, d->n,
+                            tu.scale, k, &sb);
+        if (st == GLS_OK)
+            st = add_scaled(fig, 0, NULL, d->t_s, d->ps_hi_pa, d->n, tu.scale,
+                            k, &sb);
+    }
     if (st == GLS_OK)
         st = min_y_span(fig, 0, d->ps_pa, use_mean, d->n, k, PS_MIN_SPAN_CMH2O);
     free(mean);
