@@ -9,7 +9,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "testutil.h"
@@ -76,19 +76,12 @@ static void run_sides(const char *label, double dur,
     double *x = both ? record_sides(fs, dur, &n, &right) : record(fs, dur, &n);
     gls_diag d;
     gls_signal_options sp = gls_signal_default_options();
-    sp.hop_s = gls_invert_method_hop_s(method, &sp);
+    sp.hop_s = 0.0; /* the method's frames */
+    gls_invert_options o = gls_invert_default_options();
+    o.method = method;
     const double t0 = now_s();
-    gls_invert_analyzer *an = NULL;
     gls_invert_result *r = NULL;
-    if (gls_invert_analyzer_alloc(&an, fs, n, &sp, &d) == GLS_OK) {
-        size_t nk = 0;
-        const double *knots = gls_invert_analyzer_knots(an, &nk);
-        gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local, right};
-        gls_invert_options o = gls_invert_default_options();
-        o.method = method;
-        gls_invert(&in, &o, &r, &d);
-    }
+    gls_invert_signal(fs, n, x, right, &o, &sp, &r, NULL, &d);
     const double wall = now_s() - t0;
     if (r)
         printf("%-22s %8.2f %8zu %10.1f %12.2f %6lu %8.4f %s\n", label, dur, n,
@@ -97,7 +90,6 @@ static void run_sides(const char *label, double dur,
     else
         printf("%-22s failed: %s\n", label, d.message);
     gls_invert_result_free(r);
-    gls_invert_analyzer_free(an);
     free(x);
 }
 

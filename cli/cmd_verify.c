@@ -9,7 +9,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/signal.h"
 #include "glissando/camera.h"
 #include "glissando/simulate.h"
@@ -107,7 +107,6 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
     const gls_model_params p = gls_model_params_standard();
     gls_schedule *truth = NULL;
     gls_simulate_output *sim = NULL;
-    gls_invert_analyzer *analyzer = NULL;
     gls_invert_result *res = NULL;
     double *x = NULL, *work = NULL, *err_q = NULL, *err_ps = NULL;
     int rc = CLI_DATA;
@@ -132,19 +131,13 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                               seed);
     }
-    gls_signal_options analysis = gls_signal_default_options();
-    analysis.hop_s = gls_invert_method_hop_s(method, &analysis);
-    if (st == GLS_OK)
-        st = gls_invert_analyzer_alloc(&analyzer, c->fs_hz, sim->n, &analysis, &diag);
     if (st == GLS_OK) {
-        size_t nk = 0;
-        const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
-        gls_invert_input in = {sim->n, c->fs_hz, x, nk, knots,
-                               gls_invert_analyzer_run, analyzer,
-                               gls_invert_analyzer_local, NULL};
+        gls_signal_options analysis = gls_signal_default_options();
+        analysis.hop_s = 0.0; /* the method's frames */
         gls_invert_options options = gls_invert_default_options();
         options.method = method;
-        st = gls_invert(&in, &options, &res, &diag);
+        st = gls_invert_signal(c->fs_hz, sim->n, x, NULL, &options, &analysis,
+                               &res, NULL, &diag);
     }
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, c->name);
@@ -218,7 +211,6 @@ out:
     free(work);
     free(x);
     gls_invert_result_free(res);
-    gls_invert_analyzer_free(analyzer);
     gls_simulate_output_free(sim);
     gls_schedule_free(truth);
     return rc;

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/schedule.h"
 #include "testutil.h"
 
@@ -62,21 +62,9 @@ static inline gls_status ic_invert(const double *x, size_t n, double fs,
                                    const gls_invert_options *o,
                                    gls_invert_result **res, gls_diag *d)
 {
-    gls_invert_options oo = o ? *o : gls_invert_default_options();
-    gls_invert_analyzer *an = NULL;
     gls_signal_options sp = gls_signal_default_options();
-    sp.hop_s = gls_invert_method_hop_s(oo.method, &sp);
-    *res = NULL;
-    gls_status st = gls_invert_analyzer_alloc(&an, fs, n, &sp, d);
-    if (st != GLS_OK)
-        return st;
-    size_t nk = 0;
-    const double *knots = gls_invert_analyzer_knots(an, &nk);
-    gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                           gls_invert_analyzer_local, NULL};
-    st = gls_invert(&in, &oo, res, d);
-    gls_invert_analyzer_free(an);
-    return st;
+    sp.hop_s = 0.0; /* the method's frames */
+    return gls_invert_signal(fs, n, x, NULL, o, &sp, res, NULL, d);
 }
 
 /* Records case c with noise seed and inverts it with the defaults into

@@ -4,7 +4,7 @@
 #include <gsl/gsl_errno.h>
 #include <string.h>
 
-#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/camera.h"
 #include "glissando/simulate.h"
 #include "testutil.h"
@@ -22,24 +22,13 @@ static gls_status invert_fmax(const double *x, size_t n, double fs,
                               double fmax_hz,
                               gls_invert_result **res, gls_diag *d)
 {
-    gls_invert_analyzer *an = NULL;
     gls_signal_options sp = gls_signal_default_options();
     if (fmax_hz > 0)
         sp.fmax_hz = fmax_hz;
-    sp.hop_s = gls_invert_method_hop_s(method, &sp);
-    *res = NULL;
-    gls_status st = gls_invert_analyzer_alloc(&an, fs, n, &sp, d);
-    if (st != GLS_OK)
-        return st;
-    size_t nk = 0;
-    const double *knots = gls_invert_analyzer_knots(an, &nk);
-    gls_invert_input in = {n, fs, x, nk, knots, gls_invert_analyzer_run, an,
-                           gls_invert_analyzer_local, NULL};
+    sp.hop_s = 0.0; /* the method's frames */
     gls_invert_options o = gls_invert_default_options();
     o.method = method;
-    st = gls_invert(&in, &o, res, d);
-    gls_invert_analyzer_free(an);
-    return st;
+    return gls_invert_signal(fs, n, x, NULL, &o, &sp, res, NULL, d);
 }
 
 static gls_status invert(const double *x, size_t n, double fs,
@@ -150,6 +139,14 @@ static void check_every_method(const double *x, size_t n, gls_invert_result **fa
     o.method = gls_invert_method_paper;
     o.paper.step = 0.6;
     CHECK(gls_invert(&in, &o, &r, &d) == GLS_EINVAL, "paper: a step of 0.6 refused");
+    gls_invert_stage stage = GLS_INVERT_STAGE_NONE;
+    CHECK(gls_invert_signal(3704.0, 0, x, NULL, NULL, NULL, &r, &stage, &d) ==
+                  GLS_EINVAL &&
+              r == NULL && stage == GLS_INVERT_STAGE_INPUT,
+          "raw signal: 0 samples refused at the input");
+    CHECK(gls_invert_signal(3704.0, 8, x, NULL, NULL, NULL, &r, &stage, &d) != GLS_OK &&
+              r == NULL && stage == GLS_INVERT_STAGE_ANALYSIS,
+          "raw signal: 8 samples (shorter than a window) refused by the analysis");
 }
 
 int main(void)

@@ -5,7 +5,7 @@
 #include <gsl/gsl_errno.h>
 #include <string.h>
 
-#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/schedule.h"
 #include "testutil.h"
 
@@ -44,18 +44,8 @@ static void run_case(const char *label, const gls_schedule *s, double tol_qa)
     gls_simulate_output_free(out);
     gls_diag d;
     gls_diag_clear(&d);
-    gls_invert_analyzer *an = NULL;
-    gls_signal_options sp = gls_signal_default_options();
     gls_invert_result *res = NULL;
-    gls_status st = gls_invert_analyzer_alloc(&an, FS, n, &sp, &d);
-    if (st == GLS_OK) {
-        size_t nk = 0;
-        const double *knots = gls_invert_analyzer_knots(an, &nk);
-        gls_invert_input in = {n, FS, l, nk, knots, gls_invert_analyzer_run, an,
-                               gls_invert_analyzer_local, r};
-        gls_invert_options o = gls_invert_default_options();
-        st = gls_invert(&in, &o, &res, &d);
-    }
+    gls_status st = gls_invert_signal(FS, n, l, r, NULL, NULL, &res, NULL, &d);
     CHECK(st == GLS_OK && res && res->two_sided, "%s: inverted (%s)", label,
           st == GLS_OK ? "ok" : d.message);
     if (st == GLS_OK && res) {
@@ -92,7 +82,6 @@ static void run_case(const char *label, const gls_schedule *s, double tol_qa)
         free(eq);
     }
     gls_invert_result_free(res);
-    gls_invert_analyzer_free(an);
     free(l);
 }
 

@@ -61,6 +61,20 @@ gls_status gls_invert_traj(const gls_traj *t, gls_invert_side side,
                            gls_invert_result **out, gls_invert_side *fitted,
                            gls_invert_stage *stage, gls_diag *diag);
 
+/* Inverts raw edge signals, n samples at fs_hz in m: left (the side
+ * fitted by the symmetric model), and right for a two-sided fit (NULL:
+ * one side). Settings as for gls_invert_traj: o (NULL: defaults), analysis
+ * (NULL: defaults; hop_s = 0 means the method's frame hop). What
+ * gls_invert_traj does after choosing the side; for callers that hold
+ * arrays rather than a gls_traj (simulations, tests, benchmarks).
+ * *stage (may be NULL) is INPUT for fs_hz, n or left unusable, ANALYSIS
+ * or FIT as for gls_invert_traj. */
+gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
+                             const double *right, const gls_invert_options *o,
+                             const gls_signal_options *analysis,
+                             gls_invert_result **out, gls_invert_stage *stage,
+                             gls_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

@@ -75,19 +75,58 @@ static double *side_signal(const gls_traj *t, gls_invert_side side,
     return x;
 }
 
+gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
+                             const double *right, const gls_invert_options *o,
+                             const gls_signal_options *analysis,
+                             gls_invert_result **out, gls_invert_stage *stage,
+                             gls_diag *diag)
+{
+    if (out)
+        *out = NULL;
+    if (!out || !left || n == 0 || !(fs_hz > 0.0)) {
+        gls_diag_set(diag, "no signal to fit (%zu samples at %g Hz)", n, fs_hz);
+        if (stage)
+            *stage = GLS_INVERT_STAGE_INPUT;
+        return GLS_EINVAL;
+    }
+    const gls_invert_options opt = o ? *o : gls_invert_default_options();
+    gls_signal_options sp = analysis ? *analysis : gls_signal_default_options();
+    const gls_invert_method_type *m =
+        opt.method ? opt.method : gls_invert_method_fast;
+    if (sp.hop_s == 0.0) { /* the method's frames (glissando/invert.h) */
+        sp.hop_s = gls_signal_default_options().hop_s;
+        sp.hop_s = gls_invert_method_hop_s(m, &sp);
+    }
+    gls_invert_analyzer *analyzer = NULL;
+    gls_invert_stage at = GLS_INVERT_STAGE_ANALYSIS;
+    gls_status st = gls_invert_analyzer_alloc(&analyzer, fs_hz, n, &sp, diag);
+    if (st == GLS_OK) {
+        at = GLS_INVERT_STAGE_FIT;
+        size_t nk = 0;
+        const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
+        const gls_invert_input in = {n, fs_hz, left, nk, knots,
+                                     gls_invert_analyzer_run, analyzer,
+                                     gls_invert_analyzer_local, right};
+        st = gls_invert(&in, &opt, out, diag);
+    }
+    gls_invert_analyzer_free(analyzer);
+    if (stage)
+        *stage = st == GLS_OK ? GLS_INVERT_STAGE_NONE : at;
+    return st;
+}
+
 gls_status gls_invert_traj(const gls_traj *t, gls_invert_side side,
                            const gls_invert_options *o,
                            const gls_signal_options *analysis,
                            gls_invert_result **out, gls_invert_side *fitted,
                            gls_invert_stage *stage, gls_diag *diag)
 {
-    gls_invert_stage at = GLS_INVERT_STAGE_SIDE;
     gls_status st = GLS_EINVAL;
     if (out)
         *out = NULL;
     if (!t || !out) {
         if (stage)
-            *stage = at;
+            *stage = GLS_INVERT_STAGE_SIDE;
         return GLS_EINVAL;
     }
     st = gls_traj_check(t, diag);
@@ -96,36 +135,21 @@ gls_status gls_invert_traj(const gls_traj *t, gls_invert_side side,
             *stage = GLS_INVERT_STAGE_INPUT;
         return st;
     }
-    const gls_invert_options opt = o ? *o : gls_invert_default_options();
-    gls_signal_options sp = analysis ? *analysis : gls_signal_default_options();
     const gls_invert_method_type *m =
-        opt.method ? opt.method : gls_invert_method_fast;
+        o && o->method ? o->method : gls_invert_method_fast;
     side = choose_side(t, side, m);
     if (fitted)
         *fitted = side;
     double *x = side_signal(t, side, &st, diag);
-    gls_invert_analyzer *analyzer = NULL;
-    if (x) {
-        at = GLS_INVERT_STAGE_ANALYSIS;
-        if (sp.hop_s == 0.0) { /* the method's frames (glissando/invert.h) */
-            sp.hop_s = gls_signal_default_options().hop_s;
-            sp.hop_s = gls_invert_method_hop_s(m, &sp);
-        }
-        st = gls_invert_analyzer_alloc(&analyzer, t->fs_hz, t->n, &sp, diag);
+    if (!x) {
+        if (stage)
+            *stage = GLS_INVERT_STAGE_SIDE;
+        return st;
     }
-    if (x && st == GLS_OK) {
-        at = GLS_INVERT_STAGE_FIT;
-        size_t nk = 0;
-        const double *knots = gls_invert_analyzer_knots(analyzer, &nk);
-        const gls_invert_input in = {
-            t->n, t->fs_hz, x, nk, knots, gls_invert_analyzer_run, analyzer,
-            gls_invert_analyzer_local,
-            side == GLS_INVERT_SIDE_BOTH ? t->side_m[GLS_SIDE_RIGHT] : NULL};
-        st = gls_invert(&in, &opt, out, diag);
-    }
-    gls_invert_analyzer_free(analyzer);
+    st = gls_invert_signal(t->fs_hz, t->n, x,
+                           side == GLS_INVERT_SIDE_BOTH ? t->side_m[GLS_SIDE_RIGHT]
+                                                        : NULL,
+                           o, analysis, out, stage, diag);
     free(x);
-    if (stage)
-        *stage = st == GLS_OK ? GLS_INVERT_STAGE_NONE : at;
     return st;
 }
