@@ -232,6 +232,9 @@ int cmd_invert(int argc, char **argv)
                 "written, %zu of %zu frames flagged (flags column)\n", a.method,
                 res->status, flagged, res->nframes);
     }
+    if (rc == CLI_OK && res->reach)
+        fprintf(stderr, "glissando: warning: %s: %s (docs/inversion.md, \"The model's "
+                "reach\")\n", a.input, res->reach_text);
     const char *mm_source = gls_traj_meta(traj, "mm_per_px_source");
     if (rc == CLI_OK && mm_source && strncmp(mm_source, "assumed", 7) == 0)
         fprintf(stderr, "glissando: note: %s: the calibration %s mm per pixel "

@@ -170,8 +170,11 @@ static void figure_caption(const invert_outputs *o, const gls_invert_result *r,
     else
         snprintf(mm_text, sizeof mm_text, "distances in mm [%s]", mm_src);
     const int both = strcmp(o->side, "both") == 0;
-    snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side%s",
-             mm_text, r->fs_hz, fps_src, left, o->side, both ? "s" : "");
+    const int n = snprintf(buf, cap, "Recording: %s; %.6g fps [%s]; %s; fitted: %s side%s",
+                           mm_text, r->fs_hz, fps_src, left, o->side, both ? "s" : "");
+    /* The model's reach (its text has no parentheses). */
+    if (r->reach && n > 0 && (size_t)n < cap)
+        snprintf(buf + n, cap - (size_t)n, "; %s", r->reach_text);
 }
 
 /* The figures of an inversion (seed Figs. 4-6) into dir. */

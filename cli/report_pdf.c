@@ -254,6 +254,11 @@ static void recording_facts(cells *c, const pipeline_input *in,
                  json_number(inv, "rest_half_width_mm"),
                  cJSON_IsTrue(fitted) ? "fitted to the closed phase" : "given, not fitted");
     }
+    const cJSON *reach = cJSON_GetObjectItemCaseSensitive(inv, "model_reach_warning");
+    if (cJSON_IsString(reach)) {
+        cell_add(c, "model's reach");
+        cell_add(c, "%s", reach->valuestring);
+    }
     cell_add(c, "GAW measures");
     cell_add(c, "%g cycles of %s (level %g)", json_number(meas, "cycles"),
              json_string(meas, "area_column"), json_number(meas, "level"));

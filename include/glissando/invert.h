@@ -238,7 +238,37 @@ typedef struct {
     /* Why converged is 0, in words ("" when converged): the method's own
      * test, and/or how many frames miss which bar. */
     char status[256];
+    /* The model's reach (docs/inversion.md, "The model's reach"): the
+     * GLS_REACH_* bits that hold (0: the fit is within it), the pressed
+     * limit of the rest opening at the fitted pressures (m^2: the most
+     * pressed a0 at which every fitted knot still oscillates, with the
+     * fit's margin; NaN if none), the lowest open quotient the model
+     * reaches at any rest opening, the median Ps over the fitted frames
+     * (Pa), and all of it in words with the numbers ("" within reach). */
+    unsigned reach;
+    double rest_pressed_limit_m2;
+    double open_quotient_floor;
+    double ps_median_pa;
+    char reach_text[512];
 } gls_invert_result;
+
+/* Why a fit is beyond the model's reach (gls_invert_result.reach). */
+/* The fitted rest opening is pressed as far as the fit took it: within
+ * 5 % of its pressed limit, or pressed with the model still open longer
+ * than the recording by more than GLS_REACH_OQ_TOL on a side. */
+#define GLS_REACH_REST_PRESSED 1u
+/* A side's recorded open quotient is below the model's floor by more
+ * than GLS_REACH_OQ_TOL (no rest opening matches its closed phase). */
+#define GLS_REACH_OQ_BELOW 2u
+/* With one of the above, the median Ps exceeds GLS_REACH_PS_MAX_PA: the
+ * amplitude of folds held pressed is made up by pressure. */
+#define GLS_REACH_PS_HIGH 4u
+/* The open quotient's tolerance: the issue's bar for model against
+ * recording. */
+#define GLS_REACH_OQ_TOL 0.05
+/* 30 cm H2O: above loud speech (normal conversational phonation runs at
+ * 3-10 cm H2O, loud voice up to about 20-30). */
+#define GLS_REACH_PS_MAX_PA (30.0 * GLS_PA_PER_CMH2O)
 
 /* Frees r; NULL is allowed. */
 void gls_invert_result_free(gls_invert_result *r);

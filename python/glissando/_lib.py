@@ -256,7 +256,10 @@ class InvertResult(Structure):
                 ("q_lo", DP), ("q_hi", DP), ("ps_lo_pa", DP), ("ps_hi_pa", DP),
                 ("d_ln_ps_d_ln_mm_per_px", c_double),
                 ("note", c_char * 512),
-                ("status", c_char * 256)]
+                ("status", c_char * 256),
+                ("reach", c_uint), ("rest_pressed_limit_m2", c_double),
+                ("open_quotient_floor", c_double),
+                ("ps_median_pa", c_double), ("reach_text", c_char * 512)]
 
 
 class ParamsInfo(Structure):

@@ -427,11 +427,19 @@ static void draw_figure(cairo_t *cr, const gls_figure *f, const layout *Lo)
     }
     for (size_t i = 0; i < f->npanels; i++)
         draw_panel(cr, f, &f->p[i], &Lo->fr[i]);
-    if (f->caption) {
+    if (f->caption && Lo->caption_n) {
         gls_fig_set_font(cr, FS_CAPTION, 0);
         set_rgb(cr, C_TEXT, 1.0);
-        draw_text(cr, f->caption, GLS_PLOT_FRAME_LEFT_PX,
-                  Lo->height - BOTTOM_MARGIN - 6.0, 0.0, 0);
+        char *line = malloc(strlen(f->caption) + 1);
+        for (size_t i = 0; line && i < Lo->caption_n; i++) {
+            memcpy(line, f->caption + Lo->caption_start[i], Lo->caption_len[i]);
+            line[Lo->caption_len[i]] = '\0';
+            draw_text(cr, line, GLS_PLOT_FRAME_LEFT_PX,
+                      Lo->height - BOTTOM_MARGIN - 6.0 -
+                          CAPTION_LEAD * (double)(Lo->caption_n - 1 - i),
+                      0.0, 0);
+        }
+        free(line);
     }
 }
 

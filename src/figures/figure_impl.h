@@ -101,9 +101,17 @@ typedef struct {
     int legend_below_title; /* legend on a second header line */
 } frame_layout;
 
+/* A caption longer than the frames' width wraps at spaces onto at most
+ * CAPTION_MAX_LINES lines, CAPTION_LEAD apart (the last line where a
+ * one-line caption sits). */
+#define CAPTION_MAX_LINES 4
+#define CAPTION_LEAD 17.0
+
 typedef struct {
     double width, height;
     frame_layout fr[GLS_PLOT_MAX_PANELS];
+    size_t caption_n;                    /* lines of the caption */
+    size_t caption_start[CAPTION_MAX_LINES], caption_len[CAPTION_MAX_LINES];
 } layout;
 
 /* Text widths: measured with cairo where there is cairo, else estimated. */
@@ -126,6 +134,12 @@ void gls_fig_set_font_options(cairo_t *cr);
 /* Width (px) of s in the figure font at size px: measured with cairo
  * where there is cairo, else estimated. */
 double gls_fig_text_width(measurer *m, const char *s, double size, int bold);
+
+/* Breaks s into at most max lines no wider than width px (at spaces;
+ * the last line takes the rest), into start[] and len[]; returns the
+ * count (0 for an empty s). */
+size_t gls_fig_wrap(measurer *m, const char *s, double size, double width,
+                    size_t *start, size_t *len, size_t max);
 
 /* Width (px) of panel p's legend on one line. */
 double gls_fig_legend_width(measurer *m, const gls_figure *f, const panel *p);

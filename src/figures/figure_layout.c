@@ -4,6 +4,7 @@
 #include "figure_impl.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifdef GLS_HAVE_CAIRO
@@ -44,6 +45,56 @@ double gls_fig_text_width(measurer *m, const char *s, double size, int bold)
     (void)bold;
 #endif
     return 0.58 * size * (double)strlen(s);
+}
+
+/* Width of s[0..n) (a copy, so that s stays const). */
+static double span_width(measurer *m, const char *s, size_t n, double size, char *tmp)
+{
+    memcpy(tmp, s, n);
+    tmp[n] = '\0';
+    return gls_fig_text_width(m, tmp, size, 0);
+}
+
+size_t gls_fig_wrap(measurer *m, const char *s, double size, double width,
+                    size_t *start, size_t *len, size_t max)
+{
+    const size_t n = s ? strlen(s) : 0;
+    if (n == 0 || max == 0)
+        return 0;
+    char *tmp = malloc(n + 1);
+    if (!tmp || gls_fig_text_width(m, s, size, 0) <= width) {
+        free(tmp);
+        start[0] = 0;
+        len[0] = n;
+        return 1;
+    }
+    size_t lines = 0, b = 0;
+    while (b < n && lines + 1 < max) {
+        /* The longest run of whole words from b that fits (at least one). */
+        size_t fit = 0;
+        for (size_t e = b; e <= n; e++) {
+            if (e < n && s[e] != ' ')
+                continue;
+            if (fit && span_width(m, s + b, e - b, size, tmp) > width)
+                break;
+            fit = e - b;
+            if (e == n)
+                break;
+        }
+        start[lines] = b;
+        len[lines] = fit;
+        lines++;
+        b += fit;
+        while (b < n && s[b] == ' ')
+            b++;
+    }
+    if (b < n) {
+        start[lines] = b;
+        len[lines] = n - b;
+        lines++;
+    }
+    free(tmp);
+    return lines;
 }
 
 /* A "nice" step near span/target: 1, 2, 2.5 or 5 times a power of ten. */
@@ -158,8 +209,13 @@ gls_status gls_fig_layout(const gls_figure *f, layout *L)
     const double fw = right - left;
 
     /* Fixed heights first, then the frames share what is left. */
+    L->caption_n = f->caption ? gls_fig_wrap(&m, f->caption, FS_CAPTION, fw,
+                                             L->caption_start, L->caption_len,
+                                             CAPTION_MAX_LINES)
+                              : 0;
     double fixed = (f->title ? TOP_WITH_TITLE : TOP_NO_TITLE) + BOTTOM_MARGIN +
-                   (f->caption ? CAPTION_LINE : 0.0) +
+                   (L->caption_n ? CAPTION_LINE + CAPTION_LEAD * (double)(L->caption_n - 1)
+                                 : 0.0) +
                    PANEL_GAP * (double)(f->npanels - 1);
     for (size_t i = 0; i < f->npanels; i++) {
         const panel *p = &f->p[i];

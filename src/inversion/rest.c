@@ -14,7 +14,9 @@
  * of the recording, and the same way on the model, so that sampling and
  * windowing cancel between the two. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -389,6 +391,101 @@ static double median_usable(gls_invert_work *w, const double *v, double *scratch
     return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
 }
 
+/* The lowest open quotient of the rest table: the model's floor at any
+ * rest opening (its pressed end). */
+static double open_quotient_floor(void)
+{
+    const gls_similarity_rest_table *t = gls_similarity_rest_builtin();
+    double m = INFINITY;
+    for (size_t i = 0; i < t->n; i++)
+        m = fmin(m, t->open_quotient[i]);
+    return m;
+}
+
+/* Appends printf-style text to buf (cap bytes), truncating. */
+static void append(char *buf, size_t cap, const char *fmt, ...)
+{
+    const size_t len = strlen(buf);
+    if (len + 1 >= cap)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf + len, cap - len, fmt, ap);
+    va_end(ap);
+}
+
+/* The model's reach (docs/inversion.md, "The model's reach"): which of
+ * GLS_REACH_* hold, with the numbers, into res (after the open quotients).
+ * The text has no parentheses, so that a figure's caption can carry it. */
+static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scratch)
+{
+    gls__rest *r = &w->rest;
+    res->reach = 0;
+    res->reach_text[0] = '\0';
+    res->open_quotient_floor = open_quotient_floor();
+    /* The pressed limit the fit keeps: REST_MARGIN inside the table's at
+     * every fitted knot, so the least pressed of them. */
+    double limit = -INFINITY;
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        double lo, hi;
+        gls_similarity_rest_reach(w->sim, w->ps[k] / w->q[k], &lo, &hi);
+        if (isfinite(lo))
+            limit = fmax(limit, REST_MARGIN * lo);
+        scratch[m++] = w->ps[k];
+    }
+    res->rest_pressed_limit_m2 = isfinite(limit) ? limit : NAN;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    res->ps_median_pa = m == 0 ? NAN
+                        : m % 2 ? scratch[m / 2]
+                                : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
+    /* Pressed as far as it goes: at the limit, or pressed and the model
+     * still open longer than the recording beyond the tolerance (the fit
+     * was still being pushed towards the limit; each step that presses the
+     * folds more asks for more Ps, which moves the limit on). */
+    const int sides = w->two_sided ? 2 : 1;
+    int model_open_longer = 0;
+    for (int a = 0; a < sides; a++) {
+        if (res->open_quotient_exp[a] < res->open_quotient_floor - GLS_REACH_OQ_TOL)
+            res->reach |= GLS_REACH_OQ_BELOW;
+        if (res->open_quotient_model[a] > res->open_quotient_exp[a] + GLS_REACH_OQ_TOL)
+            model_open_longer = 1;
+    }
+    if (r->fit && isfinite(limit) && r->a0_m2 < 0.0 &&
+        (r->a0_m2 <= limit + 0.05 * fabs(limit) || model_open_longer))
+        res->reach |= GLS_REACH_REST_PRESSED;
+    if (res->reach && res->ps_median_pa > GLS_REACH_PS_MAX_PA)
+        res->reach |= GLS_REACH_PS_HIGH;
+    if (!res->reach)
+        return;
+    char *b = res->reach_text;
+    const size_t cap = sizeof res->reach_text;
+    append(b, cap, "beyond the model's reach:");
+    const char *sep = " ";
+    if (res->reach & GLS_REACH_OQ_BELOW) {
+        append(b, cap, " open quotient of the recording %.2f", res->open_quotient_exp[0]);
+        if (sides == 2)
+            append(b, cap, " left, %.2f right", res->open_quotient_exp[1]);
+        append(b, cap, ", the model's floor %.2f at any rest opening", res->open_quotient_floor);
+        sep = "; ";
+    }
+    if (res->reach & GLS_REACH_REST_PRESSED) {
+        append(b, cap, "%srest opening %.3g mm^2 pressed towards its limit %.3g mm^2, "
+               "the model open %.2f", sep, r->a0_m2 * 1e6, limit * 1e6,
+               res->open_quotient_model[0]);
+        if (sides == 2)
+            append(b, cap, ", %.2f", res->open_quotient_model[1]);
+        sep = "; ";
+    }
+    if (res->reach & GLS_REACH_PS_HIGH)
+        append(b, cap, "%sPs median %.0f cm H2O, above %.0f, makes up the pressed folds' "
+               "amplitude", sep, res->ps_median_pa / GLS_PA_PER_CMH2O,
+               GLS_REACH_PS_MAX_PA / GLS_PA_PER_CMH2O);
+    append(b, cap, "; the closed phase is not matched");
+}
+
 void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
 {
     gls__rest *r = &w->rest;
@@ -401,4 +498,5 @@ void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
         res->open_quotient_exp[a] = have ? median_usable(w, r->oq_exp[a], scratch) : NAN;
         res->open_quotient_model[a] = have ? median_usable(w, r->oq_mod[a], scratch) : NAN;
     }
+    reach_report(w, res, scratch);
 }

@@ -37,6 +37,21 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
             if (isfinite(v[i]))
                 cJSON_AddNumberToObject(j, r->two_sided ? keys[a][i] : one[i], v[i]);
     }
+    /* The model's reach (docs/inversion.md): always the verdict and the
+     * floor; the warning and what tripped it when beyond. */
+    cJSON_AddBoolToObject(j, "within_model_reach", r->reach == 0);
+    if (isfinite(r->open_quotient_floor))
+        cJSON_AddNumberToObject(j, "open_quotient_model_floor", r->open_quotient_floor);
+    if (isfinite(r->rest_pressed_limit_m2))
+        cJSON_AddNumberToObject(j, "rest_pressed_limit_mm2", r->rest_pressed_limit_m2 * 1e6);
+    if (isfinite(r->ps_median_pa))
+        cJSON_AddNumberToObject(j, "ps_median_cmH2O", r->ps_median_pa / GLS_PA_PER_CMH2O);
+    if (r->reach) {
+        cJSON_AddStringToObject(j, "model_reach_warning", r->reach_text);
+        cJSON_AddBoolToObject(j, "rest_at_pressed_limit", (r->reach & GLS_REACH_REST_PRESSED) != 0);
+        cJSON_AddBoolToObject(j, "open_quotient_below_model", (r->reach & GLS_REACH_OQ_BELOW) != 0);
+        cJSON_AddBoolToObject(j, "ps_beyond_physiological", (r->reach & GLS_REACH_PS_HIGH) != 0);
+    }
 }
 
 static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
