@@ -56,4 +56,37 @@ for a0 in 2.5 10 -5; do
       ok "a0 $a0 ($side): the table has a0_mm2 and xi0_mm" || bad "a0 $a0 ($side): no a0 columns"
   done
 done
+
+# With camera noise (0.01 mm, six seeds, both sides, the default path):
+# the closure is then measured on the model through the recording's camera
+# (its noise and pixel, estimated from the recording), so the noise does
+# not bias a0. Twice the standard is held within 5 % at every seed. Half
+# the standard is identified only through the open quotient, whose median
+# scatters by about +-0.003 between noise draws at 0.01 mm (a0 by about
+# +-7 %): each seed within 15 % (two standard deviations) and the mean
+# over the seeds within 5 % (no bias); the open quotients within 0.02
+# always.
+for a0 in 10 2.5; do
+  sum=0 cnt=0
+  for seed in 1 2 3 4 5 6; do
+    "$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
+      --noise 0.01 --quant 0.02 --seed "$seed" -o "$tmp/r.csv" 2>/dev/null || { bad "simulate seed $seed"; continue; }
+    if ! "$bin" invert "$tmp/r.csv" -o "$tmp/p.csv" --summary "$tmp/s.json" 2>"$tmp/err"; then
+      bad "noisy a0 $a0 seed $seed: invert failed: $(cat "$tmp/err")"; continue
+    fi
+    fit=$(json rest_opening_mm2 "$tmp/s.json")
+    oe=$(json open_quotient_exp_left "$tmp/s.json"); om=$(json open_quotient_model_left "$tmp/s.json")
+    bar=0.05; [ "$a0" = 2.5 ] && bar=0.15
+    awk -v f="$fit" -v t="$a0" -v b="$bar" 'BEGIN { d = f / t - 1; exit !(f != "" && d < b && d > -b) }' &&
+      ok "noisy a0 $a0 seed $seed: fitted $fit mm^2 (bar $bar)" ||
+      bad "noisy a0 $a0 seed $seed: fitted $fit mm^2, not within $bar"
+    awk -v a="$oe" -v b="$om" 'BEGIN { d = a - b; exit !(a != "" && b != "" && d < 0.02 && d > -0.02) }' &&
+      ok "noisy a0 $a0 seed $seed: open quotient recording $oe, model $om" ||
+      bad "noisy a0 $a0 seed $seed: open quotient recording $oe, model $om (not within 0.02)"
+    sum=$(awk -v s="$sum" -v f="$fit" -v t="$a0" 'BEGIN { print s + f / t - 1 }'); cnt=$((cnt + 1))
+  done
+  awk -v s="$sum" -v n="$cnt" 'BEGIN { m = n ? s / n : 1; exit !(m < 0.05 && m > -0.05) }' &&
+    ok "noisy a0 $a0: mean relative error over $cnt seeds $(awk -v s="$sum" -v n="$cnt" 'BEGIN{printf "%.4f", s/n}')" ||
+    bad "noisy a0 $a0: mean relative error $(awk -v s="$sum" -v n="$cnt" 'BEGIN{printf "%.4f", s/n}') beyond 5 %"
+done
 finish

@@ -63,6 +63,16 @@ typedef struct {
     double *oq_exp[2], *oq_mod[2], *ci_exp[2], *ci_mod[2]; /* per side */
     double *win;               /* one period's samples */
     size_t win_cap;
+    /* The recording's camera (rest.c, camera_of): Gaussian noise (m) and
+     * pixel (m; 0: none found), put on the model before its closure is
+     * measured, so that both are measured through the same camera; the
+     * model's copies (two sides) and the draws' sums (5 nk). */
+    double cam_sigma_m, cam_quant_m;
+    /* The start's gate kept a0 (the recording's closure near the
+     * standard's by the table); the first pass decides, through the
+     * camera, whether it is fitted after all. */
+    int gated;
+    double *cam, *cam_sum;
     double *buf;               /* the one allocation */
 } gls__rest;
 

@@ -10,9 +10,11 @@
  * close while they do; the trough how far they stay apart when they do
  * not; where they close, the trough is camera noise and does not count),
  * which increases with u throughout the model's reach and is continuous
- * (the open quotient reaches 1 where the trough passes the level). Per knot it is measured over one period
- * of the recording, and the same way on the model, so that sampling and
- * windowing cancel between the two. */
+ * (the open quotient reaches 1 where the trough passes the level). Per
+ * knot it is measured over one period of the recording, and the same way
+ * on the model seen through the recording's camera (its noise and pixel,
+ * estimated from the recording), so that sampling, windowing and the
+ * camera cancel between the two. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -20,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/camera.h"
 #include "inversion/invert_impl.h"
 
 /* The trough of a window: the mean of its lowest REST_TROUGH_FRACTION of
@@ -38,18 +41,28 @@
  * that misses the narrowest openings makes it look more closed (by about
  * 0.025 on test_cli_video_e2e's clean video). A recording whose index is
  * within REST_GATE + REST_GATE_NOISE (sigma / peak)^2 of the standard rest
- * opening's keeps the standard (its closure says nothing more); beyond,
- * a0 is fitted. sigma is the camera's noise (pixels included), from the
- * residual of a 5-point quadratic smoothing (Savitzky-Golay), whose
+ * opening's starts at the standard, and the first pass decides, with the
+ * model seen through the camera, whether it is fitted after all
+ * (REST_GATE_MATCHED); beyond, a0 is fitted from the closed form. sigma
+ * is the camera's noise (pixels included), from the residual of a
+ * 5-point quadratic smoothing (Savitzky-Golay), whose
  * standard deviation is 0.72 sigma for white noise; the (sigma / peak)^2
  * law is an empirical bound (the tail of the noise past the open level),
  * fitted to verify's cameras. */
 #define REST_GATE 0.03
 #define REST_GATE_NOISE 40.0
+/* The gate once the model is measured through the recording's camera
+ * (the first pass): what is left is the extraction's own bias (an
+ * extraction from video that misses the narrowest openings: 0.025 on
+ * test_cli_video_e2e's clean video). */
+#define REST_GATE_MATCHED 0.03
 /* The start's search: a0 from REST_GRID_LO to REST_GRID_HI (m^2). */
 #define REST_GRID_LO (-8e-6)
 #define REST_GRID_HI (17e-6)
 #define REST_GRID_N 101
+/* Draws of the recording's camera noise put on the model per measurement
+ * (the mean over them: the model's closure as the camera would see it). */
+#define REST_CAMERA_DRAWS 4
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -68,12 +81,17 @@ gls_status gls__rest_alloc(gls_invert_work *w)
     r->hi_m2 = INFINITY;
     /* A period at the slowest f0 the analysis reports (50 Hz floor). */
     r->win_cap = (size_t)ceil(w->in->fs_hz / 40.0) + 4;
-    if (w->in->n > SIZE_MAX / sizeof(double) - 10 * nk - r->win_cap)
+    if (w->in->n > (SIZE_MAX / sizeof(double) - 15 * nk - r->win_cap) / 2)
         return GLS_ENOMEM;
-    /* The window, then (at the start only) room for the noise estimate. */
-    r->buf = malloc((10 * nk + r->win_cap + w->in->n) * sizeof(double));
+    /* The window, then (at the start only) room for the noise estimate,
+     * which then holds the model's camera copies; the draws' sums. */
+    r->buf = malloc((15 * nk + r->win_cap + 2 * w->in->n) * sizeof(double));
     if (!r->buf)
         return GLS_ENOMEM;
+    r->cam = r->buf + 10 * nk + r->win_cap;
+    r->cam_sum = r->cam + 2 * w->in->n;
+    r->cam_sigma_m = r->cam_quant_m = 0.0;
+    r->gated = 0;
     r->c_exp = r->buf;
     r->c_mod = r->buf + nk;
     for (int a = 0; a < 2; a++) {
@@ -177,6 +195,68 @@ static double camera_noise(const double *x, size_t n, double *scratch)
     return 1.4826 * scratch[m / 2] / 0.72;
 }
 
+/* The pixel of x (n samples, m): the step of the grid that every positive
+ * value sits on (within 1e-6 of a step), if the values' smallest gap
+ * gives one; else 0. scratch holds n. */
+static double camera_pixel(const double *x, size_t n, double *scratch)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (x[i] > 0.0)
+            scratch[m++] = x[i];
+    if (m < 8)
+        return 0.0;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    double q = INFINITY;
+    for (size_t i = 1; i < m; i++)
+        if (scratch[i] - scratch[i - 1] > 1e-9 * scratch[m - 1])
+            q = fmin(q, scratch[i] - scratch[i - 1]);
+    if (!isfinite(q))
+        return 0.0;
+    for (size_t i = 0; i < m; i++)
+        if (fabs(scratch[i] / q - nearbyint(scratch[i] / q)) > 1e-6 * fmax(1.0, scratch[i] / q))
+            return 0.0;
+    return q;
+}
+
+/* The model's closure measured through the recording's camera: the mean
+ * over REST_CAMERA_DRAWS draws of its noise (fixed seeds, so every pass
+ * and run sees the same draws) and its pixel; as measure_pair without a
+ * camera. */
+static void measure_model(gls_invert_work *w)
+{
+    gls__rest *r = &w->rest;
+    const size_t n = w->n_model < w->in->n ? w->n_model : w->in->n, nk = w->nk;
+    if (!(r->cam_sigma_m > 0.0) && !(r->cam_quant_m > 0.0)) {
+        measure_pair(w, w->x_model, w->x_model_r, n, r->oq_mod, r->ci_mod, r->c_mod);
+        return;
+    }
+    double *sum = r->cam_sum;
+    memset(sum, 0, 5 * nk * sizeof *sum);
+    double *l = r->cam, *rt = w->x_model_r ? r->cam + n : NULL;
+    for (unsigned d = 0; d < REST_CAMERA_DRAWS; d++) {
+        memcpy(l, w->x_model, n * sizeof *l);
+        gls_status st = gls_camera_apply(l, n, r->cam_sigma_m, r->cam_quant_m, 1 + d);
+        if (rt && st == GLS_OK) {
+            memcpy(rt, w->x_model_r, n * sizeof *rt);
+            st = gls_camera_apply(rt, n, r->cam_sigma_m, r->cam_quant_m, 101 + d);
+        }
+        if (st != GLS_OK) { /* out of memory for the noise: measured clean */
+            measure_pair(w, w->x_model, w->x_model_r, n, r->oq_mod, r->ci_mod, r->c_mod);
+            return;
+        }
+        measure_pair(w, l, rt, n, r->oq_mod, r->ci_mod, r->c_mod);
+        const double *v[5] = {r->oq_mod[0], r->oq_mod[1], r->ci_mod[0], r->ci_mod[1], r->c_mod};
+        for (size_t j = 0; j < 5; j++)
+            for (size_t k = 0; k < nk; k++)
+                sum[j * nk + k] += v[j][k];
+    }
+    double *v[5] = {r->oq_mod[0], r->oq_mod[1], r->ci_mod[0], r->ci_mod[1], r->c_mod};
+    for (size_t j = 0; j < 5; j++)
+        for (size_t k = 0; k < nk; k++)
+            v[j][k] = sum[j * nk + k] / REST_CAMERA_DRAWS;
+}
+
 /* The closure index the table predicts at knot pressure p_pa (the model at
  * its current rest opening). */
 static double table_closure(const gls_similarity *s, double p_pa)
@@ -231,15 +311,19 @@ gls_status gls__rest_start(gls_invert_work *w)
     gls__rest *r = &w->rest;
     const gls_invert_input *in = w->in;
     measure_pair(w, in->x_m, in->x_right_m, in->n, r->oq_exp, r->ci_exp, r->c_exp);
+    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
+    if (in->x_right_m)
+        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
+    /* The camera to put on the model: the pixel, and the Gaussian part of
+     * the noise (the pixel's own, q^2 / 12, taken off). */
+    r->cam_quant_m = camera_pixel(in->x_m, in->n, r->win + r->win_cap);
+    r->cam_sigma_m = sqrt(fmax(0.0, noise * noise - r->cam_quant_m * r->cam_quant_m / 12.0));
     if (!r->fit)
         return rest_set(w, r->a0_m2);
     /* Closed form on the median knot: the a0 whose steady state at the
      * median envelope has the median closure index. The index increases
      * with u, and u with a0, so the grid's sign change brackets it. */
     double *scratch = r->c_mod;
-    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
-    if (in->x_right_m)
-        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
     const double c_med = median_finite(r->c_exp, w->nk, scratch);
     const double env_med = median_finite(w->env_exp, w->nk, scratch);
     if (!isfinite(c_med) || !isfinite(env_med))
@@ -249,7 +333,7 @@ gls_status gls__rest_start(gls_invert_work *w)
     const double rel = noise / env_med;
     const double gate = REST_GATE + REST_GATE_NOISE * rel * rel;
     if (isfinite(c_std) && fabs(c_med - c_std) < gate) {
-        r->fit = 0;
+        r->gated = 1;
         return rest_set(w, r->a0_m2);
     }
     double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
@@ -307,7 +391,7 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
 {
     gls__rest *r = &w->rest;
     *step_m2 = 0.0;
-    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    measure_model(w);
     if (!r->fit)
         return GLS_OK;
     /* Newton on the mean closure error through the table's slope at each
@@ -332,6 +416,16 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
     if (m == 0)
         return GLS_OK;
     const double err = se / (double)m, slope = sg / (double)m;
+    if (r->gated) {
+        /* The first pass at the gated start: the model through the
+         * recording's camera against the recording. Within
+         * REST_GATE_MATCHED the start stays (not fitted). */
+        r->gated = 0;
+        if (fabs(err) < REST_GATE_MATCHED) {
+            r->fit = 0;
+            return GLS_OK;
+        }
+    }
     if (err > 0.0)
         r->lo_m2 = fmax(r->lo_m2, a0);
     else
@@ -489,10 +583,10 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
 void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
 {
     gls__rest *r = &w->rest;
-    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    measure_model(w);
     double *scratch = r->c_mod; /* c_mod is not needed past here */
     res->rest_opening_m2 = r->a0_m2;
-    res->rest_fitted = r->fit;
+    res->rest_fitted = r->fit && !r->gated;
     for (int a = 0; a < 2; a++) {
         const int have = a == 0 || w->two_sided;
         res->open_quotient_exp[a] = have ? median_usable(w, r->oq_exp[a], scratch) : NAN;
