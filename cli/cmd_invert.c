@@ -20,12 +20,16 @@ typedef struct {
     int side;     /* index into side_names, or -1: both sides when
                      present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
+    int observable; /* index into observable_names */
     gls_invert_options options;
     gls_signal_options analysis;
 } invert_args;
 
 /* --side's choices, in the order of gls_invert_side (glissando/invert_traj.h). */
 static const char *const side_names[] = {"left", "right", "mean", NULL};
+
+/* --observable's choices, in the order of GLS_OBSERVABLE_*. */
+static const char *const observable_names[] = {"edge", "gap", NULL};
 
 /* A recording whose sides differ by more than this phase (degrees) is
  * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
@@ -67,6 +71,11 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "the rest opening a01 = a02 (mm^2, both sides): fit (default; fast "
          "method: fitted to the closed phase) or a number (<= 0: closed or "
          "pressed at rest); paper: the standard 5 unless given")},
+        {CLI_OPTION("--observable", CLI_OPT_CHOICE, &a->observable, "O",
+         "what of the model is compared: edge (default, SPEC: the lower "
+         "mass's edge) or gap (the narrower of the two masses' openings, as "
+         "seen from above; an experiment, docs/inversion.md)"),
+         .choices = observable_names},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},
         {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
@@ -110,6 +119,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
         return CLI_USAGE;
     }
     a->options.fast.max_passes = (unsigned)passes;
+    a->options.observable = a->observable;
     a->options.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
         cli_error("invert: give an input trajectory and -o PARAMS.csv");

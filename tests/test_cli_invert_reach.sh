@@ -6,12 +6,15 @@
 # caption too. A recording made by the model itself, with a rest opening
 # well inside the reach (half the standard; pressed folds at -3 mm^2), gives
 # no such warning. The real clip FD003_pre (closed about 60 % of each cycle)
-# gives it (skipped when ../shared/data/real is absent).
+# gives it (skipped when ../shared/data/real is absent). And the
+# experimental observable --observable gap: its own recording recovered,
+# and FD003_pre followed at r >= 0.93 per side.
 bin="$1"
 data="$2/contours"
 . "$(dirname "$0")/lib.sh"
 
 json() { sed -n "s/.*\"$1\":[[:space:]]*\([-0-9.e+a-z]*\).*/\1/p" "$2"; }
+json_str() { sed -n "s/.*\"$1\":[[:space:]]*\"\([^\"]*\)\".*/\1/p" "$2"; }
 
 for a0 in 2.5 -3; do
   "$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
@@ -30,6 +33,33 @@ for a0 in 2.5 -3; do
     bad "a0 $a0: invert failed: $(cat "$tmp/err")"
   fi
 done
+
+# The experimental observable (--observable gap: the narrower of the two
+# masses' openings per side, as a camera sees the glottis from above): a
+# recording of that observable made by simulate (the minimum of its lower
+# and upper edge columns) is recovered by the fit that compares it, Q and
+# Ps within verify's bars (medians 0.3 %, 1.5 % over the frames 20 ms in),
+# with the standard rest opening given.
+"$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 -o "$tmp/g.csv" 2>/dev/null
+awk -F, '/^#/ {print; next} !h {for (i = 1; i <= NF; i++) c[$i] = i; h = 1; print "time_s,left_mm,right_mm"; next}
+  { l = $c["left_mm"]; lu = $c["left_upper_mm"]; r = $c["right_mm"]; ru = $c["right_upper_mm"];
+    printf "%s,%.6f,%.6f\n", $c["time_s"], (l < lu ? l : lu), (r < ru ? r : ru) }' "$tmp/g.csv" > "$tmp/gap.csv"
+if "$bin" invert "$tmp/gap.csv" --observable gap --rest-opening 5 -o "$tmp/p.csv" \
+     --summary "$tmp/j.json" 2>"$tmp/err"; then
+  [ "$(json_str observable "$tmp/j.json")" = gap ] && ok "gap: summary observable gap" ||
+    bad "gap: summary observable $(json_str observable "$tmp/j.json")"
+  awk -F, '/^#/ {next} !h {for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next}
+    { t = $c["time_s"]; q = $c["Q"]; if (q == "nan" || t < 0.02 || t > 0.28) next;
+      u = t / 0.3; eq = q / (1 + 0.4 * u) - 1; ep = $c["ps_cmH2O"] / (8 + 4 * u) - 1;
+      print (eq < 0 ? -eq : eq), (ep < 0 ? -ep : ep) }' "$tmp/p.csv" > "$tmp/e"
+  med() { cut -d' ' -f"$1" "$tmp/e" | sort -g | awk '{v[NR] = $1} END {print NR ? v[int((NR + 1) / 2)] : ""}'; }
+  mq=$(med 1); mp=$(med 2)
+  awk -v q="$mq" -v p="$mp" 'BEGIN { exit !(q != "" && q <= 0.003 && p <= 0.015) }' &&
+    ok "gap: its own recording recovered, median |dQ|/Q $mq, |dPs|/Ps $mp" ||
+    bad "gap: median |dQ|/Q $mq (bar 0.003), |dPs|/Ps $mp (bar 0.015)"
+else
+  bad "gap: invert failed: $(cat "$tmp/err")"
+fi
 
 if need_real "$data" "the reach on a real closed clip"; then
   "$bin" import-contours "$data/FD003_pre_segdata.txt" --fps 8000 -o "$tmp/fd.csv" 2>/dev/null
@@ -60,6 +90,17 @@ if need_real "$data" "the reach on a real closed clip"; then
     fi
   else
     bad "FD003_pre: invert failed: $(cat "$tmp/err")"
+  fi
+  # The gap observable on the same clip: its closed phase is the
+  # glottis's, and the fit follows it (docs/inversion.md: 0.96 / 0.97
+  # against the edge's 0.82 / 0.82).
+  if "$bin" invert "$tmp/fd.csv" --observable gap -o "$tmp/p.csv" --summary "$tmp/j.json" 2>/dev/null; then
+    awk -v l="$(json correlation_left "$tmp/j.json")" -v r="$(json correlation_right "$tmp/j.json")" \
+      'BEGIN { exit !(l >= 0.93 && r >= 0.93) }' &&
+      ok "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") >= 0.93" ||
+      bad "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") < 0.93"
+  else
+    bad "FD003_pre gap: invert failed"
   fi
 fi
 finish

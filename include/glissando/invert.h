@@ -148,7 +148,20 @@ typedef struct {
     /* Optional progress report, fraction in [0, 1]; may be NULL. */
     void (*progress)(void *user, double fraction);
     void *progress_user;
+    /* What of the model is compared with the recording: the lower mass's
+     * edge (GLS_OBSERVABLE_EDGE, SPEC §1, the default) or the glottal gap
+     * a camera sees from above, per side the narrower of the two masses'
+     * openings, max(0, min(a_1a, a_2a)) / l (GLS_OBSERVABLE_GAP: SH95
+     * Eq. 10's per-side term of a_min). Not SPEC's observable: an
+     * experiment (docs/inversion.md, "The model's reach"); the similarity
+     * tables are the edge's, so the start is approximate and the passes
+     * correct it. */
+    int observable;
 } gls_invert_options;
+
+/* gls_invert_options.observable. */
+#define GLS_OBSERVABLE_EDGE 0
+#define GLS_OBSERVABLE_GAP 1
 
 /* Returns the defaults above, for every method in the table. */
 gls_invert_options gls_invert_default_options(void);
@@ -250,6 +263,8 @@ typedef struct {
     double open_quotient_floor;
     double ps_median_pa;
     char reach_text[512];
+    /* The observable the fit compared (gls_invert_options.observable). */
+    int observable;
 } gls_invert_result;
 
 /* Why a fit is beyond the model's reach (gls_invert_result.reach). */

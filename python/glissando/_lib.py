@@ -229,7 +229,8 @@ class InvertOptions(Structure):
                 ("phase_bar_cycles", c_double),
                 ("rest_opening_m2", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
-                ("progress", PROGRESS), ("progress_user", c_void_p)]
+                ("progress", PROGRESS), ("progress_user", c_void_p),
+                ("observable", c_int)]
 
 
 class InvertResult(Structure):
@@ -259,7 +260,8 @@ class InvertResult(Structure):
                 ("status", c_char * 256),
                 ("reach", c_uint), ("rest_pressed_limit_m2", c_double),
                 ("open_quotient_floor", c_double),
-                ("ps_median_pa", c_double), ("reach_text", c_char * 512)]
+                ("ps_median_pa", c_double), ("reach_text", c_char * 512),
+                ("observable", c_int)]
 
 
 class ParamsInfo(Structure):

@@ -51,6 +51,16 @@ static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
     return st;
 }
 
+/* What the recording is compared with on side a of state y: the lower
+ * edge (SPEC §1), or the gap seen from above (the narrower mass). */
+static double observe(const gls_invert_work *w, const double *y, int a)
+{
+    const double e1 = gls_model_edge_m(&w->mp, y[GLS_IDX(a, GLS_STATE_X1)]);
+    if (w->o->observable != GLS_OBSERVABLE_GAP)
+        return e1;
+    return fmin(e1, gls_model_edge2_m(&w->mp, y[GLS_IDX(a, GLS_STATE_X2)]));
+}
+
 gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag)
 {
     gls_status st = gls_schedule_update(w->sched, w->q, w->ps, w->qa, diag);
@@ -72,10 +82,9 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag)
             }
         }
         const double *y = gls_rk4_state(w->rk4);
-        w->x_model[k] = gls_model_edge_m(&w->mp, y[GLS_IDX(GLS_SIDE_LEFT, GLS_STATE_X1)]);
+        w->x_model[k] = observe(w, y, GLS_SIDE_LEFT);
         if (w->x_model_r)
-            w->x_model_r[k] =
-                gls_model_edge_m(&w->mp, y[GLS_IDX(GLS_SIDE_RIGHT, GLS_STATE_X1)]);
+            w->x_model_r[k] = observe(w, y, GLS_SIDE_RIGHT);
     }
     return GLS_OK;
 }

@@ -68,6 +68,7 @@ gls_invert_options gls_invert_default_options(void)
     o.env_bar = 0.05;
     o.phase_bar_cycles = 0.15;
     o.rest_opening_m2 = NAN; /* fitted */
+    o.observable = GLS_OBSERVABLE_EDGE; /* SPEC §1 */
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;

@@ -324,6 +324,13 @@ gls_status gls__rest_start(gls_invert_work *w)
      * median envelope has the median closure index. The index increases
      * with u, and u with a0, so the grid's sign change brackets it. */
     double *scratch = r->c_mod;
+    /* The tables are the lower edge's: with the gap observable the closed
+     * form does not hold, and the passes fit a0 from the standard (the
+     * first pass decides, as after the gate). */
+    if (w->o->observable != GLS_OBSERVABLE_EDGE) {
+        r->gated = 1;
+        return rest_set(w, r->a0_m2);
+    }
     const double c_med = median_finite(r->c_exp, w->nk, scratch);
     const double env_med = median_finite(w->env_exp, w->nk, scratch);
     if (!isfinite(c_med) || !isfinite(env_med))
@@ -516,7 +523,11 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
     gls__rest *r = &w->rest;
     res->reach = 0;
     res->reach_text[0] = '\0';
-    res->open_quotient_floor = open_quotient_floor();
+    res->observable = w->o->observable;
+    /* The tables' floor is the edge's; the gap's is lower (about 0.42,
+     * docs/inversion.md) and not tabulated. */
+    res->open_quotient_floor =
+        w->o->observable == GLS_OBSERVABLE_EDGE ? open_quotient_floor() : NAN;
     /* The pressed limit the fit keeps: REST_MARGIN inside the table's at
      * every fitted knot, so the least pressed of them. */
     double limit = -INFINITY;

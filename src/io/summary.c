@@ -39,6 +39,8 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
     }
     /* The model's reach (docs/inversion.md): always the verdict and the
      * floor; the warning and what tripped it when beyond. */
+    cJSON_AddStringToObject(j, "observable",
+                            r->observable == GLS_OBSERVABLE_GAP ? "gap" : "edge");
     cJSON_AddBoolToObject(j, "within_model_reach", r->reach == 0);
     if (isfinite(r->open_quotient_floor))
         cJSON_AddNumberToObject(j, "open_quotient_model_floor", r->open_quotient_floor);
