@@ -107,35 +107,37 @@ static gls_status area_figure(const gls_table *t, gls_diag *diag)
 }
 
 /* figures/tension.*: Q(t) of params.csv, with bands where the inversion
- * writes them (Q_lo/Q_hi, Q_right_lo/Q_right_hi). */
+ * writes them (Q_lo/Q_hi, Q_right_lo/Q_right_hi, q_asym_lo/q_asym_hi). */
 static gls_status tension_figure(int *banded, gls_diag *diag)
 {
-    static const char *const names[] = {"time_s", "Q", "Q_right", "Q_lo",
-                                        "Q_hi", "Q_right_lo", "Q_right_hi"};
-    const int req[] = {GLS_COL_REQUIRED, GLS_COL_OPTIONAL_NAN,
-                       GLS_COL_OPTIONAL_NAN, GLS_COL_OPTIONAL_NAN,
-                       GLS_COL_OPTIONAL_NAN, GLS_COL_OPTIONAL_NAN,
-                       GLS_COL_OPTIONAL_NAN};
+    enum { NCOL = 10 };
+    static const char *const names[NCOL] = {
+        "time_s", "Q", "Q_right", "Q_lo", "Q_hi", "Q_right_lo", "Q_right_hi",
+        "q_asym", "q_asym_lo", "q_asym_hi"};
+    int req[NCOL];
+    for (size_t i = 0; i < NCOL; i++)
+        req[i] = i == 0 ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
     gls_table *t = NULL;
-    gls_status st = gls_table_read("params.csv", names, req, 7, &t, diag);
+    gls_status st = gls_table_read("params.csv", names, req, NCOL, &t, diag);
     if (st != GLS_OK)
         return st;
-    double *v[7];
-    for (size_t i = 0; i < 7; i++)
+    double *v[NCOL];
+    for (size_t i = 0; i < NCOL; i++)
         v[i] = column_of(t, i);
     *banded = v[3] && v[4];
     gls_status out = GLS_ENODATA;
     if (v[0] && v[1]) {
         const gls_plot_tension_data d = {
             t->rows, v[0], v[1], v[3], v[4], v[2], v[5], v[6], NULL,
-            *banded ? NULL : "no uncertainty band: this inversion gives none"};
+            *banded ? NULL : "no uncertainty band: this inversion gives none",
+            v[2] ? v[7] : NULL, v[8], v[9]};
         gls_figure *f = NULL;
         out = gls_plot_tension(&d, &f, diag);
         if (out == GLS_OK)
             out = gls_figure_save(f, "figures", GLS_PLOT_ALL_FORMATS, diag);
         gls_figure_free(f);
     }
-    for (size_t i = 0; i < 7; i++)
+    for (size_t i = 0; i < NCOL; i++)
         free(v[i]);
     gls_table_free(t);
     return out;

@@ -8,19 +8,28 @@
 #include "invert_cases.h"
 
 static const ic_case cases[] = {
-    {"glide", ic_glide, {0.27}, 0.27, 3704, 0.01, 0.02},
-    {"tremor2", ic_tremor, {1.3, 10, 0.2, 2}, 0.6, 4000, 0.01, 0.02},
-    {"tremor5", ic_tremor, {1.3, 10, 0.2, 5}, 0.6, 4000, 0.01, 0.02},
-    {"tremor10", ic_tremor, {1.3, 10, 0.1, 10}, 0.6, 4000, 0.01, 0.02},
-    {"tremor10x20", ic_tremor, {1.3, 10, 0.2, 10}, 0.6, 4000, 0.01, 0.02},
-    {"step18", ic_step, {1.3, 8, 16, 0.2, 0.018}, 0.4, 4000, 0.01, 0.02},
-    {"step30", ic_step, {1.3, 8, 16, 0.2, 0.030}, 0.4, 4000, 0.01, 0.02},
-    {"vibrato5", ic_vibrato, {1.3, 10, 0.03, 5}, 0.6, 4000, 0.01, 0.02},
-    {"vibrato6", ic_vibrato, {1.3, 10, 0.03, 6}, 0.6, 4000, 0.01, 0.02},
-    {"gap20", ic_gap, {1.3, 10, 0.2, 0.020, 0.005}, 0.45, 4000, 0.01, 0.02},
-    {"gap30", ic_gap, {1.3, 10, 0.2, 0.030, 0.005}, 0.45, 4000, 0.01, 0.02},
+    {"glide", ic_glide, {0.27}, 0.27, 3704, 0.01, 0.02, 0, 0},
+    {"tremor2", ic_tremor, {1.3, 10, 0.2, 2}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"tremor5", ic_tremor, {1.3, 10, 0.2, 5}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"tremor10", ic_tremor, {1.3, 10, 0.1, 10}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"tremor10x20", ic_tremor, {1.3, 10, 0.2, 10}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"step18", ic_step, {1.3, 8, 16, 0.2, 0.018}, 0.4, 4000, 0.01, 0.02, 0, 0},
+    {"step30", ic_step, {1.3, 8, 16, 0.2, 0.030}, 0.4, 4000, 0.01, 0.02, 0, 0},
+    {"vibrato5", ic_vibrato, {1.3, 10, 0.03, 5}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"vibrato6", ic_vibrato, {1.3, 10, 0.03, 6}, 0.6, 4000, 0.01, 0.02, 0, 0},
+    {"gap20", ic_gap, {1.3, 10, 0.2, 0.020, 0.005}, 0.45, 4000, 0.01, 0.02, 0, 0},
+    {"gap30", ic_gap, {1.3, 10, 0.2, 0.030, 0.005}, 0.45, 4000, 0.01, 0.02, 0, 0},
 };
 #define NCASES (sizeof cases / sizeof cases[0])
+
+/* The case called name (NULL if none). */
+static const ic_case *case_named(const char *name)
+{
+    for (size_t i = 0; i < NCASES; i++)
+        if (strcmp(cases[i].name, name) == 0)
+            return &cases[i];
+    return NULL;
+}
 
 static size_t count_flagged(const gls_invert_result *r)
 {
@@ -68,26 +77,15 @@ static void report(const char *only)
     }
 }
 
-/* A recording whose envelope the model cannot follow: a stationary
- * recording (Q 1.3, Ps 10) whose samples in [t0, t0 + len] are scaled by
- * gain (the edges step from one sample to the next, faster than the
- * limit cycle's amplitude can answer any pressure). */
-static double *burst_record(double gain, double t0, double len, size_t *n)
-{
-    const ic_case c = {"burst", ic_tremor, {1.3, 10, 0, 1}, 0.4, 4000, 0.01, 0.02};
-    double *x = ic_record(&c, 3, n);
-    for (size_t i = 0; x && i < *n; i++) {
-        const double t = (double)i / c.fs_hz;
-        if (t >= t0 && t <= t0 + len)
-            x[i] *= gain;
-    }
-    return x;
-}
+/* The stationary recording the bursts are cut into (Q 1.3, Ps 10). */
+static const ic_case burst_case = {"burst", ic_tremor, {1.3, 10, 0, 1}, 0.4, 4000,
+                                   0.01, 0.02, 0, 0};
 
 static void report_burst(double gain, double len)
 {
     size_t n = 0;
-    double *x = burst_record(gain, 0.2, len, &n);
+    double *right = NULL;
+    double *x = ic_burst_record(&burst_case, gain, 0.2, len, &n, &right);
     gls_invert_result *r = NULL;
     gls_diag d;
     if (ic_invert(x, n, 4000, NULL, &r, &d) == GLS_OK) {
@@ -162,7 +160,8 @@ static void check_status(void)
     free(x);
     /* An envelope the model cannot follow: a 30 ms burst of 1.5 times the
      * amplitude from 0.2 s. */
-    x = burst_record(1.5, 0.2, 0.03, &n);
+    double *right = NULL;
+    x = ic_burst_record(&burst_case, 1.5, 0.2, 0.03, &n, &right);
     gls_diag_clear(&d);
     CHECK(x && ic_invert(x, n, 4000, NULL, &r, &d) == GLS_OK, "burst inverts (%s)",
           d.message);
@@ -189,7 +188,7 @@ static void check_status(void)
 /* Inverts case name (seed 1) and scores it over the central 90 %. */
 static ic_scores run_case(const char *name, gls_invert_result **out)
 {
-    ic_scores sc = {INFINITY, INFINITY, INFINITY, INFINITY, NAN, 0};
+    ic_scores sc = {INFINITY, INFINITY, INFINITY, INFINITY, NAN, 0, NAN, NAN};
     for (size_t i = 0; i < NCASES; i++) {
         const ic_case *c = &cases[i];
         if (strcmp(c->name, name) != 0)
@@ -236,119 +235,15 @@ static void check_fast_changes(void)
           t10.swing_ps);
 }
 
-/* Item 2: a phonation gap (Ps 10 -> 0 in 5 ms, 0 for hold_s, back in 5
- * ms from 0.2 s). The frames without phonation are those where the
- * noise-free truth's swing within half a period of the frame is below a
- * tenth of its median swing (the folds still): each must be flagged, no
- * frame more than 20 ms from the gap may be, and outside the gap +- 20 ms
- * Q and Ps must meet verify's bars (median 0.3 %, 1.5 %). */
-static void check_gap(const char *name)
-{
-    const ic_case *c = NULL;
-    for (size_t i = 0; i < NCASES; i++)
-        if (strcmp(cases[i].name, name) == 0)
-            c = &cases[i];
-    gls_invert_result *r = NULL;
-    gls_diag d;
-    if (!c || ic_run(c, 1, &r, &d) != GLS_OK) {
-        CHECK(0, "%s: inverts (%s)", name, d.message);
-        return;
-    }
-    gls_schedule *s = ic_schedule(c);
-    gls_simulate_output *truth = s ? tu_simulate(s, c->fs_hz, c->duration_s, 0.2) : NULL;
-    const double g0 = c->par[2], g1 = c->par[2] + c->par[3] + 2 * c->par[4];
-    size_t still = 0, missed = 0, far = 0;
-    if (truth) {
-        const double *x = truth->edge_m[0];
-        const long half = lround(0.5 * c->fs_hz / 176.0); /* Q 1.3: 176 Hz */
-        double *sw = malloc(2 * r->nframes * sizeof *sw), *srt = sw + r->nframes;
-        for (size_t k = 0; k < r->nframes; k++) {
-            const long i0 = lround(r->t_s[k] * c->fs_hz);
-            double lo = INFINITY, hi = -INFINITY;
-            for (long i = i0 - half; i <= i0 + half; i++)
-                if (i >= 0 && i < (long)truth->n)
-                    lo = fmin(lo, x[i]), hi = fmax(hi, x[i]);
-            sw[k] = srt[k] = hi - lo;
-        }
-        qsort(srt, r->nframes, sizeof *srt, ic_cmp);
-        const double bar = 0.1 * srt[r->nframes / 2];
-        for (size_t k = 0; k < r->nframes; k++) {
-            const int flagged = (r->flags[k] & GLS_FRAME_UNVOICED) != 0;
-            if (sw[k] < bar) {
-                still++;
-                missed += !flagged;
-            }
-            if (flagged && (r->t_s[k] < g0 - 0.02 || r->t_s[k] > g1 + 0.02))
-                far++;
-        }
-        free(sw);
-    }
-    CHECK(truth && still >= 2 && missed == 0 && far == 0,
-          "%s: %zu frames without phonation in the truth, %zu of them not flagged; "
-          "%zu frames flagged unvoiced beyond the gap +- 20 ms; note: %s", name, still,
-          missed, far, r->note);
-    const ic_scores sc = ic_score(c, r, 0.05 * c->duration_s, 0.95 * c->duration_s,
-                                  g0 - 0.02, g1 + 0.02);
-    CHECK(sc.med_q <= 0.003 && sc.med_ps <= 0.015,
-          "%s: outside the gap +- 20 ms, median |dQ|/Q %.3f %% <= 0.3 %%, |dPs|/Ps "
-          "%.2f %% <= 1.5 %% (95th %.2f %%, %.2f %%)", name, 100 * sc.med_q,
-          100 * sc.med_ps, 100 * sc.p95_q, 100 * sc.p95_ps);
-    gls_simulate_output_free(truth);
-    gls_schedule_free(s);
-    gls_invert_result_free(r);
-}
-
-/* Item 4: on 50 noisy realisations of one glide (seeds 1-50), the
- * fraction of the frames in the central 90 % whose truth lies inside the
- * 95 % interval, for Q and for Ps. */
-static void coverage(const char *name, unsigned seeds, double *cov_q, double *cov_ps,
-                     double *width_q, double *width_ps)
-{
-    const ic_case *c = NULL;
-    for (size_t i = 0; i < NCASES; i++)
-        if (strcmp(cases[i].name, name) == 0)
-            c = &cases[i];
-    size_t nq = 0, np = 0, inq = 0, inp = 0;
-    double wq = 0.0, wp = 0.0;
-    for (unsigned seed = 1; c && seed <= seeds; seed++) {
-        gls_invert_result *r = NULL;
-        gls_diag d;
-        if (ic_run(c, seed, &r, &d) != GLS_OK)
-            continue;
-        for (size_t k = 0; k < r->nframes; k++) {
-            const double t = r->t_s[k];
-            if (t < 0.05 * c->duration_s || t > 0.95 * c->duration_s)
-                continue;
-            double q, ps;
-            c->truth(c->par, t, &q, &ps);
-            ps *= GLS_PA_PER_CMH2O;
-            nq++, np++; /* a frame without an interval counts as a miss */
-            if (r->q_lo[k] <= q && q <= r->q_hi[k]) {
-                inq++;
-                wq += 0.5 * (r->q_hi[k] - r->q_lo[k]) / r->q[k];
-            }
-            if (r->ps_lo_pa[k] <= ps && ps <= r->ps_hi_pa[k]) {
-                inp++;
-                wp += 0.5 * (r->ps_hi_pa[k] - r->ps_lo_pa[k]) / r->ps_pa[k];
-            }
-        }
-        gls_invert_result_free(r);
-    }
-    *cov_q = nq ? (double)inq / (double)nq : 0.0;
-    *cov_ps = np ? (double)inp / (double)np : 0.0;
-    *width_q = inq ? wq / (double)inq : NAN;
-    *width_ps = inp ? wp / (double)inp : NAN;
-}
-
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     if (argc > 1 && strcmp(argv[1], "report") == 0) {
         report(argc > 2 ? argv[2] : NULL);
-        double cq, cp, wq, wp;
-        coverage("glide", argc > 3 ? (unsigned)atoi(argv[3]) : 10, &cq, &cp, &wq, &wp);
+        const ic_coverage_scores cv =
+            ic_coverage(&cases[0], argc > 3 ? (unsigned)atoi(argv[3]) : 10);
         printf("coverage: Q %.5f (half-width %.3f %%), Ps %.5f (half-width %.3f %%)\n",
-               cq, 100 * wq, cp, 100 * wp);
+               cv.q, 100 * cv.width_q, cv.ps, 100 * cv.width_ps);
         report_burst(1.5, 0.03);
         report_burst(0.6, 0.03);
         report_burst(1.5, 0.01);
@@ -357,18 +252,18 @@ int main(int argc, char **argv)
     }
     check_status();
     check_fast_changes();
-    check_gap("gap20");
-    check_gap("gap30");
+    ic_check_gap(case_named("gap20"));
+    ic_check_gap(case_named("gap30"));
     /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3
      * glide, the 95 % intervals hold the truth at 90-98 % of the frames.
      * The frames of one recording are correlated (the intervals come
      * from one smoothing), so the fraction's own spread is about
      * sqrt(0.05 0.95 / (50 x 5)) = 1.4 points: the band is 95 +- 2-3 of
      * them, as the issue states it. */
-    double cq, cp, wq, wp;
-    coverage("glide", 50, &cq, &cp, &wq, &wp);
-    CHECK(cq >= 0.90 && cq <= 0.98 && cp >= 0.90 && cp <= 0.98,
+    const ic_coverage_scores cv = ic_coverage(case_named("glide"), 50);
+    CHECK(cv.q >= 0.90 && cv.q <= 0.98 && cv.ps >= 0.90 && cv.ps <= 0.98,
           "coverage of the 95 %% intervals over 50 seeds: Q %.4f, Ps %.4f (90-98 %%); "
-          "mean half-widths Q %.3f %%, Ps %.3f %%", cq, cp, 100 * wq, 100 * wp);
+          "mean half-widths Q %.3f %%, Ps %.3f %%", cv.q, cv.ps, 100 * cv.width_q,
+          100 * cv.width_ps);
     return tu_finish();
 }

@@ -229,8 +229,11 @@ typedef struct {
      * paper method, unfitted frames): Q from the phase step's and Ps from
      * the amplitude step's least-squares system, each its Bayesian
      * (Wahba) posterior variance with the residual noise measured on the
-     * recording (docs/inversion.md, "Uncertainty"). */
+     * recording (docs/inversion.md, "Uncertainty"). After a two-sided fit
+     * also q_asym (the q_asym step's system) and the right side's Q =
+     * Q q_asym; NULL after a one-sided fit. */
     double *q_lo, *q_hi, *ps_lo_pa, *ps_hi_pa;
+    double *q_asym_lo, *q_asym_hi, *q_right_lo, *q_right_hi;
     /* How Ps answers the spatial calibration: d ln Ps / d ln(mm per px),
      * the median over the fitted frames (from the similarity law). */
     double d_ln_ps_d_ln_mm_per_px;

@@ -56,6 +56,12 @@ typedef enum {
     GLS_PARAMS_Q_HI,       /* Q_hi */
     GLS_PARAMS_PS_LO,      /* ps_lo_cmH2O (Pa) */
     GLS_PARAMS_PS_HI,      /* ps_hi_cmH2O (Pa) */
+    /* Only after a two-sided fit, the intervals of q_asym and of the
+     * right side's Q: */
+    GLS_PARAMS_Q_ASYM_LO,  /* q_asym_lo */
+    GLS_PARAMS_Q_ASYM_HI,  /* q_asym_hi */
+    GLS_PARAMS_Q_RIGHT_LO, /* Q_right_lo */
+    GLS_PARAMS_Q_RIGHT_HI, /* Q_right_hi */
     GLS_PARAMS_COLUMNS     /* how many */
 } gls_params_column;
 
@@ -112,7 +118,8 @@ gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
                                  const gls_params_info *info, gls_diag *diag);
 
 /* Non-zero if the table of r has column c: the right side's columns
- * only after a two-sided fit, every other column always. */
+ * (Q_right to kc_right_N_per_m, q_asym_lo to Q_right_hi) only after a
+ * two-sided fit, every other column always. */
 int gls_params_column_present(const gls_invert_result *r, gls_params_column c);
 
 /* Returns the number of numeric columns the table of r has. */

@@ -37,9 +37,10 @@ typedef struct {
 gls_status gls_plot_area(const gls_plot_area_data *d, gls_figure **out,
                          gls_diag *diag);
 
-/* Q(t) per analysis frame, the right side's after a two-sided fit, and
- * where the inversion gives them, the lower and upper ends of an
- * uncertainty band (all NULL-able but t_s and q). */
+/* Q(t) per analysis frame, the right side's and q_asym (on the right
+ * axis) after a two-sided fit, and where the inversion gives them, the
+ * lower and upper ends of an uncertainty band (all NULL-able but t_s and
+ * q). */
 typedef struct {
     size_t n;
     const double *t_s;
@@ -49,9 +50,12 @@ typedef struct {
     const double *q_right_lo, *q_right_hi;
     const char *title;
     const char *caption;
+    const double *q_asym;
+    const double *q_asym_lo, *q_asym_hi;
 } gls_plot_tension_data;
 
-/* tension: Q(t) (and Q_right(t)) with their bands as dotted lines.
+/* tension: Q(t) (and Q_right(t), q_asym(t)) with their bands as dotted
+ * lines.
  * Returns as the builders of plot.h. */
 gls_status gls_plot_tension(const gls_plot_tension_data *d, gls_figure **out,
                             gls_diag *diag);

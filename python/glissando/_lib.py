@@ -254,6 +254,8 @@ class InvertResult(Structure):
                 ("open_quotient_exp", c_double * 2),
                 ("open_quotient_model", c_double * 2),
                 ("q_lo", DP), ("q_hi", DP), ("ps_lo_pa", DP), ("ps_hi_pa", DP),
+                ("q_asym_lo", DP), ("q_asym_hi", DP), ("q_right_lo", DP),
+                ("q_right_hi", DP),
                 ("d_ln_ps_d_ln_mm_per_px", c_double),
                 ("note", c_char * 512),
                 ("status", c_char * 256)]
@@ -267,7 +269,7 @@ class ParamsInfo(Structure):
                 ("meta_values", POINTER(c_char_p))]
 
 
-PARAMS_COLUMNS = 26  # GLS_PARAMS_COLUMNS (params.h)
+PARAMS_COLUMNS = 30  # GLS_PARAMS_COLUMNS (params.h)
 
 
 class Params(Structure):

@@ -1,5 +1,5 @@
 /* The report's own figures (glissando/plot_record.h) on the public
- * figure API: the glottal area waveform and Q(t). */
+ * figure API: the glottal area waveform and Q(t) (and q_asym(t)). */
 #include "glissando/plot_record.h"
 
 #include <math.h>
@@ -9,6 +9,7 @@
 #define C_BLACK 0x000000u
 #define C_BLUE 0x0072B2u
 #define C_VERMILLION 0xD55E00u
+#define C_GREEN 0x009E73u
 
 #define TRY(expr)                                                             \
     do {                                                                      \
@@ -84,7 +85,7 @@ gls_status gls_plot_tension(const gls_plot_tension_data *d, gls_figure **out,
                                      : "Tension factor Q(t)", GLS_PLOT_NAME_TENSION);
     TRY(gls_figure_caption(f, d->caption));
     TRY(gls_figure_panel(f, 0, "Q per analysis frame (k = k0 Q, m = m0 / Q)",
-                         "time (ms)", "Q", NULL));
+                         "time (ms)", "Q", d->q_asym ? "q_asym = Q_right / Q" : NULL));
     gls_style sq = line_of(C_BLUE, 2.4, GLS_DASH_SOLID);
     sq.mark = GLS_MARK_DOT;
     sq.mark_px = 5.0;
@@ -109,6 +110,20 @@ gls_status gls_plot_tension(const gls_plot_tension_data *d, gls_figure **out,
                                          d->q_right_lo, d->n, 1e3, 1.0, &bqr));
         TRY(gls_figure_add_series_scaled(f, 0, NULL, d->t_s, d->q_right_hi,
                                          d->n, 1e3, 1.0, &bqr));
+    }
+    if (d->q_asym) {
+        /* q_asym on the right axis, its band dotted about it */
+        gls_style sa = line_of(C_GREEN, 1.6, GLS_DASH_SOLID);
+        gls_style ba = line_of(C_GREEN, 1.0, GLS_DASH_DOTTED);
+        sa.y2 = ba.y2 = 1;
+        TRY(gls_figure_add_series_scaled(f, 0, "q_asym", d->t_s, d->q_asym, d->n, 1e3,
+                                         1.0, &sa));
+        if (d->q_asym_lo && d->q_asym_hi) {
+            TRY(gls_figure_add_series_scaled(f, 0, "q_asym band", d->t_s, d->q_asym_lo,
+                                             d->n, 1e3, 1.0, &ba));
+            TRY(gls_figure_add_series_scaled(f, 0, NULL, d->t_s, d->q_asym_hi, d->n,
+                                             1e3, 1.0, &ba));
+        }
     }
     if (st != GLS_OK) {
         gls_figure_free(f);

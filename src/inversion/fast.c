@@ -115,13 +115,36 @@ static gls_status fast_errors(gls_invert_work *w, double *phase_rms,
     return GLS_OK;
 }
 
+/* d ln A / d ln q_asym, A the geometric mean of the sides' amplitudes
+ * (what the amplitude step matches on two sides), at ln q_asym x:
+ * measured by simulating the standard model at Q = 1, Ps 8 and 14 cm H2O
+ * (mean peak of the cycles, q_asym 0.8-1.2 in steps of 0.05): -0.17 to
+ * -0.23 below 0.94, -0.30 and -0.35 at 1, -0.45 to -0.6 at 1.1-1.2. The
+ * q_asym step moves the amplitude by this much (a step of 0.15 by 6 %);
+ * the Ps step, not told, took that for a change of Ps and the passes
+ * drifted (issue 12: the q_asym 1.2 glide's 0.08 cycles). */
+static double asym_amp_slope(double x)
+{
+    return x < -0.06 ? -0.21 : fmax(-0.6, -0.3 - 1.5 * x);
+}
+
 /* Amplitude: Newton on ln p through the table's d ln H / d ln p, damped
  * (AMP_GAIN), each knot weighted by its own precision, with a prior on
- * the second differences of the new ln p. Sets s->dlp. */
+ * the second differences of the new ln Ps (pressure.c); on two sides
+ * after the q_asym step, whose change of the amplitude it leaves out.
+ * Sets s->dlp. */
 static gls_status amplitude_step(gls_invert_work *w, size_t nrows,
                                  const step_work *s)
 {
-    return gls__invert_ps_step(w, nrows, s->lq, s->lp, AMP_GAIN, s->dlp);
+    double *ashift = NULL;
+    if (w->two_sided) {
+        ashift = s->fshift; /* free until the phase step fills it */
+        for (size_t k = 0; k < w->nk; k++) {
+            const double mid = log(w->qa[k]) + 0.5 * s->dlqa[k];
+            ashift[k] = asym_amp_slope(mid) * s->dlqa[k];
+        }
+    }
+    return gls__invert_ps_step(w, nrows, s->lq, s->lp, ashift, AMP_GAIN, s->dlp);
 }
 
 /* The change of ln f0 that knot k's q_asym step makes (0 on one side):
@@ -159,7 +182,8 @@ static size_t phase_row(const gls_invert_work *w, size_t r, size_t *idx, double 
  * squares over the residual degrees of freedom, N - tr A) times the
  * diagonal of the inverse normal matrix (band_q's factor, after the
  * solve), plus what the amplitude step's variance adds through
- * d ln F / d ln p. */
+ * d ln F / d ln p (and on two sides the q_asym step's through
+ * d ln f / d ln q_asym). */
 static void phase_variance(gls_invert_work *w, size_t nrows, const step_work *s)
 {
     gls__band_ls *bq = &w->band_q;
@@ -193,6 +217,16 @@ static void phase_variance(gls_invert_work *w, size_t nrows, const step_work *s)
     for (size_t k = 0; k < nk; k++) {
         const double vp = isfinite(w->ps_var[k]) ? w->ps_var[k] : 0.0;
         w->q_var[k] = s2 * w->q_var[k] + s->dlnf[k] * s->dlnf[k] * vp;
+        if (w->two_sided && isfinite(w->qa_var[k])) {
+            /* and the q_asym step's, through d ln f / d ln q_asym = fa:
+             * ln Q = ln f - ln F(p) - fa ln q_asym, so the right side's
+             * ln Q_R = ln Q + ln q_asym has (1 - fa) of that error, not
+             * ln Q's and ln q_asym's added. */
+            const double fa = fmax(0.1, ASYM_F_SLOPE0 + ASYM_F_CURV * log(w->qa[k]));
+            const double common = w->q_var[k];
+            w->q_var[k] = common + fa * fa * w->qa_var[k];
+            w->qr_var[k] = common + (1.0 - fa) * (1.0 - fa) * w->qa_var[k];
+        }
     }
 }
 
@@ -282,10 +316,40 @@ static void start_phase_step(gls_invert_work *w, size_t nrows, const step_work *
     w->start_shift_s += w->gain * sum_c / (double)nrows / gls__invert_knot_f0(w, 0);
 }
 
+/* How much correlated errors of neighbouring knots widen the variance of
+ * a smoothed per-knot value at knot k. A knot's lag window spans L =
+ * 2 max(1.25 periods, half the knot spacing h) (measure.c), so knots j
+ * apart share a fraction max(0, 1 - j h / L) of their samples and white
+ * camera noise correlates their errors by about that much; a local
+ * average over many knots then has 1 + 2 sum_j (1 - j h / L) = L / h
+ * times the variance that independent errors give. The residuals cannot
+ * show it (the smoother follows the shared part). The sides' relative
+ * phase is shared further, over at least ASYM_CORR_S: the model's sides
+ * settle into their phase relation over several cycles (with the window
+ * alone the 95 % intervals of q_asym held the truth over 50 noisy glides
+ * at 96 % of the frames at 136 Hz but 80 % at 270 Hz, 90 % in all; with
+ * 15 ms 93 %). */
+#define ASYM_CORR_S 0.015
+static double overlap_factor(const gls_invert_work *w, size_t k)
+{
+    const double *t = w->in->t_s;
+    if (w->nk < 2)
+        return 1.0;
+    const double h = k + 1 < w->nk ? t[k + 1] - t[k] : t[k] - t[k - 1];
+    const double len =
+        fmax(2.0 * fmax(1.25 / gls__invert_knot_f0(w, k), 0.5 * h), ASYM_CORR_S);
+    return fmax(1.0, len / h);
+}
+
 /* Two sides: Newton on ln q_asym from the right side's phase error
  * relative to the left's (cycles; positive: the model's right side must
  * lead more), with a prior on the second differences of the new
- * ln q_asym. Sets s->dlqa (zero on one side). */
+ * ln q_asym (pressure.c's smoothing solve at weight ASYM_SMOOTH, unit
+ * weights). Sets s->dlqa (zero on one side) and the Bayesian variance of
+ * ln q_asym, w->qa_var (times overlap_factor: with the weak prior the
+ * smoother follows the knots' shared noise, and the residuals alone gave
+ * 95 % intervals that held the truth at 70 % of the frames of 50 noisy
+ * glides). */
 static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s)
 {
     const size_t nk = w->nk;
@@ -293,30 +357,27 @@ static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s
         s->dlqa[k] = 0.0;
     if (!w->two_sided)
         return GLS_OK;
-    gls__band_ls *bl = &w->band_p;
-    size_t *idx = w->idx;
-    double *val = w->val;
-    gls_status st = gls__band_ls_begin(bl, 2);
-    if (st != GLS_OK)
-        return st;
-    for (size_t r = 0; r < nrows; r++) {
-        const size_t k = w->rows[r];
-        if (!isfinite(w->lag_r[k]))
+    /* The amplitude step's work, free until it runs. */
+    double *y = w->ps_work, *sig = w->ps_work + nk, *cur = w->ps_work + 2 * nk;
+    double *diag = w->ps_work + 3 * nk;
+    for (size_t k = 0; k < nk; k++) {
+        cur[k] = log(w->qa[k]);
+        y[k] = 0.0;
+        sig[k] = INFINITY;
+        if (!isfinite(w->lag_r[k]) || !isfinite(w->lag_s[k]))
             continue;
         const double dphi = (w->lag_r[k] - w->lag_s[k]) * gls__invert_knot_f0(w, k);
-        idx[0] = k;
-        val[0] = 1.0;
-        gls__band_ls_row(bl, idx, val, 1,
-                         fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / ASYM_PHASE_SENS)));
+        y[k] = fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / ASYM_PHASE_SENS));
+        sig[k] = 1.0;
     }
-    /* s->dlqa holds ln q_asym until the solve overwrites it. */
-    for (size_t k = 0; k < nk; k++)
-        s->dlqa[k] = log(w->qa[k]);
-    gls__invert_prior_rows(w, bl, s->dlqa, ASYM_SMOOTH);
-    if (gls__band_ls_solve(bl) != 0)
+    gls__smooth_fit fit;
+    if (isnan(gls__invert_smooth_solve(w, nrows, y, sig, cur, ASYM_SMOOTH, diag, &fit)))
         return GLS_ENOCONV;
-    for (size_t k = 0; k < nk; k++)
-        s->dlqa[k] = fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, gsl_vector_get(bl->sol, k)));
+    for (size_t k = 0; k < nk; k++) {
+        s->dlqa[k] =
+            fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, gsl_vector_get(w->band_p.sol, k)));
+        w->qa_var[k] = overlap_factor(w, k) * fit.s2 * diag[k];
+    }
     return GLS_OK;
 }
 
@@ -375,9 +436,9 @@ static gls_status fast_iterate(gls_invert_work *w, double *phase_rms,
         const double f2 = gls_similarity_f0_hz(w->sim, p / 1.01);
         s.dlnf[k] = (log(f1) - log(f2)) / (2.0 * log(1.01));
     }
-    st = amplitude_step(w, nrows, &s);
+    st = asym_step(w, nrows, &s);
     if (st == GLS_OK)
-        st = asym_step(w, nrows, &s);
+        st = amplitude_step(w, nrows, &s);
     if (st != GLS_OK)
         return st;
     for (size_t k = 0; k < w->nk; k++) {
@@ -419,30 +480,32 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
         w->rest.best_a0_m2 = w->rest.a0_m2;
     }
     gls__invert_measure_lags(w);
-    if (w->two_sided) {
-        /* Ps answers both sides' amplitudes: the left envelope ratio below
-         * times the square root of the right's slope over the left's. */
+    if (w->two_sided)
         gls__invert_measure_lags_right(w);
-        for (size_t k = 0; k < nk; k++)
-            w->amp_r[k] = w->amp_r[k] > 0.0 && w->amp_ratio[k] > 0.0
-                              ? sqrt(w->amp_r[k] / w->amp_ratio[k])
-                              : 1.0;
-    }
     /* The amplitude the fit matches is the envelope of the cycles around
      * each knot (issue 12: not the 50 ms window's), measured alike on
      * model and recording; the lag window's regression keeps giving
-     * each knot's precision (its standard error). */
+     * each knot's precision (its standard error). Both sides: Ps answers
+     * both amplitudes, so the ratio is the geometric mean of the sides'
+     * (q_asym moves them apart, Ps together). */
     st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
+    if (st == GLS_OK && w->two_sided)
+        st = gls__invert_analyze_local(w, w->x_model_r, w->f0_loc_r, w->env_mod_loc_r);
     if (st != GLS_OK)
         return st;
-    /* Both sides: the analyzer's envelope still (pressure.c). */
-    const double *ee = w->two_sided ? w->env_exp : w->env_loc;
-    const double *em = w->two_sided ? w->env_mod : w->env_mod_loc;
-    for (size_t k = 0; k < nk; k++)
-        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(em[k]) &&
-                                  isfinite(ee[k]) && em[k] > 0.0
-                              ? ee[k] / em[k] * (w->two_sided ? w->amp_r[k] : 1.0)
+    for (size_t k = 0; k < nk; k++) {
+        double ratio = w->env_loc[k] / w->env_mod_loc[k];
+        if (w->two_sided) {
+            ratio = sqrt(ratio * (w->env_loc_r[k] / w->env_mod_loc_r[k]));
+            if (!isfinite(w->amp_r[k]))
+                ratio = NAN;
+            else if (isfinite(w->amp_se[k]) && isfinite(w->amp_se_r[k]))
+                w->amp_se[k] = 0.5 * hypot(w->amp_se[k], w->amp_se_r[k]);
+        }
+        w->amp_ratio[k] = isfinite(w->amp_ratio[k]) && isfinite(ratio) && ratio > 0.0
+                              ? ratio
                               : NAN;
+    }
     return GLS_OK;
 }
 
@@ -459,6 +522,8 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     unsigned simulated = 0;
     /* The recording's envelope cycle by cycle, which the passes match. */
     st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
+    if (st == GLS_OK && w->two_sided)
+        st = gls__invert_analyze_local(w, w->in->x_right_m, w->f0_loc_r, w->env_loc_r);
     if (st != GLS_OK)
         return st;
     for (unsigned pass = 0; pass < fo->max_passes; pass++) {

@@ -27,8 +27,8 @@ void gls_invert_result_free(gls_invert_result *r) { free(r); }
 static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
 {
     /* Per frame: 9 columns, then the verdict's phase errors and the four
-     * interval bounds. */
-    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + 5 * nframes;
+     * interval bounds (eight on two sides). */
+    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + (two_sided ? 9 : 5) * nframes;
     if (nframes > SIZE_MAX / 16 || n > SIZE_MAX / 16)
         return NULL;
     gls_invert_result *r = calloc(1, sizeof *r + nd * sizeof(double) +
@@ -53,11 +53,18 @@ static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
         r->fit_right_m = d + 9 * nframes + 3 * n;
     }
     r->two_sided = two_sided;
-    r->phase_err_cycles = d + nd - 5 * nframes;
-    r->q_lo = d + nd - 4 * nframes;
-    r->q_hi = d + nd - 3 * nframes;
-    r->ps_lo_pa = d + nd - 2 * nframes;
-    r->ps_hi_pa = d + nd - nframes;
+    double *iv = d + 9 * nframes + (two_sided ? 4 : 2) * n;
+    r->phase_err_cycles = iv;
+    r->q_lo = iv + nframes;
+    r->q_hi = iv + 2 * nframes;
+    r->ps_lo_pa = iv + 3 * nframes;
+    r->ps_hi_pa = iv + 4 * nframes;
+    if (two_sided) {
+        r->q_asym_lo = iv + 5 * nframes;
+        r->q_asym_hi = iv + 6 * nframes;
+        r->q_right_lo = iv + 7 * nframes;
+        r->q_right_hi = iv + 8 * nframes;
+    }
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;

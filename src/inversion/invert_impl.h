@@ -106,11 +106,15 @@ struct gls_invert_work {
     double gain;               /* fast: fraction of the step applied */
     /* Ps at the cycles' resolution and its variance (pressure.c): */
     double *env_mod_loc, *f0_mod_loc; /* the model's local measures (nk) */
+    double *env_loc_r, *env_mod_loc_r; /* the right side's (two-sided, nk) */
+    double *f0_loc_r;          /* nk: the right analyses' f0 (not used) */
     double *ps_work;           /* 4 nk: one amplitude step's work */
     double *ps_var;            /* nk: variance of ln Ps (last step) */
     double ps_mu;              /* the prior weight GCV chose (last step) */
     gsl_matrix *band_z;        /* nk x 3: the inverse's band */
     double *q_var;             /* nk: variance of ln Q (fast, last step) */
+    double *qa_var;            /* nk: variance of ln q_asym (two-sided) */
+    double *qr_var;            /* nk: variance of the right side's ln Q */
     gsl_matrix *band_zq;       /* the phase step's inverse band (fast) */
     int *silent;               /* nk: a knot inside a phonation gap (gaps.c) */
     unsigned long simulations;
@@ -148,13 +152,36 @@ struct gls_invert_method_type {
  * second differences of the new value cur + step. */
 void gls__invert_prior_rows(gls_invert_work *w, gls__band_ls *bl, const double *cur,
                             double mu);
+/* What one smoothing solve measured: the weighted residual sum of
+ * squares, the influence matrix's trace, the rows counted, and the
+ * residual noise rss / (rows - trace) (1 without residual degrees of
+ * freedom). */
+typedef struct {
+    double rss, trace, s2;
+    size_t rows;
+} gls__smooth_fit;
+/* The smoothing solve the per-knot steps share, in w->band_p: rows
+ * step_k = y[k] with standard errors sig[k] at the knots w->rows (a row
+ * whose sig is not finite is left out), and gls__invert_prior_rows at
+ * weight mu about cur. Leaves the step in w->band_p.sol and the inverse
+ * normal matrix's diagonal in diag (nk); returns the modified GCV score
+ * and fills *fit; NaN if the system is singular. */
+double gls__invert_smooth_solve(gls_invert_work *w, size_t nrows, const double *y,
+                                const double *sig, const double *cur, double mu,
+                                double *diag, gls__smooth_fit *fit);
 /* Newton on ln p through d ln H / d ln p from the amplitude ratios
  * w->amp_ratio (with w->amp_se) at the knots w->rows, a prior on the
  * second differences of ln Ps = lq + lp + step whose weight generalised
  * cross-validation chooses; the step times gain into dlp, the variance of
- * ln Ps into w->ps_var. Returns GLS_OK or GLS_ENOCONV. */
+ * ln Ps into w->ps_var. ashift (NULL: none) is the change of ln amplitude
+ * per knot that the pass's other steps make at their full size (two
+ * sides: the q_asym step's), which this step leaves to them: its target
+ * is ln amp_ratio - ashift / gain, so that the gained step and theirs
+ * together move the amplitude by gain ln amp_ratio. Returns GLS_OK or
+ * GLS_ENOCONV. */
 gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *lq,
-                               const double *lp, double gain, double *dlp);
+                               const double *lp, const double *ashift, double gain,
+                               double *dlp);
 
 /* Phonation gaps (gaps.c). Flags the knots where the recording does not
  * vibrate (GLS_FRAME_UNVOICED, not usable) and marks those inside the
@@ -168,7 +195,8 @@ void gls__invert_silence_fill(gls_invert_work *w);
 int gls__invert_gap_between(const gls_invert_work *w, size_t a, size_t b);
 
 /* The 95 % intervals of Q and Ps per frame from w->q_var and w->ps_var
- * (NaN where a method gives none), and d ln Ps / d ln(mm per px) (the
+ * (and on two sides of q_asym from w->qa_var, of the right side's Q from
+ * w->qr_var; NaN where a method gives none), and d ln Ps / d ln(mm per px) (the
  * median over the fitted frames), into res (uncertainty.c). */
 void gls__invert_intervals(gls_invert_work *w, gls_invert_result *res);
 

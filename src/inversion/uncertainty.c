@@ -1,4 +1,5 @@
-/* The 95 % intervals of Q(t) and Ps(t) and the calibration's leverage on
+/* The 95 % intervals of Q(t), Ps(t) (and q_asym(t), the right side's Q
+ * on two sides) and the calibration's leverage on
  * Ps (issue 12, item 4; see invert_impl.h and docs/inversion.md,
  * "Uncertainty"). */
 #include <math.h>
@@ -15,25 +16,38 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The 95 % interval of a positive value x whose logarithm has variance
+ * var, into *lo, *hi (left as they are if var is not a variance). */
+static void log_interval(double x, double var, double *lo, double *hi)
+{
+    if (!(isfinite(var) && var >= 0.0))
+        return;
+    const double h = Z95 * sqrt(var);
+    *lo = x * exp(-h);
+    *hi = x * exp(h);
+}
+
 void gls__invert_intervals(gls_invert_work *w, gls_invert_result *res)
 {
     double *lever = w->scratch; /* free after the run */
     size_t m = 0;
     for (size_t k = 0; k < w->nk; k++) {
         res->q_lo[k] = res->q_hi[k] = res->ps_lo_pa[k] = res->ps_hi_pa[k] = NAN;
+        if (w->two_sided)
+            res->q_asym_lo[k] = res->q_asym_hi[k] = res->q_right_lo[k] =
+                res->q_right_hi[k] = NAN;
         if (!w->usable[k])
             continue;
         /* Intervals in the logarithm (Q and Ps are positive, their steps
          * relative), so they are asymmetric about the estimate. */
-        if (isfinite(w->q_var[k]) && w->q_var[k] >= 0.0) {
-            const double h = Z95 * sqrt(w->q_var[k]);
-            res->q_lo[k] = w->q[k] * exp(-h);
-            res->q_hi[k] = w->q[k] * exp(h);
-        }
-        if (isfinite(w->ps_var[k]) && w->ps_var[k] >= 0.0) {
-            const double h = Z95 * sqrt(w->ps_var[k]);
-            res->ps_lo_pa[k] = w->ps[k] * exp(-h);
-            res->ps_hi_pa[k] = w->ps[k] * exp(h);
+        log_interval(w->q[k], w->q_var[k], &res->q_lo[k], &res->q_hi[k]);
+        log_interval(w->ps[k], w->ps_var[k], &res->ps_lo_pa[k], &res->ps_hi_pa[k]);
+        if (w->two_sided) {
+            /* q_asym from its own step; the right side's Q = Q q_asym
+             * from the phase step's with q_asym's share (fast.c). */
+            log_interval(w->qa[k], w->qa_var[k], &res->q_asym_lo[k], &res->q_asym_hi[k]);
+            log_interval(w->q[k] * w->qa[k], w->qr_var[k], &res->q_right_lo[k],
+                         &res->q_right_hi[k]);
         }
         /* A calibration c (mm per px) scales every amplitude: p = H^-1(env)
          * moves by 1 / (d ln H / d ln p) per ln c, Q = f0 / F(p) by minus

@@ -21,7 +21,7 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->mp = gls_model_params_standard();
     w->nk = in->nframes;
     const size_t nk = w->nk;
-    if (nk > SIZE_MAX / (16 * sizeof(double)) - 1)
+    if (nk > SIZE_MAX / (64 * sizeof(double)) - 1)
         return GLS_ENOMEM;
     /* The tables over u = a0 Q / Ps, at the standard rest opening until
      * gls__rest_start sets the recording's. */
@@ -37,8 +37,9 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
     w->two_sided = in->x_right_m != NULL;
     /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution, nk for
-     * the variance of ln Q. */
-    w->q = malloc(35 * nk * sizeof(double));
+     * the variance of ln Q, 3 nk for the right side's local measures, 2 nk
+     * for the variances of ln q_asym and the right side's ln Q. */
+    w->q = malloc(40 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->silent = calloc(nk, sizeof *w->silent);
@@ -70,9 +71,14 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->ps_work = w->q + 29 * nk;
     w->ps_var = w->q + 33 * nk;
     w->q_var = w->q + 34 * nk;
+    w->env_loc_r = w->q + 35 * nk;
+    w->env_mod_loc_r = w->q + 36 * nk;
+    w->f0_loc_r = w->q + 37 * nk;
+    w->qa_var = w->q + 38 * nk;
+    w->qr_var = w->q + 39 * nk;
     for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
-        w->ps_var[k] = w->q_var[k] = NAN;
+        w->ps_var[k] = w->q_var[k] = w->qa_var[k] = w->qr_var[k] = NAN;
     }
     w->band_z = gsl_matrix_alloc(nk, BAND_P + 1 < nk ? BAND_P + 1 : nk);
     if (!w->band_z)

@@ -44,13 +44,19 @@ static const struct {
     [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
     [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
     [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_Q_ASYM_LO] = {"q_asym_lo", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_ASYM_HI] = {"q_asym_hi", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT_LO] = {"Q_right_lo", "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT_HI] = {"Q_right_hi", "%.6f", UNIT_SI},
 };
 
 /* The columns written for a one-sided fit come first; the right side's
  * (only after a two-sided fit) from ONE_SIDED_COLUMNS to REST_COLUMNS;
- * from REST_COLUMNS on (rest opening, intervals) always. */
+ * from REST_COLUMNS on (rest opening, intervals) always, but for the
+ * right side's intervals from RIGHT_INTERVALS on (two-sided only). */
 #define ONE_SIDED_COLUMNS GLS_PARAMS_Q_RIGHT
 #define REST_COLUMNS GLS_PARAMS_A0
+#define RIGHT_INTERVALS GLS_PARAMS_Q_ASYM_LO
 
 /* The flags column's words for the GLS_FRAME_* bits. */
 static const struct {
@@ -158,6 +164,14 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return r->ps_lo_pa ? r->ps_lo_pa[k] : NAN;
     case GLS_PARAMS_PS_HI:
         return r->ps_hi_pa ? r->ps_hi_pa[k] : NAN;
+    case GLS_PARAMS_Q_ASYM_LO:
+        return r->q_asym_lo ? r->q_asym_lo[k] : NAN;
+    case GLS_PARAMS_Q_ASYM_HI:
+        return r->q_asym_hi ? r->q_asym_hi[k] : NAN;
+    case GLS_PARAMS_Q_RIGHT_LO:
+        return r->q_right_lo ? r->q_right_lo[k] : NAN;
+    case GLS_PARAMS_Q_RIGHT_HI:
+        return r->q_right_hi ? r->q_right_hi[k] : NAN;
     case GLS_PARAMS_COLUMNS:
         break;
     }
@@ -173,7 +187,9 @@ int gls_params_column_present(const gls_invert_result *r, gls_params_column c)
 {
     if (!r || (unsigned)c >= GLS_PARAMS_COLUMNS)
         return 0;
-    return (int)c < ONE_SIDED_COLUMNS || (int)c >= REST_COLUMNS || r->two_sided;
+    if (r->two_sided)
+        return 1;
+    return (int)c < ONE_SIDED_COLUMNS || ((int)c >= REST_COLUMNS && (int)c < RIGHT_INTERVALS);
 }
 
 size_t gls_params_columns_of(const gls_invert_result *r)
