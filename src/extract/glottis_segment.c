@@ -14,6 +14,10 @@
 /* Quantile of a profile taken as its tissue reference: the profile
  * reaches far enough past the widest gap that most of it is tissue. */
 #define REF_QUANTILE 0.7
+/* Samples brighter than this times the frame's typical tissue level are
+ * specular highlights (tissue under even lighting stays within about
+ * 1.3 times of its median level along the glottis; highlights saturate). */
+#define HIGHLIGHT 1.5f
 /* A segmented component needs this many cells and seeds (one dark
  * pixel is noise). */
 #define MIN_CELLS 3
@@ -43,15 +47,32 @@ static void sample_frame(gls_glottis *g, const uint8_t *f)
 }
 
 /* The tissue reference of every profile: its 70th percentile, smoothed
- * along the glottis. Uses g->tmp as scratch. */
+ * along the glottis. Specular highlights are bright and small: a profile
+ * crossing a cluster of them would take them for tissue (and a grey
+ * contact line for gap), so samples brighter than HIGHLIGHT times the
+ * frame's typical level (the median over the profiles) are left out of
+ * the percentile. Uses g->tmp as scratch. */
 static void tissue_reference(gls_glottis *g)
 {
     const size_t rows = g->rows, plen = g->plen;
+    float *lvl = g->tmp + rows * plen - rows; /* last row's block, scratch */
     memcpy(g->tmp, g->img, rows * plen * sizeof *g->tmp);
     for (size_t i = 0; i < rows; i++)
-        g->tmp[i] = glottis_quantile(g->tmp + i * plen, plen, REF_QUANTILE);
-    /* tmp[0..rows) now holds the raw levels (row 0's block was reordered
-     * but its quantile was taken first). */
+        g->ref[i] = glottis_quantile(g->tmp + i * plen, plen, REF_QUANTILE);
+    memcpy(lvl, g->ref, rows * sizeof *lvl);
+    const float cap = HIGHLIGHT * glottis_quantile(lvl, rows, 0.5);
+    for (size_t i = 0; i < rows; i++) {
+        if (!(g->ref[i] > cap))
+            continue;
+        const float *p = g->img + i * plen;
+        float *b = g->tmp;
+        size_t m = 0;
+        for (size_t j = 0; j < plen; j++)
+            if (p[j] <= cap)
+                b[m++] = p[j];
+        g->ref[i] = m > plen / 4 ? glottis_quantile(b, m, REF_QUANTILE) : cap;
+    }
+    memcpy(g->tmp, g->ref, rows * sizeof *g->tmp);
     double sum = 0.0;
     size_t lo = 0, hi = 0; /* window [lo, hi) */
     for (size_t i = 0; i < rows; i++) {
