@@ -30,6 +30,9 @@ static const double DARK_LEVELS[] = {0.35, 0.45, 0.55, 0.65, 0.75};
 /* and is at least this elongated (square root of the ratio of its
  * principal moments). */
 #define MIN_ELONGATION 1.8
+/* A parent in the component tree continues the glottis if its axis is
+ * within this angle (degrees) of the chosen component's. */
+#define PARENT_DEG 10.0
 
 typedef struct {
     size_t area, border, label;
@@ -381,11 +384,13 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
     const double pad = 8.0 + 0.1 * (smax - smin);
     g->s_first = floor(smin - pad);
     g->rows = (size_t)(ceil(smax + pad) - g->s_first) + 1;
-    /* Footprint of the component on every profile (r, px). */
-    float *lo = s->t1, *hi = s->t2;
+    /* Footprint of the component on every profile (r, px): lo, hi of
+     * every marked pixel (the corridor's), slo, shi of the chosen ones
+     * (the seeds'). */
+    float *lo = s->t1, *hi = s->t2, *slo = s->t1 + g->rows, *shi = s->t2 + g->rows;
     for (size_t i = 0; i < g->rows; i++) {
-        lo[i] = INFINITY;
-        hi[i] = -INFINITY;
+        lo[i] = slo[i] = INFINITY;
+        hi[i] = shi[i] = -INFINITY;
     }
     double rmax = 0.0;
     for (size_t i = 0; i < np; i++) {
@@ -398,6 +403,10 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
             continue;
         lo[row] = fminf(lo[row], (float)rv);
         hi[row] = fmaxf(hi[row], (float)rv);
+        if (s->best[i] == 1) {
+            slo[row] = fminf(slo[row], (float)rv);
+            shi[row] = fmaxf(shi[row], (float)rv);
+        }
         rmax = fmax(rmax, fabs(rv));
     }
     g->half = (size_t)ceil(rmax) + 14;
@@ -422,9 +431,9 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
             last = (ptrdiff_t)i;
         }
     for (size_t i = 0; i < g->rows; i++) {
-        if (lo[i] <= hi[i]) {
-            g->seed_lo[i] = (int16_t)(int)fmax(0.0, floor(lo[i]) + half);
-            g->seed_hi[i] = (int16_t)(int)fmin((double)top, ceil(hi[i]) + half);
+        if (slo[i] <= shi[i]) {
+            g->seed_lo[i] = (int16_t)(int)fmax(0.0, floor(slo[i]) + half);
+            g->seed_hi[i] = (int16_t)(int)fmin((double)top, ceil(shi[i]) + half);
         } else {
             g->seed_lo[i] = 1;
             g->seed_hi[i] = 0;
@@ -497,11 +506,105 @@ static void merge_collinear(search *s, size_t b)
     }
 }
 
+/* Principal axis (unit vector) and its across spread (px, RMS) of the
+ * unweighted moments u of a component of area A. */
+static void axis_of(const double *u, double A, double *ux, double *uy,
+                    double *spread)
+{
+    const double mx = u[0] / A, my = u[1] / A;
+    const double sxx = u[2] / A - mx * mx, sxy = u[3] / A - mx * my;
+    const double syy = u[4] / A - my * my;
+    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
+    *ux = cos(phi);
+    *uy = sin(phi);
+    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+    *spread = sqrt(fmax(0.0, 0.5 * tr - sqrt(fmax(0.0, 0.25 * tr * tr - det))));
+}
+
+/* The glottis's measured extent, not the chosen level's: a level deep
+ * enough to separate the gap from its surround also cuts off its faint
+ * parts (a slit narrower than the blur, a part in dimmer light), so the
+ * chosen component's parents at the shallower levels (the component tree)
+ * are followed while they stay a glottis (changing, elongated, not at the
+ * field's edge), along the same axis (within PARENT_DEG) and about as
+ * narrow (across spread at most twice, plus 1 px). Their pixels past the
+ * chosen pixels' ends, within their band across the axis (plus 3 px), are
+ * marked 2 in s->best: the profiles and the corridor reach them, the
+ * seeds stay on the chosen pixels. */
+static void extend_by_parents(const gls_glottis *g, search *s, size_t lv_best)
+{
+    const size_t rw = s->rw, np = s->np;
+    double u[5] = {0, 0, 0, 0, 0};
+    size_t nb = 0;
+    for (size_t i = 0; i < np; i++)
+        if (s->best[i]) {
+            const double x = (double)(i % rw), y = (double)(i / rw);
+            u[0] += x;
+            u[1] += y;
+            u[2] += x * x;
+            u[3] += x * y;
+            u[4] += y * y;
+            nb++;
+        }
+    if (nb < MIN_AREA_PX)
+        return;
+    double bux, buy, bspread;
+    axis_of(u, (double)nb, &bux, &buy, &bspread);
+    const double mx = u[0] / (double)nb, my = u[1] / (double)nb;
+    double band = 0.0, smin = INFINITY, smax = -INFINITY;
+    for (size_t i = 0; i < np; i++)
+        if (s->best[i]) {
+            const double dx = (double)(i % rw) - mx, dy = (double)(i / rw) - my;
+            band = fmax(band, fabs(-dx * buy + dy * bux));
+            smin = fmin(smin, dx * bux + dy * buy);
+            smax = fmax(smax, dx * bux + dy * buy);
+        }
+    band += 3.0;
+    uint32_t *hits = (uint32_t *)s->counts; /* per candidate slot */
+    for (size_t lv = lv_best; lv-- > 0;) {
+        const float tau = (float)DARK_LEVELS[lv];
+        label_components(s, tau);
+        (void)score_candidates(g, s, tau);
+        const int32_t *slot_of = (const int32_t *)s->queue;
+        memset(hits, 0, s->ncand * sizeof *hits);
+        for (size_t i = 0; i < np; i++)
+            if (s->best[i] == 1 && s->label[i] >= 0 && slot_of[s->label[i]] >= 0)
+                hits[slot_of[s->label[i]]]++;
+        size_t top = 0;
+        for (size_t c = 1; c < s->ncand; c++)
+            top = hits[c] > hits[top] ? c : top;
+        if (s->ncand == 0 || 2 * (size_t)hits[top] < nb)
+            break;
+        const candidate *c = &s->cand[top];
+        double ux, uy, spread;
+        axis_of(c->u, (double)c->area, &ux, &uy, &spread);
+        if (c->change < MIN_AREA_CHANGE || c->elong < MIN_ELONGATION ||
+            !(c->score > 0.0) || fabs(ux * buy - uy * bux) > sin(PARENT_DEG * M_PI / 180.0) ||
+            spread > 2.0 * bspread + 1.0)
+            break;
+#ifdef GLS_GLOTTIS_DEBUG
+        if (getenv("GLS_DEBUG"))
+            fprintf(stderr, "extend by tau %.2f cand %zu (area %zu, spread %.1f vs %.1f)\n",
+                    tau, top, c->area, spread, bspread);
+#endif
+        const int32_t lab = (int32_t)c->label;
+        for (size_t i = 0; i < np; i++) {
+            if (s->label[i] != lab || s->best[i])
+                continue;
+            const double dx = (double)(i % rw) - mx, dy = (double)(i / rw) - my;
+            const double along = dx * bux + dy * buy;
+            if (fabs(-dx * buy + dy * bux) <= band && (along < smin || along > smax))
+                s->best[i] = 2;
+        }
+    }
+}
+
 gls_status glottis_find(gls_glottis *g, gls_diag *diag)
 {
     search s;
     gls_status st = search_alloc(&s, g);
     int found = 0;
+    size_t best_lv = 0;
     for (int pass = 0; pass < 2 && st == GLS_OK && !found; pass++) {
         /* A bright gap on a dark ground (a segmentation mask) is found in
          * the inverted frames. */
@@ -514,10 +617,13 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag)
             if (b < 0 || (found && !(s.cand[b].score > s.best_cand.score)))
                 continue;
             found = 1;
+            best_lv = lv;
             s.best_cand = s.cand[b];
             merge_collinear(&s, (size_t)b);
         }
     }
+    if (st == GLS_OK && found)
+        extend_by_parents(g, &s, best_lv);
     if (st == GLS_OK && !found) {
         g->invert = 0;
         gls_diag_set(diag, "no glottis found: nothing in the %s is a dark, "
