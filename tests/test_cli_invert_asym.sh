@@ -2,15 +2,12 @@
 # Both sides through the command line's default path (issue 11's
 # Must-holds, as tests/test_invert_asym.c checks them through the library
 # on noise-free recordings): a glide Q 1 -> 1.4, Ps 8 -> 12 cm H2O, 0.3 s
-# at 4000 Hz, 0.02 mm pixels, with q_asym 0.8, a ramp 1.0 -> 0.85 and
-# symmetric folds, each with 0.01 mm camera noise and three noise seeds
-# (so that a pass that holds at one draw only shows), and q_asym 1.2
+# at 4000 Hz, 0.02 mm pixels, with q_asym 0.8 and 1.2, a ramp 1.0 -> 0.85
+# and symmetric folds, each with 0.01 mm camera noise and three noise
+# seeds (so that a pass that holds at one draw only shows), and q_asym 1.2
 # without noise. Medians over the frames 20 ms in from the ends, against
 # the schedule that made them: each side's Q within 0.5 %, Ps within 2 %,
 # q_asym within 0.5 % (symmetric: 0.3 % of 1).
-# Not here because it does not hold: q_asym 1.2 with camera noise (0.005
-# or 0.01 mm) loses a cycle in the first 20-30 ms at some seeds and ends
-# with Ps 2-4 % low (docs/inversion.md, "Both sides").
 bin="$1"
 . "$(dirname "$0")/lib.sh"
 
@@ -53,6 +50,7 @@ run() { # QA0 QA1 NOISE SEED
 
 for seed in 1 2 3; do
   run 0.8 0.8 0.01 "$seed"
+  run 1.2 1.2 0.01 "$seed"
   run 1.0 0.85 0.01 "$seed"
   run 1.0 1.0 0.01 "$seed"
 done
