@@ -279,7 +279,7 @@ gls_status gls__rest_start(gls_invert_work *w);
 /* One step of the rest opening from the last simulation (w->x_model): a
  * safeguarded Newton step on the closure index, times gain; the knots are
  * remapped to keep their steady f0 and amplitude. *step_m2 is the change.
- * With a fixed rest opening it only measures the model. */
+ * With a fixed rest opening it does nothing. */
 gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2);
 /* Gives the fit up: back to the standard rest opening, knots remapped
  * (after a first pass that could not align the model there). Returns

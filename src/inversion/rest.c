@@ -398,9 +398,11 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
 {
     gls__rest *r = &w->rest;
     *step_m2 = 0.0;
-    measure_model(w);
+    /* A fixed rest opening needs no measurement here (the report measures
+     * the final model). */
     if (!r->fit)
         return GLS_OK;
+    measure_model(w);
     /* Newton on the mean closure error through the table's slope at each
      * knot (d c / d a0 = c'(u) / p), kept within the bracket the signs of
      * the errors so far have closed. */
