@@ -112,6 +112,41 @@ else
   bad "verify --out --plot"
 fi
 
+# Issue 12 through the defaults, both columns as simulate writes them
+# (the two-sided fit): Ps tremor +-20 % at 5 Hz while Q glides 1 -> 1.5
+# over 1 s. Median |dPs|/Ps and |dQ|/Q over the central 90 % against the
+# schedule's formulas; converged; the intervals of both sides written.
+awk 'BEGIN { print "time_s,Q,ps_cmH2O"; for (i = 0; i <= 2000; i++) { t = i * 0.0005;
+  printf "%.5f,%.6f,%.6f\n", t, 1 + 0.5 * t, 8 * (1 + 0.2 * sin(2 * 3.14159265358979 * 5 * t)) } }' \
+  >"$tmp/trem_s.csv"
+if "$bin" simulate --schedule "$tmp/trem_s.csv" -o "$tmp/trem.csv" 2>/dev/null &&
+   "$bin" invert "$tmp/trem.csv" -o "$tmp/trem_p.csv" --summary "$tmp/trem.json" 2>"$tmp/err"; then
+  awk -F, '/^#/ {next} !h {for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next}
+    { t = $c["time_s"]; if (t < 0.05 || t > 0.95) next;
+      p = $c["ps_cmH2O"]; q = $c["Q"]; if (p == "nan") { print 1, 1; next }
+      ep = p / (8 * (1 + 0.2 * sin(2 * 3.14159265358979 * 5 * t))) - 1; eq = q / (1 + 0.5 * t) - 1;
+      print (ep < 0 ? -ep : ep), (eq < 0 ? -eq : eq) }' "$tmp/trem_p.csv" >"$tmp/trem_e"
+  median_of() { cut -d' ' -f"$1" "$tmp/trem_e" | sort -g | awk '{v[NR] = $1} END {print NR ? v[int((NR + 1) / 2)] : ""}'; }
+  mp=$(median_of 1); mq=$(median_of 2)
+  conv=$(sed -n 's/.*"converged":[[:space:]]*\([a-z]*\).*/\1/p' "$tmp/trem.json" | head -1)
+  awk -v p="$mp" -v q="$mq" 'BEGIN { exit !(p != "" && p + 0 <= 0.03 && q + 0 <= 0.003) }' &&
+    [ "$conv" = true ] && grep -q ',q_asym_lo,q_asym_hi,Q_right_lo,Q_right_hi,flags$' "$tmp/trem_p.csv" &&
+    ok "both sides by default, Ps tremor 5 Hz +-20 %: median |dPs|/Ps $mp (<= 0.03), |dQ|/Q $mq, converged $conv, intervals of both sides" ||
+    bad "both sides by default, Ps tremor 5 Hz +-20 %: median |dPs|/Ps $mp (bar 0.03), |dQ|/Q $mq (bar 0.003), converged '$conv'; $(cat "$tmp/err")"
+else
+  bad "simulate/invert of the tremor: $(cat "$tmp/err")"
+fi
+# The paper method computes no intervals: no columns, and it says so.
+if "$bin" invert "$tmp/rec.csv" --method paper --side left --max-iterations 40 \
+     -o "$tmp/pp.csv" 2>"$tmp/err"; then
+  ! grep -v '^#' "$tmp/pp.csv" | head -1 | grep -q 'Q_lo' &&
+    grep -q '^# no 95 % intervals' "$tmp/pp.csv" && grep -q 'no 95 % intervals' "$tmp/err" &&
+    ok "paper: no interval columns, and the table and stderr say so" ||
+    bad "paper: interval columns or no word of them: $(grep -v '^#' "$tmp/pp.csv" | head -1); $(cat "$tmp/err")"
+else
+  bad "invert --method paper: $(cat "$tmp/err")"
+fi
+
 expect() { # code pattern -- args
   local code="$1" pat="$2"; shift 3
   expect_fail "$code" "$pat" "$tmp/out.csv" -- "$bin" invert "$@"

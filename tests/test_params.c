@@ -19,6 +19,7 @@ static char tmpdir[256];
 static void test_round_trip(void)
 {
     double t[N], fe[N], fm[N], ee[N], em[N], q[N], ps[N], psm[N], qa[N];
+    double iv[8][N]; /* the intervals: Q, Ps, q_asym, Q_right (lo, hi) */
     unsigned flags[N];
     for (int k = 0; k < N; k++) {
         t[k] = 0.025 + 0.005 * k;
@@ -30,6 +31,8 @@ static void test_round_trip(void)
         ps[k] = (8.0 + 0.2 * k) * GLS_PA_PER_CMH2O;
         psm[k] = ps[k] - 3.0;
         qa[k] = 0.9 + 0.03 * k;
+        for (int i = 0; i < 8; i++)
+            iv[i][k] = (i < 2 || i > 3 ? 1.0 : GLS_PA_PER_CMH2O) * (0.9 + 0.05 * i);
         flags[k] = 0;
     }
     fe[2] = NAN; /* unvoiced: no f0 */
@@ -47,6 +50,8 @@ static void test_round_trip(void)
     r.q = q;
     r.q_asym = qa;
     r.two_sided = 1; /* every column, the right side's too */
+    r.q_lo = iv[0], r.q_hi = iv[1], r.ps_lo_pa = iv[2], r.ps_hi_pa = iv[3];
+    r.q_asym_lo = iv[4], r.q_asym_hi = iv[5], r.q_right_lo = iv[6], r.q_right_hi = iv[7];
     r.ps_pa = ps;
     r.ps_mean_pa = psm;
     r.flags = flags;
@@ -62,6 +67,16 @@ static void test_round_trip(void)
     const gls_params_info info = {"rec.csv", "right", "fast", 0, NULL, NULL};
     CHECK(gls_params_write(fp, &r, &info) == GLS_OK, "parameter table written");
     fclose(fp);
+    /* A method that computes no intervals (the paper method): no interval
+     * columns, the rest opening's still. */
+    gls_invert_result r0 = r;
+    r0.q_lo = NULL;
+    CHECK(!gls_params_column_present(&r0, GLS_PARAMS_Q_LO) &&
+              !gls_params_column_present(&r0, GLS_PARAMS_PS_HI) &&
+              !gls_params_column_present(&r0, GLS_PARAMS_Q_RIGHT_HI) &&
+              gls_params_column_present(&r0, GLS_PARAMS_XI0) &&
+              gls_params_columns_of(&r0) == GLS_PARAMS_Q_LO,
+          "no intervals: %zu columns, none of Q_lo .. Q_right_hi", gls_params_columns_of(&r0));
 
     /* The header: the column list in order, then flags. */
     char line[512], header[512] = "";
@@ -124,7 +139,8 @@ static void test_round_trip(void)
             m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k], q[k] * qa[k], qa[k],
             m0.m1_kg / (q[k] * qa[k]), m0.m2_kg / (q[k] * qa[k]),
             m0.k1_n_per_m * q[k] * qa[k], m0.k2_n_per_m * q[k] * qa[k],
-            m0.kc_n_per_m * q[k] * qa[k]};
+            m0.kc_n_per_m * q[k] * qa[k], 0.0, 0.0, iv[0][k], iv[1][k], iv[2][k],
+            iv[3][k], iv[4][k], iv[5][k], iv[6][k], iv[7][k]};
         for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
             const double got = p->col[c][k];
             if (isnan(want_si[c]))
@@ -139,7 +155,9 @@ static void test_round_trip(void)
         0.5e-6, 0.5e-4, 0.5e-4, 0.5e-8, 0.5e-8, 0.5e-6,
         0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O,
         0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-6, 0.5e-6,
-        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4};
+        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-11, 0.5e-9, 0.5e-6, 0.5e-6,
+        0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-6, 0.5e-6,
+        0.5e-6, 0.5e-6};
     for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)
         CHECK(worst[c] <= half_ulp[c] * (1.0 + 1e-9),
               "%s: read back within half the printed precision (%.3g <= %.3g)",

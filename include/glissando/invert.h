@@ -225,8 +225,9 @@ typedef struct {
     double rest_opening_m2;
     int rest_fitted;
     double open_quotient_exp[2], open_quotient_model[2];
-    /* 95 % intervals per frame (NaN where the method gives none: the
-     * paper method, unfitted frames): Q from the phase step's and Ps from
+    /* 95 % intervals per frame (NaN at unfitted frames; all NULL, and
+     * the note says so, after a method that computes none: the paper
+     * method): Q from the phase step's and Ps from
      * the amplitude step's least-squares system, each its Bayesian
      * (Wahba) posterior variance with the residual noise measured on the
      * recording (docs/inversion.md, "Uncertainty"). After a two-sided fit

@@ -51,7 +51,8 @@ typedef enum {
      * the model ran with, fitted or given (constant over the recording): */
     GLS_PARAMS_A0,         /* a0_mm2: a01 = a02, both sides (m^2) */
     GLS_PARAMS_XI0,        /* xi0_mm: rest half-width a0 / (2 l) (m) */
-    /* 95 % intervals (issue 12; nan where the method gives none): */
+    /* 95 % intervals (issue 12; nan at unfitted frames; absent after a
+     * method that computes none, the paper method): */
     GLS_PARAMS_Q_LO,       /* Q_lo */
     GLS_PARAMS_Q_HI,       /* Q_hi */
     GLS_PARAMS_PS_LO,      /* ps_lo_cmH2O (Pa) */
@@ -119,7 +120,8 @@ gls_status gls_params_write_file(const char *path, const gls_invert_result *r,
 
 /* Non-zero if the table of r has column c: the right side's columns
  * (Q_right to kc_right_N_per_m, q_asym_lo to Q_right_hi) only after a
- * two-sided fit, every other column always. */
+ * two-sided fit, the intervals (Q_lo to Q_right_hi) only if r has them
+ * (r->q_lo not NULL), every other column always. */
 int gls_params_column_present(const gls_invert_result *r, gls_params_column c);
 
 /* Returns the number of numeric columns the table of r has. */

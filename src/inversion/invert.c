@@ -295,6 +295,12 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     for (size_t i = 0; i < sizeof notes / sizeof notes[0]; i++)
         note_spans(res->note, sizeof res->note, in, w->flags, notes[i].bit,
                    notes[i].what);
+    if (!res->q_lo) {
+        const size_t len = strlen(res->note);
+        snprintf(res->note + len, sizeof res->note - len,
+                 "%sno 95 %% intervals: the %s method does not compute them",
+                 len ? "; " : "", gls_invert_method_name(w->o->method));
+    }
 }
 
 gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,

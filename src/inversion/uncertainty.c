@@ -61,6 +61,15 @@ void gls__invert_intervals(gls_invert_work *w, gls_invert_result *res)
         if (sh > 0.0)
             lever[m++] = (1.0 - sf) / sh;
     }
+    /* A method that gives no variances (the paper method) has no
+     * intervals: the columns are left out, not written as nan. */
+    size_t given = 0;
+    for (size_t k = 0; k < w->nk; k++)
+        given += isfinite(res->q_lo[k]) || isfinite(res->ps_lo_pa[k]);
+    if (given == 0) {
+        res->q_lo = res->q_hi = res->ps_lo_pa = res->ps_hi_pa = NULL;
+        res->q_asym_lo = res->q_asym_hi = res->q_right_lo = res->q_right_hi = NULL;
+    }
     if (m > 0) {
         qsort(lever, m, sizeof *lever, cmp_double);
         res->d_ln_ps_d_ln_mm_per_px = m % 2 ? lever[m / 2]

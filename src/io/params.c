@@ -187,6 +187,8 @@ int gls_params_column_present(const gls_invert_result *r, gls_params_column c)
 {
     if (!r || (unsigned)c >= GLS_PARAMS_COLUMNS)
         return 0;
+    if (c >= GLS_PARAMS_Q_LO && !r->q_lo)
+        return 0; /* a method that computes no intervals */
     if (r->two_sided)
         return 1;
     return (int)c < ONE_SIDED_COLUMNS || ((int)c >= REST_COLUMNS && (int)c < RIGHT_INTERVALS);
@@ -260,6 +262,9 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
                 "from the midline at rest (negative: pressed)\n",
             r->rest_fitted ? "fitted to the closed phase" : "as given");
+    if (!r->q_lo)
+        fprintf(fp, "# no 95 %% intervals (Q_lo, Q_hi, ps_lo_cmH2O, ps_hi_cmH2O): "
+                    "the %s method does not compute them\n", info->method);
     /* The columns: the one-sided ones, the right side's after a two-sided
      * fit, the rest opening's. */
     int cols[GLS_PARAMS_COLUMNS], ncols = 0;
