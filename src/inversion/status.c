@@ -35,6 +35,16 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res)
         gls__invert_analyze_local(w, w->x_model, f0_mod_loc, env_mod_loc) != GLS_OK)
         for (size_t k = 0; k < w->nk; k++)
             w->env_loc[k] = NAN;
+    /* Both sides: the right side's local envelopes too (a misfit of
+     * either side is one; f0 into the left's scratch, not used). */
+    double *env_r = w->scratch + 2 * w->nk, *env_mod_r = w->scratch + 3 * w->nk;
+    for (size_t k = 0; k < w->nk; k++)
+        env_r[k] = env_mod_r[k] = NAN;
+    if (w->two_sided &&
+        (gls__invert_analyze_local(w, w->in->x_right_m, f0_mod_loc, env_r) != GLS_OK ||
+         gls__invert_analyze_local(w, w->x_model_r, f0_mod_loc, env_mod_r) != GLS_OK))
+        for (size_t k = 0; k < w->nk; k++)
+            env_r[k] = NAN;
     double sp = 0.0;
     size_t np = 0, n_f0 = 0, n_env = 0, n_ph = 0, n_unfit = 0;
     for (size_t k = 0; k < w->nk; k++) {
@@ -70,8 +80,10 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res)
         const double se = isfinite(w->amp_se[k]) ? 3.0 * w->amp_se[k] : 0.0;
         const double bar_env = fmax(o->env_bar, se);
         const double dl = env_mod_loc[k] / w->env_loc[k] - 1.0;
+        const double dr = env_mod_r[k] / env_r[k] - 1.0;
         if (!(fabs(de) <= bar_env) ||
-            (isfinite(w->env_loc[k]) && !(fabs(dl) <= bar_env))) {
+            (isfinite(w->env_loc[k]) && !(fabs(dl) <= bar_env)) ||
+            (isfinite(env_r[k]) && !(fabs(dr) <= bar_env))) {
             w->flags[k] |= GLS_FRAME_ENV_MISFIT;
             n_env++;
         }
