@@ -8,9 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Half-width (profiles) of the running mean that smooths the tissue
- * reference along the glottis: it follows vignetting, not the gap. */
+/* Half-widths (profiles) of the running means that smooth the tissue
+ * reference along the glottis: a local one (it follows vignetting) and a
+ * regional one; the dimmer of the two is taken (see tissue_reference). */
 #define REF_SMOOTH_ROWS 8
+#define REF_LONG_ROWS 32
 /* Quantile of a profile taken as its tissue reference: the profile
  * reaches far enough past the widest gap that most of it is tissue. */
 #define REF_QUANTILE 0.7
@@ -47,7 +49,13 @@ static void sample_frame(gls_glottis *g, const uint8_t *f)
 }
 
 /* The tissue reference of every profile: its 70th percentile, smoothed
- * along the glottis. Specular highlights are bright and small: a profile
+ * along the glottis, the dimmer of its local mean (+-REF_SMOOTH_ROWS
+ * profiles) and its regional one (+-REF_LONG_ROWS). The profiles beside
+ * the gap run mostly over the lit fold edges, whose level (with the local
+ * mean alone) set the threshold high enough to put the edges 0.4-1.5 px
+ * outside the gap of the BAGLS reference masks on every clip; where the
+ * lighting falls off (a vignetted end) the local level is the dimmer and
+ * keeps the shading out of the gap. Specular highlights are bright and small: a profile
  * crossing a cluster of them would take them for tissue (and a grey
  * contact line for gap), so samples brighter than HIGHLIGHT times the
  * frame's typical level (the median over the profiles) are left out of
@@ -73,17 +81,20 @@ static void tissue_reference(gls_glottis *g)
         g->ref[i] = m > plen / 4 ? glottis_quantile(b, m, REF_QUANTILE) : cap;
     }
     memcpy(g->tmp, g->ref, rows * sizeof *g->tmp);
-    double sum = 0.0;
-    size_t lo = 0, hi = 0; /* window [lo, hi) */
-    for (size_t i = 0; i < rows; i++) {
-        const size_t want_hi = i + REF_SMOOTH_ROWS + 1 < rows
-                                   ? i + REF_SMOOTH_ROWS + 1 : rows;
-        const size_t want_lo = i > REF_SMOOTH_ROWS ? i - REF_SMOOTH_ROWS : 0;
-        while (hi < want_hi)
-            sum += g->tmp[hi++];
-        while (lo < want_lo)
-            sum -= g->tmp[lo++];
-        g->ref[i] = (float)(sum / (double)(hi - lo));
+    for (int pass = 0; pass < 2; pass++) {
+        const size_t hw = pass ? REF_LONG_ROWS : REF_SMOOTH_ROWS;
+        double sum = 0.0;
+        size_t lo = 0, hi = 0; /* window [lo, hi) */
+        for (size_t i = 0; i < rows; i++) {
+            const size_t want_hi = i + hw + 1 < rows ? i + hw + 1 : rows;
+            const size_t want_lo = i > hw ? i - hw : 0;
+            while (hi < want_hi)
+                sum += g->tmp[hi++];
+            while (lo < want_lo)
+                sum -= g->tmp[lo++];
+            const float m = (float)(sum / (double)(hi - lo));
+            g->ref[i] = pass ? fminf(g->ref[i], m) : m;
+        }
     }
 }
 
