@@ -540,6 +540,46 @@ static double acf_period(const double *x, size_t n)
     return (double)lag_best;
 }
 
+/* A real clip without a glottis is refused with one line: its first
+ * frame frozen (a dark elongated gap whose size never changes), and a
+ * region of the frame that holds no glottis (the upper corners, tissue
+ * and vignetted edge; the BAGLS 0 glottis is in the centre). */
+static void real_refusals(const gls_clip *c)
+{
+    gls_clip *still = NULL;
+    gls_diag d;
+    if (gls_clip_alloc(&still, c->width, c->height, c->n) != GLS_OK)
+        return;
+    for (size_t k = 0; k < still->n; k++)
+        memcpy(gls_clip_frame(still, k), gls_clip_frame(c, 0),
+               c->width * c->height);
+    gls_glottis *g = NULL;
+    gls_diag_clear(&d);
+    gls_status st = gls_glottis_extract(still, NULL, &g, &d);
+    CHECK(st == GLS_ENODATA && g == NULL && strchr(d.message, '\n') == NULL &&
+              strstr(d.message, "no glottis") != NULL,
+          "BAGLS 0 frozen at its first frame: refused in one line (%s)",
+          d.message);
+    gls_glottis_free(g);
+    gls_clip_free(still);
+    const size_t side = c->width / 4;
+    for (int corner = 0; corner < 2; corner++) {
+        gls_glottis_options o = gls_glottis_default_options();
+        o.have_roi = 1;
+        o.roi_x = corner ? c->width - side : 0;
+        o.roi_y = 0;
+        o.roi_w = side;
+        o.roi_h = side;
+        g = NULL;
+        gls_diag_clear(&d);
+        st = gls_glottis_extract(c, &o, &g, &d);
+        CHECK(st == GLS_ENODATA && g == NULL && strchr(d.message, '\n') == NULL,
+              "BAGLS 0, a corner without the glottis: refused in one line (%s)",
+              d.message);
+        gls_glottis_free(g);
+    }
+}
+
 static void test_real_clips(void)
 {
     const char *clips[] = {"openhsv_oscillating_vocal_folds.mp4", "bagls_0.mp4",
@@ -601,6 +641,8 @@ static void test_real_clips(void)
             }
             if (i == 3)
                 CHECK(geo->bright_gap, "the segmentation mask is a bright gap");
+            if (i == 1)
+                real_refusals(c);
             /* By eye in the overlays: BAGLS 0 near vertical, leaning a
              * little clockwise; BAGLS 42 a spindle leaning about 20 deg. */
             if (i == 1)
