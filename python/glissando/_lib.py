@@ -254,9 +254,14 @@ class InvertResult(Structure):
                 ("open_quotient_exp", c_double * 2),
                 ("open_quotient_model", c_double * 2),
                 ("q_lo", DP), ("q_hi", DP), ("ps_lo_pa", DP), ("ps_hi_pa", DP),
+                ("q_asym_lo", DP), ("q_asym_hi", DP), ("q_right_lo", DP),
+                ("q_right_hi", DP),
                 ("d_ln_ps_d_ln_mm_per_px", c_double),
                 ("note", c_char * 512),
-                ("status", c_char * 256)]
+                ("status", c_char * 256),
+                ("reach", c_uint), ("rest_pressed_limit_m2", c_double),
+                ("open_quotient_floor", c_double),
+                ("ps_median_pa", c_double), ("reach_text", c_char * 512)]
 
 
 class ParamsInfo(Structure):
@@ -267,7 +272,7 @@ class ParamsInfo(Structure):
                 ("meta_values", POINTER(c_char_p))]
 
 
-PARAMS_COLUMNS = 26  # GLS_PARAMS_COLUMNS (params.h)
+PARAMS_COLUMNS = 30  # GLS_PARAMS_COLUMNS (params.h)
 
 
 class Params(Structure):

@@ -10,14 +10,19 @@
  * close while they do; the trough how far they stay apart when they do
  * not; where they close, the trough is camera noise and does not count),
  * which increases with u throughout the model's reach and is continuous
- * (the open quotient reaches 1 where the trough passes the level). Per knot it is measured over one period
- * of the recording, and the same way on the model, so that sampling and
- * windowing cancel between the two. */
+ * (the open quotient reaches 1 where the trough passes the level). Per
+ * knot it is measured over one period of the recording, and the same way
+ * on the model seen through the recording's camera (its noise and pixel,
+ * estimated from the recording), so that sampling, windowing and the
+ * camera cancel between the two. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/camera.h"
 #include "inversion/invert_impl.h"
 
 /* The trough of a window: the mean of its lowest REST_TROUGH_FRACTION of
@@ -36,18 +41,28 @@
  * that misses the narrowest openings makes it look more closed (by about
  * 0.025 on test_cli_video_e2e's clean video). A recording whose index is
  * within REST_GATE + REST_GATE_NOISE (sigma / peak)^2 of the standard rest
- * opening's keeps the standard (its closure says nothing more); beyond,
- * a0 is fitted. sigma is the camera's noise (pixels included), from the
- * residual of a 5-point quadratic smoothing (Savitzky-Golay), whose
+ * opening's starts at the standard, and the first pass decides, with the
+ * model seen through the camera, whether it is fitted after all
+ * (REST_GATE_MATCHED); beyond, a0 is fitted from the closed form. sigma
+ * is the camera's noise (pixels included), from the residual of a
+ * 5-point quadratic smoothing (Savitzky-Golay), whose
  * standard deviation is 0.72 sigma for white noise; the (sigma / peak)^2
  * law is an empirical bound (the tail of the noise past the open level),
  * fitted to verify's cameras. */
 #define REST_GATE 0.03
 #define REST_GATE_NOISE 40.0
+/* The gate once the model is measured through the recording's camera
+ * (the first pass): what is left is the extraction's own bias (an
+ * extraction from video that misses the narrowest openings: 0.025 on
+ * test_cli_video_e2e's clean video). */
+#define REST_GATE_MATCHED 0.03
 /* The start's search: a0 from REST_GRID_LO to REST_GRID_HI (m^2). */
 #define REST_GRID_LO (-8e-6)
 #define REST_GRID_HI (17e-6)
 #define REST_GRID_N 101
+/* Draws of the recording's camera noise put on the model per measurement
+ * (the mean over them: the model's closure as the camera would see it). */
+#define REST_CAMERA_DRAWS 4
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -66,12 +81,17 @@ gls_status gls__rest_alloc(gls_invert_work *w)
     r->hi_m2 = INFINITY;
     /* A period at the slowest f0 the analysis reports (50 Hz floor). */
     r->win_cap = (size_t)ceil(w->in->fs_hz / 40.0) + 4;
-    if (w->in->n > SIZE_MAX / sizeof(double) - 10 * nk - r->win_cap)
+    if (w->in->n > (SIZE_MAX / sizeof(double) - 15 * nk - r->win_cap) / 2)
         return GLS_ENOMEM;
-    /* The window, then (at the start only) room for the noise estimate. */
-    r->buf = malloc((10 * nk + r->win_cap + w->in->n) * sizeof(double));
+    /* The window, then (at the start only) room for the noise estimate,
+     * which then holds the model's camera copies; the draws' sums. */
+    r->buf = malloc((15 * nk + r->win_cap + 2 * w->in->n) * sizeof(double));
     if (!r->buf)
         return GLS_ENOMEM;
+    r->cam = r->buf + 10 * nk + r->win_cap;
+    r->cam_sum = r->cam + 2 * w->in->n;
+    r->cam_sigma_m = r->cam_quant_m = 0.0;
+    r->gated = 0;
     r->c_exp = r->buf;
     r->c_mod = r->buf + nk;
     for (int a = 0; a < 2; a++) {
@@ -175,6 +195,68 @@ static double camera_noise(const double *x, size_t n, double *scratch)
     return 1.4826 * scratch[m / 2] / 0.72;
 }
 
+/* The pixel of x (n samples, m): the step of the grid that every positive
+ * value sits on (within 1e-6 of a step), if the values' smallest gap
+ * gives one; else 0. scratch holds n. */
+static double camera_pixel(const double *x, size_t n, double *scratch)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (x[i] > 0.0)
+            scratch[m++] = x[i];
+    if (m < 8)
+        return 0.0;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    double q = INFINITY;
+    for (size_t i = 1; i < m; i++)
+        if (scratch[i] - scratch[i - 1] > 1e-9 * scratch[m - 1])
+            q = fmin(q, scratch[i] - scratch[i - 1]);
+    if (!isfinite(q))
+        return 0.0;
+    for (size_t i = 0; i < m; i++)
+        if (fabs(scratch[i] / q - nearbyint(scratch[i] / q)) > 1e-6 * fmax(1.0, scratch[i] / q))
+            return 0.0;
+    return q;
+}
+
+/* The model's closure measured through the recording's camera: the mean
+ * over REST_CAMERA_DRAWS draws of its noise (fixed seeds, so every pass
+ * and run sees the same draws) and its pixel; as measure_pair without a
+ * camera. */
+static void measure_model(gls_invert_work *w)
+{
+    gls__rest *r = &w->rest;
+    const size_t n = w->n_model < w->in->n ? w->n_model : w->in->n, nk = w->nk;
+    if (!(r->cam_sigma_m > 0.0) && !(r->cam_quant_m > 0.0)) {
+        measure_pair(w, w->x_model, w->x_model_r, n, r->oq_mod, r->ci_mod, r->c_mod);
+        return;
+    }
+    double *sum = r->cam_sum;
+    memset(sum, 0, 5 * nk * sizeof *sum);
+    double *l = r->cam, *rt = w->x_model_r ? r->cam + n : NULL;
+    for (unsigned d = 0; d < REST_CAMERA_DRAWS; d++) {
+        memcpy(l, w->x_model, n * sizeof *l);
+        gls_status st = gls_camera_apply(l, n, r->cam_sigma_m, r->cam_quant_m, 1 + d);
+        if (rt && st == GLS_OK) {
+            memcpy(rt, w->x_model_r, n * sizeof *rt);
+            st = gls_camera_apply(rt, n, r->cam_sigma_m, r->cam_quant_m, 101 + d);
+        }
+        if (st != GLS_OK) { /* out of memory for the noise: measured clean */
+            measure_pair(w, w->x_model, w->x_model_r, n, r->oq_mod, r->ci_mod, r->c_mod);
+            return;
+        }
+        measure_pair(w, l, rt, n, r->oq_mod, r->ci_mod, r->c_mod);
+        const double *v[5] = {r->oq_mod[0], r->oq_mod[1], r->ci_mod[0], r->ci_mod[1], r->c_mod};
+        for (size_t j = 0; j < 5; j++)
+            for (size_t k = 0; k < nk; k++)
+                sum[j * nk + k] += v[j][k];
+    }
+    double *v[5] = {r->oq_mod[0], r->oq_mod[1], r->ci_mod[0], r->ci_mod[1], r->c_mod};
+    for (size_t j = 0; j < 5; j++)
+        for (size_t k = 0; k < nk; k++)
+            v[j][k] = sum[j * nk + k] / REST_CAMERA_DRAWS;
+}
+
 /* The closure index the table predicts at knot pressure p_pa (the model at
  * its current rest opening). */
 static double table_closure(const gls_similarity *s, double p_pa)
@@ -229,15 +311,19 @@ gls_status gls__rest_start(gls_invert_work *w)
     gls__rest *r = &w->rest;
     const gls_invert_input *in = w->in;
     measure_pair(w, in->x_m, in->x_right_m, in->n, r->oq_exp, r->ci_exp, r->c_exp);
+    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
+    if (in->x_right_m)
+        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
+    /* The camera to put on the model: the pixel, and the Gaussian part of
+     * the noise (the pixel's own, q^2 / 12, taken off). */
+    r->cam_quant_m = camera_pixel(in->x_m, in->n, r->win + r->win_cap);
+    r->cam_sigma_m = sqrt(fmax(0.0, noise * noise - r->cam_quant_m * r->cam_quant_m / 12.0));
     if (!r->fit)
         return rest_set(w, r->a0_m2);
     /* Closed form on the median knot: the a0 whose steady state at the
      * median envelope has the median closure index. The index increases
      * with u, and u with a0, so the grid's sign change brackets it. */
     double *scratch = r->c_mod;
-    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
-    if (in->x_right_m)
-        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
     const double c_med = median_finite(r->c_exp, w->nk, scratch);
     const double env_med = median_finite(w->env_exp, w->nk, scratch);
     if (!isfinite(c_med) || !isfinite(env_med))
@@ -247,7 +333,7 @@ gls_status gls__rest_start(gls_invert_work *w)
     const double rel = noise / env_med;
     const double gate = REST_GATE + REST_GATE_NOISE * rel * rel;
     if (isfinite(c_std) && fabs(c_med - c_std) < gate) {
-        r->fit = 0;
+        r->gated = 1;
         return rest_set(w, r->a0_m2);
     }
     double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
@@ -305,7 +391,7 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
 {
     gls__rest *r = &w->rest;
     *step_m2 = 0.0;
-    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    measure_model(w);
     if (!r->fit)
         return GLS_OK;
     /* Newton on the mean closure error through the table's slope at each
@@ -330,6 +416,16 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
     if (m == 0)
         return GLS_OK;
     const double err = se / (double)m, slope = sg / (double)m;
+    if (r->gated) {
+        /* The first pass at the gated start: the model through the
+         * recording's camera against the recording. Within
+         * REST_GATE_MATCHED the start stays (not fitted). */
+        r->gated = 0;
+        if (fabs(err) < REST_GATE_MATCHED) {
+            r->fit = 0;
+            return GLS_OK;
+        }
+    }
     if (err > 0.0)
         r->lo_m2 = fmax(r->lo_m2, a0);
     else
@@ -389,16 +485,112 @@ static double median_usable(gls_invert_work *w, const double *v, double *scratch
     return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
 }
 
+/* The lowest open quotient of the rest table: the model's floor at any
+ * rest opening (its pressed end). */
+static double open_quotient_floor(void)
+{
+    const gls_similarity_rest_table *t = gls_similarity_rest_builtin();
+    double m = INFINITY;
+    for (size_t i = 0; i < t->n; i++)
+        m = fmin(m, t->open_quotient[i]);
+    return m;
+}
+
+/* Appends printf-style text to buf (cap bytes), truncating. */
+static void append(char *buf, size_t cap, const char *fmt, ...)
+{
+    const size_t len = strlen(buf);
+    if (len + 1 >= cap)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf + len, cap - len, fmt, ap);
+    va_end(ap);
+}
+
+/* The model's reach (docs/inversion.md, "The model's reach"): which of
+ * GLS_REACH_* hold, with the numbers, into res (after the open quotients).
+ * The text has no parentheses, so that a figure's caption can carry it. */
+static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scratch)
+{
+    gls__rest *r = &w->rest;
+    res->reach = 0;
+    res->reach_text[0] = '\0';
+    res->open_quotient_floor = open_quotient_floor();
+    /* The pressed limit the fit keeps: REST_MARGIN inside the table's at
+     * every fitted knot, so the least pressed of them. */
+    double limit = -INFINITY;
+    size_t m = 0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        double lo, hi;
+        gls_similarity_rest_reach(w->sim, w->ps[k] / w->q[k], &lo, &hi);
+        if (isfinite(lo))
+            limit = fmax(limit, REST_MARGIN * lo);
+        scratch[m++] = w->ps[k];
+    }
+    res->rest_pressed_limit_m2 = isfinite(limit) ? limit : NAN;
+    qsort(scratch, m, sizeof *scratch, cmp_double);
+    res->ps_median_pa = m == 0 ? NAN
+                        : m % 2 ? scratch[m / 2]
+                                : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
+    /* Pressed as far as it goes: at the limit, or pressed and the model
+     * still open longer than the recording beyond the tolerance (the fit
+     * was still being pushed towards the limit; each step that presses the
+     * folds more asks for more Ps, which moves the limit on). */
+    const int sides = w->two_sided ? 2 : 1;
+    int model_open_longer = 0;
+    for (int a = 0; a < sides; a++) {
+        if (res->open_quotient_exp[a] < res->open_quotient_floor - GLS_REACH_OQ_TOL)
+            res->reach |= GLS_REACH_OQ_BELOW;
+        if (res->open_quotient_model[a] > res->open_quotient_exp[a] + GLS_REACH_OQ_TOL)
+            model_open_longer = 1;
+    }
+    if (r->fit && isfinite(limit) && r->a0_m2 < 0.0 &&
+        (r->a0_m2 <= limit + 0.05 * fabs(limit) || model_open_longer))
+        res->reach |= GLS_REACH_REST_PRESSED;
+    if (res->reach && res->ps_median_pa > GLS_REACH_PS_MAX_PA)
+        res->reach |= GLS_REACH_PS_HIGH;
+    if (!res->reach)
+        return;
+    char *b = res->reach_text;
+    const size_t cap = sizeof res->reach_text;
+    append(b, cap, "beyond the model's reach:");
+    const char *sep = " ";
+    if (res->reach & GLS_REACH_OQ_BELOW) {
+        append(b, cap, " open quotient of the recording %.2f", res->open_quotient_exp[0]);
+        if (sides == 2)
+            append(b, cap, " left, %.2f right", res->open_quotient_exp[1]);
+        append(b, cap, ", the model's floor %.2f at any rest opening", res->open_quotient_floor);
+        sep = "; ";
+    }
+    if (res->reach & GLS_REACH_REST_PRESSED) {
+        append(b, cap, "%srest opening %.3g mm^2 pressed towards its limit %.3g mm^2, "
+               "the model open %.2f", sep, r->a0_m2 * 1e6, limit * 1e6,
+               res->open_quotient_model[0]);
+        if (sides == 2)
+            append(b, cap, ", %.2f", res->open_quotient_model[1]);
+        sep = "; ";
+    }
+    if (res->reach & GLS_REACH_PS_HIGH)
+        append(b, cap, "%sPs median %.0f cm H2O, above %.0f, makes up the pressed folds' "
+               "amplitude", sep, res->ps_median_pa / GLS_PA_PER_CMH2O,
+               GLS_REACH_PS_MAX_PA / GLS_PA_PER_CMH2O);
+    append(b, cap, "; the closed phase is not matched");
+}
+
 void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
 {
     gls__rest *r = &w->rest;
-    measure_pair(w, w->x_model, w->x_model_r, w->n_model, r->oq_mod, r->ci_mod, r->c_mod);
+    measure_model(w);
     double *scratch = r->c_mod; /* c_mod is not needed past here */
     res->rest_opening_m2 = r->a0_m2;
-    res->rest_fitted = r->fit;
+    res->rest_fitted = r->fit && !r->gated;
     for (int a = 0; a < 2; a++) {
         const int have = a == 0 || w->two_sided;
         res->open_quotient_exp[a] = have ? median_usable(w, r->oq_exp[a], scratch) : NAN;
         res->open_quotient_model[a] = have ? median_usable(w, r->oq_mod[a], scratch) : NAN;
     }
+    reach_report(w, res, scratch);
 }
