@@ -68,6 +68,12 @@ typedef struct {
      * measured, so that both are measured through the same camera; the
      * model's copies (two sides) and the draws' sums (5 nk). */
     double cam_sigma_m, cam_quant_m;
+    /* The recording's smoothing residual as measured (m), before the
+     * model's own (the signal's share: a pulse sampled a dozen times a
+     * cycle is not locally quadratic) is taken off it, at the model's
+     * first measurement (cam_signal_off set then). */
+    double cam_noise_m;
+    int cam_signal_off;
     /* The start's gate kept a0 (the recording's closure near the
      * standard's by the table); the first pass decides, through the
      * camera, whether it is fitted after all. */

@@ -90,7 +90,8 @@ gls_status gls__rest_alloc(gls_invert_work *w)
         return GLS_ENOMEM;
     r->cam = r->buf + 10 * nk + r->win_cap;
     r->cam_sum = r->cam + 2 * w->in->n;
-    r->cam_sigma_m = r->cam_quant_m = 0.0;
+    r->cam_sigma_m = r->cam_quant_m = r->cam_noise_m = 0.0;
+    r->cam_signal_off = 0;
     r->gated = 0;
     r->c_exp = r->buf;
     r->c_mod = r->buf + nk;
@@ -227,6 +228,17 @@ static void measure_model(gls_invert_work *w)
 {
     gls__rest *r = &w->rest;
     const size_t n = w->n_model < w->in->n ? w->n_model : w->in->n, nk = w->nk;
+    if (!r->cam_signal_off && n >= 8) {
+        /* The smoothing residual of the clean model is the signal's share
+         * of the recording's: only the rest is the camera's noise. */
+        double sig = camera_noise(w->x_model, n, r->cam);
+        if (w->x_model_r)
+            sig = fmax(sig, camera_noise(w->x_model_r, n, r->cam));
+        const double v = r->cam_noise_m * r->cam_noise_m - sig * sig -
+                         r->cam_quant_m * r->cam_quant_m / 12.0;
+        r->cam_sigma_m = sqrt(fmax(0.0, v));
+        r->cam_signal_off = 1;
+    }
     if (!(r->cam_sigma_m > 0.0) && !(r->cam_quant_m > 0.0)) {
         measure_pair(w, w->x_model, w->x_model_r, n, r->oq_mod, r->ci_mod, r->c_mod);
         return;
@@ -318,6 +330,8 @@ gls_status gls__rest_start(gls_invert_work *w)
      * the noise (the pixel's own, q^2 / 12, taken off). */
     r->cam_quant_m = camera_pixel(in->x_m, in->n, r->win + r->win_cap);
     r->cam_sigma_m = sqrt(fmax(0.0, noise * noise - r->cam_quant_m * r->cam_quant_m / 12.0));
+    r->cam_noise_m = noise;
+    r->cam_signal_off = 0;
     if (!r->fit)
         return rest_set(w, r->a0_m2);
     /* Closed form on the median knot: the a0 whose steady state at the
@@ -560,8 +574,11 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
         if (res->open_quotient_model[a] > res->open_quotient_exp[a] + GLS_REACH_OQ_TOL)
             model_open_longer = 1;
     }
+    /* ... or pressed and made up for by a Ps beyond physiology: the
+     * amplitude the pressed folds lack is bought with pressure. */
     if (r->fit && isfinite(limit) && r->a0_m2 < 0.0 &&
-        (r->a0_m2 <= limit + 0.05 * fabs(limit) || model_open_longer))
+        (r->a0_m2 <= limit + 0.05 * fabs(limit) || model_open_longer ||
+         res->ps_median_pa > GLS_REACH_PS_MAX_PA))
         res->reach |= GLS_REACH_REST_PRESSED;
     if (res->reach && res->ps_median_pa > GLS_REACH_PS_MAX_PA)
         res->reach |= GLS_REACH_PS_HIGH;
