@@ -66,7 +66,11 @@ gls_cli_test(test_cli_invert_rest)
 gls_cli_test(test_cli_invert_asym)
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
-gls_cli_test(test_cli_invert_reach ${GLS_SHARED_DATA})
+gls_cli_test(test_cli_invert_reach ${GLS_SHARED_DATA} synthetic)
+# Its real-data part (FD003_pre), as a test of its own.
+add_test(NAME test_cli_invert_reach_real
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_invert_reach.sh
+                 $<TARGET_FILE:glissando_cli> ${GLS_SHARED_DATA} real)
 gls_cli_test(test_cli_video_e2e)
 gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 gls_cli_test(test_cli_run)

@@ -11,11 +11,15 @@
 # and FD003_pre followed at r >= 0.93 per side.
 bin="$1"
 data="$2/contours"
+# $3: synthetic (the model's own recordings) or real (FD003_pre); both
+# when absent.
+part="${3:-all}"
 . "$(dirname "$0")/lib.sh"
 
 json() { sed -n "s/.*\"$1\":[[:space:]]*\([-0-9.e+a-z]*\).*/\1/p" "$2"; }
 json_str() { sed -n "s/.*\"$1\":[[:space:]]*\"\([^\"]*\)\".*/\1/p" "$2"; }
 
+if [ "$part" != real ]; then
 for a0 in 2.5 -3; do
   "$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
     --noise 0.01 --quant 0.02 -o "$tmp/s.csv" 2>/dev/null || { bad "simulate --a0 $a0"; continue; }
@@ -61,7 +65,10 @@ else
   bad "gap: invert failed: $(cat "$tmp/err")"
 fi
 
-if need_real "$data" "the reach on a real closed clip"; then
+fi
+
+if [ "$part" != synthetic ] &&
+   need_real "$data" "the reach on a real closed clip"; then
   "$bin" import-contours "$data/FD003_pre_segdata.txt" --fps 8000 -o "$tmp/fd.csv" 2>/dev/null
   plot=(); "$bin" help invert | grep -q -- --plot && plot=(--plot "$tmp/fig")
   if "$bin" invert "$tmp/fd.csv" -o "$tmp/p.csv" --summary "$tmp/j.json" "${plot[@]}" 2>"$tmp/err"; then
