@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "glissando/invert_traj.h"
 #include "glissando/schedule.h"
@@ -414,6 +415,25 @@ static inline void ic_glide(const double *par, double t, double *q, double *ps)
     const double u = t <= 0 ? 0 : t >= par[0] ? 1 : 0.5 - 0.5 * cos(M_PI * t / par[0]);
     *q = 1.0 + u;
     *ps = 8.0 + 7.0 * u;
+}
+
+/* The case called name among the n of cases (NULL if none). */
+static inline const ic_case *ic_case_named(const ic_case *cases, size_t n,
+                                           const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(cases[i].name, name) == 0)
+            return &cases[i];
+    return NULL;
+}
+
+/* The frames of r with any of bits set in their flags (~0u: any flag). */
+static inline size_t ic_count_flags(const gls_invert_result *r, unsigned bits)
+{
+    size_t c = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        c += (r->flags[k] & bits) != 0;
+    return c;
 }
 
 #endif

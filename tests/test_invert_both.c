@@ -38,22 +38,6 @@ static const ic_case cases[] = {
 };
 #define NCASES (sizeof cases / sizeof cases[0])
 
-static const ic_case *case_named(const char *name)
-{
-    for (size_t i = 0; i < NCASES; i++)
-        if (strcmp(cases[i].name, name) == 0)
-            return &cases[i];
-    return NULL;
-}
-
-static size_t count_bits(const gls_invert_result *r, unsigned bits)
-{
-    size_t c = 0;
-    for (size_t k = 0; k < r->nframes; k++)
-        c += (r->flags[k] & bits) != 0;
-    return c;
-}
-
 static void report(const char *only, unsigned seeds)
 {
     printf("%-13s %7s %7s %7s %7s %7s %6s %6s %4s %5s %s\n", "case", "med dQ", "dQr",
@@ -73,7 +57,7 @@ static void report(const char *only, unsigned seeds)
         printf("%-13s %6.3f%% %6.3f%% %6.3f%% %6.2f%% %6.2f%% %6.3f %6.4f %4lu %2zu/%zu "
                "%s%s\n", c->name, 100 * sc.med_q, 100 * sc.med_qr, 100 * sc.med_qa,
                100 * sc.med_ps, 100 * sc.p95_ps, sc.swing_ps, r->correlation,
-               r->simulations, count_bits(r, ~0u), r->nframes,
+               r->simulations, ic_count_flags(r, ~0u), r->nframes,
                r->converged ? "converged" : "NOT: ", r->status);
         gls_invert_result_free(r);
         if (seeds > 0) {
@@ -111,7 +95,7 @@ static void check_fast_changes(void)
         {"vibrato5_115", "q_asym 1.15, vibrato 5 Hz", 0.015},
     };
     for (size_t i = 0; i < sizeof bars / sizeof bars[0]; i++) {
-        const ic_case *c = case_named(bars[i].name);
+        const ic_case *c = ic_case_named(cases, NCASES, bars[i].name);
         gls_invert_result *r = NULL;
         gls_diag d;
         if (!c || ic_run(c, 1, &r, &d) != GLS_OK) {
@@ -177,7 +161,7 @@ int main(int argc, char **argv)
     /* The gap on symmetric folds recorded on both sides (asymmetric ones,
      * gap20_085 and gap20_115, are in the report: outside the gap +- 20
      * ms Q 0.40 % and Ps 1.7 % miss verify's bars there). */
-    ic_check_gap(case_named("gap20"));
+    ic_check_gap(ic_case_named(cases, NCASES, "gap20"));
     check_burst(1.0);
     check_burst(1.15);
     /* Item 4: the 95 % intervals on 50 noisy realisations (seeds 1-50) of
@@ -188,7 +172,7 @@ int main(int argc, char **argv)
      * 98.1 %, q_asym's 97.9 %, the right side's Q 99.7 %. */
     static const char *const glides[] = {"glide"};
     for (size_t i = 0; i < sizeof glides / sizeof glides[0]; i++) {
-        const ic_coverage_scores cv = ic_coverage(case_named(glides[i]), 50);
+        const ic_coverage_scores cv = ic_coverage(ic_case_named(cases, NCASES, glides[i]), 50);
         CHECK(cv.q >= 0.90 && cv.q <= 0.98 && cv.ps >= 0.90 && cv.ps <= 0.98 &&
                   cv.qa >= 0.90 && cv.qa <= 0.98 && cv.qr >= 0.90 && cv.qr <= 0.98,
               "%s, both sides: coverage of the 95 %% intervals over 50 seeds: Q %.4f, "

@@ -22,23 +22,6 @@ static const ic_case cases[] = {
 };
 #define NCASES (sizeof cases / sizeof cases[0])
 
-/* The case called name (NULL if none). */
-static const ic_case *case_named(const char *name)
-{
-    for (size_t i = 0; i < NCASES; i++)
-        if (strcmp(cases[i].name, name) == 0)
-            return &cases[i];
-    return NULL;
-}
-
-static size_t count_flagged(const gls_invert_result *r)
-{
-    size_t c = 0;
-    for (size_t k = 0; k < r->nframes; k++)
-        c += r->flags[k] != 0;
-    return c;
-}
-
 static void report(const char *only)
 {
     printf("%-12s %7s %7s %7s %7s %6s %5s %4s %5s %s\n", "case", "med dQ", "p95 dQ",
@@ -62,7 +45,7 @@ static void report(const char *only)
         printf("%-12s %6.2f%% %6.2f%% %6.2f%% %6.2f%% %6.3f %5.3f %4lu %2zu/%zu %s%s\n",
                c->name, 100 * sc.med_q, 100 * sc.p95_q, 100 * sc.med_ps,
                100 * sc.p95_ps, sc.swing_ps, r->correlation, r->simulations,
-               count_flagged(r), r->nframes, r->converged ? "converged" : "NOT: ",
+               ic_count_flags(r, ~0u), r->nframes, r->converged ? "converged" : "NOT: ",
                r->status);
         if (getenv("IC_FRAMES"))
             for (size_t k = 0; k < r->nframes; k++) {
@@ -90,7 +73,7 @@ static void report_burst(double gain, double len)
     gls_diag d;
     if (ic_invert(x, n, 4000, NULL, &r, &d) == GLS_OK) {
         printf("burst x%.2f %.0f ms: %s %s; %zu flagged; note %s\n", gain, 1e3 * len,
-               r->converged ? "converged" : "NOT", r->status, count_flagged(r), r->note);
+               r->converged ? "converged" : "NOT", r->status, ic_count_flags(r, ~0u), r->note);
         gls_invert_result_free(r);
     }
     free(x);
@@ -107,14 +90,6 @@ static size_t status_count(const gls_invert_result *r, const char *what)
     return (size_t)strtoul(p[0] == ' ' ? p + 1 : p, NULL, 10);
 }
 
-static size_t count_bits(const gls_invert_result *r, unsigned bits)
-{
-    size_t c = 0;
-    for (size_t k = 0; k < r->nframes; k++)
-        c += (r->flags[k] & bits) != 0;
-    return c;
-}
-
 /* Item 3: converged means the bars hold; the status, the flags and
  * phase_rms_cycles agree with what was measured. */
 static void check_status(void)
@@ -128,9 +103,9 @@ static void check_status(void)
     CHECK(x && ic_invert(x, n, 3704, NULL, &r, &d) == GLS_OK, "glide inverts (%s)",
           d.message);
     if (r) {
-        CHECK(r->converged && r->status[0] == '\0' && count_flagged(r) == 0,
+        CHECK(r->converged && r->status[0] == '\0' && ic_count_flags(r, ~0u) == 0,
               "glide: converged, status '%s', %zu frames flagged", r->status,
-              count_flagged(r));
+              ic_count_flags(r, ~0u));
         size_t measured = 0;
         for (size_t k = 0; k < r->nframes; k++)
             measured += isfinite(r->phase_err_cycles[k]) ? 1u : 0u;
@@ -151,10 +126,10 @@ static void check_status(void)
     if (r) {
         CHECK(!r->converged && strstr(r->status, "paper method's own test") &&
                   status_count(r, "outside the method's own thresholds") ==
-                      count_bits(r, GLS_FRAME_UNFIT) &&
-                  count_bits(r, GLS_FRAME_UNFIT) > 0 && isfinite(r->phase_rms_cycles),
+                      ic_count_flags(r, GLS_FRAME_UNFIT) &&
+                  ic_count_flags(r, GLS_FRAME_UNFIT) > 0 && isfinite(r->phase_rms_cycles),
               "paper stopped early: status '%s', %zu frames unfit, phase rms %.4f",
-              r->status, count_bits(r, GLS_FRAME_UNFIT), r->phase_rms_cycles);
+              r->status, ic_count_flags(r, GLS_FRAME_UNFIT), r->phase_rms_cycles);
     }
     gls_invert_result_free(r);
     free(x);
@@ -177,7 +152,7 @@ static void check_status(void)
         }
         CHECK(!r->converged && near >= 1 && far == 0 &&
                   status_count(r, "beyond the envelope bar") ==
-                      count_bits(r, GLS_FRAME_ENV_MISFIT),
+                      ic_count_flags(r, GLS_FRAME_ENV_MISFIT),
               "burst: not converged (%s); %zu frames flagged within 0.1 s of "
               "the burst, %zu elsewhere; note: %s", r->status, near, far, r->note);
     }
@@ -252,15 +227,15 @@ int main(int argc, char **argv)
     }
     check_status();
     check_fast_changes();
-    ic_check_gap(case_named("gap20"));
-    ic_check_gap(case_named("gap30"));
+    ic_check_gap(ic_case_named(cases, NCASES, "gap20"));
+    ic_check_gap(ic_case_named(cases, NCASES, "gap30"));
     /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3
      * glide, the 95 % intervals hold the truth at 90-98 % of the frames.
      * The frames of one recording are correlated (the intervals come
      * from one smoothing), so the fraction's own spread is about
      * sqrt(0.05 0.95 / (50 x 5)) = 1.4 points: the band is 95 +- 2-3 of
      * them, as the issue states it. */
-    const ic_coverage_scores cv = ic_coverage(case_named("glide"), 50);
+    const ic_coverage_scores cv = ic_coverage(ic_case_named(cases, NCASES, "glide"), 50);
     CHECK(cv.q >= 0.90 && cv.q <= 0.98 && cv.ps >= 0.90 && cv.ps <= 0.98,
           "coverage of the 95 %% intervals over 50 seeds: Q %.4f, Ps %.4f (90-98 %%); "
           "mean half-widths Q %.3f %%, Ps %.3f %%", cv.q, cv.ps, 100 * cv.width_q,
