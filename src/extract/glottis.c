@@ -75,6 +75,47 @@ float glottis_quantile(float *a, size_t n, double q)
     return glottis_select(a, n, k);
 }
 
+float glottis_quantile_near(const float *a, size_t n, double q, float guess,
+                           float d, float *buf)
+{
+    if (n == 0)
+        return 0.0f;
+    size_t k = (size_t)(q * (double)(n - 1) + 0.5);
+    if (k >= n)
+        k = n - 1;
+    /* Sorted, a's values below lo come first, then those in [lo, hi]:
+     * if the k-th falls among the latter it is their (k - below)-th.
+     * The window widens fourfold until it holds it (or is all of a). */
+    for (; d > 0.0f && d < 256.0f; d *= 4.0f) {
+        const float lo = guess - d, hi = guess + d;
+        uint32_t below = 0, upto = 0; /* counts below lo, up to hi */
+        for (size_t j = 0; j < n; j++) {
+            below += (uint32_t)(a[j] < lo);
+            upto += (uint32_t)(a[j] <= hi);
+        }
+        if (below <= k && k < upto) {
+            size_t m = 0;
+            for (size_t j = 0; j < n; j++) {
+                buf[m] = a[j];
+                m += (size_t)((a[j] >= lo) & (a[j] <= hi));
+            }
+            return glottis_select(buf, m, k - below);
+        }
+    }
+    memcpy(buf, a, n * sizeof *buf);
+    return glottis_select(buf, n, k);
+}
+
+/* One output sample of glottis_smooth3: rows a, b, c, columns jl, j, jr. */
+static inline float smooth3_at(const float *a, const float *b, const float *c,
+                               size_t jl, size_t j, size_t jr)
+{
+    const float col_l = a[jl] + 2.0f * b[jl] + c[jl];
+    const float col_c = a[j] + 2.0f * b[j] + c[j];
+    const float col_r = a[jr] + 2.0f * b[jr] + c[jr];
+    return (col_l + 2.0f * col_c + col_r) * (1.0f / 16.0f);
+}
+
 void glottis_smooth3(const float *in, float *out, size_t w, size_t h)
 {
     for (size_t i = 0; i < h; i++) {
@@ -82,13 +123,13 @@ void glottis_smooth3(const float *in, float *out, size_t w, size_t h)
         const float *b = in + i * w;
         const float *c = in + (i + 1 < h ? i + 1 : i) * w;
         float *o = out + i * w;
-        for (size_t j = 0; j < w; j++) {
-            const size_t jl = j > 0 ? j - 1 : 0, jr = j + 1 < w ? j + 1 : j;
-            const float col_l = a[jl] + 2.0f * b[jl] + c[jl];
-            const float col_c = a[j] + 2.0f * b[j] + c[j];
-            const float col_r = a[jr] + 2.0f * b[jr] + c[jr];
-            o[j] = (col_l + 2.0f * col_c + col_r) * (1.0f / 16.0f);
-        }
+        /* The edge columns clamped, the interior without tests (so that
+         * the compiler vectorises it). */
+        o[0] = smooth3_at(a, b, c, 0, 0, w > 1 ? 1 : 0);
+        for (size_t j = 1; j + 1 < w; j++)
+            o[j] = smooth3_at(a, b, c, j - 1, j, j + 1);
+        if (w > 1)
+            o[w - 1] = smooth3_at(a, b, c, w - 2, w - 1, w - 1);
     }
 }
 

@@ -76,6 +76,13 @@ float glottis_select(float *a, size_t n, size_t k);
 /* The q-quantile (0..1) of a[0..n) (reorders a). */
 float glottis_quantile(float *a, size_t n, double q);
 
+/* The q-quantile of a[0..n) as glottis_quantile gives it, a left as it
+ * is: looked for first among the values within d of guess, then within
+ * 4 d, 16 d, ..., then among all; a guess close to it (a neighbouring
+ * profile's) makes that a short selection. buf (n floats) is scratch. */
+float glottis_quantile_near(const float *a, size_t n, double q, float guess,
+                           float d, float *buf);
+
 /* The 3 x 3 binomial smoothing (about a 0.7 px Gaussian) of the w x h
  * image in into out (edges clamped; in != out). */
 void glottis_smooth3(const float *in, float *out, size_t w, size_t h);

@@ -16,6 +16,9 @@
 /* Quantile of a profile taken as its tissue reference: the profile
  * reaches far enough past the widest gap that most of it is tissue. */
 #define REF_QUANTILE 0.7
+/* Half-width (grey levels) of the first window around the previous
+ * profile's percentile in which a profile's is looked for (speed only). */
+#define REF_GUESS 1.0f
 /* Samples brighter than this times the frame's typical tissue level are
  * specular highlights (tissue under even lighting stays within about
  * 1.3 times of its median level along the glottis; highlights saturate). */
@@ -64,9 +67,14 @@ static void tissue_reference(gls_glottis *g)
 {
     const size_t rows = g->rows, plen = g->plen;
     float *lvl = g->tmp + rows * plen - rows; /* last row's block, scratch */
-    memcpy(g->tmp, g->img, rows * plen * sizeof *g->tmp);
-    for (size_t i = 0; i < rows; i++)
-        g->ref[i] = glottis_quantile(g->tmp + i * plen, plen, REF_QUANTILE);
+    /* Neighbouring profiles have close percentiles: each is looked for
+     * first within REF_GUESS of the previous one's (exact either way). */
+    for (size_t i = 0; i < rows; i++) {
+        g->ref[i] = glottis_quantile_near(g->img + i * plen, plen,
+                                          REF_QUANTILE,
+                                          i > 0 ? g->ref[i - 1] : 0.0f,
+                                          i > 0 ? REF_GUESS : 0.0f, g->tmp);
+    }
     memcpy(lvl, g->ref, rows * sizeof *lvl);
     const float cap = HIGHLIGHT * glottis_quantile(lvl, rows, 0.5);
     for (size_t i = 0; i < rows; i++) {
