@@ -461,9 +461,9 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
                                double *best_shift, gls_diag *diag)
 {
     const size_t nk = w->nk;
+    /* (The analyzer's f0 and envelope of the model, w->f0_mod, w->env_mod,
+     * are not needed by the passes: gls_invert measures the final model.) */
     gls_status st = gls__invert_simulate(w, diag);
-    if (st == GLS_OK)
-        st = gls__invert_analyze_model(w);
     if (st != GLS_OK)
         return st;
     /* Keep the best parameters seen: a recording the model cannot
