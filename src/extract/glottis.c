@@ -85,8 +85,8 @@ float glottis_quantile_near(const float *a, size_t n, double q, float guess,
         k = n - 1;
     /* Sorted, a's values below lo come first, then those in [lo, hi]:
      * if the k-th falls among the latter it is their (k - below)-th.
-     * The window widens fourfold until it holds it (or is all of a). */
-    for (; d > 0.0f && d < 256.0f; d *= 4.0f) {
+     * The window widens twofold until it holds it (or is all of a). */
+    for (; d > 0.0f && d < 256.0f; d *= 2.0f) {
         const float lo = guess - d, hi = guess + d;
         uint32_t below = 0, upto = 0; /* counts below lo, up to hi */
         for (size_t j = 0; j < n; j++) {
@@ -189,6 +189,9 @@ gls_status glottis_layout(gls_glottis *g)
     g->moment1 = g->width + g->n * rows;
     g->edge_lo = g->moment1 + g->n * rows;
     g->edge_hi = g->edge_lo + g->n * rows;
+    g->fp_x0 = g->w;
+    g->fp_y0 = g->h;
+    g->fp_x1 = g->fp_y1 = 0;
     for (size_t i = 0; i < rows; i++) {
         const double s = g->s_first + (double)i;
         for (size_t j = 0; j < plen; j++) {
@@ -198,6 +201,15 @@ gls_status glottis_layout(gls_glottis *g)
             bilinear_at(g->w, g->h, g->cx + s * g->ux + r * g->nx,
                         g->cy + s * g->uy + r * g->ny, &off, q);
             g->off[i * plen + j] = (int32_t)off;
+            const size_t x = off % g->w, y = off / g->w;
+            if (x < g->fp_x0)
+                g->fp_x0 = x;
+            if (y < g->fp_y0)
+                g->fp_y0 = y;
+            if (x + 2 > g->fp_x1)
+                g->fp_x1 = x + 2;
+            if (y + 2 > g->fp_y1)
+                g->fp_y1 = y + 2;
             for (int c = 0; c < 4; c++)
                 g->wt[(i * plen + j) * 4 + (size_t)c] = (float)q[c];
         }

@@ -44,6 +44,8 @@ struct gls_glottis {
     double s_first;              /* s of profile 0 */
     size_t half, plen;           /* profile half-length and length */
     int32_t *off;                /* rows * plen top-left pixel offsets */
+    size_t fp_x0, fp_x1, fp_y0, fp_y1; /* the pixels the profiles read,
+                                    half-open (for prefetching) */
     float *wt;                   /* rows * plen * 4 bilinear weights */
     int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
     int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
@@ -78,7 +80,7 @@ float glottis_quantile(float *a, size_t n, double q);
 
 /* The q-quantile of a[0..n) as glottis_quantile gives it, a left as it
  * is: looked for first among the values within d of guess, then within
- * 4 d, 16 d, ..., then among all; a guess close to it (a neighbouring
+ * 2 d, 4 d, ..., then among all; a guess close to it (a neighbouring
  * profile's) makes that a short selection. buf (n floats) is scratch. */
 float glottis_quantile_near(const float *a, size_t n, double q, float guess,
                            float d, float *buf);

@@ -18,7 +18,7 @@
 #define REF_QUANTILE 0.7
 /* Half-width (grey levels) of the first window around the previous
  * profile's percentile in which a profile's is looked for (speed only). */
-#define REF_GUESS 1.0f
+#define REF_GUESS 0.25f
 /* Samples brighter than this times the frame's typical tissue level are
  * specular highlights (tissue under even lighting stays within about
  * 1.3 times of its median level along the glottis; highlights saturate). */
@@ -303,10 +303,30 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
     return cells;
 }
 
+/* Asks the cache for the pixels the profiles read in frame f (a hint:
+ * frames are measured one after the other, and the next one is fetched
+ * from memory while this one is segmented). */
+static void prefetch_frame(const gls_glottis *g, const uint8_t *f)
+{
+#if defined(__GNUC__)
+    for (size_t y = g->fp_y0; y < g->fp_y1; y++) {
+        const uint8_t *row = f + y * g->w;
+        for (size_t x = g->fp_x0; x < g->fp_x1; x += 64)
+            __builtin_prefetch(row + x, 0, 2);
+        __builtin_prefetch(row + g->fp_x1 - 1, 0, 2);
+    }
+#else
+    (void)g;
+    (void)f;
+#endif
+}
+
 void gls_glottis_measure(gls_glottis *g, size_t k)
 {
     if (k >= g->n)
         return;
+    if (k + 1 < g->n)
+        prefetch_frame(g, gls_clip_frame(g->clip, k + 1));
     const size_t off = k * g->rows;
     const glottis_rows out = {g->width + off, g->moment1 + off,
                               g->edge_lo + off, g->edge_hi + off};
