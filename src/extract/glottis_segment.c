@@ -41,11 +41,14 @@
 static void sample_frame(gls_glottis *g, const uint8_t *f)
 {
     const size_t rows = g->rows, plen = g->plen, w = g->w;
+    float lut[256]; /* (float)v: a load instead of a conversion */
+    for (int v = 0; v < 256; v++)
+        lut[v] = (float)v;
     for (size_t i = 0; i < rows * plen; i++) {
         const uint8_t *p = f + g->off[i];
         const float *q = g->wt + 4 * i;
-        const float v = q[0] * (float)p[0] + q[1] * (float)p[1] +
-                        q[2] * (float)p[w] + q[3] * (float)p[w + 1];
+        const float v = q[0] * lut[p[0]] + q[1] * lut[p[1]] +
+                        q[2] * lut[p[w]] + q[3] * lut[p[w + 1]];
         g->tmp[i] = g->invert ? 255.0f - v : v;
     }
     glottis_smooth3(g->tmp, g->img, plen, rows);
@@ -163,6 +166,17 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
         const uint8_t *c = g->cell + i * plen;
         const float deep = (float)(lev->gap + (lev->fold - lev->gap) / 3.0) * g->ref[i];
         float *d = dist + i * plen;
+        int core = 0; /* a first pass (vectorised) finds most rows coreless */
+        for (size_t j = 0; j < plen; j++)
+            core |= (c[j] == CELL_GAP) & (p[j] < deep);
+        if (!core) {
+            /* The passes below without a core, term for term. */
+            for (int32_t j = 0; j < (int32_t)plen; j++) {
+                const float a = (float)j - (-far), b = far - (float)j;
+                d[j] = b < a ? b : a;
+            }
+            continue;
+        }
         float last = -far;
         for (size_t j = 0; j < plen; j++) {
             if (c[j] == CELL_GAP && p[j] < deep)
@@ -193,6 +207,8 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
         size_t count = 0;
         for (size_t j = 0; j < plen; j++)
             count += c[j] == CELL_GAP;
+        if (count == 0)
+            continue;
         const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
         const double r_along = (double)count > SLIT_PX ? reach : 2.0 * reach;
         for (size_t j = 0; j < plen; j++) {
@@ -231,12 +247,14 @@ static double crossing(const float *p, size_t a, int step, size_t plen,
 }
 
 /* The runs of gap cells on each profile: width, first moment and the
- * outermost boundaries, in px across (r). */
-static void measure_runs(const gls_glottis *g, const glottis_levels *lev,
-                         const glottis_rows *out)
+ * outermost boundaries, in px across (r). Returns the number of gap
+ * cells. */
+static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
+                           const glottis_rows *out)
 {
     const size_t plen = g->plen;
     const double half = (double)g->half;
+    size_t cells = 0;
     for (size_t i = 0; i < g->rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
@@ -251,6 +269,7 @@ static void measure_runs(const gls_glottis *g, const glottis_levels *lev,
             size_t b = j;
             while (b + 1 < plen && c[b + 1] == CELL_GAP)
                 b++;
+            cells += b + 1 - j;
             /* A boundary is interpolated only against a brighter sample
              * outside the gap (not against another dark cell). */
             const int open_l = j > 0 && c[j - 1] != CELL_GAP;
@@ -270,6 +289,7 @@ static void measure_runs(const gls_glottis *g, const glottis_levels *lev,
         out->edge_lo[i] = wsum > 0.0 ? (float)lo : 0.0f;
         out->edge_hi[i] = wsum > 0.0 ? (float)hi : 0.0f;
     }
+    return cells;
 }
 
 size_t glottis_segment(gls_glottis *g, const uint8_t *f,
@@ -296,11 +316,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         }
     }
     trim_to_core(g, lev);
-    size_t cells = 0;
-    for (size_t q = 0; q < rows * plen; q++)
-        cells += g->cell[q] == CELL_GAP;
-    measure_runs(g, lev, out);
-    return cells;
+    return measure_runs(g, lev, out);
 }
 
 /* Asks the cache for the pixels the profiles read in frame f (a hint:
