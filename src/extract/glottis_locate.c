@@ -119,9 +119,17 @@ static double smooth_frame(const gls_glottis *g, search *s, const uint8_t *f)
             o[x] = g->invert ? 255.0f - (float)p[x] : (float)p[x];
     }
     glottis_smooth3(s->t1, s->a, rw, rh);
-    double sum = 0.0;
-    for (size_t i = 0; i < s->np; i++)
-        sum += s->a[i];
+    /* The smoothed values are multiples of 1/16 (integer weights over
+     * 16), so every partial sum is exact in a double and four running
+     * sums (no chain of dependent additions) give the same total. */
+    double sum4[4] = {0.0, 0.0, 0.0, 0.0};
+    size_t i = 0;
+    for (; i + 4 <= s->np; i += 4)
+        for (size_t u = 0; u < 4; u++)
+            sum4[u] += s->a[i + u];
+    for (; i < s->np; i++)
+        sum4[0] += s->a[i];
+    const double sum = (sum4[0] + sum4[1]) + (sum4[2] + sum4[3]);
     const double m = sum / (double)s->np;
     return m > 1.0 ? m : 1.0;
 }
