@@ -114,6 +114,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_locate.c
   src/extract/glottis_segment.c
   src/extract/glottis_finish.c
+  src/extract/glottis_static.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
   src/extract/pvg_glottis.c

@@ -25,6 +25,7 @@ void gls_glottis_free(gls_glottis *g)
     free(g->off);
     free(g->wt);
     free(g->corridor_lo);
+    free(g->allow);
     free(g->img);
     free(g->cell);
     free(g->queue);

@@ -676,7 +676,8 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
 gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
 {
     const size_t want = g->o.locate_frames ? g->o.locate_frames : 64;
-    const size_t K = g->n < want ? g->n : want, rows = g->rows;
+    size_t K = g->n < want ? g->n : want;
+    const size_t rows = g->rows;
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     float *buf = malloc(2 * rows * g->plen * sizeof *buf);
     float *gaps = malloc(2 * K * sizeof *gaps);
@@ -750,6 +751,14 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
         lev.seed = lev.grow;
     }
     g->lev = lev;
+#ifdef GLS_GLOTTIS_DEBUG
+    if (getenv("NOSTATIC"))
+        K = 0;
+#endif
+    /* With the levels known, the static dark cells that are not the
+     * glottis are taken out of every frame's segmentation. */
+    if (st == GLS_OK && K > 0)
+        st = glottis_exclude_static(g, K);
     free(rowbuf);
     free(buf);
     free(gaps);

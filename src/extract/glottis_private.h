@@ -47,6 +47,8 @@ struct gls_glottis {
     float *wt;                   /* rows * plen * 4 bilinear weights */
     int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
     int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
+    uint8_t *allow;              /* rows * plen: cells the gap may take
+                                    (NULL: all; glottis_exclude_static) */
     glottis_levels lev;
     /* per-frame scratch (allocation-free measuring) */
     float *img;                  /* rows * plen straightened frame */
@@ -104,5 +106,10 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag);
 /* Learns the gap and fold levels from sample frames. Returns GLS_OK,
  * GLS_ENODATA with diag, or GLS_ENOMEM. */
 gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag);
+
+/* Marks the static dark cells that are not the glottis (see
+ * glottis_static.c) in g->allow, from K sample frames segmented with
+ * g->lev. Returns GLS_OK or GLS_ENOMEM. */
+gls_status glottis_exclude_static(gls_glottis *g, size_t K);
 
 #endif
