@@ -10,7 +10,14 @@
  * page faults count), which a busy shared machine inflates less than the
  * wall clock; the threaded figures are wall-clock time.
  *
- * usage: bench_extract [FRAMES]   (default 4000) */
+ * The synthetic clips compress far better than real recordings (x264 at
+ * its default quality keeps about 0.05 bits a pixel of them; the BAGLS
+ * clips carry 1.5-3.2), which makes their decoding cheap: videos named
+ * after FRAMES are timed too, as they are (one decoder thread, CPU
+ * time), decoding alone and with the extraction.
+ *
+ * usage: bench_extract [FRAMES [VIDEO...]]   (default 4000 frames; 0:
+ * the videos alone) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -174,11 +181,43 @@ static void bench_codecs(const gls_clip *c)
     }
 }
 
+/* Decoding, then decoding and extraction, of the video at path, one
+ * decoder thread, in frames/s of CPU time. */
+static void bench_file(const char *path)
+{
+    gls_video_read_options ro = gls_video_read_default_options();
+    ro.threads = 1;
+    gls_clip *c = NULL;
+    gls_diag d;
+    if (gls_video_read(path, &ro, &c, &d) != GLS_OK) {
+        printf("%s: %s\n", path, d.message);
+        return;
+    }
+    const double n = (double)c->n;
+    printf("%-40s %zu frames %zux%zu", path, c->n, c->width, c->height);
+    gls_clip_free(c);
+    const double t1 = timed_read(path, 1, 0, 5);
+    const double e1 = timed_read(path, 1, 1, 5);
+    if (t1 > 0 && e1 > 0)
+        printf(": decode %.0f, +extract %.0f frames/s (1t, CPU time)\n",
+               n / t1, n / e1);
+    else
+        printf("\n");
+}
+
 int main(int argc, char **argv)
 {
     const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 4000;
     setvbuf(stdout, NULL, _IOLBF, 0); /* figures as they come */
     gls_video_log_capture();
+    if (argc > 2) {
+        printf("\n== videos as they are (the whole call: opening, "
+               "decoding, locating on up to 64 frames, measuring)\n");
+        for (int a = 2; a < argc; a++)
+            bench_file(argv[a]);
+    }
+    if (n == 0)
+        return 0; /* FRAMES 0: the videos alone */
     const size_t sizes[2][2] = {{256, 256}, {512, 256}};
     for (int s = 0; s < 2; s++) {
         const size_t w = sizes[s][0], h = sizes[s][1];
