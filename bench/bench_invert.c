@@ -1,7 +1,12 @@
 /* Inversion speed: a 1000-frame recording (270 ms at 3704 Hz), fast and
  * paper methods side by side, the fast method on both sides (q_asym 0.9),
  * and the fast method on 0.27, 2.7 and 27 s
- * (the cost should grow linearly). One core; prints figures. */
+ * (the cost should grow linearly). One core; prints figures: the wall
+ * time and the process's CPU time (on a shared machine the wall time
+ * includes the time spent waiting for a core; the CPU time is what the
+ * fit costs on one). `bench_invert PREFIX` runs only the cases whose
+ * label starts with PREFIX (e.g. "fast, 1000" for the single-side fit,
+ * to profile it alone). */
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,10 +19,10 @@
 #include "glissando/simulate.h"
 #include "testutil.h"
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -67,9 +72,14 @@ static double *record(double fs, double dur, size_t *n)
     return record_sides(fs, dur, n, NULL);
 }
 
+/* The label prefix that selects the cases (NULL: all). */
+static const char *only;
+
 static void run_sides(const char *label, double dur,
                       const gls_invert_method_type *method, int both)
 {
+    if (only && strncmp(label, only, strlen(only)) != 0)
+        return;
     const double fs = 3704.0;
     size_t n = 0;
     double *right = NULL;
@@ -79,14 +89,16 @@ static void run_sides(const char *label, double dur,
     sp.hop_s = 0.0; /* the method's frames */
     gls_invert_options o = gls_invert_default_options();
     o.method = method;
-    const double t0 = now_s();
+    const double t0 = clock_s(CLOCK_MONOTONIC);
+    const double c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     gls_invert_result *r = NULL;
     gls_invert_signal(fs, n, x, right, &o, &sp, &r, NULL, &d);
-    const double wall = now_s() - t0;
+    const double wall = clock_s(CLOCK_MONOTONIC) - t0;
+    const double cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
     if (r)
-        printf("%-22s %8.2f %8zu %10.1f %12.2f %6lu %8.4f %s\n", label, dur, n,
-               1e3 * wall, 1e3 * wall / dur, r->simulations, r->correlation,
-               r->converged ? "yes" : "no");
+        printf("%-22s %8.2f %8zu %10.1f %10.1f %12.2f %6lu %8.4f %s\n", label,
+               dur, n, 1e3 * wall, 1e3 * cpu, 1e3 * cpu / dur, r->simulations,
+               r->correlation, r->converged ? "yes" : "no");
     else
         printf("%-22s failed: %s\n", label, d.message);
     gls_invert_result_free(r);
@@ -98,11 +110,13 @@ static void run(const char *label, double dur, const gls_invert_method_type *met
     run_sides(label, dur, method, 0);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     gsl_set_error_handler_off(); /* the library checks GSL's returns */
-    printf("%-22s %8s %8s %10s %12s %6s %8s %s\n", "case", "rec s", "samples",
-           "wall ms", "ms per rec s", "sims", "corr", "converged");
+    only = argc > 1 ? argv[1] : NULL;
+    printf("%-22s %8s %8s %10s %10s %12s %6s %8s %s\n", "case", "rec s",
+           "samples", "wall ms", "cpu ms", "cpu ms/rec s", "sims", "corr",
+           "converged");
     run("fast, 1000 frames", 0.27, gls_invert_method_fast);
     run_sides("fast, both sides, 1000", 0.27, gls_invert_method_fast, 1);
     run("paper, 1000 frames", 0.27, gls_invert_method_paper);
