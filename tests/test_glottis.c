@@ -64,6 +64,7 @@ static int model_traj(double fs, double dur, double q_asym, double **left_mm,
 typedef struct {
     double rms_left, rms_right, rms, max_abs, angle_err, closed_max;
     double area_corr, length;
+    double area_nrmse;        /* RMS area error / the true peak area */
 } accuracy;
 
 static double corr(const double *a, const double *b, size_t n)
@@ -201,12 +202,19 @@ static int run_case(const char *name, const gls_synth_options *o,
     acc->angle_err = fabs(da);
     acc->closed_max = cmax;
     acc->area_corr = corr(s.area_px2, area_true, n);
+    double ae = 0.0, apeak = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        ae += (s.area_px2[k] - area_true[k]) * (s.area_px2[k] - area_true[k]);
+        apeak = fmax(apeak, area_true[k]);
+    }
+    acc->area_nrmse = apeak > 0.0 ? sqrt(ae / (double)n) / apeak : 0.0;
     acc->length = geo->length_px;
     printf("case %-26s rms L %.3f R %.3f px (axis %+.3f px), max %.2f px, "
            "angle %+.3f deg (err %.3f), length %.1f px, closed max %.3f px, "
-           "area r %.5f, drift %.2f px, gap ratio %.3f\n",
+           "area r %.5f (RMS %.3f of peak), drift %.2f px, gap ratio %.3f\n",
            name, acc->rms_left, acc->rms_right, delta, mx, geo->angle_deg,
            acc->angle_err, geo->length_px, cmax, acc->area_corr,
+           acc->area_nrmse,
            geo->drift_px, geo->gap_ratio);
     free(area_true);
     gls_glottis_free(g);
@@ -290,7 +298,10 @@ static void test_accuracy(void)
     }
     /* What real clips showed: darker tissue beside bright folds,
      * flickering specular highlights, a posterior gap that never closes,
-     * low contrast, tilt with drift, lossy H.264. */
+     * low contrast, tilt with drift, lossy H.264, and a static shadow
+     * touching the posterior end (beside it, in a fold of tissue: darker
+     * than the growth threshold, joined to the gap, but it does not change
+     * over the clip, so it is not the glottis). */
     struct {
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
@@ -298,14 +309,19 @@ static void test_accuracy(void)
         const gls_vcodec_type *codec;
         int quality;
         double tol;
+        double end_shadow;
     } hard[] = {
-        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
-        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5},
-        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
-        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5},
-        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0},
+        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
+        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5, 0},
+        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
+        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
+        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0, 0},
         {"all of them, H.264 crf 23", 20, 0.5, 60, 5, 3, 6, 4, 16, gls_vcodec_x264,
-         23, 1.0},
+         23, 1.0, 0},
+        {"static shadow at the end", 6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5,
+         0.65},
+        {"static shadow, chink 5 px", -8, 0, 25, 5, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
+         0.5, 0.65},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
         gls_synth_options o = gls_synth_default_options();
@@ -318,6 +334,7 @@ static void test_accuracy(void)
         o.drift_x_px = hard[i].drift_x;
         o.drift_y_px = hard[i].drift_y;
         o.highlights = hard[i].highlights;
+        o.end_shadow = hard[i].end_shadow;
         o.vignette = 0.3;
         o.flicker = 0.05;
         o.seed = 31 + i;
@@ -339,6 +356,22 @@ static void test_accuracy(void)
         if (hard[i].chink == 0.0)
             CHECK(a.area_corr >= 0.995, "%s: glottal area tracks the truth "
                   "(r = %.5f >= 0.995)", hard[i].name, a.area_corr);
+        if (hard[i].end_shadow > 0.0) {
+            /* The measured extent: the lens's tips lose about 2 px each
+             * (above), the shadow would add 14 px past the posterior end.
+             * A chink stays open to the end, where the static glottis
+             * keeps a border of 4 px (glottis_static.c's REACH_PX): a
+             * shadow touching it may add that much. */
+            const double hi = hard[i].chink > 0.0 ? 160.0 + 4.0 + 1.0 : 160.0 * 1.01;
+            CHECK(a.length >= 160.0 * 0.96 && a.length <= hi,
+                  "%s: glottal length %.1f px (160, measured, within -4 %% "
+                  "and %.0f px)", hard[i].name, a.length, hi);
+            /* The lost tips cost about 1.5 % of the area; the shadow's
+             * static 100 px^2 or so would add as much again. */
+            if (hard[i].chink == 0.0)
+                CHECK(a.area_nrmse <= 0.025, "%s: glottal area RMS error "
+                      "%.3f of the peak <= 0.025", hard[i].name, a.area_nrmse);
+        }
     }
     free(lmm);
     free(rmm);

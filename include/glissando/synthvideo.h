@@ -48,6 +48,13 @@ typedef struct {
     double chink_px;       /* width of a posterior gap that never closes:
                               the edges stay apart by up to this much over
                               the posterior third (0 none) */
+    double end_shadow;     /* relative darkening of a static patch of tissue
+                              beside the posterior end (a shadow in a fold
+                              of tissue that touches the glottis, 22 px
+                              along from 8 px inside the end, 10 px across;
+                              0 none) */
+    double end_shadow_px;  /* its centre's distance across the axis (px;
+                              positive: to the +n side) */
     unsigned long seed;    /* noise and flicker seed */
     /* Optional progress report, fraction of the frames rendered in [0, 1],
      * called about every 1 % of them; may be NULL. */
@@ -57,7 +64,8 @@ typedef struct {
 
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
- * flicker, vignetting, drift, shadow (at 40 px), highlights or chink;
+ * flicker, vignetting, drift, shadow (at 40 px), highlights, chink or
+ * end shadow (at 8 px);
  * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
  * medial third as given; no progress report. */
 gls_synth_options gls_synth_default_options(void);

@@ -23,6 +23,12 @@
 /* Nothing moves (a still clip): the edges swing less than this fraction
  * of the gap-to-fold contrast, and nothing is taken out. */
 #define STILL_SWING 0.2
+/* A static cell joins the static glottis only when it is about as dark as
+ * the open gap between the moving edges: within this fraction of the way
+ * from that level to the folds'. A gap that stays open is a hole into the
+ * dark below the folds; a shadow on tissue keeps some of the light (the
+ * ones met lie a quarter to a third of the way). */
+#define HOLE_FRAC 0.2
 /* The moving cells' band on a profile, and the static glottis, reach this
  * far (px) past their cells: the outermost edge position of a fold is
  * reached only at the widest opening and swings less than the cells
@@ -70,9 +76,9 @@ static void accumulate(gls_glottis *g, size_t K, cell_stats *cs,
  * REACH_PX past its outermost moving cells; (2) the static glottis, grown
  * from the static cells strictly inside a band (the open middle of a gap
  * that never closes, between its moving edges) through the cells
- * segmented in every frame that do not move: a part of the glottis that
- * stays open (a posterior chink, a cartilaginous glottis) joins it, a
- * shadow beside it does not; (3) the flickering ends: cells segmented in
+ * segmented in every frame that do not move and are as dark as that
+ * middle (HOLE_FRAC): a part of the glottis that stays open (a posterior
+ * chink, a cartilaginous glottis) joins it, a shadow beside it does not; (3) the flickering ends: cells segmented in
  * some frames and not in others that swing at least half as much as a
  * moving cell, joined to (1) or (2) through such cells (the tip of a slit
  * narrower than the blur opens and closes but never gets as dark as the
@@ -109,6 +115,15 @@ static size_t mark_glottis(const gls_glottis *g, size_t K, cell_stats *cs,
                 mark[q] = 2;
         }
     }
+    /* The open gap's level: the median darkest brightness of the static
+     * cells between moving edges (in the queue's second half). */
+    float *lv = (float *)(cs->queue + rows * plen);
+    size_t m = 0;
+    for (size_t q = 0; q < rows * plen; q++)
+        if (mark[q] == 2)
+            lv[m++] = mn[q];
+    const double open = m > 0 ? glottis_quantile(lv, m, 0.5) : g->lev.gap;
+    const float hole = (float)(open + HOLE_FRAC * (g->lev.fold - open));
     /* Every marked cell ever segmented starts the growth (each cell
      * enters the queue at most twice: as a start, and when it joins the
      * static glottis). */
@@ -127,7 +142,7 @@ static size_t mark_glottis(const gls_glottis *g, size_t K, cell_stats *cs,
                 const size_t p = (size_t)(ii * P + cc);
                 const float sw = mx[p] - mn[p];
                 if (mark[q] == 2 && mark[p] != 2 && cnt[p] == K &&
-                    sw < swing) {
+                    sw < swing && mn[p] <= hole) {
                     mark[p] = 2;
                     cs->queue[tail++] = (uint32_t)p;
                 } else if (mark[p] == 0 && cnt[p] > 0 && cnt[p] < K &&
@@ -184,10 +199,11 @@ gls_status glottis_exclude_static(gls_glottis *g, size_t K)
             }
             if (cs.mark[q] != 2)
                 continue;
-            const size_t i0 = i > REACH_PX ? i - REACH_PX : 0;
-            const size_t c0 = c > REACH_PX ? c - REACH_PX : 0;
-            for (size_t ii = i0; ii <= i + REACH_PX && ii < rows; ii++)
-                for (size_t cc = c0; cc <= c + REACH_PX && cc < plen; cc++)
+            const size_t R = REACH_PX;
+            const size_t i0 = i > R ? i - R : 0;
+            const size_t c0 = c > R ? c - R : 0;
+            for (size_t ii = i0; ii <= i + R && ii < rows; ii++)
+                for (size_t cc = c0; cc <= c + R && cc < plen; cc++)
                     allow[ii * plen + cc] = 1;
         }
 done:

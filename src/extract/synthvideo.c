@@ -22,6 +22,7 @@ gls_synth_options gls_synth_default_options(void)
     o.gap = 25.0;
     o.texture = 0.05;
     o.shadow_px = 40.0;
+    o.end_shadow_px = 8.0;
     o.seed = 1;
     return o;
 }
@@ -113,7 +114,9 @@ gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
         !(fabs(o->drift_y_px) <= 1e5) || !(o->length_px <= 1e5) ||
         !(o->shadow >= 0.0) || o->shadow >= 1.0 || !(o->shadow_px >= 0.0) ||
         !(o->shadow_px <= 1e4) || !(o->chink_px >= 0.0) ||
-        !(o->chink_px <= 1e4) || o->highlights > 64) {
+        !(o->chink_px <= 1e4) || o->highlights > 64 ||
+        !(o->end_shadow >= 0.0) || o->end_shadow >= 1.0 ||
+        !(fabs(o->end_shadow_px) <= 1e4)) {
         gls_diag_set(diag, "synthetic video: option out of range (tilt within "
                      "+-90 deg, lens in (0, %g], length > 4 px, blur and "
                      "noise in [0, 1000], flicker and vignette in [0, 1))",
@@ -262,6 +265,16 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                     const double dd = (fabs(rr) - o->shadow_px) / 4.0;
                     if (fabs(s) < half + 10.0)
                         tissue *= 1.0 - o->shadow * exp(-dd * dd);
+                }
+                if (o->end_shadow > 0.0) {
+                    /* A box past the posterior end, its edges blurred. */
+                    const double X = (double)x - ox, Y = (double)y - oy;
+                    const double s = X * ux + Y * uy, rr = X * nx + Y * ny;
+                    const double sa = half - 8.0, sb = half + 14.0;
+                    const double ra = o->end_shadow_px - 5.0, rb = ra + 10.0;
+                    const double m = (phi((s - sa) / sig) - phi((s - sb) / sig)) *
+                                     (phi((rr - ra) / sig) - phi((rr - rb) / sig));
+                    tissue *= 1.0 - o->end_shadow * m;
                 }
                 const double g = gapmap[y * w + x];
                 double v = base[y * w + x] * gain *
