@@ -66,14 +66,21 @@ float glottis_select(float *a, size_t n, size_t k)
     return a[kk];
 }
 
+/* The rank of the q-quantile among n > 0 values. */
+static size_t quantile_rank(size_t n, double q)
+{
+    const size_t k = (size_t)(q * (double)(n - 1) + 0.5);
+    return k < n ? k : n - 1;
+}
+
 float glottis_quantile(float *a, size_t n, double q)
 {
-    if (n == 0)
-        return 0.0f;
-    size_t k = (size_t)(q * (double)(n - 1) + 0.5);
-    if (k >= n)
-        k = n - 1;
-    return glottis_select(a, n, k);
+    return n == 0 ? 0.0f : glottis_select(a, n, quantile_rank(n, q));
+}
+
+size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K)
+{
+    return K > 1 ? j * (g->n - 1) / (K - 1) : 0;
 }
 
 float glottis_quantile_near(const float *a, size_t n, double q, float guess,
@@ -81,9 +88,7 @@ float glottis_quantile_near(const float *a, size_t n, double q, float guess,
 {
     if (n == 0)
         return 0.0f;
-    size_t k = (size_t)(q * (double)(n - 1) + 0.5);
-    if (k >= n)
-        k = n - 1;
+    const size_t k = quantile_rank(n, q);
     /* Sorted, a's values below lo come first, then those in [lo, hi]:
      * if the k-th falls among the latter it is their (k - below)-th.
      * The window widens twofold until it holds it (or is all of a). */
@@ -104,7 +109,7 @@ float glottis_quantile_near(const float *a, size_t n, double q, float guess,
         }
     }
     memcpy(buf, a, n * sizeof *buf);
-    return glottis_select(buf, n, k);
+    return glottis_quantile(buf, n, q);
 }
 
 /* One output sample of glottis_smooth3: rows a, b, c, columns jl, j, jr. */
@@ -179,9 +184,11 @@ gls_status glottis_layout(gls_glottis *g)
     g->cell = malloc(cells);
     g->queue = malloc(cells * sizeof *g->queue);
     g->width = malloc(4 * g->n * rows * sizeof *g->width);
+    g->allow = malloc(cells);
     if (!g->off || !g->wt || !g->corridor_lo || !g->img || !g->cell ||
-        !g->queue || !g->width)
+        !g->queue || !g->width || !g->allow)
         return GLS_ENOMEM;
+    memset(g->allow, 1, cells); /* until glottis_exclude_static */
     g->corridor_hi = g->corridor_lo + rows;
     g->seed_lo = g->corridor_hi + rows;
     g->seed_hi = g->seed_lo + rows;

@@ -103,7 +103,7 @@ static gls_status search_alloc(search *s, const gls_glottis *g)
         !s->counts)
         return GLS_ENOMEM;
     for (size_t j = 0; j < s->K; j++)
-        s->frames[j] = s->K > 1 ? j * (g->n - 1) / (s->K - 1) : 0;
+        s->frames[j] = glottis_sample_frame(g, j, s->K);
     return GLS_OK;
 }
 
@@ -709,8 +709,8 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     for (int it = 0; it < 4; it++) {
         size_t m = 0;
         for (size_t j = 0; j < K; j++) {
-            const size_t f = K > 1 ? j * (g->n - 1) / (K - 1) : 0;
-            (void)glottis_segment(g, gls_clip_frame(g->clip, f), &lev, &r);
+            (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
+                                  &lev, &r);
             double gp, fl;
             if (frame_levels(g, &r, buf, &gp, &fl)) {
                 gaps[m] = (float)gp;

@@ -49,8 +49,8 @@ struct gls_glottis {
     float *wt;                   /* rows * plen * 4 bilinear weights */
     int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
     int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
-    uint8_t *allow;              /* rows * plen: cells the gap may take
-                                    (NULL: all; glottis_exclude_static) */
+    uint8_t *allow;              /* rows * plen: 1 where the gap may go
+                                    (all, until glottis_exclude_static) */
     glottis_levels lev;
     /* per-frame scratch (allocation-free measuring) */
     float *img;                  /* rows * plen straightened frame */
@@ -79,6 +79,10 @@ float glottis_select(float *a, size_t n, size_t k);
 
 /* The q-quantile (0..1) of a[0..n) (reorders a). */
 float glottis_quantile(float *a, size_t n, double q);
+
+/* Frame j of the K frames sampled evenly over the clip (first to last),
+ * which locating, the levels and the static cells look at. */
+size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K);
 
 /* The q-quantile of a[0..n) as glottis_quantile gives it, a left as it
  * is: looked for first among the values within d of guess, then within

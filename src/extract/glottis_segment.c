@@ -303,16 +303,10 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         const float t = (float)lev->grow * g->ref[i];
         const float *p = g->img + i * plen;
         uint8_t *c = g->cell + i * plen;
-        const uint8_t *a = g->allow ? g->allow + i * plen : NULL;
-        if (a) {
-            for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
-                if (p[j] < t && a[j])
-                    c[j] = CELL_DARK;
-        } else {
-            for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
-                if (p[j] < t)
-                    c[j] = CELL_DARK;
-        }
+        const uint8_t *a = g->allow + i * plen;
+        for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
+            if (p[j] < t && a[j])
+                c[j] = CELL_DARK;
     }
     for (size_t i = 0; i < rows; i++) {
         const float ts = (float)lev->seed * g->ref[i];

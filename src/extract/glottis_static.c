@@ -57,8 +57,8 @@ static void accumulate(gls_glottis *g, size_t K, cell_stats *cs,
         cs->mx[q] = -INFINITY;
     }
     for (size_t j = 0; j < K; j++) {
-        const size_t f = K > 1 ? j * (g->n - 1) / (K - 1) : 0;
-        (void)glottis_segment(g, gls_clip_frame(g->clip, f), &g->lev, r);
+        (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
+                              &g->lev, r);
         for (size_t i = 0; i < rows; i++) {
             const float inv = g->ref[i] > 0.0f ? 1.0f / g->ref[i] : 0.0f;
             for (size_t c = 0; c < plen; c++) {
@@ -166,6 +166,8 @@ gls_status glottis_exclude_static(gls_glottis *g, size_t K)
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     uint8_t *allow = calloc(cells, 1);
     gls_status st = GLS_OK;
+    /* The sample frames are segmented with every cell allowed. */
+    memset(g->allow, 1, cells);
     if (!cs.mn || !cs.cnt || !cs.mark || !cs.queue || !rowbuf || !allow) {
         st = GLS_ENOMEM;
         goto done;
@@ -184,9 +186,7 @@ gls_status glottis_exclude_static(gls_glottis *g, size_t K)
     const double edge_swing = m > 0 ? glottis_quantile(sw, m, SWING_QUANTILE) : 0.0;
     if (!(edge_swing >= STILL_SWING * (g->lev.fold - g->lev.gap)) ||
         mark_glottis(g, K, &cs, (float)(MOVING_SWING * edge_swing)) == 0) {
-        free(allow); /* nothing moves: nothing to tell apart */
-        allow = NULL;
-        goto done;
+        goto done; /* nothing moves: nothing to tell apart, all allowed */
     }
     /* Allowed: the moving bands, the static glottis and REACH_PX around
      * it (its blurred border), and every cell never segmented. */
@@ -206,17 +206,13 @@ gls_status glottis_exclude_static(gls_glottis *g, size_t K)
                 for (size_t cc = c0; cc <= c + R && cc < plen; cc++)
                     allow[ii * plen + cc] = 1;
         }
+    memcpy(g->allow, allow, cells);
 done:
     free(cs.mn);
     free(cs.cnt);
     free(cs.mark);
     free(cs.queue);
     free(rowbuf);
-    if (st == GLS_OK) {
-        free(g->allow);
-        g->allow = allow;
-    } else {
-        free(allow);
-    }
+    free(allow);
     return st;
 }
