@@ -21,6 +21,7 @@ typedef struct {
                      present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
     int observable; /* index into observable_names */
+    int ps_resolution; /* index into ps_resolution_names: GLS_PS_RESOLUTION_* */
     gls_invert_options options;
     gls_signal_options analysis;
 } invert_args;
@@ -30,6 +31,8 @@ static const char *const side_names[] = {"left", "right", "mean", NULL};
 
 /* --observable's choices, in the order of GLS_OBSERVABLE_*. */
 static const char *const observable_names[] = {"edge", "gap", NULL};
+/* --ps-resolution's choices, in the order of GLS_PS_RESOLUTION_*. */
+static const char *const ps_resolution_names[] = {"auto", "window", "cycles", NULL};
 
 /* A recording whose sides differ by more than this phase (degrees) is
  * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
@@ -76,6 +79,12 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "mass's edge) or gap (the narrower of the two masses' openings, as "
          "seen from above; an experiment, docs/inversion.md)"),
          .choices = observable_names},
+        {CLI_OPTION("--ps-resolution", CLI_OPT_CHOICE, &a->ps_resolution, "R",
+         "fast, one side: how finely Ps(t) follows the recording: auto "
+         "(default: the window envelope, three analysis windows, with Ps/Q "
+         "assumed to change slowly, unless cross-validation shows faster "
+         "changes, then cycle by cycle), window or cycles; both sides: always cycles"),
+         .choices = ps_resolution_names},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},
         {CLI_OPTION("--summary", CLI_OPT_STRING, &a->summary, "F",
@@ -120,6 +129,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     a->options.fast.max_passes = (unsigned)passes;
     a->options.observable = a->observable;
+    a->options.ps_resolution = a->ps_resolution;
     a->options.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
         cli_error("invert: give an input trajectory and -o PARAMS.csv");

@@ -210,6 +210,62 @@ static void check_fast_changes(void)
           t10.swing_ps);
 }
 
+/* Median |dPs|/Ps of case c at seed with Ps's resolution forced to res
+ * (GLS_PS_RESOLUTION_*), and the resolution the fit reports. */
+static double ps_error_with(const ic_case *c, unsigned long seed, int res, int *used)
+{
+    gls_invert_options o = gls_invert_default_options();
+    o.ps_resolution = res;
+    gls_invert_result *r = NULL;
+    gls_diag d;
+    double e = INFINITY;
+    *used = -1;
+    if (ic_run_with(c, seed, &o, &r, &d) == GLS_OK) {
+        e = ic_score(c, r, 0.05 * c->duration_s, 0.95 * c->duration_s, INFINITY, -INFINITY)
+                .med_ps;
+        *used = r->ps_resolution;
+    }
+    gls_invert_result_free(r);
+    return e;
+}
+
+/* Window or cycles (docs/inversion.md): the window where the recording
+ * changes slowly, which the cycles' noise cannot beat there (the Fig. 3
+ * glide: Ps / Q runs 8 -> 7.5 along it); the cycles where Ps changes
+ * within the window (tremor, a step) or Q does at constant Ps (vibrato),
+ * which the window cannot follow. Each measured against the other
+ * resolution forced, over seeds. */
+static void check_resolution(void)
+{
+    static const char *const fast[] = {"tremor5", "tremor10", "step30", "vibrato5"};
+    const ic_case *g = ic_case_named(cases, NCASES, "glide");
+    double auto_sum = 0.0, cyc_sum = 0.0;
+    unsigned window_chosen = 0;
+    const unsigned seeds = 6;
+    for (unsigned long seed = 1; seed <= seeds; seed++) {
+        int used = 0, used_c = 0;
+        auto_sum += ps_error_with(g, seed, GLS_PS_RESOLUTION_AUTO, &used);
+        cyc_sum += ps_error_with(g, seed, GLS_PS_RESOLUTION_CYCLES, &used_c);
+        window_chosen += used == GLS_PS_RESOLUTION_WINDOW;
+    }
+    CHECK(window_chosen >= seeds - 1 && auto_sum < 0.85 * cyc_sum,
+          "the Fig. 3 glide: the window chosen at %u of %u seeds; mean median "
+          "|dPs|/Ps %.3f %% (auto) against %.3f %% with the cycles forced "
+          "(at least 15 %% better)", window_chosen, seeds, 100 * auto_sum / seeds,
+          100 * cyc_sum / seeds);
+    for (size_t i = 0; i < sizeof fast / sizeof fast[0]; i++) {
+        const ic_case *c = ic_case_named(cases, NCASES, fast[i]);
+        int used = 0, used_w = 0;
+        const double ea = ps_error_with(c, 1, GLS_PS_RESOLUTION_AUTO, &used);
+        const double ew = ps_error_with(c, 1, GLS_PS_RESOLUTION_WINDOW, &used_w);
+        CHECK(used == GLS_PS_RESOLUTION_CYCLES && used_w == GLS_PS_RESOLUTION_WINDOW &&
+                  ea < 0.5 * ew,
+              "%s: the cycles chosen (%s); median |dPs|/Ps %.2f %%, with the "
+              "window forced %.2f %% (at least twice as far off)", c->name,
+              gls_invert_ps_resolution_name(used), 100 * ea, 100 * ew);
+    }
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
@@ -227,6 +283,7 @@ int main(int argc, char **argv)
     }
     check_status();
     check_fast_changes();
+    check_resolution();
     ic_check_gap(ic_case_named(cases, NCASES, "gap20"));
     ic_check_gap(ic_case_named(cases, NCASES, "gap30"));
     /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3

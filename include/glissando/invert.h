@@ -157,11 +157,19 @@ typedef struct {
      * tables are the edge's, so the start is approximate and the passes
      * correct it. */
     int observable;
+    /* How finely the fast method resolves Ps(t) (docs/inversion.md,
+     * "Window or cycles"): GLS_PS_RESOLUTION_AUTO (the default) tries the
+     * window and takes the cycles where cross-validation on the cycles'
+     * amplitudes says the recording changes faster; _WINDOW or _CYCLES
+     * force one. One side only: on both sides always the cycles. */
+    int ps_resolution;
 } gls_invert_options;
 
 /* gls_invert_options.observable. */
 #define GLS_OBSERVABLE_EDGE 0
 #define GLS_OBSERVABLE_GAP 1
+/* gls_invert_options.ps_resolution (and the result's, without _AUTO). */
+#define GLS_PS_RESOLUTION_AUTO 0
 
 /* Returns the defaults above, for every method in the table. */
 gls_invert_options gls_invert_default_options(void);
@@ -269,7 +277,21 @@ typedef struct {
     char reach_text[512];
     /* The observable the fit compared (gls_invert_options.observable). */
     int observable;
+    /* How finely Ps(t) was resolved (GLS_PS_RESOLUTION_*; the fast
+     * method; docs/inversion.md, "Window or cycles"): by the window
+     * envelope with Ps / Q assumed to change slowly, or cycle by cycle;
+     * 0 when the method does not choose (the paper method). */
+    int ps_resolution;
 } gls_invert_result;
+
+/* gls_invert_result.ps_resolution: the 150 ms window's envelope with a
+ * strong prior on the second differences of ln(Ps / Q) (the recording
+ * showed no faster change than that), or the cycles' own amplitudes with
+ * a prior on ln Ps whose weight generalised cross-validation chose. */
+#define GLS_PS_RESOLUTION_WINDOW 1
+#define GLS_PS_RESOLUTION_CYCLES 2
+/* "auto", "window", "cycles" for GLS_PS_RESOLUTION_* (NULL beyond). */
+const char *gls_invert_ps_resolution_name(int resolution);
 
 /* Why a fit is beyond the model's reach (gls_invert_result.reach). */
 /* The fitted rest opening is pressed as far as the fit took it: within

@@ -230,7 +230,7 @@ class InvertOptions(Structure):
                 ("rest_opening_m2", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
                 ("progress", PROGRESS), ("progress_user", c_void_p),
-                ("observable", c_int)]
+                ("observable", c_int), ("ps_resolution", c_int)]
 
 
 class InvertResult(Structure):
@@ -263,7 +263,7 @@ class InvertResult(Structure):
                 ("reach", c_uint), ("rest_pressed_limit_m2", c_double),
                 ("open_quotient_floor", c_double),
                 ("ps_median_pa", c_double), ("reach_text", c_char * 512),
-                ("observable", c_int)]
+                ("observable", c_int), ("ps_resolution", c_int)]
 
 
 class ParamsInfo(Structure):

@@ -482,19 +482,29 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
     gls__invert_measure_lags(w);
     if (w->two_sided)
         gls__invert_measure_lags_right(w);
-    /* The amplitude the fit matches is the envelope of the cycles around
-     * each knot (issue 12: not the 50 ms window's), measured alike on
-     * model and recording; the lag window's regression keeps giving
-     * each knot's precision (its standard error). Both sides: Ps answers
-     * both amplitudes, so the ratio is the geometric mean of the sides'
-     * (q_asym moves them apart, Ps together). */
-    st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
-    if (st == GLS_OK && w->two_sided)
-        st = gls__invert_analyze_local(w, w->x_model_r, w->f0_loc_r, w->env_mod_loc_r);
+    /* The amplitude the fit matches at the cycles' resolution (issue 12:
+     * not only the window's): on one side the recording over the model
+     * where the model is open (gls__invert_open_ratio), beside the window
+     * envelope's ratio that pressure.c tries first; on both sides the
+     * envelope of the cycles around each knot, measured alike on model
+     * and recording, and Ps answers both amplitudes, so the ratio is the
+     * geometric mean of the sides' (q_asym moves them apart, Ps
+     * together). The lag window's regression keeps giving each knot's
+     * precision (its standard error). */
+    if (w->two_sided) {
+        st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
+        if (st == GLS_OK)
+            st = gls__invert_analyze_local(w, w->x_model_r, w->f0_loc_r, w->env_mod_loc_r);
+    } else if (w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
+        st = gls__invert_analyze_model(w);
+        for (size_t k = 0; k < nk; k++)
+            w->amp_ratio_w[k] = w->env_exp[k] / w->env_mod[k];
+    }
     if (st != GLS_OK)
         return st;
     for (size_t k = 0; k < nk; k++) {
-        double ratio = w->env_loc[k] / w->env_mod_loc[k];
+        double ratio = w->two_sided ? w->env_loc[k] / w->env_mod_loc[k]
+                                    : gls__invert_open_ratio(w, k);
         if (w->two_sided) {
             ratio = sqrt(ratio * (w->env_loc_r[k] / w->env_mod_loc_r[k]));
             if (!isfinite(w->amp_r[k]))
@@ -519,13 +529,20 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     const size_t nk = w->nk;
     res->converged = 0;
     w->gain = 1.0;
+    /* Ps's resolution: chosen in the passes (pressure.c) unless forced. */
+    w->ps_resolution =
+        w->o->ps_resolution == GLS_PS_RESOLUTION_CYCLES ? GLS_PS_RESOLUTION_CYCLES : 0;
+    w->ps_steps = 0;
     unsigned simulated = 0;
-    /* The recording's envelope cycle by cycle, which the passes match. */
-    st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
-    if (st == GLS_OK && w->two_sided)
-        st = gls__invert_analyze_local(w, w->in->x_right_m, w->f0_loc_r, w->env_loc_r);
-    if (st != GLS_OK)
-        return st;
+    /* Both sides: the recording's envelope cycle by cycle, which the
+     * passes match. */
+    if (w->two_sided) {
+        st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
+        if (st == GLS_OK)
+            st = gls__invert_analyze_local(w, w->in->x_right_m, w->f0_loc_r, w->env_loc_r);
+        if (st != GLS_OK)
+            return st;
+    }
     for (unsigned pass = 0; pass < fo->max_passes; pass++) {
         st = fast_measure(w, &best_r, &best_shift, diag);
         simulated++;
@@ -542,11 +559,22 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         if (st != GLS_OK || pass + 1 == fo->max_passes)
             break;
         /* Halve the step when the phase error grew: damping for fits that
-         * overshoot. */
-        if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13)
+         * overshoot. Once the cycles' Ps step has replaced the window's
+         * (one side), only beyond the phase tolerance: there the phase
+         * error's growth within it is the cycles' noise, and halving on it
+         * left a 5 Hz tremor at an eighth of the step, 3 % off. */
+        const int cycles_alone = !w->two_sided && w->ps_resolution == GLS_PS_RESOLUTION_CYCLES;
+        if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13 &&
+            (!cycles_alone || phase_rms > fo->phase_tol_cycles))
             w->gain *= 0.5;
         prev_phase = phase_rms;
         st = fast_iterate(w, &phase_rms, &amp_rms, &step_q, &step_p);
+        /* The cycles' step took over: a new iteration, damped afresh. */
+        if (w->ps_switched) {
+            w->ps_switched = 0;
+            w->gain = 1.0;
+            prev_phase = INFINITY;
+        }
         double step_a0 = 0.0;
         if (st == GLS_OK)
             st = gls__rest_step(w, w->gain, &step_a0);
@@ -578,6 +606,8 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         w->start_shift_s = best_shift;
         st = gls__rest_restore(w, w->rest.best_a0_m2);
     }
+    /* One side decided before the PS_DECIDE_STEPS-th step: the window's. */
+    res->ps_resolution = w->ps_resolution ? w->ps_resolution : GLS_PS_RESOLUTION_WINDOW;
     res->iterations = simulated; /* refinement passes, one simulation each */
     res->phase_rms_cycles = phase_rms;
     if (st == GLS_ENODATA)

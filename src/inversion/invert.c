@@ -111,6 +111,7 @@ static gls_status check_input(const gls_invert_input *in,
     if (!o->method || !(o->q_min > 0.0) || !(o->q_max > o->q_min) ||
         !(o->f0_bar > 0.0) || !(o->env_bar > 0.0) || !(o->phase_bar_cycles > 0.0) ||
         (o->observable != GLS_OBSERVABLE_EDGE && o->observable != GLS_OBSERVABLE_GAP) ||
+        !gls_invert_ps_resolution_name(o->ps_resolution) ||
         !o->method->options_ok(o)) {
         gls_diag_set(diag, "bad inversion options");
         return GLS_EINVAL;

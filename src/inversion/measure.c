@@ -187,6 +187,37 @@ void gls__invert_measure_lags_right(gls_invert_work *w)
     }
 }
 
+/* The open ratio's level: samples where the model is above this fraction
+ * of its swing in the window. */
+#define OPEN_RATIO_LEVEL 0.3
+
+double gls__invert_open_ratio(const gls_invert_work *w, size_t k)
+{
+    const double fs = w->in->fs_hz;
+    if (!isfinite(w->lag_s[k]))
+        return NAN;
+    const lag_window win = knot_window(w, k);
+    const double lag = w->lag_s[k] * fs;
+    double mmax = -INFINITY, mmin = INFINITY;
+    for (long i = win.lo; i <= win.hi; i++) {
+        const double m = model_at(w, w->x_model, i, lag);
+        if (isfinite(m)) {
+            mmax = fmax(mmax, m);
+            mmin = fmin(mmin, m);
+        }
+    }
+    const double level = mmin + OPEN_RATIO_LEVEL * (mmax - mmin);
+    double sx = 0.0, sm = 0.0;
+    for (long i = win.lo; i <= win.hi; i++) {
+        const double m = model_at(w, w->x_model, i, lag);
+        if (m >= level) {
+            sx += w->in->x_m[i];
+            sm += m;
+        }
+    }
+    return sm > 0.0 && sx > 0.0 ? sx / sm : NAN;
+}
+
 void gls__invert_measure_amp_at_lag(gls_invert_work *w)
 {
     const double fs = w->in->fs_hz;

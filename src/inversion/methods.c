@@ -69,7 +69,14 @@ gls_invert_options gls_invert_default_options(void)
     o.phase_bar_cycles = 0.15;
     o.rest_opening_m2 = NAN; /* fitted */
     o.observable = GLS_OBSERVABLE_EDGE; /* SPEC §1 */
+    o.ps_resolution = GLS_PS_RESOLUTION_AUTO;
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;
+}
+
+const char *gls_invert_ps_resolution_name(int resolution)
+{
+    static const char *const names[] = {"auto", "window", "cycles"};
+    return resolution >= 0 && resolution <= GLS_PS_RESOLUTION_CYCLES ? names[resolution] : NULL;
 }

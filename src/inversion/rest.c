@@ -421,7 +421,7 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
      * knot (d c / d a0 = c'(u) / p), kept within the bracket the signs of
      * the errors so far have closed. */
     const double a0 = r->a0_m2, da = 0.05e-6;
-    double se = 0.0, sg = 0.0;
+    double se = 0.0, se2 = 0.0, sg = 0.0;
     size_t m = 0;
     for (size_t k = 0; k < w->nk; k++) {
         if (!w->usable[k] || !isfinite(r->c_exp[k]) || !isfinite(r->c_mod[k]))
@@ -432,6 +432,7 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
         gls_similarity_set_rest(w->sim, a0 - da);
         const double c0 = table_closure(w->sim, p);
         se += r->c_exp[k] - r->c_mod[k];
+        se2 += (r->c_exp[k] - r->c_mod[k]) * (r->c_exp[k] - r->c_mod[k]);
         sg += (c1 - c0) / (2.0 * da);
         m++;
     }
@@ -442,9 +443,14 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
     if (r->gated) {
         /* The first pass at the gated start: the model through the
          * recording's camera against the recording. Within
-         * REST_GATE_MATCHED the start stays (not fitted). */
+         * REST_GATE_MATCHED, or within twice the standard error of the
+         * mean over the knots (each knot's closure is measured over its
+         * own period: a chance difference of the camera's noise, 95 %),
+         * the start stays (not fitted). */
         r->gated = 0;
-        if (fabs(err) < REST_GATE_MATCHED) {
+        const double var = m > 1 ? fmax(0.0, se2 - (double)m * err * err) / (double)(m - 1)
+                                 : INFINITY;
+        if (fabs(err) < fmax(REST_GATE_MATCHED, 2.0 * sqrt(var / (double)m))) {
             r->fit = 0;
             return GLS_OK;
         }

@@ -38,8 +38,9 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->two_sided = in->x_right_m != NULL;
     /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution, nk for
      * the variance of ln Q, 3 nk for the right side's local measures, 2 nk
-     * for the variances of ln q_asym and the right side's ln Q. */
-    w->q = malloc(40 * nk * sizeof(double));
+     * for the variances of ln q_asym and the right side's ln Q, 6 nk for
+     * the window's Ps step and the window envelope's ratios. */
+    w->q = malloc(46 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->silent = calloc(nk, sizeof *w->silent);
@@ -76,6 +77,8 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->f0_loc_r = w->q + 37 * nk;
     w->qa_var = w->q + 38 * nk;
     w->qr_var = w->q + 39 * nk;
+    w->ps_work_w = w->q + 40 * nk;
+    w->amp_ratio_w = w->q + 45 * nk;
     for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
         w->ps_var[k] = w->q_var[k] = w->qa_var[k] = w->qr_var[k] = NAN;

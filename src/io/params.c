@@ -262,6 +262,14 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
                 "from the midline at rest (negative: pressed)\n",
             r->rest_fitted ? "fitted to the closed phase" : "as given");
+    if (r->ps_resolution == GLS_PS_RESOLUTION_WINDOW)
+        fprintf(fp, "# Ps at the window envelope's resolution (three analysis "
+                    "windows, 150 ms at fmin 80 Hz): Ps/Q assumed to change slowly "
+                    "(cross-validation on the cycles' amplitudes showed no faster "
+                    "change; --ps-resolution cycles to follow each cycle)\n");
+    else if (r->ps_resolution == GLS_PS_RESOLUTION_CYCLES)
+        fprintf(fp, "# Ps at the cycles' resolution (smoothing by generalised "
+                    "cross-validation)\n");
     if (!r->q_lo)
         fprintf(fp, "# no 95 %% intervals (Q_lo, Q_hi, ps_lo_cmH2O, ps_hi_cmH2O): "
                     "the %s method does not compute them\n", info->method);

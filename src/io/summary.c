@@ -41,6 +41,17 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
      * floor; the warning and what tripped it when beyond. */
     cJSON_AddStringToObject(j, "observable",
                             r->observable == GLS_OBSERVABLE_GAP ? "gap" : "edge");
+    /* How finely Ps(t) was resolved, and what the window assumed. */
+    if (r->ps_resolution == GLS_PS_RESOLUTION_WINDOW ||
+        r->ps_resolution == GLS_PS_RESOLUTION_CYCLES) {
+        cJSON_AddStringToObject(j, "ps_resolution",
+                                gls_invert_ps_resolution_name(r->ps_resolution));
+        if (r->ps_resolution == GLS_PS_RESOLUTION_WINDOW)
+            cJSON_AddStringToObject(j, "ps_resolution_assumes",
+                                    "Ps/Q changes no faster than the window envelope "
+                                    "(three analysis windows, 150 ms at fmin 80 Hz) "
+                                    "shows; the cycles showed nothing faster");
+    }
     cJSON_AddBoolToObject(j, "within_model_reach", r->reach == 0);
     if (isfinite(r->open_quotient_floor))
         cJSON_AddNumberToObject(j, "open_quotient_model_floor", r->open_quotient_floor);
