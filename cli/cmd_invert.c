@@ -80,10 +80,10 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "seen from above; an experiment, docs/inversion.md)"),
          .choices = observable_names},
         {CLI_OPTION("--ps-resolution", CLI_OPT_CHOICE, &a->ps_resolution, "R",
-         "fast, one side: how finely Ps(t) follows the recording: auto "
+         "fast: how finely Ps(t) follows the recording: auto "
          "(default: the window envelope, three analysis windows, with Ps/Q "
          "assumed to change slowly, unless cross-validation shows faster "
-         "changes, then cycle by cycle), window or cycles; both sides: always cycles"),
+         "changes, then cycle by cycle), window or cycles"),
          .choices = ps_resolution_names},
         {CLI_OPTION("--fit", CLI_OPT_STRING, &a->fit, "F",
          "CSV of the fitted model trajectory beside the recording")},

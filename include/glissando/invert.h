@@ -161,7 +161,7 @@ typedef struct {
      * "Window or cycles"): GLS_PS_RESOLUTION_AUTO (the default) tries the
      * window and takes the cycles where cross-validation on the cycles'
      * amplitudes says the recording changes faster; _WINDOW or _CYCLES
-     * force one. One side only: on both sides always the cycles. */
+     * force one. */
     int ps_resolution;
 } gls_invert_options;
 

@@ -482,31 +482,30 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
     gls__invert_measure_lags(w);
     if (w->two_sided)
         gls__invert_measure_lags_right(w);
-    /* The amplitude the fit matches at the cycles' resolution (issue 12:
-     * not only the window's): on one side the recording over the model
-     * where the model is open (gls__invert_open_ratio), beside the window
-     * envelope's ratio that pressure.c tries first; on both sides the
-     * envelope of the cycles around each knot, measured alike on model
-     * and recording, and Ps answers both amplitudes, so the ratio is the
-     * geometric mean of the sides' (q_asym moves them apart, Ps
-     * together). The lag window's regression keeps giving each knot's
-     * precision (its standard error). */
-    if (w->two_sided) {
-        st = gls__invert_analyze_local(w, w->x_model, w->f0_mod_loc, w->env_mod_loc);
-        if (st == GLS_OK)
-            st = gls__invert_analyze_local(w, w->x_model_r, w->f0_loc_r, w->env_mod_loc_r);
-    } else if (w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
+    /* The amplitudes the fit matches: the window envelope's ratio, which
+     * pressure.c tries first (until it has chosen the cycles), and at the
+     * cycles' resolution the recording over the model where the model is
+     * open (gls__invert_open_ratio). Both sides: Ps answers both
+     * amplitudes, so each ratio is the geometric mean of the sides'
+     * (q_asym moves them apart, Ps together). The lag window's regression
+     * keeps giving each knot's precision (its standard error). */
+    if (w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
         st = gls__invert_analyze_model(w);
-        for (size_t k = 0; k < nk; k++)
+        if (st == GLS_OK && w->two_sided)
+            st = gls__invert_analyze(w, w->x_model_r, w->f0_win_r, w->env_mod_r);
+        for (size_t k = 0; k < nk; k++) {
             w->amp_ratio_w[k] = w->env_exp[k] / w->env_mod[k];
+            if (w->two_sided)
+                w->amp_ratio_w[k] =
+                    sqrt(w->amp_ratio_w[k] * (w->env_exp_r[k] / w->env_mod_r[k]));
+        }
     }
     if (st != GLS_OK)
         return st;
     for (size_t k = 0; k < nk; k++) {
-        double ratio = w->two_sided ? w->env_loc[k] / w->env_mod_loc[k]
-                                    : gls__invert_open_ratio(w, k);
+        double ratio = gls__invert_open_ratio(w, k, 0);
         if (w->two_sided) {
-            ratio = sqrt(ratio * (w->env_loc_r[k] / w->env_mod_loc_r[k]));
+            ratio = sqrt(ratio * gls__invert_open_ratio(w, k, 1));
             if (!isfinite(w->amp_r[k]))
                 ratio = NAN;
             else if (isfinite(w->amp_se[k]) && isfinite(w->amp_se_r[k]))
@@ -540,6 +539,10 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
         if (st == GLS_OK)
             st = gls__invert_analyze_local(w, w->in->x_right_m, w->f0_loc_r, w->env_loc_r);
+        /* and the right recording's window envelope (the left's is the
+         * start's analysis). */
+        if (st == GLS_OK && w->ps_resolution != GLS_PS_RESOLUTION_CYCLES)
+            st = gls__invert_analyze(w, w->in->x_right_m, w->f0_win_r, w->env_exp_r);
         if (st != GLS_OK)
             return st;
     }
@@ -563,7 +566,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
          * (one side), only beyond the phase tolerance: there the phase
          * error's growth within it is the cycles' noise, and halving on it
          * left a 5 Hz tremor at an eighth of the step, 3 % off. */
-        const int cycles_alone = !w->two_sided && w->ps_resolution == GLS_PS_RESOLUTION_CYCLES;
+        const int cycles_alone = w->ps_resolution == GLS_PS_RESOLUTION_CYCLES;
         if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13 &&
             (!cycles_alone || phase_rms > fo->phase_tol_cycles))
             w->gain *= 0.5;

@@ -134,13 +134,15 @@ struct gls_invert_work {
     gsl_matrix *band_zq;       /* the phase step's inverse band (fast) */
     int *silent;               /* nk: a knot inside a phonation gap (gaps.c) */
     /* The window's Ps step and the choice between it and the cycles'
-     * (pressure.c; one side): the window envelope's ratio of recording to
-     * model per knot, 5 nk of the step's work, the resolution chosen
+     * (pressure.c): the window envelope's ratio of recording to model per
+     * knot (both sides: the geometric mean of the sides'), 5 nk of the step's work, the resolution chosen
      * (GLS_PS_RESOLUTION_*; 0 before the choice), the steps taken before
      * it, and whether the last step made it for the cycles (fast_run
      * then starts its damping afresh). */
     double *amp_ratio_w;
     double *ps_work_w;
+    double *env_exp_r, *env_mod_r; /* nk: the right side's window envelopes */
+    double *f0_win_r;          /* nk: their f0 (not used) */
     int ps_resolution;
     unsigned ps_steps;
     int ps_switched;
@@ -266,7 +268,8 @@ double gls__invert_correlation_right(const gls_invert_work *w);
  * leads) of (l, r) over the usable knots, at the model's knot f0. */
 double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
                                 const double *r, size_t nr);
-/* One side: the recording over the model (at knot k's sub-sample lag)
+/* The recording over the model (the left side, or the right if right;
+ * at knot k's sub-sample lag)
  * summed over the samples of knot k's lag window where the model is open
  * beyond OPEN_RATIO_LEVEL of its swing there: the amplitude ratio at the
  * cycles' resolution that the Ps step matches (chosen by the model, which
@@ -274,9 +277,12 @@ double gls__invert_lr_phase_deg(const gls_invert_work *w, const double *l,
  * shape cancels between model and recording; the peak region, where
  * the model changes slowest, makes it insensitive to the lag). NaN if
  * the lag was not measured. */
-double gls__invert_open_ratio(const gls_invert_work *w, size_t k);
+double gls__invert_open_ratio(const gls_invert_work *w, size_t k, int right);
 /* The analyzer on the model, into w->f0_mod, w->env_mod. */
 gls_status gls__invert_analyze_model(gls_invert_work *w);
+/* The analyzer (the window's) on x, into f0, env. */
+gls_status gls__invert_analyze(gls_invert_work *w, const double *x, double *f0,
+                               double *env);
 /* The local analyzer (or the analyzer) on x, into f0, env. */
 gls_status gls__invert_analyze_local(gls_invert_work *w, const double *x,
                                      double *f0, double *env);

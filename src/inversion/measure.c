@@ -191,16 +191,19 @@ void gls__invert_measure_lags_right(gls_invert_work *w)
  * of its swing in the window. */
 #define OPEN_RATIO_LEVEL 0.3
 
-double gls__invert_open_ratio(const gls_invert_work *w, size_t k)
+double gls__invert_open_ratio(const gls_invert_work *w, size_t k, int right)
 {
     const double fs = w->in->fs_hz;
-    if (!isfinite(w->lag_s[k]))
+    const double lag_s = right ? w->lag_r[k] : w->lag_s[k];
+    const double *x = right ? w->in->x_right_m : w->in->x_m;
+    const double *model = right ? w->x_model_r : w->x_model;
+    if (!isfinite(lag_s))
         return NAN;
     const lag_window win = knot_window(w, k);
-    const double lag = w->lag_s[k] * fs;
+    const double lag = lag_s * fs;
     double mmax = -INFINITY, mmin = INFINITY;
     for (long i = win.lo; i <= win.hi; i++) {
-        const double m = model_at(w, w->x_model, i, lag);
+        const double m = model_at(w, model, i, lag);
         if (isfinite(m)) {
             mmax = fmax(mmax, m);
             mmin = fmin(mmin, m);
@@ -209,9 +212,9 @@ double gls__invert_open_ratio(const gls_invert_work *w, size_t k)
     const double level = mmin + OPEN_RATIO_LEVEL * (mmax - mmin);
     double sx = 0.0, sm = 0.0;
     for (long i = win.lo; i <= win.hi; i++) {
-        const double m = model_at(w, w->x_model, i, lag);
+        const double m = model_at(w, model, i, lag);
         if (m >= level) {
-            sx += w->in->x_m[i];
+            sx += x[i];
             sm += m;
         }
     }
@@ -291,11 +294,16 @@ void gls__invert_align_start(gls_invert_work *w, int scaled)
     }
 }
 
-gls_status gls__invert_analyze_model(gls_invert_work *w)
+gls_status gls__invert_analyze(gls_invert_work *w, const double *x, double *f0,
+                               double *env)
 {
     const gls_invert_input *in = w->in;
-    return in->analyze(in->analyze_user, w->x_model, in->n, in->fs_hz, w->nk,
-                       in->t_s, w->f0_mod, w->env_mod);
+    return in->analyze(in->analyze_user, x, in->n, in->fs_hz, w->nk, in->t_s, f0, env);
+}
+
+gls_status gls__invert_analyze_model(gls_invert_work *w)
+{
+    return gls__invert_analyze(w, w->x_model, w->f0_mod, w->env_mod);
 }
 
 /* The paper loop compares local (per-knot, cycle-based) measurements of

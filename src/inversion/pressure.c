@@ -142,8 +142,9 @@ typedef struct {
 } window_work;
 
 static gls_status window_solve(gls_invert_work *w, size_t nrows, const double *lp,
-                               const double *y_cyc, const double *sig, double gain,
-                               const window_work *ws, gls__smooth_fit *fit)
+                               const double *ashift, const double *y_cyc,
+                               const double *sig, double gain, const window_work *ws,
+                               gls__smooth_fit *fit)
 {
     for (size_t k = 0; k < w->nk; k++) {
         ws->cur[k] = lp[k];
@@ -152,8 +153,9 @@ static gls_status window_solve(gls_invert_work *w, size_t nrows, const double *l
     for (size_t r = 0; r < nrows; r++) {
         const size_t k = w->rows[r];
         const double a = w->amp_ratio_w[k];
+        const double other = ashift ? ashift[k] : 0.0; /* two sides: q_asym's */
         ws->y[k] = isfinite(a) && a > 0.0
-                       ? fmax(-0.3, fmin(0.3, gain * log(a) / amp_sens(w, lp[k])))
+                       ? fmax(-0.3, fmin(0.3, (gain * log(a) - other) / amp_sens(w, lp[k])))
                        : gain * y_cyc[k];
     }
     if (isnan(gls__invert_smooth_solve(w, nrows, ws->y, sig, ws->cur, WINDOW_MU,
@@ -228,14 +230,15 @@ static gls_status block_cv(gls_invert_work *w, size_t nrows, const double *y,
 /* The window's step and its variance replace the cycles' in dlp and
  * w->ps_var, or (its test) the cycles' stay for the rest of the fit. */
 static gls_status window_or_cycles(gls_invert_work *w, size_t nrows, const double *lp,
-                                   const double *y, const double *sig, const double *cur,
-                                   double mu, double gain, double *diag_work, double *dlp)
+                                   const double *ashift, const double *y,
+                                   const double *sig, const double *cur, double mu,
+                                   double gain, double *diag_work, double *dlp)
 {
     const size_t nk = w->nk;
     double *b = w->ps_work_w;
     const window_work ws = {b, b + nk, b + 2 * nk, b + 3 * nk, b + 4 * nk};
     gls__smooth_fit fw;
-    gls_status st = window_solve(w, nrows, lp, y, sig, gain, &ws, &fw);
+    gls_status st = window_solve(w, nrows, lp, ashift, y, sig, gain, &ws, &fw);
     if (st != GLS_OK)
         return st;
     double rss = 0.0; /* the window's misfit of the cycles' amplitudes */
@@ -301,14 +304,8 @@ gls_status gls__invert_ps_step(gls_invert_work *w, size_t nrows, const double *l
         w->ps_var[k] = fit.s2 * diag[k];
         dlp[k] = fmax(-0.3, fmin(0.3, gain * gsl_vector_get(w->band_p.sol, k)));
     }
-    /* Both sides: the cycles' step always (the right side has no window
-     * analysis in the passes). */
-    if (w->two_sided) {
-        w->ps_resolution = GLS_PS_RESOLUTION_CYCLES;
-        return GLS_OK;
-    }
     if (w->ps_resolution == GLS_PS_RESOLUTION_CYCLES)
         return GLS_OK;
     /* (diag is free: ps_var has it.) */
-    return window_or_cycles(w, nrows, lp, y, sig, cur, mu, gain, diag, dlp);
+    return window_or_cycles(w, nrows, lp, ashift, y, sig, cur, mu, gain, diag, dlp);
 }

@@ -39,8 +39,9 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution, nk for
      * the variance of ln Q, 3 nk for the right side's local measures, 2 nk
      * for the variances of ln q_asym and the right side's ln Q, 6 nk for
-     * the window's Ps step and the window envelope's ratios. */
-    w->q = malloc(46 * nk * sizeof(double));
+     * the window's Ps step and the window envelope's ratios, 3 nk for the
+     * right side's window analyses (two-sided). */
+    w->q = malloc(49 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->silent = calloc(nk, sizeof *w->silent);
@@ -79,6 +80,9 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->qr_var = w->q + 39 * nk;
     w->ps_work_w = w->q + 40 * nk;
     w->amp_ratio_w = w->q + 45 * nk;
+    w->env_exp_r = w->q + 46 * nk;
+    w->env_mod_r = w->q + 47 * nk;
+    w->f0_win_r = w->q + 48 * nk;
     for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
         w->ps_var[k] = w->q_var[k] = w->qa_var[k] = w->qr_var[k] = NAN;
