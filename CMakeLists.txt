@@ -113,6 +113,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis.c
   src/extract/glottis_locate.c
   src/extract/glottis_segment.c
+  src/extract/glottis_sample.c
   src/extract/glottis_finish.c
   src/extract/glottis_static.c
   src/extract/glottis_draw.c

@@ -31,6 +31,10 @@ set_tests_properties(test_glottis PROPERTIES TIMEOUT 600)
 add_test(NAME test_glottis_stability COMMAND test_glottis stability)
 set_tests_properties(test_glottis_stability PROPERTIES SKIP_RETURN_CODE 77)
 gls_test(test_glottis_draw)
+# The sampling kernels are private: the test sees src/.
+gls_test(test_glottis_sample)
+target_include_directories(test_glottis_sample PRIVATE ${CMAKE_SOURCE_DIR}/src)
+set_tests_properties(test_glottis_sample PROPERTIES SKIP_RETURN_CODE 77)
 gls_cli_test(test_cli_extract)
 gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).

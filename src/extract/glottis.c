@@ -7,6 +7,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 gls_glottis_options gls_glottis_default_options(void)
 {
@@ -83,6 +86,46 @@ size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K)
     return K > 1 ? j * (g->n - 1) / (K - 1) : 0;
 }
 
+/* The values of a[0..n) within [lo, hi] into buf (in order); returns
+ * how many. Few are (the window is narrow): four values are tested at a
+ * time and a group without one is passed over. */
+static size_t gather_window(const float *a, size_t n, float lo, float hi,
+                            float *buf)
+{
+    size_t m = 0, j = 0;
+#if defined(__SSE2__)
+    const __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi);
+    for (; j + 4 <= n; j += 4) {
+        const __m128 v = _mm_loadu_ps(a + j);
+        unsigned in = (unsigned)_mm_movemask_ps(
+            _mm_and_ps(_mm_cmpge_ps(v, vlo), _mm_cmple_ps(v, vhi)));
+        for (; in; in &= in - 1)
+            buf[m++] = a[j + (size_t)__builtin_ctz(in)];
+    }
+#endif
+    for (; j < n; j++) {
+        buf[m] = a[j];
+        m += (size_t)((a[j] >= lo) & (a[j] <= hi));
+    }
+    return m;
+}
+
+/* The k-th smallest of b[0..m) (reorders b): a few by insertion, more
+ * by glottis_select (the same value either way). */
+static float select_small(float *b, size_t m, size_t k)
+{
+    if (m > 16)
+        return glottis_select(b, m, k);
+    for (size_t i = 1; i < m; i++) {
+        const float v = b[i];
+        size_t j = i;
+        for (; j > 0 && b[j - 1] > v; j--)
+            b[j] = b[j - 1];
+        b[j] = v;
+    }
+    return b[k];
+}
+
 float glottis_quantile_near(const float *a, size_t n, double q, float guess,
                            float d, float *buf)
 {
@@ -99,14 +142,9 @@ float glottis_quantile_near(const float *a, size_t n, double q, float guess,
             below += (uint32_t)(a[j] < lo);
             upto += (uint32_t)(a[j] <= hi);
         }
-        if (below <= k && k < upto) {
-            size_t m = 0;
-            for (size_t j = 0; j < n; j++) {
-                buf[m] = a[j];
-                m += (size_t)((a[j] >= lo) & (a[j] <= hi));
-            }
-            return glottis_select(buf, m, k - below);
-        }
+        if (below <= k && k < upto)
+            return select_small(buf, gather_window(a, n, lo, hi, buf),
+                                k - below);
     }
     memcpy(buf, a, n * sizeof *buf);
     return glottis_quantile(buf, n, q);
@@ -122,6 +160,13 @@ static inline float smooth3_at(const float *a, const float *b, const float *c,
     return (col_l + 2.0f * col_c + col_r) * (1.0f / 16.0f);
 }
 
+/* Compiled twice where GCC can choose at load time: for AVX2 (eight
+ * samples a step) and for the baseline; the same operations lane by
+ * lane, so the same numbers. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__ELF__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void glottis_smooth3(const float *in, float *out, size_t w, size_t h)
 {
     for (size_t i = 0; i < h; i++) {
@@ -178,7 +223,7 @@ gls_status glottis_layout(gls_glottis *g)
         return GLS_ENOMEM;
     const size_t cells = rows * plen;
     g->off = malloc(cells * sizeof *g->off);
-    g->wt = malloc(cells * 4 * sizeof *g->wt);
+    g->wt = malloc((cells + 7) / 8 * 32 * sizeof *g->wt);
     g->corridor_lo = malloc(4 * rows * sizeof *g->corridor_lo);
     g->img = malloc((2 * cells + rows) * sizeof *g->img);
     g->cell = malloc(cells);
@@ -219,9 +264,27 @@ gls_status glottis_layout(gls_glottis *g)
             if (y + 2 > g->fp_y1)
                 g->fp_y1 = y + 2;
             for (int c = 0; c < 4; c++)
-                g->wt[(i * plen + j) * 4 + (size_t)c] = (float)q[c];
+                g->wt[GLOTTIS_WT(i * plen + j, c)] = (float)q[c];
         }
     }
+    /* A gather reads the four bytes at an offset (the pixel pair and the
+     * two after it), or at offset - 2 where those would pass the frame's
+     * end; the clip's first frame has nothing before it. */
+    size_t off_min = SIZE_MAX, off_max = 0;
+    for (size_t i = 0; i < cells; i++) {
+        const size_t o = (size_t)g->off[i];
+        off_min = o < off_min ? o : off_min;
+        off_max = o > off_max ? o : off_max;
+    }
+    const size_t frame = g->w * g->h;
+    g->gather_ok = 1;
+    g->gather_shift = 0;
+    if (off_max + g->w + 4 > frame) {
+        g->gather_shift = -2;
+        g->gather_ok = off_min >= 2;
+    }
+    g->gather_ok = g->gather_ok && frame <= INT32_MAX - 4;
+    g->sample_vector = glottis_sample_vector_ok(g);
     return GLS_OK;
 }
 

@@ -21,6 +21,10 @@ static const double DARK_LEVELS[] = {0.35, 0.45, 0.55, 0.65, 0.75};
 #define BLOCK_PX 16
 /* Components smaller than this (px) are not candidates. */
 #define MIN_AREA_PX 12
+/* The sampled frames, smoothed, are kept for the search's passes over
+ * them while they take at most this many bytes (else smoothed again at
+ * each pass: the same numbers). */
+#define CACHE_BYTES ((size_t)64 << 20)
 /* At most this many candidate components are followed over the frames. */
 #define MAX_CANDIDATES 512
 /* A glottis changes its dark area over the clip at least this much
@@ -47,7 +51,13 @@ typedef struct {
     size_t rw, rh, np, K;
     size_t *frames;           /* K sampled frame indices */
     float *gain;              /* K: frame brightness */
-    float *a, *t1, *t2;       /* np: a smoothed frame, scratch */
+    float *a, *t1, *t2;       /* np: scratch */
+    uint16_t *sm;             /* K * np (or np without a cache): the
+                                 smoothed frames, 16 times their value */
+    uint16_t *col;            /* rw: a row of column sums */
+    uint8_t *cached;          /* K: frame j is in sm (this pass) */
+    int cache;                /* sm holds all K frames */
+    uint32_t *member;         /* np: the candidates' pixels */
     float *tissue;            /* np: tissue level */
     float *dmax;              /* np: deepest darkness over the frames */
     uint16_t *ndark;          /* np: frames in which the pixel is dark */
@@ -65,6 +75,10 @@ static void search_free(search *s)
     free(s->frames);
     free(s->gain);
     free(s->a);
+    free(s->sm);
+    free(s->col);
+    free(s->cached);
+    free(s->member);
     free(s->t1);
     free(s->t2);
     free(s->tissue);
@@ -98,9 +112,14 @@ static gls_status search_alloc(search *s, const gls_glottis *g)
     s->cand = malloc(MAX_CANDIDATES * sizeof *s->cand);
     s->counts = malloc(MAX_CANDIDATES * s->K * sizeof *s->counts);
     s->best = calloc(s->np, 1);
+    s->cache = s->K <= CACHE_BYTES / sizeof *s->sm / s->np;
+    s->sm = malloc((s->cache ? s->K : 1) * s->np * sizeof *s->sm);
+    s->col = malloc(s->rw * sizeof *s->col);
+    s->cached = calloc(s->K, 1);
+    s->member = malloc(s->np * sizeof *s->member);
     if (!s->best || !s->frames || !s->gain || !s->a || !s->t1 || !s->t2 || !s->tissue ||
         !s->dmax || !s->ndark || !s->label || !s->queue || !s->cand ||
-        !s->counts)
+        !s->counts || !s->sm || !s->col || !s->cached || !s->member)
         return GLS_ENOMEM;
     for (size_t j = 0; j < s->K; j++)
         s->frames[j] = glottis_sample_frame(g, j, s->K);
@@ -108,29 +127,52 @@ static gls_status search_alloc(search *s, const gls_glottis *g)
 }
 
 /* Frame f over the region, inverted if asked, smoothed by the 3 x 3
- * binomial, into s->a; returns its mean. */
-static double smooth_frame(const gls_glottis *g, search *s, const uint8_t *f)
+ * binomial of glottis_smooth3 (edges clamped), into out as 16 times its
+ * value: the weights are integers over 16, so the sums are exact
+ * integers, and (float)out / 16 is what glottis_smooth3 gives on the
+ * frame as floats, bit for bit. */
+static void smooth_frame(const gls_glottis *g, search *s, const uint8_t *f,
+                         uint16_t *out)
 {
     const size_t rw = s->rw, rh = s->rh;
+    uint16_t *col = s->col;
     for (size_t y = 0; y < rh; y++) {
-        const uint8_t *p = f + (y + g->ry0) * g->w + g->rx0;
-        float *o = s->t1 + y * rw;
-        for (size_t x = 0; x < rw; x++)
-            o[x] = g->invert ? 255.0f - (float)p[x] : (float)p[x];
+        const uint8_t *b = f + (y + g->ry0) * g->w + g->rx0;
+        const uint8_t *a = y > 0 ? b - g->w : b;
+        const uint8_t *c = y + 1 < rh ? b + g->w : b;
+        for (size_t x = 0; x < rw; x++) {
+            /* inverted: (255 - a) + 2 (255 - b) + (255 - c) */
+            const int v = a[x] + 2 * b[x] + c[x];
+            col[x] = (uint16_t)(g->invert ? 1020 - v : v);
+        }
+        uint16_t *o = out + y * rw;
+        o[0] = (uint16_t)(3 * col[0] + col[1]);
+        for (size_t x = 1; x + 1 < rw; x++)
+            o[x] = (uint16_t)(col[x - 1] + 2 * col[x] + col[x + 1]);
+        o[rw - 1] = (uint16_t)(col[rw - 2] + 3 * col[rw - 1]);
     }
-    glottis_smooth3(s->t1, s->a, rw, rh);
-    /* The smoothed values are multiples of 1/16 (integer weights over
-     * 16), so every partial sum is exact in a double and four running
-     * sums (no chain of dependent additions) give the same total. */
-    double sum4[4] = {0.0, 0.0, 0.0, 0.0};
-    size_t i = 0;
-    for (; i + 4 <= s->np; i += 4)
-        for (size_t u = 0; u < 4; u++)
-            sum4[u] += s->a[i + u];
-    for (; i < s->np; i++)
-        sum4[0] += s->a[i];
-    const double sum = (sum4[0] + sum4[1]) + (sum4[2] + sum4[3]);
-    const double m = sum / (double)s->np;
+}
+
+/* Sampled frame j, smoothed (see smooth_frame): from the cache once it
+ * holds it for this pass. */
+static const uint16_t *smoothed(const gls_glottis *g, search *s, size_t j)
+{
+    uint16_t *out = s->cache ? s->sm + j * s->np : s->sm;
+    if (!s->cache || !s->cached[j]) {
+        smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]), out);
+        s->cached[j] = (uint8_t)s->cache;
+    }
+    return out;
+}
+
+/* The mean of a smoothed frame (at least 1). */
+static double frame_mean(const search *s, const uint16_t *a)
+{
+    uint64_t sum = 0;
+    for (size_t i = 0; i < s->np; i++)
+        sum += a[i];
+    /* Exact: what the sum of the float values gives. */
+    const double m = (double)sum / 16.0 / (double)s->np;
     return m > 1.0 ? m : 1.0;
 }
 
@@ -180,14 +222,14 @@ static void tissue_level(search *s)
     }
 }
 
-/* Darkness 1 - I / tissue of pixel i of the smoothed frame in s->a, with
+/* Darkness 1 - I / tissue of pixel i of the smoothed frame a, with
  * the frame's brightness normalised to the clip's (flicker). */
-static float darkness(const search *s, size_t i, float norm)
+static float darkness(const search *s, const uint16_t *a, size_t i, float norm)
 {
     const float t = s->tissue[i];
     if (!(t >= 4.0f))
         return 0.0f;
-    const float d = 1.0f - s->a[i] * norm / t;
+    const float d = 1.0f - (float)a[i] * (1.0f / 16.0f) * norm / t;
     return d > 0.0f ? d : 0.0f;
 }
 
@@ -196,13 +238,15 @@ static void darkness_maps(const gls_glottis *g, search *s)
 {
     const size_t np = s->np;
     memset(s->t2, 0, np * sizeof *s->t2);
+    memset(s->cached, 0, s->K); /* a new pass (g->invert) */
     double gsum = 0.0;
     for (size_t j = 0; j < s->K; j++) {
-        s->gain[j] = (float)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        const uint16_t *a = smoothed(g, s, j);
+        s->gain[j] = (float)frame_mean(s, a);
         gsum += s->gain[j];
         const float inv = (float)(1.0 / (double)s->gain[j]);
         for (size_t i = 0; i < np; i++)
-            s->t2[i] += s->a[i] * inv;
+            s->t2[i] += (float)a[i] * (1.0f / 16.0f) * inv;
     }
     const float scale = (float)(gsum / (double)s->K / (double)s->K);
     for (size_t i = 0; i < np; i++)
@@ -211,10 +255,10 @@ static void darkness_maps(const gls_glottis *g, search *s)
     memset(s->dmax, 0, np * sizeof *s->dmax);
     const double gmean = gsum / (double)s->K;
     for (size_t j = 0; j < s->K; j++) {
-        (void)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        const uint16_t *a = smoothed(g, s, j);
         const float norm = (float)(gmean / (double)s->gain[j]);
         for (size_t i = 0; i < np; i++) {
-            const float d = darkness(s, i, norm);
+            const float d = darkness(s, a, i, norm);
             s->dmax[i] = fmaxf(s->dmax[i], d);
         }
     }
@@ -290,13 +334,17 @@ static ptrdiff_t score_candidates(const gls_glottis *g, search *s, float tau)
     double gsum = 0.0;
     for (size_t j = 0; j < K; j++)
         gsum += s->gain[j];
+    /* The candidates' pixels, listed once for the K frames. */
+    size_t nm = 0;
+    for (size_t i = 0; i < np; i++)
+        if (s->label[i] >= 0 && slot_of[s->label[i]] >= 0)
+            s->member[nm++] = (uint32_t)i;
     for (size_t j = 0; j < K; j++) {
-        (void)smooth_frame(g, s, gls_clip_frame(g->clip, s->frames[j]));
+        const uint16_t *a = smoothed(g, s, j);
         const float norm = (float)(gsum / (double)K / (double)s->gain[j]);
-        for (size_t i = 0; i < np; i++) {
-            if (s->label[i] < 0 || slot_of[s->label[i]] < 0)
-                continue;
-            if (darkness(s, i, norm) >= tau) {
+        for (size_t m = 0; m < nm; m++) {
+            const size_t i = s->member[m];
+            if (darkness(s, a, i, norm) >= tau) {
                 s->counts[(size_t)slot_of[s->label[i]] * K + j]++;
                 s->ndark[i]++;
             }

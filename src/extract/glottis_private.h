@@ -46,7 +46,11 @@ struct gls_glottis {
     int32_t *off;                /* rows * plen top-left pixel offsets */
     size_t fp_x0, fp_x1, fp_y0, fp_y1; /* the pixels the profiles read,
                                     half-open (for prefetching) */
-    float *wt;                   /* rows * plen * 4 bilinear weights */
+    float *wt;                   /* bilinear weights, 4 per cell, in
+                                    blocks of 8 cells (GLOTTIS_WT) */
+    int gather_ok;               /* the offsets allow 32-bit gathers */
+    int gather_shift;            /* read each gather at offset + this */
+    int sample_vector;           /* glottis_sample uses AVX2 */
     int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
     int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
     uint8_t *allow;              /* rows * plen: 1 where the gap may go
@@ -73,6 +77,25 @@ struct gls_glottis {
     double medial_a_s, medial_b_s; /* the medial third */
     gls_glottis_geometry geo;
 };
+
+/* Index in g->wt of weight c (0..3: upper left, upper right, lower
+ * left, lower right) of cell i: the weights lie in blocks of eight cells,
+ * each block its eight upper-left weights, then the upper-right ones, ...
+ * (so that eight cells' weights load as four vectors). */
+#define GLOTTIS_WT(i, c) (((i) & ~(size_t)7) * 4 + (size_t)(c) * 8 + ((i) & 7))
+
+/* The bilinear samples of every cell of frame f (rows * plen) into out,
+ * 255 - v if g->invert (see glottis_sample.c). Never allocates. */
+void glottis_sample(const gls_glottis *g, const uint8_t *f, float *out);
+
+/* The same, cells [from, to), one at a time: the reference the vector
+ * loop must match bit for bit. */
+void glottis_sample_scalar(const gls_glottis *g, const uint8_t *f, float *out,
+                           size_t from, size_t to);
+
+/* Non-zero if glottis_sample may use its vector loop on g's layout and
+ * this processor. */
+int glottis_sample_vector_ok(const gls_glottis *g);
 
 /* k-th smallest of a[0..n) (reorders a). */
 float glottis_select(float *a, size_t n, size_t k);

@@ -40,18 +40,8 @@
  * 3 x 3 binomial (about the reference's 0.8 px Gaussian) into g->img. */
 static void sample_frame(gls_glottis *g, const uint8_t *f)
 {
-    const size_t rows = g->rows, plen = g->plen, w = g->w;
-    float lut[256]; /* (float)v: a load instead of a conversion */
-    for (int v = 0; v < 256; v++)
-        lut[v] = (float)v;
-    for (size_t i = 0; i < rows * plen; i++) {
-        const uint8_t *p = f + g->off[i];
-        const float *q = g->wt + 4 * i;
-        const float v = q[0] * lut[p[0]] + q[1] * lut[p[1]] +
-                        q[2] * lut[p[w]] + q[3] * lut[p[w + 1]];
-        g->tmp[i] = g->invert ? 255.0f - v : v;
-    }
-    glottis_smooth3(g->tmp, g->img, plen, rows);
+    glottis_sample(g, f, g->tmp);
+    glottis_smooth3(g->tmp, g->img, g->plen, g->rows);
 }
 
 /* The tissue reference of every profile: its 70th percentile, smoothed
