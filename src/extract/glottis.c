@@ -7,8 +7,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
 #endif
 
 gls_glottis_options gls_glottis_default_options(void)
@@ -87,44 +87,159 @@ size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K)
 }
 
 /* The values of a[0..n) within [lo, hi] into buf (in order); returns
- * how many. Few are (the window is narrow): four values are tested at a
- * time and a group without one is passed over. */
+ * how many. Without branches: which values fall in the window is
+ * unpredictable. */
 static size_t gather_window(const float *a, size_t n, float lo, float hi,
                             float *buf)
 {
-    size_t m = 0, j = 0;
-#if defined(__SSE2__)
-    const __m128 vlo = _mm_set1_ps(lo), vhi = _mm_set1_ps(hi);
-    for (; j + 4 <= n; j += 4) {
-        const __m128 v = _mm_loadu_ps(a + j);
-        unsigned in = (unsigned)_mm_movemask_ps(
-            _mm_and_ps(_mm_cmpge_ps(v, vlo), _mm_cmple_ps(v, vhi)));
-        for (; in; in &= in - 1)
-            buf[m++] = a[j + (size_t)__builtin_ctz(in)];
-    }
-#endif
-    for (; j < n; j++) {
+    size_t m = 0;
+    for (size_t j = 0; j < n; j++) {
         buf[m] = a[j];
         m += (size_t)((a[j] >= lo) & (a[j] <= hi));
     }
     return m;
 }
 
-/* The k-th smallest of b[0..m) (reorders b): a few by insertion, more
- * by glottis_select (the same value either way). */
+/* The k-th smallest of b[0..m) (reorders b if m > 16). Up to 16 values:
+ * each value's rank among them is counted (against 16, the rest +inf,
+ * which no finite value exceeds), and the value whose ranks bracket k is
+ * taken: no branch depends on the values, where a selection mispredicts
+ * about every other comparison. The same value as glottis_select. */
 static float select_small(float *b, size_t m, size_t k)
 {
     if (m > 16)
         return glottis_select(b, m, k);
-    for (size_t i = 1; i < m; i++) {
-        const float v = b[i];
-        size_t j = i;
-        for (; j > 0 && b[j - 1] > v; j--)
-            b[j] = b[j - 1];
-        b[j] = v;
+    float p[16];
+    for (size_t j = 0; j < 16; j++)
+        p[j] = j < m ? b[j] : INFINITY;
+    float v = p[0];
+    for (size_t i = 0; i < m; i++) {
+        uint32_t lt = 0, le = 0;
+        for (size_t j = 0; j < 16; j++) {
+            lt += (uint32_t)(p[j] < p[i]);
+            le += (uint32_t)(p[j] <= p[i]);
+        }
+        v = (lt <= k) & (k < le) ? p[i] : v;
     }
-    return b[k];
+    return v;
 }
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define GLS_WINDOW_AVX2 1
+/* LEFT_PACK[mask]: the positions (0-7) of mask's set bits, lowest first,
+ * three bits each: the permutation that packs the chosen lanes of a
+ * vector to its front. */
+static const uint32_t LEFT_PACK[256] = {
+    0x000000, 0x000000, 0x000001, 0x000008, 0x000002, 0x000010, 0x000011, 0x000088,
+    0x000003, 0x000018, 0x000019, 0x0000c8, 0x00001a, 0x0000d0, 0x0000d1, 0x000688,
+    0x000004, 0x000020, 0x000021, 0x000108, 0x000022, 0x000110, 0x000111, 0x000888,
+    0x000023, 0x000118, 0x000119, 0x0008c8, 0x00011a, 0x0008d0, 0x0008d1, 0x004688,
+    0x000005, 0x000028, 0x000029, 0x000148, 0x00002a, 0x000150, 0x000151, 0x000a88,
+    0x00002b, 0x000158, 0x000159, 0x000ac8, 0x00015a, 0x000ad0, 0x000ad1, 0x005688,
+    0x00002c, 0x000160, 0x000161, 0x000b08, 0x000162, 0x000b10, 0x000b11, 0x005888,
+    0x000163, 0x000b18, 0x000b19, 0x0058c8, 0x000b1a, 0x0058d0, 0x0058d1, 0x02c688,
+    0x000006, 0x000030, 0x000031, 0x000188, 0x000032, 0x000190, 0x000191, 0x000c88,
+    0x000033, 0x000198, 0x000199, 0x000cc8, 0x00019a, 0x000cd0, 0x000cd1, 0x006688,
+    0x000034, 0x0001a0, 0x0001a1, 0x000d08, 0x0001a2, 0x000d10, 0x000d11, 0x006888,
+    0x0001a3, 0x000d18, 0x000d19, 0x0068c8, 0x000d1a, 0x0068d0, 0x0068d1, 0x034688,
+    0x000035, 0x0001a8, 0x0001a9, 0x000d48, 0x0001aa, 0x000d50, 0x000d51, 0x006a88,
+    0x0001ab, 0x000d58, 0x000d59, 0x006ac8, 0x000d5a, 0x006ad0, 0x006ad1, 0x035688,
+    0x0001ac, 0x000d60, 0x000d61, 0x006b08, 0x000d62, 0x006b10, 0x006b11, 0x035888,
+    0x000d63, 0x006b18, 0x006b19, 0x0358c8, 0x006b1a, 0x0358d0, 0x0358d1, 0x1ac688,
+    0x000007, 0x000038, 0x000039, 0x0001c8, 0x00003a, 0x0001d0, 0x0001d1, 0x000e88,
+    0x00003b, 0x0001d8, 0x0001d9, 0x000ec8, 0x0001da, 0x000ed0, 0x000ed1, 0x007688,
+    0x00003c, 0x0001e0, 0x0001e1, 0x000f08, 0x0001e2, 0x000f10, 0x000f11, 0x007888,
+    0x0001e3, 0x000f18, 0x000f19, 0x0078c8, 0x000f1a, 0x0078d0, 0x0078d1, 0x03c688,
+    0x00003d, 0x0001e8, 0x0001e9, 0x000f48, 0x0001ea, 0x000f50, 0x000f51, 0x007a88,
+    0x0001eb, 0x000f58, 0x000f59, 0x007ac8, 0x000f5a, 0x007ad0, 0x007ad1, 0x03d688,
+    0x0001ec, 0x000f60, 0x000f61, 0x007b08, 0x000f62, 0x007b10, 0x007b11, 0x03d888,
+    0x000f63, 0x007b18, 0x007b19, 0x03d8c8, 0x007b1a, 0x03d8d0, 0x03d8d1, 0x1ec688,
+    0x00003e, 0x0001f0, 0x0001f1, 0x000f88, 0x0001f2, 0x000f90, 0x000f91, 0x007c88,
+    0x0001f3, 0x000f98, 0x000f99, 0x007cc8, 0x000f9a, 0x007cd0, 0x007cd1, 0x03e688,
+    0x0001f4, 0x000fa0, 0x000fa1, 0x007d08, 0x000fa2, 0x007d10, 0x007d11, 0x03e888,
+    0x000fa3, 0x007d18, 0x007d19, 0x03e8c8, 0x007d1a, 0x03e8d0, 0x03e8d1, 0x1f4688,
+    0x0001f5, 0x000fa8, 0x000fa9, 0x007d48, 0x000faa, 0x007d50, 0x007d51, 0x03ea88,
+    0x000fab, 0x007d58, 0x007d59, 0x03eac8, 0x007d5a, 0x03ead0, 0x03ead1, 0x1f5688,
+    0x000fac, 0x007d60, 0x007d61, 0x03eb08, 0x007d62, 0x03eb10, 0x03eb11, 0x1f5888,
+    0x007d63, 0x03eb18, 0x03eb19, 0x1f58c8, 0x03eb1a, 0x1f58d0, 0x1f58d1, 0xfac688,
+};
+
+/* glottis_quantile_near's step for one window [lo, hi] with AVX2: the
+ * counts below and up to it, then, if the k-th value is in it, the
+ * window's values packed into 16 lanes (+inf after them) and each one's
+ * rank among them counted; the value whose ranks bracket k - below is
+ * the k-th. No branch depends on the values but the rare one for a
+ * window of more than 16 (returns 0: the caller selects). Returns -1 if
+ * the k-th value is outside the window, 1 with *v. */
+__attribute__((target("avx2,popcnt"))) static int
+window_avx2(const float *a, size_t n, size_t k, float lo, float hi, float *v)
+{
+    const __m256 vlo = _mm256_set1_ps(lo), vhi = _mm256_set1_ps(hi);
+    __m256i nbelow = _mm256_setzero_si256(), nupto = _mm256_setzero_si256();
+    size_t j = 0;
+    for (; j + 8 <= n; j += 8) {
+        const __m256 x = _mm256_loadu_ps(a + j);
+        nbelow = _mm256_sub_epi32(nbelow, _mm256_castps_si256(
+                                              _mm256_cmp_ps(x, vlo, _CMP_LT_OQ)));
+        nupto = _mm256_sub_epi32(nupto, _mm256_castps_si256(
+                                            _mm256_cmp_ps(x, vhi, _CMP_LE_OQ)));
+    }
+    uint32_t cb[8], cu[8];
+    _mm256_storeu_si256((__m256i *)(void *)cb, nbelow);
+    _mm256_storeu_si256((__m256i *)(void *)cu, nupto);
+    uint32_t below = 0, upto = 0;
+    for (int l = 0; l < 8; l++) {
+        below += cb[l];
+        upto += cu[l];
+    }
+    for (size_t t = j; t < n; t++) {
+        below += (uint32_t)(a[t] < lo);
+        upto += (uint32_t)(a[t] <= hi);
+    }
+    if (!(below <= k && k < upto))
+        return -1;
+    if (upto - below > 16)
+        return 0;
+    float w[24]; /* the window's values, and room for a full store */
+    size_t m = 0;
+    const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    for (size_t t = 0; t < j; t += 8) {
+        const __m256 x = _mm256_loadu_ps(a + t);
+        const unsigned in = (unsigned)_mm256_movemask_ps(_mm256_and_ps(
+            _mm256_cmp_ps(x, vlo, _CMP_GE_OQ), _mm256_cmp_ps(x, vhi, _CMP_LE_OQ)));
+        const __m256i idx = _mm256_and_si256(
+            _mm256_srlv_epi32(_mm256_set1_epi32((int)LEFT_PACK[in]), shifts),
+            _mm256_set1_epi32(7));
+        _mm256_storeu_ps(w + m, _mm256_permutevar8x32_ps(x, idx));
+        m += (size_t)__builtin_popcount(in);
+    }
+    for (size_t t = j; t < n; t++) {
+        w[m] = a[t];
+        m += (size_t)((a[t] >= lo) & (a[t] <= hi));
+    }
+    for (size_t t = m; t < 16; t++)
+        w[t] = INFINITY;
+    const __m256 w0 = _mm256_loadu_ps(w), w1 = _mm256_loadu_ps(w + 8);
+    const uint32_t kk = (uint32_t)k - below;
+    float r = w[0];
+    for (size_t i = 0; i < m; i++) {
+        const __m256 b = _mm256_set1_ps(w[i]);
+        const unsigned lt =
+            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w0, b, _CMP_LT_OQ)) |
+            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w1, b, _CMP_LT_OQ)) << 8;
+        const unsigned le =
+            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w0, b, _CMP_LE_OQ)) |
+            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w1, b, _CMP_LE_OQ)) << 8;
+        const uint32_t nlt = (uint32_t)__builtin_popcount(lt);
+        const uint32_t nle = (uint32_t)__builtin_popcount(le);
+        r = (nlt <= kk) & (kk < nle) ? w[i] : r;
+    }
+    *v = r;
+    return 1;
+}
+#else
+#define GLS_WINDOW_AVX2 0
+#endif
 
 float glottis_quantile_near(const float *a, size_t n, double q, float guess,
                            float d, float *buf)
@@ -135,8 +250,21 @@ float glottis_quantile_near(const float *a, size_t n, double q, float guess,
     /* Sorted, a's values below lo come first, then those in [lo, hi]:
      * if the k-th falls among the latter it is their (k - below)-th.
      * The window widens twofold until it holds it (or is all of a). */
+#if GLS_WINDOW_AVX2
+    const int avx2 = __builtin_cpu_supports("avx2");
+#endif
     for (; d > 0.0f && d < 256.0f; d *= 2.0f) {
         const float lo = guess - d, hi = guess + d;
+#if GLS_WINDOW_AVX2
+        if (avx2) {
+            float v;
+            const int r = window_avx2(a, n, k, lo, hi, &v);
+            if (r > 0)
+                return v;
+            if (r < 0)
+                continue;
+        }
+#endif
         uint32_t below = 0, upto = 0; /* counts below lo, up to hi */
         for (size_t j = 0; j < n; j++) {
             below += (uint32_t)(a[j] < lo);

@@ -257,9 +257,11 @@ static void darkness_maps(const gls_glottis *g, search *s)
     for (size_t j = 0; j < s->K; j++) {
         const uint16_t *a = smoothed(g, s, j);
         const float norm = (float)(gmean / (double)s->gain[j]);
+        /* d is never NaN nor -0: the comparison is fmaxf, and it
+         * vectorises. */
         for (size_t i = 0; i < np; i++) {
             const float d = darkness(s, a, i, norm);
-            s->dmax[i] = fmaxf(s->dmax[i], d);
+            s->dmax[i] = d > s->dmax[i] ? d : s->dmax[i];
         }
     }
 }
