@@ -281,7 +281,7 @@ static void test_accuracy(void)
         if (rc != 0)
             continue;
         CHECK(a.rms_left <= cases[i].tol && a.rms_right <= cases[i].tol,
-              "%s: edge RMS error L %.3f R %.3f px <= %.1f px", cases[i].name,
+              "%s: edge RMS error L %.3f R %.3f px <= %.2f px", cases[i].name,
               a.rms_left, a.rms_right, cases[i].tol);
         CHECK(a.angle_err <= 1.0, "%s: midline angle error %.3f deg <= 1",
               cases[i].name, a.angle_err);
@@ -301,7 +301,9 @@ static void test_accuracy(void)
      * low contrast, tilt with drift, lossy H.264, and a static shadow
      * touching the posterior end (beside it, in a fold of tissue: darker
      * than the growth threshold, joined to the gap, but it does not change
-     * over the clip, so it is not the glottis). */
+     * over the clip, so it is not the glottis), and folds lit more at one
+     * end than at the other beside a grey gap whose level does not follow
+     * them (tissue 110 to 230 along the glottis, gap 70). */
     struct {
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
@@ -309,19 +311,21 @@ static void test_accuracy(void)
         const gls_vcodec_type *codec;
         int quality;
         double tol;
-        double end_shadow;
+        double end_shadow, ramp;
     } hard[] = {
-        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
-        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5, 0},
-        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
-        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0},
-        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0, 0},
+        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
+        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5, 0, 0},
+        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
+        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
+        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0, 0, 0},
         {"all of them, H.264 crf 23", 20, 0.5, 60, 5, 3, 6, 4, 16, gls_vcodec_x264,
-         23, 1.0, 0},
+         23, 1.0, 0, 0},
         {"static shadow at the end", 6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5,
-         0.65},
+         0.65, 0},
         {"static shadow, chink 5 px", -8, 0, 25, 5, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.5, 0.65},
+         0.5, 0.65, 0},
+        {"folds lit unevenly, gap 70", 10, 0, 70, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
+         0.25, 0, 0.35},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
         gls_synth_options o = gls_synth_default_options();
@@ -335,6 +339,7 @@ static void test_accuracy(void)
         o.drift_y_px = hard[i].drift_y;
         o.highlights = hard[i].highlights;
         o.end_shadow = hard[i].end_shadow;
+        o.fold_ramp = hard[i].ramp;
         o.vignette = 0.3;
         o.flicker = 0.05;
         o.seed = 31 + i;
@@ -349,7 +354,7 @@ static void test_accuracy(void)
         if (rc != 0)
             continue;
         CHECK(a.rms_left <= hard[i].tol && a.rms_right <= hard[i].tol,
-              "%s: edge RMS error L %.3f R %.3f px <= %.1f px", hard[i].name,
+              "%s: edge RMS error L %.3f R %.3f px <= %.2f px", hard[i].name,
               a.rms_left, a.rms_right, hard[i].tol);
         CHECK(a.angle_err <= 1.0, "%s: midline angle error %.3f deg <= 1",
               hard[i].name, a.angle_err);
@@ -371,6 +376,16 @@ static void test_accuracy(void)
             if (hard[i].chink == 0.0)
                 CHECK(a.area_nrmse <= 0.025, "%s: glottal area RMS error "
                       "%.3f of the peak <= 0.025", hard[i].name, a.area_nrmse);
+        }
+        if (hard[i].ramp != 0.0) {
+            /* Clean and lossless: the edges within 0.25 px as the clean
+             * cases above (0.16-0.19 px), the area within the 1.5 % the
+             * tips cost. A gap level that rose and fell with the folds'
+             * lighting would put the edges 0.3 px and the area 3.4 % off
+             * (a threshold too low beside the dim folds, too high beside
+             * the bright ones). */
+            CHECK(a.area_nrmse <= 0.025, "%s: glottal area RMS error %.3f of "
+                  "the peak <= 0.025", hard[i].name, a.area_nrmse);
         }
     }
     free(lmm);

@@ -55,6 +55,11 @@ typedef struct {
                               0 none) */
     double end_shadow_px;  /* its centre's distance across the axis (px;
                               positive: to the +n side) */
+    double fold_ramp;      /* the folds' brightness along the glottis:
+                              tissue x (1 + fold_ramp s / (L / 2)), brighter
+                              towards the posterior end (+s) for a
+                              positive value, the gap's unchanged (one end
+                              lit more than the other; in (-1, 1), 0 none) */
     unsigned long seed;    /* noise and flicker seed */
     /* Optional progress report, fraction of the frames rendered in [0, 1],
      * called about every 1 % of them; may be NULL. */
@@ -65,7 +70,7 @@ typedef struct {
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
  * flicker, vignetting, drift, shadow (at 40 px), highlights, chink or
- * end shadow (at 8 px);
+ * end shadow (at 8 px), fold ramp;
  * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
  * medial third as given; no progress report. */
 gls_synth_options gls_synth_default_options(void);

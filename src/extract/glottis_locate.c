@@ -645,9 +645,12 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag)
     return st;
 }
 
-/* The gap's level (10th percentile inside the mask) and the folds' (the
- * median of a ring 4-8 px outside it, across), as fractions of the tissue
- * reference, in one segmented frame; returns 0 if nothing segmented. */
+/* The gap's level (10th percentile inside the mask, as a fraction of the
+ * frame's typical tissue level) and the folds' (the median of a ring 4-8
+ * px outside it, across, as a fraction of the local tissue reference),
+ * in one segmented frame; returns 0 if nothing segmented. The gap is a
+ * hole into the dark below the folds: its darkness is the frame's, while
+ * the folds beside it are lit more or less along the glottis. */
 static int frame_levels(const gls_glottis *g, const glottis_rows *r,
                         float *buf, double *gap, double *fold)
 {
@@ -656,7 +659,7 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
     for (size_t i = 0; i < g->rows; i++)
         for (size_t j = 0; j < plen; j++)
             if (g->cell[i * plen + j] == CELL_GAP)
-                buf[ng++] = g->img[i * plen + j] / g->ref[i];
+                buf[ng++] = g->img[i * plen + j] / g->typ;
     if (ng < 3)
         return 0;
     *gap = glottis_quantile(buf, ng, 0.1);

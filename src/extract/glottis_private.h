@@ -17,8 +17,11 @@
 /* Cells of the segmentation grid (profile x sample). */
 enum { CELL_NONE = 0, CELL_DARK = 1, CELL_GAP = 2, CELL_REJECTED = 3 };
 
-/* Brightness levels of the gap and of the folds beside it, as fractions
- * of the local tissue reference (the 70th percentile across a profile). */
+/* Brightness levels of the gap and of the folds beside it: the folds' as
+ * a fraction of the local tissue reference (the 70th percentile across a
+ * profile), the gap's of the frame's typical one (gls_glottis.typ); the
+ * thresholds as fractions of the local reference where it is the typical
+ * one (glottis_level_line gives them on every profile). */
 typedef struct {
     double gap;               /* 10th percentile inside the masks */
     double fold;              /* median in a ring 4-8 px outside them */
@@ -56,6 +59,8 @@ struct gls_glottis {
     float *img;                  /* rows * plen straightened frame */
     float *tmp;                  /* rows * plen */
     float *ref;                  /* rows: tissue reference */
+    float typ;                   /* the frame's typical tissue level: the
+                                    median of the profiles' references */
     uint8_t *cell;               /* rows * plen cell states */
     uint32_t *queue;             /* rows * plen flood-fill queue */
     /* per-frame results, n * rows each */
@@ -73,6 +78,23 @@ struct gls_glottis {
     double medial_a_s, medial_b_s; /* the medial third */
     gls_glottis_geometry geo;
 };
+
+/* The threshold at level x (a fraction of the tissue reference, as
+ * glottis_levels.grow) on every profile of a frame, t_i = a + b ref_i:
+ * the level x of the way from the gap's to the folds' level, where the
+ * folds' level is the profile's own (fold ref_i: it follows the lighting
+ * along the glottis) and the gap's is the frame's (gap typ): the gap is
+ * a hole into the dark below the folds, whose darkness does not rise
+ * where the folds beside it are lit more brightly. Where ref_i is typ
+ * this is x ref_i. */
+static inline void glottis_level_line(const glottis_levels *lev, double x,
+                                      float typ, float *a, float *b)
+{
+    const double span = lev->fold - lev->gap;
+    const double k = span > 0.0 ? (x - lev->gap) / span : x;
+    *a = (float)(lev->gap * (double)typ * (1.0 - k));
+    *b = (float)(k * lev->fold);
+}
 
 /* k-th smallest of a[0..n) (reorders a). */
 float glottis_select(float *a, size_t n, size_t k);

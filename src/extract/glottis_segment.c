@@ -1,7 +1,9 @@
 /* The glottis segmentation of one frame (see glottis_private.h): region
  * growing from the darkest seeds through pixels darker than the level
  * half-way from the gap to the folds, on the profiles across the glottis,
- * with sub-pixel boundaries where the profile crosses that level. */
+ * with sub-pixel boundaries where the profile crosses that level. The
+ * folds' level is each profile's own (it follows the lighting along the
+ * glottis); the gap's is the frame's (glottis_level_line). */
 #include "glottis_private.h"
 
 #include <math.h>
@@ -79,7 +81,8 @@ static void tissue_reference(gls_glottis *g)
                                           i > 0 ? REF_GUESS : 0.0f, g->tmp);
     }
     memcpy(lvl, g->ref, rows * sizeof *lvl);
-    const float cap = HIGHLIGHT * glottis_quantile(lvl, rows, 0.5);
+    g->typ = glottis_quantile(lvl, rows, 0.5);
+    const float cap = HIGHLIGHT * g->typ;
     for (size_t i = 0; i < rows; i++) {
         if (!(g->ref[i] > cap))
             continue;
@@ -115,13 +118,15 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
     size_t head = 0, tail = 0, seeds = 0;
+    float sa, sb;
+    glottis_level_line(lev, lev->seed, g->typ, &sa, &sb);
     g->queue[tail++] = (uint32_t)q0;
     g->cell[q0] = CELL_GAP;
     while (head < tail) {
         const size_t q = g->queue[head++];
         const size_t i = q / plen, j = q % plen;
         if ((int)j >= g->seed_lo[i] && (int)j <= g->seed_hi[i] &&
-            g->img[q] < (float)lev->seed * g->ref[i])
+            g->img[q] < sa + sb * g->ref[i])
             seeds++;
         for (int di = -1; di <= 1; di++) {
             if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
@@ -161,10 +166,13 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
     const float far = 1e9f;
     float *dist = g->tmp; /* across distance to the profile's core */
     ptrdiff_t first_core = -1, last_core = -1;
+    float da, db;
+    glottis_level_line(lev, lev->gap + (lev->fold - lev->gap) / 3.0, g->typ,
+                       &da, &db);
     for (size_t i = 0; i < rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
-        const float deep = (float)(lev->gap + (lev->fold - lev->gap) / 3.0) * g->ref[i];
+        const float deep = da + db * g->ref[i];
         float *d = dist + i * plen;
         int core = 0; /* a first pass (vectorised) finds most rows coreless */
         for (size_t j = 0; j < plen; j++)
@@ -255,10 +263,12 @@ static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
     const size_t plen = g->plen;
     const double half = (double)g->half;
     size_t cells = 0;
+    float ga, gb;
+    glottis_level_line(lev, lev->grow, g->typ, &ga, &gb);
     for (size_t i = 0; i < g->rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
-        const float t = (float)lev->grow * g->ref[i];
+        const float t = ga + gb * g->ref[i];
         double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
         size_t j = 0;
         while (j < plen) {
@@ -299,8 +309,11 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
     sample_frame(g, f);
     tissue_reference(g);
     memset(g->cell, CELL_NONE, rows * plen);
+    float ga, gb, sa, sb;
+    glottis_level_line(lev, lev->grow, g->typ, &ga, &gb);
+    glottis_level_line(lev, lev->seed, g->typ, &sa, &sb);
     for (size_t i = 0; i < rows; i++) {
-        const float t = (float)lev->grow * g->ref[i];
+        const float t = ga + gb * g->ref[i];
         const float *p = g->img + i * plen;
         uint8_t *c = g->cell + i * plen;
         const uint8_t *a = g->allow + i * plen;
@@ -309,7 +322,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
                 c[j] = CELL_DARK;
     }
     for (size_t i = 0; i < rows; i++) {
-        const float ts = (float)lev->seed * g->ref[i];
+        const float ts = sa + sb * g->ref[i];
         for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
             const size_t q = i * plen + (size_t)j;
             if (g->cell[q] == CELL_DARK && g->img[q] < ts)

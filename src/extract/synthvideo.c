@@ -116,7 +116,7 @@ gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
         !(o->shadow_px <= 1e4) || !(o->chink_px >= 0.0) ||
         !(o->chink_px <= 1e4) || o->highlights > 64 ||
         !(o->end_shadow >= 0.0) || o->end_shadow >= 1.0 ||
-        !(fabs(o->end_shadow_px) <= 1e4)) {
+        !(fabs(o->end_shadow_px) <= 1e4) || !(fabs(o->fold_ramp) < 1.0)) {
         gls_diag_set(diag, "synthetic video: option out of range (tilt within "
                      "+-90 deg, lens in (0, %g], length > 4 px, blur and "
                      "noise in [0, 1000], flicker and vignette in [0, 1))",
@@ -259,6 +259,12 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                 for (int j = 0; j < 3; j++)
                     t += amp[j] * tex_x[(size_t)j * w + x] * tex_y[(size_t)j * h + y];
                 double tissue = o->tissue * (1.0 + o->texture * t);
+                if (o->fold_ramp != 0.0) {
+                    /* Along the axis, held at its ends' values beyond. */
+                    const double X = (double)x - ox, Y = (double)y - oy;
+                    const double s = fmax(-half, fmin(half, X * ux + Y * uy));
+                    tissue *= 1.0 + o->fold_ramp * s / half;
+                }
                 if (o->shadow > 0.0) {
                     const double X = (double)x - ox, Y = (double)y - oy;
                     const double s = X * ux + Y * uy, rr = X * nx + Y * ny;
