@@ -301,9 +301,14 @@ static void test_accuracy(void)
      * low contrast, tilt with drift, lossy H.264, and a static shadow
      * touching the posterior end (beside it, in a fold of tissue: darker
      * than the growth threshold, joined to the gap, but it does not change
-     * over the clip, so it is not the glottis), and folds lit more at one
+     * over the clip, so it is not the glottis), folds lit more at one
      * end than at the other beside a grey gap whose level does not follow
-     * them (tissue 110 to 230 along the glottis, gap 70). */
+     * them (tissue 110 to 230 along the glottis, gap 70), and tissue lit
+     * brightly away from the glottal ends (as beside bagls143's), where
+     * the folds' edges beside the gap stay dim: a profile's percentile
+     * there is not the folds' level. Its edges, 0.33 px with each
+     * profile's ring learned (glottis_locate.c, learn_fold_scale),
+     * read 0.44 px with the clip's one fold level. */
     struct {
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
@@ -311,21 +316,23 @@ static void test_accuracy(void)
         const gls_vcodec_type *codec;
         int quality;
         double tol;
-        double end_shadow, ramp;
+        double end_shadow, ramp, rise;
     } hard[] = {
-        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
-        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5, 0, 0},
-        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
-        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0},
-        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0, 0, 0},
+        {"dark tissue beside folds", 7, 0.6, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0, 0},
+        {"flickering highlights", -9, 0, 25, 0, 2, 0, 0, 24, gls_vcodec_ffv1, 0, 0.5, 0, 0, 0},
+        {"posterior chink 6 px", 4, 0, 25, 6, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0, 0},
+        {"low contrast (gap 110)", 12, 0, 110, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5, 0, 0, 0},
+        {"tilt 30 with drift", 30, 0, 25, 0, 2, 8, -5, 0, gls_vcodec_ffv1, 0, 1.0, 0, 0, 0},
         {"all of them, H.264 crf 23", 20, 0.5, 60, 5, 3, 6, 4, 16, gls_vcodec_x264,
-         23, 1.0, 0, 0},
+         23, 1.0, 0, 0, 0},
         {"static shadow at the end", 6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0, 0.5,
-         0.65, 0},
+         0.65, 0, 0},
         {"static shadow, chink 5 px", -8, 0, 25, 5, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.5, 0.65, 0},
+         0.5, 0.65, 0, 0},
         {"folds lit unevenly, gap 70", 10, 0, 70, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.25, 0, 0.35},
+         0.25, 0, 0.35, 0},
+        {"folds dim beside lit ends", -6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
+         0.4, 0, 0, 2.5},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
         gls_synth_options o = gls_synth_default_options();
@@ -340,6 +347,9 @@ static void test_accuracy(void)
         o.highlights = hard[i].highlights;
         o.end_shadow = hard[i].end_shadow;
         o.fold_ramp = hard[i].ramp;
+        o.fold_rise = hard[i].rise;
+        if (hard[i].rise > 0.0)
+            o.tissue = 70.0; /* at the ends 245 from 30 px out */
         o.vignette = 0.3;
         o.flicker = 0.05;
         o.seed = 31 + i;
@@ -377,7 +387,7 @@ static void test_accuracy(void)
                 CHECK(a.area_nrmse <= 0.025, "%s: glottal area RMS error "
                       "%.3f of the peak <= 0.025", hard[i].name, a.area_nrmse);
         }
-        if (hard[i].ramp != 0.0) {
+        if (hard[i].ramp != 0.0 || hard[i].rise != 0.0) {
             /* Clean and lossless: the edges within 0.25 px as the clean
              * cases above (0.16-0.19 px), the area within the 1.5 % the
              * tips cost. A gap level that rose and fell with the folds'

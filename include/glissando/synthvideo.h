@@ -60,6 +60,12 @@ typedef struct {
                               towards the posterior end (+s) for a
                               positive value, the gap's unchanged (one end
                               lit more than the other; in (-1, 1), 0 none) */
+    double fold_rise;      /* the tissue brighter away from the axis
+                              towards the glottal ends: tissue x (1 +
+                              fold_rise min(|r| / 30 px, 1) (s / (L/2))^2),
+                              so that beside the ends the folds' edges are
+                              dimmer than the lit tissue further out (in
+                              [0, 4], 0 none) */
     unsigned long seed;    /* noise and flicker seed */
     /* Optional progress report, fraction of the frames rendered in [0, 1],
      * called about every 1 % of them; may be NULL. */
@@ -70,7 +76,7 @@ typedef struct {
 /* Returns the defaults: 256 x 256, centre (128, 128), L = 160 px, tilt 0,
  * kappa 1, blur 1 px, tissue 170, gap 25, texture 0.05, and no noise,
  * flicker, vignetting, drift, shadow (at 40 px), highlights, chink or
- * end shadow (at 8 px), fold ramp;
+ * end shadow (at 8 px), fold ramp or rise;
  * seed 1. The posterior end is at +s (up for tilt 0); the chink leaves the
  * medial third as given; no progress report. */
 gls_synth_options gls_synth_default_options(void);

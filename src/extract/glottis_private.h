@@ -61,6 +61,10 @@ struct gls_glottis {
     float *ref;                  /* rows: tissue reference */
     float typ;                   /* the frame's typical tissue level: the
                                     median of the profiles' references */
+    float *fold_scale;           /* rows: the folds' level beside the gap
+                                    over the clip's, per profile, learned
+                                    with the levels (1 until then); the
+                                    tissue reference is scaled by it */
     uint8_t *cell;               /* rows * plen cell states */
     uint32_t *queue;             /* rows * plen flood-fill queue */
     /* per-frame results, n * rows each */

@@ -110,6 +110,8 @@ static void tissue_reference(gls_glottis *g)
             g->ref[i] = pass ? fminf(g->ref[i], m) : m;
         }
     }
+    for (size_t i = 0; i < rows; i++)
+        g->ref[i] *= g->fold_scale[i];
 }
 
 /* Grows the component from seed cell q0 through dark cells (8-neighbours)

@@ -116,7 +116,8 @@ gls_status gls_synth_options_check(const gls_synth_options *o, gls_diag *diag)
         !(o->shadow_px <= 1e4) || !(o->chink_px >= 0.0) ||
         !(o->chink_px <= 1e4) || o->highlights > 64 ||
         !(o->end_shadow >= 0.0) || o->end_shadow >= 1.0 ||
-        !(fabs(o->end_shadow_px) <= 1e4) || !(fabs(o->fold_ramp) < 1.0)) {
+        !(fabs(o->end_shadow_px) <= 1e4) || !(fabs(o->fold_ramp) < 1.0) ||
+        !(o->fold_rise >= 0.0 && o->fold_rise <= 4.0)) {
         gls_diag_set(diag, "synthetic video: option out of range (tilt within "
                      "+-90 deg, lens in (0, %g], length > 4 px, blur and "
                      "noise in [0, 1000], flicker and vignette in [0, 1))",
@@ -264,6 +265,12 @@ gls_status gls_synth_render(const gls_synth_options *o, const double *left_px,
                     const double X = (double)x - ox, Y = (double)y - oy;
                     const double s = fmax(-half, fmin(half, X * ux + Y * uy));
                     tissue *= 1.0 + o->fold_ramp * s / half;
+                }
+                if (o->fold_rise != 0.0) {
+                    const double X = (double)x - ox, Y = (double)y - oy;
+                    const double rr = fabs(X * nx + Y * ny);
+                    const double s = fmin(fabs(X * ux + Y * uy) / half, 1.0);
+                    tissue *= 1.0 + o->fold_rise * fmin(rr / 30.0, 1.0) * s * s;
                 }
                 if (o->shadow > 0.0) {
                     const double X = (double)x - ox, Y = (double)y - oy;
