@@ -119,7 +119,7 @@ static float select_small(float *b, size_t m, size_t k)
             lt += (uint32_t)(p[j] < p[i]);
             le += (uint32_t)(p[j] <= p[i]);
         }
-        v = (lt <= k) & (k < le) ? p[i] : v;
+        v = ((lt <= k) & (k < le)) ? p[i] : v;
     }
     return v;
 }
@@ -232,7 +232,7 @@ window_avx2(const float *a, size_t n, size_t k, float lo, float hi, float *v)
             (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w1, b, _CMP_LE_OQ)) << 8;
         const uint32_t nlt = (uint32_t)__builtin_popcount(lt);
         const uint32_t nle = (uint32_t)__builtin_popcount(le);
-        r = (nlt <= kk) & (kk < nle) ? w[i] : r;
+        r = ((nlt <= kk) & (kk < nle)) ? w[i] : r;
     }
     *v = r;
     return 1;
