@@ -533,16 +533,10 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         w->o->ps_resolution == GLS_PS_RESOLUTION_CYCLES ? GLS_PS_RESOLUTION_CYCLES : 0;
     w->ps_steps = 0;
     unsigned simulated = 0;
-    /* Both sides: the recording's envelope cycle by cycle, which the
-     * passes match. */
-    if (w->two_sided) {
-        st = gls__invert_analyze_local(w, w->in->x_m, w->f0_loc, w->env_loc);
-        if (st == GLS_OK)
-            st = gls__invert_analyze_local(w, w->in->x_right_m, w->f0_loc_r, w->env_loc_r);
-        /* and the right recording's window envelope (the left's is the
-         * start's analysis). */
-        if (st == GLS_OK && w->ps_resolution != GLS_PS_RESOLUTION_CYCLES)
-            st = gls__invert_analyze(w, w->in->x_right_m, w->f0_win_r, w->env_exp_r);
+    /* Both sides: the right recording's window envelope (the left's is
+     * the start's analysis). */
+    if (w->two_sided && w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
+        st = gls__invert_analyze(w, w->in->x_right_m, w->f0_win_r, w->env_exp_r);
         if (st != GLS_OK)
             return st;
     }
@@ -563,12 +557,12 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
             break;
         /* Halve the step when the phase error grew: damping for fits that
          * overshoot. Once the cycles' Ps step has replaced the window's
-         * (one side), only beyond the phase tolerance: there the phase
+         * (or was forced), only beyond the phase tolerance: there the phase
          * error's growth within it is the cycles' noise, and halving on it
          * left a 5 Hz tremor at an eighth of the step, 3 % off. */
-        const int cycles_alone = w->ps_resolution == GLS_PS_RESOLUTION_CYCLES;
         if (pass > 0 && phase_rms > 1.05 * prev_phase && w->gain > 0.13 &&
-            (!cycles_alone || phase_rms > fo->phase_tol_cycles))
+            (w->ps_resolution != GLS_PS_RESOLUTION_CYCLES ||
+             phase_rms > fo->phase_tol_cycles))
             w->gain *= 0.5;
         prev_phase = phase_rms;
         st = fast_iterate(w, &phase_rms, &amp_rms, &step_q, &step_p);
@@ -609,7 +603,8 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         w->start_shift_s = best_shift;
         st = gls__rest_restore(w, w->rest.best_a0_m2);
     }
-    /* One side decided before the PS_DECIDE_STEPS-th step: the window's. */
+    /* Stopped before the PS_DECIDE_STEPS-th step, or the window forced:
+     * the window's. */
     res->ps_resolution = w->ps_resolution ? w->ps_resolution : GLS_PS_RESOLUTION_WINDOW;
     res->iterations = simulated; /* refinement passes, one simulation each */
     res->phase_rms_cycles = phase_rms;

@@ -121,9 +121,6 @@ struct gls_invert_work {
     double start_shift_s;      /* extra warm-up: the start phase */
     double gain;               /* fast: fraction of the step applied */
     /* Ps at the cycles' resolution and its variance (pressure.c): */
-    double *env_mod_loc, *f0_mod_loc; /* the model's local measures (nk) */
-    double *env_loc_r, *env_mod_loc_r; /* the right side's (two-sided, nk) */
-    double *f0_loc_r;          /* nk: the right analyses' f0 (not used) */
     double *ps_work;           /* 4 nk: one amplitude step's work */
     double *ps_var;            /* nk: variance of ln Ps (last step) */
     double ps_mu;              /* the prior weight GCV chose (last step) */

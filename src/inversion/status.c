@@ -36,16 +36,15 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res)
         for (size_t k = 0; k < w->nk; k++)
             w->env_loc[k] = NAN;
     /* Both sides: the right side's local envelopes too (a misfit of
-     * either side is one; f0 into the left's scratch, not used). The
-     * recording's were measured by the fast method's run (the only one
-     * that fits both sides), w->env_loc_r. */
-    double *none = w->scratch + 2 * w->nk, *env_mod_r = w->scratch + 3 * w->nk;
+     * either side is one; f0 into the left's scratch, not used). */
+    double *env_r = w->scratch + 2 * w->nk, *env_mod_r = w->scratch + 3 * w->nk;
     for (size_t k = 0; k < w->nk; k++)
-        none[k] = env_mod_r[k] = NAN;
-    const double *env_r = none;
+        env_r[k] = env_mod_r[k] = NAN;
     if (w->two_sided &&
-        gls__invert_analyze_local(w, w->x_model_r, f0_mod_loc, env_mod_r) == GLS_OK)
-        env_r = w->env_loc_r;
+        (gls__invert_analyze_local(w, w->in->x_right_m, f0_mod_loc, env_r) != GLS_OK ||
+         gls__invert_analyze_local(w, w->x_model_r, f0_mod_loc, env_mod_r) != GLS_OK))
+        for (size_t k = 0; k < w->nk; k++)
+            env_r[k] = NAN;
     double sp = 0.0;
     size_t np = 0, n_f0 = 0, n_env = 0, n_ph = 0, n_unfit = 0;
     for (size_t k = 0; k < w->nk; k++) {

@@ -36,12 +36,12 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
      * period the reach allows). */
     w->n_model = in->n + (size_t)ceil(in->fs_hz / 50.0) + 2;
     w->two_sided = in->x_right_m != NULL;
-    /* 27 nk for the fit, 7 nk for Ps at the cycles' resolution, nk for
-     * the variance of ln Q, 3 nk for the right side's local measures, 2 nk
-     * for the variances of ln q_asym and the right side's ln Q, 6 nk for
-     * the window's Ps step and the window envelope's ratios, 3 nk for the
-     * right side's window analyses (two-sided). */
-    w->q = malloc(49 * nk * sizeof(double));
+    /* 27 nk for the fit, 5 nk for Ps at the cycles' resolution, nk for
+     * the variance of ln Q, 2 nk for the variances of ln q_asym and the
+     * right side's ln Q, 6 nk for the window's Ps step and the window
+     * envelope's ratios, 3 nk for the right side's window analyses
+     * (two-sided). */
+    w->q = malloc(44 * nk * sizeof(double));
     w->x_model = malloc((w->two_sided ? 2 : 1) * w->n_model * sizeof(double));
     w->usable = calloc(nk, sizeof *w->usable);
     w->silent = calloc(nk, sizeof *w->silent);
@@ -68,21 +68,16 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
     w->lag_r = w->q + 23 * nk;
     w->amp_r = w->q + 24 * nk;
     w->amp_se_r = w->q + 25 * nk;
-    w->env_mod_loc = w->q + 27 * nk;
-    w->f0_mod_loc = w->q + 28 * nk;
-    w->ps_work = w->q + 29 * nk;
-    w->ps_var = w->q + 33 * nk;
-    w->q_var = w->q + 34 * nk;
-    w->env_loc_r = w->q + 35 * nk;
-    w->env_mod_loc_r = w->q + 36 * nk;
-    w->f0_loc_r = w->q + 37 * nk;
-    w->qa_var = w->q + 38 * nk;
-    w->qr_var = w->q + 39 * nk;
-    w->ps_work_w = w->q + 40 * nk;
-    w->amp_ratio_w = w->q + 45 * nk;
-    w->env_exp_r = w->q + 46 * nk;
-    w->env_mod_r = w->q + 47 * nk;
-    w->f0_win_r = w->q + 48 * nk;
+    w->ps_work = w->q + 27 * nk;
+    w->ps_var = w->q + 31 * nk;
+    w->q_var = w->q + 32 * nk;
+    w->qa_var = w->q + 33 * nk;
+    w->qr_var = w->q + 34 * nk;
+    w->ps_work_w = w->q + 35 * nk;
+    w->amp_ratio_w = w->q + 40 * nk;
+    w->env_exp_r = w->q + 41 * nk;
+    w->env_mod_r = w->q + 42 * nk;
+    w->f0_win_r = w->q + 43 * nk;
     for (size_t k = 0; k < nk; k++) {
         w->qa[k] = 1.0;
         w->ps_var[k] = w->q_var[k] = w->qa_var[k] = w->qr_var[k] = NAN;
