@@ -65,6 +65,7 @@ endif()
 add_library(glissando_core_objects OBJECT
   src/common/status.c
   src/common/grow.c
+  src/common/block.c
   src/common/source_date.c
   src/model/model.c
   src/model/schedule.c

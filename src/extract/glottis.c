@@ -11,6 +11,8 @@
 #include <immintrin.h>
 #endif
 
+#include "common/block.h"
+
 gls_glottis_options gls_glottis_default_options(void)
 {
     gls_glottis_options o;
@@ -356,7 +358,7 @@ gls_status glottis_layout(gls_glottis *g)
     g->img = malloc((2 * cells + 2 * rows) * sizeof *g->img);
     g->cell = malloc(cells);
     g->queue = malloc(cells * sizeof *g->queue);
-    g->width = malloc(4 * g->n * rows * sizeof *g->width);
+    g->width = gls_block_alloc(4 * g->n * rows * sizeof *g->width);
     g->allow = malloc(cells);
     if (!g->off || !g->wt || !g->corridor_lo || !g->img || !g->cell ||
         !g->queue || !g->width || !g->allow)

@@ -10,6 +10,8 @@
 #include <stdio.h>
 #endif
 
+#include "common/block.h"
+
 /* A pixel is dark when it is this much darker than the tissue around it
  * (1 - I / tissue): the gap reaches 0.6-0.85 in real clips, shading on
  * the folds 0.1-0.25. The regions are looked for at several such levels
@@ -113,7 +115,7 @@ static gls_status search_alloc(search *s, const gls_glottis *g)
     s->counts = malloc(MAX_CANDIDATES * s->K * sizeof *s->counts);
     s->best = calloc(s->np, 1);
     s->cache = s->K <= CACHE_BYTES / sizeof *s->sm / s->np;
-    s->sm = malloc((s->cache ? s->K : 1) * s->np * sizeof *s->sm);
+    s->sm = gls_block_alloc((s->cache ? s->K : 1) * s->np * sizeof *s->sm);
     s->col = malloc(s->rw * sizeof *s->col);
     s->cached = calloc(s->K, 1);
     s->member = malloc(s->np * sizeof *s->member);

@@ -139,6 +139,25 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
             g->cell[g->queue[t]] = CELL_REJECTED;
 }
 
+/* The across distance (samples) from every sample of a profile to its
+ * nearest core sample (core[j] != 0) into d, where it is at most
+ * CORE_REACH samples, else CORE_FAR (both sides alike): all trim_to_core
+ * needs, for it only asks whether a distance, or its hypotenuse with a
+ * distance along the glottis, is within CORE_REACH_PX. core holds
+ * CORE_REACH zero bytes before and after the profile's plen. */
+#define CORE_REACH ((int)CORE_REACH_PX)
+#define CORE_FAR ((uint8_t)(CORE_REACH + 1))
+static void core_distance(const uint8_t *core, size_t plen, uint8_t *d)
+{
+    for (size_t j = 0; j < plen; j++)
+        d[j] = core[j] ? 0 : CORE_FAR;
+    for (int t = 1; t <= CORE_REACH; t++) {
+        const uint8_t *lo = core - t, *hi = core + t;
+        for (size_t j = 0; j < plen; j++)
+            d[j] = (uint8_t)((lo[j] | hi[j]) && t < d[j] ? t : d[j]);
+    }
+}
+
 /* Keeps only the gap cells within CORE_REACH_PX of the gap's dark core
  * (cells below the level a third of the way from the gap to the folds):
  * the half level of a blurred edge lies close to the dark interior,
@@ -150,51 +169,38 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
  * in both directions from the core of the nearest profiles: within
  * CORE_REACH_PX along the glottis, or twice that for a run no wider
  * than SLIT_PX. Coreless profiles between cored ones and a frame with
- * no core at all are kept whole. */
+ * no core at all are kept whole. The distances are exact up to the
+ * reach only (core_distance); they and each profile's core samples are
+ * kept in g->queue, free after growing. */
 static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
     const double reach = CORE_REACH_PX;
-    const float far = 1e9f;
-    float *dist = g->tmp; /* across distance to the profile's core */
+    uint8_t *core = (uint8_t *)(void *)g->queue + CORE_REACH;
+    uint8_t *dist = core + plen + CORE_REACH; /* across, to the core */
     ptrdiff_t first_core = -1, last_core = -1;
     float da, db;
     glottis_level_line(lev, lev->gap + (lev->fold - lev->gap) / 3.0, g->typ,
                        &da, &db);
+    memset(core - CORE_REACH, 0, plen + 2 * CORE_REACH);
     for (size_t i = 0; i < rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
         const float deep = da + db * g->ref[i];
-        float *d = dist + i * plen;
-        int core = 0; /* a first pass (vectorised) finds most rows coreless */
-        for (size_t j = 0; j < plen; j++)
-            core |= (c[j] == CELL_GAP) & (p[j] < deep);
-        if (!core) {
-            /* The passes below without a core, term for term. */
-            for (int32_t j = 0; j < (int32_t)plen; j++) {
-                const float a = (float)j - (-far), b = far - (float)j;
-                d[j] = b < a ? b : a;
-            }
+        uint8_t *d = dist + i * plen;
+        int any = 0;
+        for (size_t j = 0; j < plen; j++) {
+            core[j] = (uint8_t)((c[j] == CELL_GAP) & (p[j] < deep));
+            any |= core[j];
+        }
+        if (!any) {
+            memset(d, CORE_FAR, plen);
             continue;
         }
-        float last = -far;
-        for (size_t j = 0; j < plen; j++) {
-            if (c[j] == CELL_GAP && p[j] < deep)
-                last = (float)j;
-            d[j] = (float)j - last;
-        }
-        last = far;
-        for (size_t j = plen; j-- > 0;) {
-            if (c[j] == CELL_GAP && p[j] < deep)
-                last = (float)j;
-            if (last - (float)j < d[j])
-                d[j] = last - (float)j;
-        }
-        if (d[0] < far / 2) {
-            if (first_core < 0)
-                first_core = (ptrdiff_t)i;
-            last_core = (ptrdiff_t)i;
-        }
+        core_distance(core, plen, d);
+        if (first_core < 0)
+            first_core = (ptrdiff_t)i;
+        last_core = (ptrdiff_t)i;
     }
     if (first_core < 0)
         return;
@@ -204,26 +210,37 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
          * gap (as in an opening phase) and stays whole. The reach along
          * is scaled so that one disc test covers both reaches. */
         uint8_t *c = g->cell + i * plen;
+        const uint8_t *d = dist + i * plen;
+        const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
+        if (!beyond) {
+            int cored = 0;
+            for (size_t j = 0; j < plen; j++)
+                cored |= d[j] == 0;
+            if (!cored)
+                continue;
+            for (size_t j = 0; j < plen; j++)
+                c[j] = (c[j] == CELL_GAP) & (d[j] > CORE_REACH)
+                           ? (uint8_t)CELL_REJECTED : c[j];
+            continue;
+        }
         size_t count = 0;
         for (size_t j = 0; j < plen; j++)
             count += c[j] == CELL_GAP;
         if (count == 0)
             continue;
-        const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
         const double r_along = (double)count > SLIT_PX ? reach : 2.0 * reach;
         for (size_t j = 0; j < plen; j++) {
             if (c[j] != CELL_GAP)
                 continue;
-            double best = dist[i * plen + j];
-            if (beyond)
-                for (ptrdiff_t di = -ra; di <= ra; di++) {
-                    const ptrdiff_t k = (ptrdiff_t)i + di;
-                    if (k < 0 || k >= (ptrdiff_t)rows || di == 0)
-                        continue;
-                    const double a = dist[(size_t)k * plen + j];
-                    best = fmin(best, hypot((double)di * reach / r_along, a));
-                }
-            if (best > reach && (beyond || dist[i * plen] < far / 2))
+            double best = d[j];
+            for (ptrdiff_t di = -ra; di <= ra; di++) {
+                const ptrdiff_t k = (ptrdiff_t)i + di;
+                if (k < 0 || k >= (ptrdiff_t)rows || di == 0)
+                    continue;
+                const double a = dist[(size_t)k * plen + j];
+                best = fmin(best, hypot((double)di * reach / r_along, a));
+            }
+            if (best > reach)
                 c[j] = CELL_REJECTED;
         }
     }

@@ -7,13 +7,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 #include <libavutil/error.h>
 #include <libavutil/log.h>
 
+#include "common/block.h"
 #include "extract/video_ff.h"
 
 /* ---- FFmpeg's messages ---------------------------------------------------
@@ -71,26 +69,7 @@ const char *gls_ff_err(int err, char *buf, size_t n)
  * many times. On this project's (virtual) machines a first touch of a
  * small page costs about 20 us, and a TLB miss is dear too: copying into
  * fresh 4 KiB pages ran at 190 MB/s, into 2 MiB pages, mapped at once, at
- * over 8 GB/s. So blocks of frames ask for large pages. */
-void gls_frames_advise(uint8_t *p, size_t n)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const uintptr_t huge = (uintptr_t)2 << 20;
-    const uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-    const uintptr_t b = ((uintptr_t)p + n) & ~(huge - 1);
-    if (b <= a)
-        return;
-    /* Advice only: where it is refused the pages are small, not wrong. */
-    (void)madvise((void *)a, (size_t)(b - a), MADV_HUGEPAGE);
-#if defined(MADV_POPULATE_WRITE)
-    (void)madvise((void *)a, (size_t)(b - a), MADV_POPULATE_WRITE);
-#endif
-#else
-    (void)p;
-    (void)n;
-#endif
-}
-
+ * over 8 GB/s. So blocks of frames ask for large pages (common/block.h). */
 gls_status gls_clip_alloc(gls_clip **out, size_t width, size_t height,
                           size_t n)
 {
@@ -106,7 +85,7 @@ gls_status gls_clip_alloc(gls_clip **out, size_t width, size_t height,
         free(c);
         return GLS_ENOMEM;
     }
-    gls_frames_advise(c->data, n * width * height);
+    gls_block_advise(c->data, n * width * height);
     c->width = width;
     c->height = height;
     c->n = n;

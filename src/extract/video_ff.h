@@ -1,5 +1,5 @@
 /* Private to the video module (video.c, video_read.c, video_write.c):
- * FFmpeg's error text and the clip's memory. */
+ * FFmpeg's error text. */
 #ifndef GLS_EXTRACT_VIDEO_FF_H
 #define GLS_EXTRACT_VIDEO_FF_H
 
@@ -18,10 +18,5 @@ const char *gls_ff_err(int err, char *buf, size_t n);
  * colon (else "a:b.mkv" is protocol "a"), into buf of n bytes; path
  * itself otherwise. Not for globs (glob(3) would look for "file:"). */
 const char *gls_ff_local(const char *path, char *buf, size_t n);
-
-/* Asks the system to back bytes [p, p + n) of a frame block with large
- * pages and to map them now (Linux; elsewhere nothing). Only the whole
- * large pages inside the range are affected; the contents are kept. */
-void gls_frames_advise(uint8_t *p, size_t n);
 
 #endif

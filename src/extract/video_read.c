@@ -18,6 +18,7 @@
 #include <libavutil/pixdesc.h>
 #include <libswscale/swscale.h>
 
+#include "common/block.h"
 #include "common/grow.h"
 #include "extract/video_ff.h"
 
@@ -59,8 +60,8 @@ static int luma_plane_format(enum AVPixelFormat f, int *full_range)
     }
 }
 
-/* The frames decoded so far, one block that grows (gls_grow) and is
- * backed by large pages (gls_frames_advise). */
+/* The frames decoded so far, one block (gls_block_alloc) that grows
+ * (gls_grow) and is backed by large pages (gls_block_advise). */
 typedef struct {
     uint8_t *data;
     size_t cap_frames, n, frame_bytes, max_bytes;
@@ -76,12 +77,19 @@ static gls_status store_reserve(frame_store *s, size_t frames)
         return frames > s->n ? GLS_OK : GLS_ERANGE;
     size_t cap = s->cap_frames * s->frame_bytes;
     const size_t old = cap;
-    uint8_t *d = gls_grow(s->data, &cap, frames * s->frame_bytes, 1);
+    uint8_t *d;
+    if (!s->data) {
+        cap = frames * s->frame_bytes;
+        d = gls_block_alloc(cap);
+    } else {
+        d = gls_grow(s->data, &cap, frames * s->frame_bytes, 1);
+    }
     if (!d)
         return GLS_ENOMEM;
     if (cap > max_frames * s->frame_bytes)
         cap = max_frames * s->frame_bytes;
-    gls_frames_advise(d + old, cap - old);
+    if (old)
+        gls_block_advise(d + old, cap - old);
     s->data = d;
     s->cap_frames = cap / s->frame_bytes;
     return GLS_OK;
