@@ -166,13 +166,42 @@ static const uint32_t LEFT_PACK[256] = {
     0x007d63, 0x03eb18, 0x03eb19, 0x1f58c8, 0x03eb1a, 0x1f58d0, 0x1f58d1, 0xfac688,
 };
 
+/* Most values a window may hold for window_avx2 to rank them itself. */
+#define WINDOW_MAX 32
+
+/* Of the m values w[0..m) (nv vectors of eight, +inf after them), the
+ * one whose ranks among them (those below it, those up to it) bracket
+ * kk. nv is a constant where it is called, so that the loop over the
+ * vectors unrolls. */
+__attribute__((target("avx2,popcnt"), always_inline)) static inline float
+rank_pick(const float *w, size_t m, size_t nv, uint32_t kk)
+{
+    __m256 wv[WINDOW_MAX / 8];
+    for (size_t u = 0; u < nv; u++)
+        wv[u] = _mm256_loadu_ps(w + 8 * u);
+    float r = w[0];
+    for (size_t i = 0; i < m; i++) {
+        const __m256 b = _mm256_set1_ps(w[i]);
+        unsigned lt = 0, le = 0;
+        for (size_t u = 0; u < nv; u++) {
+            lt |= (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(wv[u], b, _CMP_LT_OQ)) << (8 * u);
+            le |= (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(wv[u], b, _CMP_LE_OQ)) << (8 * u);
+        }
+        const uint32_t nlt = (uint32_t)__builtin_popcount(lt);
+        const uint32_t nle = (uint32_t)__builtin_popcount(le);
+        r = ((nlt <= kk) & (kk < nle)) ? w[i] : r;
+    }
+    return r;
+}
+
 /* glottis_quantile_near's step for one window [lo, hi] with AVX2: the
  * counts below and up to it, then, if the k-th value is in it, the
- * window's values packed into 16 lanes (+inf after them) and each one's
- * rank among them counted; the value whose ranks bracket k - below is
- * the k-th. No branch depends on the values but the rare one for a
- * window of more than 16 (returns 0: the caller selects). Returns -1 if
- * the k-th value is outside the window, 1 with *v. */
+ * window's values packed into 16 or 32 lanes (+inf after them) and each
+ * one's rank among them counted; the value whose ranks bracket
+ * k - below is the k-th. No branch depends on the values but the rare
+ * one for a window of more than WINDOW_MAX (returns 0: the caller
+ * selects) and the one for more than 16. Returns -1 if the k-th value is
+ * outside the window, 1 with *v. */
 __attribute__((target("avx2,popcnt"))) static int
 window_avx2(const float *a, size_t n, size_t k, float lo, float hi, float *v)
 {
@@ -200,9 +229,9 @@ window_avx2(const float *a, size_t n, size_t k, float lo, float hi, float *v)
     }
     if (!(below <= k && k < upto))
         return -1;
-    if (upto - below > 16)
+    if (upto - below > WINDOW_MAX)
         return 0;
-    float w[24]; /* the window's values, and room for a full store */
+    float w[WINDOW_MAX + 8]; /* the window's values, and room for a full store */
     size_t m = 0;
     const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
     for (size_t t = 0; t < j; t += 8) {
@@ -219,24 +248,11 @@ window_avx2(const float *a, size_t n, size_t k, float lo, float hi, float *v)
         w[m] = a[t];
         m += (size_t)((a[t] >= lo) & (a[t] <= hi));
     }
-    for (size_t t = m; t < 16; t++)
+    const size_t lanes = m > 16 ? WINDOW_MAX : 16;
+    for (size_t t = m; t < lanes; t++)
         w[t] = INFINITY;
-    const __m256 w0 = _mm256_loadu_ps(w), w1 = _mm256_loadu_ps(w + 8);
     const uint32_t kk = (uint32_t)k - below;
-    float r = w[0];
-    for (size_t i = 0; i < m; i++) {
-        const __m256 b = _mm256_set1_ps(w[i]);
-        const unsigned lt =
-            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w0, b, _CMP_LT_OQ)) |
-            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w1, b, _CMP_LT_OQ)) << 8;
-        const unsigned le =
-            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w0, b, _CMP_LE_OQ)) |
-            (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(w1, b, _CMP_LE_OQ)) << 8;
-        const uint32_t nlt = (uint32_t)__builtin_popcount(lt);
-        const uint32_t nle = (uint32_t)__builtin_popcount(le);
-        r = ((nlt <= kk) & (kk < nle)) ? w[i] : r;
-    }
-    *v = r;
+    *v = lanes == 16 ? rank_pick(w, m, 2, kk) : rank_pick(w, m, 4, kk);
     return 1;
 }
 #else

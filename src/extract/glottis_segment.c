@@ -114,12 +114,29 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
     glottis_level_line(lev, lev->seed, g->typ, &sa, &sb);
     g->queue[tail++] = (uint32_t)q0;
     g->cell[q0] = CELL_GAP;
+    /* Which cells join, how many and how many seeds do not depend on the
+     * order they are visited in; away from the grid's border the
+     * neighbours are taken without branches. */
+    const uint32_t pl = (uint32_t)plen;
+    const ptrdiff_t nb[8] = {-(ptrdiff_t)plen - 1, -(ptrdiff_t)plen,
+                             -(ptrdiff_t)plen + 1, -1, 1,
+                             (ptrdiff_t)plen - 1, (ptrdiff_t)plen,
+                             (ptrdiff_t)plen + 1};
     while (head < tail) {
         const size_t q = g->queue[head++];
-        const size_t i = q / plen, j = q % plen;
-        if ((int)j >= g->seed_lo[i] && (int)j <= g->seed_hi[i] &&
-            g->img[q] < sa + sb * g->ref[i])
-            seeds++;
+        const size_t i = g->queue[head - 1] / pl, j = q - i * plen;
+        seeds += (size_t)(((int)j >= g->seed_lo[i]) & ((int)j <= g->seed_hi[i]) &
+                          (g->img[q] < sa + sb * g->ref[i]));
+        if (i > 0 && i + 1 < rows && j > 0 && j + 1 < plen) {
+            for (int e = 0; e < 8; e++) {
+                const size_t p = (size_t)((ptrdiff_t)q + nb[e]);
+                const int dark = g->cell[p] == CELL_DARK;
+                g->cell[p] = dark ? (uint8_t)CELL_GAP : g->cell[p];
+                g->queue[tail] = (uint32_t)p;
+                tail += (size_t)dark;
+            }
+            continue;
+        }
         for (int di = -1; di <= 1; di++) {
             if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
                 continue;
@@ -139,21 +156,22 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
             g->cell[g->queue[t]] = CELL_REJECTED;
 }
 
-/* The across distance (samples) from every sample of a profile to its
- * nearest core sample (core[j] != 0) into d, where it is at most
+/* The across distance (samples) from samples [from, to) of a profile to
+ * its nearest core sample (core[j] != 0) into d, where it is at most
  * CORE_REACH samples, else CORE_FAR (both sides alike): all trim_to_core
  * needs, for it only asks whether a distance, or its hypotenuse with a
- * distance along the glottis, is within CORE_REACH_PX. core holds
- * CORE_REACH zero bytes before and after the profile's plen. */
+ * distance along the glottis, is within CORE_REACH_PX. Reads core from
+ * from - CORE_REACH to to + CORE_REACH. */
 #define CORE_REACH ((int)CORE_REACH_PX)
 #define CORE_FAR ((uint8_t)(CORE_REACH + 1))
-static void core_distance(const uint8_t *core, size_t plen, uint8_t *d)
+static void core_distance(const uint8_t *core, size_t from, size_t to,
+                          uint8_t *d)
 {
-    for (size_t j = 0; j < plen; j++)
+    for (size_t j = from; j < to; j++)
         d[j] = core[j] ? 0 : CORE_FAR;
     for (int t = 1; t <= CORE_REACH; t++) {
         const uint8_t *lo = core - t, *hi = core + t;
-        for (size_t j = 0; j < plen; j++)
+        for (size_t j = from; j < to; j++)
             d[j] = (uint8_t)((lo[j] | hi[j]) && t < d[j] ? t : d[j]);
     }
 }
@@ -170,34 +188,39 @@ static void core_distance(const uint8_t *core, size_t plen, uint8_t *d)
  * CORE_REACH_PX along the glottis, or twice that for a run no wider
  * than SLIT_PX. Coreless profiles between cored ones and a frame with
  * no core at all are kept whole. The distances are exact up to the
- * reach only (core_distance); they and each profile's core samples are
- * kept in g->queue, free after growing. */
+ * reach only (core_distance); they and a profile's core samples (zero
+ * but while the profile is at hand, CORE_REACH zeros either side) are
+ * kept in g->queue, free after growing. Gap cells, and so the core, lie
+ * in the corridor only. */
 static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
     const double reach = CORE_REACH_PX;
     uint8_t *core = (uint8_t *)(void *)g->queue + CORE_REACH;
     uint8_t *dist = core + plen + CORE_REACH; /* across, to the core */
+    const size_t R = (size_t)CORE_REACH;
     ptrdiff_t first_core = -1, last_core = -1;
     float da, db;
     glottis_level_line(lev, lev->gap + (lev->fold - lev->gap) / 3.0, g->typ,
                        &da, &db);
-    memset(core - CORE_REACH, 0, plen + 2 * CORE_REACH);
+    memset(core - CORE_REACH, 0, plen + 2 * R);
+    memset(dist, CORE_FAR, rows * plen);
     for (size_t i = 0; i < rows; i++) {
+        const size_t lo = (size_t)g->corridor_lo[i];
+        const size_t hi = (size_t)g->corridor_hi[i] + 1;
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
         const float deep = da + db * g->ref[i];
-        uint8_t *d = dist + i * plen;
         int any = 0;
-        for (size_t j = 0; j < plen; j++) {
+        for (size_t j = lo; j < hi; j++) {
             core[j] = (uint8_t)((c[j] == CELL_GAP) & (p[j] < deep));
             any |= core[j];
         }
-        if (!any) {
-            memset(d, CORE_FAR, plen);
+        if (!any)
             continue;
-        }
-        core_distance(core, plen, d);
+        core_distance(core, lo > R ? lo - R : 0, hi + R < plen ? hi + R : plen,
+                      dist + i * plen);
+        memset(core + lo, 0, hi - lo);
         if (first_core < 0)
             first_core = (ptrdiff_t)i;
         last_core = (ptrdiff_t)i;
@@ -209,27 +232,29 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
         /* Between cored profiles a coreless one is a narrow part of the
          * gap (as in an opening phase) and stays whole. The reach along
          * is scaled so that one disc test covers both reaches. */
+        const size_t lo = (size_t)g->corridor_lo[i];
+        const size_t hi = (size_t)g->corridor_hi[i] + 1;
         uint8_t *c = g->cell + i * plen;
         const uint8_t *d = dist + i * plen;
         const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
         if (!beyond) {
             int cored = 0;
-            for (size_t j = 0; j < plen; j++)
+            for (size_t j = lo; j < hi; j++)
                 cored |= d[j] == 0;
             if (!cored)
                 continue;
-            for (size_t j = 0; j < plen; j++)
+            for (size_t j = lo; j < hi; j++)
                 c[j] = (c[j] == CELL_GAP) & (d[j] > CORE_REACH)
                            ? (uint8_t)CELL_REJECTED : c[j];
             continue;
         }
         size_t count = 0;
-        for (size_t j = 0; j < plen; j++)
+        for (size_t j = lo; j < hi; j++)
             count += c[j] == CELL_GAP;
         if (count == 0)
             continue;
         const double r_along = (double)count > SLIT_PX ? reach : 2.0 * reach;
-        for (size_t j = 0; j < plen; j++) {
+        for (size_t j = lo; j < hi; j++) {
             if (c[j] != CELL_GAP)
                 continue;
             double best = d[j];
@@ -279,8 +304,10 @@ static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
         const uint8_t *c = g->cell + i * plen;
         const float t = ga + gb * g->ref[i];
         double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
-        size_t j = 0;
-        while (j < plen) {
+        /* Gap cells lie in the corridor only. */
+        size_t j = (size_t)g->corridor_lo[i];
+        const size_t end = (size_t)g->corridor_hi[i] + 1;
+        while (j < end) {
             if (c[j] != CELL_GAP) {
                 j++;
                 continue;
@@ -327,8 +354,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         uint8_t *c = g->cell + i * plen;
         const uint8_t *a = g->allow + i * plen;
         for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
-            if (p[j] < t && a[j])
-                c[j] = CELL_DARK;
+            c[j] = (p[j] < t) & (a[j] != 0) ? (uint8_t)CELL_DARK : c[j];
     }
     for (size_t i = 0; i < rows; i++) {
         const float ts = sa + sb * g->ref[i];
@@ -343,20 +369,30 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
 }
 
 /* Asks the cache for the pixels the profiles read in frame f (a hint:
- * frames are measured one after the other, and the next one is fetched
- * from memory while this one is segmented). */
-static void prefetch_frame(const gls_glottis *g, const uint8_t *f)
+ * frames are measured one after the other): into the outer cache while
+ * the frame before is segmented, from memory, then (near) into the
+ * innermost once it is done, from there: the samples' gathers wait on
+ * every line they miss, and this frame's own scratch would have evicted
+ * lines fetched that close before. */
+static void prefetch_frame(const gls_glottis *g, const uint8_t *f, int near)
 {
 #if defined(__GNUC__)
     for (size_t y = g->fp_y0; y < g->fp_y1; y++) {
         const uint8_t *row = f + y * g->w;
-        for (size_t x = g->fp_x0; x < g->fp_x1; x += 64)
-            __builtin_prefetch(row + x, 0, 2);
-        __builtin_prefetch(row + g->fp_x1 - 1, 0, 2);
+        if (near) {
+            for (size_t x = g->fp_x0; x < g->fp_x1; x += 64)
+                __builtin_prefetch(row + x, 0, 3);
+            __builtin_prefetch(row + g->fp_x1 - 1, 0, 3);
+        } else {
+            for (size_t x = g->fp_x0; x < g->fp_x1; x += 64)
+                __builtin_prefetch(row + x, 0, 2);
+            __builtin_prefetch(row + g->fp_x1 - 1, 0, 2);
+        }
     }
 #else
     (void)g;
     (void)f;
+    (void)near;
 #endif
 }
 
@@ -365,11 +401,13 @@ void gls_glottis_measure(gls_glottis *g, size_t k)
     if (k >= g->n)
         return;
     if (k + 1 < g->n)
-        prefetch_frame(g, gls_clip_frame(g->clip, k + 1));
+        prefetch_frame(g, gls_clip_frame(g->clip, k + 1), 0);
     const size_t off = k * g->rows;
     const glottis_rows out = {g->width + off, g->moment1 + off,
                               g->edge_lo + off, g->edge_hi + off};
     (void)glottis_segment(g, gls_clip_frame(g->clip, k), &g->lev, &out);
+    if (k + 1 < g->n)
+        prefetch_frame(g, gls_clip_frame(g->clip, k + 1), 1);
     if (k == g->measured)
         g->measured++;
 }
