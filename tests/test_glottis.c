@@ -306,9 +306,14 @@ static void test_accuracy(void)
      * them (tissue 110 to 230 along the glottis, gap 70), and tissue lit
      * brightly away from the glottal ends (as beside bagls143's), where
      * the folds' edges beside the gap stay dim: a profile's percentile
-     * there is not the folds' level. Its edges, 0.33 px with each
-     * profile's ring learned (glottis_locate.c, learn_fold_scale),
-     * read 0.44 px with the clip's one fold level. */
+     * there is not the folds' level. The thresholds are fractions of one
+     * tissue level per frame (glottis_segment.c, tissue_reference), as in
+     * the BAGLS-style references: where the folds' lighting changes
+     * twofold along the glottis that puts the edges 0.3-0.4 px off (a
+     * threshold too low beside the dim folds, too high beside the bright
+     * ones; 0.18 px with a level per profile, which on the real clips
+     * did worse, docs/extract.md), so those two cases allow 0.45 px and
+     * 3 % of the peak area. */
     struct {
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
@@ -330,9 +335,9 @@ static void test_accuracy(void)
         {"static shadow, chink 5 px", -8, 0, 25, 5, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
          0.5, 0.65, 0, 0},
         {"folds lit unevenly, gap 70", 10, 0, 70, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.25, 0, 0.35, 0},
+         0.45, 0, 0.35, 0},
         {"folds dim beside lit ends", -6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.4, 0, 0, 2.5},
+         0.45, 0, 0, 2.5},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
         gls_synth_options o = gls_synth_default_options();
@@ -388,14 +393,11 @@ static void test_accuracy(void)
                       "%.3f of the peak <= 0.025", hard[i].name, a.area_nrmse);
         }
         if (hard[i].ramp != 0.0 || hard[i].rise != 0.0) {
-            /* Clean and lossless: the edges within 0.25 px as the clean
-             * cases above (0.16-0.19 px), the area within the 1.5 % the
-             * tips cost. A gap level that rose and fell with the folds'
-             * lighting would put the edges 0.3 px and the area 3.4 % off
-             * (a threshold too low beside the dim folds, too high beside
-             * the bright ones). */
-            CHECK(a.area_nrmse <= 0.025, "%s: glottal area RMS error %.3f of "
-                  "the peak <= 0.025", hard[i].name, a.area_nrmse);
+            /* Clean and lossless: the area within 3 % of the peak (1.5 %
+             * the tips cost, as much again from the one tissue level per
+             * frame, above). */
+            CHECK(a.area_nrmse <= 0.03, "%s: glottal area RMS error %.3f of "
+                  "the peak <= 0.03", hard[i].name, a.area_nrmse);
         }
     }
     free(lmm);

@@ -488,14 +488,23 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
                 first = (ptrdiff_t)i;
             last = (ptrdiff_t)i;
         }
+    g->typ_first = g->rows;
+    g->typ_last = 0;
     for (size_t i = 0; i < g->rows; i++) {
         if (slo[i] <= shi[i]) {
             g->seed_lo[i] = (int16_t)(int)fmax(0.0, floor(slo[i]) + half);
             g->seed_hi[i] = (int16_t)(int)fmin((double)top, ceil(shi[i]) + half);
+            if (g->typ_first == g->rows)
+                g->typ_first = i;
+            g->typ_last = i;
         } else {
             g->seed_lo[i] = 1;
             g->seed_hi[i] = 0;
         }
+    }
+    if (g->typ_first == g->rows) {
+        g->typ_first = 0;
+        g->typ_last = g->rows - 1;
     }
     for (size_t i = 0; i < g->rows; i++) {
         const ptrdiff_t ii = (ptrdiff_t)i < first ? first
@@ -695,14 +704,12 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag)
     return st;
 }
 
-/* The gap's level (10th percentile inside the mask, as a fraction of the
- * frame's typical tissue level) and the folds' (the median of a ring 4-8
- * px outside it, across, as a fraction of the local tissue reference),
- * in one segmented frame; returns 0 if nothing segmented. The gap is a
- * hole into the dark below the folds: its darkness is the frame's, while
- * the folds beside it are lit more or less along the glottis. */
+/* The gap's level (10th percentile inside the mask) and the folds' (the
+ * median of a ring 4-8 px outside it, across), as fractions of the
+ * frame's tissue level, in one segmented frame; returns 0 if nothing
+ * segmented. */
 static int frame_levels(const gls_glottis *g, const glottis_rows *r,
-                        float *buf, double *gap, double *fold, float *prow)
+                        float *buf, double *gap, double *fold)
 {
     const size_t plen = g->plen;
     size_t ng = 0;
@@ -716,10 +723,8 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
     size_t nf = 0;
     const double half = (double)g->half;
     for (size_t i = 0; i < g->rows; i++) {
-        prow[i] = NAN;
         if (!(r->width[i] > 0.0f))
             continue;
-        const size_t nf0 = nf;
         const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
         for (int e = 0; e < 2; e++)
             for (int d = 4; d <= 8; d++) {
@@ -727,76 +732,13 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
                 const ptrdiff_t j = (ptrdiff_t)floor(x + 0.5);
                 if (j < 0 || j >= (ptrdiff_t)plen)
                     continue;
-                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->ref[i];
+                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->typ;
             }
-        /* This profile's own ring (a copy), relative to its scaled
-         * reference; the pooled one relative to the profile's percentile
-         * as it is (the clip's fold level, which the scale corrects). */
-        float own[10];
-        const size_t no = nf - nf0;
-        memcpy(own, buf + ng + nf0, no * sizeof *own);
-        if (no >= 3)
-            prow[i] = glottis_quantile(own, no, 0.5);
-        for (size_t q = nf0; q < nf; q++)
-            buf[ng + q] *= g->fold_scale[i];
     }
     if (nf < 3)
         return 0;
     *fold = glottis_quantile(buf + ng, nf, 0.5);
     return 1;
-}
-
-/* Profiles whose own ring is measured in fewer frames than this
- * fraction of those segmented keep the clip's fold level; the ratios are
- * smoothed over this many profiles either side (as the tissue reference,
- * glottis_segment.c's REF_SMOOTH_ROWS). */
-#define FOLD_MIN_FRAC 0.25
-#define FOLD_SMOOTH_ROWS 8
-/* A ring darker than this fraction of the clip's fold level is not the
- * folds (it falls on a shadow band or on the other opening of an
- * hourglass glottis). */
-#define FOLD_MIN_SCALE 0.4f
-
-/* The folds' level beside the gap on each profile, relative to the
- * clip's (fold): the median over the m frames of prow (m rows each, NAN
- * where a profile was not open; scratch beyond them for 2 rows and m
- * values) of each profile's ring, smoothed along the glottis;
- * g->fold_scale takes it on where it is the dimmer. The tissue reference
- * (a profile's 70th percentile) stands for the folds' brightness beside
- * the gap; at the glottal ends, where the gap is narrow, the profile
- * holds more of the lit tissue far from it than of the folds' edges
- * beside it (bagls143: 79 against a ring of 43), and the threshold there
- * lay far outside the gap. It is lowered to the ring, never raised: as
- * with the tissue reference's local and regional means (the dimmer is
- * taken), a ring brighter than the reference lies on the lit fold edges
- * beside a wide gap (raised to them, the medial widths of the BAGLS
- * clips grew by 0.3-0.8 px RMS). */
-static void learn_fold_scale(gls_glottis *g, float *prow, size_t m,
-                             double fold)
-{
-    const size_t rows = g->rows;
-    float *ratio = prow + m * rows, *col = ratio + rows;
-    size_t need = (size_t)(FOLD_MIN_FRAC * (double)m);
-    if (need < 3)
-        need = 3;
-    for (size_t i = 0; i < rows; i++) {
-        size_t c = 0;
-        for (size_t f = 0; f < m; f++)
-            if (isfinite(prow[f * rows + i]))
-                col[c++] = prow[f * rows + i];
-        ratio[i] = c >= need ? (float)(glottis_quantile(col, c, 0.5) / fold)
-                             : 1.0f;
-    }
-    for (size_t i = 0; i < rows; i++) {
-        const size_t lo = i > FOLD_SMOOTH_ROWS ? i - FOLD_SMOOTH_ROWS : 0;
-        const size_t hi = i + FOLD_SMOOTH_ROWS < rows ? i + FOLD_SMOOTH_ROWS : rows - 1;
-        double s = 0.0;
-        for (size_t j = lo; j <= hi; j++)
-            s += ratio[j];
-        const float sc = g->fold_scale[i] * (float)(s / (double)(hi - lo + 1));
-        col[i] = fminf(fmaxf(sc, FOLD_MIN_SCALE), 1.0f);
-    }
-    memcpy(g->fold_scale, col, rows * sizeof *col);
 }
 
 gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
@@ -807,12 +749,10 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     float *buf = malloc(2 * rows * g->plen * sizeof *buf);
     float *gaps = malloc(2 * K * sizeof *gaps);
-    float *prow = malloc(((K + 2) * rows + K) * sizeof *prow);
-    if (!rowbuf || !buf || !gaps || !prow) {
+    if (!rowbuf || !buf || !gaps) {
         free(rowbuf);
         free(buf);
         free(gaps);
-        free(prow);
         return GLS_ENOMEM;
     }
     const glottis_rows r = {rowbuf, rowbuf + rows, rowbuf + 2 * rows,
@@ -822,7 +762,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     if (getenv("EDGEK"))
         k = atof(getenv("EDGEK"));
 #endif
-    /* Start half-way between a black gap and the tissue reference; then
+    /* Start half-way between a black gap and the frame's tissue level; then
      * the thresholds from the levels found, until they settle. */
     glottis_levels lev = {0.0, 1.0, 0.55, 0.45};
     gls_status st = GLS_OK;
@@ -832,7 +772,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
             (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
                                   &lev, &r);
             double gp, fl;
-            if (frame_levels(g, &r, buf, &gp, &fl, prow + m * rows)) {
+            if (frame_levels(g, &r, buf, &gp, &fl)) {
                 gaps[m] = (float)gp;
                 gaps[K + m] = (float)fl;
                 m++;
@@ -872,7 +812,6 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
         lev.gap = gap;
         lev.fold = fold;
         lev.grow = gap + k * (fold - gap);
-        learn_fold_scale(g, prow, m, fold);
         /* Seeds need no deeper darkness than growth: a slit about as
          * narrow as the blur never gets much darker than the half level
          * (the seed zone, where the glottis was found, keeps shadows
@@ -891,6 +830,5 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     free(rowbuf);
     free(buf);
     free(gaps);
-    free(prow);
     return st;
 }

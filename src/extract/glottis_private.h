@@ -17,11 +17,10 @@
 /* Cells of the segmentation grid (profile x sample). */
 enum { CELL_NONE = 0, CELL_DARK = 1, CELL_GAP = 2, CELL_REJECTED = 3 };
 
-/* Brightness levels of the gap and of the folds beside it: the folds' as
- * a fraction of the local tissue reference (the 70th percentile across a
- * profile), the gap's of the frame's typical one (gls_glottis.typ); the
- * thresholds as fractions of the local reference where it is the typical
- * one (glottis_level_line gives them on every profile). */
+/* Brightness levels of the gap and of the folds beside it, and the
+ * thresholds, as fractions of the frame's tissue level (gls_glottis.typ:
+ * one level per frame, which follows the lighting's flicker;
+ * glottis_level gives a threshold in grey levels). */
 typedef struct {
     double gap;               /* 10th percentile inside the masks */
     double fold;              /* median in a ring 4-8 px outside them */
@@ -62,13 +61,11 @@ struct gls_glottis {
     /* per-frame scratch (allocation-free measuring) */
     float *img;                  /* rows * plen straightened frame */
     float *tmp;                  /* rows * plen */
-    float *ref;                  /* rows: tissue reference */
-    float typ;                   /* the frame's typical tissue level: the
-                                    median of the profiles' references */
-    float *fold_scale;           /* rows: the folds' level beside the gap
-                                    over the clip's, per profile, learned
-                                    with the levels (1 until then); the
-                                    tissue reference is scaled by it */
+    float typ;                   /* the frame's tissue level: the 70th
+                                    percentile of the samples of profiles
+                                    typ_first..typ_last */
+    size_t typ_first, typ_last;  /* the profiles the glottis was found
+                                    on (those with seeds) */
     uint8_t *cell;               /* rows * plen cell states */
     uint32_t *queue;             /* rows * plen flood-fill queue */
     /* per-frame results, n * rows each */
@@ -106,21 +103,11 @@ void glottis_sample_scalar(const gls_glottis *g, const uint8_t *f, float *out,
  * this processor. */
 int glottis_sample_vector_ok(const gls_glottis *g);
 
-/* The threshold at level x (a fraction of the tissue reference, as
- * glottis_levels.grow) on every profile of a frame, t_i = a + b ref_i:
- * the level x of the way from the gap's to the folds' level, where the
- * folds' level is the profile's own (fold ref_i: it follows the lighting
- * along the glottis) and the gap's is the frame's (gap typ): the gap is
- * a hole into the dark below the folds, whose darkness does not rise
- * where the folds beside it are lit more brightly. Where ref_i is typ
- * this is x ref_i. */
-static inline void glottis_level_line(const glottis_levels *lev, double x,
-                                      float typ, float *a, float *b)
+/* The threshold (grey levels) at level x (a fraction of the tissue
+ * level, as glottis_levels.grow) in a frame whose tissue level is typ. */
+static inline float glottis_level(double x, float typ)
 {
-    const double span = lev->fold - lev->gap;
-    const double k = span > 0.0 ? (x - lev->gap) / span : x;
-    *a = (float)(lev->gap * (double)typ * (1.0 - k));
-    *b = (float)(k * lev->fold);
+    return (float)(x * (double)typ);
 }
 
 /* k-th smallest of a[0..n) (reorders a). */
@@ -155,7 +142,7 @@ double glottis_bilinear(const uint8_t *f, size_t w, size_t h, double x,
 gls_status glottis_layout(gls_glottis *g);
 
 /* Segments frame f into the per-profile rows out (each rows long) with
- * the levels lev; returns the number of gap cells. Fills g->img, g->ref
+ * the levels lev; returns the number of gap cells. Fills g->img, g->typ
  * and g->cell. Never allocates. */
 size_t glottis_segment(gls_glottis *g, const uint8_t *f,
                        const glottis_levels *lev, const glottis_rows *out);

@@ -1,30 +1,21 @@
 /* The glottis segmentation of one frame (see glottis_private.h): region
  * growing from the darkest seeds through pixels darker than the level
  * half-way from the gap to the folds, on the profiles across the glottis,
- * with sub-pixel boundaries where the profile crosses that level. The
- * folds' level is each profile's own (it follows the lighting along the
- * glottis); the gap's is the frame's (glottis_level_line). */
+ * with sub-pixel boundaries where the profile crosses that level. Both
+ * levels are fractions of the frame's tissue level (tissue_reference). */
 #include "glottis_private.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Half-widths (profiles) of the running means that smooth the tissue
- * reference along the glottis: a local one (it follows vignetting) and a
- * regional one; the dimmer of the two is taken (see tissue_reference). */
-#define REF_SMOOTH_ROWS 8
-#define REF_LONG_ROWS 32
-/* Quantile of a profile taken as its tissue reference: the profile
- * reaches far enough past the widest gap that most of it is tissue. */
+/* Quantile of the samples on the glottis's profiles taken as the
+ * frame's tissue level: the profiles reach far enough past the widest gap
+ * that most of their samples are tissue. */
 #define REF_QUANTILE 0.7
-/* Half-width (grey levels) of the first window around the previous
- * profile's percentile in which a profile's is looked for (speed only). */
-#define REF_GUESS 0.25f
-/* Samples brighter than this times the frame's typical tissue level are
- * specular highlights (tissue under even lighting stays within about
- * 1.3 times of its median level along the glottis; highlights saturate). */
-#define HIGHLIGHT 1.5f
+/* How far (px) past the corridor (the found glottis's footprint, 3 px
+ * wide each side) the samples of the tissue level reach. */
+#define REF_MARGIN_PX 9
 /* A segmented component needs this many cells and seeds (one dark
  * pixel is noise). */
 #define MIN_CELLS 3
@@ -46,62 +37,35 @@ static void sample_frame(gls_glottis *g, const uint8_t *f)
     glottis_smooth3(g->tmp, g->img, g->plen, g->rows);
 }
 
-/* The tissue reference of every profile: its 70th percentile, smoothed
- * along the glottis, the dimmer of its local mean (+-REF_SMOOTH_ROWS
- * profiles) and its regional one (+-REF_LONG_ROWS). The profiles beside
- * the gap run mostly over the lit fold edges, whose level (with the local
- * mean alone) set the threshold high enough to put the edges 0.4-1.5 px
- * outside the gap of the BAGLS reference masks on every clip; where the
- * lighting falls off (a vignetted end) the local level is the dimmer and
- * keeps the shading out of the gap. Specular highlights are bright and small: a profile
- * crossing a cluster of them would take them for tissue (and a grey
- * contact line for gap), so samples brighter than HIGHLIGHT times the
- * frame's typical level (the median over the profiles) are left out of
- * the percentile. Uses g->tmp as scratch. */
+/* The frame's tissue level g->typ: the 70th percentile of the samples
+ * around the glottis, on the profiles it was found on (g->typ_first..
+ * typ_last), within REF_MARGIN_PX of its corridor (so about 12 px past
+ * the gap's widest extent on either side): one level for the whole
+ * frame, as the BAGLS-style references (../shared/data/real/video-ref)
+ * take theirs over a rectangle drawn around the glottis (whose margins
+ * there are 8-16 px). It follows the lighting's flicker from frame to
+ * frame (the folds brighten as they close); the thresholds are fractions
+ * of it. A level per profile (each profile's own percentile, smoothed
+ * along the glottis) was used before: it set the edges of a slit between
+ * unevenly lit folds where the reference does not (bagls5) and narrowed
+ * a wide glottis's grey floor (bagls390); over the whole width of the
+ * profiles (14 px past the footprint's farthest sample) the level rose
+ * with the share of tissue and widened the gap of a narrow glottis
+ * (bagls266: +23 % area). Uses g->tmp as scratch. */
 static void tissue_reference(gls_glottis *g)
 {
-    const size_t rows = g->rows, plen = g->plen;
-    float *lvl = g->tmp + rows * plen - rows; /* last row's block, scratch */
-    /* Neighbouring profiles have close percentiles: each is looked for
-     * first within REF_GUESS of the previous one's (exact either way). */
-    for (size_t i = 0; i < rows; i++) {
-        g->ref[i] = glottis_quantile_near(g->img + i * plen, plen,
-                                          REF_QUANTILE,
-                                          i > 0 ? g->ref[i - 1] : 0.0f,
-                                          i > 0 ? REF_GUESS : 0.0f, g->tmp);
+    const size_t plen = g->plen;
+    size_t m = 0;
+    for (size_t i = g->typ_first; i <= g->typ_last; i++) {
+        const int lo = g->corridor_lo[i] > REF_MARGIN_PX
+                           ? g->corridor_lo[i] - REF_MARGIN_PX : 0;
+        const int hi = g->corridor_hi[i] + REF_MARGIN_PX < (int)plen
+                           ? g->corridor_hi[i] + REF_MARGIN_PX : (int)plen - 1;
+        memcpy(g->tmp + m, g->img + i * plen + lo,
+               (size_t)(hi - lo + 1) * sizeof *g->tmp);
+        m += (size_t)(hi - lo + 1);
     }
-    memcpy(lvl, g->ref, rows * sizeof *lvl);
-    g->typ = glottis_quantile(lvl, rows, 0.5);
-    const float cap = HIGHLIGHT * g->typ;
-    for (size_t i = 0; i < rows; i++) {
-        if (!(g->ref[i] > cap))
-            continue;
-        const float *p = g->img + i * plen;
-        float *b = g->tmp;
-        size_t m = 0;
-        for (size_t j = 0; j < plen; j++)
-            if (p[j] <= cap)
-                b[m++] = p[j];
-        g->ref[i] = m > plen / 4 ? glottis_quantile(b, m, REF_QUANTILE) : cap;
-    }
-    memcpy(g->tmp, g->ref, rows * sizeof *g->tmp);
-    for (int pass = 0; pass < 2; pass++) {
-        const size_t hw = pass ? REF_LONG_ROWS : REF_SMOOTH_ROWS;
-        double sum = 0.0;
-        size_t lo = 0, hi = 0; /* window [lo, hi) */
-        for (size_t i = 0; i < rows; i++) {
-            const size_t want_hi = i + hw + 1 < rows ? i + hw + 1 : rows;
-            const size_t want_lo = i > hw ? i - hw : 0;
-            while (hi < want_hi)
-                sum += g->tmp[hi++];
-            while (lo < want_lo)
-                sum -= g->tmp[lo++];
-            const float m = (float)(sum / (double)(hi - lo));
-            g->ref[i] = pass ? fminf(g->ref[i], m) : m;
-        }
-    }
-    for (size_t i = 0; i < rows; i++)
-        g->ref[i] *= g->fold_scale[i];
+    g->typ = glottis_quantile(g->tmp, m, REF_QUANTILE);
 }
 
 /* Grows the component from seed cell q0 through dark cells (8-neighbours)
@@ -110,15 +74,14 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
     size_t head = 0, tail = 0, seeds = 0;
-    float sa, sb;
-    glottis_level_line(lev, lev->seed, g->typ, &sa, &sb);
+    const float ts = glottis_level(lev->seed, g->typ);
     g->queue[tail++] = (uint32_t)q0;
     g->cell[q0] = CELL_GAP;
     while (head < tail) {
         const size_t q = g->queue[head++];
         const size_t i = q / plen, j = q % plen;
         if ((int)j >= g->seed_lo[i] && (int)j <= g->seed_hi[i] &&
-            g->img[q] < sa + sb * g->ref[i])
+            g->img[q] < ts)
             seeds++;
         for (int di = -1; di <= 1; di++) {
             if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
@@ -158,17 +121,24 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
     const float far = 1e9f;
     float *dist = g->tmp; /* across distance to the profile's core */
     ptrdiff_t first_core = -1, last_core = -1;
-    float da, db;
-    glottis_level_line(lev, lev->gap + (lev->fold - lev->gap) / 3.0, g->typ,
-                       &da, &db);
+    const float deep0 = glottis_level(lev->gap + (lev->fold - lev->gap) / 3.0,
+                                      g->typ);
+    const float t = glottis_level(lev->grow, g->typ);
     for (size_t i = 0; i < rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
-        const float deep = da + db * g->ref[i];
         float *d = dist + i * plen;
-        int core = 0; /* a first pass (vectorised) finds most rows coreless */
+        /* A first pass (vectorised) finds most rows coreless. On a
+         * profile with a core the core reaches up to half-way from its
+         * darkest gap cell to the threshold: the floor of a wide gap may
+         * be grey and grainy (bagls390), just above the frame's core
+         * level over most of its width, and a blurred edge still lies
+         * within the reach of that. */
+        float mn = INFINITY;
         for (size_t j = 0; j < plen; j++)
-            core |= (c[j] == CELL_GAP) & (p[j] < deep);
+            mn = c[j] == CELL_GAP && p[j] < mn ? p[j] : mn;
+        const int core = mn < deep0;
+        const float deep = core && 0.5f * (mn + t) > deep0 ? 0.5f * (mn + t) : deep0;
         if (!core) {
             /* The passes below without a core, term for term. */
             for (int32_t j = 0; j < (int32_t)plen; j++) {
@@ -255,12 +225,10 @@ static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
     const size_t plen = g->plen;
     const double half = (double)g->half;
     size_t cells = 0;
-    float ga, gb;
-    glottis_level_line(lev, lev->grow, g->typ, &ga, &gb);
+    const float t = glottis_level(lev->grow, g->typ);
     for (size_t i = 0; i < g->rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
-        const float t = ga + gb * g->ref[i];
         double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
         size_t j = 0;
         while (j < plen) {
@@ -301,11 +269,9 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
     sample_frame(g, f);
     tissue_reference(g);
     memset(g->cell, CELL_NONE, rows * plen);
-    float ga, gb, sa, sb;
-    glottis_level_line(lev, lev->grow, g->typ, &ga, &gb);
-    glottis_level_line(lev, lev->seed, g->typ, &sa, &sb);
+    const float t = glottis_level(lev->grow, g->typ);
+    const float ts = glottis_level(lev->seed, g->typ);
     for (size_t i = 0; i < rows; i++) {
-        const float t = ga + gb * g->ref[i];
         const float *p = g->img + i * plen;
         uint8_t *c = g->cell + i * plen;
         const uint8_t *a = g->allow + i * plen;
@@ -314,7 +280,6 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
                 c[j] = CELL_DARK;
     }
     for (size_t i = 0; i < rows; i++) {
-        const float ts = sa + sb * g->ref[i];
         for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
             const size_t q = i * plen + (size_t)j;
             if (g->cell[q] == CELL_DARK && g->img[q] < ts)

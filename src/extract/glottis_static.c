@@ -36,7 +36,7 @@
 #define REACH_PX 4
 
 /* Per cell over the sample frames: the darkest and brightest brightness
- * relative to the tissue reference, and in how many frames it was gap. */
+ * relative to the frame's tissue level, and in how many frames it was gap. */
 typedef struct {
     float *mn, *mx;
     uint16_t *cnt;
@@ -60,7 +60,7 @@ static void accumulate(gls_glottis *g, size_t K, cell_stats *cs,
         (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
                               &g->lev, r);
         for (size_t i = 0; i < rows; i++) {
-            const float inv = g->ref[i] > 0.0f ? 1.0f / g->ref[i] : 0.0f;
+            const float inv = g->typ > 0.0f ? 1.0f / g->typ : 0.0f;
             for (size_t c = 0; c < plen; c++) {
                 const size_t q = i * plen + c;
                 const float v = g->img[q] * inv;
