@@ -73,12 +73,16 @@ static void accumulate(gls_glottis *g, size_t K, cell_stats *cs,
 }
 
 /* Marks the cells that are the glottis: (1) every profile's moving band,
- * REACH_PX past its outermost moving cells; (2) the static glottis, grown
- * from the static cells strictly inside a band (the open middle of a gap
- * that never closes, between its moving edges) through the cells
- * segmented in every frame that do not move and are as dark as that
- * middle (HOLE_FRAC): a part of the glottis that stays open (a posterior
- * chink, a cartilaginous glottis) joins it, a shadow beside it does not; (3) the flickering ends: cells segmented in
+ * REACH_PX past its outermost moving cells; (2) the static glottis: the
+ * static cells strictly inside a band (the open middle of a gap that
+ * never closes, between its moving edges), and grown from them and from
+ * the bands through the cells segmented in every frame that do not move
+ * and are as dark as that middle (HOLE_FRAC): a part of the glottis that
+ * stays open (a posterior chink, a cartilaginous glottis) joins it, a
+ * shadow beside it does not. Growth from the bands too: the open
+ * posterior tip of a slit narrower than the blur (bagls5, 2-4 px) has no
+ * static middle between moving edges to grow from, yet is as dark as the
+ * gap in every frame (it was left out, 10 px of the glottal length); (3) the flickering ends: cells segmented in
  * some frames and not in others that swing at least half as much as a
  * moving cell, joined to (1) or (2) through such cells (the tip of a slit
  * narrower than the blur opens and closes but never gets as dark as the
@@ -141,7 +145,7 @@ static size_t mark_glottis(const gls_glottis *g, size_t K, cell_stats *cs,
                     continue;
                 const size_t p = (size_t)(ii * P + cc);
                 const float sw = mx[p] - mn[p];
-                if (mark[q] == 2 && mark[p] != 2 && cnt[p] == K &&
+                if ((mark[q] == 1 || mark[q] == 2) && mark[p] != 2 && cnt[p] == K &&
                     sw < swing && mn[p] <= hole) {
                     mark[p] = 2;
                     cs->queue[tail++] = (uint32_t)p;
