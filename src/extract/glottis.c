@@ -353,7 +353,7 @@ gls_status glottis_layout(gls_glottis *g)
     g->off = malloc(cells * sizeof *g->off);
     g->wt = malloc((cells + 7) / 8 * 32 * sizeof *g->wt);
     g->corridor_lo = malloc(4 * rows * sizeof *g->corridor_lo);
-    g->img = malloc(2 * cells * sizeof *g->img);
+    g->img = malloc((2 * cells + 2 * rows) * sizeof *g->img);
     g->cell = malloc(cells);
     g->queue = malloc(cells * sizeof *g->queue);
     g->width = malloc(4 * g->n * rows * sizeof *g->width);
@@ -366,6 +366,10 @@ gls_status glottis_layout(gls_glottis *g)
     g->seed_lo = g->corridor_hi + rows;
     g->seed_hi = g->seed_lo + rows;
     g->tmp = g->img + cells;
+    g->cap = g->tmp + cells;
+    g->thr = g->cap + rows;
+    for (size_t i = 0; i < rows; i++)
+        g->cap[i] = INFINITY; /* until glottis_learn_levels */
     g->moment1 = g->width + g->n * rows;
     g->edge_lo = g->moment1 + g->n * rows;
     g->edge_hi = g->edge_lo + g->n * rows;

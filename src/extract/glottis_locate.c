@@ -741,6 +741,87 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
     return 1;
 }
 
+/* The folds beside the gap per profile, as the cap on its growth level:
+ * each profile's ring (4-8 px outside the gap, across) as a fraction of
+ * the frame's tissue level, its median over the m sample frames in which
+ * the profile is open (at least CAP_MIN_FRAC of them, and 3), averaged
+ * over +-CAP_SMOOTH_ROWS profiles; the cap lies CAP_K of the way from
+ * the gap's level to it. One tissue level per frame puts the threshold
+ * near or above the folds where they are lit far less than the rest
+ * (a vignetted end, folds lit unevenly along the glottis); the cap keeps
+ * it below them there and leaves it alone where the lighting is even:
+ * with the edge at 0.47 of the way it binds only where the folds beside
+ * the gap stand out from it by less than 0.47 / CAP_K (0.7) of the
+ * clip's contrast. On the BAGLS clips (docs/extract.md, item 9) it moves
+ * bagls5 (a slit between folds lit 130-250 along it) and little else;
+ * 0.6-0.8 gave the same picture there, 2/3 is the round value between.
+ * prow: K * rows + rows floats of scratch; the median over the first
+ * 4096 frames at most. */
+#define CAP_K (2.0 / 3.0)
+#define CAP_MIN_FRAC 0.25
+#define CAP_SMOOTH_ROWS 8
+static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
+                      float *prow)
+{
+    const size_t rows = g->rows, plen = g->plen;
+    const double half = (double)g->half;
+    double capk = CAP_K;
+#ifdef GLS_GLOTTIS_DEBUG
+    if (getenv("CAPK"))
+        capk = atof(getenv("CAPK"));
+    if (capk <= 0.0)
+        return;
+#endif
+    size_t m = 0;
+    for (size_t f = 0; f < K; f++) {
+        if (glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, f, K)),
+                            &g->lev, r) == 0)
+            continue;
+        float *row = prow + m * rows;
+        for (size_t i = 0; i < rows; i++) {
+            row[i] = NAN;
+            if (!(r->width[i] > 0.0f))
+                continue;
+            float v[10];
+            size_t nv = 0;
+            const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
+            for (int e = 0; e < 2; e++)
+                for (int d = 4; d <= 8; d++) {
+                    const ptrdiff_t j = (ptrdiff_t)floor(ends[e] + (e ? d : -d) + 0.5);
+                    if (j >= 0 && j < (ptrdiff_t)plen)
+                        v[nv++] = g->img[i * plen + (size_t)j] / g->typ;
+                }
+            if (nv >= 3)
+                row[i] = glottis_quantile(v, nv, 0.5);
+        }
+        m++;
+    }
+    float *ring = prow + m * rows, col[4096];
+    size_t need = (size_t)(CAP_MIN_FRAC * (double)m);
+    if (need < 3)
+        need = 3;
+    for (size_t i = 0; i < rows; i++) {
+        size_t c = 0;
+        for (size_t f = 0; f < m && c < sizeof col / sizeof col[0]; f++)
+            if (isfinite(prow[f * rows + i]))
+                col[c++] = prow[f * rows + i];
+        ring[i] = c >= need ? glottis_quantile(col, c, 0.5) : NAN;
+    }
+    const double gap = g->lev.gap;
+    for (size_t i = 0; i < rows; i++) {
+        const size_t lo = i > CAP_SMOOTH_ROWS ? i - CAP_SMOOTH_ROWS : 0;
+        const size_t hi = i + CAP_SMOOTH_ROWS < rows ? i + CAP_SMOOTH_ROWS : rows - 1;
+        double s = 0.0;
+        size_t c = 0;
+        for (size_t j = lo; j <= hi; j++)
+            if (isfinite(ring[j])) {
+                s += ring[j];
+                c++;
+            }
+        g->cap[i] = c > 0 ? (float)(gap + capk * (s / (double)c - gap)) : INFINITY;
+    }
+}
+
 gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
 {
     const size_t want = g->o.locate_frames ? g->o.locate_frames : 64;
@@ -749,10 +830,12 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     float *buf = malloc(2 * rows * g->plen * sizeof *buf);
     float *gaps = malloc(2 * K * sizeof *gaps);
-    if (!rowbuf || !buf || !gaps) {
+    float *prow = malloc((K + 1) * rows * sizeof *prow);
+    if (!rowbuf || !buf || !gaps || !prow) {
         free(rowbuf);
         free(buf);
         free(gaps);
+        free(prow);
         return GLS_ENOMEM;
     }
     const glottis_rows r = {rowbuf, rowbuf + rows, rowbuf + 2 * rows,
@@ -819,6 +902,8 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
         lev.seed = lev.grow;
     }
     g->lev = lev;
+    if (st == GLS_OK)
+        learn_cap(g, K, &r, prow);
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("NOSTATIC"))
         K = 0;
@@ -830,5 +915,6 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     free(rowbuf);
     free(buf);
     free(gaps);
+    free(prow);
     return st;
 }

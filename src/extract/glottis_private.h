@@ -66,6 +66,12 @@ struct gls_glottis {
                                     typ_first..typ_last */
     size_t typ_first, typ_last;  /* the profiles the glottis was found
                                     on (those with seeds) */
+    float *cap;                  /* rows: the highest growth level on
+                                    each profile (fraction of typ), below
+                                    the folds beside the gap there
+                                    (glottis_learn_levels; +inf until) */
+    float *thr;                  /* rows: this frame's growth threshold
+                                    (grey levels) on each profile */
     uint8_t *cell;               /* rows * plen cell states */
     uint32_t *queue;             /* rows * plen flood-fill queue */
     /* per-frame results, n * rows each */

@@ -81,7 +81,7 @@ static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
         const size_t q = g->queue[head++];
         const size_t i = q / plen, j = q % plen;
         if ((int)j >= g->seed_lo[i] && (int)j <= g->seed_hi[i] &&
-            g->img[q] < ts)
+            g->img[q] < fminf(ts, g->thr[i]))
             seeds++;
         for (int di = -1; di <= 1; di++) {
             if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
@@ -123,10 +123,10 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
     ptrdiff_t first_core = -1, last_core = -1;
     const float deep0 = glottis_level(lev->gap + (lev->fold - lev->gap) / 3.0,
                                       g->typ);
-    const float t = glottis_level(lev->grow, g->typ);
     for (size_t i = 0; i < rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
+        const float t = g->thr[i];
         float *d = dist + i * plen;
         /* A first pass (vectorised) finds most rows coreless. On a
          * profile with a core the core reaches up to half-way from its
@@ -225,10 +225,11 @@ static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
     const size_t plen = g->plen;
     const double half = (double)g->half;
     size_t cells = 0;
-    const float t = glottis_level(lev->grow, g->typ);
+    (void)lev;
     for (size_t i = 0; i < g->rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
+        const float t = g->thr[i];
         double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
         size_t j = 0;
         while (j < plen) {
@@ -269,9 +270,12 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
     sample_frame(g, f);
     tissue_reference(g);
     memset(g->cell, CELL_NONE, rows * plen);
-    const float t = glottis_level(lev->grow, g->typ);
+    const float tg = glottis_level(lev->grow, g->typ);
     const float ts = glottis_level(lev->seed, g->typ);
+    for (size_t i = 0; i < rows; i++)
+        g->thr[i] = fminf(tg, glottis_level(g->cap[i], g->typ));
     for (size_t i = 0; i < rows; i++) {
+        const float t = g->thr[i];
         const float *p = g->img + i * plen;
         uint8_t *c = g->cell + i * plen;
         const uint8_t *a = g->allow + i * plen;
@@ -282,7 +286,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
     for (size_t i = 0; i < rows; i++) {
         for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
             const size_t q = i * plen + (size_t)j;
-            if (g->cell[q] == CELL_DARK && g->img[q] < ts)
+            if (g->cell[q] == CELL_DARK && g->img[q] < fminf(ts, g->thr[i]))
                 grow(g, q, lev);
         }
     }
