@@ -78,9 +78,55 @@ static size_t quantile_rank(size_t n, double q)
     return k < n ? k : n - 1;
 }
 
+/* Many values (a frame's tissue samples: thousands) are first sorted
+ * into BUCKETS buckets of equal width between their least and greatest,
+ * by a mapping that never puts a larger value in a lower bucket; the
+ * k-th value is then the bucket's (k - below)-th, selected among the
+ * bucket's values alone, which are moved to the front of a (the others
+ * after them: a is only reordered). Counting and moving take no branch
+ * that mispredicts often, where a selection among all mispredicts about
+ * every other comparison. The same value as glottis_select: non-finite
+ * values (or all equal) leave it to glottis_select. */
+#define BUCKET_MIN_N 512
+#define BUCKETS 256
+static float bucket_select(float *a, size_t n, size_t k)
+{
+    float mn = a[0], mx = a[0];
+    int finite = 1;
+    for (size_t j = 0; j < n; j++) {
+        mn = a[j] < mn ? a[j] : mn;
+        mx = a[j] > mx ? a[j] : mx;
+        finite &= isfinite(a[j]) != 0;
+    }
+    if (!finite || !(mx > mn))
+        return glottis_select(a, n, k);
+    const double lo = (double)mn, scale = (BUCKETS - 1) / ((double)mx - lo);
+    uint32_t count[BUCKETS] = {0};
+    for (size_t j = 0; j < n; j++) {
+        const size_t b = (size_t)(((double)a[j] - lo) * scale);
+        count[b < BUCKETS ? b : BUCKETS - 1]++;
+    }
+    size_t below = 0, bk = 0;
+    while (below + count[bk] <= k)
+        below += count[bk++];
+    size_t m = 0;
+    for (size_t j = 0; j < n; j++) {
+        const size_t b = (size_t)(((double)a[j] - lo) * scale);
+        if ((b < BUCKETS ? b : BUCKETS - 1) == bk) {
+            const float t = a[m];
+            a[m++] = a[j];
+            a[j] = t;
+        }
+    }
+    return glottis_select(a, m, k - below);
+}
+
 float glottis_quantile(float *a, size_t n, double q)
 {
-    return n == 0 ? 0.0f : glottis_select(a, n, quantile_rank(n, q));
+    if (n == 0)
+        return 0.0f;
+    const size_t k = quantile_rank(n, q);
+    return n >= BUCKET_MIN_N ? bucket_select(a, n, k) : glottis_select(a, n, k);
 }
 
 size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K)
@@ -384,10 +430,10 @@ gls_status glottis_layout(gls_glottis *g)
     g->seed_lo = g->corridor_hi + rows;
     g->seed_hi = g->seed_lo + rows;
     g->tmp = g->img + cells;
-    g->ref = g->tmp + cells;
-    g->fold_scale = g->ref + rows;
+    g->cap = g->tmp + cells;
+    g->thr = g->cap + rows;
     for (size_t i = 0; i < rows; i++)
-        g->fold_scale[i] = 1.0f; /* until glottis_learn_levels */
+        g->cap[i] = INFINITY; /* until glottis_learn_levels */
     g->moment1 = g->width + g->n * rows;
     g->edge_lo = g->moment1 + g->n * rows;
     g->edge_hi = g->edge_lo + g->n * rows;

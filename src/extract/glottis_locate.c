@@ -490,14 +490,23 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
                 first = (ptrdiff_t)i;
             last = (ptrdiff_t)i;
         }
+    g->typ_first = g->rows;
+    g->typ_last = 0;
     for (size_t i = 0; i < g->rows; i++) {
         if (slo[i] <= shi[i]) {
             g->seed_lo[i] = (int16_t)(int)fmax(0.0, floor(slo[i]) + half);
             g->seed_hi[i] = (int16_t)(int)fmin((double)top, ceil(shi[i]) + half);
+            if (g->typ_first == g->rows)
+                g->typ_first = i;
+            g->typ_last = i;
         } else {
             g->seed_lo[i] = 1;
             g->seed_hi[i] = 0;
         }
+    }
+    if (g->typ_first == g->rows) {
+        g->typ_first = 0;
+        g->typ_last = g->rows - 1;
     }
     for (size_t i = 0; i < g->rows; i++) {
         const ptrdiff_t ii = (ptrdiff_t)i < first ? first
@@ -697,14 +706,12 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag)
     return st;
 }
 
-/* The gap's level (10th percentile inside the mask, as a fraction of the
- * frame's typical tissue level) and the folds' (the median of a ring 4-8
- * px outside it, across, as a fraction of the local tissue reference),
- * in one segmented frame; returns 0 if nothing segmented. The gap is a
- * hole into the dark below the folds: its darkness is the frame's, while
- * the folds beside it are lit more or less along the glottis. */
+/* The gap's level (10th percentile inside the mask) and the folds' (the
+ * median of a ring 4-8 px outside it, across), as fractions of the
+ * frame's tissue level, in one segmented frame; returns 0 if nothing
+ * segmented. */
 static int frame_levels(const gls_glottis *g, const glottis_rows *r,
-                        float *buf, double *gap, double *fold, float *prow)
+                        float *buf, double *gap, double *fold)
 {
     const size_t plen = g->plen;
     size_t ng = 0;
@@ -718,10 +725,8 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
     size_t nf = 0;
     const double half = (double)g->half;
     for (size_t i = 0; i < g->rows; i++) {
-        prow[i] = NAN;
         if (!(r->width[i] > 0.0f))
             continue;
-        const size_t nf0 = nf;
         const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
         for (int e = 0; e < 2; e++)
             for (int d = 4; d <= 8; d++) {
@@ -729,18 +734,8 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
                 const ptrdiff_t j = (ptrdiff_t)floor(x + 0.5);
                 if (j < 0 || j >= (ptrdiff_t)plen)
                     continue;
-                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->ref[i];
+                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->typ;
             }
-        /* This profile's own ring (a copy), relative to its scaled
-         * reference; the pooled one relative to the profile's percentile
-         * as it is (the clip's fold level, which the scale corrects). */
-        float own[10];
-        const size_t no = nf - nf0;
-        memcpy(own, buf + ng + nf0, no * sizeof *own);
-        if (no >= 3)
-            prow[i] = glottis_quantile(own, no, 0.5);
-        for (size_t q = nf0; q < nf; q++)
-            buf[ng + q] *= g->fold_scale[i];
     }
     if (nf < 3)
         return 0;
@@ -748,57 +743,85 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
     return 1;
 }
 
-/* Profiles whose own ring is measured in fewer frames than this
- * fraction of those segmented keep the clip's fold level; the ratios are
- * smoothed over this many profiles either side (as the tissue reference,
- * glottis_segment.c's REF_SMOOTH_ROWS). */
-#define FOLD_MIN_FRAC 0.25
-#define FOLD_SMOOTH_ROWS 8
-/* A ring darker than this fraction of the clip's fold level is not the
- * folds (it falls on a shadow band or on the other opening of an
- * hourglass glottis). */
-#define FOLD_MIN_SCALE 0.4f
-
-/* The folds' level beside the gap on each profile, relative to the
- * clip's (fold): the median over the m frames of prow (m rows each, NAN
- * where a profile was not open; scratch beyond them for 2 rows and m
- * values) of each profile's ring, smoothed along the glottis;
- * g->fold_scale takes it on where it is the dimmer. The tissue reference
- * (a profile's 70th percentile) stands for the folds' brightness beside
- * the gap; at the glottal ends, where the gap is narrow, the profile
- * holds more of the lit tissue far from it than of the folds' edges
- * beside it (bagls143: 79 against a ring of 43), and the threshold there
- * lay far outside the gap. It is lowered to the ring, never raised: as
- * with the tissue reference's local and regional means (the dimmer is
- * taken), a ring brighter than the reference lies on the lit fold edges
- * beside a wide gap (raised to them, the medial widths of the BAGLS
- * clips grew by 0.3-0.8 px RMS). */
-static void learn_fold_scale(gls_glottis *g, float *prow, size_t m,
-                             double fold)
+/* The folds beside the gap per profile, as the cap on its growth level:
+ * each profile's ring (4-8 px outside the gap, across) as a fraction of
+ * the frame's tissue level, its median over the m sample frames in which
+ * the profile is open (at least CAP_MIN_FRAC of them, and 3), averaged
+ * over +-CAP_SMOOTH_ROWS profiles; the cap lies CAP_K of the way from
+ * the gap's level to it. One tissue level per frame puts the threshold
+ * near or above the folds where they are lit far less than the rest
+ * (a vignetted end, folds lit unevenly along the glottis); the cap keeps
+ * it below them there and leaves it alone where the lighting is even:
+ * with the edge at 0.47 of the way it binds only where the folds beside
+ * the gap stand out from it by less than 0.47 / CAP_K (0.7) of the
+ * clip's contrast. On the BAGLS clips (docs/extract.md, item 9) it moves
+ * bagls5 (a slit between folds lit 130-250 along it) and little else;
+ * 0.6-0.8 gave the same picture there, 2/3 is the round value between.
+ * prow: K * rows + rows floats of scratch; the median over the first
+ * 4096 frames at most. */
+#define CAP_K (2.0 / 3.0)
+#define CAP_MIN_FRAC 0.25
+#define CAP_SMOOTH_ROWS 8
+static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
+                      float *prow)
 {
-    const size_t rows = g->rows;
-    float *ratio = prow + m * rows, *col = ratio + rows;
-    size_t need = (size_t)(FOLD_MIN_FRAC * (double)m);
+    const size_t rows = g->rows, plen = g->plen;
+    const double half = (double)g->half;
+    double capk = CAP_K;
+#ifdef GLS_GLOTTIS_DEBUG
+    if (getenv("CAPK"))
+        capk = atof(getenv("CAPK"));
+    if (capk <= 0.0)
+        return;
+#endif
+    size_t m = 0;
+    for (size_t f = 0; f < K; f++) {
+        if (glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, f, K)),
+                            &g->lev, r) == 0)
+            continue;
+        float *row = prow + m * rows;
+        for (size_t i = 0; i < rows; i++) {
+            row[i] = NAN;
+            if (!(r->width[i] > 0.0f))
+                continue;
+            float v[10];
+            size_t nv = 0;
+            const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
+            for (int e = 0; e < 2; e++)
+                for (int d = 4; d <= 8; d++) {
+                    const ptrdiff_t j = (ptrdiff_t)floor(ends[e] + (e ? d : -d) + 0.5);
+                    if (j >= 0 && j < (ptrdiff_t)plen)
+                        v[nv++] = g->img[i * plen + (size_t)j] / g->typ;
+                }
+            if (nv >= 3)
+                row[i] = glottis_quantile(v, nv, 0.5);
+        }
+        m++;
+    }
+    float *ring = prow + m * rows, col[4096];
+    size_t need = (size_t)(CAP_MIN_FRAC * (double)m);
     if (need < 3)
         need = 3;
     for (size_t i = 0; i < rows; i++) {
         size_t c = 0;
-        for (size_t f = 0; f < m; f++)
+        for (size_t f = 0; f < m && c < sizeof col / sizeof col[0]; f++)
             if (isfinite(prow[f * rows + i]))
                 col[c++] = prow[f * rows + i];
-        ratio[i] = c >= need ? (float)(glottis_quantile(col, c, 0.5) / fold)
-                             : 1.0f;
+        ring[i] = c >= need ? glottis_quantile(col, c, 0.5) : NAN;
     }
+    const double gap = g->lev.gap;
     for (size_t i = 0; i < rows; i++) {
-        const size_t lo = i > FOLD_SMOOTH_ROWS ? i - FOLD_SMOOTH_ROWS : 0;
-        const size_t hi = i + FOLD_SMOOTH_ROWS < rows ? i + FOLD_SMOOTH_ROWS : rows - 1;
+        const size_t lo = i > CAP_SMOOTH_ROWS ? i - CAP_SMOOTH_ROWS : 0;
+        const size_t hi = i + CAP_SMOOTH_ROWS < rows ? i + CAP_SMOOTH_ROWS : rows - 1;
         double s = 0.0;
+        size_t c = 0;
         for (size_t j = lo; j <= hi; j++)
-            s += ratio[j];
-        const float sc = g->fold_scale[i] * (float)(s / (double)(hi - lo + 1));
-        col[i] = fminf(fmaxf(sc, FOLD_MIN_SCALE), 1.0f);
+            if (isfinite(ring[j])) {
+                s += ring[j];
+                c++;
+            }
+        g->cap[i] = c > 0 ? (float)(gap + capk * (s / (double)c - gap)) : INFINITY;
     }
-    memcpy(g->fold_scale, col, rows * sizeof *col);
 }
 
 gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
@@ -809,7 +832,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     float *buf = malloc(2 * rows * g->plen * sizeof *buf);
     float *gaps = malloc(2 * K * sizeof *gaps);
-    float *prow = malloc(((K + 2) * rows + K) * sizeof *prow);
+    float *prow = malloc((K + 1) * rows * sizeof *prow);
     if (!rowbuf || !buf || !gaps || !prow) {
         free(rowbuf);
         free(buf);
@@ -824,7 +847,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     if (getenv("EDGEK"))
         k = atof(getenv("EDGEK"));
 #endif
-    /* Start half-way between a black gap and the tissue reference; then
+    /* Start half-way between a black gap and the frame's tissue level; then
      * the thresholds from the levels found, until they settle. */
     glottis_levels lev = {0.0, 1.0, 0.55, 0.45};
     gls_status st = GLS_OK;
@@ -834,7 +857,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
             (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
                                   &lev, &r);
             double gp, fl;
-            if (frame_levels(g, &r, buf, &gp, &fl, prow + m * rows)) {
+            if (frame_levels(g, &r, buf, &gp, &fl)) {
                 gaps[m] = (float)gp;
                 gaps[K + m] = (float)fl;
                 m++;
@@ -874,7 +897,6 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
         lev.gap = gap;
         lev.fold = fold;
         lev.grow = gap + k * (fold - gap);
-        learn_fold_scale(g, prow, m, fold);
         /* Seeds need no deeper darkness than growth: a slit about as
          * narrow as the blur never gets much darker than the half level
          * (the seed zone, where the glottis was found, keeps shadows
@@ -882,6 +904,8 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
         lev.seed = lev.grow;
     }
     g->lev = lev;
+    if (st == GLS_OK)
+        learn_cap(g, K, &r, prow);
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("NOSTATIC"))
         K = 0;
