@@ -212,7 +212,7 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
             if (!cored)
                 continue;
             for (size_t j = lo; j < hi; j++)
-                c[j] = (c[j] == CELL_GAP) & (d[j] > CORE_REACH)
+                c[j] = ((c[j] == CELL_GAP) & (d[j] > CORE_REACH))
                            ? (uint8_t)CELL_REJECTED : c[j];
             continue;
         }
@@ -322,7 +322,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         uint8_t *c = g->cell + i * plen;
         const uint8_t *a = g->allow + i * plen;
         for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
-            c[j] = (p[j] < t) & (a[j] != 0) ? (uint8_t)CELL_DARK : c[j];
+            c[j] = ((p[j] < t) & (a[j] != 0)) ? (uint8_t)CELL_DARK : c[j];
     }
     for (size_t i = 0; i < rows; i++) {
         for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
