@@ -172,7 +172,6 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
         const size_t hi = (size_t)g->corridor_hi[i] + 1;
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
-        const float t = g->thr[i];
         /* On a profile with a core the core reaches up to half-way from
          * its darkest gap cell to the threshold: the floor of a wide gap
          * may be grey and grainy (bagls390), just above the frame's core
@@ -183,7 +182,8 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
             mn = c[j] == CELL_GAP && p[j] < mn ? p[j] : mn;
         if (!(mn < deep0))
             continue;
-        const float deep = 0.5f * (mn + t) > deep0 ? 0.5f * (mn + t) : deep0;
+        const float half_way = 0.5f * (mn + g->thr[i]);
+        const float deep = half_way > deep0 ? half_way : deep0;
         for (size_t j = lo; j < hi; j++)
             core[j] = (uint8_t)((c[j] == CELL_GAP) & (p[j] < deep));
         core_distance(core, lo > R ? lo - R : 0, hi + R < plen ? hi + R : plen,
