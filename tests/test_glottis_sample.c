@@ -1,6 +1,6 @@
-/* The per-frame kernels of the segmentation: glottis_quantile_near
- * (whatever window it starts from, and with its vector step) gives
- * glottis_quantile's value exactly, on values with many ties; and the
+/* The per-frame kernels of the segmentation: glottis_quantile (with its
+ * bucket step for many values) gives the value at rank round(q (n - 1))
+ * of the sorted values exactly, on values with many ties; and the
  * profiles' bilinear sampling (src/extract/glottis_sample.c): the
  * vector loop gives the scalar loop's numbers bit for bit, on profiles
  * inside the frame and on profiles clamped at each of its edges (where
@@ -54,49 +54,55 @@ static double bilinear(const uint8_t *f, size_t w, size_t h, double x, double y)
            (1 - fx) * fy * p[w] + fx * fy * p[w + 1];
 }
 
-/* glottis_quantile_near against glottis_quantile on n values, guesses
- * near and far and windows narrow and wide; returns the mismatches. */
+static int cmp_float(const void *x, const void *y)
+{
+    const float a = *(const float *)x, b = *(const float *)y;
+    return (a > b) - (a < b);
+}
+
+/* glottis_quantile against the sorted values on n values (quarter levels
+ * from 0 to 255, or from a narrow range, or all equal); returns the
+ * mismatches. */
 static size_t quantiles(size_t n, uint32_t *r, size_t *tried)
 {
     float *a = malloc(n * sizeof *a), *c = malloc(n * sizeof *c);
-    float *buf = malloc(n * sizeof *buf);
     size_t bad = 0;
-    for (int rep = 0; rep < 50; rep++) {
+    for (int rep = 0; rep < 20; rep++) {
+        const int kind = rep % 3;
         for (size_t i = 0; i < n; i++) {
             *r = *r * 1664525u + 1013904223u;
-            /* quarter levels from 0 to 255: ties are common */
-            a[i] = (float)(*r >> 22) * 0.25f;
+            a[i] = kind == 0   ? (float)(*r >> 22) * 0.25f
+                   : kind == 1 ? 100.0f + (float)(*r >> 28) * 0.25f
+                               : 42.0f;
         }
+        memcpy(c, a, n * sizeof *c);
+        qsort(c, n, sizeof *c, cmp_float);
         const double qs[3] = {0.1, 0.5, 0.7};
         for (int qi = 0; qi < 3; qi++) {
-            memcpy(c, a, n * sizeof *c);
-            const float want = glottis_quantile(c, n, qs[qi]);
-            const float guesses[4] = {want, want + 0.3f, want - 7.0f, 300.0f};
-            const float ds[3] = {0.0f, 0.25f, 4.0f};
-            for (int gi = 0; gi < 4; gi++)
-                for (int di = 0; di < 3; di++) {
-                    const float got = glottis_quantile_near(a, n, qs[qi],
-                                                            guesses[gi], ds[di], buf);
-                    bad += memcmp(&got, &want, sizeof got) != 0;
-                    (*tried)++;
-                }
+            size_t k = (size_t)(qs[qi] * (double)(n - 1) + 0.5);
+            k = k < n ? k : n - 1;
+            float *b = malloc(n * sizeof *b);
+            memcpy(b, a, n * sizeof *b);
+            const float got = glottis_quantile(b, n, qs[qi]);
+            free(b);
+            bad += memcmp(&got, &c[k], sizeof got) != 0;
+            (*tried)++;
         }
     }
     free(a);
     free(c);
-    free(buf);
     return bad;
 }
 
 int main(void)
 {
     uint32_t seed = 777;
-    const size_t sizes[] = {1, 5, 8, 49, 63, 71, 200};
+    const size_t sizes[] = {1, 5, 8, 49, 200, 511, 512, 700, 5000};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
         size_t tried = 0;
         const size_t bad = quantiles(sizes[si], &seed, &tried);
-        CHECK(bad == 0, "quantile_near on %zu values: %zu of %zu differ from "
-              "glottis_quantile", sizes[si], bad, tried);
+        CHECK(bad == 0, "glottis_quantile on %zu values: %zu of %zu differ "
+              "from the sorted values' rank", sizes[si], bad, tried);
     }
 
     const size_t w = 61, h = 47; /* odd sizes: rows not aligned */

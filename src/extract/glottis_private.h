@@ -126,13 +126,6 @@ float glottis_quantile(float *a, size_t n, double q);
  * which locating, the levels and the static cells look at. */
 size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K);
 
-/* The q-quantile of a[0..n) as glottis_quantile gives it, a left as it
- * is: looked for first among the values within d of guess, then within
- * 2 d, 4 d, ..., then among all; a guess close to it (a neighbouring
- * profile's) makes that a short selection. buf (n floats) is scratch. */
-float glottis_quantile_near(const float *a, size_t n, double q, float guess,
-                           float d, float *buf);
-
 /* The 3 x 3 binomial smoothing (about a 0.7 px Gaussian) of the w x h
  * image in into out (edges clamped; in != out). */
 void glottis_smooth3(const float *in, float *out, size_t w, size_t h);
