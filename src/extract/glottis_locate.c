@@ -706,6 +706,25 @@ gls_status glottis_find(gls_glottis *g, gls_diag *diag)
     return st;
 }
 
+/* The folds' ring on profile i of a segmented frame: the samples 4-8 px
+ * outside the gap's outermost boundaries, across, as fractions of the
+ * frame's tissue level, into v (10 at most); returns how many. */
+static size_t ring_samples(const gls_glottis *g, const glottis_rows *r,
+                           size_t i, float *v)
+{
+    const size_t plen = g->plen;
+    const double half = (double)g->half;
+    const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
+    size_t nv = 0;
+    for (int e = 0; e < 2; e++)
+        for (int d = 4; d <= 8; d++) {
+            const ptrdiff_t j = (ptrdiff_t)floor(ends[e] + (e ? d : -d) + 0.5);
+            if (j >= 0 && j < (ptrdiff_t)plen)
+                v[nv++] = g->img[i * plen + (size_t)j] / g->typ;
+        }
+    return nv;
+}
+
 /* The gap's level (10th percentile inside the mask) and the folds' (the
  * median of a ring 4-8 px outside it, across), as fractions of the
  * frame's tissue level, in one segmented frame; returns 0 if nothing
@@ -723,20 +742,9 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
         return 0;
     *gap = glottis_quantile(buf, ng, 0.1);
     size_t nf = 0;
-    const double half = (double)g->half;
-    for (size_t i = 0; i < g->rows; i++) {
-        if (!(r->width[i] > 0.0f))
-            continue;
-        const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
-        for (int e = 0; e < 2; e++)
-            for (int d = 4; d <= 8; d++) {
-                const double x = ends[e] + (e ? d : -d);
-                const ptrdiff_t j = (ptrdiff_t)floor(x + 0.5);
-                if (j < 0 || j >= (ptrdiff_t)plen)
-                    continue;
-                buf[ng + nf++] = g->img[i * plen + (size_t)j] / g->typ;
-            }
-    }
+    for (size_t i = 0; i < g->rows; i++)
+        if (r->width[i] > 0.0f)
+            nf += ring_samples(g, r, i, buf + ng + nf);
     if (nf < 3)
         return 0;
     *fold = glottis_quantile(buf + ng, nf, 0.5);
@@ -757,16 +765,14 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
  * clip's contrast. On the BAGLS clips (docs/extract.md, item 9) it moves
  * bagls5 (a slit between folds lit 130-250 along it) and little else;
  * 0.6-0.8 gave the same picture there, 2/3 is the round value between.
- * prow: K * rows + rows floats of scratch; the median over the first
- * 4096 frames at most. */
+ * prow: (K + 1) * rows + K floats of scratch. */
 #define CAP_K (2.0 / 3.0)
 #define CAP_MIN_FRAC 0.25
 #define CAP_SMOOTH_ROWS 8
 static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
                       float *prow)
 {
-    const size_t rows = g->rows, plen = g->plen;
-    const double half = (double)g->half;
+    const size_t rows = g->rows;
     double capk = CAP_K;
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("CAPK"))
@@ -785,26 +791,19 @@ static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
             if (!(r->width[i] > 0.0f))
                 continue;
             float v[10];
-            size_t nv = 0;
-            const double ends[2] = {r->edge_lo[i] + half, r->edge_hi[i] + half};
-            for (int e = 0; e < 2; e++)
-                for (int d = 4; d <= 8; d++) {
-                    const ptrdiff_t j = (ptrdiff_t)floor(ends[e] + (e ? d : -d) + 0.5);
-                    if (j >= 0 && j < (ptrdiff_t)plen)
-                        v[nv++] = g->img[i * plen + (size_t)j] / g->typ;
-                }
+            const size_t nv = ring_samples(g, r, i, v);
             if (nv >= 3)
                 row[i] = glottis_quantile(v, nv, 0.5);
         }
         m++;
     }
-    float *ring = prow + m * rows, col[4096];
+    float *ring = prow + m * rows, *col = prow + (K + 1) * rows;
     size_t need = (size_t)(CAP_MIN_FRAC * (double)m);
     if (need < 3)
         need = 3;
     for (size_t i = 0; i < rows; i++) {
         size_t c = 0;
-        for (size_t f = 0; f < m && c < sizeof col / sizeof col[0]; f++)
+        for (size_t f = 0; f < m; f++)
             if (isfinite(prow[f * rows + i]))
                 col[c++] = prow[f * rows + i];
         ring[i] = c >= need ? glottis_quantile(col, c, 0.5) : NAN;
@@ -832,7 +831,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     float *rowbuf = malloc(4 * rows * sizeof *rowbuf);
     float *buf = malloc(2 * rows * g->plen * sizeof *buf);
     float *gaps = malloc(2 * K * sizeof *gaps);
-    float *prow = malloc((K + 1) * rows * sizeof *prow);
+    float *prow = malloc(((K + 1) * rows + K) * sizeof *prow);
     if (!rowbuf || !buf || !gaps || !prow) {
         free(rowbuf);
         free(buf);

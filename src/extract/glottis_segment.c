@@ -259,13 +259,11 @@ static double crossing(const float *p, size_t a, int step, size_t plen,
 /* The runs of gap cells on each profile: width, first moment and the
  * outermost boundaries, in px across (r). Returns the number of gap
  * cells. */
-static size_t measure_runs(const gls_glottis *g, const glottis_levels *lev,
-                           const glottis_rows *out)
+static size_t measure_runs(const gls_glottis *g, const glottis_rows *out)
 {
     const size_t plen = g->plen;
     const double half = (double)g->half;
     size_t cells = 0;
-    (void)lev;
     for (size_t i = 0; i < g->rows; i++) {
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
@@ -332,7 +330,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         }
     }
     trim_to_core(g, lev);
-    return measure_runs(g, lev, out);
+    return measure_runs(g, out);
 }
 
 /* Asks the cache for the pixels the profiles read in frame f (a hint:

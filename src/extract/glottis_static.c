@@ -59,8 +59,8 @@ static void accumulate(gls_glottis *g, size_t K, cell_stats *cs,
     for (size_t j = 0; j < K; j++) {
         (void)glottis_segment(g, gls_clip_frame(g->clip, glottis_sample_frame(g, j, K)),
                               &g->lev, r);
+        const float inv = g->typ > 0.0f ? 1.0f / g->typ : 0.0f;
         for (size_t i = 0; i < rows; i++) {
-            const float inv = g->typ > 0.0f ? 1.0f / g->typ : 0.0f;
             for (size_t c = 0; c < plen; c++) {
                 const size_t q = i * plen + c;
                 const float v = g->img[q] * inv;
