@@ -10,6 +10,13 @@
 
 #include "common/block.h"
 
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define GLS_BUCKET_AVX2 1
+#include <immintrin.h>
+#else
+#define GLS_BUCKET_AVX2 0
+#endif
+
 gls_glottis_options gls_glottis_default_options(void)
 {
     gls_glottis_options o;
@@ -77,44 +84,202 @@ static size_t quantile_rank(size_t n, double q)
 
 /* Many values (a frame's tissue samples: thousands) are first sorted
  * into BUCKETS buckets of equal width between their least and greatest,
- * by a mapping that never puts a larger value in a lower bucket; the
- * k-th value is then the bucket's (k - below)-th, selected among the
- * bucket's values alone, which are moved to the front of a (the others
- * after them: a is only reordered). Counting and moving take no branch
- * that mispredicts often, where a selection among all mispredicts about
- * every other comparison. The same value as glottis_select: non-finite
- * values (or all equal) leave it to glottis_select. */
+ * by a mapping that never puts a larger value in a lower bucket (each
+ * step of bucket_of rounds monotonically); the k-th value is then the
+ * bucket's (k - below)-th, selected among the bucket's values alone,
+ * which are moved to the front of a (the others after them: a is only
+ * reordered). Counting and moving take no branch that mispredicts often,
+ * where a selection among all mispredicts about every other comparison;
+ * where the processor has AVX2, the range, the buckets and the moving
+ * test go eight values a step (the same mapping, so the same buckets,
+ * and the same moves in the same order). The same value as
+ * glottis_select: non-finite values, a range too narrow or too wide for
+ * the mapping's single precision (or all equal) leave it to
+ * glottis_select. */
 #define BUCKET_MIN_N 512
 #define BUCKETS 256
-static float bucket_select(float *a, size_t n, size_t k)
+
+/* The bucket of v >= lo: (v - lo) scale lies in [0, BUCKETS) up to
+ * rounding, which the clamp takes up. */
+static inline size_t bucket_of(float v, float lo, float scale)
 {
-    float mn = a[0], mx = a[0];
+    const size_t b = (size_t)((v - lo) * scale);
+    return b < BUCKETS ? b : BUCKETS - 1;
+}
+
+/* Non-zero if every value is finite; the least and greatest into *mn and
+ * *mx. */
+static int value_range(const float *a, size_t n, float *mn, float *mx)
+{
+    float lo = a[0], hi = a[0];
     int finite = 1;
     for (size_t j = 0; j < n; j++) {
-        mn = a[j] < mn ? a[j] : mn;
-        mx = a[j] > mx ? a[j] : mx;
+        lo = a[j] < lo ? a[j] : lo;
+        hi = a[j] > hi ? a[j] : hi;
         finite &= isfinite(a[j]) != 0;
     }
-    if (!finite || !(mx > mn))
-        return glottis_select(a, n, k);
-    const double lo = (double)mn, scale = (BUCKETS - 1) / ((double)mx - lo);
-    uint32_t count[BUCKETS] = {0};
-    for (size_t j = 0; j < n; j++) {
-        const size_t b = (size_t)(((double)a[j] - lo) * scale);
-        count[b < BUCKETS ? b : BUCKETS - 1]++;
-    }
-    size_t below = 0, bk = 0;
-    while (below + count[bk] <= k)
-        below += count[bk++];
+    *mn = lo;
+    *mx = hi;
+    return finite;
+}
+
+/* The buckets' counts of a[0..n) into count; the values of bucket bk
+ * moved to the front of a, their number returned (bucket_pass with
+ * bk < 0 only counts). */
+static size_t bucket_pass(float *a, size_t n, float lo, float scale,
+                          uint32_t *count, ptrdiff_t bk)
+{
     size_t m = 0;
+    if (bk < 0) {
+        for (size_t j = 0; j < n; j++)
+            count[bucket_of(a[j], lo, scale)]++;
+        return 0;
+    }
     for (size_t j = 0; j < n; j++) {
-        const size_t b = (size_t)(((double)a[j] - lo) * scale);
-        if ((b < BUCKETS ? b : BUCKETS - 1) == bk) {
+        if (bucket_of(a[j], lo, scale) == (size_t)bk) {
             const float t = a[m];
             a[m++] = a[j];
             a[j] = t;
         }
     }
+    return m;
+}
+
+#if GLS_BUCKET_AVX2
+__attribute__((target("avx2"))) static int
+value_range_avx2(const float *a, size_t n, float *mn, float *mx)
+{
+    const size_t n8 = n / 8 * 8;
+    if (n8 == 0)
+        return value_range(a, n, mn, mx);
+    __m256 lo = _mm256_loadu_ps(a), hi = lo;
+    const __m256 inf = _mm256_set1_ps(INFINITY);
+    const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    __m256 ok = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    for (size_t j = 0; j < n8; j += 8) {
+        const __m256 v = _mm256_loadu_ps(a + j);
+        lo = _mm256_min_ps(v, lo);
+        hi = _mm256_max_ps(v, hi);
+        /* false for infinities and NaN */
+        ok = _mm256_and_ps(ok, _mm256_cmp_ps(_mm256_and_ps(v, abs_mask), inf,
+                                             _CMP_LT_OQ));
+    }
+    float l[8], h[8];
+    _mm256_storeu_ps(l, lo);
+    _mm256_storeu_ps(h, hi);
+    float rl, rh;
+    int finite = _mm256_movemask_ps(ok) == 0xff;
+    finite &= value_range(l, 8, &rl, &rh);
+    float tl, th;
+    finite &= value_range(h, 8, &tl, &th);
+    rh = th;
+    if (n8 < n) {
+        finite &= value_range(a + n8, n - n8, &tl, &th);
+        rl = tl < rl ? tl : rl;
+        rh = th > rh ? th : rh;
+    }
+    *mn = rl;
+    *mx = rh;
+    return finite;
+}
+
+__attribute__((target("avx2"))) static size_t
+bucket_pass_avx2(float *a, size_t n, float lo, float scale, uint32_t *count,
+                 ptrdiff_t bk)
+{
+    const size_t n8 = n / 8 * 8;
+    const __m256 vlo = _mm256_set1_ps(lo), vscale = _mm256_set1_ps(scale);
+    const __m256i top = _mm256_set1_epi32(BUCKETS - 1);
+    size_t m = 0;
+    if (bk < 0) {
+        /* four sets of counts, so that equal buckets in a row do not wait
+         * on each other's increments */
+        uint32_t c4[4][BUCKETS];
+        memset(c4, 0, sizeof c4);
+        for (size_t j = 0; j < n8; j += 8) {
+            const __m256 x = _mm256_mul_ps(
+                _mm256_sub_ps(_mm256_loadu_ps(a + j), vlo), vscale);
+            const __m256i b = _mm256_min_epi32(_mm256_cvttps_epi32(x), top);
+            int32_t bi[8];
+            _mm256_storeu_si256((__m256i *)(void *)bi, b);
+            c4[0][bi[0]]++;
+            c4[1][bi[1]]++;
+            c4[2][bi[2]]++;
+            c4[3][bi[3]]++;
+            c4[0][bi[4]]++;
+            c4[1][bi[5]]++;
+            c4[2][bi[6]]++;
+            c4[3][bi[7]]++;
+        }
+        for (size_t b = 0; b < BUCKETS; b++)
+            count[b] += c4[0][b] + c4[1][b] + c4[2][b] + c4[3][b];
+        (void)bucket_pass(a + n8, n - n8, lo, scale, count, -1);
+        return 0;
+    }
+    const __m256i want = _mm256_set1_epi32((int)bk);
+    for (size_t j = 0; j < n8; j += 8) {
+        const __m256 x = _mm256_mul_ps(
+            _mm256_sub_ps(_mm256_loadu_ps(a + j), vlo), vscale);
+        const __m256i b = _mm256_min_epi32(_mm256_cvttps_epi32(x), top);
+        unsigned hit = (unsigned)_mm256_movemask_ps(
+            _mm256_castsi256_ps(_mm256_cmpeq_epi32(b, want)));
+        /* A move at j + t touches only a[m] (m <= j + t) and a[j + t]:
+         * the block's later values are still those the test saw. */
+        while (hit) {
+            const size_t jj = j + (size_t)__builtin_ctz(hit);
+            const float t = a[m];
+            a[m++] = a[jj];
+            a[jj] = t;
+            hit &= hit - 1;
+        }
+    }
+    for (size_t j = n8; j < n; j++) {
+        if (bucket_of(a[j], lo, scale) == (size_t)bk) {
+            const float t = a[m];
+            a[m++] = a[j];
+            a[j] = t;
+        }
+    }
+    return m;
+}
+#endif
+
+static float bucket_select(float *a, size_t n, size_t k)
+{
+#if GLS_BUCKET_AVX2
+    const int vec = __builtin_cpu_supports("avx2");
+#else
+    const int vec = 0;
+#endif
+    float mn, mx;
+    int finite;
+#if GLS_BUCKET_AVX2
+    if (vec)
+        finite = value_range_avx2(a, n, &mn, &mx);
+    else
+#endif
+        finite = value_range(a, n, &mn, &mx);
+    const float span = mx - mn;
+    const float scale = (float)((BUCKETS - 1) / (double)span);
+    if (!finite || !(mx > mn) || !isfinite(span) || !isfinite(scale))
+        return glottis_select(a, n, k);
+    uint32_t count[BUCKETS] = {0};
+#if GLS_BUCKET_AVX2
+    if (vec)
+        (void)bucket_pass_avx2(a, n, mn, scale, count, -1);
+    else
+#endif
+        (void)bucket_pass(a, n, mn, scale, count, -1);
+    size_t below = 0, bk = 0;
+    while (below + count[bk] <= k)
+        below += count[bk++];
+    size_t m;
+#if GLS_BUCKET_AVX2
+    if (vec)
+        m = bucket_pass_avx2(a, n, mn, scale, count, (ptrdiff_t)bk);
+    else
+#endif
+        m = bucket_pass(a, n, mn, scale, count, (ptrdiff_t)bk);
     return glottis_select(a, m, k - below);
 }
 
