@@ -37,7 +37,9 @@ void gls_glottis_free(gls_glottis *g)
     free(g->allow);
     free(g->img);
     free(g->cell);
-    free(g->queue);
+    free(g->work);
+    free(g->run);
+    free(g->run_first);
     free(g->width);
     free(g->res);
     free(g);
@@ -373,11 +375,13 @@ gls_status glottis_layout(gls_glottis *g)
     g->corridor_lo = malloc(4 * rows * sizeof *g->corridor_lo);
     g->img = malloc((2 * cells + 2 * rows) * sizeof *g->img);
     g->cell = malloc(cells);
-    g->queue = malloc(cells * sizeof *g->queue);
+    g->work = malloc(cells * sizeof *g->work);
+    g->run = malloc((cells / 2 + rows) * sizeof *g->run);
+    g->run_first = malloc((rows + 1) * sizeof *g->run_first);
     g->width = gls_block_alloc(4 * g->n * rows * sizeof *g->width);
     g->allow = malloc(cells);
     if (!g->off || !g->wt || !g->corridor_lo || !g->img || !g->cell ||
-        !g->queue || !g->width || !g->allow)
+        !g->work || !g->run || !g->run_first || !g->width || !g->allow)
         return GLS_ENOMEM;
     memset(g->allow, 1, cells); /* until glottis_exclude_static */
     g->corridor_hi = g->corridor_lo + rows;

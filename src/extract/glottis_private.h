@@ -28,6 +28,14 @@ typedef struct {
     double seed;              /* seed threshold (fraction) */
 } glottis_levels;
 
+/* A run of dark cells on one profile (glottis_segment's components):
+ * samples lo..hi, the union-find parent (a lower run index, or itself),
+ * and, on a component's root, the component's cells and seeds. */
+typedef struct {
+    uint32_t parent, cells, seeds;
+    int16_t lo, hi;
+} glottis_run;
+
 /* One frame's segmentation, per profile. */
 typedef struct {
     float *width;             /* gap width (px) */
@@ -73,7 +81,10 @@ struct gls_glottis {
     float *thr;                  /* rows: this frame's growth threshold
                                     (grey levels) on each profile */
     uint8_t *cell;               /* rows * plen cell states */
-    uint32_t *queue;             /* rows * plen flood-fill queue */
+    uint32_t *work;              /* rows * plen of scratch */
+    glottis_run *run;            /* rows * plen / 2 + rows dark runs */
+    uint32_t *run_first;         /* rows + 1: profile i's runs are
+                                    run_first[i]..run_first[i + 1] - 1 */
     /* per-frame results, n * rows each */
     float *width, *moment1, *edge_lo, *edge_hi;
     size_t measured;

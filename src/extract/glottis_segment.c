@@ -68,55 +68,97 @@ static void tissue_reference(gls_glottis *g)
     g->typ = glottis_quantile(g->tmp, m, REF_QUANTILE);
 }
 
-/* Grows the component from seed cell q0 through dark cells (8-neighbours)
- * and keeps it if it is large enough and holds enough seeds. */
-static void grow(gls_glottis *g, size_t q0, const glottis_levels *lev)
+/* Root of run r's component (halving the path on the way). */
+static uint32_t run_root(glottis_run *run, uint32_t r)
+{
+    while (run[r].parent != r) {
+        run[r].parent = run[run[r].parent].parent;
+        r = run[r].parent;
+    }
+    return r;
+}
+
+/* Joins the components of runs a and b under the lower root. */
+static void run_join(glottis_run *run, uint32_t a, uint32_t b)
+{
+    a = run_root(run, a);
+    b = run_root(run, b);
+    if (a < b)
+        run[b].parent = a;
+    else if (b < a)
+        run[a].parent = b;
+}
+
+/* The gap's components: the dark cells (8-neighbours) connected to a
+ * seed (a dark cell in the seed zone below the seed level), kept
+ * (CELL_GAP) if a component is large enough and holds enough seeds,
+ * else CELL_REJECTED; dark cells connected to no seed stay CELL_DARK.
+ * The same cells as growing a region from each seed in turn: which cells
+ * join a component, how many and how many seeds do not depend on the
+ * order they are visited in. Dark cells lie in the corridor only; they
+ * are taken as runs along each profile, and the runs of neighbouring
+ * profiles that touch (across, or diagonally at their ends) are joined
+ * (union-find), so that a cell is looked at twice, not nine times. */
+static void grow_components(gls_glottis *g, float ts)
 {
     const size_t plen = g->plen, rows = g->rows;
-    size_t head = 0, tail = 0, seeds = 0;
-    const float ts = glottis_level(lev->seed, g->typ);
-    g->queue[tail++] = (uint32_t)q0;
-    g->cell[q0] = CELL_GAP;
-    /* Which cells join, how many and how many seeds do not depend on the
-     * order they are visited in; away from the grid's border the
-     * neighbours are taken without branches. */
-    const uint32_t pl = (uint32_t)plen;
-    const ptrdiff_t nb[8] = {-(ptrdiff_t)plen - 1, -(ptrdiff_t)plen,
-                             -(ptrdiff_t)plen + 1, -1, 1,
-                             (ptrdiff_t)plen - 1, (ptrdiff_t)plen,
-                             (ptrdiff_t)plen + 1};
-    while (head < tail) {
-        const size_t q = g->queue[head++];
-        const size_t i = g->queue[head - 1] / pl, j = q - i * plen;
-        seeds += (size_t)(((int)j >= g->seed_lo[i]) & ((int)j <= g->seed_hi[i]) &
-                          (g->img[q] < fminf(ts, g->thr[i])));
-        if (i > 0 && i + 1 < rows && j > 0 && j + 1 < plen) {
-            for (int e = 0; e < 8; e++) {
-                const size_t p = (size_t)((ptrdiff_t)q + nb[e]);
-                const int dark = g->cell[p] == CELL_DARK;
-                g->cell[p] = dark ? (uint8_t)CELL_GAP : g->cell[p];
-                g->queue[tail] = (uint32_t)p;
-                tail += (size_t)dark;
-            }
-            continue;
-        }
-        for (int di = -1; di <= 1; di++) {
-            if ((i == 0 && di < 0) || (i + 1 == rows && di > 0))
+    glottis_run *run = g->run;
+    uint32_t nr = 0;
+    for (size_t i = 0; i < rows; i++) {
+        g->run_first[i] = nr;
+        const uint8_t *c = g->cell + i * plen;
+        const float *p = g->img + i * plen;
+        const float tsi = fminf(ts, g->thr[i]);
+        const int slo = g->seed_lo[i], shi = g->seed_hi[i];
+        const uint32_t above = i > 0 ? g->run_first[i - 1] : 0;
+        uint32_t k = above; /* the first run above that may touch */
+        int j = g->corridor_lo[i];
+        const int end = g->corridor_hi[i];
+        while (j <= end) {
+            if (c[j] != CELL_DARK) {
+                j++;
                 continue;
-            for (int dj = -1; dj <= 1; dj++) {
-                if ((j == 0 && dj < 0) || (j + 1 == plen && dj > 0))
-                    continue;
-                const size_t p = (size_t)((ptrdiff_t)q + di * (ptrdiff_t)plen + dj);
-                if (g->cell[p] == CELL_DARK) {
-                    g->cell[p] = CELL_GAP;
-                    g->queue[tail++] = (uint32_t)p;
-                }
             }
+            const int lo = j;
+            while (j + 1 <= end && c[j + 1] == CELL_DARK)
+                j++;
+            const int hi = j++;
+            uint32_t seeds = 0;
+            for (int t = lo > slo ? lo : slo; t <= (hi < shi ? hi : shi); t++)
+                seeds += p[t] < tsi;
+            run[nr] = (glottis_run){nr, (uint32_t)(hi - lo + 1), seeds,
+                                    (int16_t)lo, (int16_t)hi};
+            /* The runs above, in order along the profile: those ending
+             * before lo - 1 touch neither this run nor a later one. */
+            if (i > 0) {
+                while (k < g->run_first[i] && run[k].hi < lo - 1)
+                    k++;
+                for (uint32_t q = k; q < g->run_first[i] && run[q].lo <= hi + 1;
+                     q++)
+                    run_join(run, q, nr);
+            }
+            nr++;
         }
     }
-    if (tail < MIN_CELLS || seeds < MIN_SEEDS)
-        for (size_t t = 0; t < tail; t++)
-            g->cell[g->queue[t]] = CELL_REJECTED;
+    g->run_first[rows] = nr;
+    for (uint32_t r = 0; r < nr; r++) {
+        const uint32_t root = run_root(run, r);
+        run[r].parent = root;
+        if (root != r) {
+            run[root].cells += run[r].cells;
+            run[root].seeds += run[r].seeds;
+        }
+    }
+    for (size_t i = 0; i < rows; i++)
+        for (uint32_t r = g->run_first[i]; r < g->run_first[i + 1]; r++) {
+            const glottis_run *t = &run[run[r].parent];
+            if (t->seeds == 0)
+                continue;
+            const uint8_t state = t->cells >= MIN_CELLS && t->seeds >= MIN_SEEDS
+                                      ? (uint8_t)CELL_GAP : (uint8_t)CELL_REJECTED;
+            memset(g->cell + i * plen + run[r].lo, state,
+                   (size_t)(run[r].hi - run[r].lo + 1));
+        }
 }
 
 /* The across distance (samples) from samples [from, to) of a profile to
@@ -153,13 +195,13 @@ static void core_distance(const uint8_t *core, size_t from, size_t to,
  * no core at all are kept whole. The distances are exact up to the
  * reach only (core_distance); they and a profile's core samples (zero
  * but while the profile is at hand, CORE_REACH zeros either side) are
- * kept in g->queue, free after growing. Gap cells, and so the core, lie
+ * kept in g->work. Gap cells, and so the core, lie
  * in the corridor only. */
 static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
     const double reach = CORE_REACH_PX;
-    uint8_t *core = (uint8_t *)(void *)g->queue + CORE_REACH;
+    uint8_t *core = (uint8_t *)(void *)g->work + CORE_REACH;
     uint8_t *dist = core + plen + CORE_REACH; /* across, to the core */
     const size_t R = (size_t)CORE_REACH;
     ptrdiff_t first_core = -1, last_core = -1;
@@ -322,13 +364,7 @@ size_t glottis_segment(gls_glottis *g, const uint8_t *f,
         for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
             c[j] = ((p[j] < t) & (a[j] != 0)) ? (uint8_t)CELL_DARK : c[j];
     }
-    for (size_t i = 0; i < rows; i++) {
-        for (int j = g->seed_lo[i]; j <= g->seed_hi[i]; j++) {
-            const size_t q = i * plen + (size_t)j;
-            if (g->cell[q] == CELL_DARK && g->img[q] < fminf(ts, g->thr[i]))
-                grow(g, q, lev);
-        }
-    }
+    grow_components(g, ts);
     trim_to_core(g, lev);
     return measure_runs(g, out);
 }
