@@ -11,10 +11,10 @@
 #include "common/block.h"
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#define GLS_BUCKET_AVX2 1
+#define GLS_X86_AVX2 1
 #include <immintrin.h>
 #else
-#define GLS_BUCKET_AVX2 0
+#define GLS_X86_AVX2 0
 #endif
 
 gls_glottis_options gls_glottis_default_options(void)
@@ -147,7 +147,7 @@ static size_t bucket_pass(float *a, size_t n, float lo, float scale,
     return m;
 }
 
-#if GLS_BUCKET_AVX2
+#if GLS_X86_AVX2
 __attribute__((target("avx2"))) static int
 value_range_avx2(const float *a, size_t n, float *mn, float *mx)
 {
@@ -248,14 +248,14 @@ bucket_pass_avx2(float *a, size_t n, float lo, float scale, uint32_t *count,
 
 static float bucket_select(float *a, size_t n, size_t k)
 {
-#if GLS_BUCKET_AVX2
+#if GLS_X86_AVX2
     const int vec = __builtin_cpu_supports("avx2");
 #else
     const int vec = 0;
 #endif
     float mn, mx;
     int finite;
-#if GLS_BUCKET_AVX2
+#if GLS_X86_AVX2
     if (vec)
         finite = value_range_avx2(a, n, &mn, &mx);
     else
@@ -266,7 +266,7 @@ static float bucket_select(float *a, size_t n, size_t k)
     if (!finite || !(mx > mn) || !isfinite(span) || !isfinite(scale))
         return glottis_select(a, n, k);
     uint32_t count[BUCKETS] = {0};
-#if GLS_BUCKET_AVX2
+#if GLS_X86_AVX2
     if (vec)
         (void)bucket_pass_avx2(a, n, mn, scale, count, -1);
     else
@@ -276,7 +276,7 @@ static float bucket_select(float *a, size_t n, size_t k)
     while (below + count[bk] <= k)
         below += count[bk++];
     size_t m;
-#if GLS_BUCKET_AVX2
+#if GLS_X86_AVX2
     if (vec)
         m = bucket_pass_avx2(a, n, mn, scale, count, (ptrdiff_t)bk);
     else
@@ -332,6 +332,79 @@ void glottis_smooth3(const float *in, float *out, size_t w, size_t h)
     }
 }
 
+#if GLS_X86_AVX2
+/* smooth3_at on columns [j0, j1) of rows a, b, c (1 <= j0, j1 <= w - 1,
+ * j1 - j0 >= 8), eight at a step, the last step overlapping the one
+ * before where the span is not a multiple of eight: the same operations
+ * in the same order, lane by lane, so the same values. */
+__attribute__((target("avx2"))) static void
+smooth3_inner_avx2(const float *a, const float *b, const float *c, float *o,
+                   size_t j0, size_t j1)
+{
+    const __m256 two = _mm256_set1_ps(2.0f), sixteenth = _mm256_set1_ps(1.0f / 16.0f);
+    for (size_t j = j0;; j += 8) {
+        if (j + 8 > j1)
+            j = j1 - 8;
+        const __m256 col_l = _mm256_add_ps(
+            _mm256_add_ps(_mm256_loadu_ps(a + j - 1),
+                          _mm256_mul_ps(two, _mm256_loadu_ps(b + j - 1))),
+            _mm256_loadu_ps(c + j - 1));
+        const __m256 col_c = _mm256_add_ps(
+            _mm256_add_ps(_mm256_loadu_ps(a + j),
+                          _mm256_mul_ps(two, _mm256_loadu_ps(b + j))),
+            _mm256_loadu_ps(c + j));
+        const __m256 col_r = _mm256_add_ps(
+            _mm256_add_ps(_mm256_loadu_ps(a + j + 1),
+                          _mm256_mul_ps(two, _mm256_loadu_ps(b + j + 1))),
+            _mm256_loadu_ps(c + j + 1));
+        const __m256 v = _mm256_add_ps(
+            _mm256_add_ps(col_l, _mm256_mul_ps(two, col_c)), col_r);
+        _mm256_storeu_ps(o + j, _mm256_mul_ps(v, sixteenth));
+        if (j + 8 >= j1)
+            break;
+    }
+}
+#endif
+
+void glottis_smooth3_spans(const float *in, float *out, size_t w, size_t h,
+                           const int16_t *lo, const int16_t *hi)
+{
+#if GLS_X86_AVX2
+    const int vec = __builtin_cpu_supports("avx2");
+#else
+    const int vec = 0;
+#endif
+    for (size_t i = 0; i < h; i++) {
+        if (hi[i] < lo[i])
+            continue;
+        const float *a = in + (i > 0 ? i - 1 : 0) * w;
+        const float *b = in + i * w;
+        const float *c = in + (i + 1 < h ? i + 1 : i) * w;
+        float *o = out + i * w;
+        size_t j = (size_t)lo[i];
+        const size_t end = (size_t)hi[i] + 1;
+        /* as glottis_smooth3: the edge columns clamped, the interior
+         * without tests */
+        if (j == 0) {
+            o[0] = smooth3_at(a, b, c, 0, 0, w > 1 ? 1 : 0);
+            j = 1;
+        }
+        const size_t inner = end < w ? end : w - 1;
+#if GLS_X86_AVX2
+        if (vec && inner >= j + 8) {
+            smooth3_inner_avx2(a, b, c, o, j, inner);
+            j = inner;
+        }
+#else
+        (void)vec;
+#endif
+        for (; j < inner; j++)
+            o[j] = smooth3_at(a, b, c, j - 1, j, j + 1);
+        if (end == w && w > 1)
+            o[w - 1] = smooth3_at(a, b, c, w - 2, w - 1, w - 1);
+    }
+}
+
 /* The top-left pixel and weights of a bilinear sample at (x, y), clamped
  * to the frame. */
 static void bilinear_at(size_t w, size_t h, double x, double y, size_t *off,
@@ -372,9 +445,9 @@ gls_status glottis_layout(gls_glottis *g)
     const size_t cells = rows * plen;
     g->off = malloc(cells * sizeof *g->off);
     g->wt = malloc((cells + 7) / 8 * 32 * sizeof *g->wt);
-    g->corridor_lo = malloc(4 * rows * sizeof *g->corridor_lo);
+    g->corridor_lo = malloc(8 * rows * sizeof *g->corridor_lo);
     g->img = malloc((2 * cells + 2 * rows) * sizeof *g->img);
-    g->cell = malloc(cells);
+    g->cell = calloc(cells, 1); /* outside the corridor never written */
     g->work = malloc(cells * sizeof *g->work);
     g->run = malloc((cells / 2 + rows) * sizeof *g->run);
     g->run_first = malloc((rows + 1) * sizeof *g->run_first);
@@ -387,6 +460,10 @@ gls_status glottis_layout(gls_glottis *g)
     g->corridor_hi = g->corridor_lo + rows;
     g->seed_lo = g->corridor_hi + rows;
     g->seed_hi = g->seed_lo + rows;
+    g->gap_lo = g->seed_hi + rows;
+    g->gap_hi = g->gap_lo + rows;
+    g->span_lo = g->gap_hi + rows;
+    g->span_hi = g->span_lo + rows;
     g->tmp = g->img + cells;
     g->cap = g->tmp + cells;
     g->thr = g->cap + rows;
@@ -524,6 +601,8 @@ gls_status gls_glottis_locate(const gls_clip *c, const gls_glottis_options *o,
     st = glottis_find(g, diag);
     if (st == GLS_OK)
         st = glottis_learn_levels(g, diag);
+    if (st == GLS_OK)
+        glottis_plan_narrow(g);
     if (st != GLS_OK) {
         if (st == GLS_ENOMEM)
             gls_diag_set(diag, "out of memory locating the glottis");

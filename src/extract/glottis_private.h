@@ -63,6 +63,12 @@ struct gls_glottis {
     int sample_vector;           /* glottis_sample uses AVX2 */
     int16_t *corridor_lo, *corridor_hi; /* rows: where growth may go */
     int16_t *seed_lo, *seed_hi;  /* rows: where seeds may lie */
+    int16_t *gap_lo, *gap_hi;    /* rows: this frame's gap cells lie in
+                                    gap_lo..gap_hi (0, -1: none) */
+    int narrow;                  /* measuring: only the spans are
+                                    smoothed (glottis_plan_narrow) */
+    int16_t *span_lo, *span_hi;  /* rows: the smoothed samples measuring
+                                    reads (the corridor +- REF_MARGIN) */
     uint8_t *allow;              /* rows * plen: 1 where the gap may go
                                     (all, until glottis_exclude_static) */
     glottis_levels lev;
@@ -80,7 +86,10 @@ struct gls_glottis {
                                     (glottis_learn_levels; +inf until) */
     float *thr;                  /* rows: this frame's growth threshold
                                     (grey levels) on each profile */
-    uint8_t *cell;               /* rows * plen cell states */
+    uint8_t *cell;               /* rows * plen cell states (CELL_NONE
+                                    outside the corridor, always) */
+    int dist_far;                /* the distances' part of g->work is
+                                    all CORE_FAR (glottis_segment.c) */
     uint32_t *work;              /* rows * plen of scratch */
     glottis_run *run;            /* rows * plen / 2 + rows dark runs */
     uint32_t *run_first;         /* rows + 1: profile i's runs are
@@ -141,6 +150,11 @@ size_t glottis_sample_frame(const gls_glottis *g, size_t j, size_t K);
  * image in into out (edges clamped; in != out). */
 void glottis_smooth3(const float *in, float *out, size_t w, size_t h);
 
+/* glottis_smooth3 on columns lo[i]..hi[i] of each row i only (the same
+ * values there; the other columns of out untouched). */
+void glottis_smooth3_spans(const float *in, float *out, size_t w, size_t h,
+                           const int16_t *lo, const int16_t *hi);
+
 /* Bilinear sample of frame f (w x h) at (x, y), clamped to the frame. The
  * one place where the extraction interpolates the image. */
 double glottis_bilinear(const uint8_t *f, size_t w, size_t h, double x,
@@ -156,6 +170,10 @@ gls_status glottis_layout(gls_glottis *g);
  * and g->cell. Never allocates. */
 size_t glottis_segment(gls_glottis *g, const uint8_t *f,
                        const glottis_levels *lev, const glottis_rows *out);
+
+/* Once the levels are learnt (the corridor fixed): sets g->span_lo,
+ * span_hi, the samples glottis_segment then smooths, and g->narrow. */
+void glottis_plan_narrow(gls_glottis *g);
 
 /* Finds the glottis in the clip (steps of gls_glottis_locate): sets the
  * profiles' frame, rows, corridor and seeds. Returns GLS_OK, GLS_ENODATA

@@ -30,11 +30,44 @@
 #define SLIT_PX 3.0
 
 /* Samples every profile of frame f into g->tmp, then smooths with the
- * 3 x 3 binomial (about the reference's 0.8 px Gaussian) into g->img. */
+ * 3 x 3 binomial (about the reference's 0.8 px Gaussian) into g->img;
+ * once measuring (g->narrow), only the spans that measuring reads. */
 static void sample_frame(gls_glottis *g, const uint8_t *f)
 {
     glottis_sample(g, f, g->tmp);
-    glottis_smooth3(g->tmp, g->img, g->plen, g->rows);
+    if (g->narrow)
+        glottis_smooth3_spans(g->tmp, g->img, g->plen, g->rows, g->span_lo,
+                              g->span_hi);
+    else
+        glottis_smooth3(g->tmp, g->img, g->plen, g->rows);
+}
+
+/* The samples around profile i the tissue level reads (see
+ * tissue_reference): REF_MARGIN_PX past the corridor, within the
+ * profile. */
+static int ref_lo(const gls_glottis *g, size_t i)
+{
+    return g->corridor_lo[i] > REF_MARGIN_PX ? g->corridor_lo[i] - REF_MARGIN_PX
+                                             : 0;
+}
+
+static int ref_hi(const gls_glottis *g, size_t i)
+{
+    return g->corridor_hi[i] + REF_MARGIN_PX < (int)g->plen
+               ? g->corridor_hi[i] + REF_MARGIN_PX : (int)g->plen - 1;
+}
+
+/* What measuring reads of the smoothed samples: on every profile its
+ * tissue level's span, which holds the corridor and a sample either side
+ * (the boundaries' crossings; the corridor starts at sample 1), and is
+ * wider than what the seeds, the growth and the core read. */
+void glottis_plan_narrow(gls_glottis *g)
+{
+    for (size_t i = 0; i < g->rows; i++) {
+        g->span_lo[i] = (int16_t)ref_lo(g, i);
+        g->span_hi[i] = (int16_t)ref_hi(g, i);
+    }
+    g->narrow = 1;
 }
 
 /* The frame's tissue level g->typ: the 70th percentile of the samples
@@ -57,10 +90,7 @@ static void tissue_reference(gls_glottis *g)
     const size_t plen = g->plen;
     size_t m = 0;
     for (size_t i = g->typ_first; i <= g->typ_last; i++) {
-        const int lo = g->corridor_lo[i] > REF_MARGIN_PX
-                           ? g->corridor_lo[i] - REF_MARGIN_PX : 0;
-        const int hi = g->corridor_hi[i] + REF_MARGIN_PX < (int)plen
-                           ? g->corridor_hi[i] + REF_MARGIN_PX : (int)plen - 1;
+        const int lo = ref_lo(g, i), hi = ref_hi(g, i);
         memcpy(g->tmp + m, g->img + i * plen + lo,
                (size_t)(hi - lo + 1) * sizeof *g->tmp);
         m += (size_t)(hi - lo + 1);
@@ -149,16 +179,24 @@ static void grow_components(gls_glottis *g, float ts)
             run[root].seeds += run[r].seeds;
         }
     }
-    for (size_t i = 0; i < rows; i++)
+    for (size_t i = 0; i < rows; i++) {
+        int16_t glo = 0, ghi = -1;
         for (uint32_t r = g->run_first[i]; r < g->run_first[i + 1]; r++) {
             const glottis_run *t = &run[run[r].parent];
             if (t->seeds == 0)
                 continue;
-            const uint8_t state = t->cells >= MIN_CELLS && t->seeds >= MIN_SEEDS
-                                      ? (uint8_t)CELL_GAP : (uint8_t)CELL_REJECTED;
-            memset(g->cell + i * plen + run[r].lo, state,
+            const int gap = t->cells >= MIN_CELLS && t->seeds >= MIN_SEEDS;
+            memset(g->cell + i * plen + run[r].lo,
+                   gap ? CELL_GAP : CELL_REJECTED,
                    (size_t)(run[r].hi - run[r].lo + 1));
+            if (gap) {
+                glo = ghi < 0 ? run[r].lo : glo;
+                ghi = run[r].hi;
+            }
         }
+        g->gap_lo[i] = glo;
+        g->gap_hi[i] = ghi;
+    }
 }
 
 /* The across distance (samples) from samples [from, to) of a profile to
@@ -169,15 +207,19 @@ static void grow_components(gls_glottis *g, float ts)
  * from - CORE_REACH to to + CORE_REACH. */
 #define CORE_REACH ((int)CORE_REACH_PX)
 #define CORE_FAR ((uint8_t)(CORE_REACH + 1))
-static void core_distance(const uint8_t *core, size_t from, size_t to,
-                          uint8_t *d)
+static void core_distance(const uint8_t *restrict core, size_t from,
+                          size_t to, uint8_t *restrict d)
 {
     for (size_t j = from; j < to; j++)
         d[j] = core[j] ? 0 : CORE_FAR;
+    /* d never exceeds CORE_FAR, so the minimum with it leaves d alone
+     * where no core sample lies t away (a form the compiler vectorises) */
     for (int t = 1; t <= CORE_REACH; t++) {
         const uint8_t *lo = core - t, *hi = core + t;
-        for (size_t j = from; j < to; j++)
-            d[j] = (uint8_t)((lo[j] | hi[j]) && t < d[j] ? t : d[j]);
+        for (size_t j = from; j < to; j++) {
+            const uint8_t near = (lo[j] | hi[j]) ? (uint8_t)t : CORE_FAR;
+            d[j] = d[j] < near ? d[j] : near;
+        }
     }
 }
 
@@ -195,8 +237,9 @@ static void core_distance(const uint8_t *core, size_t from, size_t to,
  * no core at all are kept whole. The distances are exact up to the
  * reach only (core_distance); they and a profile's core samples (zero
  * but while the profile is at hand, CORE_REACH zeros either side) are
- * kept in g->work. Gap cells, and so the core, lie
- * in the corridor only. */
+ * kept in g->work, the distances CORE_FAR between frames (only the
+ * rows written are set back). Gap cells, and so the core, lie in each
+ * profile's hull of them (g->gap_lo..gap_hi), within the corridor. */
 static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
 {
     const size_t plen = g->plen, rows = g->rows;
@@ -208,10 +251,16 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
     const float deep0 = glottis_level(lev->gap + (lev->fold - lev->gap) / 3.0,
                                       g->typ);
     memset(core - CORE_REACH, 0, plen + 2 * R);
-    memset(dist, CORE_FAR, rows * plen);
+    if (!g->dist_far) {
+        memset(dist, CORE_FAR, rows * plen);
+        g->dist_far = 1;
+    }
     for (size_t i = 0; i < rows; i++) {
-        const size_t lo = (size_t)g->corridor_lo[i];
-        const size_t hi = (size_t)g->corridor_hi[i] + 1;
+        /* Gap cells lie in the profile's hull of them only: the loops go
+         * no further, and the distances more than CORE_REACH from the
+         * core (which lies in the hull) are CORE_FAR. */
+        const size_t lo = (size_t)g->gap_lo[i];
+        const size_t hi = (size_t)(g->gap_hi[i] + 1);
         const float *p = g->img + i * plen;
         const uint8_t *c = g->cell + i * plen;
         /* On a profile with a core the core reaches up to half-way from
@@ -242,8 +291,8 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
         /* Between cored profiles a coreless one is a narrow part of the
          * gap (as in an opening phase) and stays whole. The reach along
          * is scaled so that one disc test covers both reaches. */
-        const size_t lo = (size_t)g->corridor_lo[i];
-        const size_t hi = (size_t)g->corridor_hi[i] + 1;
+        const size_t lo = (size_t)g->gap_lo[i];
+        const size_t hi = (size_t)(g->gap_hi[i] + 1);
         uint8_t *c = g->cell + i * plen;
         const uint8_t *d = dist + i * plen;
         const int beyond = (ptrdiff_t)i < first_core || (ptrdiff_t)i > last_core;
@@ -279,6 +328,16 @@ static void trim_to_core(gls_glottis *g, const glottis_levels *lev)
                 c[j] = CELL_REJECTED;
         }
     }
+    /* The distances written back to CORE_FAR, for the next frame. */
+    for (size_t i = (size_t)first_core; i <= (size_t)last_core; i++) {
+        const size_t lo = (size_t)g->gap_lo[i];
+        const size_t hi = (size_t)(g->gap_hi[i] + 1);
+        if (lo < hi) {
+            const size_t from = lo > R ? lo - R : 0;
+            memset(dist + i * plen + from, CORE_FAR,
+                   (hi + R < plen ? hi + R : plen) - from);
+        }
+    }
 }
 
 /* Where the profile crosses level t between samples a (dark side) and b
@@ -311,9 +370,9 @@ static size_t measure_runs(const gls_glottis *g, const glottis_rows *out)
         const uint8_t *c = g->cell + i * plen;
         const float t = g->thr[i];
         double wsum = 0.0, m1 = 0.0, lo = INFINITY, hi = -INFINITY;
-        /* Gap cells lie in the corridor only. */
-        size_t j = (size_t)g->corridor_lo[i];
-        const size_t end = (size_t)g->corridor_hi[i] + 1;
+        /* Gap cells lie in the profile's hull of them only. */
+        size_t j = (size_t)g->gap_lo[i];
+        const size_t end = (size_t)(g->gap_hi[i] + 1);
         while (j < end) {
             if (c[j] != CELL_GAP) {
                 j++;
@@ -345,25 +404,30 @@ static size_t measure_runs(const gls_glottis *g, const glottis_rows *out)
     return cells;
 }
 
+/* The dark cells of one profile: samples lo..hi of p below t where the
+ * gap may go (a), into c, whose cells are all CELL_NONE (so the
+ * compiler vectorises the loop). */
+_Static_assert(CELL_NONE == 0 && CELL_DARK == 1, "dark_cells writes 0 or 1");
+static void dark_cells(const float *restrict p, const uint8_t *restrict a,
+                       float t, int lo, int hi, uint8_t *restrict c)
+{
+    for (ptrdiff_t j = lo; j <= hi; j++)
+        c[j] = (uint8_t)((p[j] < t) & (a[j] != 0)); /* CELL_DARK or NONE */
+}
+
 size_t glottis_segment(gls_glottis *g, const uint8_t *f,
                        const glottis_levels *lev, const glottis_rows *out)
 {
     const size_t rows = g->rows, plen = g->plen;
     sample_frame(g, f);
     tissue_reference(g);
-    memset(g->cell, CELL_NONE, rows * plen);
     const float tg = glottis_level(lev->grow, g->typ);
     const float ts = glottis_level(lev->seed, g->typ);
     for (size_t i = 0; i < rows; i++)
         g->thr[i] = fminf(tg, glottis_level(g->cap[i], g->typ));
-    for (size_t i = 0; i < rows; i++) {
-        const float t = g->thr[i];
-        const float *p = g->img + i * plen;
-        uint8_t *c = g->cell + i * plen;
-        const uint8_t *a = g->allow + i * plen;
-        for (int j = g->corridor_lo[i]; j <= g->corridor_hi[i]; j++)
-            c[j] = ((p[j] < t) & (a[j] != 0)) ? (uint8_t)CELL_DARK : c[j];
-    }
+    for (size_t i = 0; i < rows; i++)
+        dark_cells(g->img + i * plen, g->allow + i * plen, g->thr[i],
+                   g->corridor_lo[i], g->corridor_hi[i], g->cell + i * plen);
     grow_components(g, ts);
     trim_to_core(g, lev);
     return measure_runs(g, out);
