@@ -6,7 +6,9 @@
  * inside the frame and on profiles clamped at each of its edges (where
  * the gathers read at offset - 2, or the scalar loop does all), plain
  * and inverted; and the scalar loop is bilinear interpolation (against
- * the formula in double precision). */
+ * the formula in double precision); the smoothing on spans of the rows
+ * gives the whole smoothing's numbers there, bit for bit, and touches
+ * nothing else. */
 #include "extract/glottis_private.h"
 #include "testutil.h"
 
@@ -94,8 +96,59 @@ static size_t quantiles(size_t n, uint32_t *r, size_t *tried)
     return bad;
 }
 
+/* glottis_smooth3_spans against glottis_smooth3 on w x h random values
+ * with spans of every kind (empty, touching either edge, the whole row,
+ * narrower and wider than a vector of eight); returns the mismatches
+ * (a span's value not the full smoothing's bit for bit, or a value
+ * outside the spans touched). */
+static size_t smooth_spans(size_t w, size_t h, uint32_t *r)
+{
+    float *in = malloc(w * h * sizeof *in), *full = malloc(w * h * sizeof *full);
+    float *part = malloc(w * h * sizeof *part);
+    int16_t *lo = malloc(h * sizeof *lo), *hi = malloc(h * sizeof *hi);
+    for (size_t i = 0; i < w * h; i++) {
+        *r = *r * 1664525u + 1013904223u;
+        in[i] = (float)(*r >> 8) / 65536.0f;
+        part[i] = -1.0f;
+    }
+    for (size_t i = 0; i < h; i++) {
+        *r = *r * 1664525u + 1013904223u;
+        const int a = (int)((*r >> 8) % w), b = (int)((*r >> 20) % w);
+        const int kind = (int)(i % 5);
+        lo[i] = (int16_t)(kind == 0 ? 0 : kind == 1 ? (a < b ? a : b) : kind == 2 ? a : 1);
+        hi[i] = (int16_t)(kind == 0 ? (int)w - 1 : kind == 1 ? (a < b ? b : a)
+                          : kind == 2 ? a - 1 : (int)w - 1);
+    }
+    glottis_smooth3(in, full, w, h);
+    glottis_smooth3_spans(in, part, w, h, lo, hi);
+    size_t bad = 0;
+    for (size_t i = 0; i < h; i++)
+        for (size_t j = 0; j < w; j++) {
+            const float *x = &part[i * w + j];
+            if ((int)j >= lo[i] && (int)j <= hi[i])
+                bad += memcmp(x, &full[i * w + j], sizeof *x) != 0;
+            else
+                bad += *x != -1.0f;
+        }
+    free(in);
+    free(full);
+    free(part);
+    free(lo);
+    free(hi);
+    return bad;
+}
+
 int main(void)
 {
+    uint32_t sr = 99;
+    const size_t widths[] = {1, 2, 7, 9, 16, 63};
+    for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+        const size_t bad = smooth_spans(widths[wi], 23, &sr);
+        CHECK(bad == 0, "glottis_smooth3_spans on %zu x 23: %zu samples "
+              "differ from glottis_smooth3's (or outside the spans, touched)",
+              widths[wi], bad);
+    }
+
     uint32_t seed = 777;
     const size_t sizes[] = {1, 5, 8, 49, 200, 511, 512, 700, 5000};
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
