@@ -56,17 +56,23 @@ gls_status gls_output_release(int commit, gls_diag *diag);
  * older outputs stay intact. */
 void gls_output_remove_temporaries(void);
 
-/* Writers with temporaries of their own (video encoding) register them so
- * that gls_output_remove_temporaries removes them too: tmp_path must stay
- * valid until gls_output_temporary_remove(tmp_path). */
-void gls_output_temporary_add(char *tmp_path);
+/* Writers with temporaries of their own (video encoding) make them here,
+ * so that gls_output_remove_temporaries removes them too. The temporary
+ * is created (mkstemp(3) on tmpl, "...XXXXXX") and registered with SIGINT
+ * and SIGTERM blocked, so that a signal cannot fall between the two; the
+ * file descriptor is returned (-1 and errno on failure, nothing made).
+ * tmpl must stay valid until gls_output_temporary_remove(tmpl), which
+ * forgets it (after it was renamed), or gls_output_temporary_drop(tmpl),
+ * which removes the file first and then forgets it. */
+int gls_output_temporary_make(char *tmpl);
 void gls_output_temporary_remove(const char *tmp_path);
+void gls_output_temporary_drop(const char *tmp_path);
 
 /* The same for a temporary folder (an image sequence written before its
- * frames are moved into place): gls_output_remove_temporaries removes the
- * files in it and then the folder. dir_path must stay valid until
- * gls_output_temporary_dir_remove(dir_path). */
-void gls_output_temporary_dir_add(char *dir_path);
+ * frames are moved into place; mkdtemp(3) on tmpl, NULL on failure):
+ * gls_output_remove_temporaries removes the files in it and then the
+ * folder. tmpl must stay valid until gls_output_temporary_dir_remove. */
+char *gls_output_temporary_dir_make(char *tmpl);
 void gls_output_temporary_dir_remove(const char *dir_path);
 
 /* Returns non-zero if paths a and b name the same existing file (an

@@ -161,7 +161,7 @@ static gls_status make_target(writer *w)
         if (!w->tmp)
             return GLS_ENOMEM;
         snprintf(w->tmp, n + 16, "%s.tmp-XXXXXX", w->path);
-        const int fd = mkstemp(w->tmp);
+        const int fd = gls_output_temporary_make(w->tmp);
         if (fd < 0) {
             free(w->tmp);
             w->tmp = NULL;
@@ -174,8 +174,7 @@ static gls_status make_target(writer *w)
         umask(mask);
         (void)fchmod(fd, 0666 & ~mask);
         close(fd);
-        w->tmp_made = 1;
-        gls_output_temporary_add(w->tmp); /* removed on SIGINT/SIGTERM */
+        w->tmp_made = 1; /* removed on SIGINT/SIGTERM */
         return GLS_OK;
     }
     w->tmp = malloc(n + 32);
@@ -191,13 +190,12 @@ static gls_status make_target(writer *w)
         return GLS_ENOMEM;
     snprintf(w->tmp_dir, dlen + 24, "%.*s.gls-tmp-XXXXXX", (int)dlen,
              w->path);
-    if (!mkdtemp(w->tmp_dir)) {
+    if (!gls_output_temporary_dir_make(w->tmp_dir)) {
         free(w->tmp_dir);
         w->tmp_dir = NULL;
         return FAIL(w, GLS_EIO, "cannot create output: %s", strerror(errno));
     }
-    w->tmp_made = 1;
-    gls_output_temporary_dir_add(w->tmp_dir); /* removed on SIGINT/SIGTERM */
+    w->tmp_made = 1; /* removed on SIGINT/SIGTERM */
     snprintf(w->tmp, n + 32, "%s/%s", w->tmp_dir, w->path + dlen);
     return GLS_OK;
 }
@@ -207,10 +205,8 @@ static void drop_target(writer *w)
 {
     if (!w->tmp_made)
         return;
-    if (!w->tmp_dir) {
-        gls_output_temporary_remove(w->tmp);
-        unlink(w->tmp);
-    }
+    if (!w->tmp_dir)
+        gls_output_temporary_drop(w->tmp);
     else {
         char name[4200];
         for (size_t k = 1; k <= w->clip->n; k++)

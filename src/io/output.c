@@ -4,6 +4,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,13 +25,38 @@
 enum { MAX_TEMPS = 1024 };
 static char *_Atomic temps[MAX_TEMPS];
 
-void gls_output_temporary_add(char *tmp_path)
+/* SIGINT and SIGTERM held back while a temporary is made and registered,
+ * or removed and forgotten, so that the handler never sees a file that is
+ * not yet (or no longer) in the slots. */
+static void hold_signals(sigset_t *old)
 {
-    for (size_t i = 0; i < MAX_TEMPS; i++) {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &s, old);
+}
+
+static void add_slot(char *_Atomic *slots, size_t n, char *p)
+{
+    for (size_t i = 0; i < n; i++) {
         char *expected = NULL;
-        if (atomic_compare_exchange_strong(&temps[i], &expected, tmp_path))
+        if (atomic_compare_exchange_strong(&slots[i], &expected, p))
             return;
     }
+}
+
+int gls_output_temporary_make(char *tmpl)
+{
+    sigset_t old;
+    hold_signals(&old);
+    const int fd = mkstemp(tmpl);
+    const int err = errno;
+    if (fd >= 0)
+        add_slot(temps, MAX_TEMPS, tmpl);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    errno = err;
+    return fd;
 }
 
 void gls_output_temporary_remove(const char *tmp_path)
@@ -41,18 +68,31 @@ void gls_output_temporary_remove(const char *tmp_path)
     }
 }
 
+void gls_output_temporary_drop(const char *tmp_path)
+{
+    sigset_t old;
+    hold_signals(&old);
+    (void)unlink(tmp_path);
+    gls_output_temporary_remove(tmp_path);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+}
+
 /* Temporary folders (an image sequence's frames before they are moved
  * into place), as the files above; a program writes one or two at once. */
 enum { MAX_TEMP_DIRS = 16 };
 static char *_Atomic temp_dirs[MAX_TEMP_DIRS];
 
-void gls_output_temporary_dir_add(char *dir_path)
+char *gls_output_temporary_dir_make(char *tmpl)
 {
-    for (size_t i = 0; i < MAX_TEMP_DIRS; i++) {
-        char *expected = NULL;
-        if (atomic_compare_exchange_strong(&temp_dirs[i], &expected, dir_path))
-            return;
-    }
+    sigset_t old;
+    hold_signals(&old);
+    char *dir = mkdtemp(tmpl);
+    const int err = errno;
+    if (dir)
+        add_slot(temp_dirs, MAX_TEMP_DIRS, dir);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    errno = err;
+    return dir;
 }
 
 void gls_output_temporary_dir_remove(const char *dir_path)
@@ -132,6 +172,10 @@ void gls_output_hold(void)
 
 gls_status gls_output_release(int commit, gls_diag *diag)
 {
+    /* The renames are not interrupted half-way: a signal waits until all
+     * are done (or all removed). */
+    sigset_t old;
+    hold_signals(&old);
     gls_status st = GLS_OK;
     for (size_t i = 0; i < nheld; i++) {
         if (commit && st == GLS_OK && rename(held[i].tmp_path, held[i].path) != 0) {
@@ -139,9 +183,10 @@ gls_status gls_output_release(int commit, gls_diag *diag)
             gls_diag_set(diag, "cannot write output: %s", strerror(errno));
             st = GLS_EIO;
         }
-        gls_output_temporary_remove(held[i].tmp_path);
         if (!commit || st != GLS_OK)
-            (void)unlink(held[i].tmp_path);
+            gls_output_temporary_drop(held[i].tmp_path);
+        else
+            gls_output_temporary_remove(held[i].tmp_path);
         free(held[i].tmp_path);
         free(held[i].path);
     }
@@ -149,6 +194,7 @@ gls_status gls_output_release(int commit, gls_diag *diag)
     held = NULL;
     nheld = held_cap = 0;
     holding = 0;
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
     return st;
 }
 
@@ -191,7 +237,7 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
-    const int fd = mkstemp(o->tmp_path);
+    const int fd = gls_output_temporary_make(o->tmp_path);
     if (fd < 0) {
         gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot create output: %s", strerror(errno));
@@ -200,7 +246,6 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
         gls_output_abort(o);
         return GLS_EIO;
     }
-    gls_output_temporary_add(o->tmp_path);
     /* Outputs follow the umask, as files made by open(2) do (mkstemp makes
      * them 0600). */
     const mode_t mask = umask(0);
@@ -252,10 +297,8 @@ void gls_output_abort(gls_output *o)
 {
     if (o->fp)
         fclose(o->fp);
-    if (o->tmp_path) {
-        gls_output_temporary_remove(o->tmp_path);
-        unlink(o->tmp_path);
-    }
+    if (o->tmp_path)
+        gls_output_temporary_drop(o->tmp_path);
     free(o->tmp_path);
     free(o->path);
     memset(o, 0, sizeof *o);
