@@ -308,12 +308,16 @@ static void test_accuracy(void)
      * the folds' edges beside the gap stay dim: a profile's percentile
      * there is not the folds' level. The thresholds are fractions of one
      * tissue level per frame (glottis_segment.c, tissue_reference), as in
-     * the BAGLS-style references: where the folds' lighting changes
-     * twofold along the glottis that puts the edges 0.3-0.4 px off (a
-     * threshold too low beside the dim folds, too high beside the bright
-     * ones; 0.18 px with a level per profile, which on the real clips
-     * did worse, docs/extract.md), so those two cases allow 0.45 px and
-     * 3 % of the peak area. */
+     * the BAGLS-style references, capped per profile at the edge level
+     * between the gap and the folds beside it (glottis_locate.c,
+     * learn_cap): beside dim folds the threshold is theirs, beside
+     * bright ones the frame's, too low for them. Where the folds'
+     * lighting changes twofold along the glottis (tissue 110 to 230)
+     * that puts the edges 0.35 px off and the area 3.3 % of its peak
+     * (0.18 px with a level per profile everywhere, which on the real
+     * clips did far worse, docs/extract.md items 7 and 11), so that case
+     * allows 0.45 px and 3.5 %; the dim folds beside lit ends measure
+     * 0.17 px and 1.2 %, and allow 0.25 px and 2 %. */
     struct {
         const char *name;
         double tilt, shadow, gap, chink, noise, drift_x, drift_y;
@@ -337,7 +341,7 @@ static void test_accuracy(void)
         {"folds lit unevenly, gap 70", 10, 0, 70, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
          0.45, 0, 0.35, 0},
         {"folds dim beside lit ends", -6, 0, 25, 0, 2, 0, 0, 0, gls_vcodec_ffv1, 0,
-         0.45, 0, 0, 2.5},
+         0.25, 0, 0, 2.5},
     };
     for (size_t i = 0; i < sizeof hard / sizeof hard[0]; i++) {
         gls_synth_options o = gls_synth_default_options();
@@ -393,11 +397,12 @@ static void test_accuracy(void)
                       "%.3f of the peak <= 0.025", hard[i].name, a.area_nrmse);
         }
         if (hard[i].ramp != 0.0 || hard[i].rise != 0.0) {
-            /* Clean and lossless: the area within 3 % of the peak (1.5 %
-             * the tips cost, as much again from the one tissue level per
-             * frame, above). */
-            CHECK(a.area_nrmse <= 0.03, "%s: glottal area RMS error %.3f of "
-                  "the peak <= 0.03", hard[i].name, a.area_nrmse);
+            /* Clean and lossless: the area within 3.5 % (a ramp) or 2 %
+             * of the peak (1.5 % the tips cost, the rest from the one
+             * tissue level per frame beside bright folds, above). */
+            const double tol = hard[i].ramp != 0.0 ? 0.035 : 0.02;
+            CHECK(a.area_nrmse <= tol, "%s: glottal area RMS error %.3f of "
+                  "the peak <= %.3f", hard[i].name, a.area_nrmse, tol);
         }
     }
     free(lmm);

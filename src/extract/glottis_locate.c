@@ -755,25 +755,25 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
  * each profile's ring (4-8 px outside the gap, across) as a fraction of
  * the frame's tissue level, its median over the m sample frames in which
  * the profile is open (at least CAP_MIN_FRAC of them, and 3), averaged
- * over +-CAP_SMOOTH_ROWS profiles; the cap lies CAP_K of the way from
- * the gap's level to it. One tissue level per frame puts the threshold
- * near or above the folds where they are lit far less than the rest
- * (a vignetted end, folds lit unevenly along the glottis); the cap keeps
- * it below them there and leaves it alone where the lighting is even:
- * with the edge at 0.47 of the way it binds only where the folds beside
- * the gap stand out from it by less than 0.47 / CAP_K (0.7) of the
- * clip's contrast. On the BAGLS clips (docs/extract.md, item 9) it moves
- * bagls5 (a slit between folds lit 130-250 along it) and little else;
- * 0.6-0.8 gave the same picture there, 2/3 is the round value between.
+ * over +-CAP_SMOOTH_ROWS profiles; the cap lies at the edge level k
+ * between the gap's level and that ring, as the growth level lies k
+ * between the gap's level and the clip's median ring. So a profile's
+ * threshold is gap + k (min(its ring, the median ring) - gap): from its
+ * own folds where they are lit less than the rest (a vignetted end,
+ * folds lit unevenly along the glottis), from the clip's where they are
+ * brighter (saturated or specular folds; and the BAGLS-style references
+ * take one level per frame). One tissue level per frame alone puts the
+ * threshold near or above dim folds. The gap's level stays the clip's:
+ * on a slit as narrow as the blur a profile's own darkest cells are
+ * greyer than the gap is. docs/extract.md, items 9 and 11.
  * prow: (K + 1) * rows + K floats of scratch. */
-#define CAP_K (2.0 / 3.0)
 #define CAP_MIN_FRAC 0.25
 #define CAP_SMOOTH_ROWS 8
 static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
-                      float *prow)
+                      double k, float *prow)
 {
     const size_t rows = g->rows;
-    double capk = CAP_K;
+    double capk = k;
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("CAPK"))
         capk = atof(getenv("CAPK"));
@@ -904,7 +904,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     }
     g->lev = lev;
     if (st == GLS_OK)
-        learn_cap(g, K, &r, prow);
+        learn_cap(g, K, &r, k, prow);
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("NOSTATIC"))
         K = 0;
