@@ -30,6 +30,9 @@ gls_test(test_glottis)
 set_tests_properties(test_glottis PROPERTIES TIMEOUT 600)
 add_test(NAME test_glottis_stability COMMAND test_glottis stability)
 set_tests_properties(test_glottis_stability PROPERTIES SKIP_RETURN_CODE 77)
+# Issue 10's bars on the real clips with reference masks (video-ref).
+gls_test(test_glottis_ref)
+set_tests_properties(test_glottis_ref PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 gls_test(test_glottis_draw)
 # The sampling kernels are private: the test sees src/.
 gls_test(test_glottis_sample)

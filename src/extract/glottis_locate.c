@@ -529,52 +529,6 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
     return GLS_OK;
 }
 
-/* The best candidate b and the other changing candidates that lie on
- * its axis (their centre within a third of its half-width of it, or 3 px;
- * within its length past either end) and are at least a tenth its size: the
- * separate openings of an hourglass glottis, or an anterior slit apart
- * from a posterior chink. Into s->best and s->best_cand. */
-static void merge_collinear(search *s, size_t b)
-{
-    const candidate *c = &s->cand[b];
-    const double A = (double)c->area;
-    const double mx = c->u[0] / A, my = c->u[1] / A;
-    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
-    const double syy = c->u[4] / A - my * my;
-    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
-    const double ux = cos(phi), uy = sin(phi);
-    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
-    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
-    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
-    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
-    uint8_t *take = (uint8_t *)s->t1; /* per candidate */
-    for (size_t k = 0; k < s->ncand; k++) {
-        const candidate *o = &s->cand[k];
-        const double oa = (double)o->area;
-        const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
-        const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
-        take[k] = k == b ||
-                  (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
-                   fabs(along) <= 2.0 * half_len &&
-                   fabs(across) <= fmax(3.0, 0.35 * half_wid) &&
-                   oa >= 0.1 * A);
-#ifdef GLS_GLOTTIS_DEBUG
-        if (take[k] && k != b && getenv("GLS_DEBUG"))
-            fprintf(stderr, "merge cand %zu (area %zu change %.2f elong %.1f) along %.1f across %.1f (half len %.1f wid %.1f)\n", k, o->area, o->change, o->elong, along, across, half_len, half_wid);
-#endif
-        if (take[k] && k != b) {
-            for (int q = 0; q < 6; q++)
-                s->best_cand.m[q] += o->m[q];
-            s->best_cand.score += o->score;
-        }
-    }
-    const int32_t *slot_of = (const int32_t *)s->queue; /* from scoring */
-    for (size_t i = 0; i < s->np; i++) {
-        const int32_t l = s->label[i];
-        s->best[i] = l >= 0 && slot_of[l] >= 0 && take[slot_of[l]];
-    }
-}
-
 /* Principal axis (unit vector) and its across spread (px, RMS) of the
  * unweighted moments u of a component of area A. */
 static void axis_of(const double *u, double A, double *ux, double *uy,
@@ -589,6 +543,92 @@ static void axis_of(const double *u, double A, double *ux, double *uy,
     const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
     *spread = sqrt(fmax(0.0, 0.5 * tr - sqrt(fmax(0.0, 0.25 * tr * tr - det))));
 }
+
+/* How closely a separate opening must follow the glottis (merge_collinear). */
+#define MERGE_MIN_CORR 0.5
+
+/* The correlation over the sample frames of the dark-pixel counts of
+ * candidates a and b at the current level (0 if either never changes). */
+static double count_corr(const search *s, size_t a, size_t b)
+{
+    const size_t K = s->K;
+    double sa = 0.0, sb = 0.0;
+    for (size_t j = 0; j < K; j++) {
+        sa += (double)s->counts[a * K + j];
+        sb += (double)s->counts[b * K + j];
+    }
+    const double ma = sa / (double)K, mb = sb / (double)K;
+    double saa = 0.0, sbb = 0.0, sab = 0.0;
+    for (size_t j = 0; j < K; j++) {
+        const double x = (double)s->counts[a * K + j] - ma;
+        const double y = (double)s->counts[b * K + j] - mb;
+        saa += x * x;
+        sbb += y * y;
+        sab += x * y;
+    }
+    return saa > 0.0 && sbb > 0.0 ? sab / sqrt(saa * sbb) : 0.0;
+}
+
+/* The best candidate b and the other changing candidates that lie on
+ * its axis (their centre within a third of its half-width of it, or 3 px;
+ * within its length past either end), are at least a tenth its size and
+ * about as narrow (across spread at most twice b's, plus 1 px, as
+ * extend_by_parents asks of a parent): the separate openings of an
+ * hourglass glottis, or an anterior slit apart from a posterior chink,
+ * and not a wide shadow whose centre happens to lie on the axis; and
+ * that open and close with it: their dark area over the sample frames
+ * correlates with b's by MERGE_MIN_CORR at least (the openings of
+ * bagls557 by 0.89-0.95; the tissue past bagls522's posterior end, dark
+ * while the folds close, by -0.8, and merged under noise of 5 grey
+ * levels when nothing asked for it). Into s->best and s->best_cand, whose score
+ * stays b's own: the levels are compared by their best component alone,
+ * so that neither a level that breaks the glottis into pieces nor a dark
+ * region lying on its axis beyond an end (a shadow past the posterior
+ * commissure, its area stirred by noise) makes a level win. */
+static void merge_collinear(search *s, size_t b)
+{
+    const candidate *c = &s->cand[b];
+    const double A = (double)c->area;
+    const double mx = c->u[0] / A, my = c->u[1] / A;
+    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
+    const double syy = c->u[4] / A - my * my;
+    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
+    const double ux = cos(phi), uy = sin(phi);
+    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
+    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
+    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
+    double bux, buy, bspread;
+    axis_of(c->u, A, &bux, &buy, &bspread);
+    uint8_t *take = (uint8_t *)s->t1; /* per candidate */
+    for (size_t k = 0; k < s->ncand; k++) {
+        const candidate *o = &s->cand[k];
+        const double oa = (double)o->area;
+        const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
+        const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
+        double oux, ouy, ospread;
+        axis_of(o->u, oa, &oux, &ouy, &ospread);
+        take[k] = k == b ||
+                  (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
+                   fabs(along) <= 2.0 * half_len &&
+                   fabs(across) <= fmax(3.0, 0.35 * half_wid) &&
+                   oa >= 0.1 * A && ospread <= 2.0 * bspread + 1.0 &&
+                   count_corr(s, b, k) >= MERGE_MIN_CORR);
+#ifdef GLS_GLOTTIS_DEBUG
+        if (take[k] && k != b && getenv("GLS_DEBUG"))
+            fprintf(stderr, "merge cand %zu (area %zu change %.2f elong %.1f) along %.1f across %.1f (half len %.1f wid %.1f)\n", k, o->area, o->change, o->elong, along, across, half_len, half_wid);
+#endif
+        if (take[k] && k != b)
+            for (int q = 0; q < 6; q++)
+                s->best_cand.m[q] += o->m[q];
+    }
+    const int32_t *slot_of = (const int32_t *)s->queue; /* from scoring */
+    for (size_t i = 0; i < s->np; i++) {
+        const int32_t l = s->label[i];
+        s->best[i] = l >= 0 && slot_of[l] >= 0 && take[slot_of[l]];
+    }
+}
+
 
 /* The glottis's measured extent, not the chosen level's: a level deep
  * enough to separate the gap from its surround also cuts off its faint
