@@ -529,52 +529,6 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
     return GLS_OK;
 }
 
-/* The best candidate b and the other changing candidates that lie on
- * its axis (their centre within a third of its half-width of it, or 3 px;
- * within its length past either end) and are at least a tenth its size: the
- * separate openings of an hourglass glottis, or an anterior slit apart
- * from a posterior chink. Into s->best and s->best_cand. */
-static void merge_collinear(search *s, size_t b)
-{
-    const candidate *c = &s->cand[b];
-    const double A = (double)c->area;
-    const double mx = c->u[0] / A, my = c->u[1] / A;
-    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
-    const double syy = c->u[4] / A - my * my;
-    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
-    const double ux = cos(phi), uy = sin(phi);
-    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
-    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
-    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
-    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
-    uint8_t *take = (uint8_t *)s->t1; /* per candidate */
-    for (size_t k = 0; k < s->ncand; k++) {
-        const candidate *o = &s->cand[k];
-        const double oa = (double)o->area;
-        const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
-        const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
-        take[k] = k == b ||
-                  (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
-                   fabs(along) <= 2.0 * half_len &&
-                   fabs(across) <= fmax(3.0, 0.35 * half_wid) &&
-                   oa >= 0.1 * A);
-#ifdef GLS_GLOTTIS_DEBUG
-        if (take[k] && k != b && getenv("GLS_DEBUG"))
-            fprintf(stderr, "merge cand %zu (area %zu change %.2f elong %.1f) along %.1f across %.1f (half len %.1f wid %.1f)\n", k, o->area, o->change, o->elong, along, across, half_len, half_wid);
-#endif
-        if (take[k] && k != b) {
-            for (int q = 0; q < 6; q++)
-                s->best_cand.m[q] += o->m[q];
-            s->best_cand.score += o->score;
-        }
-    }
-    const int32_t *slot_of = (const int32_t *)s->queue; /* from scoring */
-    for (size_t i = 0; i < s->np; i++) {
-        const int32_t l = s->label[i];
-        s->best[i] = l >= 0 && slot_of[l] >= 0 && take[slot_of[l]];
-    }
-}
-
 /* Principal axis (unit vector) and its across spread (px, RMS) of the
  * unweighted moments u of a component of area A. */
 static void axis_of(const double *u, double A, double *ux, double *uy,
@@ -589,6 +543,92 @@ static void axis_of(const double *u, double A, double *ux, double *uy,
     const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
     *spread = sqrt(fmax(0.0, 0.5 * tr - sqrt(fmax(0.0, 0.25 * tr * tr - det))));
 }
+
+/* How closely a separate opening must follow the glottis (merge_collinear). */
+#define MERGE_MIN_CORR 0.5
+
+/* The correlation over the sample frames of the dark-pixel counts of
+ * candidates a and b at the current level (0 if either never changes). */
+static double count_corr(const search *s, size_t a, size_t b)
+{
+    const size_t K = s->K;
+    double sa = 0.0, sb = 0.0;
+    for (size_t j = 0; j < K; j++) {
+        sa += (double)s->counts[a * K + j];
+        sb += (double)s->counts[b * K + j];
+    }
+    const double ma = sa / (double)K, mb = sb / (double)K;
+    double saa = 0.0, sbb = 0.0, sab = 0.0;
+    for (size_t j = 0; j < K; j++) {
+        const double x = (double)s->counts[a * K + j] - ma;
+        const double y = (double)s->counts[b * K + j] - mb;
+        saa += x * x;
+        sbb += y * y;
+        sab += x * y;
+    }
+    return saa > 0.0 && sbb > 0.0 ? sab / sqrt(saa * sbb) : 0.0;
+}
+
+/* The best candidate b and the other changing candidates that lie on
+ * its axis (their centre within a third of its half-width of it, or 3 px;
+ * within its length past either end), are at least a tenth its size and
+ * about as narrow (across spread at most twice b's, plus 1 px, as
+ * extend_by_parents asks of a parent): the separate openings of an
+ * hourglass glottis, or an anterior slit apart from a posterior chink,
+ * and not a wide shadow whose centre happens to lie on the axis; and
+ * that open and close with it: their dark area over the sample frames
+ * correlates with b's by MERGE_MIN_CORR at least (the openings of
+ * bagls557 by 0.89-0.95; the tissue past bagls522's posterior end, dark
+ * while the folds close, by -0.8, and merged under noise of 5 grey
+ * levels when nothing asked for it). Into s->best and s->best_cand, whose score
+ * stays b's own: the levels are compared by their best component alone,
+ * so that neither a level that breaks the glottis into pieces nor a dark
+ * region lying on its axis beyond an end (a shadow past the posterior
+ * commissure, its area stirred by noise) makes a level win. */
+static void merge_collinear(search *s, size_t b)
+{
+    const candidate *c = &s->cand[b];
+    const double A = (double)c->area;
+    const double mx = c->u[0] / A, my = c->u[1] / A;
+    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
+    const double syy = c->u[4] / A - my * my;
+    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
+    const double ux = cos(phi), uy = sin(phi);
+    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
+    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
+    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
+    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
+    double bux, buy, bspread;
+    axis_of(c->u, A, &bux, &buy, &bspread);
+    uint8_t *take = (uint8_t *)s->t1; /* per candidate */
+    for (size_t k = 0; k < s->ncand; k++) {
+        const candidate *o = &s->cand[k];
+        const double oa = (double)o->area;
+        const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
+        const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
+        double oux, ouy, ospread;
+        axis_of(o->u, oa, &oux, &ouy, &ospread);
+        take[k] = k == b ||
+                  (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
+                   fabs(along) <= 2.0 * half_len &&
+                   fabs(across) <= fmax(3.0, 0.35 * half_wid) &&
+                   oa >= 0.1 * A && ospread <= 2.0 * bspread + 1.0 &&
+                   count_corr(s, b, k) >= MERGE_MIN_CORR);
+#ifdef GLS_GLOTTIS_DEBUG
+        if (take[k] && k != b && getenv("GLS_DEBUG"))
+            fprintf(stderr, "merge cand %zu (area %zu change %.2f elong %.1f) along %.1f across %.1f (half len %.1f wid %.1f)\n", k, o->area, o->change, o->elong, along, across, half_len, half_wid);
+#endif
+        if (take[k] && k != b)
+            for (int q = 0; q < 6; q++)
+                s->best_cand.m[q] += o->m[q];
+    }
+    const int32_t *slot_of = (const int32_t *)s->queue; /* from scoring */
+    for (size_t i = 0; i < s->np; i++) {
+        const int32_t l = s->label[i];
+        s->best[i] = l >= 0 && slot_of[l] >= 0 && take[slot_of[l]];
+    }
+}
+
 
 /* The glottis's measured extent, not the chosen level's: a level deep
  * enough to separate the gap from its surround also cuts off its faint
@@ -755,25 +795,25 @@ static int frame_levels(const gls_glottis *g, const glottis_rows *r,
  * each profile's ring (4-8 px outside the gap, across) as a fraction of
  * the frame's tissue level, its median over the m sample frames in which
  * the profile is open (at least CAP_MIN_FRAC of them, and 3), averaged
- * over +-CAP_SMOOTH_ROWS profiles; the cap lies CAP_K of the way from
- * the gap's level to it. One tissue level per frame puts the threshold
- * near or above the folds where they are lit far less than the rest
- * (a vignetted end, folds lit unevenly along the glottis); the cap keeps
- * it below them there and leaves it alone where the lighting is even:
- * with the edge at 0.47 of the way it binds only where the folds beside
- * the gap stand out from it by less than 0.47 / CAP_K (0.7) of the
- * clip's contrast. On the BAGLS clips (docs/extract.md, item 9) it moves
- * bagls5 (a slit between folds lit 130-250 along it) and little else;
- * 0.6-0.8 gave the same picture there, 2/3 is the round value between.
+ * over +-CAP_SMOOTH_ROWS profiles; the cap lies at the edge level k
+ * between the gap's level and that ring, as the growth level lies k
+ * between the gap's level and the clip's median ring. So a profile's
+ * threshold is gap + k (min(its ring, the median ring) - gap): from its
+ * own folds where they are lit less than the rest (a vignetted end,
+ * folds lit unevenly along the glottis), from the clip's where they are
+ * brighter (saturated or specular folds; and the BAGLS-style references
+ * take one level per frame). One tissue level per frame alone puts the
+ * threshold near or above dim folds. The gap's level stays the clip's:
+ * on a slit as narrow as the blur a profile's own darkest cells are
+ * greyer than the gap is. docs/extract.md, items 9 and 11.
  * prow: (K + 1) * rows + K floats of scratch. */
-#define CAP_K (2.0 / 3.0)
 #define CAP_MIN_FRAC 0.25
 #define CAP_SMOOTH_ROWS 8
 static void learn_cap(gls_glottis *g, size_t K, const glottis_rows *r,
-                      float *prow)
+                      double k, float *prow)
 {
     const size_t rows = g->rows;
-    double capk = CAP_K;
+    double capk = k;
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("CAPK"))
         capk = atof(getenv("CAPK"));
@@ -904,7 +944,7 @@ gls_status glottis_learn_levels(gls_glottis *g, gls_diag *diag)
     }
     g->lev = lev;
     if (st == GLS_OK)
-        learn_cap(g, K, &r, prow);
+        learn_cap(g, K, &r, k, prow);
 #ifdef GLS_GLOTTIS_DEBUG
     if (getenv("NOSTATIC"))
         K = 0;
