@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "glissando/glottis.h"
+#include "glissando/signal.h"
 #include "glissando/video.h"
 #include "testutil.h"
 
@@ -62,22 +63,6 @@ static double rms_diff(const double *a, const double *b, size_t n)
     for (size_t k = 0; k < n; k++)
         s += (a[k] - b[k]) * (a[k] - b[k]);
     return sqrt(s / (double)n);
-}
-
-static double correlation(const double *a, const double *b, size_t n)
-{
-    double ma = 0.0, mb = 0.0;
-    for (size_t k = 0; k < n; k++) {
-        ma += a[k] / (double)n;
-        mb += b[k] / (double)n;
-    }
-    double saa = 0.0, sbb = 0.0, sab = 0.0;
-    for (size_t k = 0; k < n; k++) {
-        saa += (a[k] - ma) * (a[k] - ma);
-        sbb += (b[k] - mb) * (b[k] - mb);
-        sab += (a[k] - ma) * (b[k] - mb);
-    }
-    return saa > 0.0 && sbb > 0.0 ? sab / sqrt(saa * sbb) : 0.0;
 }
 
 /* A uniform deviate in (0, 1) from a 64-bit LCG (reproducible). */
@@ -139,7 +124,9 @@ static void check_clip(const char *dir, const char *name)
         double w[MAX_FRAMES];
         for (size_t k = 0; k < s.n; k++)
             w[k] = s.left_px[k] + s.right_px[k];
-        const double r = correlation(s.area_px2, ref.area, s.n);
+        double r = 0.0;
+        if (gls_signal_correlation(s.area_px2, ref.area, s.n, &r) != GLS_OK)
+            r = 0.0; /* a constant area tracks nothing */
         const double nrmse = rms_diff(s.area_px2, ref.area, s.n) / peak;
         const double ew = rms_diff(w, width, s.n);
         const double el = rms_diff(s.left_px, ref.left, s.n);

@@ -530,9 +530,10 @@ static gls_status plan_profiles(gls_glottis *g, search *s, const candidate *c)
 }
 
 /* Principal axis (unit vector) and its across spread (px, RMS) of the
- * unweighted moments u of a component of area A. */
+ * unweighted moments u of a component of area A; var (may be NULL)
+ * receives the variances along and across it. */
 static void axis_of(const double *u, double A, double *ux, double *uy,
-                    double *spread)
+                    double *spread, double var[2])
 {
     const double mx = u[0] / A, my = u[1] / A;
     const double sxx = u[2] / A - mx * mx, sxy = u[3] / A - mx * my;
@@ -541,7 +542,12 @@ static void axis_of(const double *u, double A, double *ux, double *uy,
     *ux = cos(phi);
     *uy = sin(phi);
     const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
-    *spread = sqrt(fmax(0.0, 0.5 * tr - sqrt(fmax(0.0, 0.25 * tr * tr - det))));
+    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
+    *spread = sqrt(fmax(0.0, 0.5 * tr - disc));
+    if (var) {
+        var[0] = 0.5 * tr + disc;
+        var[1] = 0.5 * tr - disc;
+    }
 }
 
 /* How closely a separate opening must follow the glottis (merge_collinear). */
@@ -590,16 +596,10 @@ static void merge_collinear(search *s, size_t b)
     const candidate *c = &s->cand[b];
     const double A = (double)c->area;
     const double mx = c->u[0] / A, my = c->u[1] / A;
-    const double sxx = c->u[2] / A - mx * mx, sxy = c->u[3] / A - mx * my;
-    const double syy = c->u[4] / A - my * my;
-    const double phi = 0.5 * atan2(2.0 * sxy, sxx - syy);
-    const double ux = cos(phi), uy = sin(phi);
-    const double tr = sxx + syy, det = sxx * syy - sxy * sxy;
-    const double disc = sqrt(fmax(0.0, 0.25 * tr * tr - det));
-    const double half_len = sqrt(3.0 * (0.5 * tr + disc));
-    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, 0.5 * tr - disc)));
-    double bux, buy, bspread;
-    axis_of(c->u, A, &bux, &buy, &bspread);
+    double ux, uy, bspread, var[2];
+    axis_of(c->u, A, &ux, &uy, &bspread, var);
+    const double half_len = sqrt(3.0 * var[0]);
+    const double half_wid = fmax(4.0, sqrt(3.0 * fmax(0.0, var[1])));
     uint8_t *take = (uint8_t *)s->t1; /* per candidate */
     for (size_t k = 0; k < s->ncand; k++) {
         const candidate *o = &s->cand[k];
@@ -607,7 +607,7 @@ static void merge_collinear(search *s, size_t b)
         const double dx = o->u[0] / oa - mx, dy = o->u[1] / oa - my;
         const double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
         double oux, ouy, ospread;
-        axis_of(o->u, oa, &oux, &ouy, &ospread);
+        axis_of(o->u, oa, &oux, &ouy, &ospread, NULL);
         take[k] = k == b ||
                   (o->change >= MIN_AREA_CHANGE && o->score > 0.0 &&
                    fabs(along) <= 2.0 * half_len &&
@@ -658,7 +658,7 @@ static void extend_by_parents(const gls_glottis *g, search *s, size_t lv_best)
     if (nb < MIN_AREA_PX)
         return;
     double bux, buy, bspread;
-    axis_of(u, (double)nb, &bux, &buy, &bspread);
+    axis_of(u, (double)nb, &bux, &buy, &bspread, NULL);
     const double mx = u[0] / (double)nb, my = u[1] / (double)nb;
     double band = 0.0, smin = INFINITY, smax = -INFINITY;
     for (size_t i = 0; i < np; i++)
@@ -686,7 +686,7 @@ static void extend_by_parents(const gls_glottis *g, search *s, size_t lv_best)
             break;
         const candidate *c = &s->cand[top];
         double ux, uy, spread;
-        axis_of(c->u, (double)c->area, &ux, &uy, &spread);
+        axis_of(c->u, (double)c->area, &ux, &uy, &spread, NULL);
         if (c->change < MIN_AREA_CHANGE || c->elong < MIN_ELONGATION ||
             !(c->score > 0.0) || fabs(ux * buy - uy * bux) > sin(PARENT_DEG * M_PI / 180.0) ||
             spread > 2.0 * bspread + 1.0)
