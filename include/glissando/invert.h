@@ -165,9 +165,7 @@ typedef struct {
     int ps_resolution;
 } gls_invert_options;
 
-/* gls_invert_options.observable. */
-#define GLS_OBSERVABLE_EDGE 0
-#define GLS_OBSERVABLE_GAP 1
+/* gls_invert_options.observable: GLS_OBSERVABLE_* (glissando/model.h). */
 /* gls_invert_options.ps_resolution (and the result's, without _AUTO). */
 #define GLS_PS_RESOLUTION_AUTO 0
 

@@ -88,12 +88,39 @@ void gls_model_rhs(const gls_model_params *p, gls_theta theta,
                    const gls_drive *drive, int mass_rate_term,
                    const double y[GLS_STATE_DIM], double dydt[GLS_STATE_DIM]);
 
-/* Returns the observable of SPEC §1 for one side: the distance of the
- * lower mass's edge from the glottal midline, max(0, a01/(2l) + x1), in m. */
+/* What of the model a camera's trajectory is compared with (SPEC §1,
+ * "Observable"): the per-side gap seen from above, the narrower of the two
+ * masses' openings (the default), or the seed's lower-mass edge. */
+typedef enum {
+    GLS_OBSERVABLE_LOWER = 0, /* max(0, a01/(2l) + x1): the seed's */
+    GLS_OBSERVABLE_GAP = 1    /* max(0, min(a01/(2l) + x1, a02/(2l) + x2)) */
+} gls_observable;
+
+/* The former name of GLS_OBSERVABLE_LOWER. */
+#define GLS_OBSERVABLE_EDGE GLS_OBSERVABLE_LOWER
+
+/* Returns "gap" or "lower" for an observable (NULL for another value). */
+const char *gls_observable_name(int observable);
+
+/* Sets *out to the observable named name ("gap", "lower"; "edge" is taken
+ * for "lower"). Returns GLS_OK or GLS_EINVAL. */
+gls_status gls_observable_parse(const char *name, int *out);
+
+/* Returns the lower mass's edge distance from the glottal midline for one
+ * side, max(0, a01/(2l) + x1), in m (the seed's observable). */
 double gls_model_edge_m(const gls_model_params *p, double x1_m);
 
 /* Returns the same for the upper mass, max(0, a02/(2l) + x2), in m. */
 double gls_model_edge2_m(const gls_model_params *p, double x2_m);
+
+/* Returns the per-side gap of SPEC §1, max(0, min(a01/(2l) + x1,
+ * a02/(2l) + x2)), in m: the side's share of SH95 Eq. 10's a_min over l. */
+double gls_model_gap_m(const gls_model_params *p, double x1_m, double x2_m);
+
+/* Returns observable (GLS_OBSERVABLE_*) of one side with mass displacements
+ * x1_m, x2_m, in m. */
+double gls_model_observe_m(const gls_model_params *p, int observable,
+                           double x1_m, double x2_m);
 
 /* Glottal areas of state y (m^2): the lower a1, the upper a2 (each can be
  * negative when the folds overlap) and a_min of SH95 Eq. 10. */

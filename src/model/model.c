@@ -3,6 +3,7 @@
 #include "glissando/model.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "model/model_impl.h"
 
@@ -99,6 +100,36 @@ double gls_model_edge_m(const gls_model_params *p, double x1_m)
 double gls_model_edge2_m(const gls_model_params *p, double x2_m)
 {
     return fmax(0.0, 0.5 * p->a02_m2 / p->l_m + x2_m);
+}
+
+double gls_model_gap_m(const gls_model_params *p, double x1_m, double x2_m)
+{
+    return fmin(gls_model_edge_m(p, x1_m), gls_model_edge2_m(p, x2_m));
+}
+
+double gls_model_observe_m(const gls_model_params *p, int observable,
+                           double x1_m, double x2_m)
+{
+    return observable == GLS_OBSERVABLE_GAP ? gls_model_gap_m(p, x1_m, x2_m)
+                                            : gls_model_edge_m(p, x1_m);
+}
+
+const char *gls_observable_name(int observable)
+{
+    return observable == GLS_OBSERVABLE_GAP     ? "gap"
+           : observable == GLS_OBSERVABLE_LOWER ? "lower"
+                                                : NULL;
+}
+
+gls_status gls_observable_parse(const char *name, int *out)
+{
+    if (name && strcmp(name, "gap") == 0)
+        *out = GLS_OBSERVABLE_GAP;
+    else if (name && (strcmp(name, "lower") == 0 || strcmp(name, "edge") == 0))
+        *out = GLS_OBSERVABLE_LOWER;
+    else
+        return GLS_EINVAL;
+    return GLS_OK;
 }
 
 gls_areas gls_model_areas(const gls_model_params *p,
