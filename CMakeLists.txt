@@ -148,6 +148,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/gaps.c
   src/inversion/uncertainty.c
   src/inversion/rest.c
+  src/inversion/stationary.c
 )
 set(GLS_FIGURES_SOURCES
   src/figures/figure.c

@@ -20,7 +20,9 @@ typedef struct {
     int side;     /* index into side_names, or -1: both sides when
                      present, else the one there is */
     int have_hop; /* --hop given (else the method's default) */
-    int observable; /* index into observable_names */
+    const char *observable; /* --observable: gap, lower (edge); NULL: the
+                               recording's stated one, else the default */
+    int fit_kind; /* index into fit_kind_names: GLS_FIT_KIND_* */
     int ps_resolution; /* index into ps_resolution_names: GLS_PS_RESOLUTION_* */
     gls_invert_options options;
     gls_signal_options analysis;
@@ -29,8 +31,8 @@ typedef struct {
 /* --side's choices, in the order of gls_invert_side (glissando/invert_traj.h). */
 static const char *const side_names[] = {"left", "right", "mean", NULL};
 
-/* --observable's choices, in the order of GLS_OBSERVABLE_*. */
-static const char *const observable_names[] = {"edge", "gap", NULL};
+/* --fit-kind's choices, in the order of GLS_FIT_KIND_*. */
+static const char *const fit_kind_names[] = {"auto", "stationary", "time-dependent", NULL};
 /* --ps-resolution's choices, in the order of GLS_PS_RESOLUTION_*. */
 static const char *const ps_resolution_names[] = {"auto", "window", "cycles", NULL};
 
@@ -49,6 +51,38 @@ static const char invert_description[] =
     "model's f0 and envelope, the tension factor Q, the subglottal pressure\n"
     "(and its sliding mean), the masses m1, m2 (g) and stiffnesses k1, k2, kc\n"
     "(N/m) of the fitted model (k = k0 Q, m = m0 / Q).\n";
+
+/* One rest opening in mm^2 within +-50 from text (the whole of it) into
+ * *m2. Returns 0, or -1 if it is not one. */
+static int rest_value(const char *text, const char *end_at, double *m2)
+{
+    char *end = NULL;
+    const double v = strtod(text, &end);
+    if (end == text || end != end_at || !(fabs(v) <= 50.0))
+        return -1;
+    /* Divided, not multiplied by 1e-6: 5 gives the standard 5e-6 to the
+     * last bit (which the similarity tables key on). */
+    *m2 = v / 1e6;
+    return 0;
+}
+
+/* --rest-opening A or A01:A02 into o. Returns 0, or -1 with the error
+ * printed. */
+static int parse_rest(const char *text, gls_invert_options *o)
+{
+    const char *colon = strchr(text, ':');
+    const char *end = text + strlen(text);
+    double a01, a02;
+    if (colon ? rest_value(text, colon, &a01) || rest_value(colon + 1, end, &a02)
+              : rest_value(text, end, &a01)) {
+        cli_error("--rest-opening '%s': give fit, a rest opening A or A01:A02 in "
+                  "mm^2 within +-50", text);
+        return -1;
+    }
+    o->rest_opening_m2 = a01;
+    o->rest_opening_a02_m2 = colon ? a02 : a01;
+    return 0;
+}
 
 /* Parses and checks the command line before any work. Returns
  * CLI_CONTINUE or the exit code. */
@@ -71,14 +105,19 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "both); default: both sides jointly (Q, q_asym, Ps) when the "
          "recording has both, else the one it has"), .choices = side_names},
         {CLI_OPTION("--rest-opening", CLI_OPT_STRING, &a->rest, "A0",
-         "the rest opening a01 = a02 (mm^2, both sides): fit (default; fast "
-         "method: fitted to the closed phase) or a number (<= 0: closed or "
-         "pressed at rest); paper: the standard 5 unless given")},
-        {CLI_OPTION("--observable", CLI_OPT_CHOICE, &a->observable, "O",
-         "what of the model is compared: edge (default, SPEC: the lower "
-         "mass's edge) or gap (the narrower of the two masses' openings, as "
-         "seen from above; an experiment, docs/inversion.md)"),
-         .choices = observable_names},
+         "the rest openings (mm^2, both sides together; <= 0: closed or "
+         "pressed at rest): fit (default: a01 and, with the gap observable, "
+         "a02 fitted, one constant each), A (a01 = a02 = A) or A01:A02")},
+        {CLI_OPTION("--observable", CLI_OPT_STRING, &a->observable, "O",
+         "what of the model the trajectory is: gap (default, what a camera "
+         "sees from above: each fold's most medial point) or lower (the "
+         "seed's lower-mass edge); default: the recording's observable= "
+         "metadata if it states one")},
+        {CLI_OPTION("--fit-kind", CLI_OPT_CHOICE, &a->fit_kind, "K",
+         "auto (default: stationary when an analysis frame holds fewer than "
+         "two whole cycles, else time-dependent, keeping the stationary fit "
+         "where it matches better), stationary or time-dependent"),
+         .choices = fit_kind_names},
         {CLI_OPTION("--ps-resolution", CLI_OPT_CHOICE, &a->ps_resolution, "R",
          "fast: how finely Ps(t) follows the recording: auto "
          "(default: the window envelope, three analysis windows, with Ps/Q "
@@ -128,7 +167,12 @@ static int parse_args(int argc, char **argv, invert_args *a)
         return CLI_USAGE;
     }
     a->options.fast.max_passes = (unsigned)passes;
-    a->options.observable = a->observable;
+    a->options.fit_kind = a->fit_kind;
+    if (a->observable &&
+        gls_observable_parse(a->observable, &a->options.observable) != GLS_OK) {
+        cli_error("--observable '%s': give gap or lower", a->observable);
+        return CLI_USAGE;
+    }
     a->options.ps_resolution = a->ps_resolution;
     a->options.paper.max_iterations = (unsigned)iterations;
     if (!a->input || !a->output) {
@@ -137,18 +181,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     }
     if (invert_parse_method(a->method, &a->options.method) != CLI_OK)
         return CLI_USAGE;
-    if (a->rest && strcmp(a->rest, "fit") != 0) {
-        char *end = NULL;
-        const double v = strtod(a->rest, &end);
-        if (end == a->rest || *end || !(fabs(v) <= 50.0)) {
-            cli_error("--rest-opening '%s': give fit or a rest opening in mm^2 "
-                      "within +-50", a->rest);
-            return CLI_USAGE;
-        }
-        /* Divided, not multiplied by 1e-6: 5 gives the standard 5e-6 to
-         * the last bit (which the similarity tables key on). */
-        a->options.rest_opening_m2 = v / 1e6;
-    }
+    if (a->rest && strcmp(a->rest, "fit") != 0 && parse_rest(a->rest, &a->options) != 0)
+        return CLI_USAGE;
     const cli_path paths[] = {
         CLI_IN("TRAJ.csv", a->input),
         CLI_OUT("-o", a->output),
@@ -222,6 +256,14 @@ int cmd_invert(int argc, char **argv)
         cli_diag_error(st, &diag, NULL);
         return CLI_DATA;
     }
+    const char *stated = gls_traj_meta(traj, "observable");
+    if (!a.observable && stated &&
+        gls_observable_parse(stated, &a.options.observable) != GLS_OK) {
+        cli_error("%s: observable=%s: the recording states an observable glissando "
+                  "does not know (gap, lower); give --observable", a.input, stated);
+        gls_traj_free(traj);
+        return CLI_DATA;
+    }
     const char *side = NULL;
     gls_invert_result *res = NULL;
     int rc = run_inversion(&a, traj, &side, &res);
@@ -252,6 +294,9 @@ int cmd_invert(int argc, char **argv)
                 "written, %zu of %zu frames flagged (flags column)\n", a.method,
                 res->status, flagged, res->nframes);
     }
+    if (rc == CLI_OK && res->limit_cycle != 1)
+        fprintf(stderr, "glissando: warning: %s: %s; the fit may describe a state "
+                "the model cannot hold\n", a.input, res->limit_text);
     if (rc == CLI_OK && res->reach)
         fprintf(stderr, "glissando: warning: %s: %s (docs/inversion.md, \"The model's "
                 "reach\")\n", a.input, res->reach_text);

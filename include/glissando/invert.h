@@ -163,7 +163,31 @@ typedef struct {
      * amplitudes says the recording changes faster; _WINDOW or _CYCLES
      * force one. */
     int ps_resolution;
+    /* The upper mass's rest opening a02 (m^2, both sides together): NaN
+     * (the default) fits it beside a01 (one constant per recording; with
+     * the gap observable) or, when rest_opening_m2 is given, takes a02 =
+     * a01; a number fixes it (with rest_opening_m2 given too). With the
+     * lower observable a02 = a01 (the seed's). */
+    double rest_opening_a02_m2;
+    /* Stationary (constant parameters) or time-dependent:
+     * GLS_FIT_KIND_AUTO (the default) fits a recording with fewer than
+     * GLS_FIT_STATIONARY_CYCLES whole cycles per analysis frame
+     * stationary, any other time-dependent, and keeps the stationary fit
+     * where it matches the recording better; _STATIONARY or
+     * _TIME_DEPENDENT force one. */
+    int fit_kind;
 } gls_invert_options;
+
+/* gls_invert_options.fit_kind and gls_invert_result.fit_kind. */
+#define GLS_FIT_KIND_AUTO 0
+#define GLS_FIT_KIND_STATIONARY 1
+#define GLS_FIT_KIND_TIME_DEPENDENT 2
+/* Fewer whole cycles than this in an analysis frame cannot resolve a
+ * change of the parameters: the fit is stationary. */
+#define GLS_FIT_STATIONARY_CYCLES 2.0
+/* "auto", "stationary", "time_dependent" for GLS_FIT_KIND_* (NULL
+ * beyond). */
+const char *gls_invert_fit_kind_name(int kind);
 
 /* gls_invert_options.observable: GLS_OBSERVABLE_* (glissando/model.h). */
 /* gls_invert_options.ps_resolution (and the result's, without _AUTO). */
@@ -280,6 +304,25 @@ typedef struct {
      * envelope with Ps / Q assumed to change slowly, or cycle by cycle;
      * 0 when the method does not choose (the paper method). */
     int ps_resolution;
+    /* The upper mass's rest opening (m^2) the model ran with (a02; the
+     * lower's is rest_opening_m2), and 95 % intervals of both (NaN where
+     * given or not computed) with the correlation of their estimates. */
+    double rest_opening_a02_m2;
+    double rest_a01_lo_m2, rest_a01_hi_m2, rest_a02_lo_m2, rest_a02_hi_m2;
+    double rest_a01_a02_corr;
+    /* GLS_FIT_KIND_STATIONARY (one frame: constant Q, Ps, q_asym, a01,
+     * a02) or _TIME_DEPENDENT, and why that kind was kept, in words. */
+    int fit_kind;
+    char fit_kind_text[200];
+    /* The recording's whole opening-to-opening cycles, and per analysis
+     * frame (NaN for a stationary fit without frames). */
+    size_t whole_cycles;
+    double cycles_per_frame;
+    /* 1 if the fitted state was checked as a self-sustained oscillation
+     * (it persists, with a margin from the pressed limit), 0 if it exists
+     * only as a transient or at the limit (limit_text says which). */
+    int limit_cycle;
+    char limit_text[200];
 } gls_invert_result;
 
 /* gls_invert_result.ps_resolution: the 150 ms window's envelope with a
@@ -321,6 +364,23 @@ void gls_invert_result_free(gls_invert_result *r);
 gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
                       gls_invert_result **out, gls_diag *diag);
 
+/* Fits constant Q, Ps, q_asym and rest openings a01, a02 to the whole
+ * recording in (both sides if in->x_right_m; in->nframes, in->t_s and the
+ * analyzers are not used): the model's steady oscillation, started on its
+ * limit cycle at the fitted phase (docs/inversion.md, "The stationary
+ * fit"). The result has one frame at the recording's middle. Returns
+ * GLS_OK, GLS_ENODATA (no whole opening-to-opening cycle: diag says how
+ * many), GLS_ENOCONV (no steady oscillation of the model matches),
+ * GLS_EINVAL or GLS_ENOMEM. */
+gls_status gls_invert_stationary(const gls_invert_input *in, const gls_invert_options *o,
+                                 gls_invert_result **out, gls_diag *diag);
+
+/* Counts the whole opening-to-opening cycles of x (n samples at fs_hz:
+ * upward crossings of 30 % of its range, with hysteresis) into *whole,
+ * and their frequency (Hz; NaN without a whole cycle) into *f0_hz. */
+void gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *whole,
+                             double *f0_hz);
+
 /* Returns the left/right phase difference (degrees, positive: the right
  * side leads) of the recording (left, right; res->n samples each) at the
  * frames of res with a measured f0: the median of the cross-correlation
@@ -347,6 +407,9 @@ gls_status gls_invert_analyzer_alloc(gls_invert_analyzer **out, double fs_hz,
 
 /* Frees a; NULL is allowed. */
 void gls_invert_analyzer_free(gls_invert_analyzer *a);
+
+/* The analysis window a uses (s). */
+double gls_invert_analyzer_window_s(const gls_invert_analyzer *a);
 
 /* The knot times for an n-sample recording: the analysis frames, extended
  * at the frame spacing towards both ends. Returns a pointer owned by a and

@@ -49,8 +49,10 @@ typedef enum {
     GLS_PARAMS_KC_RIGHT,   /* kc_right_N_per_m (N/m) */
     /* Always written (after the right side's, if any): the rest opening
      * the model ran with, fitted or given (constant over the recording): */
-    GLS_PARAMS_A0,         /* a0_mm2: a01 = a02, both sides (m^2) */
-    GLS_PARAMS_XI0,        /* xi0_mm: rest half-width a0 / (2 l) (m) */
+    GLS_PARAMS_A0,         /* a0_mm2: a01, the lower mass's, both sides (m^2) */
+    GLS_PARAMS_XI0,        /* xi0_mm: its rest half-width a01 / (2 l) (m) */
+    GLS_PARAMS_A02,        /* a02_mm2: the upper mass's rest opening (m^2) */
+    GLS_PARAMS_XI02,       /* xi02_mm: its rest half-width a02 / (2 l) (m) */
     /* 95 % intervals (issue 12; nan at unfitted frames; absent after a
      * method that computes none, the paper method): */
     GLS_PARAMS_Q_LO,       /* Q_lo */

@@ -268,3 +268,8 @@ gls_status gls_invert_analyzer_local(void *user, const double *x, size_t n,
     }
     return GLS_OK;
 }
+
+double gls_invert_analyzer_window_s(const gls_invert_analyzer *a)
+{
+    return gls_signal_get_options(a->ws).window_s;
+}

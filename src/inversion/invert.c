@@ -24,7 +24,7 @@ static double now_s(void)
 
 void gls_invert_result_free(gls_invert_result *r) { free(r); }
 
-static gls_invert_result *result_alloc(size_t nframes, size_t n, int two_sided)
+gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_sided)
 {
     /* Per frame: 9 columns, then the verdict's phase errors and the four
      * interval bounds (eight on two sides). */
@@ -278,6 +278,13 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
             gls__invert_lr_phase_deg(w, w->x_model, w->x_model_r, w->n_model);
     }
     gls__rest_report(w, res);
+    res->rest_opening_a02_m2 = w->mp.a02_m2;
+    res->rest_a01_lo_m2 = res->rest_a01_hi_m2 = NAN;
+    res->rest_a02_lo_m2 = res->rest_a02_hi_m2 = NAN;
+    res->rest_a01_a02_corr = NAN;
+    res->fit_kind = GLS_FIT_KIND_TIME_DEPENDENT;
+    res->cycles_per_frame = NAN;
+    gls__invert_limit_check(w, res);
     res->simulations = w->simulations;
     res->rk4_steps = gls_rk4_get_stats(w->rk4).steps + gls_rk4_get_stats(w->warm_rk4).steps;
     static const struct {
@@ -314,7 +321,7 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     if (st != GLS_OK)
         return st;
     gls_invert_work w;
-    gls_invert_result *res = result_alloc(in->nframes, in->n, in->x_right_m != NULL);
+    gls_invert_result *res = gls__invert_result_alloc(in->nframes, in->n, in->x_right_m != NULL);
     st = res ? gls__invert_work_alloc(&w, in, o) : GLS_ENOMEM;
     if (st == GLS_OK)
         st = prepare(&w, diag);

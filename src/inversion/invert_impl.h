@@ -322,4 +322,51 @@ gls_status gls__rest_restore(gls_invert_work *w, double a0_m2);
  * res. */
 void gls__rest_report(gls_invert_work *w, gls_invert_result *res);
 
+/* The stationary fit (stationary.c): constant Q, Ps, q_asym, a01, a02 for
+ * the whole recording. */
+typedef struct {
+    size_t n;
+    double fs_hz;
+    const double *x[2];     /* the sides (x[1] NULL: one side) */
+    double *model[2];       /* out: the fitted model's trajectories (n) */
+    int observable;         /* GLS_OBSERVABLE_* */
+    /* Given rest openings (m^2), NaN: fitted (a02 beside a01 with the gap
+     * observable; a02 = a01 with the lower edge, as the seed). */
+    double a01_m2, a02_m2;
+    unsigned steps_per_sample; /* 0: at most 10 us */
+} gls__stationary_input;
+
+typedef struct {
+    double q, ps_pa, q_asym, a01_m2, a02_m2;
+    /* 95 % intervals (NaN where not fitted). */
+    double q_lo, q_hi, ps_lo_pa, ps_hi_pa, q_asym_lo, q_asym_hi;
+    double a01_lo_m2, a01_hi_m2, a02_lo_m2, a02_hi_m2, a01_a02_corr;
+    double f0_hz;            /* the model's frequency as fitted */
+    double f0_exp_hz, f0_model_hz; /* from the openings of recording, model */
+    double amp_exp_m, amp_model_m; /* peaks (left) */
+    double relative_sse;     /* residual over the recording's sum of squares */
+    double correlation[2];
+    double oq_exp[2], oq_model[2];
+    size_t whole_cycles;     /* opening-to-opening cycles of the recording */
+    int limit_cycle;         /* the fitted state checked self-sustained */
+    char limit_text[160];    /* why not ("" if it is) */
+    double y0[GLS_STATE_DIM]; /* the model's state at t = 0 */
+    gls_model_params mp;
+    unsigned steps_per_sample;
+    unsigned long simulations;
+    unsigned long long rk4_steps;
+} gls__stationary;
+
+/* Fits in into *out. Returns GLS_OK, GLS_ENODATA (no whole cycle),
+ * GLS_ENOCONV (no steady oscillation matches) or GLS_ENOMEM. */
+gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary *out,
+                               gls_diag *diag);
+/* The result for nframes frames and n samples (one allocation, zeroed;
+ * invert.c). */
+gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_sided);
+
+/* Checks the fitted time-dependent state as a self-sustained oscillation
+ * (rest.c): res->limit_cycle and res->limit_text. */
+void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res);
+
 #endif

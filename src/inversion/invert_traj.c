@@ -2,6 +2,8 @@
  * the analyzer, gls_invert. */
 #include "glissando/invert_traj.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -75,6 +77,85 @@ static double *side_signal(const gls_traj *t, gls_invert_side side,
     return x;
 }
 
+/* The stationary fit of in into *out, with the reason why into its text;
+ * a recording without a whole cycle is refused with their count. */
+static gls_status fit_stationary(const gls_invert_input *in, const gls_invert_options *o,
+                                 size_t cycles, const char *why, gls_invert_result **out,
+                                 gls_invert_stage *stage, gls_diag *diag)
+{
+    if (stage)
+        *stage = GLS_INVERT_STAGE_FIT;
+    if (cycles < 1) {
+        gls_diag_set(diag, "the recording holds %zu whole opening-to-opening cycles in "
+                     "%.4f s: at least one is needed", cycles, (double)in->n / in->fs_hz);
+        if (stage)
+            *stage = GLS_INVERT_STAGE_ANALYSIS;
+        return GLS_ENODATA;
+    }
+    const gls_status st = gls_invert_stationary(in, o, out, diag);
+    if (st == GLS_OK) {
+        snprintf((*out)->fit_kind_text, sizeof (*out)->fit_kind_text, "%s", why);
+        if (stage)
+            *stage = GLS_INVERT_STAGE_NONE;
+    }
+    return st;
+}
+
+/* The spread of the recording's f0 over the fitted frames of r
+ * ((max - min) / median); INFINITY without two. */
+static double f0_spread(const gls_invert_result *r)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    size_t m = 0;
+    for (size_t k = 0; k < r->nframes; k++) {
+        if (!isfinite(r->q[k]) || !isfinite(r->f0_exp_hz[k]))
+            continue;
+        lo = fmin(lo, r->f0_exp_hz[k]);
+        hi = fmax(hi, r->f0_exp_hz[k]);
+        m++;
+    }
+    return m >= 2 ? (hi - lo) / (0.5 * (hi + lo)) : INFINITY;
+}
+
+/* A time-dependent fit never ends worse than the stationary fit of the
+ * same recording: where the recording's f0 is steady (within
+ * STEADY_F0_SPREAD, so that constant parameters could match it) or the
+ * clip short, the stationary fit too, and the better correlation is
+ * kept. */
+#define STEADY_F0_SPREAD 0.04
+/* A clip of this few cycles is always fitted both ways (it is cheap). */
+#define FEW_CYCLES 16
+static gls_status keep_better(const gls_invert_input *in, const gls_invert_options *o,
+                              gls_invert_result **td, gls_diag *diag)
+{
+    if (!(f0_spread(*td) < STEADY_F0_SPREAD) && (*td)->whole_cycles > FEW_CYCLES)
+        return GLS_OK;
+    gls_invert_result *sr = NULL;
+    gls_diag sd;
+    gls_diag_clear(&sd);
+    if (gls_invert_stationary(in, o, &sr, &sd) != GLS_OK)
+        return GLS_OK;
+    (void)diag;
+    const double rt = (*td)->correlation, rs = sr->correlation;
+    if (rs > rt) {
+        snprintf(sr->fit_kind_text, sizeof sr->fit_kind_text,
+                 "stationary: it matches the recording better than the time-dependent "
+                 "fit (r %.3f against %.3f)", rs, rt);
+        sr->whole_cycles = (*td)->whole_cycles;
+        sr->cycles_per_frame = (*td)->cycles_per_frame;
+        sr->simulations += (*td)->simulations;
+        gls_invert_result_free(*td);
+        *td = sr;
+    } else {
+        const size_t len = strlen((*td)->fit_kind_text);
+        snprintf((*td)->fit_kind_text + len, sizeof (*td)->fit_kind_text - len,
+                 "; better than the stationary fit (r %.3f against %.3f)", rt, rs);
+        (*td)->simulations += sr->simulations;
+        gls_invert_result_free(sr);
+    }
+    return GLS_OK;
+}
+
 gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
                              const double *right, const gls_invert_options *o,
                              const gls_signal_options *analysis,
@@ -97,9 +178,37 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
         sp.hop_s = gls_signal_default_options().hop_s;
         sp.hop_s = gls_invert_method_hop_s(m, &sp);
     }
+    const gls_invert_input whole = {n, fs_hz, left, 0, NULL, NULL, NULL, NULL, right};
+    size_t cycles = 0;
+    double f0_cycles = NAN;
+    gls_invert_count_cycles(left, n, fs_hz, &cycles, &f0_cycles);
+    if (opt.fit_kind == GLS_FIT_KIND_STATIONARY)
+        return fit_stationary(&whole, &opt, cycles, "stationary: asked for", out, stage,
+                              diag);
     gls_invert_analyzer *analyzer = NULL;
     gls_invert_stage at = GLS_INVERT_STAGE_ANALYSIS;
-    gls_status st = gls_invert_analyzer_alloc(&analyzer, fs_hz, n, &sp, diag);
+    gls_diag ad;
+    gls_diag_clear(&ad);
+    gls_status st = gls_invert_analyzer_alloc(&analyzer, fs_hz, n, &sp, &ad);
+    double per_frame = NAN;
+    if (st == GLS_OK)
+        per_frame = f0_cycles * gls_invert_analyzer_window_s(analyzer);
+    const int automatic = opt.fit_kind == GLS_FIT_KIND_AUTO;
+    if (automatic && (st == GLS_ENODATA || (st == GLS_OK && !(per_frame >= GLS_FIT_STATIONARY_CYCLES)))) {
+        /* Too short to resolve a change: constant parameters. */
+        char why[160];
+        if (st == GLS_OK)
+            snprintf(why, sizeof why, "stationary: %.1f whole cycles per analysis frame "
+                     "(fewer than %.0f cannot resolve a change)", per_frame,
+                     GLS_FIT_STATIONARY_CYCLES);
+        else
+            snprintf(why, sizeof why, "stationary: the recording is shorter than an "
+                     "analysis window");
+        gls_invert_analyzer_free(analyzer);
+        return fit_stationary(&whole, &opt, cycles, why, out, stage, diag);
+    }
+    if (st != GLS_OK && diag)
+        *diag = ad;
     if (st == GLS_OK) {
         at = GLS_INVERT_STAGE_FIT;
         size_t nk = 0;
@@ -110,6 +219,18 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
         st = gls_invert(&in, &opt, out, diag);
     }
     gls_invert_analyzer_free(analyzer);
+    if (st == GLS_ENODATA && automatic && cycles >= 1)
+        return fit_stationary(&whole, &opt, cycles,
+                              "stationary: no analysis frame could be fitted "
+                              "time-dependently", out, stage, diag);
+    if (st == GLS_OK) {
+        (*out)->whole_cycles = cycles;
+        (*out)->cycles_per_frame = per_frame;
+        snprintf((*out)->fit_kind_text, sizeof (*out)->fit_kind_text,
+                 "time-dependent: %.1f whole cycles per analysis frame", per_frame);
+        if (automatic)
+            st = keep_better(&whole, &opt, out, diag);
+    }
     if (stage)
         *stage = st == GLS_OK ? GLS_INVERT_STAGE_NONE : at;
     return st;

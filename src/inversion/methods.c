@@ -70,6 +70,8 @@ gls_invert_options gls_invert_default_options(void)
     o.rest_opening_m2 = NAN; /* fitted */
     o.observable = GLS_OBSERVABLE_EDGE; /* SPEC §1 */
     o.ps_resolution = GLS_PS_RESOLUTION_AUTO;
+    o.rest_opening_a02_m2 = NAN; /* fitted beside a01 (gap) or = a01 */
+    o.fit_kind = GLS_FIT_KIND_AUTO;
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;
@@ -79,4 +81,10 @@ const char *gls_invert_ps_resolution_name(int resolution)
 {
     static const char *const names[] = {"auto", "window", "cycles"};
     return resolution >= 0 && resolution <= GLS_PS_RESOLUTION_CYCLES ? names[resolution] : NULL;
+}
+
+const char *gls_invert_fit_kind_name(int kind)
+{
+    static const char *const names[] = {"auto", "stationary", "time_dependent"};
+    return kind >= 0 && kind <= GLS_FIT_KIND_TIME_DEPENDENT ? names[kind] : NULL;
 }

@@ -630,3 +630,68 @@ void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
     }
     reach_report(w, res, scratch);
 }
+
+/* The peak of the left observable over nper periods of period_s of the
+ * warm-up integrator (with its current schedule); -1 if it blew up. */
+static double warm_peak(gls_invert_work *w, double period_s, double nper)
+{
+    const unsigned long steps = (unsigned long)ceil(nper * period_s / w->h);
+    double pk = 0.0;
+    for (unsigned long i = 0; i < steps; i++) {
+        if (gls_rk4_advance(w->warm_rk4, 1) != GLS_OK)
+            return -1.0;
+        const double *y = gls_rk4_state(w->warm_rk4);
+        pk = fmax(pk, gls_model_observe_m(&w->mp, w->o->observable,
+                                          y[GLS_IDX(0, GLS_STATE_X1)],
+                                          y[GLS_IDX(0, GLS_STATE_X2)]));
+    }
+    return pk;
+}
+
+/* Is the oscillation at the most pressed fitted knot self-sustained? By
+ * the table, a knot whose u lies beyond half of the pressed limit's is
+ * far from it; nearer, the knot's constant parameters are simulated from
+ * the limit cycle for LIMIT_PERIODS and must keep their peak (a decaying
+ * transient near the limit loses it). */
+#define LIMIT_PERIODS 150
+#define LIMIT_DECAY 0.02
+void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res)
+{
+    res->limit_cycle = 1;
+    res->limit_text[0] = '\0';
+    size_t worst = SIZE_MAX;
+    double worst_frac = 0.0;
+    for (size_t k = 0; k < w->nk; k++) {
+        if (!w->usable[k])
+            continue;
+        double lo, hi;
+        const double p = w->ps[k] / w->q[k];
+        gls_similarity_rest_reach(w->sim, p, &lo, &hi);
+        const double a0 = fmin(w->mp.a01_m2, w->mp.a02_m2);
+        const double frac = isfinite(lo) && lo < 0.0 && a0 < 0.0 ? a0 / lo : 0.0;
+        if (frac > worst_frac) {
+            worst_frac = frac;
+            worst = k;
+        }
+    }
+    if (worst == SIZE_MAX || worst_frac < 0.5 || !w->have_limit)
+        return;
+    const double q = w->q[worst], ps = w->ps[worst], qa = w->qa[worst];
+    if (gls_schedule_update(w->warm_sched, &q, &ps, &qa, NULL) != GLS_OK)
+        return;
+    gls_rk4_set_schedule(w->warm_rk4, w->warm_sched);
+    gls_rk4_reset(w->warm_rk4, 0.0, w->y_limit);
+    const double period = 1.0 / gls__invert_knot_f0(w, worst);
+    (void)warm_peak(w, period, 20);
+    const double a = warm_peak(w, period, 10);
+    (void)warm_peak(w, period, LIMIT_PERIODS - 40);
+    const double b = warm_peak(w, period, 10);
+    if (!(a > 0.0) || !(b > (1.0 - LIMIT_DECAY) * a)) {
+        res->limit_cycle = 0;
+        snprintf(res->limit_text, sizeof res->limit_text,
+                 "the fitted state at %.3f s does not persist as a limit cycle "
+                 "(its peak falls from %.3g to %.3g mm in %d periods): a decaying "
+                 "transient near the pressed limit", w->in->t_s[worst], a * 1e3,
+                 fmax(b, 0.0) * 1e3, LIMIT_PERIODS - 20);
+    }
+}

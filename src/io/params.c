@@ -40,6 +40,8 @@ static const struct {
     [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
     [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
     [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_A02] = {"a02_mm2", "%.5f", UNIT_MM2},
+    [GLS_PARAMS_XI02] = {"xi02_mm", "%.6f", UNIT_MILLI},
     [GLS_PARAMS_Q_LO] = {"Q_lo", "%.6f", UNIT_SI},
     [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
     [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
@@ -156,6 +158,10 @@ static double value_at(const gls_invert_result *r, const gls_model_params *p,
         return r->rest_opening_m2;
     case GLS_PARAMS_XI0:
         return 0.5 * r->rest_opening_m2 / p->l_m;
+    case GLS_PARAMS_A02:
+        return r->rest_opening_a02_m2;
+    case GLS_PARAMS_XI02:
+        return 0.5 * r->rest_opening_a02_m2 / p->l_m;
     case GLS_PARAMS_Q_LO:
         return r->q_lo ? r->q_lo[k] : NAN;
     case GLS_PARAMS_Q_HI:
@@ -241,8 +247,10 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     if (!fp || !r || !info || !info->source || !info->side || !info->method)
         return GLS_EINVAL;
     const gls_model_params p = gls_model_params_standard();
-    fprintf(fp, "# glissando invert: time-dependent two-mass model fitted to %s"
-                " (%s side%s)\n", info->source, info->side,
+    fprintf(fp, "# glissando invert: %s two-mass model fitted to %s"
+                " (%s side%s)\n",
+            r->fit_kind == GLS_FIT_KIND_STATIONARY ? "stationary" : "time-dependent",
+            info->source, info->side,
             strcmp(info->side, "both") == 0 ? "s" : "");
     fprintf(fp, "# side=%s\n", info->side);
     for (size_t i = 0; i < info->nmeta; i++)
@@ -258,10 +266,19 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
     if (r->two_sided)
         fprintf(fp, "# both sides fitted: Q is the left side's, Q_right = Q "
                     "q_asym the right side's (and their masses, stiffnesses)\n");
-    fprintf(fp, "# rest opening: a0_mm2 (a01 = a02, both sides) %s, one value "
-                "for the recording; xi0_mm = a0 / (2 l), the edge's distance "
+    fprintf(fp, "# rest openings: a0_mm2 (the lower mass's, a01) and a02_mm2 (the "
+                "upper's), both sides together, %s, constant over the recording; "
+                "xi0_mm = a01 / (2 l), xi02_mm = a02 / (2 l), the edges' distances "
                 "from the midline at rest (negative: pressed)\n",
-            r->rest_fitted ? "fitted to the closed phase" : "as given");
+            r->rest_fitted ? "fitted" : "as given");
+    const char *obs = gls_observable_name(r->observable);
+    fprintf(fp, "# observable=%s\n", obs ? obs : "lower");
+    const char *kind = gls_invert_fit_kind_name(r->fit_kind);
+    if (kind && r->fit_kind != GLS_FIT_KIND_AUTO)
+        fprintf(fp, "# fit_kind=%s\n# fit_kind_reason=%s\n", kind, r->fit_kind_text);
+    if (r->fit_kind == GLS_FIT_KIND_STATIONARY)
+        fprintf(fp, "# stationary fit: one row, the constant parameters over the whole "
+                    "recording (its middle's time)\n");
     if (r->ps_resolution == GLS_PS_RESOLUTION_WINDOW)
         fprintf(fp, "# Ps at the window envelope's resolution (three analysis "
                     "windows, 150 ms at fmin 80 Hz): Ps/Q assumed to change slowly "

@@ -27,6 +27,24 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
         cJSON_AddNumberToObject(j, "rest_half_width_mm", 0.5 * r->rest_opening_m2 / l_m * 1e3);
         cJSON_AddBoolToObject(j, "rest_opening_fitted", r->rest_fitted);
     }
+    if (isfinite(r->rest_opening_a02_m2)) {
+        cJSON_AddNumberToObject(j, "rest_opening_a02_mm2", r->rest_opening_a02_m2 * 1e6);
+        cJSON_AddNumberToObject(j, "rest_half_width_a02_mm",
+                                0.5 * r->rest_opening_a02_m2 / l_m * 1e3);
+    }
+    const double iv[2][2] = {{r->rest_a01_lo_m2, r->rest_a01_hi_m2},
+                             {r->rest_a02_lo_m2, r->rest_a02_hi_m2}};
+    static const char *const iv_keys[2] = {"rest_opening_a01_interval_mm2",
+                                           "rest_opening_a02_interval_mm2"};
+    for (int i = 0; i < 2; i++) {
+        if (!isfinite(iv[i][0]) || !isfinite(iv[i][1]))
+            continue;
+        cJSON *a = cJSON_AddArrayToObject(j, iv_keys[i]);
+        cJSON_AddItemToArray(a, cJSON_CreateNumber(iv[i][0] * 1e6));
+        cJSON_AddItemToArray(a, cJSON_CreateNumber(iv[i][1] * 1e6));
+    }
+    if (isfinite(r->rest_a01_a02_corr))
+        cJSON_AddNumberToObject(j, "rest_openings_estimate_correlation", r->rest_a01_a02_corr);
     static const char *const keys[2][2] = {
         {"open_quotient_exp_left", "open_quotient_model_left"},
         {"open_quotient_exp_right", "open_quotient_model_right"}};
@@ -39,8 +57,19 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
     }
     /* The model's reach (docs/inversion.md): always the verdict and the
      * floor; the warning and what tripped it when beyond. */
-    cJSON_AddStringToObject(j, "observable",
-                            r->observable == GLS_OBSERVABLE_GAP ? "gap" : "edge");
+    const char *obs = gls_observable_name(r->observable);
+    cJSON_AddStringToObject(j, "observable", obs ? obs : "lower");
+    const char *kind = gls_invert_fit_kind_name(r->fit_kind);
+    if (kind && r->fit_kind != GLS_FIT_KIND_AUTO) {
+        cJSON_AddStringToObject(j, "fit_kind", kind);
+        cJSON_AddStringToObject(j, "fit_kind_reason", r->fit_kind_text);
+    }
+    cJSON_AddNumberToObject(j, "whole_cycles", (double)r->whole_cycles);
+    if (isfinite(r->cycles_per_frame))
+        cJSON_AddNumberToObject(j, "cycles_per_frame", r->cycles_per_frame);
+    cJSON_AddBoolToObject(j, "limit_cycle", r->limit_cycle == 1);
+    if (r->limit_cycle != 1)
+        cJSON_AddStringToObject(j, "limit_cycle_warning", r->limit_text);
     /* How finely Ps(t) was resolved, and what the window assumed. */
     if (r->ps_resolution == GLS_PS_RESOLUTION_WINDOW ||
         r->ps_resolution == GLS_PS_RESOLUTION_CYCLES) {
