@@ -73,6 +73,11 @@ gls_cli_test(test_cli_invert_rest)
 gls_cli_test(test_cli_invert_asym)
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})
+# The contour clips through two independent conversions (import-contours
+# and tests/contours_medial.py, which needs NumPy) against the fit's bars;
+# every real video clip, extracted and inverted or refused by its cycles.
+gls_cli_test(test_cli_real_contours ${GLS_SHARED_DATA} "${GLS_PYTHON}")
+gls_cli_test(test_cli_real_clips ${GLS_SHARED_DATA} "${GLS_PYTHON}")
 gls_cli_test(test_cli_invert_reach ${GLS_SHARED_DATA} synthetic)
 # Its real-data part (FD003_pre), as a test of its own.
 add_test(NAME test_cli_invert_reach_real
