@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "glissando/camera.h"
+#include "glissando/invert.h"
 #include "glissando/io.h"
 #include "glissando/plot.h"
 #include "glissando/simulate.h"
@@ -17,7 +18,10 @@
 typedef struct {
     double duration_s, fs_hz, rate_hz, q[2], ps[2], q_asym, warmup_s;
     double noise_mm, quant_mm;
-    double a0_mm2; /* rest opening a01 = a02 (mm^2; may be <= 0: pressed) */
+    double a0_mm2; /* rest opening a01 (mm^2; may be <= 0: pressed) */
+    double a02_mm2; /* the upper mass's, a02 (mm^2); NaN: a01's */
+    const char *observable_text; /* --observable: gap, lower */
+    int observable; /* GLS_OBSERVABLE_* */
     unsigned long seed;
     const char *ramp, *schedule, *output;
     int theta; /* index into theta_names */
@@ -34,7 +38,8 @@ static const char *const theta_names[] = {"hard", "smooth", NULL};
 static gls_model_params model_params(const simulate_args *a)
 {
     gls_model_params p = gls_model_params_standard();
-    p.a01_m2 = p.a02_m2 = a->a0_mm2 / 1e6; /* 5 -> the standard to the bit */
+    p.a01_m2 = a->a0_mm2 / 1e6; /* 5 -> the standard to the bit */
+    p.a02_m2 = isfinite(a->a02_mm2) ? a->a02_mm2 / 1e6 : p.a01_m2;
     return p;
 }
 
@@ -99,6 +104,15 @@ static int check_args(simulate_args *a)
         cli_error("--a0 %g must be a rest opening within +-50 mm^2", a->a0_mm2);
         return CLI_USAGE;
     }
+    if (!isnan(a->a02_mm2) && !(fabs(a->a02_mm2) <= 50.0)) {
+        cli_error("--a02 %g must be a rest opening within +-50 mm^2", a->a02_mm2);
+        return CLI_USAGE;
+    }
+    if (a->observable_text &&
+        gls_observable_parse(a->observable_text, &a->observable) != GLS_OK) {
+        cli_error("--observable '%s': give gap or lower", a->observable_text);
+        return CLI_USAGE;
+    }
     if (a->warmup_s < 0.0) {
         cli_error("--warmup %g must be >= 0", a->warmup_s);
         return CLI_USAGE;
@@ -136,6 +150,8 @@ static int parse_args(int argc, char **argv, simulate_args *a)
     a->ps[0] = a->ps[1] = 8.0;
     a->q_asym = 1.0;
     a->a0_mm2 = gls_model_params_standard().a01_m2 * 1e6;
+    a->a02_mm2 = NAN;
+    a->observable = gls_invert_default_options().observable;
     a->warmup_s = 0.2;
     a->seed = 1;
     a->ramp = "linear";
@@ -166,8 +182,15 @@ static int parse_args(int argc, char **argv, simulate_args *a)
          "right/left tension ratio (default 1: symmetric)"),
          .seen = &a->have_qasym},
         {CLI_OPTION("--a0", CLI_OPT_DOUBLE, &a->a0_mm2, "MM2",
-         "rest opening a01 = a02, both sides together, mm^2 (default 5; "
-         "0 closed, negative pressed)")},
+         "rest opening a01 of the lower masses, both sides together, mm^2 "
+         "(default 5; 0 closed, negative pressed); also a02 unless --a02")},
+        {CLI_OPTION("--a02", CLI_OPT_DOUBLE, &a->a02_mm2, "MM2",
+         "rest opening a02 of the upper masses, mm^2 (default: --a0's; "
+         "smaller: convergent, larger: divergent)")},
+        {CLI_OPTION("--observable", CLI_OPT_STRING, &a->observable_text, "O",
+         "what left_mm/right_mm are: gap (default, the per-side gap a camera "
+         "sees from above, the narrower of the two masses' openings) or "
+         "lower (the lower mass's edge, the seed's)")},
         {CLI_OPTION("--warmup", CLI_OPT_DOUBLE, &a->warmup_s, "S",
          "seconds simulated before t = 0 and discarded, so the recording "
          "starts in steady oscillation (default 0.2)")},
@@ -213,12 +236,12 @@ static gls_status write_csv(const char *path, const simulate_args *a,
                             const gls_simulate_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
 {
-    enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 8 };
+    enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 10 };
     const size_t n = out->n;
     const gls_model_params p = model_params(a);
     char(*lines)[LINE_CAP] = malloc(NLINES * sizeof *lines);
-    double *block = n <= SIZE_MAX / sizeof(double) / 9
-                        ? malloc(9 * n * sizeof *block)
+    double *block = n <= SIZE_MAX / sizeof(double) / 11
+                        ? malloc(11 * n * sizeof *block)
                         : NULL;
     if (!lines || !block) {
         free(lines);
@@ -266,11 +289,16 @@ static gls_status write_csv(const char *path, const simulate_args *a,
     LINE("d2_mm=%.6g", p.d2_m * 1e3);
     LINE("l_mm=%.6g", p.l_m * 1e3);
     LINE("a0_mm2=%.6g", p.a01_m2 * 1e6);
-    LINE("columns: left_mm/right_mm lower-mass edge distance from the midline "
-         "(the observable, with camera noise if asked); *_upper_mm upper-mass "
-         "edges; area1/area2 lower/upper glottal areas, negative while the "
-         "folds overlap; glottal_area = max(0, a_min); flow = glottal volume "
-         "flow");
+    LINE("a02_mm2=%.6g", p.a02_m2 * 1e6);
+    LINE("observable=%s", gls_observable_name(a->observable));
+    LINE("columns: left_mm/right_mm the observable (%s), with camera noise if "
+         "asked; *_lower_mm and *_upper_mm the lower and upper masses' edge "
+         "distances from the midline; area1/area2 lower/upper glottal areas, "
+         "negative while the folds overlap; glottal_area = max(0, a_min); "
+         "flow = glottal volume flow",
+         a->observable == GLS_OBSERVABLE_GAP
+             ? "gap: per side the narrower of the two masses' openings"
+             : "lower: the lower mass's edge distance from the midline");
 #undef LINE
     const char *comments[NLINES];
     for (size_t i = 0; i < nl; i++)
@@ -279,8 +307,8 @@ static gls_status write_csv(const char *path, const simulate_args *a,
     /* The camera's edges (mm) back in m for the trajectory, and the other
      * observables in the file's units. */
     double *side[2] = {block, block + n};
-    double *col[7];
-    for (size_t j = 0; j < 7; j++)
+    double *col[9];
+    for (size_t j = 0; j < 9; j++)
         col[j] = block + (2 + j) * n;
     for (size_t k = 0; k < n; k++) {
         side[0][k] = edge_mm[0][k] * 1e-3;
@@ -292,8 +320,11 @@ static gls_status write_csv(const char *path, const simulate_args *a,
         col[4][k] = fmax(0.0, out->amin_m2[k]) * 1e6;
         col[5][k] = out->flow_m3_per_s[k] * 1e6;
         col[6][k] = out->ps_pa[k] / GLS_PA_PER_CMH2O;
+        col[7][k] = out->edge_m[0][k] * 1e3;
+        col[8][k] = out->edge_m[1][k] * 1e3;
     }
     const gls_traj_column extra[NEXTRA] = {
+        {"left_lower_mm", col[7], "%.6f"},   {"right_lower_mm", col[8], "%.6f"},
         {"left_upper_mm", col[0], "%.6f"},   {"right_upper_mm", col[1], "%.6f"},
         {"area1_mm2", col[2], "%.6f"},       {"area2_mm2", col[3], "%.6f"},
         {"glottal_area_mm2", col[4], "%.6f"}, {"flow_ml_per_s", col[5], "%.4f"},
@@ -412,7 +443,9 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
     }
     for (int side = 0; side < 2 && rc == CLI_OK; side++) {
         for (size_t k = 0; k < out->n; k++)
-            edge_mm[side][k] = out->edge_m[side][k] * 1e3;
+            edge_mm[side][k] = (a->observable == GLS_OBSERVABLE_GAP
+                                    ? fmin(out->edge_m[side][k], out->edge2_m[side][k])
+                                    : out->edge_m[side][k]) * 1e3;
         const gls_status st =
             gls_camera_apply(edge_mm[side], out->n, a->noise_mm, a->quant_mm,
                              a->seed * 2 + (unsigned long)side);

@@ -369,4 +369,10 @@ gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_si
  * (rest.c): res->limit_cycle and res->limit_text. */
 void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res);
 
+/* The recording's camera (rest.c): the noise (m, a Gaussian sigma from
+ * the residual of a 5-point quadratic smoothing) and the pixel (m; 0 if
+ * the positive values sit on no grid) of x (n samples); scratch holds n. */
+double gls__camera_noise(const double *x, size_t n, double *scratch);
+double gls__camera_pixel(const double *x, size_t n, double *scratch);
+
 #endif

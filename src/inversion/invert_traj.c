@@ -88,8 +88,6 @@ static gls_status fit_stationary(const gls_invert_input *in, const gls_invert_op
     if (cycles < 1) {
         gls_diag_set(diag, "the recording holds %zu whole opening-to-opening cycles in "
                      "%.4f s: at least one is needed", cycles, (double)in->n / in->fs_hz);
-        if (stage)
-            *stage = GLS_INVERT_STAGE_ANALYSIS;
         return GLS_ENODATA;
     }
     const gls_status st = gls_invert_stationary(in, o, out, diag);

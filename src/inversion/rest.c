@@ -182,7 +182,7 @@ static void measure_pair(gls_invert_work *w, const double *l, const double *rt,
 
 /* The camera noise (m) of x (n samples): the median absolute residual
  * of a 5-point quadratic smoothing, as a Gaussian sigma; scratch holds n. */
-static double camera_noise(const double *x, size_t n, double *scratch)
+double gls__camera_noise(const double *x, size_t n, double *scratch)
 {
     if (n < 8)
         return 0.0;
@@ -199,7 +199,7 @@ static double camera_noise(const double *x, size_t n, double *scratch)
 /* The pixel of x (n samples, m): the step of the grid that every positive
  * value sits on (within 1e-6 of a step), if the values' smallest gap
  * gives one; else 0. scratch holds n. */
-static double camera_pixel(const double *x, size_t n, double *scratch)
+double gls__camera_pixel(const double *x, size_t n, double *scratch)
 {
     size_t m = 0;
     for (size_t i = 0; i < n; i++)
@@ -231,9 +231,9 @@ static void measure_model(gls_invert_work *w)
     if (!r->cam_signal_off && n >= 8) {
         /* The smoothing residual of the clean model is the signal's share
          * of the recording's: only the rest is the camera's noise. */
-        double sig = camera_noise(w->x_model, n, r->cam);
+        double sig = gls__camera_noise(w->x_model, n, r->cam);
         if (w->x_model_r)
-            sig = fmax(sig, camera_noise(w->x_model_r, n, r->cam));
+            sig = fmax(sig, gls__camera_noise(w->x_model_r, n, r->cam));
         const double v = r->cam_noise_m * r->cam_noise_m - sig * sig -
                          r->cam_quant_m * r->cam_quant_m / 12.0;
         r->cam_sigma_m = sqrt(fmax(0.0, v));
@@ -323,12 +323,12 @@ gls_status gls__rest_start(gls_invert_work *w)
     gls__rest *r = &w->rest;
     const gls_invert_input *in = w->in;
     measure_pair(w, in->x_m, in->x_right_m, in->n, r->oq_exp, r->ci_exp, r->c_exp);
-    double noise = camera_noise(in->x_m, in->n, r->win + r->win_cap);
+    double noise = gls__camera_noise(in->x_m, in->n, r->win + r->win_cap);
     if (in->x_right_m)
-        noise = fmax(noise, camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
+        noise = fmax(noise, gls__camera_noise(in->x_right_m, in->n, r->win + r->win_cap));
     /* The camera to put on the model: the pixel, and the Gaussian part of
      * the noise (the pixel's own, q^2 / 12, taken off). */
-    r->cam_quant_m = camera_pixel(in->x_m, in->n, r->win + r->win_cap);
+    r->cam_quant_m = gls__camera_pixel(in->x_m, in->n, r->win + r->win_cap);
     r->cam_sigma_m = sqrt(fmax(0.0, noise * noise - r->cam_quant_m * r->cam_quant_m / 12.0));
     r->cam_noise_m = noise;
     r->cam_signal_off = 0;

@@ -22,6 +22,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "glissando/camera.h"
 #include "inversion/invert_impl.h"
 
 /* The reference pressure of the shape simulations (Pa). */
@@ -76,7 +77,16 @@ typedef struct {
     unsigned long simulations;
     shape_cycle cyc;              /* scratch cycle */
     double oq_exp[2];             /* the recording's open quotients */
+    double oq_se[2];              /* their standard errors */
+    double oq_weight[2];          /* their weights in the objective */
+    /* The recording's camera: the smoothing residual (m) and the pixel
+     * (m; 0: none), put on the model before its open quotient is
+     * measured, so that both are measured through the same camera. */
+    double cam_noise, cam_quant;
+    double *buf;                  /* 3 n: the model, its camera copy, scratch */
 } stat_ctx;
+
+#define CAMERA_DRAWS 4
 
 /* The fitted timing and amplitude of a shape. */
 typedef struct {
@@ -353,31 +363,54 @@ static void shape_unpack(const stat_ctx *c, const gsl_vector *v, double *u1, dou
     *qa = c->fit_qa ? exp(gsl_vector_get(v, i)) : 1.0;
 }
 
-/* The weight of the open quotients' mismatch in the objective: the sum
- * of squares alone hardly sees how long the folds stay closed (a 0.05
- * longer closed phase costs about 0.002 of the relative sum of squares on
- * a pulse sampled 30 times a cycle), which is what identifies the rest
- * openings; with this weight a 0.05 mismatch per side costs as much as a
- * correlation 0.99 -> 0.985. */
-#define OQ_WEIGHT 2.0
+/* The open quotients' mismatch enters the objective as the second part
+ * of one least-squares criterion: the relative sum of squares is (up to
+ * the recording's scale) sum r^2 / sum x^2, whose noise per sample is
+ * about f / N at the best fit, and the open quotient of each side is
+ * measured with the standard error of its cycles' scatter. So the
+ * mismatch d of side a weighs (f / N) (d / se_a)^2, with f and N from the
+ * start's grid (c->oq_weight), and se_a at least OQ_SE_MIN (a clip of two
+ * cycles tells little of its scatter). The sum of squares alone hardly
+ * sees how long the folds stay closed, which is what identifies the rest
+ * openings. */
+#define OQ_SE_MIN 0.01
 
 static double open_quotient(const double *x, size_t n, double fs_hz, const double *tc,
-                            size_t nc, double *scratch);
+                            size_t nc, double *scratch, double *se);
 static size_t recording_openings(const double *x, size_t n, double fs_hz, double *tc,
                                  size_t cap, double *amp);
 
-/* The open quotient of the tabulated cycle of side a (one period, the
- * same definition as the recording's over its cycles). */
-static double cycle_open_quotient(const shape_cycle *sc, int a)
+/* The open quotient of side a of shape sc under timing t as the
+ * recording's camera would show it: the model at the recording's samples,
+ * the camera's Gaussian noise (the recording's smoothing residual less the
+ * clean model's own, the signal's share, and the pixel's) and its pixel
+ * put on it, the mean over CAMERA_DRAWS fixed draws, each measured as the
+ * recording is. */
+static double camera_open_quotient(stat_ctx *c, const shape_cycle *sc, const timing *t, int a)
 {
-    double pk = 0.0;
-    for (size_t i = 0; i < sc->m; i++)
-        pk = fmax(pk, sc->g[a][i]);
-    const double lev = GLS_SIMILARITY_OQ_LEVEL * pk;
-    size_t open = 0, tot = 0;
-    for (size_t i = 0; (double)i < sc->len; i++, tot++)
-        open += sc->g[a][i] > lev;
-    return tot ? (double)open / (double)tot : NAN;
+    double *mod = c->buf, *cam = c->buf + c->n, *scr = c->buf + 2 * c->n;
+    for (size_t j = 0; j < c->n; j++)
+        mod[j] = t->s * cycle_at(sc->g[a], sc->len, t->f_hz * (double)j / c->fs_hz + t->phase,
+                                 NULL);
+    const double sig = gls__camera_noise(mod, c->n, scr);
+    const double v = c->cam_noise * c->cam_noise - sig * sig - c->cam_quant * c->cam_quant / 12.0;
+    const double sigma = sqrt(fmax(0.0, v));
+    double sum = 0.0;
+    int m = 0;
+    for (int d = 0; d < (sigma > 0.0 ? CAMERA_DRAWS : 1); d++) {
+        memcpy(cam, mod, c->n * sizeof *cam);
+        if (gls_camera_apply(cam, c->n, sigma, c->cam_quant, 7919u * (unsigned long)(d + 1)) !=
+            GLS_OK)
+            continue;
+        double tc[4096], amp;
+        const size_t nc = recording_openings(cam, c->n, c->fs_hz, tc, 4096, &amp);
+        const double oq = open_quotient(cam, c->n, c->fs_hz, tc, nc, scr, NULL);
+        if (isfinite(oq)) {
+            sum += oq;
+            m++;
+        }
+    }
+    return m ? sum / m : NAN;
 }
 
 /* Is a pressed shape's oscillation kept when pressed LIMIT_MARGIN
@@ -419,13 +452,27 @@ static double objective(const gsl_vector *v, void *user)
             sxx += c->x[a][j] * c->x[a][j];
     double f = t.sse / fmax(sxx, 1e-300);
     for (int a = 0; a < c->sides; a++) {
-        const double d = cycle_open_quotient(&c->cyc, a) - c->oq_exp[a];
+        const double d = camera_open_quotient(c, &c->cyc, &t, a) - c->oq_exp[a];
         if (isfinite(d))
-            f += OQ_WEIGHT * d * d;
+            f += c->oq_weight[a] * d * d;
     }
     if (!has_margin(c, u1, u2, qa))
         f += 1.0;
     return f;
+}
+
+/* Whether a signal of range `range` (m) moves beyond its camera's noise
+ * and pixel: a swing of at least 10 noise sigmas and 3 pixels (a still
+ * glottis on a noisy, quantised camera crosses any level by chance). */
+static int moves_beyond_noise(const double *x, size_t n, double range)
+{
+    double *scratch = malloc(n * sizeof *scratch);
+    if (!scratch)
+        return 1;
+    const double noise = gls__camera_noise(x, n, scratch);
+    const double pixel = gls__camera_pixel(x, n, scratch);
+    free(scratch);
+    return range > 10.0 * noise && range > 3.0 * pixel;
 }
 
 /* The recording's cycles: upward crossings of 30 % of the robust range
@@ -440,12 +487,14 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
         hi = fmax(hi, x[j]);
     }
     *amp = hi;
-    if (!(hi > lo))
+    if (!(hi > lo) || !moves_beyond_noise(x, n, hi - lo))
         return 0;
     const double l_lo = lo + 0.15 * (hi - lo), l_mid = lo + 0.3 * (hi - lo),
                  l_hi = lo + 0.45 * (hi - lo);
     size_t nc = 0;
-    int armed = x[0] < l_lo;
+    /* A clip that starts below the middle level may open at once: the
+     * crossing between its first samples counts. */
+    int armed = x[0] < l_mid;
     for (size_t j = 1; j < n; j++) {
         if (x[j] < l_lo)
             armed = 1;
@@ -469,7 +518,7 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
  * between the openings tc (nc); the whole clip against its peak if there
  * is no whole cycle. */
 static double open_quotient(const double *x, size_t n, double fs_hz, const double *tc,
-                            size_t nc, double *scratch)
+                            size_t nc, double *scratch, double *se)
 {
     size_t m = 0;
     for (size_t i = 0; i + 1 < nc || (nc < 2 && i == 0); i++) {
@@ -490,6 +539,15 @@ static double open_quotient(const double *x, size_t n, double fs_hz, const doubl
                 open += fmax(a, b) / fabs(a - b);
         }
         scratch[m++] = open / (double)(j1 - j0);
+    }
+    if (se) {
+        /* The standard error of the cycles' mean (NaN for one cycle). */
+        double mean = 0.0, ss = 0.0;
+        for (size_t i = 0; i < m; i++)
+            mean += scratch[i] / (double)m;
+        for (size_t i = 0; i < m; i++)
+            ss += (scratch[i] - mean) * (scratch[i] - mean);
+        *se = m > 1 ? sqrt(ss / (double)(m - 1) / (double)m) : NAN;
     }
     if (m == 0)
         return NAN;
@@ -836,14 +894,24 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
     double tc[4096];
     const size_t nc = recording_openings(in->x[0], in->n, in->fs_hz, tc, 4096, &c->amp);
     c->f_start = openings_frequency(tc, nc);
+    c->buf = malloc(3 * in->n * sizeof *c->buf);
+    if (!c->buf) {
+        free(c);
+        return GLS_ENOMEM;
+    }
+    c->cam_quant = gls__camera_pixel(in->x[0], in->n, c->buf);
+    for (int a = 0; a < c->sides; a++)
+        c->cam_noise = fmax(c->cam_noise, gls__camera_noise(in->x[a], in->n, c->buf));
     for (int a = 0; a < c->sides; a++) {
         double tca[4096], amp_a, scratch[4096];
         const size_t na = recording_openings(in->x[a], in->n, in->fs_hz, tca, 4096, &amp_a);
-        c->oq_exp[a] = open_quotient(in->x[a], in->n, in->fs_hz, tca, na, scratch);
+        c->oq_exp[a] = open_quotient(in->x[a], in->n, in->fs_hz, tca, na, scratch, &c->oq_se[a]);
+        c->oq_se[a] = isfinite(c->oq_se[a]) ? fmax(c->oq_se[a], OQ_SE_MIN) : OQ_SE_MIN;
     }
     gls_status st = GLS_OK;
     if (!isfinite(c->f_start)) {
         gls_diag_set(diag, "no whole opening-to-opening cycle in the recording");
+        free(c->buf);
         free(c);
         return GLS_ENODATA;
     }
@@ -916,7 +984,13 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
             st = GLS_ENOMEM;
         if (st == GLS_OK) {
             gsl_vector_set_all(v, 0.0);
+            c->oq_weight[0] = c->oq_weight[1] = 0.0;
             shape_grid(c, v);
+            c->have_cont = 0;
+            const double f_grid = objective(v, c);
+            for (int a = 0; a < c->sides; a++)
+                c->oq_weight[a] = f_grid / ((double)c->sides * (double)c->n) /
+                                  (c->oq_se[a] * c->oq_se[a]);
             for (size_t i = 0; i < dim; i++)
                 gsl_vector_set(ss, i, c->fit_qa && i == dim - 1 ? 0.05 : 0.12);
             c->have_cont = 0;
@@ -1003,8 +1077,8 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
             const size_t nm =
                 recording_openings(in->model[a], in->n, in->fs_hz, tcm, 4096, &amp_m);
             double scratch[4096];
-            out->oq_exp[a] = open_quotient(in->x[a], in->n, in->fs_hz, tca, na, scratch);
-            out->oq_model[a] = open_quotient(in->model[a], in->n, in->fs_hz, tcm, nm, scratch);
+            out->oq_exp[a] = open_quotient(in->x[a], in->n, in->fs_hz, tca, na, scratch, NULL);
+            out->oq_model[a] = open_quotient(in->model[a], in->n, in->fs_hz, tcm, nm, scratch, NULL);
             out->amp_model_m = a == 0 ? amp_m : out->amp_model_m;
             if (a == 0)
                 out->f0_model_hz = openings_frequency(tcm, nm);
@@ -1040,6 +1114,7 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
     gsl_vector_free(ss);
     gls_rk4_free(c->rk4);
     gls_schedule_free(c->sched);
+    free(c->buf);
     free(c);
     return st;
 }
