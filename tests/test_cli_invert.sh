@@ -9,7 +9,7 @@ if "$bin" invert "$tmp/rec.csv" -o "$tmp/params.csv" --fit "$tmp/fit.csv" \
      --summary "$tmp/sum.json" 2>"$tmp/err"; then
   head=$(grep -v '^#' "$tmp/params.csv" | head -1)
   # Both sides in the recording: fitted jointly by default.
-  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,Q_right,q_asym,m1_right_g,m2_right_g,k1_right_N_per_m,k2_right_N_per_m,kc_right_N_per_m,a0_mm2,xi0_mm,Q_lo,Q_hi,ps_lo_cmH2O,ps_hi_cmH2O,q_asym_lo,q_asym_hi,Q_right_lo,Q_right_hi,flags"
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,Q_right,q_asym,m1_right_g,m2_right_g,k1_right_N_per_m,k2_right_N_per_m,kc_right_N_per_m,a0_mm2,xi0_mm,a02_mm2,xi02_mm,Q_lo,Q_hi,ps_lo_cmH2O,ps_hi_cmH2O,q_asym_lo,q_asym_hi,Q_right_lo,Q_right_hi,flags"
   [ "$head" = "$want" ] && ok "PARAMS header (both sides)" || bad "PARAMS header: $head"
   [ "$(grep -v '^#' "$tmp/fit.csv" | head -1)" = "time_s,exp_left_mm,model_left_mm,exp_right_mm,model_right_mm" ] \
     && ok "FIT header (both sides)" || bad "FIT header: $(grep -v '^#' "$tmp/fit.csv" | head -1)"
@@ -60,7 +60,7 @@ fi
 
 # One side asked for: the symmetric model, SPEC's columns.
 if "$bin" invert "$tmp/rec.csv" --side left -o "$tmp/p1.csv" --fit "$tmp/f1.csv" 2>"$tmp/err"; then
-  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,a0_mm2,xi0_mm,Q_lo,Q_hi,ps_lo_cmH2O,ps_hi_cmH2O,flags"
+  want="time_s,f0_exp_hz,f0_model_hz,env_exp_mm,env_model_mm,Q,ps_cmH2O,ps_mean_cmH2O,m1_g,m2_g,k1_N_per_m,k2_N_per_m,kc_N_per_m,a0_mm2,xi0_mm,a02_mm2,xi02_mm,Q_lo,Q_hi,ps_lo_cmH2O,ps_hi_cmH2O,flags"
   [ "$(grep -v '^#' "$tmp/p1.csv" | head -1)" = "$want" ] && ok "PARAMS header (--side left)" \
     || bad "PARAMS header (--side left): $(grep -v '^#' "$tmp/p1.csv" | head -1)"
   [ "$(grep -v '^#' "$tmp/f1.csv" | head -1)" = "time_s,exp_mm,model_mm" ] && ok "FIT header (--side left)" \
@@ -157,7 +157,7 @@ expect 2 "side" -- "$tmp/rec.csv" -o "$tmp/out.csv" --side both
 expect 2 "is the input" -- "$tmp/rec.csv" -o "$tmp/rec.csv"
 expect 1 "cannot open" -- "$tmp/none.csv" -o "$tmp/out.csv"
 printf 'time_s,left_mm\n0,0.2\n0.00025,0.2\n0.0005,0.2\n' >"$tmp/short.csv"
-expect 1 "too short to analyse" -- "$tmp/short.csv" -o "$tmp/out.csv"
+expect 1 "no phonation" -- "$tmp/short.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,left_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/flat.csv"
 expect 1 "no phonation" -- "$tmp/flat.csv" -o "$tmp/out.csv"
 awk 'BEGIN{print "time_s,right_mm"; for(i=0;i<1000;i++) printf "%.6f,0.2\n", i/4000}' >"$tmp/right.csv"

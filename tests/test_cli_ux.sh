@@ -378,7 +378,7 @@ item_11() {
   # Ps wobble by 0.1 %, is drawn as a nearly flat line, not across the
   # whole frame (about 600 px; 250 px in the trajectories' f0 panel).
   "$bin" simulate --duration 0.02 --fs 10000 --q 1.5 --ps 10 -o st11.csv 2>/dev/null
-  "$bin" invert st11.csv -o st11p.csv --plot fig11s 2>/dev/null
+  "$bin" invert st11.csv -o st11p.csv --plot fig11s --fit-kind time-dependent 2>/dev/null
   blue='rgb(0%,44.705882%,69.803922%)' verm='rgb(83.529412%,36.862745%,0%)'
   for f in "f0 $blue 2.6 0" "pressure $verm 1.4 0" "trajectories $blue 2.2 420"; do
     set -- $f

@@ -145,8 +145,8 @@ static void check_every_method(const double *x, size_t n, gls_invert_result **fa
               r == NULL && stage == GLS_INVERT_STAGE_INPUT,
           "raw signal: 0 samples refused at the input");
     CHECK(gls_invert_signal(3704.0, 8, x, NULL, NULL, NULL, &r, &stage, &d) != GLS_OK &&
-              r == NULL && stage == GLS_INVERT_STAGE_ANALYSIS,
-          "raw signal: 8 samples (shorter than a window) refused by the analysis");
+              r == NULL && stage != GLS_INVERT_STAGE_NONE && stage != GLS_INVERT_STAGE_INPUT,
+          "raw signal: 8 samples (no whole cycle, shorter than a window) refused");
 }
 
 int main(void)

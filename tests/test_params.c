@@ -139,7 +139,7 @@ static void test_round_trip(void)
             m0.k2_n_per_m * q[k], m0.kc_n_per_m * q[k], q[k] * qa[k], qa[k],
             m0.m1_kg / (q[k] * qa[k]), m0.m2_kg / (q[k] * qa[k]),
             m0.k1_n_per_m * q[k] * qa[k], m0.k2_n_per_m * q[k] * qa[k],
-            m0.kc_n_per_m * q[k] * qa[k], 0.0, 0.0, iv[0][k], iv[1][k], iv[2][k],
+            m0.kc_n_per_m * q[k] * qa[k], 0.0, 0.0, 0.0, 0.0, iv[0][k], iv[1][k], iv[2][k],
             iv[3][k], iv[4][k], iv[5][k], iv[6][k], iv[7][k]};
         for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
             const double got = p->col[c][k];
@@ -155,7 +155,7 @@ static void test_round_trip(void)
         0.5e-6, 0.5e-4, 0.5e-4, 0.5e-8, 0.5e-8, 0.5e-6,
         0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O,
         0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-6, 0.5e-6,
-        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-11, 0.5e-9, 0.5e-6, 0.5e-6,
+        0.5e-9, 0.5e-9, 0.5e-4, 0.5e-4, 0.5e-4, 0.5e-11, 0.5e-9, 0.5e-11, 0.5e-9, 0.5e-6, 0.5e-6,
         0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-5 * GLS_PA_PER_CMH2O, 0.5e-6, 0.5e-6,
         0.5e-6, 0.5e-6};
     for (int c = 0; c < GLS_PARAMS_COLUMNS; c++)

@@ -377,9 +377,11 @@ gls_status gls_invert_stationary(const gls_invert_input *in, const gls_invert_op
 
 /* Counts the whole opening-to-opening cycles of x (n samples at fs_hz:
  * upward crossings of 30 % of its range, with hysteresis) into *whole,
- * and their frequency (Hz; NaN without a whole cycle) into *f0_hz. */
-void gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *whole,
-                             double *f0_hz);
+ * and their frequency (Hz; NaN without a whole cycle) into *f0_hz.
+ * Returns 1 if x moves beyond its camera's noise and pixel (10 noise
+ * sigmas, 3 pixels), else 0 (no cycle is then counted). */
+int gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *whole,
+                            double *f0_hz);
 
 /* Returns the left/right phase difference (degrees, positive: the right
  * side leads) of the recording (left, right; res->n samples each) at the

@@ -513,7 +513,8 @@ def _params_info(source, side, method, carried):
 
 
 def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
-           window=None, hop=None, fmin=80.0, fmax=1000.0):
+           window=None, hop=None, fmin=80.0, fmax=1000.0, observable=None,
+           rest_opening="fit", fit_kind="auto"):
     """Fits the time-dependent two-mass model to a recording (`glissando
     invert`) and returns an InvertResult: Q(t), Ps(t) (cm H2O), the masses
     (g) and stiffnesses (N/m) per analysis frame, the fit and the summary.
@@ -528,9 +529,30 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
     max_iterations: paper's iterations at most. window: analysis window
     (s; None: 4 periods of fmin). hop: frame step (s; None: the method's,
     0.005 s for fast, half the window for paper). fmin, fmax: f0 range
-    (Hz).
+    (Hz). observable: 'gap' (what a camera sees, the default) or 'lower'
+    (the seed's lower-mass edge); None: the recording's stated observable
+    (its observable= metadata), else the default. rest_opening: 'fit'
+    (a01 and, with the gap, a02 fitted), a number A (mm^2: a01 = a02 = A)
+    or a pair (A01, A02). fit_kind: 'auto' (stationary for fewer than two
+    whole cycles per analysis frame), 'stationary' or 'time-dependent'.
     """
     o = lib.gls_invert_default_options()
+    kinds = ("auto", "stationary", "time-dependent")
+    if fit_kind not in kinds:
+        _fail(_EINVAL, "fit_kind '%s': use %s" % (fit_kind, ", ".join(kinds)))
+    o.fit_kind = kinds.index(fit_kind)
+    if rest_opening != "fit":
+        pair = rest_opening if isinstance(rest_opening, (tuple, list)) else (
+            rest_opening, rest_opening)
+        try:
+            a01, a02 = (float(v) for v in pair)
+        except (TypeError, ValueError):
+            a01 = a02 = float("nan")
+        if not (abs(a01) <= 50 and abs(a02) <= 50):
+            _fail(_ERANGE, "rest_opening %r: give 'fit', a rest opening A or "
+                  "(A01, A02) in mm^2 within +-50" % (rest_opening,))
+        o.rest_opening_m2 = a01 / 1e6
+        o.rest_opening_a02_m2 = a02 / 1e6
     m = c_void_p()
     if lib.gls_invert_method_parse(_b(method), byref(m)) != 0:
         _fail(_EINVAL, "method '%s': use %s" % (method, " or ".join(methods())))
@@ -551,6 +573,14 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
                                                       byref(want)) != 0:
         _fail(_EINVAL, "side '%s': use left, right, mean or both" % side)
     with _Traj(x) as tr:
+        stated = lib.gls_traj_meta(tr.ptr, b"observable")
+        name = observable if observable is not None else (
+            _s(stated) if stated else None)
+        if name is not None:
+            obs = c_int()
+            if lib.gls_observable_parse(_b(name), byref(obs)) != 0:
+                _fail(_EINVAL, "observable '%s': give gap or lower" % name)
+            o.observable = obs.value
         res = POINTER(_lib.InvertResult)()
         fitted, stage = c_int(), c_int()
         st = lib.gls_invert_traj(tr.ptr, want.value, byref(o), byref(sp),

@@ -230,7 +230,8 @@ class InvertOptions(Structure):
                 ("rest_opening_m2", c_double),
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
                 ("progress", PROGRESS), ("progress_user", c_void_p),
-                ("observable", c_int), ("ps_resolution", c_int)]
+                ("observable", c_int), ("ps_resolution", c_int),
+                ("rest_opening_a02_m2", c_double), ("fit_kind", c_int)]
 
 
 class InvertResult(Structure):
@@ -263,7 +264,14 @@ class InvertResult(Structure):
                 ("reach", c_uint), ("rest_pressed_limit_m2", c_double),
                 ("open_quotient_floor", c_double),
                 ("ps_median_pa", c_double), ("reach_text", c_char * 512),
-                ("observable", c_int), ("ps_resolution", c_int)]
+                ("observable", c_int), ("ps_resolution", c_int),
+                ("rest_opening_a02_m2", c_double),
+                ("rest_a01_lo_m2", c_double), ("rest_a01_hi_m2", c_double),
+                ("rest_a02_lo_m2", c_double), ("rest_a02_hi_m2", c_double),
+                ("rest_a01_a02_corr", c_double),
+                ("fit_kind", c_int), ("fit_kind_text", c_char * 200),
+                ("whole_cycles", c_size_t), ("cycles_per_frame", c_double),
+                ("limit_cycle", c_int), ("limit_text", c_char * 200)]
 
 
 class ParamsInfo(Structure):
@@ -274,7 +282,7 @@ class ParamsInfo(Structure):
                 ("meta_values", POINTER(c_char_p))]
 
 
-PARAMS_COLUMNS = 30  # GLS_PARAMS_COLUMNS (params.h)
+PARAMS_COLUMNS = 32  # GLS_PARAMS_COLUMNS (params.h)
 
 
 class Params(Structure):
@@ -401,6 +409,7 @@ for _name, _res, _args in [
     ("gls_traj_free", None, [_P(Traj)]),
     ("gls_traj_meta_set", _STATUS, [_P(Traj), c_char_p, c_char_p]),
     ("gls_traj_carried", c_char_p, [_P(Traj), c_char_p]),
+    ("gls_traj_meta", c_char_p, [_P(Traj), c_char_p]),
     ("gls_traj_check", _STATUS, [_P(Traj), _DIAG]),
     ("gls_traj_read", _STATUS, [c_char_p, _P(_P(Traj)), _DIAG]),
     ("gls_traj_write_columns", _STATUS,
@@ -416,6 +425,7 @@ for _name, _res, _args in [
     ("gls_invert_method_name", c_char_p, [c_void_p]),
     ("gls_invert_method_iterations_name", c_char_p, [c_void_p]),
     ("gls_invert_side_parse", _STATUS, [c_char_p, _P(c_int)]),
+    ("gls_observable_parse", _STATUS, [c_char_p, _P(c_int)]),
     ("gls_invert_side_name", c_char_p, [c_int]),
     ("gls_invert_traj", _STATUS,
      [_P(Traj), c_int, _P(InvertOptions), _P(SignalOptions),

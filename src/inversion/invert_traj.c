@@ -80,14 +80,19 @@ static double *side_signal(const gls_traj *t, gls_invert_side side,
 /* The stationary fit of in into *out, with the reason why into its text;
  * a recording without a whole cycle is refused with their count. */
 static gls_status fit_stationary(const gls_invert_input *in, const gls_invert_options *o,
-                                 size_t cycles, const char *why, gls_invert_result **out,
+                                 size_t cycles, int vibrates, const char *why, gls_invert_result **out,
                                  gls_invert_stage *stage, gls_diag *diag)
 {
     if (stage)
         *stage = GLS_INVERT_STAGE_FIT;
     if (cycles < 1) {
-        gls_diag_set(diag, "the recording holds %zu whole opening-to-opening cycles in "
-                     "%.4f s: at least one is needed", cycles, (double)in->n / in->fs_hz);
+        if (!vibrates)
+            gls_diag_set(diag, "no phonation found: the trajectory does not move beyond "
+                         "its camera's noise in %.4f s", (double)in->n / in->fs_hz);
+        else
+            gls_diag_set(diag, "the recording holds %zu whole opening-to-opening cycles "
+                         "in %.4f s: at least one is needed", cycles,
+                         (double)in->n / in->fs_hz);
         return GLS_ENODATA;
     }
     const gls_status st = gls_invert_stationary(in, o, out, diag);
@@ -135,7 +140,7 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
         return GLS_OK;
     (void)diag;
     const double rt = (*td)->correlation, rs = sr->correlation;
-    if (rs > rt) {
+    if (rs > rt && sr->flags[0] == 0 && sr->limit_cycle == 1) {
         snprintf(sr->fit_kind_text, sizeof sr->fit_kind_text,
                  "stationary: it matches the recording better than the time-dependent "
                  "fit (r %.3f against %.3f)", rs, rt);
@@ -179,9 +184,9 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
     const gls_invert_input whole = {n, fs_hz, left, 0, NULL, NULL, NULL, NULL, right};
     size_t cycles = 0;
     double f0_cycles = NAN;
-    gls_invert_count_cycles(left, n, fs_hz, &cycles, &f0_cycles);
+    const int vibrates = gls_invert_count_cycles(left, n, fs_hz, &cycles, &f0_cycles);
     if (opt.fit_kind == GLS_FIT_KIND_STATIONARY)
-        return fit_stationary(&whole, &opt, cycles, "stationary: asked for", out, stage,
+        return fit_stationary(&whole, &opt, cycles, vibrates, "stationary: asked for", out, stage,
                               diag);
     gls_invert_analyzer *analyzer = NULL;
     gls_invert_stage at = GLS_INVERT_STAGE_ANALYSIS;
@@ -203,7 +208,7 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
             snprintf(why, sizeof why, "stationary: the recording is shorter than an "
                      "analysis window");
         gls_invert_analyzer_free(analyzer);
-        return fit_stationary(&whole, &opt, cycles, why, out, stage, diag);
+        return fit_stationary(&whole, &opt, cycles, vibrates, why, out, stage, diag);
     }
     if (st != GLS_OK && diag)
         *diag = ad;
@@ -217,10 +222,18 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
         st = gls_invert(&in, &opt, out, diag);
     }
     gls_invert_analyzer_free(analyzer);
-    if (st == GLS_ENODATA && automatic && cycles >= 1)
-        return fit_stationary(&whole, &opt, cycles,
-                              "stationary: no analysis frame could be fitted "
-                              "time-dependently", out, stage, diag);
+    if (st == GLS_ENODATA && automatic && cycles >= 1 && diag &&
+        strstr(diag->message, "no phonation")) {
+        /* The analysis found no voiced frame, the cycles' count a whole
+         * cycle (a clip of one or two cycles): the stationary fit. */
+        gls_diag keep = *diag;
+        const gls_status ss = fit_stationary(&whole, &opt, cycles, vibrates,
+                                             "stationary: no analysis frame could be "
+                                             "fitted time-dependently", out, stage, diag);
+        if (ss == GLS_OK)
+            return ss;
+        *diag = keep;
+    }
     if (st == GLS_OK) {
         (*out)->whole_cycles = cycles;
         (*out)->cycles_per_frame = per_frame;

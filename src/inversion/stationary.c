@@ -578,13 +578,19 @@ static double openings_frequency(const double *tc, size_t nc)
     return period > 0.0 ? 1.0 / period : NAN;
 }
 
-void gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *whole,
-                             double *f0_hz)
+int gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *whole,
+                            double *f0_hz)
 {
     double tc[4096], amp;
     const size_t nc = x && n > 1 ? recording_openings(x, n, fs_hz, tc, 4096, &amp) : 0;
     *whole = nc >= 2 ? nc - 1 : 0;
     *f0_hz = openings_frequency(tc, nc);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t j = 0; x && j < n; j++) {
+        lo = fmin(lo, x[j]);
+        hi = fmax(hi, x[j]);
+    }
+    return n > 7 && hi > lo && moves_beyond_noise(x, n, hi - lo);
 }
 
 /* Nelder-Mead from start v (its step sizes ss) to the best shape. */
@@ -1130,9 +1136,21 @@ static void stationary_verdict(const gls__stationary *st, const gls_invert_optio
         res->flags[0] |= GLS_FRAME_F0_MISFIT;
     if (isfinite(de) && fabs(de) > o->env_bar)
         res->flags[0] |= GLS_FRAME_ENV_MISFIT;
+    if (st->q < o->q_min || st->q > o->q_max)
+        res->flags[0] |= GLS_FRAME_Q_RANGE;
+    /* The pressure table's reach, p = Ps / Q (the amplitude a pressure
+     * within it makes). */
+    const gls_similarity_table *t = gls_similarity_builtin();
+    if (st->ps_pa / st->q > t->p_pa[t->n - 1])
+        res->flags[0] |= GLS_FRAME_AMP_HIGH;
     res->converged = res->flags[0] == 0 && st->limit_cycle;
     res->status[0] = '\0';
-    if (!st->limit_cycle)
+    if (res->flags[0] & (GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH))
+        snprintf(res->status, sizeof res->status, "the recording is beyond the model's "
+                 "reach: %s", res->flags[0] & GLS_FRAME_Q_RANGE
+                                  ? "f0 needs Q outside its range (Q clipped)"
+                                  : "its amplitude needs a pressure beyond the tables'");
+    else if (!st->limit_cycle)
         snprintf(res->status, sizeof res->status, "%s", st->limit_text);
     else if (res->flags[0])
         snprintf(res->status, sizeof res->status,
@@ -1173,7 +1191,7 @@ static void stationary_result(const gls_invert_input *in, const gls_invert_optio
     res->f0_model_hz[0] = st->f0_model_hz;
     res->env_exp_m[0] = st->amp_exp_m;
     res->env_model_m[0] = st->amp_model_m;
-    res->q[0] = st->q;
+    res->q[0] = fmin(fmax(st->q, o->q_min), o->q_max);
     res->ps_pa[0] = res->ps_mean_pa[0] = st->ps_pa;
     res->q_asym[0] = st->q_asym;
     res->q_lo[0] = st->q_lo;
@@ -1231,7 +1249,10 @@ static void stationary_result(const gls_invert_input *in, const gls_invert_optio
     stationary_verdict(st, o, res);
     stationary_reach(st, res);
     snprintf(res->note, sizeof res->note,
-             "stationary fit: constant parameters over the %zu whole cycles", st->whole_cycles);
+             "stationary fit: constant parameters over the %zu whole cycles%s", st->whole_cycles,
+             res->flags[0] & GLS_FRAME_Q_RANGE    ? "; f0 beyond the model's reach (Q clipped)"
+             : res->flags[0] & GLS_FRAME_AMP_HIGH ? "; amplitude above the model's reach"
+                                                  : "");
 }
 
 gls_status gls_invert_stationary(const gls_invert_input *in, const gls_invert_options *o,
@@ -1253,8 +1274,19 @@ gls_status gls_invert_stationary(const gls_invert_input *in, const gls_invert_op
                                 o->steps_per_sample};
     gls__stationary *st = malloc(sizeof *st);
     gls_status rc = st ? gls__stationary_fit(&si, st, diag) : GLS_ENOMEM;
-    if (rc == GLS_OK)
+    if (rc == GLS_OK) {
         stationary_result(in, o, st, res);
+        /* One frame, and it beyond the reach: nothing was fitted. */
+        if (res->flags[0] & (GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH)) {
+            gls_diag_set(diag, "no frame can be fitted: %s (f0 %.4g Hz needs Q %.3g, "
+                         "the reach is %g to %g)",
+                         res->flags[0] & GLS_FRAME_Q_RANGE
+                             ? "f0 is beyond the model's reach"
+                             : "the amplitude is outside the model's reach",
+                         st->f0_exp_hz, st->q, o->q_min, o->q_max);
+            rc = GLS_ENODATA;
+        }
+    }
     free(st);
     if (rc != GLS_OK) {
         gls_invert_result_free(res);
