@@ -518,10 +518,15 @@ int cmd_simulate(int argc, char **argv)
         return CLI_DATA;
     }
     const gls_model_params p = model_params(&a);
-    /* Pressed folds (a0 < 0) start 0.1 mm open, as open ones do, so that
-     * the air can set them going. */
-    o->y0[GLS_IDX(GLS_SIDE_LEFT, GLS_STATE_X1)] += fmax(0.0, -0.5 * p.a01_m2 / p.l_m);
-    o->y0[GLS_IDX(GLS_SIDE_RIGHT, GLS_STATE_X1)] += fmax(0.0, -0.5 * p.a01_m2 / p.l_m);
+    /* Pressed folds (a01 or a02 < 0) start open, both masses, so that the
+     * air can set them going: 0.1 mm as open ones do, 0.3 mm when pressed
+     * (near the pressed limit the rest state and the oscillation coexist,
+     * and a start near rest decays). */
+    const double kick = fmin(p.a01_m2, p.a02_m2) < 0.0 ? 3e-4 : 0.0;
+    for (int side = 0; side < 2; side++) {
+        o->y0[GLS_IDX(side, GLS_STATE_X1)] += fmax(0.0, -0.5 * p.a01_m2 / p.l_m) + kick;
+        o->y0[GLS_IDX(side, GLS_STATE_X2)] += fmax(0.0, -0.5 * p.a02_m2 / p.l_m) + kick;
+    }
     gls_simulate_stats stats;
     o->progress = on_progress;
     st = gls_simulate(&p, s, o, out, &stats, &diag);

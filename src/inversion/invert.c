@@ -279,9 +279,15 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     }
     gls__rest_report(w, res);
     res->rest_opening_a02_m2 = w->mp.a02_m2;
-    res->rest_a01_lo_m2 = res->rest_a01_hi_m2 = NAN;
-    res->rest_a02_lo_m2 = res->rest_a02_hi_m2 = NAN;
-    res->rest_a01_a02_corr = NAN;
+    /* The intervals of the rest openings from the stationary fit that
+     * estimated a02 (rest.c), a01's about where the passes took it. */
+    const gls__rest *rr = &w->rest;
+    const double shift = w->mp.a01_m2 - 0.5 * (rr->a01_lo_m2 + rr->a01_hi_m2);
+    res->rest_a01_lo_m2 = rr->a01_lo_m2 + shift;
+    res->rest_a01_hi_m2 = rr->a01_hi_m2 + shift;
+    res->rest_a02_lo_m2 = rr->a02_lo_m2;
+    res->rest_a02_hi_m2 = rr->a02_hi_m2;
+    res->rest_a01_a02_corr = rr->a12_corr;
     res->fit_kind = GLS_FIT_KIND_TIME_DEPENDENT;
     res->cycles_per_frame = NAN;
     gls__invert_limit_check(w, res);

@@ -55,7 +55,15 @@ void gls__band_ls_inv_diag(gls__band_ls *b, gsl_matrix *z, double *diag);
  * have closed, and per knot the closure (open quotient, closure index) of
  * recording and model, per side and their mean. */
 typedef struct {
-    double a0_m2;              /* current rest opening */
+    double a0_m2;              /* current rest opening a01 (the lower mass's) */
+    /* The upper mass's a02: tied to a01 (the lower edge, as the seed; or
+     * one given rest opening), else a constant of the recording, given or
+     * from the stationary fit of a stretch of it (rest.c, rest_a02). */
+    double a02_m2;
+    int a02_tied;
+    /* 95 % intervals of a01, a02 (NaN: none) and their estimates'
+     * correlation, from that stationary fit. */
+    double a01_lo_m2, a01_hi_m2, a02_lo_m2, a02_hi_m2, a12_corr;
     int fit;                   /* fitted (else fixed) */
     double lo_m2, hi_m2;       /* bracket of the fit */
     double best_a0_m2;         /* with the best pass's parameters (fast) */

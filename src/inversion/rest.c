@@ -77,6 +77,12 @@ gls_status gls__rest_alloc(gls_invert_work *w)
     const gls_invert_options *o = w->o;
     r->fit = o->method == gls_invert_method_fast && !isfinite(o->rest_opening_m2);
     r->a0_m2 = isfinite(o->rest_opening_m2) ? o->rest_opening_m2 : w->mp.a01_m2;
+    /* a02: tied to a01 with the lower edge (the seed's) or a single given
+     * rest opening; given; or, fitted with the gap, tied until the start
+     * estimates it (rest_a02). */
+    r->a02_tied = o->observable != GLS_OBSERVABLE_GAP || !isfinite(o->rest_opening_a02_m2);
+    r->a02_m2 = r->a02_tied ? r->a0_m2 : o->rest_opening_a02_m2;
+    r->a01_lo_m2 = r->a01_hi_m2 = r->a02_lo_m2 = r->a02_hi_m2 = r->a12_corr = NAN;
     r->lo_m2 = -INFINITY;
     r->hi_m2 = INFINITY;
     /* A period at the slowest f0 the analysis reports (50 Hz floor). */
@@ -279,14 +285,32 @@ static double table_closure(const gls_similarity *s, double p_pa)
                      : 0.0);
 }
 
+/* The tables at lower rest opening a01_m2 (a02 tied or the recording's). */
+static void sim_at(gls_invert_work *w, double a01_m2)
+{
+    const gls__rest *r = &w->rest;
+    gls_similarity_set_rest2(w->sim, a01_m2, r->a02_tied ? a01_m2 : r->a02_m2);
+}
+
+/* The reach of a01 (m^2) at knot pressure p_pa (a02 tied or held). */
+static void a01_reach(gls_invert_work *w, double p_pa, double *lo, double *hi)
+{
+    const gls__rest *r = &w->rest;
+    if (r->a02_tied)
+        gls_similarity_rest_reach(w->sim, p_pa, lo, hi);
+    else
+        gls_similarity_rest2_a01_reach(w->sim, p_pa, r->a02_m2, lo, hi);
+}
+
 /* Sets the rest opening everywhere the model reads it: the model's
  * constants (the observable too), both integrators, the tables. */
 static gls_status rest_set(gls_invert_work *w, double a0_m2)
 {
     gls__rest *r = &w->rest;
     r->a0_m2 = a0_m2;
-    w->mp.a01_m2 = w->mp.a02_m2 = a0_m2;
-    gls_similarity_set_rest(w->sim, a0_m2);
+    w->mp.a01_m2 = a0_m2;
+    w->mp.a02_m2 = r->a02_tied ? a0_m2 : r->a02_m2;
+    sim_at(w, a0_m2);
     gls_status st = GLS_OK;
     if (w->rk4)
         st = gls_rk4_set_params(w->rk4, &w->mp, NULL);
@@ -312,10 +336,63 @@ static double median_finite(const double *v, size_t n, double *scratch)
  * rest opening a0 (p from H^-1 at a0); NaN if env is out of reach. */
 static double closure_at(gls_invert_work *w, double a0_m2, double env_m, double *p_pa)
 {
-    gls_similarity_set_rest(w->sim, a0_m2);
+    sim_at(w, a0_m2);
     if (gls_similarity_pressure_for_peak(w->sim, env_m, p_pa) != GLS_OK)
         return NAN;
     return table_closure(w->sim, *p_pa);
+}
+
+/* The stationary fit of REST_A02_PERIODS periods around the middle
+ * knot (a glide changes little over them): a02 for the recording (held by
+ * the passes, which fit a01 from *a01_m2), and both intervals. */
+#define REST_A02_PERIODS 4.0
+static gls_status rest_a02(gls_invert_work *w, double *a01_m2)
+{
+    gls__rest *r = &w->rest;
+    const gls_invert_input *in = w->in;
+    if (!isnan(w->o->rest_opening_a02_m2) || isfinite(w->o->rest_opening_m2))
+        return GLS_EINVAL;
+    size_t km = SIZE_MAX;
+    const double t_mid = 0.5 * (double)(in->n - 1) / in->fs_hz;
+    for (size_t k = 0; k < w->nk; k++)
+        if (isfinite(w->f0_exp[k]) && w->f0_exp[k] > 0.0 &&
+            (km == SIZE_MAX || fabs(in->t_s[k] - t_mid) < fabs(in->t_s[km] - t_mid)))
+            km = k;
+    if (km == SIZE_MAX)
+        return GLS_ENODATA;
+    const double half = 0.5 * REST_A02_PERIODS / w->f0_exp[km];
+    const double j0d = fmax(0.0, (in->t_s[km] - half) * in->fs_hz);
+    const double j1d = fmin((double)in->n, (in->t_s[km] + half) * in->fs_hz);
+    const size_t j0 = (size_t)j0d, j1 = (size_t)j1d;
+    if (j1 <= j0 + 16)
+        return GLS_ENODATA;
+    const size_t m = j1 - j0;
+    double *model = malloc(2 * m * sizeof *model);
+    gls__stationary *st = malloc(sizeof *st);
+    gls_status rc = model && st ? GLS_OK : GLS_ENOMEM;
+    if (rc == GLS_OK) {
+        const gls__stationary_input si = {
+            m, in->fs_hz, {in->x_m + j0, in->x_right_m ? in->x_right_m + j0 : NULL},
+            {model, model + m}, GLS_OBSERVABLE_GAP, NAN, NAN, w->o->steps_per_sample};
+        rc = gls__stationary_fit(&si, st, NULL);
+    }
+    if (rc == GLS_OK && st->limit_cycle && fabs(st->a02_m2) <= 50e-6 &&
+        fabs(st->a01_m2) <= 50e-6) {
+        r->a02_m2 = st->a02_m2;
+        r->a02_tied = 0;
+        r->a01_lo_m2 = st->a01_lo_m2;
+        r->a01_hi_m2 = st->a01_hi_m2;
+        r->a02_lo_m2 = st->a02_lo_m2;
+        r->a02_hi_m2 = st->a02_hi_m2;
+        r->a12_corr = st->a01_a02_corr;
+        *a01_m2 = st->a01_m2;
+        w->simulations += st->simulations;
+    } else if (rc == GLS_OK) {
+        rc = GLS_ENOCONV;
+    }
+    free(model);
+    free(st);
+    return rc;
 }
 
 gls_status gls__rest_start(gls_invert_work *w)
@@ -338,13 +415,6 @@ gls_status gls__rest_start(gls_invert_work *w)
      * median envelope has the median closure index. The index increases
      * with u, and u with a0, so the grid's sign change brackets it. */
     double *scratch = r->c_mod;
-    /* The tables are the lower edge's: with the gap observable the closed
-     * form does not hold, and the passes fit a0 from the standard (the
-     * first pass decides, as after the gate). */
-    if (w->o->observable != GLS_OBSERVABLE_EDGE) {
-        r->gated = 1;
-        return rest_set(w, r->a0_m2);
-    }
     const double c_med = median_finite(r->c_exp, w->nk, scratch);
     const double env_med = median_finite(w->env_exp, w->nk, scratch);
     if (!isfinite(c_med) || !isfinite(env_med))
@@ -357,6 +427,11 @@ gls_status gls__rest_start(gls_invert_work *w)
         r->gated = 1;
         return rest_set(w, r->a0_m2);
     }
+    /* With the gap, a02 beside a01, from the stationary fit of a few
+     * cycles at the middle; its a01 is the start. */
+    double a01_stat;
+    if (w->o->observable == GLS_OBSERVABLE_GAP && rest_a02(w, &a01_stat) == GLS_OK)
+        return rest_set(w, a01_stat);
     double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
     for (int i = 0; i < REST_GRID_N; i++) {
         const double a0 = REST_GRID_LO + (REST_GRID_HI - REST_GRID_LO) * i / (REST_GRID_N - 1);
@@ -379,7 +454,7 @@ gls_status gls__rest_start(gls_invert_work *w)
     /* Inside the pressed limit at the median pressure. */
     double p_med = 0.0, a_lo, a_hi;
     if (isfinite(closure_at(w, best, env_med, &p_med))) {
-        gls_similarity_rest_reach(w->sim, p_med, &a_lo, &a_hi);
+        a01_reach(w, p_med, &a_lo, &a_hi);
         best = fmax(best, REST_MARGIN * a_lo);
     }
     return rest_set(w, best);
@@ -391,11 +466,11 @@ gls_status gls__rest_start(gls_invert_work *w)
 static gls_status remap_knots(gls_invert_work *w, double a0_old, double a0_new)
 {
     for (size_t k = 0; k < w->nk; k++) {
-        gls_similarity_set_rest(w->sim, a0_old);
+        sim_at(w, a0_old);
         const double p_old = w->ps[k] / w->q[k];
         const double h = gls_similarity_peak_m(w->sim, p_old);
         const double f = gls_similarity_f0_hz(w->sim, p_old);
-        gls_similarity_set_rest(w->sim, a0_new);
+        sim_at(w, a0_new);
         double p_new = p_old;
         if (gls_similarity_pressure_for_peak(w->sim, h, &p_new) != GLS_OK)
             p_new = fmin(fmax(p_old, gls_similarity_p_min_pa(w->sim)),
@@ -427,16 +502,16 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
         if (!w->usable[k] || !isfinite(r->c_exp[k]) || !isfinite(r->c_mod[k]))
             continue;
         const double p = w->ps[k] / w->q[k];
-        gls_similarity_set_rest(w->sim, a0 + da);
+        sim_at(w, a0 + da);
         const double c1 = table_closure(w->sim, p);
-        gls_similarity_set_rest(w->sim, a0 - da);
+        sim_at(w, a0 - da);
         const double c0 = table_closure(w->sim, p);
         se += r->c_exp[k] - r->c_mod[k];
         se2 += (r->c_exp[k] - r->c_mod[k]) * (r->c_exp[k] - r->c_mod[k]);
         sg += (c1 - c0) / (2.0 * da);
         m++;
     }
-    gls_similarity_set_rest(w->sim, a0);
+    sim_at(w, a0);
     if (m == 0)
         return GLS_OK;
     const double err = se / (double)m, slope = sg / (double)m;
@@ -472,7 +547,7 @@ gls_status gls__rest_step(gls_invert_work *w, double gain, double *step_m2)
         if (!w->usable[k])
             continue;
         double lo, hi;
-        gls_similarity_rest_reach(w->sim, w->ps[k] / w->q[k], &lo, &hi);
+        a01_reach(w, w->ps[k] / w->q[k], &lo, &hi);
         a_new = fmin(fmax(a_new, REST_MARGIN * lo), REST_MARGIN * hi);
     }
     *step_m2 = a_new - a0;
@@ -485,10 +560,17 @@ gls_status gls__rest_abandon(gls_invert_work *w)
 {
     gls__rest *r = &w->rest;
     const double std = gls_model_params_standard().a01_m2;
-    if (!r->fit || r->a0_m2 == std)
+    if (!r->fit || (r->a0_m2 == std && (r->a02_tied || r->a02_m2 == std)))
         return GLS_ENODATA;
     r->fit = 0;
-    return remap_knots(w, r->a0_m2, std);
+    const double a0_old = r->a0_m2;
+    /* The remap reads the old tables first: tie a02 only for the new. */
+    gls_status st = remap_knots(w, a0_old, std);
+    r->a02_tied = 1;
+    r->a02_m2 = std;
+    if (st == GLS_OK)
+        st = rest_set(w, std);
+    return st;
 }
 
 int gls__rest_converged(const gls_invert_work *w, double step_m2)
@@ -514,12 +596,18 @@ static double median_usable(gls_invert_work *w, const double *v, double *scratch
     return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
 }
 
-/* The lowest open quotient of the rest table: the model's floor at any
- * rest opening (its pressed end). */
-static double open_quotient_floor(void)
+/* The lowest open quotient of the rest tables: the model's floor at any
+ * rest opening (their pressed end; with the gap, over both openings). */
+static double open_quotient_floor(int observable)
 {
-    const gls_similarity_rest_table *t = gls_similarity_rest_builtin();
     double m = INFINITY;
+    if (observable == GLS_OBSERVABLE_GAP) {
+        const gls_similarity_rest2_table *t2 = gls_similarity_rest2_builtin();
+        for (size_t i = 0; i < t2->n1 * t2->n2; i++)
+            if (isfinite(t2->open_quotient[i]))
+                m = fmin(m, t2->open_quotient[i]);
+    }
+    const gls_similarity_rest_table *t = gls_similarity_rest_builtin_obs(observable);
     for (size_t i = 0; i < t->n; i++)
         m = fmin(m, t->open_quotient[i]);
     return m;
@@ -546,10 +634,7 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
     res->reach = 0;
     res->reach_text[0] = '\0';
     res->observable = w->o->observable;
-    /* The tables' floor is the edge's; the gap's is lower (about 0.42,
-     * docs/inversion.md) and not tabulated. */
-    res->open_quotient_floor =
-        w->o->observable == GLS_OBSERVABLE_EDGE ? open_quotient_floor() : NAN;
+    res->open_quotient_floor = open_quotient_floor(w->o->observable);
     /* The pressed limit the fit keeps: REST_MARGIN inside the table's at
      * every fitted knot, so the least pressed of them. */
     double limit = -INFINITY;
@@ -558,7 +643,7 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
         if (!w->usable[k])
             continue;
         double lo, hi;
-        gls_similarity_rest_reach(w->sim, w->ps[k] / w->q[k], &lo, &hi);
+        a01_reach(w, w->ps[k] / w->q[k], &lo, &hi);
         if (isfinite(lo))
             limit = fmax(limit, REST_MARGIN * lo);
         scratch[m++] = w->ps[k];
@@ -666,8 +751,8 @@ void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res)
             continue;
         double lo, hi;
         const double p = w->ps[k] / w->q[k];
-        gls_similarity_rest_reach(w->sim, p, &lo, &hi);
-        const double a0 = fmin(w->mp.a01_m2, w->mp.a02_m2);
+        a01_reach(w, p, &lo, &hi);
+        const double a0 = w->mp.a01_m2;
         const double frac = isfinite(lo) && lo < 0.0 && a0 < 0.0 ? a0 / lo : 0.0;
         if (frac > worst_frac) {
             worst_frac = frac;

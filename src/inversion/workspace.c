@@ -25,9 +25,8 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
         return GLS_ENOMEM;
     /* The tables over u = a0 Q / Ps, at the standard rest opening until
      * gls__rest_start sets the recording's. */
-    gls_status st = gls_similarity_alloc_rest(&w->sim, gls_similarity_rest_builtin(),
-                                              gls_similarity_builtin(), w->mp.a01_m2,
-                                              w->mp.a01_m2);
+    gls_status st = gls_similarity_alloc_rest2(&w->sim, o->observable, w->mp.a01_m2,
+                                               w->mp.a02_m2);
     if (st == GLS_OK)
         st = gls__rest_alloc(w);
     if (st != GLS_OK)
