@@ -73,6 +73,9 @@ add_library(glissando_core_objects OBJECT
   src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c
+  src/model/similarity_measure.c
+  src/model/similarity_rest2.c
+  src/model/similarity_ray.c
 )
 set_target_properties(glissando_core_objects PROPERTIES
                       POSITION_INDEPENDENT_CODE ON)
@@ -87,7 +90,9 @@ target_link_libraries(glissando_core PUBLIC PkgConfig::GSL m)
 # The similarity law's table F(p), H(p), measured once at build time.
 add_executable(gen_similarity tools/gen_similarity.c)
 target_compile_options(gen_similarity PRIVATE ${GLS_WARNINGS})
-target_link_libraries(gen_similarity PRIVATE glissando_core)
+# The generator's sweeps run on threads (build time, not the library).
+find_package(Threads REQUIRED)
+target_link_libraries(gen_similarity PRIVATE glissando_core Threads::Threads)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
   COMMAND gen_similarity ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
@@ -165,6 +170,7 @@ add_library(glissando_objects OBJECT
   ${GLS_INVERSION_SOURCES}
   ${GLS_FIGURES_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
+  src/model/similarity_builtin.c
 )
 set_target_properties(glissando_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(glissando_objects PUBLIC include PRIVATE src)
