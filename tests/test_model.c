@@ -1,5 +1,6 @@
-/* The two-mass model against SPEC §1's oracles (independent integrations),
- * the similarity law, the phonation threshold and left/right symmetry. */
+/* The two-mass model against SPEC §1's oracles (independent integrations)
+ * for both observables, the similarity law (also with unequal rest
+ * openings), the phonation threshold and left/right symmetry. */
 #include <string.h>
 
 #include "glissando/simulate.h"
@@ -34,6 +35,151 @@ static gls_simulate_output *run(double q, double ps_cmh2o, double q_asym,
     }
     gls_schedule_free(s);
     return out;
+}
+
+/* Simulates model p at constant (q, ps_pa) for duration_s at fs_hz with
+ * steps_per_sample from state y0 (hard step); returns the output (caller
+ * frees) or NULL. */
+static gls_simulate_output *run_p(const gls_model_params *p, double q, double ps_pa,
+                                  double duration_s, double fs_hz, unsigned sps,
+                                  const double *y0)
+{
+    gls_schedule *s = NULL;
+    gls_diag d;
+    if (gls_schedule_alloc_ramp(&s, 1.0, q, q, ps_pa, ps_pa, 1.0, GLS_RAMP_LINEAR,
+                                &d) != GLS_OK)
+        return NULL;
+    gls_simulate_options o = gls_simulate_default_options();
+    o.fs_hz = fs_hz;
+    o.steps_per_sample = sps;
+    o.duration_s = duration_s;
+    memcpy(o.y0, y0, sizeof o.y0);
+    gls_simulate_output *out = NULL;
+    if (gls_simulate_output_alloc(&out, gls_simulate_samples(&o)) != GLS_OK ||
+        gls_simulate(p, s, &o, out, NULL, &d) != GLS_OK) {
+        gls_simulate_output_free(out);
+        out = NULL;
+    }
+    gls_schedule_free(s);
+    return out;
+}
+
+/* The left side's gap (SPEC §1, "Observable") of sample i: the narrower
+ * of the two masses' openings. */
+static double gap_at(const gls_simulate_output *o, size_t i)
+{
+    return fmin(o->edge_m[0][i], o->edge2_m[0][i]);
+}
+
+/* Over samples from..n of o: the gap's peak, the fraction of samples with
+ * the gap above level times its peak, and with the lower edge above level
+ * times its peak (level 0: open at all). */
+static void gap_stats(const gls_simulate_output *o, size_t from, double level,
+                      double *peak, double *open_gap, double *open_lower)
+{
+    double pk = 0.0;
+    for (size_t i = from; i < o->n; i++)
+        pk = fmax(pk, gap_at(o, i));
+    const double pk_lower = tu_max(o->edge_m[0], from, o->n);
+    size_t ng = 0, nl = 0;
+    for (size_t i = from; i < o->n; i++) {
+        ng += gap_at(o, i) > level * pk;
+        nl += o->edge_m[0][i] > level * pk_lower;
+    }
+    *peak = pk;
+    *open_gap = (double)ng / (double)(o->n - from);
+    *open_lower = (double)nl / (double)(o->n - from);
+}
+
+/* SPEC §1's figures for both observables at Q = 1, Ps = 8 cm H2O (hard
+ * step, standard set), from a run with 2.5 us steps. */
+static void observables_oracle(void)
+{
+    const gls_model_params p = gls_model_params_standard();
+    double y0[GLS_STATE_DIM] = {0};
+    y0[GLS_IDX(0, GLS_STATE_X1)] = y0[GLS_IDX(1, GLS_STATE_X1)] = 1e-4;
+    gls_simulate_output *o = run_p(&p, 1.0, 8.0 * GLS_PA_PER_CMH2O, 1.0, 20000.0, 20, y0);
+    CHECK(o != NULL, "observables run");
+    if (!o)
+        return;
+    const size_t half = o->n / 2;
+    double peak, open_gap, open_lower, oq_gap, oq_lower;
+    gap_stats(o, half, 0.0, &peak, &open_gap, &open_lower);
+    gap_stats(o, half, 0.05, &peak, &oq_gap, &oq_lower);
+    CHECK_REL(tu_crossing_f0(o->edge_m[0], half, o->n, 20000.0), 135.8, 0.002,
+              "SPEC: f0 at 8 cm H2O (Hz)");
+    CHECK_REL(tu_max(o->edge_m[0], half, o->n) * 1e3, 0.723, 0.005,
+              "SPEC: the lower edge peaks at 0.723 mm");
+    CHECK(fabs(open_lower - 0.804) < 0.005, "SPEC: the lower edge is open %.4f of "
+          "the cycle (0.804)", open_lower);
+    CHECK_REL(peak * 1e3, 0.679, 0.005, "SPEC: the gap peaks at 0.679 mm");
+    CHECK(fabs(open_gap - 0.662) < 0.005, "SPEC: the gap is open %.4f of the "
+          "cycle (0.662)", open_gap);
+    CHECK(fabs(oq_gap - 0.622) < 0.005, "SPEC: the gap is above 5 %% of its peak "
+          "%.4f of the cycle (0.622)", oq_gap);
+    gls_simulate_output_free(o);
+}
+
+/* Steady f0 (Hz, the lower edge's crossings), gap peak (m) and open
+ * quotient (above 5 % of the peak) over the second half of o. */
+static void steady_gap(const gls_simulate_output *o, double *f0, double *peak,
+                       double *oq)
+{
+    double open_lower;
+    gap_stats(o, o->n / 2, 0.05, peak, oq, &open_lower);
+    *f0 = tu_crossing_f0(o->edge_m[0], o->n / 2, o->n, o->fs_hz);
+}
+
+/* The similarity law with unequal rest openings (SPEC §1): Q = 2, Ps = 16
+ * cm H2O is Q = 1, Ps = 8 with time scaled by 2 (run at half the step, so
+ * that RK4 sees the same equations in tau: equal to rounding), and the
+ * equations are homogeneous of degree one in (x, a01, a02, Ps): all
+ * doubled at Q = 1, every distance doubles and f0 stays. Divergent (a02 =
+ * 2 a01) and pressed (a01 = -3, a02 = -1.5 mm^2) shapes; the divergent one
+ * is not self-excited from near rest, so both start 0.5 mm open. */
+static void unequal_law(void)
+{
+    const double cases[][2] = {{3.0, 6.0}, {-3.0, -1.5}};
+    for (size_t c = 0; c < 2; c++) {
+        gls_model_params p = gls_model_params_standard();
+        p.a01_m2 = cases[c][0] * 1e-6;
+        p.a02_m2 = cases[c][1] * 1e-6;
+        const double off = fmax(0.0, -0.5 * fmin(p.a01_m2, p.a02_m2) / p.l_m);
+        double y0[GLS_STATE_DIM] = {0};
+        y0[GLS_IDX(0, GLS_STATE_X1)] = y0[GLS_IDX(1, GLS_STATE_X1)] = 5e-4 + off;
+        y0[GLS_IDX(0, GLS_STATE_X2)] = y0[GLS_IDX(1, GLS_STATE_X2)] = off;
+        const double ps = 8.0 * GLS_PA_PER_CMH2O;
+        gls_simulate_output *a = run_p(&p, 1.0, ps, 1.0, 20000.0, 20, y0);
+        gls_simulate_output *b = run_p(&p, 2.0, 2.0 * ps, 0.5, 40000.0, 20, y0);
+        gls_model_params p2 = p;
+        p2.a01_m2 *= 2.0;
+        p2.a02_m2 *= 2.0;
+        double y2[GLS_STATE_DIM];
+        for (int i = 0; i < GLS_STATE_DIM; i++)
+            y2[i] = 2.0 * y0[i];
+        gls_simulate_output *h = run_p(&p2, 1.0, 2.0 * ps, 1.0, 20000.0, 20, y2);
+        CHECK(a && b && h, "unequal openings: runs");
+        if (a && b && h) {
+            double fa, pa, oa, fb, pb, ob, fh, ph, oh;
+            steady_gap(a, &fa, &pa, &oa);
+            steady_gap(b, &fb, &pb, &ob);
+            steady_gap(h, &fh, &ph, &oh);
+            CHECK(fa > 100.0 && pa > 0.1e-3 && oa < 0.9, "a01 %g, a02 %g mm^2: the "
+                  "folds oscillate and close (f0 %.2f Hz, peak %.4f mm, OQ %.3f)",
+                  cases[c][0], cases[c][1], fa, pa * 1e3, oa);
+            CHECK_REL(fb, 2.0 * fa, 1e-6, "Q = 2, Ps = 16: twice the f0 (Hz)");
+            CHECK_REL(pb, pa, 1e-6, "Q = 2, Ps = 16: the same gap peak (m)");
+            CHECK(fabs(ob - oa) < 1e-6, "Q = 2, Ps = 16: the same open quotient "
+                  "(%.6f vs %.6f)", ob, oa);
+            CHECK_REL(fh, fa, 1e-9, "(a01, a02, Ps) doubled: the same f0 (Hz)");
+            CHECK_REL(ph, 2.0 * pa, 1e-9, "(a01, a02, Ps) doubled: twice the gap "
+                      "peak (m)");
+            CHECK(oh == oa, "(a01, a02, Ps) doubled: the same open quotient");
+        }
+        gls_simulate_output_free(a);
+        gls_simulate_output_free(b);
+        gls_simulate_output_free(h);
+    }
 }
 
 int main(void)
@@ -142,5 +288,7 @@ int main(void)
     gls_simulate_output_free(sym);
     gls_simulate_output_free(asy);
     gls_simulate_output_free(std);
+    observables_oracle();
+    unequal_law();
     return tu_finish();
 }
