@@ -54,8 +54,9 @@ static double *record_sides(double fs, double dur, size_t *n, double **right)
         if (x) {
             *n = out->n;
             *right = x + out->n;
-            memcpy(x, out->edge_m[0], out->n * sizeof *x);
-            memcpy(*right, out->edge_m[1], out->n * sizeof *x);
+            const int obs = gls_invert_default_options().observable;
+            gls_simulate_observed(out, obs, 0, x);
+            gls_simulate_observed(out, obs, 1, *right);
             gls_camera_apply(x, out->n, 1e-5, 2e-5, 1);
             gls_camera_apply(*right, out->n, 1e-5, 2e-5, 2);
         }

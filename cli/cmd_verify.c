@@ -99,7 +99,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
 }
 
 static int run_case(const verify_case *c, const gls_invert_method_type *method,
-                    unsigned long seed, const char *out_dir, int plot,
+                    int observable, unsigned long seed, const char *out_dir, int plot,
                     verify_result *scores)
 {
     gls_diag diag;
@@ -127,7 +127,7 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
             st = GLS_ENOMEM;
     }
     if (st == GLS_OK) {
-        memcpy(x, sim->edge_m[GLS_SIDE_LEFT], sim->n * sizeof *x);
+        gls_simulate_observed(sim, observable, GLS_SIDE_LEFT, x);
         st = gls_camera_apply(x, sim->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                               seed);
     }
@@ -136,6 +136,7 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         analysis.hop_s = 0.0; /* the method's frames */
         gls_invert_options options = gls_invert_default_options();
         options.method = method;
+        options.observable = observable;
         st = gls_invert_signal(c->fs_hz, sim->n, x, NULL, &options, &analysis,
                                &res, NULL, &diag);
     }
@@ -227,7 +228,7 @@ static const char verify_description[] =
 
 int cmd_verify(int argc, char **argv)
 {
-    const char *only = NULL, *out_dir = NULL, *method_name = "fast";
+    const char *only = NULL, *out_dir = NULL, *method_name = "fast", *obs_name = NULL;
     unsigned long seed = 1;
     int plot = 0;
     const cli_option options[] = {
@@ -235,6 +236,9 @@ int cmd_verify(int argc, char **argv)
          "one case (default: all): fig3, female, stationary, coarse")},
         {CLI_OPTION("--method", CLI_OPT_STRING, &method_name, "M",
          "fast (default) or paper (the seed's scheme)")},
+        {CLI_OPTION("--observable", CLI_OPT_STRING, &obs_name, "O",
+         "what the recordings are and the fit compares: gap (default) or lower "
+         "(the seed's lower-mass edge)")},
         {CLI_OPTION("--seed", CLI_OPT_ULONG, &seed, "N", "noise seed (default 1)")},
         {CLI_OPTION("--out", CLI_OPT_STRING, &out_dir, "DIR",
          "write each case's parameters, fit and summary into DIR/NAME/")},
@@ -250,6 +254,11 @@ int cmd_verify(int argc, char **argv)
     const gls_invert_method_type *method = NULL;
     if (invert_parse_method(method_name, &method) != CLI_OK)
         return CLI_USAGE;
+    int observable = gls_invert_default_options().observable;
+    if (obs_name && gls_observable_parse(obs_name, &observable) != GLS_OK) {
+        cli_error("--observable '%s': give gap or lower", obs_name);
+        return CLI_USAGE;
+    }
     if (plot && !out_dir) {
         cli_error("verify: --plot needs --out DIR");
         return CLI_USAGE;
@@ -271,7 +280,7 @@ int cmd_verify(int argc, char **argv)
             continue;
         verify_result scores;
         memset(&scores, 0, sizeof scores);
-        if (run_case(&cases[i], method, seed, out_dir, plot, &scores) != CLI_OK)
+        if (run_case(&cases[i], method, observable, seed, out_dir, plot, &scores) != CLI_OK)
             return CLI_DATA;
         printf("%-11s %8.3f%% %8.3f%% %8.3f%% %8.3f%% %8.4f %6lu %9.1f  %s%s\n",
                cases[i].name, 100 * scores.med_q, 100 * scores.p95_q, 100 * scores.med_ps,

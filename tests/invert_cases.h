@@ -81,8 +81,9 @@ static inline double *ic_record_both(const ic_case *c, unsigned long seed, size_
     if (x) {
         *n = out->n;
         *right = x + out->n;
-        memcpy(x, out->edge_m[0], out->n * sizeof *x);
-        memcpy(*right, out->edge_m[1], out->n * sizeof *x);
+        const int obs = gls_invert_default_options().observable;
+        gls_simulate_observed(out, obs, 0, x);
+        gls_simulate_observed(out, obs, 1, *right);
         gls_camera_apply(x, out->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3, seed);
         gls_camera_apply(*right, out->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3,
                          seed + 1000);

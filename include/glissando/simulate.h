@@ -66,13 +66,19 @@ typedef struct {
     double fs_hz;
     double *t_s;
     double *edge_m[2];   /* lower-mass edge distance from the midline, per
-                            side (GLS_SIDE_*): the observable xi (m) */
+                            side (GLS_SIDE_*): the seed's observable (m) */
     double *edge2_m[2];  /* same for the upper mass (m) */
     double *a1_m2, *a2_m2, *amin_m2; /* glottal areas (m^2), SH95 Eq. 10 */
     double *flow_m3_per_s;           /* glottal volume flow (m^3/s) */
     double *q;           /* Q(t) (left side) */
     double *ps_pa;       /* Ps(t) (Pa) */
 } gls_simulate_output;
+
+/* Writes side's observable (GLS_OBSERVABLE_*: the per-side gap, the
+ * narrower of edge_m and edge2_m, or the lower edge edge_m) of out into x
+ * (out->n samples, m). */
+void gls_simulate_observed(const gls_simulate_output *out, int observable, int side,
+                           double *x);
 
 /* Allocates an output for n samples in *out. Returns GLS_OK, GLS_ENOMEM or
  * GLS_ERANGE (n = 0 or too large). Free with gls_simulate_output_free. */

@@ -140,7 +140,8 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
         return GLS_OK;
     (void)diag;
     const double rt = (*td)->correlation, rs = sr->correlation;
-    if (rs > rt && sr->flags[0] == 0 && sr->limit_cycle == 1) {
+    const unsigned beyond = GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH | GLS_FRAME_AMP_LOW;
+    if (rs > rt && !(sr->flags[0] & beyond) && sr->limit_cycle == 1) {
         snprintf(sr->fit_kind_text, sizeof sr->fit_kind_text,
                  "stationary: it matches the recording better than the time-dependent "
                  "fit (r %.3f against %.3f)", rs, rt);

@@ -68,7 +68,7 @@ gls_invert_options gls_invert_default_options(void)
     o.env_bar = 0.05;
     o.phase_bar_cycles = 0.15;
     o.rest_opening_m2 = NAN; /* fitted */
-    o.observable = GLS_OBSERVABLE_EDGE; /* SPEC §1 */
+    o.observable = GLS_OBSERVABLE_GAP; /* SPEC §1: what a camera sees */
     o.ps_resolution = GLS_PS_RESOLUTION_AUTO;
     o.rest_opening_a02_m2 = NAN; /* fitted beside a01 (gap) or = a01 */
     o.fit_kind = GLS_FIT_KIND_AUTO;

@@ -513,6 +513,35 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
     return nc;
 }
 
+/* The median of the whole cycles' peaks between the openings tc (nc) of
+ * x; its largest value without a whole cycle (a camera's noise lifts the
+ * largest of many cycles' peaks, not their median). */
+static double cycle_peak(const double *x, size_t n, double fs_hz, const double *tc, size_t nc)
+{
+    double pk[64];
+    size_t m = 0;
+    for (size_t i = 0; i + 1 < nc && m < 64; i++) {
+        const size_t j0 = (size_t)ceil(tc[i] * fs_hz), j1 = (size_t)floor(tc[i + 1] * fs_hz);
+        double v = 0.0;
+        for (size_t j = j0; j <= j1 && j < n; j++)
+            v = fmax(v, x[j]);
+        pk[m++] = v;
+    }
+    if (m == 0) {
+        double v = 0.0;
+        for (size_t j = 0; j < n; j++)
+            v = fmax(v, x[j]);
+        return v;
+    }
+    for (size_t i = 1; i < m; i++)
+        for (size_t k = i; k > 0 && pk[k - 1] > pk[k]; k--) {
+            const double t = pk[k];
+            pk[k] = pk[k - 1];
+            pk[k - 1] = t;
+        }
+    return m % 2 ? pk[m / 2] : 0.5 * (pk[m / 2 - 1] + pk[m / 2]);
+}
+
 /* The open quotient (GLS_SIMILARITY_OQ_LEVEL of each whole cycle's
  * peak, linear between samples), the median over the whole cycles
  * between the openings tc (nc); the whole clip against its peak if there
@@ -1085,9 +1114,11 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
             double scratch[4096];
             out->oq_exp[a] = open_quotient(in->x[a], in->n, in->fs_hz, tca, na, scratch, NULL);
             out->oq_model[a] = open_quotient(in->model[a], in->n, in->fs_hz, tcm, nm, scratch, NULL);
-            out->amp_model_m = a == 0 ? amp_m : out->amp_model_m;
-            if (a == 0)
+            if (a == 0) {
+                out->amp_exp_m = cycle_peak(in->x[a], in->n, in->fs_hz, tca, na);
+                out->amp_model_m = cycle_peak(in->model[a], in->n, in->fs_hz, tcm, nm);
                 out->f0_model_hz = openings_frequency(tcm, nm);
+            }
         }
         /* The intervals. */
         double *mod[2] = {in->model[0], in->model[1]};

@@ -179,3 +179,11 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
     gls_rk4_free(r);
     return st;
 }
+
+void gls_simulate_observed(const gls_simulate_output *out, int observable, int side,
+                           double *x)
+{
+    const double *e1 = out->edge_m[side], *e2 = out->edge2_m[side];
+    for (size_t k = 0; k < out->n; k++)
+        x[k] = observable == GLS_OBSERVABLE_GAP ? fmin(e1[k], e2[k]) : e1[k];
+}
