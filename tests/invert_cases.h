@@ -81,7 +81,7 @@ static inline double *ic_record_both(const ic_case *c, unsigned long seed, size_
     if (x) {
         *n = out->n;
         *right = x + out->n;
-        const int obs = gls_invert_default_options().observable;
+        const int obs = tu_observable();
         gls_simulate_observed(out, obs, 0, x);
         gls_simulate_observed(out, obs, 1, *right);
         gls_camera_apply(x, out->n, c->noise_mm * 1e-3, c->quant_mm * 1e-3, seed);
@@ -100,7 +100,9 @@ static inline gls_status ic_invert_both(const double *x, const double *right, si
 {
     gls_signal_options sp = gls_signal_default_options();
     sp.hop_s = 0.0; /* the method's frames */
-    return gls_invert_signal(fs, n, x, right, o, &sp, res, NULL, d);
+    gls_invert_options oo = o ? *o : tu_invert_options();
+    oo.observable = tu_observable();
+    return gls_invert_signal(fs, n, x, right, &oo, &sp, res, NULL, d);
 }
 
 /* Inverts x (left side) with options o (NULL: defaults). */

@@ -50,7 +50,7 @@ rms_px() {
           if (n == 0) print "nan"; else printf "%.4f\n", sqrt(s / n) }' "$1" "$2"
 }
 
-"$bin" simulate --duration 0.1 --q 1:1.4 --ps 8:10 --q-asym 0.85 -o "$tmp/sim.csv" 2>"$tmp/err" \
+"$bin" simulate --observable lower --duration 0.1 --q 1:1.4 --ps 8:10 --q-asym 0.85 -o "$tmp/sim.csv" 2>"$tmp/err" \
   || bad "simulate: $(cat "$tmp/err")"
 
 # simulate -> render (MP4 keeps 4000 fps) -> extract.

@@ -6,9 +6,10 @@
 # caption too. A recording made by the model itself, with a rest opening
 # well inside the reach (half the standard; pressed folds at -3 mm^2), gives
 # no such warning. The real clip FD003_pre (closed about 60 % of each cycle)
-# gives it (skipped when ../shared/data/real is absent). And the
-# experimental observable --observable gap: its own recording recovered,
-# and FD003_pre followed at r >= 0.93 per side.
+# gives it with the seed's lower-mass edge (--observable lower; skipped
+# when ../shared/data/real is absent). And the gap (the default): its own
+# recording recovered, and FD003_pre followed at r >= 0.97 per side
+# within the reach.
 bin="$1"
 data="$2/contours"
 # $3: synthetic (the model's own recordings) or real (FD003_pre); both
@@ -71,7 +72,7 @@ if [ "$part" != synthetic ] &&
    need_real "$data" "the reach on a real closed clip"; then
   "$bin" import-contours "$data/FD003_pre_segdata.txt" --fps 8000 -o "$tmp/fd.csv" 2>/dev/null
   plot=(); "$bin" help invert | grep -q -- --plot && plot=(--plot "$tmp/fig")
-  if "$bin" invert "$tmp/fd.csv" -o "$tmp/p.csv" --summary "$tmp/j.json" "${plot[@]}" 2>"$tmp/err"; then
+  if "$bin" invert "$tmp/fd.csv" --observable lower -o "$tmp/p.csv" --summary "$tmp/j.json" "${plot[@]}" 2>"$tmp/err"; then
     n=$(grep -c "^glissando: warning: .*beyond the model's reach" "$tmp/err")
     [ "$n" = 1 ] && ok "FD003_pre: one reach warning on stderr" ||
       bad "FD003_pre: $n reach warnings on stderr: $(cat "$tmp/err")"
@@ -98,16 +99,20 @@ if [ "$part" != synthetic ] &&
   else
     bad "FD003_pre: invert failed: $(cat "$tmp/err")"
   fi
-  # The gap observable on the same clip: its closed phase is the
-  # glottis's, and the fit follows it (docs/inversion.md: 0.96 / 0.97
-  # against the edge's 0.82 / 0.82).
-  if "$bin" invert "$tmp/fd.csv" --observable gap -o "$tmp/p.csv" --summary "$tmp/j.json" 2>/dev/null; then
+  # The gap observable (the default) on the same clip: its closed phase
+  # is the glottis's, and the fit follows it, within the model's reach,
+  # a checked limit cycle (docs/inversion.md: 0.99 / 0.98 against the
+  # lower edge's 0.82 / 0.82).
+  if "$bin" invert "$tmp/fd.csv" -o "$tmp/p.csv" --summary "$tmp/j.json" 2>"$tmp/err"; then
     awk -v l="$(json correlation_left "$tmp/j.json")" -v r="$(json correlation_right "$tmp/j.json")" \
-      'BEGIN { exit !(l >= 0.93 && r >= 0.93) }' &&
-      ok "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") >= 0.93" ||
-      bad "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") < 0.93"
+      'BEGIN { exit !(l >= 0.97 && r >= 0.97) }' &&
+      ok "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") >= 0.97" ||
+      bad "FD003_pre gap: r $(json correlation_left "$tmp/j.json") / $(json correlation_right "$tmp/j.json") < 0.97"
+    [ "$(json limit_cycle "$tmp/j.json")" = true ] && ! grep -q "beyond the model's reach" "$tmp/err" &&
+      ok "FD003_pre gap: within the reach, a checked limit cycle" ||
+      bad "FD003_pre gap: limit_cycle $(json limit_cycle "$tmp/j.json"): $(cat "$tmp/err")"
   else
-    bad "FD003_pre gap: invert failed"
+    bad "FD003_pre gap: invert failed: $(cat "$tmp/err")"
   fi
 fi
 finish

@@ -6,7 +6,10 @@
 # both sides. The fitted a0 must be within 5 % of the truth, the model's
 # open quotient within 0.02 of the recording's, and Q and Ps within
 # verify's bars (medians 0.3 % and 1.5 % over the frames 20 ms in from the
-# ends, against the linear ramps that made them).
+# ends, against the linear ramps that made them). On the seed's lower-mass
+# edge (simulate --observable lower; invert takes the file's observable),
+# where these bars were set; the gap's rest openings are checked by
+# test_cli_invert_a02.
 bin="$1"
 . "$(dirname "$0")/lib.sh"
 
@@ -27,7 +30,7 @@ medians() {
 }
 
 for a0 in 2.5 10 -5; do
-  if ! "$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
+  if ! "$bin" simulate --observable lower --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
        --quant 0.02 -o "$tmp/r.csv" 2>"$tmp/err"; then
     bad "simulate --a0 $a0: $(cat "$tmp/err")"; continue
   fi
@@ -69,7 +72,7 @@ done
 for a0 in 10 2.5; do
   sum=0 cnt=0
   for seed in 1 2 3 4 5 6; do
-    "$bin" simulate --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
+    "$bin" simulate --observable lower --duration 0.3 --fs 4000 --q 1:1.4 --ps 8:12 --a0 "$a0" \
       --noise 0.01 --quant 0.02 --seed "$seed" -o "$tmp/r.csv" 2>/dev/null || { bad "simulate seed $seed"; continue; }
     if ! "$bin" invert "$tmp/r.csv" -o "$tmp/p.csv" --summary "$tmp/s.json" 2>"$tmp/err"; then
       bad "noisy a0 $a0 seed $seed: invert failed: $(cat "$tmp/err")"; continue

@@ -300,7 +300,7 @@ item_18() {
 
 item_9() {
   # A short clip (80 frames, 4 cycles): frames from its cycles.
-  "$bin" simulate --duration 0.02 --q 1.5 -o sc.csv 2>/dev/null
+  "$bin" simulate --observable lower --duration 0.02 --q 1.5 -o sc.csv 2>/dev/null
   "$bin" analyze sc.csv -o scf.csv --cycles scc.csv 2>sc.err
   nf=$(grep -vc '^#' scf.csv); nc=$(grep -v '^#' scc.csv | grep -c ',left,')
   [ "$nf" -ge 3 ] && [ "$nf" -eq $((nc + 1)) ] && ok "9 short clip: $((nf - 1)) frames, one per left cycle" \
@@ -308,13 +308,13 @@ item_9() {
   check "9 ... f0 near the model's 198 Hz" awk -F, '!/^#/ && $1 != "time_s" { if ($2 < 190 || $2 > 206) exit 1 }' scf.csv
   check "9 ... the metadata say so" grep -q '^# frames_from=cycles' scf.csv
   # 30 frames (7.5 ms, one whole cycle): one frame, from that cycle.
-  "$bin" simulate --duration 0.0075 --fs 4000 --q 1.5 -o c30.csv 2>/dev/null
+  "$bin" simulate --observable lower --duration 0.0075 --fs 4000 --q 1.5 -o c30.csv 2>/dev/null
   "$bin" analyze c30.csv -o c30f.csv --cycles c30c.csv 2>c30.err
   nf=$(grep -v '^#' c30f.csv | grep -vc '^time_s'); nc=$(grep -v '^#' c30c.csv | grep -c ',left,')
   [ "$nc" -ge 1 ] && [ "$nf" -eq "$nc" ] && ok "9 30-frame clip: $nf frame for its $nc cycle" \
     || bad "9 30-frame clip: $nf frames for $nc cycles"
   # Less than a cycle (16 frames): no frame, and the note says why.
-  "$bin" simulate --duration 0.004 --fs 4000 --q 1.5 -o c16.csv 2>/dev/null
+  "$bin" simulate --observable lower --duration 0.004 --fs 4000 --q 1.5 -o c16.csv 2>/dev/null
   "$bin" analyze c16.csv -o c16f.csv 2>c16.err
   check "9 16-frame clip: the note says it holds no whole cycle" grep -q 'no whole glottal cycle' c16.err
   # analyze --plot: the analysis figure set.

@@ -27,7 +27,7 @@ median_rel() {
       printf "%.5f\n", (n2 % 2) ? r[(n2 - 1) / 2] : 0.5 * (r[n2 / 2 - 1] + r[n2 / 2]) }' "$1" "$2"
 }
 
-"$bin" simulate --duration 0.5 --q 1:1.5 --ps 8:12 -o "$tmp/sim.csv" 2>"$tmp/err" \
+"$bin" simulate --observable lower --duration 0.5 --q 1:1.5 --ps 8:12 -o "$tmp/sim.csv" 2>"$tmp/err" \
   || bad "simulate: $(cat "$tmp/err")"
 
 run() {
@@ -38,7 +38,7 @@ run() {
   if ! "$bin" extract "$tmp/$name.mp4" -o "$tmp/$name.csv" --mm-per-px 0.04 >/dev/null 2>"$tmp/err"; then
     bad "$name: extract: $(cat "$tmp/err")"; return
   fi
-  if ! "$bin" invert "$tmp/$name.csv" -o "$tmp/$name.par.csv" >/dev/null 2>"$tmp/err"; then
+  if ! "$bin" invert "$tmp/$name.csv" --observable lower -o "$tmp/$name.par.csv" >/dev/null 2>"$tmp/err"; then
     bad "$name: invert: $(cat "$tmp/err")"; return
   fi
   local eq ep

@@ -37,8 +37,9 @@ static void run_case(const char *label, const gls_schedule *s, double tol_qa)
         return;
     const size_t n = out->n;
     double *l = malloc(2 * n * sizeof *l), *r = l + n;
-    memcpy(l, out->edge_m[0], n * sizeof *l);
-    memcpy(r, out->edge_m[1], n * sizeof *r);
+    const int obs = gls_invert_default_options().observable;
+    gls_simulate_observed(out, obs, 0, l);
+    gls_simulate_observed(out, obs, 1, r);
     gls_camera_apply(l, n, 0.0, 2e-5, 1);
     gls_camera_apply(r, n, 0.0, 2e-5, 2);
     gls_simulate_output_free(out);

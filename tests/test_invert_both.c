@@ -152,6 +152,10 @@ static void check_burst(double q_asym)
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    /* The time-dependent machinery's bars below were set on the seed's
+     * lower-mass edge and hold there; the gap's glides are checked by
+     * test_invert, test_invert_asym and verify. */
+    tu_set_observable(GLS_OBSERVABLE_LOWER);
     if (argc > 1 && strcmp(argv[1], "report") == 0) {
         report(argc > 2 && strcmp(argv[2], "all") != 0 ? argv[2] : NULL,
                argc > 3 ? (unsigned)atoi(argv[3]) : 0);

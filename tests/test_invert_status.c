@@ -117,7 +117,7 @@ static void check_status(void)
     gls_invert_result_free(r);
     /* The paper method stopped early: not converged, its own test named,
      * and as many frames flagged as the status counts. */
-    gls_invert_options o = gls_invert_default_options();
+    gls_invert_options o = tu_invert_options();
     o.method = gls_invert_method_paper;
     o.paper.max_iterations = 40;
     gls_diag_clear(&d);
@@ -214,7 +214,7 @@ static void check_fast_changes(void)
  * (GLS_PS_RESOLUTION_*), and the resolution the fit reports. */
 static double ps_error_with(const ic_case *c, unsigned long seed, int res, int *used)
 {
-    gls_invert_options o = gls_invert_default_options();
+    gls_invert_options o = tu_invert_options();
     o.ps_resolution = res;
     gls_invert_result *r = NULL;
     gls_diag d;
@@ -269,6 +269,10 @@ static void check_resolution(void)
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    /* The time-dependent machinery's bars below were set on the seed's
+     * lower-mass edge and hold there; the gap's glides are checked by
+     * test_invert, test_invert_asym and verify. */
+    tu_set_observable(GLS_OBSERVABLE_LOWER);
     if (argc > 1 && strcmp(argv[1], "report") == 0) {
         report(argc > 2 ? argv[2] : NULL);
         const ic_coverage_scores cv =

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "glissando/camera.h"
+#include "glissando/invert.h"
 #include "glissando/simulate.h"
 
 static int tu_failures;
@@ -153,6 +154,24 @@ static inline int tu_no_tmp_files(const char *dir)
 
 /* ---- Recordings of the model, the tests' and benchmarks' input ---- */
 
+/* The observable a test program records and inverts (the inversion's
+ * default unless the program sets another with tu_set_observable first). */
+static int tu_observable_state = -1;
+static inline int tu_observable(void)
+{
+    return tu_observable_state >= 0 ? tu_observable_state
+                                    : gls_invert_default_options().observable;
+}
+static inline void tu_set_observable(int observable) { tu_observable_state = observable; }
+
+/* The default inversion options with the test's observable. */
+static inline gls_invert_options tu_invert_options(void)
+{
+    gls_invert_options o = gls_invert_default_options();
+    o.observable = tu_observable();
+    return o;
+}
+
 /* The standard model under schedule s, sampled at fs_hz for duration_s
  * after warmup_s of warm-up. Returns the output (free it with
  * gls_simulate_output_free), or NULL if the run fails. */
@@ -176,7 +195,8 @@ static inline gls_simulate_output *tu_simulate(const gls_schedule *s, double fs_
 }
 
 /* What a camera records of the model under s (0.2 s of warm-up): the left
- * edge (m) with noise_mm of Gaussian noise and quant_mm pixels
+ * side's observable (the inversion's default, the gap; m) with noise_mm
+ * of Gaussian noise and quant_mm pixels
  * (gls_camera_apply with seed). Returns *n samples (caller frees), or
  * NULL. */
 static inline double *tu_record(const gls_schedule *s, double fs_hz,
@@ -186,7 +206,7 @@ static inline double *tu_record(const gls_schedule *s, double fs_hz,
     gls_simulate_output *out = tu_simulate(s, fs_hz, duration_s, 0.2);
     double *x = out ? malloc(out->n * sizeof *x) : NULL;
     if (x) {
-        memcpy(x, out->edge_m[0], out->n * sizeof *x);
+        gls_simulate_observed(out, tu_observable(), 0, x);
         *n = out->n;
         gls_camera_apply(x, out->n, noise_mm * 1e-3, quant_mm * 1e-3, seed);
     }

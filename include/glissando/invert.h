@@ -176,6 +176,11 @@ typedef struct {
      * where it matches the recording better; _STATIONARY or
      * _TIME_DEPENDENT force one. */
     int fit_kind;
+    /* Non-zero: a fitted a02 follows a01 (the symmetric rest shape) in a
+     * time-dependent fit. gls_invert_signal fits so first, and then with
+     * a02 apart only where the rest opening moved from the standard, and
+     * keeps a02 apart only where it matches clearly better. */
+    int rest_a02_tied;
 } gls_invert_options;
 
 /* gls_invert_options.fit_kind and gls_invert_result.fit_kind. */

@@ -278,11 +278,14 @@ def _schedule(schedule, duration, q, ps, q_asym, ramp):
 
 def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
              schedule=None, q_asym=1.0, warmup=0.2, theta="hard", noise=0.0,
-             quant=0.0, seed=1, rate=None):
+             quant=0.0, seed=1, rate=None, observable="gap"):
     """Simulates the time-dependent two-mass model (`glissando simulate`)
     and returns the recording as a Record with the columns of the
-    program's CSV: time_s (s), left_mm, right_mm (lower-mass edge distance
-    from the midline as the camera sees it, mm), left_upper_mm,
+    program's CSV: time_s (s), left_mm, right_mm (the observable as the
+    camera sees it, mm: observable='gap', the default, the per-side gap,
+    the narrower of the two masses' openings; 'lower', the lower mass's
+    edge distance from the midline), left_lower_mm, right_lower_mm,
+    left_upper_mm,
     right_upper_mm (mm), area1_mm2, area2_mm2, glottal_area_mm2 (mm^2),
     flow_ml_per_s (ml/s), Q and ps_cmH2O (cm H2O); .meta has fs_hz,
     rate_hz, step_s, steps_per_sample, rk4_steps and the settings.
@@ -334,13 +337,20 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
                                     byref(d)), d)
         r = out.contents
         n = r.n
+        obs = c_int()
+        if lib.gls_observable_parse(_b(observable), byref(obs)) != 0:
+            _fail(_EINVAL, "observable '%s': give gap or lower" % observable)
         cols = {"time_s": _copy(r.t_s, n)}
         for i, side in enumerate(_SIDES):
             mm = _copy(r.edge_m[i], n) * 1e3
+            if obs.value == 1:  # GLS_OBSERVABLE_GAP
+                mm = np.minimum(mm, _copy(r.edge2_m[i], n) * 1e3)
             # The camera: what `glissando simulate` does (seed 2 seed + side).
             _lib.check(lib.gls_camera_apply(_ptr(mm), n, float(noise),
                                             float(quant), 2 * int(seed) + i))
             cols[side + "_mm"] = mm
+        for i, side in enumerate(_SIDES):
+            cols[side + "_lower_mm"] = _copy(r.edge_m[i], n) * 1e3
         for i, side in enumerate(_SIDES):
             cols[side + "_upper_mm"] = _copy(r.edge2_m[i], n) * 1e3
         cols["area1_mm2"] = _copy(r.a1_m2, n) * 1e6
@@ -356,6 +366,7 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
                 "schedule": (os.fsdecode(schedule) if _is_path(schedule)
                              else _s(lib.gls_schedule_kind(s))),
                 "theta": theta, "noise_mm": float(noise),
+                "observable": _s(lib.gls_observable_name(obs.value)),
                 "quant_mm": float(quant), "seed": int(seed),
                 "rk4_steps": stats.work.steps,
                 "rhs_evals": stats.work.rhs_evals,

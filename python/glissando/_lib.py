@@ -231,7 +231,8 @@ class InvertOptions(Structure):
                 ("fast", InvertFastOptions), ("paper", InvertPaperOptions),
                 ("progress", PROGRESS), ("progress_user", c_void_p),
                 ("observable", c_int), ("ps_resolution", c_int),
-                ("rest_opening_a02_m2", c_double), ("fit_kind", c_int)]
+                ("rest_opening_a02_m2", c_double), ("fit_kind", c_int),
+                ("rest_a02_tied", c_int)]
 
 
 class InvertResult(Structure):
@@ -426,6 +427,7 @@ for _name, _res, _args in [
     ("gls_invert_method_iterations_name", c_char_p, [c_void_p]),
     ("gls_invert_side_parse", _STATUS, [c_char_p, _P(c_int)]),
     ("gls_observable_parse", _STATUS, [c_char_p, _P(c_int)]),
+    ("gls_observable_name", c_char_p, [c_int]),
     ("gls_invert_side_name", c_char_p, [c_int]),
     ("gls_invert_traj", _STATUS,
      [_P(Traj), c_int, _P(InvertOptions), _P(SignalOptions),

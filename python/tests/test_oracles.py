@@ -25,8 +25,11 @@ def test_standard_set_f0_is_spec_and_the_cli(cli, tmp_path):
     assert isinstance(r, glissando.Record)
     assert r["left_mm"] is r.left_mm and len(r.time_s) == 10000
     assert r.meta["fs_hz"] == 20000.0
-    # xi peaks at 0.723 mm (SPEC, 2 %) and the folds close.
-    assert abs(r.left_mm.max() / 0.723 - 1) < 0.02 and r.left_mm.min() == 0.0
+    # The gap (the default observable) peaks at 0.679 mm and the lower
+    # edge at 0.723 mm (SPEC, 2 %), and the folds close.
+    assert abs(r.left_mm.max() / 0.679 - 1) < 0.02 and r.left_mm.min() == 0.0
+    assert abs(r.left_lower_mm.max() / 0.723 - 1) < 0.02
+    assert r.meta["observable"] == "gap"
     f0 = np.nanmean(glissando.analyze(r).f0_left_hz)
     assert abs(f0 / 135.8 - 1) < 0.003, f0
     cli("simulate", "--duration", 0.5, "--fs", 20000, "--q", 1, "--ps", 8,
@@ -45,10 +48,13 @@ def test_standard_set_f0_is_spec_and_the_cli(cli, tmp_path):
 def test_synthetic_glide_inverts_to_its_truth():
     # The seed's Fig. 3 glide (as tests/test_invert.c): Q 1 -> 2, Ps 8 ->
     # 15 cm H2O in 0.27 s at 3704 fps, camera noise and 0.02 mm pixels.
+    # On the seed's lower-mass edge, where this test's bars were set (the
+    # recording states it, and invert follows; the gap's below).
     rec = glissando.simulate(duration=0.27, fs=3704, q=(1.0, 2.0),
                              ps=(8.0, 15.0), ramp="cosine", noise=0.01,
-                             quant=0.02, seed=7)
+                             quant=0.02, seed=7, observable="lower")
     p = glissando.invert(rec, side="left")
+    assert p.summary["observable"] == "lower"
     assert p.meta["side"] == "left" and p.summary["converged"]
     assert p.summary["correlation"] >= 0.98
     ok = p.flags == "ok"
@@ -61,6 +67,18 @@ def test_synthetic_glide_inverts_to_its_truth():
     np.testing.assert_allclose(p.k1_N_per_m, 80 * p.Q, rtol=1e-12)
     np.testing.assert_allclose(p.m1_g, 0.125 / p.Q, rtol=1e-12)
     assert set(p.fit) == {"time_s", "exp_mm", "model_mm"}
+    # The gap (the default): the same glide within verify's bars.
+    rec = glissando.simulate(duration=0.27, fs=3704, q=(1.0, 2.0),
+                             ps=(8.0, 15.0), ramp="cosine", noise=0.01,
+                             quant=0.02, seed=7)
+    p = glissando.invert(rec, side="left")
+    assert p.summary["observable"] == "gap" and p.summary["correlation"] >= 0.98
+    ok = p.flags == "ok"
+    assert ok.sum() > 0.8 * len(ok)
+    q_true = np.interp(p.time_s[ok], rec.time_s, rec.Q)
+    ps_true = np.interp(p.time_s[ok], rec.time_s, rec.ps_cmH2O)
+    assert np.median(abs(p.Q[ok] / q_true - 1)) <= 0.003
+    assert np.median(abs(p.ps_cmH2O[ok] / ps_true - 1)) <= 0.015
 
 
 def test_both_sides_and_paper_method():

@@ -383,4 +383,8 @@ void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res);
 double gls__camera_noise(const double *x, size_t n, double *scratch);
 double gls__camera_pixel(const double *x, size_t n, double *scratch);
 
+/* The lowest open quotient the model reaches at any rest opening with
+ * observable (rest.c: the rest tables' pressed end). */
+double gls__open_quotient_floor(int observable);
+
 #endif

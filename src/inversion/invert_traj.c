@@ -77,6 +77,55 @@ static double *side_signal(const gls_traj *t, gls_invert_side side,
     return x;
 }
 
+/* Where a02 is fitted beside a01 (the gap), the time-dependent fit: first
+ * with a02 = a01 (the symmetric rest shape); where that moved the rest
+ * opening from the standard, again with a02 apart (from the stationary
+ * fit of a few cycles, held), kept where it leaves at most
+ * APART_GAIN of the tied fit's unexplained variance (one parameter more
+ * must earn its place; a02 is weakly identified). */
+#define APART_GAIN 0.9
+static gls_status invert_rest_shape(const gls_invert_input *in, const gls_invert_options *o,
+                                    gls_invert_result **out, gls_diag *diag)
+{
+    const int apart = o->observable == GLS_OBSERVABLE_GAP && !o->rest_a02_tied &&
+                      isnan(o->rest_opening_m2) && isnan(o->rest_opening_a02_m2);
+    if (!apart)
+        return gls_invert(in, o, out, diag);
+    gls_invert_options ot = *o;
+    ot.rest_a02_tied = 1;
+    gls_status st = gls_invert(in, &ot, out, diag);
+    if (st != GLS_OK || !(*out)->rest_fitted)
+        return st;
+    gls_invert_result *ra = NULL;
+    gls_diag da;
+    gls_diag_clear(&da);
+    if (gls_invert(in, o, &ra, &da) != GLS_OK)
+        return GLS_OK;
+    const double ut = 1.0 - (*out)->correlation * (*out)->correlation;
+    const double ua = 1.0 - ra->correlation * ra->correlation;
+    if (ua < APART_GAIN * ut) {
+        ra->simulations += (*out)->simulations;
+        gls_invert_result_free(*out);
+        *out = ra;
+    } else {
+        /* Tied kept: a01's interval is the apart fit's width about the
+         * tied value, a02's reaches from it over the apart fit's a02 (both
+         * hypotheses the data could not tell apart). */
+        gls_invert_result *rt = *out;
+        if (isfinite(ra->rest_a02_lo_m2) && isfinite(ra->rest_a01_lo_m2)) {
+            const double h = 0.5 * (ra->rest_a01_hi_m2 - ra->rest_a01_lo_m2);
+            rt->rest_a01_lo_m2 = rt->rest_opening_m2 - h;
+            rt->rest_a01_hi_m2 = rt->rest_opening_m2 + h;
+            rt->rest_a02_lo_m2 = fmin(ra->rest_a02_lo_m2, rt->rest_a01_lo_m2);
+            rt->rest_a02_hi_m2 = fmax(ra->rest_a02_hi_m2, rt->rest_a01_hi_m2);
+            rt->rest_a01_a02_corr = ra->rest_a01_a02_corr;
+        }
+        rt->simulations += ra->simulations;
+        gls_invert_result_free(ra);
+    }
+    return GLS_OK;
+}
+
 /* The stationary fit of in into *out, with the reason why into its text;
  * a recording without a whole cycle is refused with their count. */
 static gls_status fit_stationary(const gls_invert_input *in, const gls_invert_options *o,
@@ -220,7 +269,7 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
         const gls_invert_input in = {n, fs_hz, left, nk, knots,
                                      gls_invert_analyzer_run, analyzer,
                                      gls_invert_analyzer_local, right};
-        st = gls_invert(&in, &opt, out, diag);
+        st = invert_rest_shape(&in, &opt, out, diag);
     }
     gls_invert_analyzer_free(analyzer);
     if (st == GLS_ENODATA && automatic && cycles >= 1 && diag &&

@@ -72,6 +72,7 @@ gls_invert_options gls_invert_default_options(void)
     o.ps_resolution = GLS_PS_RESOLUTION_AUTO;
     o.rest_opening_a02_m2 = NAN; /* fitted beside a01 (gap) or = a01 */
     o.fit_kind = GLS_FIT_KIND_AUTO;
+    o.rest_a02_tied = 0;
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;

@@ -80,7 +80,8 @@ gls_status gls__rest_alloc(gls_invert_work *w)
     /* a02: tied to a01 with the lower edge (the seed's) or a single given
      * rest opening; given; or, fitted with the gap, tied until the start
      * estimates it (rest_a02). */
-    r->a02_tied = o->observable != GLS_OBSERVABLE_GAP || !isfinite(o->rest_opening_a02_m2);
+    r->a02_tied = o->observable != GLS_OBSERVABLE_GAP || !isfinite(o->rest_opening_a02_m2) ||
+                  o->rest_a02_tied;
     r->a02_m2 = r->a02_tied ? r->a0_m2 : o->rest_opening_a02_m2;
     r->a01_lo_m2 = r->a01_hi_m2 = r->a02_lo_m2 = r->a02_hi_m2 = r->a12_corr = NAN;
     r->lo_m2 = -INFINITY;
@@ -430,7 +431,8 @@ gls_status gls__rest_start(gls_invert_work *w)
     /* With the gap, a02 beside a01, from the stationary fit of a few
      * cycles at the middle; its a01 is the start. */
     double a01_stat;
-    if (w->o->observable == GLS_OBSERVABLE_GAP && rest_a02(w, &a01_stat) == GLS_OK)
+    if (w->o->observable == GLS_OBSERVABLE_GAP && !w->o->rest_a02_tied &&
+        rest_a02(w, &a01_stat) == GLS_OK)
         return rest_set(w, a01_stat);
     double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
     for (int i = 0; i < REST_GRID_N; i++) {
@@ -598,7 +600,7 @@ static double median_usable(gls_invert_work *w, const double *v, double *scratch
 
 /* The lowest open quotient of the rest tables: the model's floor at any
  * rest opening (their pressed end; with the gap, over both openings). */
-static double open_quotient_floor(int observable)
+double gls__open_quotient_floor(int observable)
 {
     double m = INFINITY;
     if (observable == GLS_OBSERVABLE_GAP) {
@@ -634,7 +636,7 @@ static void reach_report(gls_invert_work *w, gls_invert_result *res, double *scr
     res->reach = 0;
     res->reach_text[0] = '\0';
     res->observable = w->o->observable;
-    res->open_quotient_floor = open_quotient_floor(w->o->observable);
+    res->open_quotient_floor = gls__open_quotient_floor(w->o->observable);
     /* The pressed limit the fit keeps: REST_MARGIN inside the table's at
      * every fitted knot, so the least pressed of them. */
     double limit = -INFINITY;

@@ -1190,27 +1190,56 @@ static void stationary_verdict(const gls__stationary *st, const gls_invert_optio
                  100.0 * fabs(res->flags[0] & GLS_FRAME_F0_MISFIT ? df : de));
 }
 
-/* The reach of a stationary fit: at the pressed limit, and Ps beyond
- * physiology there. */
-static void stationary_reach(const gls__stationary *st, gls_invert_result *res)
+/* The reach of a stationary fit (as the time-dependent fit's,
+ * docs/inversion.md, "The model's reach"): a recorded open quotient below
+ * the model's floor, the rest openings at the pressed limit, and Ps beyond
+ * physiology with either. After the open quotients are in res. */
+static void stationary_reach(const gls__stationary *st, int observable, gls_invert_result *res)
 {
     res->reach = 0;
     res->reach_text[0] = '\0';
-    res->open_quotient_floor = NAN;
+    res->open_quotient_floor = gls__open_quotient_floor(observable);
     res->rest_pressed_limit_m2 = NAN;
     res->ps_median_pa = st->ps_pa;
+    const int sides = res->two_sided ? 2 : 1;
+    for (int a = 0; a < sides; a++)
+        if (res->open_quotient_exp[a] < res->open_quotient_floor - GLS_REACH_OQ_TOL)
+            res->reach |= GLS_REACH_OQ_BELOW;
     if (!st->limit_cycle && fmin(st->a01_m2, st->a02_m2) < 0.0)
         res->reach |= GLS_REACH_REST_PRESSED;
     if (res->reach && st->ps_pa > GLS_REACH_PS_MAX_PA)
         res->reach |= GLS_REACH_PS_HIGH;
-    if (res->reach)
-        snprintf(res->reach_text, sizeof res->reach_text,
-                 "beyond the model's reach: rest openings %.3g and %.3g mm^2 pressed to "
-                 "the limit of the oscillation%s; the closed phase is not matched",
-                 st->a01_m2 * 1e6, st->a02_m2 * 1e6,
-                 res->reach & GLS_REACH_PS_HIGH ? ", Ps above 30 cm H2O makes up the "
-                                                  "pressed folds' amplitude"
-                                                : "");
+    if (!res->reach)
+        return;
+    char *b = res->reach_text;
+    const size_t cap = sizeof res->reach_text;
+    size_t len = (size_t)snprintf(b, cap, "beyond the model's reach:");
+    const char *sep = " ";
+    if (res->reach & GLS_REACH_OQ_BELOW) {
+        len += (size_t)snprintf(b + len, cap - len, " open quotient of the recording %.2f",
+                                res->open_quotient_exp[0]);
+        if (sides == 2 && len < cap)
+            len += (size_t)snprintf(b + len, cap - len, " left, %.2f right",
+                                    res->open_quotient_exp[1]);
+        if (len < cap)
+            len += (size_t)snprintf(b + len, cap - len,
+                                    ", the model's floor %.2f at any rest opening",
+                                    res->open_quotient_floor);
+        sep = "; ";
+    }
+    if ((res->reach & GLS_REACH_REST_PRESSED) && len < cap) {
+        len += (size_t)snprintf(b + len, cap - len, "%srest openings %.3g and %.3g mm^2 "
+                                "pressed to the limit of the oscillation", sep,
+                                st->a01_m2 * 1e6, st->a02_m2 * 1e6);
+        sep = "; ";
+    }
+    if ((res->reach & GLS_REACH_PS_HIGH) && len < cap)
+        len += (size_t)snprintf(b + len, cap - len, "%sPs %.0f cm H2O, above %.0f, makes up "
+                                "the pressed folds' amplitude", sep,
+                                st->ps_pa / GLS_PA_PER_CMH2O,
+                                GLS_REACH_PS_MAX_PA / GLS_PA_PER_CMH2O);
+    if (len < cap)
+        snprintf(b + len, cap - len, "; the closed phase is not matched");
 }
 
 /* Fills res (one frame) from the stationary fit st of in. */
@@ -1278,7 +1307,7 @@ static void stationary_result(const gls_invert_input *in, const gls_invert_optio
     res->limit_cycle = st->limit_cycle;
     snprintf(res->limit_text, sizeof res->limit_text, "%s", st->limit_text);
     stationary_verdict(st, o, res);
-    stationary_reach(st, res);
+    stationary_reach(st, o->observable, res);
     snprintf(res->note, sizeof res->note,
              "stationary fit: constant parameters over the %zu whole cycles%s", st->whole_cycles,
              res->flags[0] & GLS_FRAME_Q_RANGE    ? "; f0 beyond the model's reach (Q clipped)"
