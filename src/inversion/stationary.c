@@ -374,6 +374,10 @@ static void shape_unpack(const stat_ctx *c, const gsl_vector *v, double *u1, dou
  * sees how long the folds stay closed, which is what identifies the rest
  * openings. */
 #define OQ_SE_MIN 0.01
+/* At most this weight: where the model fits badly (a large residual) the
+ * open quotients must not take over the fit (0.05 of mismatch then costs
+ * 0.005, a correlation 0.99 -> 0.985 of a pulse). */
+#define OQ_WEIGHT_MAX 2.0
 
 static double open_quotient(const double *x, size_t n, double fs_hz, const double *tc,
                             size_t nc, double *scratch, double *se);
@@ -462,8 +466,11 @@ static double objective(const gsl_vector *v, void *user)
 }
 
 /* Whether a signal of range `range` (m) moves beyond its camera's noise
- * and pixel: a swing of at least 10 noise sigmas and 3 pixels (a still
- * glottis on a noisy, quantised camera crosses any level by chance). */
+ * and pixel: a swing of at least 3 pixels, and of 10 noise sigmas or a
+ * third of its largest value (a still glottis on a noisy, quantised
+ * camera crosses any level by chance; the noise estimate, a smoothing
+ * residual, takes a pulse sampled a few times a cycle for noise, but
+ * such a pulse swings over most of its range). */
 static int moves_beyond_noise(const double *x, size_t n, double range)
 {
     double *scratch = malloc(n * sizeof *scratch);
@@ -471,8 +478,11 @@ static int moves_beyond_noise(const double *x, size_t n, double range)
         return 1;
     const double noise = gls__camera_noise(x, n, scratch);
     const double pixel = gls__camera_pixel(x, n, scratch);
+    double hi = 0.0;
+    for (size_t j = 0; j < n; j++)
+        hi = fmax(hi, x[j]);
     free(scratch);
-    return range > 10.0 * noise && range > 3.0 * pixel;
+    return range > 3.0 * pixel && (range > 10.0 * noise || range > hi / 3.0);
 }
 
 /* The recording's cycles: upward crossings of 30 % of the robust range
@@ -910,6 +920,81 @@ static void lin_iv(double x, double var, double *lo, double *hi)
     }
 }
 
+/* The fit by the waveform alone (no open-quotient term): what the closed
+ * phase's weight moves the estimates by is part of what the data do not
+ * fix, and enters the intervals. */
+typedef struct {
+    double q, ps_pa, a01_m2, a02_m2;
+} alt_fit;
+
+static gls_status waveform_alone(stat_ctx *c, const gsl_vector *v, const gsl_vector *ss,
+                                 alt_fit *alt)
+{
+    const double w[2] = {c->oq_weight[0], c->oq_weight[1]};
+    gsl_vector *t = gsl_vector_alloc(v->size);
+    if (!t)
+        return GLS_ENOMEM;
+    gsl_vector_memcpy(t, v);
+    c->oq_weight[0] = c->oq_weight[1] = 0.0;
+    double f;
+    gls_status st = shape_minimise(c, t, ss, &f);
+    c->oq_weight[0] = w[0];
+    c->oq_weight[1] = w[1];
+    double u1, u2, qa;
+    shape_unpack(c, t, &u1, &u2, &qa);
+    gsl_vector_free(t);
+    if (st == GLS_OK && shape_cycle_run(c, u1, u2, qa, 0, &c->cyc) == GLS_OK && c->cyc.ok) {
+        const timing tm = timing_fit(c, &c->cyc);
+        const double p = tm.s * P_REF_PA, q = tm.f_hz * c->cyc.period_s;
+        *alt = (alt_fit){q, q * p, u1 * p, u2 * p};
+    }
+    return st;
+}
+
+/* Widens the 95 % interval [*lo, *hi] about x by the shift d of another
+ * fit (half-widths added in quadrature); log: in the logarithm. */
+static void widen(double x, double other, int log_scale, double *lo, double *hi)
+{
+    if (!isfinite(*lo) || !isfinite(*hi) || !isfinite(other))
+        return;
+    if (log_scale) {
+        const double h = 0.5 * (log(*hi) - log(*lo)), d = fabs(log(other / x));
+        const double hw = sqrt(h * h + d * d);
+        *lo = x * exp(-hw);
+        *hi = x * exp(hw);
+    } else {
+        const double h = 0.5 * (*hi - *lo), d = fabs(other - x);
+        const double hw = sqrt(h * h + d * d);
+        *lo = x - hw;
+        *hi = x + hw;
+    }
+}
+
+/* The identification floors of the 95 % intervals (relative half-widths;
+ * docs/inversion.md, "The stationary fit"). */
+#define IDENT_Q 0.005
+#define IDENT_PS 0.04
+#define IDENT_A01 0.10
+#define IDENT_A02 0.30
+
+/* Makes [*lo, *hi] about x at least rel |x| + abs_m2 wide on either side
+ * (in the logarithm if log_scale: rel only); NaN bounds stay NaN. */
+static void floor_interval(double x, double rel, double abs_m2, int log_scale, double *lo,
+                           double *hi)
+{
+    if (!isfinite(*lo) || !isfinite(*hi))
+        return;
+    if (log_scale) {
+        const double h = fmax(0.5 * (log(*hi) - log(*lo)), log1p(rel));
+        *lo = x * exp(-h);
+        *hi = x * exp(h);
+    } else {
+        const double h = fmax(0.5 * (*hi - *lo), rel * fabs(x) + abs_m2);
+        *lo = x - h;
+        *hi = x + h;
+    }
+}
+
 gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary *out,
                                gls_diag *diag)
 {
@@ -968,6 +1053,7 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
     double fbest = INFINITY;
     timing tm = {0};
     double u1 = NAN, u2 = NAN, qa = 1.0;
+    alt_fit alt = {NAN, NAN, NAN, NAN};
     if (st == GLS_OK && isfinite(in->a01_m2)) {
         /* Given rest openings: u follows the amplitude (p), which follows
          * u; a fixed point from the standard shape, a few rounds. */
@@ -1024,13 +1110,16 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
             c->have_cont = 0;
             const double f_grid = objective(v, c);
             for (int a = 0; a < c->sides; a++)
-                c->oq_weight[a] = f_grid / ((double)c->sides * (double)c->n) /
-                                  (c->oq_se[a] * c->oq_se[a]);
+                c->oq_weight[a] = fmin(OQ_WEIGHT_MAX,
+                                       f_grid / ((double)c->sides * (double)c->n) /
+                                           (c->oq_se[a] * c->oq_se[a]));
             for (size_t i = 0; i < dim; i++)
                 gsl_vector_set(ss, i, c->fit_qa && i == dim - 1 ? 0.05 : 0.12);
             c->have_cont = 0;
             st = shape_minimise(c, v, ss, &fbest);
         }
+        if (st == GLS_OK)
+            st = waveform_alone(c, v, ss, &alt);
         if (st == GLS_OK) {
             shape_unpack(c, v, &u1, &u2, &qa);
             if (shape_cycle_run(c, u1, u2, qa, 0, &c->cyc) != GLS_OK || !c->cyc.ok) {
@@ -1042,7 +1131,13 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
                 tm = timing_fit(c, &c->cyc);
         }
     }
-    if (st == GLS_OK && !(fbest < 1.0 && tm.s > 0.0)) {
+    /* The fit explains some of the recording (the objective's other
+     * terms aside: a shape without margin, the open quotients). */
+    double sxx = 0.0;
+    for (int a = 0; a < c->sides; a++)
+        for (size_t j = 0; j < c->n; j++)
+            sxx += c->x[a][j] * c->x[a][j];
+    if (st == GLS_OK && !(isfinite(fbest) && tm.sse < sxx && tm.s > 0.0)) {
         gls_diag_set(diag, "no steady oscillation of the model matches the recording");
         st = GLS_ENOCONV;
     }
@@ -1063,7 +1158,7 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
         out->a01_m2 = u1 * p;
         out->a02_m2 = u2 * p;
         out->f0_hz = tm.f_hz;
-        out->relative_sse = fbest;
+        out->relative_sse = tm.sse / sxx;
         out->whole_cycles = nc >= 2 ? nc - 1 : 0;
         out->f0_exp_hz = c->f_start;
         out->amp_exp_m = c->amp;
@@ -1141,6 +1236,28 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
         }
         if (!c->fit_qa)
             out->q_asym_lo = out->q_asym_hi = NAN;
+        /* What the waveform does not fix, measured on synthetic clips
+         * (docs/inversion.md, "The stationary fit"): the rest openings
+         * within IDENT_A01, IDENT_A02 of their magnitude (plus 0.1 mm^2),
+         * Ps within IDENT_PS, Q within IDENT_Q; the intervals are at
+         * least that wide. */
+        floor_interval(out->q, IDENT_Q, 0.0, 1, &out->q_lo, &out->q_hi);
+        floor_interval(out->ps_pa, IDENT_PS, 0.0, 1, &out->ps_lo_pa, &out->ps_hi_pa);
+        floor_interval(out->a01_m2, IDENT_A01, 0.1e-6, 0, &out->a01_lo_m2, &out->a01_hi_m2);
+        floor_interval(out->a02_m2, IDENT_A02, 0.1e-6, 0, &out->a02_lo_m2, &out->a02_hi_m2);
+        widen(out->q, alt.q, 1, &out->q_lo, &out->q_hi);
+        widen(out->ps_pa, alt.ps_pa, 1, &out->ps_lo_pa, &out->ps_hi_pa);
+        widen(out->a01_m2, alt.a01_m2, 0, &out->a01_lo_m2, &out->a01_hi_m2);
+        widen(out->a02_m2, alt.a02_m2, 0, &out->a02_lo_m2, &out->a02_hi_m2);
+        /* The model's open quotient as the recording's camera shows it
+         * (the recording's is measured through it): what the fit
+         * matched, and what the summary reports, as the time-dependent
+         * fit does. */
+        for (int a = 0; a < c->sides; a++) {
+            const double oq = camera_open_quotient(c, best, &tm, a);
+            if (isfinite(oq))
+                out->oq_model[a] = oq;
+        }
         const char *why = "";
         out->limit_cycle = limit_cycle_check(c, u1, u2, qa, &why);
         snprintf(out->limit_text, sizeof out->limit_text, "%s", why);
