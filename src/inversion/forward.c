@@ -25,10 +25,19 @@ static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
     if (w->have_limit) {
         memcpy(y0, w->y_limit, sizeof y0);
     } else {
-        /* 0.1 mm open, pressed folds (a0 < 0) too, so the air can start
-         * them. */
+        /* 0.1 mm open, pressed folds (a01 or a02 < 0) too, both masses,
+         * so the air can start them (as simulate does; near the pressed
+         * limit the rest state coexists with the oscillation, and the
+         * lower mass alone open does not start it). */
         y0[GLS_IDX(0, GLS_STATE_X1)] = y0[GLS_IDX(1, GLS_STATE_X1)] =
             1e-4 + fmax(0.0, -0.5 * w->mp.a01_m2 / w->mp.l_m);
+        if (w->mp.a02_m2 != w->mp.a01_m2 && fmin(w->mp.a01_m2, w->mp.a02_m2) < 0.0) {
+            for (int a = 0; a < 2; a++) {
+                y0[GLS_IDX(a, GLS_STATE_X1)] += 2e-4;
+                y0[GLS_IDX(a, GLS_STATE_X2)] =
+                    3e-4 + fmax(0.0, -0.5 * w->mp.a02_m2 / w->mp.l_m);
+            }
+        }
         periods = WARMUP_PERIODS_FIRST;
     }
     /* The limit cycle is periodic, so warming up longer by the shift

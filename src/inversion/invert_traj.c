@@ -94,16 +94,30 @@ static gls_status invert_rest_shape(const gls_invert_input *in, const gls_invert
     gls_invert_options ot = *o;
     ot.rest_a02_tied = 1;
     gls_status st = gls_invert(in, &ot, out, diag);
-    if (st != GLS_OK || !(*out)->rest_fitted)
+    if (st != GLS_OK || (*out)->rest_opening_m2 == gls_model_params_standard().a01_m2)
         return st;
     gls_invert_result *ra = NULL;
     gls_diag da;
     gls_diag_clear(&da);
-    if (gls_invert(in, o, &ra, &da) != GLS_OK)
+    if (gls_invert(in, o, &ra, &da) != GLS_OK) {
         return GLS_OK;
+    }
     const double ut = 1.0 - (*out)->correlation * (*out)->correlation;
     const double ua = 1.0 - ra->correlation * ra->correlation;
     if (ua < APART_GAIN * ut) {
+        /* The openings' intervals also reach over the tied fit's: the
+         * two hypotheses differ by that much (half-widths in quadrature). */
+        const double t01 = (*out)->rest_opening_m2, d1 = ra->rest_opening_m2 - t01,
+                     d2 = ra->rest_opening_a02_m2 - t01;
+        if (isfinite(ra->rest_a01_lo_m2)) {
+            const double h1 = 0.5 * (ra->rest_a01_hi_m2 - ra->rest_a01_lo_m2);
+            const double h2 = 0.5 * (ra->rest_a02_hi_m2 - ra->rest_a02_lo_m2);
+            const double w1 = sqrt(h1 * h1 + d1 * d1), w2 = sqrt(h2 * h2 + d2 * d2);
+            ra->rest_a01_lo_m2 = ra->rest_opening_m2 - w1;
+            ra->rest_a01_hi_m2 = ra->rest_opening_m2 + w1;
+            ra->rest_a02_lo_m2 = ra->rest_opening_a02_m2 - w2;
+            ra->rest_a02_hi_m2 = ra->rest_opening_a02_m2 + w2;
+        }
         ra->simulations += (*out)->simulations;
         gls_invert_result_free(*out);
         *out = ra;

@@ -432,8 +432,25 @@ gls_status gls__rest_start(gls_invert_work *w)
      * cycles at the middle; its a01 is the start. */
     double a01_stat;
     if (w->o->observable == GLS_OBSERVABLE_GAP && !w->o->rest_a02_tied &&
-        rest_a02(w, &a01_stat) == GLS_OK)
+        rest_a02(w, &a01_stat) == GLS_OK) {
+        /* Both held: the closure passes fit a01 worse than the waveform
+         * did where camera noise fills the pressed folds' closed phase
+         * (docs/inversion.md, "The closed phase"). Inside the reach at
+         * every knot. */
+        r->fit = 0;
+        rest_set(w, a01_stat);
+        for (size_t k = 0; k < w->nk; k++) {
+            if (!isfinite(w->env_exp[k]) || !isfinite(w->f0_exp[k]))
+                continue;
+            double p, lo, hi;
+            if (gls_similarity_pressure_for_peak(w->sim, w->env_exp[k], &p) != GLS_OK)
+                continue;
+            a01_reach(w, p, &lo, &hi);
+            if (isfinite(lo))
+                a01_stat = fmax(a01_stat, REST_MARGIN * lo);
+        }
         return rest_set(w, a01_stat);
+    }
     double best = r->a0_m2, best_err = INFINITY, prev_a0 = NAN, prev_d = NAN;
     for (int i = 0; i < REST_GRID_N; i++) {
         const double a0 = REST_GRID_LO + (REST_GRID_HI - REST_GRID_LO) * i / (REST_GRID_N - 1);

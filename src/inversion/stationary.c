@@ -482,7 +482,32 @@ static int moves_beyond_noise(const double *x, size_t n, double range)
     for (size_t j = 0; j < n; j++)
         hi = fmax(hi, x[j]);
     free(scratch);
-    return range > 3.0 * pixel && (range > 10.0 * noise || range > hi / 3.0);
+    (void)hi;
+    return range > 3.0 * pixel && range > 10.0 * noise;
+}
+
+/* Whether x repeats at the openings' mean spacing (normalised
+ * autocorrelation at that lag at least 0.5): a pulse sampled a few times
+ * a cycle, whose smoothing residual a noise estimate takes for noise,
+ * still does; a still glottis's noise does not. */
+static int repeats(const double *x, size_t n, double fs_hz, const double *tc, size_t nc)
+{
+    if (nc < 2)
+        return 0;
+    const size_t lag = (size_t)lround((tc[nc - 1] - tc[0]) / (double)(nc - 1) * fs_hz);
+    if (lag < 2 || lag + 4 > n)
+        return 0;
+    double mean = 0.0;
+    for (size_t j = 0; j < n; j++)
+        mean += x[j] / (double)n;
+    double sxy = 0.0, sxx = 0.0, syy = 0.0;
+    for (size_t j = 0; j + lag < n; j++) {
+        const double a = x[j] - mean, b = x[j + lag] - mean;
+        sxy += a * b;
+        sxx += a * a;
+        syy += b * b;
+    }
+    return sxx > 0.0 && syy > 0.0 && sxy / sqrt(sxx * syy) >= 0.5;
 }
 
 /* The recording's cycles: upward crossings of 30 % of the robust range
@@ -497,7 +522,7 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
         hi = fmax(hi, x[j]);
     }
     *amp = hi;
-    if (!(hi > lo) || !moves_beyond_noise(x, n, hi - lo))
+    if (!(hi > lo))
         return 0;
     const double l_lo = lo + 0.15 * (hi - lo), l_mid = lo + 0.3 * (hi - lo),
                  l_hi = lo + 0.45 * (hi - lo);
@@ -520,6 +545,9 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
             armed = 0;
         }
     }
+    /* Crossings by chance: a still glottis on a noisy, quantised camera. */
+    if (!moves_beyond_noise(x, n, hi - lo) && !repeats(x, n, fs_hz, tc, nc))
+        return 0;
     return nc;
 }
 
@@ -629,7 +657,7 @@ int gls_invert_count_cycles(const double *x, size_t n, double fs_hz, size_t *who
         lo = fmin(lo, x[j]);
         hi = fmax(hi, x[j]);
     }
-    return n > 7 && hi > lo && moves_beyond_noise(x, n, hi - lo);
+    return n > 7 && hi > lo && (moves_beyond_noise(x, n, hi - lo) || nc >= 2);
 }
 
 /* Nelder-Mead from start v (its step sizes ss) to the best shape. */
