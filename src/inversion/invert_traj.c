@@ -183,6 +183,21 @@ static double f0_spread(const gls_invert_result *r)
     return m >= 2 ? (hi - lo) / (0.5 * (hi + lo)) : INFINITY;
 }
 
+/* The larger of the sides' open-quotient misses |model - recording| of r
+ * (0 where not measured). */
+#define OQ_WORSE 0.02
+#define R_SAME 0.01
+static double oq_miss(const gls_invert_result *r)
+{
+    double m = 0.0;
+    for (int a = 0; a < (r->two_sided ? 2 : 1); a++) {
+        const double d = fabs(r->open_quotient_model[a] - r->open_quotient_exp[a]);
+        if (isfinite(d))
+            m = fmax(m, d);
+    }
+    return m;
+}
+
 /* A time-dependent fit never ends worse than the stationary fit of the
  * same recording: where the recording's f0 is steady (within
  * STEADY_F0_SPREAD, so that constant parameters could match it) or the
@@ -204,10 +219,17 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
     (void)diag;
     const double rt = (*td)->correlation, rs = sr->correlation;
     const unsigned beyond = GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH | GLS_FRAME_AMP_LOW;
-    if (rs > rt && !(sr->flags[0] & beyond) && sr->limit_cycle == 1) {
+    /* Better: the higher correlation, unless it misses the recording's
+     * open quotients by OQ_WORSE more while the other's correlation is
+     * within R_SAME (the closed phase is what the rest openings rest on). */
+    const double ot = oq_miss(*td), os = oq_miss(sr);
+    const int stationary_better = (rs > rt && !(ot < os - OQ_WORSE && rs - rt < R_SAME)) ||
+                                  (os < ot - OQ_WORSE && rt - rs < R_SAME);
+    if (stationary_better && !(sr->flags[0] & beyond) && sr->limit_cycle == 1) {
         snprintf(sr->fit_kind_text, sizeof sr->fit_kind_text,
                  "stationary: it matches the recording better than the time-dependent "
-                 "fit (r %.3f against %.3f)", rs, rt);
+                 "fit (r %.3f against %.3f, open quotients off by %.3f against %.3f)",
+                 rs, rt, os, ot);
         sr->whole_cycles = (*td)->whole_cycles;
         sr->cycles_per_frame = (*td)->cycles_per_frame;
         sr->simulations += (*td)->simulations;
@@ -216,7 +238,8 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
     } else {
         const size_t len = strlen((*td)->fit_kind_text);
         snprintf((*td)->fit_kind_text + len, sizeof (*td)->fit_kind_text - len,
-                 "; better than the stationary fit (r %.3f against %.3f)", rt, rs);
+                 "; better than the stationary fit (r %.3f against %.3f, open quotients "
+                 "off by %.3f against %.3f)", rt, rs, ot, os);
         (*td)->simulations += sr->simulations;
         gls_invert_result_free(sr);
     }
