@@ -86,6 +86,7 @@ static void run_sides(const char *label, double dur,
     sp.hop_s = 0.0; /* the method's frames */
     gls_invert_options o = gls_invert_default_options();
     o.method = method;
+
     const double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     gls_invert_result *r = NULL;
     gls_invert_signal(fs, n, x, right, &o, &sp, &r, NULL, &d);
@@ -95,7 +96,11 @@ static void run_sides(const char *label, double dur,
         printf("%-22s %8.2f %8zu %10.1f %8.1f %12.2f %6lu %8.4f %s\n", label, dur, n,
                1e3 * wall, 1e3 * cpu, 1e3 * wall / dur, r->simulations, r->correlation,
                r->converged ? "yes" : "no");
-    else
+    if (r && !r->converged)
+        fprintf(stderr, "  %s: %s\n", label, r->status);
+    if (r && r->fit_kind == GLS_FIT_KIND_STATIONARY)
+        fprintf(stderr, "  %s: %s\n", label, r->fit_kind_text);
+    if (!r)
         printf("%-22s failed: %s\n", label, d.message);
     gls_invert_result_free(r);
     free(x);
