@@ -33,6 +33,11 @@ static const double D4[5] = {1.0, -4.0, 6.0, -4.0, 1.0};
  * relative phase, with a prior on the second differences of ln q_asym
  * (weight ASYM_SMOOTH) and at most ASYM_MAX_STEP per pass. */
 #define ASYM_PHASE_SENS 0.66
+/* The same for the gap observable (simulate --q-asym 0.8, 0.95, 1.05,
+ * 1.2 at Q = 1, Ps = 8 cm H2O: 64, 16, 15 and 53 degrees, 0.80-0.87
+ * cycles per unit of ln q_asym: the gap's waveform shifts more than the
+ * lower edge's). */
+#define ASYM_PHASE_SENS_GAP 0.85
 #define ASYM_F_SLOPE0 0.46
 #define ASYM_F_CURV (-2.2)
 #define ASYM_SMOOTH 2.0
@@ -367,7 +372,9 @@ static gls_status asym_step(gls_invert_work *w, size_t nrows, const step_work *s
         if (!isfinite(w->lag_r[k]) || !isfinite(w->lag_s[k]))
             continue;
         const double dphi = (w->lag_r[k] - w->lag_s[k]) * gls__invert_knot_f0(w, k);
-        y[k] = fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / ASYM_PHASE_SENS));
+        const double sens = w->o->observable == GLS_OBSERVABLE_GAP ? ASYM_PHASE_SENS_GAP
+                                                                    : ASYM_PHASE_SENS;
+        y[k] = fmax(-ASYM_MAX_STEP, fmin(ASYM_MAX_STEP, dphi / sens));
         sig[k] = 1.0;
     }
     gls__smooth_fit fit;
