@@ -226,6 +226,7 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     }
     pd.rest_opening_m2 = r->rest_opening_m2;
     pd.rest_known = isfinite(r->rest_opening_m2);
+    pd.rest_opening_a02_m2 = r->rest_opening_a02_m2;
     pd.rest_fitted = r->rest_fitted;
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);

@@ -288,6 +288,9 @@ typedef struct {
     /* The 95 % interval of Ps(t) per frame (NaN where none), drawn dotted
      * about it; NULL: none. */
     const double *ps_lo_pa, *ps_hi_pa;
+    /* The upper mass's rest opening a02 (m^2; NaN or 0 with rest_known 0:
+     * the panel names a01 alone). */
+    double rest_opening_a02_m2;
 } gls_plot_params_data;
 
 /* Seed Fig. 6: the fitted model trajectory over the experimental one (m),

@@ -376,7 +376,13 @@ gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
                    "k = k0" MIDDOT "Q)",
         GLS_PLOT_NAME_MASS_TENSION);
     char ptitle[128] = "Mass and stiffness";
-    if (d->rest_known && isfinite(d->rest_opening_m2))
+    if (d->rest_known && isfinite(d->rest_opening_m2) && isfinite(d->rest_opening_a02_m2) &&
+        d->rest_opening_a02_m2 != d->rest_opening_m2)
+        snprintf(ptitle, sizeof ptitle,
+                 "Mass and stiffness; rest openings a01 = %.2f, a02 = %.2f mm" SUP2 " (%s)",
+                 d->rest_opening_m2 * 1e6, d->rest_opening_a02_m2 * 1e6,
+                 d->rest_fitted ? "fitted" : "as given");
+    else if (d->rest_known && isfinite(d->rest_opening_m2))
         snprintf(ptitle, sizeof ptitle,
                  "Mass and stiffness; rest opening a0 = %.2f mm" SUP2 " (%s), "
                  "edge at rest %.3f mm", d->rest_opening_m2 * 1e6,
