@@ -551,6 +551,19 @@ static size_t recording_openings(const double *x, size_t n, double fs_hz, double
     return nc;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median of v (m > 0 values; sorted in place). */
+static double median_of(double *v, size_t m)
+{
+    qsort(v, m, sizeof *v, cmp_double);
+    return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
 /* The median of the whole cycles' peaks between the openings tc (nc) of
  * x; its largest value without a whole cycle (a camera's noise lifts the
  * largest of many cycles' peaks, not their median). */
@@ -571,13 +584,7 @@ static double cycle_peak(const double *x, size_t n, double fs_hz, const double *
             v = fmax(v, x[j]);
         return v;
     }
-    for (size_t i = 1; i < m; i++)
-        for (size_t k = i; k > 0 && pk[k - 1] > pk[k]; k--) {
-            const double t = pk[k];
-            pk[k] = pk[k - 1];
-            pk[k - 1] = t;
-        }
-    return m % 2 ? pk[m / 2] : 0.5 * (pk[m / 2 - 1] + pk[m / 2]);
+    return median_of(pk, m);
 }
 
 /* The open quotient (GLS_SIMILARITY_OQ_LEVEL of each whole cycle's
@@ -618,13 +625,7 @@ static double open_quotient(const double *x, size_t n, double fs_hz, const doubl
     }
     if (m == 0)
         return NAN;
-    for (size_t i = 1; i < m; i++)
-        for (size_t k = i; k > 0 && scratch[k - 1] > scratch[k]; k--) {
-            const double t = scratch[k];
-            scratch[k] = scratch[k - 1];
-            scratch[k - 1] = t;
-        }
-    return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
+    return median_of(scratch, m);
 }
 
 /* The recording's frequency from its openings (least squares of the
