@@ -271,7 +271,18 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
     const gls_invert_input whole = {n, fs_hz, left, 0, NULL, NULL, NULL, NULL, right};
     size_t cycles = 0;
     double f0_cycles = NAN;
-    const int vibrates = gls_invert_count_cycles(left, n, fs_hz, &cycles, &f0_cycles);
+    int vibrates = gls_invert_count_cycles(left, n, fs_hz, &cycles, &f0_cycles);
+    if (right) {
+        /* The side with more whole cycles (a clip may open one fold a
+         * cycle before the other). */
+        size_t cr = 0;
+        double fr = NAN;
+        vibrates |= gls_invert_count_cycles(right, n, fs_hz, &cr, &fr);
+        if (cr > cycles) {
+            cycles = cr;
+            f0_cycles = fr;
+        }
+    }
     if (opt.fit_kind == GLS_FIT_KIND_STATIONARY)
         return fit_stationary(&whole, &opt, cycles, vibrates, "stationary: asked for", out, stage,
                               diag);

@@ -1041,7 +1041,16 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
     c->u1_fixed = c->u2_fixed = NAN;
     c->u2_over_u1 = NAN;
     double tc[4096];
-    const size_t nc = recording_openings(in->x[0], in->n, in->fs_hz, tc, 4096, &c->amp);
+    size_t nc = recording_openings(in->x[0], in->n, in->fs_hz, tc, 4096, &c->amp);
+    if (in->x[1]) {
+        /* The side with more openings sets the start's frequency. */
+        double tr[4096], amp_r;
+        const size_t nr = recording_openings(in->x[1], in->n, in->fs_hz, tr, 4096, &amp_r);
+        if (nr > nc) {
+            memcpy(tc, tr, nr * sizeof *tc);
+            nc = nr;
+        }
+    }
     c->f_start = openings_frequency(tc, nc);
     c->buf = malloc(3 * in->n * sizeof *c->buf);
     if (!c->buf) {
