@@ -76,6 +76,7 @@ typedef struct {
     double amp;                   /* the recording's median peak (m) */
     unsigned long simulations;
     shape_cycle cyc;              /* scratch cycle */
+    double qa_start;              /* q_asym from the sides' phase */
     double oq_exp[2];             /* the recording's open quotients */
     double oq_se[2];              /* their standard errors */
     double oq_weight[2];          /* their weights in the objective */
@@ -699,6 +700,43 @@ static void shape_pack(const stat_ctx *c, double u1, double u2, double qa, gsl_v
         gsl_vector_set(v, i, log(qa));
 }
 
+/* The right side's lead over the left of the recording (cycles, within
+ * half a period either way) at frequency f: the lag of the best
+ * correlation, parabolic between samples. */
+static double sides_phase(const stat_ctx *c, double f_hz)
+{
+    const long half = lround(0.5 * c->fs_hz / f_hz);
+    double best = -INFINITY, cm = 0.0, cp = 0.0;
+    long bl = 0;
+    double prev = NAN;
+    for (long lag = -half - 1; lag <= half + 1; lag++) {
+        double sxy = 0.0, sxx = 0.0, syy = 0.0;
+        for (size_t j = 0; j < c->n; j++) {
+            const long k = (long)j + lag;
+            if (k < 0 || k >= (long)c->n)
+                continue;
+            sxy += c->x[0][k] * c->x[1][j];
+            sxx += c->x[0][k] * c->x[0][k];
+            syy += c->x[1][j] * c->x[1][j];
+        }
+        const double r = sxx > 0.0 && syy > 0.0 ? sxy / sqrt(sxx * syy) : -1.0;
+        if (lag >= -half && lag <= half && r > best) {
+            best = r;
+            bl = lag;
+            cm = prev;
+        }
+        if (lag == bl + 1)
+            cp = r;
+        prev = r;
+    }
+    double frac = 0.0;
+    const double den = cm - 2.0 * best + cp;
+    if (isfinite(cm) && den < 0.0)
+        frac = 0.5 * (cm - cp) / den;
+    /* x_right(t) best matches x_left(t + lag): the right leads by -lag. */
+    return -((double)bl + frac) * f_hz / c->fs_hz;
+}
+
 /* The best start of a small grid of shapes (u in mm^2 per cm H2O). */
 static void shape_grid(stat_ctx *c, gsl_vector *v)
 {
@@ -718,7 +756,7 @@ static void shape_grid(stat_ctx *c, gsl_vector *v)
                                   ? u1 + (rat[k] - 1.0) * 0.2 * U_SCALE
                                   : u1 * rat[k];
             c->have_cont = 0;
-            shape_pack(c, u1, u2, 1.0, t);
+            shape_pack(c, u1, u2, c->qa_start, t);
             const double f = objective(t, c);
             if (f < best) {
                 best = f;
@@ -1144,6 +1182,13 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
         if (st == GLS_OK) {
             gsl_vector_set_all(v, 0.0);
             c->oq_weight[0] = c->oq_weight[1] = 0.0;
+            /* q_asym from the sides' phase (0.85 cycles per unit of ln
+             * q_asym for the gap, 0.66 for the lower edge: fast.c). */
+            c->qa_start = 1.0;
+            if (c->fit_qa) {
+                const double sens = c->observable == GLS_OBSERVABLE_GAP ? 0.85 : 0.66;
+                c->qa_start = exp(fmax(-0.3, fmin(0.3, sides_phase(c, c->f_start) / sens)));
+            }
             shape_grid(c, v);
             c->have_cont = 0;
             const double f_grid = objective(v, c);
