@@ -78,6 +78,28 @@ done
   --quant 0.02 --seed 3 -o "$tmp/still.csv" 2>/dev/null
 expect_fail 1 "no phonation" "$tmp/ps.csv" -- "$bin" invert "$tmp/still.csv" -o "$tmp/ps.csv"
 
+# The recording says what it is, and invert follows it unless told; the
+# options' forms.
+"$bin" simulate --observable lower --duration 0.1 --q 1.3 --ps 10 -o "$tmp/lo.csv" 2>/dev/null
+grep -q '^# observable=lower$' "$tmp/lo.csv" && ok "simulate --observable lower states it" ||
+  bad "simulate --observable lower: no observable=lower line"
+"$bin" invert "$tmp/lo.csv" -o "$tmp/lp.csv" --summary "$tmp/ls.json" 2>/dev/null
+grep -q '"observable":[[:space:]]*"lower"' "$tmp/ls.json" && grep -q '^# observable=lower$' "$tmp/lp.csv" &&
+  ok "invert follows the file's observable (summary and params.csv)" ||
+  bad "invert ignored the file's observable=lower"
+"$bin" invert "$tmp/lo.csv" --observable gap -o "$tmp/lp.csv" --summary "$tmp/ls.json" 2>/dev/null
+grep -q '"observable":[[:space:]]*"gap"' "$tmp/ls.json" && ok "--observable overrides the file's" ||
+  bad "--observable gap did not override the file's lower"
+"$bin" invert "$tmp/lo.csv" --observable lower --rest-opening 4:3 --fit-kind stationary \
+  -o "$tmp/lp.csv" --summary "$tmp/ls.json" 2>/dev/null
+awk -F, '/^#/ {next} !h {for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next}
+  { n++; a = $c["a0_mm2"]; b = $c["a02_mm2"] } END { exit !(n == 1 && a == 4 && b == 3) }' "$tmp/lp.csv" &&
+  grep -q '"fit_kind":[[:space:]]*"stationary"' "$tmp/ls.json" &&
+  ok "--rest-opening 4:3 --fit-kind stationary: one row with a0 4, a02 3 mm^2" ||
+  bad "--rest-opening 4:3 --fit-kind stationary: $(grep -v '^#' "$tmp/lp.csv" | head -3 | tr '\n' ' ')"
+expect_fail 2 "rest-opening" -- "$bin" invert "$tmp/lo.csv" --rest-opening 4:x -o "$tmp/lp.csv"
+expect_fail 2 "observable" -- "$bin" invert "$tmp/lo.csv" --observable upper -o "$tmp/lp.csv"
+
 for obs in gap lower; do
   if "$bin" verify --observable "$obs" >"$tmp/v.out" 2>"$tmp/err"; then
     ok "verify --observable $obs: every case within its bars"

@@ -112,3 +112,18 @@ def test_bundled_example_as_the_cli_to_the_last_digit(cli, tmp_path):
     for k in cli_sum:
         if k != "elapsed_s":
             assert p.summary[k] == cli_sum[k], k
+
+
+def test_short_clip_gets_the_stationary_fit():
+    # 30 ms at 4000 fps, constant Q 1.3 and Ps 10 cm H2O: fewer than two
+    # whole cycles per analysis frame, so constant parameters, one row,
+    # checked as a self-sustained oscillation, near the truth.
+    rec = glissando.simulate(duration=0.03, fs=4000, q=1.3, ps=10.0)
+    p = glissando.invert(rec)
+    assert p.summary["fit_kind"] == "stationary" and p.summary["limit_cycle"]
+    assert p.summary["observable"] == "gap" and len(p.Q) == 1
+    assert abs(p.Q[0] / 1.3 - 1) < 0.005 and abs(p.ps_cmH2O[0] / 10 - 1) < 0.03
+    fixed = glissando.invert(rec, rest_opening=(5, 5), fit_kind="stationary")
+    assert abs(fixed.summary["rest_opening_mm2"] - 5) < 1e-9
+    with pytest.raises(glissando.Error):
+        glissando.invert(rec, fit_kind="sometimes")

@@ -1238,8 +1238,12 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
         out->q = q;
         out->ps_pa = q * p;
         out->q_asym = qa;
-        out->a01_m2 = u1 * p;
-        out->a02_m2 = u2 * p;
+        /* Given rest openings are the model's exactly (the fixed point
+         * of u = a0 / p above stops within 1e-4). */
+        out->a01_m2 = isfinite(in->a01_m2) ? in->a01_m2 : u1 * p;
+        out->a02_m2 = isfinite(in->a01_m2)
+                          ? (isfinite(in->a02_m2) ? in->a02_m2 : in->a01_m2)
+                          : u2 * p;
         out->f0_hz = tm.f_hz;
         out->relative_sse = tm.sse / sxx;
         out->whole_cycles = nc >= 2 ? nc - 1 : 0;
