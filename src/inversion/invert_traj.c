@@ -207,7 +207,7 @@ static double oq_miss(const gls_invert_result *r)
 /* A clip of this few cycles is always fitted both ways (it is cheap). */
 #define FEW_CYCLES 16
 static gls_status keep_better(const gls_invert_input *in, const gls_invert_options *o,
-                              gls_invert_result **td, gls_diag *diag)
+                              gls_invert_result **td)
 {
     if (!(f0_spread(*td) < STEADY_F0_SPREAD) && (*td)->whole_cycles > FEW_CYCLES)
         return GLS_OK;
@@ -216,7 +216,6 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
     gls_diag_clear(&sd);
     if (gls_invert_stationary(in, o, &sr, &sd) != GLS_OK)
         return GLS_OK;
-    (void)diag;
     const double rt = (*td)->correlation, rs = sr->correlation;
     const unsigned beyond = GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH | GLS_FRAME_AMP_LOW;
     /* Better: the higher correlation, unless it misses the recording's
@@ -338,7 +337,7 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
         snprintf((*out)->fit_kind_text, sizeof (*out)->fit_kind_text,
                  "time-dependent: %.1f whole cycles per analysis frame", per_frame);
         if (automatic)
-            st = keep_better(&whole, &opt, out, diag);
+            st = keep_better(&whole, &opt, out);
     }
     if (stage)
         *stage = st == GLS_OK ? GLS_INVERT_STAGE_NONE : at;

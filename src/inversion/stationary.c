@@ -467,11 +467,10 @@ static double objective(const gsl_vector *v, void *user)
 }
 
 /* Whether a signal of range `range` (m) moves beyond its camera's noise
- * and pixel: a swing of at least 3 pixels, and of 10 noise sigmas or a
- * third of its largest value (a still glottis on a noisy, quantised
- * camera crosses any level by chance; the noise estimate, a smoothing
- * residual, takes a pulse sampled a few times a cycle for noise, but
- * such a pulse swings over most of its range). */
+ * and pixel: a swing of at least 3 pixels and 10 noise sigmas (a still
+ * glottis on a noisy, quantised camera crosses any level by chance; a
+ * pulse sampled a few times a cycle, whose smoothing residual the noise
+ * estimate takes for noise, passes by repeating: see repeats). */
 static int moves_beyond_noise(const double *x, size_t n, double range)
 {
     double *scratch = malloc(n * sizeof *scratch);
@@ -479,11 +478,7 @@ static int moves_beyond_noise(const double *x, size_t n, double range)
         return 1;
     const double noise = gls__camera_noise(x, n, scratch);
     const double pixel = gls__camera_pixel(x, n, scratch);
-    double hi = 0.0;
-    for (size_t j = 0; j < n; j++)
-        hi = fmax(hi, x[j]);
     free(scratch);
-    (void)hi;
     return range > 3.0 * pixel && range > 10.0 * noise;
 }
 
