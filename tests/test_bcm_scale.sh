@@ -47,8 +47,9 @@ length, ref = (json.load(open(p)) for p in sys.argv[1:3])
 # Known misses of ps_rel's 5 %: (their p95 bar, the coverage their intervals
 # must reach). The glides' remaining trend is inside their intervals (the
 # mass rule's doubt); f_psramp's error is the window resolution's lag at
-# the ramp's start, which its intervals do not cover (docs/inversion.md).
-KNOWN_REL = {"m_glide": (6.0, 0.85), "f_glide": (9.0, 0.85), "f_psramp": (6.0, 0.5),
+# the ramp's start, which its intervals hold on most frames
+# (docs/inversion.md).
+KNOWN_REL = {"m_glide": (6.0, 0.85), "f_glide": (9.0, 0.85), "f_psramp": (6.0, 0.75),
              "m_glide_psramp": (11.5, 0.85)}
 KNOWN_REF = {"m_glide_psramp": 8.0}
 
@@ -61,6 +62,9 @@ mape = np.mean([c["ps_abs_err_pct"] for c in cases])
 out(mape <= 25.0, "fold-length scale: mean |Ps error| over the cases %.1f %% (<= 25)" % mape)
 cov = length["pooled"]["coverage_all"]
 out(cov >= 0.90, "absolute Ps: 95 %% intervals hold the truth at %.3f of the frames (>= 0.90)" % cov)
+rcov = length["pooled"]["ps_rel_coverage_all"]
+out(0.90 <= rcov <= 0.98, "ps_rel: 95 %% intervals hold the truth at %.3f of the frames (0.90-0.98)"
+    % rcov)
 for c in ref["cases"]:
     bar = KNOWN_REF.get(c["case"], 5.0)
     out(c["ps_abs_err_pct"] <= bar, "%s: with the true mean as reference, mean |error| %.2f %% (<= %g)"

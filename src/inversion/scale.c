@@ -63,6 +63,16 @@
  * tell (NaN slope): the length rule, the measured state. */
 #define LENGTHENING_MIN 0.15
 #define Q_SPREAD_MIN 0.1
+/* What a fold's recording holds that the model's own does not (no
+ * stated tissue), one sigma in the logarithm of Ps: its amplitude wanders
+ * at a constant pressure (the cover's wave, the folds' asymmetry) by about
+ * the fast method's resolution on its own glides (a median error of
+ * 0.55-1.0 %, verify), and it grows with Ps by a power that is the
+ * model's, a fold's differing by about a tenth (SD_GAIN, on ln ps_rel).
+ * Priors, not fitted: docs/inversion.md gives what the body-cover
+ * recordings show. */
+#define SD_FOLD 0.01
+#define SD_GAIN 0.1
 
 const char *gls_ps_scale_name(int scale)
 {
@@ -375,13 +385,21 @@ static double frame_variances(split *sp, const gls__invert_rest_spread *rest)
     return used ? sum / (double)used : NAN;
 }
 
-/* ps_rel and its interval from g Ps over its mean. */
+/* ps_rel and its interval from g Ps over its mean; a fold's recording (no
+ * stated tissue: not the model's own) adds SD_FOLD and SD_GAIN's share to
+ * both variances. */
 static void fill_ps_rel(split *sp, double mean_rel)
 {
     gls_invert_result *res = sp->res;
+    const int fold = !(sp->so->tissue_scale > 0.0);
     for (size_t k = 0; k < sp->nk; k++) {
         const double x = res->ps_scale[k] * res->ps_pa[k] / mean_rel;
         res->ps_rel[k] = x;
+        if (fold && isfinite(x) && x > 0.0) {
+            const double g = SD_GAIN * log(x);
+            sp->vrel[k] += SD_FOLD * SD_FOLD + g * g;
+            sp->vn[k] += SD_FOLD * SD_FOLD + g * g;
+        }
         res->ps_rel_lo[k] = res->ps_rel_hi[k] = NAN;
         if (isfinite(x) && x > 0.0 && res->ps_lo_pa) {
             const double h = Z95 * sqrt(sp->vrel[k]);
