@@ -111,7 +111,8 @@ int cmd_report(int argc, char **argv)
         {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &in.fps, "HZ",
          "the recording's frame rate (extract, import-contours --fps)")},
         {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &in.mm_per_px, "X",
-         "the calibration (extract, import-contours --mm-per-px)")},
+         "the calibration, needed for a video (extract, import-contours "
+         "--mm-per-px)")},
         {CLI_OPTION("--side", CLI_OPT_CHOICE, &side, "S",
          "the fit: both (default: both sides jointly), left, right or mean "
          "(invert --side)"), .choices = cli_run_sides},
@@ -143,6 +144,12 @@ int cmd_report(int argc, char **argv)
     in.input = input;
     in.kind = pipeline_classify(input);
     in.side = cli_run_sides[side];
+    if (pipeline_needs_calibration(&in)) {
+        /* Before the extraction: without mm the inversion cannot run. */
+        cli_error("report: %s: no calibration: give --mm-per-px X, %s", input,
+                  PIPELINE_CALIBRATION_HINT);
+        return CLI_USAGE;
+    }
     char stamp[PATH_MAX + 512];
     if (pipeline_stamp(&in, stamp, sizeof stamp) != 0) {
         cli_error("%s", stamp);

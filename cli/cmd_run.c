@@ -126,6 +126,40 @@ static int add_input(run_list *l, const char *path, const pipeline_input *base)
     return rc;
 }
 
+/* Refuses the batch, before any work, when videos have no calibration
+ * (their inversion could not run: the model needs mm), naming the first
+ * few and the option (and the manifest's column when one was read).
+ * Returns 0 when every video has one. */
+static int check_calibrations(const run_list *l, int manifest)
+{
+    size_t missing = 0;
+    char names[512] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < l->n; i++) {
+        struct stat sb;
+        if (!pipeline_needs_calibration(&l->items[i].in) ||
+            stat(l->items[i].input, &sb) != 0) /* a missing file fails in its row */
+            continue;
+        if (missing < 3 && len < sizeof names) {
+            const char *base = strrchr(l->items[i].input, '/');
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s",
+                                    missing ? ", " : "", base ? base + 1 : l->items[i].input);
+        }
+        missing++;
+    }
+    if (missing == 0)
+        return 0;
+    char more[48] = "";
+    if (missing > 3)
+        snprintf(more, sizeof more, " and %zu more", missing - 3);
+    cli_error("run: %zu of %zu input%s %s video%s without a calibration (%s%s): "
+              "give --mm-per-px X%s, %s; nothing was worked on", missing, l->n,
+              l->n == 1 ? "" : "s", missing == 1 ? "is a" : "are",
+              missing == 1 ? "" : "s", names, more,
+              manifest ? " (or the manifest's mm_per_px)" : "", PIPELINE_CALIBRATION_HINT);
+    return -1;
+}
+
 /* One manifest cell: a number > 0, or empty for the default. */
 static int manifest_number(const char *file, size_t line, const char *what,
                            const char *cell, double *out)
@@ -376,7 +410,8 @@ int cmd_run(int argc, char **argv)
          "the videos' and contours' frame rate (default: the container's, "
          "the file name's convention)")},
         {CLI_OPTION("--mm-per-px", CLI_OPT_DOUBLE, &base.mm_per_px, "X",
-         "their calibration (default: none for videos, distances in px)")},
+         "their calibration, needed for videos (mm per pixel; contours "
+         "default to 0.1, a trajectory has its own)")},
         {CLI_OPTION("--side", CLI_OPT_CHOICE, &side, "S",
          "the fit: both (default), left, right or mean"),
          .choices = cli_run_sides},
@@ -433,6 +468,10 @@ int cmd_run(int argc, char **argv)
     if (bad || l.n == 0) {
         if (!bad)
             cli_error("run: no recordings among the inputs");
+        list_free(&l);
+        return CLI_USAGE;
+    }
+    if (check_calibrations(&l, manifest != NULL) != 0) {
         list_free(&l);
         return CLI_USAGE;
     }

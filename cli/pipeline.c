@@ -43,6 +43,11 @@ const char *pipeline_kind_name(pipeline_kind k)
                                     : "video";
 }
 
+int pipeline_needs_calibration(const pipeline_input *in)
+{
+    return in->kind == PIPELINE_VIDEO && !(in->mm_per_px > 0.0);
+}
+
 static const char *side_of(const pipeline_input *in)
 {
     return in->side && *in->side && strcmp(in->side, "both") != 0 ? in->side

@@ -54,6 +54,17 @@ pipeline_kind pipeline_classify(const char *path);
 /* Returns the name of kind k ("video", "trajectory", "contours"). */
 const char *pipeline_kind_name(pipeline_kind k);
 
+/* Returns 1 if in cannot be inverted for want of a calibration: a video
+ * without mm_per_px (extract then gives distances in pixels, and the
+ * model needs mm). Contours have their default, a trajectory its own. */
+int pipeline_needs_calibration(const pipeline_input *in);
+
+/* The advice of pipeline_needs_calibration, for "give OPTION X" (no
+ * leading or trailing punctuation): what X is and where it comes from. */
+#define PIPELINE_CALIBRATION_HINT                                             \
+    "the mm per pixel of the video (from a ruler, grid or laser projection " \
+    "in view): the model needs the folds' distances in mm"
+
 /* Writes into buf (cap bytes) the stamp of in: the key=value lines that
  * say what was asked (the input's absolute path, size and modification
  * time, its kind, the options, glissando's version). A folder whose

@@ -107,9 +107,51 @@ static gls_status area_figure(const gls_table *t, gls_diag *diag)
     return st;
 }
 
+static double json_number(const cJSON *j, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(j, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* Whether v (n) holds a finite value. */
+static int any_finite(const double *v, size_t n)
+{
+    for (size_t k = 0; v && k < n; k++)
+        if (isfinite(v[k]))
+            return 1;
+    return 0;
+}
+
+/* Why the frames of params.csv (t) do not resolve a change, into why
+ * (cap); 0 when they do. A stationary fit has constant parameters; a
+ * time-dependent fit whose analysis frames each hold as many whole cycles
+ * as the recording (invert.json: whole_cycles, cycles_per_frame) has
+ * frames that all see the same cycles. */
+static int constant_fit(const gls_table *t, char *why, size_t cap)
+{
+    const char *kind = gls_table_meta(t, "fit_kind");
+    if (t->rows == 1 || (kind && strcmp(kind, "stationary") == 0)) {
+        snprintf(why, cap, "a stationary fit");
+        return 1;
+    }
+    cJSON *inv = report_read_json("invert.json");
+    const double whole = json_number(inv, "whole_cycles"),
+                 per_frame = json_number(inv, "cycles_per_frame");
+    cJSON_Delete(inv);
+    if (!(whole > 0.0 && per_frame >= whole))
+        return 0;
+    snprintf(why, cap, "each analysis frame holds all %.0f whole cycles of the recording",
+             whole);
+    return 1;
+}
+
 /* figures/tension.*: Q(t) of params.csv, with bands where the inversion
- * writes them (Q_lo/Q_hi, Q_right_lo/Q_right_hi, q_asym_lo/q_asym_hi). */
-static gls_status tension_figure(int *banded, gls_diag *diag)
+ * gives them (Q_lo/Q_hi, Q_right_lo/Q_right_hi, q_asym_lo/q_asym_hi), one
+ * value across the recording's span (t0_s, t1_s) where the frames do not
+ * resolve a change; *banded 1 where Q has an interval, *constant 1 where
+ * drawn as one value. */
+static gls_status tension_figure(double t0_s, double t1_s, int *banded, int *constant,
+                                 gls_diag *diag)
 {
     enum { NCOL = 10 };
     static const char *const names[NCOL] = {
@@ -125,13 +167,15 @@ static gls_status tension_figure(int *banded, gls_diag *diag)
     double *v[NCOL];
     for (size_t i = 0; i < NCOL; i++)
         v[i] = column_of(t, i);
-    *banded = v[3] && v[4];
+    /* A band is drawn, and said to be, only where it has a finite end. */
+    *banded = any_finite(v[3], t->rows) && any_finite(v[4], t->rows);
+    char why[120];
+    *constant = constant_fit(t, why, sizeof why);
     gls_status out = GLS_ENODATA;
     if (v[0] && v[1]) {
-        const gls_plot_tension_data d = {
-            t->rows, v[0], v[1], v[3], v[4], v[2], v[5], v[6], NULL,
-            *banded ? NULL : "no uncertainty band: this inversion gives none",
-            v[2] ? v[7] : NULL, v[8], v[9]};
+        gls_plot_tension_data d = {
+            t->rows, v[0], v[1], v[3], v[4], v[2], v[5], v[6], NULL, NULL,
+            v[2] ? v[7] : NULL, v[8], v[9], *constant, t0_s, t1_s, why};
         gls_figure *f = NULL;
         out = gls_plot_tension(&d, &f, diag);
         if (out == GLS_OK)
@@ -182,12 +226,6 @@ static const char *meta_or(const gls_table *t, const char *key,
 {
     const char *v = gls_table_meta(t, key);
     return v ? v : fallback;
-}
-
-static double json_number(const cJSON *j, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(j, key);
-    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
 static const char *json_string(const cJSON *j, const char *key)
@@ -274,9 +312,15 @@ static void recording_facts(cells *c, const pipeline_input *in,
     }
     cell_add(c, "model fit");
     const cJSON *conv = cJSON_GetObjectItemCaseSensitive(inv, "converged");
+    const cJSON *verdict = cJSON_GetObjectItemCaseSensitive(inv, "fit_verdict");
+    /* What not converged means: the passes did not settle, or the model
+     * cannot reach the recording (the warnings below say how). */
+    const char *fit = cJSON_IsTrue(conv) ? "converged"
+                      : cJSON_IsString(verdict) && strcmp(verdict->valuestring, "beyond reach") == 0
+                          ? "settled beyond the model's reach"
+                          : "NOT converged (the passes still moved the parameters)";
     cell_add(c, "method %s, %s, correlation %.3f (left %.3f, right %.3f), "
-             "%g of %g frames flagged", json_string(inv, "method"),
-             cJSON_IsTrue(conv) ? "converged" : "NOT converged",
+             "%g of %g frames flagged", json_string(inv, "method"), fit,
              json_number(inv, "correlation"), json_number(inv, "correlation_left"),
              json_number(inv, "correlation_right"), json_number(inv, "frames_flagged"),
              json_number(inv, "frames"));
@@ -380,7 +424,7 @@ static gls_status figure(gls_doc *d, const char *heading, const char *png,
 static gls_status pages(gls_doc *d, const pipeline_input *in,
                         const char *date, const gls_table *t,
                         const cJSON *inv, const cJSON *meas,
-                        const char *warnings, int banded, gls_diag *diag)
+                        const char *warnings, int banded, int constant, gls_diag *diag)
 {
     cells c = {{NULL}, 0};
     recording_facts(&c, in, date, t, inv, meas);
@@ -405,8 +449,13 @@ static gls_status pages(gls_doc *d, const pipeline_input *in,
         st = gls_doc_paragraph(d, whole);
     if (st == GLS_OK)
         st = gls_doc_page_break(d);
-    const char *q_caption = banded ? "Dotted: the inversion's uncertainty band."
-                                   : "This inversion gives no uncertainty band.";
+    const char *q_caption =
+        constant ? (banded ? "The frames do not resolve a change: Q drawn as one value "
+                             "across the recording, dotted its 95 % interval."
+                           : "The frames do not resolve a change: Q drawn as one value "
+                             "across the recording; this fit gives no interval for Q.")
+                 : (banded ? "Dotted: the inversion's 95 % interval."
+                           : "This fit gives no interval for Q.");
     struct {
         const char *heading, *png, *caption;
     } const figs[] = {
@@ -451,9 +500,13 @@ int report_write(const pipeline_input *in, const char *abs, const char *traj,
     }
     if (st == GLS_OK)
         st = area_figure(t, &diag);
-    int banded = 0;
-    if (st == GLS_OK)
-        st = tension_figure(&banded, &diag);
+    int banded = 0, constant = 0;
+    if (st == GLS_OK) {
+        /* The recording's span: a constant Q is drawn across it. */
+        const double t0 = t->data[0], t1 = t->data[(t->rows - 1) * t->cols];
+        st = tension_figure(t0, t1 + (t1 - t0) / (double)(t->rows - 1), &banded, &constant,
+                            &diag);
+    }
     cJSON *inv = st == GLS_OK ? report_read_json("invert.json") : NULL;
     cJSON *meas = st == GLS_OK ? report_read_json("measures.json") : NULL;
     if (st == GLS_OK && (!inv || !meas)) {
@@ -473,7 +526,7 @@ int report_write(const pipeline_input *in, const char *abs, const char *traj,
         st = gls_doc_open(&d, pdf, &o, &diag);
     }
     if (st == GLS_OK)
-        st = pages(d, in, date, t, inv, meas, warnings, banded, &diag);
+        st = pages(d, in, date, t, inv, meas, warnings, banded, constant, &diag);
     if (st == GLS_OK) {
         st = gls_doc_close(d, &diag);
     } else {

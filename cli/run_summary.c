@@ -90,6 +90,30 @@ static void ps_results(const gls_params *p, row *r)
     ps_words_scale(&w, r->ps_scale, sizeof r->ps_scale);
 }
 
+/* A finished recording's status from its fit (invert.json): ok, or
+ * "beyond reach" where the model cannot reach the recording, "flagged"
+ * where frames miss the fit's bars, "not settled" where the passes still
+ * moved the parameters; with the flagged frames' count. */
+static void fit_status(const cJSON *inv, char *cell, size_t cap)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(inv, "fit_verdict");
+    const char *verdict = cJSON_IsString(v) ? v->valuestring : "converged";
+    const cJSON *reach = cJSON_GetObjectItemCaseSensitive(inv, "within_model_reach");
+    const double flagged = json_number(inv, "frames_flagged"),
+                 frames = json_number(inv, "frames");
+    const char *what = strcmp(verdict, "beyond reach") == 0 || cJSON_IsFalse(reach)
+                           ? "beyond reach"
+                       : flagged > 0.0 ? "flagged"
+                       : strcmp(verdict, "not settled") == 0 ? "not settled"
+                                                             : NULL;
+    if (!what)
+        return;
+    if (flagged > 0.0 && frames > 0.0)
+        snprintf(cell, cap, "%s (%.0f of %.0f frames)", what, flagged, frames);
+    else
+        snprintf(cell, cap, "%s", what);
+}
+
 /* The results of a finished recording's folder into r. */
 static void results(const char *dir, row *r)
 {
@@ -119,6 +143,7 @@ static void results(const char *dir, row *r)
     /* The rest opening, where the inversion estimates one. */
     number(r->cell[13], json_number(inv, "rest_opening_mm2"), "%.4f");
     number(r->cell[17], json_number(inv, "correlation"), "%.4f");
+    fit_status(inv, r->cell[3], 4200);
     cJSON_Delete(inv);
     snprintf(path, sizeof path, "%s/measures.json", dir);
     cJSON *m = report_read_json(path);
@@ -192,8 +217,9 @@ static void html_href(FILE *fp, const char *s)
 
 static void write_csv(FILE *fp, const row *rows, size_t n)
 {
-    fputs("# glissando run: one row per input (status ok or failed; stage "
-          "and reason say where and why it failed); ranges over the "
+    fputs("# glissando run: one row per input (status ok; flagged, beyond "
+          "reach or not settled: the fit's verdict, with its flagged frames; "
+          "or failed, where stage and reason say where and why); ranges over the "
           "inversion's frames, GAW measures as medians over the cycles "
           "(docs/measures.md); warnings joined by ' | '; Ps also as the "
           "medians over the frames of ps, ps_lo and ps_hi, on the scale "
@@ -237,7 +263,7 @@ static void write_html(FILE *fp, const row *rows, size_t n)
 {
     size_t ok = 0;
     for (size_t i = 0; i < n; i++)
-        ok += strcmp(rows[i].cell[3], "ok") == 0;
+        ok += strcmp(rows[i].cell[3], "failed") != 0;
     fprintf(fp, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta "
                 "charset=\"utf-8\">\n<title>glissando run: %zu recordings</title>\n"
                 "<style>\nbody { font-family: 'DejaVu Sans', sans-serif; "
@@ -245,6 +271,7 @@ static void write_html(FILE *fp, const row *rows, size_t n)
                 "90%%; }\nth, td { border: 1px solid #999; padding: 0.3em "
                 "0.6em; text-align: left; vertical-align: top; }\nth { "
                 "background: #dde6f0; }\ntr.failed td { background: #fbe3d6; }\n"
+                "tr.flagged td { background: #fdf3d0; }\n"
                 "td.num { text-align: right; white-space: nowrap; }\ntd.note { "
                 "font-size: 85%%; max-width: 36em; }\n</style>\n</head>\n<body>\n"
                 "<h1>glissando run: %zu recordings</h1>\n<p>%zu ok, %zu failed. "
@@ -260,8 +287,9 @@ static void write_html(FILE *fp, const row *rows, size_t n)
     fputs("</tr>\n", fp);
     for (size_t i = 0; i < n; i++) {
         const row *r = &rows[i];
-        const int good = strcmp(r->cell[3], "ok") == 0;
-        fprintf(fp, "<tr class=\"%s\"><td>", good ? "ok" : "failed");
+        const int good = strcmp(r->cell[3], "failed") != 0;
+        fprintf(fp, "<tr class=\"%s\"><td>", !good ? "failed"
+                    : strcmp(r->cell[3], "ok") == 0 ? "ok" : "flagged");
         if (good) {
             fputs("<a href=\"", fp);
             html_href(fp, r->cell[19]);

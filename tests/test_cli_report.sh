@@ -24,8 +24,8 @@ fi
 check "the report is the folder's report.pdf" cmp -s "$tmp/v.pdf" "$tmp/V/report.pdf"
 "$bin" report "$tmp/in/v1.mp4" -o "$tmp/v2.pdf" --mm-per-px 0.04 >/dev/null 2>&1
 check "two reports of the same video are the same bytes" cmp -s "$tmp/v.pdf" "$tmp/v2.pdf"
-expect_fail 1 'not a video FFmpeg can read' "$tmp/c.pdf" -- "$bin" report "$tmp/in/corrupt.mp4" -o "$tmp/c.pdf"
-expect_fail 1 'no glottis found' "$tmp/c.pdf" -- "$bin" report "$tmp/in/noglottis.mp4" -o "$tmp/c.pdf"
+expect_fail 1 'not a video FFmpeg can read' "$tmp/c.pdf" -- "$bin" report "$tmp/in/corrupt.mp4" -o "$tmp/c.pdf" --mm-per-px 0.04
+expect_fail 1 'no glottis found' "$tmp/c.pdf" -- "$bin" report "$tmp/in/noglottis.mp4" -o "$tmp/c.pdf" --mm-per-px 0.04
 expect_fail 2 'give INPUT and -o' -- "$bin" report "$tmp/in/t01.csv"
 
 if ! command -v pdftoppm >/dev/null || ! command -v pdfimages >/dev/null; then

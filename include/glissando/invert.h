@@ -454,6 +454,25 @@ const char *gls_invert_ps_resolution_name(int resolution);
 /* Frees r; NULL is allowed. */
 void gls_invert_result_free(gls_invert_result *r);
 
+/* What a fit's converged = 0 means (gls_invert_result_verdict). */
+typedef enum {
+    GLS_VERDICT_CONVERGED = 0, /* the method's test held, every bar met */
+    GLS_VERDICT_UNSETTLED,     /* the method's own test did not hold within
+                                  its bound: the parameters still moved */
+    GLS_VERDICT_BEYOND_REACH   /* the parameters settled, and still the
+                                  model misses the recording: a bar
+                                  missed, the reach (reach_text) or the
+                                  limit cycle (limit_text) */
+} gls_invert_verdict;
+
+/* Returns the verdict of r: converged, not settled, or settled where the
+ * model cannot reach the recording (r->status says how). */
+gls_invert_verdict gls_invert_result_verdict(const gls_invert_result *r);
+
+/* "converged", "not settled", "beyond reach" for GLS_VERDICT_* (NULL
+ * beyond). */
+const char *gls_invert_verdict_name(gls_invert_verdict v);
+
 /* Inverts in into *out (free with gls_invert_result_free) with the method
  * o->method. Returns GLS_OK (check out->converged), GLS_ENODATA if no frame
  * is voiced (diag says so), GLS_EINVAL for bad options or input, GLS_ENOMEM,

@@ -37,10 +37,9 @@ typedef struct {
 gls_status gls_plot_area(const gls_plot_area_data *d, gls_figure **out,
                          gls_diag *diag);
 
-/* Q(t) per analysis frame, the right side's and q_asym (on the right
- * axis) after a two-sided fit, and where the inversion gives them, the
- * lower and upper ends of an uncertainty band (all NULL-able but t_s and
- * q). */
+/* Q(t) per analysis frame, the right side's and q_asym after a two-sided
+ * fit, and where the inversion gives them, the lower and upper ends of
+ * an uncertainty band (all NULL-able but t_s and q). */
 typedef struct {
     size_t n;
     const double *t_s;
@@ -52,10 +51,20 @@ typedef struct {
     const char *caption;
     const double *q_asym;
     const double *q_asym_lo, *q_asym_hi;
+    /* Non-zero: the frames do not resolve a change (a stationary fit, or
+     * frames that all see the same cycles), so each parameter is drawn as
+     * one value, the median over the frames, across the recording's span
+     * [t0_s, t1_s], with the widest of its frames' intervals, and the
+     * panel's title gives both in numbers. constant_why (NULL: "a
+     * stationary fit") says why, in the panel's title. */
+    int constant;
+    double t0_s, t1_s;
+    const char *constant_why;
 } gls_plot_tension_data;
 
-/* tension: Q(t) (and Q_right(t), q_asym(t)) with their bands as dotted
- * lines.
+/* tension: one panel per quantity, each on its own y axis: a) Q(t) (and
+ * Q_right(t)), b) q_asym(t) after a two-sided fit; their bands dotted
+ * (a band without a finite end is neither drawn nor listed).
  * Returns as the builders of plot.h. */
 gls_status gls_plot_tension(const gls_plot_tension_data *d, gls_figure **out,
                             gls_diag *diag);

@@ -23,6 +23,13 @@ static const double D4[5] = {1.0, -4.0, 6.0, -4.0, 1.0};
  * change of Q in the last step. */
 #define TIKHONOV 0.02
 #define STEP_TOL_Q 3e-4
+/* The passes have settled when the last step moved Q and Ps by less than
+ * this (relative RMS over the fitted frames) and the rest opening by less
+ * than its own tolerance: on a real recording the steps stop shrinking
+ * at the noise's level, which a pass limit does not change, and half a
+ * percent is far inside any interval a recording gives Q or Ps (a few
+ * percent at least: docs/inversion.md, "Uncertainty"). */
+#define SETTLED_STEP 0.005
 /* Two sides (docs/inversion.md, measured by simulating the standard model
  * at Q = 1, Ps = 8 cm H2O): the sides lock to one frequency, the right
  * leading the left by about ASYM_PHASE_SENS cycles per unit of ln q_asym
@@ -540,6 +547,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         w->o->ps_resolution == GLS_PS_RESOLUTION_CYCLES ? GLS_PS_RESOLUTION_CYCLES : 0;
     w->ps_steps = 0;
     unsigned simulated = 0;
+    double step_a0 = 0.0;
     /* Both sides: the right recording's window envelope (the left's is
      * the start's analysis). */
     if (w->two_sided && w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
@@ -579,7 +587,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
             w->gain = 1.0;
             prev_phase = INFINITY;
         }
-        double step_a0 = 0.0;
+        step_a0 = 0.0;
         if (st == GLS_OK)
             st = gls__rest_step(w, w->gain, &step_a0);
         if (st != GLS_OK)
@@ -603,6 +611,12 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
      * the passes; the best parameters before it are reported. */
     if ((st == GLS_ENODATA || st == GLS_EDIVERGE) && best_r > -INFINITY && simulated > 1)
         st = GLS_OK;
+    /* The pass limit reached with the parameters no longer moving: the
+     * method's test holds as far as the recording lets it (the best
+     * parameters are still the ones reported, as below). */
+    const int settled = st == GLS_OK && !res->converged && simulated >= 3 &&
+                        step_q < SETTLED_STEP && step_p < SETTLED_STEP &&
+                        gls__rest_converged(w, step_a0);
     if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
         memcpy(w->q, w->best, nk * sizeof *w->best);
         memcpy(w->ps, w->best + nk, nk * sizeof *w->best);
@@ -610,6 +624,8 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
         w->start_shift_s = best_shift;
         st = gls__rest_restore(w, w->rest.best_a0_m2);
     }
+    if (settled && st == GLS_OK)
+        res->converged = 1;
     /* Stopped before the PS_DECIDE_STEPS-th step, or the window forced:
      * the window's. */
     res->ps_resolution = w->ps_resolution ? w->ps_resolution : GLS_PS_RESOLUTION_WINDOW;

@@ -152,11 +152,11 @@ static gls_status fit_stationary(const gls_invert_input *in, const gls_invert_op
     if (cycles < 1) {
         if (!vibrates)
             gls_diag_set(diag, "no phonation found: the trajectory does not move beyond "
-                         "its camera's noise in %.4f s", (double)in->n / in->fs_hz);
+                         "its camera's noise in %.3g ms", 1e3 * (double)in->n / in->fs_hz);
         else
-            gls_diag_set(diag, "the recording holds %zu whole opening-to-opening cycles "
-                         "in %.4f s: at least one is needed", cycles,
-                         (double)in->n / in->fs_hz);
+            gls_diag_set(diag, "the recording holds %zu whole cycles in %.3g ms: at "
+                         "least one is needed (a cycle: from one opening to the next)",
+                         cycles, 1e3 * (double)in->n / in->fs_hz);
         return GLS_ENODATA;
     }
     const gls_status st = gls_invert_stationary(in, o, out, diag);

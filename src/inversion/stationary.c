@@ -1375,18 +1375,20 @@ static void stationary_verdict(const gls__stationary *st, const gls_invert_optio
         res->flags[0] |= GLS_FRAME_AMP_HIGH;
     res->converged = res->flags[0] == 0 && st->limit_cycle;
     res->status[0] = '\0';
+    /* Each a case of the model not reaching the recording (the fit has no
+     * passes that could settle further: gls_invert_result_verdict). */
+    const int f0_miss = (res->flags[0] & GLS_FRAME_F0_MISFIT) != 0;
     if (res->flags[0] & (GLS_FRAME_Q_RANGE | GLS_FRAME_AMP_HIGH))
-        snprintf(res->status, sizeof res->status, "the recording is beyond the model's "
-                 "reach: %s", res->flags[0] & GLS_FRAME_Q_RANGE
-                                  ? "f0 needs Q outside its range (Q clipped)"
-                                  : "its amplitude needs a pressure beyond the tables'");
+        snprintf(res->status, sizeof res->status, "%s", res->flags[0] & GLS_FRAME_Q_RANGE
+                 ? "f0 needs Q outside its range (Q clipped)"
+                 : "its amplitude needs a pressure beyond the tables'");
     else if (!st->limit_cycle)
         snprintf(res->status, sizeof res->status, "%s", st->limit_text);
     else if (res->flags[0])
         snprintf(res->status, sizeof res->status,
-                 "the stationary model misses the recording's %s by %.1f %%",
-                 res->flags[0] & GLS_FRAME_F0_MISFIT ? "f0" : "amplitude",
-                 100.0 * fabs(res->flags[0] & GLS_FRAME_F0_MISFIT ? df : de));
+                 "the model's steady cycle misses the recording's %s by %.1f %% (bar %.3g %%)",
+                 f0_miss ? "f0" : "amplitude", 100.0 * fabs(f0_miss ? df : de),
+                 100.0 * (f0_miss ? o->f0_bar : o->env_bar));
 }
 
 /* The reach of a stationary fit (as the time-dependent fit's,

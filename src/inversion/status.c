@@ -14,6 +14,23 @@
     (GLS_FRAME_F0_MISFIT | GLS_FRAME_ENV_MISFIT | GLS_FRAME_PHASE_MISFIT |   \
      GLS_FRAME_UNFIT)
 
+/* What the status says first when the method's own test did not hold
+ * (the verdict reads it back). */
+#define UNSETTLED "own test did not hold"
+
+gls_invert_verdict gls_invert_result_verdict(const gls_invert_result *r)
+{
+    if (!r || r->converged)
+        return GLS_VERDICT_CONVERGED;
+    return strstr(r->status, UNSETTLED) ? GLS_VERDICT_UNSETTLED : GLS_VERDICT_BEYOND_REACH;
+}
+
+const char *gls_invert_verdict_name(gls_invert_verdict v)
+{
+    static const char *const names[] = {"converged", "not settled", "beyond reach"};
+    return (unsigned)v < sizeof names / sizeof names[0] ? names[v] : NULL;
+}
+
 /* Appends to buf (capacity cap) "sep N frame(s) WHAT" if n > 0. */
 static void add_count(char *buf, size_t cap, size_t n, const char *what)
 {
@@ -94,7 +111,7 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res)
     const size_t cap = sizeof res->status;
     s[0] = '\0';
     if (!res->converged)
-        snprintf(s, cap, "the %s method's own test did not hold within %u %s",
+        snprintf(s, cap, "the %s method's " UNSETTLED " within %u %s",
                  gls_invert_method_name(o->method), res->iterations,
                  gls_invert_method_iterations_name(o->method));
     char bars[96];

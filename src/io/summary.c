@@ -156,6 +156,10 @@ static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
         flagged += r->flags[k] != 0;
     cJSON_AddStringToObject(j, "method", info->method);
     cJSON_AddBoolToObject(j, "converged", r->converged);
+    /* What converged = false means: the passes did not settle, or they
+     * did and the model cannot reach the recording. */
+    cJSON_AddStringToObject(j, "fit_verdict",
+                            gls_invert_verdict_name(gls_invert_result_verdict(r)));
     if (!r->converged)
         cJSON_AddStringToObject(j, "status", r->status);
     cJSON_AddNumberToObject(j, "iterations", r->iterations);
