@@ -96,6 +96,11 @@ target_compile_options(pngtool PRIVATE ${GLS_WARNINGS})
 target_link_libraries(pngtool PRIVATE glissando)
 gls_cli_test(test_cli_report $<TARGET_FILE:pngtool>)
 gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
+# What a user sees claims no more than the fit knows: the Q(t) figure,
+# the fit's verdict and the index, clips without a whole cycle, videos
+# without a calibration.
+gls_cli_test(test_cli_fit_claims $<TARGET_FILE:pngtool> ${GLS_SHARED_DATA})
+set_tests_properties(test_cli_fit_claims PROPERTIES TIMEOUT 600)
 # Issue 13's items (what users trip over), one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)

@@ -9,7 +9,13 @@
  *                              darker than LEVEL (grey mean of RGB,
  *                              default 200) in the image's top fraction
  *                              TOP (default 1; 0.93 leaves out a report
- *                              page's footer): 0 for a blank page */
+ *                              page's footer): 0 for a blank page
+ *   pngtool cols A.png RRGGBB X0 X1 Y0 Y1   prints how many pixel columns
+ *                              of the box [X0, X1) x [Y0, Y1) hold a pixel
+ *                              of colour RRGGBB (each channel within 24):
+ *                              how far a curve of that colour runs
+ *   pngtool inkbox A.png X0 X1 Y0 Y1   prints the fraction of the box's
+ *                              pixels darker than 200 (grey mean) */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,7 +108,42 @@ int main(int argc, char **argv)
         cairo_surface_destroy(a);
         return 0;
     }
-    fprintf(stderr, "usage: pngtool same A.png B.png | pngtool ink A.png [LEVEL]\n");
+    if ((argc >= 8 && strcmp(argv[1], "cols") == 0) ||
+        (argc >= 7 && strcmp(argv[1], "inkbox") == 0)) {
+        const int colour = strcmp(argv[1], "cols") == 0;
+        const unsigned want = colour ? (unsigned)strtoul(argv[3], NULL, 16) : 0;
+        int box[4];
+        for (int i = 0; i < 4; i++)
+            box[i] = atoi(argv[3 + colour + i]);
+        cairo_surface_t *a = load(argv[2]);
+        cairo_surface_flush(a);
+        const int w = cairo_image_surface_get_width(a),
+                  h = cairo_image_surface_get_height(a);
+        size_t cols = 0, dark = 0, all = 0;
+        for (int x = box[0] > 0 ? box[0] : 0; x < box[1] && x < w; x++) {
+            int hit = 0;
+            for (int y = box[2] > 0 ? box[2] : 0; y < box[3] && y < h; y++) {
+                const unsigned p = pixel(a, x, y);
+                int near = 1;
+                for (int c = 0; c < 3; c++) {
+                    const int d = (int)(p >> (8 * c) & 255u) - (int)(want >> (8 * c) & 255u);
+                    near &= d >= -24 && d <= 24;
+                }
+                hit |= near;
+                dark += ((p >> 16 & 255u) + (p >> 8 & 255u) + (p & 255u)) / 3.0 < 200.0;
+                all++;
+            }
+            cols += (size_t)hit;
+        }
+        if (colour)
+            printf("%zu\n", cols);
+        else
+            printf("%.6f\n", all ? (double)dark / (double)all : 0.0);
+        cairo_surface_destroy(a);
+        return 0;
+    }
+    fprintf(stderr, "usage: pngtool same A.png B.png | pngtool ink A.png [LEVEL] | "
+            "pngtool cols A.png RRGGBB X0 X1 Y0 Y1 | pngtool inkbox A.png X0 X1 Y0 Y1\n");
     return 2;
 }
 #else
