@@ -6,9 +6,9 @@
 #   - a clip with at least one whole opening-to-opening cycle inverts
 #     (exit 0) and its summary says how (fit_kind stationary or
 #     time_dependent);
-#   - a clip with less than one whole cycle is refused (exit 1; its message
-#     should say how many cycles it holds, which is not checked here), and
-#     leaves no parameter file;
+#   - a clip with less than one whole cycle is refused (exit 1) with "holds
+#     0 whole cycles in 7.5 ms: at least one is needed", and leaves no
+#     parameter file;
 #   - a clip whose count depends on how an opening is defined may do either,
 #     but nothing else (no exit 2, no crash, no exit 0 without fit_kind).
 # Frame rates from each clip's .meta ("Sampling rate (Hz)"); the containers
@@ -126,6 +126,8 @@ for group in whole short either; do
       short:1:* | either:1:*)
         if [ -e "$tmp/p.csv" ]; then
           bad "$c ($info): $said, but left $tmp/p.csv"
+        elif ! echo "$msg" | grep -Eq 'holds 0 whole cycles in [0-9.]+ ms: at least one is needed'; then
+          bad "$c ($info): $said (want the count of whole cycles and the length in ms)"
         else
           ok "$c ($info): $said"
         fi ;;
