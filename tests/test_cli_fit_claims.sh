@@ -11,6 +11,7 @@
 #   cycles   a clip with less than one whole cycle is refused with the
 #            count and its length in ms (invert, report, run), and one
 #            with a whole cycle gets the stationary fit;
+#   reports  a real clip's report with long words on page 1 is written;
 #   calibration  report and run refuse a video without --mm-per-px at
 #            once, naming their own option, never extract's, and run
 #            before it works on any input.
@@ -68,11 +69,20 @@ fi
 # ---- real clips: the verdict, the index and the stationary figure.
 if need_real "$data/video/bagls_0.mp4" "the real clips' verdicts and figures"; then
   printf 'path,fps,mm_per_px,side\n%s,4000,0.05,\n' "$data/video/bagls_0.mp4" >"$tmp/real.csv"
+  [ -e "$data/video-ref/bagls390.mp4" ] &&
+    printf '%s,6000,0.05,\n' "$data/video-ref/bagls390.mp4" >>"$tmp/real.csv"
   "$bin" run --manifest "$tmp/real.csv" --out "$tmp/B" >/dev/null 2>"$tmp/err"
   row=$(grep '^bagls_0,' "$tmp/B/summary.csv")
   echo "$row" | grep -q ',beyond reach (1 of 1 frames),' &&
     ok "index: bagls_0 (its one frame flagged) is 'beyond reach', not ok" ||
     bad "index: bagls_0's row: $(echo "$row" | cut -c1-200)"
+  # Its report's page 1 has long words (a word wider than the line is
+  # cut between whole UTF-8 characters, never inside one).
+  if [ -e "$data/video-ref/bagls390.mp4" ]; then
+    row=$(grep '^bagls390,' "$tmp/B/summary.csv")
+    echo "$row" | grep -q ',failed,' && bad "bagls390: $(echo "$row" | cut -d, -f4-6)" ||
+      ok "bagls390: its report is written ($(echo "$row" | cut -d, -f4))"
+  fi
   log="$tmp/B/bagls_0/log.txt"
   n=$(grep -c "^glissando: warning: .*beyond the model's reach" "$log")
   check "bagls_0: one line says the model cannot reach it ($n)" [ "$n" = 1 ]

@@ -90,11 +90,31 @@ static void room(gls_doc *d, double h)
     d->empty = 0;
 }
 
+/* The start of the UTF-8 character after the one at p (at most end). */
+static const char *utf8_next(const char *p, const char *end)
+{
+    if (p < end)
+        p++;
+    while (p < end && ((unsigned char)*p & 0xC0u) == 0x80u)
+        p++;
+    return p;
+}
+
+/* len shortened to fit cap - 1 bytes without cutting a UTF-8 character. */
+static size_t utf8_fit(const char *s, size_t len, size_t cap)
+{
+    if (len < cap)
+        return len;
+    len = cap - 1;
+    while (len > 0 && ((unsigned char)s[len] & 0xC0u) == 0x80u)
+        len--;
+    return len;
+}
+
 static double text_width(gls_doc *d, const char *s, size_t len)
 {
     char buf[1024];
-    if (len >= sizeof buf)
-        len = sizeof buf - 1;
+    len = utf8_fit(s, len, sizeof buf);
     memcpy(buf, s, len);
     buf[len] = '\0';
     cairo_text_extents_t e;
@@ -127,11 +147,13 @@ static size_t wrap(gls_doc *d, const char *text, double width,
                 q = w < end ? w + 1 : w;
             }
             if (line_end == p && p < end) {
-                /* A word wider than the line: as many characters as fit. */
-                line_end = p + 1;
-                while (line_end < end &&
-                       text_width(d, p, (size_t)(line_end - p + 1)) <= width)
-                    line_end++;
+                /* A word wider than the line: as many characters as fit,
+                 * whole UTF-8 sequences (a cut one is no string to cairo). */
+                line_end = utf8_next(p, end);
+                for (const char *n = utf8_next(line_end, end);
+                     line_end < end && text_width(d, p, (size_t)(n - p)) <= width;
+                     n = utf8_next(n, end))
+                    line_end = n;
             }
             if (emit)
                 emit(d, p, (size_t)(line_end - p), user);
@@ -155,8 +177,7 @@ static void show_line(gls_doc *d, const char *s, size_t len, void *user)
 {
     line_pen *pen = user;
     char buf[1024];
-    if (len >= sizeof buf)
-        len = sizeof buf - 1;
+    len = utf8_fit(s, len, sizeof buf);
     memcpy(buf, s, len);
     buf[len] = '\0';
     cairo_move_to(d->cr, pen->x, pen->y);
