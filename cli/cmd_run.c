@@ -29,19 +29,22 @@ static const char run_description[] =
     "files of those kinds, in name order) extract or import-contours, invert,\n"
     "measure and the report into DIR/NAME/ (NAME: the file's name without\n"
     "its extension; DIR/NAME/report.pdf), then DIR/summary.csv (one row per\n"
-    "input: status, f0, Q and Ps ranges, open quotient, asymmetry indices,\n"
-    "correlation, warnings) and DIR/index.html (the table, each name linking\n"
-    "its report). An input that fails does not stop the others: its row\n"
-    "says where and why, and the exit status is 1. An input whose folder is\n"
-    "complete for the same file (path, size, time of change) and options is\n"
-    "not worked on again (a failure neither) unless --force, so an\n"
-    "interrupted run resumes. The results do not depend on --jobs; the only\n"
-    "time stamps are in DIR/run.log.\n";
+    "input: status ok, flagged, beyond reach, not settled or failed, f0, Q\n"
+    "and Ps ranges, open quotient, asymmetry indices, correlation, warnings)\n"
+    "and DIR/index.html (the table, each name linking its report). An input\n"
+    "that fails does not stop the others: its row says where and why, and\n"
+    "the exit status is 1. An input whose folder is complete for the same\n"
+    "file (path, size, time of change) and options is not worked on again\n"
+    "(a failure neither) unless --force, so an interrupted run resumes. The\n"
+    "results do not depend on --jobs; the only time stamps are in\n"
+    "DIR/run.log.\n";
 
 static const char run_epilogue[] =
     "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
     "recording a row; an empty cell means the command line's value (or the\n"
-    "default); a relative path is taken from the manifest's folder.\n";
+    "default); a relative path is taken from the manifest's folder. Every\n"
+    "video needs a calibration (--mm-per-px, or its row's mm_per_px): run\n"
+    "checks them all before it works on any input.\n";
 
 typedef struct {
     run_item *items;
