@@ -30,6 +30,11 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context);
 /* Maps a library status to an exit code (data errors are 1). */
 int cli_exit_for(gls_status st);
 
+/* Non-zero in the worker of report and run, whose stages take only the
+ * options report and run pass on: a stage's advice names none of its own
+ * (set once in the forked worker, pipeline.c; the parent never sees it). */
+extern int cli_in_pipeline;
+
 /* ---- Options from a table (as git's parse-options) ----
  *
  * Each subcommand describes its options in a table of cli_option, ended

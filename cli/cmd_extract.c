@@ -312,15 +312,18 @@ static void warn_quality(const gls_glottis_geometry *geo, size_t n)
 {
     if (geo->contrast < 0.3)
         fprintf(stderr, "glissando: warning: the glottis is only %.0f %% "
-                "darker than the folds; check the overlays (--overlay)\n",
-                100.0 * geo->contrast);
+                "darker than the folds; check %s\n", 100.0 * geo->contrast,
+                cli_in_pipeline ? "the kymogram" : "the overlays (--overlay)");
     if ((double)geo->segmented_frames < 0.2 * (double)n)
         fprintf(stderr, "glissando: warning: a gap was segmented in only "
                 "%zu of %zu frames\n", geo->segmented_frames, n);
     if (geo->midline_stability_deg > 3.0 || geo->midline_stability_px > 2.0)
         fprintf(stderr, "glissando: warning: the midlines of the clip's two "
-                "halves differ by %.1f deg and %.1f px; consider --midline\n",
-                geo->midline_stability_deg, geo->midline_stability_px);
+                "halves differ by %.1f deg and %.1f px; %s\n",
+                geo->midline_stability_deg, geo->midline_stability_px,
+                cli_in_pipeline ? "the edges may be measured from a tilted midline "
+                                  "(check the kymogram)"
+                                : "consider --midline");
 }
 
 int cmd_extract(int argc, char **argv)
@@ -384,6 +387,12 @@ int cmd_extract(int argc, char **argv)
     }
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    if (c->n < 2) {
+        cli_error("%s: one image, not a clip: extraction needs at least 2 frames "
+                  "(a video, or an image sequence such as DIR/frame_%%04d.png)", a.video);
+        gls_clip_free(c);
         return CLI_DATA;
     }
     double fps = a.fps;

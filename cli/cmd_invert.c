@@ -100,7 +100,9 @@ static void note_ps_scale(const char *input, const gls_traj *traj, const gls_inv
     /* One line: the scale, its range, the first clause of what it rests
      * on, the calibration's leverage, and the rule where Q changes. */
     const char *sc = gls_ps_scale_name(res->ps_scale_source);
-    const size_t clause = strcspn(res->ps_scale_text, ":;(");
+    size_t clause = strcspn(res->ps_scale_text, ":;(");
+    while (clause > 0 && res->ps_scale_text[clause - 1] == ' ')
+        clause--;
     char cal[200] = "";
     const double lever = res->d_ln_ps_d_ln_mm_per_px;
     if (res->calibration != GLS_CALIBRATION_EXACT &&
@@ -391,12 +393,19 @@ int cmd_invert(int argc, char **argv)
         traj->side_m[GLS_SIDE_RIGHT]) {
         const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
                                                     traj->side_m[GLS_SIDE_RIGHT]);
-        if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG)
+        if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG && a.side >= 0)
             fprintf(stderr, "glissando: warning: %s: the right side %s the left "
                     "by %.0f degrees; the symmetric one-sided fit (--side %s) "
                     "misses each side's Q and Ps; leave out --side to fit both "
                     "sides jointly\n", a.input, dphi > 0 ? "leads" : "lags",
                     fabs(dphi), side);
+        else if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG)
+            fprintf(stderr, "glissando: warning: %s: the right side %s the left "
+                    "by %.0f degrees; the %s method fits one side (%s) with the "
+                    "symmetric model, which misses each side's Q and Ps; --method fast "
+                    "(the default) fits both sides jointly\n", a.input,
+                    dphi > 0 ? "leads" : "lags", fabs(dphi),
+                    a.method ? a.method : "chosen", side);
     }
     if (rc == CLI_OK) {
         invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,

@@ -244,6 +244,35 @@ static void add_number(cJSON *j, const char *key, double v)
         cJSON_AddNullToObject(j, key);
 }
 
+/* Jitter's clinical norms (about 1 %) are for sustained vowels whose
+ * periods span many samples: a trend's share above this (percent), or
+ * fewer samples per period than this, is said. */
+#define JITTER_TREND_NOTE 0.3
+#define JITTER_SAMPLES_NOTE 20.0
+
+/* What inflates r's jitter into note (empty where nothing does). */
+static void jitter_note(const gls_measures_result *r, char *note, size_t cap)
+{
+    note[0] = '\0';
+    const int trend = r->jitter_trend_percent >= JITTER_TREND_NOTE;
+    const int coarse = r->samples_per_cycle < JITTER_SAMPLES_NOTE;
+    if (!(r->jitter_percent > 0.0) || (!trend && !coarse))
+        return;
+    size_t n = (size_t)snprintf(note, cap, "jitter %.2f %% is not the voice's alone:",
+                                r->jitter_percent);
+    if (trend && n < cap)
+        n += (size_t)snprintf(note + n, cap - n, " the f0 trend (a glide) alone gives %.2f %%, "
+                              "and about the trend it is %.2f %%;", r->jitter_trend_percent,
+                              r->jitter_detrended_percent);
+    if (coarse && n < cap)
+        n += (size_t)snprintf(note + n, cap - n, " at %.0f samples per period one sample "
+                              "is %.0f %% of it;", r->samples_per_cycle,
+                              100.0 / r->samples_per_cycle);
+    if (n < cap)
+        snprintf(note + n, cap - n, " clinical norms (about 1 %%) are for sustained "
+                 "vowels at %.0f or more samples per period", JITTER_SAMPLES_NOTE);
+}
+
 static char *summary_text(const measure_args *a, const measure_input *in,
                           const gls_measures_result *r)
 {
@@ -262,6 +291,13 @@ static char *summary_text(const measure_args *a, const measure_input *in,
     for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
         add_number(j, gls_measures_name((gls_measure)m), r->median[m]);
     add_number(rec, "jitter_percent", r->jitter_percent);
+    add_number(rec, "jitter_trend_percent", r->jitter_trend_percent);
+    add_number(rec, "jitter_detrended_percent", r->jitter_detrended_percent);
+    add_number(rec, "samples_per_cycle", r->samples_per_cycle);
+    char note[400];
+    jitter_note(r, note, sizeof note);
+    if (note[0])
+        cJSON_AddStringToObject(rec, "jitter_note", note);
     add_number(rec, "shimmer_percent", r->shimmer_percent);
     add_number(rec, "f0_mean_hz", r->f0_mean_hz);
     add_number(rec, "f0_sd_hz", r->f0_sd_hz);
@@ -325,8 +361,13 @@ int cmd_measure(int argc, char **argv)
             rc = CLI_DATA;
         }
     }
-    if (rc == CLI_OK)
+    if (rc == CLI_OK) {
+        char note[400];
+        jitter_note(r, note, sizeof note);
+        if (note[0])
+            fprintf(stderr, "glissando: note: %s: %s\n", a.input, note);
         rc = write_file(a.output, NULL, &a, &in, r);
+    }
     if (rc == CLI_OK && a.summary) {
         char *text = summary_text(&a, &in, r);
         if (!text) {

@@ -142,6 +142,10 @@ static void source_words(const char *v, char *buf, size_t cap)
         v = "not stated";
     else if (strcmp(v, "container") == 0)
         v = "from the container";
+    else if (strncmp(v, "stated in the file", 18) == 0)
+        v = "stated in the file";
+    else if (strncmp(v, "none (", 6) == 0)
+        v = "none";
     snprintf(buf, cap, "%s", v);
     for (char *c = buf; *c; c++)
         if (*c == '_')
@@ -235,7 +239,8 @@ static int write_figures(const invert_outputs *o, const gls_invert_result *r)
     pd.rest_opening_m2 = r->rest_opening_m2;
     pd.rest_known = isfinite(r->rest_opening_m2);
     pd.rest_opening_a02_m2 = r->rest_opening_a02_m2;
-    pd.rest_fitted = r->rest_fitted;
+    pd.rest_fitted = r->rest_source == GLS_REST_SOURCE_STANDARD ? 2
+                     : r->rest_source == GLS_REST_SOURCE_FITTED ? 1 : 0;
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);
     fd.n = r->n;

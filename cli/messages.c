@@ -48,6 +48,8 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context)
         cli_error("%s%s", where, msg);
 }
 
+int cli_in_pipeline = 0;
+
 int cli_exit_for(gls_status st)
 {
     return st == GLS_OK ? CLI_OK : CLI_DATA;

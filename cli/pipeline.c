@@ -317,6 +317,7 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
      * next, so the hold ends now (nothing is held yet). */
     gls_output_release(1, NULL);
     signal(SIGPIPE, SIG_DFL);
+    cli_in_pipeline = 1;
     char abs[PATH_MAX];
     const int found = realpath(in->input, abs) != NULL;
     const int err = errno;

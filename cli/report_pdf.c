@@ -250,7 +250,8 @@ static void recording_facts(cells *c, const pipeline_input *in,
              t->rows);
     cell_add(c, "frame rate");
     cell_add(c, "%s Hz (source: %s%s%s)", meta_or(t, "fs_hz", "?"),
-             meta_or(t, "fps_source", "not stated"),
+             meta_or(t, "fps_source", gls_table_meta(t, "fs_hz") ? "stated in the file as fs_hz"
+                                                                  : "the file's time_s column"),
              gls_table_meta(t, "fps_container") ? "; the container states " : "",
              meta_or(t, "fps_container", ""));
     cell_add(c, "calibration");
@@ -282,11 +283,15 @@ static void recording_facts(cells *c, const pipeline_input *in,
              json_number(inv, "frames"));
     if (isfinite(json_number(inv, "rest_opening_mm2"))) {
         const cJSON *fitted = cJSON_GetObjectItemCaseSensitive(inv, "rest_opening_fitted");
+        const char *src = json_string(inv, "rest_opening_source");
         cell_add(c, "rest opening");
         cell_add(c, "%.4g mm\xC2\xB2 (rest half-width %.4g mm; %s)",
                  json_number(inv, "rest_opening_mm2"),
                  json_number(inv, "rest_half_width_mm"),
-                 cJSON_IsTrue(fitted) ? "fitted to the closed phase" : "given, not fitted");
+                 cJSON_IsTrue(fitted) || strcmp(src, "fitted") == 0 ? "fitted to the closed phase"
+                 : strcmp(src, "standard") == 0 ? "the model's standard: the recording's closed "
+                                                  "phase matches it, so it is not fitted"
+                                                : "given, not fitted");
     }
     pressure_facts(c);
     const cJSON *reach = cJSON_GetObjectItemCaseSensitive(inv, "model_reach_warning");

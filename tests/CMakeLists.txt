@@ -99,6 +99,8 @@ gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # Issue 13's items (what users trip over), one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
+# The words fit what the user ran and what the file holds.
+gls_cli_test(test_cli_claims ${CMAKE_SOURCE_DIR})
 
 # Installation and the man pages (issue 15).
 gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)

@@ -285,6 +285,15 @@ typedef struct {
 } gls_invert_input;
 
 /* The result: per frame and per sample, plus statistics. One allocation. */
+/* Where a result's rest opening came from: the options (given), the
+ * closed phase (fitted), or the model's standard, kept because the
+ * recording's closed phase matches it. */
+enum {
+    GLS_REST_SOURCE_GIVEN = 0,
+    GLS_REST_SOURCE_FITTED = 1,
+    GLS_REST_SOURCE_STANDARD = 2
+};
+
 typedef struct {
     size_t nframes;
     double *t_s;
@@ -332,7 +341,7 @@ typedef struct {
      * the fitted frames) of the recording and the model, [0] left (or the
      * one side), [1] right (NaN after a one-sided fit). */
     double rest_opening_m2;
-    int rest_fitted;
+    int rest_fitted; /* rest_source == GLS_REST_SOURCE_FITTED */
     double open_quotient_exp[2], open_quotient_model[2];
     /* 95 % intervals per frame (NaN at unfitted frames; all NULL, and
      * the note says so, after a method that computes none: the paper
@@ -415,6 +424,8 @@ typedef struct {
     /* Non-empty where the recording's vibrating length contradicts its
      * calibration (outside GLS_LENGTH_MIN_M..GLS_LENGTH_MAX_M), in words. */
     char length_warning[240];
+    /* Where the rest opening came from: GLS_REST_SOURCE_*. */
+    int rest_source;
 } gls_invert_result;
 
 /* The vibrating length of human folds as a camera measures it: from a

@@ -80,6 +80,12 @@ typedef struct {
                                 consecutive cycle pairs / mean T, x 100 */
     double shimmer_percent;  /* same with the amplitudes A (peak - trough) */
     double f0_mean_hz, f0_sd_hz, f0_min_hz, f0_max_hz; /* of 1 / T_i */
+    /* What inflates jitter beyond the voice's own: the f0 trend's share
+     * (mean |m_i| / mean T x 100, m_i the mean of T_i - T_(i-1) over the
+     * 4 pairs on either side of i: a glide's steady change), the
+     * jitter about that trend (mean |T_i - T_(i-1) - m_i| / mean T x
+     * 100), and the samples per period (fs x median T). */
+    double jitter_trend_percent, jitter_detrended_percent, samples_per_cycle;
 } gls_measures_result;
 
 /* Measures the area waveform area (n samples at fs_hz). left and right

@@ -283,8 +283,9 @@ typedef struct {
      * k1 of the right side are drawn beside the left's); NULL: one side. */
     const double *q_right;
     /* The rest opening a0 (m^2) the model ran with, named in the mass and
-     * stiffness panel (and whether it was fitted); NaN or 0 with
-     * rest_known 0: not said. */
+     * stiffness panel, and where it came from (rest_fitted: 1 fitted, 0
+     * given, 2 the model's standard kept as the closed phase matches it);
+     * NaN or 0 with rest_known 0: not said. */
     double rest_opening_m2;
     int rest_known, rest_fitted;
     /* The 95 % interval of Ps(t) per frame (NaN where none), drawn dotted

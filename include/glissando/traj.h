@@ -69,9 +69,12 @@ gls_status gls_traj_check(const gls_traj *t, gls_diag *diag);
  * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
 extern const char *const gls_traj_carried_keys[];
 
-/* Returns t's value of key, or "unknown (not stated in the recording)"
- * where t (which may be NULL) has none: what the outputs of an inversion
- * say of the recording's calibration, frame rate and side convention. */
+/* Returns t's value of key, or what t says without it: mm_per_px "none
+ * (the file's distances are in mm)", fps_source "stated in the file
+ * (fs_hz)" or "the file's time_s column"; otherwise (and where t is NULL)
+ * "unknown (not stated in the recording)". What the outputs of an
+ * inversion say of the recording's calibration, frame rate and side
+ * convention. */
 const char *gls_traj_carried(const gls_traj *t, const char *key);
 
 /* Reads the trajectory CSV at path (SPEC §4) into *out: columns time_s

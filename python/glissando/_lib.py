@@ -291,7 +291,7 @@ class InvertResult(Structure):
                 ("ps_scale_hi", c_double), ("length_median_m", c_double),
                 ("ps_rest_rel_sd", c_double), ("ps_scale_text", c_char * 400),
                 ("mass_rule_text", c_char * 240),
-                ("length_warning", c_char * 240)]
+                ("length_warning", c_char * 240), ("rest_source", c_int)]
 
 
 class ParamsInfo(Structure):
@@ -331,7 +331,10 @@ class MeasuresResult(Structure):
                 ("median", c_double * MEASURE_COUNT),
                 ("jitter_percent", c_double), ("shimmer_percent", c_double),
                 ("f0_mean_hz", c_double), ("f0_sd_hz", c_double),
-                ("f0_min_hz", c_double), ("f0_max_hz", c_double)]
+                ("f0_min_hz", c_double), ("f0_max_hz", c_double),
+                ("jitter_trend_percent", c_double),
+                ("jitter_detrended_percent", c_double),
+                ("samples_per_cycle", c_double)]
 
 
 class Clip(Structure):

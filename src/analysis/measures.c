@@ -178,6 +178,33 @@ static void all_cycles(const gaw *g, const gls_signal_cycles *cy,
     }
 }
 
+/* The pairs on either side of a pair over which a glide's steady change of
+ * the period is averaged (jitter_trend_percent). */
+#define JITTER_TREND_HALF 4
+
+/* The trend's share of jitter and the jitter about it (see
+ * gls_measures_result) from the period differences d (np of them, of
+ * consecutive pairs), mean period meanT. */
+static void jitter_trend(gls_measures_result *r, const double *d, size_t np, double meanT)
+{
+    r->jitter_trend_percent = r->jitter_detrended_percent = NAN;
+    if (np < 2 * JITTER_TREND_HALF + 1)
+        return;
+    double st = 0.0, sd = 0.0;
+    for (size_t i = 0; i < np; i++) {
+        const size_t a = i > JITTER_TREND_HALF ? i - JITTER_TREND_HALF : 0;
+        const size_t b = i + JITTER_TREND_HALF < np ? i + JITTER_TREND_HALF : np - 1;
+        double m = 0.0;
+        for (size_t j = a; j <= b; j++)
+            m += d[j];
+        m /= (double)(b - a + 1);
+        st += fabs(m);
+        sd += fabs(d[i] - m);
+    }
+    r->jitter_trend_percent = 100.0 * st / (double)np / meanT;
+    r->jitter_detrended_percent = 100.0 * sd / (double)np / meanT;
+}
+
 /* Fills the jitter, shimmer and f0 statistics of r from the periods T and
  * amplitudes A of its cycles (work: room for r->n doubles). */
 static void perturbation(gls_measures_result *r, const double *A,
@@ -218,11 +245,18 @@ static void perturbation(gls_measures_result *r, const double *A,
             meanA > 0.0 ? 100.0 * fabs(A[i] - A[i - 1]) / meanA : NAN;
         dT += fabs(T - Tp);
         dA += fabs(A[i] - A[i - 1]);
-        pairs++;
+        work[pairs++] = T - Tp;
     }
+    /* A run broken by a left-out cycle counts as one: the trend spans it. */
+    jitter_trend(r, work, pairs, meanT);
     r->jitter_percent = pairs ? 100.0 * dT / (double)pairs / meanT : NAN;
     r->shimmer_percent =
         pairs && meanA > 0.0 ? 100.0 * dA / (double)pairs / meanA : NAN;
+    for (size_t i = 0; i < r->n; i++)
+        work[i] = r->cycle[i].t_end_s - r->cycle[i].t_start_s;
+    double medT;
+    r->samples_per_cycle = gls_signal_median(work, r->n, work + r->n, &medT) == GLS_OK
+                               ? fs_hz * medT : NAN;
     for (size_t m = 0; m < GLS_MEASURE_COUNT; m++) {
         for (size_t i = 0; i < r->n; i++)
             work[i] = r->cycle[i].value[m];
@@ -295,6 +329,7 @@ gls_status gls_measures_compute(const double *area, const double *left,
             r->median[m] = NAN;
         r->jitter_percent = r->shimmer_percent = NAN;
         r->f0_mean_hz = r->f0_sd_hz = r->f0_min_hz = r->f0_max_hz = NAN;
+        r->jitter_trend_percent = r->jitter_detrended_percent = r->samples_per_cycle = NAN;
         if (r->n)
             perturbation(r, A, fs_hz, work);
         *out = r;

@@ -388,12 +388,12 @@ gls_status gls_plot_mass_tension(const gls_plot_params_data *d,
         snprintf(ptitle, sizeof ptitle,
                  "Mass and stiffness; rest openings a01 = %.2f, a02 = %.2f mm" SUP2 " (%s)",
                  d->rest_opening_m2 * 1e6, d->rest_opening_a02_m2 * 1e6,
-                 d->rest_fitted ? "fitted" : "as given");
+                 d->rest_fitted == 1 ? "fitted" : d->rest_fitted == 2 ? "the standard, matched" : "as given");
     else if (d->rest_known && isfinite(d->rest_opening_m2))
         snprintf(ptitle, sizeof ptitle,
                  "Mass and stiffness; rest opening a0 = %.2f mm" SUP2 " (%s), "
                  "edge at rest %.3f mm", d->rest_opening_m2 * 1e6,
-                 d->rest_fitted ? "fitted" : "as given",
+                 d->rest_fitted == 1 ? "fitted" : d->rest_fitted == 2 ? "the standard, matched" : "as given",
                  0.5 * d->rest_opening_m2 / p0.l_m * 1e3);
     if (st == GLS_OK)
         st = gls_figure_panel(fig, 0, ptitle, tu.label,

@@ -737,6 +737,12 @@ void gls__rest_report(gls_invert_work *w, gls_invert_result *res)
     double *scratch = r->c_mod; /* c_mod is not needed past here */
     res->rest_opening_m2 = r->a0_m2;
     res->rest_fitted = r->fit && !r->gated;
+    if (isfinite(w->o->rest_opening_m2))
+        res->rest_source = GLS_REST_SOURCE_GIVEN;
+    else if (res->rest_fitted || r->a0_m2 != gls_model_params_standard().a01_m2)
+        res->rest_source = GLS_REST_SOURCE_FITTED;
+    else
+        res->rest_source = GLS_REST_SOURCE_STANDARD;
     for (int a = 0; a < 2; a++) {
         const int have = a == 0 || w->two_sided;
         res->open_quotient_exp[a] = have ? median_usable(w, r->oq_exp[a], scratch) : NAN;

@@ -1490,6 +1490,7 @@ static void stationary_result(const gls_invert_input *in, const gls_invert_optio
     res->rest_opening_m2 = st->a01_m2;
     res->rest_opening_a02_m2 = st->a02_m2;
     res->rest_fitted = !isfinite(o->rest_opening_m2);
+    res->rest_source = res->rest_fitted ? GLS_REST_SOURCE_FITTED : GLS_REST_SOURCE_GIVEN;
     res->rest_a01_lo_m2 = st->a01_lo_m2;
     res->rest_a01_hi_m2 = st->a01_hi_m2;
     res->rest_a02_lo_m2 = st->a02_lo_m2;

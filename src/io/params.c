@@ -298,7 +298,10 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 "upper's), both sides together, %s, constant over the recording; "
                 "xi0_mm = a01 / (2 l), xi02_mm = a02 / (2 l), the edges' distances "
                 "from the midline at rest (negative: pressed)\n",
-            r->rest_fitted ? "fitted" : "as given");
+            r->rest_source == GLS_REST_SOURCE_FITTED     ? "fitted"
+            : r->rest_source == GLS_REST_SOURCE_STANDARD ? "the model's standard (the "
+                                                           "closed phase matches it)"
+                                                         : "as given");
     const char *obs = gls_observable_name(r->observable);
     fprintf(fp, "# observable=%s\n", obs ? obs : "lower");
     const char *kind = gls_invert_fit_kind_name(r->fit_kind);

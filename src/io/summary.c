@@ -3,6 +3,7 @@
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "glissando/signal.h"
 #include "glissando/model.h"
@@ -15,7 +16,16 @@ const char *const gls_traj_carried_keys[] = {"mm_per_px", "mm_per_px_source",
 const char *gls_traj_carried(const gls_traj *t, const char *key)
 {
     const char *v = t && key ? gls_traj_meta(t, key) : NULL;
-    return v ? v : "unknown (not stated in the recording)";
+    if (v)
+        return v;
+    /* What the file says without the key: its distances are in mm (a
+     * file in pixels carries its calibration), its rate is its own. */
+    if (t && strcmp(key, "mm_per_px") == 0)
+        return "none (the file's distances are in mm)";
+    if (t && strcmp(key, "fps_source") == 0)
+        return gls_traj_meta(t, "fs_hz") ? "stated in the file (fs_hz)"
+                                         : "the file's time_s column";
+    return "unknown (not stated in the recording)";
 }
 
 /* The rest opening (mm^2 and as a rest half-width, the edge's distance
@@ -27,6 +37,10 @@ static void add_rest_fields(cJSON *j, const gls_invert_result *r)
         cJSON_AddNumberToObject(j, "rest_opening_mm2", r->rest_opening_m2 * 1e6);
         cJSON_AddNumberToObject(j, "rest_half_width_mm", 0.5 * r->rest_opening_m2 / l_m * 1e3);
         cJSON_AddBoolToObject(j, "rest_opening_fitted", r->rest_fitted);
+        static const char *const source[] = {"given", "fitted", "standard"};
+        const int rs = r->rest_source;
+        cJSON_AddStringToObject(j, "rest_opening_source",
+                                rs >= 0 && rs <= GLS_REST_SOURCE_STANDARD ? source[rs] : "given");
     }
     if (isfinite(r->rest_opening_a02_m2)) {
         cJSON_AddNumberToObject(j, "rest_opening_a02_mm2", r->rest_opening_a02_m2 * 1e6);

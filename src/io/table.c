@@ -254,19 +254,47 @@ static int looks_numeric(const char *s, size_t len)
     }
 }
 
+/* What binary file the s (len bytes) begins like, or NULL where it is
+ * text (no control bytes but tabs). */
+static const char *binary_kind(const char *s, size_t len)
+{
+    static const struct {
+        const char *magic;
+        size_t off, n;
+        const char *kind;
+    } known[] = {{"\x89PNG", 0, 4, "a PNG image"},    {"\xff\xd8\xff", 0, 3, "a JPEG image"},
+                 {"\x1a\x45\xdf\xa3", 0, 4, "a Matroska or WebM video"},
+                 {"RIFF", 0, 4, "a RIFF file (AVI video or WAV audio)"},
+                 {"ftyp", 4, 4, "an MP4 or QuickTime video"}, {"%PDF", 0, 4, "a PDF"},
+                 {"II*", 0, 3, "a TIFF image"},     {"MM\0*", 0, 4, "a TIFF image"}};
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
+        if (len >= known[i].off + known[i].n &&
+            memcmp(s + known[i].off, known[i].magic, known[i].n) == 0)
+            return known[i].kind;
+    for (size_t i = 0; i < len; i++) {
+        const unsigned char c = (unsigned char)s[i];
+        if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f)
+            return "binary data";
+    }
+    return NULL;
+}
+
 /* Says in diag why the header at line lineno lacks column name, with a
  * hint at the likely mistake. */
 static void missing_column(gls_diag *diag, const char *path, size_t lineno,
                            const char *name, const char *s, size_t len,
                            size_t nf, const char *const *names, size_t ncols)
 {
-    gls_diag_at(diag, path, lineno, 0, name);
+    const char *binary = binary_kind(s, len);
+    gls_diag_at(diag, path, lineno, 0, binary ? NULL : name);
     char want[256] = "";
     size_t w = 0;
     for (size_t c = 0; c < ncols && w < sizeof want; c++)
         w += (size_t)snprintf(want + w, sizeof want - w, "%s%s", c ? "," : "",
                               names[c]);
-    if (looks_numeric(s, len)) {
+    if (binary) {
+        gls_diag_set(diag, "not a CSV table: the file begins like %s", binary);
+    } else if (looks_numeric(s, len)) {
         gls_diag_set(diag, "this line holds numbers where the header row "
                      "should be; a header naming the columns (%s) is required",
                      want);
