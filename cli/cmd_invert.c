@@ -103,15 +103,11 @@ static void note_ps_scale(const char *input, const gls_traj *traj, const gls_inv
     size_t clause = strcspn(res->ps_scale_text, ":;(");
     while (clause > 0 && res->ps_scale_text[clause - 1] == ' ')
         clause--;
-    char cal[200] = "";
-    const double lever = res->d_ln_ps_d_ln_mm_per_px;
-    if (res->calibration != GLS_CALIBRATION_EXACT &&
-        res->ps_scale_source != GLS_PS_SCALE_REFERENCE && isfinite(lever)) {
-        const char *mm = gls_traj_meta(traj, "mm_per_px");
-        snprintf(cal, sizeof cal, "; Ps scales about %.2g:1 with the calibration (%s mm/px, "
-                 "%s, +-%.0f %%)", lever, mm ? mm : "?", gls_calibration_name(res->calibration),
-                 100.0 * res->calibration_rel_sd);
-    }
+    char cal[200] = "; ";
+    gls_invert_calibration_words(res, gls_traj_meta(traj, "mm_per_px"), cal + 2,
+                                 sizeof cal - 2);
+    if (!cal[2])
+        cal[0] = '\0';
     double qlo = INFINITY, qhi = -INFINITY;
     for (size_t k = 0; k < res->nframes; k++)
         if (isfinite(res->ps_pa[k]) && res->q[k] > 0.0) {

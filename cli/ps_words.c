@@ -81,6 +81,8 @@ void ps_words_of(const gls_params *p, ps_words *w)
     scale_range(p->table, w->range);
     const char *on = gls_table_meta(p->table, "ps_scale_rests_on");
     snprintf(w->rests_on, sizeof w->rests_on, "%s", on ? on : "");
+    const char *cal = gls_table_meta(p->table, "calibration_sensitivity");
+    snprintf(w->calibration, sizeof w->calibration, "%s", cal ? cal : "");
 }
 
 int ps_words_known(const ps_words *w)
@@ -114,8 +116,11 @@ void ps_words_value(const ps_words *w, char *buf, size_t cap)
 void ps_words_scale(const ps_words *w, char *buf, size_t cap)
 {
     const char *name = w->source ? gls_ps_scale_name(w->source) : "not said";
+    char cal[220] = "";
+    if (w->calibration[0])
+        snprintf(cal, sizeof cal, "; %s", w->calibration);
     if (ps_words_known(w)) {
-        snprintf(buf, cap, "scale: %s", name);
+        snprintf(buf, cap, "scale: %s%s", name, cal);
         return;
     }
     char range[64] = "", rel[96] = "";
@@ -125,5 +130,5 @@ void ps_words_scale(const ps_words *w, char *buf, size_t cap)
     if (isfinite(w->rel_min))
         snprintf(rel, sizeof rel, "; Ps / mean %.2f" EN_DASH "%.2f over the recording",
                  w->rel_min, w->rel_max);
-    snprintf(buf, cap, "absolute Ps not known (scale: %s%s)%s", name, range, rel);
+    snprintf(buf, cap, "absolute Ps not known (scale: %s%s)%s%s", name, range, rel, cal);
 }

@@ -19,6 +19,7 @@ typedef struct {
     double range[2];           /* the scale's 95 % range as factors on the
                                   Ps given (NaN: not said) */
     char rests_on[512];        /* '# ps_scale_rests_on=' ("" if absent) */
+    char calibration[200];     /* '# calibration_sensitivity=' ("") */
 } ps_words;
 
 /* Fills w from the parameter table p. */
@@ -36,7 +37,8 @@ void ps_words_value(const ps_words *w, char *buf, size_t cap);
 
 /* The scale in a short phrase: "scale: stated" where the absolute is
  * known, else "absolute Ps not known (scale: length, x0.47-2.1); Ps / mean
- * 0.72-1.28 over the recording". Into buf of cap bytes. */
+ * 0.72-1.28 over the recording", each with "; Ps scales about 1.7:1 with the
+ * calibration (...)" where the table says so. Into buf of cap bytes. */
 void ps_words_scale(const ps_words *w, char *buf, size_t cap);
 
 #endif

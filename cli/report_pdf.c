@@ -211,7 +211,7 @@ static void pressure_facts(cells *c)
     ps_words w;
     ps_words_of(p, &w);
     gls_params_free(p);
-    char value[128], scale[256], on[sizeof w.rests_on + 32] = "";
+    char value[128], scale[600], on[sizeof w.rests_on + 32] = "";
     ps_words_value(&w, value, sizeof value);
     ps_words_scale(&w, scale, sizeof scale);
     if (!value[0])

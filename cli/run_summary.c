@@ -36,6 +36,7 @@ enum { NCOLUMNS = sizeof columns / sizeof columns[0] };
 typedef struct {
     char cell[NCOLUMNS][4200];
     char ps_value[128], ps_scale[512]; /* index.html's Ps (ps_words.h) */
+    char ps_calibration[200];          /* its calibration's leverage ("") */
 } row;
 
 static void number(char *cell, double v, const char *fmt)
@@ -88,6 +89,7 @@ static void ps_results(const gls_params *p, row *r)
     snprintf(r->cell[C_PS_RESTS_ON], 4200, "%s", w.rests_on);
     ps_words_value(&w, r->ps_value, sizeof r->ps_value);
     ps_words_scale(&w, r->ps_scale, sizeof r->ps_scale);
+    snprintf(r->ps_calibration, sizeof r->ps_calibration, "%s", w.calibration);
 }
 
 /* The results of a finished recording's folder into r. */
@@ -230,6 +232,10 @@ static void html_ps(FILE *fp, const row *r)
         html_text(fp, r->cell[C_PS_SCALE]);
         fputs(": ", fp);
         html_text(fp, r->cell[C_PS_RESTS_ON]);
+        if (known && r->ps_calibration[0]) {
+            fputs("; ", fp);
+            html_text(fp, r->ps_calibration);
+        }
     }
 }
 

@@ -107,6 +107,17 @@ if "$bin" render "$src/examples/pitch_raise.csv" -o "$tmp/clip.mkv" >/dev/null 2
     >"$tmp/out" 2>&1 || bad "report --dir"
   has "$tmp/out" "-> $tmp/keep/traj.csv" "report --dir: the trajectory named where it is"
   [ -f "$tmp/keep/traj.csv" ] && ok "report --dir: the named file exists" || bad "report --dir: no traj.csv"
+  # How far the calibration moves Ps, in words: the summary, page 1, the index.
+  has "$tmp/keep/invert.json" '"calibration_sensitivity":' "summary: the calibration's leverage in words"
+  has "$tmp/keep/invert.json" "with the calibration (0.02 mm/px, assumed" "summary: names the calibration and its source"
+  if command -v pdftotext >/dev/null; then
+    pdftotext -l 1 "$tmp/r2.pdf" - | tr '\n' ' ' >"$tmp/page1"
+    has "$tmp/page1" "with the calibration (0.02 mm/px, assumed" "report page 1: the calibration's leverage"
+  else
+    echo "skip: report page 1's words (no pdftotext)"
+  fi
+  "$bin" run "$tmp/clip.mkv" --fps 3704 --mm-per-px 0.02 --out "$tmp/run" >/dev/null 2>&1 || bad "run"
+  has "$tmp/run/index.html" "with the calibration (0.02 mm/px, assumed" "index.html: the calibration's leverage"
 else
   echo "skip: report's words (render failed: no FFmpeg encoder?)"
 fi

@@ -29,7 +29,7 @@ for t in t01 t02; do
 done
 row v1 >"$tmp/row"
 check "v1 (a video, the fold's length measured): absolute Ps not known, Ps / mean shown, the length scale named" \
-  grep -Eq "absolute Ps not known \(scale: length, ×[0-9.]+–[0-9.]+\); Ps / mean [0-9.]+–[0-9.]+ over the recording<br>on that scale only: [0-9.]+ \([0-9.]+–[0-9.]+\)</td><td class=\"note\">length: the fold's measured length" "$tmp/row"
+  grep -Eq "absolute Ps not known \(scale: length, ×[0-9.]+–[0-9.]+\); Ps / mean [0-9.]+–[0-9.]+ over the recording(; Ps scales about [0-9.]+:1 with the calibration \([^<]*\))?<br>on that scale only: [0-9.]+ \([0-9.]+–[0-9.]+\)</td><td class=\"note\">length: the fold's measured length" "$tmp/row"
 # Digits: at most one past the first digit of the interval's width
 # (8.98 (8.89–9.09) would be one too many; 9.0 (8.9–9.1) is right).
 grep -oE '[0-9.]+ \([0-9.]+–[0-9.]+\)' "$html" | sed 's/[()]//g; s/–/ /' >"$tmp/ps"

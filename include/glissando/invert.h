@@ -428,6 +428,14 @@ typedef struct {
     int rest_source;
 } gls_invert_result;
 
+/* How far the calibration moves r's absolute Ps, in words, into buf (cap
+ * bytes): "Ps scales about 1.7:1 with the calibration (0.02 mm/px,
+ * assumed, +-35 %)", mm_per_px the recording's (NULL or not a number: left
+ * out); "" where the calibration is exact, a measured pressure sets the
+ * scale, or the leverage is not known. */
+void gls_invert_calibration_words(const gls_invert_result *r, const char *mm_per_px,
+                                  char *buf, size_t cap);
+
 /* The vibrating length of human folds as a camera measures it: from a
  * newborn's membranous fold (about 3 mm), or the visible gap of a short
  * fold whose ends stay closed, to a long male fold stretched (Titze &

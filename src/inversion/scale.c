@@ -129,6 +129,25 @@ double gls_calibration_default_rel_sd(int source)
     }
 }
 
+void gls_invert_calibration_words(const gls_invert_result *r, const char *mm_per_px,
+                                  char *buf, size_t cap)
+{
+    if (!buf || cap == 0)
+        return;
+    buf[0] = '\0';
+    const double lever = r ? r->d_ln_ps_d_ln_mm_per_px : NAN;
+    if (!r || r->calibration == GLS_CALIBRATION_EXACT ||
+        r->ps_scale_source == GLS_PS_SCALE_REFERENCE || !isfinite(lever))
+        return;
+    char *end = NULL;
+    const double mm = mm_per_px ? strtod(mm_per_px, &end) : NAN;
+    char at[64] = "";
+    if (mm_per_px && end != mm_per_px && mm > 0.0)
+        snprintf(at, sizeof at, "%.4g mm/px, ", mm);
+    snprintf(buf, cap, "Ps scales about %.2g:1 with the calibration (%s%s, +-%.0f %%)", lever,
+             at, gls_calibration_name(r->calibration), 100.0 * r->calibration_rel_sd);
+}
+
 /* The median of the finite values among the n of x (work: n doubles);
  * NaN for none. */
 static double median_finite(const double *x, size_t n, double *work)

@@ -269,6 +269,15 @@ static void put_flags(FILE *fp, unsigned f)
     fprintf(fp, "%s\n", gls_params_flags_text(f, text, sizeof text));
 }
 
+/* The recording's value of key among info's carried metadata (NULL). */
+static const char *carried(const gls_params_info *info, const char *key)
+{
+    for (size_t i = 0; info && i < info->nmeta; i++)
+        if (info->meta_keys[i] && strcmp(info->meta_keys[i], key) == 0)
+            return info->meta_values[i];
+    return NULL;
+}
+
 gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                             const gls_params_info *info)
 {
@@ -331,6 +340,10 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
                 r->mass_rule_text);
         fprintf(fp, "# calibration=%s\n# calibration_rel_sd=%.4g\n",
                 gls_calibration_name(r->calibration), r->calibration_rel_sd);
+        char words[200];
+        gls_invert_calibration_words(r, carried(info, "mm_per_px"), words, sizeof words);
+        if (words[0])
+            fprintf(fp, "# calibration_sensitivity=%s\n", words);
         fprintf(fp, "# Ps in two parts: ps_rel = Ps / its mean over the fitted frames (what "
                     "the trajectories determine, with ps_rel_lo/hi); ps_cmH2O the absolute "
                     "Ps on the scale ps_scale names, ps_lo/hi its 95 %% interval (noise, "

@@ -195,6 +195,13 @@ static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
     if (isfinite(r->d_ln_ps_d_ln_mm_per_px))
         cJSON_AddNumberToObject(j, "d_ln_ps_d_ln_mm_per_px", r->d_ln_ps_d_ln_mm_per_px);
     add_scale_fields(j, r);
+    for (size_t i = 0; i < info->nmeta; i++)
+        if (info->meta_keys[i] && strcmp(info->meta_keys[i], "mm_per_px") == 0) {
+            char words[200];
+            gls_invert_calibration_words(r, info->meta_values[i], words, sizeof words);
+            if (words[0])
+                cJSON_AddStringToObject(j, "calibration_sensitivity", words);
+        }
     cJSON_AddNumberToObject(j, "elapsed_s", r->elapsed_s);
     cJSON_AddNumberToObject(j, "samples", (double)r->n);
     cJSON_AddNumberToObject(j, "fs_hz", r->fs_hz);
