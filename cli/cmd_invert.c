@@ -376,9 +376,12 @@ static void warn_verdict(const char *input, const char *method, const gls_invert
     if (strncmp(reach, "beyond the model's reach: ", 26) == 0)
         reach += 26;
     if (v == GLS_VERDICT_UNSETTLED) {
+        /* More passes may settle it: invert's own option (report and run
+         * have none). */
         fprintf(stderr, "glissando: warning: %s did not converge: %s; results "
-                "written, %zu of %zu frames flagged (flags column)%s%s%s%s%s\n", method,
+                "written, %zu of %zu frames flagged (flags column)%s%s%s%s%s%s\n", method,
                 res->status, flagged, res->nframes,
+                cli_in_pipeline ? "" : "; more passes may settle it (--max-passes)",
                 res->reach || cycle ? "; beyond the model's reach: " : "",
                 res->reach ? reach : "", res->reach && cycle ? "; " : "",
                 cycle ? res->limit_text : "",
