@@ -548,6 +548,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     w->ps_steps = 0;
     unsigned simulated = 0;
     double step_a0 = 0.0;
+    int at_limit = 0;
     /* Both sides: the right recording's window envelope (the left's is
      * the start's analysis). */
     if (w->two_sided && w->ps_resolution != GLS_PS_RESOLUTION_CYCLES) {
@@ -568,7 +569,8 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
             simulated = 0;
             continue;
         }
-        if (st != GLS_OK || pass + 1 == fo->max_passes)
+        at_limit = st == GLS_OK && pass + 1 == fo->max_passes;
+        if (st != GLS_OK || at_limit)
             break;
         /* Halve the step when the phase error grew: damping for fits that
          * overshoot. Once the cycles' Ps step has replaced the window's
@@ -614,7 +616,7 @@ static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
     /* The pass limit reached with the parameters no longer moving: the
      * method's test holds as far as the recording lets it (the best
      * parameters are still the ones reported, as below). */
-    const int settled = st == GLS_OK && !res->converged && simulated >= 3 &&
+    const int settled = at_limit && !res->converged && simulated >= 3 &&
                         step_q < SETTLED_STEP && step_p < SETTLED_STEP &&
                         gls__rest_converged(w, step_a0);
     if (st == GLS_OK && !res->converged && best_r > -INFINITY) {
