@@ -36,50 +36,9 @@ static const char report_description[] =
 /* The side choices of invert, and "both" (its default). */
 const char *const cli_run_sides[] = {"both", "left", "right", "mean", NULL};
 
-/* The files the stages write in the work folder, by the names the stages
- * print. */
-static const char *const stage_files[] = {
-    "traj.csv", "params.csv", "fit.csv", "invert.json", "measures.csv",
-    "measures.json", "kymogram.png", "pvg.csv", "pvg.png", "figures", NULL};
-
-/* The length of the stage file name at p that stands as a word of its own
- * (at the start or after a blank, before an end, blank or ':,;'); 0 for
- * none. */
-static size_t stage_file_at(const char *line, const char *p)
-{
-    if (p != line && p[-1] != ' ')
-        return 0;
-    for (size_t i = 0; stage_files[i]; i++) {
-        const size_t n = strlen(stage_files[i]);
-        if (strncmp(p, stage_files[i], n) == 0 && strchr(" :,;\n", p[n]))
-            return n;
-    }
-    return 0;
-}
-
-/* Writes line to fp with each stage file named where the user finds it:
- * in dir (--dir), or, where the work folder goes, as input's. */
-static void put_line(FILE *fp, const char *line, const char *dir, const char *input)
-{
-    for (const char *p = line; *p;) {
-        const size_t n = stage_file_at(line, p);
-        if (!n) {
-            fputc(*p++, fp);
-            continue;
-        }
-        if (dir)
-            fprintf(fp, "%s/%.*s", dir, (int)n, p);
-        else if (strncmp(p, "traj.csv", n) == 0)
-            fprintf(fp, "%s's trajectory", input);
-        else
-            fprintf(fp, "%s's %.*s (give --dir to keep it)", input, (int)n, p);
-        p += n;
-    }
-}
-
 /* Copies the lines of the stages' log: messages to stderr, the rest to
  * stdout, as the commands themselves would have printed them, with the
- * stages' files named as the user finds them (put_line). */
+ * stages' files named as the user finds them (pipeline_name_files). */
 static void replay_log(const char *work, const char *dir, const char *input)
 {
     char path[PATH_MAX], line[4096];
@@ -87,8 +46,11 @@ static void replay_log(const char *work, const char *dir, const char *input)
     FILE *fp = fopen(path, "r");
     if (!fp)
         return;
-    while (fgets(line, sizeof line, fp))
-        put_line(strncmp(line, "glissando: ", 11) == 0 ? stderr : stdout, line, dir, input);
+    char named[8192];
+    while (fgets(line, sizeof line, fp)) {
+        pipeline_name_files(named, sizeof named, line, dir, input);
+        fputs(named, strncmp(line, "glissando: ", 11) == 0 ? stderr : stdout);
+    }
     fclose(fp);
 }
 

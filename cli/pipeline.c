@@ -177,21 +177,67 @@ static void strip_elapsed(const char *path)
     free(out);
 }
 
+/* The files the stages write in the work folder, by the names the stages
+ * print. */
+static const char *const stage_files[] = {
+    "traj.csv", "params.csv", "fit.csv", "invert.json", "measures.csv",
+    "measures.json", "kymogram.png", "pvg.csv", "pvg.png", "figures", NULL};
+
+/* The length of the stage file name at p that stands as a word of its own
+ * (at the start or after a blank, before an end, blank or ':,;'); 0 for
+ * none. */
+static size_t stage_file_at(const char *line, const char *p)
+{
+    if (p != line && p[-1] != ' ')
+        return 0;
+    for (size_t i = 0; stage_files[i]; i++) {
+        const size_t n = strlen(stage_files[i]);
+        if (strncmp(p, stage_files[i], n) == 0 && strchr(" :,;\n", p[n]))
+            return n;
+    }
+    return 0;
+}
+
+void pipeline_name_files(char *out, size_t cap, const char *line, const char *dir,
+                         const char *input)
+{
+    size_t o = 0;
+    for (const char *p = line; *p && o + 1 < cap;) {
+        const size_t n = stage_file_at(line, p);
+        if (!n) {
+            out[o++] = *p++;
+            continue;
+        }
+        int k;
+        if (dir)
+            k = snprintf(out + o, cap - o, "%s/%.*s", dir, (int)n, p);
+        else if (strncmp(p, "traj.csv", n) == 0)
+            k = snprintf(out + o, cap - o, "%s's trajectory", input);
+        else
+            k = snprintf(out + o, cap - o, "%s's %.*s", input, (int)n, p);
+        o += k > 0 ? ((size_t)k < cap - o ? (size_t)k : cap - o - 1) : 0;
+        p += n;
+    }
+    out[o < cap ? o : cap - 1] = '\0';
+}
+
 /* From the log: every warning and note (without "glissando: "), one a
- * line, into warn; the last error line into reason. */
-static void scan_log(char *warn, size_t wcap, char *reason, size_t rcap)
+ * line, each once, into warn; the last error line into reason; the
+ * stages' files named as input's (pipeline_name_files). */
+static void scan_log(const char *input, char *warn, size_t wcap, char *reason, size_t rcap)
 {
     warn[0] = '\0';
     reason[0] = '\0';
     FILE *fp = fopen(PIPELINE_LOG, "r");
     if (!fp)
         return;
-    char line[2048];
+    char raw[2048], line[4096];
     size_t wl = 0;
-    while (fgets(line, sizeof line, fp)) {
-        line[strcspn(line, "\n")] = '\0';
-        if (strncmp(line, "glissando: ", 11) != 0)
+    while (fgets(raw, sizeof raw, fp)) {
+        raw[strcspn(raw, "\n")] = '\0';
+        if (strncmp(raw, "glissando: ", 11) != 0)
             continue;
+        pipeline_name_files(line, sizeof line, raw, NULL, input);
         const char *msg = line + 11;
         if (strncmp(msg, "warning: ", 9) == 0 || strncmp(msg, "note: ", 6) == 0) {
             if (strstr(warn, msg)) /* the same message from two stages */
@@ -294,13 +340,13 @@ static int child_stages(const pipeline_input *in, const char *abs,
     }
     char warn[8192], reason[1024];
     if (rc == CLI_OK) {
-        scan_log(warn, sizeof warn, reason, sizeof reason);
+        scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
         rc = report_write(in, abs, traj, warn, PIPELINE_REPORT);
         fflush(stdout);
         fflush(stderr);
         failed = "report";
     }
-    scan_log(warn, sizeof warn, reason, sizeof reason);
+    scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
     if (rc == CLI_OK)
         write_status(stamp, "ok", "", "", warn);
     else
@@ -348,7 +394,7 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
         fprintf(stderr, "glissando: %s: %s\n", in->input, strerror(err));
         fflush(stderr);
         char warn[16], reason[1024];
-        scan_log(warn, sizeof warn, reason, sizeof reason);
+        scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
         write_status(stamp, "failed", "input", reason, "");
         rc = CLI_DATA;
     } else {

@@ -72,6 +72,13 @@ int pipeline_needs_calibration(const pipeline_input *in);
  * when the input cannot be found (buf then says so in one line). */
 int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap);
 
+/* line (a message of the stages' log) into out (cap bytes) with each file
+ * the stages write in their folder (traj.csv, params.csv, ...) named where
+ * the user finds it: in dir where the folder is kept (--dir), else as
+ * input's ("clip.mp4's trajectory"). */
+void pipeline_name_files(char *out, size_t cap, const char *line, const char *dir,
+                         const char *input);
+
 /* Returns 1 if dir/status.txt begins with stamp, else 0. */
 int pipeline_complete(const char *dir, const char *stamp);
 

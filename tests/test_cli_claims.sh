@@ -118,6 +118,8 @@ if "$bin" render "$src/examples/pitch_raise.csv" -o "$tmp/clip.mkv" >/dev/null 2
   fi
   "$bin" run "$tmp/clip.mkv" --fps 3704 --mm-per-px 0.02 --out "$tmp/run" >/dev/null 2>&1 || bad "run"
   has "$tmp/run/index.html" "with the calibration (0.02 mm/px, assumed" "index.html: the calibration's leverage"
+  lacks "$tmp/run/index.html" " traj.csv" "index.html: the stages' messages name no traj.csv"
+  has "$tmp/run/index.html" "clip.mkv's trajectory" "index.html: the stages' messages name the input"
 else
   echo "skip: report's words (render failed: no FFmpeg encoder?)"
 fi
