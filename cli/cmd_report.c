@@ -154,6 +154,12 @@ int cmd_report(int argc, char **argv)
                   PIPELINE_CALIBRATION_HINT);
         return CLI_USAGE;
     }
+    const double nominal = pipeline_nominal_fps(&in);
+    if (nominal > 0.0) {
+        cli_error("report: %s: the video states %g fps, too slow for any f0 of the folds: "
+                  "give --fps HZ, %s", input, nominal, PIPELINE_FPS_HINT);
+        return CLI_USAGE;
+    }
     char stamp[PATH_MAX + 512];
     if (pipeline_stamp(&in, stamp, sizeof stamp) != 0) {
         cli_error("%s", stamp);

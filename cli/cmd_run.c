@@ -163,6 +163,37 @@ static int check_calibrations(const run_list *l, int manifest)
     return -1;
 }
 
+/* Refuses the batch, before any work, when videos without a given rate
+ * state one too slow for any f0 of the folds (a nominal rate), naming the
+ * first few. Returns 0 when none does. */
+static int check_rates(const run_list *l, int manifest)
+{
+    size_t slow = 0;
+    char names[512] = "";
+    size_t len = 0;
+    for (size_t i = 0; i < l->n; i++) {
+        const double fps = pipeline_nominal_fps(&l->items[i].in);
+        if (!(fps > 0.0))
+            continue;
+        if (slow < 3 && len < sizeof names) {
+            const char *base = strrchr(l->items[i].input, '/');
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s %g fps",
+                                    slow ? ", " : "", base ? base + 1 : l->items[i].input, fps);
+        }
+        slow++;
+    }
+    if (slow == 0)
+        return 0;
+    char more[48] = "";
+    if (slow > 3)
+        snprintf(more, sizeof more, " and %zu more", slow - 3);
+    cli_error("run: %zu of %zu input%s state%s a frame rate too slow for any f0 of the "
+              "folds (%s%s): give --fps HZ%s, %s; nothing was worked on", slow, l->n,
+              l->n == 1 ? "" : "s", slow == 1 ? "s" : "", names, more,
+              manifest ? " (or the manifest's fps)" : "", PIPELINE_FPS_HINT);
+    return -1;
+}
+
 /* One manifest cell: a number > 0, or empty for the default. */
 static int manifest_number(const char *file, size_t line, const char *what,
                            const char *cell, double *out)
@@ -474,7 +505,8 @@ int cmd_run(int argc, char **argv)
         list_free(&l);
         return CLI_USAGE;
     }
-    if (check_calibrations(&l, manifest != NULL) != 0) {
+    if (check_calibrations(&l, manifest != NULL) != 0 ||
+        check_rates(&l, manifest != NULL) != 0) {
         list_free(&l);
         return CLI_USAGE;
     }
@@ -529,9 +561,10 @@ int cmd_run(int argc, char **argv)
                       st.stage[0] ? ": " : "", st.reason[0] ? st.reason : "no status");
         }
     }
-    printf("run: %zu inputs: %zu ok, %zu failed; %zu worked on (%.1f s, "
+    printf("run: %zu input%s: %zu ok, %zu failed; %zu worked on (%.1f s, "
            "--jobs %lu), %zu up to date -> %s/summary.csv, %s/index.html\n",
-           l.n, l.n - failed, failed, todo, total, jobs, l.n - todo, out, out);
+           l.n, l.n == 1 ? "" : "s", l.n - failed, failed, todo, total, jobs, l.n - todo,
+           out, out);
     free(s);
     list_free(&l);
     if (rc != CLI_OK)

@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "pipeline.h"
 
+#include "glissando/video.h"
+
 #include <cjson/cJSON.h>
 #include <dirent.h>
 #include <errno.h>
@@ -46,6 +48,23 @@ const char *pipeline_kind_name(pipeline_kind k)
 int pipeline_needs_calibration(const pipeline_input *in)
 {
     return in->kind == PIPELINE_VIDEO && !(in->mm_per_px > 0.0);
+}
+
+double pipeline_nominal_fps(const pipeline_input *in)
+{
+    if (in->kind != PIPELINE_VIDEO || in->fps > 0.0)
+        return 0.0;
+    gls_video_read_options o = gls_video_read_default_options();
+    o.max_frames = 1;
+    gls_clip *c = NULL;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    double fps = 0.0;
+    if (gls_video_read(in->input, &o, &c, &diag) == GLS_OK && c->fps_container > 0.0 &&
+        c->fps_container < PIPELINE_FPS_MIN)
+        fps = c->fps_container;
+    gls_clip_free(c);
+    return fps;
 }
 
 static const char *side_of(const pipeline_input *in)

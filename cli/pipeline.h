@@ -59,6 +59,20 @@ const char *pipeline_kind_name(pipeline_kind k);
  * model needs mm). Contours have their default, a trajectory its own. */
 int pipeline_needs_calibration(const pipeline_input *in);
 
+/* A container rate (fps) under which no f0 of the folds can be tracked
+ * (0.45 x the rate below invert's fmin of 80 Hz): a nominal rate that
+ * the camera's stores, not the recording's. */
+#define PIPELINE_FPS_MIN 180.0
+
+/* The frame rate that in's video states in its container, where in is a
+ * video without a given rate (fps) and the container states one below
+ * PIPELINE_FPS_MIN; 0 otherwise (also where the file cannot be read: its
+ * row says why). Reads the header and one frame. */
+double pipeline_nominal_fps(const pipeline_input *in);
+
+/* The advice of pipeline_nominal_fps, for "give OPTION HZ". */
+#define PIPELINE_FPS_HINT                                                          "the camera's recording rate (high-speed cameras often store a nominal "     "rate in the file)"
+
 /* The advice of pipeline_needs_calibration, for "give OPTION X" (no
  * leading or trailing punctuation): what X is and where it comes from. */
 #define PIPELINE_CALIBRATION_HINT                                             \

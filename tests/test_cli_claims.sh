@@ -124,6 +124,34 @@ else
   echo "skip: report's words (render failed: no FFmpeg encoder?)"
 fi
 
+# A video whose container states a rate too slow for any f0 (a camera's
+# nominal rate): report and run refuse it before any work, naming --fps.
+python3 - "$tmp/slow.csv" <<'PY'
+import math, sys
+with open(sys.argv[1], "w") as f:
+    f.write("# fs_hz=100\ntime_s,left_mm,right_mm\n")
+    for k in range(60):
+        x = 0.3 * max(0.0, math.sin(2 * math.pi * 7 * k / 100))
+        f.write("%.4f,%.4f,%.4f\n" % (k / 100, x, x))
+PY
+if "$bin" render "$tmp/slow.csv" -o "$tmp/slow.mp4" >/dev/null 2>&1; then
+  "$bin" report "$tmp/slow.mp4" --mm-per-px 0.04 -o "$tmp/slow.pdf" 2>"$tmp/err"
+  rc=$?
+  [ "$rc" -eq 2 ] && ok "report of a 100 fps container: exit 2" || bad "report of a 100 fps container: exit $rc"
+  has "$tmp/err" "states 100 fps" "report: says the rate the video states"
+  has "$tmp/err" "give --fps HZ" "report: names --fps"
+  lacks "$tmp/err" "time in seconds" "report: no advice about time columns"
+  [ ! -e "$tmp/slow.pdf" ] && ok "report: no PDF" || bad "report: wrote a PDF"
+  "$bin" run "$tmp/slow.mp4" --mm-per-px 0.04 --out "$tmp/slowrun" 2>"$tmp/err"
+  rc=$?
+  [ "$rc" -eq 2 ] && ok "run of a 100 fps container: exit 2" || bad "run of a 100 fps container: exit $rc"
+  has "$tmp/err" "slow.mp4 100 fps" "run: names the video and its rate"
+  has "$tmp/err" "nothing was worked on" "run: says nothing was worked on"
+  [ ! -e "$tmp/slowrun" ] && ok "run: no output folder" || bad "run: made $tmp/slowrun"
+else
+  echo "skip: the slow container's refusal (render failed: no FFmpeg encoder?)"
+fi
+
 # Jitter on a glide sampled at 9 samples per period says what inflates it;
 # a sustained tone at 49 samples per period says nothing.
 "$bin" measure "$src/examples/pitch_raise.csv" -o "$tmp/m.csv" --summary "$tmp/m.json" 2>"$tmp/err" ||
