@@ -121,6 +121,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_segment.c
   src/extract/glottis_sample.c
   src/extract/glottis_finish.c
+  src/extract/glottis_masks.c
   src/extract/glottis_static.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
 
 #include "cli.h"
@@ -18,6 +19,11 @@
 
 typedef struct {
     const char *video, *output, *kymogram, *overlay, *mask, *pvg, *pvg_plot;
+    const char *masks;       /* --masks: a segmentation made elsewhere */
+    char masks_read[4200];   /* what is read for it (a BAGLS folder: its
+                                N_seg.png files as a pattern) */
+    unsigned long mask_offset; /* the video frame of the first mask */
+    int have_offset;
     double mm_per_px, fps;
     const char *mm_text;     /* --mm-per-px X or X+-dX (dX in mm or %) */
     double mm_rel_sd;        /* its relative uncertainty; NaN: the source's */
@@ -31,7 +37,8 @@ typedef struct {
 } extract_args;
 
 static const char extract_usage[] =
-    "usage: glissando extract VIDEO -o TRAJ.csv [options]\n";
+    "usage: glissando extract VIDEO -o TRAJ.csv [options]\n"
+    "       glissando extract [VIDEO] --masks MASKS -o TRAJ.csv [options]\n";
 
 static const char extract_description[] =
     "Finds the glottis (the dark gap between the brighter vocal folds) in\n"
@@ -40,7 +47,12 @@ static const char extract_description[] =
     "edge from the midline, averaged over the medial third of the glottal\n"
     "length, with the glottal area, as a trajectory CSV for 'invert'.\n"
     "VIDEO is any file FFmpeg reads (AVI, MP4, MKV, ...) or an image\n"
-    "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n";
+    "sequence given by a pattern: 'frames/f_%04d.png' or 'frames/*.tif'.\n"
+    "With --masks the glottis is not segmented but read from masks made\n"
+    "elsewhere (a network's, OpenHSV's mask video, BAGLS's N_seg.png files,\n"
+    "glissando's own --mask), one per frame, black with the glottis white\n"
+    "(any non-zero value), and measured as glissando's own segmentation is;\n"
+    "VIDEO is then optional (give --fps without it).\n";
 
 /* --calibration's choices: where the mm per px came from (the order of
  * GLS_CALIBRATION_*, without auto and exact). */
@@ -130,6 +142,15 @@ static int parse_args(int argc, char **argv, extract_args *a)
         {CLI_OPTION("--mask", CLI_OPT_STRING, &a->mask, "OUT",
          "the segmentation of every frame (white = glottis): a lossless "
          "video (.mkv, .avi) or PNG frames ('masks/m_%04d.png')")},
+        {CLI_OPTION("--masks", CLI_OPT_STRING, &a->masks, "MASKS",
+         "read the glottis from masks instead of segmenting VIDEO: a mask "
+         "video, PNG frames ('masks/%04d.png') or a folder of BAGLS-style "
+         "N_seg.png files; non-zero = glottis; the video's size or scaled "
+         "to it, one mask per video frame")},
+        {CLI_OPTION("--mask-offset", CLI_OPT_ULONG, &a->mask_offset, "N",
+         "with --masks: the masks start at video frame N (0-based), so "
+         "that there may be fewer masks than frames"),
+         .seen = &a->have_offset},
         CLI_OPTIONS_END,
     };
     const cli_command_spec spec = {"extract", extract_usage,
@@ -144,9 +165,28 @@ static int parse_args(int argc, char **argv, extract_args *a)
         cli_error("--fps %g must be > 0 and at most 1e7 Hz", a->fps);
         return CLI_USAGE;
     }
-    if (!a->video) {
+    if (!a->video && !a->masks) {
         cli_error("extract: no VIDEO given; 'glissando help extract' shows "
                   "the usage");
+        return CLI_USAGE;
+    }
+    if (!a->masks && a->have_offset) {
+        cli_error("extract: --mask-offset places masks: give --masks MASKS");
+        return CLI_USAGE;
+    }
+    if (a->masks && !a->video && !a->have_fps) {
+        cli_error("extract: --masks without a video: give the recording's "
+                  "frame rate with --fps HZ");
+        return CLI_USAGE;
+    }
+    if (a->masks && !a->video && (a->kymogram || a->overlay)) {
+        cli_error("extract: --kymogram and --overlay draw on the video: give "
+                  "VIDEO with --masks");
+        return CLI_USAGE;
+    }
+    if (a->masks && a->have_roi) {
+        cli_error("extract: --roi says where to segment; with --masks the "
+                  "masks say where the glottis is: leave it out");
         return CLI_USAGE;
     }
     if (!a->output) {
@@ -156,9 +196,58 @@ static int parse_args(int argc, char **argv, extract_args *a)
     return CLI_CONTINUE;
 }
 
+/* Where the segmentation came from: glissando's own (info NULL), or
+ * masks, what was found in them and, with a video, how they agree with
+ * glissando's own segmentation of it (agree NULL: not compared). */
+typedef struct {
+    const gls_glottis_masks_info *info;
+    const gls_glottis_agreement *agree;
+    size_t offset;            /* the video frame of the first mask */
+} extract_seg;
+
+/* The segmentation's metadata lines. */
+static void write_seg_meta(FILE *fp, const extract_args *a,
+                           const extract_seg *seg)
+{
+    char path[4200];
+    if (!seg->info) {
+        fprintf(fp, "# segmentation=glissando\n");
+        return;
+    }
+    const gls_glottis_masks_info *i = seg->info;
+    fprintf(fp, "# segmentation=external:%s\n",
+            cli_meta_text(a->masks, path, sizeof path));
+    fprintf(fp, "# segmentation_mask_size_px=%zux%zu\n"
+                "# segmentation_mask_scale=%.6g\n"
+                "# segmentation_mask_threshold=%u\n"
+                "# segmentation_mask_offset_frames=%zu\n"
+                "# segmentation_multi_blob_frames=%zu\n",
+            i->mask_width, i->mask_height, i->scale, i->threshold, seg->offset,
+            i->multi_blob_frames);
+    if (seg->agree)
+        fprintf(fp, "# segmentation_vs_glissando_area_r=%.4f\n"
+                    "# segmentation_vs_glissando_left_median_px=%.3f\n"
+                    "# segmentation_vs_glissando_right_median_px=%.3f\n"
+                    "# segmentation_vs_glissando_midline_deg=%.3f\n",
+                seg->agree->area_r, seg->agree->left_median_px,
+                seg->agree->right_median_px, seg->agree->angle_deg);
+}
+
+/* A quality figure, or "none" where it does not apply (masks have no
+ * brightness). */
+static void write_figure(FILE *fp, const char *key, const char *fmt, double v)
+{
+    fprintf(fp, "# %s=", key);
+    if (isfinite(v))
+        fprintf(fp, fmt, v);
+    else
+        fprintf(fp, "none (read from masks)");
+    fputc('\n', fp);
+}
+
 static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps,
                             const char *fps_source, const gls_glottis *g,
-                            gls_diag *diag)
+                            const extract_seg *seg, gls_diag *diag)
 {
     const gls_glottis_series s = gls_glottis_get_series(g);
     const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
@@ -177,8 +266,9 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
     fprintf(fp, "# source=%s\n# video_format=%s\n# video_codec=%s\n"
                 "# video_colour=%d\n# frames=%zu\n# frame_width_px=%zu\n"
                 "# frame_height_px=%zu\n",
-            cli_meta_text(a->video, source, sizeof source), c->format, c->codec, c->colour, c->n, c->width,
-            c->height);
+            cli_meta_text(a->video ? a->video : a->masks, source, sizeof source),
+            c->format, c->codec, c->colour, s.n, c->width, c->height);
+    write_seg_meta(fp, a, seg);
     fprintf(fp, "# fs_hz=%.10g\n# fps_source=%s\n# fps_container=%.10g\n", fps,
             fps_source, c->fps_container);
     fprintf(fp, "# units=%s\n", u);
@@ -206,15 +296,17 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
     fprintf(fp, "# glottal_length_px=%.3f\n# medial_third_px=%.3f:%.3f\n",
             geo->length_px, geo->medial_a_px, geo->medial_b_px);
     fprintf(fp, "# midline_drift_along_px=%.3f\n", geo->drift_along_px);
-    fprintf(fp, "# gap_to_tissue_brightness=%.4f\n# midline_drift_px=%.3f\n"
-                "# open_frames=%zu\n# roi_px=%g,%g,%g,%g\n",
-            geo->gap_ratio, geo->drift_px, geo->open_frames, geo->roi_x,
-            geo->roi_y, geo->roi_w, geo->roi_h);
+    write_figure(fp, "gap_to_tissue_brightness", "%.4f", geo->gap_ratio);
+    fprintf(fp, "# midline_drift_px=%.3f\n# open_frames=%zu\n"
+                "# roi_px=%g,%g,%g,%g\n",
+            geo->drift_px, geo->open_frames, geo->roi_x, geo->roi_y,
+            geo->roi_w, geo->roi_h);
     fprintf(fp, "# drift_window_frames=%lu\n", a->drift_window);
-    fprintf(fp, "# quality_contrast=%.4f\n# quality_segmented_fraction=%.4f\n"
+    write_figure(fp, "quality_contrast", "%.4f", geo->contrast);
+    fprintf(fp, "# quality_segmented_fraction=%.4f\n"
                 "# quality_midline_stability_deg=%.3f\n"
                 "# quality_midline_stability_px=%.3f\n",
-            geo->contrast, (double)geo->segmented_frames / (double)c->n,
+            (double)geo->segmented_frames / (double)s.n,
             geo->midline_stability_deg, geo->midline_stability_px);
     fprintf(fp, "# columns: left/right edge distance from the midline, mean "
                 "over the medial third; glottal_area = the segmented gap's "
@@ -231,7 +323,7 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
     const double *AR = a->swap ? s.area_left_px2 : s.area_right_px2;
     for (size_t k = 0; k < s.n; k++)
         fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                (double)k / fps, L[k] * f, R[k] * f, s.area_px2[k] * f * f,
+                (double)(k + seg->offset) / fps, L[k] * f, R[k] * f, s.area_px2[k] * f * f,
                 AL[k] * f * f, AR[k] * f * f, s.length_px[k] * f,
                 s.offset_px[k] * f);
     return gls_output_commit(&o, diag);
@@ -250,7 +342,7 @@ static int write_mask(const extract_args *a, const gls_clip *c, double fps,
         cli_error("%s: cannot hold the masks (%s)", a->mask, gls_strerror(st));
         return CLI_DATA;
     }
-    for (size_t k = 0; k < c->n; k++)
+    for (size_t k = 0; k < c->n; k++) /* c: the frames measured */
         gls_glottis_mask(g, k, gls_clip_frame(m, k));
     st = gls_video_write_mask(a->mask, m, fps, NULL, &diag);
     gls_clip_free(m);
@@ -323,6 +415,324 @@ static void warn_quality(const gls_glottis_geometry *geo, size_t n)
                 geo->midline_stability_deg, geo->midline_stability_px);
 }
 
+/* The video (a->video) into *c, its options checked against the first
+ * frame before the whole clip is decoded (check: go, NULL: none).
+ * Returns CLI_OK or the exit code, the error printed. */
+static int read_video(const extract_args *a, const gls_glottis_options *check,
+                      gls_clip **c)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_video_read_options first = gls_video_read_default_options();
+    first.max_frames = 1;
+    *c = NULL;
+    gls_status st = gls_video_read(a->video, &first, c, &diag);
+    if (st == GLS_OK) {
+        const gls_status ost =
+            check ? gls_glottis_options_check(check, (*c)->width, (*c)->height,
+                                              &diag)
+                  : GLS_OK;
+        gls_clip_free(*c);
+        *c = NULL;
+        if (ost != GLS_OK) {
+            cli_diag_error(ost, &diag, a->video);
+            return CLI_USAGE;
+        }
+        st = gls_video_read(a->video, NULL, c, &diag);
+    }
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+/* What --masks names as something gls_video_read reads, into
+ * a->masks_read: a folder of BAGLS-style N_seg.png files becomes the
+ * pattern DIR/%d_seg.png (numbered from 0 to 4, as FFmpeg looks for the
+ * first). Returns CLI_OK, or CLI_DATA with the error printed. */
+static int resolve_masks(extract_args *a)
+{
+    struct stat sb;
+    snprintf(a->masks_read, sizeof a->masks_read, "%s", a->masks);
+    if (stat(a->masks, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        return CLI_OK;
+    DIR *d = opendir(a->masks);
+    if (!d) {
+        cli_error("%s: cannot open the masks' folder: %s", a->masks,
+                  strerror(errno));
+        return CLI_DATA;
+    }
+    long first = -1;
+    size_t count = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        char *end = NULL;
+        const long v = strtol(e->d_name, &end, 10);
+        if (end == e->d_name || e->d_name[0] == '-' || e->d_name[0] == '+' ||
+            strcmp(end, "_seg.png") != 0)
+            continue;
+        count++;
+        if (first < 0 || v < first)
+            first = v;
+    }
+    closedir(d);
+    if (count == 0 || first > 4) {
+        cli_error("%s: %s; give the masks as a pattern ('DIR/m_%%04d.png') "
+                  "or a video", a->masks,
+                  count ? "its N_seg.png files are numbered from above 4"
+                        : "no BAGLS-style N_seg.png masks in this folder");
+        return CLI_DATA;
+    }
+    const size_t len = strlen(a->masks);
+    snprintf(a->masks_read, sizeof a->masks_read, "%s%s%%d_seg.png", a->masks,
+             len && a->masks[len - 1] == '/' ? "" : "/");
+    return CLI_OK;
+}
+
+/* The frames of video v that the masks (n of them) cover, from a's
+ * --mask-offset, as a view into v (not to be freed) in *view. Returns
+ * CLI_OK, or CLI_DATA with the error printed. */
+static int mask_view(const extract_args *a, const gls_clip *v, size_t n,
+                     gls_clip *view)
+{
+    const size_t off = a->mask_offset;
+    if (!a->have_offset && n != v->n) {
+        cli_error("%s: %zu masks for the %zu frames of %s; every frame needs "
+                  "its mask, or give --mask-offset N if they start at video "
+                  "frame N", a->masks, n, v->n, a->video);
+        return CLI_DATA;
+    }
+    if (off >= v->n || n > v->n - off) {
+        cli_error("%s: %zu masks from frame %zu run past the %zu frames of "
+                  "%s; check --mask-offset", a->masks, n, off, v->n, a->video);
+        return CLI_DATA;
+    }
+    *view = *v;
+    view->n = n;
+    view->data = gls_clip_frame(v, off);
+    return CLI_OK;
+}
+
+/* With a video: glissando's own segmentation of it, to check that the
+ * masks mark its glottis (the masks' medial centre within a quarter of
+ * the glottal length, at least 10 px, of its midline) and to say how the
+ * two agree, into *agree. Returns CLI_OK (*have 0 if the video's own
+ * segmentation finds no glottis: a warning), or CLI_DATA with the error
+ * printed. */
+static int check_against_video(const extract_args *a, const gls_clip *video,
+                               const gls_glottis_options *go,
+                               const gls_glottis *ext,
+                               gls_glottis_agreement *agree, int *have)
+{
+    *have = 0;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_glottis *own = NULL;
+    const gls_status st = gls_glottis_extract(video, go, &own, &diag);
+    if (st != GLS_OK) {
+        fprintf(stderr, "glissando: warning: %s: glissando's own segmentation "
+                "of the video found no glottis (%s), so the masks' position "
+                "is not checked against it\n", a->video, diag.message);
+        return CLI_OK;
+    }
+    const gls_status cst = gls_glottis_compare(own, ext, a->mask_offset, agree);
+    gls_glottis_free(own);
+    if (cst != GLS_OK) {
+        cli_error("%s: cannot compare the masks with the video (%s)", a->masks,
+                  gls_strerror(cst));
+        return CLI_DATA;
+    }
+    const double reach = fmax(10.0, 0.25 * agree->own_length_px);
+    if (agree->centre_px > reach) {
+        cli_error("%s: the masks' glottis lies %.0f px from the glottis in %s "
+                  "(its midline, %.0f px long): they do not mark this video's "
+                  "glottis; check the masks belong to this clip (and "
+                  "--mask-offset)", a->masks, agree->centre_px, a->video,
+                  agree->own_length_px);
+        return CLI_DATA;
+    }
+    *have = 1;
+    return CLI_OK;
+}
+
+/* The frame rate: --fps, or the container's (warned about when below
+ * high-speed rates). Returns 0, or -1 with the error printed. */
+static int frame_rate(const extract_args *a, const gls_clip *c, double *fps,
+                      const char **fps_source)
+{
+    const char *name = a->video ? a->video : a->masks;
+    *fps = a->fps;
+    *fps_source = "given";
+    if (a->have_fps)
+        return 0;
+    *fps = c->fps_container;
+    *fps_source = "container";
+    if (!(*fps > 0.0)) {
+        cli_error("%s: the container states no frame rate; give --fps HZ",
+                  name);
+        return -1;
+    }
+    if (*fps < 1000.0)
+        fprintf(stderr, "glissando: warning: %s: the container states %g "
+                "fps, too slow for high-speed video of the vocal folds "
+                "(1000 fps or more; cameras often store a nominal rate): "
+                "the times assume it; give --fps HZ, the camera's "
+                "recording rate\n", name, *fps);
+    return 0;
+}
+
+/* The inputs and the measurement of one run. */
+typedef struct {
+    gls_clip *video, *masks;  /* owned; either may be NULL */
+    gls_clip view;            /* the video's frames the masks cover */
+    const gls_clip *c;        /* the frames measured */
+    gls_glottis *g;
+    gls_glottis_masks_info info;
+    gls_glottis_agreement agree;
+    int have_agree;
+} extract_run;
+
+static void run_free(extract_run *r)
+{
+    gls_glottis_free(r->g);
+    gls_clip_free(r->masks);
+    gls_clip_free(r->video);
+}
+
+/* Reads the masks and measures the glottis from them (over the video's
+ * frames they cover, if there is a video). Returns CLI_OK or the exit
+ * code, the error printed. */
+static int measure_masks(extract_args *a, const gls_glottis_options *go,
+                         extract_run *r)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    int rc = resolve_masks(a);
+    if (rc != CLI_OK)
+        return rc;
+    gls_status st = gls_video_read(a->masks_read, NULL, &r->masks, &diag);
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, a->masks);
+        return CLI_DATA;
+    }
+    r->c = r->masks;
+    if (r->video) {
+        rc = mask_view(a, r->video, r->masks->n, &r->view);
+        if (rc != CLI_OK)
+            return rc;
+        r->c = &r->view;
+    }
+    st = gls_glottis_from_masks(r->masks, r->video ? &r->view : NULL, go,
+                                &r->info, &r->g, &diag);
+    if (st != GLS_OK) {
+        char ctx[4300];
+        snprintf(ctx, sizeof ctx, "%s", a->masks);
+        cli_diag_error(st, &diag, ctx);
+        return CLI_DATA;
+    }
+    if (2 * r->info.multi_blob_frames > r->masks->n)
+        fprintf(stderr, "glissando: warning: %s: %zu of %zu masks hold "
+                "several disconnected blobs; the largest elongated one of "
+                "each was taken as the glottis (%zu px left out)\n", a->masks,
+                r->info.multi_blob_frames, r->masks->n, r->info.dropped_px);
+    if (r->video)
+        return check_against_video(a, r->video, go, r->g, &r->agree,
+                                   &r->have_agree);
+    return CLI_OK;
+}
+
+/* Segments the video with glissando's own method. Returns CLI_OK or the
+ * exit code, the error printed. */
+static int measure_video(const extract_args *a, const gls_glottis_options *go,
+                         extract_run *r)
+{
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    r->c = r->video;
+    const gls_status st = gls_glottis_extract(r->video, go, &r->g, &diag);
+    if (st == GLS_OK)
+        return CLI_OK;
+    if (st == GLS_ENODATA && !a->have_roi && diag.message[0]) {
+        /* The library says why; the program says what to try. */
+        const size_t len = strlen(diag.message);
+        snprintf(diag.message + len, sizeof diag.message - len,
+                 "; check the clip or give --roi x,y,w,h");
+    }
+    cli_diag_error(st, &diag, a->video);
+    /* The options were checked against the frames: what is left is the
+     * clip's. */
+    return CLI_DATA;
+}
+
+/* The glottis options from the command line. */
+static gls_glottis_options glottis_options(const extract_args *a)
+{
+    gls_glottis_options go = gls_glottis_default_options();
+    go.drift_window = a->drift_window;
+    if (a->have_midline) {
+        go.have_midline = 1;
+        go.midline_x[0] = a->midline[0];
+        go.midline_y[0] = a->midline[1];
+        go.midline_x[1] = a->midline[2];
+        go.midline_y[1] = a->midline[3];
+    }
+    if (a->have_roi) {
+        go.have_roi = 1;
+        go.roi_x = a->roi[0];
+        go.roi_y = a->roi[1];
+        go.roi_w = a->roi[2];
+        go.roi_h = a->roi[3];
+    }
+    return go;
+}
+
+/* Everything but the trajectory CSV: kymogram, overlays, masks, PVG. */
+static int write_extras(const extract_args *a, const extract_run *r,
+                        double fps)
+{
+    const gls_clip *c = r->c;
+    const gls_glottis *g = r->g;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    int rc = CLI_OK;
+    if (a->kymogram) {
+        gls_glottis_draw_options dro = gls_glottis_draw_default_options();
+        dro.fps = fps;
+        dro.mm_per_px = a->have_mm ? a->mm_per_px : 0.0;
+        const gls_status st = gls_glottis_draw_kymogram(a->kymogram, g, c, &dro,
+                                                        &diag);
+        if (st != GLS_OK) {
+            cli_diag_error(st, &diag, "kymogram");
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK && a->overlay) {
+        if (mkdir(a->overlay, 0755) != 0 && errno != EEXIST) {
+            cli_error("%s: cannot make the overlay folder: %s", a->overlay,
+                      strerror(errno));
+            rc = CLI_DATA;
+        }
+        const size_t want =
+            a->overlay_frames == 0 || a->overlay_frames > c->n ? c->n
+                                                               : a->overlay_frames;
+        for (size_t j = 0; j < want && rc == CLI_OK; j++) {
+            const size_t k = want > 1 ? j * (c->n - 1) / (want - 1) : 0;
+            char path[4200];
+            snprintf(path, sizeof path, "%s/overlay_%06zu.png", a->overlay, k);
+            const gls_status st = gls_glottis_draw_overlay(path, g, c, k, &diag);
+            if (st != GLS_OK) {
+                cli_diag_error(st, &diag, "overlay");
+                rc = CLI_DATA;
+            }
+        }
+    }
+    if (rc == CLI_OK && a->mask)
+        rc = write_mask(a, c, fps, g);
+    if (rc == CLI_OK && (a->pvg || a->pvg_plot))
+        rc = write_pvg(a, fps, g);
+    return rc;
+}
+
 int cmd_extract(int argc, char **argv)
 {
     extract_args a;
@@ -331,6 +741,7 @@ int cmd_extract(int argc, char **argv)
         return parsed;
     const cli_path paths[] = {
         CLI_IN("VIDEO", a.video),
+        CLI_IN("--masks", a.masks),
         CLI_OUT("-o", a.output),
         CLI_OUT("--kymogram", a.kymogram),
         CLI_OUT("--mask", a.mask),
@@ -347,134 +758,55 @@ int cmd_extract(int argc, char **argv)
                   "libcairo2-dev and rebuild");
         return CLI_USAGE;
     }
-    gls_glottis_options go = gls_glottis_default_options();
-    go.drift_window = a.drift_window;
-    if (a.have_midline) {
-        go.have_midline = 1;
-        go.midline_x[0] = a.midline[0];
-        go.midline_y[0] = a.midline[1];
-        go.midline_x[1] = a.midline[2];
-        go.midline_y[1] = a.midline[3];
+    const gls_glottis_options go = glottis_options(&a);
+    extract_run r;
+    memset(&r, 0, sizeof r);
+    int rc = a.video ? read_video(&a, a.masks ? NULL : &go, &r.video) : CLI_OK;
+    if (rc == CLI_OK)
+        rc = a.masks ? measure_masks(&a, &go, &r) : measure_video(&a, &go, &r);
+    double fps = 0.0;
+    const char *fps_source = NULL;
+    if (rc == CLI_OK && frame_rate(&a, a.video ? r.video : r.masks, &fps,
+                                   &fps_source) != 0)
+        rc = CLI_DATA;
+    if (rc != CLI_OK) {
+        run_free(&r);
+        return rc;
     }
-    if (a.have_roi) {
-        go.have_roi = 1;
-        go.roi_x = a.roi[0];
-        go.roi_y = a.roi[1];
-        go.roi_w = a.roi[2];
-        go.roi_h = a.roi[3];
-    }
+    const extract_seg seg = {a.masks ? &r.info : NULL,
+                             r.have_agree ? &r.agree : NULL,
+                             a.masks && a.video ? a.mask_offset : 0};
     gls_diag diag;
     gls_diag_clear(&diag);
-    /* The options against the frame size, from the first frame, before
-     * the whole clip is decoded. */
-    gls_video_read_options first = gls_video_read_default_options();
-    first.max_frames = 1;
-    gls_clip *c = NULL;
-    gls_status st = gls_video_read(a.video, &first, &c, &diag);
-    if (st == GLS_OK) {
-        const gls_status ost =
-            gls_glottis_options_check(&go, c->width, c->height, &diag);
-        gls_clip_free(c);
-        c = NULL;
-        if (ost != GLS_OK) {
-            cli_diag_error(ost, &diag, a.video);
-            return CLI_USAGE;
-        }
-        st = gls_video_read(a.video, NULL, &c, &diag);
-    }
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, NULL);
-        return CLI_DATA;
-    }
-    double fps = a.fps;
-    const char *fps_source = "given";
-    if (!a.have_fps) {
-        fps = c->fps_container;
-        fps_source = "container";
-        if (!(fps > 0.0)) {
-            cli_error("%s: the container states no frame rate; give --fps HZ",
-                      a.video);
-            gls_clip_free(c);
-            return CLI_DATA;
-        }
-        if (fps < 1000.0)
-            fprintf(stderr, "glissando: warning: %s: the container states %g "
-                    "fps, too slow for high-speed video of the vocal folds "
-                    "(1000 fps or more; cameras often store a nominal rate): "
-                    "the times assume it; give --fps HZ, the camera's "
-                    "recording rate\n", a.video, fps);
-    }
-    gls_glottis *g = NULL;
-    st = gls_glottis_extract(c, &go, &g, &diag);
-    if (st != GLS_OK) {
-        char ctx[600];
-        snprintf(ctx, sizeof ctx, "%s", a.video);
-        if (st == GLS_ENODATA && !a.have_roi && diag.message[0]) {
-            /* The library says why; the program says what to try. */
-            const size_t len = strlen(diag.message);
-            snprintf(diag.message + len, sizeof diag.message - len,
-                     "; check the clip or give --roi x,y,w,h");
-        }
-        cli_diag_error(st, &diag, ctx);
-        gls_clip_free(c);
-        /* The options were checked against the frames above: what is
-         * left is the clip's. */
-        return CLI_DATA;
-    }
-    int rc = CLI_OK;
-    st = write_csv(&a, c, fps, fps_source, g, &diag);
+    const gls_status st = write_csv(&a, r.c, fps, fps_source, r.g, &seg, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
         rc = CLI_DATA;
     }
-    if (rc == CLI_OK && a.kymogram) {
-        gls_glottis_draw_options dro = gls_glottis_draw_default_options();
-        dro.fps = fps;
-        dro.mm_per_px = a.have_mm ? a.mm_per_px : 0.0;
-        st = gls_glottis_draw_kymogram(a.kymogram, g, c, &dro, &diag);
-        if (st != GLS_OK) {
-            cli_diag_error(st, &diag, "kymogram");
-            rc = CLI_DATA;
-        }
-    }
-    if (rc == CLI_OK && a.overlay) {
-        if (mkdir(a.overlay, 0755) != 0 && errno != EEXIST) {
-            cli_error("%s: cannot make the overlay folder: %s", a.overlay,
-                      strerror(errno));
-            rc = CLI_DATA;
-        }
-        const size_t want =
-            a.overlay_frames == 0 || a.overlay_frames > c->n ? c->n
-                                                             : a.overlay_frames;
-        for (size_t j = 0; j < want && rc == CLI_OK; j++) {
-            const size_t k = want > 1 ? j * (c->n - 1) / (want - 1) : 0;
-            char path[4200];
-            snprintf(path, sizeof path, "%s/overlay_%06zu.png", a.overlay, k);
-            st = gls_glottis_draw_overlay(path, g, c, k, &diag);
-            if (st != GLS_OK) {
-                cli_diag_error(st, &diag, "overlay");
-                rc = CLI_DATA;
-            }
-        }
-    }
-    if (rc == CLI_OK && a.mask)
-        rc = write_mask(&a, c, fps, g);
-    if (rc == CLI_OK && (a.pvg || a.pvg_plot))
-        rc = write_pvg(&a, fps, g);
+    if (rc == CLI_OK)
+        rc = write_extras(&a, &r, fps);
     if (rc == CLI_OK) {
-        const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
+        const gls_clip *c = r.c;
+        const gls_glottis_geometry *geo = gls_glottis_get_geometry(r.g);
         warn_quality(geo, c->n);
         printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps (%s)",
-               a.video, c->n, c->width, c->height, c->codec,
-               c->colour ? "colour" : "grey", fps, fps_source);
+               a.video ? a.video : a.masks, c->n, c->width, c->height,
+               c->codec, c->colour ? "colour" : "grey", fps, fps_source);
         if (a.have_fps && c->fps_container > 0.0)
             printf(" (the container states %.6g)", c->fps_container);
+        if (a.masks)
+            printf("\nextract: segmentation from the masks %s%s", a.masks,
+                   r.have_agree ? "" : " (not compared with the video's)");
+        if (r.have_agree)
+            printf(" (against glissando's own: area r %.3f, edges %.2f/%.2f "
+                   "px median, midline %.2f deg)", r.agree.area_r,
+                   r.agree.left_median_px, r.agree.right_median_px,
+                   r.agree.angle_deg);
         printf("\nextract: midline %.2f deg, glottal length %.1f px, "
                "open in %zu frames, drift %.2f px; distances in %s -> %s\n",
                geo->angle_deg, geo->length_px, geo->open_frames, geo->drift_px,
                a.have_mm ? "mm" : "PIXELS (no --mm-per-px)", a.output);
     }
-    gls_glottis_free(g);
-    gls_clip_free(c);
+    run_free(&r);
     return rc;
 }

@@ -185,6 +185,69 @@ gls_status gls_glottis_extract(const gls_clip *c,
                                const gls_glottis_options *o,
                                gls_glottis **out, gls_diag *diag);
 
+/* ---- segmentations made elsewhere -------------------------------------
+ * Per-frame glottis masks (a network's, OpenHSV's mask video, BAGLS's
+ * N_seg.png, glissando's own --mask) measured by the same clip-wide steps
+ * as gls_glottis_finish: the midline, the ends, the medial third, the
+ * edges and areas. */
+
+/* What gls_glottis_from_masks found in the masks. */
+typedef struct {
+    unsigned threshold;       /* a pixel at or above this is glottis: half
+                                 the masks' brightest value, plus one */
+    size_t mask_width, mask_height; /* the masks' own frame size (px) */
+    double scale;             /* video px per mask px (1: the same size) */
+    size_t empty_frames;      /* frames with no glottis pixel (closed) */
+    size_t multi_blob_frames; /* frames with several disconnected blobs,
+                                 of which only the largest elongated one
+                                 was kept */
+    size_t dropped_px;        /* the pixels of the blobs left out */
+    size_t grey_px;           /* pixels between 1/8 and 7/8 of the
+                                 brightest (a lossy video's ringing) */
+} gls_glottis_masks_info;
+
+/* Returns an info with every count 0 and scale 1. */
+gls_glottis_masks_info gls_glottis_masks_info_empty(void);
+
+/* Measures the glottis from masks (frame k of masks is the glottis of
+ * frame k: 0 outside it, non-zero on it; a lossy video's values are cut
+ * at half the brightest) into a finished measurement in *out, as
+ * gls_glottis_extract does from a video; free it with gls_glottis_free.
+ * video (NULL: none) gives the frame size, which the masks must have or
+ * be a scaling of (distances are then in the video's pixels), and its
+ * frames for gls_glottis_kymogram; it must have masks->n frames and stay
+ * alive as long as *out. Options o (NULL: defaults) as for
+ * gls_glottis_extract; the ROI and edge level do not apply. info (NULL
+ * allowed) says what was found. Returns GLS_OK; GLS_ENODATA if there are
+ * fewer than 2 frames or the masks are empty in every frame; GLS_EFORMAT
+ * if they are not binary (more grey pixels than bright ones: a video, not
+ * masks); GLS_ERANGE if their size or frame count does not match the
+ * video's, or for bad options; GLS_ENOMEM. diag says which, in one
+ * sentence. The geometry's gap_ratio and contrast are NAN (the masks have
+ * no brightness). */
+gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
+                                  const gls_glottis_options *o,
+                                  gls_glottis_masks_info *info,
+                                  gls_glottis **out, gls_diag *diag);
+
+/* How two finished measurements of the same clip agree. */
+typedef struct {
+    size_t frames;            /* frames compared */
+    double area_r;            /* correlation of the glottal areas */
+    double left_median_px;    /* median |difference| of the left edges */
+    double right_median_px;   /* of the right edges */
+    double angle_deg;         /* between the midlines */
+    double centre_px;         /* the second's medial centre from the
+                                 first's midline between its ends */
+    double own_length_px;     /* the first's glottal length */
+} gls_glottis_agreement;
+
+/* Compares measurement ext (n frames) with own over own's frames offset
+ * to offset + n - 1, into *out. Returns GLS_OK; GLS_EINVAL if those
+ * frames are not all own's or ext has fewer than 2; GLS_ENOMEM. */
+gls_status gls_glottis_compare(const gls_glottis *own, const gls_glottis *ext,
+                               size_t offset, gls_glottis_agreement *out);
+
 #ifdef __cplusplus
 }
 #endif
