@@ -221,9 +221,12 @@ static void write_seg_meta(FILE *fp, const extract_args *a,
                 "# segmentation_mask_scale=%.6g\n"
                 "# segmentation_mask_threshold=%u\n"
                 "# segmentation_mask_offset_frames=%zu\n"
-                "# segmentation_multi_blob_frames=%zu\n",
+                "# segmentation_multi_blob_frames=%zu\n"
+                "# segmentation_mask_edges=%s\n",
             i->mask_width, i->mask_height, i->scale, i->threshold, seg->offset,
-            i->multi_blob_frames);
+            i->multi_blob_frames,
+            i->subpixel_rows ? "subpixel (glissando's own masks, the rows "
+                               "they carry)" : "pixels");
     if (seg->agree)
         fprintf(fp, "# segmentation_vs_glissando_area_r=%.4f\n"
                     "# segmentation_vs_glissando_left_median_px=%.3f\n"
@@ -329,8 +332,22 @@ static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps
     return gls_output_commit(&o, diag);
 }
 
+/* Each PNG mask's text: the sub-pixel rows of its frame. */
+typedef struct {
+    const gls_glottis *g;
+    char *buf;
+    size_t cap;
+} mask_text_ctx;
+
+static const char *mask_text(void *user, size_t k)
+{
+    mask_text_ctx *t = user;
+    return gls_glottis_mask_text(t->g, k, t->buf, t->cap) ? t->buf : NULL;
+}
+
 /* The segmentation of every frame, white on black, written losslessly
- * (FFV1 for video containers, PNG frames for a .png pattern). */
+ * (FFV1 for video containers, PNG frames for a .png pattern, which carry
+ * their frame's sub-pixel rows so that --masks reads them back exactly). */
 static int write_mask(const extract_args *a, const gls_clip *c, double fps,
                       const gls_glottis *g)
 {
@@ -344,7 +361,19 @@ static int write_mask(const extract_args *a, const gls_clip *c, double fps,
     }
     for (size_t k = 0; k < c->n; k++) /* c: the frames measured */
         gls_glottis_mask(g, k, gls_clip_frame(m, k));
-    st = gls_video_write_mask(a->mask, m, fps, NULL, &diag);
+    gls_video_write_options wo;
+    mask_text_ctx t = {g, NULL, gls_glottis_mask_text_len(g)};
+    st = gls_video_mask_options(a->mask, fps, &wo, &diag);
+    if (st == GLS_OK && wo.codec == gls_vcodec_png) {
+        t.buf = malloc(t.cap);
+        st = t.buf ? GLS_OK : GLS_ENOMEM;
+        wo.frame_text_key = GLS_GLOTTIS_MASK_TEXT_KEY;
+        wo.frame_text = mask_text;
+        wo.frame_text_user = &t;
+    }
+    if (st == GLS_OK)
+        st = gls_video_write(a->mask, m, &wo, NULL, &diag);
+    free(t.buf);
     gls_clip_free(m);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "--mask");
@@ -581,6 +610,43 @@ static int frame_rate(const extract_args *a, const gls_clip *c, double *fps,
     return 0;
 }
 
+/* The masks' texts, one per frame (NULL where none), as read. */
+typedef struct {
+    char **text;
+    size_t n, cap;            /* frames seen (the last with a text + 1) */
+    int failed;               /* out of memory: texts not kept */
+} mask_texts;
+
+static void keep_text(void *user, size_t k, const char *text)
+{
+    mask_texts *t = user;
+    if (t->failed)
+        return;
+    if (k >= t->cap) {
+        const size_t cap = k + 1 > 2 * t->cap ? k + 1 : 2 * t->cap;
+        char **p = realloc(t->text, cap * sizeof *p);
+        if (!p) {
+            t->failed = 1;
+            return;
+        }
+        memset(p + t->cap, 0, (cap - t->cap) * sizeof *p);
+        t->text = p;
+        t->cap = cap;
+    }
+    if (k >= t->n)
+        t->n = k + 1;
+    free(t->text[k]);
+    t->text[k] = strdup(text);
+    t->failed = !t->text[k];
+}
+
+static void texts_free(mask_texts *t)
+{
+    for (size_t k = 0; k < t->cap; k++)
+        free(t->text[k]);
+    free(t->text);
+}
+
 /* The inputs and the measurement of one run. */
 typedef struct {
     gls_clip *video, *masks;  /* owned; either may be NULL */
@@ -610,20 +676,34 @@ static int measure_masks(extract_args *a, const gls_glottis_options *go,
     int rc = resolve_masks(a);
     if (rc != CLI_OK)
         return rc;
-    gls_status st = gls_video_read(a->masks_read, NULL, &r->masks, &diag);
+    mask_texts texts = {NULL, 0, 0, 0};
+    gls_video_read_options ro = gls_video_read_default_options();
+    ro.frame_text_key = GLS_GLOTTIS_MASK_TEXT_KEY;
+    ro.frame_text = keep_text;
+    ro.frame_text_user = &texts;
+    gls_status st = gls_video_read(a->masks_read, &ro, &r->masks, &diag);
     if (st != GLS_OK) {
+        texts_free(&texts);
         cli_diag_error(st, &diag, a->masks);
         return CLI_DATA;
     }
     r->c = r->masks;
     if (r->video) {
         rc = mask_view(a, r->video, r->masks->n, &r->view);
-        if (rc != CLI_OK)
+        if (rc != CLI_OK) {
+            texts_free(&texts);
             return rc;
+        }
         r->c = &r->view;
     }
-    st = gls_glottis_from_masks(r->masks, r->video ? &r->view : NULL, go,
-                                &r->info, &r->g, &diag);
+    /* every frame's (some may be NULL: the masks are then read from
+     * their pixels) */
+    const int have_texts = texts.n == r->masks->n && !texts.failed;
+    st = gls_glottis_from_masks(r->masks, r->video ? &r->view : NULL,
+                                have_texts ? (const char *const *)texts.text
+                                           : NULL,
+                                go, &r->info, &r->g, &diag);
+    texts_free(&texts);
     if (st != GLS_OK) {
         char ctx[4300];
         snprintf(ctx, sizeof ctx, "%s", a->masks);

@@ -204,10 +204,30 @@ typedef struct {
     size_t dropped_px;        /* the pixels of the blobs left out */
     size_t grey_px;           /* pixels between 1/8 and 7/8 of the
                                  brightest (a lossy video's ringing) */
+    int subpixel_rows;        /* non-zero: glissando's own masks, measured
+                                 from the sub-pixel rows they carry (their
+                                 texts), which draw exactly their pixels */
 } gls_glottis_masks_info;
 
 /* Returns an info with every count 0 and scale 1. */
 gls_glottis_masks_info gls_glottis_masks_info_empty(void);
+
+/* The key under which glissando's own masks carry their sub-pixel rows
+ * (a PNG tEXt chunk per frame; gls_video_write_options.frame_text). */
+#define GLS_GLOTTIS_MASK_TEXT_KEY "glissando-rows"
+
+/* Returns the bytes (with the final NUL) that gls_glottis_mask_text
+ * needs for a finished measurement g. */
+size_t gls_glottis_mask_text_len(const gls_glottis *g);
+
+/* Writes into buf (cap bytes, at least gls_glottis_mask_text_len) the
+ * text that goes with frame k's mask (gls_glottis_mask): the sub-pixel
+ * rows of its segmentation, which the pixels of a mask have lost, so
+ * that gls_glottis_from_masks measures glissando's own masks exactly as
+ * the segmentation that drew them. Returns its length, 0 if cap is too
+ * small or k out of range. */
+size_t gls_glottis_mask_text(const gls_glottis *g, size_t k, char *buf,
+                             size_t cap);
 
 /* Measures the glottis from masks (frame k of masks is the glottis of
  * frame k: 0 outside it, non-zero on it; a lossy video's values are cut
@@ -216,7 +236,11 @@ gls_glottis_masks_info gls_glottis_masks_info_empty(void);
  * video (NULL: none) gives the frame size, which the masks must have or
  * be a scaling of (distances are then in the video's pixels), and its
  * frames for gls_glottis_kymogram; it must have masks->n frames and stay
- * alive as long as *out. Options o (NULL: defaults) as for
+ * alive as long as *out. texts (NULL: none) holds each mask's text under
+ * GLS_GLOTTIS_MASK_TEXT_KEY (NULL where it has none): if every frame has
+ * glissando's, of consecutive frames, and they draw exactly the masks'
+ * pixels (masks the video's size), the rows are taken from them (see
+ * gls_glottis_mask_text); else from the pixels. Options o (NULL: defaults) as for
  * gls_glottis_extract; the ROI and edge level do not apply. info (NULL
  * allowed) says what was found. Returns GLS_OK; GLS_ENODATA if there are
  * fewer than 2 frames or the masks are empty in every frame; GLS_EFORMAT
@@ -226,6 +250,7 @@ gls_glottis_masks_info gls_glottis_masks_info_empty(void);
  * sentence. The geometry's gap_ratio and contrast are NAN (the masks have
  * no brightness). */
 gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
+                                  const char *const *texts,
                                   const gls_glottis_options *o,
                                   gls_glottis_masks_info *info,
                                   gls_glottis **out, gls_diag *diag);

@@ -60,9 +60,17 @@ typedef struct {
     size_t max_frames;  /* stop after this many frames; 0: all */
     size_t max_bytes;   /* refuse clips larger than this in memory */
     int threads;        /* decoder threads; 0: as many as FFmpeg likes */
+    /* Optional: frame_text(frame_text_user, k, text) is called for every
+     * frame k (0-based) whose metadata has the key frame_text_key (a PNG
+     * image's tEXt chunk); text lives only during the call. NULL: not
+     * looked for. */
+    const char *frame_text_key;
+    void (*frame_text)(void *user, size_t k, const char *text);
+    void *frame_text_user;
 } gls_video_read_options;
 
-/* Returns the defaults: all frames, at most 4 GiB, threads 0. */
+/* Returns the defaults: all frames, at most 4 GiB, threads 0, no frame
+ * texts. */
 gls_video_read_options gls_video_read_default_options(void);
 
 /* Decodes the video at path into a new greyscale clip in *out. A path with
@@ -137,10 +145,17 @@ typedef struct {
      * called about every 1 % of them; may be NULL. */
     void (*progress)(void *user, double fraction);
     void *progress_user;
+    /* Optional, PNG frames only (gls_vcodec_png): frame k gets a tEXt
+     * chunk with keyword frame_text_key (1-79 Latin-1 letters) and the text
+     * frame_text(frame_text_user, k) returns (NULL: none for that frame;
+     * it must stay valid until the next call). NULL: no texts. */
+    const char *frame_text_key;
+    const char *(*frame_text)(void *user, size_t k);
+    void *frame_text_user;
 } gls_video_write_options;
 
 /* Returns the defaults: FFV1, 4000 fps, quality 0 (codec default), no
- * progress report. */
+ * progress report, no frame texts. */
 gls_video_write_options gls_video_write_default_options(void);
 
 /* Encodes clip c to path (container from its extension: .mkv, .avi, .mp4,
@@ -173,6 +188,12 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
 gls_status gls_video_write_mask(const char *path, const gls_clip *m,
                                 double fps, double *fps_stored,
                                 gls_diag *diag);
+
+/* The options gls_video_write_mask writes path with (its codec chosen by
+ * the name, fps) into *o, for a caller that adds to them (the PNG frames'
+ * texts). Returns GLS_OK, or GLS_EINVAL for a name it does not write. */
+gls_status gls_video_mask_options(const char *path, double fps,
+                                  gls_video_write_options *o, gls_diag *diag);
 
 /* ---- FFmpeg's messages ---------------------------------------------------
  *

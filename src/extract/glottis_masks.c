@@ -16,6 +16,7 @@
 #include "glottis_private.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -78,11 +79,12 @@ static double blob_elongation(const blob_stats *b)
     return (t + q) / fmax(t - q, 1e-9);
 }
 
-/* Keeps the largest elongated blob (8-connected) of binary frame f (w x
- * h, 0 or 1), the largest one if none is elongated; label and stack hold
- * w h each, stats w h / 2 + 1. Returns the number of blobs it had. */
-static size_t keep_one_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
-                            uint32_t *stack, blob_stats *stats)
+/* Labels the blobs (8-connected) of binary frame f (w x h, non-zero on)
+ * into label (1, 2, ...; 0 off) with their stats; stack holds w h.
+ * Returns the number of blobs. */
+static uint32_t label_blobs(const uint8_t *f, size_t w, size_t h,
+                            uint32_t *label, uint32_t *stack,
+                            blob_stats *stats)
 {
     const size_t npx = w * h;
     memset(label, 0, npx * sizeof *label);
@@ -116,6 +118,17 @@ static size_t keep_one_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
                 }
         }
     }
+    return blobs;
+}
+
+/* Marks the largest elongated blob of binary frame f (0 or 1) 1 and the
+ * others 2 (the largest blob, if none is elongated); label, stack and
+ * stats as label_blobs. Returns the number of blobs. */
+static size_t mark_main_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
+                             uint32_t *stack, blob_stats *stats)
+{
+    const size_t npx = w * h;
+    const uint32_t blobs = label_blobs(f, w, h, label, stack, stats);
     if (blobs < 2)
         return blobs;
     uint32_t best = 0, best_any = 0;
@@ -129,13 +142,96 @@ static size_t keep_one_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
     }
     const uint32_t keep = best ? best : best_any + 1;
     for (size_t p = 0; p < npx; p++)
-        if (label[p] != keep)
-            f[p] = 0;
+        if (f[p])
+            f[p] = label[p] == keep ? 1 : 2;
     return blobs;
 }
 
-/* The masks of m made binary (1 at or above thr) into bin, one blob a
- * frame; counts into info. Returns GLS_OK or GLS_ENOMEM. */
+/* The band along the main blobs' principal axis (all frames'): a blob
+ * whose centre lies in it is part of the glottis (an anterior and a
+ * posterior opening, a chink), one outside it is not. */
+typedef struct {
+    double cx, cy, ux, uy;    /* centre and axis (mask px) */
+    double s_lo, s_hi;        /* along: the main blobs' extent, widened by
+                                 a quarter of it either way */
+    double r_max;             /* across: their half-width, plus 2 px */
+} blob_band;
+
+static int band_of(const uint8_t *bin, size_t n, size_t w, size_t h,
+                   blob_band *b)
+{
+    const size_t npx = w * h;
+    double s0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (size_t k = 0; k < n; k++)
+        for (size_t p = 0; p < npx; p++)
+            if (bin[k * npx + p] == 1) {
+                const double x = (double)(p % w), y = (double)(p / w);
+                s0 += 1.0;
+                sx += x;
+                sy += y;
+                sxx += x * x;
+                sxy += x * y;
+                syy += y * y;
+            }
+    if (!(s0 > 0.0))
+        return 0;
+    b->cx = sx / s0;
+    b->cy = sy / s0;
+    const double th = 0.5 * atan2(2.0 * (sxy / s0 - b->cx * b->cy),
+                                  sxx / s0 - b->cx * b->cx -
+                                      (syy / s0 - b->cy * b->cy));
+    b->ux = cos(th);
+    b->uy = sin(th);
+    double lo = INFINITY, hi = -INFINITY, rm = 0.0;
+    for (size_t k = 0; k < n; k++)
+        for (size_t p = 0; p < npx; p++)
+            if (bin[k * npx + p] == 1) {
+                const double x = (double)(p % w) - b->cx;
+                const double y = (double)(p / w) - b->cy;
+                const double s = x * b->ux + y * b->uy;
+                lo = fmin(lo, s);
+                hi = fmax(hi, s);
+                rm = fmax(rm, fabs(-x * b->uy + y * b->ux));
+            }
+    const double wide = 0.25 * (hi - lo);
+    b->s_lo = lo - wide;
+    b->s_hi = hi + wide;
+    b->r_max = rm + 2.0;
+    return 1;
+}
+
+/* Frame f's other blobs (2) joined to the glottis (1) where their centre
+ * lies in band b, else cleared; returns the pixels cleared. */
+static size_t join_in_band(uint8_t *f, size_t w, size_t h, const blob_band *b,
+                           uint32_t *label, uint32_t *stack, blob_stats *stats)
+{
+    const size_t npx = w * h;
+    const uint32_t blobs = label_blobs(f, w, h, label, stack, stats);
+    uint8_t keep[256];
+    size_t dropped = 0;
+    for (uint32_t i = 0; i < blobs && i < 256; i++) {
+        const double n = (double)stats[i].n;
+        const double x = stats[i].sx / n - b->cx, y = stats[i].sy / n - b->cy;
+        const double s = x * b->ux + y * b->uy, r = -x * b->uy + y * b->ux;
+        keep[i] = s >= b->s_lo && s <= b->s_hi && fabs(r) <= b->r_max;
+    }
+    for (size_t p = 0; p < npx; p++) {
+        if (!f[p])
+            continue;
+        const uint32_t l = label[p] - 1;
+        /* beyond 256 blobs (noise, not a mask) only the main one stays */
+        const int in = f[p] == 1 || (l < 256 && keep[l]);
+        dropped += !in;
+        f[p] = in ? 1 : 0;
+    }
+    return dropped;
+}
+
+/* The masks of m made binary (1 at or above thr) into bin, with each
+ * frame's blobs reduced to the largest elongated one and those in the
+ * band along the clip's axis that those make (an opening in two parts
+ * stays whole; a speck or a second structure beside it goes); counts
+ * into info. Returns GLS_OK or GLS_ENOMEM. */
 static gls_status binarize(const gls_clip *m, unsigned thr, uint8_t *bin,
                            gls_glottis_masks_info *info)
 {
@@ -150,23 +246,18 @@ static gls_status binarize(const gls_clip *m, unsigned thr, uint8_t *bin,
     for (size_t k = 0; k < m->n; k++) {
         const uint8_t *src = gls_clip_frame(m, k);
         uint8_t *f = bin + k * npx;
-        size_t on = 0;
-        for (size_t p = 0; p < npx; p++) {
+        for (size_t p = 0; p < npx; p++)
             f[p] = src[p] >= thr;
-            on += f[p];
-        }
-        const size_t before = on;
-        const size_t blobs = keep_one_blob(f, w, h, label, label + npx, stats);
-        if (blobs == 0)
-            info->empty_frames++;
-        if (blobs > 1) {
-            info->multi_blob_frames++;
-            size_t after = 0;
-            for (size_t p = 0; p < npx; p++)
-                after += f[p];
-            info->dropped_px += before - after;
-        }
+        const size_t blobs = mark_main_blob(f, w, h, label, label + npx, stats);
+        info->empty_frames += blobs == 0;
+        info->multi_blob_frames += blobs > 1;
     }
+    blob_band band;
+    const int have_band = band_of(bin, m->n, w, h, &band);
+    for (size_t k = 0; k < m->n; k++)
+        if (have_band)
+            info->dropped_px += join_in_band(bin + k * npx, w, h, &band, label,
+                                             label + npx, stats);
     free(label);
     free(stats);
     return GLS_OK;
@@ -369,6 +460,172 @@ static gls_status plan_from_masks(gls_glottis *g, const uint8_t *bin,
     return GLS_OK;
 }
 
+/* ---- glissando's own masks: their sub-pixel rows ---------------------- *
+ * A mask drawn on the pixel grid has lost where on a pixel its edge lay;
+ * glissando's own masks (gls_glottis_mask) carry it beside the pixels,
+ * one text a frame: the profiles' frame (as C99 hexadecimal floats, so
+ * read back bit for bit) and every profile's width, first moment and
+ * outermost boundaries (the bits of the floats glottis_finish.c reads,
+ * 8 hex digits each). Read back, the text is used only if the masks'
+ * pixels are exactly those it draws: an edited mask is read from its
+ * pixels. */
+
+#define MASK_TEXT_HEAD 400
+
+size_t gls_glottis_mask_text_len(const gls_glottis *g)
+{
+    return MASK_TEXT_HEAD + 4 * 8 * g->rows + 1;
+}
+
+/* The text's head: its version, the frame size and the profiles' frame,
+ * then the frame number. */
+static int text_head(const gls_glottis *g, char *buf, size_t cap)
+{
+    return snprintf(buf, cap, "glissando-rows-1 %zu %zu %a %a %a %a %a %a %a "
+                    "%zu %zu ", g->w, g->h, g->cx, g->cy, g->ux, g->uy, g->nx,
+                    g->ny, g->s_first, g->rows, g->half);
+}
+
+static uint32_t float_bits(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return u;
+}
+
+size_t gls_glottis_mask_text(const gls_glottis *g, size_t k, char *buf,
+                             size_t cap)
+{
+    if (!g->width || k >= g->n || cap < gls_glottis_mask_text_len(g))
+        return 0;
+    int at = text_head(g, buf, cap);
+    if (at < 0 || (size_t)at + 32 >= MASK_TEXT_HEAD)
+        return 0;
+    at += snprintf(buf + at, cap - (size_t)at, "%zu:", k);
+    const size_t off = k * g->rows;
+    const float *col[4] = {g->width + off, g->moment1 + off, g->edge_lo + off,
+                           g->edge_hi + off};
+    static const char hex[] = "0123456789abcdef";
+    char *p = buf + at;
+    for (size_t i = 0; i < g->rows; i++)
+        for (int c = 0; c < 4; c++) {
+            const uint32_t u = float_bits(col[c][i]);
+            for (int d = 7; d >= 0; d--)
+                *p++ = hex[(u >> (4 * d)) & 15];
+        }
+    *p = '\0';
+    return (size_t)(p - buf);
+}
+
+/* The value of hex digit c, or -1. */
+static int hex_digit(char c)
+{
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    return -1;
+}
+
+/* Frame k's rows from text t (written by gls_glottis_mask_text for this
+ * head and frame k0 + k). Returns 0 if it is not that. */
+static int text_rows(gls_glottis *g, size_t k, const char *t, const char *head,
+                     size_t head_len, size_t k0)
+{
+    if (strncmp(t, head, head_len) != 0)
+        return 0;
+    char *end = NULL;
+    const unsigned long long kk = strtoull(t + head_len, &end, 10);
+    if (end == t + head_len || *end != ':' || kk != k0 + k)
+        return 0;
+    const char *p = end + 1;
+    if (strlen(p) != 32 * g->rows)
+        return 0;
+    const size_t off = k * g->rows;
+    float *col[4] = {g->width + off, g->moment1 + off, g->edge_lo + off,
+                     g->edge_hi + off};
+    for (size_t i = 0; i < g->rows; i++)
+        for (int c = 0; c < 4; c++) {
+            uint32_t u = 0;
+            for (int d = 0; d < 8; d++) {
+                const int v = hex_digit(*p++);
+                if (v < 0)
+                    return 0;
+                u = u << 4 | (uint32_t)v;
+            }
+            memcpy(&col[c][i], &u, sizeof u);
+        }
+    return 1;
+}
+
+/* The profiles' frame from the head of text t into g; its length into
+ * *len. Returns 0 if t is not such a text for w x h frames. */
+static int text_frame(gls_glottis *g, const char *t, size_t *len)
+{
+    size_t w = 0, h = 0, rows = 0, half = 0;
+    int used = 0;
+    if (sscanf(t, "glissando-rows-1 %zu %zu %la %la %la %la %la %la %la %zu "
+               "%zu %n", &w, &h, &g->cx, &g->cy, &g->ux, &g->uy, &g->nx,
+               &g->ny, &g->s_first, &rows, &half, &used) != 11 || used <= 0)
+        return 0;
+    if (w != g->w || h != g->h || rows == 0 || rows > 65535 || half == 0 ||
+        half > 65535 || !isfinite(g->cx) || !isfinite(g->cy) ||
+        !isfinite(g->s_first) || fabs(hypot(g->ux, g->uy) - 1.0) > 1e-6)
+        return 0;
+    g->rows = rows;
+    g->half = half;
+    g->plen = 2 * half + 1;
+    *len = (size_t)used;
+    /* the head as gls_glottis_mask_text writes it, or not ours */
+    char again[MASK_TEXT_HEAD];
+    const int n = text_head(g, again, sizeof again);
+    return n > 0 && (size_t)n == *len && strncmp(again, t, *len) == 0;
+}
+
+/* The rows of every frame from glissando's texts (texts[k] for frame k),
+ * if every frame has one and the binary masks bin (0 or 1, w x h) are
+ * exactly what they draw. Returns 1 (g planned and measured), 0 (not
+ * usable: g untouched but for its frame) or -1 (out of memory). */
+static int plan_from_texts(gls_glottis *g, const char *const *texts,
+                           const uint8_t *bin)
+{
+    size_t head_len = 0;
+    if (!texts || !texts[0] || !text_frame(g, texts[0], &head_len))
+        return 0;
+    char *end = NULL;
+    const unsigned long long k0 = strtoull(texts[0] + head_len, &end, 10);
+    if (g->n > SIZE_MAX / g->rows / 16)
+        return 0;
+    g->width = gls_block_alloc(4 * g->n * g->rows * sizeof *g->width);
+    uint8_t *drawn = malloc(g->w * g->h);
+    if (!g->width || !drawn) {
+        free(drawn);
+        return -1;
+    }
+    g->moment1 = g->width + g->n * g->rows;
+    g->edge_lo = g->moment1 + g->n * g->rows;
+    g->edge_hi = g->edge_lo + g->n * g->rows;
+    int ok = 1;
+    const size_t npx = g->w * g->h;
+    for (size_t k = 0; k < g->n && ok; k++) {
+        ok = texts[k] && text_rows(g, k, texts[k], texts[0], head_len,
+                                   (size_t)k0);
+        if (!ok)
+            break;
+        gls_glottis_mask(g, k, drawn);
+        for (size_t p = 0; p < npx && ok; p++)
+            ok = (drawn[p] != 0) == (bin[k * npx + p] != 0);
+    }
+    free(drawn);
+    if (!ok) {
+        free(g->width);
+        g->width = g->moment1 = g->edge_lo = g->edge_hi = NULL;
+        return 0;
+    }
+    g->measured = g->n;
+    return 1;
+}
+
 /* Checks the masks' values: some glottis, two levels. Sets the threshold
  * and grey count of info. */
 static gls_status check_values(const gls_clip *m, gls_glottis_masks_info *info,
@@ -394,7 +651,16 @@ static gls_status check_values(const gls_clip *m, gls_glottis_masks_info *info,
     return GLS_OK;
 }
 
+/* The masks made binary, as they are, into bin (for the texts' check). */
+static void binary_as_is(const gls_clip *m, unsigned thr, uint8_t *bin)
+{
+    const size_t total = m->n * m->width * m->height;
+    for (size_t i = 0; i < total; i++)
+        bin[i] = m->data[i] >= thr;
+}
+
 gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
+                                  const char *const *texts,
                                   const gls_glottis_options *o,
                                   gls_glottis_masks_info *info,
                                   gls_glottis **out, gls_diag *diag)
@@ -440,8 +706,16 @@ gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
     g->geo.roi_h = (double)h;
     g->lev.gap = 0.0; /* the contrast is the video's, not the masks' */
     g->lev.fold = 0.0;
-    st = binarize(masks, info->threshold, bin, info);
-    if (st == GLS_OK)
+    int from_text = 0;
+    if (texts && info->scale == 1.0) {
+        binary_as_is(masks, info->threshold, bin);
+        from_text = plan_from_texts(g, texts, bin);
+        st = from_text < 0 ? GLS_ENOMEM : GLS_OK;
+        info->subpixel_rows = from_text > 0;
+    }
+    if (st == GLS_OK && !from_text)
+        st = binarize(masks, info->threshold, bin, info);
+    if (st == GLS_OK && !from_text)
         st = plan_from_masks(g, bin, mw, mh, info->scale, diag);
     free(bin);
     if (st == GLS_OK)

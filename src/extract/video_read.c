@@ -28,6 +28,9 @@ gls_video_read_options gls_video_read_default_options(void)
     o.max_frames = 0;
     o.max_bytes = (size_t)4 << 30;
     o.threads = 0;
+    o.frame_text_key = NULL;
+    o.frame_text = NULL;
+    o.frame_text_user = NULL;
     return o;
 }
 
@@ -124,6 +127,7 @@ typedef struct {
     uint8_t lut_limited[256];
     frame_store store;
     size_t max_frames;
+    const gls_video_read_options *o; /* the frame texts' callback */
 } reader;
 
 static void reader_close(reader *r)
@@ -220,6 +224,12 @@ static gls_status take_frame(reader *r)
                     f->width, f->height, r->width, r->height);
     if (r->max_frames && r->store.n >= r->max_frames)
         return GLS_OK;
+    if (r->o->frame_text && r->o->frame_text_key) {
+        const AVDictionaryEntry *e =
+            av_dict_get(f->metadata, r->o->frame_text_key, NULL, 0);
+        if (e)
+            r->o->frame_text(r->o->frame_text_user, r->store.n, e->value);
+    }
     uint8_t *dst = NULL;
     const gls_status st = store_next(&r->store, &dst);
     if (st == GLS_ERANGE)
@@ -494,6 +504,7 @@ gls_status gls_video_read(const char *path, const gls_video_read_options *o,
     r.path = path;
     r.diag = diag;
     r.max_frames = opt.max_frames;
+    r.o = &opt;
     *out = NULL;
     gls_ff_forget();
     gls_status st = probe(&r);

@@ -14,7 +14,9 @@
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/crc.h>
 #include <libavutil/dict.h>
+#include <libavutil/intreadwrite.h>
 
 #include "extract/video_ff.h"
 
@@ -76,6 +78,9 @@ gls_video_write_options gls_video_write_default_options(void)
     o.quality = 0;
     o.progress = NULL;
     o.progress_user = NULL;
+    o.frame_text_key = NULL;
+    o.frame_text = NULL;
+    o.frame_text_user = NULL;
     return o;
 }
 
@@ -102,6 +107,7 @@ typedef struct {
     AVPacket *pkt;
     AVRational rate;
     int coarse;     /* one container tick per frame (see open_muxer) */
+    const gls_video_write_options *o; /* the frame texts */
     int header_written;
 } writer;
 
@@ -359,6 +365,58 @@ static gls_status fill_frame(writer *w, size_t k)
     return GLS_OK;
 }
 
+/* Appends one PNG chunk (type, data of len bytes) at out, with its
+ * length and CRC (ISO 3309, as zlib's crc32); returns the bytes written. */
+static size_t png_chunk(uint8_t *out, const char *type, const uint8_t *data,
+                        size_t len)
+{
+    AV_WB32(out, (uint32_t)len);
+    memcpy(out + 4, type, 4);
+    if (len)
+        memcpy(out + 8, data, len);
+    const uint32_t crc = av_crc(av_crc_get_table(AV_CRC_32_IEEE_LE),
+                                UINT32_MAX, out + 4, len + 4) ^ UINT32_MAX;
+    AV_WB32(out + 8 + len, crc);
+    return len + 12;
+}
+
+/* The frame text of the PNG image in pkt (pts: the frame), as a tEXt
+ * chunk before its IEND chunk (the image's last 12 bytes). */
+static gls_status add_text_chunk(writer *w, AVPacket *pkt)
+{
+    const gls_video_write_options *o = w->o;
+    if (!o->frame_text || !o->frame_text_key || w->type != gls_vcodec_png ||
+        pkt->pts < 0 || pkt->size < 12 + 8)
+        return GLS_OK;
+    const char *text = o->frame_text(o->frame_text_user, (size_t)pkt->pts);
+    if (!text)
+        return GLS_OK;
+    const size_t klen = strlen(o->frame_text_key), tlen = strlen(text);
+    if (klen == 0 || klen > 79 || tlen > (size_t)INT32_MAX / 2)
+        return FAIL(w, GLS_EINVAL, "a PNG text needs a keyword of 1-79 "
+                    "letters and at most 1 GB of text");
+    const size_t body = klen + 1 + tlen, old = (size_t)pkt->size;
+    if (body + 12 > (size_t)INT32_MAX - old)
+        return GLS_ENOMEM;
+    uint8_t *chunk = malloc(body + 12 + 12);
+    if (!chunk)
+        return GLS_ENOMEM;
+    memcpy(chunk, o->frame_text_key, klen);
+    chunk[klen] = 0;
+    memcpy(chunk + klen + 1, text, tlen);
+    uint8_t iend[12];
+    memcpy(iend, pkt->data + old - 12, 12);
+    if (av_grow_packet(pkt, (int)(body + 12)) < 0) {
+        free(chunk);
+        return GLS_ENOMEM;
+    }
+    uint8_t *at = pkt->data + old - 12;
+    const size_t put = png_chunk(at, "tEXt", chunk, body);
+    memcpy(at + put, iend, 12);
+    free(chunk);
+    return GLS_OK;
+}
+
 /* Sends frame k (the clip's length: the flush) and muxes every packet. */
 static gls_status encode_frame(writer *w, size_t k)
 {
@@ -379,6 +437,9 @@ static gls_status encode_frame(writer *w, size_t k)
         if (ret < 0)
             return FAIL(w, GLS_EIO, "encoding frame %zu failed: %s", k + 1,
                         gls_ff_err(ret, eb, sizeof eb));
+        const gls_status tst = add_text_chunk(w, w->pkt); /* pts: k */
+        if (tst != GLS_OK)
+            return tst;
         if (w->coarse)
             w->pkt->duration = 1; /* one container tick per frame */
         else
@@ -428,6 +489,7 @@ gls_status gls_video_write(const char *path, const gls_clip *c,
     w.path = path;
     w.diag = diag;
     w.clip = c;
+    w.o = &opt;
     gls_ff_forget();
     gls_status st = check_request(&w, &opt);
     if (st != GLS_OK)
@@ -457,21 +519,29 @@ static int ends_with(const char *s, const char *tail)
     return n >= m && strcmp(s + n - m, tail) == 0;
 }
 
-gls_status gls_video_write_mask(const char *path, const gls_clip *m,
-                                double fps, double *fps_stored,
-                                gls_diag *diag)
+gls_status gls_video_mask_options(const char *path, double fps,
+                                  gls_video_write_options *o, gls_diag *diag)
 {
-    gls_video_write_options o = gls_video_write_default_options();
-    o.fps = fps;
+    *o = gls_video_write_default_options();
+    o->fps = fps;
     if (strchr(path, '%') && ends_with(path, ".png")) {
-        o.codec = gls_vcodec_png;
+        o->codec = gls_vcodec_png;
     } else if (ends_with(path, ".mkv") || ends_with(path, ".avi")) {
-        o.codec = gls_vcodec_ffv1;
+        o->codec = gls_vcodec_ffv1;
     } else {
         gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "a mask is written as PNG images (a name such as "
                      "mask_%%04d.png) or as a lossless video (.mkv or .avi)");
         return GLS_EINVAL;
     }
-    return gls_video_write(path, m, &o, fps_stored, diag);
+    return GLS_OK;
+}
+
+gls_status gls_video_write_mask(const char *path, const gls_clip *m,
+                                double fps, double *fps_stored,
+                                gls_diag *diag)
+{
+    gls_video_write_options o;
+    const gls_status st = gls_video_mask_options(path, fps, &o, diag);
+    return st != GLS_OK ? st : gls_video_write(path, m, &o, fps_stored, diag);
 }
