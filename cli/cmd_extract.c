@@ -712,8 +712,9 @@ static int measure_masks(extract_args *a, const gls_glottis_options *go,
     }
     if (2 * r->info.multi_blob_frames > r->masks->n)
         fprintf(stderr, "glissando: warning: %s: %zu of %zu masks hold "
-                "several disconnected blobs; the largest elongated one of "
-                "each was taken as the glottis (%zu px left out)\n", a->masks,
+                "several disconnected blobs; the largest elongated one was "
+                "taken as the glottis, with the blobs along its axis (%zu px "
+                "left out)\n", a->masks,
                 r->info.multi_blob_frames, r->masks->n, r->info.dropped_px);
     if (r->video)
         return check_against_video(a, r->video, go, r->g, &r->agree,

@@ -39,6 +39,11 @@ gls_test(test_glottis_sample)
 target_include_directories(test_glottis_sample PRIVATE ${CMAKE_SOURCE_DIR}/src)
 set_tests_properties(test_glottis_sample PROPERTIES SKIP_RETURN_CODE 77)
 gls_cli_test(test_cli_extract)
+# Masks made elsewhere (extract --masks); masktool makes bad ones.
+add_executable(masktool masktool.c)
+target_compile_options(masktool PRIVATE ${GLS_WARNINGS})
+target_link_libraries(masktool PRIVATE glissando)
+gls_cli_test(test_cli_extract_masks $<TARGET_FILE:masktool> ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_simulate)
 # Trajectory files, audio input and contour import (io helper).
 gls_test(test_table)

@@ -202,7 +202,7 @@ typedef struct {
                                  of which only the largest elongated one
                                  was kept */
     size_t dropped_px;        /* the pixels of the blobs left out */
-    size_t grey_px;           /* pixels between 1/8 and 7/8 of the
+    size_t grey_px;           /* pixels between 1/16 and 15/16 of the
                                  brightest (a lossy video's ringing) */
     int subpixel_rows;        /* non-zero: glissando's own masks, measured
                                  from the sub-pixel rows they carry (their
@@ -247,7 +247,8 @@ size_t gls_glottis_mask_text(const gls_glottis *g, size_t k, char *buf,
  * if they are not binary (more grey pixels than bright ones: a video, not
  * masks); GLS_ERANGE if their size or frame count does not match the
  * video's, or for bad options; GLS_ENOMEM. diag says which, in one
- * sentence. The geometry's gap_ratio and contrast are NAN (the masks have
+ * sentence (also GLS_EFORMAT for masks white in most pixels: inverted).
+ * The geometry's gap_ratio and contrast are NAN (the masks have
  * no brightness). */
 gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
                                   const char *const *texts,

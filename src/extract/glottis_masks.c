@@ -38,7 +38,9 @@ gls_glottis_masks_info gls_glottis_masks_info_empty(void)
 }
 
 /* The masks' brightest value, and how many pixels are grey (neither
- * within 1/8 of black nor of it) and on (above half of it). */
+ * within 1/16 of it of black nor of it) and bright (within 1/16 of it):
+ * a lossy mask video's ringing is a few grey pixels at the edges, a
+ * video's tissue is grey nearly everywhere. */
 static unsigned masks_levels(const gls_clip *m, size_t *grey, size_t *on)
 {
     const size_t total = m->n * m->width * m->height;
@@ -51,9 +53,9 @@ static unsigned masks_levels(const gls_clip *m, size_t *grey, size_t *on)
             top = v;
     *grey = *on = 0;
     for (unsigned v = 1; v <= top; v++) {
-        if (8 * v >= top && 8 * v <= 7 * top)
+        if (16 * v > top && 16 * v < 15 * top)
             *grey += hist[v];
-        if (2 * v > top)
+        else if (16 * v >= 15 * top)
             *on += hist[v];
     }
     return top;
@@ -121,14 +123,22 @@ static uint32_t label_blobs(const uint8_t *f, size_t w, size_t h,
     return blobs;
 }
 
-/* Marks the largest elongated blob of binary frame f (0 or 1) 1 and the
- * others 2 (the largest blob, if none is elongated); label, stack and
- * stats as label_blobs. Returns the number of blobs. */
+/* What mark_main_blob makes of a frame's pixels. */
+enum { BLOB_MAIN = 1, BLOB_OTHER = 2, BLOB_MAIN_ROUND = 3 };
+
+/* Marks the largest elongated blob of binary frame f (0 or 1) BLOB_MAIN
+ * and the others BLOB_OTHER (the largest blob BLOB_MAIN_ROUND, if none is
+ * elongated, a single blob so if it is not); label, stack and stats as
+ * label_blobs. Returns the number of blobs. */
 static size_t mark_main_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
                              uint32_t *stack, blob_stats *stats)
 {
     const size_t npx = w * h;
     const uint32_t blobs = label_blobs(f, w, h, label, stack, stats);
+    if (blobs == 1 && blob_elongation(&stats[0]) <
+                          BLOB_ELONGATION * BLOB_ELONGATION)
+        for (size_t p = 0; p < npx; p++)
+            f[p] = f[p] ? BLOB_MAIN_ROUND : 0;
     if (blobs < 2)
         return blobs;
     uint32_t best = 0, best_any = 0;
@@ -143,7 +153,8 @@ static size_t mark_main_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
     const uint32_t keep = best ? best : best_any + 1;
     for (size_t p = 0; p < npx; p++)
         if (f[p])
-            f[p] = label[p] == keep ? 1 : 2;
+            f[p] = label[p] != keep ? BLOB_OTHER : best ? BLOB_MAIN
+                                                        : BLOB_MAIN_ROUND;
     return blobs;
 }
 
@@ -158,13 +169,13 @@ typedef struct {
 } blob_band;
 
 static int band_of(const uint8_t *bin, size_t n, size_t w, size_t h,
-                   blob_band *b)
+                   uint8_t main, blob_band *b)
 {
     const size_t npx = w * h;
     double s0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
     for (size_t k = 0; k < n; k++)
         for (size_t p = 0; p < npx; p++)
-            if (bin[k * npx + p] == 1) {
+            if (bin[k * npx + p] == main) {
                 const double x = (double)(p % w), y = (double)(p / w);
                 s0 += 1.0;
                 sx += x;
@@ -185,7 +196,7 @@ static int band_of(const uint8_t *bin, size_t n, size_t w, size_t h,
     double lo = INFINITY, hi = -INFINITY, rm = 0.0;
     for (size_t k = 0; k < n; k++)
         for (size_t p = 0; p < npx; p++)
-            if (bin[k * npx + p] == 1) {
+            if (bin[k * npx + p] == main) {
                 const double x = (double)(p % w) - b->cx;
                 const double y = (double)(p / w) - b->cy;
                 const double s = x * b->ux + y * b->uy;
@@ -200,8 +211,8 @@ static int band_of(const uint8_t *bin, size_t n, size_t w, size_t h,
     return 1;
 }
 
-/* Frame f's other blobs (2) joined to the glottis (1) where their centre
- * lies in band b, else cleared; returns the pixels cleared. */
+/* Frame f's blobs kept (1) where their centre lies in band b, else
+ * cleared; returns the pixels cleared. */
 static size_t join_in_band(uint8_t *f, size_t w, size_t h, const blob_band *b,
                            uint32_t *label, uint32_t *stack, blob_stats *stats)
 {
@@ -220,7 +231,7 @@ static size_t join_in_band(uint8_t *f, size_t w, size_t h, const blob_band *b,
             continue;
         const uint32_t l = label[p] - 1;
         /* beyond 256 blobs (noise, not a mask) only the main one stays */
-        const int in = f[p] == 1 || (l < 256 && keep[l]);
+        const int in = l < 256 ? keep[l] : f[p] != BLOB_OTHER;
         dropped += !in;
         f[p] = in ? 1 : 0;
     }
@@ -252,8 +263,11 @@ static gls_status binarize(const gls_clip *m, unsigned thr, uint8_t *bin,
         info->empty_frames += blobs == 0;
         info->multi_blob_frames += blobs > 1;
     }
+    /* The band from the elongated main blobs, or if there are none (a
+     * glottis that is round in every frame) from the main ones. */
     blob_band band;
-    const int have_band = band_of(bin, m->n, w, h, &band);
+    const int have_band = band_of(bin, m->n, w, h, BLOB_MAIN, &band) ||
+                          band_of(bin, m->n, w, h, BLOB_MAIN_ROUND, &band);
     for (size_t k = 0; k < m->n; k++)
         if (have_band)
             info->dropped_px += join_in_band(bin + k * npx, w, h, &band, label,
@@ -641,10 +655,17 @@ static gls_status check_values(const gls_clip *m, gls_glottis_masks_info *info,
     }
     if (grey > on) {
         gls_diag_set(diag, "the masks are not binary: %zu of their pixels "
-                     "are grey (between 1/8 and 7/8 of the brightest, %u) "
+                     "are grey (between 1/16 and 15/16 of the brightest, %u) "
                      "against %zu bright; a mask is black with the glottis "
                      "white (or any non-zero value): is this the video?",
                      grey, top, on);
+        return GLS_EFORMAT;
+    }
+    const size_t total = m->n * m->width * m->height;
+    if (on > total / 2) {
+        gls_diag_set(diag, "the masks are white in %.0f %% of their pixels: "
+                     "a mask is black with the glottis white; are they "
+                     "inverted?", 100.0 * (double)on / (double)total);
         return GLS_EFORMAT;
     }
     info->threshold = top / 2 + 1;
