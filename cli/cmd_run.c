@@ -41,7 +41,10 @@ static const char run_description[] =
 static const char run_epilogue[] =
     "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
     "recording a row; an empty cell means the command line's value (or the\n"
-    "default); a relative path is taken from the manifest's folder.\n";
+    "default); a relative path is taken from the manifest's folder. A fifth\n"
+    "column, masks (header path,fps,mm_per_px,side,masks), gives a video's\n"
+    "glottis masks made elsewhere (extract --masks); empty: glissando\n"
+    "segments the video.\n";
 
 typedef struct {
     run_item *items;
@@ -63,10 +66,13 @@ static int list_add(run_list *l, const char *path, const pipeline_input *base)
     it->in = *base;
     it->input = strdup(path);
     it->side = base->side ? strdup(base->side) : NULL;
-    if (!it->input || (base->side && !it->side))
+    it->masks = base->masks && *base->masks ? strdup(base->masks) : NULL;
+    if (!it->input || (base->side && !it->side) ||
+        (base->masks && *base->masks && !it->masks))
         return -1;
     it->in.input = it->input;
     it->in.side = it->side;
+    it->in.masks = it->masks;
     it->in.kind = pipeline_classify(path);
     l->n++;
     return 0;
@@ -77,6 +83,7 @@ static void list_free(run_list *l)
     for (size_t i = 0; i < l->n; i++) {
         free(l->items[i].input);
         free(l->items[i].side);
+        free(l->items[i].masks);
         free(l->items[i].name);
     }
     free(l->items);
@@ -159,6 +166,7 @@ static int read_manifest(run_list *l, const char *file, const pipeline_input *ba
     char line[PATH_MAX + 256];
     size_t no = 0;
     int rc = 0, header = 0;
+    size_t ncells = 4;
     while (rc == 0 && fgets(line, sizeof line, fp)) {
         no++;
         line[strcspn(line, "\r\n")] = '\0';
@@ -166,22 +174,26 @@ static int read_manifest(run_list *l, const char *file, const pipeline_input *ba
             continue;
         if (!header) {
             header = 1;
-            if (strcmp(line, "path,fps,mm_per_px,side") != 0) {
-                cli_error("%s:%zu: the header must be path,fps,mm_per_px,side",
-                          file, no);
+            if (strcmp(line, "path,fps,mm_per_px,side") == 0)
+                ncells = 4;
+            else if (strcmp(line, "path,fps,mm_per_px,side,masks") == 0)
+                ncells = 5;
+            else {
+                cli_error("%s:%zu: the header must be path,fps,mm_per_px,side "
+                          "(and optionally ,masks)", file, no);
                 rc = -1;
             }
             continue;
         }
-        char *cell[4] = {line, "", "", ""};
+        char *cell[5] = {line, "", "", "", ""};
         size_t k = 1;
-        for (char *p = line; *p && k < 4; p++)
+        for (char *p = line; *p && k < ncells; p++)
             if (*p == ',') {
                 *p = '\0';
                 cell[k++] = p + 1;
             }
-        if (strchr(cell[3], ',')) {
-            cli_error("%s:%zu: more than four cells", file, no);
+        if (strchr(cell[ncells - 1], ',')) {
+            cli_error("%s:%zu: more than %zu cells", file, no, ncells);
             rc = -1;
             break;
         }
@@ -203,8 +215,13 @@ static int read_manifest(run_list *l, const char *file, const pipeline_input *ba
             }
             in.side = cli_run_sides[s];
         }
-        char path[2 * PATH_MAX];
+        char path[2 * PATH_MAX], masks[2 * PATH_MAX];
         snprintf(path, sizeof path, "%s%s", cell[0][0] == '/' ? "" : dir, cell[0]);
+        if (*cell[4]) { /* a video's masks, from the manifest's folder */
+            snprintf(masks, sizeof masks, "%s%s", cell[4][0] == '/' ? "" : dir,
+                     cell[4]);
+            in.masks = masks;
+        }
         if (!cell[0][0]) {
             cli_error("%s:%zu: no path", file, no);
             rc = -1;
@@ -369,7 +386,7 @@ int cmd_run(int argc, char **argv)
          "(default 1)"), .alias = "-j"},
         {CLI_OPTION("--manifest", CLI_OPT_STRING, &manifest, "FILE",
          "more recordings, with their own frame rate, calibration and side "
-         "(CSV: path,fps,mm_per_px,side)")},
+         "(CSV: path,fps,mm_per_px,side[,masks])")},
         {CLI_OPTION("--force", CLI_OPT_FLAG, &force, NULL,
          "work on every input again, even where its folder is complete")},
         {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &base.fps, "HZ",

@@ -15,7 +15,7 @@
 #include "glissando/simulate.h"
 #include "glissando/wav.h"
 
-enum { NCARRIED = 4 };
+enum { NCARRIED = 5 };
 
 const char *invert_carried(const invert_outputs *o, const char *key)
 {

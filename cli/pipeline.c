@@ -66,6 +66,11 @@ int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap)
              pipeline_kind_name(in->kind), in->fps > 0.0 ? in->fps : 0.0,
              in->mm_per_px > 0.0 ? in->mm_per_px : 0.0, side_of(in), in->swap,
              GLISSANDO_VERSION);
+    if (in->masks && *in->masks) { /* a stamp without masks as before */
+        const size_t len = strlen(buf);
+        snprintf(buf + len, cap > len ? cap - len : 0, "masks=%s\n",
+                 cli_meta_text(in->masks, text, sizeof text));
+    }
     return 0;
 }
 
@@ -231,7 +236,7 @@ static void write_status(const char *stamp, const char *status,
 
 /* The stages, in dir (the current folder). Returns the exit code. */
 static int child_stages(const pipeline_input *in, const char *abs,
-                        const char *stamp)
+                        const char *masks, const char *stamp)
 {
     const char *args[40];
     char fps[40], mm[40];
@@ -252,6 +257,10 @@ static int child_stages(const pipeline_input *in, const char *abs,
                 args[n++] = extra[i];
             if (in->swap)
                 args[n++] = "--swap-sides";
+            if (masks && *masks) {
+                args[n++] = "--masks";
+                args[n++] = masks;
+            }
         }
         add_number(args, &n, "--fps", in->fps, fps, sizeof fps);
         add_number(args, &n, "--mm-per-px", in->mm_per_px, mm, sizeof mm);
@@ -259,10 +268,11 @@ static int child_stages(const pipeline_input *in, const char *abs,
         rc = stage(video ? cmd_extract : cmd_import_contours, args);
         failed = args[0];
         traj = "traj.csv";
-    } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap) {
+    } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap ||
+               (in->masks && *in->masks)) {
         fprintf(stderr, "glissando: note: %s is a trajectory: its frame rate, "
-                "calibration and sides are its own (fps, mm_per_px and swap "
-                "left out)\n", in->input);
+                "calibration, sides and segmentation are its own (fps, "
+                "mm_per_px, swap and masks left out)\n", in->input);
     }
     if (rc == CLI_OK) {
         n = 0;
@@ -320,6 +330,16 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     char abs[PATH_MAX];
     const int found = realpath(in->input, abs) != NULL;
     const int err = errno;
+    /* The masks from the folder the run began in (a pattern has no
+     * realpath). */
+    char masks[PATH_MAX + 8] = "", cwd[PATH_MAX];
+    if (in->masks && *in->masks) {
+        if (in->masks[0] == '/' || !getcwd(cwd, sizeof cwd))
+            snprintf(masks, sizeof masks, "%s", in->masks);
+        else
+            snprintf(masks, sizeof masks, "%.*s/%s", PATH_MAX / 2, cwd,
+                     in->masks);
+    }
     if (chdir(dir) != 0)
         _exit(CLI_DATA);
     const int fd = open(PIPELINE_LOG, O_WRONLY | O_CREAT | O_TRUNC, 0666);
@@ -346,7 +366,7 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
         write_status(stamp, "failed", "input", reason, "");
         rc = CLI_DATA;
     } else {
-        rc = child_stages(in, abs, stamp);
+        rc = child_stages(in, abs, masks, stamp);
     }
     fflush(stdout);
     fflush(stderr);

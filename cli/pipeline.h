@@ -40,6 +40,8 @@ typedef struct {
     const char *side;      /* invert --side (left, right, mean), NULL or
                               "" or "both": both sides */
     int swap;              /* extract --swap-sides */
+    const char *masks;     /* a video's glottis masks made elsewhere
+                              (extract --masks), NULL or "": none */
 } pipeline_input;
 
 /* File names inside a recording's folder. */

@@ -256,6 +256,10 @@ static void recording_facts(cells *c, const pipeline_input *in,
     cell_add(c, "calibration");
     cell_add(c, "%s mm per pixel (source: %s)", meta_or(t, "mm_per_px", "?"),
              meta_or(t, "mm_per_px_source", "not stated"));
+    if (gls_table_meta(t, "segmentation")) {
+        cell_add(c, "segmentation");
+        cell_add(c, "%s", meta_or(t, "segmentation", "?"));
+    }
     cell_add(c, "side convention");
     cell_add(c, "%s; fitted: %s", meta_or(t, "left_side", "not stated"),
              json_string(inv, "side"));

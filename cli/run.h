@@ -12,6 +12,7 @@ typedef struct {
     pipeline_input in;
     char *input;   /* owned copy of in.input */
     char *side;    /* owned copy of in.side, or NULL */
+    char *masks;   /* owned copy of in.masks, or NULL */
     char *name;    /* the folder's name under --out */
 } run_item;
 

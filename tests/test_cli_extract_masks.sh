@@ -140,6 +140,21 @@ expect 2 "--mask-offset places masks" "$tmp/v.mkv" --mask-offset 3 --fps 4000
 expect 2 "leave it out" "$tmp/v.mkv" --masks "$tmp/p/p_%04d.png" --roi 0,0,100,100
 expect 2 "draw on the video" --masks "$tmp/p/p_%04d.png" --fps 4000 --kymogram "$tmp/k.png"
 
+# run and its manifest: a masks column (relative to the manifest's folder).
+cp "$tmp/v.mkv" "$tmp/b/v.mkv"
+mkdir -p "$tmp/b/mk" && cp "$tmp/p"/p_*.png "$tmp/b/mk/"
+printf 'path,fps,mm_per_px,side,masks\nv.mkv,4000,0.04,,mk/p_%%04d.png\n' >"$tmp/b/man.csv"
+"$bin" run --manifest "$tmp/b/man.csv" --out "$tmp/run" >"$tmp/out" 2>"$tmp/err"
+check "run --manifest with masks: ok ($(tail -1 "$tmp/out"))" grep -qx 'status=ok' "$tmp/run/v/status.txt"
+check "run: the trajectory from the masks" \
+  grep -qx "# segmentation=external:$tmp/b/mk/p_%04d.png" "$tmp/run/v/traj.csv"
+check "run: summary.json carries the segmentation" \
+  grep -q "\"segmentation\":[[:space:]]*\"external:$tmp/b/mk/p_%04d.png\"" "$tmp/run/v/invert.json"
+check "run: params.csv carries it" grep -q '^# segmentation=external:' "$tmp/run/v/params.csv"
+printf 'path,fps,mm_per_px,masks\nv.mkv,4000,0.04,mk/p_%%04d.png\n' >"$tmp/b/bad.csv"
+expect_fail 2 "the header must be path,fps,mm_per_px,side" -- \
+  "$bin" run --manifest "$tmp/b/bad.csv" --out "$tmp/run2"
+
 # The real clip: the BAGLS U-Net's masks of BAGLS clip 0 (OpenHSV's mask
 # video, lossy H.264) against glissando's own segmentation of the clip.
 V="$real/video"

@@ -66,7 +66,9 @@ gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value);
 gls_status gls_traj_check(const gls_traj *t, gls_diag *diag);
 
 /* The recording's metadata keys that every output of an inversion repeats
- * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
+ * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side,
+ * segmentation (extract's: glissando, or external:PATH for masks made
+ * elsewhere). */
 extern const char *const gls_traj_carried_keys[];
 
 /* Returns t's value of key, or "unknown (not stated in the recording)"

@@ -58,4 +58,4 @@ def test_constants_match_the_library():
     assert L.lib.gls_measures_name(L.MEASURE_COUNT) is None
     assert glissando.PA_PER_CMH2O == 98.0665
     assert L.CARRIED_KEYS == ["mm_per_px", "mm_per_px_source", "fps_source",
-                              "left_side"]
+                              "left_side", "segmentation"]

@@ -10,7 +10,8 @@
 #include "glissando/traj.h"
 
 const char *const gls_traj_carried_keys[] = {"mm_per_px", "mm_per_px_source",
-                                             "fps_source", "left_side", NULL};
+                                             "fps_source", "left_side",
+                                             "segmentation", NULL};
 
 const char *gls_traj_carried(const gls_traj *t, const char *key)
 {
