@@ -222,9 +222,10 @@ static void write_seg_meta(FILE *fp, const extract_args *a,
                 "# segmentation_mask_threshold=%u\n"
                 "# segmentation_mask_offset_frames=%zu\n"
                 "# segmentation_multi_blob_frames=%zu\n"
+                "# segmentation_blobs_left_out_frames=%zu\n"
                 "# segmentation_mask_edges=%s\n",
             i->mask_width, i->mask_height, i->scale, i->threshold, seg->offset,
-            i->multi_blob_frames,
+            i->multi_blob_frames, i->dropped_frames,
             i->subpixel_rows ? "subpixel (glissando's own masks, the rows "
                                "they carry)" : "pixels");
     if (seg->agree)
@@ -710,12 +711,12 @@ static int measure_masks(extract_args *a, const gls_glottis_options *go,
         cli_diag_error(st, &diag, ctx);
         return CLI_DATA;
     }
-    if (2 * r->info.multi_blob_frames > r->masks->n)
+    if (2 * r->info.dropped_frames > r->masks->n)
         fprintf(stderr, "glissando: warning: %s: %zu of %zu masks hold "
                 "several disconnected blobs; the largest elongated one was "
-                "taken as the glottis, with the blobs along its axis (%zu px "
-                "left out)\n", a->masks,
-                r->info.multi_blob_frames, r->masks->n, r->info.dropped_px);
+                "taken as the glottis, with the blobs along its axis, and "
+                "%zu px of others left out\n", a->masks,
+                r->info.dropped_frames, r->masks->n, r->info.dropped_px);
     if (r->video)
         return check_against_video(a, r->video, go, r->g, &r->agree,
                                    &r->have_agree);

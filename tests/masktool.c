@@ -10,6 +10,9 @@
  *   masktool drop IN OUT N       the first N frames left out
  *   masktool copy IN OUT         as they are (the pixels only)
  *   masktool invert IN OUT       black for white
+ *   masktool unstack IN OUT N    one tall image of N frames stacked top to
+ *                                bottom (video-ref's NAME.mask.png) as N
+ *                                frames
  * Exit 0, or 1 with a line on stderr. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,6 +57,15 @@ static gls_clip *transform(const char *kind, const gls_clip *in, char **arg,
                 for (size_t x = 0; x < w / 2; x++)
                     gls_clip_frame(out, k)[y * (w / 2) + x] =
                         gls_clip_frame(in, k)[2 * y * w + 2 * x];
+        return out;
+    }
+    if (!strcmp(kind, "unstack")) {
+        const size_t parts = (size_t)a0;
+        if (parts == 0 || n != 1 || h % parts)
+            return NULL;
+        out = clip_new(w, h / parts, parts);
+        if (out)
+            memcpy(out->data, in->data, w * h);
         return out;
     }
     if (!strcmp(kind, "drop")) {

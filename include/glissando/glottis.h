@@ -198,9 +198,12 @@ typedef struct {
     size_t mask_width, mask_height; /* the masks' own frame size (px) */
     double scale;             /* video px per mask px (1: the same size) */
     size_t empty_frames;      /* frames with no glottis pixel (closed) */
-    size_t multi_blob_frames; /* frames with several disconnected blobs,
-                                 of which only the largest elongated one
-                                 was kept */
+    size_t multi_blob_frames; /* frames with several disconnected blobs:
+                                 the largest elongated one is the glottis,
+                                 with those whose centres lie along its
+                                 axis (the clip's: a glottis closed in its
+                                 middle), the others are left out */
+    size_t dropped_frames;    /* frames with blobs left out */
     size_t dropped_px;        /* the pixels of the blobs left out */
     size_t grey_px;           /* pixels between 1/16 and 15/16 of the
                                  brightest (a lossy video's ringing) */

@@ -721,9 +721,13 @@ def write_params(path, result, source=None):
 
 def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
             swap_sides=False, drift_window=None, calibration="assumed",
-            mm_per_px_rel_sd=None):
+            mm_per_px_rel_sd=None, masks=None):
     """Vocal-fold edge trajectories from a high-speed video (`glissando
     extract`): path is a video FFmpeg reads or an image-sequence pattern.
+    masks: glottis masks made elsewhere (`extract --masks`: a mask video or
+    a PNG pattern, one mask per frame of path, non-zero = glottis, the
+    video's size or scaled to it), read from their pixels; path may then be
+    None (give fps). metadata 'segmentation' says which was used.
 
     Returns a Record: time_s (s), left_mm, right_mm (each fold's edge
     distance from the glottal midline over the medial third), glottal_area_mm2,
@@ -762,22 +766,37 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
     if mm_per_px is not None and not (0 < mm_per_px <= 1000):
         _fail(_ERANGE, "mm_per_px %g must be > 0 and at most 1000 mm"
               % mm_per_px)
+    if masks is not None and roi is not None:
+        _fail(_EINVAL, "roi says where to segment; with masks leave it out")
+    if path is None and (masks is None or fps is None):
+        _fail(_EINVAL, "give a video path, or masks with fps")
     d = _lib.diag()
     clip = POINTER(_lib.Clip)()
+    mclip = POINTER(_lib.Clip)()
     g = c_void_p()
-    _lib.check(lib.gls_video_read(_b(path), None, byref(clip), byref(d)), d)
+    if path is not None:
+        _lib.check(lib.gls_video_read(_b(path), None, byref(clip), byref(d)), d)
     try:
-        c = clip.contents
+        if masks is not None:
+            _lib.check(lib.gls_video_read(_b(masks), None, byref(mclip),
+                                          byref(d)), d)
+        c = clip.contents if path is not None else mclip.contents
+        name = os.fsdecode(path if path is not None else masks)
         _lib.check(lib.gls_glottis_options_check(byref(go), c.width, c.height,
-                                                 byref(d)), d, os.fsdecode(path))
+                                                 byref(d)), d, name)
         fps_source = "given"
         if fps is None:
             fps, fps_source = c.fps_container, "container"
             if not fps > 0:
                 _fail(_ENODATA, "%s: the container states no frame rate; "
-                      "give fps" % os.fsdecode(path))
-        _lib.check(lib.gls_glottis_extract(clip, byref(go), byref(g),
-                                           byref(d)), d, os.fsdecode(path))
+                      "give fps" % name)
+        if masks is not None:
+            _lib.check(lib.gls_glottis_from_masks(
+                mclip, clip if path is not None else None, None, byref(go),
+                None, byref(g), byref(d)), d, os.fsdecode(masks))
+        else:
+            _lib.check(lib.gls_glottis_extract(clip, byref(go), byref(g),
+                                               byref(d)), d, name)
         s = lib.gls_glottis_get_series(g)
         n = s.n
         f = float(mm_per_px) if mm_per_px is not None else 1.0
@@ -793,7 +812,9 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
                 "right_area_%s2" % u: _copy(AR, n) * f * f,
                 "glottal_length_" + u: _copy(s.length_px, n) * f,
                 "midline_offset_" + u: _copy(s.offset_px, n) * f}
-        meta = {"source": os.fsdecode(path), "fs_hz": float(fps),
+        meta = {"source": name, "fs_hz": float(fps),
+                "segmentation": ("external:" + os.fsdecode(masks)
+                                 if masks is not None else "glissando"),
                 "fps_source": fps_source, "fps_container": c.fps_container,
                 "frames": c.n, "frame_width_px": c.width,
                 "frame_height_px": c.height, "units": u,
@@ -811,6 +832,7 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
         return Record(cols, meta)
     finally:
         lib.gls_glottis_free(g)
+        lib.gls_clip_free(mclip)
         lib.gls_clip_free(clip)
 
 

@@ -484,6 +484,9 @@ for _name, _res, _args in [
      [_P(GlottisOptions), c_size_t, c_size_t, _DIAG]),
     ("gls_glottis_extract", _STATUS,
      [_P(Clip), _P(GlottisOptions), _P(c_void_p), _DIAG]),
+    ("gls_glottis_from_masks", _STATUS,
+     [_P(Clip), _P(Clip), c_void_p, _P(GlottisOptions), c_void_p,
+      _P(c_void_p), _DIAG]),
     ("gls_glottis_get_series", GlottisSeries, [c_void_p]),
     ("gls_glottis_free", None, [c_void_p]),
 ]:

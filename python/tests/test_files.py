@@ -81,3 +81,27 @@ def test_extract_of_a_rendered_clip(cli, tmp_path):
     want = glissando.read_csv(tmp_path / "e.csv")
     for c in ("left_mm", "right_mm", "glottal_area_mm2"):
         assert np.max(abs(e[c] - want[c])) <= 5e-7, c
+
+
+def test_extract_from_masks(cli, tmp_path):
+    r = glissando.simulate(duration=0.06, fs=4000, q=1.2, ps=9)
+    glissando.write_trajectory(tmp_path / "t.csv", r)
+    try:
+        cli("render", tmp_path / "t.csv", "-o", tmp_path / "clip.mkv")
+    except Exception as e:  # a build without the encoder
+        pytest.skip("render: %s" % e)
+    cli("extract", tmp_path / "clip.mkv", "--fps", 4000, "-o", tmp_path / "e.csv",
+        "--mask", tmp_path / "m.mkv")  # FFV1: the pixels only
+    cli("extract", "--masks", tmp_path / "m.mkv", "--fps", 4000,
+        "-o", tmp_path / "x.csv")
+    want = glissando.read_csv(tmp_path / "x.csv")
+    alone = glissando.extract(None, fps=4000, masks=tmp_path / "m.mkv")
+    both = glissando.extract(tmp_path / "clip.mkv", fps=4000,
+                             masks=tmp_path / "m.mkv")
+    assert alone.meta["segmentation"] == "external:%s" % (tmp_path / "m.mkv")
+    for c in ("left_px", "right_px", "glottal_area_px2"):
+        assert np.max(abs(alone[c] - want[c])) <= 5e-7, c
+        assert np.max(abs(both[c] - want[c])) <= 5e-7, c
+    with pytest.raises(glissando.Error) as e:
+        glissando.extract(None, fps=4000, masks=tmp_path / "clip.mkv")
+    assert "not binary" in e.value.message

@@ -41,7 +41,8 @@ gls_glottis_masks_info gls_glottis_masks_info_empty(void)
  * within 1/16 of it of black nor of it) and bright (within 1/16 of it):
  * a lossy mask video's ringing is a few grey pixels at the edges, a
  * video's tissue is grey nearly everywhere. */
-static unsigned masks_levels(const gls_clip *m, size_t *grey, size_t *on)
+static unsigned masks_levels(const gls_clip *m, size_t *grey, size_t *on,
+                             size_t *black)
 {
     const size_t total = m->n * m->width * m->height;
     size_t hist[256] = {0};
@@ -52,10 +53,15 @@ static unsigned masks_levels(const gls_clip *m, size_t *grey, size_t *on)
         if (hist[v])
             top = v;
     *grey = *on = 0;
-    for (unsigned v = 1; v <= top; v++) {
-        if (16 * v > top && 16 * v < 15 * top)
+    *black = 0;
+    for (unsigned v = 0; v <= top; v++) {
+        if (16 * v <= top) {
+            *black += hist[v];
+            continue;
+        }
+        if (16 * v < 15 * top)
             *grey += hist[v];
-        else if (16 * v >= 15 * top)
+        else
             *on += hist[v];
     }
     return top;
@@ -160,11 +166,10 @@ static size_t mark_main_blob(uint8_t *f, size_t w, size_t h, uint32_t *label,
 
 /* The band along the main blobs' principal axis (all frames'): a blob
  * whose centre lies in it is part of the glottis (an anterior and a
- * posterior opening, a chink), one outside it is not. */
+ * posterior opening, a chink), one outside it is not (join_in_band). */
 typedef struct {
     double cx, cy, ux, uy;    /* centre and axis (mask px) */
-    double s_lo, s_hi;        /* along: the main blobs' extent, widened by
-                                 a quarter of it either way */
+    double s_lo, s_hi;        /* along: the main blobs' extent */
     double r_max;             /* across: their half-width, plus 2 px */
 } blob_band;
 
@@ -204,9 +209,8 @@ static int band_of(const uint8_t *bin, size_t n, size_t w, size_t h,
                 hi = fmax(hi, s);
                 rm = fmax(rm, fabs(-x * b->uy + y * b->ux));
             }
-    const double wide = 0.25 * (hi - lo);
-    b->s_lo = lo - wide;
-    b->s_hi = hi + wide;
+    b->s_lo = lo;
+    b->s_hi = hi;
     b->r_max = rm + 2.0;
     return 1;
 }
@@ -224,7 +228,12 @@ static size_t join_in_band(uint8_t *f, size_t w, size_t h, const blob_band *b,
         const double n = (double)stats[i].n;
         const double x = stats[i].sx / n - b->cx, y = stats[i].sy / n - b->cy;
         const double s = x * b->ux + y * b->uy, r = -x * b->uy + y * b->ux;
-        keep[i] = s >= b->s_lo && s <= b->s_hi && fabs(r) <= b->r_max;
+        /* Past the main blobs' ends by up to their length (the other
+         * opening of a glottis closed in its middle), the band widening
+         * by 0.15 px a px (the axis's uncertainty that far out). */
+        const double len = b->s_hi - b->s_lo;
+        const double past = fmax(0.0, fmax(s - b->s_hi, b->s_lo - s));
+        keep[i] = past <= len && fabs(r) <= b->r_max + 0.15 * past;
     }
     for (size_t p = 0; p < npx; p++) {
         if (!f[p])
@@ -268,10 +277,12 @@ static gls_status binarize(const gls_clip *m, unsigned thr, uint8_t *bin,
     blob_band band;
     const int have_band = band_of(bin, m->n, w, h, BLOB_MAIN, &band) ||
                           band_of(bin, m->n, w, h, BLOB_MAIN_ROUND, &band);
-    for (size_t k = 0; k < m->n; k++)
-        if (have_band)
-            info->dropped_px += join_in_band(bin + k * npx, w, h, &band, label,
-                                             label + npx, stats);
+    for (size_t k = 0; k < m->n && have_band; k++) {
+        const size_t d = join_in_band(bin + k * npx, w, h, &band, label,
+                                      label + npx, stats);
+        info->dropped_px += d;
+        info->dropped_frames += d > 0;
+    }
     free(label);
     free(stats);
     return GLS_OK;
@@ -645,20 +656,22 @@ static int plan_from_texts(gls_glottis *g, const char *const *texts,
 static gls_status check_values(const gls_clip *m, gls_glottis_masks_info *info,
                                gls_diag *diag)
 {
-    size_t grey = 0, on = 0;
-    const unsigned top = masks_levels(m, &grey, &on);
+    size_t grey = 0, on = 0, black = 0;
+    const unsigned top = masks_levels(m, &grey, &on, &black);
     info->grey_px = grey;
     if (top == 0) {
         gls_diag_set(diag, "the masks are empty in every frame (all %zu "
                      "frames black): no pixel marks a glottis", m->n);
         return GLS_ENODATA;
     }
-    if (grey > on) {
+    /* Two levels, black and the brightest, with fewer grey pixels than
+     * either (a glottis is a small part of the frame). */
+    if (grey > on || grey > black) {
         gls_diag_set(diag, "the masks are not binary: %zu of their pixels "
                      "are grey (between 1/16 and 15/16 of the brightest, %u) "
-                     "against %zu bright; a mask is black with the glottis "
-                     "white (or any non-zero value): is this the video?",
-                     grey, top, on);
+                     "against %zu bright and %zu black; a mask is black with "
+                     "the glottis white (or any non-zero value): is this the "
+                     "video?", grey, top, on, black);
         return GLS_EFORMAT;
     }
     const size_t total = m->n * m->width * m->height;
