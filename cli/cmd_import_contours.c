@@ -132,6 +132,10 @@ int cmd_import_contours(int argc, char **argv)
     if (st == GLS_OK)
         st = gls_traj_meta_set(t, "mm_per_px_source",
                                have_mm ? "given" : "assumed_default");
+    char seg[640];
+    snprintf(seg, sizeof seg, "external:%s", buf); /* the contours' file */
+    if (st == GLS_OK)
+        st = gls_traj_meta_set(t, "segmentation", seg);
     if (st != GLS_OK) {
         cli_error("import-contours: %s", gls_strerror(st));
         gls_traj_free(t);

@@ -273,6 +273,7 @@ static gls_status write_csv(const char *path, const simulate_args *a,
          a->quant_mm > 0.0 ? ", rounded to --quant" : "");
     LINE("fps_source=simulation (--fs)");
     LINE("left_side=the model's left fold");
+    LINE("segmentation=none (a simulation: no video)");
     LINE("theta=%s", theta_names[a->theta]);
     LINE("noise_mm=%.6g", a->noise_mm);
     LINE("quant_mm=%.6g", a->quant_mm);

@@ -380,7 +380,8 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
                 "kc_N_per_m": "%.6g" % p.kc_n_per_m,
                 "r_kg_per_s": "%.6g" % p.r1_kg_per_s,
                 "fps_source": "simulation (--fs)",
-                "left_side": "the model's left fold"}
+                "left_side": "the model's left fold",
+                "segmentation": "none (a simulation: no video)"}
         if schedule is None:
             meta.update(q="%.10g:%.10g" % _pair(q, "q"),
                         ps_cmH2O="%.10g:%.10g" % _pair(ps, "ps"), ramp=ramp,
