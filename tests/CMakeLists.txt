@@ -34,6 +34,7 @@ set_tests_properties(test_glottis_stability PROPERTIES SKIP_RETURN_CODE 77)
 gls_test(test_glottis_ref)
 set_tests_properties(test_glottis_ref PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 gls_test(test_glottis_draw)
+gls_test(test_glottis_masks)
 # The sampling kernels are private: the test sees src/.
 gls_test(test_glottis_sample)
 target_include_directories(test_glottis_sample PRIVATE ${CMAKE_SOURCE_DIR}/src)
