@@ -151,6 +151,10 @@ check "run: the trajectory from the masks" \
 check "run: summary.json carries the segmentation" \
   grep -q "\"segmentation\":[[:space:]]*\"external:$tmp/b/mk/p_%04d.png\"" "$tmp/run/v/invert.json"
 check "run: params.csv carries it" grep -q '^# segmentation=external:' "$tmp/run/v/params.csv"
+if command -v pdftotext >/dev/null; then
+  check "run: the report's recording table names the masks" \
+    grep -q "external:$tmp/b/mk/p_%04d.png" <(pdftotext "$tmp/run/v/report.pdf" - 2>/dev/null)
+fi
 printf 'path,fps,mm_per_px,masks\nv.mkv,4000,0.04,mk/p_%%04d.png\n' >"$tmp/b/bad.csv"
 expect_fail 2 "the header must be path,fps,mm_per_px,side" -- \
   "$bin" run --manifest "$tmp/b/bad.csv" --out "$tmp/run2"
