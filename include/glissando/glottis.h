@@ -185,6 +185,98 @@ gls_status gls_glottis_extract(const gls_clip *c,
                                const gls_glottis_options *o,
                                gls_glottis **out, gls_diag *diag);
 
+/* ---- segmentations made elsewhere -------------------------------------
+ * Per-frame glottis masks (a network's, OpenHSV's mask video, BAGLS's
+ * N_seg.png, glissando's own --mask) measured by the same clip-wide steps
+ * as gls_glottis_finish: the midline, the ends, the medial third, the
+ * edges and areas. */
+
+/* What gls_glottis_from_masks found in the masks. */
+typedef struct {
+    unsigned threshold;       /* a pixel at or above this is glottis: half
+                                 the masks' brightest value, plus one */
+    size_t mask_width, mask_height; /* the masks' own frame size (px) */
+    double scale;             /* video px per mask px (1: the same size) */
+    size_t empty_frames;      /* frames with no glottis pixel (closed) */
+    size_t multi_blob_frames; /* frames with several disconnected blobs:
+                                 the largest elongated one is the glottis,
+                                 with those whose centres lie along its
+                                 axis (the clip's: a glottis closed in its
+                                 middle), the others are left out */
+    size_t dropped_frames;    /* frames with blobs left out */
+    size_t dropped_px;        /* the pixels of the blobs left out */
+    size_t grey_px;           /* pixels between 1/16 and 15/16 of the
+                                 brightest (a lossy video's ringing) */
+    int subpixel_rows;        /* non-zero: glissando's own masks, measured
+                                 from the sub-pixel rows they carry (their
+                                 texts), which draw exactly their pixels */
+} gls_glottis_masks_info;
+
+/* Returns an info with every count 0 and scale 1. */
+gls_glottis_masks_info gls_glottis_masks_info_empty(void);
+
+/* The key under which glissando's own masks carry their sub-pixel rows
+ * (a PNG tEXt chunk per frame; gls_video_write_options.frame_text). */
+#define GLS_GLOTTIS_MASK_TEXT_KEY "glissando-rows"
+
+/* Returns the bytes (with the final NUL) that gls_glottis_mask_text
+ * needs for a finished measurement g. */
+size_t gls_glottis_mask_text_len(const gls_glottis *g);
+
+/* Writes into buf (cap bytes, at least gls_glottis_mask_text_len) the
+ * text that goes with frame k's mask (gls_glottis_mask): the sub-pixel
+ * rows of its segmentation, which the pixels of a mask have lost, so
+ * that gls_glottis_from_masks measures glissando's own masks exactly as
+ * the segmentation that drew them. Returns its length, 0 if cap is too
+ * small or k out of range. */
+size_t gls_glottis_mask_text(const gls_glottis *g, size_t k, char *buf,
+                             size_t cap);
+
+/* Measures the glottis from masks (frame k of masks is the glottis of
+ * frame k: 0 outside it, non-zero on it; a lossy video's values are cut
+ * at half the brightest) into a finished measurement in *out, as
+ * gls_glottis_extract does from a video; free it with gls_glottis_free.
+ * video (NULL: none) gives the frame size, which the masks must have or
+ * be a scaling of (distances are then in the video's pixels), and its
+ * frames for gls_glottis_kymogram; it must have masks->n frames and stay
+ * alive as long as *out. texts (NULL: none) holds each mask's text under
+ * GLS_GLOTTIS_MASK_TEXT_KEY (NULL where it has none): if every frame has
+ * glissando's, of consecutive frames, and they draw exactly the masks'
+ * pixels (masks the video's size), the rows are taken from them (see
+ * gls_glottis_mask_text); else from the pixels. Options o (NULL: defaults) as for
+ * gls_glottis_extract; the ROI and edge level do not apply. info (NULL
+ * allowed) says what was found. Returns GLS_OK; GLS_ENODATA if there are
+ * fewer than 2 frames or the masks are empty in every frame; GLS_EFORMAT
+ * if they are not binary (more grey pixels than bright ones: a video, not
+ * masks); GLS_ERANGE if their size or frame count does not match the
+ * video's, or for bad options; GLS_ENOMEM. diag says which, in one
+ * sentence (also GLS_EFORMAT for masks white in most pixels: inverted).
+ * The geometry's gap_ratio and contrast are NAN (the masks have
+ * no brightness). */
+gls_status gls_glottis_from_masks(const gls_clip *masks, const gls_clip *video,
+                                  const char *const *texts,
+                                  const gls_glottis_options *o,
+                                  gls_glottis_masks_info *info,
+                                  gls_glottis **out, gls_diag *diag);
+
+/* How two finished measurements of the same clip agree. */
+typedef struct {
+    size_t frames;            /* frames compared */
+    double area_r;            /* correlation of the glottal areas */
+    double left_median_px;    /* median |difference| of the left edges */
+    double right_median_px;   /* of the right edges */
+    double angle_deg;         /* between the midlines */
+    double centre_px;         /* the second's medial centre from the
+                                 first's midline between its ends */
+    double own_length_px;     /* the first's glottal length */
+} gls_glottis_agreement;
+
+/* Compares measurement ext (n frames) with own over own's frames offset
+ * to offset + n - 1, into *out. Returns GLS_OK; GLS_EINVAL if those
+ * frames are not all own's or ext has fewer than 2; GLS_ENOMEM. */
+gls_status gls_glottis_compare(const gls_glottis *own, const gls_glottis *ext,
+                               size_t offset, gls_glottis_agreement *out);
+
 #ifdef __cplusplus
 }
 #endif
