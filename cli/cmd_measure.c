@@ -11,6 +11,7 @@
 #include "glissando/measures.h"
 #include "glissando/output.h"
 #include "glissando/table.h"
+#include "glissando/traj.h"
 
 typedef struct {
     const char *input, *output, *summary, *column;
@@ -144,7 +145,8 @@ static int read_input(const measure_args *a, measure_input *in)
     gls_table *t = NULL;
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_status st = gls_table_read(a->input, names, req, c, &t, &diag);
+    gls_status st = gls_table_read_known(a->input, names, req, c,
+                                         gls_traj_known_columns, &t, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, NULL);
         return cli_exit_for(st);

@@ -99,6 +99,10 @@ gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # Issue 13's items (what users trip over), one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
+# What a new user meets: inputs, the package's safeguards, the README's
+# tour on a fresh clone, exit codes, temporaries and determinism.
+gls_cli_test(test_cli_newuser ${CMAKE_SOURCE_DIR} "${GLS_PYTHON}")
+set_tests_properties(test_cli_newuser PROPERTIES TIMEOUT 900)
 
 # Installation and the man pages (issue 15).
 gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)

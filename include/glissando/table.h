@@ -62,6 +62,24 @@ gls_status gls_table_read_fp(FILE *fp, const char *name,
                              const char *const *names, const int *required,
                              size_t ncols, gls_table **out, gls_diag *diag);
 
+/* As gls_table_read and gls_table_read_fp, and a header cell that is
+ * neither one of names nor one of known (a NULL-terminated list of the
+ * further columns the file may hold; NULL: none) but misspells one of
+ * names (another case, one letter changed, dropped, added or two
+ * swapped; two such slips in names of six letters or more) is an error
+ * naming the column and the name meant ("unknown column 'lfet_mm' (did
+ * you mean left_mm?)"): a misspelt column is never silently ignored.
+ * Other columns are counted, as gls_table_read does. */
+gls_status gls_table_read_known(const char *path, const char *const *names,
+                                const int *required, size_t ncols,
+                                const char *const *known, gls_table **out,
+                                gls_diag *diag);
+gls_status gls_table_read_fp_known(FILE *fp, const char *name,
+                                   const char *const *names,
+                                   const int *required, size_t ncols,
+                                   const char *const *known, gls_table **out,
+                                   gls_diag *diag);
+
 /* Frees t; NULL is allowed. */
 void gls_table_free(gls_table *t);
 

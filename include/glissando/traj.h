@@ -69,6 +69,12 @@ gls_status gls_traj_check(const gls_traj *t, gls_diag *diag);
  * (NULL-terminated): mm_per_px, mm_per_px_source, fps_source, left_side. */
 extern const char *const gls_traj_carried_keys[];
 
+/* The columns glissando writes in trajectory files (simulate, extract,
+ * import-contours, invert's fit), NULL-terminated: a reader's known list
+ * for gls_table_read_known, so that only a column near one of its names
+ * and none of these is taken for a misspelling. */
+extern const char *const gls_traj_known_columns[];
+
 /* Returns t's value of key, or "unknown (not stated in the recording)"
  * where t (which may be NULL) has none: what the outputs of an inversion
  * say of the recording's calibration, frame rate and side convention. */
@@ -77,7 +83,9 @@ const char *gls_traj_carried(const gls_traj *t, const char *key);
 /* Reads the trajectory CSV at path (SPEC §4) into *out: columns time_s
  * (required) and left_mm and/or right_mm (at least one) found by name in
  * any order, other columns ignored, '# key=value' metadata kept in file
- * order. Distances are converted to m. Checks: every cell of those columns
+ * order. Distances are converted to m. A header cell that misspells one
+ * of those names and is none of gls_traj_known_columns is an error
+ * (gls_table_read_known). Checks: every cell of those columns
  * a finite number, distances >= 0, at least 2 samples, time strictly
  * increasing and uniform (every step within GLS_TRAJ_JITTER_TOL of the mean
  * step). fs_hz is (n - 1) / (t[n-1] - t[0]); if the file has '# fs_hz=',

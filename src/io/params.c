@@ -411,8 +411,11 @@ gls_status gls_params_read(const char *path, gls_params **out,
     gls_params *p = calloc(1, sizeof *p);
     if (!p)
         return GLS_ENOMEM;
-    gls_status st = gls_table_read(path, names, required, GLS_PARAMS_COLUMNS,
-                                   &p->table, diag);
+    /* flags is text; a name near a column's but not one is a slip. */
+    static const char *const known[] = {"flags", NULL};
+    gls_status st = gls_table_read_known(path, names, required,
+                                         GLS_PARAMS_COLUMNS, known,
+                                         &p->table, diag);
     if (st != GLS_OK) {
         gls_params_free(p);
         return st;

@@ -1,6 +1,7 @@
 /* CSV tables with named columns (see glissando/table.h). */
 #include "glissando/table.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -77,6 +78,8 @@ typedef struct {
     size_t lineno;
     size_t rows_cap, line_cap, meta_cap[3];
     int have_header;
+    int check_near;            /* flag misspelt columns (gls_table_read_known) */
+    const char *const *known;  /* NULL-terminated further names, or NULL */
     gls_diag *diag;
 } table_reader;
 
@@ -236,6 +239,24 @@ gls_status gls_table_read(const char *path, const char *const *names,
     return st;
 }
 
+gls_status gls_table_read_known(const char *path, const char *const *names,
+                                const int *required, size_t ncols,
+                                const char *const *known, gls_table **out,
+                                gls_diag *diag)
+{
+    *out = NULL;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        gls_diag_at(diag, path, 0, 0, NULL);
+        gls_diag_set(diag, "cannot open: %s", strerror(errno));
+        return GLS_EIO;
+    }
+    const gls_status st = gls_table_read_fp_known(fp, path, names, required,
+                                                  ncols, known, out, diag);
+    fclose(fp);
+    return st;
+}
+
 /* Returns non-zero if every comma-separated cell of [s, s + len) reads as
  * a number: a first row of data where the header should be. */
 static int looks_numeric(const char *s, size_t len)
@@ -282,6 +303,66 @@ static void missing_column(gls_diag *diag, const char *path, size_t lineno,
     }
 }
 
+/* The optimal-string-alignment distance between a and b (one letter
+ * changed, dropped, added or two neighbours swapped each count 1),
+ * ignoring case; stops counting beyond 3. */
+static size_t near_distance(const char *a, size_t na, const char *b,
+                            size_t nb)
+{
+    enum { CAP = 64 };
+    if (na >= CAP || nb >= CAP)
+        return 3;
+    size_t d[CAP + 1][CAP + 1];
+    for (size_t i = 0; i <= na; i++)
+        d[i][0] = i;
+    for (size_t j = 0; j <= nb; j++)
+        d[0][j] = j;
+    for (size_t i = 1; i <= na; i++) {
+        for (size_t j = 1; j <= nb; j++) {
+            const int ca = tolower((unsigned char)a[i - 1]);
+            const int cb = tolower((unsigned char)b[j - 1]);
+            size_t v = d[i - 1][j - 1] + (ca != cb);
+            if (d[i - 1][j] + 1 < v)
+                v = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < v)
+                v = d[i][j - 1] + 1;
+            if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) &&
+                tolower((unsigned char)a[i - 2]) == cb &&
+                d[i - 2][j - 2] + 1 < v)
+                v = d[i - 2][j - 2] + 1;
+            d[i][j] = v;
+        }
+    }
+    return d[na][nb] > 3 ? 3 : d[na][nb];
+}
+
+/* Returns the asked-for name that the header cell [nb, ne) misspells
+ * (another case, or one letter off, two in names of six or more), or
+ * NULL when the cell is an asked-for or known name or near none. */
+static const char *misspelt(const table_reader *r, const char *nb,
+                            const char *ne)
+{
+    const size_t n = (size_t)(ne - nb);
+    if (r->known)
+        for (const char *const *k = r->known; *k; k++)
+            if (strlen(*k) == n && memcmp(*k, nb, n) == 0)
+                return NULL;
+    const char *best = NULL;
+    size_t best_d = 3;
+    for (size_t c = 0; c < r->ncols; c++) {
+        const size_t len = strlen(r->names[c]);
+        if (len == n && memcmp(r->names[c], nb, n) == 0)
+            return NULL;
+        const size_t d = near_distance(r->names[c], len, nb, n);
+        const size_t bar = len >= 6 ? 2 : 1;
+        if (d <= bar && (d < best_d || !best)) {
+            best = r->names[c];
+            best_d = d;
+        }
+    }
+    return best;
+}
+
 /* The header row s (len bytes; [b, e) trimmed): maps the file's columns
  * to the names asked for, and checks that the required ones are there. */
 static gls_status read_header(table_reader *r, const char *s, size_t len,
@@ -312,6 +393,13 @@ static gls_status read_header(table_reader *r, const char *s, size_t len,
             ne--;
         }
         r->map[f] = -1;
+        const char *near = r->check_near ? misspelt(r, nb, ne) : NULL;
+        if (near) {
+            gls_diag_at(r->diag, r->path, r->lineno, f + 1, NULL);
+            gls_diag_set(r->diag, "unknown column '%.*s' (did you mean %s?)",
+                         (int)(ne - nb), nb, near);
+            return GLS_EFORMAT;
+        }
         for (size_t c = 0; c < r->ncols; c++) {
             const char *name = r->names[c];
             if (strlen(name) != (size_t)(ne - nb) ||
@@ -480,9 +568,11 @@ static gls_status reader_run(table_reader *r, FILE *fp)
     return GLS_OK;
 }
 
-gls_status gls_table_read_fp(FILE *fp, const char *path,
-                             const char *const *names, const int *required,
-                             size_t ncols, gls_table **out, gls_diag *diag)
+static gls_status read_fp(FILE *fp, const char *path,
+                          const char *const *names, const int *required,
+                          size_t ncols, int check_near,
+                          const char *const *known, gls_table **out,
+                          gls_diag *diag)
 {
     *out = NULL;
     table_reader r;
@@ -493,6 +583,8 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
     r.ncols = ncols;
     r.nalloc = ncols ? ncols : 1;
     r.diag = diag;
+    r.check_near = check_near;
+    r.known = known;
     gls_status st = reader_start(&r);
     if (st == GLS_OK)
         st = reader_run(&r, fp);
@@ -509,4 +601,20 @@ gls_status gls_table_read_fp(FILE *fp, const char *path,
     }
     *out = r.t;
     return GLS_OK;
+}
+
+gls_status gls_table_read_fp(FILE *fp, const char *path,
+                             const char *const *names, const int *required,
+                             size_t ncols, gls_table **out, gls_diag *diag)
+{
+    return read_fp(fp, path, names, required, ncols, 0, NULL, out, diag);
+}
+
+gls_status gls_table_read_fp_known(FILE *fp, const char *path,
+                                   const char *const *names,
+                                   const int *required, size_t ncols,
+                                   const char *const *known, gls_table **out,
+                                   gls_diag *diag)
+{
+    return read_fp(fp, path, names, required, ncols, 1, known, out, diag);
 }

@@ -16,6 +16,16 @@
 enum { COL_TIME = 0, COL_LEFT = 1, COL_RIGHT = 2, COL_LENGTH = 3, NCOLS = 4 };
 static const char *const col_names[NCOLS] = {"time_s", "left_mm", "right_mm",
                                              "glottal_length_mm"};
+const char *const gls_traj_known_columns[] = {
+    "time_s", "left_mm", "right_mm", "glottal_length_mm",
+    "left_lower_mm", "right_lower_mm", "left_upper_mm", "right_upper_mm",
+    "area1_mm2", "area2_mm2", "glottal_area_mm2", "flow_ml_per_s", "Q",
+    "ps_cmH2O", "q_asym", "left_area_mm2", "right_area_mm2",
+    "midline_offset_mm", "left_px", "right_px", "glottal_area_px2",
+    "left_area_px2", "right_area_px2", "glottal_length_px",
+    "midline_offset_px", "glottal_area_left_mm2", "glottal_area_right_mm2",
+    "exp_mm", "model_mm", "exp_left_mm", "model_left_mm", "exp_right_mm",
+    "model_right_mm", NULL};
 
 gls_status gls_traj_alloc(gls_traj **out, size_t n, double fs_hz,
                           int has_left, int has_right)
@@ -329,7 +339,8 @@ gls_status gls_traj_read_fp(FILE *fp, const char *name, gls_traj **out,
     *out = NULL;
     gls_table *tb = NULL;
     gls_status st =
-        gls_table_read_fp(fp, name, col_names, required, NCOLS, &tb, diag);
+        gls_table_read_fp_known(fp, name, col_names, required, NCOLS,
+                                gls_traj_known_columns, &tb, diag);
     if (st != GLS_OK)
         return st;
     st = from_table(tb, name, out, diag);
@@ -343,7 +354,8 @@ gls_status gls_traj_read(const char *path, gls_traj **out, gls_diag *diag)
     *out = NULL;
     gls_table *tb = NULL;
     gls_status st =
-        gls_table_read(path, col_names, required, NCOLS, &tb, diag);
+        gls_table_read_known(path, col_names, required, NCOLS, gls_traj_known_columns,
+                             &tb, diag);
     if (st != GLS_OK)
         return st;
     st = from_table(tb, path, out, diag);

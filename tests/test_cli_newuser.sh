@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# What a new user meets: inputs that are not what they seem, the Python
+# package's and the library's safeguards, the README's tour, and what a
+# reliability attack found (exit codes, temporaries, determinism). Each
+# item_NAME checks one behaviour against what a careful user expects.
+# Usage: test_cli_newuser.sh GLISSANDO SOURCE_DIR [PYTHON] [ITEM...]
+#   (items: names below; default all)
+set -u
+bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+src="$(cd "$2" && pwd)"
+py="${3:-python3}"
+shift $(( $# < 3 ? $# : 3 ))
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL $*"; }
+# rc_is WANT NAME CMD...: runs CMD (stdout to $tmp/out, stderr to
+# $tmp/err), wants exit WANT.
+rc_is() {
+  local want="$1" name="$2"; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then ok "$name: exit $rc: $(head -n 1 "$tmp/err" | head -c 200)"
+  else bad "$name: exit $rc (want $want): $(head -n 2 "$tmp/err" | head -c 300)"; fi
+}
+# err_has NAME PATTERN: the last command's stderr is one line matching
+# PATTERN (grep -E).
+err_has() {
+  if [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -Eq -- "$2" "$tmp/err"; then ok "$1"
+  else bad "$1: stderr: $(head -c 400 "$tmp/err")"; fi
+}
+cd "$tmp" || exit 1
+"$bin" simulate --duration 0.1 --fs 4000 --q 1:1.3 --ps 8:9 -o rec.csv 2>/dev/null
+
+# A misspelt column is an error naming the name meant; other columns are
+# still ignored.
+item_columns() {
+  sed 's/^time_s,left_mm,right_mm/time_s,lfet_mm,right_mm/' rec.csv >typo.csv
+  rc_is 1 "invert, header lfet_mm" "$bin" invert typo.csv -o p.csv
+  err_has "invert names the column and the name meant" "typo.csv:[0-9]+:2: unknown column 'lfet_mm' \(did you mean left_mm\?\)"
+  [ ! -e p.csv ] && ok "invert wrote nothing" || bad "invert wrote p.csv"
+  rc_is 1 "measure, header lfet_mm" "$bin" measure typo.csv -o m.csv
+  err_has "measure names the column" "did you mean left_mm\?"
+  rc_is 1 "analyze, header lfet_mm" "$bin" analyze typo.csv -o f.csv
+  sed 's/^time_s,left_mm,right_mm/Time_s,left_mm,right_mm/' rec.csv >case.csv
+  rc_is 1 "analyze, header Time_s" "$bin" analyze case.csv -o f.csv
+  err_has "another case is a slip too" "did you mean time_s\?"
+  sed 's/^time_s,left_mm,right_mm/time_s,left_mm,right_mm,frame_no/; /^[0-9]/s/$/,1/' rec.csv >extra.csv
+  rc_is 0 "a column of the user's own is still ignored" "$bin" analyze extra.csv -o f.csv
+  "$bin" invert rec.csv -o params.csv 2>/dev/null
+  sed 's/^time_s,f0_exp_hz,/time_s,f0_exp_Hz,/' params.csv >ptypo.csv
+  rc_is 1 "plot --params, header f0_exp_Hz" "$bin" plot --params ptypo.csv --out pf
+  err_has "plot names the column" "did you mean f0_exp_hz\?"
+}
+
+items="${*:-columns}"
+for i in $items; do "item_$i"; done
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
