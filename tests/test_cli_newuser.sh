@@ -54,7 +54,29 @@ item_columns() {
   err_has "plot names the column" "did you mean f0_exp_hz\?"
 }
 
-items="${*:-columns}"
+# scripts/test.sh ends with each skipped test's reason (CTest itself says
+# "Skipped" alone): a small CTest project with two skipping tests.
+item_skips() {
+  mkdir -p ct && cat >ct/CTestTestfile.cmake <<'CT'
+add_test(real_egg "bash" "-c" "echo 'ok   one'; echo 'skip real EGG: /x not found'; exit 77")
+add_test(fine "bash" "-c" "echo fine")
+add_test(no_numpy "bash" "-c" "echo first; echo 'python3 lacks numpy'; exit 77")
+set_tests_properties(real_egg no_numpy PROPERTIES SKIP_RETURN_CODE 77)
+CT
+  local run
+  run=$(grep -o 'ctest --[^"]*' "$src/scripts/test.sh" | head -n 1 | sed 's/ -j$//')
+  (cd ct && eval "$run" >/dev/null 2>&1)
+  local shown
+  shown=$(cd ct && bash "$src/scripts/skipped.sh" skipped.xml 2>&1)
+  if grep -q "real_egg: skip real EGG: /x not found" <<<"$shown" &&
+     grep -q "no_numpy: python3 lacks numpy" <<<"$shown" && ! grep -q fine <<<"$shown"; then
+    ok "each skipped test with its reason: $(tr '\n' ' ' <<<"$shown")"
+  else bad "skipped tests' reasons: [$shown] (ctest line: $run)"; fi
+  grep -q 'scripts/skipped.sh build/skipped.xml' "$src/scripts/test.sh" &&
+    ok "test.sh prints them after CTest" || bad "test.sh does not print the reasons"
+}
+
+items="${*:-columns skips}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
