@@ -397,13 +397,10 @@ int cmd_extract(int argc, char **argv)
             gls_clip_free(c);
             return CLI_DATA;
         }
-        if (fps < 1000.0)
-            fprintf(stderr, "glissando: warning: %s: the container states %g "
-                    "fps, too slow for high-speed video of the vocal folds "
-                    "(1000 fps or more; cameras often store a nominal rate): "
-                    "the times assume it; give --fps HZ, the camera's "
-                    "recording rate\n", a.video, fps);
     }
+    /* Said once the clip is extracted: a run that fails prints its one
+     * error line alone. */
+    const int slow_container = !a.have_fps && fps < 1000.0;
     gls_glottis *g = NULL;
     st = gls_glottis_extract(c, &go, &g, &diag);
     if (st != GLS_OK) {
@@ -462,6 +459,12 @@ int cmd_extract(int argc, char **argv)
     if (rc == CLI_OK && (a.pvg || a.pvg_plot))
         rc = write_pvg(&a, fps, g);
     if (rc == CLI_OK) {
+        if (slow_container)
+            fprintf(stderr, "glissando: warning: %s: the container states %g "
+                    "fps, too slow for high-speed video of the vocal folds "
+                    "(1000 fps or more; cameras often store a nominal rate): "
+                    "the times assume it; give --fps HZ, the camera's "
+                    "recording rate\n", a.video, fps);
         const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
         warn_quality(geo, c->n);
         printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps (%s)",

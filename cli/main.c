@@ -129,8 +129,11 @@ int main(int argc, char **argv)
     gls_video_log_capture();
     if (argc < 2) {
         /* As git: the overview where it can be read or paged, and the exit
-         * status of a usage error. */
+         * status of a usage error, with one line on stderr that says so
+         * where only stderr is seen (a script's log). */
         print_overview(stdout);
+        cli_error("no command given; 'glissando help COMMAND' prints a "
+                  "command's options");
         return CLI_USAGE;
     }
     const char *name = argv[1];

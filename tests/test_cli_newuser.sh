@@ -76,7 +76,31 @@ CT
     ok "test.sh prints them after CTest" || bad "test.sh does not print the reasons"
 }
 
-items="${*:-columns skips}"
+# An option's value out of range is usage (exit 2); no command at all says
+# on stderr how to get help; a failing extract prints one line, not a rate
+# warning before its error.
+item_exits() {
+  rc_is 2 "no command" "$bin"
+  err_has "no command: how to get help, on stderr" "^glissando: .*glissando help"
+  rc_is 2 "invert --fmin 1e-300" "$bin" invert rec.csv -o p.csv --fmin 1e-300
+  err_has "invert --fmin 1e-300: one line" "fmin 1e-300 Hz"
+  rc_is 2 "analyze --fmin 0.001" "$bin" analyze rec.csv -o f.csv --fmin 0.001
+  # An AVI whose header states a rate of 0 (FFmpeg then assumes 25 fps),
+  # of frames where no glottis can be found.
+  "$bin" render rec.csv -o r64.avi --size 64x64 --length 40 >/dev/null 2>&1
+  "$py" - <<'PY'
+import struct
+b = bytearray(open("r64.avi", "rb").read())
+struct.pack_into("<I", b, b.find(b"avih") + 8, 0)
+j = b.find(b"strh")
+struct.pack_into("<II", b, j + 28, 0, 0)
+open("r0.avi", "wb").write(b)
+PY
+  rc_is 1 "extract of a 0 fps AVI without a glottis" "$bin" extract r0.avi -o e0.csv
+  err_has "one error line" "no glottis found"
+}
+
+items="${*:-columns skips exits}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -61,9 +61,14 @@ typedef struct {
  * the glottal midline sampled at 2 to 20 kHz, f0 80 to 1000 Hz). */
 gls_signal_options gls_signal_default_options(void);
 
+/* The lowest fmin_hz taken: below any voice's f0, and low enough that
+ * no sampling rate up to 1e7 Hz makes a period of fmin too long. */
+#define GLS_SIGNAL_FMIN_LOWEST_HZ 10.0
+
 /* Returns GLS_OK if p's settings are usable at some sampling rate (f0
- * range, window, hop, levels), else GLS_ERANGE with diag saying which:
- * the checks of gls_signal_alloc that do not depend on the data. */
+ * range from GLS_SIGNAL_FMIN_LOWEST_HZ, window, hop, levels), else
+ * GLS_ERANGE with diag saying which: the checks of gls_signal_alloc that
+ * do not depend on the data. */
 gls_status gls_signal_options_check(const gls_signal_options *p, gls_diag *diag);
 
 typedef struct gls_signal_workspace gls_signal_workspace;

@@ -52,6 +52,14 @@ gls_status gls_signal_options_check(const gls_signal_options *p, gls_diag *diag)
         gls_diag_set(diag, "fmin %g Hz must be > 0", p->fmin_hz);
         return GLS_ERANGE;
     }
+    /* No voice (nor EGG) has f0 below 10 Hz; at the largest rate taken,
+     * 1e7 Hz, a period of 10 Hz spans the 1e6 samples that bound the
+     * analysis, so no rate fails an fmin that passed here. */
+    if (p->fmin_hz < GLS_SIGNAL_FMIN_LOWEST_HZ) {
+        gls_diag_set(diag, "fmin %g Hz is below %g Hz, lower than any voice's "
+                     "f0", p->fmin_hz, GLS_SIGNAL_FMIN_LOWEST_HZ);
+        return GLS_ERANGE;
+    }
     if (!isfinite(p->fmax_hz) || !(p->fmax_hz > p->fmin_hz * 1.05)) {
         gls_diag_set(diag, "fmax %g Hz must exceed fmin %g Hz by 5 %%",
                      p->fmax_hz, p->fmin_hz);
