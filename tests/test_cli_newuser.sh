@@ -100,7 +100,35 @@ PY
   err_has "one error line" "no glottis found"
 }
 
-items="${*:-columns skips exits}"
+# The same input and options give the same bytes: render's containers
+# (no random segment UID, no date of writing) and the figures' PDFs (no
+# creation date, or SOURCE_DATE_EPOCH's).
+item_same() {
+  local f i ext
+  for i in 1 2; do
+    for ext in mkv mp4 avi; do
+      "$bin" render rec.csv -o "same$i.$ext" --size 128x128 --length 80 >/dev/null 2>&1
+    done
+    rm -rf "fig$i"
+    "$bin" invert rec.csv -o "p$i.csv" --plot "fig$i" >/dev/null 2>&1
+    sleep 1
+  done
+  for ext in mkv mp4 avi; do
+    cmp -s "same1.$ext" "same2.$ext" && ok "render .$ext twice: the same bytes" ||
+      bad "render .$ext twice: the files differ"
+  done
+  local differ=""
+  for f in fig1/*; do cmp -s "$f" "fig2/${f#fig1/}" || differ="$differ ${f#fig1/}"; done
+  [ -z "$differ" ] && ls fig1/*.pdf >/dev/null 2>&1 && ok "invert --plot twice: the same figures" ||
+    bad "invert --plot twice: differ:$differ"
+  rc_is 0 "the bit-exact Matroska still reads back" "$bin" extract same1.mkv --fps 4000 -o same.csv
+  rm -rf figd
+  SOURCE_DATE_EPOCH=1700000000 "$bin" invert rec.csv -o pd.csv --plot figd >/dev/null 2>&1
+  grep -aq "CreationDate (D\{0,1\}:\{0,1\}20231114" figd/*.pdf && ok "SOURCE_DATE_EPOCH dates the figures" ||
+    bad "SOURCE_DATE_EPOCH does not date the figures"
+}
+
+items="${*:-columns skips exits same}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -258,6 +258,8 @@ static gls_status open_encoder(writer *w, double fps)
     ec->time_base = av_inv_q(w->rate);
     ec->framerate = w->rate;
     ec->thread_count = 1;
+    /* The same frames give the same bytes: no encoder version strings. */
+    ec->flags |= AV_CODEC_FLAG_BITEXACT;
     ec->gop_size = 12;
     ec->max_b_frames = 0;
     if (w->oc->oformat->flags & AVFMT_GLOBALHEADER)
@@ -304,6 +306,10 @@ static gls_status open_muxer(writer *w, double fps, double *fps_stored)
     if (ret < 0)
         return FAIL(w, GLS_EIO, "cannot write output: %s",
                     gls_ff_err(ret, eb, sizeof eb));
+    /* FFmpeg's -fflags +bitexact: no muxer version, no random segment
+     * UID, no date of writing (Matroska's DateUTC, MP4's creation time),
+     * so that the same trajectory and options give the same file. */
+    w->oc->flags |= AVFMT_FLAG_BITEXACT;
     AVDictionary *mopts = NULL;
     if (w->nofile && !w->sequence)
         av_dict_set(&mopts, "update", "1", 0);

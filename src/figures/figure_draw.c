@@ -511,10 +511,13 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
                                            f->title);
         cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATOR,
                                        "glissando");
+        /* SOURCE_DATE_EPOCH's date, else none: the time of drawing says
+         * nothing of the data, and the same data give the same bytes
+         * (cairo takes an empty date as none). */
         char date[32];
-        if (gls_source_date(date, sizeof date))
-            cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_CREATE_DATE,
-                                           date);
+        cairo_pdf_surface_set_metadata(
+            surf, CAIRO_PDF_METADATA_CREATE_DATE,
+            gls_source_date(date, sizeof date) ? date : "");
         if (f->caption)
             cairo_pdf_surface_set_metadata(surf, CAIRO_PDF_METADATA_SUBJECT,
                                            f->caption);
