@@ -128,7 +128,44 @@ item_same() {
     bad "SOURCE_DATE_EPOCH does not date the figures"
 }
 
-items="${*:-columns skips exits same}"
+# SIGKILL (no handler sees it) leaves a temporary; the next glissando
+# that writes in that folder removes it, and never a running one's.
+# wait_for GLOB: up to 60 s for a file matching GLOB in the folder.
+wait_for() {
+  local _
+  for _ in $(seq 1 600); do compgen -G "$1" >/dev/null && return 0; sleep 0.1; done
+  return 1
+}
+item_killed() {
+  mkdir -p k && cd k || return
+  "$bin" simulate --duration 30 -o s.csv 2>/dev/null &
+  local pid=$!
+  wait_for 's.csv.tmp-*' && kill -KILL "$pid"
+  wait "$pid" 2>/dev/null
+  compgen -G 's.csv.tmp-*' >/dev/null && ok "simulate killed: its temporary is there" ||
+    bad "simulate killed: no temporary seen"
+  "$bin" simulate --duration 5 --fs 4000 -o long.csv 2>/dev/null
+  "$bin" render long.csv -o long.mkv >/dev/null 2>&1 &
+  local running=$!
+  wait_for 'long.mkv.tmp-*'
+  "$bin" render ../rec.csv -o r.mkv --size 128x128 --length 80 >/dev/null 2>&1 &
+  local rpid=$!
+  wait_for 'r.mkv.tmp-*' && kill -KILL "$rpid"
+  wait "$rpid" 2>/dev/null
+  "$bin" simulate --duration 0.05 -o next.csv 2>/dev/null
+  compgen -G 's.csv.tmp-*' >/dev/null && bad "the next write left simulate's temporary" ||
+    ok "the next write removed the killed simulate's temporary"
+  compgen -G 'r.mkv.tmp-*' >/dev/null && bad "the next write left render's temporary" ||
+    ok "the next write removed the killed render's temporary"
+  compgen -G 'long.mkv.tmp-*' >/dev/null && ok "a running render's temporary stays" ||
+    bad "a running render's temporary was removed"
+  kill -TERM "$running"
+  wait "$running" 2>/dev/null
+  [ -z "$(ls -A | grep 'tmp-')" ] && ok "nothing left" || bad "left: $(ls -A | tr '\n' ' ')"
+  cd ..
+}
+
+items="${*:-columns skips exits same killed}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -65,6 +65,17 @@ void gls_output_remove_temporaries(void);
  * forgets it (after it was renamed), or gls_output_temporary_drop(tmpl),
  * which removes the file first and then forgets it. */
 int gls_output_temporary_make(char *tmpl);
+
+/* Writes into buf (cap bytes) the template of a temporary for path:
+ * path.tmp-PID-XXXXXX beside it, or .gls-tmp-PID-XXXXXX in its folder
+ * where that name would be too long, PID the process's id. Returns 0, or
+ * -1 if cap is too small (path's length + 48 always suffices). Before a
+ * temporary is made from such a template, gls_output_temporary_make and
+ * gls_output_temporary_dir_make remove the temporaries that processes no
+ * longer running (killed by SIGKILL, which no handler sees) left in the
+ * same folder, so that a killed run's leftovers last until the next
+ * write there. */
+int gls_output_temporary_name(char *buf, size_t cap, const char *path);
 void gls_output_temporary_remove(const char *tmp_path);
 void gls_output_temporary_drop(const char *tmp_path);
 

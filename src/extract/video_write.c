@@ -157,10 +157,11 @@ static gls_status make_target(writer *w)
 {
     const size_t n = strlen(w->path);
     if (!w->sequence) {
-        w->tmp = malloc(n + 16);
+        w->tmp = malloc(n + 48);
         if (!w->tmp)
             return GLS_ENOMEM;
-        snprintf(w->tmp, n + 16, "%s.tmp-XXXXXX", w->path);
+        if (gls_output_temporary_name(w->tmp, n + 48, w->path) != 0)
+            return FAIL(w, GLS_ERANGE, "the output's name is too long");
         const int fd = gls_output_temporary_make(w->tmp);
         if (fd < 0) {
             free(w->tmp);
@@ -177,26 +178,26 @@ static gls_status make_target(writer *w)
         w->tmp_made = 1; /* removed on SIGINT/SIGTERM */
         return GLS_OK;
     }
-    w->tmp = malloc(n + 32);
+    w->tmp = malloc(n + 64);
     if (!w->tmp)
         return GLS_ENOMEM;
-    if (image_name(w->tmp, n + 32, w->path, 1))
+    if (image_name(w->tmp, n + 64, w->path, 1))
         return FAIL(w, GLS_ERANGE, "an image sequence's name needs one "
                     "frame number, such as frame_%%04d.png");
     const char *slash = strrchr(w->path, '/');
     const size_t dlen = slash ? (size_t)(slash - w->path) + 1 : 0;
-    w->tmp_dir = malloc(dlen + 24);
+    w->tmp_dir = malloc(dlen + 48);
     if (!w->tmp_dir)
         return GLS_ENOMEM;
-    snprintf(w->tmp_dir, dlen + 24, "%.*s.gls-tmp-XXXXXX", (int)dlen,
-             w->path);
+    snprintf(w->tmp_dir, dlen + 48, "%.*s.gls-tmp-%ld-XXXXXX", (int)dlen,
+             w->path, (long)getpid());
     if (!gls_output_temporary_dir_make(w->tmp_dir)) {
         free(w->tmp_dir);
         w->tmp_dir = NULL;
         return FAIL(w, GLS_EIO, "cannot create output: %s", strerror(errno));
     }
     w->tmp_made = 1; /* removed on SIGINT/SIGTERM */
-    snprintf(w->tmp, n + 32, "%s/%s", w->tmp_dir, w->path + dlen);
+    snprintf(w->tmp, n + 64, "%s/%s", w->tmp_dir, w->path + dlen);
     return GLS_OK;
 }
 

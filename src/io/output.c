@@ -2,11 +2,13 @@
 #include "glissando/output.h"
 
 #include <errno.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -46,8 +48,90 @@ static void add_slot(char *_Atomic *slots, size_t n, char *p)
     }
 }
 
+static void remove_folder(const char *dir);
+
+/* The process id in a temporary's name NAME.tmp-PID-XXXXXX (or
+ * .gls-tmp-PID-XXXXXX), or 0 if name is not one of glissando's. */
+static long temporary_owner(const char *name)
+{
+    const size_t n = strlen(name);
+    if (n < 14 || name[n - 7] != '-')
+        return 0;
+    const char *end = name + n - 7, *p = end;
+    while (p > name && p[-1] >= '0' && p[-1] <= '9')
+        p--;
+    if (p == end || end - p > 18 || p - name < 5 ||
+        memcmp(p - 4, "tmp-", 4) != 0 || (p[-5] != '.' && p[-5] != '-'))
+        return 0;
+    long pid = 0;
+    for (const char *c = p; c < end; c++)
+        pid = pid * 10 + (*c - '0');
+    return pid;
+}
+
+/* Removes the temporaries that a glissando process which no longer runs
+ * (killed by SIGKILL, or the machine stopped) left in the folder of
+ * tmpl: whoever writes there next cleans up. A process that still runs
+ * (or that cannot be asked: another user's) keeps its own. */
+static void remove_stale(const char *tmpl)
+{
+    const char *slash = strrchr(tmpl, '/');
+    char dir[PATH_MAX];
+    if (slash) {
+        const size_t len = (size_t)(slash - tmpl);
+        if (len + 1 >= sizeof dir)
+            return;
+        memcpy(dir, tmpl, len);
+        dir[len] = '\0';
+        if (len == 0)
+            strcpy(dir, "/");
+    } else {
+        strcpy(dir, ".");
+    }
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    const long self = (long)getpid();
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        const long pid = temporary_owner(e->d_name);
+        if (pid <= 0 || pid == self || pid > INT_MAX ||
+            kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+            continue;
+        char path[PATH_MAX];
+        if (snprintf(path, sizeof path, "%s/%s", dir, e->d_name) >=
+            (int)sizeof path)
+            continue;
+        struct stat sb;
+        if (lstat(path, &sb) != 0)
+            continue;
+        if (S_ISDIR(sb.st_mode))
+            remove_folder(path);
+        else if (S_ISREG(sb.st_mode))
+            (void)unlink(path);
+    }
+    closedir(d);
+}
+
+int gls_output_temporary_name(char *buf, size_t cap, const char *path)
+{
+    const size_t n = strlen(path);
+    const char *slash = strrchr(path, '/');
+    const size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;
+    const long pid = (long)getpid();
+    int w;
+    /* ".tmp-" PID "-XXXXXX": at most 5 + 20 + 7 letters added. */
+    if (n - dir_len + 32 <= NAME_MAX)
+        w = snprintf(buf, cap, "%s.tmp-%ld-XXXXXX", path, pid);
+    else
+        w = snprintf(buf, cap, "%.*s.gls-tmp-%ld-XXXXXX", (int)dir_len, path,
+                     pid);
+    return w < 0 || (size_t)w >= cap ? -1 : 0;
+}
+
 int gls_output_temporary_make(char *tmpl)
 {
+    remove_stale(tmpl);
     sigset_t old;
     hold_signals(&old);
     const int fd = mkstemp(tmpl);
@@ -84,6 +168,7 @@ static char *_Atomic temp_dirs[MAX_TEMP_DIRS];
 
 char *gls_output_temporary_dir_make(char *tmpl)
 {
+    remove_stale(tmpl);
     sigset_t old;
     hold_signals(&old);
     char *dir = mkdtemp(tmpl);
@@ -198,21 +283,16 @@ gls_status gls_output_release(int commit, gls_diag *diag)
     return st;
 }
 
-/* The temporary's name for path: path.tmp-XXXXXX beside it, or, where that
- * would exceed the file system's name length, .gls-tmp-XXXXXX in its
- * folder. NULL when out of memory. */
+/* The temporary's name for path (gls_output_temporary_name). NULL when
+ * out of memory. */
 static char *temporary_name(const char *path)
 {
-    const size_t n = strlen(path);
-    const char *slash = strrchr(path, '/');
-    const size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;
-    char *tmp = malloc(n + 24);
-    if (!tmp)
-        return NULL;
-    if (n - dir_len + 11 <= NAME_MAX)
-        snprintf(tmp, n + 24, "%s.tmp-XXXXXX", path);
-    else
-        snprintf(tmp, n + 24, "%.*s.gls-tmp-XXXXXX", (int)dir_len, path);
+    const size_t cap = strlen(path) + 48;
+    char *tmp = malloc(cap);
+    if (tmp && gls_output_temporary_name(tmp, cap, path) != 0) {
+        free(tmp);
+        tmp = NULL;
+    }
     return tmp;
 }
 
