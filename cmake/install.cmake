@@ -95,3 +95,39 @@ file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/python_install/_config.py
 install(FILES ${GLS_PYTHON_SOURCES}
               ${CMAKE_CURRENT_BINARY_DIR}/python_install/_config.py
         DESTINATION ${GLS_PYTHON_DIR}/glissando)
+
+# The dynamic linker's cache: a library new in one of its folders
+# (/usr/local/lib) is found by programs only once ldconfig has run. So an
+# install to /usr/local or /usr runs it: on the machine (as root), or in
+# DESTDIR's own root where that has a linker configuration (`ldconfig -r
+# DESTDIR`: a fresh root, an image). Another prefix is not the linker's
+# to search: the install says how programs find the library there.
+install(CODE "set(gls_libdir_rel \"${CMAKE_INSTALL_LIBDIR}\")")
+install(CODE [[
+  set(gls_root "$ENV{DESTDIR}")
+  set(gls_libdir "${CMAKE_INSTALL_PREFIX}/${gls_libdir_rel}")
+  find_program(gls_ldconfig ldconfig PATHS /sbin /usr/sbin NO_CACHE)
+  set(gls_found FALSE)
+  if(gls_ldconfig AND CMAKE_INSTALL_PREFIX MATCHES "^/usr(/local)?/?$"
+     AND EXISTS "${gls_root}/etc/ld.so.conf")
+    if(gls_root)
+      execute_process(COMMAND "${gls_ldconfig}" -r "${gls_root}"
+                      OUTPUT_QUIET ERROR_QUIET)
+    else()
+      execute_process(COMMAND "${gls_ldconfig}" OUTPUT_QUIET ERROR_QUIET)
+    endif()
+    execute_process(COMMAND "${gls_ldconfig}" -p -C "${gls_root}/etc/ld.so.cache"
+                    OUTPUT_VARIABLE gls_cache ERROR_QUIET)
+    string(FIND "${gls_cache}" "${gls_libdir}/libglissando.so" gls_at)
+    if(NOT gls_at EQUAL -1)
+      set(gls_found TRUE)
+      message(STATUS "ldconfig: programs find ${gls_libdir}/libglissando.so")
+    endif()
+  endif()
+  if(NOT gls_found)
+    message(STATUS "libglissando.so is in ${gls_libdir}, where the dynamic "
+            "linker may not look: run ldconfig as root if that folder is in "
+            "/etc/ld.so.conf, else link programs with "
+            "-Wl,-rpath,${gls_libdir} or set LD_LIBRARY_PATH")
+  endif()
+]])

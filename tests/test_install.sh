@@ -6,7 +6,9 @@
 # `pkg-config --cflags --libs glissando` and through find_package(glissando)
 # runs against the installed library and gives the standard set's f0 as
 # the installed program does (simulate, then analyze: the mean f0 of the
-# voiced frames) and as SPEC says (135.8 Hz, within 0.3 %).
+# voiced frames) and as SPEC says (135.8 Hz, within 0.3 %); examples/c's
+# program built by its own line, and in a fresh root's /usr/local without
+# an rpath (the install runs ldconfig there).
 bin="$1" build="$2" src="$3" cc="${4:-cc}" cflags="${5:-}"
 . "$(dirname "$0")/lib.sh"
 
@@ -82,5 +84,57 @@ if cmake -S "$src/tests/install" -B "$tmp/pkg" -DCMAKE_PREFIX_PATH="$prefix" \
   check "find_package(glissando): the same f0 ($cmake_f0 Hz)" test "$cmake_f0" = "$lib_f0"
 else
   bad "find_package(glissando): $(tail -5 "$tmp/cmake.log")"
+fi
+
+# examples/c/glide.c, the README's first program, built by its own line
+# against the installed prefix.
+# shellcheck disable=SC2086
+if (cd "$src/examples/c" && "$cc" $cflags glide.c $(pkg-config --cflags --libs glissando) \
+      -Wl,-rpath,"$prefix/$libdir" -o "$tmp/glide") 2>"$tmp/err" &&
+   "$tmp/glide" >"$tmp/glide.out" 2>"$tmp/err"; then
+  ok "examples/c/glide.c builds by its line and runs: $(cat "$tmp/glide.out")"
+else
+  bad "examples/c/glide.c: $(head -c 400 "$tmp/err")"
+fi
+
+# A fresh root: the Debian libraries the program needs and the machine's
+# linker configuration, glissando installed into its /usr/local with
+# DESTDIR, then examples/c/glide built without an rpath must start there
+# (the install ran ldconfig for that root).
+root="$tmp/root"
+mkdir -p "$root/etc"
+cp -r /etc/ld.so.conf /etc/ld.so.conf.d "$root/etc/" 2>/dev/null
+if [ -n "$cflags" ]; then
+  echo "skip the fresh root: a sanitizer build's program needs the sanitizer runtime there too (the plain build runs it)"
+  skipped=$((skipped + 1))
+elif ! DESTDIR="$root" cmake --install "$build" --prefix /usr/local >"$tmp/root.log" 2>&1; then
+  bad "DESTDIR=$root cmake --install --prefix /usr/local: $(tail -3 "$tmp/root.log")"
+else
+  rlib=$(sed -n 's/^libdir=${prefix}\///p' "$root/usr/local/$libdir/pkgconfig/glissando.pc")
+  rlib=${rlib:-$libdir}
+  # shellcheck disable=SC2086
+  (cd "$src/examples/c" && "$cc" glide.c \
+     $(PKG_CONFIG_PATH="$root/usr/local/$rlib/pkgconfig" pkg-config --cflags --libs glissando) \
+     -o "$root/usr/local/bin/glide") 2>"$tmp/err" || bad "glide in the fresh root: $(cat "$tmp/err")"
+  # The Debian libraries libglissando and glide need (ldd resolves them on
+  # this machine), copied to the same places, and the loader.
+  for f in $( (ldd "$root/usr/local/$rlib/libglissando.so"; ldd "$root/usr/local/bin/glide") |
+              sed -n 's/.*=> \(\/[^ ]*\) .*/\1/p; s/^[[:space:]]*\(\/[^ ]*\) (.*/\1/p' | sort -u); do
+    case "$f" in "$root"/*) continue ;; esac
+    mkdir -p "$root$(dirname "$f")" && cp -L "$f" "$root$f"
+  done
+  if chroot "$root" /usr/local/bin/glide >"$tmp/glide.out" 2>"$tmp/err"; then
+    ok "installed to /usr/local of a fresh root, glide starts there without an rpath: $(cat "$tmp/glide.out")"
+  elif grep -q "Operation not permitted" "$tmp/err"; then
+    echo "skip the fresh root: chroot is not permitted here ($(cat "$tmp/err"))"
+    skipped=$((skipped + 1))
+  else
+    bad "glide in the fresh root does not start: $(head -c 300 "$tmp/err")"
+  fi
+  # Without the cache that the install made, it would not.
+  rm -f "$root/etc/ld.so.cache"
+  chroot "$root" /usr/local/bin/glide >/dev/null 2>"$tmp/err" &&
+    bad "glide started without the linker's cache (the check above proves nothing)" ||
+    ok "without the install's ldconfig it would not start: $(head -c 160 "$tmp/err")"
 fi
 finish
