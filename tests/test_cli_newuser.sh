@@ -165,7 +165,58 @@ item_killed() {
   cd ..
 }
 
-items="${*:-columns skips exits same killed}"
+# The Python package says what the program says: a container's rate too
+# slow for high-speed video as a glissando.Warning, a pixel trajectory's
+# fix in its own words (mm_per_px), invert's warnings; a python3 without
+# NumPy gets one line.
+item_python() {
+  local pp
+  pp="$(dirname "$bin")/python"
+  if ! "$py" -c "import numpy" 2>/dev/null; then
+    ok "(skipped: $py lacks NumPy)"
+    return
+  fi
+  "$bin" render rec.csv -o r600.avi --size 128x128 --length 80 >/dev/null 2>&1
+  "$bin" extract r600.avi -o px.csv >/dev/null 2>&1
+  PYTHONPATH="$pp" "$py" - "$src/examples/pitch_raise.csv" >"$tmp/py.out" 2>&1 <<'PY'
+import sys, warnings
+import glissando
+def warned(call):
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        out = call()
+    return out, [str(x.message) for x in w if issubclass(x.category, glissando.Warning)], w
+r, said, w = warned(lambda: glissando.extract("r600.avi"))
+print("extract-10fps", any("states 600 fps, too slow" in m and "fps=HZ" in m for m in said))
+print("warning-at-caller", bool(w) and w[0].filename == "<stdin>")
+for x in (r, "px.csv"):
+    try:
+        glissando.invert(x)
+        print("pixels", False)
+    except glissando.Error as e:
+        print("pixels", "mm_per_px=X" in str(e) and "--" not in str(e))
+_, said, w = warned(lambda: glissando.invert(sys.argv[1], fit_kind="stationary"))
+print("invert-warns", any("did not converge" in m for m in said))
+print("invert-warning-at-caller", bool(w) and all(x.filename == "<stdin>" for x in w))
+PY
+  local what
+  for what in extract-10fps warning-at-caller pixels invert-warns invert-warning-at-caller; do
+    if grep -q "^$what " "$tmp/py.out" && ! grep -q "^$what False" "$tmp/py.out"; then ok "python: $what"
+    else bad "python: $what: $(tr '\n' ' ' <"$tmp/py.out" | head -c 600)"; fi
+  done
+  "$bin" invert "$src/examples/pitch_raise.csv" -o cli.csv --fit-kind stationary 2>cli.err >/dev/null
+  grep -q "warning: fast did not converge" cli.err && ok "the program warns the same" ||
+    bad "the program does not warn: $(cat cli.err)"
+  # A python3 whose NumPy is missing (a numpy that cannot be imported).
+  mkdir -p nonumpy/numpy && echo 'raise ImportError("No module named numpy")' >nonumpy/numpy/__init__.py
+  PYTHONPATH="$tmp/nonumpy:$pp" "$py" -c "import glissando" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^glissando: .*needs NumPy.*python3-numpy" "$tmp/err"; then
+    ok "without NumPy: one line, exit 1: $(cat "$tmp/err")"
+  else bad "without NumPy: exit $rc: $(head -c 300 "$tmp/err")"; fi
+}
+
+items="${*:-columns skips exits same killed python}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

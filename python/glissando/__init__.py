@@ -21,16 +21,42 @@ they apply).
 import json
 import math
 import os
+import sys
+import warnings
 from collections.abc import Mapping
 from ctypes import (POINTER, byref, c_char_p, c_double, c_int, c_size_t,
                     c_void_p, cast, string_at, create_string_buffer)
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError as _e:
+    _why = ("glissando: the Python package needs NumPy, which %s lacks (%s): "
+            "install python3-numpy (Debian: apt-get install python3-numpy, "
+            "or bash scripts/install-deps.sh) or pip install numpy"
+            % (sys.executable or "this python", _e))
+    if hasattr(sys, "ps1") or sys.flags.interactive:
+        raise ImportError(_why) from None
+    # A script: one clear line on stderr and exit status 1, not a
+    # traceback of the import.
+    raise SystemExit(_why) from None
 
 from . import _lib
 from ._lib import Error, lib
 
-__all__ = ["Error", "Record", "InvertResult", "simulate", "analyze",
+
+class Warning(UserWarning):  # noqa: A001 (glissando.Warning, as the docs say)
+    """What the program says as 'glissando: warning: ...' on stderr, said
+    through warnings.warn with the same words: the result is written (here:
+    returned), and what it rests on is doubtful."""
+
+
+def _warn(message, depth=1):
+    """Warns at the caller's line: depth is the number of the package's
+    own calls between it and _warn (1: the public call itself)."""
+    warnings.warn(message, Warning, stacklevel=2 + depth)
+
+
+__all__ = ["Error", "Warning", "Record", "InvertResult", "simulate", "analyze",
            "invert", "extract", "measure", "read_csv", "read_trajectory",
            "write_trajectory", "read_params", "write_params", "methods",
            "library_path", "PA_PER_CMH2O"]
@@ -44,7 +70,7 @@ except ImportError:  # the source tree without a build
 #: Pa per cm H2O (GLS_PA_PER_CMH2O, glissando/model.h).
 PA_PER_CMH2O = 98.0665
 
-_EINVAL, _ERANGE, _ENODATA = -1, -3, -8
+_EINVAL, _ERANGE, _EFORMAT, _ENODATA = -1, -3, -5, -8
 _SIDES = ("left", "right")
 
 
@@ -147,6 +173,13 @@ def _pair(v, name):
     return float(v[0]), float(v[1])
 
 
+# What a trajectory in pixels needs, in this package's words (the program
+# says the same with extract's --mm-per-px).
+_PIXELS = ("the distances are in pixels (left_px, right_px), and the model "
+           "needs mm: call extract again with mm_per_px=X, the mm per pixel "
+           "of the video (from a ruler, grid or laser projection in view)")
+
+
 class _Traj:
     """A gls_traj for one call: read from a path (checked by the reader) or
     made from a Record or mapping with time_s and left_mm and/or right_mm
@@ -158,6 +191,10 @@ class _Traj:
         d = _lib.diag()
         if _is_path(x):
             self.source = os.fsdecode(x)
+            head = _header(x)
+            if (not any(s + "_mm" in head for s in _SIDES)
+                    and any(s + "_px" in head for s in _SIDES)):
+                _fail(_EFORMAT, "%s: %s" % (self.source, _PIXELS))
             _lib.check(lib.gls_traj_read(_b(x), byref(self.ptr), byref(d)), d)
             return
         if not isinstance(x, Mapping):
@@ -166,6 +203,8 @@ class _Traj:
                   % type(x).__name__)
         meta = dict(getattr(x, "meta", {}) or {})
         sides = [s for s in _SIDES if s + "_mm" in x]
+        if not sides and any(s + "_px" in x for s in _SIDES):
+            _fail(_EFORMAT, _PIXELS)
         if not sides:
             _fail(_EINVAL, "no left_mm or right_mm: at least one side's "
                   "distance (mm) is needed")
@@ -656,8 +695,29 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
         _lib.check(st, d, tr.source)
         carried = [(k, _s(lib.gls_traj_carried(tr.ptr, _b(k))))
                    for k in _lib.CARRIED_KEYS]
-        return _result(res, _s(lib.gls_invert_side_name(fitted.value)),
-                       method, tr.source, carried)
+        out = _result(res, _s(lib.gls_invert_side_name(fitted.value)),
+                      method, tr.source, carried)
+        _invert_warnings(res.contents, method, tr.source or "the recording")
+        return out
+
+
+def _invert_warnings(r, method, where):
+    """The warnings `glissando invert` prints, in its words."""
+    def _warn2(m):
+        _warn(m, depth=3)
+    if r.length_warning:
+        _warn2("%s: %s" % (where, _s(r.length_warning)))
+    if not r.converged:
+        flagged = sum(1 for k in range(r.nframes) if r.flags[k] != 0)
+        _warn2("%s did not converge: %s; results returned, %d of %d frames "
+              "flagged (flags column)" % (method, _s(r.status), flagged,
+                                          r.nframes))
+    if r.limit_cycle != 1:
+        _warn2("%s: %s; the fit may describe a state the model cannot hold"
+              % (where, _s(r.limit_text)))
+    if r.reach:
+        _warn2("%s: %s (docs/inversion.md, \"The model's reach\")"
+              % (where, _s(r.reach_text)))
 
 
 def _result(res, side, method, source, carried):
@@ -778,6 +838,11 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
                       "give fps" % os.fsdecode(path))
         _lib.check(lib.gls_glottis_extract(clip, byref(go), byref(g),
                                            byref(d)), d, os.fsdecode(path))
+        if fps_source == "container" and fps < 1000.0:
+            _warn("%s: the container states %g fps, too slow for high-speed "
+                  "video of the vocal folds (1000 fps or more; cameras often "
+                  "store a nominal rate): the times assume it; give fps=HZ, "
+                  "the camera's recording rate" % (os.fsdecode(path), fps))
         s = lib.gls_glottis_get_series(g)
         n = s.n
         f = float(mm_per_px) if mm_per_px is not None else 1.0
