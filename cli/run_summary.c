@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "glissando/model.h"
@@ -36,6 +37,7 @@ enum { NCOLUMNS = sizeof columns / sizeof columns[0] };
 typedef struct {
     char cell[NCOLUMNS][4200];
     char ps_value[128], ps_scale[512]; /* index.html's Ps (ps_words.h) */
+    int has_log, has_kymogram; /* a failed input's folder holds them */
 } row;
 
 static void number(char *cell, double v, const char *fmt)
@@ -145,8 +147,16 @@ static void make_row(const char *out, const run_item *it, row *r)
     if (have && strcmp(s.status, "ok") == 0) {
         results(dir, r);
         snprintf(r->cell[19], 4200, "%s/%s", it->name, PIPELINE_REPORT);
+    } else {
+        /* What a failed input left to look at (index.html links them). */
+        char path[PATH_MAX + 320];
+        snprintf(path, sizeof path, "%s/%s", dir, PIPELINE_LOG);
+        r->has_log = access(path, R_OK) == 0;
+        snprintf(path, sizeof path, "%s/kymogram.png", dir);
+        r->has_kymogram = access(path, R_OK) == 0;
     }
 }
+
 
 /* A CSV cell, quoted when it holds a comma, quote or line break. */
 static void csv_cell(FILE *fp, const char *s)
@@ -233,6 +243,25 @@ static void html_ps(FILE *fp, const row *r)
     }
 }
 
+/* A failed row's links to what its folder holds: " (log, kymogram)". */
+static void html_failed_links(FILE *fp, const row *r)
+{
+    if (!r->has_log && !r->has_kymogram)
+        return;
+    fputs(" (", fp);
+    if (r->has_log) {
+        fputs("<a href=\"", fp);
+        html_href(fp, r->cell[0]);
+        fputs("/" PIPELINE_LOG "\">log</a>", fp);
+    }
+    if (r->has_kymogram) {
+        fputs(r->has_log ? ", <a href=\"" : "<a href=\"", fp);
+        html_href(fp, r->cell[0]);
+        fputs("/kymogram.png\">kymogram</a>", fp);
+    }
+    fputs(")", fp);
+}
+
 static void write_html(FILE *fp, const row *rows, size_t n)
 {
     size_t ok = 0;
@@ -246,7 +275,10 @@ static void write_html(FILE *fp, const row *rows, size_t n)
                 "0.6em; text-align: left; vertical-align: top; }\nth { "
                 "background: #dde6f0; }\ntr.failed td { background: #fbe3d6; }\n"
                 "td.num { text-align: right; white-space: nowrap; }\ntd.note { "
-                "font-size: 85%%; max-width: 36em; }\n</style>\n</head>\n<body>\n"
+                "font-size: 85%%; max-width: 36em; overflow-wrap: anywhere; }\n"
+                "td.path { font-size: 85%%; max-width: 14em; overflow-wrap: "
+                "anywhere; }\ntd:first-child { max-width: 14em; overflow-wrap: "
+                "anywhere; }\n</style>\n</head>\n<body>\n"
                 "<h1>glissando run: %zu recordings</h1>\n<p>%zu ok, %zu failed. "
                 "The table as CSV: <a href=\"summary.csv\">summary.csv</a>.</p>\n"
                 "<table>\n<tr>", n, n, ok, n - ok);
@@ -262,13 +294,21 @@ static void write_html(FILE *fp, const row *rows, size_t n)
         const row *r = &rows[i];
         const int good = strcmp(r->cell[3], "ok") == 0;
         fprintf(fp, "<tr class=\"%s\"><td>", good ? "ok" : "failed");
-        if (good) {
+        /* The recording's name links to its report, or where it failed to
+         * the run's log of it. */
+        const int link = good || r->has_log;
+        if (link) {
             fputs("<a href=\"", fp);
-            html_href(fp, r->cell[19]);
+            if (good) {
+                html_href(fp, r->cell[19]);
+            } else {
+                html_href(fp, r->cell[0]);
+                fputs("/" PIPELINE_LOG, fp);
+            }
             fputs("\">", fp);
         }
         html_text(fp, r->cell[0]);
-        fputs(good ? "</a></td><td>" : "</td><td>", fp);
+        fputs(link ? "</a></td><td class=\"path\">" : "</td><td class=\"path\">", fp);
         html_text(fp, r->cell[1]);
         fputs("</td><td>", fp);
         html_text(fp, r->cell[3]);
@@ -292,6 +332,7 @@ static void write_html(FILE *fp, const row *rows, size_t n)
             html_text(fp, r->cell[4]);
             fputs(": ", fp);
             html_text(fp, r->cell[5]);
+            html_failed_links(fp, r);
         } else {
             html_text(fp, r->cell[18]);
         }

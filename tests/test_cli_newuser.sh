@@ -216,7 +216,44 @@ PY
   else bad "without NumPy: exit $rc: $(head -c 300 "$tmp/err")"; fi
 }
 
-items="${*:-columns skips exits same killed python}"
+# index.html at 1280 px shows the column of why a recording failed, and a
+# failed row links to its log and kymogram.
+item_index() {
+  local long="inputs_of_the_voice_lab_high_speed_recordings_december/session_one"
+  mkdir -p "$long"
+  "$bin" simulate --duration 0.006 --fs 4000 --warmup 0.1 -o short.csv 2>/dev/null
+  "$bin" render short.csv -o "$long/a_clip_with_less_than_one_whole_cycle.mp4" \
+    --size 160x160 --length 100 >/dev/null 2>&1
+  "$bin" render rec.csv -o "$long/openhsv_oscillating_vocal_folds_clip.mp4" \
+    --size 160x160 --length 100 --noise 1 >/dev/null 2>&1
+  cp rec.csv "$long/a_simulated_glide_with_a_long_name.csv"
+  "$bin" run "$long" --out idx --mm-per-px 0.04 --jobs 2 >/dev/null 2>&1
+  local f="idx/index.html" name="a_clip_with_less_than_one_whole_cycle"
+  grep -q "<a href=\"$name/log.txt\">$name</a>" "$f" && ok "a failed row's name links to its log" ||
+    bad "a failed row's name links to nothing: $(grep -o "<tr class=\"failed\">.\{0,200\}" "$f")"
+  grep -q "<a href=\"$name/kymogram.png\">kymogram</a>" "$f" && [ -f "idx/$name/kymogram.png" ] &&
+    ok "a failed row links to its kymogram" || bad "a failed row does not link to its kymogram"
+  local browser="" b
+  for b in chromium chromium-browser google-chrome; do
+    command -v "$b" >/dev/null && { browser="$b"; break; }
+  done
+  if [ -z "$browser" ]; then ok "(the 1280 px check skipped: no chromium)"; return; fi
+  # The page as a browser lays it out at 1280 px: the right edge of each
+  # failed row's last cell, written into the page by a script.
+  sed 's|</body>|<script>var w = document.documentElement.clientWidth, out = [];\
+for (const r of document.querySelectorAll("tr.failed")) { const c = r.cells[r.cells.length - 1].getBoundingClientRect(); out.push(Math.round(c.left) + ":" + Math.round(c.right) + "/" + w); }\
+document.body.insertAdjacentHTML("beforeend", "<pre id=edges>EDGES " + out.join(" ") + "</pre>");</script></body>|' "$f" >idx/probe.html
+  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --no-first-run --hide-scrollbars \
+    --user-data-dir="$tmp/profile" --window-size=1280,900 --dump-dom "file://$tmp/idx/probe.html" \
+    2>/dev/null | grep -o 'EDGES[^<]*' >edges.txt
+  if grep -q 'EDGES [0-9]' edges.txt && awk '/^EDGES [0-9]/ { for (i = 2; i <= NF; i++) { split($i, a, "[:/]"); if (a[2] > a[3] || a[1] > a[3] - 100) bad = 1 } } END { exit bad }' edges.txt; then
+    ok "at 1280 px the reason column is in view: $(grep 'EDGES [0-9]' edges.txt)"
+  else
+    bad "at 1280 px the reason column is out of view (left:right/width): $(cat edges.txt)"
+  fi
+}
+
+items="${*:-columns skips exits same killed python index}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
