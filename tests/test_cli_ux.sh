@@ -506,8 +506,9 @@ item_20() {
   rc_is 0 "20 ... extracted" "$bin" extract 'x:y/f_%04d.png' --fps 4000 --mm-per-px 0.04 -o xy.csv
   "$bin" >stdout.txt 2>stderr.txt
   rc=$?
-  if [ "$rc" -eq 2 ] && grep -q "usage: glissando" stdout.txt && [ ! -s stderr.txt ]; then
-    ok "20 glissando with no arguments: usage on stdout, exit 2"
+  if [ "$rc" -eq 2 ] && grep -q "usage: glissando" stdout.txt && [ "$(wc -l <stderr.txt)" -eq 1 ] &&
+     grep -q "^glissando: .*glissando help" stderr.txt; then
+    ok "20 glissando with no arguments: usage on stdout, how to get help on stderr, exit 2"
   else
     bad "20 glissando with no arguments: exit $rc, stdout $(wc -l <stdout.txt) lines, stderr $(wc -l <stderr.txt)"
   fi
