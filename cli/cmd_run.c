@@ -97,12 +97,140 @@ static int recording_name(const char *name)
     return 0;
 }
 
+/* The first line of path that is neither blank nor a '#' comment, into
+ * buf (cap bytes, cut there); 0 if there is one. */
+static int first_line(const char *path, char *buf, size_t cap)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return -1;
+    int found = -1;
+    for (int lines = 0; found != 0 && lines < 1000 && fgets(buf, (int)cap, fp);
+         lines++) {
+        buf[strcspn(buf, "\r\n")] = '\0';
+        const char *b = buf + strspn(buf, " \t");
+        if (strncmp(b, "\xEF\xBB\xBF", 3) == 0)
+            b += 3;
+        if (*b && *b != '#') {
+            memmove(buf, b, strlen(b) + 1);
+            found = 0;
+        }
+    }
+    fclose(fp);
+    return found;
+}
+
+/* Whether the file full (named name) in a folder is a recording run can
+ * take: a video by its extension, a trajectory table by its header
+ * (time_s with a side's distance), segmented contours by their rows of
+ * numbers. Anything else there (a reference gt.csv, a README.txt, a
+ * summary.csv) is not an input. */
+static int recording_file(const char *full, const char *name)
+{
+    if (!recording_name(name))
+        return 0;
+    const char *dot = strrchr(name, '.');
+    const int csv = strcasecmp(dot, ".csv") == 0;
+    if (!csv && strcasecmp(dot, ".txt") != 0)
+        return 1;
+    char line[4096];
+    if (first_line(full, line, sizeof line) != 0)
+        return 0;
+    if (!csv)
+        return strspn(line, "0123456789.-+eE \t") == strlen(line) &&
+               strpbrk(line, "0123456789") != NULL;
+    int time = 0, side = 0;
+    for (char *c = strtok(line, ","); c; c = strtok(NULL, ",")) {
+        c += strspn(c, " \t\"");
+        const size_t n = strcspn(c, " \t\"");
+        c[n] = '\0';
+        time |= strcmp(c, "time_s") == 0;
+        side |= strcmp(c, "left_mm") == 0 || strcmp(c, "right_mm") == 0 ||
+                strcmp(c, "left_px") == 0 || strcmp(c, "right_px") == 0;
+    }
+    return time && side;
+}
+
+/* The files run writes at the top of its --out folder. */
+static int own_output(const char *name)
+{
+    return strcmp(name, "summary.csv") == 0 || strcmp(name, "index.html") == 0 ||
+           strcmp(name, "run.log") == 0;
+}
+
+/* Whether entry name of the --out folder out is glissando's: its summary,
+ * index and log, or a recording's folder (its status or log inside, or
+ * empty: one being made). */
+static int ours(const char *out, const char *name)
+{
+    char path[PATH_MAX + 300], line[256];
+    snprintf(path, sizeof path, "%s/%s", out, name);
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return 1; /* gone meanwhile */
+    if (S_ISDIR(sb.st_mode)) {
+        DIR *d = opendir(path);
+        if (!d)
+            return 0;
+        int any = 0, mine = 0;
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            any = 1;
+            mine |= strcmp(e->d_name, PIPELINE_STATUS) == 0 ||
+                    strcmp(e->d_name, PIPELINE_LOG) == 0;
+        }
+        closedir(d);
+        return mine || !any;
+    }
+    if (!S_ISREG(sb.st_mode) || !own_output(name))
+        return 0;
+    if (strcmp(name, "run.log") == 0)
+        return 1;
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return 0;
+    const size_t got = fread(line, 1, sizeof line - 1, fp);
+    fclose(fp);
+    line[got] = '\0';
+    return strcmp(name, "summary.csv") == 0
+               ? strncmp(line, "# glissando run:", 16) == 0
+               : strstr(line, "<title>glissando run") != NULL;
+}
+
+/* Returns 0 if the --out folder out is missing, empty or glissando's
+ * (a run's earlier outputs), else names a file there that run did not
+ * write and returns -1: run replaces its own files only. */
+static int check_out(const char *out)
+{
+    DIR *d = opendir(out);
+    if (!d)
+        return 0;
+    struct dirent *e;
+    int rc = 0;
+    while (rc == 0 && (e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        if (!ours(out, e->d_name)) {
+            cli_error("run: %s/%s is not glissando's: --out must be a new or "
+                      "empty folder, or one a run wrote (give --force to "
+                      "write beside other files, replacing any summary.csv "
+                      "and index.html there)", out, e->d_name);
+            rc = -1;
+        }
+    }
+    closedir(d);
+    return rc;
+}
+
 static int by_name(const struct dirent **a, const struct dirent **b)
 {
     return strcmp((*a)->d_name, (*b)->d_name);
 }
 
-static int add_input(run_list *l, const char *path, const pipeline_input *base)
+static int add_input(run_list *l, const char *path, const char *out,
+                     const pipeline_input *base)
 {
     struct stat sb;
     if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
@@ -113,12 +241,16 @@ static int add_input(run_list *l, const char *path, const pipeline_input *base)
         cli_error("run: %s: %s", path, strerror(errno));
         return -1;
     }
+    /* The --out folder given as an input: its own outputs are not. */
+    char a[PATH_MAX], b[PATH_MAX];
+    const int is_out = realpath(path, a) && realpath(out, b) && strcmp(a, b) == 0;
     int rc = 0;
     for (int i = 0; i < n; i++) {
         char full[PATH_MAX];
         snprintf(full, sizeof full, "%s/%s", path, e[i]->d_name);
-        if (rc == 0 && recording_name(e[i]->d_name) && stat(full, &sb) == 0 &&
-            S_ISREG(sb.st_mode))
+        if (rc == 0 && !(is_out && own_output(e[i]->d_name)) &&
+            stat(full, &sb) == 0 && S_ISREG(sb.st_mode) &&
+            recording_file(full, e[i]->d_name))
             rc = list_add(l, full, base);
         free(e[i]);
     }
@@ -371,7 +503,8 @@ int cmd_run(int argc, char **argv)
          "more recordings, with their own frame rate, calibration and side "
          "(CSV: path,fps,mm_per_px,side)")},
         {CLI_OPTION("--force", CLI_OPT_FLAG, &force, NULL,
-         "work on every input again, even where its folder is complete")},
+         "work on every input again, even where its folder is complete; "
+         "and write into an --out folder that holds other files")},
         {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &base.fps, "HZ",
          "the videos' and contours' frame rate (default: the container's, "
          "the file name's convention)")},
@@ -422,7 +555,7 @@ int cmd_run(int argc, char **argv)
     run_list l = {NULL, 0, 0};
     int bad = 0;
     for (size_t i = 0; !bad && i < ninputs; i++)
-        bad = add_input(&l, inputs[i], &base) != 0;
+        bad = add_input(&l, inputs[i], out, &base) != 0;
     free(inputs);
     if (!bad && manifest)
         bad = read_manifest(&l, manifest, &base) != 0;
@@ -433,6 +566,10 @@ int cmd_run(int argc, char **argv)
     if (bad || l.n == 0) {
         if (!bad)
             cli_error("run: no recordings among the inputs");
+        list_free(&l);
+        return CLI_USAGE;
+    }
+    if (!force && check_out(out) != 0) {
         list_free(&l);
         return CLI_USAGE;
     }

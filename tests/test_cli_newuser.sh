@@ -253,7 +253,30 @@ document.body.insertAdjacentHTML("beforeend", "<pre id=edges>EDGES " + out.join(
   fi
 }
 
-items="${*:-columns skips exits same killed python index}"
+# run DIR takes the files it recognises (videos, trajectory tables by
+# their header, contour files by their rows), never its own outputs, and
+# refuses an --out holding files it did not write unless --force.
+item_run() {
+  mkdir -p rin
+  cp rec.csv rin/t01.csv
+  printf 'frame,x_px,y_px\n1,2,3\n2,3,4\n' >rin/gt.csv
+  printf 'These clips are from the lab.\n' >rin/README.txt
+  "$bin" run rin --out rout --mm-per-px 0.04 >run.out 2>run.err
+  grep -q "^run: 1 inputs: 1 ok, 0 failed" run.out && ok "run DIR: only the trajectory: $(cat run.out)" ||
+    bad "run DIR took more than the trajectory: $(cat run.out) $(head -c 300 run.err)"
+  "$bin" run rin --out rin --mm-per-px 0.04 --force >/dev/null 2>&1
+  "$bin" run rin --out rin --mm-per-px 0.04 --force >run.out 2>run.err
+  grep -q "^run: 1 inputs" run.out && ok "run DIR --out DIR does not take its own summary.csv" ||
+    bad "run DIR --out DIR: $(cat run.out) $(head -c 300 run.err)"
+  mkdir -p foreign && echo '<html>the lab notebook</html>' >foreign/index.html
+  rc_is 2 "an --out with a foreign index.html is refused" "$bin" run rin/t01.csv --out foreign --mm-per-px 0.04
+  err_has "... saying which file" "foreign/index.html is not glissando's.*--force"
+  grep -q "lab notebook" foreign/index.html && ok "... and it is kept" || bad "the foreign index.html was replaced"
+  rc_is 0 "with --force it is written" "$bin" run rin/t01.csv --out foreign --mm-per-px 0.04 --force
+  rc_is 0 "a run's own --out is taken again" "$bin" run rin/t01.csv --out rout --mm-per-px 0.04
+}
+
+items="${*:-columns skips exits same killed python index run}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
