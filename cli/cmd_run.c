@@ -599,7 +599,13 @@ int cmd_run(int argc, char **argv)
         }
         if (!force && pipeline_complete(s[i].dir, s[i].stamp))
             continue;
-        if (pipeline_clean(s[i].dir) != 0) {
+        if (pipeline_clean(s[i].dir) == 0) {
+            /* Gone if an interrupted run leaves them empty. */
+            char figures[sizeof s[i].dir + 16];
+            snprintf(figures, sizeof figures, "%s/figures", s[i].dir);
+            gls_output_folder_made(s[i].dir);
+            gls_output_folder_made(figures);
+        } else {
             cli_error("%s: cannot use the folder: %s", s[i].dir, strerror(errno));
             free(s);
             list_free(&l);

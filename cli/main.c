@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "commands.h"
@@ -57,9 +58,17 @@ static const cli_command *find_command(const char *name)
 /* SIGINT, SIGTERM: no temporary file is left behind (the older outputs
  * stay as they were), then the default action, so that the caller sees
  * the signal. Only async-signal-safe calls. */
+static char interrupted[600];
+static size_t interrupted_len;
+static pid_t main_pid;
+
 static void on_signal(int sig)
 {
     gls_output_remove_temporaries();
+    /* What was left as it was, said once: by the program, not by the
+     * workers it forked (run), which get the same Ctrl-C. */
+    if (getpid() == main_pid && interrupted_len)
+        (void)!write(STDERR_FILENO, interrupted, interrupted_len);
     signal(sig, SIG_DFL);
     raise(sig);
 }
@@ -68,6 +77,16 @@ static void on_signal(int sig)
  * and removed when it fails (a run writes all of its outputs or none). */
 static int run_command(const cli_command *c, int argc, char **argv)
 {
+    main_pid = getpid();
+    if (strcmp(c->name, "run") == 0)
+        snprintf(interrupted, sizeof interrupted,
+                 "glissando: run: interrupted; the recordings finished so "
+                 "far are kept: the same command again resumes\n");
+    else
+        snprintf(interrupted, sizeof interrupted,
+                 "glissando: %s: interrupted; nothing written, the older "
+                 "files as they were\n", c->name);
+    interrupted_len = strlen(interrupted);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;

@@ -348,6 +348,8 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     } else {
         rc = child_stages(in, abs, stamp);
     }
+    if (rc != CLI_OK)
+        (void)rmdir("figures"); /* a failed recording's, where left empty */
     fflush(stdout);
     fflush(stderr);
     _exit(rc);

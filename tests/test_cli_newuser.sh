@@ -276,7 +276,46 @@ item_run() {
   rc_is 0 "a run's own --out is taken again" "$bin" run rin/t01.csv --out rout --mm-per-px 0.04
 }
 
-items="${*:-columns skips exits same killed python index run}"
+# Ctrl-C says what was left as it was (run: that it resumes); a failed or
+# interrupted run leaves no empty per-recording or figure folder.
+item_interrupt() {
+  mkdir -p ci && cd ci || return
+  printf 'older\n' >s.csv
+  "$bin" simulate --duration 30 -o s.csv 2>sim.err &
+  local pid=$!
+  wait_for 's.csv.tmp-*' && kill -INT "$pid"
+  wait "$pid"
+  local rc=$?
+  if [ "$rc" -eq 130 ] && [ "$(wc -l <sim.err)" -eq 1 ] && grep -q "^glissando: simulate: interrupted; .*as they were" sim.err &&
+     grep -qx older s.csv; then ok "simulate, Ctrl-C: $(cat sim.err)"
+  else bad "simulate, Ctrl-C: exit $rc: [$(cat sim.err)]"; fi
+  mkdir -p batch
+  local i
+  for i in 1 2 3 4; do cp ../rec.csv "batch/t$i.csv"; done
+  # Ctrl-C signals the whole process group: run and its workers.
+  setsid "$bin" run batch --out out --jobs 1 2>run.err >/dev/null &
+  pid=$!
+  wait_for 'out/t1/status.txt' && kill -INT -- "-$pid"
+  wait "$pid"
+  rc=$?
+  if [ "$rc" -eq 130 ] && grep -q "^glissando: run: interrupted; .*again resumes" run.err &&
+     [ "$(grep -c . run.err)" -eq 1 ]; then ok "run, Ctrl-C: $(cat run.err)"
+  else bad "run, Ctrl-C: exit $rc: [$(cat run.err)]"; fi
+  local empty
+  empty=$(find out -mindepth 1 -type d -empty)
+  [ -z "$empty" ] && ok "the interrupted run left no empty folder" || bad "empty folders left: $empty"
+  "$bin" simulate --duration 0.1 --q 1 --ps 0.1 -o still.csv 2>/dev/null
+  "$bin" invert still.csv -o p.csv --plot newfigs >/dev/null 2>&1
+  [ ! -e newfigs ] && ok "a failed invert leaves no figure folder" || bad "a failed invert left newfigs/"
+  mkdir -p fb && cp still.csv fb/still.csv
+  "$bin" run fb --out fbo >/dev/null 2>&1
+  empty=$(find fbo -mindepth 1 -type d -empty)
+  [ -z "$empty" ] && [ -f fbo/still/status.txt ] && ok "a failed recording leaves no empty figure folder" ||
+    bad "a failed recording left: $empty"
+  cd ..
+}
+
+items="${*:-columns skips exits same killed python index run interrupt}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -45,7 +45,8 @@ void gls_output_hold(void);
 /* Ends gls_output_hold: renames the held temporaries over their
  * destinations in the order committed (commit non-zero; GLS_EIO with diag
  * naming the file if one fails, the rest then removed) or removes them
- * (commit 0). Returns GLS_OK or GLS_EIO. */
+ * (commit 0), and removes the empty folders of gls_output_folder_made on
+ * failure. Returns GLS_OK or GLS_EIO. */
 gls_status gls_output_release(int commit, gls_diag *diag);
 
 /* Removes every temporary file of an output not yet committed or
@@ -55,6 +56,14 @@ gls_status gls_output_release(int commit, gls_diag *diag);
  * handler, so that an interrupted run leaves no temporary behind while the
  * older outputs stay intact. */
 void gls_output_remove_temporaries(void);
+
+/* Records that folder dir was made for this run's outputs (a figure
+ * folder, a batch's per-recording folder; the name is copied): where it
+ * is still empty, gls_output_release(0) and gls_output_remove_temporaries
+ * remove it (the latest made first, so a folder inside another goes
+ * first), and gls_output_release(1) forgets it. A failed or interrupted
+ * run leaves no empty folder behind. */
+void gls_output_folder_made(const char *dir);
 
 /* Writers with temporaries of their own (video encoding) make them here,
  * so that gls_output_remove_temporaries removes them too. The temporary

@@ -226,6 +226,50 @@ static void remove_folder(const char *dir)
     (void)rmdir(dir);
 }
 
+/* Folders made for outputs (gls_output_folder_made): removed where they
+ * are still empty when a run fails or is interrupted, latest first. */
+enum { MAX_FOLDERS = 1024 };
+static char *_Atomic folders[MAX_FOLDERS];
+
+static void remove_empty_folders(void)
+{
+    for (size_t i = MAX_FOLDERS; i-- > 0;) {
+        char *p = atomic_exchange(&folders[i], NULL);
+        if (p)
+            (void)rmdir(p); /* only an empty one goes */
+    }
+}
+
+void gls_output_folder_made(const char *dir)
+{
+    char *p = dir ? strdup(dir) : NULL;
+    if (!p)
+        return;
+    sigset_t old;
+    hold_signals(&old);
+    for (size_t i = 0; i < MAX_FOLDERS; i++) {
+        char *expected = NULL;
+        if (atomic_compare_exchange_strong(&folders[i], &expected, p)) {
+            p = NULL;
+            break;
+        }
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    free(p);
+}
+
+/* The folders no longer to be removed (a run's success); their names
+ * are freed, outside a signal handler. */
+static void forget_folders(int remove)
+{
+    for (size_t i = MAX_FOLDERS; i-- > 0;) {
+        char *p = atomic_exchange(&folders[i], NULL);
+        if (p && remove)
+            (void)rmdir(p);
+        free(p);
+    }
+}
+
 void gls_output_remove_temporaries(void)
 {
     /* unlink is async-signal-safe; nothing here allocates or locks. */
@@ -239,6 +283,7 @@ void gls_output_remove_temporaries(void)
         if (p)
             remove_folder(p);
     }
+    remove_empty_folders();
 }
 
 /* Outputs committed while held (gls_output_hold): their temporaries,
@@ -278,6 +323,8 @@ gls_status gls_output_release(int commit, gls_diag *diag)
     free(held);
     held = NULL;
     nheld = held_cap = 0;
+    /* A failed run's folders go where it left them empty. */
+    forget_folders(!commit || st != GLS_OK);
     holding = 0;
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     return st;
