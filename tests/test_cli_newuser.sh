@@ -315,7 +315,50 @@ item_interrupt() {
   cd ..
 }
 
-items="${*:-columns skips exits same killed python index run interrupt}"
+# A video of something else has no glottis: sensor noise, and a test
+# pattern (FFmpeg's testsrc: coloured squares, a scrolling gradient, a
+# counter's seven-segment digits) fail with "no glottis found", exit 1.
+item_noglottis() {
+  if ! "$py" -c "import numpy" 2>/dev/null; then ok "(skipped: $py lacks NumPy)"; return; fi
+  mkdir -p noise pattern
+  "$py" - <<'PY'
+import numpy as np
+rng = np.random.default_rng(1)
+for k in range(60):
+    f = rng.integers(0, 256, (120, 160), dtype=np.uint8)
+    open("noise/f_%04d.pgm" % k, "wb").write(b"P5 160 120 255\n" + f.tobytes())
+W, H = 320, 240
+pal = np.array([[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0],
+                [0, 255, 255], [255, 0, 255], [255, 255, 255], [128, 128, 128]], np.uint8)
+base = np.zeros((H, W, 3), np.uint8)
+for y in range(0, H, 16):
+    for x in range(0, W, 16):
+        base[y:y + 16, x:x + 16] = pal[(x // 16 + 3 * (y // 16)) % 8]
+SEG = {0: "abcdef", 1: "bc", 2: "abged"}
+def digit(f, x0, y0, d, s=24, t=5):
+    box = {"a": (0, t, 0, s), "g": (s, s + t, 0, s), "d": (2 * s, 2 * s + t, 0, s),
+           "f": (0, s, 0, t), "b": (0, s, s - t, s), "e": (s, 2 * s + t, 0, t),
+           "c": (s, 2 * s + t, s - t, s)}
+    for c in SEG[d]:
+        y1, y2, x1, x2 = box[c]
+        f[y0 + y1:y0 + y2, x0 + x1:x0 + x2] = 0
+for k in range(60):
+    f = base.copy()
+    f[200:216, :] = ((np.arange(W) + 8 * k) % W * 255 // W).astype(np.uint8)[None, :, None]
+    digit(f, 130, 80, 0)
+    digit(f, 165, 80, k // 25)
+    open("pattern/f_%04d.ppm" % k, "wb").write(b"P6 320 240 255\n" + f.tobytes())
+PY
+  rc_is 1 "extract of a noise clip" "$bin" extract 'noise/f_%04d.pgm' --fps 4000 -o noise.csv
+  err_has "... no glottis found" "no glottis found"
+  rc_is 1 "extract of a test pattern" "$bin" extract 'pattern/f_%04d.ppm' --fps 25 -o pattern.csv
+  err_has "... no glottis found" "no glottis found"
+  [ ! -e noise.csv ] && [ ! -e pattern.csv ] && ok "... and no trajectory written" || bad "a trajectory was written"
+  "$bin" render rec.csv -o folds.mp4 --size 160x160 --length 100 --noise 2 >/dev/null 2>&1
+  rc_is 0 "a rendered glottis with sensor noise is still found" "$bin" extract folds.mp4 -o folds.csv --mm-per-px 0.04
+}
+
+items="${*:-columns skips exits same killed python index run interrupt noglottis}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

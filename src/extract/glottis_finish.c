@@ -269,6 +269,51 @@ static void set_geometry(gls_glottis *g)
     geo->bright_gap = g->invert;
 }
 
+/* Whether the dark region found behaves as a glottis does over the
+ * clip: its area opens and closes (changes by more than 2 % of its
+ * largest from one frame to the next in at least a fifth of the frames:
+ * a scrolling pattern or a counter's digits do not), and it does so
+ * smoothly (the area's frame-to-frame correlation is at least 0.2: even
+ * the shortest real clips, 30 frames of a few cycles, give 0.4 or more,
+ * while sensor noise or a noise clip gives about 0). Says why not in
+ * diag. Clips under 8 frames are not judged. */
+static gls_status vibrates(const gls_glottis *g, gls_diag *diag)
+{
+    const size_t n = g->n;
+    if (n < 8)
+        return GLS_OK;
+    double amax = 0.0, mean = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        amax = fmax(amax, g->area[k]);
+        mean += g->area[k];
+    }
+    mean /= (double)n;
+    size_t moved = 0;
+    double c0 = 0.0, c1 = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        const double d = g->area[k] - mean;
+        c0 += d * d;
+        if (k > 0) {
+            c1 += d * (g->area[k - 1] - mean);
+            moved += fabs(g->area[k] - g->area[k - 1]) > 0.02 * amax;
+        }
+    }
+    if (!(amax > 0.0) || (double)moved < 0.2 * (double)(n - 1)) {
+        gls_diag_set(diag, "no glottis found: the dark region found does not "
+                     "open and close (its area changes in %zu of %zu frames)",
+                     moved, n - 1);
+        return GLS_ENODATA;
+    }
+    const double r1 = c1 / c0;
+    if (!(r1 >= 0.2)) {
+        gls_diag_set(diag, "no glottis found: the dark region found changes "
+                     "from frame to frame as noise does, not as vibrating "
+                     "folds (frame-to-frame correlation of its area %.2f)", r1);
+        return GLS_ENODATA;
+    }
+    return GLS_OK;
+}
+
 gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
 {
     if (g->measured < g->n) {
@@ -312,6 +357,9 @@ gls_status gls_glottis_finish(gls_glottis *g, gls_diag *diag)
     }
     for (size_t k = 0; k < n; k++)
         frame_edges(g, k);
+    const gls_status vst = vibrates(g, diag);
+    if (vst != GLS_OK)
+        return vst;
     set_geometry(g);
     midline_stability(g);
     g->finished = 1;
