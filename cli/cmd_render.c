@@ -119,6 +119,67 @@ static int parse_codec(const char *name, unsigned long quality,
     return 0;
 }
 
+/* Non-zero if output names a contour file (.txt): render then writes the
+ * segmented contours the video would give, in the GIE_segdata format. */
+static int contour_output(const char *output)
+{
+    const char *dot = strrchr(output, '.');
+    const char *slash = strrchr(output, '/');
+    return dot && (!slash || dot > slash) && strcasecmp(dot, ".txt") == 0;
+}
+
+/* Writes the trajectory's glottis as segmented contours (GIE_segdata, as
+ * import-contours reads): per frame a left and a right line of one edge
+ * column per image row, the edges at the lens profile's opening across
+ * the axis (o's geometry, without blur or noise: the exact segmentation),
+ * 0 where the glottis is closed on the row. */
+static int write_contours(const char *output, const char *input,
+                          const gls_synth_options *o, const double *left_px,
+                          const double *right_px, size_t n, double fps,
+                          double mm_per_px)
+{
+    gls_output out;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    if (gls_output_open(&out, output, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, NULL);
+        return CLI_DATA;
+    }
+    const double t = o->tilt_deg * 3.14159265358979323846 / 180.0;
+    const double ux = sin(t), uy = -cos(t), nx = cos(t);
+    fprintf(out.fp, "# There are two lines of numbers for each image: they "
+            "contain the left and right contour of the glottis, "
+            "respectively.\n# Written by glissando render from %s: %.10g "
+            "fps, %.6g mm per pixel.\n", input, fps, mm_per_px);
+    for (size_t k = 0; k < n; k++) {
+        for (int side = 0; side < 2; side++) {
+            for (size_t r = 0; r < o->height; r++) {
+                /* Where row r meets the axis, and the position along it. */
+                const double dy = (double)r - o->centre_y_px;
+                const double s_px = fabs(uy) > 1e-9 ? dy / uy : 0.0;
+                const double xc = o->centre_x_px + s_px * ux;
+                const double p = gls_synth_profile(o, s_px);
+                const double wl = left_px[k] * p, wr = right_px[k] * p;
+                long x = 0;
+                if (wl + wr >= 0.5 && p > 0.0) {
+                    const double e = side ? xc + wr / fabs(nx) : xc - wl / fabs(nx);
+                    x = lround(fmax(1.0, fmin((double)o->width - 1.0, e)));
+                }
+                fprintf(out.fp, r ? " %ld" : "%ld", x);
+            }
+            fputc('\n', out.fp);
+        }
+    }
+    if (gls_output_commit(&out, &diag) != GLS_OK) {
+        cli_diag_error(GLS_EIO, &diag, NULL);
+        return CLI_DATA;
+    }
+    printf("render: %zu frames of contours, %zu rows, at %.10g fps -> %s "
+           "(import-contours reads them; give it --fps %.10g and "
+           "--mm-per-px %.6g)\n", n, o->height, fps, output, fps, mm_per_px);
+    return CLI_OK;
+}
+
 /* Non-zero if the folder that path's file goes into exists. */
 static int folder_exists(const char *path)
 {
@@ -206,6 +267,11 @@ int cmd_render(int argc, char **argv)
     gls_video_write_options write_options = gls_video_write_default_options();
     if (!codec_name)
         codec_name = default_codec(output);
+    if (contour_output(output) && h != 256) {
+        cli_error("--size %s: a contour file has 256 rows (the GIE_segdata "
+                  "format); leave out --size or give Wx256", size_text);
+        return CLI_USAGE;
+    }
     if (parse_codec(codec_name, quality, &write_options))
         return CLI_USAGE;
     synth.width = (size_t)w;
@@ -239,6 +305,12 @@ int cmd_render(int argc, char **argv)
     if (!left_px)
         return CLI_DATA;
     double *right_px = left_px + n;
+    if (contour_output(output)) {
+        const int rc = write_contours(output, input, &synth, left_px, right_px,
+                                      n, fps, mm_per_px);
+        free(left_px);
+        return rc;
+    }
     gls_clip *c = NULL;
     synth.progress = on_draw_progress;
     gls_status st = gls_synth_render(&synth, left_px, right_px, n, &c, &diag);

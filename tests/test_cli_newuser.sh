@@ -358,7 +358,74 @@ PY
   rc_is 0 "a rendered glottis with sensor noise is still found" "$bin" extract folds.mp4 -o folds.csv --mm-per-px 0.04
 }
 
-items="${*:-columns skips exits same killed python index run interrupt noglottis}"
+# The README's tour, command by command as written, in a fresh clone of
+# the repository with nothing beside it (no ../shared): the build is this
+# one (a link named build), the README and examples/ those of the source
+# tree (so that uncommitted edits are tried too). Not run: the first two
+# lines (scripts/demo.sh and scripts/test.sh install and build: what
+# CTest runs from), synopses with [options], and what needs the real
+# recordings (../shared), which say so.
+item_tour() {
+  local clone="$tmp/fresh/glissando"
+  mkdir -p "$tmp/fresh"
+  if ! git clone -q "$src" "$clone" 2>"$tmp/err"; then
+    rm -rf "$clone"; mkdir -p "$clone"
+    cp -r "$src/scripts" "$src/docs" "$clone/" 2>/dev/null
+  fi
+  rm -rf "$clone/examples"
+  cp -r "$src/README.md" "$src/examples" "$clone/"
+  ln -sfn "$(dirname "$bin")" "$clone/build"
+  [ ! -e "$tmp/fresh/shared" ] && ok "tour: a clone with no ../shared beside it"
+  # The commands: the README's indented blocks, continuation lines joined,
+  # a here-document kept with its command, sample output left out.
+  "$py" - "$clone/README.md" >"$tmp/tour.txt" <<'PY'
+import sys
+lines = open(sys.argv[1], encoding="utf-8").read().split("\n")
+cmds, cur, here = [], "", None
+for raw in lines:
+    if here is not None:
+        cur += "\n" + raw.strip()
+        if raw.strip() == here:
+            cmds.append(cur); cur, here = "", None
+        continue
+    if not raw.startswith("    ") or raw.startswith("     |"):
+        continue
+    line = raw[4:]
+    if not cur and (line.startswith("glissando:") or line.startswith("run:")):
+        continue
+    cur += (" " if cur else "") + line.rstrip("\\").strip()
+    if "<<'" in line:
+        here = line.split("<<'")[1].split("'")[0]
+        continue
+    if line.endswith("\\"):
+        continue
+    cmds.append(cur); cur = ""
+for c in cmds:
+    print(c.replace("\n", "\x1f"))
+PY
+  local ran=0 cmd why
+  export PATH="$(dirname "$(command -v "$py")"):$PATH"
+  while IFS= read -r cmd; do
+    cmd=${cmd//$'\x1f'/$'\n'}
+    why=""
+    case "$cmd" in
+      "bash scripts/"*) why="installs and builds (what CTest runs from)" ;;
+      *"["*"]"*) why="a synopsis" ;;
+      *"../shared"*) why="needs the real recordings, ../shared beside the checkout (the README says so)" ;;
+    esac
+    if [ -n "$why" ]; then echo "     tour: not run: ${cmd%%$'\n'*}: $why"; continue; fi
+    ran=$((ran + 1))
+    if (cd "$clone" && DESTDIR="$tmp/root" PKG_CONFIG_PATH="$tmp/root/usr/local/lib/pkgconfig" \
+          LD_LIBRARY_PATH="$tmp/root/usr/local/lib" timeout 600 bash -e -c "$cmd") >"$tmp/out" 2>"$tmp/err"; then
+      ok "tour: $cmd"
+    else
+      bad "tour: $cmd: $(tail -n 3 "$tmp/err" | head -c 400)"
+    fi
+  done <"$tmp/tour.txt"
+  [ "$ran" -ge 10 ] && ok "tour: $ran commands run" || bad "tour: only $ran commands found"
+}
+
+items="${*:-columns skips exits same killed python index run interrupt noglottis tour}"
 for i in $items; do "item_$i"; done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
