@@ -24,7 +24,9 @@ static const char render_description[] =
     "with a lens-shaped opening along the glottis. 'extract' should give\n"
     "the trajectory back. The container follows VIDEO's extension (.mkv,\n"
     ".avi, .mp4; 'f_%04d.png' for PNG frames); Matroska and AVI cannot\n"
-    "state rates above 1000 fps, so give extract --fps (or use .mp4).\n";
+    "state rates above 1000 fps, so give extract --fps (or use .mp4).\n"
+    "A VIDEO ending in .txt is the segmented contours that video would give\n"
+    "instead (the GIE_segdata format, 256 rows, for 'import-contours').\n";
 
 static int parse_size(const char *text, unsigned long *w, unsigned long *h)
 {

@@ -400,6 +400,10 @@ for raw in lines:
     if line.endswith("\\"):
         continue
     cmds.append(cur); cur = ""
+# And the program's commands in the prose (`build/glissando ...`).
+import re
+prose = " ".join(l.strip() for l in lines if not l.startswith("    "))
+cmds += re.findall(r"`(build/glissando [^`]+)`", prose)
 for c in cmds:
     print(c.replace("\n", "\x1f"))
 PY
@@ -410,7 +414,7 @@ PY
     why=""
     case "$cmd" in
       "bash scripts/"*) why="installs and builds (what CTest runs from)" ;;
-      *"["*"]"*) why="a synopsis" ;;
+      *"[-"*"]"*) why="a synopsis" ;;
       *"../shared"*) why="needs the real recordings, ../shared beside the checkout (the README says so)" ;;
     esac
     if [ -n "$why" ]; then echo "     tour: not run: ${cmd%%$'\n'*}: $why"; continue; fi
