@@ -7,7 +7,8 @@
 # known, with Ps over its mean. Then in a browser: headless Chromium
 # (Debian's chromium) renders the page (its screenshot is not blank) and
 # every link of the rendered page (its DOM as the browser built it)
-# resolves to a file: each ok recording's report.pdf and summary.csv. The
+# resolves to a file: each ok recording's report.pdf, summary.csv and
+# each failed recording's log. The
 # browser's part is skipped with a message where Chromium is absent (CI
 # installs it).
 bin="$1" pngtool="$2"
@@ -72,6 +73,8 @@ for l in $links; do
   f=$(printf '%b' "${l//%/\\x}")
   [ -f "$tmp/A/$f" ] || missing="$missing $l"
 done
-check "$n links in the rendered page (3 reports and summary.csv)" [ "$n" -eq 4 ]
+# 3 reports, summary.csv, and each of the 2 failed recordings' log (its
+# name and "log" link to it; they failed before a kymogram was drawn).
+check "$n links in the rendered page (3 reports, summary.csv, 2 failed rows' logs twice)" [ "$n" -eq 8 ]
 check "every link resolves to a file${missing:+; not:$missing}" [ -z "$missing" ]
 finish
