@@ -26,7 +26,8 @@ static const char run_usage[] =
 static const char run_description[] =
     "Runs 'glissando report' over many recordings: for each INPUT (a video,\n"
     "a trajectory .csv or segmented contours .txt; a folder stands for its\n"
-    "files of those kinds, in name order) extract or import-contours, invert,\n"
+    "files of those kinds, by header and content, in name order; never DIR's\n"
+    "own outputs) extract or import-contours, invert,\n"
     "measure and the report into DIR/NAME/ (NAME: the file's name without\n"
     "its extension; DIR/NAME/report.pdf), then DIR/summary.csv (one row per\n"
     "input: status, f0, Q and Ps ranges, open quotient, asymmetry indices,\n"
@@ -36,7 +37,8 @@ static const char run_description[] =
     "complete for the same file (path, size, time of change) and options is\n"
     "not worked on again (a failure neither) unless --force, so an\n"
     "interrupted run resumes. The results do not depend on --jobs; the only\n"
-    "time stamps are in DIR/run.log.\n";
+    "time stamps are in DIR/run.log. DIR must be new, empty or a run's: one\n"
+    "holding other files is refused unless --force.\n";
 
 static const char run_epilogue[] =
     "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
