@@ -26,7 +26,8 @@ static const char run_usage[] =
 static const char run_description[] =
     "Runs 'glissando report' over many recordings: for each INPUT (a video,\n"
     "a trajectory .csv or segmented contours .txt; a folder stands for its\n"
-    "files of those kinds, in name order) extract or import-contours, invert,\n"
+    "files of those kinds, by header and content, in name order; never DIR's\n"
+    "own outputs) extract or import-contours, invert,\n"
     "measure and the report into DIR/NAME/ (NAME: the file's name without\n"
     "its extension; DIR/NAME/report.pdf), then DIR/summary.csv (one row per\n"
     "input: status ok, flagged, beyond reach, not settled or failed, f0, Q\n"
@@ -37,7 +38,8 @@ static const char run_description[] =
     "file (path, size, time of change) and options is not worked on again\n"
     "(a failure neither) unless --force, so an interrupted run resumes. The\n"
     "results do not depend on --jobs; the only time stamps are in\n"
-    "DIR/run.log.\n";
+    "DIR/run.log. DIR must be new, empty or a run's: one holding other files\n"
+    "is refused unless --force.\n";
 
 static const char run_epilogue[] =
     "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
@@ -108,12 +110,140 @@ static int recording_name(const char *name)
     return 0;
 }
 
+/* The first line of path that is neither blank nor a '#' comment, into
+ * buf (cap bytes, cut there); 0 if there is one. */
+static int first_line(const char *path, char *buf, size_t cap)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return -1;
+    int found = -1;
+    for (int lines = 0; found != 0 && lines < 1000 && fgets(buf, (int)cap, fp);
+         lines++) {
+        buf[strcspn(buf, "\r\n")] = '\0';
+        const char *b = buf + strspn(buf, " \t");
+        if (strncmp(b, "\xEF\xBB\xBF", 3) == 0)
+            b += 3;
+        if (*b && *b != '#') {
+            memmove(buf, b, strlen(b) + 1);
+            found = 0;
+        }
+    }
+    fclose(fp);
+    return found;
+}
+
+/* Whether the file full (named name) in a folder is a recording run can
+ * take: a video by its extension, a trajectory table by its header
+ * (time_s with a side's distance), segmented contours by their rows of
+ * numbers. Anything else there (a reference gt.csv, a README.txt, a
+ * summary.csv) is not an input. */
+static int recording_file(const char *full, const char *name)
+{
+    if (!recording_name(name))
+        return 0;
+    const char *dot = strrchr(name, '.');
+    const int csv = strcasecmp(dot, ".csv") == 0;
+    if (!csv && strcasecmp(dot, ".txt") != 0)
+        return 1;
+    char line[4096];
+    if (first_line(full, line, sizeof line) != 0)
+        return 0;
+    if (!csv)
+        return strspn(line, "0123456789.-+eE \t") == strlen(line) &&
+               strpbrk(line, "0123456789") != NULL;
+    int time = 0, side = 0;
+    for (char *c = strtok(line, ","); c; c = strtok(NULL, ",")) {
+        c += strspn(c, " \t\"");
+        const size_t n = strcspn(c, " \t\"");
+        c[n] = '\0';
+        time |= strcmp(c, "time_s") == 0;
+        side |= strcmp(c, "left_mm") == 0 || strcmp(c, "right_mm") == 0 ||
+                strcmp(c, "left_px") == 0 || strcmp(c, "right_px") == 0;
+    }
+    return time && side;
+}
+
+/* The files run writes at the top of its --out folder. */
+static int own_output(const char *name)
+{
+    return strcmp(name, "summary.csv") == 0 || strcmp(name, "index.html") == 0 ||
+           strcmp(name, "run.log") == 0;
+}
+
+/* Whether entry name of the --out folder out is glissando's: its summary,
+ * index and log, or a recording's folder (its status or log inside, or
+ * empty: one being made). */
+static int ours(const char *out, const char *name)
+{
+    char path[PATH_MAX + 300], line[256];
+    snprintf(path, sizeof path, "%s/%s", out, name);
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return 1; /* gone meanwhile */
+    if (S_ISDIR(sb.st_mode)) {
+        DIR *d = opendir(path);
+        if (!d)
+            return 0;
+        int any = 0, mine = 0;
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            any = 1;
+            mine |= strcmp(e->d_name, PIPELINE_STATUS) == 0 ||
+                    strcmp(e->d_name, PIPELINE_LOG) == 0;
+        }
+        closedir(d);
+        return mine || !any;
+    }
+    if (!S_ISREG(sb.st_mode) || !own_output(name))
+        return 0;
+    if (strcmp(name, "run.log") == 0)
+        return 1;
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return 0;
+    const size_t got = fread(line, 1, sizeof line - 1, fp);
+    fclose(fp);
+    line[got] = '\0';
+    return strcmp(name, "summary.csv") == 0
+               ? strncmp(line, "# glissando run:", 16) == 0
+               : strstr(line, "<title>glissando run") != NULL;
+}
+
+/* Returns 0 if the --out folder out is missing, empty or glissando's
+ * (a run's earlier outputs), else names a file there that run did not
+ * write and returns -1: run replaces its own files only. */
+static int check_out(const char *out)
+{
+    DIR *d = opendir(out);
+    if (!d)
+        return 0;
+    struct dirent *e;
+    int rc = 0;
+    while (rc == 0 && (e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        if (!ours(out, e->d_name)) {
+            cli_error("run: %s/%s is not glissando's: --out must be a new or "
+                      "empty folder, or one a run wrote (give --force to "
+                      "write beside other files, replacing any summary.csv "
+                      "and index.html there)", out, e->d_name);
+            rc = -1;
+        }
+    }
+    closedir(d);
+    return rc;
+}
+
 static int by_name(const struct dirent **a, const struct dirent **b)
 {
     return strcmp((*a)->d_name, (*b)->d_name);
 }
 
-static int add_input(run_list *l, const char *path, const pipeline_input *base)
+static int add_input(run_list *l, const char *path, const char *out,
+                     const pipeline_input *base)
 {
     struct stat sb;
     if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
@@ -124,12 +254,16 @@ static int add_input(run_list *l, const char *path, const pipeline_input *base)
         cli_error("run: %s: %s", path, strerror(errno));
         return -1;
     }
+    /* The --out folder given as an input: its own outputs are not. */
+    char a[PATH_MAX], b[PATH_MAX];
+    const int is_out = realpath(path, a) && realpath(out, b) && strcmp(a, b) == 0;
     int rc = 0;
     for (int i = 0; i < n; i++) {
         char full[PATH_MAX];
         snprintf(full, sizeof full, "%s/%s", path, e[i]->d_name);
-        if (rc == 0 && recording_name(e[i]->d_name) && stat(full, &sb) == 0 &&
-            S_ISREG(sb.st_mode))
+        if (rc == 0 && !(is_out && own_output(e[i]->d_name)) &&
+            stat(full, &sb) == 0 && S_ISREG(sb.st_mode) &&
+            recording_file(full, e[i]->d_name))
             rc = list_add(l, full, base);
         free(e[i]);
     }
@@ -457,7 +591,8 @@ int cmd_run(int argc, char **argv)
          "more recordings, with their own frame rate, calibration and side "
          "(CSV: path,fps,mm_per_px,side[,masks])")},
         {CLI_OPTION("--force", CLI_OPT_FLAG, &force, NULL,
-         "work on every input again, even where its folder is complete")},
+         "work on every input again, even where its folder is complete; "
+         "and write into an --out folder that holds other files")},
         {CLI_OPTION("--fps", CLI_OPT_DOUBLE, &base.fps, "HZ",
          "the videos' and contours' frame rate (default: the container's, "
          "the file name's convention)")},
@@ -509,7 +644,7 @@ int cmd_run(int argc, char **argv)
     run_list l = {NULL, 0, 0};
     int bad = 0;
     for (size_t i = 0; !bad && i < ninputs; i++)
-        bad = add_input(&l, inputs[i], &base) != 0;
+        bad = add_input(&l, inputs[i], out, &base) != 0;
     free(inputs);
     if (!bad && manifest)
         bad = read_manifest(&l, manifest, &base) != 0;
@@ -524,7 +659,7 @@ int cmd_run(int argc, char **argv)
         return CLI_USAGE;
     }
     if (check_calibrations(&l, manifest != NULL) != 0 ||
-        check_rates(&l, manifest != NULL) != 0) {
+        check_rates(&l, manifest != NULL) != 0 || (!force && check_out(out) != 0)) {
         list_free(&l);
         return CLI_USAGE;
     }
@@ -554,7 +689,13 @@ int cmd_run(int argc, char **argv)
         }
         if (!force && pipeline_complete(s[i].dir, s[i].stamp))
             continue;
-        if (pipeline_clean(s[i].dir) != 0) {
+        if (pipeline_clean(s[i].dir) == 0) {
+            /* Gone if an interrupted run leaves them empty. */
+            char figures[sizeof s[i].dir + 16];
+            snprintf(figures, sizeof figures, "%s/figures", s[i].dir);
+            gls_output_folder_made(s[i].dir);
+            gls_output_folder_made(figures);
+        } else {
             cli_error("%s: cannot use the folder: %s", s[i].dir, strerror(errno));
             free(s);
             list_free(&l);

@@ -439,6 +439,8 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     } else {
         rc = child_stages(in, abs, masks, stamp);
     }
+    if (rc != CLI_OK)
+        (void)rmdir("figures"); /* a failed recording's, where left empty */
     fflush(stdout);
     fflush(stderr);
     _exit(rc);

@@ -45,7 +45,8 @@ void gls_output_hold(void);
 /* Ends gls_output_hold: renames the held temporaries over their
  * destinations in the order committed (commit non-zero; GLS_EIO with diag
  * naming the file if one fails, the rest then removed) or removes them
- * (commit 0). Returns GLS_OK or GLS_EIO. */
+ * (commit 0), and removes the empty folders of gls_output_folder_made on
+ * failure. Returns GLS_OK or GLS_EIO. */
 gls_status gls_output_release(int commit, gls_diag *diag);
 
 /* Removes every temporary file of an output not yet committed or
@@ -56,6 +57,14 @@ gls_status gls_output_release(int commit, gls_diag *diag);
  * older outputs stay intact. */
 void gls_output_remove_temporaries(void);
 
+/* Records that folder dir was made for this run's outputs (a figure
+ * folder, a batch's per-recording folder; the name is copied): where it
+ * is still empty, gls_output_release(0) and gls_output_remove_temporaries
+ * remove it (the latest made first, so a folder inside another goes
+ * first), and gls_output_release(1) forgets it. A failed or interrupted
+ * run leaves no empty folder behind. */
+void gls_output_folder_made(const char *dir);
+
 /* Writers with temporaries of their own (video encoding) make them here,
  * so that gls_output_remove_temporaries removes them too. The temporary
  * is created (mkstemp(3) on tmpl, "...XXXXXX") and registered with SIGINT
@@ -65,6 +74,17 @@ void gls_output_remove_temporaries(void);
  * forgets it (after it was renamed), or gls_output_temporary_drop(tmpl),
  * which removes the file first and then forgets it. */
 int gls_output_temporary_make(char *tmpl);
+
+/* Writes into buf (cap bytes) the template of a temporary for path:
+ * path.tmp-PID-XXXXXX beside it, or .gls-tmp-PID-XXXXXX in its folder
+ * where that name would be too long, PID the process's id. Returns 0, or
+ * -1 if cap is too small (path's length + 48 always suffices). Before a
+ * temporary is made from such a template, gls_output_temporary_make and
+ * gls_output_temporary_dir_make remove the temporaries that processes no
+ * longer running (killed by SIGKILL, which no handler sees) left in the
+ * same folder, so that a killed run's leftovers last until the next
+ * write there. */
+int gls_output_temporary_name(char *buf, size_t cap, const char *path);
 void gls_output_temporary_remove(const char *tmp_path);
 void gls_output_temporary_drop(const char *tmp_path);
 

@@ -71,6 +71,12 @@ gls_status gls_traj_check(const gls_traj *t, gls_diag *diag);
  * elsewhere). */
 extern const char *const gls_traj_carried_keys[];
 
+/* The columns glissando writes in trajectory files (simulate, extract,
+ * import-contours, invert's fit), NULL-terminated: a reader's known list
+ * for gls_table_read_known, so that only a column near one of its names
+ * and none of these is taken for a misspelling. */
+extern const char *const gls_traj_known_columns[];
+
 /* Returns t's value of key, or what t says without it: mm_per_px "none
  * (the file's distances are in mm)", fps_source "stated in the file
  * (fs_hz)" or "the file's time_s column"; otherwise (and where t is NULL)
@@ -82,7 +88,9 @@ const char *gls_traj_carried(const gls_traj *t, const char *key);
 /* Reads the trajectory CSV at path (SPEC §4) into *out: columns time_s
  * (required) and left_mm and/or right_mm (at least one) found by name in
  * any order, other columns ignored, '# key=value' metadata kept in file
- * order. Distances are converted to m. Checks: every cell of those columns
+ * order. Distances are converted to m. A header cell that misspells one
+ * of those names and is none of gls_traj_known_columns is an error
+ * (gls_table_read_known). Checks: every cell of those columns
  * a finite number, distances >= 0, at least 2 samples, time strictly
  * increasing and uniform (every step within GLS_TRAJ_JITTER_TOL of the mean
  * step). fs_hz is (n - 1) / (t[n-1] - t[0]); if the file has '# fs_hz=',
