@@ -360,46 +360,16 @@ static int run_inversion(invert_args *a, const gls_traj *traj,
     return CLI_DATA;
 }
 
-/* The fit's verdict in one line (nothing when it converged): the method
- * did not settle, or it settled where the model cannot reach the
- * recording, with what that means for the numbers. */
+/* The fit's verdict in one line (nothing when it converged):
+ * gls_invert_verdict_text, with invert's own option for more passes
+ * (report and run have none). */
 static void warn_verdict(const char *input, const char *method, const gls_invert_result *res)
 {
-    /* The same count as the summary's frames_flagged. */
-    size_t flagged = 0;
-    for (size_t k = 0; k < res->nframes; k++)
-        flagged += res->flags[k] != 0;
-    const gls_invert_verdict v = gls_invert_result_verdict(res);
-    const int cycle = res->limit_cycle != 1;
-    /* The reach's text begins with the words themselves. */
-    const char *reach = res->reach_text;
-    if (strncmp(reach, "beyond the model's reach: ", 26) == 0)
-        reach += 26;
-    if (v == GLS_VERDICT_UNSETTLED) {
-        /* More passes may settle it: invert's own option (report and run
-         * have none). */
-        fprintf(stderr, "glissando: warning: %s did not converge: %s; results "
-                "written, %zu of %zu frames flagged (flags column)%s%s%s%s%s%s\n", method,
-                res->status, flagged, res->nframes,
-                cli_in_pipeline ? "" : "; more passes may settle it (--max-passes)",
-                res->reach || cycle ? "; beyond the model's reach: " : "",
-                res->reach ? reach : "", res->reach && cycle ? "; " : "",
-                cycle ? res->limit_text : "",
-                res->reach || cycle ? " (docs/inversion.md, \"The model's reach\")" : "");
-        return;
-    }
-    if (v == GLS_VERDICT_CONVERGED && !res->reach && !cycle)
-        return;
-    const int has_status = v == GLS_VERDICT_BEYOND_REACH && res->status[0] &&
-                           !(cycle && strcmp(res->status, res->limit_text) == 0);
-    fprintf(stderr, "glissando: warning: %s: beyond the model's reach: %s%s%s%s%s%s; "
-            "results written, %zu of %zu frames flagged (flags column): Q and Ps%s "
-            "are the model's nearest, not measures of these folds "
-            "(docs/inversion.md, \"The model's reach\")\n", input,
-            has_status ? res->status : "", has_status && (res->reach || cycle) ? "; " : "",
-            res->reach ? reach : "", res->reach && cycle ? "; " : "",
-            cycle ? res->limit_text : "", cycle ? " (the state may not hold)" : "",
-            flagged, res->nframes, flagged == res->nframes || res->reach ? "" : " at those frames");
+    char text[3000];
+    gls_invert_verdict_text(res, input, method, cli_in_pipeline ? NULL : "--max-passes", text,
+                            sizeof text);
+    if (text[0])
+        fprintf(stderr, "glissando: warning: %s\n", text);
 }
 
 int cmd_invert(int argc, char **argv)

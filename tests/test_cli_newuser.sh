@@ -196,7 +196,8 @@ for x in (r, "px.csv"):
     except glissando.Error as e:
         print("pixels", "mm_per_px=X" in str(e) and "--" not in str(e))
 _, said, w = warned(lambda: glissando.invert(sys.argv[1], fit_kind="stationary"))
-print("invert-warns", any("did not converge" in m for m in said))
+print("invert-warns", any("beyond the model's reach: the model's steady cycle misses" in m
+                          for m in said))
 print("invert-warning-at-caller", bool(w) and all(x.filename == "<stdin>" for x in w))
 PY
   local what
@@ -205,7 +206,8 @@ PY
     else bad "python: $what: $(tr '\n' ' ' <"$tmp/py.out" | head -c 600)"; fi
   done
   "$bin" invert "$src/examples/pitch_raise.csv" -o cli.csv --fit-kind stationary 2>cli.err >/dev/null
-  grep -q "warning: fast did not converge" cli.err && ok "the program warns the same" ||
+  grep -q "warning: .*beyond the model's reach: the model's steady cycle misses" cli.err &&
+    ok "the program warns the same" ||
     bad "the program does not warn: $(cat cli.err)"
   # A python3 whose NumPy is missing (a numpy that cannot be imported).
   mkdir -p nonumpy/numpy && echo 'raise ImportError("No module named numpy")' >nonumpy/numpy/__init__.py
@@ -266,7 +268,7 @@ item_run() {
     bad "run DIR took more than the trajectory: $(cat run.out) $(head -c 300 run.err)"
   "$bin" run rin --out rin --mm-per-px 0.04 --force >/dev/null 2>&1
   "$bin" run rin --out rin --mm-per-px 0.04 --force >run.out 2>run.err
-  grep -q "^run: 1 inputs" run.out && ok "run DIR --out DIR does not take its own summary.csv" ||
+  grep -q "^run: 1 input:" run.out && ok "run DIR --out DIR does not take its own summary.csv" ||
     bad "run DIR --out DIR: $(cat run.out) $(head -c 300 run.err)"
   mkdir -p foreign && echo '<html>the lab notebook</html>' >foreign/index.html
   rc_is 2 "an --out with a foreign index.html is refused" "$bin" run rin/t01.csv --out foreign --mm-per-px 0.04

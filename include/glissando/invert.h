@@ -492,6 +492,16 @@ gls_invert_verdict gls_invert_result_verdict(const gls_invert_result *r);
  * beyond). */
 const char *gls_invert_verdict_name(gls_invert_verdict v);
 
+/* The verdict of r in one line, as the warning that glissando prints and
+ * the Python package warns (no "glissando: warning: " prefix), into buf
+ * (cap bytes); "" where r converged within the model's reach. input names
+ * the recording, method the method; more_passes, where not NULL, is the
+ * caller's way to ask for more passes ("--max-passes"), named where the
+ * passes did not settle. */
+void gls_invert_verdict_text(const gls_invert_result *r, const char *input,
+                             const char *method, const char *more_passes, char *buf,
+                             size_t cap);
+
 /* Inverts in into *out (free with gls_invert_result_free) with the method
  * o->method. Returns GLS_OK (check out->converged), GLS_ENODATA if no frame
  * is voiced (diag says so), GLS_EINVAL for bad options or input, GLS_ENOMEM,

@@ -708,17 +708,11 @@ def _invert_warnings(r, method, where):
         _warn(m, depth=3)
     if r.length_warning:
         _warn2("%s: %s" % (where, _s(r.length_warning)))
-    if not r.converged:
-        flagged = sum(1 for k in range(r.nframes) if r.flags[k] != 0)
-        _warn2("%s did not converge: %s; results returned, %d of %d frames "
-              "flagged (flags column)" % (method, _s(r.status), flagged,
-                                          r.nframes))
-    if r.limit_cycle != 1:
-        _warn2("%s: %s; the fit may describe a state the model cannot hold"
-              % (where, _s(r.limit_text)))
-    if r.reach:
-        _warn2("%s: %s (docs/inversion.md, \"The model's reach\")"
-              % (where, _s(r.reach_text)))
+    text = create_string_buffer(3000)
+    lib.gls_invert_verdict_text(byref(r), _b(where), _b(method), b"max_passes=",
+                                text, 3000)
+    if text.value:
+        _warn2(_s(text.value))
 
 
 def _result(res, side, method, source, carried):

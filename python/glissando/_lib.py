@@ -459,6 +459,8 @@ for _name, _res, _args in [
      [_P(Traj), c_int, _P(InvertOptions), _P(SignalOptions),
       _P(_P(InvertResult)), _P(c_int), _P(c_int), _DIAG]),
     ("gls_invert_result_free", None, [_P(InvertResult)]),
+    ("gls_invert_verdict_text", None,
+     [_P(InvertResult), c_char_p, c_char_p, c_char_p, c_char_p, c_size_t]),
     ("gls_params_columns_of", c_size_t, [_P(InvertResult)]),
     ("gls_params_column_present", c_int, [_P(InvertResult), c_int]),
     ("gls_params_column_name", c_char_p, [c_int]),

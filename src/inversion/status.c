@@ -31,6 +31,50 @@ const char *gls_invert_verdict_name(gls_invert_verdict v)
     return (unsigned)v < sizeof names / sizeof names[0] ? names[v] : NULL;
 }
 
+void gls_invert_verdict_text(const gls_invert_result *r, const char *input,
+                             const char *method, const char *more_passes, char *buf,
+                             size_t cap)
+{
+    if (!buf || cap == 0)
+        return;
+    buf[0] = '\0';
+    if (!r)
+        return;
+    /* The same count as the summary's frames_flagged. */
+    size_t flagged = 0;
+    for (size_t k = 0; k < r->nframes; k++)
+        flagged += r->flags[k] != 0;
+    const gls_invert_verdict v = gls_invert_result_verdict(r);
+    const int cycle = r->limit_cycle != 1;
+    /* The reach's text begins with the words themselves. */
+    const char *reach = r->reach_text;
+    if (strncmp(reach, "beyond the model's reach: ", 26) == 0)
+        reach += 26;
+    char more[96] = "";
+    if (more_passes)
+        snprintf(more, sizeof more, "; more passes may settle it (%s)", more_passes);
+    if (v == GLS_VERDICT_UNSETTLED) {
+        snprintf(buf, cap, "%s did not converge: %s; results written, %zu of %zu frames "
+                 "flagged (flags column)%s%s%s%s%s%s", method, r->status, flagged,
+                 r->nframes, more, r->reach || cycle ? "; beyond the model's reach: " : "",
+                 r->reach ? reach : "", r->reach && cycle ? "; " : "",
+                 cycle ? r->limit_text : "",
+                 r->reach || cycle ? " (docs/inversion.md, \"The model's reach\")" : "");
+        return;
+    }
+    if (v == GLS_VERDICT_CONVERGED && !r->reach && !cycle)
+        return;
+    const int has_status = v == GLS_VERDICT_BEYOND_REACH && r->status[0] &&
+                           !(cycle && strcmp(r->status, r->limit_text) == 0);
+    snprintf(buf, cap, "%s: beyond the model's reach: %s%s%s%s%s%s; results written, %zu "
+             "of %zu frames flagged (flags column): Q and Ps%s are the model's nearest, "
+             "not measures of these folds (docs/inversion.md, \"The model's reach\")",
+             input, has_status ? r->status : "", has_status && (r->reach || cycle) ? "; " : "",
+             r->reach ? reach : "", r->reach && cycle ? "; " : "", cycle ? r->limit_text : "",
+             cycle ? " (the state may not hold)" : "", flagged, r->nframes,
+             flagged == r->nframes || r->reach ? "" : " at those frames");
+}
+
 /* Appends to buf (capacity cap) "sep N frame(s) WHAT" if n > 0. */
 static void add_count(char *buf, size_t cap, size_t n, const char *what)
 {
