@@ -73,11 +73,53 @@ static const char *side_of(const pipeline_input *in)
                                                                    : "both";
 }
 
+/* The absolute form of path into abs (PATH_MAX bytes): its realpath, or
+ * for an image sequence (a pattern with '%', '*' or '?', which names no
+ * one file) its folder's realpath and the pattern. Returns 0, or -1 with
+ * errno set. */
+static int resolve_input(const char *path, char *abs)
+{
+    if (realpath(path, abs))
+        return 0;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (!strpbrk(base, "%*?"))
+        return -1;
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%.*s", base == path ? 1 : (int)(base - path), base == path ? "." : path);
+    char rdir[PATH_MAX];
+    if (!realpath(dir, rdir))
+        return -1;
+    if (strlen(rdir) + 1 + strlen(base) >= PATH_MAX) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    const size_t n = strlen(rdir);
+    memcpy(abs, rdir, n);
+    abs[n] = '/';
+    memcpy(abs + n + 1, base, strlen(base) + 1);
+    return 0;
+}
+
+/* stat of what abs names: the file, or an image sequence's folder (its
+ * time of change moves as frames come and go). */
+static int stat_input(const char *abs, struct stat *sb)
+{
+    if (stat(abs, sb) == 0)
+        return 0;
+    const char *base = strrchr(abs, '/');
+    if (!base || !strpbrk(base, "%*?"))
+        return -1;
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%.*s", (int)(base - abs), abs);
+    return stat(dir, sb);
+}
+
 int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap)
 {
     char abs[PATH_MAX];
     struct stat sb;
-    if (!realpath(in->input, abs) || stat(abs, &sb) != 0) {
+    if (resolve_input(in->input, abs) != 0 || stat_input(abs, &sb) != 0) {
         snprintf(buf, cap, "%s: %s", in->input, strerror(errno));
         return -1;
     }
@@ -399,7 +441,7 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     signal(SIGPIPE, SIG_DFL);
     cli_in_pipeline = 1;
     char abs[PATH_MAX];
-    const int found = realpath(in->input, abs) != NULL;
+    const int found = resolve_input(in->input, abs) == 0;
     const int err = errno;
     /* The masks from the folder the run began in (a pattern has no
      * realpath). */
@@ -423,7 +465,7 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
      * time of change, not the time of writing (SOURCE_DATE_EPOCH, the
      * reproducible-builds convention), unless the caller set one. */
     struct stat sb;
-    if (found && !getenv("SOURCE_DATE_EPOCH") && stat(abs, &sb) == 0) {
+    if (found && !getenv("SOURCE_DATE_EPOCH") && stat_input(abs, &sb) == 0) {
         char epoch[32];
         snprintf(epoch, sizeof epoch, "%lld", (long long)sb.st_mtime);
         setenv("SOURCE_DATE_EPOCH", epoch, 1);

@@ -124,6 +124,30 @@ else
   echo "skip: report's words (render failed: no FFmpeg encoder?)"
 fi
 
+# A clip whose glottis turns halfway (two renders, 10 degrees apart, as
+# one image sequence): extract advises its own --midline; report, which
+# has no such option, says what to look at instead, and takes the
+# sequence as its input.
+mkdir -p "$tmp/ta" "$tmp/tb" "$tmp/seq"
+if "$bin" render "$src/examples/pitch_raise.csv" -o "$tmp/ta/f_%04d.png" >/dev/null 2>&1 &&
+   "$bin" render "$src/examples/pitch_raise.csv" -o "$tmp/tb/f_%04d.png" --tilt 10 >/dev/null 2>&1; then
+  for i in $(seq 1 1000); do
+    n=$(printf %04d "$i")
+    if [ "$i" -le 500 ]; then ln -s "$tmp/ta/f_$n.png" "$tmp/seq/f_$n.png"
+    else ln -s "$tmp/tb/f_$n.png" "$tmp/seq/f_$n.png"; fi
+  done
+  "$bin" extract "$tmp/seq/f_%04d.png" --fps 3704 --mm-per-px 0.04 -o "$tmp/seq.csv" 2>"$tmp/err" >/dev/null ||
+    bad "extract the turning sequence: $(head -c 300 "$tmp/err")"
+  has "$tmp/err" "consider --midline" "extract: a turning midline, its own --midline advised"
+  "$bin" report "$tmp/seq/f_%04d.png" --fps 3704 --mm-per-px 0.04 -o "$tmp/seq.pdf" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  [ "$rc" -eq 0 ] && ok "report takes an image sequence" || bad "report of an image sequence: exit $rc: $(head -c 300 "$tmp/err")"
+  has "$tmp/err" "tilted midline (check the kymogram)" "report: a turning midline, what to look at"
+  lacks "$tmp/err" "--midline" "report: no --midline (report has none)"
+else
+  echo "skip: the turning midline (render failed: no PNG encoder?)"
+fi
+
 # A video whose container states a rate too slow for any f0 (a camera's
 # nominal rate): report and run refuse it before any work, naming --fps.
 python3 - "$tmp/slow.csv" <<'PY'
