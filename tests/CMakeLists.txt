@@ -156,3 +156,8 @@ set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)
 # on stderr (tests check that some runs print nothing there).
 set_tests_properties(${gls_all_tests} PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp:print_suppressions=0")
+# The new user's Python and cc steps cannot load a sanitizer build's
+# library (GLS_SANITIZED: they skip; the plain build runs them).
+if(GLS_SANITIZE OR GLS_FUZZ)
+  set_property(TEST test_cli_newuser APPEND PROPERTY ENVIRONMENT "GLS_SANITIZED=1")
+endif()

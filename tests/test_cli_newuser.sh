@@ -9,6 +9,10 @@ set -u
 bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 src="$(cd "$2" && pwd)"
 py="${3:-python3}"
+# A sanitizer build's library needs the sanitizer's runtime loaded first,
+# which an uninstrumented python or a plain cc program cannot do (CTest
+# sets GLS_SANITIZED there; the plain build of the same CI run runs them).
+sanitized="${GLS_SANITIZED:-0}"
 shift $(( $# < 3 ? $# : 3 ))
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -170,6 +174,7 @@ item_killed() {
 # fix in its own words (mm_per_px), invert's warnings; a python3 without
 # NumPy gets one line.
 item_python() {
+  if [ "$sanitized" = 1 ]; then ok "(python skipped: a sanitizer build's library)"; return; fi
   local pp
   pp="$(dirname "$bin")/python"
   if ! "$py" -c "import numpy" 2>/dev/null; then
@@ -419,6 +424,11 @@ PY
       *"[-"*"]"*) why="a synopsis" ;;
       *"../shared"*) why="needs the real recordings, ../shared beside the checkout (the README says so)" ;;
     esac
+    if [ -z "$why" ] && [ "$sanitized" = 1 ]; then
+      case "$cmd" in
+        *python3*|*"cc "*) why="a sanitizer build's library needs its runtime (the plain build runs it)" ;;
+      esac
+    fi
     if [ -n "$why" ]; then echo "     tour: not run: ${cmd%%$'\n'*}: $why"; continue; fi
     ran=$((ran + 1))
     if (cd "$clone" && DESTDIR="$tmp/root" PKG_CONFIG_PATH="$tmp/root/usr/local/lib/pkgconfig" \
