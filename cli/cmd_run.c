@@ -271,37 +271,46 @@ static int add_input(run_list *l, const char *path, const char *out,
     return rc;
 }
 
+/* The names of the inputs a check refuses, for its one line: the first
+ * three file names (each with what, "" or " 10 fps"), counted in *n, and
+ * "and N more" after them. */
+typedef struct {
+    size_t n, len;
+    char names[512], more[48];
+} refused;
+
+static void refuse(refused *r, const char *input, const char *what)
+{
+    if (r->n < 3 && r->len < sizeof r->names) {
+        const char *base = strrchr(input, '/');
+        r->len += (size_t)snprintf(r->names + r->len, sizeof r->names - r->len, "%s%s%s",
+                                   r->n ? ", " : "", base ? base + 1 : input, what);
+    }
+    r->n++;
+    if (r->n > 3)
+        snprintf(r->more, sizeof r->more, " and %zu more", r->n - 3);
+}
+
 /* Refuses the batch, before any work, when videos have no calibration
  * (their inversion could not run: the model needs mm), naming the first
  * few and the option (and the manifest's column when one was read).
  * Returns 0 when every video has one. */
 static int check_calibrations(const run_list *l, int manifest)
 {
-    size_t missing = 0;
-    char names[512] = "";
-    size_t len = 0;
+    refused r = {0};
     for (size_t i = 0; i < l->n; i++) {
         struct stat sb;
-        if (!pipeline_needs_calibration(&l->items[i].in) ||
-            stat(l->items[i].input, &sb) != 0) /* a missing file fails in its row */
-            continue;
-        if (missing < 3 && len < sizeof names) {
-            const char *base = strrchr(l->items[i].input, '/');
-            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s",
-                                    missing ? ", " : "", base ? base + 1 : l->items[i].input);
-        }
-        missing++;
+        if (pipeline_needs_calibration(&l->items[i].in) &&
+            stat(l->items[i].input, &sb) == 0) /* a missing file fails in its row */
+            refuse(&r, l->items[i].input, "");
     }
-    if (missing == 0)
+    if (r.n == 0)
         return 0;
-    char more[48] = "";
-    if (missing > 3)
-        snprintf(more, sizeof more, " and %zu more", missing - 3);
     cli_error("run: %zu of %zu input%s %s video%s without a calibration (%s%s): "
-              "give --mm-per-px X%s, %s; nothing was worked on", missing, l->n,
-              l->n == 1 ? "" : "s", missing == 1 ? "is a" : "are",
-              missing == 1 ? "" : "s", names, more,
-              manifest ? " (or the manifest's mm_per_px)" : "", PIPELINE_CALIBRATION_HINT);
+              "give --mm-per-px X%s, %s; nothing was worked on", r.n, l->n,
+              l->n == 1 ? "" : "s", r.n == 1 ? "is a" : "are", r.n == 1 ? "" : "s",
+              r.names, r.more, manifest ? " (or the manifest's mm_per_px)" : "",
+              PIPELINE_CALIBRATION_HINT);
     return -1;
 }
 
@@ -310,28 +319,19 @@ static int check_calibrations(const run_list *l, int manifest)
  * first few. Returns 0 when none does. */
 static int check_rates(const run_list *l, int manifest)
 {
-    size_t slow = 0;
-    char names[512] = "";
-    size_t len = 0;
+    refused r = {0};
     for (size_t i = 0; i < l->n; i++) {
         const double fps = pipeline_nominal_fps(&l->items[i].in);
-        if (!(fps > 0.0))
-            continue;
-        if (slow < 3 && len < sizeof names) {
-            const char *base = strrchr(l->items[i].input, '/');
-            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s %g fps",
-                                    slow ? ", " : "", base ? base + 1 : l->items[i].input, fps);
-        }
-        slow++;
+        char what[48];
+        snprintf(what, sizeof what, " %g fps", fps);
+        if (fps > 0.0)
+            refuse(&r, l->items[i].input, what);
     }
-    if (slow == 0)
+    if (r.n == 0)
         return 0;
-    char more[48] = "";
-    if (slow > 3)
-        snprintf(more, sizeof more, " and %zu more", slow - 3);
     cli_error("run: %zu of %zu input%s state%s a frame rate too slow for any f0 of the "
-              "folds (%s%s): give --fps HZ%s, %s; nothing was worked on", slow, l->n,
-              l->n == 1 ? "" : "s", slow == 1 ? "s" : "", names, more,
+              "folds (%s%s): give --fps HZ%s, %s; nothing was worked on", r.n, l->n,
+              l->n == 1 ? "" : "s", r.n == 1 ? "s" : "", r.names, r.more,
               manifest ? " (or the manifest's fps)" : "", PIPELINE_FPS_HINT);
     return -1;
 }

@@ -222,9 +222,14 @@ static int read_line(FILE *fp, char **buf, size_t *cap, size_t *len)
     return 1;
 }
 
-gls_status gls_table_read(const char *path, const char *const *names,
-                          const int *required, size_t ncols, gls_table **out,
-                          gls_diag *diag)
+static gls_status read_fp(FILE *fp, const char *path, const char *const *names,
+                          const int *required, size_t ncols, int check_unknown,
+                          const char *const *known, gls_table **out, gls_diag *diag);
+
+/* The file at path through read_fp (check_unknown, known as there). */
+static gls_status read_path(const char *path, const char *const *names, const int *required,
+                            size_t ncols, int check_unknown, const char *const *known,
+                            gls_table **out, gls_diag *diag)
 {
     *out = NULL;
     FILE *fp = fopen(path, "rb");
@@ -233,10 +238,17 @@ gls_status gls_table_read(const char *path, const char *const *names,
         gls_diag_set(diag, "cannot open: %s", strerror(errno));
         return GLS_EIO;
     }
-    const gls_status st =
-        gls_table_read_fp(fp, path, names, required, ncols, out, diag);
+    const gls_status st = read_fp(fp, path, names, required, ncols, check_unknown, known, out,
+                                  diag);
     fclose(fp);
     return st;
+}
+
+gls_status gls_table_read(const char *path, const char *const *names,
+                          const int *required, size_t ncols, gls_table **out,
+                          gls_diag *diag)
+{
+    return read_path(path, names, required, ncols, 0, NULL, out, diag);
 }
 
 gls_status gls_table_read_known(const char *path, const char *const *names,
@@ -244,17 +256,7 @@ gls_status gls_table_read_known(const char *path, const char *const *names,
                                 const char *const *known, gls_table **out,
                                 gls_diag *diag)
 {
-    *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        gls_diag_at(diag, path, 0, 0, NULL);
-        gls_diag_set(diag, "cannot open: %s", strerror(errno));
-        return GLS_EIO;
-    }
-    const gls_status st = gls_table_read_fp_known(fp, path, names, required,
-                                                  ncols, known, out, diag);
-    fclose(fp);
-    return st;
+    return read_path(path, names, required, ncols, 1, known, out, diag);
 }
 
 /* Returns non-zero if every comma-separated cell of [s, s + len) reads as
