@@ -222,6 +222,19 @@ target_link_libraries(glissando_shared PRIVATE ${GLS_DEPENDENCIES})
 if(NOT GLS_SANITIZE AND NOT GLS_FUZZ)
   target_link_options(glissando_shared PRIVATE -Wl,--no-undefined)
 endif()
+# Only what include/glissando/ declares is exported (a version script made
+# from the headers by tools/abi_map.sh; tests/test_abi.sh checks it).
+file(GLOB GLS_PUBLIC_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/glissando/*.h)
+set(GLS_ABI_MAP ${CMAKE_CURRENT_BINARY_DIR}/glissando.map)
+add_custom_command(OUTPUT ${GLS_ABI_MAP}
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/abi_map.sh ${CMAKE_C_COMPILER}
+          ${CMAKE_CURRENT_SOURCE_DIR}/include ${GLS_ABI_MAP}
+  DEPENDS ${GLS_PUBLIC_HEADERS} ${CMAKE_CURRENT_SOURCE_DIR}/tools/abi_map.sh
+  COMMENT "Export list of libglissando.so from the public headers")
+add_custom_target(glissando_abi_map DEPENDS ${GLS_ABI_MAP})
+add_dependencies(glissando_shared glissando_abi_map)
+target_link_options(glissando_shared PRIVATE -Wl,--version-script=${GLS_ABI_MAP})
+set_property(TARGET glissando_shared APPEND PROPERTY LINK_DEPENDS ${GLS_ABI_MAP})
 add_library(glissando::glissando ALIAS glissando_shared)
 
 # The program's version, from project() above, as a configured header.

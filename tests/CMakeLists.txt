@@ -128,6 +128,9 @@ if(GLS_SANITIZE)
 endif()
 gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
              ${CMAKE_C_COMPILER} "${GLS_TEST_CFLAGS}")
+# The shared library exports what the headers declare, and only that.
+gls_cli_test(test_abi ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+             ${CMAKE_C_COMPILER} "${GLS_TEST_CFLAGS}")
 # The Python package (python/), from the build tree and installed. An
 # uninstrumented python cannot load a sanitizer build's library: those
 # builds skip it (the plain build of the same CI run runs it).
