@@ -381,7 +381,10 @@ def _proto(name, restype, *argtypes):
 
 
 _STATUS = c_int
-for _name, _res, _args in [
+# Every function the package calls, with its ctypes signature: checked
+# against the prototypes of include/glissando/ by
+# python/tests/test_signatures.py.
+PROTOTYPES = [
     ("gls_strerror", c_char_p, [c_int]),
     ("gls_diag_clear", None, [_DIAG]),
     ("gls_model_params_standard", ModelParams, []),
@@ -494,7 +497,8 @@ for _name, _res, _args in [
       _P(c_void_p), _DIAG]),
     ("gls_glottis_get_series", GlottisSeries, [c_void_p]),
     ("gls_glottis_free", None, [c_void_p]),
-]:
+]
+for _name, _res, _args in PROTOTYPES:
     _proto(_name, _res, *_args)
 
 # What the glissando program does once in main, for the same reasons: the
