@@ -16,6 +16,10 @@ function(gls_cli_test name)
   add_test(NAME ${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh
                    $<TARGET_FILE:glissando_cli> ${ARGN})
+  set_property(TEST ${name} PROPERTY LABELS cli)
+  if("${GLS_SHARED_DATA}" IN_LIST ARGN)
+    set_property(TEST ${name} APPEND PROPERTY LABELS real)
+  endif()
 endfunction()
 
 gls_test(test_model)
@@ -152,6 +156,28 @@ add_test(NAME test_python_installed
 # passes.
 get_property(gls_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${gls_all_tests} PROPERTIES SKIP_RETURN_CODE 77)
+# Tests by kind (ctest -L / -LE): cli (a command-line script; the rest are
+# unit: a C test program or the program's own verify), real (reads
+# ../shared/data/real), slow (8 s or more on the 2-core CI machine).
+# scripts/test.sh --fast runs all but the slow ones.
+set(gls_slow_tests test_cli_ux test_bcm_scale test_cli_run test_glottis
+    test_cli_claims test_cli_real_contours test_cli_fit_claims
+    test_cli_real_clips test_cli_invert_a02 test_cli_real_invert
+    test_cli_options test_invert test_cli_extract_masks test_cli_extract
+    test_verify_paper test_cli_report test_cli_bad_input test_cli_video_e2e
+    test_cli_newuser)
+foreach(t ${gls_all_tests})
+  get_test_property(${t} LABELS labels)
+  if(NOT labels)
+    set_property(TEST ${t} PROPERTY LABELS unit)
+  endif()
+  if(t MATCHES "_real$|_ref$|_real_")
+    set_property(TEST ${t} APPEND PROPERTY LABELS real)
+  endif()
+  if(t IN_LIST gls_slow_tests)
+    set_property(TEST ${t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
 # cairo's fontconfig cache lives until exit; LeakSanitizer (GLS_SANITIZE)
 # would report it, so only that library's allocations are suppressed, in
 # every test (figures, kymograms, phonovibrograms and overlays all draw
