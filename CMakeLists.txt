@@ -105,8 +105,6 @@ set(GLS_IO_SOURCES
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
-  src/io/params.c
-  src/io/summary.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -125,9 +123,9 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_static.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
-  src/extract/pvg_glottis.c
 )
 set(GLS_ANALYSIS_SOURCES
+  src/analysis/workspace.c
   src/analysis/signal.c
   src/analysis/f0.c
   src/analysis/envelope.c
@@ -135,6 +133,7 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/metrics.c
   src/analysis/measures.c
   src/analysis/pvg.c
+  src/analysis/pvg_glottis.c
 )
 # The inversion: the driver and the machinery every method shares, then
 # one file per method (the table is src/inversion/methods.c).
@@ -154,6 +153,8 @@ set(GLS_INVERSION_SOURCES
   src/inversion/gaps.c
   src/inversion/uncertainty.c
   src/inversion/scale.c
+  src/inversion/params.c
+  src/inversion/summary.c
   src/inversion/rest.c
   src/inversion/stationary.c
 )
