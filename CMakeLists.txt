@@ -72,6 +72,7 @@ add_library(glissando_core_objects OBJECT
   src/model/rk4.c
   src/model/camera.c
   src/model/simulate.c
+  src/model/similarity_alloc.c
   src/model/similarity.c
   src/model/similarity_measure.c
   src/model/similarity_rest2.c
@@ -114,6 +115,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/video.c
   src/extract/video_read.c
   src/extract/video_write.c
+  src/extract/glottis_common.c
   src/extract/glottis.c
   src/extract/glottis_locate.c
   src/extract/glottis_segment.c
