@@ -141,6 +141,8 @@ set(GLS_ANALYSIS_SOURCES
 # one file per method (the table is src/inversion/methods.c).
 set(GLS_INVERSION_SOURCES
   src/inversion/invert.c
+  src/inversion/result.c
+  src/inversion/camera_estimate.c
   src/inversion/invert_traj.c
   src/inversion/methods.c
   src/inversion/workspace.c

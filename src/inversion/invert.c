@@ -22,72 +22,6 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void gls_invert_result_free(gls_invert_result *r) { free(r); }
-
-/* ps_rel, its interval, ps_model_pa, ps_scale and length_m. */
-#define SCALE_ARRAYS 6
-
-gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_sided)
-{
-    /* Per frame: 9 columns, then the verdict's phase errors and the four
-     * interval bounds (eight on two sides). */
-    const size_t nd = 9 * nframes + (two_sided ? 4 : 2) * n + (two_sided ? 9 : 5) * nframes +
-                      SCALE_ARRAYS * nframes;
-    if (nframes > SIZE_MAX / 16 || n > SIZE_MAX / 16)
-        return NULL;
-    gls_invert_result *r = calloc(1, sizeof *r + nd * sizeof(double) +
-                                          nframes * sizeof(unsigned));
-    if (!r)
-        return NULL;
-    double *d = (double *)(r + 1);
-    r->nframes = nframes;
-    r->t_s = d;
-    r->f0_exp_hz = d + nframes;
-    r->f0_model_hz = d + 2 * nframes;
-    r->env_exp_m = d + 3 * nframes;
-    r->env_model_m = d + 4 * nframes;
-    r->q = d + 5 * nframes;
-    r->ps_pa = d + 6 * nframes;
-    r->ps_mean_pa = d + 7 * nframes;
-    r->q_asym = d + 8 * nframes;
-    r->exp_m = d + 9 * nframes;
-    r->fit_m = d + 9 * nframes + n;
-    if (two_sided) {
-        r->exp_right_m = d + 9 * nframes + 2 * n;
-        r->fit_right_m = d + 9 * nframes + 3 * n;
-    }
-    r->two_sided = two_sided;
-    double *iv = d + 9 * nframes + (two_sided ? 4 : 2) * n;
-    r->phase_err_cycles = iv;
-    r->q_lo = iv + nframes;
-    r->q_hi = iv + 2 * nframes;
-    r->ps_lo_pa = iv + 3 * nframes;
-    r->ps_hi_pa = iv + 4 * nframes;
-    if (two_sided) {
-        r->q_asym_lo = iv + 5 * nframes;
-        r->q_asym_hi = iv + 6 * nframes;
-        r->q_right_lo = iv + 7 * nframes;
-        r->q_right_hi = iv + 8 * nframes;
-    }
-    double *sc = iv + (two_sided ? 9 : 5) * nframes;
-    r->ps_rel = sc;
-    r->ps_rel_lo = sc + nframes;
-    r->ps_rel_hi = sc + 2 * nframes;
-    r->ps_model_pa = sc + 3 * nframes;
-    r->ps_scale = sc + 4 * nframes;
-    r->length_m = sc + 5 * nframes;
-    for (size_t k = 0; k < SCALE_ARRAYS * nframes; k++)
-        sc[k] = NAN;
-    r->ps_scale_source = GLS_PS_SCALE_PRIOR;
-    r->mass_rule = GLS_MASS_RULE_SEED;
-    r->calibration = GLS_CALIBRATION_UNKNOWN;
-    r->calibration_rel_sd = r->ps_scale_factor = r->ps_scale_lo = r->ps_scale_hi = NAN;
-    r->length_median_m = r->ps_rest_rel_sd = NAN;
-    r->flags = (unsigned *)(d + nd);
-    r->n = n;
-    return r;
-}
-
 /* Appends the time spans of frames with flag bit to note. */
 static void note_spans(char *note, size_t cap, const gls_invert_input *in,
                        const unsigned *flags, unsigned bit, const char *what)
@@ -352,6 +286,9 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     gls_invert_work w;
     gls_invert_result *res = gls__invert_result_alloc(in->nframes, in->n, in->x_right_m != NULL);
     st = res ? gls__invert_work_alloc(&w, in, o) : GLS_ENOMEM;
+    /* The rest opening is searched by the fast method (given, it stays). */
+    if (st == GLS_OK)
+        st = gls__rest_alloc(&w, o->method == gls_invert_method_fast);
     if (st == GLS_OK)
         st = prepare(&w, diag);
     if (st == GLS_OK)
@@ -363,8 +300,10 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
         st = gls__invert_analyze_model(&w);
     if (st == GLS_OK)
         finish(&w, res);
-    if (res)
+    if (res) {
+        gls__rest_free(&w);
         gls__invert_work_free(&w);
+    }
     if (st != GLS_OK) {
         gls_invert_result_free(res);
         return st;

@@ -309,9 +309,10 @@ void gls__invert_judge(gls_invert_work *w, gls_invert_result *res);
  * by the ratio of that knot's period to the first knot's with scaled. */
 void gls__invert_align_start(gls_invert_work *w, int scaled);
 
-/* The rest opening (rest.c). Allocation (from gls__invert_work_alloc) and
- * release of w->rest. */
-gls_status gls__rest_alloc(gls_invert_work *w);
+/* The rest opening (rest.c). Allocation (by gls_invert, after
+ * gls__invert_work_alloc; method_fits: the method searches the rest
+ * opening where the options do not give it) and release of w->rest. */
+gls_status gls__rest_alloc(gls_invert_work *w, int method_fits);
 void gls__rest_free(gls_invert_work *w);
 /* Measures the recording's closure at the knots and sets the start: the
  * closed form of the extended similarity law (or the value given). Before
@@ -374,21 +375,22 @@ typedef struct {
 gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary *out,
                                gls_diag *diag);
 /* The result for nframes frames and n samples (one allocation, zeroed;
- * invert.c). */
+ * result.c). */
 gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_sided);
 
 /* Checks the fitted time-dependent state as a self-sustained oscillation
  * (rest.c): res->limit_cycle and res->limit_text. */
 void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res);
 
-/* The recording's camera (rest.c): the noise (m, a Gaussian sigma from
- * the residual of a 5-point quadratic smoothing) and the pixel (m; 0 if
- * the positive values sit on no grid) of x (n samples); scratch holds n. */
+/* The recording's camera (camera_estimate.c): the noise (m, a Gaussian
+ * sigma from the residual of a 5-point quadratic smoothing) and the pixel
+ * (m; 0 if the positive values sit on no grid) of x (n samples); scratch
+ * holds n. */
 double gls__camera_noise(const double *x, size_t n, double *scratch);
 double gls__camera_pixel(const double *x, size_t n, double *scratch);
 
 /* The lowest open quotient the model reaches at any rest opening with
- * observable (rest.c: the rest tables' pressed end). */
+ * observable (camera_estimate.c: the rest tables' pressed end). */
 double gls__open_quotient_floor(int observable);
 
 /* The rest shape's share of the uncertainty, per frame: the sigma of ln

@@ -74,12 +74,12 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-gls_status gls__rest_alloc(gls_invert_work *w)
+gls_status gls__rest_alloc(gls_invert_work *w, int method_fits)
 {
     gls__rest *r = &w->rest;
     const size_t nk = w->nk;
     const gls_invert_options *o = w->o;
-    r->fit = o->method == gls_invert_method_fast && !isfinite(o->rest_opening_m2);
+    r->fit = method_fits && !isfinite(o->rest_opening_m2);
     r->a0_m2 = isfinite(o->rest_opening_m2) ? o->rest_opening_m2 : w->mp.a01_m2;
     /* a02: tied to a01 with the lower edge (the seed's) or a single given
      * rest opening; given; or, fitted with the gap, tied until the start
@@ -190,46 +190,6 @@ static void measure_pair(gls_invert_work *w, const double *l, const double *rt,
             c[k] = 0.5 * (ci[0][k] + ci[1][k]);
         }
     }
-}
-
-/* The camera noise (m) of x (n samples): the median absolute residual
- * of a 5-point quadratic smoothing, as a Gaussian sigma; scratch holds n. */
-double gls__camera_noise(const double *x, size_t n, double *scratch)
-{
-    if (n < 8)
-        return 0.0;
-    size_t m = 0;
-    for (size_t i = 2; i + 2 < n; i++) {
-        const double s = (-3.0 * (x[i - 2] + x[i + 2]) + 12.0 * (x[i - 1] + x[i + 1]) +
-                          17.0 * x[i]) / 35.0;
-        scratch[m++] = fabs(x[i] - s);
-    }
-    qsort(scratch, m, sizeof *scratch, cmp_double);
-    return 1.4826 * scratch[m / 2] / 0.72;
-}
-
-/* The pixel of x (n samples, m): the step of the grid that every positive
- * value sits on (within 1e-6 of a step), if the values' smallest gap
- * gives one; else 0. scratch holds n. */
-double gls__camera_pixel(const double *x, size_t n, double *scratch)
-{
-    size_t m = 0;
-    for (size_t i = 0; i < n; i++)
-        if (x[i] > 0.0)
-            scratch[m++] = x[i];
-    if (m < 8)
-        return 0.0;
-    qsort(scratch, m, sizeof *scratch, cmp_double);
-    double q = INFINITY;
-    for (size_t i = 1; i < m; i++)
-        if (scratch[i] - scratch[i - 1] > 1e-9 * scratch[m - 1])
-            q = fmin(q, scratch[i] - scratch[i - 1]);
-    if (!isfinite(q))
-        return 0.0;
-    for (size_t i = 0; i < m; i++)
-        if (fabs(scratch[i] / q - nearbyint(scratch[i] / q)) > 1e-6 * fmax(1.0, scratch[i] / q))
-            return 0.0;
-    return q;
 }
 
 /* The model's closure measured through the recording's camera: the mean
@@ -623,23 +583,6 @@ static double median_usable(gls_invert_work *w, const double *v, double *scratch
         return NAN;
     qsort(scratch, m, sizeof *scratch, cmp_double);
     return m % 2 ? scratch[m / 2] : 0.5 * (scratch[m / 2 - 1] + scratch[m / 2]);
-}
-
-/* The lowest open quotient of the rest tables: the model's floor at any
- * rest opening (their pressed end; with the gap, over both openings). */
-double gls__open_quotient_floor(int observable)
-{
-    double m = INFINITY;
-    if (observable == GLS_OBSERVABLE_GAP) {
-        const gls_similarity_rest2_table *t2 = gls_similarity_rest2_builtin();
-        for (size_t i = 0; i < t2->n1 * t2->n2; i++)
-            if (isfinite(t2->open_quotient[i]))
-                m = fmin(m, t2->open_quotient[i]);
-    }
-    const gls_similarity_rest_table *t = gls_similarity_rest_builtin_obs(observable);
-    for (size_t i = 0; i < t->n; i++)
-        m = fmin(m, t->open_quotient[i]);
-    return m;
 }
 
 /* Appends printf-style text to buf (cap bytes), truncating. */

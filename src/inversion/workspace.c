@@ -27,8 +27,6 @@ gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in
      * gls__rest_start sets the recording's. */
     gls_status st = gls_similarity_alloc_rest2(&w->sim, o->observable, w->mp.a01_m2,
                                                w->mp.a02_m2);
-    if (st == GLS_OK)
-        st = gls__rest_alloc(w);
     if (st != GLS_OK)
         return st;
     /* Beyond the recording, room for the lag search (half the longest
@@ -129,7 +127,6 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
 void gls__invert_work_free(gls_invert_work *w)
 {
     gls_similarity_free(w->sim);
-    gls__rest_free(w);
     gls_schedule_free(w->sched);
     gls_schedule_free(w->warm_sched);
     gls_rk4_free(w->rk4);
