@@ -248,6 +248,7 @@ configure_file(cli/version.h.in
 add_executable(glissando_cli
   cli/main.c
   cli/opts.c
+  cli/help.c
   cli/man.c
   cli/messages.c
   cli/paths.c
@@ -262,6 +263,7 @@ add_executable(glissando_cli
   cli/cmd_analyze.c
   cli/cmd_measure.c
   cli/pipeline.c
+  cli/pipeline_kind.c
   cli/report_pdf.c
   cli/cmd_report.c
   cli/cmd_run.c

@@ -35,9 +35,10 @@ extern const size_t cli_command_count;
 
 /* Man pages (cli/man.c), from the same tables as the help: after
  * cli_help_as_man(c), c's --help prints its page glissando-NAME(1)
- * instead of the help; cli_print_man_overview prints glissando(1). */
+ * instead of the help; cli_print_man_overview prints glissando(1) with
+ * the count commands of commands (main.c passes its table). */
 void cli_help_as_man(const cli_command *c);
-void cli_print_man_overview(FILE *fp);
+void cli_print_man_overview(FILE *fp, const cli_command *commands, size_t count);
 
 int cmd_simulate(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);

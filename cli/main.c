@@ -122,7 +122,7 @@ static int run_help(int argc, char **argv)
     }
     if (argc < 1) {
         if (man)
-            cli_print_man_overview(stdout);
+            cli_print_man_overview(stdout, cli_commands, cli_command_count);
         else
             print_overview(stdout);
         return CLI_OK;

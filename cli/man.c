@@ -1,6 +1,6 @@
 /* Man pages from the same tables as the help: 'glissando help --man
  * [COMMAND]' prints glissando(1) or glissando-COMMAND(1) in roff (man(7)
- * macros), from main.c's command table and the command's own option table
+ * macros), from main.c's command table (passed in) and the command's own option table
  * (its cli_command_spec, reached through cli_parse as --help is). The
  * build writes every page this way (cmake/gen_man.cmake), so a page
  * cannot say other than the help. */
@@ -77,7 +77,9 @@ static void put_header(FILE *fp, const char *page, const char *summary)
     fputc('\n', fp);
 }
 
-static void put_footer(FILE *fp, int see_main)
+/* see_main: a command's page (it refers to glissando(1)); else the
+ * overview, which lists the count commands' pages. */
+static void put_footer(FILE *fp, int see_main, const cli_command *commands, size_t count)
 {
     fputs(".SH EXIT STATUS\n0 success, 1 bad data or a failed run, 2 bad "
           "usage. Errors are one line on standard error starting "
@@ -87,9 +89,9 @@ static void put_footer(FILE *fp, int see_main)
         fputs(".BR glissando (1)\n", fp);
         return;
     }
-    for (size_t i = 0; i < cli_command_count; i++)
-        fprintf(fp, ".BR glissando\\-%s (1)%s\n", cli_commands[i].name,
-                i + 1 < cli_command_count ? "," : "");
+    for (size_t i = 0; i < count; i++)
+        fprintf(fp, ".BR glissando\\-%s (1)%s\n", commands[i].name,
+                i + 1 < count ? "," : "");
 }
 
 /* One option: .TP, the spelling in bold and the placeholder in italics,
@@ -148,7 +150,7 @@ static void print_command_page(const cli_command_spec *spec, FILE *fp)
         fputs(".SH NOTES\n", fp);
         put_paragraphs(fp, spec->epilogue, 0);
     }
-    put_footer(fp, 1);
+    put_footer(fp, 1, NULL, 0);
 }
 
 int cli_print_help_as_asked(const cli_command_spec *spec, FILE *fp)
@@ -160,7 +162,7 @@ int cli_print_help_as_asked(const cli_command_spec *spec, FILE *fp)
     return CLI_OK;
 }
 
-void cli_print_man_overview(FILE *fp)
+void cli_print_man_overview(FILE *fp, const cli_command *commands, size_t count)
 {
     put_header(fp, "glissando", "vocal-fold two-mass model, its inversion "
                "from high-speed glottography, and the tools around it");
@@ -173,14 +175,14 @@ void cli_print_man_overview(FILE *fp)
           "to vocal-fold edge trajectories. Pressures are in cm H2O, "
           "distances in mm, rates in Hz. Each command has its own page, "
           "\\fBglissando\\-\\fICOMMAND\\fR(1).\n.SH COMMANDS\n", fp);
-    for (size_t i = 0; i < cli_command_count; i++) {
+    for (size_t i = 0; i < count; i++) {
         fputs(".TP\n\\fB", fp);
-        put_text(fp, cli_commands[i].name);
+        put_text(fp, commands[i].name);
         fputs("\\fR\n", fp);
-        put_text(fp, cli_commands[i].summary);
+        put_text(fp, commands[i].summary);
         fputc('\n', fp);
     }
     fputs(".TP\n\\fBhelp\\fR \\fICOMMAND\\fR\nprint the usage of COMMAND\n",
           fp);
-    put_footer(fp, 0);
+    put_footer(fp, 0, commands, count);
 }

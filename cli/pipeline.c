@@ -38,13 +38,6 @@ pipeline_kind pipeline_classify(const char *path)
     return PIPELINE_VIDEO;
 }
 
-const char *pipeline_kind_name(pipeline_kind k)
-{
-    return k == PIPELINE_TRAJECTORY ? "trajectory"
-           : k == PIPELINE_CONTOURS ? "contours"
-                                    : "video";
-}
-
 int pipeline_needs_calibration(const pipeline_input *in)
 {
     return in->kind == PIPELINE_VIDEO && !(in->mm_per_px > 0.0);

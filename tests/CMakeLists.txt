@@ -135,6 +135,14 @@ gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
 # The shared library exports what the headers declare, and only that.
 gls_cli_test(test_abi ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
              ${CMAKE_C_COMPILER} "${GLS_TEST_CFLAGS}")
+# Dependencies run one way, on the objects the build compiles.
+add_test(NAME test_layers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_layers.sh
+                 $<TARGET_FILE:glissando_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_C_COMPILER} "${GLS_PYTHON}"
+                 $<TARGET_OBJECTS:glissando_core_objects>
+                 $<TARGET_OBJECTS:glissando_objects> $<TARGET_OBJECTS:glissando_cli>
+         COMMAND_EXPAND_LISTS)
 # The Python package (python/), from the build tree and installed. An
 # uninstrumented python cannot load a sanitizer build's library: those
 # builds skip it (the plain build of the same CI run runs it).
