@@ -235,6 +235,35 @@ static double ps_error_with(const ic_case *c, unsigned long seed, int res, int *
  * within the window (tremor, a step) or Q does at constant Ps (vibrato),
  * which the window cannot follow. Each measured against the other
  * resolution forced, over seeds. */
+/* The options and the result carry their layout's size: options of
+ * another layout are refused with a message, before any work; a result
+ * says the size of the structure it is. */
+static void check_layout_fence(void)
+{
+    size_t n = 0;
+    double *x = ic_record(&cases[0], 1, &n);
+    gls_invert_options o = tu_invert_options();
+    gls_invert_result *r = NULL;
+    gls_diag d;
+    gls_diag_clear(&d);
+    CHECK(o.struct_size == sizeof o, "default options' struct_size %zu, sizeof %zu",
+          o.struct_size, sizeof o);
+    o.struct_size = sizeof o - 8;
+    const gls_status st = ic_invert(x, n, 3704, &o, &r, &d);
+    CHECK(st == GLS_EINVAL && !r && strstr(d.message, "gls_invert_default_options"),
+          "options of another layout: status %d, message '%s'", (int)st, d.message);
+    gls_invert_result_free(r);
+    r = NULL;
+    o.struct_size = sizeof o;
+    gls_diag_clear(&d);
+    CHECK(ic_invert(x, n, 3704, &o, &r, &d) == GLS_OK && r &&
+              r->struct_size == sizeof *r,
+          "result struct_size %zu, sizeof %zu (%s)", r ? r->struct_size : 0, sizeof *r,
+          d.message);
+    gls_invert_result_free(r);
+    free(x);
+}
+
 static void check_resolution(void)
 {
     static const char *const fast[] = {"tremor5", "tremor10", "step30", "vibrato5"};
@@ -288,6 +317,7 @@ int main(int argc, char **argv)
     check_status();
     check_fast_changes();
     check_resolution();
+    check_layout_fence();
     ic_check_gap(ic_case_named(cases, NCASES, "gap20"));
     ic_check_gap(ic_case_named(cases, NCASES, "gap30"));
     /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3

@@ -181,6 +181,11 @@ typedef struct {
 } gls_ps_scale_options;
 
 typedef struct {
+    /* sizeof(gls_invert_options) as this library was built, set by
+     * gls_invert_default_options (never by the caller): the inversion
+     * refuses options of another layout (a program or binding built
+     * against another version of glissando) with GLS_EINVAL. */
+    size_t struct_size;
     /* The method (gls_invert_method_fast by default). Each method reads
      * the options common to all below, and its own sub-struct. */
     const gls_invert_method_type *method;
@@ -295,6 +300,9 @@ enum {
 };
 
 typedef struct {
+    /* sizeof(gls_invert_result) of the library that made it: a binding
+     * that mirrors the structure checks it against its mirror's size. */
+    size_t struct_size;
     size_t nframes;
     double *t_s;
     double *f0_exp_hz, *f0_model_hz;  /* NaN where unvoiced */

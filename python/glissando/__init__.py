@@ -25,7 +25,7 @@ import sys
 import warnings
 from collections.abc import Mapping
 from ctypes import (POINTER, byref, c_char_p, c_double, c_int, c_size_t,
-                    c_void_p, cast, string_at, create_string_buffer)
+                    c_void_p, cast, sizeof, string_at, create_string_buffer)
 
 try:
     import numpy as np
@@ -694,6 +694,12 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
                                  byref(res), byref(fitted), byref(stage),
                                  byref(d))
         _lib.check(st, d, tr.source)
+        if res.contents.struct_size != sizeof(_lib.InvertResult):
+            size = res.contents.struct_size
+            lib.gls_invert_result_free(res)
+            _fail(_EINVAL, "the library's inversion result has %d bytes, this "
+                  "package's mirror %d: libglissando and the package come from "
+                  "different versions" % (size, sizeof(_lib.InvertResult)))
         carried = [(k, _s(lib.gls_traj_carried(tr.ptr, _b(k))))
                    for k in _lib.CARRIED_KEYS]
         out = _result(res, _s(lib.gls_invert_side_name(fitted.value)),

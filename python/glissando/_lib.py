@@ -232,7 +232,7 @@ class PsScaleOptions(Structure):
 
 class InvertOptions(Structure):
     _c_name_ = "gls_invert_options"
-    _fields_ = [("method", c_void_p), ("q_min", c_double),
+    _fields_ = [("struct_size", c_size_t), ("method", c_void_p), ("q_min", c_double),
                 ("q_max", c_double), ("steps_per_sample", c_uint),
                 ("ps_mean_window_s", c_double),
                 ("f0_bar", c_double), ("env_bar", c_double),
@@ -247,7 +247,7 @@ class InvertOptions(Structure):
 
 class InvertResult(Structure):
     _c_name_ = "gls_invert_result"
-    _fields_ = [("nframes", c_size_t), ("t_s", DP), ("f0_exp_hz", DP),
+    _fields_ = [("struct_size", c_size_t), ("nframes", c_size_t), ("t_s", DP), ("f0_exp_hz", DP),
                 ("f0_model_hz", DP), ("env_exp_m", DP), ("env_model_m", DP),
                 ("q", DP), ("ps_pa", DP), ("ps_mean_pa", DP),
                 ("flags", POINTER(c_uint)), ("n", c_size_t),

@@ -48,6 +48,9 @@ static void note_spans(char *note, size_t cap, const gls_invert_input *in,
 static gls_status check_input(const gls_invert_input *in,
                               const gls_invert_options *o, gls_diag *diag)
 {
+    const gls_status own = gls__invert_options_own(o, diag);
+    if (own != GLS_OK)
+        return own;
     if (!in || !o || !in->x_m || !in->t_s || !in->analyze || in->n < 8 ||
         in->nframes == 0 || !(in->fs_hz > 0.0) || !isfinite(in->fs_hz)) {
         gls_diag_set(diag, "inversion input is incomplete (need samples, "

@@ -535,6 +535,11 @@ gls_status gls_invert_signal(double fs_hz, size_t n, const double *left,
                              gls_invert_result **out, gls_invert_stage *stage,
                              gls_diag *diag)
 {
+    if (out)
+        *out = NULL;
+    const gls_status st = gls__invert_options_own(o, diag);
+    if (st != GLS_OK)
+        return st;
     return invert_scaled(fs_hz, n, left, right, NULL, o, analysis, out, stage, diag);
 }
 
@@ -614,7 +619,9 @@ gls_status gls_invert_traj(const gls_traj *t, gls_invert_side side,
             *stage = GLS_INVERT_STAGE_SIDE;
         return GLS_EINVAL;
     }
-    st = gls_traj_check(t, diag);
+    st = gls__invert_options_own(o, diag);
+    if (st == GLS_OK)
+        st = gls_traj_check(t, diag);
     if (st != GLS_OK) {
         if (stage)
             *stage = GLS_INVERT_STAGE_INPUT;

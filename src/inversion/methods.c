@@ -59,6 +59,7 @@ gls_invert_options gls_invert_default_options(void)
 {
     gls_invert_options o;
     memset(&o, 0, sizeof o);
+    o.struct_size = sizeof o;
     o.method = *methods[0];
     o.q_min = 0.3;
     o.q_max = 8.0;
@@ -97,4 +98,16 @@ const char *gls_invert_fit_kind_name(int kind)
 {
     static const char *const names[] = {"auto", "stationary", "time_dependent"};
     return kind >= 0 && kind <= GLS_FIT_KIND_TIME_DEPENDENT ? names[kind] : NULL;
+}
+
+gls_status gls__invert_options_own(const gls_invert_options *o, gls_diag *diag)
+{
+    if (o && o->struct_size != sizeof *o) {
+        gls_diag_set(diag, "inversion options of %zu bytes, this library's have %zu: "
+                     "make them with gls_invert_default_options (a program built "
+                     "against another version of glissando?)",
+                     o->struct_size, sizeof *o);
+        return GLS_EINVAL;
+    }
+    return GLS_OK;
 }

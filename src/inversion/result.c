@@ -24,6 +24,7 @@ gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_si
     if (!r)
         return NULL;
     double *d = (double *)(r + 1);
+    r->struct_size = sizeof *r;
     r->nframes = nframes;
     r->t_s = d;
     r->f0_exp_hz = d + nframes;

@@ -1523,6 +1523,8 @@ gls_status gls_invert_stationary(const gls_invert_input *in, const gls_invert_op
     *out = NULL;
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (gls__invert_options_own(o, diag) != GLS_OK)
+        return GLS_EINVAL;
     if (!in || !o || !in->x_m || in->n < 8 || !(in->fs_hz > 0.0) || !isfinite(in->fs_hz)) {
         gls_diag_set(diag, "inversion input is incomplete (need samples and a rate)");
         return GLS_EINVAL;
