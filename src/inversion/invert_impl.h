@@ -376,7 +376,7 @@ gls_status gls__stationary_fit(const gls__stationary_input *in, gls__stationary 
                                gls_diag *diag);
 /* GLS_OK if o is NULL or of this library's layout (its struct_size, set
  * by gls_invert_default_options); else GLS_EINVAL with a message
- * (methods.c). Every public entry of the inversion calls it first. */
+ * (result.c). Every public entry of the inversion calls it first. */
 gls_status gls__invert_options_own(const gls_invert_options *o, gls_diag *diag);
 
 /* The result for nframes frames and n samples (one allocation, zeroed;

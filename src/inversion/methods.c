@@ -99,15 +99,3 @@ const char *gls_invert_fit_kind_name(int kind)
     static const char *const names[] = {"auto", "stationary", "time_dependent"};
     return kind >= 0 && kind <= GLS_FIT_KIND_TIME_DEPENDENT ? names[kind] : NULL;
 }
-
-gls_status gls__invert_options_own(const gls_invert_options *o, gls_diag *diag)
-{
-    if (o && o->struct_size != sizeof *o) {
-        gls_diag_set(diag, "inversion options of %zu bytes, this library's have %zu: "
-                     "make them with gls_invert_default_options (a program built "
-                     "against another version of glissando?)",
-                     o->struct_size, sizeof *o);
-        return GLS_EINVAL;
-    }
-    return GLS_OK;
-}

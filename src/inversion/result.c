@@ -1,5 +1,6 @@
 /* The inversion's result (glissando/invert.h): one block, its arrays
- * laid out after the structure, freed with one call. */
+ * laid out after the structure, freed with one call; and the layout
+ * fence of the options and the result (their struct_size). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -71,4 +72,16 @@ gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_si
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;
+}
+
+gls_status gls__invert_options_own(const gls_invert_options *o, gls_diag *diag)
+{
+    if (o && o->struct_size != sizeof *o) {
+        gls_diag_set(diag, "inversion options of %zu bytes, this library's have %zu: "
+                     "make them with gls_invert_default_options (a program built "
+                     "against another version of glissando?)",
+                     o->struct_size, sizeof *o);
+        return GLS_EINVAL;
+    }
+    return GLS_OK;
 }
