@@ -3,7 +3,7 @@
  * the stages of the extraction on frames in memory (locate, measure per
  * frame, finish), then, per codec, decoding alone and decoding plus the
  * whole extraction, with one decoder thread and with FFmpeg's choice of
- * threads. Aim (issue 10): 4000 frames/s at 256 x 256 and 2000 at
+ * threads. Aim: 4000 frames/s at 256 x 256 and 2000 at
  * 512 x 256 on one core, decoding included.
  *
  * One-thread figures are the process's CPU time (user and system, so

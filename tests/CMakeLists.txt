@@ -34,7 +34,7 @@ gls_test(test_glottis)
 set_tests_properties(test_glottis PROPERTIES TIMEOUT 600)
 add_test(NAME test_glottis_stability COMMAND test_glottis stability)
 set_tests_properties(test_glottis_stability PROPERTIES SKIP_RETURN_CODE 77)
-# Issue 10's bars on the real clips with reference masks (video-ref).
+# The extraction's bars on the real clips with reference masks (video-ref).
 gls_test(test_glottis_ref)
 set_tests_properties(test_glottis_ref PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 gls_test(test_glottis_draw)
@@ -111,7 +111,7 @@ gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # without a calibration.
 gls_cli_test(test_cli_fit_claims $<TARGET_FILE:pngtool> ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_fit_claims PROPERTIES TIMEOUT 600)
-# Issue 13's items (what users trip over), one section each.
+# What users trip over, one section each.
 gls_cli_test(test_cli_ux ${CMAKE_SOURCE_DIR} ${GLS_SHARED_DATA})
 set_tests_properties(test_cli_ux PROPERTIES TIMEOUT 900)
 # The words fit what the user ran and what the file holds.
@@ -121,7 +121,7 @@ gls_cli_test(test_cli_claims ${CMAKE_SOURCE_DIR})
 gls_cli_test(test_cli_newuser ${CMAKE_SOURCE_DIR} "${GLS_PYTHON}")
 set_tests_properties(test_cli_newuser PROPERTIES TIMEOUT 900)
 
-# Installation and the man pages (issue 15).
+# Installation and the man pages.
 gls_cli_test(test_man ${CMAKE_BINARY_DIR}/man)
 # The outside program is compiled by the build's compiler, with the
 # sanitizers' flags in a GLS_SANITIZE build (the library then needs their

@@ -1,5 +1,5 @@
 /* Synthetic recordings with known Q(t), Ps(t) for the inversion's tests
- * (issue 12): the truth as a function, sampled into a fine knot schedule,
+ * (the time-dependent fit's cases): the truth as a function, sampled into a fine knot schedule,
  * simulated by the library's forward model, made camera-like, inverted,
  * and scored against the truth. Shared by tests/test_invert_status.c (one
  * side) and tests/test_invert_both.c (both sides, the default when a
@@ -224,7 +224,7 @@ static inline ic_scores ic_score(const ic_case *c, const gls_invert_result *r,
 
 /* ---- Checks shared by the one- and two-sided tests ---- */
 
-/* Issue 12, item 2: a phonation gap (case c, truth ic_gap: Ps falling to 0
+/* A phonation gap (case c, truth ic_gap: Ps falling to 0
  * in par[4] s from par[2] s, 0 for par[3] s, back in par[4] s). The frames
  * without phonation are those where the noise-free truth's swing within
  * half a period of the frame is below a tenth of its median swing (the
@@ -310,7 +310,7 @@ static inline double *ic_burst_record(const ic_case *c, double gain, double t0,
     return x;
 }
 
-/* Issue 12, item 4: the fraction of the frames in the central 90 % of case
+/* The intervals' coverage: the fraction of the frames in the central 90 % of case
  * c, over seeds 1..seeds, whose truth lies inside the 95 % interval (a
  * frame without an interval counts as a miss), and the mean relative
  * half-width of the intervals that hold it; for Q, Ps, and (two sides)
@@ -370,7 +370,7 @@ static inline ic_coverage_scores ic_coverage(const ic_case *c, unsigned seeds)
     return sc;
 }
 
-/* ---- The truths of issue 12 ---- */
+/* ---- The truths of the time-dependent cases ---- */
 
 /* Ps tremor: Q par[0], Ps par[1] (1 + par[2] sin(2 pi par[3] t)). */
 static inline void ic_tremor(const double *par, double t, double *q, double *ps)

@@ -38,7 +38,7 @@ else
   bad "invert failed: $(cat "$tmp/err")"
 fi
 
-# Issue 12, honest status: stopped after one pass, the run is not
+# Honest status: stopped after one pass, the run is not
 # converged, and the warning's count of flagged frames is the summary's
 # frames_flagged and the flags column's.
 if "$bin" invert "$tmp/rec.csv" --side left --max-passes 1 -o "$tmp/p1.csv" \
@@ -112,7 +112,7 @@ else
   bad "verify --out --plot"
 fi
 
-# Issue 12 through the defaults, both columns as simulate writes them
+# The time-dependent fit through the defaults, both columns as simulate writes them
 # (the two-sided fit): Ps tremor +-20 % at 5 Hz while Q glides 1 -> 1.5
 # over 1 s. Median |dPs|/Ps and |dQ|/Q over the central 90 % against the
 # schedule's formulas; converged; the intervals of both sides written.

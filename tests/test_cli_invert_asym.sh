@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Both sides through the command line's default path (issue 11's
-# Must-holds, as tests/test_invert_asym.c checks them through the library
+# Both sides through the command line's default path (the
+# requirements on both sides, as tests/test_invert_asym.c checks them through the library
 # on noise-free recordings): a glide Q 1 -> 1.4, Ps 8 -> 12 cm H2O, 0.3 s
 # at 4000 Hz, 0.02 mm pixels, with q_asym 0.8 and 1.2, a ramp 1.0 -> 0.85
 # and symmetric folds, each with 0.01 mm camera noise and three noise

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The model's reach (issue 11): where the recording asks for more closure
+# The model's reach: where the recording asks for more closure
 # than the two-mass model can give (its open quotient stays above about
 # 0.54 at any rest opening: docs/model.md), invert says so on stderr in one
 # warning line with the numbers, the summary carries it and the figures'
@@ -101,7 +101,7 @@ if [ "$part" != synthetic ] &&
   fi
   # The gap observable (the default) on the same clip: its closed phase
   # is the glottis's, and the fit follows it, within the model's reach,
-  # a checked limit cycle (docs/inversion.md: 0.99 / 0.98 against the
+  # a checked limit cycle (docs/results.md: 0.99 / 0.98 against the
   # lower edge's 0.82 / 0.82).
   if "$bin" invert "$tmp/fd.csv" -o "$tmp/p.csv" --summary "$tmp/j.json" 2>"$tmp/err"; then
     awk -v l="$(json correlation_left "$tmp/j.json")" -v r="$(json correlation_right "$tmp/j.json")" \

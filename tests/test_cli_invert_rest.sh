@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The rest opening (issue 11): recordings made by `simulate` with a known
+# The rest opening: recordings made by `simulate` with a known
 # rest opening a0 (half and twice the standard 5 mm^2, and pressed folds,
 # closed for about 40 % of a cycle), a glide Q 1 -> 1.4, Ps 8 -> 12 cm H2O,
 # 0.3 s at 4000 Hz, 0.02 mm pixels; inverted one-sided (left) and with

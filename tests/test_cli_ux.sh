@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Issue 13, item by item: what a new user trips over and what an attack
-# found. Each item_N checks one numbered item of the issue against the
+# Item by item: what a new user trips over and what an attack
+# found. Each item_N checks one numbered item of that list against the
 # behaviour a careful user expects (not against numbers printed before).
 # Usage: test_cli_ux.sh GLISSANDO SOURCE_DIR [SHARED_DATA] [ITEM...]
 #   (items: numbers; default all)

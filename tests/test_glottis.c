@@ -315,7 +315,7 @@ static void test_accuracy(void)
      * lighting changes twofold along the glottis (tissue 110 to 230)
      * that puts the edges 0.35 px off and the area 3.3 % of its peak
      * (0.18 px with a level per profile everywhere, which on the real
-     * clips did far worse, docs/extract.md items 7 and 11), so that case
+     * clips did far worse, docs/results.md, extraction items 7 and 11), so that case
      * allows 0.45 px and 3.5 %; the dim folds beside lit ends measure
      * 0.17 px and 1.2 %, and allow 0.25 px and 2 %. */
     struct {

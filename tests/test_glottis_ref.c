@@ -1,4 +1,4 @@
-/* The extraction against real reference masks (issue 10's bars): every
+/* The extraction against real reference masks (the extraction's bars): every
  * clip of ../shared/data/real/video-ref (BAGLS clips with per-frame
  * glottis masks not made by glissando, and the area and medial-third
  * edge distances derived from them, NAME.gt.csv) is extracted as it is,

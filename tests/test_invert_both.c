@@ -1,4 +1,4 @@
-/* Issue 12 through the default path for a recording with both sides
+/* The fit's honesty through the default path for a recording with both sides
  * (what `glissando simulate` writes, even for symmetric folds): both sides
  * fitted jointly (one Ps, Q, q_asym). The cases of test_invert_status.c
  * recorded on both sides, symmetric and with q_asym 0.85 and 1.15; each
@@ -70,8 +70,8 @@ static void report(const char *only, unsigned seeds)
     }
 }
 
-/* Item 1 on both sides: issue 12's bars for Ps; Q within verify's bar
- * (0.3 %) on symmetric folds and each side's Q and q_asym within issue
+/* Item 1 on both sides: the time-dependent fit's bars for Ps; Q within verify's bar
+ * (0.3 %) on symmetric folds and each side's Q and q_asym within the
  * 11's (0.5 %) on asymmetric ones. */
 static void check_fast_changes(void)
 {

@@ -1,4 +1,4 @@
-/* Issue 12 on synthetic recordings with known Q(t), Ps(t): honest status
+/* The time-dependent fit on synthetic recordings with known Q(t), Ps(t): honest status
  * (converged means the fit's bars hold, the flags and the status agree),
  * Ps tremor and steps, vibrato, phonation gaps. `test_invert_status
  * report` prints every case's scores instead of checking. */
@@ -181,7 +181,7 @@ static ic_scores run_case(const char *name, gls_invert_result **out)
     return sc;
 }
 
-/* Item 1: Ps at the resolution of the cycles (issue 12's bars). */
+/* Item 1: Ps at the resolution of the cycles (the time-dependent fit's bars). */
 static void check_fast_changes(void)
 {
     static const struct {
@@ -320,7 +320,7 @@ int main(int argc, char **argv)
     check_layout_fence();
     ic_check_gap(ic_case_named(cases, NCASES, "gap20"));
     ic_check_gap(ic_case_named(cases, NCASES, "gap30"));
-    /* Item 4, the issue's bar: on 50 noisy realisations of the Fig. 3
+    /* The intervals' bar: on 50 noisy realisations of the Fig. 3
      * glide, the 95 % intervals hold the truth at 90-98 % of the frames.
      * The frames of one recording are correlated (the intervals come
      * from one smoothing), so the fraction's own spread is about

@@ -55,7 +55,7 @@ typedef enum {
     GLS_PARAMS_XI0,        /* xi0_mm: its rest half-width a01 / (2 l) (m) */
     GLS_PARAMS_A02,        /* a02_mm2: the upper mass's rest opening (m^2) */
     GLS_PARAMS_XI02,       /* xi02_mm: its rest half-width a02 / (2 l) (m) */
-    /* 95 % intervals (issue 12; nan at unfitted frames; absent after a
+    /* 95 % intervals (nan at unfitted frames; absent after a
      * method that computes none, the paper method): */
     GLS_PARAMS_Q_LO,       /* Q_lo */
     GLS_PARAMS_Q_HI,       /* Q_hi */

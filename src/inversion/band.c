@@ -42,7 +42,7 @@ gls_status gls__band_ls_begin(gls__band_ls *b, size_t p)
      * submatrix view: GSL's band Cholesky steps along the diagonals with a
      * row stride of p + 1 (it sets tda itself), so a view whose rows are
      * cap + 1 apart, as after a wider system, was factored wrongly
-     * (GSL_EDOM on a positive definite system; issue 12, a phonation gap
+     * (GSL_EDOM on a positive definite system; a phonation gap
      * made a pass's bandwidth shrink). */
     b->ab = gsl_matrix_view_array(b->store->data, b->n, p + 1);
     gsl_matrix_set_zero(&b->ab.matrix);

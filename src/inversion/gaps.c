@@ -1,4 +1,4 @@
-/* Onsets, offsets and gaps of phonation (issue 12, item 2; see
+/* Onsets, offsets and gaps of phonation (see
  * invert_impl.h and docs/inversion.md, "Gaps"): knots where the recording
  * does not vibrate are found from its own swing, flagged, left out of the
  * fit, and inside the recording given a pressure below the phonation

@@ -195,7 +195,7 @@ static cJSON *summary(const gls_invert_result *r, const gls_params_info *info,
                 cJSON_AddNumberToObject(j, keys[i], v[i]);
     }
     add_rest_fields(j, r);
-    /* Issue 12: how Ps answers the calibration (the recording object says
+    /* How Ps answers the calibration (the recording object says
      * which calibration and where it came from). */
     if (isfinite(r->d_ln_ps_d_ln_mm_per_px))
         cJSON_AddNumberToObject(j, "d_ln_ps_d_ln_mm_per_px", r->d_ln_ps_d_ln_mm_per_px);
