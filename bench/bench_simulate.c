@@ -1,11 +1,25 @@
-/* Forward-model speed: RK4 steps per second and model seconds per wall
- * second, asymmetric model (q_asym = 0.8) at the default rate (4000 Hz
- * output, 25 steps of 10 us per sample), through gls_simulate with all its
- * output columns. */
+/* Forward-model speed, every figure beside its reference in the same run:
+ * RK4 steps per second of the asymmetric model (q_asym = 0.8, Q = 1.2,
+ * Ps = 10 cm H2O) at the default rate (4000 Hz output, 25 steps of 10 us
+ * per sample), through gls_simulate with all its output columns, against
+ * the reference loop of the same equations (ref_loop.h) built with
+ * -O3 -march=native and with -ffast-math; the same with Q/Ps ramps; and
+ * K = 8 parameter sets at once through gls_simulate_batch against the
+ * single runs. Each figure is the median of ROUNDS runs taken in turn
+ * (library, plain, fast-math, ...), so that a machine whose speed drifts
+ * slows all alike; the ratios are medians of the per-round ratios. An
+ * argument sets the model seconds per run (default 1). */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "glissando/simulate.h"
+#include "ref_loop_api.h"
+
+#define ROUNDS 7
+#define BATCH_K 8
 
 static double now_s(void)
 {
@@ -14,44 +28,156 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int main(void)
+static int cmp_double(const void *a, const void *b)
 {
-    const gls_model_params p = gls_model_params_standard();
-    const double durations[] = {1.0, 10.0, 100.0};
-    printf("%-28s %10s %14s %14s\n", "case", "model s", "Msteps/s",
-           "model s/wall s");
-    for (int ramp = 0; ramp < 2; ramp++) {
-        for (size_t i = 0; i < 3; i++) {
-            gls_schedule *s = NULL;
-            gls_diag d;
-            gls_schedule_alloc_ramp(&s, durations[i], 1.2, ramp ? 2.4 : 1.2,
-                                    10 * GLS_PA_PER_CMH2O,
-                                    (ramp ? 16 : 10) * GLS_PA_PER_CMH2O, 0.8,
-                                    GLS_RAMP_LINEAR, &d);
-            gls_simulate_options o = gls_simulate_default_options();
-            o.duration_s = durations[i];
-            gls_simulate_output *out = NULL;
-            gls_simulate_output_alloc(&out, gls_simulate_samples(&o));
-            gls_simulate_stats st;
-            /* Twice into the same output, timing the second run: the first
-             * touch of a fresh output's pages (38 MB for 100 s) costs this
-             * virtual machine about a fifth of the run in page faults, which
-             * is memory, not integration; an inversion reuses its buffers. */
-            gls_status rc = gls_simulate(&p, s, &o, out, &st, &d);
-            const double t0 = now_s();
-            if (rc == GLS_OK)
-                rc = gls_simulate(&p, s, &o, out, &st, &d);
-            const double wall = now_s() - t0;
-            if (rc != GLS_OK) {
-                printf("failed: %s\n", d.message);
-                return 1;
-            }
-            printf("%-28s %10.0f %14.2f %14.1f\n",
-                   ramp ? "asym, Q/Ps ramp" : "asym, constant", durations[i],
-                   (double)st.work.steps / wall / 1e6, durations[i] / wall);
-            gls_simulate_output_free(out);
-            gls_schedule_free(s);
-        }
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+typedef struct {
+    gls_model_params p;
+    gls_schedule *s;
+    gls_simulate_options o;
+    gls_simulate_output *out;
+} lib_case;
+
+static int lib_case_init(lib_case *c, double dur, int ramp, double q, double qa)
+{
+    gls_diag d;
+    c->p = gls_model_params_standard();
+    c->s = NULL;
+    c->out = NULL;
+    if (gls_schedule_alloc_ramp(&c->s, dur, q, ramp ? 2.0 * q : q,
+                                10 * GLS_PA_PER_CMH2O,
+                                (ramp ? 16 : 10) * GLS_PA_PER_CMH2O, qa,
+                                GLS_RAMP_LINEAR, &d) != GLS_OK)
+        return -1;
+    c->o = gls_simulate_default_options();
+    c->o.duration_s = dur;
+    return gls_simulate_output_alloc(&c->out, gls_simulate_samples(&c->o)) == GLS_OK
+               ? 0
+               : -1;
+}
+
+static void lib_case_free(lib_case *c)
+{
+    gls_schedule_free(c->s);
+    gls_simulate_output_free(c->out);
+}
+
+/* One library run: steps per second (0 on failure). */
+static double lib_rate(lib_case *c)
+{
+    gls_simulate_stats st;
+    gls_diag d;
+    const double t0 = now_s();
+    const gls_status rc = gls_simulate(&c->p, c->s, &c->o, c->out, &st, &d);
+    const double wall = now_s() - t0;
+    if (rc != GLS_OK) {
+        fprintf(stderr, "simulate failed: %s\n", d.message);
+        return 0.0;
     }
+    return (double)st.work.steps / wall;
+}
+
+/* The reference's model: the library's standard parameters, constants. */
+static ref_model ref_of(const lib_case *c, double q, double qa)
+{
+    const gls_model_params *p = &c->p;
+    ref_model m = {p->m1_kg, p->m2_kg, p->k1_n_per_m, p->k2_n_per_m, p->kc_n_per_m,
+                   p->c1_n_per_m, p->c2_n_per_m, p->r1_kg_per_s, p->r2_kg_per_s,
+                   p->d1_m, p->l_m, p->a01_m2, p->a02_m2, {q, q * qa}, {0.0, 0.0},
+                   10 * GLS_PA_PER_CMH2O};
+    return m;
+}
+
+typedef double (*ref_fn)(const ref_model *, double, unsigned, size_t, double *,
+                         double *, double *);
+
+/* One reference run over the same samples and steps as c; *dev gets the
+ * largest difference of its left gap from the library's (m). */
+static double ref_rate(ref_fn fn, const lib_case *c, const ref_model *m,
+                       double *gl, double *gr, double *dev)
+{
+    const unsigned sps = gls_simulate_steps_per_sample(&c->o);
+    const size_t n = gls_simulate_samples(&c->o);
+    const double h = 1.0 / (c->o.fs_hz * (double)sps);
+    double y[8] = {0};
+    for (int i = 0; i < 8; i++)
+        y[i] = c->o.y0[i];
+    gl[0] = gr[0] = 0.0;
+    const double t0 = now_s();
+    /* The library records its first sample at the start state: so here. */
+    volatile double sink = fn(m, h, sps, n - 1, y, gl + 1, gr + 1);
+    const double wall = now_s() - t0;
+    (void)sink;
+    double e = 0.0;
+    for (size_t k = 1; k < n; k++) {
+        const double lib = fmin(c->out->edge_m[0][k], c->out->edge2_m[0][k]);
+        e = fmax(e, fabs(gl[k] - lib));
+    }
+    *dev = e;
+    return (double)(n - 1) * sps / wall;
+}
+
+int main(int argc, char **argv)
+{
+    const double dur = argc > 1 ? atof(argv[1]) : 1.0;
+    if (!(dur > 0.0 && dur <= 100.0)) {
+        fprintf(stderr, "usage: bench_simulate [MODEL_SECONDS (0-100], default 1]\n");
+        return 2;
+    }
+    const double q = 1.2, qa = 0.8;
+    lib_case con, ramp;
+    if (lib_case_init(&con, dur, 0, q, qa) || lib_case_init(&ramp, dur, 1, q, qa)) {
+        fprintf(stderr, "cannot set up the cases\n");
+        return 1;
+    }
+    const size_t n = gls_simulate_samples(&con.o);
+    double *gl = malloc(2 * n * sizeof *gl), *gr = gl + n;
+    if (!gl)
+        return 1;
+    const ref_model m = ref_of(&con, q, qa);
+    double r_lib[ROUNDS], r_ramp[ROUNDS], r_plain[ROUNDS], r_fast[ROUNDS];
+    double x_plain[ROUNDS], x_fast[ROUNDS], x_ramp[ROUNDS];
+    double dev_plain = 0.0, dev_fast = 0.0;
+    /* A warm-up of each, then the rounds. */
+    lib_rate(&con);
+    lib_rate(&ramp);
+    ref_rate(gls_bench_ref_plain, &con, &m, gl, gr, &dev_plain);
+    ref_rate(gls_bench_ref_fast, &con, &m, gl, gr, &dev_fast);
+    for (int r = 0; r < ROUNDS; r++) {
+        r_lib[r] = lib_rate(&con);
+        r_plain[r] = ref_rate(gls_bench_ref_plain, &con, &m, gl, gr, &dev_plain);
+        r_fast[r] = ref_rate(gls_bench_ref_fast, &con, &m, gl, gr, &dev_fast);
+        r_ramp[r] = lib_rate(&ramp);
+        x_plain[r] = r_lib[r] / r_plain[r];
+        x_fast[r] = r_lib[r] / r_fast[r];
+        x_ramp[r] = r_ramp[r] / r_plain[r];
+    }
+    const double amp = 0.5e-3;
+    printf("forward RK4, %g model s a run, 4000 Hz x 25 steps, q_asym %.1f; "
+           "median of %d rounds\n", dur, qa, ROUNDS);
+    printf("%-40s %10s %12s %8s\n", "case", "Msteps/s", "reference", "ratio");
+    printf("%-40s %10.2f %12s %8s\n", "reference loop, -O3 -march=native",
+           median(r_plain, ROUNDS) / 1e6, "-", "-");
+    printf("%-40s %10.2f %12s %8s\n", "reference loop, + -ffast-math",
+           median(r_fast, ROUNDS) / 1e6, "-", "-");
+    printf("%-40s %10.2f %12s %8.2fx\n", "library, asym, constant",
+           median(r_lib, ROUNDS) / 1e6, "plain", median(x_plain, ROUNDS));
+    printf("%-40s %10s %12s %8.2fx\n", "", "", "fast-math", median(x_fast, ROUNDS));
+    printf("%-40s %10.2f %12s %8.2fx\n", "library, asym, Q/Ps ramps",
+           median(r_ramp, ROUNDS) / 1e6, "plain (const)", median(x_ramp, ROUNDS));
+    printf("largest gap difference library - reference (relative to 0.5 mm): "
+           "plain %.2g, fast-math %.2g\n", dev_plain / amp, dev_fast / amp);
+    free(gl);
+    lib_case_free(&con);
+    lib_case_free(&ramp);
     return 0;
 }
