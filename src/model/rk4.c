@@ -1,4 +1,10 @@
-/* Classical fourth-order Runge-Kutta with a fixed step (SPEC §2). */
+/* Classical fourth-order Runge-Kutta with a fixed step (SPEC §2).
+ *
+ * With the hard step (the default) a step is rk4_lanes.h's on one lane:
+ * branch-free, the drive folded once per stage time from the schedule's
+ * polynomial over the advance (no search, no call per stage), constants'
+ * divisions hoisted. The smoothed step keeps model_impl.h's general
+ * right-hand side. */
 #include "glissando/rk4.h"
 
 #include <math.h>
@@ -6,11 +12,17 @@
 #include <string.h>
 
 #include "model/model_impl.h"
+#include "model/rk4_lanes.h"
+#include "model/schedule_impl.h"
 
 struct gls_rk4 {
     gls__coef coef_t0;   /* drive folded in at the step's start */
     gls__coef coef_mid;  /* ... at the midpoint */
     gls__coef coef_t1;   /* ... at the end */
+    /* The hard step's: one lane of rk4_lanes.h (its schedule, cursor,
+     * step and clock mirror the fields below). */
+    gls__lanes lanes;
+    int hard;
     gls_model_params params;
     const gls_schedule *schedule;
     size_t cursor;       /* schedule search hint */
@@ -24,6 +36,16 @@ struct gls_rk4 {
 
 static void fold_drive(gls_rk4 *r, double t, gls__coef *c)
 {
+    if (r->hard) {
+        gls__lanes *L = &r->lanes;
+        L->sched[0] = r->schedule;
+        L->cursor[0] = r->cursor;
+        L->constant = r->constant;
+        L->t_start = t;
+        L->since_reset = 0;
+        gls__lanes_fold_now(1, L);
+        return;
+    }
     gls_drive d;
     gls_schedule_drive(r->schedule, t, &r->cursor, &d);
     gls__coef_drive(c, &r->params, d.q, d.dq_dt, d.ps_pa);
@@ -46,6 +68,9 @@ gls_status gls_rk4_alloc(gls_rk4 **out, const gls_model_params *p,
         return GLS_ENOMEM;
     r->params = *p;
     r->h = h_s;
+    r->hard = theta != GLS_THETA_SMOOTH;
+    r->lanes.h = h_s;
+    gls__lane_fixed_set(&r->lanes.fixed, 0, p, mass_rate_term != 0);
     gls__coef_fixed(&r->coef_t0, p, theta, mass_rate_term != 0);
     r->coef_mid = r->coef_t0;
     r->coef_t1 = r->coef_t0;
@@ -72,6 +97,7 @@ gls_status gls_rk4_set_params(gls_rk4 *r, const gls_model_params *p,
         return st;
     const gls_theta theta = r->coef_t0.smooth ? GLS_THETA_SMOOTH : GLS_THETA_HARD;
     r->params = *p;
+    gls__lane_fixed_set(&r->lanes.fixed, 0, p, r->coef_t0.mass_rate);
     gls__coef_fixed(&r->coef_t0, p, theta, r->coef_t0.mass_rate);
     r->coef_mid = r->coef_t0;
     r->coef_t1 = r->coef_t0;
@@ -88,7 +114,31 @@ void gls_rk4_reset(gls_rk4 *r, double t_s, const double y[GLS_STATE_DIM])
     fold_drive(r, t_s, &r->coef_t0);
 }
 
-gls_status gls_rk4_advance(gls_rk4 *r, unsigned long nsteps)
+/* The hard step's advance: one lane of rk4_lanes.h. */
+static void advance_hard(gls_rk4 *r, unsigned long nsteps)
+{
+    gls__lanes *L = &r->lanes;
+    for (int a = 0; a < 2; a++) {
+        L->y.x1[a][0] = r->y[GLS_IDX(a, GLS_STATE_X1)];
+        L->y.x2[a][0] = r->y[GLS_IDX(a, GLS_STATE_X2)];
+        L->y.v1[a][0] = r->y[GLS_IDX(a, GLS_STATE_V1)];
+        L->y.v2[a][0] = r->y[GLS_IDX(a, GLS_STATE_V2)];
+    }
+    L->t_start = r->t_start;
+    L->since_reset = r->since_reset;
+    gls__lanes_advance(1, L, nsteps);
+    r->since_reset = L->since_reset;
+    for (int a = 0; a < 2; a++) {
+        r->y[GLS_IDX(a, GLS_STATE_X1)] = L->y.x1[a][0];
+        r->y[GLS_IDX(a, GLS_STATE_X2)] = L->y.x2[a][0];
+        r->y[GLS_IDX(a, GLS_STATE_V1)] = L->y.v1[a][0];
+        r->y[GLS_IDX(a, GLS_STATE_V2)] = L->y.v2[a][0];
+    }
+}
+
+/* The general advance (the smoothed step): model_impl.h's right-hand
+ * side. */
+static void advance_general(gls_rk4 *r, unsigned long nsteps)
 {
     const double h = r->h;
     const double h2 = 0.5 * h;
@@ -124,6 +174,15 @@ gls_status gls_rk4_advance(gls_rk4 *r, unsigned long nsteps)
             r->coef_t0 = r->coef_t1;
         r->since_reset++;
     }
+}
+
+gls_status gls_rk4_advance(gls_rk4 *r, unsigned long nsteps)
+{
+    if (r->hard)
+        advance_hard(r, nsteps);
+    else
+        advance_general(r, nsteps);
+    const double *y = r->y;
     r->stats.steps += nsteps;
     r->stats.rhs_evals += 4ull * nsteps;
 

@@ -6,6 +6,7 @@
  * coefficients so the integrator's hot loop evaluates it with Horner's rule
  * and a forward-moving cursor instead of a search. */
 #include "glissando/schedule.h"
+#include "model/schedule_impl.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
@@ -331,6 +332,64 @@ void gls_schedule_drive(const gls_schedule *s, double t_s, size_t *cursor,
     d->q[GLS_SIDE_RIGHT] = v.q * v.q_asym;
     d->dq_dt[GLS_SIDE_RIGHT] = v.dq_dt * v.q_asym + v.q * v.dq_asym_dt;
     d->ps_pa = v.ps_pa;
+}
+
+/* A constant piece: the values of knot i (or of the ramp's end). */
+static void piece_constant(gls__schedule_piece *p, const double *val)
+{
+    memset(p, 0, sizeof *p);
+    for (int c = 0; c < N_CH; c++)
+        p->k[c][0] = val[c];
+}
+
+int gls__schedule_piece_get(const gls_schedule *s, double t_lo, double t_hi,
+                            size_t *cursor, gls__schedule_piece *piece)
+{
+    if (s->is_ramp) {
+        /* Constant outside [0, duration] (t <= 0 and t >= duration
+         * included, as eval_ramp); a straight line inside. */
+        if (t_hi <= 0.0 || t_lo >= s->duration_s) {
+            piece_constant(piece, t_hi <= 0.0 ? s->start : s->end);
+            return 1;
+        }
+        if (s->shape != GLS_RAMP_LINEAR || !(t_lo > 0.0 && t_hi < s->duration_s))
+            return 0;
+        memset(piece, 0, sizeof *piece);
+        for (int c = 0; c < N_CH; c++) {
+            piece->k[c][0] = s->start[c];
+            piece->k[c][1] = (s->end[c] - s->start[c]) / s->duration_s;
+        }
+        return 1;
+    }
+    const size_t n = s->n;
+    if (n == 1 || t_hi <= s->t[0]) {
+        piece_constant(piece, s->val);
+        return 1;
+    }
+    if (t_lo >= s->t[n - 1]) {
+        piece_constant(piece, s->val + (n - 1) * N_CH);
+        return 1;
+    }
+    /* Inside: one segment's cubic. The spline is C1 at the inner knots,
+     * so the segment may end on one (its cubic there equals the next's to
+     * rounding); at the first and the last knot the slope jumps to zero. */
+    if (!(t_lo > s->t[0]))
+        return 0;
+    size_t i = cursor ? *cursor : 0;
+    if (i > n - 2)
+        i = n - 2;
+    while (t_lo >= s->t[i + 1])
+        i++;
+    while (t_lo < s->t[i])
+        i--;
+    if (cursor)
+        *cursor = i;
+    if (i + 2 < n ? !(t_hi <= s->t[i + 1]) : !(t_hi < s->t[i + 1]))
+        return 0;
+    piece->t_ref = s->t[i];
+    for (int c = 0; c < N_CH; c++)
+        memcpy(piece->k[c], &s->coef[(i * N_CH + (size_t)c) * 4], 4 * sizeof(double));
+    return 1;
 }
 
 int gls_schedule_is_constant(const gls_schedule *s) { return s->constant; }
