@@ -70,6 +70,7 @@ add_library(glissando_core_objects OBJECT
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
+  src/model/rk4_batch.c
   src/model/camera.c
   src/model/simulate.c
   src/model/similarity.c

@@ -24,6 +24,9 @@ gls_test(test_schedule)
 target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
                     -Wl,--wrap=realloc)
 gls_test(test_rk4)
+# The forward run against the SPEC's equations integrated independently;
+# gls_simulate_batch's lanes against single runs.
+gls_test(test_forward)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_test(test_glottis)

@@ -103,6 +103,28 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
                         const gls_simulate_options *o, gls_simulate_output *out,
                         gls_simulate_stats *stats, gls_diag *diag);
 
+/* Simulates k (>= 1) models at once: simulation i is model p[i] under
+ * schedule s[i] into out[i] (each holding at least gls_simulate_samples(o)
+ * samples; out[i]->n is set to that), all with the options o (rate,
+ * steps, duration, warm-up, start state, Theta: what a batch shares).
+ * The parameter sets may differ in anything gls_model_params holds (rest
+ * openings, scale factors) and in their schedules (Q, Ps, q_asym). With
+ * the hard step (the default) up to eight simulations run in the SIMD
+ * lanes of one core (AVX2 where the processor has it, chosen at run time,
+ * else a portable build of the same code), each lane equal to its own
+ * gls_simulate bit for bit; with GLS_THETA_SMOOTH they run one after the
+ * other. status (k entries, may be NULL) gets each simulation's own
+ * result; a simulation that blows up stops being recorded, the others go
+ * on. stats (may be NULL) counts every simulation's steps. Returns GLS_OK
+ * if every simulation ran, GLS_ERANGE or GLS_EINVAL for bad options or
+ * parameters (nothing run), or the first simulation's failure
+ * (GLS_EDIVERGE, with its index and model time in diag). */
+gls_status gls_simulate_batch(size_t k, const gls_model_params *p,
+                              const gls_schedule *const *s,
+                              const gls_simulate_options *o,
+                              gls_simulate_output *const *out, gls_status *status,
+                              gls_simulate_stats *stats, gls_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

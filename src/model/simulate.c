@@ -7,6 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/rk4_batch.h"
+#include "model/rk4_lanes.h"
+
 enum { N_COLUMNS = 12 };
 
 gls_simulate_options gls_simulate_default_options(void)
@@ -108,13 +111,13 @@ gls_status gls_simulate_output_alloc(gls_simulate_output **out, size_t n)
 
 void gls_simulate_output_free(gls_simulate_output *o) { free(o); }
 
+/* Sample k (time t) of out from state y at model time t_model. */
 static void record(const gls_model_params *p, const gls_schedule *s,
-                   gls_theta theta, const gls_rk4 *r, size_t *cursor,
+                   gls_theta theta, const double *y, double t_model, size_t *cursor,
                    gls_simulate_output *out, size_t k, double t)
 {
-    const double *y = gls_rk4_state(r);
     gls_schedule_value v;
-    gls_schedule_eval(s, gls_rk4_time(r), cursor, &v);
+    gls_schedule_eval(s, t_model, cursor, &v);
     out->t_s[k] = t;
     for (int a = 0; a < 2; a++) {
         out->edge_m[a][k] = gls_model_edge_m(p, y[GLS_IDX(a, GLS_STATE_X1)]);
@@ -163,7 +166,8 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
         if (k > 0)
             st = gls_rk4_advance(r, sps);
         if (st == GLS_OK)
-            record(p, s, o->theta, r, &cursor, out, k, (double)k / o->fs_hz);
+            record(p, s, o->theta, gls_rk4_state(r), gls_rk4_time(r), &cursor, out, k,
+                   (double)k / o->fs_hz);
     }
     if (st == GLS_EDIVERGE)
         gls_diag_set(diag, "the model blew up (non-finite or absurd state) at "
@@ -178,6 +182,138 @@ gls_status gls_simulate(const gls_model_params *p, const gls_schedule *s,
     }
     gls_rk4_free(r);
     return st;
+}
+
+/* One batch of k <= GLS__LANES lanes of gls_simulate_batch. */
+static gls_status simulate_lanes(size_t k, const gls_model_params *p,
+                                 const gls_schedule *const *s,
+                                 const gls_simulate_options *o,
+                                 gls_simulate_output *const *out, gls_status *status,
+                                 double done, double share, gls_diag *diag)
+{
+    const size_t n = gls_simulate_samples(o);
+    const unsigned sps = gls_simulate_steps_per_sample(o);
+    const double h = 1.0 / (o->fs_hz * (double)sps);
+    gls__rk4_batch *b = NULL;
+    gls_status st = gls__rk4_batch_alloc(&b, k, p, s, o->mass_rate_term, h, diag);
+    if (st != GLS_OK)
+        return st;
+    const unsigned long long warm_steps =
+        (unsigned long long)llround(o->warmup_s * o->fs_hz) * sps;
+    gls__rk4_batch_reset(b, -(double)warm_steps * h, o->y0, 0);
+    size_t cursor[GLS__LANES] = {0};
+    int running[GLS__LANES];
+    double y[GLS_STATE_DIM];
+    for (size_t i = 0; i < k; i++) {
+        running[i] = 1;
+        status[i] = GLS_OK;
+    }
+    /* A lane that blows up stops being recorded (and reports the model
+     * time), as gls_simulate stops; the others go on. */
+    const size_t every = n / 100 + 1;
+    for (unsigned long long i = 0; i < warm_steps + (unsigned long long)n * sps; i += sps) {
+        const int warm = i < warm_steps;
+        const size_t kk = warm ? 0 : (size_t)((i - warm_steps) / sps);
+        if (!warm && o->progress && kk % every == 0)
+            o->progress(o->progress_user, done + share * (double)kk / (double)n);
+        if (warm || kk > 0)
+            gls__rk4_batch_advance(b, sps);
+        for (size_t j = 0; j < k; j++) {
+            if (!running[j])
+                continue;
+            if (gls__rk4_batch_state(b, j, y) != GLS_OK) {
+                running[j] = 0;
+                status[j] = GLS_EDIVERGE;
+                if (st == GLS_OK) {
+                    st = GLS_EDIVERGE;
+                    gls_diag_set(diag, "lane %zu: the model blew up (non-finite or "
+                                 "absurd state) at model time %.6f s; check Q and Ps",
+                                 j, gls__rk4_batch_time(b));
+                }
+                continue;
+            }
+            if (!warm)
+                record(&p[j], s[j], GLS_THETA_HARD, y, gls__rk4_batch_time(b),
+                       &cursor[j], out[j], kk, (double)kk / o->fs_hz);
+        }
+    }
+    gls__rk4_batch_free(b);
+    return st;
+}
+
+gls_status gls_simulate_batch(size_t k, const gls_model_params *p,
+                              const gls_schedule *const *s,
+                              const gls_simulate_options *o,
+                              gls_simulate_output *const *out, gls_status *status,
+                              gls_simulate_stats *stats, gls_diag *diag)
+{
+    if (k == 0) {
+        gls_diag_set(diag, "a batch needs at least one simulation");
+        return GLS_ERANGE;
+    }
+    gls_status st = gls_simulate_options_check(o, diag);
+    if (st != GLS_OK)
+        return st;
+    const size_t n = gls_simulate_samples(o);
+    for (size_t i = 0; i < k; i++) {
+        if (out[i]->n < n) {
+            gls_diag_set(diag, "output %zu holds %zu samples, need %zu", i, out[i]->n, n);
+            return GLS_ERANGE;
+        }
+        if (!s[i]) {
+            gls_diag_set(diag, "simulation %zu has no schedule", i);
+            return GLS_EINVAL;
+        }
+        st = gls_model_params_check(&p[i], diag);
+        if (st != GLS_OK)
+            return st;
+    }
+    const unsigned sps = gls_simulate_steps_per_sample(o);
+    gls_status lane_st[GLS__LANES];
+    gls_status first = GLS_OK;
+    unsigned long long steps = 0;
+    for (size_t i0 = 0; i0 < k; i0 += GLS__LANES) {
+        const size_t m = k - i0 < GLS__LANES ? k - i0 : GLS__LANES;
+        gls_diag d_lanes;
+        if (o->theta == GLS_THETA_SMOOTH) {
+            /* The lane kernel is the hard step's: the smoothed one runs
+             * each simulation on its own. */
+            for (size_t j = 0; j < m; j++) {
+                gls_simulate_stats one;
+                lane_st[j] = gls_simulate(&p[i0 + j], s[i0 + j], o, out[i0 + j],
+                                          &one, &d_lanes);
+                steps += one.work.steps;
+                if (lane_st[j] != GLS_OK && first == GLS_OK && diag)
+                    *diag = d_lanes;
+            }
+        } else {
+            st = simulate_lanes(m, p + i0, s + i0, o, out + i0, lane_st,
+                                (double)i0 / (double)k, (double)m / (double)k, &d_lanes);
+            if (st != GLS_OK && st != GLS_EDIVERGE)
+                return st;
+            const unsigned long long warm =
+                (unsigned long long)llround(o->warmup_s * o->fs_hz) * sps;
+            steps += (unsigned long long)m * (warm + (unsigned long long)(n - 1) * sps);
+            if (st != GLS_OK && first == GLS_OK && diag)
+                *diag = d_lanes;
+        }
+        for (size_t j = 0; j < m; j++) {
+            out[i0 + j]->n = n;
+            out[i0 + j]->fs_hz = o->fs_hz;
+            if (status)
+                status[i0 + j] = lane_st[j];
+            if (first == GLS_OK)
+                first = lane_st[j];
+        }
+    }
+    if (stats) {
+        stats->steps_per_sample = sps;
+        stats->rate_hz = o->fs_hz * (double)sps;
+        stats->step_s = 1.0 / (o->fs_hz * (double)sps);
+        stats->work.steps = steps;
+        stats->work.rhs_evals = 4ull * steps;
+    }
+    return first;
 }
 
 void gls_simulate_observed(const gls_simulate_output *out, int observable, int side,
