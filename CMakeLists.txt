@@ -84,6 +84,12 @@ target_include_directories(glissando_core_objects PUBLIC include PRIVATE src)
 target_compile_options(glissando_core_objects PRIVATE ${GLS_WARNINGS}
                        ${GLS_PIC_OPTIONS})
 target_link_libraries(glissando_core_objects PUBLIC PkgConfig::GSL m)
+# The RK4 kernels (src/model/rk4_lanes.h) select instead of branching: GCC
+# turns those selections into vector blends only when it may assume that
+# floating-point exceptions are not trapped (the library never enables
+# traps; results are the same to the bit, only the flags could differ).
+set_source_files_properties(src/model/rk4.c src/model/rk4_batch.c PROPERTIES
+                            COMPILE_OPTIONS "-fno-trapping-math")
 add_library(glissando_core STATIC $<TARGET_OBJECTS:glissando_core_objects>)
 target_include_directories(glissando_core PUBLIC include)
 target_link_libraries(glissando_core PUBLIC PkgConfig::GSL m)

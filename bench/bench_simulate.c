@@ -97,6 +97,59 @@ static ref_model ref_of(const lib_case *c, double q, double qa)
     return m;
 }
 
+/* K parameter sets (Q, Ps, q_asym, rest opening apart) through one
+ * gls_simulate_batch: steps per second summed over the lanes. */
+typedef struct {
+    gls_model_params p[BATCH_K];
+    gls_schedule *s[BATCH_K];
+    gls_simulate_output *out[BATCH_K];
+    gls_simulate_options o;
+} batch_case;
+
+static int batch_case_init(batch_case *b, double dur, int ramp)
+{
+    gls_diag d;
+    b->o = gls_simulate_default_options();
+    b->o.duration_s = dur;
+    for (int i = 0; i < BATCH_K; i++) {
+        const double q = 1.0 + 0.05 * i, ps = (9.0 + 0.5 * i) * GLS_PA_PER_CMH2O;
+        b->p[i] = gls_model_params_standard();
+        b->p[i].a01_m2 = b->p[i].a02_m2 = (4.0 + 0.25 * i) * 1e-6;
+        b->s[i] = NULL;
+        b->out[i] = NULL;
+        if (gls_schedule_alloc_ramp(&b->s[i], dur, q, ramp ? 2.0 * q : q, ps,
+                                    ramp ? 1.6 * ps : ps, 0.8 + 0.02 * i,
+                                    GLS_RAMP_LINEAR, &d) != GLS_OK ||
+            gls_simulate_output_alloc(&b->out[i], gls_simulate_samples(&b->o)) != GLS_OK)
+            return -1;
+    }
+    return 0;
+}
+
+static void batch_case_free(batch_case *b)
+{
+    for (int i = 0; i < BATCH_K; i++) {
+        gls_schedule_free(b->s[i]);
+        gls_simulate_output_free(b->out[i]);
+    }
+}
+
+static double batch_rate(batch_case *b)
+{
+    gls_simulate_stats st;
+    gls_diag d;
+    const double t0 = now_s();
+    const gls_status rc = gls_simulate_batch(BATCH_K, b->p,
+                                             (const gls_schedule *const *)b->s, &b->o,
+                                             b->out, NULL, &st, &d);
+    const double wall = now_s() - t0;
+    if (rc != GLS_OK) {
+        fprintf(stderr, "batch failed: %s\n", d.message);
+        return 0.0;
+    }
+    return (double)st.work.steps / wall;
+}
+
 typedef double (*ref_fn)(const ref_model *, double, unsigned, size_t, double *,
                          double *, double *);
 
@@ -144,22 +197,34 @@ int main(int argc, char **argv)
     if (!gl)
         return 1;
     const ref_model m = ref_of(&con, q, qa);
+    batch_case bcon, bramp;
+    if (batch_case_init(&bcon, dur, 0) || batch_case_init(&bramp, dur, 1)) {
+        fprintf(stderr, "cannot set up the batches\n");
+        return 1;
+    }
     double r_lib[ROUNDS], r_ramp[ROUNDS], r_plain[ROUNDS], r_fast[ROUNDS];
     double x_plain[ROUNDS], x_fast[ROUNDS], x_ramp[ROUNDS];
+    double r_batch[ROUNDS], r_bramp[ROUNDS], x_batch[ROUNDS], x_bramp[ROUNDS];
     double dev_plain = 0.0, dev_fast = 0.0;
     /* A warm-up of each, then the rounds. */
     lib_rate(&con);
     lib_rate(&ramp);
     ref_rate(gls_bench_ref_plain, &con, &m, gl, gr, &dev_plain);
     ref_rate(gls_bench_ref_fast, &con, &m, gl, gr, &dev_fast);
+    batch_rate(&bcon);
+    batch_rate(&bramp);
     for (int r = 0; r < ROUNDS; r++) {
         r_lib[r] = lib_rate(&con);
+        r_batch[r] = batch_rate(&bcon);
+        r_bramp[r] = batch_rate(&bramp);
         r_plain[r] = ref_rate(gls_bench_ref_plain, &con, &m, gl, gr, &dev_plain);
         r_fast[r] = ref_rate(gls_bench_ref_fast, &con, &m, gl, gr, &dev_fast);
         r_ramp[r] = lib_rate(&ramp);
         x_plain[r] = r_lib[r] / r_plain[r];
         x_fast[r] = r_lib[r] / r_fast[r];
         x_ramp[r] = r_ramp[r] / r_plain[r];
+        x_batch[r] = r_batch[r] / r_lib[r];
+        x_bramp[r] = r_bramp[r] / r_ramp[r];
     }
     const double amp = 0.5e-3;
     printf("forward RK4, %g model s a run, 4000 Hz x 25 steps, q_asym %.1f; "
@@ -174,10 +239,16 @@ int main(int argc, char **argv)
     printf("%-40s %10s %12s %8.2fx\n", "", "", "fast-math", median(x_fast, ROUNDS));
     printf("%-40s %10.2f %12s %8.2fx\n", "library, asym, Q/Ps ramps",
            median(r_ramp, ROUNDS) / 1e6, "plain (const)", median(x_ramp, ROUNDS));
+    printf("%-40s %10.2f %12s %8.2fx\n", "batch of 8, constant (steps of all lanes)",
+           median(r_batch, ROUNDS) / 1e6, "single run", median(x_batch, ROUNDS));
+    printf("%-40s %10.2f %12s %8.2fx\n", "batch of 8, Q/Ps ramps",
+           median(r_bramp, ROUNDS) / 1e6, "single ramp", median(x_bramp, ROUNDS));
     printf("largest gap difference library - reference (relative to 0.5 mm): "
            "plain %.2g, fast-math %.2g\n", dev_plain / amp, dev_fast / amp);
     free(gl);
     lib_case_free(&con);
     lib_case_free(&ramp);
+    batch_case_free(&bcon);
+    batch_case_free(&bramp);
     return 0;
 }

@@ -27,6 +27,7 @@ gls_test(test_rk4)
 # The forward run against the SPEC's equations integrated independently;
 # gls_simulate_batch's lanes against single runs.
 gls_test(test_forward)
+target_include_directories(test_forward PRIVATE ${CMAKE_SOURCE_DIR}/src)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_test(test_glottis)

@@ -7,12 +7,15 @@
  * nothing else). Then gls_simulate_batch: every lane equal to its own
  * gls_simulate within 1e-12 (by construction bit for bit), for batches
  * of 3, 8 and 11 parameter sets that differ in Q, Ps, q_asym, rest
- * openings and tissue scale; a lane that blows up alone; bad calls. */
+ * openings and tissue scale; every build of the lane kernel (portable,
+ * AVX2, AVX-512: as many as the processor runs) against gls_rk4; a lane
+ * that blows up alone; bad calls. */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
 #include <string.h>
 
 #include "glissando/simulate.h"
+#include "model/rk4_batch.h"
 #include "testutil.h"
 
 /* The drive of the independent integration: Q, Ps, q_asym and their
@@ -366,6 +369,71 @@ int main(void)
             gls_simulate_output_free(out[i]);
         }
         gls_simulate_output_free(one);
+    }
+
+    /* 2b. Every build of the lane kernel this processor runs, on the
+     * batch integrator itself: each lane's state after every sample equal
+     * to gls_rk4's. */
+    {
+        enum { K = 8 };
+        gls_model_params p[K];
+        gls_schedule *s[K];
+        double y0[K][GLS_STATE_DIM];
+        for (int i = 0; i < K; i++) {
+            p[i] = scaled(std, 1.0 + 0.3 * (i % 3));
+            p[i].a01_m2 = (2.0 + 0.5 * i) * 1e-6;
+            p[i].a02_m2 = (i % 2 ? 0.6 : 1.0) * p[i].a01_m2;
+            s[i] = NULL;
+            double ps_i[NK];
+            for (int k = 0; k < NK; k++)
+                ps_i[k] = kps[k] / (1.0 + 0.3 * (i % 3)) * (1.0 + 0.02 * i);
+            if (i % 3 == 2)
+                gls_schedule_alloc_ramp(&s[i], 0.2, 1.1, 1.1, ps_i[0], ps_i[0], 0.9,
+                                        GLS_RAMP_LINEAR, &d);
+            else
+                gls_schedule_alloc_knots(&s[i], NK, kt, kq, ps_i, kqa, &d);
+            memset(y0[i], 0, sizeof y0[i]);
+            y0[i][GLS_IDX(0, GLS_STATE_X1)] = y0[i][GLS_IDX(1, GLS_STATE_X1)] = 1e-4 * (1 + i);
+        }
+        const double h = 1.0 / (4000.0 * 25);
+        for (int isa = GLS__ISA_PORTABLE; isa <= gls__rk4_batch_isa_best(); isa++) {
+            for (size_t k = 3; k <= K; k += K - 3) {
+                gls__rk4_batch *b = NULL;
+                gls_rk4 *one[K];
+                gls__rk4_batch_alloc(&b, k, p, (const gls_schedule *const *)s, 1, h, &d);
+                gls__rk4_batch_set_isa(b, isa);
+                gls__rk4_batch_reset(b, -0.01, y0[0], GLS_STATE_DIM);
+                for (size_t i = 0; i < k; i++) {
+                    one[i] = NULL;
+                    gls_rk4_alloc(&one[i], &p[i], s[i], GLS_THETA_HARD, 1, h, &d);
+                    gls_rk4_reset(one[i], -0.01, y0[i]);
+                }
+                double worst = 0.0;
+                int bad = 0;
+                for (int sample = 0; sample < 1300; sample++) {
+                    gls__rk4_batch_advance(b, 25);
+                    for (size_t i = 0; i < k; i++) {
+                        double yb[GLS_STATE_DIM];
+                        bad += gls__rk4_batch_state(b, i, yb) != GLS_OK;
+                        bad += gls_rk4_advance(one[i], 25) != GLS_OK;
+                        const double *ys = gls_rk4_state(one[i]);
+                        for (int j = 0; j < GLS_STATE_DIM; j++)
+                            worst = fmax(worst, fabs(yb[j] - ys[j]) /
+                                                    (j % 4 < 2 ? 1e-3 : 1.0));
+                    }
+                }
+                CHECK(!bad && worst == 0.0 && gls__rk4_batch_isa(b) == isa &&
+                          fabs(gls__rk4_batch_time(b) - gls_rk4_time(one[0])) < 1e-15,
+                      "kernel build %d, %zu lanes: every lane's state equals "
+                      "gls_rk4's at every sample (largest difference %.2g)", isa, k,
+                      worst);
+                for (size_t i = 0; i < k; i++)
+                    gls_rk4_free(one[i]);
+                gls__rk4_batch_free(b);
+            }
+        }
+        for (int i = 0; i < K; i++)
+            gls_schedule_free(s[i]);
     }
 
     /* 3. One lane blows up (Q = 40 at a 250 us step, beyond RK4's

@@ -43,7 +43,7 @@ static void fold_drive(gls_rk4 *r, double t, gls__coef *c)
         L->constant = r->constant;
         L->t_start = t;
         L->since_reset = 0;
-        gls__lanes_fold_now(1, L);
+        gls__lanes_fold_now(0, 1, L);
         return;
     }
     gls_drive d;
@@ -126,7 +126,7 @@ static void advance_hard(gls_rk4 *r, unsigned long nsteps)
     }
     L->t_start = r->t_start;
     L->since_reset = r->since_reset;
-    gls__lanes_advance(1, L, nsteps);
+    gls__lanes_advance(0, 1, L, nsteps);
     r->since_reset = L->since_reset;
     for (int a = 0; a < 2; a++) {
         r->y[GLS_IDX(a, GLS_STATE_X1)] = L->y.x1[a][0];

@@ -1,9 +1,9 @@
-/* Simulations in SIMD lanes (see rk4_batch.h): rk4_lanes.h's kernel on 4
- * or 8 lanes, built twice, for AVX2 (four doubles a register; eight lanes
- * are two registers, whose independent chains hide each other's latency)
- * and portably (SSE2 on x86-64), the choice made at run time as the
- * extraction makes it (src/extract/glottis.c). Lanes beyond the batch's
- * are copies of lane 0, computed and never read. */
+/* Simulations in SIMD lanes (see rk4_batch.h): rk4_lanes.h's kernel on
+ * four lanes built for AVX2 (a register a quantity) and portably (SSE2 on
+ * x86-64, two registers), and on eight lanes for AVX-512 (a register a
+ * quantity); the choice made at run time as the extraction makes it
+ * (src/extract/glottis.c). Lanes beyond the batch's are copies of lane 0,
+ * computed and never read. */
 #include "model/rk4_batch.h"
 
 #include <math.h>
@@ -24,30 +24,26 @@ struct gls__rk4_batch {
     size_t k;     /* lanes in use */
     int width;    /* lanes computed: 4 or 8 */
     int mass_rate;
-    int vector;   /* the AVX2 build */
+    int isa;      /* the build that runs: GLS__ISA_* */
 };
 
-static void advance_portable4(gls__lanes *L, unsigned long n)
+/* The kernel's builds: W lanes from lane o, portable and for AVX2. */
+static void advance_portable4(gls__lanes *L, int o, unsigned long n)
 {
-    gls__lanes_advance(4, L, n);
-}
-
-static void advance_portable8(gls__lanes *L, unsigned long n)
-{
-    gls__lanes_advance(8, L, n);
+    gls__lanes_advance(o, 4, L, n);
 }
 
 #if GLS_X86_AVX2
-__attribute__((target("avx2"))) static void advance_avx2_4(gls__lanes *L,
+__attribute__((target("avx2"))) static void advance_avx2_4(gls__lanes *L, int o,
                                                            unsigned long n)
 {
-    gls__lanes_advance(4, L, n);
+    gls__lanes_advance(o, 4, L, n);
 }
 
-__attribute__((target("avx2"))) static void advance_avx2_8(gls__lanes *L,
-                                                           unsigned long n)
+__attribute__((target("avx512f,prefer-vector-width=512"))) static void
+advance_avx512_8(gls__lanes *L, unsigned long n)
 {
-    gls__lanes_advance(8, L, n);
+    gls__lanes_advance(0, 8, L, n);
 }
 #endif
 
@@ -109,9 +105,7 @@ gls_status gls__rk4_batch_alloc(gls__rk4_batch **out, size_t k,
     b->k = k;
     b->width = k <= 4 ? 4 : 8;
     b->mass_rate = mass_rate != 0;
-#if GLS_X86_AVX2
-    b->vector = __builtin_cpu_supports("avx2");
-#endif
+    b->isa = gls__rk4_batch_isa_best();
     b->lanes.h = h_s;
     for (int i = 0; i < b->width; i++) {
         const size_t from = (size_t)i < k ? (size_t)i : 0;
@@ -129,7 +123,24 @@ void gls__rk4_batch_free(gls__rk4_batch *b) { free(b); }
 
 size_t gls__rk4_batch_lanes(const gls__rk4_batch *b) { return b->k; }
 
-int gls__rk4_batch_vector(const gls__rk4_batch *b) { return b->vector; }
+int gls__rk4_batch_isa_best(void)
+{
+#if GLS_X86_AVX2
+    if (__builtin_cpu_supports("avx512f"))
+        return GLS__ISA_AVX512;
+    if (__builtin_cpu_supports("avx2"))
+        return GLS__ISA_AVX2;
+#endif
+    return GLS__ISA_PORTABLE;
+}
+
+int gls__rk4_batch_isa(const gls__rk4_batch *b) { return b->isa; }
+
+void gls__rk4_batch_set_isa(gls__rk4_batch *b, int isa)
+{
+    const int best = gls__rk4_batch_isa_best();
+    b->isa = isa < GLS__ISA_PORTABLE ? GLS__ISA_PORTABLE : isa > best ? best : isa;
+}
 
 gls_status gls__rk4_batch_set_lane(gls__rk4_batch *b, size_t lane,
                                    const gls_model_params *p, const gls_schedule *s,
@@ -170,24 +181,32 @@ void gls__rk4_batch_reset(gls__rk4_batch *b, double t_s, const double *y,
         }
         L->cursor[i] = 0;
     }
-    gls__lanes_fold_now(b->width, L);
+    gls__lanes_fold_now(0, b->width, L);
 }
 
 void gls__rk4_batch_advance(gls__rk4_batch *b, unsigned long nsteps)
 {
+    gls__lanes *L = &b->lanes;
 #if GLS_X86_AVX2
-    if (b->vector) {
-        if (b->width == 4)
-            advance_avx2_4(&b->lanes, nsteps);
-        else
-            advance_avx2_8(&b->lanes, nsteps);
+    if (b->isa == GLS__ISA_AVX512 && b->width == 8) {
+        advance_avx512_8(L, nsteps);
         return;
     }
 #endif
-    if (b->width == 4)
-        advance_portable4(&b->lanes, nsteps);
-    else
-        advance_portable8(&b->lanes, nsteps);
+    /* Four lanes at a time (one AVX2 register a quantity), each group a
+     * whole advance: eight lanes in one pass of AVX2 code spill the
+     * registers and ran at half the speed of two passes of four. */
+    const unsigned long long since = L->since_reset;
+    for (int o = 0; o < b->width; o += 4) {
+        L->since_reset = since;
+#if GLS_X86_AVX2
+        if (b->isa >= GLS__ISA_AVX2) {
+            advance_avx2_4(L, o, nsteps);
+            continue;
+        }
+#endif
+        advance_portable4(L, o, nsteps);
+    }
 }
 
 gls_status gls__rk4_batch_state(const gls__rk4_batch *b, size_t lane, double *y)

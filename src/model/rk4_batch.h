@@ -51,7 +51,17 @@ gls_status gls__rk4_batch_state(const gls__rk4_batch *b, size_t lane, double *y)
 /* The current time (s). */
 double gls__rk4_batch_time(const gls__rk4_batch *b);
 
-/* Non-zero if the AVX2 build runs (the processor has AVX2). */
-int gls__rk4_batch_vector(const gls__rk4_batch *b);
+/* The kernel's builds, in order of preference. */
+enum { GLS__ISA_PORTABLE = 0, GLS__ISA_AVX2 = 1, GLS__ISA_AVX512 = 2 };
+
+/* The best build this processor runs. */
+int gls__rk4_batch_isa_best(void);
+
+/* The build b runs (the best, unless set). */
+int gls__rk4_batch_isa(const gls__rk4_batch *b);
+
+/* Makes b run build isa, or the best below it that the processor has
+ * (for tests and benchmarks: every build gives the same numbers). */
+void gls__rk4_batch_set_isa(gls__rk4_batch *b, int isa);
 
 #endif

@@ -23,6 +23,12 @@
 #include "glissando/schedule.h"
 #include "model/schedule_impl.h"
 
+/* A lane's arithmetic must not depend on the build: no contraction into
+ * FMA (clang contracts by default, and AVX-512 implies FMA for it). */
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
+
 /* The most lanes a kernel runs. */
 #define GLS__LANES 8
 
@@ -81,15 +87,15 @@ typedef struct {
     double q[2][GLS__LANES], dq_dt[2][GLS__LANES], ps_pa[GLS__LANES];
 } gls__lane_drive;
 
-/* Folds the drive d of lanes [0, W) into c (SPEC §1: for side a, m_i /
+/* Folds the drive d of lanes [o, o + W) into c (SPEC §1: for side a, m_i /
  * Q_a and k_i, kc, c_i times Q_a; so the accelerations go with Q_a^2 and
  * the damping's with Q_a). */
 __attribute__((always_inline)) static inline void
-gls__lanes_fold(const int W, const gls__lane_fixed *f, const gls__lane_drive *d,
+gls__lanes_fold(const int o, const int W, const gls__lane_fixed *f, const gls__lane_drive *d,
                 gls__lane_coef *c)
 {
     for (int a = 0; a < 2; a++) {
-        for (int i = 0; i < W; i++) {
+        for (int i = o; i < o + W; i++) {
             const double qa = d->q[a][i], q2 = qa * qa;
             const double qdq = f->mass_rate ? d->dq_dt[a][i] / qa : 0.0;
             c->fp1[a][i] = qa * f->ld1_m1[i] * d->ps_pa[i];
@@ -123,13 +129,13 @@ typedef struct {
     double k[3][4][GLS__LANES];
 } gls__lane_piece;
 
-/* The drive of lanes [0, W) at t from their pieces, with
+/* The drive of lanes [o, o + W) at t from their pieces, with
  * gls__schedule_piece_drive's arithmetic (schedule_impl.h). */
 __attribute__((always_inline)) static inline void
-gls__lanes_piece_drive(const int W, const gls__lane_piece *p, double t,
+gls__lanes_piece_drive(const int o, const int W, const gls__lane_piece *p, double t,
                        gls__lane_drive *d)
 {
-    for (int i = 0; i < W; i++) {
+    for (int i = o; i < o + W; i++) {
         const double x = t - p->t_ref[i];
         double v[3], dv[3];
         for (int c = 0; c < 3; c++) {
@@ -146,13 +152,26 @@ gls__lanes_piece_drive(const int W, const gls__lane_piece *p, double t,
     }
 }
 
+/* Side a's accelerations in gls__lanes_accel (lane i; g, i1, i2 its
+ * pressure factor and overlaps). */
+#define GLS__LANES_SIDE(a)                                                   \
+    do {                                                                     \
+        const double x1 = y->x1[a][i], x2 = y->x2[a][i];                     \
+        const double v1 = y->v1[a][i], v2 = y->v2[a][i];                     \
+        const double cpl = x1 - x2;                                          \
+        d->v1[a][i] = c->fp1[a][i] * g - ((c->d1[a][i] * v1 + c->k1[a][i] * x1) + \
+                                          (c->kc1[a][i] * cpl + c->c1[a][i] * i1)); \
+        d->v2[a][i] = c->kc2[a][i] * cpl - ((c->d2[a][i] * v2 + c->k2[a][i] * x2) + \
+                                            c->c2[a][i] * i2);               \
+    } while (0)
+
 /* The accelerations of state y (dv into d->v1, d->v2; d's x are not
- * touched) under c, for lanes [0, W). */
+ * touched) under c, for lanes [o, o + W). */
 __attribute__((always_inline)) static inline void
-gls__lanes_accel(const int W, const gls__lane_fixed *f, const gls__lane_coef *c,
+gls__lanes_accel(const int o, const int W, const gls__lane_fixed *f, const gls__lane_coef *c,
                  const gls__lane_state *y, gls__lane_state *d)
 {
-    for (int i = 0; i < W; i++) {
+    for (int i = o; i < o + W; i++) {
         const double l = f->l[i];
         const double a1l = f->half_a01[i] + l * y->x1[0][i];
         const double a1r = f->half_a01[i] + l * y->x1[1][i];
@@ -162,35 +181,32 @@ gls__lanes_accel(const int W, const gls__lane_fixed *f, const gls__lane_coef *c,
         /* SH95 Eq. 10: the narrowest passage, side by side. */
         const double amin = (a1l < a2l ? a1l : a2l) + (a1r < a2r ? a1r : a2r);
         /* P1 / Ps = [1 - Theta(amin) (amin/a1)^2] Theta(a1): the quotient
-         * over a1 where it is open, over 1 where not (then unused). */
+         * over a1 where it is open, over 1 where not (then unused). Every
+         * operation is done and the results selected, so that the loop
+         * over the lanes is straight-line code. */
         const double open = a1 > 0.0 ? a1 : 1.0;
         const double ratio = amin / open;
-        const double bern = amin > 0.0 ? ratio * ratio : 0.0;
-        const double g = a1 > 0.0 ? 1.0 - bern : 0.0;
+        const double r2 = ratio * ratio;
+        const double bern = amin > 0.0 ? r2 : 0.0;
+        const double rest = 1.0 - bern;
+        const double g = a1 > 0.0 ? rest : 0.0;
         /* Impact: Theta(-a_i) a_i, the overlap (<= 0). */
         const double i1 = a1 < 0.0 ? a1 : 0.0;
         const double i2 = a2 < 0.0 ? a2 : 0.0;
-        for (int a = 0; a < 2; a++) {
-            const double x1 = y->x1[a][i], x2 = y->x2[a][i];
-            const double v1 = y->v1[a][i], v2 = y->v2[a][i];
-            const double cpl = x1 - x2;
-            d->v1[a][i] = c->fp1[a][i] * g - ((c->d1[a][i] * v1 + c->k1[a][i] * x1) +
-                                              (c->kc1[a][i] * cpl + c->c1[a][i] * i1));
-            d->v2[a][i] = c->kc2[a][i] * cpl - ((c->d2[a][i] * v2 + c->k2[a][i] * x2) +
-                                                c->c2[a][i] * i2);
-        }
+        GLS__LANES_SIDE(0);
+        GLS__LANES_SIDE(1);
     }
 }
 
-/* t = y + s k for lanes [0, W), the displacements' rates being the
+/* t = y + s k for lanes [o, o + W), the displacements' rates being the
  * velocities of kv (the stage's state). */
 __attribute__((always_inline)) static inline void
-gls__lanes_axpy(const int W, const gls__lane_state *y, double s,
+gls__lanes_axpy(const int o, const int W, const gls__lane_state *y, double s,
                 const gls__lane_state *kv, const gls__lane_state *kd,
                 gls__lane_state *t)
 {
     for (int a = 0; a < 2; a++) {
-        for (int i = 0; i < W; i++) {
+        for (int i = o; i < o + W; i++) {
             t->x1[a][i] = y->x1[a][i] + s * kv->v1[a][i];
             t->x2[a][i] = y->x2[a][i] + s * kv->v2[a][i];
             t->v1[a][i] = y->v1[a][i] + s * kd->v1[a][i];
@@ -199,24 +215,24 @@ gls__lanes_axpy(const int W, const gls__lane_state *y, double s,
     }
 }
 
-/* One classical RK4 step of h for lanes [0, W) of y, with the drive at
+/* One classical RK4 step of h for lanes [o, o + W) of y, with the drive at
  * the step's start (c0), midpoint (cm) and end (c1). */
 __attribute__((always_inline)) static inline void
-gls__lanes_step(const int W, const gls__lane_fixed *f, const gls__lane_coef *c0,
+gls__lanes_step(const int o, const int W, const gls__lane_fixed *f, const gls__lane_coef *c0,
                 const gls__lane_coef *cm, const gls__lane_coef *c1, double h,
                 gls__lane_state *y)
 {
     const double h2 = 0.5 * h, h6 = h / 6.0;
     gls__lane_state k1, k2, k3, k4, t2, t3, t4;
-    gls__lanes_accel(W, f, c0, y, &k1);
-    gls__lanes_axpy(W, y, h2, y, &k1, &t2);
-    gls__lanes_accel(W, f, cm, &t2, &k2);
-    gls__lanes_axpy(W, y, h2, &t2, &k2, &t3);
-    gls__lanes_accel(W, f, cm, &t3, &k3);
-    gls__lanes_axpy(W, y, h, &t3, &k3, &t4);
-    gls__lanes_accel(W, f, c1, &t4, &k4);
+    gls__lanes_accel(o, W, f, c0, y, &k1);
+    gls__lanes_axpy(o, W, y, h2, y, &k1, &t2);
+    gls__lanes_accel(o, W, f, cm, &t2, &k2);
+    gls__lanes_axpy(o, W, y, h2, &t2, &k2, &t3);
+    gls__lanes_accel(o, W, f, cm, &t3, &k3);
+    gls__lanes_axpy(o, W, y, h, &t3, &k3, &t4);
+    gls__lanes_accel(o, W, f, c1, &t4, &k4);
     for (int a = 0; a < 2; a++) {
-        for (int i = 0; i < W; i++) {
+        for (int i = o; i < o + W; i++) {
             /* The displacements' rates at the stages are the stages'
              * velocities: y, t2, t3, t4. */
             y->x1[a][i] += h6 * (y->v1[a][i] + 2.0 * (t2.v1[a][i] + t3.v1[a][i]) +
@@ -255,31 +271,31 @@ static inline double gls__lanes_time(const gls__lanes *L)
     return L->t_start + (double)L->since_reset * L->h;
 }
 
-/* Folds lanes [0, W)'s drive at the current time into L->c0 (after a
+/* Folds lanes [o, o + W)'s drive at the current time into L->c0 (after a
  * reset or a change of schedules or constants). */
-static inline void gls__lanes_fold_now(const int W, gls__lanes *L)
+static inline void gls__lanes_fold_now(const int o, const int W, gls__lanes *L)
 {
     gls__lane_drive d;
     memset(&d, 0, sizeof d);
     const double t = gls__lanes_time(L);
-    for (int i = 0; i < W; i++) {
+    for (int i = o; i < o + W; i++) {
         gls_drive g;
         gls_schedule_drive(L->sched[i], t, &L->cursor[i], &g);
         gls__lane_drive_set(&d, i, &g);
     }
-    gls__lanes_fold(W, &L->fixed, &d, &L->c0);
+    gls__lanes_fold(o, W, &L->fixed, &d, &L->c0);
 }
 
-/* The drive of lanes [0, W) at t: from their pieces, and exactly for the
+/* The drive of lanes [o, o + W) at t: from their pieces, and exactly for the
  * lanes without one (poly[i] zero). */
 __attribute__((always_inline)) static inline void
-gls__lanes_drive_at(const int W, gls__lanes *L, const gls__lane_piece *piece,
+gls__lanes_drive_at(const int o, const int W, gls__lanes *L, const gls__lane_piece *piece,
                     const int *poly, int all_poly, double t, gls__lane_drive *d)
 {
-    gls__lanes_piece_drive(W, piece, t, d);
+    gls__lanes_piece_drive(o, W, piece, t, d);
     if (all_poly)
         return;
-    for (int i = 0; i < W; i++) {
+    for (int i = o; i < o + W; i++) {
         if (!poly[i]) {
             gls_drive g;
             gls_schedule_drive(L->sched[i], t, &L->cursor[i], &g);
@@ -288,9 +304,9 @@ gls__lanes_drive_at(const int W, gls__lanes *L, const gls__lane_piece *piece,
     }
 }
 
-/* Advances lanes [0, W) of L by nsteps RK4 steps. */
+/* Advances lanes [o, o + W) of L by nsteps RK4 steps. */
 __attribute__((always_inline)) static inline void
-gls__lanes_advance(const int W, gls__lanes *L, unsigned long nsteps)
+gls__lanes_advance(const int o, const int W, gls__lanes *L, unsigned long nsteps)
 {
     const double h = L->h, h2 = 0.5 * h;
     const gls__lane_fixed *f = &L->fixed;
@@ -298,7 +314,7 @@ gls__lanes_advance(const int W, gls__lanes *L, unsigned long nsteps)
     gls__lane_state y = L->y;
     if (L->constant) {
         for (unsigned long s = 0; s < nsteps; s++)
-            gls__lanes_step(W, f, &L->c0, &L->c0, &L->c0, h, &y);
+            gls__lanes_step(o, W, f, &L->c0, &L->c0, &L->c0, h, &y);
         L->since_reset += nsteps;
         L->y = y;
         return;
@@ -307,7 +323,7 @@ gls__lanes_advance(const int W, gls__lanes *L, unsigned long nsteps)
      * buffers, taking turns. */
     gls__lane_coef buf[2], cm;
     gls__lane_coef *c0 = &buf[0], *c1 = &buf[1];
-    *c0 = L->c0;
+    buf[0] = buf[1] = L->c0; /* other lanes than [o, o + W) kept as they are */
     gls__lane_drive d;
     gls__lane_piece piece;
     int poly[GLS__LANES];
@@ -316,7 +332,7 @@ gls__lanes_advance(const int W, gls__lanes *L, unsigned long nsteps)
         const double t_lo = gls__lanes_time(L);
         const double t_hi = L->t_start + (double)(L->since_reset + n - 1) * h + h;
         int all_poly = 1;
-        for (int i = 0; i < W; i++) {
+        for (int i = o; i < o + W; i++) {
             gls__schedule_piece p;
             poly[i] = gls__schedule_piece_get(L->sched[i], t_lo, t_hi, &L->cursor[i], &p);
             if (!poly[i]) {
@@ -330,11 +346,11 @@ gls__lanes_advance(const int W, gls__lanes *L, unsigned long nsteps)
         }
         for (unsigned long s = 0; s < n; s++) {
             const double t0 = gls__lanes_time(L);
-            gls__lanes_drive_at(W, L, &piece, poly, all_poly, t0 + h2, &d);
-            gls__lanes_fold(W, f, &d, &cm);
-            gls__lanes_drive_at(W, L, &piece, poly, all_poly, t0 + h, &d);
-            gls__lanes_fold(W, f, &d, c1);
-            gls__lanes_step(W, f, c0, &cm, c1, h, &y);
+            gls__lanes_drive_at(o, W, L, &piece, poly, all_poly, t0 + h2, &d);
+            gls__lanes_fold(o, W, f, &d, &cm);
+            gls__lanes_drive_at(o, W, L, &piece, poly, all_poly, t0 + h, &d);
+            gls__lanes_fold(o, W, f, &d, c1);
+            gls__lanes_step(o, W, f, c0, &cm, c1, h, &y);
             gls__lane_coef *t = c0;
             c0 = c1;
             c1 = t;
