@@ -13,6 +13,8 @@ set_source_files_properties(ref_loop_plain.c PROPERTIES
 set_source_files_properties(ref_loop_fast.c PROPERTIES
                             COMPILE_OPTIONS "-O3;-march=native;-ffast-math")
 gls_bench(bench_simulate ref_loop_plain.c ref_loop_fast.c)
+# It times the batch integrator's builds one by one (a private header).
+target_include_directories(bench_simulate PRIVATE ${CMAKE_SOURCE_DIR}/src)
 gls_bench(bench_analyze)
 gls_bench(bench_extract)
 gls_bench(bench_invert)

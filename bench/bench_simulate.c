@@ -16,6 +16,7 @@
 #include <time.h>
 
 #include "glissando/simulate.h"
+#include "model/rk4_batch.h"
 #include "ref_loop_api.h"
 
 #define ROUNDS 7
@@ -150,6 +151,44 @@ static double batch_rate(batch_case *b)
     return (double)st.work.steps / wall;
 }
 
+/* The integrators alone (no recording): eight constant parameter sets
+ * through gls_rk4 one after the other, and through the batch integrator
+ * built for isa; advances of 25 steps, as gls_simulate makes. Returns
+ * steps per second summed over the sets. */
+static double kernel_rate(const batch_case *b, int isa, double dur)
+{
+    const double h = 1.0 / (4000.0 * 25);
+    const unsigned long samples = (unsigned long)(dur * 4000.0);
+    gls_diag d;
+    double t0, wall;
+    if (isa < 0) {
+        t0 = now_s();
+        for (int i = 0; i < BATCH_K; i++) {
+            gls_rk4 *r = NULL;
+            if (gls_rk4_alloc(&r, &b->p[i], b->s[i], GLS_THETA_HARD, 1, h, &d) != GLS_OK)
+                return 0.0;
+            gls_rk4_reset(r, 0.0, b->o.y0);
+            for (unsigned long k = 0; k < samples; k++)
+                gls_rk4_advance(r, 25);
+            gls_rk4_free(r);
+        }
+        wall = now_s() - t0;
+    } else {
+        gls__rk4_batch *r = NULL;
+        if (gls__rk4_batch_alloc(&r, BATCH_K, b->p, (const gls_schedule *const *)b->s, 1,
+                                 h, &d) != GLS_OK)
+            return 0.0;
+        gls__rk4_batch_set_isa(r, isa);
+        t0 = now_s();
+        gls__rk4_batch_reset(r, 0.0, b->o.y0, 0);
+        for (unsigned long k = 0; k < samples; k++)
+            gls__rk4_batch_advance(r, 25);
+        wall = now_s() - t0;
+        gls__rk4_batch_free(r);
+    }
+    return (double)BATCH_K * (double)samples * 25.0 / wall;
+}
+
 typedef double (*ref_fn)(const ref_model *, double, unsigned, size_t, double *,
                          double *, double *);
 
@@ -205,6 +244,8 @@ int main(int argc, char **argv)
     double r_lib[ROUNDS], r_ramp[ROUNDS], r_plain[ROUNDS], r_fast[ROUNDS];
     double x_plain[ROUNDS], x_fast[ROUNDS], x_ramp[ROUNDS];
     double r_batch[ROUNDS], r_bramp[ROUNDS], x_batch[ROUNDS], x_bramp[ROUNDS];
+    const int best = gls__rk4_batch_isa_best();
+    double r_k1[ROUNDS], r_kisa[3][ROUNDS], x_kisa[3][ROUNDS];
     double dev_plain = 0.0, dev_fast = 0.0;
     /* A warm-up of each, then the rounds. */
     lib_rate(&con);
@@ -225,6 +266,11 @@ int main(int argc, char **argv)
         x_ramp[r] = r_ramp[r] / r_plain[r];
         x_batch[r] = r_batch[r] / r_lib[r];
         x_bramp[r] = r_bramp[r] / r_ramp[r];
+        r_k1[r] = kernel_rate(&bcon, -1, dur / 4);
+        for (int isa = 0; isa <= best; isa++) {
+            r_kisa[isa][r] = kernel_rate(&bcon, isa, dur / 4);
+            x_kisa[isa][r] = r_kisa[isa][r] / r_k1[r];
+        }
     }
     const double amp = 0.5e-3;
     printf("forward RK4, %g model s a run, 4000 Hz x 25 steps, q_asym %.1f; "
@@ -243,6 +289,18 @@ int main(int argc, char **argv)
            median(r_batch, ROUNDS) / 1e6, "single run", median(x_batch, ROUNDS));
     printf("%-40s %10.2f %12s %8.2fx\n", "batch of 8, Q/Ps ramps",
            median(r_bramp, ROUNDS) / 1e6, "single ramp", median(x_bramp, ROUNDS));
+    static const char *const isa_name[3] = {"portable (SSE2)", "AVX2", "AVX-512"};
+    printf("integrators alone, 8 constant sets, %g model s each:\n", dur / 4);
+    printf("%-40s %10.2f %12s %8s\n", "gls_rk4, one set after another",
+           median(r_k1, ROUNDS) / 1e6, "-", "-");
+    for (int isa = 0; isa <= best; isa++) {
+        char label[64];
+        snprintf(label, sizeof label, "batch integrator, %s build", isa_name[isa]);
+        printf("%-40s %10.2f %12s %8.2fx\n", label, median(r_kisa[isa], ROUNDS) / 1e6,
+               "gls_rk4", median(x_kisa[isa], ROUNDS));
+    }
+    printf("(gls_simulate_batch runs the %s build on this processor)\n",
+           isa_name[best]);
     printf("largest gap difference library - reference (relative to 0.5 mm): "
            "plain %.2g, fast-math %.2g\n", dev_plain / amp, dev_fast / amp);
     free(gl);
