@@ -304,6 +304,41 @@ gls__lanes_drive_at(const int o, const int W, gls__lanes *L, const gls__lane_pie
     }
 }
 
+/* Lanes [o, o + W) of src into dst (the others are not touched: an
+ * advance of one lane copies one lane's numbers, not eight). */
+__attribute__((always_inline)) static inline void
+gls__lane_state_copy(const int o, const int W, gls__lane_state *dst,
+                     const gls__lane_state *src)
+{
+    for (int a = 0; a < 2; a++) {
+        for (int i = o; i < o + W; i++) {
+            dst->x1[a][i] = src->x1[a][i];
+            dst->x2[a][i] = src->x2[a][i];
+            dst->v1[a][i] = src->v1[a][i];
+            dst->v2[a][i] = src->v2[a][i];
+        }
+    }
+}
+
+__attribute__((always_inline)) static inline void
+gls__lane_coef_copy(const int o, const int W, gls__lane_coef *dst,
+                    const gls__lane_coef *src)
+{
+    for (int a = 0; a < 2; a++) {
+        for (int i = o; i < o + W; i++) {
+            dst->fp1[a][i] = src->fp1[a][i];
+            dst->d1[a][i] = src->d1[a][i];
+            dst->k1[a][i] = src->k1[a][i];
+            dst->kc1[a][i] = src->kc1[a][i];
+            dst->c1[a][i] = src->c1[a][i];
+            dst->d2[a][i] = src->d2[a][i];
+            dst->k2[a][i] = src->k2[a][i];
+            dst->kc2[a][i] = src->kc2[a][i];
+            dst->c2[a][i] = src->c2[a][i];
+        }
+    }
+}
+
 /* Advances lanes [o, o + W) of L by nsteps RK4 steps. */
 __attribute__((always_inline)) static inline void
 gls__lanes_advance(const int o, const int W, gls__lanes *L, unsigned long nsteps)
@@ -311,19 +346,20 @@ gls__lanes_advance(const int o, const int W, gls__lanes *L, unsigned long nsteps
     const double h = L->h, h2 = 0.5 * h;
     const gls__lane_fixed *f = &L->fixed;
     /* The state in a local, which no store through L can alias. */
-    gls__lane_state y = L->y;
+    gls__lane_state y;
+    gls__lane_state_copy(o, W, &y, &L->y);
     if (L->constant) {
         for (unsigned long s = 0; s < nsteps; s++)
             gls__lanes_step(o, W, f, &L->c0, &L->c0, &L->c0, h, &y);
         L->since_reset += nsteps;
-        L->y = y;
+        gls__lane_state_copy(o, W, &L->y, &y);
         return;
     }
     /* The drive at a step's start is its predecessor's at the end: two
      * buffers, taking turns. */
     gls__lane_coef buf[2], cm;
     gls__lane_coef *c0 = &buf[0], *c1 = &buf[1];
-    buf[0] = buf[1] = L->c0; /* other lanes than [o, o + W) kept as they are */
+    gls__lane_coef_copy(o, W, c0, &L->c0);
     gls__lane_drive d;
     gls__lane_piece piece;
     int poly[GLS__LANES];
@@ -358,8 +394,8 @@ gls__lanes_advance(const int o, const int W, gls__lanes *L, unsigned long nsteps
         }
         nsteps -= n;
     }
-    L->c0 = *c0;
-    L->y = y;
+    gls__lane_coef_copy(o, W, &L->c0, c0);
+    gls__lane_state_copy(o, W, &L->y, &y);
 }
 
 #endif
