@@ -40,7 +40,14 @@ __attribute__((target("avx2"))) static void advance_avx2_4(gls__lanes *L, int o,
     gls__lanes_advance(o, 4, L, n);
 }
 
-__attribute__((target("avx512f,prefer-vector-width=512"))) static void
+/* GCC's generic tuning would split the vectors in two: ask for whole
+ * registers (clang takes no such request in the attribute). */
+#if defined(__clang__)
+#define GLS_AVX512_TARGET "avx512f"
+#else
+#define GLS_AVX512_TARGET "avx512f,prefer-vector-width=512"
+#endif
+__attribute__((target(GLS_AVX512_TARGET))) static void
 advance_avx512_8(gls__lanes *L, unsigned long n)
 {
     gls__lanes_advance(0, 8, L, n);
