@@ -28,6 +28,10 @@ gls_test(test_schedule)
 target_link_options(test_schedule PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
                     -Wl,--wrap=realloc)
 gls_test(test_rk4)
+# The forward run against the SPEC's equations integrated independently;
+# gls_simulate_batch's lanes against single runs.
+gls_test(test_forward)
+target_include_directories(test_forward PRIVATE ${CMAKE_SOURCE_DIR}/src)
 gls_test(test_video)
 set_tests_properties(test_video PROPERTIES TIMEOUT 600)
 gls_test(test_glottis)
