@@ -248,6 +248,7 @@ add_executable(glissando_cli
   cli/cmd_report.c
   cli/cmd_run.c
   cli/run_summary.c
+  cli/run_shard.c
   cli/ps_words.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -21,7 +22,9 @@
 
 static const char run_usage[] =
     "usage: glissando run INPUT... --out DIR [--jobs N] [--manifest FILE]\n"
-    "                     [--force] [--fps HZ] [--mm-per-px X] [--side S]\n";
+    "                     [--force] [--fps HZ] [--mm-per-px X] [--side S]\n"
+    "                     [--shard I/N | --only NAME] [--list]\n"
+    "       glissando run --merge DIR [INPUT... | --manifest FILE]\n";
 
 static const char run_description[] =
     "Runs 'glissando report' over many recordings: for each INPUT (a video,\n"
@@ -39,7 +42,21 @@ static const char run_description[] =
     "(a failure neither) unless --force, so an interrupted run resumes. The\n"
     "results do not depend on --jobs; the only time stamps are in\n"
     "DIR/run.log. DIR must be new, empty or a run's: one holding other files\n"
-    "is refused unless --force.\n";
+    "is refused unless --force. A recording's folder appears whole or not at\n"
+    "all: it is made in a hidden part beside it, renamed into place when done\n"
+    "(an interrupted or killed worker leaves the folder as it was).\n"
+    "\n"
+    "On a cluster (docs/cluster.md): --shard I/N works on the I-th of N\n"
+    "disjoint parts of the inputs (a recording's part follows from its file\n"
+    "name alone, so it does not depend on the order of listing or on what\n"
+    "else the batch holds), writing its recordings' folders and its record\n"
+    "DIR/shard-I-of-N.txt but no summary, so that the shards run at once;\n"
+    "inside a Slurm array task I and N come from SLURM_ARRAY_TASK_ID and\n"
+    "_MIN, _MAX. Then --merge DIR makes summary.csv, index.html and run.log\n"
+    "from the folders, the same bytes as one run of the whole batch, and\n"
+    "names the inputs without a finished folder. A shard (or --only) exits 0\n"
+    "once each of its recordings has a finished folder, whether it succeeded\n"
+    "or failed: the merge reports the failures.\n";
 
 static const char run_epilogue[] =
     "The manifest is a CSV with the header path,fps,mm_per_px,side and one\n"
@@ -50,7 +67,13 @@ static const char run_epilogue[] =
     "segments the video. Every video needs a calibration (--mm-per-px, or\n"
     "its row's mm_per_px) and a recording rate (--fps, or its row's fps,\n"
     "where its container states too slow a rate): run checks them all\n"
-    "before it works on any input.\n";
+    "before it works on any input.\n"
+    "\n"
+    "--merge takes the batch from the shard records in DIR, or from the\n"
+    "INPUT... and --manifest given with it (the batch of --only's jobs, as\n"
+    "workflow/Snakefile runs them); it works on no recording. Exit status of\n"
+    "--merge: 0 when every input has a finished folder that succeeded, 1\n"
+    "when one failed or has none.\n";
 
 typedef struct {
     run_item *items;
@@ -86,13 +109,7 @@ static int list_add(run_list *l, const char *path, const pipeline_input *base)
 
 static void list_free(run_list *l)
 {
-    for (size_t i = 0; i < l->n; i++) {
-        free(l->items[i].input);
-        free(l->items[i].side);
-        free(l->items[i].masks);
-        free(l->items[i].name);
-    }
-    free(l->items);
+    run_items_free(l->items, l->n);
 }
 
 /* A folder's files that are recordings: videos, .csv, .txt. */
@@ -168,7 +185,22 @@ static int recording_file(const char *full, const char *name)
 static int own_output(const char *name)
 {
     return strcmp(name, "summary.csv") == 0 || strcmp(name, "index.html") == 0 ||
-           strcmp(name, "run.log") == 0;
+           strcmp(name, "run.log") == 0 || run_shard_record_name(name);
+}
+
+/* Whether name is a temporary of glissando's output writers
+ * (NAME.tmp-PID-XXXXXX, .gls-tmp-PID-XXXXXX): another shard's, being
+ * written. */
+static int temporary(const char *name)
+{
+    const char *t = strstr(name, ".tmp-");
+    if (!t)
+        t = strstr(name, ".gls-tmp-");
+    if (!t)
+        return 0;
+    t = strchr(t, '-') + 1;
+    const size_t digits = strspn(t, "0123456789");
+    return digits > 0 && t[digits] == '-' && strlen(t + digits + 1) == 6;
 }
 
 /* Whether entry name of the --out folder out is glissando's: its summary,
@@ -197,6 +229,8 @@ static int ours(const char *out, const char *name)
         closedir(d);
         return mine || !any;
     }
+    if (S_ISREG(sb.st_mode) && temporary(name))
+        return 1;
     if (!S_ISREG(sb.st_mode) || !own_output(name))
         return 0;
     if (strcmp(name, "run.log") == 0)
@@ -207,6 +241,8 @@ static int ours(const char *out, const char *name)
     const size_t got = fread(line, 1, sizeof line - 1, fp);
     fclose(fp);
     line[got] = '\0';
+    if (run_shard_record_name(name))
+        return strncmp(line, "# glissando run: shard ", 23) == 0;
     return strcmp(name, "summary.csv") == 0
                ? strncmp(line, "# glissando run:", 16) == 0
                : strstr(line, "<title>glissando run") != NULL;
@@ -478,10 +514,10 @@ static int name_items(run_list *l)
 
 /* The state of one item during the run. */
 typedef struct {
-    char stamp[PATH_MAX + 512];
     char dir[PATH_MAX];
+    char part[PATH_MAX + 400]; /* where its worker writes (pipeline_part_make) */
     pid_t pid;
-    int todo, failed;
+    int todo, failed, interrupted;
     struct timespec started;
     double seconds;
 } run_state;
@@ -493,30 +529,32 @@ static double since(const struct timespec *t0)
     return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
 }
 
-/* The batch's one place for time: a line per recording worked on. */
-static void log_times(const char *out, const run_item *items,
-                      const run_state *s, size_t n, unsigned long jobs,
-                      double total)
+static void utc_now(char *when, size_t cap)
 {
-    char path[PATH_MAX], when[32];
-    snprintf(path, sizeof path, "%s/run.log", out);
-    FILE *fp = fopen(path, "a");
-    if (!fp)
-        return;
     const time_t now = time(NULL);
     struct tm tm;
     gmtime_r(&now, &tm);
-    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    strftime(when, cap, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+/* The batch's one place for time: a line per recording worked on, then
+ * the run's (what, "run" or "run: shard 2/4"). */
+static void log_times(FILE *fp, const char *what, const run_item *items,
+                      const run_state *s, size_t n, unsigned long jobs,
+                      double total)
+{
+    char when[32];
+    utc_now(when, sizeof when);
     size_t done = 0;
     for (size_t i = 0; i < n; i++)
         if (s[i].todo) {
             fprintf(fp, "%s %s %s %.3f s\n", when, items[i].name,
-                    s[i].failed ? "failed" : "ok", s[i].seconds);
+                    s[i].interrupted ? "interrupted" : s[i].failed ? "failed" : "ok",
+                    s[i].seconds);
             done++;
         }
-    fprintf(fp, "%s run: %zu of %zu inputs worked on with --jobs %lu in "
-                "%.3f s\n", when, done, n, jobs, total);
-    fclose(fp);
+    fprintf(fp, "%s %s: %zu of %zu inputs worked on with --jobs %lu in "
+                "%.3f s\n", when, what, done, n, jobs, total);
 }
 
 static void progress(size_t done, size_t total, size_t failed, const char *last)
@@ -530,6 +568,54 @@ static void progress(size_t done, size_t total, size_t failed, const char *last)
     fflush(stderr);
 }
 
+/* Whether a worker ended by sig was stopped from outside (Ctrl-C, kill,
+ * scancel, the out-of-memory killer) rather than failing on its input:
+ * its recording is left to be worked on again. */
+static int interruption(int sig)
+{
+    return sig == SIGINT || sig == SIGTERM || sig == SIGKILL || sig == SIGHUP ||
+           sig == SIGQUIT;
+}
+
+/* Starts item i's worker in a part of its own. Returns 0, or -1 after one
+ * error line (the item failed). */
+static int start(const run_item *it, run_state *s)
+{
+    clock_gettime(CLOCK_MONOTONIC, &s->started);
+    if (pipeline_part_make(s->dir, s->part, sizeof s->part) != 0) {
+        cli_error("%s: cannot make its folder: %s", s->dir, strerror(errno));
+        s->part[0] = '\0';
+        return -1;
+    }
+    s->pid = pipeline_start(&it->in, s->part, it->stamp);
+    if (s->pid < 0) {
+        cli_error("run: cannot start a worker: %s", strerror(errno));
+        pipeline_part_drop(s->part);
+        return -1;
+    }
+    return 0;
+}
+
+/* After the worker of s ended with wstatus: its part in the folder's
+ * place, or (interrupted) dropped. Returns 1 if the item failed. */
+static int finish(const run_item *it, run_state *s, int wstatus)
+{
+    s->seconds = since(&s->started);
+    s->pid = 0;
+    if (WIFSIGNALED(wstatus) && interruption(WTERMSIG(wstatus))) {
+        pipeline_part_drop(s->part);
+        s->interrupted = 1;
+        return 1;
+    }
+    const int failed = pipeline_finish(s->part, it->stamp, wstatus);
+    if (pipeline_part_commit(s->part, s->dir) != 0) {
+        cli_error("%s: cannot put the recording's folder in place: %s", s->dir,
+                  strerror(errno));
+        return 1;
+    }
+    return failed;
+}
+
 /* Works on every item marked todo, at most jobs at a time. */
 static void work(const run_item *items, run_state *s, size_t n,
                  unsigned long jobs, size_t todo)
@@ -541,10 +627,7 @@ static void work(const run_item *items, run_state *s, size_t n,
                 next++;
                 continue;
             }
-            clock_gettime(CLOCK_MONOTONIC, &s[next].started);
-            s[next].pid = pipeline_start(&items[next].in, s[next].dir, s[next].stamp);
-            if (s[next].pid < 0) {
-                cli_error("run: cannot start a worker: %s", strerror(errno));
+            if (start(&items[next], &s[next]) != 0) {
                 s[next].failed = 1;
                 done++;
             } else {
@@ -563,9 +646,7 @@ static void work(const run_item *items, run_state *s, size_t n,
         }
         for (size_t i = 0; i < n; i++)
             if (s[i].todo && s[i].pid == pid) {
-                s[i].seconds = since(&s[i].started);
-                s[i].failed = pipeline_finish(s[i].dir, s[i].stamp, wstatus);
-                s[i].pid = 0;
+                s[i].failed = finish(&items[i], &s[i], wstatus);
                 failed += (size_t)s[i].failed;
                 running--;
                 done++;
@@ -574,11 +655,124 @@ static void work(const run_item *items, run_state *s, size_t n,
     }
 }
 
+/* Writes path whole (a temporary, then the rename) with text. Returns a
+ * CLI exit code. */
+static int write_text(const char *path, const char *text)
+{
+    gls_output o;
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_status st = gls_output_open(&o, path, &diag);
+    if (st == GLS_OK) {
+        fputs(text, o.fp);
+        st = gls_output_commit(&o, &diag);
+    }
+    if (st != GLS_OK) {
+        cli_diag_error(st, &diag, NULL);
+        return CLI_DATA;
+    }
+    return CLI_OK;
+}
+
+/* The whole file at path (malloc'ed; "" if there is none), or NULL when
+ * out of memory. */
+static char *slurp(const char *path)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&text, &len);
+    if (!mem)
+        return NULL;
+    FILE *fp = fopen(path, "rb");
+    if (fp) {
+        char buf[8192];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
+            fwrite(buf, 1, got, mem);
+        fclose(fp);
+    }
+    fclose(mem);
+    return text;
+}
+
+/* The group step: summary.csv, index.html and run.log of the folder dir
+ * from its recordings' folders, for the batch items (nshards > 0: as its
+ * shard records gave it, whose log lines are log). Works on nothing. */
+static int merge(const char *dir, const run_item *items, size_t n,
+                 unsigned long nshards, const char *log)
+{
+    int rc = run_summary_write(dir, items, n);
+    size_t failed = 0, unfinished = 0, records = 0;
+    for (unsigned long k = 1; k <= nshards; k++) {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/shard-%lu-of-%lu.txt", dir, k, nshards);
+        records += access(path, F_OK) == 0;
+    }
+    for (size_t i = 0; i < n; i++) {
+        char folder[PATH_MAX + 300];
+        snprintf(folder, sizeof folder, "%s/%s", dir, items[i].name);
+        pipeline_status st;
+        if (!run_item_finished(dir, &items[i])) {
+            unfinished++;
+            char path[PATH_MAX];
+            snprintf(path, sizeof path, "%s/shard-%lu-of-%lu.txt", dir,
+                     items[i].shard, nshards);
+            if (nshards)
+                cli_error("run --merge: %s has no finished folder (%s): shard "
+                          "%lu/%lu %s; run that shard again", items[i].input,
+                          folder, items[i].shard, nshards,
+                          access(path, F_OK) == 0 ? "did not finish it"
+                                                  : "has not run (no record)");
+            else
+                cli_error("run --merge: %s has no finished folder (%s): run its "
+                          "recording again", items[i].input, folder);
+        } else if (pipeline_status_read(folder, &st) == 0 &&
+                   strcmp(st.status, "ok") != 0) {
+            failed++;
+            cli_error("run: %s: %s%s%s", items[i].input, st.stage,
+                      st.stage[0] ? ": " : "", st.reason);
+        }
+    }
+    /* The run log: the shards' lines (or the folder's own log), then the
+     * merge's. */
+    char path[PATH_MAX], when[32];
+    snprintf(path, sizeof path, "%s/run.log", dir);
+    char *old = nshards ? NULL : slurp(path);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&text, &len);
+    if (mem) {
+        utc_now(when, sizeof when);
+        fputs(nshards ? log : old ? old : "", mem);
+        fprintf(mem, "%s run --merge: %zu inputs", when, n);
+        if (nshards)
+            fprintf(mem, " from %zu of %lu shard records", records, nshards);
+        fprintf(mem, ": %zu ok, %zu failed, %zu not finished\n",
+                n - failed - unfinished, failed, unfinished);
+        fclose(mem);
+    }
+    free(old);
+    if (!text) {
+        cli_error("run --merge: out of memory");
+        return CLI_DATA;
+    }
+    if (rc == CLI_OK)
+        rc = write_text(path, text);
+    free(text);
+    if (rc != CLI_OK)
+        return rc;
+    printf("run --merge: %zu input%s: %zu ok, %zu failed, %zu without a finished "
+           "folder -> %s/summary.csv, %s/index.html\n", n, n == 1 ? "" : "s",
+           n - failed - unfinished, failed, unfinished, dir, dir);
+    return failed || unfinished ? CLI_DATA : CLI_OK;
+}
+
 int cmd_run(int argc, char **argv)
 {
-    const char *out = NULL, *manifest = NULL;
+    const char *out = NULL, *manifest = NULL, *shard_text = NULL, *merge_dir = NULL,
+               *only = NULL;
     unsigned long jobs = 1;
-    int force = 0, side = 0;
+    int force = 0, side = 0, list = 0;
     pipeline_input base;
     memset(&base, 0, sizeof base);
     const cli_option options[] = {
@@ -604,6 +798,20 @@ int cmd_run(int argc, char **argv)
          .choices = cli_run_sides},
         {CLI_OPTION("--swap-sides", CLI_OPT_FLAG, &base.swap, NULL,
          "exchange left and right in the videos (extract --swap-sides)")},
+        {CLI_OPTION("--shard", CLI_OPT_STRING, &shard_text, "I/N",
+         "work on the I-th of N disjoint parts of the inputs only (1 <= I <= "
+         "N), writing DIR/shard-I-of-N.txt and no summary; default inside a "
+         "Slurm array task: from SLURM_ARRAY_TASK_ID, _MIN and _MAX")},
+        {CLI_OPTION("--only", CLI_OPT_STRING, &only, "NAME",
+         "work on the recording of folder NAME only, writing no summary (a "
+         "workflow's job per recording)")},
+        {CLI_OPTION("--list", CLI_OPT_FLAG, &list, NULL,
+         "print the batch's recordings (of the shard, with --shard), one a "
+         "line: the folder's name, a tab, the input; work on none")},
+        {CLI_OPTION("--merge", CLI_OPT_STRING, &merge_dir, "DIR",
+         "the group step: summary.csv, index.html and run.log of DIR from its "
+         "recordings' folders (the batch from DIR's shard records, or from "
+         "the INPUT... and --manifest given)")},
         CLI_OPTIONS_END,
     };
     const char **inputs = calloc((size_t)argc + 1, sizeof *inputs);
@@ -615,11 +823,19 @@ int cmd_run(int argc, char **argv)
                                    run_epilogue, (size_t)argc, "INPUT"};
     size_t ninputs = 0;
     int rc = cli_parse(&spec, argc, argv, inputs, &ninputs);
-    if (rc == CLI_CONTINUE && !out) {
+    run_shard shard = {0, 0};
+    if (rc == CLI_CONTINUE && merge_dir &&
+        (out || shard_text || only || list || force)) {
+        cli_error("run: --merge DIR takes no %s (DIR is the batch's folder; the "
+                  "merge works on no recording)", out ? "--out" : shard_text ? "--shard"
+                  : only ? "--only" : list ? "--list" : "--force");
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && !out && !merge_dir && !list) {
         cli_error("run: give --out DIR");
         rc = CLI_USAGE;
     }
-    if (rc == CLI_CONTINUE && ninputs == 0 && !manifest) {
+    if (rc == CLI_CONTINUE && ninputs == 0 && !manifest && !merge_dir) {
         cli_error("run: no INPUT and no --manifest");
         rc = CLI_USAGE;
     }
@@ -631,20 +847,64 @@ int cmd_run(int argc, char **argv)
         cli_error("run: --fps and --mm-per-px must be > 0");
         rc = CLI_USAGE;
     }
-    if (rc == CLI_CONTINUE && !gls_plot_available()) {
+    if (rc == CLI_CONTINUE && shard_text && only) {
+        cli_error("run: --shard and --only are two ways of taking part of a "
+                  "batch: give one");
+        rc = CLI_USAGE;
+    }
+    if (rc == CLI_CONTINUE && shard_text && run_shard_parse(shard_text, &shard) != 0)
+        rc = CLI_USAGE;
+    /* In a Slurm array task, its shard (unless --only, or the merge). */
+    if (rc == CLI_CONTINUE && !shard_text && !only && !merge_dir &&
+        run_shard_from_slurm(&shard) < 0)
+        rc = CLI_USAGE;
+    if (rc == CLI_CONTINUE && !list && !merge_dir && !gls_plot_available()) {
         cli_error("run: this build has no cairo, so it cannot draw the "
                   "reports; install libcairo2-dev and rebuild");
         rc = CLI_USAGE;
     }
+    if (rc == CLI_CONTINUE && merge_dir) {
+        struct stat sb;
+        if (stat(merge_dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+            cli_error("run --merge: %s: %s", merge_dir,
+                      errno == 0 || S_ISREG(sb.st_mode) ? "not a folder"
+                                                        : strerror(errno));
+            rc = CLI_USAGE;
+        } else if (check_out(merge_dir) != 0) {
+            rc = CLI_USAGE;
+        }
+        out = merge_dir;
+    }
     if (rc != CLI_CONTINUE) {
         free(inputs);
+        return rc;
+    }
+    if (merge_dir && ninputs == 0 && !manifest) {
+        /* The batch as its shards recorded it. */
+        free(inputs);
+        run_item *items;
+        size_t n;
+        unsigned long nshards;
+        char *log;
+        const int got = run_shard_records_read(merge_dir, &items, &n, &nshards, &log);
+        if (got == 1)
+            cli_error("run --merge: %s holds no shard record (shard-I-of-N.txt): "
+                      "not the folder of a batch run with --shard; give the "
+                      "batch's INPUT... or --manifest to merge it without", merge_dir);
+        if (got != 0)
+            return CLI_USAGE;
+        /* Its output is the merge's; the hold of main.c ends here. */
+        gls_output_release(1, NULL);
+        rc = merge(merge_dir, items, n, nshards, log);
+        run_items_free(items, n);
+        free(log);
         return rc;
     }
     base.side = cli_run_sides[side];
     run_list l = {NULL, 0, 0};
     int bad = 0;
     for (size_t i = 0; !bad && i < ninputs; i++)
-        bad = add_input(&l, inputs[i], out, &base) != 0;
+        bad = add_input(&l, inputs[i], out ? out : ".", &base) != 0;
     free(inputs);
     if (!bad && manifest)
         bad = read_manifest(&l, manifest, &base) != 0;
@@ -658,12 +918,47 @@ int cmd_run(int argc, char **argv)
         list_free(&l);
         return CLI_USAGE;
     }
+    /* The part of the batch this run works on. */
+    size_t only_at = l.n;
+    for (size_t i = 0; i < l.n; i++) {
+        l.items[i].shard = shard.n ? run_shard_of(l.items[i].input, shard.n) : 0;
+        if (only && strcmp(l.items[i].name, only) == 0)
+            only_at = i;
+    }
+    if (only && only_at == l.n) {
+        cli_error("run: --only %s: no recording of the batch has that folder's "
+                  "name (--list names them)", only);
+        list_free(&l);
+        return CLI_USAGE;
+    }
+#define MINE(i) (only ? (i) == only_at : !shard.n || l.items[i].shard == shard.i)
+    if (list) {
+        for (size_t i = 0; i < l.n; i++)
+            if (MINE(i))
+                printf("%s\t%s\n", l.items[i].name, l.items[i].input);
+        list_free(&l);
+        return CLI_OK;
+    }
+    if (merge_dir) {
+        /* The batch given: stamps as a run would make them. */
+        for (size_t i = 0; i < l.n; i++) {
+            char stamp[PATH_MAX + 512];
+            if (pipeline_stamp(&l.items[i].in, stamp, sizeof stamp) != 0)
+                snprintf(stamp, sizeof stamp, "input=%s\nmissing=1\n",
+                         l.items[i].input);
+            l.items[i].stamp = strdup(stamp);
+        }
+        gls_output_release(1, NULL);
+        rc = merge(merge_dir, l.items, l.n, 0, NULL);
+        list_free(&l);
+        return rc;
+    }
     if (check_calibrations(&l, manifest != NULL) != 0 ||
         check_rates(&l, manifest != NULL) != 0 || (!force && check_out(out) != 0)) {
         list_free(&l);
         return CLI_USAGE;
     }
-    /* Each recording's files are committed as it goes, so the command's
+    /* Each recording's folder is committed as it goes, so the command's
      * hold on its outputs (main.c) ends here: a batch with failures still
      * keeps its summary. */
     gls_output_release(1, NULL);
@@ -678,55 +973,103 @@ int cmd_run(int argc, char **argv)
         list_free(&l);
         return CLI_DATA;
     }
-    size_t todo = 0;
+    size_t todo = 0, mine = 0;
     for (size_t i = 0; i < l.n; i++) {
+        char stamp[PATH_MAX + 512];
         snprintf(s[i].dir, sizeof s[i].dir, "%s/%s", out, l.items[i].name);
-        if (pipeline_stamp(&l.items[i].in, s[i].stamp, sizeof s[i].stamp) != 0) {
+        if (pipeline_stamp(&l.items[i].in, stamp, sizeof stamp) != 0)
             /* A missing input: its stamp says so and the worker fails it. */
-            char why[PATH_MAX + 64];
-            snprintf(why, sizeof why, "input=%s\nmissing=1\n", l.items[i].input);
-            snprintf(s[i].stamp, sizeof s[i].stamp, "%s", why);
-        }
-        if (!force && pipeline_complete(s[i].dir, s[i].stamp))
-            continue;
-        if (pipeline_clean(s[i].dir) == 0) {
-            /* Gone if an interrupted run leaves them empty. */
-            char figures[sizeof s[i].dir + 16];
-            snprintf(figures, sizeof figures, "%s/figures", s[i].dir);
-            gls_output_folder_made(s[i].dir);
-            gls_output_folder_made(figures);
-        } else {
-            cli_error("%s: cannot use the folder: %s", s[i].dir, strerror(errno));
+            snprintf(stamp, sizeof stamp, "input=%s\nmissing=1\n", l.items[i].input);
+        l.items[i].stamp = strdup(stamp);
+        if (!l.items[i].stamp) {
+            cli_error("run: out of memory");
             free(s);
             list_free(&l);
             return CLI_DATA;
         }
+        if (!MINE(i))
+            continue;
+        mine++;
+        if (!force && pipeline_complete(s[i].dir, l.items[i].stamp))
+            continue;
         s[i].todo = 1;
         todo++;
+    }
+    char what[64] = "run";
+    if (shard.n) {
+        snprintf(what, sizeof what, "run: shard %lu/%lu", shard.i, shard.n);
+        /* The record first: a merge knows the whole batch even while (or
+         * if) this shard's work is cut short. */
+        rc = run_shard_record_write(out, &shard, l.items, l.n, NULL);
+        if (rc != CLI_OK) {
+            free(s);
+            list_free(&l);
+            return rc;
+        }
     }
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     work(l.items, s, l.n, jobs, todo);
     const double total = since(&t0);
-    if (todo)
-        log_times(out, l.items, s, l.n, jobs, total);
-    rc = run_summary_write(out, l.items, l.n);
-    size_t failed = 0;
+    if (shard.n) {
+        char *log = NULL;
+        size_t len = 0;
+        FILE *mem = open_memstream(&log, &len);
+        if (mem) {
+            log_times(mem, what, l.items, s, l.n, jobs, total);
+            fclose(mem);
+        }
+        rc = run_shard_record_write(out, &shard, l.items, l.n, log);
+        free(log);
+    } else if (!only) {
+        if (todo) {
+            char path[PATH_MAX];
+            snprintf(path, sizeof path, "%s/run.log", out);
+            FILE *fp = fopen(path, "a");
+            if (fp) {
+                log_times(fp, what, l.items, s, l.n, jobs, total);
+                fclose(fp);
+            }
+        }
+        rc = run_summary_write(out, l.items, l.n);
+    }
+    size_t failed = 0, unfinished = 0;
     for (size_t i = 0; i < l.n; i++) {
+        if (!MINE(i))
+            continue;
         pipeline_status st;
-        if (pipeline_status_read(s[i].dir, &st) != 0 || strcmp(st.status, "ok") != 0) {
+        if (!run_item_finished(out, &l.items[i])) {
+            unfinished++;
+            failed++;
+            cli_error("run: %s: %s", l.items[i].input,
+                      s[i].interrupted ? "interrupted: its folder is left as it "
+                                         "was, the same command again works on it"
+                                       : "no finished folder");
+        } else if (pipeline_status_read(s[i].dir, &st) == 0 &&
+                   strcmp(st.status, "ok") != 0) {
             failed++;
             cli_error("run: %s: %s%s%s", l.items[i].input, st.stage,
-                      st.stage[0] ? ": " : "", st.reason[0] ? st.reason : "no status");
+                      st.stage[0] ? ": " : "", st.reason);
         }
     }
-    printf("run: %zu input%s: %zu ok, %zu failed; %zu worked on (%.1f s, "
-           "--jobs %lu), %zu up to date -> %s/summary.csv, %s/index.html\n",
-           l.n, l.n == 1 ? "" : "s", l.n - failed, failed, todo, total, jobs, l.n - todo,
-           out, out);
+    if (shard.n || only)
+        printf("%s: %zu of %zu inputs: %zu ok, %zu failed; %zu worked on (%.1f s, "
+               "--jobs %lu), %zu up to date -> %s/ (glissando run --merge %s makes "
+               "the summary)\n", shard.n ? what : "run --only", mine, l.n,
+               mine - failed, failed, todo, total, jobs, mine - todo, out, out);
+    else
+        printf("run: %zu input%s: %zu ok, %zu failed; %zu worked on (%.1f s, "
+               "--jobs %lu), %zu up to date -> %s/summary.csv, %s/index.html\n",
+               l.n, l.n == 1 ? "" : "s", l.n - failed, failed, todo, total, jobs,
+               l.n - todo, out, out);
+#undef MINE
     free(s);
     list_free(&l);
     if (rc != CLI_OK)
         return rc;
+    /* A part of a batch has done its work once every recording of it has
+     * a finished folder, failed or not (the merge reports the failures). */
+    if (shard.n || only)
+        return unfinished ? CLI_DATA : CLI_OK;
     return failed ? CLI_DATA : CLI_OK;
 }

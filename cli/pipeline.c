@@ -192,6 +192,166 @@ int pipeline_clean(const char *dir)
     return remove_files(dir);
 }
 
+/* ---- A recording's folder, whole or not at all ---- */
+
+/* This host's name with '-' and '/' as '_' (a part's name keeps its
+ * fields apart by '-' and '.'). */
+static void host_name(char *buf, size_t cap)
+{
+    if (gethostname(buf, cap) != 0 || !buf[0])
+        snprintf(buf, cap, "host");
+    buf[cap - 1] = '\0';
+    for (char *p = buf; *p; p++)
+        if (*p == '-' || *p == '/' || *p == '.')
+            *p = '_';
+}
+
+/* Removes path and what it holds (a recording's folder or a part: files
+ * and a level of folders below). */
+static void remove_tree(const char *path, int depth)
+{
+    DIR *d = opendir(path);
+    if (d) {
+        struct dirent *e;
+        char sub[PATH_MAX];
+        while ((e = readdir(d)) != NULL) {
+            struct stat sb;
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            const int w = snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+            if (w < 0 || (size_t)w >= sizeof sub || lstat(sub, &sb) != 0)
+                continue;
+            if (S_ISDIR(sb.st_mode) && depth > 0)
+                remove_tree(sub, depth - 1);
+            else
+                (void)unlink(sub);
+        }
+        closedir(d);
+    }
+    (void)rmdir(path);
+}
+
+/* The parent folder and the name of dir ("out/t01": "out", "t01"). */
+static void split_dir(const char *dir, char *parent, size_t pcap,
+                      const char **name)
+{
+    const char *slash = strrchr(dir, '/');
+    if (slash) {
+        snprintf(parent, pcap, "%.*s", (int)(slash - dir), dir);
+        if (!parent[0])
+            snprintf(parent, pcap, "/");
+        *name = slash + 1;
+    } else {
+        snprintf(parent, pcap, ".");
+        *name = dir;
+    }
+}
+
+/* Removes the parts that earlier runs left for the recording name in
+ * parent: ".NAME.part-PID.HOST-XXXXXX" (and its ".old", a replaced
+ * folder) of a process of this host that no longer runs, or of another
+ * host (a task killed there: the folder's recording is this run's). */
+static void remove_stale_parts(const char *parent, const char *name,
+                               const char *host)
+{
+    char prefix[NAME_MAX + 16];
+    snprintf(prefix, sizeof prefix, ".%s.part-", name);
+    const size_t np = strlen(prefix);
+    DIR *d = opendir(parent);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strncmp(e->d_name, prefix, np) != 0)
+            continue;
+        char *end;
+        const long pid = strtol(e->d_name + np, &end, 10);
+        const char *dash = strrchr(e->d_name, '-');
+        if (*end != '.' || !dash || dash < end)
+            continue;
+        const size_t hl = (size_t)(dash - end - 1);
+        const int here = strlen(host) == hl && strncmp(end + 1, host, hl) == 0;
+        if (here && (pid == (long)getpid() ||
+                     !(pid > 0 && pid <= INT_MAX && kill((pid_t)pid, 0) != 0 &&
+                       errno == ESRCH)))
+            continue; /* this host's, and its process still runs */
+        char path[PATH_MAX];
+        const int w = snprintf(path, sizeof path, "%s/%s", parent, e->d_name);
+        if (w > 0 && (size_t)w < sizeof path)
+            remove_tree(path, 2);
+    }
+    closedir(d);
+}
+
+int pipeline_part_make(const char *dir, char *buf, size_t cap)
+{
+    char parent[PATH_MAX], host[64];
+    const char *name;
+    split_dir(dir, parent, sizeof parent, &name);
+    host_name(host, sizeof host);
+    remove_stale_parts(parent, name, host);
+    const int w = snprintf(buf, cap, "%s/.%s.part-%ld.%s-XXXXXX", parent, name,
+                           (long)getpid(), host);
+    if (w < 0 || (size_t)w >= cap) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    if (!gls_output_temporary_dir_make(buf))
+        return -1;
+    /* mkdtemp's 0700 as a folder made with mkdir would be: a batch's
+     * folders are read by others on a shared file system. */
+    const mode_t mask = umask(0);
+    umask(mask);
+    if (chmod(buf, 0777 & ~mask) != 0) {
+        const int err = errno;
+        pipeline_part_drop(buf);
+        errno = err;
+        return -1;
+    }
+    return 0;
+}
+
+int pipeline_part_commit(char *part, const char *dir)
+{
+    sigset_t hold, old;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigprocmask(SIG_BLOCK, &hold, &old);
+    char trash[PATH_MAX + 8] = "";
+    int rc = rename(part, dir);
+    if (rc != 0 && (errno == ENOTEMPTY || errno == EEXIST)) {
+        /* An earlier run's folder: aside under the part's name (removed
+         * below, or as a stale part if this process is killed first). */
+        snprintf(trash, sizeof trash, "%s.old", part);
+        rc = rename(dir, trash);
+        if (rc != 0)
+            trash[0] = '\0';
+        else if ((rc = rename(part, dir)) != 0) {
+            const int e = errno;
+            (void)rename(trash, dir); /* the earlier folder stays */
+            trash[0] = '\0';
+            errno = e;
+        }
+    }
+    const int err = errno;
+    if (rc == 0)
+        gls_output_temporary_dir_remove(part);
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    if (rc != 0)
+        pipeline_part_drop(part);
+    if (trash[0])
+        remove_tree(trash, 2);
+    errno = err;
+    return rc;
+}
+
+void pipeline_part_drop(char *part)
+{
+    remove_tree(part, 2);
+    gls_output_temporary_dir_remove(part);
+}
+
 /* ---- The child: the stages ---- */
 
 /* Runs a subcommand in-process with the arguments args (NULL-ended).

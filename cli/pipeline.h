@@ -103,6 +103,29 @@ int pipeline_complete(const char *dir, const char *stamp);
  * Returns 0 or -1 with errno. */
 int pipeline_clean(const char *dir);
 
+/* A recording's folder is made whole or not at all: its worker writes
+ * into a part, a hidden folder beside it (".NAME.part-PID.HOST-XXXXXX",
+ * never a recording's folder nor an input), which takes the folder's
+ * place once its status is written. Two runs never work on the same
+ * recording at once (a batch's shards are disjoint).
+ *
+ * Makes the part for the folder dir into buf (cap bytes, at least
+ * strlen(dir) + 360; buf must stay valid until pipeline_part_commit or
+ * pipeline_part_drop), registered so that a SIGINT or SIGTERM of the
+ * program removes it, after removing the parts that earlier runs left
+ * for dir (killed: a process of this host that no longer runs, or
+ * another host's). Returns 0, or -1 with errno. */
+int pipeline_part_make(const char *dir, char *buf, size_t cap);
+
+/* Puts the finished part in the place of the folder dir (replacing an
+ * earlier one; signals held while the two renames happen). Returns 0, or
+ * -1 with errno (the part then removed). */
+int pipeline_part_commit(char *part, const char *dir);
+
+/* Removes the part (an interrupted worker's): the folder dir stays as it
+ * was. */
+void pipeline_part_drop(char *part);
+
 /* Starts the work on in, into the existing folder dir, in a child process
  * and returns its pid (-1 if fork failed). stamp from pipeline_stamp. */
 pid_t pipeline_start(const pipeline_input *in, const char *dir,

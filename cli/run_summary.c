@@ -157,13 +157,23 @@ static void results(const char *dir, row *r)
     cJSON_Delete(m);
 }
 
+int run_item_finished(const char *out, const run_item *it)
+{
+    char dir[PATH_MAX + 300];
+    snprintf(dir, sizeof dir, "%s/%s", out, it->name);
+    pipeline_status s;
+    return pipeline_status_read(dir, &s) == 0 &&
+           (!it->stamp || pipeline_complete(dir, it->stamp));
+}
+
 static void make_row(const char *out, const run_item *it, row *r)
 {
     memset(r, 0, sizeof *r);
     char dir[PATH_MAX + 300];
     snprintf(dir, sizeof dir, "%s/%s", out, it->name);
     pipeline_status s;
-    const int have = pipeline_status_read(dir, &s) == 0;
+    /* A folder another input or other options left is not this one's. */
+    const int have = run_item_finished(out, it) && pipeline_status_read(dir, &s) == 0;
     snprintf(r->cell[0], 4200, "%s", it->name);
     snprintf(r->cell[1], 4200, "%s", it->input);
     snprintf(r->cell[2], 4200, "%s", pipeline_kind_name(it->in.kind));

@@ -90,8 +90,8 @@ void gls_output_temporary_drop(const char *tmp_path);
 
 /* The same for a temporary folder (an image sequence written before its
  * frames are moved into place; mkdtemp(3) on tmpl, NULL on failure):
- * gls_output_remove_temporaries removes the files in it and then the
- * folder. tmpl must stay valid until gls_output_temporary_dir_remove. */
+ * gls_output_remove_temporaries removes the files in it (and the folders
+ * in it with their files) and then the folder. tmpl must stay valid until gls_output_temporary_dir_remove. */
 char *gls_output_temporary_dir_make(char *tmpl);
 void gls_output_temporary_dir_remove(const char *dir_path);
 

@@ -162,8 +162,9 @@ void gls_output_temporary_drop(const char *tmp_path)
 }
 
 /* Temporary folders (an image sequence's frames before they are moved
- * into place), as the files above; a program writes one or two at once. */
-enum { MAX_TEMP_DIRS = 16 };
+ * into place, a batch's recording folder before it is complete), as the
+ * files above. */
+enum { MAX_TEMP_DIRS = 300 }; /* run --jobs is at most 256 */
 static char *_Atomic temp_dirs[MAX_TEMP_DIRS];
 
 char *gls_output_temporary_dir_make(char *tmpl)
@@ -189,37 +190,58 @@ void gls_output_temporary_dir_remove(const char *dir_path)
     }
 }
 
-/* Removes the files in folder dir (one level: the writers put no folders
- * there) and then dir, with async-signal-safe calls only: open(2),
- * unlinkat(2), close(2), rmdir(2), and on Linux the getdents64 system
- * call to list it (readdir may allocate). Elsewhere only an empty folder
- * is removed. */
+/* Removes the entries of the open folder fd and then, where depth
+ * allows, the folders in it with theirs (a batch's recording folder holds
+ * figures/), with async-signal-safe calls only: openat(2), unlinkat(2),
+ * close(2), and the getdents64 system call to list it (readdir may
+ * allocate). */
+#if defined(__linux__) && defined(SYS_getdents64)
+static void remove_entries(int fd, int depth)
+{
+    /* struct linux_dirent64: ino (8), off (8), reclen (2), type (1), then
+     * the name. */
+    _Alignas(8) char buf[4096];
+    for (int removed = 1; removed;) {
+        /* List the folder from its start until a pass removes nothing
+         * (entries removed while listing may be skipped). */
+        removed = 0;
+        (void)lseek(fd, 0, SEEK_SET);
+        long got;
+        while ((got = syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0) {
+            for (long at = 0; at < got;) {
+                unsigned short reclen;
+                memcpy(&reclen, buf + at + 16, sizeof reclen);
+                const char *name = buf + at + 19;
+                if (strcmp(name, ".") != 0 && strcmp(name, "..") != 0) {
+                    if (unlinkat(fd, name, 0) == 0) {
+                        removed = 1;
+                    } else if (depth > 0 && (errno == EISDIR || errno == EPERM)) {
+                        const int sub = openat(fd, name, O_RDONLY | O_DIRECTORY |
+                                                             O_NOFOLLOW);
+                        if (sub >= 0) {
+                            remove_entries(sub, depth - 1);
+                            close(sub);
+                        }
+                        if (unlinkat(fd, name, AT_REMOVEDIR) == 0)
+                            removed = 1;
+                    }
+                }
+                at += reclen;
+            }
+        }
+    }
+}
+#endif
+
+/* Removes the files in folder dir, and the folders in it with their
+ * files (one level: a recording's figures/), then dir. Elsewhere than on
+ * Linux only an empty folder is removed. */
 static void remove_folder(const char *dir)
 {
 #if defined(__linux__) && defined(SYS_getdents64)
     const int fd = open(dir, O_RDONLY | O_DIRECTORY);
     if (fd >= 0) {
-        /* struct linux_dirent64: ino (8), off (8), reclen (2), type (1),
-         * then the name. */
-        _Alignas(8) char buf[4096];
-        for (int removed = 1; removed;) {
-            /* List the folder from its start until a pass removes
-             * nothing (entries removed while listing may be skipped). */
-            removed = 0;
-            (void)lseek(fd, 0, SEEK_SET);
-            long got;
-            while ((got = syscall(SYS_getdents64, fd, buf, sizeof buf)) > 0) {
-                for (long at = 0; at < got;) {
-                    unsigned short reclen;
-                    memcpy(&reclen, buf + at + 16, sizeof reclen);
-                    const char *name = buf + at + 19;
-                    if (strcmp(name, ".") != 0 && strcmp(name, "..") != 0 &&
-                        unlinkat(fd, name, 0) == 0)
-                        removed = 1;
-                    at += reclen;
-                }
-            }
-        }
+        remove_entries(fd, 1);
         close(fd);
     }
 #endif
