@@ -996,6 +996,7 @@ int cmd_run(int argc, char **argv)
         todo++;
     }
     char what[64] = "run";
+    rc = CLI_OK;
     if (shard.n) {
         snprintf(what, sizeof what, "run: shard %lu/%lu", shard.i, shard.n);
         /* The record first: a merge knows the whole batch even while (or
