@@ -251,7 +251,7 @@ static int ours(const char *out, const char *name)
 /* Returns 0 if the --out folder out is missing, empty or glissando's
  * (a run's earlier outputs), else names a file there that run did not
  * write and returns -1: run replaces its own files only. */
-static int check_out(const char *out)
+static int check_out(const char *out, int merging)
 {
     DIR *d = opendir(out);
     if (!d)
@@ -261,7 +261,11 @@ static int check_out(const char *out)
     while (rc == 0 && (e = readdir(d)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
             continue;
-        if (!ours(out, e->d_name)) {
+        if (!ours(out, e->d_name) && merging) {
+            cli_error("run --merge: %s/%s is not glissando's: not the folder of a "
+                      "run (the merge writes only into a run's own)", out, e->d_name);
+            rc = -1;
+        } else if (!ours(out, e->d_name)) {
             cli_error("run: %s/%s is not glissando's: --out must be a new or "
                       "empty folder, or one a run wrote (give --force to "
                       "write beside other files, replacing any summary.csv "
@@ -870,7 +874,7 @@ int cmd_run(int argc, char **argv)
                       errno == 0 || S_ISREG(sb.st_mode) ? "not a folder"
                                                         : strerror(errno));
             rc = CLI_USAGE;
-        } else if (check_out(merge_dir) != 0) {
+        } else if (check_out(merge_dir, 1) != 0) {
             rc = CLI_USAGE;
         }
         out = merge_dir;
@@ -954,7 +958,7 @@ int cmd_run(int argc, char **argv)
         return rc;
     }
     if (check_calibrations(&l, manifest != NULL) != 0 ||
-        check_rates(&l, manifest != NULL) != 0 || (!force && check_out(out) != 0)) {
+        check_rates(&l, manifest != NULL) != 0 || (!force && check_out(out, 0) != 0)) {
         list_free(&l);
         return CLI_USAGE;
     }

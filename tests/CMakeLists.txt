@@ -96,6 +96,15 @@ gls_cli_test(test_cli_video_e2e)
 gls_cli_test(test_cli_options ${CMAKE_SOURCE_DIR})
 gls_cli_test(test_cli_run)
 set_tests_properties(test_cli_run PROPERTIES TIMEOUT 900)
+# A batch past one machine (docs/cluster.md): shards merged, under a
+# one-node Slurm started for the test, and with Snakemake; the last two
+# skip where their tools cannot run.
+gls_cli_test(test_cli_run_shard)
+set_tests_properties(test_cli_run_shard PROPERTIES TIMEOUT 900)
+gls_cli_test(test_cli_run_slurm ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_cli_run_slurm PROPERTIES TIMEOUT 900)
+gls_cli_test(test_cli_run_snakemake ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_cli_run_snakemake PROPERTIES TIMEOUT 900)
 # The PNG comparisons of the report and run tests.
 add_executable(pngtool pngtool.c)
 target_compile_options(pngtool PRIVATE ${GLS_WARNINGS})
