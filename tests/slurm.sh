@@ -19,6 +19,7 @@ slurm_stop() {
     kill -KILL "$p" 2>/dev/null
   done
   slurm_pids=()
+  return 0
 }
 
 # The pid in file $1 once it is there (up to 10 s).

@@ -16,13 +16,15 @@
 # GLISSANDO names the program where it is not on PATH. docs/cluster.md says
 # how to size the array.
 #
-# One recording takes one core; the resources below are what one 1 s,
-# 4000 fps, 256 x 256 px video needs (docs/cluster.md, measured with
-# /usr/bin/time -v: peak resident memory 306 MB, 17 s); --time is for a
-# shard of up to 100 such videos: raise it for bigger shards.
+# One recording takes one core. Measured with /usr/bin/time -v on this
+# machine (docs/cluster.md): a 1 s, 4000 fps, 256 x 256 px video peaks at
+# 321 MB resident and takes 3.8 s; a 0.1 s trajectory 35 MB and 1.8 s.
+# The video's frames are held at once, so memory grows as frames x width x
+# height bytes + about 60 MB: 1G covers 3 s of such video. --time is for a
+# shard of up to 500 of those videos; raise both for bigger recordings.
 #SBATCH --job-name=glissando
 #SBATCH --cpus-per-task=1
-#SBATCH --mem-per-cpu=512M
+#SBATCH --mem-per-cpu=1G
 #SBATCH --time=01:00:00
 #SBATCH --output=glissando-%A_%a.out
 set -euo pipefail
