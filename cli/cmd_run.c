@@ -67,7 +67,7 @@ static const char run_epilogue[] =
     "segments the video. Every video needs a calibration (--mm-per-px, or\n"
     "its row's mm_per_px) and a recording rate (--fps, or its row's fps,\n"
     "where its container states too slow a rate): run checks them all\n"
-    "before it works on any input.\n"
+    "(a shard or --only: its own) before it works on any input.\n"
     "\n"
     "--merge takes the batch from the shard records in DIR, or from the\n"
     "INPUT... and --manifest given with it (the batch of --only's jobs, as\n"
@@ -957,8 +957,21 @@ int cmd_run(int argc, char **argv)
         list_free(&l);
         return rc;
     }
-    if (check_calibrations(&l, manifest != NULL) != 0 ||
-        check_rates(&l, manifest != NULL) != 0 || (!force && check_out(out, 0) != 0)) {
+    /* The checks of the recordings this run works on (a shard's or
+     * --only's: a job per recording does not read every video's header). */
+    run_list part = {calloc(l.n, sizeof *l.items), 0, l.n};
+    if (!part.items) {
+        cli_error("run: out of memory");
+        list_free(&l);
+        return CLI_DATA;
+    }
+    for (size_t i = 0; i < l.n; i++)
+        if (MINE(i))
+            part.items[part.n++] = l.items[i];
+    const int checks_fail = check_calibrations(&part, manifest != NULL) != 0 ||
+                        check_rates(&part, manifest != NULL) != 0;
+    free(part.items); /* a view: the items are l's */
+    if (checks_fail || (!force && check_out(out, 0) != 0)) {
         list_free(&l);
         return CLI_USAGE;
     }

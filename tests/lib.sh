@@ -16,6 +16,10 @@
 #                          check failed, else 77 (CTest's SKIP_RETURN_CODE)
 #                          if something was skipped, else 0
 set -u
+# The tests' own runs are whole batches, also where the suite itself runs
+# in a Slurm array task (run takes its shard from these).
+unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_MAX \
+  SLURM_ARRAY_TASK_COUNT SLURM_ARRAY_TASK_STEP
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0 fail=0 skipped=0
