@@ -58,7 +58,7 @@ if slurm_start "$tmp_slurm"; then
   figures "2 Slurm tasks" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" "$tmp/outS/run.log"
   tail -1 "$tmp/merge.out"
   echo "bench_run: the 2 shards: $(for i in 1 2; do "$bin" run "$tmp/in" --list --shard "$i/2" | wc -l; done | paste -sd+) recordings; each task's line:"
-  grep -h 'run: shard' "$tmp"/outS/shard-*-of-2.txt | sed 's/^log=/  /'
+  grep -h '^log=.* run: shard' "$tmp"/outS/shard-*-of-2.txt | sed 's/^log=/  /'
   if diff -r -x run.log -x 'shard-*' "$tmp/out1" "$tmp/outS" >/dev/null; then
     echo "bench_run: 2 Slurm tasks, merged, wrote the same bytes as --jobs 1 (run.log and shard records aside)"
   else
