@@ -62,6 +62,18 @@ struct gls_signal_workspace {
     size_t ngrid;
     double *grid_f;   /* ngrid: SHS candidate frequencies (Hz) */
     double *grid_s;   /* ngrid: SHS scores of the current frame */
+    /* The SHS sum's terms, made once (f0.c, gls_analysis_shs_terms):
+     * grid point g sums shs_n[g] harmonics,
+     * term h at [g * harmonics + h]: the bin shs_k below the harmonic,
+     * the interpolation weights shs_omu = 1 - u and shs_u, and the
+     * harmonic's weight SHS_DECAY^h. */
+    unsigned *shs_n;
+    size_t *shs_k;
+    double *shs_u, *shs_omu, *shs_wt;
+    /* residual_hz's per-sample work (f0.c): the window's two tapers times
+     * the signal and the phasor's powers, res_cap samples each. */
+    size_t res_cap;
+    double *res_a, *res_d, *res_qr, *res_qi;
     /* per frame */
     double *fr_rms, *fr_f, *fr_str, *fr_tmp;
     double *fr_env;  /* envelope by synchronous folding */
@@ -82,6 +94,9 @@ struct gls_signal_workspace {
 /* f0.c: the autocorrelation of the frame in fft_in (zero-padded) into
  * acf, through the power spectrum (Wiener-Khinchin); also fills mag. */
 void gls_analysis_spectrum_and_acf(gls_signal_workspace *w);
+
+/* f0.c: the SHS sum's terms over w->grid_f (once, after the grid). */
+void gls_analysis_shs_terms(gls_signal_workspace *w);
 
 /* f0.c, stage 1 for frame k of x: rms, spectrum, candidates with scores
  * and periodicities. */

@@ -37,23 +37,40 @@ void gls_analysis_spectrum_and_acf(gls_signal_workspace *w)
 
 /* ---- f0: stage 1, one frame ------------------------------------------ */
 
-/* Magnitude spectrum at frequency f (Hz), linearly interpolated. */
-static double mag_at(const gls_signal_workspace *w, double f)
-{
-    const double b = f * (double)w->nfft / w->fs_hz;
-    const size_t k = (size_t)b;
-    if (k + 1 >= w->nfft / 2 + 1)
-        return 0.0;
-    const double u = b - (double)k;
-    return (1.0 - u) * w->mag[k] + u * w->mag[k + 1];
-}
-
 static unsigned harmonics_below(const gls_signal_workspace *w, double f)
 {
     const double hmax = floor(NYQ_FRACTION * w->fs_hz / f);
     if (hmax < 1.0)
         return 1;
     return hmax < (double)w->p.harmonics ? (unsigned)hmax : w->p.harmonics;
+}
+
+void gls_analysis_shs_terms(gls_signal_workspace *w)
+{
+    const size_t nb = w->nfft / 2 + 1;
+    for (size_t g = 0; g < w->ngrid; g++) {
+        const double f = w->grid_f[g];
+        const unsigned hm = harmonics_below(w, f);
+        double wt = 1.0;
+        unsigned m = 0;
+        for (unsigned h = 1; h <= hm; h++) {
+            /* The magnitude at h f, linearly interpolated between bins:
+             * its bin and weights; beyond the spectrum it is 0, and so
+             * for every higher harmonic: the sum stops. */
+            const double b = (double)h * f * (double)w->nfft / w->fs_hz;
+            const size_t k = (size_t)b;
+            if (k + 1 >= nb)
+                break;
+            const size_t at = g * w->p.harmonics + m;
+            w->shs_k[at] = k;
+            w->shs_u[at] = b - (double)k;
+            w->shs_omu[at] = 1.0 - w->shs_u[at];
+            w->shs_wt[at] = wt;
+            wt *= SHS_DECAY;
+            m++;
+        }
+        w->shs_n[g] = m;
+    }
 }
 
 /* Refines candidate f by log-parabolic interpolation of the harmonic
@@ -165,14 +182,17 @@ void gls_analysis_f0_frame(gls_signal_workspace *w, const double *x, size_t k)
 
     /* Subharmonic summation (Hermes 1988) on the linear magnitude. */
     double smax = 0.0;
+    /* Harmonic h's magnitude interpolated between its bins, weighted by
+     * SHS_DECAY^h (the terms' table: gls_analysis_shs_terms). */
+    const double *mag = w->mag;
     for (size_t g = 0; g < w->ngrid; g++) {
-        const double f = w->grid_f[g];
-        const unsigned hm = harmonics_below(w, f);
-        double sc = 0.0, wt = 1.0;
-        for (unsigned h = 1; h <= hm; h++) {
-            sc += wt * mag_at(w, (double)h * f);
-            wt *= SHS_DECAY;
-        }
+        const size_t base = g * w->p.harmonics;
+        const size_t *kk = w->shs_k + base;
+        const double *uu = w->shs_u + base, *om = w->shs_omu + base;
+        const double *ww = w->shs_wt + base;
+        double sc = 0.0;
+        for (unsigned h = 0; h < w->shs_n[g]; h++)
+            sc += ww[h] * (om[h] * mag[kk[h]] + uu[h] * mag[kk[h] + 1]);
         w->grid_s[g] = sc;
         smax = fmax(smax, sc);
     }
@@ -407,6 +427,60 @@ static double residual_hz(gls_signal_workspace *w, const double *x, size_t k,
         zr[h] = zi[h] = dr[h] = di[h] = 0.0;
     cw = cos(2.0 * M_PI * t0 / T);
     sn = sin(2.0 * M_PI * t0 / T);
+    if (count <= w->res_cap) {
+        /* Harmonic by harmonic over the samples: each sum in the
+         * samples' order and each power of the phasor by the same
+         * products as sample by sample (below), so the same numbers, but
+         * the samples' products are independent and the sums' chains
+         * interleave two harmonics. */
+        double *ta = w->res_a, *td = w->res_d, *qr = w->res_qr, *qi = w->res_qi;
+        const double *pr = w->ph_re + first, *pim = w->ph_im + first;
+        for (size_t j = 0; j < count; j++) {
+            const double v = x[first + j] - mean;
+            ta[j] = 0.5 * (1.0 + cw) * v;
+            td[j] = -(M_PI / T) * sn * v;
+            qr[j] = pr[j];
+            qi[j] = pim[j];
+            const double t = cw * rc - sn * rs;
+            sn = sn * rc + cw * rs;
+            cw = t;
+        }
+        unsigned h = 0;
+        for (; h + 1 < hm; h += 2) {
+            double zr0 = 0.0, zi0 = 0.0, dr0 = 0.0, di0 = 0.0;
+            double zr1 = 0.0, zi1 = 0.0, dr1 = 0.0, di1 = 0.0;
+            for (size_t j = 0; j < count; j++) {
+                const double a = ta[j], d = td[j], p_r = pr[j], p_i = pim[j];
+                double q_r = qr[j], q_i = qi[j];
+                zr0 += a * q_r;
+                zi0 += a * q_i;
+                dr0 += d * q_r;
+                di0 += d * q_i;
+                double t = q_r * p_r - q_i * p_i;
+                q_i = q_r * p_i + q_i * p_r;
+                q_r = t;
+                zr1 += a * q_r;
+                zi1 += a * q_i;
+                dr1 += d * q_r;
+                di1 += d * q_i;
+                t = q_r * p_r - q_i * p_i;
+                qi[j] = q_r * p_i + q_i * p_r;
+                qr[j] = t;
+            }
+            zr[h] = zr0, zi[h] = zi0, dr[h] = dr0, di[h] = di0;
+            zr[h + 1] = zr1, zi[h + 1] = zi1, dr[h + 1] = dr1, di[h + 1] = di1;
+        }
+        for (; h < hm; h++) {
+            double zr0 = 0.0, zi0 = 0.0, dr0 = 0.0, di0 = 0.0;
+            for (size_t j = 0; j < count; j++) {
+                zr0 += ta[j] * qr[j];
+                zi0 += ta[j] * qi[j];
+                dr0 += td[j] * qr[j];
+                di0 += td[j] * qi[j];
+            }
+            zr[h] = zr0, zi[h] = zi0, dr[h] = dr0, di[h] = di0;
+        }
+    } else {
     for (size_t j = 0; j < count; j++) {
         const double v = x[first + j] - mean;
         const double a = 0.5 * (1.0 + cw) * v, d = -(M_PI / T) * sn * v;
@@ -424,6 +498,7 @@ static double residual_hz(gls_signal_workspace *w, const double *x, size_t k,
         const double t = cw * rc - sn * rs;
         sn = sn * rc + cw * rs;
         cw = t;
+    }
     }
     /* df = -Im(Z' conj Z) / (2 pi h |Z|^2), weighted by h^2 |Z|^2. */
     double num = 0.0, den = 0.0;

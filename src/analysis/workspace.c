@@ -211,8 +211,25 @@ static gls_status workspace_block(gls_signal_workspace *w)
     const size_t ns = w->capacity;
     size_t off = 0, a_win, a_wacf, a_mag, a_gf, a_gs, a_rms, a_f,
            a_str, a_tmp, a_cf, a_cs, a_cr, a_nc, a_cb, a_fv, a_trk, a_pre,
-           a_pim, a_phi, a_env, a_lo, a_hi, a_y, a_sort, a_dq, a_cyc;
+           a_pim, a_phi, a_env, a_lo, a_hi, a_y, a_sort, a_dq, a_cyc, a_sn, a_sk,
+           a_su, a_somu, a_swt, a_ra, a_rd, a_rqr, a_rqi;
+    const size_t nshs = w->ngrid * w->p.harmonics;
+    if (w->ngrid > SIZE_MAX / 64)
+        return GLS_ERANGE;
+    /* A refinement window spans at most the analysis window and one
+     * longest period more (f0.c, residual_hz); longer ones take the
+     * general loop. */
+    w->res_cap = w->win_n + w->max_lag + 4;
     if (reserve(&off, w->win_n, sizeof(double), &a_win) ||
+        reserve(&off, w->ngrid, sizeof(unsigned), &a_sn) ||
+        reserve(&off, nshs, sizeof(size_t), &a_sk) ||
+        reserve(&off, nshs, sizeof(double), &a_su) ||
+        reserve(&off, nshs, sizeof(double), &a_somu) ||
+        reserve(&off, nshs, sizeof(double), &a_swt) ||
+        reserve(&off, w->res_cap, sizeof(double), &a_ra) ||
+        reserve(&off, w->res_cap, sizeof(double), &a_rd) ||
+        reserve(&off, w->res_cap, sizeof(double), &a_rqr) ||
+        reserve(&off, w->res_cap, sizeof(double), &a_rqi) ||
         reserve(&off, w->max_lag + 1, sizeof(double), &a_wacf) ||
         reserve(&off, nb, sizeof(double), &a_mag) ||
         reserve(&off, w->ngrid, sizeof(double), &a_gf) ||
@@ -248,6 +265,15 @@ static gls_status workspace_block(gls_signal_workspace *w)
     w->mag = (double *)(void *)(b + a_mag);
     w->grid_f = (double *)(void *)(b + a_gf);
     w->grid_s = (double *)(void *)(b + a_gs);
+    w->shs_n = (unsigned *)(void *)(b + a_sn);
+    w->shs_k = (size_t *)(void *)(b + a_sk);
+    w->shs_u = (double *)(void *)(b + a_su);
+    w->shs_omu = (double *)(void *)(b + a_somu);
+    w->shs_wt = (double *)(void *)(b + a_swt);
+    w->res_a = (double *)(void *)(b + a_ra);
+    w->res_d = (double *)(void *)(b + a_rd);
+    w->res_qr = (double *)(void *)(b + a_rqr);
+    w->res_qi = (double *)(void *)(b + a_rqi);
     w->fr_rms = (double *)(void *)(b + a_rms);
     w->fr_f = (double *)(void *)(b + a_f);
     w->fr_str = (double *)(void *)(b + a_str);
@@ -308,6 +334,7 @@ static gls_status workspace_plans(gls_signal_workspace *w, gls_diag *diag)
         w->win_acf[l] = l < w->win_n ? w->acf[l] / w->acf[0] : 0.0;
     for (size_t g = 0; g < w->ngrid; g++)
         w->grid_f[g] = w->p.fmin_hz * exp2((double)g / SHS_PER_OCTAVE);
+    gls_analysis_shs_terms(w);
     return GLS_OK;
 }
 
