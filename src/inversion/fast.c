@@ -532,8 +532,8 @@ static gls_status fast_measure(gls_invert_work *w, double *best_r,
     return GLS_OK;
 }
 
-static gls_status fast_passes(gls_invert_work *w, gls_invert_result *res,
-                              gls_diag *diag)
+static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
+                           gls_diag *diag)
 {
     const gls_invert_fast_options *fo = &w->o->fast;
     double phase_rms = NAN, amp_rms = NAN, step_q = 0.0, step_p = 0.0;
@@ -636,17 +636,6 @@ static gls_status fast_passes(gls_invert_work *w, gls_invert_result *res,
     if (st == GLS_ENODATA)
         gls_diag_set(diag, "the model and the recording could not be aligned "
                      "at any frame");
-    return st;
-}
-
-/* The passes simulate at the search's step (forward.c); gls_invert
- * simulates the parameters they choose at the fine step. */
-static gls_status fast_run(gls_invert_work *w, gls_invert_result *res,
-                           gls_diag *diag)
-{
-    w->searching = 1;
-    const gls_status st = fast_passes(w, res, diag);
-    w->searching = 0;
     return st;
 }
 

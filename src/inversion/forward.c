@@ -9,36 +9,16 @@
 #define WARMUP_PERIODS_FIRST 30
 #define WARMUP_PERIODS 6
 
-/* The integrators of a simulation: the search's in the fast method's
- * passes, else the fine ones (the step of the results). */
-typedef struct {
-    gls_rk4 *run, *warm;
-    unsigned sps;
-    double h;
-} integrators;
-
-static integrators integrators_of(const gls_invert_work *w)
-{
-    integrators it = {w->rk4, w->warm_rk4, w->sps, w->h};
-    if (w->searching) {
-        it.run = w->rk4_search;
-        it.warm = w->warm_rk4_search;
-        it.sps = w->sps_search;
-        it.h = w->h_search;
-    }
-    return it;
-}
-
-/* Brings it->warm onto the first knot's limit cycle, at the start
+/* Brings w->warm_rk4 onto the first knot's limit cycle, at the start
  * phase w->start_shift_s: from rest the first time (and keeps that state),
  * from the kept state afterwards. */
-static gls_status warm_up(gls_invert_work *w, const integrators *it, gls_diag *diag)
+static gls_status warm_up(gls_invert_work *w, gls_diag *diag)
 {
     const double q0 = w->q[0], ps0 = w->ps[0], qa0 = w->qa[0];
     gls_status st = gls_schedule_update(w->warm_sched, &q0, &ps0, &qa0, diag);
     if (st != GLS_OK)
         return st;
-    gls_rk4_set_schedule(it->warm, w->warm_sched);
+    gls_rk4_set_schedule(w->warm_rk4, w->warm_sched);
     const double period = 1.0 / gls__invert_knot_f0(w, 0);
     double y0[GLS_STATE_DIM] = {0};
     unsigned periods = WARMUP_PERIODS;
@@ -65,15 +45,15 @@ static gls_status warm_up(gls_invert_work *w, const integrators *it, gls_diag *d
     double shift = fmod(w->start_shift_s, period);
     if (shift < 0.0)
         shift += period;
-    gls_rk4_reset(it->warm, 0.0, y0);
-    const unsigned long base_steps = (unsigned long)lround(periods * period / it->h);
-    st = gls_rk4_advance(it->warm, base_steps);
+    gls_rk4_reset(w->warm_rk4, 0.0, y0);
+    const unsigned long base_steps = (unsigned long)lround(periods * period / w->h);
+    st = gls_rk4_advance(w->warm_rk4, base_steps);
     if (st == GLS_OK && !w->have_limit) {
-        memcpy(w->y_limit, gls_rk4_state(it->warm), sizeof w->y_limit);
+        memcpy(w->y_limit, gls_rk4_state(w->warm_rk4), sizeof w->y_limit);
         w->have_limit = 1;
     }
     if (st == GLS_OK)
-        st = gls_rk4_advance(it->warm, (unsigned long)lround(shift / it->h));
+        st = gls_rk4_advance(w->warm_rk4, (unsigned long)lround(shift / w->h));
     if (st != GLS_OK)
         gls_diag_set(diag, "the model blew up during the warm-up (Q = %g, "
                      "Ps = %g cm H2O)", q0, ps0 / GLS_PA_PER_CMH2O);
@@ -95,23 +75,22 @@ gls_status gls__invert_simulate(gls_invert_work *w, gls_diag *diag)
     gls_status st = gls_schedule_update(w->sched, w->q, w->ps, w->qa, diag);
     if (st != GLS_OK)
         return st;
-    const integrators it = integrators_of(w);
-    gls_rk4_set_schedule(it.run, w->sched);
-    st = warm_up(w, &it, diag);
+    gls_rk4_set_schedule(w->rk4, w->sched);
+    st = warm_up(w, diag);
     if (st != GLS_OK)
         return st;
-    gls_rk4_reset(it.run, 0.0, gls_rk4_state(it.warm));
+    gls_rk4_reset(w->rk4, 0.0, gls_rk4_state(w->warm_rk4));
     w->simulations++;
     for (size_t k = 0; k < w->n_model; k++) {
         if (k > 0) {
-            st = gls_rk4_advance(it.run, it.sps);
+            st = gls_rk4_advance(w->rk4, w->sps);
             if (st != GLS_OK) {
                 gls_diag_set(diag, "the model blew up at model time %.6f s",
-                             gls_rk4_time(it.run));
+                             gls_rk4_time(w->rk4));
                 return st;
             }
         }
-        const double *y = gls_rk4_state(it.run);
+        const double *y = gls_rk4_state(w->rk4);
         w->x_model[k] = observe(w, y, GLS_SIDE_LEFT);
         if (w->x_model_r)
             w->x_model_r[k] = observe(w, y, GLS_SIDE_RIGHT);

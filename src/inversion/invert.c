@@ -252,9 +252,7 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     res->cycles_per_frame = NAN;
     gls__invert_limit_check(w, res);
     res->simulations = w->simulations;
-    res->rk4_steps = gls_rk4_get_stats(w->rk4).steps + gls_rk4_get_stats(w->warm_rk4).steps +
-                     gls_rk4_get_stats(w->rk4_search).steps +
-                     gls_rk4_get_stats(w->warm_rk4_search).steps;
+    res->rk4_steps = gls_rk4_get_stats(w->rk4).steps + gls_rk4_get_stats(w->warm_rk4).steps;
     static const struct {
         unsigned bit;
         const char *what;

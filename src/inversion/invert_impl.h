@@ -106,13 +106,6 @@ struct gls_invert_work {
     gls_rk4 *rk4, *warm_rk4;
     unsigned sps;
     double h;
-    /* The search's integrators (forward.c): the fast method's passes
-     * simulate at sps_search steps per sample (a step of at most
-     * SEARCH_STEP_S), the final model and every other simulation at sps. */
-    gls_rk4 *rk4_search, *warm_rk4_search;
-    unsigned sps_search;
-    double h_search;
-    int searching;             /* the passes run: simulate at sps_search */
     size_t nk;                 /* knots = frames */
     size_t n_model;            /* samples simulated (n plus a margin) */
     double *q, *ps;            /* knot values */

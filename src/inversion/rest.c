@@ -282,10 +282,6 @@ static gls_status rest_set(gls_invert_work *w, double a0_m2)
         st = gls_rk4_set_params(w->rk4, &w->mp, NULL);
     if (st == GLS_OK && w->warm_rk4)
         st = gls_rk4_set_params(w->warm_rk4, &w->mp, NULL);
-    if (st == GLS_OK && w->rk4_search)
-        st = gls_rk4_set_params(w->rk4_search, &w->mp, NULL);
-    if (st == GLS_OK && w->warm_rk4_search)
-        st = gls_rk4_set_params(w->warm_rk4_search, &w->mp, NULL);
     return st;
 }
 

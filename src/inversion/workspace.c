@@ -12,13 +12,6 @@
  * (second differences of ln p). */
 #define BAND_P 2
 
-/* The search's RK4 step (s), at most: the fast method's passes only
- * choose the next parameters, and at twice the default step of 10 us a
- * glide's phase drifts from the fine model's by a few 1e-5 of its f0
- * (docs/performance.md), a hundredth of the fit's error on verify's
- * glides; the parameters reported are simulated at the fine step. */
-#define SEARCH_STEP_S 20e-6
-
 gls_status gls__invert_work_alloc(gls_invert_work *w, const gls_invert_input *in,
                                   const gls_invert_options *o)
 {
@@ -100,13 +93,6 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
     w->sps = w->o->steps_per_sample ? w->o->steps_per_sample
                                     : gls_simulate_default_steps_per_sample(in->fs_hz);
     w->h = 1.0 / (in->fs_hz * (double)w->sps);
-    /* The search at twice the step (given steps: those), never finer. */
-    w->sps_search = w->sps;
-    if (!w->o->steps_per_sample) {
-        const unsigned s = (unsigned)ceil(1.0 / (in->fs_hz * SEARCH_STEP_S) - 1e-9);
-        w->sps_search = s < 1 ? 1 : s < w->sps ? s : w->sps;
-    }
-    w->h_search = 1.0 / (in->fs_hz * (double)w->sps_search);
     /* The phase step's bandwidth is the widest gap between measured knots
      * plus the fourth differences' reach: sized here for the usable knots
      * (a pass that measures fewer grows it, once). */
@@ -135,12 +121,6 @@ gls_status gls__invert_work_plan(gls_invert_work *w, gls_diag *diag)
     if (st == GLS_OK)
         st = gls_rk4_alloc(&w->warm_rk4, &w->mp, w->warm_sched, GLS_THETA_HARD,
                            1, w->h, diag);
-    if (st == GLS_OK)
-        st = gls_rk4_alloc(&w->rk4_search, &w->mp, w->sched, GLS_THETA_HARD, 1,
-                           w->h_search, diag);
-    if (st == GLS_OK)
-        st = gls_rk4_alloc(&w->warm_rk4_search, &w->mp, w->warm_sched, GLS_THETA_HARD,
-                           1, w->h_search, diag);
     return st;
 }
 
@@ -151,8 +131,6 @@ void gls__invert_work_free(gls_invert_work *w)
     gls_schedule_free(w->warm_sched);
     gls_rk4_free(w->rk4);
     gls_rk4_free(w->warm_rk4);
-    gls_rk4_free(w->rk4_search);
-    gls_rk4_free(w->warm_rk4_search);
     gls__band_ls_free(&w->band_p);
     gls__band_ls_free(&w->band_q);
     gsl_matrix_free(w->band_z);
