@@ -481,24 +481,24 @@ static double residual_hz(gls_signal_workspace *w, const double *x, size_t k,
             zr[h] = zr0, zi[h] = zi0, dr[h] = dr0, di[h] = di0;
         }
     } else {
-    for (size_t j = 0; j < count; j++) {
-        const double v = x[first + j] - mean;
-        const double a = 0.5 * (1.0 + cw) * v, d = -(M_PI / T) * sn * v;
-        const double pr = w->ph_re[first + j], pi = w->ph_im[first + j];
-        double qr = pr, qi = pi; /* phasor^h */
-        for (unsigned h = 0; h < hm; h++) {
-            zr[h] += a * qr;
-            zi[h] += a * qi;
-            dr[h] += d * qr;
-            di[h] += d * qi;
-            const double t = qr * pr - qi * pi;
-            qi = qr * pi + qi * pr;
-            qr = t;
+        for (size_t j = 0; j < count; j++) {
+            const double v = x[first + j] - mean;
+            const double a = 0.5 * (1.0 + cw) * v, d = -(M_PI / T) * sn * v;
+            const double pr = w->ph_re[first + j], pi = w->ph_im[first + j];
+            double qr = pr, qi = pi; /* phasor^h */
+            for (unsigned h = 0; h < hm; h++) {
+                zr[h] += a * qr;
+                zi[h] += a * qi;
+                dr[h] += d * qr;
+                di[h] += d * qi;
+                const double t = qr * pr - qi * pi;
+                qi = qr * pi + qi * pr;
+                qr = t;
+            }
+            const double t = cw * rc - sn * rs;
+            sn = sn * rc + cw * rs;
+            cw = t;
         }
-        const double t = cw * rc - sn * rs;
-        sn = sn * rc + cw * rs;
-        cw = t;
-    }
     }
     /* df = -Im(Z' conj Z) / (2 pi h |Z|^2), weighted by h^2 |Z|^2. */
     double num = 0.0, den = 0.0;
