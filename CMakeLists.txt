@@ -103,6 +103,7 @@ add_custom_command(
 # The rest of the library, by pipeline stage (the folders of src/):
 # I/O, extraction from video, signal analysis, inversion, figures.
 set(GLS_IO_SOURCES
+  src/io/columns.c
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
@@ -122,6 +123,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_sample.c
   src/extract/glottis_finish.c
   src/extract/glottis_masks.c
+  src/extract/glottis_traj.c
   src/extract/glottis_static.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c

@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "glissando/glottis.h"
 #include "glissando/glottis_draw.h"
+#include "glissando/glottis_traj.h"
 #include "glissando/io.h"
 #include "glissando/invert.h"
 #include "glissando/pvg.h"
@@ -205,132 +206,37 @@ typedef struct {
     size_t offset;            /* the video frame of the first mask */
 } extract_seg;
 
-/* The segmentation's metadata lines. */
-static void write_seg_meta(FILE *fp, const extract_args *a,
-                           const extract_seg *seg)
-{
-    char path[4200];
-    if (!seg->info) {
-        fprintf(fp, "# segmentation=glissando\n");
-        return;
-    }
-    const gls_glottis_masks_info *i = seg->info;
-    fprintf(fp, "# segmentation=external:%s\n",
-            cli_meta_text(a->masks, path, sizeof path));
-    fprintf(fp, "# segmentation_mask_size_px=%zux%zu\n"
-                "# segmentation_mask_scale=%.6g\n"
-                "# segmentation_mask_threshold=%u\n"
-                "# segmentation_mask_offset_frames=%zu\n"
-                "# segmentation_multi_blob_frames=%zu\n"
-                "# segmentation_blobs_left_out_frames=%zu\n"
-                "# segmentation_mask_edges=%s\n",
-            i->mask_width, i->mask_height, i->scale, i->threshold, seg->offset,
-            i->multi_blob_frames, i->dropped_frames,
-            i->subpixel_rows ? "subpixel (glissando's own masks, the rows "
-                               "they carry)" : "pixels");
-    if (seg->agree)
-        fprintf(fp, "# segmentation_vs_glissando_area_r=%.4f\n"
-                    "# segmentation_vs_glissando_left_median_px=%.3f\n"
-                    "# segmentation_vs_glissando_right_median_px=%.3f\n"
-                    "# segmentation_vs_glissando_midline_deg=%.3f\n",
-                seg->agree->area_r, seg->agree->left_median_px,
-                seg->agree->right_median_px, seg->agree->angle_deg);
-}
-
-/* A quality figure, or "none" where it does not apply (masks have no
- * brightness). */
-static void write_figure(FILE *fp, const char *key, const char *fmt, double v)
-{
-    fprintf(fp, "# %s=", key);
-    if (isfinite(v))
-        fprintf(fp, fmt, v);
-    else
-        fprintf(fp, "none (read from masks)");
-    fputc('\n', fp);
-}
-
+/* The trajectory CSV: the library's conversion of the measurement, with
+ * what the command line says of the recording, and its writer. */
 static gls_status write_csv(const extract_args *a, const gls_clip *c, double fps,
                             const char *fps_source, const gls_glottis *g,
                             const extract_seg *seg, gls_diag *diag)
 {
-    const gls_glottis_series s = gls_glottis_get_series(g);
-    const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
-    gls_output o;
-    gls_status st = gls_output_open(&o, a->output, diag);
-    if (st != GLS_OK)
-        return st;
-    FILE *fp = o.fp;
-    const int mm = a->have_mm;
-    const double f = mm ? a->mm_per_px : 1.0;
-    const char *u = mm ? "mm" : "px";
-    fprintf(fp, "# glissando extract: vocal-fold edges from a high-speed "
-                "video: distance of each fold's edge from the glottal "
-                "midline, mean over the medial third (seed 2.2)\n");
-    char source[4200];
-    fprintf(fp, "# source=%s\n# video_format=%s\n# video_codec=%s\n"
-                "# video_colour=%d\n# frames=%zu\n# frame_width_px=%zu\n"
-                "# frame_height_px=%zu\n",
-            cli_meta_text(a->video ? a->video : a->masks, source, sizeof source),
-            c->format, c->codec, c->colour, s.n, c->width, c->height);
-    write_seg_meta(fp, a, seg);
-    fprintf(fp, "# fs_hz=%.10g\n# fps_source=%s\n# fps_container=%.10g\n", fps,
-            fps_source, c->fps_container);
-    fprintf(fp, "# units=%s\n", u);
-    if (mm) {
+    gls_glottis_traj_options o = gls_glottis_traj_default_options();
+    o.fs_hz = fps;
+    o.fps_source = fps_source;
+    if (a->have_mm) {
         const int src = GLS_CALIBRATION_ASSUMED + a->calibration;
-        const double sd = isfinite(a->mm_rel_sd) ? a->mm_rel_sd
-                                                 : gls_calibration_default_rel_sd(src);
-        fprintf(fp, "# mm_per_px=%.10g\n# mm_per_px_source=%s\n# mm_per_px_rel_sd=%.4g\n",
-                a->mm_per_px, gls_calibration_name(src), sd);
-    } else {
-        fprintf(fp, "# mm_per_px=none (distances in pixels: give "
-                    "--mm-per-px for mm)\n# mm_per_px_source=none\n");
+        o.mm_per_px = a->mm_per_px;
+        o.mm_per_px_source = gls_calibration_name(src);
+        o.mm_per_px_rel_sd = isfinite(a->mm_rel_sd)
+                                 ? a->mm_rel_sd
+                                 : gls_calibration_default_rel_sd(src);
     }
-    fprintf(fp, "# left_side=%s\n",
-            a->swap ? "image_right_larger_x (--swap-sides)" : "image_left_smaller_x");
-    fprintf(fp, "# sides=%s; whether that is the patient's left depends on "
-                "the endoscope's view\n",
-            a->swap ? "left_* is the fold on the image's right (--swap-sides)"
-                    : "left_* is the fold on the image's left");
-    fprintf(fp, "# midline_angle_deg=%.4f\n# midline_source=%s\n",
-            geo->angle_deg, a->have_midline ? "--midline" : "fitted");
-    fprintf(fp, "# midline_end_a_x_px=%.3f\n# midline_end_a_y_px=%.3f\n"
-                "# midline_end_b_x_px=%.3f\n# midline_end_b_y_px=%.3f\n",
-            geo->end_a_x, geo->end_a_y, geo->end_b_x, geo->end_b_y);
-    fprintf(fp, "# glottal_length_px=%.3f\n# medial_third_px=%.3f:%.3f\n",
-            geo->length_px, geo->medial_a_px, geo->medial_b_px);
-    fprintf(fp, "# midline_drift_along_px=%.3f\n", geo->drift_along_px);
-    write_figure(fp, "gap_to_tissue_brightness", "%.4f", geo->gap_ratio);
-    fprintf(fp, "# midline_drift_px=%.3f\n# open_frames=%zu\n"
-                "# roi_px=%g,%g,%g,%g\n",
-            geo->drift_px, geo->open_frames, geo->roi_x, geo->roi_y,
-            geo->roi_w, geo->roi_h);
-    fprintf(fp, "# drift_window_frames=%lu\n", a->drift_window);
-    write_figure(fp, "quality_contrast", "%.4f", geo->contrast);
-    fprintf(fp, "# quality_segmented_fraction=%.4f\n"
-                "# quality_midline_stability_deg=%.3f\n"
-                "# quality_midline_stability_px=%.3f\n",
-            (double)geo->segmented_frames / (double)s.n,
-            geo->midline_stability_deg, geo->midline_stability_px);
-    fprintf(fp, "# columns: left/right edge distance from the midline, mean "
-                "over the medial third; glottal_area = the segmented gap's "
-                "area, left/right_area = its parts either side of the "
-                "midline; glottal_length = the gap's extent along the "
-                "midline; midline_offset = the midline's shift across the "
-                "glottis (camera drift)\n");
-    fprintf(fp, "time_s,left_%s,right_%s,glottal_area_%s2,left_area_%s2,"
-                "right_area_%s2,glottal_length_%s,midline_offset_%s\n",
-            u, u, u, u, u, u, u);
-    const double *L = a->swap ? s.right_px : s.left_px;
-    const double *R = a->swap ? s.left_px : s.right_px;
-    const double *AL = a->swap ? s.area_right_px2 : s.area_left_px2;
-    const double *AR = a->swap ? s.area_left_px2 : s.area_right_px2;
-    for (size_t k = 0; k < s.n; k++)
-        fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                (double)(k + seg->offset) / fps, L[k] * f, R[k] * f, s.area_px2[k] * f * f,
-                AL[k] * f * f, AR[k] * f * f, s.length_px[k] * f,
-                s.offset_px[k] * f);
-    return gls_output_commit(&o, diag);
+    o.swap_sides = a->swap;
+    o.frame_offset = seg->offset;
+    o.source = a->video ? a->video : a->masks;
+    if (seg->info) {
+        o.masks = a->masks;
+        o.masks_info = seg->info;
+        o.agreement = seg->agree;
+    }
+    gls_glottis_traj *x = NULL;
+    gls_status st = gls_glottis_to_traj(g, c, &o, &x, diag);
+    if (st == GLS_OK)
+        st = gls_glottis_traj_write(a->output, x, diag);
+    gls_glottis_traj_free(x);
+    return st;
 }
 
 /* Each PNG mask's text: the sub-pixel rows of its frame. */

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "glissando/traj.h"
 
 void cli_error(const char *fmt, ...)
 {
@@ -57,19 +58,7 @@ int cli_exit_for(gls_status st)
 
 const char *cli_meta_text(const char *s, char *buf, size_t cap)
 {
-    size_t n = 0;
-    for (; *s && n + 3 < cap; s++) {
-        const char c = *s;
-        if (c == '\n' || c == '\r' || c == '\\') {
-            buf[n++] = '\\';
-            buf[n++] = c == '\n' ? 'n' : c == '\r' ? 'r' : '\\';
-        } else {
-            buf[n++] = c;
-        }
-    }
-    if (cap)
-        buf[n < cap ? n : cap - 1] = '\0';
-    return buf;
+    return gls_traj_meta_text(s, buf, cap);
 }
 
 int cli_check_signal_options(const gls_signal_options *p, int have_window)

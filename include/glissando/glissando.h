@@ -18,6 +18,7 @@
 #include "glissando/camera.h"
 #include "glissando/similarity.h"
 
+#include "glissando/columns.h"
 #include "glissando/traj.h"
 #include "glissando/output.h"
 #include "glissando/params.h"
@@ -30,6 +31,7 @@
 #include "glissando/video.h"
 #include "glissando/glottis.h"
 #include "glissando/glottis_draw.h"
+#include "glissando/glottis_traj.h"
 #include "glissando/synthvideo.h"
 
 #include "glissando/signal.h"

@@ -57,6 +57,12 @@ const char *gls_traj_meta(const gls_traj *t, const char *key);
  * GLS_EINVAL or GLS_ENOMEM (t unchanged). */
 gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value);
 
+/* Copies s into buf (cap bytes, truncated, NUL-terminated) as a metadata
+ * value can hold it: a line break as \n or \r, a backslash as \\, so
+ * that a file name with a line break cannot end the '# key=value' line.
+ * Returns buf. */
+const char *gls_traj_meta_text(const char *s, char *buf, size_t cap);
+
 /* Checks a trajectory made in memory as gls_traj_read checks a file's: at
  * least 2 samples, fs_hz finite and > 0, at least one side, every
  * distance finite and >= 0, times (if t_s is not NULL) finite and strictly
@@ -122,9 +128,13 @@ typedef struct {
  * key=value metadata), the header time_s[,left_mm][,right_mm][,extra...],
  * and one row per sample: time in s with at least 9 decimals (more if the
  * step needs them to stay uniform to 5e-4 of a step), distances in mm with
- * 6 decimals (1 nm), then the extra columns. Returns GLS_OK, GLS_EINVAL
- * (no side, non-finite values, a line break in a comment or metadata, an
- * extra name clashing with another column) or GLS_EIO with diag set. */
+ * 6 decimals (1 nm), then the extra columns. A trajectory in pixels
+ * (metadata or a comment line units=px: extract's without a calibration)
+ * may have no side: its sides are then extra columns (left_px,
+ * right_px), which the reader refuses with a hint. Returns GLS_OK,
+ * GLS_EINVAL (no side, non-finite values, a line break in a comment or
+ * metadata, an extra name clashing with time_s, left_mm, right_mm or
+ * another extra column) or GLS_EIO with diag set. */
 gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
                                   const char *const *comment_lines,
                                   size_t ncomment,

@@ -9,23 +9,27 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/columns.h"
 #include "glissando/output.h"
 #include "glissando/table.h"
 
 /* Columns of a trajectory file, and their place in gls_table. */
 enum { COL_TIME = 0, COL_LEFT = 1, COL_RIGHT = 2, COL_LENGTH = 3, NCOLS = 4 };
-static const char *const col_names[NCOLS] = {"time_s", "left_mm", "right_mm",
-                                             "glottal_length_mm"};
-const char *const gls_traj_known_columns[] = {
-    "time_s", "left_mm", "right_mm", "glottal_length_mm",
-    "left_lower_mm", "right_lower_mm", "left_upper_mm", "right_upper_mm",
-    "area1_mm2", "area2_mm2", "glottal_area_mm2", "flow_ml_per_s", "Q",
-    "ps_cmH2O", "q_asym", "left_area_mm2", "right_area_mm2",
-    "midline_offset_mm", "left_px", "right_px", "glottal_area_px2",
-    "left_area_px2", "right_area_px2", "glottal_length_px",
-    "midline_offset_px", "glottal_area_left_mm2", "glottal_area_right_mm2",
-    "exp_mm", "model_mm", "exp_left_mm", "model_left_mm", "exp_right_mm",
-    "model_right_mm", NULL};
+static const gls_column_id col_ids[NCOLS] = {
+    GLS_COLUMN_TIME_S, GLS_COLUMN_LEFT_MM, GLS_COLUMN_RIGHT_MM,
+    GLS_COLUMN_GLOTTAL_LENGTH_MM};
+
+static const char *col_name(size_t c)
+{
+    return gls_column_name(col_ids[c]);
+}
+
+/* The reader's column names, in the order of COL_*. */
+static void col_names(const char *names[NCOLS])
+{
+    for (size_t c = 0; c < NCOLS; c++)
+        names[c] = col_name(c);
+}
 
 gls_status gls_traj_alloc(gls_traj **out, size_t n, double fs_hz,
                           int has_left, int has_right)
@@ -137,6 +141,23 @@ gls_status gls_traj_meta_set(gls_traj *t, const char *key, const char *value)
     return GLS_OK;
 }
 
+const char *gls_traj_meta_text(const char *s, char *buf, size_t cap)
+{
+    size_t n = 0;
+    for (; s && *s && n + 3 < cap; s++) {
+        const char c = *s;
+        if (c == '\n' || c == '\r' || c == '\\') {
+            buf[n++] = '\\';
+            buf[n++] = c == '\n' ? 'n' : c == '\r' ? 'r' : '\\';
+        } else {
+            buf[n++] = c;
+        }
+    }
+    if (cap)
+        buf[n < cap ? n : cap - 1] = '\0';
+    return buf;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
@@ -204,14 +225,14 @@ static gls_status from_table(const gls_table *tb, const char *name,
         for (int s = 0; s < 2; s++) {
             const size_t c = (size_t)(COL_LEFT + s);
             if (has[s] && d[i * NCOLS + c] < 0.0) {
-                gls_diag_at(diag, name, tb->line[i], tb->column[c], col_names[c]);
+                gls_diag_at(diag, name, tb->line[i], tb->column[c], col_name(c));
                 gls_diag_set(diag, "negative distance %g mm (distances from "
                              "the midline are >= 0)", d[i * NCOLS + c]);
                 return GLS_ERANGE;
             }
         }
         if (i > 0 && !(d[i * NCOLS] > d[(i - 1) * NCOLS])) {
-            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
+            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], col_name(COL_TIME));
             gls_diag_set(diag, "time %.10g s does not increase (previous row, "
                          "line %zu: %.10g s); time_s must be strictly "
                          "increasing", d[i * NCOLS], tb->line[i - 1],
@@ -232,7 +253,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
         const size_t i = nonuniform_step(d, NCOLS, n, med);
         if (i > 0) {
             const double h = d[i * NCOLS] - d[(i - 1) * NCOLS];
-            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], "time_s");
+            gls_diag_at(diag, name, tb->line[i], tb->column[COL_TIME], col_name(COL_TIME));
             gls_diag_set(diag, "time step %.6g s (from line %zu) differs from "
                          "the typical step %.6g s by %.3g%%, more than %g%%: "
                          "samples must be uniform in time (no gaps or dropped "
@@ -245,7 +266,7 @@ static gls_status from_table(const gls_table *tb, const char *name,
     const double span = d[(n - 1) * NCOLS] - d[0];
     double fs_hz = (double)(n - 1) / span;
     if (!isfinite(fs_hz) || !(fs_hz > 0.0)) {
-        gls_diag_at(diag, name, tb->line[n - 1], tb->column[COL_TIME], "time_s");
+        gls_diag_at(diag, name, tb->line[n - 1], tb->column[COL_TIME], col_name(COL_TIME));
         gls_diag_set(diag, "time span %g s gives no usable sampling rate",
                      span);
         return GLS_ERANGE;
@@ -338,8 +359,10 @@ gls_status gls_traj_read_fp(FILE *fp, const char *name, gls_traj **out,
     static const int required[NCOLS] = {1, 0, 0, GLS_COL_OPTIONAL_NAN};
     *out = NULL;
     gls_table *tb = NULL;
+    const char *names[NCOLS];
+    col_names(names);
     gls_status st =
-        gls_table_read_fp_known(fp, name, col_names, required, NCOLS,
+        gls_table_read_fp_known(fp, name, names, required, NCOLS,
                                 gls_traj_known_columns, &tb, diag);
     if (st != GLS_OK)
         return st;
@@ -353,8 +376,10 @@ gls_status gls_traj_read(const char *path, gls_traj **out, gls_diag *diag)
     static const int required[NCOLS] = {1, 0, 0, GLS_COL_OPTIONAL_NAN};
     *out = NULL;
     gls_table *tb = NULL;
+    const char *names[NCOLS];
+    col_names(names);
     gls_status st =
-        gls_table_read_known(path, col_names, required, NCOLS, gls_traj_known_columns,
+        gls_table_read_known(path, names, required, NCOLS, gls_traj_known_columns,
                              &tb, diag);
     if (st != GLS_OK)
         return st;
@@ -498,7 +523,7 @@ gls_status gls_traj_check(const gls_traj *t, gls_diag *diag)
         for (int s = 0; s < 2; s++) {
             const double *x = t->side_m[s];
             if (x && (!isfinite(x[k]) || x[k] < 0.0)) {
-                gls_diag_at(diag, NULL, k + 1, 0, col_names[COL_LEFT + s]);
+                gls_diag_at(diag, NULL, k + 1, 0, col_name((size_t)(COL_LEFT + s)));
                 gls_diag_set(diag, "%s distance %g mm at sample %zu: distances "
                              "from the midline are finite and >= 0",
                              s ? "right" : "left", x[k] * 1e3, k + 1);
@@ -507,13 +532,30 @@ gls_status gls_traj_check(const gls_traj *t, gls_diag *diag)
         }
         if (t->t_s && (!isfinite(t->t_s[k]) ||
                        (k > 0 && !(t->t_s[k] > t->t_s[k - 1])))) {
-            gls_diag_at(diag, NULL, k + 1, 0, "time_s");
+            gls_diag_at(diag, NULL, k + 1, 0, col_name(COL_TIME));
             gls_diag_set(diag, "time %g s at sample %zu: time_s must be finite "
                          "and strictly increasing", t->t_s[k], k + 1);
             return GLS_EFORMAT;
         }
     }
     return GLS_OK;
+}
+
+/* Non-zero if t's metadata or one of the n comment lines says units=px:
+ * a trajectory in pixels (extract without a calibration), whose sides
+ * are extra columns (left_px, right_px). */
+static int says_pixels(const gls_traj *t, const char *const *lines, size_t n)
+{
+    const char *u = gls_traj_meta(t, "units");
+    if (u && strcmp(u, "px") == 0)
+        return 1;
+    for (size_t i = 0; i < n; i++) {
+        char key[64];
+        const char *v = lines[i] ? meta_of(lines[i], key, sizeof key) : NULL;
+        if (v && strcmp(key, "units") == 0 && strcmp(v, "px") == 0)
+            return 1;
+    }
+    return 0;
 }
 
 static gls_status bad_arg(gls_diag *diag, const char *path, const char *what)
@@ -533,7 +575,8 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
         return bad_arg(diag, path, "fewer than 2 samples");
     if (!(t->fs_hz > 0.0) || !isfinite(t->fs_hz))
         return bad_arg(diag, path, "fs_hz must be finite and > 0");
-    if (!t->side_m[0] && !t->side_m[1])
+    if (!t->side_m[0] && !t->side_m[1] &&
+        !says_pixels(t, comment_lines, ncomment))
         return bad_arg(diag, path, "neither a left nor a right side");
     for (size_t k = 0; k < t->n; k++) {
         if (!isfinite(t->t_s[k]) || (k > 0 && !(t->t_s[k] > t->t_s[k - 1])))
@@ -554,8 +597,8 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
         if (extra[j].format && !valid_double_format(extra[j].format))
             return bad_arg(diag, path, "an extra column's format is not one "
                                        "printf conversion of a double");
-        for (size_t c = 0; c < NCOLS; c++)
-            if (strcmp(nm, col_names[c]) == 0)
+        for (size_t c = 0; c < COL_LENGTH; c++)
+            if (strcmp(nm, col_name(c)) == 0)
                 return bad_arg(diag, path, "an extra column repeats time_s, "
                                            "left_mm or right_mm");
         for (size_t i = 0; i < j; i++)
@@ -620,11 +663,10 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
             fprintf(fp, "# %s=%s\n", t->meta_key[i], t->meta_value[i]);
     for (size_t i = 0; i < ncomment; i++)
         fprintf(fp, "# %s\n", comment_lines[i]);
-    fputs("time_s", fp);
-    if (t->side_m[0])
-        fputs(",left_mm", fp);
-    if (t->side_m[1])
-        fputs(",right_mm", fp);
+    fputs(col_name(COL_TIME), fp);
+    for (int s = 0; s < 2; s++)
+        if (t->side_m[s])
+            fprintf(fp, ",%s", col_name((size_t)(COL_LEFT + s)));
     for (size_t j = 0; j < nextra; j++)
         fprintf(fp, ",%s", extra[j].name);
     fputc('\n', fp);
