@@ -107,6 +107,7 @@ set(GLS_IO_SOURCES
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
+  src/io/simulate_csv.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c

@@ -12,6 +12,7 @@
 #include "glissando/io.h"
 #include "glissando/plot.h"
 #include "glissando/simulate.h"
+#include "glissando/simulate_csv.h"
 #include "glissando/wav.h"
 #include "glissando/traj.h"
 
@@ -227,122 +228,34 @@ static int parse_args(int argc, char **argv, simulate_args *a)
     return check_args(a);
 }
 
-/* Writes the recording through gls_traj_write_columns, which checks it
- * (finite, non-negative, uniform) and writes it whole or not at all. The
- * model's settings go first as comment lines so that the file reads as it
- * always has: description, fs_hz, settings, column notes. */
+/* Writes the recording through the library's simulate CSV
+ * (gls_simulate_csv_write), which checks it (finite, non-negative,
+ * uniform) and writes it whole or not at all. */
 static gls_status write_csv(const char *path, const simulate_args *a,
                             const gls_schedule *s, const gls_simulate_output *out,
                             const gls_simulate_stats *st, const double *edge_mm[2],
                             gls_diag *diag)
 {
-    enum { NLINES = 40, LINE_CAP = 1100, NEXTRA = 10 };
-    const size_t n = out->n;
     const gls_model_params p = model_params(a);
-    char(*lines)[LINE_CAP] = malloc(NLINES * sizeof *lines);
-    double *block = n <= SIZE_MAX / sizeof(double) / 11
-                        ? malloc(11 * n * sizeof *block)
-                        : NULL;
-    if (!lines || !block) {
-        free(lines);
-        free(block);
-        gls_diag_set(diag, "out of memory");
-        return GLS_ENOMEM;
-    }
-    size_t nl = 0;
-#define LINE(...) snprintf(lines[nl++], LINE_CAP, __VA_ARGS__)
-    LINE("glissando simulate: two-mass model (Steinecke & Herzel 1995), "
-         "time-dependent Q(t), Ps(t)");
-    LINE("fs_hz=%.10g", out->fs_hz);
-    LINE("rate_hz=%.10g", st->rate_hz);
-    LINE("step_s=%.6g", st->step_s);
-    LINE("steps_per_sample=%u", st->steps_per_sample);
-    LINE("duration_s=%.10g", a->duration_s);
-    LINE("warmup_s=%.10g", a->warmup_s);
-    if (a->schedule) {
-        char name[LINE_CAP - 16];
-        LINE("schedule=%s", cli_meta_text(a->schedule, name, sizeof name));
-    } else {
-        LINE("schedule=%s", gls_schedule_kind(s));
-        LINE("q=%.10g:%.10g", a->q[0], a->q[1]);
-        LINE("ps_cmH2O=%.10g:%.10g", a->ps[0], a->ps[1]);
-        LINE("ramp=%s", a->ramp);
-        LINE("q_asym=%.10g", a->q_asym);
-    }
-    LINE("mm_per_px_source=simulation (the model's distances in mm%s)",
-         a->quant_mm > 0.0 ? ", rounded to --quant" : "");
-    LINE("fps_source=simulation (--fs)");
-    LINE("left_side=the model's left fold");
-    LINE("segmentation=none (a simulation: no video)");
-    LINE("theta=%s", theta_names[a->theta]);
-    LINE("noise_mm=%.6g", a->noise_mm);
-    LINE("quant_mm=%.6g", a->quant_mm);
-    LINE("seed=%lu", a->seed);
-    LINE("rk4_steps=%llu", st->work.steps);
-    LINE("rhs_evals=%llu", st->work.rhs_evals);
-    LINE("m1_g=%.6g", p.m1_kg * 1e3);
-    LINE("m2_g=%.6g", p.m2_kg * 1e3);
-    LINE("k1_N_per_m=%.6g", p.k1_n_per_m);
-    LINE("k2_N_per_m=%.6g", p.k2_n_per_m);
-    LINE("kc_N_per_m=%.6g", p.kc_n_per_m);
-    LINE("r_kg_per_s=%.6g", p.r1_kg_per_s);
-    LINE("d1_mm=%.6g", p.d1_m * 1e3);
-    LINE("d2_mm=%.6g", p.d2_m * 1e3);
-    LINE("l_mm=%.6g", p.l_m * 1e3);
-    LINE("a0_mm2=%.6g", p.a01_m2 * 1e6);
-    LINE("a02_mm2=%.6g", p.a02_m2 * 1e6);
-    LINE("observable=%s", gls_observable_name(a->observable));
-    LINE("columns: left_mm/right_mm the observable (%s), with camera noise if "
-         "asked; *_lower_mm and *_upper_mm the lower and upper masses' edge "
-         "distances from the midline; area1/area2 lower/upper glottal areas, "
-         "negative while the folds overlap; glottal_area = max(0, a_min); "
-         "flow = glottal volume flow",
-         a->observable == GLS_OBSERVABLE_GAP
-             ? "gap: per side the narrower of the two masses' openings"
-             : "lower: the lower mass's edge distance from the midline");
-#undef LINE
-    const char *comments[NLINES];
-    for (size_t i = 0; i < nl; i++)
-        comments[i] = lines[i];
-
-    /* The camera's edges (mm) back in m for the trajectory, and the other
-     * observables in the file's units. */
-    double *side[2] = {block, block + n};
-    double *col[9];
-    for (size_t j = 0; j < 9; j++)
-        col[j] = block + (2 + j) * n;
-    for (size_t k = 0; k < n; k++) {
-        side[0][k] = edge_mm[0][k] * 1e-3;
-        side[1][k] = edge_mm[1][k] * 1e-3;
-        col[0][k] = out->edge2_m[0][k] * 1e3;
-        col[1][k] = out->edge2_m[1][k] * 1e3;
-        col[2][k] = out->a1_m2[k] * 1e6;
-        col[3][k] = out->a2_m2[k] * 1e6;
-        col[4][k] = fmax(0.0, out->amin_m2[k]) * 1e6;
-        col[5][k] = out->flow_m3_per_s[k] * 1e6;
-        col[6][k] = out->ps_pa[k] / GLS_PA_PER_CMH2O;
-        col[7][k] = out->edge_m[0][k] * 1e3;
-        col[8][k] = out->edge_m[1][k] * 1e3;
-    }
-    const gls_traj_column extra[NEXTRA] = {
-        {"left_lower_mm", col[7], "%.6f"},   {"right_lower_mm", col[8], "%.6f"},
-        {"left_upper_mm", col[0], "%.6f"},   {"right_upper_mm", col[1], "%.6f"},
-        {"area1_mm2", col[2], "%.6f"},       {"area2_mm2", col[3], "%.6f"},
-        {"glottal_area_mm2", col[4], "%.6f"}, {"flow_ml_per_s", col[5], "%.4f"},
-        {"Q", out->q, "%.6f"},               {"ps_cmH2O", col[6], "%.5f"},
-    };
-    gls_traj t;
-    memset(&t, 0, sizeof t);
-    t.n = n;
-    t.fs_hz = out->fs_hz;
-    t.t_s = out->t_s;
-    t.side_m[0] = side[0];
-    t.side_m[1] = side[1];
-    const gls_status rc =
-        gls_traj_write_columns(path, &t, comments, nl, extra, NEXTRA, diag);
-    free(block);
-    free(lines);
-    return rc;
+    gls_simulate_csv_info info;
+    memset(&info, 0, sizeof info);
+    info.schedule = a->schedule;
+    info.schedule_kind = gls_schedule_kind(s);
+    info.q[0] = a->q[0];
+    info.q[1] = a->q[1];
+    info.ps_cmh2o[0] = a->ps[0];
+    info.ps_cmh2o[1] = a->ps[1];
+    info.ramp = a->ramp;
+    info.q_asym = a->q_asym;
+    info.duration_s = a->duration_s;
+    info.warmup_s = a->warmup_s;
+    info.theta = theta_names[a->theta];
+    info.noise_mm = a->noise_mm;
+    info.quant_mm = a->quant_mm;
+    info.seed = a->seed;
+    info.observable = a->observable;
+    const double *const sides[2] = {edge_mm[0], edge_mm[1]};
+    return gls_simulate_csv_write(path, out, sides, st, &p, &info, diag);
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */

@@ -23,6 +23,7 @@
 #include "glissando/output.h"
 #include "glissando/params.h"
 #include "glissando/schedule_csv.h"
+#include "glissando/simulate_csv.h"
 #include "glissando/table.h"
 #include "glissando/audio.h"
 #include "glissando/wav.h"
