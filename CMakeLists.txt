@@ -161,6 +161,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/uncertainty.c
   src/inversion/scale.c
   src/inversion/params.c
+  src/inversion/fit.c
   src/inversion/summary.c
   src/inversion/rest.c
   src/inversion/stationary.c

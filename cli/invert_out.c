@@ -22,38 +22,19 @@ const char *invert_carried(const invert_outputs *o, const char *key)
     return gls_traj_carried(o->recording, key);
 }
 
-/* The recording's assumptions as '# key=value' lines. */
-static void write_carried(FILE *fp, const invert_outputs *o)
+/* The fit CSV (the library's gls_params_fit_write) of r. */
+static int write_fit(FILE *fp, const invert_outputs *o, const gls_invert_result *r)
 {
-    for (size_t i = 0; gls_traj_carried_keys[i]; i++)
-        fprintf(fp, "# %s=%s\n", gls_traj_carried_keys[i],
-                invert_carried(o, gls_traj_carried_keys[i]));
-}
-
-static void write_fit(FILE *fp, const invert_outputs *o,
-                      const gls_invert_result *r)
-{
-    char source[4200];
-    fprintf(fp, "# glissando invert: fitted model trajectory beside the "
-                "recording (%s, %s side%s)\n# fs_hz=%.10g\n# correlation=%.6f\n"
-            "# side=%s\n",
-            cli_meta_text(o->source, source, sizeof source), o->side,
-            r->two_sided ? "s" : "", r->fs_hz, r->correlation, o->side);
-    write_carried(fp, o);
-    if (r->two_sided) {
-        fprintf(fp, "# correlation_left=%.6f\n# correlation_right=%.6f\n"
-                    "time_s,exp_left_mm,model_left_mm,exp_right_mm,model_right_mm\n",
-                r->correlation_left, r->correlation_right);
-        for (size_t k = 0; k < r->n; k++)
-            fprintf(fp, "%.9f,%.6f,%.6f,%.6f,%.6f\n", (double)k / r->fs_hz,
-                    r->exp_m[k] * 1e3, r->fit_m[k] * 1e3, r->exp_right_m[k] * 1e3,
-                    r->fit_right_m[k] * 1e3);
-        return;
+    const char *values[NCARRIED];
+    for (size_t i = 0; i < NCARRIED; i++)
+        values[i] = invert_carried(o, gls_traj_carried_keys[i]);
+    const gls_params_info info = {o->source, o->side, o->method, NCARRIED,
+                                  gls_traj_carried_keys, values};
+    if (gls_params_fit_write(fp, r, &info) != GLS_OK) {
+        cli_error("invert: cannot write %s", o->fit);
+        return CLI_DATA;
     }
-    fprintf(fp, "time_s,exp_mm,model_mm\n");
-    for (size_t k = 0; k < r->n; k++)
-        fprintf(fp, "%.9f,%.6f,%.6f\n", (double)k / r->fs_hz, r->exp_m[k] * 1e3,
-                r->fit_m[k] * 1e3);
+    return CLI_OK;
 }
 
 /* The summary JSON (the library's gls_params_summary_json) of r. Returns
@@ -103,7 +84,7 @@ int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
         }
     }
     if (rc == CLI_OK && opened[1])
-        write_fit(outs[1].fp, o, r);
+        rc = write_fit(outs[1].fp, o, r);
     if (rc == CLI_OK && opened[2]) {
         char *text = summary_text(o, r, extra);
         if (!text) {

@@ -158,6 +158,36 @@ const char *gls_params_column_format(gls_params_column c);
  * (truncated). Returns buf. */
 const char *gls_params_flags_text(unsigned flags, char *buf, size_t cap);
 
+/* The fit CSV (invert --fit, SPEC §4): the fitted model's trajectory
+ * beside the recording's, per sample. Its columns: time_s, then exp_mm,
+ * model_mm for one side, or exp_left_mm, model_left_mm, exp_right_mm,
+ * model_right_mm after a two-sided fit (mm). */
+
+/* Returns the number of columns of r's fit CSV, time_s included (0 if r
+ * is NULL). */
+size_t gls_params_fit_columns(const gls_invert_result *r);
+
+/* Returns the name of column i of r's fit CSV (0: time_s), or NULL if
+ * there is no such column. */
+const char *gls_params_fit_column_name(const gls_invert_result *r, size_t i);
+
+/* Fills out (r->n values) with column i of r's fit CSV in the file's
+ * unit: time in s from 0 at fs_hz, distances in mm. Returns GLS_OK, or
+ * GLS_EINVAL for NULL or a column r's fit does not have. */
+gls_status gls_params_fit_column_values(const gls_invert_result *r, size_t i,
+                                        double *out);
+
+/* Writes the fit CSV of r to fp (not closed): a title naming
+ * info->source (its line breaks escaped) and info->side, the metadata
+ * fs_hz=, correlation=, side=, info's nmeta keys and values (the
+ * recording's carried metadata), per side correlation_left= and
+ * correlation_right= after a two-sided fit, the header and one row per
+ * sample (time with 9 decimals, distances with 6). info->method is not
+ * used. Returns GLS_OK, GLS_EINVAL for NULL arguments (or no source or
+ * side), GLS_ENOMEM, or GLS_EIO if the stream reports an error. */
+gls_status gls_params_fit_write(FILE *fp, const gls_invert_result *r,
+                                const gls_params_info *info);
+
 /* A parameter table read back, in SI. */
 typedef struct {
     size_t n;                         /* frames */
