@@ -137,6 +137,7 @@ set(GLS_ANALYSIS_SOURCES
   src/analysis/cycles.c
   src/analysis/metrics.c
   src/analysis/measures.c
+  src/analysis/measures_csv.c
   src/analysis/pvg.c
   src/analysis/pvg_glottis.c
 )

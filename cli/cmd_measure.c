@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "glissando/columns.h"
 #include "glissando/measures.h"
 #include "glissando/output.h"
 #include "glissando/table.h"
@@ -33,22 +34,10 @@ static const char measure_description[] =
     "(model_mm; no sides). Without an area column (import-contours' output)\n"
     "the waveform is the glottal width, left_mm + right_mm.\n";
 
-/* Area columns looked for, in order, unless --column names one. */
-static const char *const area_names[] = {"glottal_area_mm2",
-                                         "glottal_area_px2", "model_mm"};
-#define NAREA (sizeof area_names / sizeof area_names[0])
-/* Side pairs, in order: partial areas first, then edge distances. */
-static const char *const side_names[][2] = {
-    {"left_area_mm2", "right_area_mm2"},
-    {"left_area_px2", "right_area_px2"},
-    {"glottal_area_left_mm2", "glottal_area_right_mm2"},
-    {"glottal_area_left_px2", "glottal_area_right_px2"},
-    {"left_mm", "right_mm"},
-    {"left_px", "right_px"},
-};
-#define NSIDE (sizeof side_names / sizeof side_names[0])
-/* time_s, the areas, the sides, --column. */
-#define NCOLS (1 + NAREA + 2 * NSIDE + 1)
+/* The area columns and side pairs looked for, in order, unless --column
+ * names one: the library's (gls_measures_area_column,
+ * gls_measures_side_column). */
+enum { MAX_COLS = 64 };
 
 static int parse_args(int argc, char **argv, measure_args *a)
 {
@@ -115,6 +104,7 @@ typedef struct {
     double fs_hz, t0_s;
     double *area, *left, *right; /* left/right NULL if absent */
     const char *area_name, *left_name, *right_name;
+    char width_name[64];     /* "left_mm+right_mm" (the glottal width) */
 } measure_input;
 
 static void column(const gls_table *t, size_t c, double *out)
@@ -125,23 +115,32 @@ static void column(const gls_table *t, size_t c, double *out)
 
 static int read_input(const measure_args *a, measure_input *in)
 {
-    const char *names[NCOLS];
-    int req[NCOLS];
+    size_t narea = 0, nside = 0;
+    while (gls_measures_area_column(narea))
+        narea++;
+    while (gls_measures_side_column(nside, 0))
+        nside++;
+    /* time_s, the areas, the sides, --column. */
+    const size_t ncols = 1 + narea + 2 * nside + 1;
+    const char *names[MAX_COLS];
+    int req[MAX_COLS];
+    if (ncols > MAX_COLS)
+        return CLI_DATA;
     size_t c = 0;
-    names[c++] = "time_s";
-    for (size_t i = 0; i < NAREA; i++)
-        names[c++] = area_names[i];
-    for (size_t i = 0; i < NSIDE; i++) {
-        names[c++] = side_names[i][0];
-        names[c++] = side_names[i][1];
+    names[c++] = gls_column_name(GLS_COLUMN_TIME_S);
+    for (size_t i = 0; i < narea; i++)
+        names[c++] = gls_measures_area_column(i);
+    for (size_t i = 0; i < nside; i++) {
+        names[c++] = gls_measures_side_column(i, 0);
+        names[c++] = gls_measures_side_column(i, 1);
     }
     if (a->column)
         names[c++] = a->column;
-    for (size_t i = 0; i < NCOLS; i++)
+    for (size_t i = 0; i < ncols; i++)
         req[i] = GLS_COL_OPTIONAL_NAN;
     req[0] = GLS_COL_REQUIRED;
     if (a->column)
-        req[NCOLS - 1] = GLS_COL_REQUIRED;
+        req[ncols - 1] = GLS_COL_REQUIRED;
     gls_table *t = NULL;
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -152,20 +151,20 @@ static int read_input(const measure_args *a, measure_input *in)
         return cli_exit_for(st);
     }
     memset(in, 0, sizeof *in);
-    size_t ca = a->column ? NCOLS - 1 : 0;
-    for (size_t i = 0; !ca && i < NAREA; i++)
+    size_t ca = a->column ? ncols - 1 : 0;
+    for (size_t i = 0; !ca && i < narea; i++)
         if (t->present[1 + i])
             ca = 1 + i;
     const double *time = t->data;
     const size_t n = t->rows;
     size_t cs = 0;
-    for (size_t i = 0; !cs && i < NSIDE; i++)
-        if (t->present[1 + NAREA + 2 * i] && t->present[2 + NAREA + 2 * i])
-            cs = 1 + NAREA + 2 * i;
+    for (size_t i = 0; !cs && i < nside; i++)
+        if (t->present[1 + narea + 2 * i] && t->present[2 + narea + 2 * i])
+            cs = 1 + narea + 2 * i;
     /* Without an area (import-contours' trajectories), the glottal width
      * at the medial third, left + right edge distance, is the waveform:
      * every quotient is a ratio of times (docs/measures.md). */
-    const int width = !ca && cs >= 1 + NAREA + 2 * (NSIDE - 2);
+    const int width = !ca && cs && gls_measures_side_pair_is_edges((cs - 1 - narea) / 2);
     if ((!ca && !width) || n < 3 || !(time[(n - 1) * t->cols] > time[0])) {
         cli_error("measure: %s: %s", a->input,
                   !ca && !width ? "no area column (glottal_area_mm2, "
@@ -178,10 +177,10 @@ static int read_input(const measure_args *a, measure_input *in)
     in->n = n;
     in->t0_s = time[0];
     in->fs_hz = (double)(n - 1) / (time[(n - 1) * t->cols] - time[0]);
-    in->area_name = a->column ? a->column
-                    : width ? (cs == 1 + NAREA + 2 * (NSIDE - 2) ? "left_mm+right_mm"
-                                                                 : "left_px+right_px")
-                            : area_names[ca - 1];
+    if (width) /* the glottal width: left + right */
+        snprintf(in->width_name, sizeof in->width_name, "%s+%s", names[cs],
+                 names[cs + 1]);
+    in->area_name = a->column ? a->column : width ? in->width_name : names[ca];
     in->area = malloc(n * sizeof(double));
     if (cs) {
         in->left = malloc(n * sizeof(double));
@@ -207,35 +206,14 @@ static int read_input(const measure_args *a, measure_input *in)
     return CLI_OK;
 }
 
-static void put_value(FILE *fp, double v)
+static gls_status write_csv(FILE *fp, const measure_args *a,
+                            const measure_input *in,
+                            const gls_measures_result *r)
 {
-    if (isfinite(v))
-        fprintf(fp, ",%.6g", v);
-    else
-        fputs(",nan", fp);
-}
-
-static void write_csv(FILE *fp, const measure_args *a, const measure_input *in,
-                      const gls_measures_result *r)
-{
-    fprintf(fp, "# glissando measure: glottal-area-waveform measures per "
-                "cycle (docs/measures.md)\n# source=%s\n# area_column=%s\n"
-                "# sides=%s%s%s\n# fs_hz=%.10g\n# level=%.6g\n",
-            a->input, in->area_name, in->left_name ? in->left_name : "none",
-            in->left_name ? "," : "", in->right_name ? in->right_name : "",
-            in->fs_hz, a->level);
-    fputs("cycle,t_start_s,t_end_s", fp);
-    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
-        fprintf(fp, ",%s", gls_measures_name((gls_measure)m));
-    fputc('\n', fp);
-    for (size_t i = 0; i < r->n; i++) {
-        const gls_measures_cycle *c = &r->cycle[i];
-        fprintf(fp, "%zu,%.9f,%.9f", i + 1, c->t_start_s + in->t0_s,
-                c->t_end_s + in->t0_s);
-        for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
-            put_value(fp, c->value[m]);
-        fputc('\n', fp);
-    }
+    const gls_measures_csv_info info = {a->input, in->area_name, in->left_name,
+                                        in->right_name, in->fs_hz, a->level,
+                                        in->t0_s};
+    return gls_measures_write(fp, r, &info);
 }
 
 static void add_number(cJSON *j, const char *key, double v)
@@ -325,8 +303,11 @@ static int write_file(const char *path, const char *text,
     }
     if (text)
         fprintf(o.fp, "%s\n", text);
-    else
-        write_csv(o.fp, a, in, r);
+    else if (write_csv(o.fp, a, in, r) != GLS_OK) {
+        gls_output_abort(&o);
+        cli_error("measure: cannot write %s", path);
+        return CLI_DATA;
+    }
     if (gls_output_commit(&o, &diag) != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, NULL);
         return CLI_DATA;

@@ -14,6 +14,7 @@
 #define GLISSANDO_MEASURES_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "glissando/signal.h"
 #include "glissando/status.h"
@@ -103,6 +104,54 @@ gls_status gls_measures_compute(const double *area, const double *left,
 
 /* Frees r; NULL is allowed. */
 void gls_measures_free(gls_measures_result *r);
+
+/* ---- measure's files -----------------------------------------------------
+ * The input: a trajectory CSV with an area waveform (the first of the
+ * area columns present, unless the caller names one) and, if a pair of
+ * side columns is present, the first such pair; without an area column,
+ * the glottal width left + right of the edge pairs (import-contours'
+ * trajectories). The output: one row per cycle, cycle (1, 2, ...),
+ * t_start_s, t_end_s, then the measures under gls_measures_name, "nan"
+ * where a measure is not defined. */
+
+/* Returns the name of the i-th area column looked for (glottal_area_mm2,
+ * glottal_area_px2, model_mm), or NULL past the last. */
+const char *gls_measures_area_column(size_t i);
+
+/* Returns the name of side (0 left, 1 right) of the i-th pair of side
+ * columns looked for, partial areas first (left_area_mm2,
+ * glottal_area_left_mm2, ... in mm^2 and px^2), then edge distances
+ * (left_mm, left_px), or NULL past the last pair. */
+const char *gls_measures_side_column(size_t i, int side);
+
+/* Returns non-zero if the i-th pair of side columns are edge distances
+ * (whose sum, the glottal width, serves as the waveform without an area
+ * column). */
+int gls_measures_side_pair_is_edges(size_t i);
+
+/* What the output's metadata says of its input. */
+typedef struct {
+    const char *source;        /* the input's path, as given */
+    const char *area_column;   /* the waveform's column (or the sum used) */
+    const char *left_column;   /* the side columns used, or NULL: none */
+    const char *right_column;
+    double fs_hz;              /* the input's rate (Hz) */
+    double level;              /* the open/closed threshold used */
+    double t0_s;               /* the input's first time (added to the
+                                  cycles' times) */
+} gls_measures_csv_info;
+
+/* Returns the name of column i of the output (0 cycle, 1 t_start_s,
+ * 2 t_end_s, then the measures), or NULL past the last. */
+const char *gls_measures_csv_column_name(size_t i);
+
+/* Writes r as measure's CSV to fp (not closed): the title, the metadata
+ * source=, area_column=, sides=, fs_hz=, level=, the header and one row
+ * per cycle (times with 9 decimals, measures with 6 significant digits).
+ * Returns GLS_OK, GLS_EINVAL for NULL arguments, or GLS_EIO if the stream
+ * reports an error. */
+gls_status gls_measures_write(FILE *fp, const gls_measures_result *r,
+                              const gls_measures_csv_info *info);
 
 #ifdef __cplusplus
 }

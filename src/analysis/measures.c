@@ -4,17 +4,21 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/columns.h"
 #include "glissando/measures.h"
 
-static const char *const measure_names[GLS_MEASURE_COUNT] = {
-#define GLS_MEASURE_NAME_(e, name) #name,
-    GLS_MEASURES_LIST(GLS_MEASURE_NAME_)
-#undef GLS_MEASURE_NAME_
+/* The measures' names are their columns' (glissando/columns.h), matched
+ * by the list's identifiers. */
+static const gls_column_id measure_columns[GLS_MEASURE_COUNT] = {
+#define GLS_MEASURE_COLUMN_(e, name) [GLS_MEASURE_##e] = GLS_COLUMN_##e,
+    GLS_MEASURES_LIST(GLS_MEASURE_COLUMN_)
+#undef GLS_MEASURE_COLUMN_
 };
 
 const char *gls_measures_name(gls_measure m)
 {
-    return (unsigned)m < GLS_MEASURE_COUNT ? measure_names[m] : NULL;
+    return (unsigned)m < GLS_MEASURE_COUNT ? gls_column_name(measure_columns[m])
+                                           : NULL;
 }
 
 gls_measures_options gls_measures_default_options(void)
