@@ -132,6 +132,7 @@ set(GLS_EXTRACT_SOURCES
 set(GLS_ANALYSIS_SOURCES
   src/analysis/workspace.c
   src/analysis/signal.c
+  src/analysis/signal_csv.c
   src/analysis/f0.c
   src/analysis/envelope.c
   src/analysis/cycles.c

@@ -181,34 +181,23 @@ static gls_status read_inputs(const char *path, inputs *in, gls_diag *diag)
     return GLS_OK;
 }
 
-static void put_value(FILE *fp, const char *fmt, double v)
+/* What both tables say of the input and the analysis. */
+static gls_signal_csv_info csv_info(const analyze_args *a, const inputs *in,
+                                    const gls_signal_options *p, int have_phase,
+                                    double phase, size_t pairs)
 {
-    if (isfinite(v))
-        fprintf(fp, fmt, v);
-    else
-        fputs("nan", fp);
-}
-
-static void write_meta(FILE *fp, const analyze_args *a, const inputs *in,
-                       const gls_signal_options *p, int have_phase,
-                       double phase, size_t pairs)
-{
-    char source[4200];
-    fprintf(fp, "# fs_hz=%.10g\n# window_s=%.10g\n# hop_s=%.10g\n"
-                "# fmin_hz=%.10g\n# fmax_hz=%.10g\n# source=%s\n",
-            in->fs_hz, p->window_s, p->hop_s, p->fmin_hz, p->fmax_hz,
-            cli_meta_text(a->input, source, sizeof source));
-    fprintf(fp, "# unit=%s\n", in->audio ? "full_scale" : "mm");
-    fprintf(fp, "# sides=%s%s%s\n", in->x[0] ? "left" : "",
-            in->x[0] && in->x[1] ? "," : "", in->x[1] ? "right" : "");
-    if (have_phase) {
-        fprintf(fp, "# phase_difference_cycles=%.6f\n"
-                    "# phase_difference_deg=%.3f\n# phase_pairs=%zu\n",
-                phase, 360.0 * phase, pairs);
-        fprintf(fp, "# phase difference: mean of (opening time right - "
-                    "opening time left) / period; positive: the right fold "
-                    "opens later (lags)\n");
-    }
+    gls_signal_csv_info info;
+    memset(&info, 0, sizeof info);
+    info.source = a->input;
+    info.fs_hz = in->fs_hz;
+    info.options = *p;
+    info.audio = in->audio;
+    info.has_side[0] = in->x[0] != NULL;
+    info.has_side[1] = in->x[1] != NULL;
+    info.have_phase = have_phase;
+    info.phase_cycles = phase;
+    info.phase_pairs = pairs;
+    return info;
 }
 
 /* The voiced cycle of c around time t (s), or NULL. */
@@ -283,74 +272,29 @@ static int frame_values_fill(frame_values *v, const inputs *in,
     return 0;
 }
 
-static void write_frames(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_options *p,
-                         const gls_signal_workspace *w,
-                         gls_signal_track *const tracks[2],
-                         const frame_values *v, int have_phase,
-                         double phase, size_t pairs)
+/* The frames table through the library (gls_signal_frames_write). */
+static gls_status write_frames(FILE *fp, const gls_signal_csv_info *info,
+                               const inputs *in, const gls_signal_workspace *w,
+                               gls_signal_track *const tracks[2],
+                               const frame_values *v)
 {
-    fprintf(fp, "# glissando analyze: f0 by short-term Fourier analysis "
-                "refined against the glide, envelope by synchronous folding "
-                "(docs/analysis.md)\n");
-    write_meta(fp, a, in, p, have_phase, phase, pairs);
     const size_t nframes = gls_signal_frames(w, in->n);
-    if (nframes == 0)
-        fprintf(fp, "# frames_from=cycles (the clip is shorter than one "
-                    "analysis window: one frame per glottal cycle, at its "
-                    "centre, with its f0 and peak%s)\n",
-                v->n ? "" : "; it holds no whole cycle, so no frame");
-    /* Named by what they are for the input: mm of a trajectory, full
-     * scale of an audio (EGG) signal. */
-    const char *u = in->audio ? "fs" : "mm";
-    fprintf(fp, "time_s,f0_left_hz,f0_right_hz,env_left_%s,env_right_%s,voiced\n",
-            u, u);
+    unsigned char *voiced = malloc(v->n ? v->n : 1);
+    if (!voiced)
+        return GLS_ENOMEM;
     for (size_t k = 0; k < v->n; k++) {
         /* A frame of a cycle is voiced (cycles are voiced ones only). */
-        int voiced = nframes == 0;
-        fprintf(fp, "%.7f", v->t_s[k]);
-        for (int s = 0; s < 2; s++) {
-            fputc(',', fp);
-            put_value(fp, "%.4f", v->f0[s] ? v->f0[s][k] : NAN);
-            voiced |= nframes > 0 && tracks[s] && tracks[s]->voiced[k];
-        }
-        for (int s = 0; s < 2; s++) {
-            fputc(',', fp);
-            put_value(fp, "%.6f", v->env[s] ? v->env[s][k] : NAN);
-        }
-        fprintf(fp, ",%d\n", voiced);
+        int any = nframes == 0;
+        for (int s = 0; s < 2; s++)
+            any |= nframes > 0 && tracks[s] && tracks[s]->voiced[k];
+        voiced[k] = (unsigned char)any;
     }
-}
-
-static void write_cycles(FILE *fp, const analyze_args *a, const inputs *in,
-                         const gls_signal_options *p,
-                         gls_signal_cycles *const cycles[2], int have_phase,
-                         double phase, size_t pairs)
-{
-    fprintf(fp, "# glissando analyze: glottal cycles from one opening instant "
-                "to the next (docs/analysis.md); voiced cycles only\n");
-    write_meta(fp, a, in, p, have_phase, phase, pairs);
-    /* A trajectory's cycle is open above the closed level; an EGG's (contact
-     * upwards) is in contact above its level: the same measure, named by
-     * what it means for the input. */
-    const char *quotient = in->audio ? "contact_quotient" : "open_quotient";
-    fprintf(fp, "# %s: fraction of the cycle above %s + %.2f "
-                "(peak - closed)%s\n", quotient,
-            isnan(p->closed_level) ? "the cycle's minimum" : "0 (closed)",
-            p->oq_level, in->audio ? "; for an EGG with contact upwards, the "
-                                    "contact quotient" : "");
-    fprintf(fp, "start_s,end_s,side,f0_hz,peak_%s,%s\n",
-            in->audio ? "fs" : "mm", quotient);
-    for (int s = 0; s < 2; s++) {
-        for (size_t i = 0; cycles[s] && i < cycles[s]->n; i++) {
-            const gls_signal_cycle *c = &cycles[s]->c[i];
-            if (!c->voiced)
-                continue;
-            fprintf(fp, "%.7f,%.7f,%s,%.4f,%.6f,%.4f\n", in->t0_s + c->start_s,
-                    in->t0_s + c->end_s, s ? "right" : "left", c->f0_hz,
-                    c->peak, c->open_quotient);
-        }
-    }
+    const gls_signal_frames_table f = {v->n, v->t_s, {v->f0[0], v->f0[1]},
+                                       {v->env[0], v->env[1]}, voiced,
+                                       nframes == 0};
+    const gls_status st = gls_signal_frames_write(fp, &f, info);
+    free(voiced);
+    return st;
 }
 
 void cli_analysis_caption(char *buf, size_t cap, const char *source,
@@ -513,10 +457,18 @@ int cmd_analyze(int argc, char **argv)
         }
     }
     if (rc == CLI_OK) {
-        write_frames(of.fp, &a, &in, &used, w, tracks, &v, have_phase, phase,
-                     pairs);
-        if (oc_open)
-            write_cycles(oc.fp, &a, &in, &used, cycles, have_phase, phase, pairs);
+        const gls_signal_csv_info info =
+            csv_info(&a, &in, &used, have_phase, phase, pairs);
+        st = write_frames(of.fp, &info, &in, w, tracks, &v);
+        if (st == GLS_OK && oc_open)
+            st = gls_signal_cycles_write(
+                oc.fp, (const gls_signal_cycles *const *)cycles, in.t0_s, &info);
+        if (st != GLS_OK) {
+            cli_error("analyze: cannot write %s: %s", a.output, gls_strerror(st));
+            rc = CLI_DATA;
+        }
+    }
+    if (rc == CLI_OK) {
         st = gls_output_commit(&of, &diag);
         of_open = 0;
         if (st == GLS_OK && oc_open) {

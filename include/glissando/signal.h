@@ -18,6 +18,7 @@
 #define GLISSANDO_SIGNAL_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "glissando/status.h"
 
@@ -236,6 +237,67 @@ gls_status gls_signal_percentile(const double *x, size_t n, double pct,
 /* The median, as gls_signal_percentile with pct = 50. */
 gls_status gls_signal_median(const double *x, size_t n, double *work,
                              double *out);
+
+/* ---- analyze's files ----------------------------------------------------
+ * The frames table: time_s, f0_left_hz, f0_right_hz, env_left_mm,
+ * env_right_mm (env_*_fs, full scale, for audio), voiced; "nan" where a
+ * side is missing or unvoiced. The cycles table: start_s, end_s, side
+ * (left, right), f0_hz, peak_mm (peak_fs), open_quotient
+ * (contact_quotient for audio such as an EGG), the voiced cycles only.
+ * Both start with a title and the metadata fs_hz=, window_s=, hop_s=,
+ * fmin_hz=, fmax_hz=, source=, unit= (mm or full_scale), sides= and,
+ * with both sides, phase_difference_cycles=, phase_difference_deg=,
+ * phase_pairs=. */
+
+/* What both tables say of their input and analysis. */
+typedef struct {
+    const char *source;        /* the input's path (line breaks escaped) */
+    double fs_hz;              /* its sampling rate (Hz) */
+    gls_signal_options options;/* the options as applied
+                                  (gls_signal_get_options) */
+    int audio;                 /* non-zero: an audio signal (full scale) */
+    int has_side[2];           /* which sides were analysed */
+    int have_phase;            /* non-zero: both sides' phase difference */
+    double phase_cycles;       /* it, in cycles (positive: right lags) */
+    size_t phase_pairs;        /* the cycle pairs it rests on */
+} gls_signal_csv_info;
+
+/* The frames table's values. */
+typedef struct {
+    size_t n;                  /* frames */
+    const double *t_s;         /* n frame times (s) */
+    const double *f0_hz[2];    /* per side n values (NaN: unvoiced), NULL
+                                  where the side is missing */
+    const double *env[2];      /* per side, in the input's unit (mm or
+                                  full scale) */
+    const unsigned char *voiced; /* n flags: 1 where a side is voiced */
+    int from_cycles;           /* non-zero: one frame per glottal cycle
+                                  (the clip is shorter than one window) */
+} gls_signal_frames_table;
+
+/* Returns the name of column i of the frames table (0 time_s, ...,
+ * 5 voiced) for a trajectory's (audio zero) or an audio signal's
+ * envelopes, or NULL past the last. */
+const char *gls_signal_frames_column_name(size_t i, int audio);
+
+/* Returns the name of column i of the cycles table (0 start_s, ...,
+ * 5 open_quotient or contact_quotient), or NULL past the last. */
+const char *gls_signal_cycles_column_name(size_t i, int audio);
+
+/* Writes the frames table f to fp (not closed): time with 7 decimals, f0
+ * with 4, envelopes with 6, voiced 0 or 1. Returns GLS_OK, GLS_EINVAL for
+ * NULL arguments, or GLS_EIO if the stream reports an error. */
+gls_status gls_signal_frames_write(FILE *fp, const gls_signal_frames_table *f,
+                                   const gls_signal_csv_info *info);
+
+/* Writes the voiced cycles of each side's cycles[s] (NULL: none) to fp
+ * (not closed), left's first, times offset by t0_s (the input's first
+ * time): times with 7 decimals, f0 and quotient with 4, peak with 6.
+ * Returns GLS_OK, GLS_EINVAL for NULL arguments, or GLS_EIO if the stream
+ * reports an error. */
+gls_status gls_signal_cycles_write(FILE *fp,
+                                   const gls_signal_cycles *const cycles[2],
+                                   double t0_s, const gls_signal_csv_info *info);
 
 #ifdef __cplusplus
 }
