@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "glissando/columns.h"
 #include "glissando/signal.h"
 #include "glissando/status.h"
 
@@ -173,6 +174,10 @@ int cli_check_signal_options(const gls_signal_options *p, int have_window);
  * the '# key=value' line), into buf of cap bytes (truncated). Returns
  * buf. */
 const char *cli_meta_text(const char *s, char *buf, size_t cap);
+
+/* The names of the n columns ids (glissando/columns.h) into names: what
+ * the readers of the program pass to gls_table_read. */
+void cli_column_names(const int *ids, size_t n, const char **names);
 
 /* The caption of the analysis figures (analyze --plot, plot --params of
  * its frames): the source as its metadata line has it, the rate, and

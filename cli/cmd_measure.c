@@ -270,7 +270,7 @@ static char *summary_text(const measure_args *a, const measure_input *in,
     cJSON_AddNumberToObject(j, "cycles", (double)r->n);
     for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
         add_number(j, gls_measures_name((gls_measure)m), r->median[m]);
-    add_number(rec, "jitter_percent", r->jitter_percent);
+    add_number(rec, gls_measures_name(GLS_MEASURE_JITTER_PERCENT), r->jitter_percent);
     add_number(rec, "jitter_trend_percent", r->jitter_trend_percent);
     add_number(rec, "jitter_detrended_percent", r->jitter_detrended_percent);
     add_number(rec, "samples_per_cycle", r->samples_per_cycle);
@@ -278,7 +278,7 @@ static char *summary_text(const measure_args *a, const measure_input *in,
     jitter_note(r, note, sizeof note);
     if (note[0])
         cJSON_AddStringToObject(rec, "jitter_note", note);
-    add_number(rec, "shimmer_percent", r->shimmer_percent);
+    add_number(rec, gls_measures_name(GLS_MEASURE_SHIMMER_PERCENT), r->shimmer_percent);
     add_number(rec, "f0_mean_hz", r->f0_mean_hz);
     add_number(rec, "f0_sd_hz", r->f0_sd_hz);
     add_number(rec, "f0_min_hz", r->f0_min_hz);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "glissando/columns.h"
 #include "commands.h"
 #include "glissando/schedule_csv.h"
 #include "glissando/table.h"
@@ -183,9 +184,10 @@ static void params_free(params_file *p)
 
 /* Columns of analyze's frames table. */
 enum { A_T, A_F0L, A_F0R, A_ENVL, A_ENVR, A_ENVL_FS, A_ENVR_FS, A_N };
-static const char *const frame_names[A_N] = {
-    "time_s", "f0_left_hz", "f0_right_hz", "env_left_mm", "env_right_mm",
-    "env_left_fs", "env_right_fs"};
+static const int frame_ids[A_N] = {
+    GLS_COLUMN_TIME_S, GLS_COLUMN_F0_LEFT_HZ, GLS_COLUMN_F0_RIGHT_HZ,
+    GLS_COLUMN_ENV_LEFT_MM, GLS_COLUMN_ENV_RIGHT_MM, GLS_COLUMN_ENV_LEFT_FS,
+    GLS_COLUMN_ENV_RIGHT_FS};
 
 static gls_table *read_table(const char *path, const char *const *names,
                              size_t n);
@@ -194,6 +196,8 @@ static int params_read(const char *path, params_file *p)
 {
     memset(p, 0, sizeof *p);
     /* analyze's frames (f0 per side) or invert's parameters. */
+    const char *frame_names[A_N];
+    cli_column_names(frame_ids, A_N, frame_names);
     gls_table *t = read_table(path, frame_names, A_N);
     if (!t)
         return 1;
@@ -220,8 +224,11 @@ static int plot_traj(const plot_args *a, const params_file *pf, int with_traj,
                      int *count)
 {
     enum { T_T, T_L, T_R, T_FLOW, T_Q, T_PS, T_N };
-    static const char *const names[T_N] = {"time_s", "left_mm", "right_mm",
-                                           "flow_ml_per_s", "Q", "ps_cmH2O"};
+    static const int ids[T_N] = {GLS_COLUMN_TIME_S, GLS_COLUMN_LEFT_MM,
+                                 GLS_COLUMN_RIGHT_MM, GLS_COLUMN_FLOW_ML_PER_S,
+                                 GLS_COLUMN_Q, GLS_COLUMN_PS_CMH2O};
+    const char *names[T_N];
+    cli_column_names(ids, T_N, names);
     gls_table *t = read_table(a->traj, names, T_N);
     if (!t)
         return 1;
@@ -359,7 +366,10 @@ static int plot_frames(const plot_args *a, const params_file *pf, int *count)
     for (int c = 0; c < A_N; c++)
         col[c] = column(ft, (size_t)c, c >= A_ENVL ? env_scale : 1.0, &oom);
     enum { T_T, T_L, T_R, T_N };
-    static const char *const tnames[T_N] = {"time_s", "left_mm", "right_mm"};
+    static const int tids[T_N] = {GLS_COLUMN_TIME_S, GLS_COLUMN_LEFT_MM,
+                                  GLS_COLUMN_RIGHT_MM};
+    const char *tnames[T_N];
+    cli_column_names(tids, T_N, tnames);
     gls_table *tt = a->traj ? read_table(a->traj, tnames, T_N) : NULL;
     double *tc[T_N] = {NULL, NULL, NULL};
     for (int c = 0; tt && c < T_N; c++)
@@ -461,8 +471,11 @@ static int plot_fit(const plot_args *a, int *count)
 {
     /* One side (exp_mm, model_mm), or both (the left side is drawn). */
     enum { F_T, F_EXP, F_MODEL, F_EXP_L, F_MODEL_L, F_N };
-    static const char *const names[F_N] = {"time_s", "exp_mm", "model_mm",
-                                           "exp_left_mm", "model_left_mm"};
+    static const int ids[F_N] = {GLS_COLUMN_TIME_S, GLS_COLUMN_EXP_MM,
+                                 GLS_COLUMN_MODEL_MM, GLS_COLUMN_EXP_LEFT_MM,
+                                 GLS_COLUMN_MODEL_LEFT_MM};
+    const char *names[F_N];
+    cli_column_names(ids, F_N, names);
     gls_table *t = read_table(a->fit, names, F_N);
     if (!t)
         return 1;

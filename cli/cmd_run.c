@@ -157,9 +157,8 @@ static int recording_file(const char *full, const char *name)
         c += strspn(c, " \t\"");
         const size_t n = strcspn(c, " \t\"");
         c[n] = '\0';
-        time |= strcmp(c, "time_s") == 0;
-        side |= strcmp(c, "left_mm") == 0 || strcmp(c, "right_mm") == 0 ||
-                strcmp(c, "left_px") == 0 || strcmp(c, "right_px") == 0;
+        time |= gls_column_find(c) == GLS_COLUMN_TIME_S;
+        side |= gls_column_find(c) >= GLS_COLUMN_LEFT_MM && gls_column_find(c) <= GLS_COLUMN_RIGHT_PX;
     }
     return time && side;
 }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "glissando/columns.h"
 #include "glissando/traj.h"
 
 void cli_error(const char *fmt, ...)
@@ -59,6 +60,12 @@ int cli_exit_for(gls_status st)
 const char *cli_meta_text(const char *s, char *buf, size_t cap)
 {
     return gls_traj_meta_text(s, buf, cap);
+}
+
+void cli_column_names(const int *ids, size_t n, const char **names)
+{
+    for (size_t i = 0; i < n; i++)
+        names[i] = gls_column_name((gls_column_id)ids[i]);
 }
 
 int cli_check_signal_options(const gls_signal_options *p, int have_window)

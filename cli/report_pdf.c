@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "glissando/columns.h"
 #include "ps_words.h"
 #include "glissando/doc.h"
 #include "glissando/measures.h"
@@ -53,9 +54,10 @@ static int exists(const char *path)
 /* The trajectory's columns the report draws. */
 enum { T_TIME, T_AREA_MM, T_AREA_PX, T_LA_MM, T_RA_MM, T_LA_PX, T_RA_PX,
        T_L_MM, T_R_MM, T_COLS };
-static const char *const traj_names[T_COLS] = {
-    "time_s", "glottal_area_mm2", "glottal_area_px2", "left_area_mm2",
-    "right_area_mm2", "left_area_px2", "right_area_px2", "left_mm", "right_mm"};
+static const int traj_ids[T_COLS] = {
+    GLS_COLUMN_TIME_S, GLS_COLUMN_GLOTTAL_AREA_MM2, GLS_COLUMN_GLOTTAL_AREA_PX2,
+    GLS_COLUMN_LEFT_AREA_MM2, GLS_COLUMN_RIGHT_AREA_MM2, GLS_COLUMN_LEFT_AREA_PX2,
+    GLS_COLUMN_RIGHT_AREA_PX2, GLS_COLUMN_LEFT_MM, GLS_COLUMN_RIGHT_MM};
 
 static double *column_of(const gls_table *t, size_t c)
 {
@@ -154,9 +156,12 @@ static gls_status tension_figure(double t0_s, double t1_s, int *banded, int *con
                                  gls_diag *diag)
 {
     enum { NCOL = 10 };
-    static const char *const names[NCOL] = {
-        "time_s", "Q", "Q_right", "Q_lo", "Q_hi", "Q_right_lo", "Q_right_hi",
-        "q_asym", "q_asym_lo", "q_asym_hi"};
+    static const int ids[NCOL] = {
+        GLS_COLUMN_TIME_S, GLS_COLUMN_Q, GLS_COLUMN_Q_RIGHT, GLS_COLUMN_Q_LO,
+        GLS_COLUMN_Q_HI, GLS_COLUMN_Q_RIGHT_LO, GLS_COLUMN_Q_RIGHT_HI,
+        GLS_COLUMN_Q_ASYM, GLS_COLUMN_Q_ASYM_LO, GLS_COLUMN_Q_ASYM_HI};
+    const char *names[NCOL];
+    cli_column_names(ids, NCOL, names);
     int req[NCOL];
     for (size_t i = 0; i < NCOL; i++)
         req[i] = i == 0 ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
@@ -312,7 +317,7 @@ static void recording_facts(cells *c, const pipeline_input *in,
                  meta_or(t, "quality_segmented_fraction", "?"),
                  meta_or(t, "quality_midline_stability_deg", "?"),
                  meta_or(t, "quality_midline_stability_px", "?"),
-                 meta_or(t, "glottal_length_px", "?"),
+                 meta_or(t, gls_column_name(GLS_COLUMN_GLOTTAL_LENGTH_PX), "?"),
                  meta_or(t, "midline_angle_deg", "?"));
     }
     cell_add(c, "model fit");
@@ -365,7 +370,7 @@ static gls_status measures_table(cells *c, const cJSON *meas, gls_diag *diag)
 {
     const char *names[GLS_MEASURE_COUNT + 1];
     int req[GLS_MEASURE_COUNT + 1];
-    names[0] = "cycle";
+    names[0] = gls_column_name(GLS_COLUMN_CYCLE);
     req[0] = GLS_COL_REQUIRED;
     for (size_t m = 0; m < GLS_MEASURE_COUNT; m++) {
         names[m + 1] = gls_measures_name((gls_measure)m);
@@ -404,9 +409,10 @@ static gls_status measures_table(cells *c, const cJSON *meas, gls_diag *diag)
 static void whole_measures(const cJSON *meas, char *buf, size_t cap)
 {
     const cJSON *rec = cJSON_GetObjectItemCaseSensitive(meas, "recording");
-    static const char *const whole[] = {"jitter_percent", "shimmer_percent",
-                                        "f0_mean_hz", "f0_sd_hz", "f0_min_hz",
-                                        "f0_max_hz"};
+    const char *const whole[] = {gls_measures_name(GLS_MEASURE_JITTER_PERCENT),
+                                 gls_measures_name(GLS_MEASURE_SHIMMER_PERCENT),
+                                 "f0_mean_hz", "f0_sd_hz", "f0_min_hz",
+                                 "f0_max_hz"};
     size_t len = (size_t)snprintf(buf, cap, "The whole recording:");
     for (size_t i = 0; i < sizeof whole / sizeof whole[0] && len < cap; i++) {
         const double v = json_number(rec, whole[i]);
@@ -502,6 +508,8 @@ int report_write(const pipeline_input *in, const char *abs, const char *traj,
     for (size_t i = 0; i < T_COLS; i++)
         req[i] = i == T_TIME ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
     gls_table *t = NULL;
+    const char *traj_names[T_COLS];
+    cli_column_names(traj_ids, T_COLS, traj_names);
     gls_status st = gls_table_read(traj, traj_names, req, T_COLS, &t, &diag);
     if (st == GLS_OK && t->rows < 2) {
         gls_diag_set(&diag, "%s: fewer than two samples", traj);

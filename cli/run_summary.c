@@ -151,9 +151,9 @@ static void results(const char *dir, row *r)
     cJSON_Delete(inv);
     snprintf(path, sizeof path, "%s/measures.json", dir);
     cJSON *m = report_read_json(path);
-    number(r->cell[14], json_number(m, "open_quotient"), "%.4f");
-    number(r->cell[15], json_number(m, "amplitude_symmetry_index"), "%.4f");
-    number(r->cell[16], json_number(m, "phase_asymmetry_index"), "%.4f");
+    number(r->cell[14], json_number(m, gls_column_name(GLS_COLUMN_OPEN_QUOTIENT)), "%.4f");
+    number(r->cell[15], json_number(m, gls_column_name(GLS_COLUMN_AMPLITUDE_SYMMETRY_INDEX)), "%.4f");
+    number(r->cell[16], json_number(m, gls_column_name(GLS_COLUMN_PHASE_ASYMMETRY_INDEX)), "%.4f");
     cJSON_Delete(m);
 }
 

@@ -20,7 +20,7 @@ extern "C" {
 
 typedef enum {
     /* Trajectories: time and the two sides, in mm or (extract without a
-     * calibration) in px. */
+     * calibration) in px; the four side columns' ids are consecutive. */
     GLS_COLUMN_TIME_S = 0,           /* time_s */
     GLS_COLUMN_LEFT_MM,              /* left_mm */
     GLS_COLUMN_RIGHT_MM,             /* right_mm */

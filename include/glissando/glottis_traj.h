@@ -65,11 +65,11 @@ gls_glottis_traj_options gls_glottis_traj_default_options(void);
 #define GLS_GLOTTIS_TRAJ_MAX_COLUMNS 7
 
 /* A measurement as a trajectory. traj holds the times (s), the sides (m)
- * with a calibration (both NULL in pixels: they are then the first two
- * extra columns) and the metadata in file order; columns the other
- * columns (names from glissando/columns.h, values in the file's unit,
- * mm or px, and their printf format). Everything is owned by the
- * struct: free it with gls_glottis_traj_free. */
+ * with a calibration (both NULL in pixels) and the metadata in file
+ * order; columns every column after time_s, the sides first (names from
+ * glissando/columns.h, values in the file's unit, mm or px, and their
+ * printf format). Everything is owned by the struct: free it with
+ * gls_glottis_traj_free. */
 typedef struct {
     gls_traj *traj;
     size_t ncolumns;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/columns.h"
 #include "glissando/pvg.h"
 
 gls_status gls_pvg_alloc(gls_pvg **out, size_t frames, size_t positions,
@@ -63,7 +64,7 @@ gls_status gls_pvg_write_csv(const gls_pvg *p, const char *unit, FILE *fp)
                 "# unit=%s\n# position 0 = anterior end, %zu = posterior "
                 "end, equally spaced\n",
             p->frames, P, p->fs_hz, unit, P - 1);
-    fputs("time_s", fp);
+    fputs(gls_column_name(GLS_COLUMN_TIME_S), fp);
     for (int s = 0; s < 2; s++)
         for (size_t j = 0; j < P; j++)
             fprintf(fp, ",%s_%zu", s ? "right" : "left", j);

@@ -234,8 +234,7 @@ gls_status gls_glottis_to_traj(const gls_glottis *g, const gls_clip *c,
         return bad(diag, "the frames are not those measured");
 
     gls_glottis_traj *x = calloc(1, sizeof *x);
-    const size_t ncol = mm ? NCOL - 2 : NCOL;
-    double *values = calloc(ncol * s.n, sizeof *values);
+    double *values = calloc(NCOL * s.n, sizeof *values);
     gls_status st = x && values ? GLS_OK : GLS_ENOMEM;
     /* In pixels the sides are extra columns: the trajectory has none (its
      * one block still holds the times). */
@@ -265,14 +264,12 @@ gls_status gls_glottis_to_traj(const gls_glottis *g, const gls_clip *c,
         t->t_s[k] = (double)(k + o->frame_offset) / o->fs_hz;
     for (size_t j = 0; j < NCOL; j++) {
         const double scale = col[j].power == 2 ? f * f : f;
-        if (mm && j < 2) { /* the sides, in m */
-            for (size_t k = 0; k < s.n; k++)
-                t->side_m[j][k] = src[j][k] * scale * 1e-3;
-            continue;
-        }
         double *v = values + x->ncolumns * s.n;
         for (size_t k = 0; k < s.n; k++)
             v[k] = src[j][k] * scale;
+        if (mm && j < 2) /* the sides, also in m */
+            for (size_t k = 0; k < s.n; k++)
+                t->side_m[j][k] = v[k] * 1e-3;
         x->columns[x->ncolumns++] =
             (gls_traj_column){gls_column_name(mm ? col[j].mm : col[j].px), v,
                               "%.6f"};
@@ -323,8 +320,10 @@ gls_status gls_glottis_traj_write(const char *path, const gls_glottis_traj *x,
         gls_traj view = *t;
         view.nmeta = 0;
         view.meta_key = view.meta_value = NULL;
-        st = gls_traj_write_columns(path, &view, lines, nl, x->columns,
-                                    x->ncolumns, diag);
+        /* With a calibration the sides are the trajectory's own. */
+        const size_t skip = t->side_m[0] ? 2 : 0;
+        st = gls_traj_write_columns(path, &view, lines, nl, x->columns + skip,
+                                    x->ncolumns - skip, diag);
     } else {
         gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory");

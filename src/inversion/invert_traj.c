@@ -1,5 +1,6 @@
 /* Inverting a trajectory as read (see glissando/invert_traj.h): the side,
  * the analyzer, gls_invert. */
+#include "glissando/columns.h"
 #include "glissando/invert_traj.h"
 
 #include <math.h>
@@ -547,9 +548,12 @@ static double stated_tissue(const gls_traj *t)
     const struct {
         const char *key;
         double standard;
-    } keys[] = {{"m1_g", 1e3 * p.m1_kg},           {"m2_g", 1e3 * p.m2_kg},
-                {"k1_N_per_m", p.k1_n_per_m},      {"k2_N_per_m", p.k2_n_per_m},
-                {"kc_N_per_m", p.kc_n_per_m},      {"r_kg_per_s", p.r1_kg_per_s}};
+    } keys[] = {{gls_column_name(GLS_COLUMN_M1_G), 1e3 * p.m1_kg},
+                {gls_column_name(GLS_COLUMN_M2_G), 1e3 * p.m2_kg},
+                {gls_column_name(GLS_COLUMN_K1_N_PER_M), p.k1_n_per_m},
+                {gls_column_name(GLS_COLUMN_K2_N_PER_M), p.k2_n_per_m},
+                {gls_column_name(GLS_COLUMN_KC_N_PER_M), p.kc_n_per_m},
+                {"r_kg_per_s", p.r1_kg_per_s}};
     double f = NAN;
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         const char *v = gls_traj_meta(t, keys[i].key);

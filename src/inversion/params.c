@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/columns.h"
 #include "glissando/model.h"
 #include "glissando/output.h"
 
@@ -14,48 +15,48 @@
 typedef enum { UNIT_SI, UNIT_MILLI, UNIT_CMH2O, UNIT_MM2 } unit;
 
 static const struct {
-    const char *name;
+    gls_column_id id;   /* its name: gls_column_name */
     const char *format; /* printf of the file's number */
     unit u;
 } columns[GLS_PARAMS_COLUMNS] = {
-    [GLS_PARAMS_TIME] = {"time_s", "%.6f", UNIT_SI},
-    [GLS_PARAMS_F0_EXP] = {"f0_exp_hz", "%.4f", UNIT_SI},
-    [GLS_PARAMS_F0_MODEL] = {"f0_model_hz", "%.4f", UNIT_SI},
-    [GLS_PARAMS_ENV_EXP] = {"env_exp_mm", "%.5f", UNIT_MILLI},
-    [GLS_PARAMS_ENV_MODEL] = {"env_model_mm", "%.5f", UNIT_MILLI},
-    [GLS_PARAMS_Q] = {"Q", "%.6f", UNIT_SI},
-    [GLS_PARAMS_PS] = {"ps_cmH2O", "%.5f", UNIT_CMH2O},
-    [GLS_PARAMS_PS_MEAN] = {"ps_mean_cmH2O", "%.5f", UNIT_CMH2O},
-    [GLS_PARAMS_M1] = {"m1_g", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_M2] = {"m2_g", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_K1] = {"k1_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_K2] = {"k2_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_KC] = {"kc_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_Q_RIGHT] = {"Q_right", "%.6f", UNIT_SI},
-    [GLS_PARAMS_Q_ASYM] = {"q_asym", "%.6f", UNIT_SI},
-    [GLS_PARAMS_M1_RIGHT] = {"m1_right_g", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_M2_RIGHT] = {"m2_right_g", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_K1_RIGHT] = {"k1_right_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_K2_RIGHT] = {"k2_right_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_KC_RIGHT] = {"kc_right_N_per_m", "%.4f", UNIT_SI},
-    [GLS_PARAMS_A0] = {"a0_mm2", "%.5f", UNIT_MM2},
-    [GLS_PARAMS_XI0] = {"xi0_mm", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_A02] = {"a02_mm2", "%.5f", UNIT_MM2},
-    [GLS_PARAMS_XI02] = {"xi02_mm", "%.6f", UNIT_MILLI},
-    [GLS_PARAMS_Q_LO] = {"Q_lo", "%.6f", UNIT_SI},
-    [GLS_PARAMS_Q_HI] = {"Q_hi", "%.6f", UNIT_SI},
-    [GLS_PARAMS_PS_LO] = {"ps_lo_cmH2O", "%.5f", UNIT_CMH2O},
-    [GLS_PARAMS_PS_HI] = {"ps_hi_cmH2O", "%.5f", UNIT_CMH2O},
-    [GLS_PARAMS_Q_ASYM_LO] = {"q_asym_lo", "%.6f", UNIT_SI},
-    [GLS_PARAMS_Q_ASYM_HI] = {"q_asym_hi", "%.6f", UNIT_SI},
-    [GLS_PARAMS_Q_RIGHT_LO] = {"Q_right_lo", "%.6f", UNIT_SI},
-    [GLS_PARAMS_Q_RIGHT_HI] = {"Q_right_hi", "%.6f", UNIT_SI},
-    [GLS_PARAMS_PS_REL] = {"ps_rel", "%.5f", UNIT_SI},
-    [GLS_PARAMS_PS_REL_LO] = {"ps_rel_lo", "%.5f", UNIT_SI},
-    [GLS_PARAMS_PS_REL_HI] = {"ps_rel_hi", "%.5f", UNIT_SI},
-    [GLS_PARAMS_PS_MODEL] = {"ps_model_cmH2O", "%.5f", UNIT_CMH2O},
-    [GLS_PARAMS_PS_SCALE] = {"ps_scale", "%.5f", UNIT_SI},
-    [GLS_PARAMS_LENGTH] = {"glottal_length_mm", "%.4f", UNIT_MILLI},
+    [GLS_PARAMS_TIME] = {GLS_COLUMN_TIME_S, "%.6f", UNIT_SI},
+    [GLS_PARAMS_F0_EXP] = {GLS_COLUMN_F0_EXP_HZ, "%.4f", UNIT_SI},
+    [GLS_PARAMS_F0_MODEL] = {GLS_COLUMN_F0_MODEL_HZ, "%.4f", UNIT_SI},
+    [GLS_PARAMS_ENV_EXP] = {GLS_COLUMN_ENV_EXP_MM, "%.5f", UNIT_MILLI},
+    [GLS_PARAMS_ENV_MODEL] = {GLS_COLUMN_ENV_MODEL_MM, "%.5f", UNIT_MILLI},
+    [GLS_PARAMS_Q] = {GLS_COLUMN_Q, "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS] = {GLS_COLUMN_PS_CMH2O, "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_MEAN] = {GLS_COLUMN_PS_MEAN_CMH2O, "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_M1] = {GLS_COLUMN_M1_G, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_M2] = {GLS_COLUMN_M2_G, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_K1] = {GLS_COLUMN_K1_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_K2] = {GLS_COLUMN_K2_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_KC] = {GLS_COLUMN_KC_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT] = {GLS_COLUMN_Q_RIGHT, "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_ASYM] = {GLS_COLUMN_Q_ASYM, "%.6f", UNIT_SI},
+    [GLS_PARAMS_M1_RIGHT] = {GLS_COLUMN_M1_RIGHT_G, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_M2_RIGHT] = {GLS_COLUMN_M2_RIGHT_G, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_K1_RIGHT] = {GLS_COLUMN_K1_RIGHT_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_K2_RIGHT] = {GLS_COLUMN_K2_RIGHT_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_KC_RIGHT] = {GLS_COLUMN_KC_RIGHT_N_PER_M, "%.4f", UNIT_SI},
+    [GLS_PARAMS_A0] = {GLS_COLUMN_A0_MM2, "%.5f", UNIT_MM2},
+    [GLS_PARAMS_XI0] = {GLS_COLUMN_XI0_MM, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_A02] = {GLS_COLUMN_A02_MM2, "%.5f", UNIT_MM2},
+    [GLS_PARAMS_XI02] = {GLS_COLUMN_XI02_MM, "%.6f", UNIT_MILLI},
+    [GLS_PARAMS_Q_LO] = {GLS_COLUMN_Q_LO, "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_HI] = {GLS_COLUMN_Q_HI, "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS_LO] = {GLS_COLUMN_PS_LO_CMH2O, "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_HI] = {GLS_COLUMN_PS_HI_CMH2O, "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_Q_ASYM_LO] = {GLS_COLUMN_Q_ASYM_LO, "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_ASYM_HI] = {GLS_COLUMN_Q_ASYM_HI, "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT_LO] = {GLS_COLUMN_Q_RIGHT_LO, "%.6f", UNIT_SI},
+    [GLS_PARAMS_Q_RIGHT_HI] = {GLS_COLUMN_Q_RIGHT_HI, "%.6f", UNIT_SI},
+    [GLS_PARAMS_PS_REL] = {GLS_COLUMN_PS_REL, "%.5f", UNIT_SI},
+    [GLS_PARAMS_PS_REL_LO] = {GLS_COLUMN_PS_REL_LO, "%.5f", UNIT_SI},
+    [GLS_PARAMS_PS_REL_HI] = {GLS_COLUMN_PS_REL_HI, "%.5f", UNIT_SI},
+    [GLS_PARAMS_PS_MODEL] = {GLS_COLUMN_PS_MODEL_CMH2O, "%.5f", UNIT_CMH2O},
+    [GLS_PARAMS_PS_SCALE] = {GLS_COLUMN_PS_SCALE, "%.5f", UNIT_SI},
+    [GLS_PARAMS_LENGTH] = {GLS_COLUMN_GLOTTAL_LENGTH_MM, "%.4f", UNIT_MILLI},
 };
 
 /* The columns written for a one-sided fit come first; the right side's
@@ -81,7 +82,7 @@ static const struct {
 
 const char *gls_params_column_name(gls_params_column c)
 {
-    return (unsigned)c < GLS_PARAMS_COLUMNS ? columns[c].name : NULL;
+    return (unsigned)c < GLS_PARAMS_COLUMNS ? gls_column_name(columns[c].id) : NULL;
 }
 
 static double to_file(unit u, double si)
@@ -362,8 +363,8 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         if (gls_params_column_present(r, (gls_params_column)c))
             cols[ncols++] = c;
     for (int i = 0; i < ncols; i++)
-        fprintf(fp, "%s,", columns[cols[i]].name);
-    fputs("flags\n", fp);
+        fprintf(fp, "%s,", gls_column_name(columns[cols[i]].id));
+    fprintf(fp, "%s\n", gls_column_name(GLS_COLUMN_FLAGS));
     for (size_t k = 0; k < r->nframes; k++) {
         for (int i = 0; i < ncols; i++) {
             const int c = cols[i];
@@ -419,7 +420,7 @@ gls_status gls_params_read(const char *path, gls_params **out,
     const char *names[GLS_PARAMS_COLUMNS];
     int required[GLS_PARAMS_COLUMNS];
     for (int c = 0; c < GLS_PARAMS_COLUMNS; c++) {
-        names[c] = columns[c].name;
+        names[c] = gls_column_name(columns[c].id);
         /* Files glissando writes say "nan" where a frame has no value. */
         required[c] = c == GLS_PARAMS_TIME ? GLS_COL_REQUIRED
                                            : GLS_COL_OPTIONAL_NAN;
@@ -428,7 +429,7 @@ gls_status gls_params_read(const char *path, gls_params **out,
     if (!p)
         return GLS_ENOMEM;
     /* flags is text; a name near a column's but not one is a slip. */
-    static const char *const known[] = {"flags", NULL};
+    const char *const known[] = {gls_column_name(GLS_COLUMN_FLAGS), NULL};
     gls_status st = gls_table_read_known(path, names, required,
                                          GLS_PARAMS_COLUMNS, known,
                                          &p->table, diag);

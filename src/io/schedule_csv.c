@@ -4,13 +4,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/columns.h"
 #include "glissando/model.h"
 #include "glissando/table.h"
 
 gls_status gls_schedule_csv_read(const char *path, gls_schedule **out,
                                  gls_diag *diag)
 {
-    static const char *const names[] = {"time_s", "Q", "ps_cmH2O", "q_asym"};
+    const char *const names[] = {
+        gls_column_name(GLS_COLUMN_TIME_S), gls_column_name(GLS_COLUMN_Q),
+        gls_column_name(GLS_COLUMN_PS_CMH2O), gls_column_name(GLS_COLUMN_Q_ASYM)};
     static const int required[] = {1, 1, 1, 0};
     gls_table *t = NULL;
     *out = NULL;
