@@ -54,6 +54,7 @@ gls_cli_test(test_cli_simulate)
 gls_test(test_table)
 gls_test(test_params)
 gls_test(test_traj)
+gls_test(test_formats)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
@@ -135,6 +136,8 @@ gls_cli_test(test_install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
 # The shared library exports what the headers declare, and only that.
 gls_cli_test(test_abi ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
              ${CMAKE_C_COMPILER} "${GLS_TEST_CFLAGS}")
+# Every column name of the CSV formats spelled once (tools/check_formats.sh).
+gls_cli_test(test_formats_names ${CMAKE_SOURCE_DIR})
 # Dependencies run one way, on the objects the build compiles.
 add_test(NAME test_layers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_layers.sh

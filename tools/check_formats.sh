@@ -5,9 +5,14 @@
 # tests (src/, cli/, python/glissando/). The program and the Python package
 # name a column by its id (gls_column_name); a second spelling is how a
 # format's two writers, or a writer and a reader, drift apart.
-# A few words are column names and also something else: axis labels and
-# schedule channels (Q, q_asym), a JSON key or metadata key (side,
-# ps_scale). Those uses are listed below, each with its file, and allowed.
+# A few words are column names and also something else: an option's
+# placeholder, axis labels and schedule channels (Q, q_asym), a metadata
+# or JSON key (side, ps_scale), and the batch summary of `run`
+# (cli/run_summary.c), a table of its own whose columns share names with
+# the measures and the parameters. Those uses are listed below, each with
+# its file, and allowed. The ctypes mirrors of the C structures
+# (python/glissando/_lib.py: ("field", type) pairs) name C fields, not
+# columns, and are not looked at.
 # Prints one line per name spelled elsewhere and a summary; exits 1 if any.
 # Usage: tools/check_formats.sh [SOURCE_DIR]
 set -u
@@ -17,15 +22,38 @@ table="$root/src/io/columns.c"
 
 # name file: the same word with another meaning there.
 allowed="
+Q cli/cmd_render.c
+Q cli/run_summary.c
 Q src/figures/record_figures.c
 Q src/figures/seed_figures.c
 Q src/model/schedule.c
 q_asym src/figures/record_figures.c
 q_asym src/model/schedule.c
-side src/inversion/summary.c
+side cli/cmd_plot.c
+side cli/report_pdf.c
+side python/glissando/__init__.py
 side src/inversion/params.c
+side src/inversion/summary.c
+ps_scale cli/cmd_plot.c
+ps_scale cli/ps_words.c
+ps_scale cli/run_summary.c
+ps_scale python/glissando/__init__.py
 ps_scale src/inversion/summary.c
+open_quotient cli/run_summary.c
+amplitude_symmetry_index cli/run_summary.c
+phase_asymmetry_index cli/run_summary.c
+ps_mean_cmH2O cli/run_summary.c
+ps_lo_cmH2O cli/run_summary.c
+ps_hi_cmH2O cli/run_summary.c
 "
+
+# The lines of file f that spell "$1" as a string, ctypes fields aside.
+spelled() { # NAME FILE
+  case "$2" in
+    *.py) grep -F "\"$1\"" "$2" | grep -Ev "\(\"$1\", *(c_[a-z]|DP|_P\(|POINTER|[A-Z][A-Za-z]+ *[,)*])" ;;
+    *) grep -F "\"$1\"" "$2" ;;
+  esac
+}
 
 names=$(sed -n 's/^ *X([A-Z0-9_]*, "\([^"]*\)").*/\1/p' "$table")
 count=$(printf '%s\n' "$names" | grep -c .)
@@ -39,8 +67,9 @@ fi
 cd "$root" || exit 2
 files=$(find src cli python/glissando -type f \( -name '*.c' -o -name '*.h' -o -name '*.py' \) | sort)
 for n in $names; do
-  where=$(grep -l -F "\"$n\"" $files 2>/dev/null | grep -v '^src/io/columns.c$')
-  for f in $where; do
+  for f in $files; do
+    [ "$f" = src/io/columns.c ] && continue
+    spelled "$n" "$f" >/dev/null || continue
     if printf '%s\n' "$allowed" | grep -qx "$n $f"; then
       continue
     fi

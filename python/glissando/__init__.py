@@ -24,6 +24,7 @@ import os
 import sys
 import warnings
 from collections.abc import Mapping
+from ctypes import pointer as ctypes_pointer
 from ctypes import (POINTER, byref, c_char_p, c_double, c_int, c_size_t,
                     c_void_p, cast, string_at, create_string_buffer)
 
@@ -72,6 +73,12 @@ PA_PER_CMH2O = 98.0665
 
 _EINVAL, _ERANGE, _EFORMAT, _ENODATA = -1, -3, -5, -8
 _SIDES = ("left", "right")
+_col = _lib.column
+# The columns by the library's names (glissando/columns.h): time, and per
+# side the distances in mm and in px.
+_TIME = _col(_lib.COLUMN_TIME_S)
+_SIDE_MM = (_col(_lib.COLUMN_LEFT_MM), _col(_lib.COLUMN_RIGHT_MM))
+_SIDE_PX = (_col(_lib.COLUMN_LEFT_PX), _col(_lib.COLUMN_RIGHT_PX))
 
 
 class Record(Mapping):
@@ -192,8 +199,8 @@ class _Traj:
         if _is_path(x):
             self.source = os.fsdecode(x)
             head = _header(x)
-            if (not any(s + "_mm" in head for s in _SIDES)
-                    and any(s + "_px" in head for s in _SIDES)):
+            if (not any(c in head for c in _SIDE_MM)
+                    and any(c in head for c in _SIDE_PX)):
                 _fail(_EFORMAT, "%s: %s" % (self.source, _PIXELS))
             _lib.check(lib.gls_traj_read(_b(x), byref(self.ptr), byref(d)), d)
             return
@@ -202,17 +209,18 @@ class _Traj:
                   "time_s and left_mm and/or right_mm, not %s"
                   % type(x).__name__)
         meta = dict(getattr(x, "meta", {}) or {})
-        sides = [s for s in _SIDES if s + "_mm" in x]
-        if not sides and any(s + "_px" in x for s in _SIDES):
+        mm = dict(zip(_SIDES, _SIDE_MM))
+        sides = [s for s in _SIDES if mm[s] in x]
+        if not sides and any(c in x for c in _SIDE_PX):
             _fail(_EFORMAT, _PIXELS)
         if not sides:
-            _fail(_EINVAL, "no left_mm or right_mm: at least one side's "
-                  "distance (mm) is needed")
-        side = {s: _vector(x[s + "_mm"], s + "_mm") for s in sides}
+            _fail(_EINVAL, "no %s or %s: at least one side's distance (mm) "
+                  "is needed" % _SIDE_MM)
+        side = {s: _vector(x[mm[s]], mm[s]) for s in sides}
         n = len(side[sides[0]])
-        t = _vector(x["time_s"], "time_s", n) if "time_s" in x else None
+        t = _vector(x[_TIME], _TIME, n) if _TIME in x else None
         for s in sides:
-            _vector(side[s], s + "_mm", n)
+            _vector(side[s], mm[s], n)
         fs = meta.get("fs_hz")
         if n < 2:
             fs = 1.0  # gls_traj_check says what is wrong
@@ -303,12 +311,13 @@ def _schedule(schedule, duration, q, ps, q_asym, ramp):
         _lib.check(lib.gls_schedule_csv_read(_b(schedule), byref(s),
                                              byref(d)), d)
     else:
-        t = _vector(schedule["time_s"], "schedule time_s")
-        qq = _vector(schedule["Q"], "schedule Q", len(t))
-        pp = _vector(schedule["ps_cmH2O"], "schedule ps_cmH2O",
-                     len(t)) * PA_PER_CMH2O
-        qa = (_vector(schedule["q_asym"], "schedule q_asym", len(t))
-              if "q_asym" in schedule else None)
+        t = _vector(schedule[_TIME], "schedule " + _TIME)
+        cq, cps, cqa = (_col(c) for c in (_lib.COLUMN_Q, _lib.COLUMN_PS_CMH2O,
+                                          _lib.COLUMN_Q_ASYM))
+        qq = _vector(schedule[cq], "schedule " + cq, len(t))
+        pp = _vector(schedule[cps], "schedule " + cps, len(t)) * PA_PER_CMH2O
+        qa = (_vector(schedule[cqa], "schedule " + cqa, len(t))
+              if cqa in schedule else None)
         _lib.check(lib.gls_schedule_alloc_knots(
             byref(s), len(t), _ptr(t), _ptr(qq), _ptr(pp),
             _ptr(qa) if qa is not None else None, byref(d)), d)
@@ -379,7 +388,7 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
         obs = c_int()
         if lib.gls_observable_parse(_b(observable), byref(obs)) != 0:
             _fail(_EINVAL, "observable '%s': give gap or lower" % observable)
-        cols = {"time_s": _copy(r.t_s, n)}
+        cols = {_TIME: _copy(r.t_s, n)}
         for i, side in enumerate(_SIDES):
             mm = _copy(r.edge_m[i], n) * 1e3
             if obs.value == 1:  # GLS_OBSERVABLE_GAP
@@ -387,17 +396,12 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
             # The camera: what `glissando simulate` does (seed 2 seed + side).
             _lib.check(lib.gls_camera_apply(_ptr(mm), n, float(noise),
                                             float(quant), 2 * int(seed) + i))
-            cols[side + "_mm"] = mm
-        for i, side in enumerate(_SIDES):
-            cols[side + "_lower_mm"] = _copy(r.edge_m[i], n) * 1e3
-        for i, side in enumerate(_SIDES):
-            cols[side + "_upper_mm"] = _copy(r.edge2_m[i], n) * 1e3
-        cols["area1_mm2"] = _copy(r.a1_m2, n) * 1e6
-        cols["area2_mm2"] = _copy(r.a2_m2, n) * 1e6
-        cols["glottal_area_mm2"] = np.maximum(0.0, _copy(r.amin_m2, n)) * 1e6
-        cols["flow_ml_per_s"] = _copy(r.flow_m3_per_s, n) * 1e6
-        cols["Q"] = _copy(r.q, n)
-        cols["ps_cmH2O"] = _copy(r.ps_pa, n) / PA_PER_CMH2O
+            cols[_SIDE_MM[i]] = mm
+        # The file's other columns, named and computed by the library.
+        for i in range(lib.gls_simulate_csv_columns()):
+            v = np.empty(n)
+            _lib.check(lib.gls_simulate_csv_column_values(out, i, _ptr(v)))
+            cols[_s(lib.gls_simulate_csv_column_name(i))] = v
         meta = {"fs_hz": r.fs_hz, "rate_hz": stats.rate_hz,
                 "step_s": stats.step_s,
                 "steps_per_sample": stats.steps_per_sample,
@@ -413,18 +417,20 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
                 % (", rounded to --quant" if quant > 0 else ""),
                 # The tissue simulated, as `glissando simulate` states it:
                 # invert takes its scale from these (Ps in two parts).
-                "m1_g": "%.6g" % (1e3 * p.m1_kg), "m2_g": "%.6g" % (1e3 * p.m2_kg),
-                "k1_N_per_m": "%.6g" % p.k1_n_per_m,
-                "k2_N_per_m": "%.6g" % p.k2_n_per_m,
-                "kc_N_per_m": "%.6g" % p.kc_n_per_m,
+                _col(_lib.COLUMN_M1_G): "%.6g" % (1e3 * p.m1_kg),
+                _col(_lib.COLUMN_M2_G): "%.6g" % (1e3 * p.m2_kg),
+                _col(_lib.COLUMN_K1_N_PER_M): "%.6g" % p.k1_n_per_m,
+                _col(_lib.COLUMN_K2_N_PER_M): "%.6g" % p.k2_n_per_m,
+                _col(_lib.COLUMN_KC_N_PER_M): "%.6g" % p.kc_n_per_m,
                 "r_kg_per_s": "%.6g" % p.r1_kg_per_s,
                 "fps_source": "simulation (--fs)",
                 "left_side": "the model's left fold",
                 "segmentation": "none (a simulation: no video)"}
         if schedule is None:
-            meta.update(q="%.10g:%.10g" % _pair(q, "q"),
-                        ps_cmH2O="%.10g:%.10g" % _pair(ps, "ps"), ramp=ramp,
-                        q_asym=float(q_asym))
+            meta["q"] = "%.10g:%.10g" % _pair(q, "q")
+            meta[_col(_lib.COLUMN_PS_CMH2O)] = "%.10g:%.10g" % _pair(ps, "ps")
+            meta["ramp"] = ramp
+            meta[_col(_lib.COLUMN_Q_ASYM)] = float(q_asym)
         return Record(cols, meta)
     finally:
         lib.gls_simulate_output_free(out)
@@ -464,11 +470,15 @@ def analyze(x, window=None, hop=0.005, fmin=80.0, fmax=1000.0):
         try:
             used = lib.gls_signal_get_options(w)
             nf = lib.gls_signal_frames(w, n)
-            frames = {"time_s": np.array(
+            # The columns of the program's frames and cycles tables, by
+            # the library's names (and the cycles' voiced flag).
+            fn = [_s(lib.gls_signal_frames_column_name(i, 0)) for i in range(6)]
+            cn = [_s(lib.gls_signal_cycles_column_name(i, 0)) for i in range(6)]
+            cn.append(_col(_lib.COLUMN_VOICED))
+            frames = {fn[0]: np.array(
                 [t0 + lib.gls_signal_frame_time(w, k) for k in range(nf)])}
             voiced = np.zeros(nf, dtype=bool)
-            cyc = {k: [] for k in ("start_s", "end_s", "side", "f0_hz",
-                                   "peak_mm", "open_quotient", "voiced")}
+            cyc = {k: [] for k in cn}
             for i, side in enumerate(_SIDES):
                 x_mm = tr.side_mm(i)
                 f0 = env = np.full(nf, np.nan)
@@ -487,16 +497,13 @@ def analyze(x, window=None, hop=0.005, fmin=80.0, fmax=1000.0):
                         voiced |= np.ctypeslib.as_array(
                             tk.voiced, shape=(nf,)).astype(bool)
                     for c in cycles[i].contents.c[:cycles[i].contents.n]:
-                        cyc["start_s"].append(t0 + c.start_s)
-                        cyc["end_s"].append(t0 + c.end_s)
-                        cyc["side"].append(side)
-                        cyc["f0_hz"].append(c.f0_hz)
-                        cyc["peak_mm"].append(c.peak)
-                        cyc["open_quotient"].append(c.open_quotient)
-                        cyc["voiced"].append(bool(c.voiced))
-                frames["f0_%s_hz" % side] = f0
-                frames["env_%s_mm" % side] = env
-            frames["voiced"] = voiced
+                        for k, v in zip(cn, (t0 + c.start_s, t0 + c.end_s,
+                                             side, c.f0_hz, c.peak,
+                                             c.open_quotient, bool(c.voiced))):
+                            cyc[k].append(v)
+                frames[fn[1 + i]] = f0
+                frames[fn[3 + i]] = env
+            frames[fn[5]] = voiced
             meta = {"fs_hz": fs, "window_s": used.window_s,
                     "hop_s": used.hop_s, "fmin_hz": used.fmin_hz,
                     "fmax_hz": used.fmax_hz,
@@ -511,8 +518,8 @@ def analyze(x, window=None, hop=0.005, fmin=80.0, fmax=1000.0):
                     meta["phase_pairs"] = pairs.value
             out = Record(frames, meta)
             out.__dict__["cycles"] = Record(
-                {k: np.array(v, dtype=object if k == "side" else
-                             bool if k == "voiced" else float)
+                {k: np.array(v, dtype=object if k == cn[2] else
+                             bool if k == cn[6] else float)
                  for k, v in cyc.items()})
             return out
         finally:
@@ -726,19 +733,16 @@ def _result(res, side, method, source, carried):
         _lib.check(lib.gls_params_column_values(res, c, _ptr(buf)))
         cols[_s(lib.gls_params_column_name(c))] = buf.copy()
     text = create_string_buffer(128)
-    cols["flags"] = np.array([_s(lib.gls_params_flags_text(r.flags[k], text,
+    cols[_col(_lib.COLUMN_FLAGS)] = np.array([_s(lib.gls_params_flags_text(r.flags[k], text,
                                                            128))
                               for k in range(nf)], dtype=object)
     n, fs = r.n, r.fs_hz
-    t = np.arange(n) / fs
-    if r.two_sided:
-        fit = {"time_s": t, "exp_left_mm": _copy(r.exp_m, n) * 1e3,
-               "model_left_mm": _copy(r.fit_m, n) * 1e3,
-               "exp_right_mm": _copy(r.exp_right_m, n) * 1e3,
-               "model_right_mm": _copy(r.fit_right_m, n) * 1e3}
-    else:
-        fit = {"time_s": t, "exp_mm": _copy(r.exp_m, n) * 1e3,
-               "model_mm": _copy(r.fit_m, n) * 1e3}
+    # The fit CSV's columns, named and computed by the library.
+    fit = {}
+    for i in range(lib.gls_params_fit_columns(res)):
+        v = np.empty(n)
+        _lib.check(lib.gls_params_fit_column_values(res, i, _ptr(v)))
+        fit[_s(lib.gls_params_fit_column_name(res, i))] = v
     info, keep = _params_info(source, side, method, carried)
     p = lib.gls_params_summary_json(res, byref(info), None)
     if not p:
@@ -774,9 +778,16 @@ def write_params(path, result, source=None):
 # ---- extract -------------------------------------------------------------
 
 
+# The metadata keys extract()'s Record keeps, in its order.
+_EXTRACT_META = ("source", "fs_hz", "segmentation", "fps_source",
+                 "fps_container", "frames", "frame_width_px", "frame_height_px",
+                 "units", "mm_per_px", "mm_per_px_source", "left_side",
+                 "mm_per_px_rel_sd")
+
+
 def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
             swap_sides=False, drift_window=None, calibration="assumed",
-            mm_per_px_rel_sd=None, masks=None):
+            mm_per_px_rel_sd=None, masks=None, output=None):
     """Vocal-fold edge trajectories from a high-speed video (`glissando
     extract`): path is a video FFmpeg reads or an image-sequence pattern.
     masks: glottis masks made elsewhere (`extract --masks`: a mask video or
@@ -796,7 +807,9 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
     calibration: where mm_per_px came from, 'assumed' (default), 'estimated'
     or 'measured' (`extract --calibration`); mm_per_px_rel_sd: its relative
     uncertainty (None: the source's, 35, 15 or 3 %). invert carries both
-    into Ps's interval.
+    into Ps's interval. output: a path to write the trajectory CSV to, the
+    program's file (`glissando extract -o`) with all its metadata,
+    through the library's writer (atomically).
     """
     cal_names = ("assumed", "estimated", "measured")
     if calibration not in cal_names:
@@ -845,10 +858,11 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
             if not fps > 0:
                 _fail(_ENODATA, "%s: the container states no frame rate; "
                       "give fps" % name)
+        minfo = _lib.GlottisMasksInfo()
         if masks is not None:
             _lib.check(lib.gls_glottis_from_masks(
                 mclip, clip if path is not None else None, None, byref(go),
-                None, byref(g), byref(d)), d, os.fsdecode(masks))
+                byref(minfo), byref(g), byref(d)), d, os.fsdecode(masks))
         else:
             _lib.check(lib.gls_glottis_extract(clip, byref(go), byref(g),
                                                byref(d)), d, name)
@@ -857,38 +871,53 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
                   "video of the vocal folds (1000 fps or more; cameras often "
                   "store a nominal rate): the times assume it; give fps=HZ, "
                   "the camera's recording rate" % (name, fps))
-        s = lib.gls_glottis_get_series(g)
-        n = s.n
-        f = float(mm_per_px) if mm_per_px is not None else 1.0
-        u = "mm" if mm_per_px is not None else "px"
-        L, R = (s.right_px, s.left_px) if swap_sides else (s.left_px,
-                                                           s.right_px)
-        AL, AR = ((s.area_right_px2, s.area_left_px2) if swap_sides else
-                  (s.area_left_px2, s.area_right_px2))
-        cols = {"time_s": np.arange(n) / fps,
-                "left_" + u: _copy(L, n) * f, "right_" + u: _copy(R, n) * f,
-                "glottal_area_%s2" % u: _copy(s.area_px2, n) * f * f,
-                "left_area_%s2" % u: _copy(AL, n) * f * f,
-                "right_area_%s2" % u: _copy(AR, n) * f * f,
-                "glottal_length_" + u: _copy(s.length_px, n) * f,
-                "midline_offset_" + u: _copy(s.offset_px, n) * f}
-        meta = {"source": name, "fs_hz": float(fps),
-                "segmentation": ("external:" + os.fsdecode(masks)
-                                 if masks is not None else "glissando"),
-                "fps_source": fps_source, "fps_container": c.fps_container,
-                "frames": c.n, "frame_width_px": c.width,
-                "frame_height_px": c.height, "units": u,
-                "mm_per_px": ("%.10g" % mm_per_px if mm_per_px is not None
-                              else "none"),
-                "mm_per_px_source": calibration if mm_per_px is not None
-                else "none",
-                "left_side": ("image_right_larger_x (--swap-sides)"
-                              if swap_sides else "image_left_smaller_x")}
+        # The library's conversion: the columns and metadata the program
+        # writes (gls_glottis_to_traj), and its writer for output.
+        o = lib.gls_glottis_traj_default_options()
+        src_name = _b(name)
+        fps_src = _b(fps_source)
+        masks_name = _b(masks) if masks is not None else None
+        cal_name = _b(calibration)
+        o.fs_hz = float(fps)
+        o.fps_source = fps_src
         if mm_per_px is not None:
-            src = _CALIBRATIONS.index(calibration)
-            meta["mm_per_px_rel_sd"] = "%.4g" % (
+            o.mm_per_px = float(mm_per_px)
+            o.mm_per_px_source = cal_name
+            o.mm_per_px_rel_sd = (
                 mm_per_px_rel_sd if mm_per_px_rel_sd is not None
-                else lib.gls_calibration_default_rel_sd(src))
+                else lib.gls_calibration_default_rel_sd(
+                    _CALIBRATIONS.index(calibration)))
+        o.swap_sides = 1 if swap_sides else 0
+        o.source = src_name
+        if masks is not None:
+            o.masks = masks_name
+            o.masks_info = ctypes_pointer(minfo)
+        x = POINTER(_lib.GlottisTraj)()
+        _lib.check(lib.gls_glottis_to_traj(g, byref(c), byref(o), byref(x),
+                                           byref(d)), d, name)
+        try:
+            gt = x.contents
+            tr = gt.traj.contents
+            n = tr.n
+            cols = {_TIME: _copy(tr.t_s, n)}
+            for j in range(gt.ncolumns):
+                cols[_s(gt.columns[j].name)] = _copy(gt.columns[j].values, n)
+            file_meta = {_s(tr.meta_key[j]): _s(tr.meta_value[j])
+                         for j in range(tr.nmeta)}
+            if output is not None:
+                _lib.check(lib.gls_glottis_traj_write(_b(output), x,
+                                                      byref(d)), d)
+        finally:
+            lib.gls_glottis_traj_free(x)
+        # What the Record has always said of the recording (the file says
+        # more: extract(output=...)), in the file's words; numbers as such.
+        meta = {k: file_meta[k] for k in _EXTRACT_META if k in file_meta}
+        for k in ("fs_hz", "fps_container"):
+            meta[k] = float(meta[k])
+        for k in ("frames", "frame_width_px", "frame_height_px"):
+            meta[k] = int(meta[k])
+        if mm_per_px is None:  # the file says why; the Record, "none"
+            meta["mm_per_px"] = meta["mm_per_px"].split(" ")[0]
         return Record(cols, meta)
     finally:
         lib.gls_glottis_free(g)
@@ -898,13 +927,23 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
 
 # ---- measure -------------------------------------------------------------
 
-# The columns `glissando measure` looks for, in its order (cli/cmd_measure.c).
-_AREA_NAMES = ("glottal_area_mm2", "glottal_area_px2", "model_mm")
-_SIDE_NAMES = (("left_area_mm2", "right_area_mm2"),
-               ("left_area_px2", "right_area_px2"),
-               ("glottal_area_left_mm2", "glottal_area_right_mm2"),
-               ("glottal_area_left_px2", "glottal_area_right_px2"),
-               ("left_mm", "right_mm"), ("left_px", "right_px"))
+def _names(f, *args):
+    """The names f(0, ...), f(1, ...), ... until NULL: a list the library
+    holds."""
+    out, i = [], 0
+    while True:
+        name = f(i, *args)
+        if name is None:
+            return out
+        out.append(_s(name))
+        i += 1
+
+
+# The columns `glissando measure` looks for, in its order (the library's:
+# gls_measures_area_column, gls_measures_side_column).
+_AREA_NAMES = tuple(_names(lib.gls_measures_area_column))
+_SIDE_NAMES = tuple(zip(_names(lib.gls_measures_side_column, 0),
+                        _names(lib.gls_measures_side_column, 1)))
 
 
 def measure(x, column=None, level=0.05, fmin=80.0, fmax=1000.0):
@@ -924,13 +963,13 @@ def measure(x, column=None, level=0.05, fmin=80.0, fmax=1000.0):
     fmin, fmax: f0 range (Hz).
     """
     t = read_csv(x) if _is_path(x) else x
-    if "time_s" not in t:
-        _fail(_EINVAL, "no time_s column")
+    if _TIME not in t:
+        _fail(_EINVAL, "no %s column" % _TIME)
     name = column or next((a for a in _AREA_NAMES if a in t), None)
     if name is None or name not in t:
         _fail(_EINVAL, "no area column (%s; or give column)"
               % (column or ", ".join(_AREA_NAMES)))
-    time = _vector(t["time_s"], "time_s")
+    time = _vector(t[_TIME], _TIME)
     n = len(time)
     if n < 3 or not time[-1] > time[0]:
         _fail(_ENODATA, "fewer than 3 rows or time_s not increasing")
@@ -953,16 +992,17 @@ def measure(x, column=None, level=0.05, fmin=80.0, fmax=1000.0):
         r = res.contents
         names = [_s(lib.gls_measures_name(m)) for m in range(_lib.MEASURE_COUNT)]
         cyc = [r.cycle[i] for i in range(r.n)]
-        cols = {"cycle": np.arange(1, r.n + 1),
-                "t_start_s": np.array([time[0] + c.t_start_s for c in cyc]),
-                "t_end_s": np.array([time[0] + c.t_end_s for c in cyc])}
+        lead = _names(lib.gls_measures_csv_column_name)[:3]
+        cols = {lead[0]: np.arange(1, r.n + 1),
+                lead[1]: np.array([time[0] + c.t_start_s for c in cyc]),
+                lead[2]: np.array([time[0] + c.t_end_s for c in cyc])}
         for m, nm in enumerate(names):
             cols[nm] = np.array([c.value[m] for c in cyc], dtype=float)
         summary = {nm: r.median[m] for m, nm in enumerate(names)}
-        summary["recording"] = {
-            k: getattr(r, k) for k in ("jitter_percent", "shimmer_percent",
-                                       "f0_mean_hz", "f0_sd_hz", "f0_min_hz",
-                                       "f0_max_hz")}
+        whole = (names[_lib.MEASURE_JITTER_PERCENT],
+                 names[_lib.MEASURE_SHIMMER_PERCENT], "f0_mean_hz", "f0_sd_hz",
+                 "f0_min_hz", "f0_max_hz")
+        summary["recording"] = {k: getattr(r, k) for k in whole}
         summary["recording"]["cycles"] = r.n
         out = Record(cols, {"area_column": name, "fs_hz": fs,
                             "side_columns": ",".join(pair) if pair else ""})
@@ -975,7 +1015,7 @@ def measure(x, column=None, level=0.05, fmin=80.0, fmax=1000.0):
 # ---- files ---------------------------------------------------------------
 
 # Columns glissando writes as words, not numbers.
-_TEXT_COLUMNS = ("flags", "side")
+_TEXT_COLUMNS = (_col(_lib.COLUMN_FLAGS), _col(_lib.COLUMN_SIDE))
 
 
 def _header(path):
@@ -1029,11 +1069,11 @@ def read_trajectory(path):
     metadata. Other columns: read_csv."""
     with _Traj(path) as tr:
         t = tr.t
-        cols = {"time_s": _copy(t.t_s, t.n)}
-        for i, side in enumerate(_SIDES):
+        cols = {_TIME: _copy(t.t_s, t.n)}
+        for i in range(2):
             x = tr.side_mm(i)
             if x is not None:
-                cols[side + "_mm"] = x
+                cols[_SIDE_MM[i]] = x
         meta = tr.meta()
         meta["fs_hz"] = t.fs_hz
         return Record(cols, meta)
@@ -1047,7 +1087,7 @@ def write_trajectory(path, x, comments=()):
     the time to at least 9 decimals and distances to 1 nm."""
     with _Traj(x) as tr:
         n = tr.t.n
-        extra = [k for k in x if k not in ("time_s", "left_mm", "right_mm")]
+        extra = [k for k in x if k != _TIME and k not in _SIDE_MM]
         arrays = [_vector(x[k], k, n) for k in extra]
         cols = (_lib.TrajColumn * max(1, len(extra)))()
         for i, (k, a) in enumerate(zip(extra, arrays)):

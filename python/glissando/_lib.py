@@ -172,9 +172,10 @@ class SignalTrack(Structure):
 
 class SignalCycle(Structure):
     _c_name_ = "gls_signal_cycle"
-    _fields_ = [(n, c_double) for n in (
-        "start_s", "end_s", "f0_hz", "peak", "peak_s", "trough",
-        "open_quotient")] + [("voiced", c_int)]
+    _fields_ = [("start_s", c_double), ("end_s", c_double),
+                ("f0_hz", c_double), ("peak", c_double), ("peak_s", c_double),
+                ("trough", c_double), ("open_quotient", c_double),
+                ("voiced", c_int)]
 
 
 class SignalCycles(Structure):
@@ -361,12 +362,67 @@ class GlottisSeries(Structure):
                 ("area_right_px2", DP), ("length_px", DP), ("offset_px", DP)]
 
 
+class GlottisMasksInfo(Structure):
+    _c_name_ = "gls_glottis_masks_info"
+    _fields_ = [("threshold", c_uint), ("mask_width", c_size_t),
+                ("mask_height", c_size_t), ("scale", c_double),
+                ("empty_frames", c_size_t), ("multi_blob_frames", c_size_t),
+                ("dropped_frames", c_size_t), ("dropped_px", c_size_t),
+                ("grey_px", c_size_t), ("subpixel_rows", c_int)]
+
+
+class GlottisTrajOptions(Structure):
+    _c_name_ = "gls_glottis_traj_options"
+    _fields_ = [("fs_hz", c_double), ("fps_source", c_char_p),
+                ("mm_per_px", c_double), ("mm_per_px_source", c_char_p),
+                ("mm_per_px_rel_sd", c_double), ("swap_sides", c_int),
+                ("frame_offset", c_size_t), ("source", c_char_p),
+                ("masks", c_char_p), ("masks_info", POINTER(GlottisMasksInfo)),
+                ("agreement", c_void_p)]
+
+
+GLOTTIS_TRAJ_MAX_COLUMNS = 7  # GLS_GLOTTIS_TRAJ_MAX_COLUMNS (glottis_traj.h)
+
+
+class GlottisTraj(Structure):
+    _c_name_ = "gls_glottis_traj"
+    _fields_ = [("traj", POINTER(Traj)), ("ncolumns", c_size_t),
+                ("columns", TrajColumn * GLOTTIS_TRAJ_MAX_COLUMNS),
+                ("values", DP)]
+
+
+# The column ids the package names columns by (gls_column_id,
+# glissando/columns.h): their names come from the library (column()).
+COLUMN_TIME_S = 0
+COLUMN_LEFT_MM = 1
+COLUMN_RIGHT_MM = 2
+COLUMN_LEFT_PX = 3
+COLUMN_RIGHT_PX = 4
+COLUMN_VOICED = 41
+COLUMN_SIDE = 44
+COLUMN_M1_G = 68
+COLUMN_M2_G = 69
+COLUMN_K1_N_PER_M = 70
+COLUMN_K2_N_PER_M = 71
+COLUMN_KC_N_PER_M = 72
+COLUMN_FLAGS = 96
+COLUMN_Q = 26
+COLUMN_PS_CMH2O = 27
+COLUMN_Q_ASYM = 28
+COLUMN_A0_MM2 = 79
+COLUMN_A02_MM2 = 81
+COLUMN_COUNT = 97  # GLS_COLUMN_COUNT
+MEASURE_JITTER_PERCENT = 10  # GLS_MEASURE_JITTER_PERCENT (measures.h)
+MEASURE_SHIMMER_PERCENT = 11  # GLS_MEASURE_SHIMMER_PERCENT
+
+
 STRUCTURES = [ModelParams, Rk4Stats, SimulateOptions, SimulateOutput,
               SimulateStats, SignalOptions, SignalTrack, SignalCycle,
               SignalCycles, Traj, TrajColumn, Table, InvertFastOptions,
               InvertPaperOptions, PsScaleOptions, InvertOptions, InvertResult, ParamsInfo,
               Params, MeasuresOptions, MeasuresCycle, MeasuresResult, Clip,
-              GlottisOptions, GlottisSeries, Diag]
+              GlottisOptions, GlottisSeries, GlottisMasksInfo,
+              GlottisTrajOptions, GlottisTraj, Diag]
 
 # ---- prototypes ----------------------------------------------------------
 
@@ -433,6 +489,22 @@ PROTOTYPES = [
      [c_void_p, DP, c_size_t, _P(SignalTrack), _P(SignalCycles), _DIAG]),
     ("gls_signal_phase_difference", _STATUS,
      [_P(SignalCycles), _P(SignalCycles), DP, DP, _P(c_size_t)]),
+    # column names and the formats' columns
+    ("gls_column_name", c_char_p, [c_int]),
+    ("gls_column_find", c_int, [c_char_p]),
+    ("gls_simulate_csv_columns", c_size_t, []),
+    ("gls_simulate_csv_column_name", c_char_p, [c_size_t]),
+    ("gls_simulate_csv_column_values", _STATUS,
+     [_P(SimulateOutput), c_size_t, DP]),
+    ("gls_signal_frames_column_name", c_char_p, [c_size_t, c_int]),
+    ("gls_signal_cycles_column_name", c_char_p, [c_size_t, c_int]),
+    ("gls_measures_area_column", c_char_p, [c_size_t]),
+    ("gls_measures_side_column", c_char_p, [c_size_t, c_int]),
+    ("gls_measures_csv_column_name", c_char_p, [c_size_t]),
+    ("gls_params_fit_columns", c_size_t, [_P(InvertResult)]),
+    ("gls_params_fit_column_name", c_char_p, [_P(InvertResult), c_size_t]),
+    ("gls_params_fit_column_values", _STATUS,
+     [_P(InvertResult), c_size_t, DP]),
     # trajectories and tables
     ("gls_traj_alloc", _STATUS, [_P(_P(Traj)), c_size_t, c_double, c_int,
                                  c_int]),
@@ -496,6 +568,12 @@ PROTOTYPES = [
      [_P(Clip), _P(Clip), c_void_p, _P(GlottisOptions), c_void_p,
       _P(c_void_p), _DIAG]),
     ("gls_glottis_get_series", GlottisSeries, [c_void_p]),
+    ("gls_glottis_traj_default_options", GlottisTrajOptions, []),
+    ("gls_glottis_to_traj", _STATUS,
+     [c_void_p, _P(Clip), _P(GlottisTrajOptions), _P(_P(GlottisTraj)),
+      _DIAG]),
+    ("gls_glottis_traj_write", _STATUS, [c_char_p, _P(GlottisTraj), _DIAG]),
+    ("gls_glottis_traj_free", None, [_P(GlottisTraj)]),
     ("gls_glottis_free", None, [c_void_p]),
 ]
 for _name, _res, _args in PROTOTYPES:
@@ -515,3 +593,11 @@ for _k in (c_char_p * 8).in_dll(lib, "gls_traj_carried_keys"):
     if _k is None:
         break
     CARRIED_KEYS.append(_k.decode())
+
+
+def column(c):
+    """The name of column id c (COLUMN_*): the library's spelling."""
+    name = lib.gls_column_name(c)
+    if name is None:
+        raise ValueError("no column id %d" % c)
+    return name.decode()

@@ -59,3 +59,32 @@ def test_constants_match_the_library():
     assert glissando.PA_PER_CMH2O == 98.0665
     assert L.CARRIED_KEYS == ["mm_per_px", "mm_per_px_source", "fps_source",
                               "left_side", "segmentation"]
+
+
+def test_column_ids_match_the_header(tmp_path):
+    """The package names columns by their ids (COLUMN_*, MEASURE_*): each
+    is the C enum's value, and the library names it."""
+    cc = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+    if not cc:
+        pytest.skip("no C compiler")
+    consts = sorted(k for k in dir(L) if k.startswith(("COLUMN_", "MEASURE_"))
+                    and k != "MEASURE_COUNT")
+    include = os.path.join(SOURCE, "include")
+    lines = ["#include <stdio.h>", "#include <glissando/glissando.h>",
+             "int main(void) {"]
+    lines += ['printf("%s %%d\\n", (int)GLS_%s);' % (k, k) for k in consts]
+    lines.append("return 0; }")
+    src = tmp_path / "ids.c"
+    src.write_text("\n".join(lines) + "\n")
+    exe = tmp_path / "ids"
+    subprocess.run([cc, "-std=c11", "-I", include, "-o", str(exe), str(src)],
+                   check=True, capture_output=True)
+    got = dict(l.split() for l in subprocess.run(
+        [str(exe)], check=True, capture_output=True, text=True).stdout.split("\n") if l)
+    wrong = ["%s: C %s, Python %d" % (k, got[k], getattr(L, k))
+             for k in consts if int(got[k]) != getattr(L, k)]
+    assert not wrong, "\n".join(wrong)
+    assert L.column(L.COLUMN_TIME_S) == "time_s"
+    assert L.column(L.COLUMN_LEFT_PX) == "left_px"
+    assert L.lib.gls_column_name(L.COLUMN_COUNT) is None
+

@@ -263,10 +263,10 @@ gls_status gls_glottis_to_traj(const gls_glottis *g, const gls_clip *c,
     for (size_t k = 0; k < s.n; k++)
         t->t_s[k] = (double)(k + o->frame_offset) / o->fs_hz;
     for (size_t j = 0; j < NCOL; j++) {
-        const double scale = col[j].power == 2 ? f * f : f;
         double *v = values + x->ncolumns * s.n;
+        /* x f f, not x (f f): the numbers extract has always written. */
         for (size_t k = 0; k < s.n; k++)
-            v[k] = src[j][k] * scale;
+            v[k] = col[j].power == 2 ? src[j][k] * f * f : src[j][k] * f;
         if (mm && j < 2) /* the sides, also in m */
             for (size_t k = 0; k < s.n; k++)
                 t->side_m[j][k] = v[k] * 1e-3;
