@@ -47,14 +47,6 @@ ps_lo_cmH2O cli/run_summary.c
 ps_hi_cmH2O cli/run_summary.c
 "
 
-# The lines of file f that spell "$1" as a string, ctypes fields aside.
-spelled() { # NAME FILE
-  case "$2" in
-    *.py) grep -F "\"$1\"" "$2" | grep -Ev "\(\"$1\", *(c_[a-z]|DP|_P\(|POINTER|[A-Z][A-Za-z]+ *[,)*])" ;;
-    *) grep -F "\"$1\"" "$2" ;;
-  esac
-}
-
 names=$(sed -n 's/^ *X([A-Z0-9_]*, "\([^"]*\)").*/\1/p' "$table")
 count=$(printf '%s\n' "$names" | grep -c .)
 [ "$count" -gt 0 ] || { echo "check_formats: no names in $table" >&2; exit 2; }
@@ -65,17 +57,25 @@ if [ -n "$dups" ]; then
   bad=1
 fi
 cd "$root" || exit 2
-files=$(find src cli python/glissando -type f \( -name '*.c' -o -name '*.h' -o -name '*.py' \) | sort)
-for n in $names; do
-  for f in $files; do
-    [ "$f" = src/io/columns.c ] && continue
-    spelled "$n" "$f" >/dev/null || continue
-    if printf '%s\n' "$allowed" | grep -qx "$n $f"; then
-      continue
-    fi
-    echo "check_formats: $n spelled in $f (use gls_column_name)"
-    bad=1
-  done
-done
+# Every string literal that is a plain word, as "FILE WORD", once per
+# file (the ctypes fields of Python files left out).
+literals() {
+  find src cli python/glissando -type f \( -name '*.c' -o -name '*.h' -o -name '*.py' \) 2>/dev/null |
+    sort | while read -r f; do
+      [ "$f" = src/io/columns.c ] && continue
+      case "$f" in
+        *.py) sed -E 's/\("[A-Za-z0-9_]+", *(c_[a-z]|DP|_P\(|POINTER|[A-Z][A-Za-z]+ *[,)*])//g' "$f" ;;
+        *) cat "$f" ;;
+      esac | grep -oE '"[A-Za-z0-9_]+"' | tr -d '"' | sort -u | sed "s|^|$f |"
+    done
+}
+hits=$(literals | awk 'NR == FNR { name[$1] = 1; next } ($2 in name) { print $2, $1 }' \
+         <(printf '%s\n' "$names") -)
+while read -r n f; do
+  [ -n "$n" ] || continue
+  printf '%s\n' "$allowed" | grep -qx "$n $f" && continue
+  echo "check_formats: $n spelled in $f (use gls_column_name)"
+  bad=1
+done <<<"$hits"
 echo "check_formats: $count column names, each spelled once in src/io/columns.c: $([ $bad = 0 ] && echo ok || echo FAILED)"
 exit $bad
