@@ -1,6 +1,6 @@
 /* glissando — parameter tables: the per-frame result of an inversion as a
  * CSV file (SPEC §4), which `invert` and `verify` write and `plot` reads
- * back. One list of columns (src/io/params.c) serves both directions.
+ * back. One list of columns (src/inversion/params.c) serves both directions.
  *
  * The file: '#' comment lines with the title and the metadata side=,
  * method=, converged=, correlation=, simulations=, fs_hz= and
