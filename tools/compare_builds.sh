@@ -36,8 +36,9 @@ normalise() { # FILE
   case "$1" in
     *.json) sed -E 's/("elapsed_s"[[:space:]]*:[[:space:]]*)[-+0-9.eE]+/\1T/' "$1" ;;
     */stdout)
-      # verify's table: case, 4 errors, corr, sims, time ms, result.
-      awk '$1 ~ /^(fig3|female|stationary|coarse)$/ && NF >= 9 { $8 = "T" } { print }' "$1" ;;
+      # verify's table: case, 4 errors, corr, 2 coverages, sims, time ms,
+      # result.
+      awk '$1 ~ /^(fig3|female|stationary|coarse)$/ && NF >= 11 { $10 = "T" } { print }' "$1" ;;
     *) cat "$1" ;;
   esac
 }
