@@ -124,8 +124,11 @@ static int read_input(const measure_args *a, measure_input *in)
     const size_t ncols = 1 + narea + 2 * nside + 1;
     const char *names[MAX_COLS];
     int req[MAX_COLS];
-    if (ncols > MAX_COLS)
+    if (ncols > MAX_COLS) {
+        cli_error("measure: %zu columns to look for, more than %d", ncols,
+                  (int)MAX_COLS);
         return CLI_DATA;
+    }
     size_t c = 0;
     names[c++] = gls_column_name(GLS_COLUMN_TIME_S);
     for (size_t i = 0; i < narea; i++)
