@@ -110,9 +110,11 @@ add_custom_command(
 # The rest of the library, by pipeline stage (the folders of src/):
 # I/O, extraction from video, signal analysis, inversion, figures.
 set(GLS_IO_SOURCES
+  src/io/columns.c
   src/io/table.c
   src/io/output.c
   src/io/schedule_csv.c
+  src/io/simulate_csv.c
   src/io/traj.c
   src/io/audio.c
   src/io/wav.c
@@ -129,6 +131,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_sample.c
   src/extract/glottis_finish.c
   src/extract/glottis_masks.c
+  src/extract/glottis_traj.c
   src/extract/glottis_static.c
   src/extract/glottis_draw.c
   src/extract/synthvideo.c
@@ -136,11 +139,13 @@ set(GLS_EXTRACT_SOURCES
 set(GLS_ANALYSIS_SOURCES
   src/analysis/workspace.c
   src/analysis/signal.c
+  src/analysis/signal_csv.c
   src/analysis/f0.c
   src/analysis/envelope.c
   src/analysis/cycles.c
   src/analysis/metrics.c
   src/analysis/measures.c
+  src/analysis/measures_csv.c
   src/analysis/pvg.c
   src/analysis/pvg_glottis.c
 )
@@ -165,6 +170,7 @@ set(GLS_INVERSION_SOURCES
   src/inversion/uncertainty.c
   src/inversion/scale.c
   src/inversion/params.c
+  src/inversion/fit.c
   src/inversion/summary.c
   src/inversion/rest.c
   src/inversion/stationary.c

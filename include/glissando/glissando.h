@@ -18,10 +18,12 @@
 #include "glissando/camera.h"
 #include "glissando/similarity.h"
 
+#include "glissando/columns.h"
 #include "glissando/traj.h"
 #include "glissando/output.h"
 #include "glissando/params.h"
 #include "glissando/schedule_csv.h"
+#include "glissando/simulate_csv.h"
 #include "glissando/table.h"
 #include "glissando/audio.h"
 #include "glissando/wav.h"
@@ -30,6 +32,7 @@
 #include "glissando/video.h"
 #include "glissando/glottis.h"
 #include "glissando/glottis_draw.h"
+#include "glissando/glottis_traj.h"
 #include "glissando/synthvideo.h"
 
 #include "glissando/signal.h"
