@@ -44,6 +44,12 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 # Figures (PNG, SVG, PDF) need cairo; without it the build still works and
 # --plot says that it cannot draw.
 pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
+# PNG files written with libpng directly (faster settings than cairo's
+# writer, the same pixels: src/extract/png_write.h); cairo's writer where
+# there is no libpng.
+if(CAIRO_FOUND)
+  pkg_check_modules(LIBPNG IMPORTED_TARGET libpng)
+endif()
 # Video decoding and encoding (extract, render): FFmpeg's libraries.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec
                   libswscale libavutil)
@@ -131,6 +137,7 @@ set(GLS_EXTRACT_SOURCES
   src/extract/glottis_masks.c
   src/extract/glottis_static.c
   src/extract/glottis_draw.c
+  src/extract/png_write.c
   src/extract/synthvideo.c
 )
 set(GLS_ANALYSIS_SOURCES
@@ -199,6 +206,11 @@ if(CAIRO_FOUND)
   list(APPEND GLS_DEPENDENCIES PkgConfig::CAIRO)
   string(APPEND GLS_PC_REQUIRES " cairo")
   target_compile_definitions(glissando_objects PRIVATE GLS_HAVE_CAIRO=1)
+  if(LIBPNG_FOUND)
+    list(APPEND GLS_DEPENDENCIES PkgConfig::LIBPNG)
+    string(APPEND GLS_PC_REQUIRES " libpng")
+    target_compile_definitions(glissando_objects PRIVATE GLS_HAVE_LIBPNG=1)
+  endif()
 endif()
 target_link_libraries(glissando_objects PUBLIC ${GLS_DEPENDENCIES})
 

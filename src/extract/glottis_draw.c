@@ -20,17 +20,11 @@ gls_glottis_draw_options gls_glottis_draw_default_options(void)
 #ifdef GLS_HAVE_CAIRO
 #include <cairo.h>
 
+#include "extract/png_write.h"
+
 int gls_glottis_draw_available(void)
 {
     return 1;
-}
-
-static cairo_status_t write_stream(void *closure, const unsigned char *data,
-                                   unsigned int length)
-{
-    FILE *fp = closure;
-    return fwrite(data, 1, length, fp) == length ? CAIRO_STATUS_SUCCESS
-                                                 : CAIRO_STATUS_WRITE_ERROR;
 }
 
 /* Writes surf to path atomically. */
@@ -41,8 +35,7 @@ static gls_status save_png(cairo_surface_t *surf, const char *path,
     gls_status st = gls_output_open(&o, path, diag);
     if (st != GLS_OK)
         return st;
-    if (cairo_surface_write_to_png_stream(surf, write_stream, o.fp) !=
-        CAIRO_STATUS_SUCCESS) {
+    if (gls__png_write_surface(surf, o.fp) != GLS_OK) {
         gls_output_abort(&o);
         gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "cannot write the PNG");

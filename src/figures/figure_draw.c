@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "common/source_date.h"
+#include "extract/png_write.h"
 #include "glissando/output.h"
 
 #ifdef GLS_HAVE_CAIRO
@@ -530,8 +531,12 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
         draw_figure(cr, f, &L);
         cs = cairo_status(cr);
         cairo_destroy(cr);
-        if (cs == CAIRO_STATUS_SUCCESS && fmt == GLS_PLOT_PNG)
-            cs = cairo_surface_write_to_png_stream(surf, write_stream, o.fp);
+        if (cs == CAIRO_STATUS_SUCCESS && fmt == GLS_PLOT_PNG) {
+            const gls_status ps = gls__png_write_surface(surf, o.fp);
+            cs = ps == GLS_OK       ? CAIRO_STATUS_SUCCESS
+                 : ps == GLS_ENOMEM ? CAIRO_STATUS_NO_MEMORY
+                                    : CAIRO_STATUS_WRITE_ERROR;
+        }
         cairo_surface_finish(surf);
         if (cs == CAIRO_STATUS_SUCCESS)
             cs = cairo_surface_status(surf);

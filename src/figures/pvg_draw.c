@@ -10,13 +10,7 @@
 #ifdef GLS_HAVE_CAIRO
 #include <cairo.h>
 
-static cairo_status_t write_stream(void *closure, const unsigned char *data,
-                                   unsigned int length)
-{
-    FILE *fp = closure;
-    return fwrite(data, 1, length, fp) == length ? CAIRO_STATUS_SUCCESS
-                                                 : CAIRO_STATUS_WRITE_ERROR;
-}
+#include "extract/png_write.h"
 
 /* The raster of p as a cairo surface (frames x 2 positions). */
 static cairo_surface_t *raster_surface(const gls_pvg *p, const uint8_t *rgb)
@@ -148,8 +142,7 @@ gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
         gls_output o;
         st = gls_output_open(&o, path, diag);
         if (st == GLS_OK) {
-            if (cairo_surface_write_to_png_stream(surf, write_stream, o.fp) !=
-                CAIRO_STATUS_SUCCESS) {
+            if (gls__png_write_surface(surf, o.fp) != GLS_OK) {
                 gls_output_abort(&o);
                 gls_diag_at(diag, path, 0, 0, NULL);
                 gls_diag_set(diag, "cannot write the PNG");
