@@ -400,6 +400,9 @@ static gls_status open_decoder(reader *r, int threads)
     if (!r->dec || !r->pkt || !r->frame ||
         avcodec_parameters_to_context(r->dec, par) < 0)
         return GLS_ENOMEM;
+    if (threads <= 0 && par->width > 0 && par->height > 0 &&
+        (size_t)par->width * (size_t)par->height <= GLS_VIDEO_SMALL_FRAME_PX)
+        threads = 1;
     r->dec->thread_count = threads > 0 ? threads : 0;
     /* Strict: a damaged frame is an error, not concealed. The TIFF decoder
      * calls unknown tags errors, so it is spared the explode flag. */
