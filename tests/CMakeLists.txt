@@ -73,6 +73,8 @@ gls_cli_test(test_cli_measure)
 gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})
 # Figures (cairo) and voice files (libsndfile); the figures' CLI.
 gls_test(test_plot)
+# The PNG writer is private: the test sees src/.
+target_include_directories(test_plot PRIVATE ${CMAKE_SOURCE_DIR}/src)
 gls_test(test_wav)
 gls_cli_test(test_cli_plot)
 gls_test(test_similarity)

@@ -15,6 +15,8 @@
 
 #ifdef GLS_HAVE_CAIRO
 #include <cairo.h>
+
+#include "extract/png_write.h"
 #endif
 
 #include "glissando/model.h"
@@ -828,6 +830,112 @@ static void test_short_clips(void)
               GLS_ENODATA, "an analysis with nothing: GLS_ENODATA");
 }
 
+#ifdef GLS_HAVE_CAIRO
+/* Pixels of path decoded by cairo's reader into px (w * h, 0xRRGGBB);
+ * 0 on failure or another size. */
+static int decode_png(const char *path, int w, int h, uint32_t *px)
+{
+    cairo_surface_t *s = cairo_image_surface_create_from_png(path);
+    int ok = cairo_surface_status(s) == CAIRO_STATUS_SUCCESS &&
+             cairo_image_surface_get_width(s) == w &&
+             cairo_image_surface_get_height(s) == h;
+    if (ok) {
+        const unsigned char *d = cairo_image_surface_get_data(s);
+        const int st = cairo_image_surface_get_stride(s);
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++)
+                px[y * w + x] =
+                    ((const uint32_t *)(const void *)(d + y * st))[x] & 0xFFFFFFu;
+    }
+    cairo_surface_destroy(s);
+    return ok;
+}
+#endif
+
+/* The PNG writer (extract/png_write.h) against cairo's: an image of
+ * every channel value, noise, text and antialiased curves, written by
+ * both, decodes to the same pixels, the source's; a stream that refuses
+ * to be written is an error, not a file. */
+static void test_png_writer(void)
+{
+#ifdef GLS_HAVE_CAIRO
+    const int w = 301, h = 203;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+    cairo_t *cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_set_source_rgb(cr, 0.0, 0.447, 0.698);
+    cairo_set_line_width(cr, 2.5);
+    cairo_move_to(cr, 3, 150);
+    for (int x = 3; x < w; x += 2)
+        cairo_line_to(cr, x, 150 - 40 * sin(x / 9.0));
+    cairo_stroke(cr);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_BOLD);
+    cairo_set_font_size(cr, 17.0);
+    cairo_move_to(cr, 20, 190);
+    cairo_show_text(cr, "glissando 0.125 g");
+    cairo_destroy(cr);
+    cairo_surface_flush(s);
+    unsigned char *d = cairo_image_surface_get_data(s);
+    const int st = cairo_image_surface_get_stride(s);
+    uint32_t lcg = 12345u;
+    for (int y = 0; y < 64; y++)
+        for (int x = 0; x < w; x++) {
+            uint32_t v;
+            if (y < 32) { /* every value of every channel */
+                const uint32_t c = (uint32_t)(x + 7 * y) & 0xFFu;
+                v = c << ((uint32_t)(y % 3) * 8) | (255u - c) << ((uint32_t)((y + 1) % 3) * 8);
+            } else {
+                lcg = lcg * 1664525u + 1013904223u;
+                v = lcg >> 8;
+            }
+            ((uint32_t *)(void *)(d + y * st))[x] = v;
+        }
+    cairo_surface_mark_dirty(s);
+    uint32_t *src = malloc(sizeof *src * (size_t)(w * h));
+    uint32_t *a = malloc(sizeof *a * (size_t)(w * h));
+    uint32_t *b = malloc(sizeof *b * (size_t)(w * h));
+    char pa[300], pb[300];
+    snprintf(pa, sizeof pa, "%s/ours.png", tmpdir);
+    snprintf(pb, sizeof pb, "%s/cairo.png", tmpdir);
+    FILE *fp = fopen(pa, "wb");
+    const gls_status wrote = fp ? gls__png_write_surface(s, fp) : GLS_EIO;
+    if (fp)
+        fclose(fp);
+    CHECK(wrote == GLS_OK, "the PNG writer writes (%s)", gls_strerror(wrote));
+    CHECK(cairo_surface_write_to_png(s, pb) == CAIRO_STATUS_SUCCESS,
+          "cairo writes the same image");
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            src[y * w + x] = ((const uint32_t *)(const void *)(d + y * st))[x] & 0xFFFFFFu;
+    if (src && a && b && decode_png(pa, w, h, a) && decode_png(pb, w, h, b)) {
+        size_t diff_src = 0, diff_cairo = 0;
+        for (size_t i = 0; i < (size_t)(w * h); i++) {
+            diff_src += a[i] != src[i];
+            diff_cairo += a[i] != b[i];
+        }
+        CHECK(diff_src == 0 && diff_cairo == 0,
+              "the PNG decodes to the source's pixels and to cairo's PNG's "
+              "(%zu and %zu of %d pixels differ)", diff_src, diff_cairo, w * h);
+    } else {
+        CHECK(0, "both PNGs decode at %dx%d", w, h);
+    }
+    /* A stream open for reading only: every write fails. */
+    fp = fopen(pa, "rb");
+    const gls_status refused = fp ? gls__png_write_surface(s, fp) : GLS_OK;
+    if (fp)
+        fclose(fp);
+    CHECK(refused == GLS_EIO, "a stream that cannot be written: GLS_EIO (%s)",
+          gls_strerror(refused));
+    CHECK(gls__png_write_surface(NULL, stdout) == GLS_EINVAL, "no surface: GLS_EINVAL");
+    free(src);
+    free(a);
+    free(b);
+    cairo_surface_destroy(s);
+#endif
+}
+
 int main(void)
 {
     tu_tmpdir_make(tmpdir, sizeof tmpdir, "test_plot");
@@ -838,6 +946,7 @@ int main(void)
     test_layout();
     test_errors();
     test_short_clips();
+    test_png_writer();
     const char *keep = getenv("GLS_PLOT_KEEP");
     if (keep && keep[0] && gls_plot_available()) {
         mkdir(keep, 0755);
