@@ -73,6 +73,7 @@ add_library(glissando_core_objects OBJECT
   src/common/grow.c
   src/common/block.c
   src/common/source_date.c
+  src/common/numfmt.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c

@@ -68,6 +68,8 @@ endforeach()
 gls_test(test_metrics)
 gls_test(test_measures)
 gls_test(test_pvg)
+# The number writer is private: the test sees src/.
+target_include_directories(test_pvg PRIVATE ${CMAKE_SOURCE_DIR}/src)
 gls_cli_test(test_cli_analyze ${GLS_SHARED_DATA})
 gls_cli_test(test_cli_measure)
 gls_cli_test(test_cli_import_contours ${GLS_SHARED_DATA})

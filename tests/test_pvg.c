@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/numfmt.h"
 #include "glissando/pvg.h"
 #include "glissando/table.h"
 #include "synthclip.h"
@@ -204,11 +205,60 @@ static void test_from_glottis(void)
     gls_clip_free(c);
 }
 
+/* The CSV's number writer (common/numfmt.h) against snprintf's "%.6g":
+ * a million values of every magnitude from 1e-7 to 1e8 with random
+ * mantissas, both signs; the decades' edges and the sixth digit's ties,
+ * exact in binary (100000.5, 0.5 steps) and near (x.xxxxx5); zeros,
+ * NaN, infinities, subnormals. */
+static void test_number_text(void)
+{
+    uint64_t s = 0x9E3779B97F4A7C15u;
+    size_t bad = 0, n = 0;
+    char a[GLS_FMT_G6_CAP], b[GLS_FMT_G6_CAP], first[80] = "";
+    for (int i = 0; i < 1200000; i++) {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        const double u = (double)(s >> 11) / 9007199254740992.0;
+        double v;
+        if (i % 4 == 3) /* the sixth digit's near-ties */
+            v = (floor(u * 900000.0) + 100000.5) * pow(10.0, (double)(i % 13) - 9.0);
+        else
+            v = pow(10.0, -7.0 + 15.0 * u);
+        if (i & 1)
+            v = -v;
+        const size_t la = gls__fmt_g6(a, v);
+        snprintf(b, sizeof b, "%.6g", v);
+        n++;
+        if (strcmp(a, b) != 0 || la != strlen(b)) {
+            if (!bad++)
+                snprintf(first, sizeof first, "%.17g: %s, not %s", v, a, b);
+        }
+    }
+    const double edge[] = {0.0, -0.0, NAN, INFINITY, -INFINITY, 5e-324, 1e-4,
+                           9.99995e-5, 0.000099999949, 0.00010000005, 1.0,
+                           0.99999949, 0.9999995, 9.999995, 99999.95, 100000.5,
+                           100001.5, 999999.4, 999999.5, 999999.6, 1e6, 123456.5,
+                           0.1234565, 2.5, 0.125, 1.5e-4, 3.0, 10.0, 1e5};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
+        const size_t la = gls__fmt_g6(a, edge[i]);
+        snprintf(b, sizeof b, "%.6g", edge[i]);
+        n++;
+        if (strcmp(a, b) != 0 || la != strlen(b)) {
+            if (!bad++)
+                snprintf(first, sizeof first, "%.17g: %s, not %s", edge[i], a, b);
+        }
+    }
+    CHECK(bad == 0, "numbers written as %%.6g writes them: %zu of %zu differ%s%s", bad,
+          n, bad ? "; first " : "", first);
+}
+
 int main(void)
 {
     test_from_glottis();
     test_raster();
     test_csv_png();
     test_errors();
+    test_number_text();
     return tu_finish();
 }

@@ -6,6 +6,9 @@
 
 #include "glissando/pvg.h"
 
+#include "common/block.h"
+#include "common/numfmt.h"
+
 gls_status gls_pvg_alloc(gls_pvg **out, size_t frames, size_t positions,
                          double fs_hz)
 {
@@ -15,7 +18,8 @@ gls_status gls_pvg_alloc(gls_pvg **out, size_t frames, size_t positions,
     if (frames > SIZE_MAX / positions / 2 / sizeof(double))
         return GLS_ERANGE;
     const size_t cells = frames * positions;
-    gls_pvg *p = malloc(sizeof *p + 2 * cells * sizeof(double));
+    /* 13 MB for 4000 frames of 204 positions: large pages (block.h). */
+    gls_pvg *p = gls_block_alloc(sizeof *p + 2 * cells * sizeof(double));
     if (!p)
         return GLS_ENOMEM;
     p->frames = frames;
@@ -44,12 +48,15 @@ double gls_pvg_max(const gls_pvg *p)
     return m;
 }
 
-static void put(FILE *fp, double v)
+/* ",v" at buf (room for GLS_FMT_G6_CAP + 1 bytes); returns the length. */
+static size_t put(char *buf, double v)
 {
-    if (isfinite(v))
-        fprintf(fp, ",%.6g", v);
-    else
-        fputs(",nan", fp);
+    buf[0] = ',';
+    if (!isfinite(v)) {
+        memcpy(buf + 1, "nan", 4);
+        return 4;
+    }
+    return 1 + gls__fmt_g6(buf + 1, v);
 }
 
 gls_status gls_pvg_write_csv(const gls_pvg *p, const char *unit, FILE *fp)
@@ -68,14 +75,24 @@ gls_status gls_pvg_write_csv(const gls_pvg *p, const char *unit, FILE *fp)
         for (size_t j = 0; j < P; j++)
             fprintf(fp, ",%s_%zu", s ? "right" : "left", j);
     fputc('\n', fp);
+    /* A row at a time: the numbers as "%.6g" (numfmt.h), one write. */
+    if (P > (SIZE_MAX - 64) / 2 / (GLS_FMT_G6_CAP + 1))
+        return GLS_ERANGE;
+    char *row = malloc(64 + 2 * P * (GLS_FMT_G6_CAP + 1));
+    if (!row)
+        return GLS_ENOMEM;
     for (size_t k = 0; k < p->frames; k++) {
-        fprintf(fp, "%.9f", (double)k / p->fs_hz);
+        int t = snprintf(row, 64, "%.9f", (double)k / p->fs_hz);
+        size_t n = t <= 0 ? 0 : (t < 64 ? (size_t)t : 63);
         for (size_t j = 0; j < P; j++)
-            put(fp, p->left[k * P + j]);
+            n += put(row + n, p->left[k * P + j]);
         for (size_t j = 0; j < P; j++)
-            put(fp, p->right[k * P + j]);
-        fputc('\n', fp);
+            n += put(row + n, p->right[k * P + j]);
+        row[n++] = '\n';
+        if (fwrite(row, 1, n, fp) != n)
+            break;
     }
+    free(row);
     return ferror(fp) ? GLS_EIO : GLS_OK;
 }
 
