@@ -206,7 +206,7 @@ static void test_from_glottis(void)
 }
 
 /* The CSV's number writer (common/numfmt.h) against snprintf's "%.6g":
- * a million values of every magnitude from 1e-7 to 1e8 with random
+ * a million values of every magnitude from 1e-30 to 1e30 with random
  * mantissas, both signs; the decades' edges and the sixth digit's ties,
  * exact in binary (100000.5, 0.5 steps) and near (x.xxxxx5); zeros,
  * NaN, infinities, subnormals. */
@@ -224,7 +224,7 @@ static void test_number_text(void)
         if (i % 4 == 3) /* the sixth digit's near-ties */
             v = (floor(u * 900000.0) + 100000.5) * pow(10.0, (double)(i % 13) - 9.0);
         else
-            v = pow(10.0, -7.0 + 15.0 * u);
+            v = pow(10.0, (i % 8 < 4 ? -7.0 + 15.0 * u : -30.0 + 60.0 * u));
         if (i & 1)
             v = -v;
         const size_t la = gls__fmt_g6(a, v);
@@ -239,7 +239,9 @@ static void test_number_text(void)
                            9.99995e-5, 0.000099999949, 0.00010000005, 1.0,
                            0.99999949, 0.9999995, 9.999995, 99999.95, 100000.5,
                            100001.5, 999999.4, 999999.5, 999999.6, 1e6, 123456.5,
-                           0.1234565, 2.5, 0.125, 1.5e-4, 3.0, 10.0, 1e5};
+                           0.1234565, 2.5, 0.125, 1.5e-4, 3.0, 10.0, 1e5,
+                           2.72913e-16, 1e-17, 9.999995e-18, 1e22, 1.5e27, 1e100,
+                           1e-100, 1.234565e-16, 2.2250738585072014e-308};
     for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
         const size_t la = gls__fmt_g6(a, edge[i]);
         snprintf(b, sizeof b, "%.6g", edge[i]);

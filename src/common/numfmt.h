@@ -1,11 +1,12 @@
 /* Private: numbers as text faster than printf, the same bytes.
  *
  * gls__fmt_g6(buf, v) writes v as snprintf(buf, cap, "%.6g", v) does
- * (cap at least GLS_FMT_G6_CAP) and returns the length. Values from 1e-4
- * to 999999 are formatted from one exact power-of-ten product, whose one
- * rounding cannot move a digit unless the value lies within 1e-8 of a
- * tie at the sixth digit; those, and every other value (0, NaN,
- * infinities, exponent notation), go through snprintf. A phonovibrogram
+ * (cap at least GLS_FMT_G6_CAP) and returns the length. Normal values
+ * from about 1e-17 to 1e27 are formatted from one product or quotient by
+ * an exact power of ten, whose one rounding cannot move a digit unless
+ * the value lies within 1e-8 of a tie at the sixth digit; those, and
+ * every other value (0, NaN, infinities, subnormals, the far exponents),
+ * go through snprintf. A phonovibrogram
  * CSV (4000 frames x 408 cells) is 1.6 million such numbers: some
  * 0.15 s with fprintf, a third of that so. tests/test_pvg.c compares the
  * two over a million values of every magnitude and the ties. */
