@@ -5,9 +5,11 @@
 # report runs it (cli/pipeline.c: extract with its kymogram and
 # phonovibrogram, invert with and without its figures, measure), so that
 # the figures and the PDF stand next to the extraction of the same round.
-# The report's own pages (its two figures and the PDF) are the report
-# less its stages. Rounds in turn, medians printed. Prints figures; not a
-# test.
+# The report's own pages (its two figures and the PDF) are the report of
+# the extracted trajectory less its invert and measure (no extraction in
+# that difference: the extraction's system time, the first touch of the
+# clip's 262 MB, varies from run to run by more than the pages take).
+# Rounds in turn, medians printed. Prints figures; not a test.
 #   bash bench/bench_report.sh build/glissando [ROUNDS]
 set -eu
 bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
@@ -27,7 +29,7 @@ cpu() {
   local name="$1" t
   shift
   t=$( { time "$@" >/dev/null 2>&1; } 2>&1 ) || { echo "bench_report: $name failed" >&2; exit 1; }
-  awk -v n="$name" -v t="$t" 'BEGIN { split(t, x, " "); printf "%s %.3f\n", n, x[1] + x[2] }' >>"$tmp/times.txt"
+  awk -v n="$name" -v t="$t" 'BEGIN { split(t, x, " "); printf "%s %.3f\n%s_sys %.3f\n", n, x[1] + x[2], n, x[2] }' >>"$tmp/times.txt"
 }
 
 : >"$tmp/times.txt"
@@ -43,6 +45,8 @@ for r in $(seq 1 "$rounds"); do
   cpu invert "$bin" invert traj.csv -o params.csv --fit fit.csv --summary invert.json --plot figures
   cpu measure "$bin" measure traj.csv -o measures.csv --summary measures.json
   cd ..
+  rm -rf T
+  cpu report_traj "$bin" report S/traj.csv -o t.pdf --dir T
 done
 awk '
   { v[$1, ++n[$1]] = $2 }
@@ -54,10 +58,12 @@ awk '
   }
   END {
     rep = med("report"); ex = med("extract"); inv = med("invert"); ip = med("invert_plain"); me = med("measure")
-    figs = inv - ip; pages = rep - ex - inv - me
+    figs = inv - ip; pages = med("report_traj") - inv - me
     printf "%-52s %8s\n", "what (CPU s, user + system, median)", "CPU s"
     printf "%-52s %8.2f\n", "report of the video, in all", rep
+    printf "%-52s %8.2f\n", "  of which system time", med("report_sys")
     printf "%-52s %8.2f\n", "  extract (decode, segment, kymogram, PVG csv+png)", ex
+    printf "%-52s %8.2f\n", "    of which system time", med("extract_sys")
     printf "%-52s %8.2f\n", "  invert without figures", ip
     printf "%-52s %8.2f\n", "  invert figures (5 figures x PNG, SVG, PDF)", figs
     printf "%-52s %8.2f\n", "  measure", me
