@@ -142,16 +142,18 @@ wait_for() {
 }
 item_killed() {
   mkdir -p k && cd k || return
-  "$bin" simulate --duration 30 -o s.csv 2>/dev/null &
+  "$bin" simulate --duration 300 -o s.csv 2>/dev/null &
   local pid=$!
   wait_for 's.csv.tmp-*' && kill -KILL "$pid"
   wait "$pid" 2>/dev/null
   compgen -G 's.csv.tmp-*' >/dev/null && ok "simulate killed: its temporary is there" ||
     bad "simulate killed: no temporary seen"
-  "$bin" simulate --duration 5 --fs 4000 -o long.csv 2>/dev/null
-  "$bin" render long.csv -o long.mkv >/dev/null 2>&1 &
+  # The temporary of a process that is still running (a sleep stands for
+  # a long write, named as the library names its temporaries,
+  # NAME.tmp-PID-XXXXXX): the next write must leave it.
+  sleep 600 &
   local running=$!
-  wait_for 'long.mkv.tmp-*'
+  : >"long.mkv.tmp-$running-AbC123"
   "$bin" render ../rec.csv -o r.mkv --size 128x128 --length 80 >/dev/null 2>&1 &
   local rpid=$!
   wait_for 'r.mkv.tmp-*' && kill -KILL "$rpid"
@@ -161,10 +163,11 @@ item_killed() {
     ok "the next write removed the killed simulate's temporary"
   compgen -G 'r.mkv.tmp-*' >/dev/null && bad "the next write left render's temporary" ||
     ok "the next write removed the killed render's temporary"
-  compgen -G 'long.mkv.tmp-*' >/dev/null && ok "a running render's temporary stays" ||
-    bad "a running render's temporary was removed"
+  compgen -G 'long.mkv.tmp-*' >/dev/null && ok "a running process's temporary stays" ||
+    bad "a running process's temporary was removed"
   kill -TERM "$running"
   wait "$running" 2>/dev/null
+  rm -f "long.mkv.tmp-$running-AbC123"
   [ -z "$(ls -A | grep 'tmp-')" ] && ok "nothing left" || bad "left: $(ls -A | tr '\n' ' ')"
   cd ..
 }
