@@ -89,7 +89,7 @@ known = {"FN003": {"r": 0.955, "oq": 0.13}, "FP016": {"r": r_min, "oq": 0.085}}
 misses = []
 
 def bar(kind, value):
-    # The bar for this clip; a value between the bar and the
+    # The bar for this clip; a value between the required bar and the
     # clip's known one is a known miss.
     k = known.get(clip, {})
     return k.get(kind, value)

@@ -325,7 +325,7 @@ int main(int argc, char **argv)
      * The frames of one recording are correlated (the intervals come
      * from one smoothing), so the fraction's own spread is about
      * sqrt(0.05 0.95 / (50 x 5)) = 1.4 points: the band is 95 +- 2-3 of
-     * them, as the issue states it. */
+     * them, as the bar states it. */
     const ic_coverage_scores cv = ic_coverage(ic_case_named(cases, NCASES, "glide"), 50);
     CHECK(cv.q >= 0.90 && cv.q <= 0.98 && cv.ps >= 0.90 && cv.ps <= 0.98,
           "coverage of the 95 %% intervals over 50 seeds: Q %.4f, Ps %.4f (90-98 %%); "

@@ -471,7 +471,7 @@ const char *gls_invert_ps_resolution_name(int resolution);
 /* With one of the above, the median Ps exceeds GLS_REACH_PS_MAX_PA: the
  * amplitude of folds held pressed is made up by pressure. */
 #define GLS_REACH_PS_HIGH 4u
-/* The open quotient's tolerance: the issue's bar for model against
+/* The open quotient's tolerance: the bar for model against
  * recording. */
 #define GLS_REACH_OQ_TOL 0.05
 /* 30 cm H2O: above loud speech (normal conversational phonation runs at

@@ -134,7 +134,7 @@ static gls_status fast_errors(gls_invert_work *w, double *phase_rms,
  * -0.23 below 0.94, -0.30 and -0.35 at 1, -0.45 to -0.6 at 1.1-1.2. The
  * q_asym step moves the amplitude by this much (a step of 0.15 by 6 %);
  * the Ps step, not told, took that for a change of Ps and the passes
- * drifted (issue 12: the q_asym 1.2 glide's 0.08 cycles). */
+ * drifted (the q_asym 1.2 glide's 0.08 cycles). */
 static double asym_amp_slope(double x)
 {
     return x < -0.06 ? -0.21 : fmax(-0.6, -0.3 - 1.5 * x);

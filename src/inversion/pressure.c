@@ -1,4 +1,4 @@
-/* Ps(t) at the resolution of the glottal cycles (issue 12; see
+/* Ps(t) at the resolution of the glottal cycles (see
  * invert_impl.h and docs/inversion.md, "The amplitude step"): the fast
  * method's amplitude step on the cycles' own envelope, a prior on the
  * second differences of ln Ps whose weight generalised cross-validation
@@ -131,7 +131,7 @@ static double shared_knots(const gls_invert_work *w, size_t k)
     return fmax(1.0, 2.0 * fmax(1.25 / gls__invert_knot_f0(w, k), 0.5 * h) / h);
 }
 
-/* The window's step (the fast method's step before issue 12): Newton on
+/* The window's step (the fast method's earlier step): Newton on
  * ln p from the window envelope's ratios w->amp_ratio_w (the cycles'
  * where it has none), the target damped by gain, with the fixed prior
  * WINDOW_MU on the second differences of the new ln p = lp + step. Its

@@ -1,6 +1,6 @@
 /* The 95 % intervals of Q(t), Ps(t) (and q_asym(t), the right side's Q
  * on two sides) and the calibration's leverage on
- * Ps (issue 12, item 4; see invert_impl.h and docs/inversion.md,
+ * Ps (see invert_impl.h and docs/inversion.md,
  * "Uncertainty"). */
 #include <math.h>
 #include <stdlib.h>
