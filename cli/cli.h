@@ -162,6 +162,11 @@ extern const char *const cli_figures_plot[];
  * Returns CLI_CONTINUE, or CLI_USAGE after one error line naming both. */
 int cli_check_paths(const char *cmd, const cli_path *paths, size_t n);
 
+/* The whole file at path as a NUL-terminated string (malloc'ed; the
+ * caller frees it), or NULL when it cannot be opened (errno says why) or
+ * memory runs out. */
+char *cli_read_text(const char *path);
+
 /* The one rule of analyze and invert for the analysis options, before any
  * work: --window, when given, is > 0 (0 is not "the default": leave it
  * out), and the rest passes gls_signal_options_check. Returns

@@ -677,27 +677,6 @@ static int write_text(const char *path, const char *text)
     return CLI_OK;
 }
 
-/* The whole file at path (malloc'ed; "" if there is none), or NULL when
- * out of memory. */
-static char *slurp(const char *path)
-{
-    char *text = NULL;
-    size_t len = 0;
-    FILE *mem = open_memstream(&text, &len);
-    if (!mem)
-        return NULL;
-    FILE *fp = fopen(path, "rb");
-    if (fp) {
-        char buf[8192];
-        size_t got;
-        while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
-            fwrite(buf, 1, got, mem);
-        fclose(fp);
-    }
-    fclose(mem);
-    return text;
-}
-
 /* The group step: summary.csv, index.html and run.log of the folder dir
  * from its recordings' folders, for the batch items (nshards > 0: as its
  * shard records gave it, whose log lines are log). Works on nothing. */
@@ -740,7 +719,7 @@ static int merge(const char *dir, const run_item *items, size_t n,
      * merge's. */
     char path[PATH_MAX], when[32];
     snprintf(path, sizeof path, "%s/run.log", dir);
-    char *old = nshards ? NULL : slurp(path);
+    char *old = nshards ? NULL : cli_read_text(path);
     char *text = NULL;
     size_t len = 0;
     FILE *mem = open_memstream(&text, &len);

@@ -224,3 +224,22 @@ const char *const cli_figures_plot[] = {
     GLS_PLOT_NAME_TRAJECTORIES, GLS_PLOT_NAME_F0, GLS_PLOT_NAME_MASS_TENSION,
     GLS_PLOT_NAME_PRESSURE, GLS_PLOT_NAME_FIT, GLS_PLOT_NAME_VERIFY,
     GLS_PLOT_NAME_SIMULATION, NULL};
+
+char *cli_read_text(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&text, &len);
+    if (mem) {
+        char buf[8192];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
+            fwrite(buf, 1, got, mem);
+        fclose(mem);
+    }
+    fclose(fp);
+    return text;
+}

@@ -21,25 +21,9 @@
 
 cJSON *report_read_json(const char *path)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *text = NULL;
-    size_t len = 0;
-    for (;;) {
-        char *t = realloc(text, len + 65537);
-        if (!t)
-            break;
-        text = t;
-        const size_t got = fread(text + len, 1, 65536, fp);
-        len += got;
-        if (got < 65536)
-            break;
-    }
-    fclose(fp);
+    char *text = cli_read_text(path);
     if (!text)
         return NULL;
-    text[len] = '\0';
     cJSON *j = cJSON_Parse(text);
     free(text);
     return j;

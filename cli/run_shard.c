@@ -167,31 +167,12 @@ static char *take_field(char **p)
     return start;
 }
 
-static char *read_text(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *text = NULL;
-    size_t len = 0;
-    FILE *mem = open_memstream(&text, &len);
-    if (mem) {
-        char buf[8192];
-        size_t got;
-        while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
-            fwrite(buf, 1, got, mem);
-        fclose(mem);
-    }
-    fclose(fp);
-    return text;
-}
-
 int run_shard_record_write(const char *out, const run_shard *sh,
                            const run_item *items, size_t n, const char *log)
 {
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/shard-%lu-of-%lu.txt", out, sh->i, sh->n);
-    char *old = read_text(path);
+    char *old = cli_read_text(path);
     gls_output o;
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -263,7 +244,7 @@ static int by_shard(const void *a, const void *b)
 static int record_read(const char *path, record *r)
 {
     memset(r, 0, sizeof *r);
-    char *text = read_text(path);
+    char *text = cli_read_text(path);
     if (!text) {
         cli_error("run --merge: %s: %s", path, strerror(errno));
         return -1;

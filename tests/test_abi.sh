@@ -6,9 +6,9 @@
 #   1. nm lists the exports; each must start with gls_ and compile as a
 #      name the public headers declare (sizeof &name in a C file that
 #      includes them: an undeclared name does not compile);
-#   2. a program taking the address of every declared name (found in the
-#      headers here, by the compiler's preprocessor) links against the
-#      shared library alone (not the archive);
+#   2. a program taking the address of every name of the build's export
+#      list (tools/abi_map.sh) links against the shared library alone (not
+#      the archive), and nm lists each;
 #   3. the check has teeth: a private function of the archive
 #      (gls__invert_simulate, the inversion's forward run) is not
 #      exported, and an undeclared name fails step 1's compile.
@@ -47,20 +47,13 @@ if ! "$cc" -std=c11 -fsyntax-only -I "$src/include" "$tmp/declared.c" 2>"$tmp/cc
 fi
 [ "$fail" -ne 0 ] || echo "ok   1: $n exports, all gls_, all declared in include/glissando/"
 
-# 2. Every declared function and object is exported.
-"$cc" -E -P -I "$src/include" "$src/include/glissando/glissando.h" "$src/include/glissando/io.h" |
-  tr '\n' ' ' >"$tmp/pre"
-{
-  grep -oE '(^|[^A-Za-z0-9_])gls_[a-z0-9_]+[[:space:]]*(\([^*]|\[)' "$tmp/pre" |
-    sed -E 's/^[^g]*//; s/[[:space:]]*[(\[].*$//'
-  tr ';' '\n' <"$tmp/pre" |
-    grep -oE '^[[:space:]]*extern[^(]*[^A-Za-z0-9_]gls_[a-z0-9_]+[[:space:]]*$' |
-    grep -oE 'gls_[a-z0-9_]+[[:space:]]*$' | grep -oE 'gls_[a-z0-9_]+'
-} | sort -u >"$tmp/names"
-# Inline functions of the headers are no symbols.
-grep -oE 'static inline [^(]*[^A-Za-z0-9_](gls_[a-z0-9_]+)[[:space:]]*\(' "$tmp/pre" |
-  grep -oE 'gls_[a-z0-9_]+[[:space:]]*\($' | grep -oE 'gls_[a-z0-9_]+' | sort -u >"$tmp/inline"
-comm -23 "$tmp/names" "$tmp/inline" >"$tmp/want"
+# 2. Every declared function and object is exported: the build's list of
+# them (tools/abi_map.sh, made from the headers) links from the shared
+# library alone.
+map=$build/glissando.map
+[ -f "$map" ] || bad "no export list $map"
+grep -oE '^    gls_[a-z0-9_]+;' "$map" | grep -oE 'gls_[a-z0-9_]+' | sort -u >"$tmp/want"
+[ "$(wc -l <"$tmp/want")" -gt 100 ] || bad "only $(wc -l <"$tmp/want") names in $map"
 {
   echo '#include <stdio.h>'
   echo '#include "glissando/glissando.h"'

@@ -8,7 +8,8 @@
 # The headers go through the compiler's preprocessor (comments gone,
 # conditionals resolved); a declared name is a gls_ name followed by "("
 # (a function, not a function-pointer type: "gls_x (*") or "[" (an array
-# object). The version node is the library's ABI name; the build links
+# object), but for the headers' static inline functions. The version
+# node is the library's ABI name; the build links
 # libglissando.so with it (CMakeLists.txt) and tests/test_abi.sh checks
 # the result against the headers with the compiler.
 set -eu
@@ -24,6 +25,11 @@ names=$({
     grep -oE '^[[:space:]]*extern[^(]*[^A-Za-z0-9_]gls_[a-z0-9_]+[[:space:]]*$' |
     grep -oE 'gls_[a-z0-9_]+[[:space:]]*$' | sed -E 's/[[:space:]]+$//'
 } | grep -E '^gls_' | sort -u)
+# Inline functions of the headers are no symbols of the library.
+inline=$(printf '%s' "$text" |
+  grep -oE 'static inline [^(]*[^A-Za-z0-9_](gls_[a-z0-9_]+)[[:space:]]*\(' |
+  grep -oE 'gls_[a-z0-9_]+[[:space:]]*\($' | grep -oE 'gls_[a-z0-9_]+' | sort -u)
+names=$(printf '%s\n' $names | grep -vxF -e "$inline" -e '' || true)
 [ -n "$names" ] || { echo "abi_map.sh: no gls_ declarations found in $inc" >&2; exit 1; }
 tmp=$out.tmp
 {
