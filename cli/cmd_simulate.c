@@ -356,10 +356,9 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
         rc = CLI_DATA;
     }
     for (int side = 0; side < 2 && rc == CLI_OK; side++) {
+        gls_simulate_observed(out, a->observable, side, edge_mm[side]);
         for (size_t k = 0; k < out->n; k++)
-            edge_mm[side][k] = (a->observable == GLS_OBSERVABLE_GAP
-                                    ? fmin(out->edge_m[side][k], out->edge2_m[side][k])
-                                    : out->edge_m[side][k]) * 1e3;
+            edge_mm[side][k] *= 1e3;
         const gls_status st =
             gls_camera_apply(edge_mm[side], out->n, a->noise_mm, a->quant_mm,
                              a->seed * 2 + (unsigned long)side);

@@ -390,9 +390,9 @@ def simulate(duration=None, fs=4000.0, q=1.0, ps=8.0, ramp="linear",
             _fail(_EINVAL, "observable '%s': give gap or lower" % observable)
         cols = {_TIME: _copy(r.t_s, n)}
         for i, side in enumerate(_SIDES):
-            mm = _copy(r.edge_m[i], n) * 1e3
-            if obs.value == 1:  # GLS_OBSERVABLE_GAP
-                mm = np.minimum(mm, _copy(r.edge2_m[i], n) * 1e3)
+            mm = np.empty(n)
+            lib.gls_simulate_observed(out, obs.value, i, _ptr(mm))
+            mm *= 1e3
             # The camera: what `glissando simulate` does (seed 2 seed + side).
             _lib.check(lib.gls_camera_apply(_ptr(mm), n, float(noise),
                                             float(quant), 2 * int(seed) + i))

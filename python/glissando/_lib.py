@@ -466,6 +466,7 @@ PROTOTYPES = [
     ("gls_simulate_output_alloc", _STATUS,
      [_P(_P(SimulateOutput)), c_size_t]),
     ("gls_simulate_output_free", None, [_P(SimulateOutput)]),
+    ("gls_simulate_observed", None, [_P(SimulateOutput), c_int, c_int, DP]),
     ("gls_simulate", _STATUS,
      [_P(ModelParams), c_void_p, _P(SimulateOptions), _P(SimulateOutput),
       _P(SimulateStats), _DIAG]),

@@ -79,12 +79,63 @@ static double *side_signal(const gls_traj *t, gls_invert_side side,
     return x;
 }
 
+/* The larger of the sides' open-quotient misses |model - recording| of r
+ * (0 where not measured). */
+#define OQ_WORSE 0.02
+#define R_SAME 0.01
+static double oq_miss(const gls_invert_result *r)
+{
+    double m = 0.0;
+    for (int a = 0; a < (r->two_sided ? 2 : 1); a++) {
+        const double d = fabs(r->open_quotient_model[a] - r->open_quotient_exp[a]);
+        if (isfinite(d))
+            m = fmax(m, d);
+    }
+    return m;
+}
+
+/* The share of the recording's variance that its camera's noise alone
+ * leaves unexplained by any model, sigma^2 / var(x) (the noise as the rest
+ * opening's search estimates it), the sides' mean: the floor of 1 - r^2. */
+static double noise_floor(const gls_invert_input *in)
+{
+    double *scratch = malloc(in->n * sizeof *scratch);
+    if (!scratch)
+        return 0.0;
+    const double *side[2] = {in->x_m, in->x_right_m};
+    double sum = 0.0;
+    int m = 0;
+    for (int a = 0; a < 2; a++) {
+        if (!side[a] || in->n < 8)
+            continue;
+        double mean = 0.0, var = 0.0;
+        for (size_t j = 0; j < in->n; j++)
+            mean += side[a][j];
+        mean /= (double)in->n;
+        for (size_t j = 0; j < in->n; j++)
+            var += (side[a][j] - mean) * (side[a][j] - mean);
+        var /= (double)in->n;
+        const double sigma = gls__camera_noise(side[a], in->n, scratch);
+        if (var > 0.0 && isfinite(sigma)) {
+            sum += fmin(1.0, sigma * sigma / var);
+            m++;
+        }
+    }
+    free(scratch);
+    return m ? sum / m : 0.0;
+}
+
 /* Where a02 is fitted beside a01 (the gap), the time-dependent fit: first
  * with a02 = a01 (the symmetric rest shape); where that moved the rest
  * opening from the standard, again with a02 apart (from the stationary
- * fit of a few cycles, held), kept where it leaves at most
- * APART_GAIN of the tied fit's unexplained variance (one parameter more
- * must earn its place; a02 is weakly identified). */
+ * fits of a few cycles, held), kept where it leaves at most APART_GAIN of
+ * the tied fit's unexplained variance, or of what the tied fit leaves
+ * unexplained beyond the camera's noise (one parameter more must earn its
+ * place, and a02 is weakly identified; but no rest shape explains the
+ * noise, and on a noisy camera a true a02 != a01 reduces 1 - r^2 by a
+ * few per cent only), and where it misses the recording's open quotients
+ * by at most OQ_WORSE more than the first (the closed phase is what the
+ * rest openings rest on). */
 #define APART_GAIN 0.9
 static gls_status invert_rest_shape(const gls_invert_input *in, const gls_invert_options *o,
                                     gls_invert_result **out, gls_diag *diag)
@@ -104,9 +155,12 @@ static gls_status invert_rest_shape(const gls_invert_input *in, const gls_invert
     if (gls_invert(in, o, &ra, &da) != GLS_OK) {
         return GLS_OK;
     }
+    const double floor = noise_floor(in);
     const double ut = 1.0 - (*out)->correlation * (*out)->correlation;
     const double ua = 1.0 - ra->correlation * ra->correlation;
-    if (ua < APART_GAIN * ut) {
+    const int better = ua < APART_GAIN * ut ||
+                       (ua < ut && ut > floor && ua - floor < APART_GAIN * (ut - floor));
+    if (better && !(oq_miss(ra) > oq_miss(*out) + OQ_WORSE)) {
         /* The openings' intervals also reach over the tied fit's: the
          * two hypotheses differ by that much (half-widths in quadrature). */
         const double t01 = (*out)->rest_opening_m2, d1 = ra->rest_opening_m2 - t01,
@@ -185,20 +239,6 @@ static double f0_spread(const gls_invert_result *r)
     return m >= 2 ? (hi - lo) / (0.5 * (hi + lo)) : INFINITY;
 }
 
-/* The larger of the sides' open-quotient misses |model - recording| of r
- * (0 where not measured). */
-#define OQ_WORSE 0.02
-#define R_SAME 0.01
-static double oq_miss(const gls_invert_result *r)
-{
-    double m = 0.0;
-    for (int a = 0; a < (r->two_sided ? 2 : 1); a++) {
-        const double d = fabs(r->open_quotient_model[a] - r->open_quotient_exp[a]);
-        if (isfinite(d))
-            m = fmax(m, d);
-    }
-    return m;
-}
 
 /* A time-dependent fit never ends worse than the stationary fit of the
  * same recording: where the recording's f0 is steady (within

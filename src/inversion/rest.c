@@ -308,24 +308,23 @@ static double closure_at(gls_invert_work *w, double a0_m2, double env_m, double 
     return table_closure(w->sim, *p_pa);
 }
 
-/* The stationary fit of REST_A02_PERIODS periods around the middle
- * knot (a glide changes little over them): a02 for the recording (held by
- * the passes, which fit a01 from *a01_m2), and both intervals. */
+/* The stationary fits of REST_A02_PERIODS periods (a glide changes little
+ * over them) about REST_A02_WINDOWS knots spread over the recording: a02
+ * for the recording (held by the passes, which fit a01 from *a01_m2) and
+ * the start's a01, each the median of the windows' (a01 and a02 are
+ * constants of the recording, while u = a0 Q / Ps moves along a glide;
+ * one window of a noisy camera scatters a02 by some 25 %), and both
+ * intervals: the windows' median half-width and their scatter, each
+ * over the root of their number, in quadrature. */
 #define REST_A02_PERIODS 4.0
-static gls_status rest_a02(gls_invert_work *w, double *a01_m2)
+#define REST_A02_WINDOWS 3
+
+/* One window's stationary fit about knot km into *st; GLS_OK with a
+ * limit cycle inside +-50 mm^2, else an error. */
+static gls_status rest_a02_window(gls_invert_work *w, size_t km, double *model,
+                                  gls__stationary *st)
 {
-    gls__rest *r = &w->rest;
     const gls_invert_input *in = w->in;
-    if (!isnan(w->o->rest_opening_a02_m2) || isfinite(w->o->rest_opening_m2))
-        return GLS_EINVAL;
-    size_t km = SIZE_MAX;
-    const double t_mid = 0.5 * (double)(in->n - 1) / in->fs_hz;
-    for (size_t k = 0; k < w->nk; k++)
-        if (isfinite(w->f0_exp[k]) && w->f0_exp[k] > 0.0 &&
-            (km == SIZE_MAX || fabs(in->t_s[k] - t_mid) < fabs(in->t_s[km] - t_mid)))
-            km = k;
-    if (km == SIZE_MAX)
-        return GLS_ENODATA;
     const double half = 0.5 * REST_A02_PERIODS / w->f0_exp[km];
     const double j0d = fmax(0.0, (in->t_s[km] - half) * in->fs_hz);
     const double j1d = fmin((double)in->n, (in->t_s[km] + half) * in->fs_hz);
@@ -333,28 +332,114 @@ static gls_status rest_a02(gls_invert_work *w, double *a01_m2)
     if (j1 <= j0 + 16)
         return GLS_ENODATA;
     const size_t m = j1 - j0;
-    double *model = malloc(2 * m * sizeof *model);
-    gls__stationary *st = malloc(sizeof *st);
-    gls_status rc = model && st ? GLS_OK : GLS_ENOMEM;
-    if (rc == GLS_OK) {
-        const gls__stationary_input si = {
-            m, in->fs_hz, {in->x_m + j0, in->x_right_m ? in->x_right_m + j0 : NULL},
-            {model, model + m}, GLS_OBSERVABLE_GAP, NAN, NAN, w->o->steps_per_sample};
-        rc = gls__stationary_fit(&si, st, NULL);
-    }
-    if (rc == GLS_OK && st->limit_cycle && fabs(st->a02_m2) <= 50e-6 &&
-        fabs(st->a01_m2) <= 50e-6) {
-        r->a02_m2 = st->a02_m2;
-        r->a02_tied = 0;
-        r->a01_lo_m2 = st->a01_lo_m2;
-        r->a01_hi_m2 = st->a01_hi_m2;
-        r->a02_lo_m2 = st->a02_lo_m2;
-        r->a02_hi_m2 = st->a02_hi_m2;
-        r->a12_corr = st->a01_a02_corr;
-        *a01_m2 = st->a01_m2;
-        w->simulations += st->simulations;
-    } else if (rc == GLS_OK) {
+    const gls__stationary_input si = {
+        m, in->fs_hz, {in->x_m + j0, in->x_right_m ? in->x_right_m + j0 : NULL},
+        {model, model + m}, GLS_OBSERVABLE_GAP, NAN, NAN, w->o->steps_per_sample};
+    gls_status rc = gls__stationary_fit(&si, st, NULL);
+    w->simulations += st->simulations;
+    if (rc == GLS_OK && !(st->limit_cycle && fabs(st->a02_m2) <= 50e-6 &&
+                          fabs(st->a01_m2) <= 50e-6))
         rc = GLS_ENOCONV;
+    return rc;
+}
+
+/* The median of v (n > 0, reordered) and the standard deviation of the
+ * values about their mean into *sd. */
+static double median_sd(double *v, size_t n, double *sd)
+{
+    double mean = 0.0, ss = 0.0;
+    for (size_t i = 0; i < n; i++)
+        mean += v[i] / (double)n;
+    for (size_t i = 0; i < n; i++)
+        ss += (v[i] - mean) * (v[i] - mean);
+    *sd = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static gls_status rest_a02(gls_invert_work *w, double *a01_m2)
+{
+    gls__rest *r = &w->rest;
+    const gls_invert_input *in = w->in;
+    if (!isnan(w->o->rest_opening_a02_m2) || isfinite(w->o->rest_opening_m2))
+        return GLS_EINVAL;
+    /* The knots with an f0, and the one nearest each window's centre. */
+    size_t nf = 0;
+    for (size_t k = 0; k < w->nk; k++)
+        nf += isfinite(w->f0_exp[k]) && w->f0_exp[k] > 0.0;
+    if (nf == 0)
+        return GLS_ENODATA;
+    /* The windows that lie whole inside the recording, apart; a
+     * recording too short for them has its middle one (as far as it
+     * reaches). */
+    size_t km[REST_A02_WINDOWS + 1];
+    size_t nw = 0;
+    const double dur = (double)(in->n - 1) / in->fs_hz;
+    for (int i = 0; i <= REST_A02_WINDOWS; i++) {
+        const int middle = i == REST_A02_WINDOWS;
+        if (middle && nw > 1)
+            break;
+        const double t_c = middle ? 0.5 * dur : (0.5 + (double)i) / REST_A02_WINDOWS * dur;
+        size_t best = SIZE_MAX;
+        for (size_t k = 0; k < w->nk; k++)
+            if (isfinite(w->f0_exp[k]) && w->f0_exp[k] > 0.0 &&
+                (best == SIZE_MAX || fabs(in->t_s[k] - t_c) < fabs(in->t_s[best] - t_c)))
+                best = k;
+        const double half = 0.5 * REST_A02_PERIODS / w->f0_exp[best];
+        const int whole = in->t_s[best] - half >= 0.0 && in->t_s[best] + half <= dur &&
+                          (nw == 0 || in->t_s[best] - half >= in->t_s[km[nw - 1]] +
+                                                                  0.5 * REST_A02_PERIODS /
+                                                                      w->f0_exp[km[nw - 1]]);
+        if (middle) {
+            nw = 0;
+            km[nw++] = best;
+        } else if (whole) {
+            km[nw++] = best;
+        }
+    }
+    double *model = malloc(2 * in->n * sizeof *model);
+    gls__stationary *st = malloc(sizeof *st);
+    if (!model || !st) {
+        free(model);
+        free(st);
+        return GLS_ENOMEM;
+    }
+    double v01[REST_A02_WINDOWS], v02[REST_A02_WINDOWS], h01[REST_A02_WINDOWS],
+        h02[REST_A02_WINDOWS], vc[REST_A02_WINDOWS];
+    size_t ok = 0;
+    gls_status rc = GLS_ENOCONV;
+    for (size_t i = 0; i < nw; i++) {
+        const gls_status s1 = rest_a02_window(w, km[i], model, st);
+        if (s1 == GLS_ENOMEM) {
+            rc = s1;
+            break;
+        }
+        if (s1 != GLS_OK)
+            continue;
+        v01[ok] = st->a01_m2;
+        v02[ok] = st->a02_m2;
+        h01[ok] = 0.5 * (st->a01_hi_m2 - st->a01_lo_m2);
+        h02[ok] = 0.5 * (st->a02_hi_m2 - st->a02_lo_m2);
+        vc[ok] = st->a01_a02_corr;
+        ok++;
+    }
+    if (rc != GLS_ENOMEM && ok > 0) {
+        double sd01, sd02, sdh, sdc;
+        const double a01 = median_sd(v01, ok, &sd01), a02 = median_sd(v02, ok, &sd02);
+        const double root = sqrt((double)ok);
+        const double z = 1.959964;
+        /* A window's fit without intervals leaves them NaN. */
+        const double w01 = hypot(median_sd(h01, ok, &sdh), z * sd01) / root;
+        const double w02 = hypot(median_sd(h02, ok, &sdh), z * sd02) / root;
+        r->a02_m2 = a02;
+        r->a02_tied = 0;
+        r->a01_lo_m2 = a01 - w01;
+        r->a01_hi_m2 = a01 + w01;
+        r->a02_lo_m2 = a02 - w02;
+        r->a02_hi_m2 = a02 + w02;
+        r->a12_corr = median_sd(vc, ok, &sdc);
+        *a01_m2 = a01;
+        rc = GLS_OK;
     }
     free(model);
     free(st);
@@ -395,7 +480,7 @@ gls_status gls__rest_start(gls_invert_work *w)
     }
     /* With the gap, a02 beside a01, from the stationary fit of a few
      * cycles at the middle; its a01 is the start. */
-    double a01_stat;
+    double a01_stat = NAN;
     if (w->o->observable == GLS_OBSERVABLE_GAP && !w->o->rest_a02_tied &&
         rest_a02(w, &a01_stat) == GLS_OK) {
         /* Both held: the closure passes fit a01 worse than the waveform
@@ -758,3 +843,4 @@ void gls__invert_limit_check(gls_invert_work *w, gls_invert_result *res)
                  fmax(b, 0.0) * 1e3, LIMIT_PERIODS - 20);
     }
 }
+
