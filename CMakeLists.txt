@@ -11,6 +11,10 @@ endif()
 option(GLS_WERROR "Treat warnings as errors" OFF)
 option(GLS_SANITIZE "Build with AddressSanitizer and UBSan (with float-cast-overflow)" OFF)
 option(GLS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# The program's test-only hooks: with GLS_TEST_WARNING=1 in the
+# environment, invert raises the table's test warning (tests/test_cli_warnings.sh).
+# Off for a build that is only installed.
+option(GLS_TESTING "Build the program's test-only hooks (GLS_TEST_WARNING)" ON)
 
 add_compile_definitions(_DEFAULT_SOURCE)
 set(GLS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
@@ -74,6 +78,7 @@ add_library(glissando_core_objects OBJECT
   src/common/block.c
   src/common/source_date.c
   src/common/numfmt.c
+  src/common/warning.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
@@ -126,6 +131,7 @@ set(GLS_IO_SOURCES
   src/io/audio.c
   src/io/wav.c
   src/io/contours.c
+  src/io/warning_json.c
 )
 set(GLS_EXTRACT_SOURCES
   src/extract/video.c
@@ -192,12 +198,18 @@ set(GLS_FIGURES_SOURCES
   src/figures/record_figures.c
   src/figures/doc.c
 )
+# The stages of one recording as library calls (what the program's
+# subcommands and the Python package share).
+set(GLS_PIPELINE_SOURCES
+  src/pipeline/invert_warnings.c
+)
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
   ${GLS_EXTRACT_SOURCES}
   ${GLS_ANALYSIS_SOURCES}
   ${GLS_INVERSION_SOURCES}
   ${GLS_FIGURES_SOURCES}
+  ${GLS_PIPELINE_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/similarity_table.c
   src/model/similarity_builtin.c
 )
@@ -301,6 +313,9 @@ set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 target_include_directories(glissando_cli PRIVATE
                            ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
+if(GLS_TESTING)
+  target_compile_definitions(glissando_cli PRIVATE GLS_TESTING)
+endif()
 target_link_libraries(glissando_cli PRIVATE glissando)
 
 # Installation (GNUInstallDirs places), the man pages, pkg-config and

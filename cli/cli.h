@@ -10,6 +10,7 @@
 #include "glissando/columns.h"
 #include "glissando/signal.h"
 #include "glissando/status.h"
+#include "glissando/warning.h"
 
 /* Exit codes (SPEC §5). */
 enum { CLI_OK = 0, CLI_DATA = 1, CLI_USAGE = 2 };
@@ -35,6 +36,39 @@ int cli_exit_for(gls_status st);
  * options report and run pass on: a stage's advice names none of its own
  * (set once in the forked worker, pipeline.c; the parent never sees it). */
 extern int cli_in_pipeline;
+
+/* ---- Warnings and notes (glissando/warning.h) ----
+ *
+ * Every stage of the process appends its warnings to one list, the
+ * process's: the program prints them from it ("glissando: warning: ..."),
+ * invert's summary carries its own, and the worker of report and run
+ * hands the list on to the report and the batch's status. */
+
+/* The process's list (NULL only when out of memory). */
+gls_warning_list *cli_warnings(void);
+
+/* Appends code (the whole recording) with the table's format filled from
+ * the arguments, and prints it as one line on stderr. */
+void cli_warn(gls_warning_code code, ...);
+
+/* cli_warn over the span t0_s to t1_s of the recording. */
+void cli_warn_span(gls_warning_code code, double t0_s, double t1_s, ...);
+
+/* cli_warn_span without printing (cli_warnings_print does, later). */
+void cli_warn_later(gls_warning_code code, double t0_s, double t1_s, ...);
+
+/* Prints the process's warnings from the from-th on, one line each. */
+void cli_warnings_print(size_t from);
+
+/* l's warnings as "warning: MESSAGE" (or "note: ...") into buf, sep
+ * between them; l may be NULL (""). */
+void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,
+                       size_t cap);
+
+/* Non-zero when this test build raises its test warning
+ * (GLS_WARNING_TEST): built with GLS_TESTING and GLS_TEST_WARNING=1 in
+ * the environment. Always 0 in other builds. */
+int cli_test_warning(void);
 
 /* ---- Options from a table (as git's parse-options) ----
  *

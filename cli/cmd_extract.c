@@ -339,17 +339,14 @@ static int write_pvg(const extract_args *a, double fps, const gls_glottis *g)
 static void warn_quality(const gls_glottis_geometry *geo, size_t n)
 {
     if (geo->contrast < 0.3)
-        fprintf(stderr, "glissando: warning: the glottis is only %.0f %% "
-                "darker than the folds; check %s\n", 100.0 * geo->contrast,
-                cli_in_pipeline ? "the kymogram" : "the overlays (--overlay)");
+        cli_warn(GLS_WARNING_LOW_CONTRAST, 100.0 * geo->contrast,
+                 cli_in_pipeline ? "the kymogram" : "the overlays (--overlay)");
     if ((double)geo->segmented_frames < 0.2 * (double)n)
-        fprintf(stderr, "glissando: warning: a gap was segmented in only "
-                "%zu of %zu frames\n", geo->segmented_frames, n);
+        cli_warn(GLS_WARNING_FEW_SEGMENTED, geo->segmented_frames, n);
     if (geo->midline_stability_deg > 3.0 || geo->midline_stability_px > 2.0)
-        fprintf(stderr, "glissando: warning: the midlines of the clip's two "
-                "halves differ by %.1f deg and %.1f px; %s\n",
-                geo->midline_stability_deg, geo->midline_stability_px,
-                cli_in_pipeline ? "the edges may be measured from a tilted midline "
+        cli_warn(GLS_WARNING_MIDLINE_UNSTABLE, geo->midline_stability_deg,
+                 geo->midline_stability_px,
+                 cli_in_pipeline ? "the edges may be measured from a tilted midline "
                                   "(check the kymogram)"
                                 : "consider --midline");
 }
@@ -476,9 +473,7 @@ static int check_against_video(const extract_args *a, const gls_clip *video,
     gls_glottis *own = NULL;
     const gls_status st = gls_glottis_extract(video, go, &own, &diag);
     if (st != GLS_OK) {
-        fprintf(stderr, "glissando: warning: %s: glissando's own segmentation "
-                "of the video found no glottis (%s), so the masks' position "
-                "is not checked against it\n", a->video, diag.message);
+        cli_warn(GLS_WARNING_MASKS_UNCHECKED, a->video, diag.message);
         return CLI_OK;
     }
     const gls_status cst = gls_glottis_compare(own, ext, a->mask_offset, agree);
@@ -519,11 +514,8 @@ static int frame_rate(const extract_args *a, const gls_clip *c, double *fps,
         return -1;
     }
     if (*fps < 1000.0)
-        fprintf(stderr, "glissando: warning: %s: the container states %g "
-                "fps, too slow for high-speed video of the vocal folds "
-                "(1000 fps or more; cameras often store a nominal rate): "
-                "the times assume it; give --fps HZ, the camera's "
-                "recording rate\n", name, *fps);
+        cli_warn(GLS_WARNING_CONTAINER_FPS_SLOW, name, *fps,
+                 "give --fps HZ, the camera's recording rate");
     return 0;
 }
 
@@ -628,11 +620,8 @@ static int measure_masks(extract_args *a, const gls_glottis_options *go,
         return CLI_DATA;
     }
     if (2 * r->info.dropped_frames > r->masks->n)
-        fprintf(stderr, "glissando: warning: %s: %zu of %zu masks hold "
-                "several disconnected blobs; the largest elongated one was "
-                "taken as the glottis, with the blobs along its axis, and "
-                "%zu px of others left out\n", a->masks,
-                r->info.dropped_frames, r->masks->n, r->info.dropped_px);
+        cli_warn(GLS_WARNING_MASK_BLOBS, a->masks, r->info.dropped_frames,
+                 r->masks->n, r->info.dropped_px);
     if (r->video)
         return check_against_video(a, r->video, go, r->g, &r->agree,
                                    &r->have_agree);

@@ -159,13 +159,9 @@ int cmd_import_contours(int argc, char **argv)
         cli_diag_error(st, &diag, NULL);
     } else {
         if (!have_fps)
-            fprintf(stderr, "glissando: note: --fps not given; assumed %g Hz "
-                    "from the file name (GIE_segdata convention)\n", fps);
+            cli_warn(GLS_WARNING_FPS_ASSUMED, "--fps", fps);
         if (!have_mm)
-            fprintf(stderr, "glissando: note: --mm-per-px not given; assumed "
-                    "%g mm per pixel (mm_per_px_source=assumed_default): the "
-                    "distances, and Ps inverted from them, scale with it\n",
-                    mm_per_px);
+            cli_warn(GLS_WARNING_CALIBRATION_ASSUMED, "--mm-per-px", mm_per_px);
     }
     gls_traj_free(t);
     gls_contours_free(c);

@@ -10,6 +10,7 @@
 #include "glissando/invert.h"
 #include "glissando/invert_traj.h"
 #include "glissando/io.h"
+#include "glissando/pipeline.h"
 #include "glissando/traj.h"
 #include "invert_out.h"
 
@@ -85,44 +86,6 @@ bad:
     cli_error("--ps-reference '%s': give a measured pressure in cm H2O (0-200), "
               "optionally its uncertainty and span: 8, 8+-10%%, 8@0.1:0.3", text);
     return -1;
-}
-
-/* What absolute Ps rests on, on stderr: the scale, the rule where Q
- * changes, how far the calibration moves it. A calibration that is not
- * measured, and a scale that is only a prior, are said as warnings'
- * milder kin (notes): the relative pressure ps_rel holds regardless. */
-static void note_ps_scale(const char *input, const gls_traj *traj, const gls_invert_result *res)
-{
-    if (res->length_warning[0])
-        fprintf(stderr, "glissando: warning: %s: %s\n", input, res->length_warning);
-    if (res->ps_scale_source == GLS_PS_SCALE_STATED)
-        return; /* a simulation of this model: nothing rests on a guess */
-    /* One line: the scale, its range, the first clause of what it rests
-     * on, the calibration's leverage, and the rule where Q changes. */
-    const char *sc = gls_ps_scale_name(res->ps_scale_source);
-    size_t clause = strcspn(res->ps_scale_text, ":;(");
-    while (clause > 0 && res->ps_scale_text[clause - 1] == ' ')
-        clause--;
-    char cal[200] = "; ";
-    gls_invert_calibration_words(res, gls_traj_meta(traj, "mm_per_px"), cal + 2,
-                                 sizeof cal - 2);
-    if (!cal[2])
-        cal[0] = '\0';
-    double qlo = INFINITY, qhi = -INFINITY;
-    for (size_t k = 0; k < res->nframes; k++)
-        if (isfinite(res->ps_pa[k]) && res->q[k] > 0.0) {
-            qlo = fmin(qlo, res->q[k]);
-            qhi = fmax(qhi, res->q[k]);
-        }
-    char rule[120] = "";
-    if (qhi > 1.1 * qlo)
-        snprintf(rule, sizeof rule, "; its trend over Q %.2f-%.2f rests on the %s mass rule",
-                 qlo, qhi, gls_mass_rule_name(res->mass_rule));
-    fprintf(stderr, "glissando: note: %s: absolute Ps on the %s scale (x%.2g-%.2g, 95 %%), "
-            "from %.*s%s%s; ps_rel (Ps over its mean) needs no scale (summary: "
-            "ps_scale_rests_on, mass_rule_is)\n", input, sc ? sc : "prior",
-            res->ps_scale_lo / res->ps_scale_factor, res->ps_scale_hi / res->ps_scale_factor,
-            (int)clause, res->ps_scale_text, cal, rule);
 }
 
 /* A recording whose sides differ by more than this phase (degrees) is
@@ -312,7 +275,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
         CLI_CONTINUE)
         return CLI_USAGE;
     const invert_outputs pre = {a->output, a->fit, a->summary, a->plot_dir,
-                                a->wav, a->input, "left", a->method, NULL};
+                                a->wav, a->input, "left", a->method, NULL, NULL, 0};
     rc = invert_check_extras(&pre);
     return rc == CLI_OK ? CLI_CONTINUE : rc;
 }
@@ -360,18 +323,6 @@ static int run_inversion(invert_args *a, const gls_traj *traj,
     return CLI_DATA;
 }
 
-/* The fit's verdict in one line (nothing when it converged):
- * gls_invert_verdict_text, with invert's own option for more passes
- * (report and run have none). */
-static void warn_verdict(const char *input, const char *method, const gls_invert_result *res)
-{
-    char text[3000];
-    gls_invert_verdict_text(res, input, method, cli_in_pipeline ? NULL : "--max-passes", text,
-                            sizeof text);
-    if (text[0])
-        fprintf(stderr, "glissando: warning: %s\n", text);
-}
-
 int cmd_invert(int argc, char **argv)
 {
     invert_args a;
@@ -396,38 +347,47 @@ int cmd_invert(int argc, char **argv)
     }
     const char *side = NULL;
     gls_invert_result *res = NULL;
+    const size_t mark = gls_warning_list_count(cli_warnings());
     int rc = run_inversion(&a, traj, &side, &res);
     if (rc == CLI_OK && !res->two_sided && traj->side_m[GLS_SIDE_LEFT] &&
         traj->side_m[GLS_SIDE_RIGHT]) {
         const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
                                                     traj->side_m[GLS_SIDE_RIGHT]);
+        char flag[64];
+        snprintf(flag, sizeof flag, "--side %s", side);
         if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG && a.side >= 0)
-            fprintf(stderr, "glissando: warning: %s: the right side %s the left "
-                    "by %.0f degrees; the symmetric one-sided fit (--side %s) "
-                    "misses each side's Q and Ps; leave out --side to fit both "
-                    "sides jointly\n", a.input, dphi > 0 ? "leads" : "lags",
-                    fabs(dphi), side);
+            cli_warn(GLS_WARNING_SIDES_ONE_SIDED, a.input, dphi > 0 ? "leads" : "lags",
+                     fabs(dphi), flag, "leave out --side to fit both sides jointly");
         else if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG)
-            fprintf(stderr, "glissando: warning: %s: the right side %s the left "
-                    "by %.0f degrees; the %s method fits one side (%s) with the "
-                    "symmetric model, which misses each side's Q and Ps; --method fast "
-                    "(the default) fits both sides jointly\n", a.input,
-                    dphi > 0 ? "leads" : "lags", fabs(dphi),
-                    a.method ? a.method : "chosen", side);
+            cli_warn(GLS_WARNING_SIDES_METHOD, a.input, dphi > 0 ? "leads" : "lags",
+                     fabs(dphi), a.method ? a.method : "chosen", side,
+                     "--method fast (the default) fits both sides jointly");
+    }
+    /* What the outputs say after the fit (the verdict, what Ps rests on,
+     * the result's note) goes into the summary too, printed once the
+     * outputs are written. */
+    const size_t printed = gls_warning_list_count(cli_warnings());
+    if (rc == CLI_OK) {
+        /* invert's own option for more passes (report and run have none) */
+        if (gls_pipeline_invert_warnings(res, traj, a.input, a.method,
+                                         cli_in_pipeline ? NULL : "--max-passes",
+                                         cli_warnings()) != GLS_OK)
+            cli_error("invert: out of memory for the warnings");
+        if (cli_test_warning())
+            cli_warn_later(GLS_WARNING_TEST, 0.0, (double)res->n / res->fs_hz,
+                           a.input, 0.0, (double)res->n / res->fs_hz);
     }
     if (rc == CLI_OK) {
         invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
-                            a.input, side, a.method, traj};
+                            a.input, side, a.method, traj, cli_warnings(), mark};
         rc = invert_write_outputs(&o, res, NULL);
         if (rc == CLI_OK)
             rc = invert_write_extras(&o, res);
     }
     if (rc == CLI_OK)
-        warn_verdict(a.input, a.method, res);
-    if (rc == CLI_OK)
-        note_ps_scale(a.input, traj, res);
-    if (rc == CLI_OK && res->note[0])
-        fprintf(stderr, "glissando: note: %s\n", res->note);
+        cli_warnings_print(printed);
+    else /* said only of outputs written */
+        gls_warning_list_truncate(cli_warnings(), printed);
     gls_invert_result_free(res);
     gls_traj_free(traj);
     return rc;

@@ -351,7 +351,7 @@ int cmd_measure(int argc, char **argv)
         char note[400];
         jitter_note(r, note, sizeof note);
         if (note[0])
-            fprintf(stderr, "glissando: note: %s: %s\n", a.input, note);
+            cli_warn(GLS_WARNING_JITTER, a.input, note);
         rc = write_file(a.output, NULL, &a, &in, r);
     }
     if (rc == CLI_OK && a.summary) {

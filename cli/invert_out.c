@@ -1,6 +1,7 @@
 /* Outputs of an inversion (see invert_out.h). */
 #include "invert_out.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,8 +38,9 @@ static int write_fit(FILE *fp, const invert_outputs *o, const gls_invert_result 
     return CLI_OK;
 }
 
-/* The summary JSON (the library's gls_params_summary_json) of r. Returns
- * the text (free with gls_params_summary_free), or NULL when out of
+/* The summary JSON (the library's gls_params_summary_json) of r, with
+ * o's warnings. Returns
+ * the text (free with gls_params_summary_free: malloc's, as cJSON's), or NULL when out of
  * memory. */
 static char *summary_text(const invert_outputs *o, const gls_invert_result *r,
                           const invert_extra *extra)
@@ -48,7 +50,21 @@ static char *summary_text(const invert_outputs *o, const gls_invert_result *r,
         values[i] = invert_carried(o, gls_traj_carried_keys[i]);
     const gls_params_info info = {o->source, o->side, o->method, NCARRIED,
                                   gls_traj_carried_keys, values};
-    return gls_params_summary_json(r, &info, extra);
+    char *text = gls_params_summary_json(r, &info, extra);
+    if (!text || !o->warnings)
+        return text;
+    /* The warnings after the library's fields, as one array. */
+    char *array = gls_warning_list_json(o->warnings, o->warnings_from);
+    cJSON *j = array ? cJSON_Parse(text) : NULL;
+    gls_params_summary_free(text);
+    cJSON *all = j ? cJSON_Parse(array) : NULL;
+    gls_warning_json_free(array);
+    const int added = all && cJSON_AddItemToObject(j, "warnings", all);
+    if (!added)
+        cJSON_Delete(all);
+    text = added ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
+    return text;
 }
 
 int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,

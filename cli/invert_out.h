@@ -6,6 +6,7 @@
 #include "glissando/invert.h"
 #include "glissando/params.h"
 #include "glissando/traj.h"
+#include "glissando/warning.h"
 
 typedef struct {
     const char *params;   /* PARAMS.csv, or NULL */
@@ -19,6 +20,10 @@ typedef struct {
     /* The recording read, whose assumptions (calibration, frame rate, side
      * convention and their sources) every output repeats; NULL: none. */
     const gls_traj *recording;
+    /* The summary's "warnings": the list's from warnings_from on (NULL:
+     * no such array, as verify writes). */
+    const gls_warning_list *warnings;
+    size_t warnings_from;
 } invert_outputs;
 
 /* The value of carried key in o's recording, or "unknown" with why. */

@@ -3,6 +3,8 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -51,6 +53,100 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context)
 }
 
 int cli_in_pipeline = 0;
+
+static gls_warning_list *process_warnings;
+
+gls_warning_list *cli_warnings(void)
+{
+    if (!process_warnings)
+        process_warnings = gls_warning_list_alloc();
+    return process_warnings;
+}
+
+void cli_warnings_print(size_t from)
+{
+    const gls_warning_list *l = cli_warnings();
+    for (size_t i = from; i < gls_warning_list_count(l); i++) {
+        const gls_warning *w = gls_warning_list_get(l, i);
+        fprintf(stderr, "glissando: %s: %s\n",
+                gls_warning_severity_name(w->severity), w->message);
+    }
+}
+
+/* Appends code over t0_s..t1_s; prints it when print is set. Out of
+ * memory, the line is printed all the same. */
+static void warn(int print, gls_warning_code code, double t0_s, double t1_s,
+                 va_list ap)
+{
+    gls_warning_list *l = cli_warnings();
+    const size_t n = gls_warning_list_count(l);
+    va_list again;
+    va_copy(again, ap);
+    if (gls_warning_list_vadd(l, code, t0_s, t1_s, ap) == GLS_OK) {
+        if (print)
+            cli_warnings_print(n);
+    } else {
+        fprintf(stderr, "glissando: %s: ",
+                gls_warning_severity_name(gls_warning_severity_of(code)));
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
+        vfprintf(stderr, gls_warning_format(code), again);
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+        fputc('\n', stderr);
+    }
+    va_end(again);
+}
+
+void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,
+                            size_t cap)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < gls_warning_list_count(l) && len < cap; i++) {
+        const gls_warning *w = gls_warning_list_get(l, i);
+        const int k = snprintf(buf + len, cap - len, "%s%s: %s", i ? sep : "",
+                               gls_warning_severity_name(w->severity), w->message);
+        len += k > 0 ? (size_t)k : 0;
+    }
+}
+
+void cli_warn(gls_warning_code code, ...)
+{
+    va_list ap;
+    va_start(ap, code);
+    warn(1, code, NAN, NAN, ap);
+    va_end(ap);
+}
+
+void cli_warn_span(gls_warning_code code, double t0_s, double t1_s, ...)
+{
+    va_list ap;
+    va_start(ap, t1_s);
+    warn(1, code, t0_s, t1_s, ap);
+    va_end(ap);
+}
+
+void cli_warn_later(gls_warning_code code, double t0_s, double t1_s, ...)
+{
+    va_list ap;
+    va_start(ap, t1_s);
+    warn(0, code, t0_s, t1_s, ap);
+    va_end(ap);
+}
+
+int cli_test_warning(void)
+{
+#ifdef GLS_TESTING
+    const char *v = getenv("GLS_TEST_WARNING");
+    return v && strcmp(v, "1") == 0;
+#else
+    return 0;
+#endif
+}
 
 int cli_exit_for(gls_status st)
 {

@@ -440,31 +440,23 @@ void pipeline_name_files(char *out, size_t cap, const char *line, const char *di
     out[o < cap ? o : cap - 1] = '\0';
 }
 
-/* From the log: every warning and note (without "glissando: "), one a
- * line, each once, into warn; the last error line into reason; the
- * stages' files named as input's (pipeline_name_files). */
-static void scan_log(const char *input, char *warn, size_t wcap, char *reason, size_t rcap)
+/* From the log: the last error line (without "glissando: ") into reason,
+ * the stages' files named as input's (pipeline_name_files). Warnings and
+ * notes are not read here: they are data (run_warnings). */
+static void scan_log(const char *input, char *reason, size_t rcap)
 {
-    warn[0] = '\0';
     reason[0] = '\0';
     FILE *fp = fopen(PIPELINE_LOG, "r");
     if (!fp)
         return;
     char raw[2048], line[4096];
-    size_t wl = 0;
     while (fgets(raw, sizeof raw, fp)) {
         raw[strcspn(raw, "\n")] = '\0';
         if (strncmp(raw, "glissando: ", 11) != 0)
             continue;
         pipeline_name_files(line, sizeof line, raw, NULL, input);
         const char *msg = line + 11;
-        if (strncmp(msg, "warning: ", 9) == 0 || strncmp(msg, "note: ", 6) == 0) {
-            if (strstr(warn, msg)) /* the same message from two stages */
-                continue;
-            const int k = snprintf(warn + wl, wcap - wl, "%s\n", msg);
-            if (k > 0 && (size_t)k < wcap - wl)
-                wl += (size_t)k;
-        } else {
+        if (strncmp(msg, "warning: ", 9) != 0 && strncmp(msg, "note: ", 6) != 0) {
             size_t m = strlen(msg);
             m = m < rcap ? m : rcap - 1;
             memcpy(reason, msg, m);
@@ -474,9 +466,34 @@ static void scan_log(const char *input, char *warn, size_t wcap, char *reason, s
     fclose(fp);
 }
 
+/* The text of what a run's list may hold: as many as this many bytes of
+ * its lines ("warning: MESSAGE\n"). */
+enum { RUN_WARNINGS_TEXT = 8192 };
+
+gls_warning_list *pipeline_run_warnings(const gls_warning_list *all, const char *input)
+{
+    gls_warning_list *run = gls_warning_list_alloc();
+    char text[RUN_WARNINGS_TEXT] = "", msg[4096], line[4200];
+    size_t len = 0;
+    for (size_t i = 0; run && i < gls_warning_list_count(all); i++) {
+        const gls_warning *w = gls_warning_list_get(all, i);
+        pipeline_name_files(msg, sizeof msg, w->message, NULL, input);
+        snprintf(line, sizeof line, "%s: %s", gls_warning_severity_name(w->severity), msg);
+        if (strstr(text, line)) /* the same message from two stages */
+            continue;
+        const int k = snprintf(text + len, sizeof text - len, "%s\n", line);
+        if (k > 0 && (size_t)k < sizeof text - len &&
+            gls_warning_list_add_message(run, w->code, w->t0_s, w->t1_s, msg) == GLS_OK)
+            len += (size_t)k;
+        else
+            text[len] = '\0';
+    }
+    return run;
+}
+
 static void write_status(const char *stamp, const char *status,
                          const char *stage_name, const char *reason,
-                         const char *warnings)
+                         const gls_warning_list *warnings)
 {
     gls_output o;
     gls_diag diag;
@@ -484,18 +501,11 @@ static void write_status(const char *stamp, const char *status,
     if (gls_output_open(&o, PIPELINE_STATUS, &diag) != GLS_OK)
         return;
     char r[2100];
-    fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=", stamp,
-            status, stage_name, cli_meta_text(reason, r, sizeof r));
     /* One line: the warnings joined by " | ". */
-    for (const char *p = warnings; *p; p++) {
-        if (*p == '\n') {
-            if (p[1])
-                fputs(" | ", o.fp);
-        } else {
-            fputc(*p, o.fp);
-        }
-    }
-    fputc('\n', o.fp);
+    char w[RUN_WARNINGS_TEXT + 1024];
+    cli_warnings_text(warnings, " | ", w, sizeof w);
+    fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=%s\n", stamp,
+            status, stage_name, cli_meta_text(reason, r, sizeof r), w);
     gls_output_commit(&o, &diag);
 }
 
@@ -535,9 +545,7 @@ static int child_stages(const pipeline_input *in, const char *abs,
         traj = "traj.csv";
     } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap ||
                (in->masks && *in->masks)) {
-        fprintf(stderr, "glissando: note: %s is a trajectory: its frame rate, "
-                "calibration, sides and segmentation are its own (fps, "
-                "mm_per_px, swap and masks left out)\n", in->input);
+        cli_warn(GLS_WARNING_TRAJECTORY_OWN, in->input);
     }
     if (rc == CLI_OK) {
         n = 0;
@@ -562,20 +570,22 @@ static int child_stages(const pipeline_input *in, const char *abs,
         rc = stage(cmd_measure, meas);
         failed = "measure";
     }
-    char warn[8192], reason[1024];
+    /* Every stage's warnings and notes, as data. */
+    gls_warning_list *warn = pipeline_run_warnings(cli_warnings(), in->input);
     if (rc == CLI_OK) {
-        scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
         rc = report_write(in, abs, traj, warn, PIPELINE_REPORT);
         fflush(stdout);
         fflush(stderr);
         failed = "report";
     }
-    scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
+    char reason[1024];
+    scan_log(in->input, reason, sizeof reason);
     if (rc == CLI_OK)
         write_status(stamp, "ok", "", "", warn);
     else
         write_status(stamp, "failed", failed,
                      reason[0] ? reason : "failed without a message", warn);
+    gls_warning_list_free(warn);
     return rc;
 }
 
@@ -593,6 +603,9 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     gls_output_release(1, NULL);
     signal(SIGPIPE, SIG_DFL);
     cli_in_pipeline = 1;
+    /* The recording's warnings are its stages' only, not what the parent
+     * said before the fork (a shard's note). */
+    gls_warning_list_truncate(cli_warnings(), 0);
     char abs[PATH_MAX];
     const int found = resolve_input(in->input, abs) == 0;
     const int err = errno;
@@ -627,9 +640,9 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     if (!found) {
         fprintf(stderr, "glissando: %s: %s\n", in->input, strerror(err));
         fflush(stderr);
-        char warn[16], reason[1024];
-        scan_log(in->input, warn, sizeof warn, reason, sizeof reason);
-        write_status(stamp, "failed", "input", reason, "");
+        char reason[1024];
+        scan_log(in->input, reason, sizeof reason);
+        write_status(stamp, "failed", "input", reason, NULL);
         rc = CLI_DATA;
     } else {
         rc = child_stages(in, abs, masks, stamp);

@@ -25,6 +25,8 @@
 #include <stddef.h>
 #include <sys/types.h>
 
+#include "glissando/warning.h"
+
 typedef enum {
     PIPELINE_VIDEO = 0,
     PIPELINE_TRAJECTORY, /* a .csv: extract's, simulate's, import-contours' */
@@ -135,6 +137,12 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
  * end normally (killed, crashed), writes its status.txt itself saying so.
  * Returns 0 when dir's status says ok, 1 when it failed. */
 int pipeline_finish(const char *dir, const char *stamp, int wstatus);
+
+/* The run's warnings and notes from all (every stage's, in the order
+ * said): each message with the stages' files named as input's
+ * (pipeline_name_files), each once, as many as 8 KB of text hold. Free
+ * with gls_warning_list_free; NULL when out of memory. */
+gls_warning_list *pipeline_run_warnings(const gls_warning_list *all, const char *input);
 
 /* A recording's status.txt as read back. */
 typedef struct {

@@ -12,10 +12,10 @@
  * invert.json, measures.csv, measures.json, figures/, and for a video
  * kymogram.png and pvg.png; abs is the input's absolute path (its time
  * of change is the PDF's date: the report carries no time of its own,
- * so that it depends on the recording only); warnings are the run's warnings and notes,
- * one a line. Returns a CLI exit code, an error line printed on failure. */
+ * so that it depends on the recording only); warnings are the run's warnings and notes
+ * (pipeline_run_warnings; NULL: none). Returns a CLI exit code, an error line printed on failure. */
 int report_write(const pipeline_input *in, const char *abs, const char *traj,
-                 const char *warnings, const char *pdf);
+                 const gls_warning_list *warnings, const char *pdf);
 
 /* Returns the JSON file at path parsed (free with cJSON_Delete), or
  * NULL if it cannot be read or parsed. */

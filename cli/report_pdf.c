@@ -477,8 +477,13 @@ static gls_status pages(gls_doc *d, const pipeline_input *in,
 }
 
 int report_write(const pipeline_input *in, const char *abs, const char *traj,
-                 const char *warnings, const char *pdf)
+                 const gls_warning_list *warnings, const char *pdf)
 {
+    /* One a line, as stderr said them. */
+    char said[8192 + 1024];
+    cli_warnings_text(warnings, "\n", said, sizeof said);
+    if (said[0])
+        snprintf(said + strlen(said), sizeof said - strlen(said), "\n");
     char date[32] = "";
     struct stat sb;
     if (stat(abs, &sb) == 0) {
@@ -527,7 +532,7 @@ int report_write(const pipeline_input *in, const char *abs, const char *traj,
         st = gls_doc_open(&d, pdf, &o, &diag);
     }
     if (st == GLS_OK)
-        st = pages(d, in, date, t, inv, meas, warnings, banded, constant, &diag);
+        st = pages(d, in, date, t, inv, meas, said, banded, constant, &diag);
     if (st == GLS_OK) {
         st = gls_doc_close(d, &diag);
     } else {

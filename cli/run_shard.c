@@ -79,9 +79,7 @@ int run_shard_from_slurm(run_shard *sh)
     }
     sh->i = vid - vmin + 1;
     sh->n = n;
-    fprintf(stderr, "glissando: note: run: shard %lu/%lu from the Slurm array "
-            "task (SLURM_ARRAY_TASK_ID=%s of %lu-%lu)\n", sh->i, sh->n, id, vmin,
-            vmin + n - 1);
+    cli_warn(GLS_WARNING_SHARD, sh->i, sh->n, id, vmin, vmin + n - 1);
     return 1;
 }
 

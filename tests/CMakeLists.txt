@@ -59,6 +59,9 @@ gls_test(test_table)
 gls_test(test_params)
 gls_test(test_traj)
 gls_test(test_formats)
+# Warnings as data: the table, the list and its JSON.
+gls_test(test_warning)
+target_link_libraries(test_warning PRIVATE PkgConfig::CJSON)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)
@@ -124,6 +127,12 @@ target_compile_options(pngtool PRIVATE ${GLS_WARNINGS})
 target_link_libraries(pngtool PRIVATE glissando)
 gls_cli_test(test_cli_report $<TARGET_FILE:pngtool>)
 gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
+# Warnings as data: the test build's own warning in stderr, the summary
+# JSON, the report and the run's index (only a build with GLS_TESTING
+# raises it).
+if(GLS_TESTING)
+  gls_cli_test(test_cli_warnings)
+endif()
 # What a user sees claims no more than the fit knows: the Q(t) figure,
 # the fit's verdict and the index, clips without a whole cycle, videos
 # without a calibration.

@@ -5,7 +5,7 @@
 
 The layers, lowest first (docs/architecture.md):
 
-    common -> model -> io -> extract -> analysis -> inversion -> figures -> cli
+    common -> model -> io -> extract -> analysis -> inversion -> figures -> pipeline -> cli
 
 A file may call what its own layer or a lower one defines, never a higher
 one, and no files call each other in a circle (within a layer either).
@@ -23,7 +23,7 @@ import subprocess
 import sys
 
 LAYERS = ["common", "model", "io", "extract", "analysis", "inversion",
-          "figures", "cli"]
+          "figures", "pipeline", "cli"]
 # Objects outside src/<layer>/: the generated similarity table is the
 # model's.
 SPECIAL = {"similarity_table.c.o": "model"}

@@ -10,6 +10,7 @@
 #define GLISSANDO_GLISSANDO_H
 
 #include "glissando/status.h"
+#include "glissando/warning.h"
 
 #include "glissando/model.h"
 #include "glissando/schedule.h"
@@ -43,5 +44,6 @@
 #include "glissando/plot.h"
 #include "glissando/plot_record.h"
 #include "glissando/doc.h"
+#include "glissando/pipeline.h"
 
 #endif

@@ -711,21 +711,33 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
                    for k in _lib.CARRIED_KEYS]
         out = _result(res, _s(lib.gls_invert_side_name(fitted.value)),
                       method, tr.source, carried)
-        _invert_warnings(res.contents, method, tr.source or "the recording")
+        said = _invert_warnings(res, tr.ptr, method, tr.source or "the recording")
+        out.summary["warnings"] = said
+        for w in said:
+            if w["severity"] == "warning":
+                _warn(w["message"], depth=2)
         return out
 
 
-def _invert_warnings(r, method, where):
-    """The warnings `glissando invert` prints, in its words."""
-    def _warn2(m):
-        _warn(m, depth=3)
-    if r.length_warning:
-        _warn2("%s: %s" % (where, _s(r.length_warning)))
-    text = create_string_buffer(3000)
-    lib.gls_invert_verdict_text(byref(r), _b(where), _b(method), b"max_passes=",
-                                text, 3000)
-    if text.value:
-        _warn2(_s(text.value))
+def _invert_warnings(res, traj, method, where):
+    """What the inversion's result says of itself, as the library words it
+    for `glissando invert` (gls_pipeline_invert_warnings): a list of
+    {code, severity, message, t0_s, t1_s}, as the summary's "warnings"."""
+    lst = lib.gls_warning_list_alloc()
+    if not lst:
+        _fail(-2, "out of memory for the warnings")
+    try:
+        _lib.check(lib.gls_pipeline_invert_warnings(res, traj, _b(where), _b(method),
+                                                    b"max_passes=", lst))
+        p = lib.gls_warning_list_json(lst, 0)
+        if not p:
+            _fail(-2, "out of memory for the warnings")
+        try:
+            return json.loads(string_at(p).decode())
+        finally:
+            lib.gls_warning_json_free(p)
+    finally:
+        lib.gls_warning_list_free(lst)
 
 
 def _result(res, side, method, source, carried):

@@ -545,6 +545,13 @@ PROTOTYPES = [
     ("gls_params_summary_json", c_void_p,
      [_P(InvertResult), _P(ParamsInfo), c_void_p]),
     ("gls_params_summary_free", None, [c_void_p]),
+    # warnings as data (glissando/warning.h, glissando/pipeline.h)
+    ("gls_warning_list_alloc", c_void_p, []),
+    ("gls_warning_list_free", None, [c_void_p]),
+    ("gls_warning_list_json", c_void_p, [c_void_p, c_size_t]),
+    ("gls_warning_json_free", None, [c_void_p]),
+    ("gls_pipeline_invert_warnings", _STATUS,
+     [_P(InvertResult), _P(Traj), c_char_p, c_char_p, c_char_p, c_void_p]),
     ("gls_params_write_file", _STATUS,
      [c_char_p, _P(InvertResult), _P(ParamsInfo), _DIAG]),
     ("gls_params_read", _STATUS, [c_char_p, _P(_P(Params)), _DIAG]),
