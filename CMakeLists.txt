@@ -202,6 +202,7 @@ set(GLS_FIGURES_SOURCES
 # subcommands and the Python package share).
 set(GLS_PIPELINE_SOURCES
   src/pipeline/invert_warnings.c
+  src/pipeline/measure_stage.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}

@@ -1,18 +1,12 @@
 /* glissando measure: glottal-area-waveform measures per cycle (CSV) and
  * their medians (JSON) of an extract, simulate or invert --fit output. */
-#include <cjson/cJSON.h>
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "commands.h"
-#include "glissando/columns.h"
 #include "glissando/measures.h"
 #include "glissando/output.h"
-#include "glissando/table.h"
-#include "glissando/traj.h"
+#include "glissando/pipeline.h"
 
 typedef struct {
     const char *input, *output, *summary, *column;
@@ -33,11 +27,6 @@ static const char measure_description[] =
     "right_px), a simulate output (the same names) or an invert --fit output\n"
     "(model_mm; no sides). Without an area column (import-contours' output)\n"
     "the waveform is the glottal width, left_mm + right_mm.\n";
-
-/* The area columns and side pairs looked for, in order, unless --column
- * names one: the library's (gls_measures_area_column,
- * gls_measures_side_column). */
-enum { MAX_COLS = 64 };
 
 static int parse_args(int argc, char **argv, measure_args *a)
 {
@@ -98,275 +87,36 @@ static int parse_args(int argc, char **argv, measure_args *a)
     return CLI_CONTINUE;
 }
 
-/* The signals taken from the table. */
-typedef struct {
-    size_t n;
-    double fs_hz, t0_s;
-    double *area, *left, *right; /* left/right NULL if absent */
-    const char *area_name, *left_name, *right_name;
-    char width_name[64];     /* "left_mm+right_mm" (the glottal width) */
-} measure_input;
-
-static void column(const gls_table *t, size_t c, double *out)
+int measure_stage(const char *input, const gls_pipeline_measure_options *o,
+                  const char *csv, const char *summary)
 {
-    for (size_t k = 0; k < t->rows; k++)
-        out[k] = t->data[k * t->cols + c];
-}
-
-static int read_input(const measure_args *a, measure_input *in)
-{
-    size_t narea = 0, nside = 0;
-    while (gls_measures_area_column(narea))
-        narea++;
-    while (gls_measures_side_column(nside, 0))
-        nside++;
-    /* time_s, the areas, the sides, --column. */
-    const size_t ncols = 1 + narea + 2 * nside + 1;
-    const char *names[MAX_COLS];
-    int req[MAX_COLS];
-    if (ncols > MAX_COLS) {
-        cli_error("measure: %zu columns to look for, more than %d", ncols,
-                  (int)MAX_COLS);
-        return CLI_DATA;
-    }
-    size_t c = 0;
-    names[c++] = gls_column_name(GLS_COLUMN_TIME_S);
-    for (size_t i = 0; i < narea; i++)
-        names[c++] = gls_measures_area_column(i);
-    for (size_t i = 0; i < nside; i++) {
-        names[c++] = gls_measures_side_column(i, 0);
-        names[c++] = gls_measures_side_column(i, 1);
-    }
-    if (a->column)
-        names[c++] = a->column;
-    for (size_t i = 0; i < ncols; i++)
-        req[i] = GLS_COL_OPTIONAL_NAN;
-    req[0] = GLS_COL_REQUIRED;
-    if (a->column)
-        req[ncols - 1] = GLS_COL_REQUIRED;
-    gls_table *t = NULL;
     gls_diag diag;
     gls_diag_clear(&diag);
-    gls_status st = gls_table_read_known(a->input, names, req, c,
-                                         gls_traj_known_columns, &t, &diag);
-    if (st != GLS_OK) {
+    const size_t said = gls_warning_list_count(cli_warnings());
+    const gls_status st = gls_pipeline_measure(input, o, csv, summary, cli_warnings(),
+                                               &diag);
+    cli_warnings_print(said);
+    if (st == GLS_OK)
+        return CLI_OK;
+    if (diag.file[0]) /* the input's table, or an output */
         cli_diag_error(st, &diag, NULL);
-        return cli_exit_for(st);
-    }
-    memset(in, 0, sizeof *in);
-    size_t ca = a->column ? ncols - 1 : 0;
-    for (size_t i = 0; !ca && i < narea; i++)
-        if (t->present[1 + i])
-            ca = 1 + i;
-    const double *time = t->data;
-    const size_t n = t->rows;
-    size_t cs = 0;
-    for (size_t i = 0; !cs && i < nside; i++)
-        if (t->present[1 + narea + 2 * i] && t->present[2 + narea + 2 * i])
-            cs = 1 + narea + 2 * i;
-    /* Without an area (import-contours' trajectories), the glottal width
-     * at the medial third, left + right edge distance, is the waveform:
-     * every quotient is a ratio of times (docs/measures.md). */
-    const int width = !ca && cs && gls_measures_side_pair_is_edges((cs - 1 - narea) / 2);
-    if ((!ca && !width) || n < 3 || !(time[(n - 1) * t->cols] > time[0])) {
-        cli_error("measure: %s: %s", a->input,
-                  !ca && !width ? "no area column (glottal_area_mm2, "
-                        "glottal_area_px2, model_mm) nor edges (left_mm, "
-                        "right_mm); give --column"
-                      : "fewer than 3 rows or time_s not increasing");
-        gls_table_free(t);
-        return CLI_DATA;
-    }
-    in->n = n;
-    in->t0_s = time[0];
-    in->fs_hz = (double)(n - 1) / (time[(n - 1) * t->cols] - time[0]);
-    if (width) /* the glottal width: left + right */
-        snprintf(in->width_name, sizeof in->width_name, "%s+%s", names[cs],
-                 names[cs + 1]);
-    in->area_name = a->column ? a->column : width ? in->width_name : names[ca];
-    in->area = malloc(n * sizeof(double));
-    if (cs) {
-        in->left = malloc(n * sizeof(double));
-        in->right = malloc(n * sizeof(double));
-    }
-    if (!in->area || (cs && (!in->left || !in->right))) {
-        cli_error("measure: out of memory for %zu samples", n);
-        gls_table_free(t);
-        return CLI_DATA;
-    }
-    if (width)
-        for (size_t k = 0; k < n; k++)
-            in->area[k] = t->data[k * t->cols + cs] + t->data[k * t->cols + cs + 1];
     else
-        column(t, ca, in->area);
-    if (cs) {
-        column(t, cs, in->left);
-        column(t, cs + 1, in->right);
-        in->left_name = names[cs];
-        in->right_name = names[cs + 1];
-    }
-    gls_table_free(t);
-    return CLI_OK;
-}
-
-static gls_status write_csv(FILE *fp, const measure_args *a,
-                            const measure_input *in,
-                            const gls_measures_result *r)
-{
-    const gls_measures_csv_info info = {a->input, in->area_name, in->left_name,
-                                        in->right_name, in->fs_hz, a->level,
-                                        in->t0_s};
-    return gls_measures_write(fp, r, &info);
-}
-
-static void add_number(cJSON *j, const char *key, double v)
-{
-    if (isfinite(v))
-        cJSON_AddNumberToObject(j, key, v);
-    else
-        cJSON_AddNullToObject(j, key);
-}
-
-/* Jitter's clinical norms (about 1 %) are for sustained vowels whose
- * periods span many samples: a trend's share above this (percent), or
- * fewer samples per period than this, is said. */
-#define JITTER_TREND_NOTE 0.3
-#define JITTER_SAMPLES_NOTE 20.0
-
-/* What inflates r's jitter into note (empty where nothing does). */
-static void jitter_note(const gls_measures_result *r, char *note, size_t cap)
-{
-    note[0] = '\0';
-    const int trend = r->jitter_trend_percent >= JITTER_TREND_NOTE;
-    const int coarse = r->samples_per_cycle < JITTER_SAMPLES_NOTE;
-    if (!(r->jitter_percent > 0.0) || (!trend && !coarse))
-        return;
-    size_t n = (size_t)snprintf(note, cap, "jitter %.2f %% is not the voice's alone:",
-                                r->jitter_percent);
-    if (trend && n < cap)
-        n += (size_t)snprintf(note + n, cap - n, " the f0 trend (a glide) alone gives %.2f %%, "
-                              "and about the trend it is %.2f %%;", r->jitter_trend_percent,
-                              r->jitter_detrended_percent);
-    if (coarse && n < cap)
-        n += (size_t)snprintf(note + n, cap - n, " at %.0f samples per period one sample "
-                              "is %.0f %% of it;", r->samples_per_cycle,
-                              100.0 / r->samples_per_cycle);
-    if (n < cap)
-        snprintf(note + n, cap - n, " clinical norms (about 1 %%) are for sustained "
-                 "vowels at %.0f or more samples per period", JITTER_SAMPLES_NOTE);
-}
-
-static char *summary_text(const measure_args *a, const measure_input *in,
-                          const gls_measures_result *r)
-{
-    cJSON *j = cJSON_CreateObject();
-    cJSON *rec = cJSON_CreateObject();
-    if (!j || !rec) {
-        cJSON_Delete(j);
-        cJSON_Delete(rec);
-        return NULL;
-    }
-    cJSON_AddStringToObject(j, "source", a->input);
-    cJSON_AddStringToObject(j, "area_column", in->area_name);
-    cJSON_AddNumberToObject(j, "fs_hz", in->fs_hz);
-    cJSON_AddNumberToObject(j, "level", a->level);
-    cJSON_AddNumberToObject(j, "cycles", (double)r->n);
-    for (size_t m = 0; m < GLS_MEASURE_COUNT; m++)
-        add_number(j, gls_measures_name((gls_measure)m), r->median[m]);
-    add_number(rec, gls_measures_name(GLS_MEASURE_JITTER_PERCENT), r->jitter_percent);
-    add_number(rec, "jitter_trend_percent", r->jitter_trend_percent);
-    add_number(rec, "jitter_detrended_percent", r->jitter_detrended_percent);
-    add_number(rec, "samples_per_cycle", r->samples_per_cycle);
-    char note[400];
-    jitter_note(r, note, sizeof note);
-    if (note[0])
-        cJSON_AddStringToObject(rec, "jitter_note", note);
-    add_number(rec, gls_measures_name(GLS_MEASURE_SHIMMER_PERCENT), r->shimmer_percent);
-    add_number(rec, "f0_mean_hz", r->f0_mean_hz);
-    add_number(rec, "f0_sd_hz", r->f0_sd_hz);
-    add_number(rec, "f0_min_hz", r->f0_min_hz);
-    add_number(rec, "f0_max_hz", r->f0_max_hz);
-    cJSON_AddItemToObject(j, "recording", rec);
-    char *text = cJSON_Print(j);
-    cJSON_Delete(j);
-    return text;
-}
-
-/* Writes text (or the CSV when text is NULL) to path atomically. */
-static int write_file(const char *path, const char *text,
-                      const measure_args *a, const measure_input *in,
-                      const gls_measures_result *r)
-{
-    gls_output o;
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    if (gls_output_open(&o, path, &diag) != GLS_OK) {
-        cli_diag_error(GLS_EIO, &diag, NULL);
-        return CLI_DATA;
-    }
-    if (text)
-        fprintf(o.fp, "%s\n", text);
-    else if (write_csv(o.fp, a, in, r) != GLS_OK) {
-        gls_output_abort(&o);
-        cli_error("measure: cannot write %s", path);
-        return CLI_DATA;
-    }
-    if (gls_output_commit(&o, &diag) != GLS_OK) {
-        cli_diag_error(GLS_EIO, &diag, NULL);
-        return CLI_DATA;
-    }
-    return CLI_OK;
+        cli_error("measure: %s: %s%s", input,
+                  diag.message[0] ? diag.message : gls_strerror(st),
+                  st == GLS_EFORMAT && !o->column ? "; give --column" : "");
+    return cli_exit_for(st);
 }
 
 int cmd_measure(int argc, char **argv)
 {
     measure_args a;
-    int rc = parse_args(argc, argv, &a);
+    const int rc = parse_args(argc, argv, &a);
     if (rc != CLI_CONTINUE)
         return rc;
-    measure_input in;
-    memset(&in, 0, sizeof in);
-    rc = read_input(&a, &in);
-    gls_measures_result *r = NULL;
-    if (rc == CLI_OK) {
-        gls_measures_options o = gls_measures_default_options();
-        o.level = a.level;
-        o.signal.fmin_hz = a.fmin_hz;
-        o.signal.fmax_hz = a.fmax_hz;
-        gls_diag diag;
-        gls_diag_clear(&diag);
-        const gls_status st = gls_measures_compute(
-            in.area, in.left, in.right, in.n, in.fs_hz, &o, &r, &diag);
-        if (st != GLS_OK) {
-            cli_error("measure: %s: %s", a.input,
-                      diag.message[0] ? diag.message : gls_strerror(st));
-            rc = cli_exit_for(st);
-        } else if (r->n == 0) {
-            cli_error("measure: %s: no glottal cycle found in %s (f0 %g to "
-                      "%g Hz)", a.input, in.area_name, a.fmin_hz, a.fmax_hz);
-            rc = CLI_DATA;
-        }
-    }
-    if (rc == CLI_OK) {
-        char note[400];
-        jitter_note(r, note, sizeof note);
-        if (note[0])
-            cli_warn(GLS_WARNING_JITTER, a.input, note);
-        rc = write_file(a.output, NULL, &a, &in, r);
-    }
-    if (rc == CLI_OK && a.summary) {
-        char *text = summary_text(&a, &in, r);
-        if (!text) {
-            cli_error("measure: out of memory for the summary");
-            rc = CLI_DATA;
-        } else {
-            rc = write_file(a.summary, text, &a, &in, r);
-        }
-        free(text);
-    }
-    gls_measures_free(r);
-    free(in.area);
-    free(in.left);
-    free(in.right);
-    return rc;
+    gls_pipeline_measure_options o = gls_pipeline_measure_default_options();
+    o.column = a.column;
+    o.level = a.level;
+    o.fmin_hz = a.fmin_hz;
+    o.fmax_hz = a.fmax_hz;
+    return measure_stage(a.input, &o, a.output, a.summary);
 }

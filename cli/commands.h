@@ -18,6 +18,8 @@
 #ifndef GLISSANDO_COMMANDS_H
 #define GLISSANDO_COMMANDS_H
 
+#include "glissando/pipeline.h"
+
 #include <stddef.h>
 #include <stdio.h>
 
@@ -49,6 +51,12 @@ int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);
 int cmd_measure(int argc, char **argv);
+
+/* The measure stage as cmd_measure runs it (gls_pipeline_measure), its
+ * note and error printed: for the report's pipeline too. Returns the exit
+ * code. */
+int measure_stage(const char *input, const gls_pipeline_measure_options *o,
+                  const char *csv, const char *summary);
 int cmd_report(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 

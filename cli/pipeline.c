@@ -565,9 +565,10 @@ static int child_stages(const pipeline_input *in, const char *abs,
             strip_elapsed("invert.json");
     }
     if (rc == CLI_OK) {
-        const char *const meas[] = {"measure", traj, "-o", "measures.csv",
-                                    "--summary", "measures.json", NULL};
-        rc = stage(cmd_measure, meas);
+        const gls_pipeline_measure_options mo = gls_pipeline_measure_default_options();
+        rc = measure_stage(traj, &mo, "measures.csv", "measures.json");
+        fflush(stdout);
+        fflush(stderr);
         failed = "measure";
     }
     /* Every stage's warnings and notes, as data. */

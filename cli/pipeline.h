@@ -19,8 +19,8 @@
  *   log.txt        every line the stages printed
  *   status.txt     written last: what was asked (the stamp) and how it
  *                  went (status, stage, reason), as key=value lines */
-#ifndef GLISSANDO_PIPELINE_H
-#define GLISSANDO_PIPELINE_H
+#ifndef GLISSANDO_CLI_PIPELINE_H
+#define GLISSANDO_CLI_PIPELINE_H
 
 #include <stddef.h>
 #include <sys/types.h>

@@ -32,6 +32,43 @@ gls_status gls_pipeline_invert_warnings(const gls_invert_result *res,
                                         const char *more_passes,
                                         gls_warning_list *l);
 
+/* The measure stage's options (what `glissando measure` takes). Make
+ * them with gls_pipeline_measure_default_options, which sets struct_size
+ * (a struct of another size, from a program built against another
+ * version, is refused). */
+typedef struct {
+    size_t struct_size;
+    const char *column; /* the area waveform's column; NULL: the first of
+                           gls_measures_area_column's, else the glottal
+                           width from the edges (left_mm + right_mm) */
+    double level;       /* open/closed threshold, a fraction of each
+                           cycle's range above its trough, in [0, 0.5) */
+    double fmin_hz, fmax_hz; /* the f0 range looked for */
+} gls_pipeline_measure_options;
+
+/* Returns the defaults: the library's measures options (level 0.05, f0
+ * 80-1000 Hz), the first area column found. */
+gls_pipeline_measure_options gls_pipeline_measure_default_options(void);
+
+/* Measures the glottal area waveform of the trajectory CSV input cycle by
+ * cycle (gls_measures_compute) and writes the cycles to csv
+ * (gls_measures_write) and, when summary is not NULL, the medians and
+ * the recording's jitter, shimmer and f0 statistics as JSON to summary,
+ * each atomically (the cycles first). A note of what inflates jitter (a
+ * glide's trend, few samples per period) is appended to warnings (NULL:
+ * not said) before anything is written. Returns GLS_OK; GLS_EINVAL for
+ * NULL arguments or options of another size; GLS_ERANGE for a level
+ * outside [0, 0.5); the reader's status with diag's file and line for a
+ * table it cannot read; GLS_EFORMAT for a table with neither an area
+ * column nor edges; GLS_ENODATA for fewer than 3 rows or no cycle found;
+ * gls_measures_compute's status; GLS_EIO (diag names the file) when an
+ * output cannot be written; GLS_ENOMEM. diag's message says what is
+ * wrong; where it names no file the data are input's. */
+gls_status gls_pipeline_measure(const char *input,
+                                const gls_pipeline_measure_options *o,
+                                const char *csv, const char *summary,
+                                gls_warning_list *warnings, gls_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif
