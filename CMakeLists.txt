@@ -203,6 +203,7 @@ set(GLS_FIGURES_SOURCES
 set(GLS_PIPELINE_SOURCES
   src/pipeline/invert_warnings.c
   src/pipeline/measure_stage.c
+  src/pipeline/contours_stage.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}

@@ -50,6 +50,12 @@ int cmd_invert(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);
+
+/* The import-contours stage as cmd_import_contours runs it
+ * (gls_pipeline_import_contours), its notes and error printed: for the
+ * report's pipeline too. Returns the exit code. */
+int contours_stage(const char *input, const gls_pipeline_contours_options *o,
+                   const char *output);
 int cmd_measure(int argc, char **argv);
 
 /* The measure stage as cmd_measure runs it (gls_pipeline_measure), its

@@ -518,30 +518,34 @@ static int child_stages(const pipeline_input *in, const char *abs,
     const char *failed = "";
     int rc = CLI_OK, n = 0;
     const char *traj = abs;
-    if (in->kind != PIPELINE_TRAJECTORY) {
-        const int video = in->kind == PIPELINE_VIDEO;
-        args[n++] = video ? "extract" : "import-contours";
-        args[n++] = abs;
-        args[n++] = "-o";
-        args[n++] = "traj.csv";
-        if (video) {
-            static const char *const extra[] = {
-                "--kymogram", "kymogram.png", "--pvg", "pvg.csv",
-                "--pvg-plot", "pvg.png", NULL};
-            for (size_t i = 0; extra[i]; i++)
-                args[n++] = extra[i];
-            if (in->swap)
-                args[n++] = "--swap-sides";
-            if (masks && *masks) {
-                args[n++] = "--masks";
-                args[n++] = masks;
-            }
+    if (in->kind == PIPELINE_CONTOURS) {
+        gls_pipeline_contours_options co = gls_pipeline_contours_default_options();
+        co.fps_hz = in->fps > 0.0 ? in->fps : 0.0;
+        co.mm_per_px = in->mm_per_px > 0.0 ? in->mm_per_px : 0.0;
+        co.fps_name = "--fps"; /* report's and run's options, as the note says */
+        co.mm_per_px_name = "--mm-per-px";
+        rc = contours_stage(abs, &co, "traj.csv");
+        fflush(stdout);
+        fflush(stderr);
+        failed = "import-contours";
+        traj = "traj.csv";
+    } else if (in->kind == PIPELINE_VIDEO) {
+        static const char *const head[] = {
+            "extract", NULL, "-o", "traj.csv", "--kymogram", "kymogram.png",
+            "--pvg", "pvg.csv", "--pvg-plot", "pvg.png", NULL};
+        for (size_t i = 0; head[i] || i == 1; i++)
+            args[n++] = i == 1 ? abs : head[i];
+        if (in->swap)
+            args[n++] = "--swap-sides";
+        if (masks && *masks) {
+            args[n++] = "--masks";
+            args[n++] = masks;
         }
         add_number(args, &n, "--fps", in->fps, fps, sizeof fps);
         add_number(args, &n, "--mm-per-px", in->mm_per_px, mm, sizeof mm);
         args[n] = NULL;
-        rc = stage(video ? cmd_extract : cmd_import_contours, args);
-        failed = args[0];
+        rc = stage(cmd_extract, args);
+        failed = "extract";
         traj = "traj.csv";
     } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap ||
                (in->masks && *in->masks)) {

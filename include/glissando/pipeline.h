@@ -69,6 +69,42 @@ gls_status gls_pipeline_measure(const char *input,
                                 const char *csv, const char *summary,
                                 gls_warning_list *warnings, gls_diag *diag);
 
+/* The import-contours stage's options. Make them with
+ * gls_pipeline_contours_default_options (struct_size set, everything
+ * else 0). */
+typedef struct {
+    size_t struct_size;
+    double fps_hz;    /* the video's frame rate; 0: the GIE_segdata file
+                         name's (gls_pipeline_contours_fps_from_name) */
+    double mm_per_px; /* the pixel size; 0: 0.1 mm assumed */
+    /* How the caller names these two in the notes of what was assumed
+     * ("--fps", "fps="); NULL: "the frame rate", "the pixel size". */
+    const char *fps_name, *mm_per_px_name;
+} gls_pipeline_contours_options;
+
+/* Returns the defaults: the rate from the file name, 0.1 mm assumed. */
+gls_pipeline_contours_options gls_pipeline_contours_default_options(void);
+
+/* Returns the frame rate the GIE_segdata naming implies for path (8000
+ * for names with _pre, _lombard or _adapt before _segdata.txt, else
+ * 10000), or 0 when path is not named that way. */
+double gls_pipeline_contours_fps_from_name(const char *path);
+
+/* Reads the contours file input (gls_contours_read), makes the
+ * trajectory of the medial third (gls_contours_to_traj) with its sources
+ * in the metadata (fps_source, mm_per_px_source, segmentation) and writes
+ * it to output atomically; then appends to warnings (NULL: not said) a
+ * note for the frame rate and one for the pixel size where o gives none.
+ * Returns GLS_OK; GLS_EINVAL for NULL arguments or options of another
+ * size; GLS_ERANGE (diag names input) for no frame rate or one out of
+ * range; the reader's, the conversion's or the writer's status with diag
+ * set (its file input or output); GLS_ENOMEM (after the trajectory is
+ * written, when a note cannot be kept). */
+gls_status gls_pipeline_import_contours(const char *input,
+                                        const gls_pipeline_contours_options *o,
+                                        const char *output,
+                                        gls_warning_list *warnings, gls_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif
