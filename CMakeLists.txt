@@ -204,6 +204,7 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/invert_warnings.c
   src/pipeline/measure_stage.c
   src/pipeline/contours_stage.c
+  src/pipeline/invert_outputs.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}

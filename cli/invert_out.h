@@ -1,33 +1,19 @@
 /* Writing what an inversion found: the parameter table, the fit, the
- * summary JSON, figures and sound. Shared by invert and verify. */
+ * summary JSON, figures and sound, through the library's writers
+ * (gls_pipeline_invert_write_*), their errors printed with the options
+ * that name them. Shared by invert and verify. */
 #ifndef GLISSANDO_INVERT_OUT_H
 #define GLISSANDO_INVERT_OUT_H
 
 #include "glissando/invert.h"
+#include "glissando/pipeline.h"
 #include "glissando/params.h"
 #include "glissando/traj.h"
 #include "glissando/warning.h"
 
-typedef struct {
-    const char *params;   /* PARAMS.csv, or NULL */
-    const char *fit;      /* FIT.csv, or NULL */
-    const char *summary;  /* SUM.json, or NULL */
-    const char *plot_dir; /* figures, or NULL */
-    const char *wav;      /* the fitted model's voice, or NULL */
-    const char *source;   /* input file, for metadata */
-    const char *side;     /* left, right, mean */
-    const char *method;   /* fast, paper */
-    /* The recording read, whose assumptions (calibration, frame rate, side
-     * convention and their sources) every output repeats; NULL: none. */
-    const gls_traj *recording;
-    /* The summary's "warnings": the list's from warnings_from on (NULL:
-     * no such array, as verify writes). */
-    const gls_warning_list *warnings;
-    size_t warnings_from;
-} invert_outputs;
-
-/* The value of carried key in o's recording, or "unknown" with why. */
-const char *invert_carried(const invert_outputs *o, const char *key);
+/* What to write, and what the outputs say of the recording: the
+ * library's (glissando/pipeline.h). */
+typedef gls_pipeline_invert_outputs invert_outputs;
 
 /* Sets *m to the inversion method named name (as --method gives it).
  * Returns a CLI exit code; for an unknown name the error line lists the

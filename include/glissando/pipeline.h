@@ -8,6 +8,7 @@
 #define GLISSANDO_PIPELINE_H
 
 #include "glissando/invert.h"
+#include "glissando/params.h"
 #include "glissando/status.h"
 #include "glissando/traj.h"
 #include "glissando/warning.h"
@@ -31,6 +32,54 @@ gls_status gls_pipeline_invert_warnings(const gls_invert_result *res,
                                         const char *method,
                                         const char *more_passes,
                                         gls_warning_list *l);
+
+/* What an inversion's outputs are and what they say of the recording:
+ * the files to write (NULL: not written), the input as given (its
+ * "source"), the fitted side's name (left, right, mean or both) and the
+ * method's, the recording read (its carried metadata, glissando/traj.h;
+ * NULL: none), and the warnings the summary carries as its "warnings"
+ * array: warnings' from warnings_from on (warnings NULL: no such array). */
+typedef struct {
+    const char *params;   /* the parameter table (gls_params_write) */
+    const char *fit;      /* the fit CSV (gls_params_fit_write) */
+    const char *summary;  /* the summary JSON (gls_params_summary_json) */
+    const char *plot_dir; /* the figures (seed Figs. 4-6), PNG, SVG, PDF */
+    const char *wav;      /* the fitted model's voice */
+    const char *source;
+    const char *side;
+    const char *method;
+    const gls_traj *recording;
+    const gls_warning_list *warnings;
+    size_t warnings_from;
+} gls_pipeline_invert_outputs;
+
+/* Writes o's parameter table, fit and summary of r (those named),
+ * atomically as one: each to a temporary first, all renamed only when
+ * all are written (none is left on failure); extra's numbers go into the
+ * summary (NULL: none). Returns GLS_OK; GLS_EINVAL for NULL arguments or
+ * a missing side or method; GLS_EIO or the output's status with diag
+ * (its file the output's, except for a stream error, whose message names
+ * it); GLS_ENOMEM. */
+gls_status gls_pipeline_invert_write_tables(const gls_invert_result *r,
+                                            const gls_pipeline_invert_outputs *o,
+                                            const gls_params_extra *extra,
+                                            gls_diag *diag);
+
+/* Writes the figures of r into o->plot_dir (made beforehand, e.g. with
+ * gls_plot_prepare_dir): the trajectories of each side, the parameters
+ * and the fit, captioned with what the numbers rest on. Returns GLS_OK,
+ * GLS_EINVAL, GLS_ENOMEM or the plotting's status with diag. */
+gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
+                                             const gls_pipeline_invert_outputs *o,
+                                             gls_diag *diag);
+
+/* Writes the fitted model's voice to o->wav: the knot schedule of r
+ * simulated again at 44.1 kHz (gls_wav_simulate_voice). Returns GLS_OK,
+ * GLS_EINVAL, GLS_ENOMEM or the simulation's or writer's status with
+ * diag. */
+gls_status gls_pipeline_invert_write_voice(const gls_invert_result *r,
+                                           const gls_pipeline_invert_outputs *o,
+                                           gls_diag *diag);
 
 /* The measure stage's options (what `glissando measure` takes). Make
  * them with gls_pipeline_measure_default_options, which sets struct_size
