@@ -205,6 +205,7 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/measure_stage.c
   src/pipeline/contours_stage.c
   src/pipeline/invert_outputs.c
+  src/pipeline/invert_stage.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}

@@ -60,6 +60,9 @@ void cli_warn_later(gls_warning_code code, double t0_s, double t1_s, ...);
 /* Prints the process's warnings from the from-th on, one line each. */
 void cli_warnings_print(size_t from);
 
+/* Prints the process's warnings from the from-th to before the to-th. */
+void cli_warnings_print_range(size_t from, size_t to);
+
 /* l's warnings as "warning: MESSAGE" (or "note: ...") into buf, sep
  * between them; l may be NULL (""). */
 void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,

@@ -1,5 +1,4 @@
 /* glissando invert: Q(t), m(t), k(t) and Ps(t) from an edge trajectory. */
-#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,10 +86,6 @@ bad:
               "optionally its uncertainty and span: 8, 8+-10%%, 8@0.1:0.3", text);
     return -1;
 }
-
-/* A recording whose sides differ by more than this phase (degrees) is
- * fitted wrongly by a symmetric one-sided model (docs/inversion.md). */
-#define ASYM_WARN_DEG 5.0
 
 static const char invert_usage[] =
     "usage: glissando invert TRAJ.csv -o PARAMS.csv [--fit FIT.csv]\n"
@@ -264,20 +259,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
         return CLI_USAGE;
     if (a->rest && strcmp(a->rest, "fit") != 0 && parse_rest(a->rest, &a->options) != 0)
         return CLI_USAGE;
-    const cli_path paths[] = {
-        CLI_IN("TRAJ.csv", a->input),
-        CLI_OUT("-o", a->output),
-        CLI_OUT("--fit", a->fit),
-        CLI_OUT("--summary", a->summary),
-        CLI_OUT("--wav", a->wav),
-        CLI_FIGURES("--plot", a->plot_dir, cli_figures_invert)};
-    if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) !=
-        CLI_CONTINUE)
-        return CLI_USAGE;
-    const invert_outputs pre = {a->output, a->fit, a->summary, a->plot_dir,
-                                a->wav, a->input, "left", a->method, NULL, NULL, 0};
-    rc = invert_check_extras(&pre);
-    return rc == CLI_OK ? CLI_CONTINUE : rc;
+    return CLI_CONTINUE;
 }
 
 static void on_progress(void *user, double f)
@@ -286,41 +268,73 @@ static void on_progress(void *user, double f)
     cli_progress("invert", f);
 }
 
-/* Inverts the side(s) asked for into *res (gls_invert_traj: the side, the
- * analyzer at the method's frames, the fit), *side its name. Returns a
- * CLI exit code (an error line printed on failure, with the hint of the
- * options that would help). */
-static int run_inversion(invert_args *a, const gls_traj *traj,
-                         const char **side, gls_invert_result **res)
+int invert_stage(const char *input, const gls_pipeline_invert_options *o,
+                 const invert_files *f)
 {
-    if (!a->have_hop) /* the method's frames (glissando/invert_traj.h) */
-        a->analysis.hop_s = 0.0;
+    const cli_path paths[] = {
+        CLI_IN("TRAJ.csv", input),
+        CLI_OUT("-o", f->params),
+        CLI_OUT("--fit", f->fit),
+        CLI_OUT("--summary", f->summary),
+        CLI_OUT("--wav", f->wav),
+        CLI_FIGURES("--plot", f->plot_dir, cli_figures_invert)};
+    if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) != CLI_CONTINUE)
+        return CLI_USAGE;
+    invert_outputs out = {f->params, f->fit, f->summary, f->plot_dir, f->wav,
+                          input, "left", o->method, NULL, NULL, 0};
+    int rc = invert_check_extras(&out);
+    if (rc != CLI_OK)
+        return rc;
+    gls_pipeline_invert_options po = *o;
+    po.invert.progress = on_progress;
     gls_diag diag;
     gls_diag_clear(&diag);
-    a->options.progress = on_progress;
-    gls_invert_side fitted = GLS_INVERT_SIDE_AUTO;
-    gls_invert_stage stage = GLS_INVERT_STAGE_NONE;
-    const gls_status st =
-        gls_invert_traj(traj, (gls_invert_side)a->side, &a->options,
-                        &a->analysis, res, &fitted, &stage, &diag);
+    gls_pipeline_invert_run_result r;
+    const size_t mark = gls_warning_list_count(cli_warnings());
+    const gls_status st = gls_pipeline_invert_run(input, &po, &r, cli_warnings(), &diag);
     cli_progress_done();
-    *side = gls_invert_side_name(fitted);
-    if (st == GLS_OK)
-        return CLI_OK;
-    if (stage == GLS_INVERT_STAGE_SIDE && st == GLS_EINVAL) {
-        cli_error("%s: %s (--side)", a->input, diag.message);
+    if (st != GLS_OK) {
+        if (r.failed == GLS_PIPELINE_INVERT_READ) {
+            cli_diag_error(st, &diag, NULL);
+        } else if (r.failed == GLS_PIPELINE_INVERT_OBSERVABLE) {
+            cli_error("%s: %s; give --observable", input, diag.message);
+        } else if (r.failed == GLS_PIPELINE_INVERT_FIT && r.stage == GLS_INVERT_STAGE_SIDE &&
+                   st == GLS_EINVAL) {
+            cli_error("%s: %s (--side)", input, diag.message);
+        } else {
+            if (r.stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
+                /* The library names no flags: the hint. */
+                const size_t len = strlen(diag.message);
+                snprintf(diag.message + len, sizeof diag.message - len,
+                         " (--window S, --fmax HZ)");
+            }
+            /* The options were checked before any work: what the analysis
+             * cannot work with is the recording's rate. */
+            cli_diag_error(st, &diag, input);
+        }
+        gls_pipeline_invert_clear(&r);
         return CLI_DATA;
     }
-    if (stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
-        /* The library names no flags: the hint. */
-        const size_t len = strlen(diag.message);
-        snprintf(diag.message + len, sizeof diag.message - len,
-                 " (--window S, --fmax HZ)");
-    }
-    /* The options were checked before any work: what the analysis cannot
-     * work with is the recording's rate. */
-    cli_diag_error(st, &diag, a->input);
-    return CLI_DATA;
+    /* The sides' warnings now, what the outputs say of the fit once they
+     * are written (and in the summary). */
+    cli_warnings_print_range(mark, r.post_fit);
+    const gls_invert_result *res = r.result;
+    if (cli_test_warning())
+        cli_warn_later(GLS_WARNING_TEST, 0.0, (double)res->n / res->fs_hz, input, 0.0,
+                       (double)res->n / res->fs_hz);
+    out.side = gls_invert_side_name(r.fitted);
+    out.recording = r.recording;
+    out.warnings = cli_warnings();
+    out.warnings_from = mark;
+    rc = invert_write_outputs(&out, res, NULL);
+    if (rc == CLI_OK)
+        rc = invert_write_extras(&out, res);
+    if (rc == CLI_OK)
+        cli_warnings_print(r.post_fit);
+    else /* said only of outputs written */
+        gls_warning_list_truncate(cli_warnings(), r.post_fit);
+    gls_pipeline_invert_clear(&r);
+    return rc;
 }
 
 int cmd_invert(int argc, char **argv)
@@ -329,66 +343,18 @@ int cmd_invert(int argc, char **argv)
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    gls_traj *traj = NULL;
-    gls_status st = gls_traj_read(a.input, &traj, &diag);
-    if (st != GLS_OK) {
-        cli_diag_error(st, &diag, NULL);
-        return CLI_DATA;
-    }
-    const char *stated = gls_traj_meta(traj, "observable");
-    if (!a.observable && stated &&
-        gls_observable_parse(stated, &a.options.observable) != GLS_OK) {
-        cli_error("%s: observable=%s: the recording states an observable glissando "
-                  "does not know (gap, lower); give --observable", a.input, stated);
-        gls_traj_free(traj);
-        return CLI_DATA;
-    }
-    const char *side = NULL;
-    gls_invert_result *res = NULL;
-    const size_t mark = gls_warning_list_count(cli_warnings());
-    int rc = run_inversion(&a, traj, &side, &res);
-    if (rc == CLI_OK && !res->two_sided && traj->side_m[GLS_SIDE_LEFT] &&
-        traj->side_m[GLS_SIDE_RIGHT]) {
-        const double dphi = gls_invert_lr_phase_deg(res, traj->side_m[GLS_SIDE_LEFT],
-                                                    traj->side_m[GLS_SIDE_RIGHT]);
-        char flag[64];
-        snprintf(flag, sizeof flag, "--side %s", side);
-        if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG && a.side >= 0)
-            cli_warn(GLS_WARNING_SIDES_ONE_SIDED, a.input, dphi > 0 ? "leads" : "lags",
-                     fabs(dphi), flag, "leave out --side to fit both sides jointly");
-        else if (isfinite(dphi) && fabs(dphi) > ASYM_WARN_DEG)
-            cli_warn(GLS_WARNING_SIDES_METHOD, a.input, dphi > 0 ? "leads" : "lags",
-                     fabs(dphi), a.method ? a.method : "chosen", side,
-                     "--method fast (the default) fits both sides jointly");
-    }
-    /* What the outputs say after the fit (the verdict, what Ps rests on,
-     * the result's note) goes into the summary too, printed once the
-     * outputs are written. */
-    const size_t printed = gls_warning_list_count(cli_warnings());
-    if (rc == CLI_OK) {
-        /* invert's own option for more passes (report and run have none) */
-        if (gls_pipeline_invert_warnings(res, traj, a.input, a.method,
-                                         cli_in_pipeline ? NULL : "--max-passes",
-                                         cli_warnings()) != GLS_OK)
-            cli_error("invert: out of memory for the warnings");
-        if (cli_test_warning())
-            cli_warn_later(GLS_WARNING_TEST, 0.0, (double)res->n / res->fs_hz,
-                           a.input, 0.0, (double)res->n / res->fs_hz);
-    }
-    if (rc == CLI_OK) {
-        invert_outputs o = {a.output, a.fit, a.summary, a.plot_dir, a.wav,
-                            a.input, side, a.method, traj, cli_warnings(), mark};
-        rc = invert_write_outputs(&o, res, NULL);
-        if (rc == CLI_OK)
-            rc = invert_write_extras(&o, res);
-    }
-    if (rc == CLI_OK)
-        cli_warnings_print(printed);
-    else /* said only of outputs written */
-        gls_warning_list_truncate(cli_warnings(), printed);
-    gls_invert_result_free(res);
-    gls_traj_free(traj);
-    return rc;
+    gls_pipeline_invert_options o = gls_pipeline_invert_default_options();
+    o.invert = a.options;
+    o.analysis = a.analysis;
+    if (!a.have_hop) /* the method's frames (glissando/invert_traj.h) */
+        o.analysis.hop_s = 0.0;
+    o.side = (gls_invert_side)a.side;
+    o.observable_given = a.observable != NULL;
+    o.method = a.method;
+    o.side_option = "--side";
+    o.method_option = "--method";
+    /* invert's own option for more passes (report and run have none) */
+    o.more_passes_option = cli_in_pipeline ? NULL : "--max-passes";
+    const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav};
+    return invert_stage(a.input, &o, &f);
 }

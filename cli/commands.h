@@ -47,6 +47,18 @@ int cmd_analyze(int argc, char **argv);
 int cmd_extract(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_invert(int argc, char **argv);
+
+/* The files of the invert stage (NULL: not written). */
+typedef struct {
+    const char *params, *fit, *summary, *plot_dir, *wav;
+} invert_files;
+
+/* The invert stage as cmd_invert runs it: the paths checked and the
+ * figures' folder made, then gls_pipeline_invert_run and the library's
+ * writers, the warnings and errors printed (with the options that would
+ * help): for the report's pipeline too. Returns the exit code. */
+int invert_stage(const char *input, const gls_pipeline_invert_options *o,
+                 const invert_files *f);
 int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);

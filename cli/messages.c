@@ -65,8 +65,13 @@ gls_warning_list *cli_warnings(void)
 
 void cli_warnings_print(size_t from)
 {
+    cli_warnings_print_range(from, gls_warning_list_count(cli_warnings()));
+}
+
+void cli_warnings_print_range(size_t from, size_t to)
+{
     const gls_warning_list *l = cli_warnings();
-    for (size_t i = from; i < gls_warning_list_count(l); i++) {
+    for (size_t i = from; i < to && i < gls_warning_list_count(l); i++) {
         const gls_warning *w = gls_warning_list_get(l, i);
         fprintf(stderr, "glissando: %s: %s\n",
                 gls_warning_severity_name(w->severity), w->message);

@@ -552,18 +552,20 @@ static int child_stages(const pipeline_input *in, const char *abs,
         cli_warn(GLS_WARNING_TRAJECTORY_OWN, in->input);
     }
     if (rc == CLI_OK) {
-        n = 0;
-        static const char *const inv[] = {
-            "invert", NULL, "-o", "params.csv", "--fit", "fit.csv",
-            "--summary", "invert.json", "--plot", "figures", NULL};
-        for (size_t i = 0; inv[i] || i == 1; i++)
-            args[n++] = i == 1 ? traj : inv[i];
-        if (strcmp(side_of(in), "both") != 0) {
-            args[n++] = "--side";
-            args[n++] = in->side;
+        gls_pipeline_invert_options io = gls_pipeline_invert_default_options();
+        if (strcmp(side_of(in), "both") != 0 &&
+            gls_invert_side_parse(in->side, &io.side) != GLS_OK) {
+            cli_error("invert: --side '%s': give left, right or mean", in->side);
+            rc = CLI_USAGE;
         }
-        args[n] = NULL;
-        rc = stage(cmd_invert, args);
+        io.side_option = "--side"; /* report's and run's options too */
+        io.method_option = "--method";
+        const invert_files files = {"params.csv", "fit.csv", "invert.json", "figures",
+                                    NULL};
+        if (rc == CLI_OK)
+            rc = invert_stage(traj, &io, &files);
+        fflush(stdout);
+        fflush(stderr);
         failed = "invert";
         if (rc == CLI_OK)
             strip_elapsed("invert.json");

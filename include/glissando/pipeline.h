@@ -8,8 +8,10 @@
 #define GLISSANDO_PIPELINE_H
 
 #include "glissando/invert.h"
+#include "glissando/invert_traj.h"
 #include "glissando/params.h"
 #include "glissando/status.h"
+#include "glissando/signal.h"
 #include "glissando/traj.h"
 #include "glissando/warning.h"
 
@@ -32,6 +34,72 @@ gls_status gls_pipeline_invert_warnings(const gls_invert_result *res,
                                         const char *method,
                                         const char *more_passes,
                                         gls_warning_list *l);
+
+/* The invert stage's options. Make them with
+ * gls_pipeline_invert_default_options (struct_size set). */
+typedef struct {
+    size_t struct_size;
+    gls_invert_options invert;   /* the method, its limits, the Ps scale */
+    gls_signal_options analysis; /* the analysis; hop_s 0: the method's
+                                    frames (the default) */
+    gls_invert_side side;        /* GLS_INVERT_SIDE_AUTO (the default):
+                                    both sides when the recording has
+                                    both, else the one it has */
+    int observable_given;        /* invert.observable as set; 0 (the
+                                    default): the recording's stated
+                                    observable= where it states one */
+    const char *method;          /* the method's name as the outputs say
+                                    it ("fast", the default) */
+    /* How the caller names its options in the warnings' advice ("--side",
+     * "--method", "--max-passes"); NULL: advice without them (the
+     * verdict asks for no more passes). */
+    const char *side_option, *method_option, *more_passes_option;
+} gls_pipeline_invert_options;
+
+/* Returns the defaults: gls_invert_default_options, the analysis's
+ * defaults at the method's frames, both sides, the fast method. */
+gls_pipeline_invert_options gls_pipeline_invert_default_options(void);
+
+/* Where gls_pipeline_invert_run stopped. */
+typedef enum {
+    GLS_PIPELINE_INVERT_NONE = 0,   /* no failure */
+    GLS_PIPELINE_INVERT_READ,       /* the trajectory file (diag's file) */
+    GLS_PIPELINE_INVERT_OBSERVABLE, /* its stated observable is unknown */
+    GLS_PIPELINE_INVERT_FIT         /* gls_invert_traj (stage says where) */
+} gls_pipeline_invert_failure;
+
+/* What gls_pipeline_invert_run leaves: the caller's until
+ * gls_pipeline_invert_clear. */
+typedef struct {
+    gls_traj *recording;         /* the trajectory as read */
+    gls_invert_result *result;   /* the inversion */
+    gls_invert_side fitted;      /* the side fitted */
+    gls_invert_stage stage;      /* gls_invert_traj's, where it failed */
+    gls_pipeline_invert_failure failed;
+    size_t post_fit;             /* the warnings from here on say what the
+                                    outputs say of the fit (its verdict,
+                                    what Ps rests on, the result's note);
+                                    those before it, of the sides */
+} gls_pipeline_invert_run_result;
+
+/* Reads the trajectory file input, inverts it (gls_invert_traj with o's
+ * side, options and analysis, the recording's stated observable unless
+ * o gives one) into *r, and appends to warnings what the fit says: a
+ * one-sided fit of sides whose phase differs by more than 5 degrees,
+ * then gls_pipeline_invert_warnings (from r->post_fit on). Nothing is
+ * written: gls_pipeline_invert_write_* do. Returns GLS_OK; GLS_EINVAL
+ * for NULL arguments or options of another size; the reader's status
+ * (r->failed READ, diag's file); GLS_EFORMAT for a stated observable
+ * glissando does not know (OBSERVABLE); gls_invert_traj's status (FIT,
+ * r->stage where); GLS_ENOMEM. Clear *r with gls_pipeline_invert_clear
+ * whatever it returns. */
+gls_status gls_pipeline_invert_run(const char *input,
+                                   const gls_pipeline_invert_options *o,
+                                   gls_pipeline_invert_run_result *r,
+                                   gls_warning_list *warnings, gls_diag *diag);
+
+/* Frees what r holds and zeroes it; NULL is allowed. */
+void gls_pipeline_invert_clear(gls_pipeline_invert_run_result *r);
 
 /* What an inversion's outputs are and what they say of the recording:
  * the files to write (NULL: not written), the input as given (its
