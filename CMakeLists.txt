@@ -201,6 +201,7 @@ set(GLS_FIGURES_SOURCES
 # The stages of one recording as library calls (what the program's
 # subcommands and the Python package share).
 set(GLS_PIPELINE_SOURCES
+  src/pipeline/pipeline_common.c
   src/pipeline/invert_warnings.c
   src/pipeline/measure_stage.c
   src/pipeline/contours_stage.c

@@ -62,6 +62,8 @@ gls_test(test_formats)
 # Warnings as data: the table, the list and its JSON.
 gls_test(test_warning)
 target_link_libraries(test_warning PRIVATE PkgConfig::CJSON)
+# The stages as library calls (glissando/pipeline.h).
+gls_test(test_pipeline)
 gls_test(test_audio)
 gls_test(test_contours)
 gls_test(test_signal)

@@ -3,6 +3,8 @@
  * import-contours` and the report's pipeline run. */
 #include "glissando/pipeline.h"
 
+#include "pipeline/pipeline_impl.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -64,24 +66,23 @@ gls_status gls_pipeline_import_contours(const char *input,
 {
     if (!input || !o || !output)
         return GLS_EINVAL;
-    if (o->struct_size != sizeof *o) {
-        gls_diag_set(diag, "contour options of %zu bytes, this library's have %zu: "
-                     "make them with gls_pipeline_contours_default_options (a program "
-                     "built against another version of glissando?)",
-                     o->struct_size, sizeof *o);
-        return GLS_EINVAL;
-    }
+    const gls_status own = gls__pipeline_options_own(o->struct_size, sizeof *o, "contour options",
+                                                     "gls_pipeline_contours_default_options", diag);
+    if (own != GLS_OK)
+        return own;
     const int have_fps = o->fps_hz > 0.0, have_mm = o->mm_per_px > 0.0;
     const double fps = have_fps ? o->fps_hz : gls_pipeline_contours_fps_from_name(input);
     const double mm_per_px = have_mm ? o->mm_per_px : DEFAULT_MM_PER_PX;
     if (!(fps > 0.0 && fps <= 1e7) || !(mm_per_px <= 1e3) || !isfinite(o->fps_hz) ||
         !isfinite(o->mm_per_px)) {
         gls_diag_at(diag, input, 0, 0, NULL);
-        gls_diag_set(diag, fps > 0.0 ? "a frame rate %g Hz or a pixel size %g mm out of "
-                                       "range (at most 1e7 Hz, 1000 mm)"
-                                     : "contour files do not record the frame rate, and "
-                                       "the file name states none (%g Hz, %g mm)",
-                     fps, mm_per_px);
+        if (fps > 0.0)
+            gls_diag_set(diag, "a frame rate of %g Hz or a pixel size of %g mm out of "
+                         "range (at most 1e7 Hz, 1000 mm)", fps, mm_per_px);
+        else
+            gls_diag_set(diag, "contour files do not record the frame rate, and the "
+                         "file name states none (NAME_segdata.txt: 10000 Hz, or 8000 "
+                         "with _pre, _lombard or _adapt)");
         return GLS_ERANGE;
     }
     gls_contours *c = NULL;

@@ -4,6 +4,8 @@
  * (gls_pipeline_invert_write_*). */
 #include "glissando/pipeline.h"
 
+#include "pipeline/pipeline_impl.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -85,13 +87,10 @@ gls_status gls_pipeline_invert_run(const char *input, const gls_pipeline_invert_
     r->failed = GLS_PIPELINE_INVERT_READ;
     if (!input || !o || !warnings)
         return GLS_EINVAL;
-    if (o->struct_size != sizeof *o) {
-        gls_diag_set(diag, "invert options of %zu bytes, this library's have %zu: "
-                     "make them with gls_pipeline_invert_default_options (a program "
-                     "built against another version of glissando?)",
-                     o->struct_size, sizeof *o);
-        return GLS_EINVAL;
-    }
+    const gls_status own = gls__pipeline_options_own(o->struct_size, sizeof *o, "invert options",
+                                                     "gls_pipeline_invert_default_options", diag);
+    if (own != GLS_OK)
+        return own;
     gls_status st = gls_traj_read(input, &r->recording, diag);
     if (st != GLS_OK)
         return st;

@@ -4,6 +4,8 @@
  * pipeline run. */
 #include "glissando/pipeline.h"
 
+#include "pipeline/pipeline_impl.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -254,13 +256,10 @@ gls_status gls_pipeline_measure(const char *input, const gls_pipeline_measure_op
 {
     if (!input || !o || !csv)
         return GLS_EINVAL;
-    if (o->struct_size != sizeof *o) {
-        gls_diag_set(diag, "measure options of %zu bytes, this library's have %zu: "
-                     "make them with gls_pipeline_measure_default_options (a program "
-                     "built against another version of glissando?)",
-                     o->struct_size, sizeof *o);
-        return GLS_EINVAL;
-    }
+    const gls_status own = gls__pipeline_options_own(o->struct_size, sizeof *o, "measure options",
+                                                     "gls_pipeline_measure_default_options", diag);
+    if (own != GLS_OK)
+        return own;
     if (!(o->level >= 0.0 && o->level < 0.5)) {
         gls_diag_set(diag, "the open/closed level %g is outside [0, 0.5)", o->level);
         return GLS_ERANGE;

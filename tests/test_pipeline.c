@@ -1,0 +1,194 @@
+/* The stages as library calls (glissando/pipeline.h): each writes what it
+ * should and says its notes as data, refuses options of another size and
+ * bad data with a diagnostic that names no command-line option, and
+ * leaves no output behind when it fails. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "glissando/pipeline.h"
+#include "testutil.h"
+
+static char dir[256];
+
+static const char *at(char *buf, const char *name)
+{
+    snprintf(buf, 512, "%s/%s", dir, name);
+    return buf;
+}
+
+static int exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0;
+}
+
+/* The codes of l from i on, as "a,b,". */
+static void codes(const gls_warning_list *l, size_t i, char *buf, size_t cap)
+{
+    buf[0] = '\0';
+    for (; i < gls_warning_list_count(l); i++) {
+        const size_t n = strlen(buf);
+        snprintf(buf + n, cap - n, "%s,", gls_warning_name(gls_warning_list_get(l, i)->code));
+    }
+}
+
+static void test_measure(const char *traj)
+{
+    char csv[512], json[512], bad[512], codes_[256];
+    gls_warning_list *w = gls_warning_list_alloc();
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_pipeline_measure_options o = gls_pipeline_measure_default_options();
+    gls_status st = gls_pipeline_measure(traj, &o, at(csv, "m.csv"), at(json, "m.json"), w,
+                                         &diag);
+    CHECK(st == GLS_OK && exists(csv) && exists(json), "measure: the CSV and the JSON (%s)",
+          diag.message);
+    codes(w, 0, codes_, sizeof codes_);
+    CHECK(strcmp(codes_, "jitter,") == 0,
+          "a glide's jitter is said as a note, as data: %s", codes_);
+
+    o.struct_size--;
+    st = gls_pipeline_measure(traj, &o, at(bad, "b.csv"), NULL, w, &diag);
+    CHECK(st == GLS_EINVAL && !exists(bad), "options of another size refused, nothing written");
+    o = gls_pipeline_measure_default_options();
+    o.level = 0.7;
+    st = gls_pipeline_measure(traj, &o, bad, NULL, w, &diag);
+    CHECK(st == GLS_ERANGE && !exists(bad), "a level outside [0, 0.5) refused");
+
+    char nocol[512];
+    FILE *fp = fopen(at(nocol, "nocol.csv"), "w");
+    fputs("time_s,foo\n0,1\n0.001,2\n0.002,3\n0.003,4\n", fp);
+    fclose(fp);
+    gls_diag_clear(&diag);
+    o = gls_pipeline_measure_default_options();
+    st = gls_pipeline_measure(nocol, &o, bad, NULL, w, &diag);
+    CHECK(st == GLS_EFORMAT && strstr(diag.message, "no area column") &&
+              !strstr(diag.message, "--") && !exists(bad),
+          "no area column: GLS_EFORMAT, the library names no option: '%s'", diag.message);
+    gls_diag_clear(&diag);
+    st = gls_pipeline_measure(traj, &o, "/nonexistent-dir/m.csv", NULL, w, &diag);
+    CHECK(st != GLS_OK && strcmp(diag.file, "/nonexistent-dir/m.csv") == 0,
+          "an output that cannot be made: its file in the diagnostic (%s)", diag.message);
+    gls_warning_list_free(w);
+}
+
+/* A GIE_segdata file of frames frames: rows 80-175 open, each fold's
+ * edge moving about the centre column at 200 Hz (10000 fps). */
+static void write_contours(const char *path, size_t frames)
+{
+    FILE *fp = fopen(path, "w");
+    fputs("# synthetic contours\n", fp);
+    for (size_t k = 0; k < frames; k++) {
+        const double half = 4.0 + 3.0 * sin(2.0 * M_PI * 200.0 * (double)k / 10000.0);
+        for (int s = 0; s < 2; s++) {
+            for (int row = 0; row < 256; row++) {
+                const int open = row >= 80 && row < 176 && half > 0.5;
+                const int x = open ? (int)lrint(128.0 + (s ? half : -half)) : 0;
+                fprintf(fp, row ? " %d" : "%d", x);
+            }
+            fputc('\n', fp);
+        }
+    }
+    fclose(fp);
+}
+
+static void test_contours(void)
+{
+    char in[512], out[512], out2[512], plain[512], codes_[256];
+    write_contours(at(in, "clip_segdata.txt"), 150);
+    CHECK(gls_pipeline_contours_fps_from_name(in) == 10000.0 &&
+              gls_pipeline_contours_fps_from_name("a/b_pre_segdata.txt") == 8000.0 &&
+              gls_pipeline_contours_fps_from_name("clip.txt") == 0.0,
+          "the frame rate from the GIE_segdata naming");
+    gls_warning_list *w = gls_warning_list_alloc();
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_pipeline_contours_options o = gls_pipeline_contours_default_options();
+    gls_status st = gls_pipeline_import_contours(in, &o, at(out, "c.csv"), w, &diag);
+    codes(w, 0, codes_, sizeof codes_);
+    CHECK(st == GLS_OK && exists(out), "contours to a trajectory (%s)", diag.message);
+    CHECK(strcmp(codes_, "fps_assumed,calibration_assumed,") == 0 &&
+              strstr(gls_warning_list_get(w, 0)->message, "the frame rate not given"),
+          "what was assumed, said as notes in the library's words: %s", codes_);
+    o.fps_hz = 10000.0;
+    o.mm_per_px = 0.05;
+    const size_t n = gls_warning_list_count(w);
+    st = gls_pipeline_import_contours(in, &o, at(out2, "c2.csv"), w, &diag);
+    CHECK(st == GLS_OK && gls_warning_list_count(w) == n, "given, nothing assumed to say");
+    write_contours(at(plain, "plain.txt"), 20);
+    o = gls_pipeline_contours_default_options();
+    gls_diag_clear(&diag);
+    st = gls_pipeline_import_contours(plain, &o, at(out2, "c3.csv"), w, &diag);
+    CHECK(st == GLS_ERANGE && !exists(out2) && !strstr(diag.message, "--"),
+          "no frame rate known: refused, nothing written: '%s'", diag.message);
+    o.struct_size = 0;
+    CHECK(gls_pipeline_import_contours(in, &o, out2, w, &diag) == GLS_EINVAL,
+          "options of another size refused");
+    gls_warning_list_free(w);
+}
+
+static void test_invert(const char *traj)
+{
+    char params[512], sum[512], obs[512];
+    gls_warning_list *w = gls_warning_list_alloc();
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_pipeline_invert_options o = gls_pipeline_invert_default_options();
+    gls_pipeline_invert_run_result r;
+    gls_status st = gls_pipeline_invert_run(traj, &o, &r, w, &diag);
+    CHECK(st == GLS_OK && r.result && r.recording && r.failed == GLS_PIPELINE_INVERT_NONE &&
+              r.post_fit <= gls_warning_list_count(w),
+          "invert: the result, the recording and the warnings (%s)", diag.message);
+    const gls_pipeline_invert_outputs out = {at(params, "p.csv"), NULL, at(sum, "s.json"),
+                                             NULL, NULL, traj,
+                                             gls_invert_side_name(r.fitted), o.method,
+                                             r.recording, w, 0};
+    if (st == GLS_OK)
+        st = gls_pipeline_invert_write_tables(r.result, &out, NULL, &diag);
+    char *text = NULL;
+    FILE *fp = fopen(sum, "r");
+    char buf[65536] = "";
+    if (fp) {
+        buf[fread(buf, 1, sizeof buf - 1, fp)] = '\0';
+        fclose(fp);
+        text = strstr(buf, "\"warnings\":");
+    }
+    CHECK(st == GLS_OK && exists(params) && text, "the tables, the summary with its warnings");
+    gls_pipeline_invert_clear(&r);
+    CHECK(r.result == NULL && r.recording == NULL, "cleared");
+
+    fp = fopen(at(obs, "obs.csv"), "w");
+    fputs("# observable=weird\ntime_s,left_mm,right_mm\n0,0.1,0.1\n0.001,0.2,0.2\n", fp);
+    fclose(fp);
+    gls_diag_clear(&diag);
+    st = gls_pipeline_invert_run(obs, &o, &r, w, &diag);
+    CHECK(st == GLS_EFORMAT && r.failed == GLS_PIPELINE_INVERT_OBSERVABLE &&
+              !strstr(diag.message, "--"),
+          "an unknown stated observable: refused, no option named: '%s'", diag.message);
+    gls_pipeline_invert_clear(&r);
+    st = gls_pipeline_invert_run("/nonexistent.csv", &o, &r, w, &diag);
+    CHECK(st != GLS_OK && r.failed == GLS_PIPELINE_INVERT_READ, "a missing file: READ");
+    gls_pipeline_invert_clear(&r);
+    o.struct_size = 1;
+    CHECK(gls_pipeline_invert_run(traj, &o, &r, w, &diag) == GLS_EINVAL,
+          "options of another size refused");
+    gls_pipeline_invert_clear(&r);
+    gls_warning_list_free(w);
+}
+
+int main(void)
+{
+    tu_tmpdir_make(dir, sizeof dir, "test_pipeline");
+    char traj[512], cmd[1400];
+    snprintf(cmd, sizeof cmd, "'%s' simulate --duration 0.2 --q 1:1.3 --ps 8:10 -o '%s' "
+             ">/dev/null 2>&1", GLS_CLI, at(traj, "sim.csv"));
+    CHECK(system(cmd) == 0 && exists(traj), "a simulated glide to measure and invert");
+    test_measure(traj);
+    test_contours();
+    test_invert(traj);
+    tu_tmpdir_remove(dir);
+    return tu_finish();
+}
