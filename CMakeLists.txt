@@ -79,6 +79,7 @@ add_library(glissando_core_objects OBJECT
   src/common/source_date.c
   src/common/numfmt.c
   src/common/warning.c
+  src/common/read_text.c
   src/model/model.c
   src/model/schedule.c
   src/model/rk4.c
@@ -207,6 +208,8 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/contours_stage.c
   src/pipeline/invert_outputs.c
   src/pipeline/invert_stage.c
+  src/pipeline/ps_words.c
+  src/pipeline/report.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
@@ -312,11 +315,11 @@ add_executable(glissando_cli
   cli/cmd_run.c
   cli/run_summary.c
   cli/run_shard.c
-  cli/ps_words.c
 )
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
+# src/: the program may call the library's private helpers (as the tests).
 target_include_directories(glissando_cli PRIVATE
-                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
+                           ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
 if(GLS_TESTING)
   target_compile_definitions(glissando_cli PRIVATE GLS_TESTING)

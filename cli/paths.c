@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "common/read_text.h"
 #include "glissando/plot.h"
 
 /* One concrete name to compare: a file, or a folder standing for "any file
@@ -227,19 +228,5 @@ const char *const cli_figures_plot[] = {
 
 char *cli_read_text(const char *path)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *text = NULL;
-    size_t len = 0;
-    FILE *mem = open_memstream(&text, &len);
-    if (mem) {
-        char buf[8192];
-        size_t got;
-        while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
-            fwrite(buf, 1, got, mem);
-        fclose(mem);
-    }
-    fclose(fp);
-    return text;
+    return gls__read_text(path);
 }

@@ -25,26 +25,15 @@
 #include <stddef.h>
 #include <sys/types.h>
 
+#include "glissando/pipeline.h"
 #include "glissando/warning.h"
 
-typedef enum {
-    PIPELINE_VIDEO = 0,
-    PIPELINE_TRAJECTORY, /* a .csv: extract's, simulate's, import-contours' */
-    PIPELINE_CONTOURS    /* a .txt of segmented contours (GIE_segdata) */
-} pipeline_kind;
-
-/* One recording and how to read it. */
-typedef struct {
-    const char *input;     /* the file, as given (shown in the report) */
-    pipeline_kind kind;
-    double fps;            /* > 0: the frame rate (extract/import --fps) */
-    double mm_per_px;      /* > 0: the calibration (--mm-per-px) */
-    const char *side;      /* invert --side (left, right, mean), NULL or
-                              "" or "both": both sides */
-    int swap;              /* extract --swap-sides */
-    const char *masks;     /* a video's glottis masks made elsewhere
-                              (extract --masks), NULL or "": none */
-} pipeline_input;
+/* The library's kinds and recordings (glissando/pipeline.h). */
+typedef gls_pipeline_kind pipeline_kind;
+#define PIPELINE_VIDEO GLS_PIPELINE_VIDEO
+#define PIPELINE_TRAJECTORY GLS_PIPELINE_TRAJECTORY
+#define PIPELINE_CONTOURS GLS_PIPELINE_CONTOURS
+typedef gls_pipeline_input pipeline_input;
 
 /* File names inside a recording's folder. */
 #define PIPELINE_STATUS "status.txt"

@@ -1,10 +1,8 @@
-/* The names of the pipeline's kinds of input (pipeline.h), shared by the
- * pipeline, the report's pages and the batch summary. */
+/* The names of the pipeline's kinds of input (pipeline.h): the
+ * library's, shared by the pipeline, the batch's shards and summary. */
 #include "pipeline.h"
 
 const char *pipeline_kind_name(pipeline_kind k)
 {
-    return k == PIPELINE_TRAJECTORY ? "trajectory"
-           : k == PIPELINE_CONTOURS ? "contours"
-                                    : "video";
+    return gls_pipeline_kind_name(k);
 }

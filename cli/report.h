@@ -8,7 +8,7 @@
 #include "pipeline.h"
 
 /* Writes pdf (and figures/area.*, figures/tension.*) from the files in the
- * current folder: the trajectory at traj, params.csv, fit.csv,
+ * current folder (gls_pipeline_report_write), its error printed: the trajectory at traj, params.csv, fit.csv,
  * invert.json, measures.csv, measures.json, figures/, and for a video
  * kymogram.png and pvg.png; abs is the input's absolute path (its time
  * of change is the PDF's date: the report carries no time of its own,

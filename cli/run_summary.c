@@ -14,7 +14,7 @@
 #include "glissando/model.h"
 #include "glissando/output.h"
 #include "glissando/params.h"
-#include "ps_words.h"
+#include "pipeline/ps_words.h"
 #include "report.h"
 #include "run.h"
 
@@ -77,20 +77,20 @@ static double json_number(const cJSON *j, const char *key)
 /* Ps on its scale (ps_words.h): the CSV's columns and the page's text. */
 static void ps_results(const gls_params *p, row *r)
 {
-    ps_words w;
-    ps_words_of(p, &w);
+    gls__ps_words w;
+    gls__ps_words_of(p, &w);
     number(r->cell[C_PS_MEDIAN], w.median_cmh2o, "%.3f");
     number(r->cell[C_PS_LO], w.lo_cmh2o, "%.3f");
     number(r->cell[C_PS_HI], w.hi_cmh2o, "%.3f");
     snprintf(r->cell[C_PS_SCALE], 4200, "%s",
              w.source ? gls_ps_scale_name(w.source) : "");
     snprintf(r->cell[C_PS_KNOWN], 4200, "%s",
-             !w.source ? "" : ps_words_known(&w) ? "true" : "false");
+             !w.source ? "" : gls__ps_words_known(&w) ? "true" : "false");
     number(r->cell[C_PS_REL_MIN], w.rel_min, "%.4f");
     number(r->cell[C_PS_REL_MAX], w.rel_max, "%.4f");
     snprintf(r->cell[C_PS_RESTS_ON], 4200, "%s", w.rests_on);
-    ps_words_value(&w, r->ps_value, sizeof r->ps_value);
-    ps_words_scale(&w, r->ps_scale, sizeof r->ps_scale);
+    gls__ps_words_value(&w, r->ps_value, sizeof r->ps_value);
+    gls__ps_words_scale(&w, r->ps_scale, sizeof r->ps_scale);
     snprintf(r->ps_calibration, sizeof r->ps_calibration, "%s", w.calibration);
 }
 

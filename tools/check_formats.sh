@@ -30,12 +30,12 @@ Q src/model/schedule.c
 q_asym src/figures/record_figures.c
 q_asym src/model/schedule.c
 side cli/cmd_plot.c
-side cli/report_pdf.c
+side src/pipeline/report.c
 side python/glissando/__init__.py
 side src/inversion/params.c
 side src/inversion/summary.c
 ps_scale cli/cmd_plot.c
-ps_scale cli/ps_words.c
+ps_scale src/pipeline/ps_words.c
 ps_scale cli/run_summary.c
 ps_scale python/glissando/__init__.py
 ps_scale src/inversion/summary.c

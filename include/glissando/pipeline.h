@@ -35,6 +35,47 @@ gls_status gls_pipeline_invert_warnings(const gls_invert_result *res,
                                         const char *more_passes,
                                         gls_warning_list *l);
 
+/* What a recording is, by its file's name (a .csv a trajectory, a .txt
+ * contours, anything else a video). */
+typedef enum {
+    GLS_PIPELINE_VIDEO = 0,
+    GLS_PIPELINE_TRAJECTORY, /* a .csv: extract's, simulate's, import-contours' */
+    GLS_PIPELINE_CONTOURS    /* a .txt of segmented contours (GIE_segdata) */
+} gls_pipeline_kind;
+
+/* Returns kind's name: "video", "trajectory" or "contours" (static). */
+const char *gls_pipeline_kind_name(gls_pipeline_kind kind);
+
+/* One recording and how to read it. */
+typedef struct {
+    const char *input;     /* the file, as given (shown in the report) */
+    gls_pipeline_kind kind;
+    double fps;            /* > 0: the frame rate given */
+    double mm_per_px;      /* > 0: the calibration given */
+    const char *side;      /* the side to fit (left, right, mean); NULL,
+                              "" or "both": both sides */
+    int swap;              /* the video's sides swapped */
+    const char *masks;     /* a video's glottis masks made elsewhere; NULL
+                              or "": none */
+} gls_pipeline_input;
+
+/* Writes the report of one recording to pdf: a multi-page A4 PDF from the
+ * stages' files in the folder dir (NULL or ".": the current folder): the
+ * trajectory at traj (a path as given, not in dir), params.csv, fit.csv,
+ * invert.json, measures.csv, measures.json, figures/, and for a video
+ * kymogram.png and pvg.png; it draws figures/area.* and figures/tension.*
+ * first. abs is the input's absolute path: its time of change is the
+ * PDF's date (the report carries no time of its own, so that it depends
+ * on the recording only; SOURCE_DATE_EPOCH, where set, dates the PDF as
+ * for every PDF of the library). warnings (NULL: none) are the run's, one
+ * a line on the first page. Returns GLS_OK, GLS_EINVAL for NULL
+ * arguments, or the first failing reader's or writer's status with diag
+ * (nothing is left at pdf on failure). */
+gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *in,
+                                     const char *abs, const char *traj,
+                                     const gls_warning_list *warnings, const char *pdf,
+                                     gls_diag *diag);
+
 /* The invert stage's options. Make them with
  * gls_pipeline_invert_default_options (struct_size set). */
 typedef struct {

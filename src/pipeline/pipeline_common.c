@@ -1,6 +1,8 @@
 /* What the stages of src/pipeline share (see pipeline_impl.h). */
 #include "pipeline/pipeline_impl.h"
 
+#include "glissando/pipeline.h"
+
 gls_status gls__pipeline_options_own(size_t got, size_t want, const char *what,
                                      const char *maker, gls_diag *diag)
 {
@@ -10,4 +12,11 @@ gls_status gls__pipeline_options_own(size_t got, size_t want, const char *what,
                  "(a program built against another version of glissando?)",
                  what, got, want, maker);
     return GLS_EINVAL;
+}
+
+const char *gls_pipeline_kind_name(gls_pipeline_kind kind)
+{
+    return kind == GLS_PIPELINE_TRAJECTORY ? "trajectory"
+           : kind == GLS_PIPELINE_CONTOURS ? "contours"
+                                           : "video";
 }

@@ -1,5 +1,5 @@
-/* Ps in words (see ps_words.h). */
-#include "ps_words.h"
+/* Ps in words (see pipeline/ps_words.h). */
+#include "pipeline/ps_words.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -64,7 +64,7 @@ static void scale_range(const gls_table *t, double range[2])
     }
 }
 
-void ps_words_of(const gls_params *p, ps_words *w)
+void gls__ps_words_of(const gls_params *p, gls__ps_words *w)
 {
     memset(w, 0, sizeof *w);
     const double k = 1.0 / GLS_PA_PER_CMH2O;
@@ -85,7 +85,7 @@ void ps_words_of(const gls_params *p, ps_words *w)
     snprintf(w->calibration, sizeof w->calibration, "%s", cal ? cal : "");
 }
 
-int ps_words_known(const ps_words *w)
+int gls__ps_words_known(const gls__ps_words *w)
 {
     return w->source != GLS_PS_SCALE_LENGTH && w->source != GLS_PS_SCALE_PRIOR;
 }
@@ -100,7 +100,7 @@ static int decimals_for(double h)
     return d < 0 ? 0 : d > 3 ? 3 : d;
 }
 
-void ps_words_value(const ps_words *w, char *buf, size_t cap)
+void gls__ps_words_value(const gls__ps_words *w, char *buf, size_t cap)
 {
     if (!isfinite(w->median_cmh2o))
         snprintf(buf, cap, "%s", "");
@@ -113,13 +113,13 @@ void ps_words_value(const ps_words *w, char *buf, size_t cap)
     }
 }
 
-void ps_words_scale(const ps_words *w, char *buf, size_t cap)
+void gls__ps_words_scale(const gls__ps_words *w, char *buf, size_t cap)
 {
     const char *name = w->source ? gls_ps_scale_name(w->source) : "not said";
     char cal[220] = "";
     if (w->calibration[0])
         snprintf(cal, sizeof cal, "; %s", w->calibration);
-    if (ps_words_known(w)) {
+    if (gls__ps_words_known(w)) {
         snprintf(buf, cap, "scale: %s%s", name, cal);
         return;
     }
