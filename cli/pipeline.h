@@ -19,30 +19,21 @@
  *   log.txt        every line the stages printed
  *   status.txt     written last: what was asked (the stamp) and how it
  *                  went (status, stage, reason), as key=value lines */
-#ifndef GLISSANDO_PIPELINE_H
-#define GLISSANDO_PIPELINE_H
+#ifndef GLISSANDO_CLI_PIPELINE_H
+#define GLISSANDO_CLI_PIPELINE_H
 
 #include <stddef.h>
 #include <sys/types.h>
 
-typedef enum {
-    PIPELINE_VIDEO = 0,
-    PIPELINE_TRAJECTORY, /* a .csv: extract's, simulate's, import-contours' */
-    PIPELINE_CONTOURS    /* a .txt of segmented contours (GIE_segdata) */
-} pipeline_kind;
+#include "glissando/pipeline.h"
+#include "glissando/warning.h"
 
-/* One recording and how to read it. */
-typedef struct {
-    const char *input;     /* the file, as given (shown in the report) */
-    pipeline_kind kind;
-    double fps;            /* > 0: the frame rate (extract/import --fps) */
-    double mm_per_px;      /* > 0: the calibration (--mm-per-px) */
-    const char *side;      /* invert --side (left, right, mean), NULL or
-                              "" or "both": both sides */
-    int swap;              /* extract --swap-sides */
-    const char *masks;     /* a video's glottis masks made elsewhere
-                              (extract --masks), NULL or "": none */
-} pipeline_input;
+/* The library's kinds and recordings (glissando/pipeline.h). */
+typedef gls_pipeline_kind pipeline_kind;
+#define PIPELINE_VIDEO GLS_PIPELINE_VIDEO
+#define PIPELINE_TRAJECTORY GLS_PIPELINE_TRAJECTORY
+#define PIPELINE_CONTOURS GLS_PIPELINE_CONTOURS
+typedef gls_pipeline_input pipeline_input;
 
 /* File names inside a recording's folder. */
 #define PIPELINE_STATUS "status.txt"
@@ -135,6 +126,12 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
  * end normally (killed, crashed), writes its status.txt itself saying so.
  * Returns 0 when dir's status says ok, 1 when it failed. */
 int pipeline_finish(const char *dir, const char *stamp, int wstatus);
+
+/* The run's warnings and notes from all (every stage's, in the order
+ * said): each message with the stages' files named as input's
+ * (pipeline_name_files), each once, as many as 8 KB of text hold. Free
+ * with gls_warning_list_free; NULL when out of memory. */
+gls_warning_list *pipeline_run_warnings(const gls_warning_list *all, const char *input);
 
 /* A recording's status.txt as read back. */
 typedef struct {

@@ -1,0 +1,270 @@
+/* glissando — the stages of one recording as library calls, above the
+ * figures: what the program's subcommands and the Python package share,
+ * so that a stage's judgement of its results is written once.
+ *
+ * The warnings a stage finds go into a caller's gls_warning_list
+ * (glissando/warning.h); the library prints none of them. */
+#ifndef GLISSANDO_PIPELINE_H
+#define GLISSANDO_PIPELINE_H
+
+#include "glissando/invert.h"
+#include "glissando/invert_traj.h"
+#include "glissando/params.h"
+#include "glissando/status.h"
+#include "glissando/signal.h"
+#include "glissando/traj.h"
+#include "glissando/warning.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Appends to l what an inversion's result says of itself, in this order:
+ * the fit's verdict where it did not converge (gls_invert_verdict_text;
+ * more_passes the caller's way to ask for more passes, NULL for none),
+ * the length rule's warning, a note of what absolute Ps rests on (its
+ * scale and range, the calibration's leverage, the mass rule where Q
+ * changes; none for a stated scale), and the result's own note. where
+ * names the recording in the messages (the input as given); method may be
+ * NULL (the default method). traj is the recording inverted (its
+ * mm_per_px metadata). Returns GLS_OK, GLS_EINVAL for a NULL argument, or
+ * GLS_ENOMEM (l holds what was appended before). */
+gls_status gls_pipeline_invert_warnings(const gls_invert_result *res,
+                                        const gls_traj *traj, const char *where,
+                                        const char *method,
+                                        const char *more_passes,
+                                        gls_warning_list *l);
+
+/* What a recording is, by its file's name (a .csv a trajectory, a .txt
+ * contours, anything else a video). */
+typedef enum {
+    GLS_PIPELINE_VIDEO = 0,
+    GLS_PIPELINE_TRAJECTORY, /* a .csv: extract's, simulate's, import-contours' */
+    GLS_PIPELINE_CONTOURS    /* a .txt of segmented contours (GIE_segdata) */
+} gls_pipeline_kind;
+
+/* Returns kind's name: "video", "trajectory" or "contours" (static). */
+const char *gls_pipeline_kind_name(gls_pipeline_kind kind);
+
+/* One recording and how to read it. */
+typedef struct {
+    const char *input;     /* the file, as given (shown in the report) */
+    gls_pipeline_kind kind;
+    double fps;            /* > 0: the frame rate given */
+    double mm_per_px;      /* > 0: the calibration given */
+    const char *side;      /* the side to fit (left, right, mean); NULL,
+                              "" or "both": both sides */
+    int swap;              /* the video's sides swapped */
+    const char *masks;     /* a video's glottis masks made elsewhere; NULL
+                              or "": none */
+} gls_pipeline_input;
+
+/* Writes the report of one recording to pdf: a multi-page A4 PDF from the
+ * stages' files in the folder dir (NULL or ".": the current folder): the
+ * trajectory at traj (a path as given, not in dir), params.csv, fit.csv,
+ * invert.json, measures.csv, measures.json, figures/, and for a video
+ * kymogram.png and pvg.png; it draws figures/area.* and figures/tension.*
+ * first. abs is the input's absolute path: its time of change is the
+ * PDF's date (the report carries no time of its own, so that it depends
+ * on the recording only; SOURCE_DATE_EPOCH, where set, dates the PDF as
+ * for every PDF of the library). warnings (NULL: none) are the run's, one
+ * a line on the first page. Returns GLS_OK, GLS_EINVAL for NULL
+ * arguments, or the first failing reader's or writer's status with diag
+ * (nothing is left at pdf on failure). */
+gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *in,
+                                     const char *abs, const char *traj,
+                                     const gls_warning_list *warnings, const char *pdf,
+                                     gls_diag *diag);
+
+/* The invert stage's options. Make them with
+ * gls_pipeline_invert_default_options (struct_size set). */
+typedef struct {
+    size_t struct_size;
+    gls_invert_options invert;   /* the method, its limits, the Ps scale */
+    gls_signal_options analysis; /* the analysis; hop_s 0: the method's
+                                    frames (the default) */
+    gls_invert_side side;        /* GLS_INVERT_SIDE_AUTO (the default):
+                                    both sides when the recording has
+                                    both, else the one it has */
+    int observable_given;        /* invert.observable as set; 0 (the
+                                    default): the recording's stated
+                                    observable= where it states one */
+    const char *method;          /* the method's name as the outputs say
+                                    it ("fast", the default) */
+    /* How the caller names its options in the warnings' advice ("--side",
+     * "--method", "--max-passes"); NULL: advice without them (the
+     * verdict asks for no more passes). */
+    const char *side_option, *method_option, *more_passes_option;
+} gls_pipeline_invert_options;
+
+/* Returns the defaults: gls_invert_default_options, the analysis's
+ * defaults at the method's frames, both sides, the fast method. */
+gls_pipeline_invert_options gls_pipeline_invert_default_options(void);
+
+/* Where gls_pipeline_invert_run stopped. */
+typedef enum {
+    GLS_PIPELINE_INVERT_NONE = 0,   /* no failure */
+    GLS_PIPELINE_INVERT_READ,       /* the trajectory file (diag's file) */
+    GLS_PIPELINE_INVERT_OBSERVABLE, /* its stated observable is unknown */
+    GLS_PIPELINE_INVERT_FIT         /* gls_invert_traj (stage says where) */
+} gls_pipeline_invert_failure;
+
+/* What gls_pipeline_invert_run leaves: the caller's until
+ * gls_pipeline_invert_clear. */
+typedef struct {
+    gls_traj *recording;         /* the trajectory as read */
+    gls_invert_result *result;   /* the inversion */
+    gls_invert_side fitted;      /* the side fitted */
+    gls_invert_stage stage;      /* gls_invert_traj's, where it failed */
+    gls_pipeline_invert_failure failed;
+    size_t post_fit;             /* the warnings from here on say what the
+                                    outputs say of the fit (its verdict,
+                                    what Ps rests on, the result's note);
+                                    those before it, of the sides */
+} gls_pipeline_invert_run_result;
+
+/* Reads the trajectory file input, inverts it (gls_invert_traj with o's
+ * side, options and analysis, the recording's stated observable unless
+ * o gives one) into *r, and appends to warnings what the fit says: a
+ * one-sided fit of sides whose phase differs by more than 5 degrees,
+ * then gls_pipeline_invert_warnings (from r->post_fit on). Nothing is
+ * written: gls_pipeline_invert_write_* do. Returns GLS_OK; GLS_EINVAL
+ * for NULL arguments or options of another size; the reader's status
+ * (r->failed READ, diag's file); GLS_EFORMAT for a stated observable
+ * glissando does not know (OBSERVABLE); gls_invert_traj's status (FIT,
+ * r->stage where); GLS_ENOMEM. Clear *r with gls_pipeline_invert_clear
+ * whatever it returns. */
+gls_status gls_pipeline_invert_run(const char *input,
+                                   const gls_pipeline_invert_options *o,
+                                   gls_pipeline_invert_run_result *r,
+                                   gls_warning_list *warnings, gls_diag *diag);
+
+/* Frees what r holds and zeroes it; NULL is allowed. */
+void gls_pipeline_invert_clear(gls_pipeline_invert_run_result *r);
+
+/* What an inversion's outputs are and what they say of the recording:
+ * the files to write (NULL: not written), the input as given (its
+ * "source"), the fitted side's name (left, right, mean or both) and the
+ * method's, the recording read (its carried metadata, glissando/traj.h;
+ * NULL: none), and the warnings the summary carries as its "warnings"
+ * array: warnings' from warnings_from on (warnings NULL: no such array). */
+typedef struct {
+    const char *params;   /* the parameter table (gls_params_write) */
+    const char *fit;      /* the fit CSV (gls_params_fit_write) */
+    const char *summary;  /* the summary JSON (gls_params_summary_json) */
+    const char *plot_dir; /* the figures (seed Figs. 4-6), PNG, SVG, PDF */
+    const char *wav;      /* the fitted model's voice */
+    const char *source;
+    const char *side;
+    const char *method;
+    const gls_traj *recording;
+    const gls_warning_list *warnings;
+    size_t warnings_from;
+} gls_pipeline_invert_outputs;
+
+/* Writes o's parameter table, fit and summary of r (those named),
+ * atomically as one: each to a temporary first, all renamed only when
+ * all are written (none is left on failure); extra's numbers go into the
+ * summary (NULL: none). Returns GLS_OK; GLS_EINVAL for NULL arguments or
+ * a missing side or method; GLS_EIO or the output's status with diag
+ * (its file the output's, except for a stream error, whose message names
+ * it); GLS_ENOMEM. */
+gls_status gls_pipeline_invert_write_tables(const gls_invert_result *r,
+                                            const gls_pipeline_invert_outputs *o,
+                                            const gls_params_extra *extra,
+                                            gls_diag *diag);
+
+/* Writes the figures of r into o->plot_dir (made beforehand, e.g. with
+ * gls_plot_prepare_dir): the trajectories of each side, the parameters
+ * and the fit, captioned with what the numbers rest on. Returns GLS_OK,
+ * GLS_EINVAL, GLS_ENOMEM or the plotting's status with diag. */
+gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
+                                             const gls_pipeline_invert_outputs *o,
+                                             gls_diag *diag);
+
+/* Writes the fitted model's voice to o->wav: the knot schedule of r
+ * simulated again at 44.1 kHz (gls_wav_simulate_voice). Returns GLS_OK,
+ * GLS_EINVAL, GLS_ENOMEM or the simulation's or writer's status with
+ * diag. */
+gls_status gls_pipeline_invert_write_voice(const gls_invert_result *r,
+                                           const gls_pipeline_invert_outputs *o,
+                                           gls_diag *diag);
+
+/* The measure stage's options (what `glissando measure` takes). Make
+ * them with gls_pipeline_measure_default_options, which sets struct_size
+ * (a struct of another size, from a program built against another
+ * version, is refused). */
+typedef struct {
+    size_t struct_size;
+    const char *column; /* the area waveform's column; NULL: the first of
+                           gls_measures_area_column's, else the glottal
+                           width from the edges (left_mm + right_mm) */
+    double level;       /* open/closed threshold, a fraction of each
+                           cycle's range above its trough, in [0, 0.5) */
+    double fmin_hz, fmax_hz; /* the f0 range looked for */
+} gls_pipeline_measure_options;
+
+/* Returns the defaults: the library's measures options (level 0.05, f0
+ * 80-1000 Hz), the first area column found. */
+gls_pipeline_measure_options gls_pipeline_measure_default_options(void);
+
+/* Measures the glottal area waveform of the trajectory CSV input cycle by
+ * cycle (gls_measures_compute) and writes the cycles to csv
+ * (gls_measures_write) and, when summary is not NULL, the medians and
+ * the recording's jitter, shimmer and f0 statistics as JSON to summary,
+ * each atomically (the cycles first). A note of what inflates jitter (a
+ * glide's trend, few samples per period) is appended to warnings (NULL:
+ * not said) before anything is written. Returns GLS_OK; GLS_EINVAL for
+ * NULL arguments or options of another size; GLS_ERANGE for a level
+ * outside [0, 0.5); the reader's status with diag's file and line for a
+ * table it cannot read; GLS_EFORMAT for a table with neither an area
+ * column nor edges; GLS_ENODATA for fewer than 3 rows or no cycle found;
+ * gls_measures_compute's status; GLS_EIO (diag names the file) when an
+ * output cannot be written; GLS_ENOMEM. diag's message says what is
+ * wrong; where it names no file the data are input's. */
+gls_status gls_pipeline_measure(const char *input,
+                                const gls_pipeline_measure_options *o,
+                                const char *csv, const char *summary,
+                                gls_warning_list *warnings, gls_diag *diag);
+
+/* The import-contours stage's options. Make them with
+ * gls_pipeline_contours_default_options (struct_size set, everything
+ * else 0). */
+typedef struct {
+    size_t struct_size;
+    double fps_hz;    /* the video's frame rate; 0: the GIE_segdata file
+                         name's (gls_pipeline_contours_fps_from_name) */
+    double mm_per_px; /* the pixel size; 0: 0.1 mm assumed */
+    /* How the caller names these two in the notes of what was assumed
+     * ("--fps", "fps="); NULL: "the frame rate", "the pixel size". */
+    const char *fps_name, *mm_per_px_name;
+} gls_pipeline_contours_options;
+
+/* Returns the defaults: the rate from the file name, 0.1 mm assumed. */
+gls_pipeline_contours_options gls_pipeline_contours_default_options(void);
+
+/* Returns the frame rate the GIE_segdata naming implies for path (8000
+ * for names with _pre, _lombard or _adapt before _segdata.txt, else
+ * 10000), or 0 when path is not named that way. */
+double gls_pipeline_contours_fps_from_name(const char *path);
+
+/* Reads the contours file input (gls_contours_read), makes the
+ * trajectory of the medial third (gls_contours_to_traj) with its sources
+ * in the metadata (fps_source, mm_per_px_source, segmentation) and writes
+ * it to output atomically; then appends to warnings (NULL: not said) a
+ * note for the frame rate and one for the pixel size where o gives none.
+ * Returns GLS_OK; GLS_EINVAL for NULL arguments or options of another
+ * size; GLS_ERANGE (diag names input) for no frame rate or one out of
+ * range; the reader's, the conversion's or the writer's status with diag
+ * set (its file input or output); GLS_ENOMEM (after the trajectory is
+ * written, when a note cannot be kept). */
+gls_status gls_pipeline_import_contours(const char *input,
+                                        const gls_pipeline_contours_options *o,
+                                        const char *output,
+                                        gls_warning_list *warnings, gls_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
