@@ -11,10 +11,6 @@ endif()
 option(GLS_WERROR "Treat warnings as errors" OFF)
 option(GLS_SANITIZE "Build with AddressSanitizer and UBSan (with float-cast-overflow)" OFF)
 option(GLS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-# The program's test-only hooks: with GLS_TEST_WARNING=1 in the
-# environment, invert raises the table's test warning (tests/test_cli_warnings.sh).
-# Off for a build that is only installed.
-option(GLS_TESTING "Build the program's test-only hooks (GLS_TEST_WARNING)" ON)
 
 add_compile_definitions(_DEFAULT_SOURCE)
 set(GLS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
@@ -291,7 +287,7 @@ add_library(glissando::glissando ALIAS glissando_shared)
 # The program's version, from project() above, as a configured header.
 configure_file(cli/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/glissando_version.h @ONLY)
-add_executable(glissando_cli
+set(GLS_CLI_SOURCES
   cli/main.c
   cli/opts.c
   cli/help.c
@@ -316,14 +312,12 @@ add_executable(glissando_cli
   cli/run_summary.c
   cli/run_shard.c
 )
+add_executable(glissando_cli ${GLS_CLI_SOURCES})
 set_target_properties(glissando_cli PROPERTIES OUTPUT_NAME glissando)
 # src/: the program may call the library's private helpers (as the tests).
 target_include_directories(glissando_cli PRIVATE
                            ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(glissando_cli PRIVATE ${GLS_WARNINGS})
-if(GLS_TESTING)
-  target_compile_definitions(glissando_cli PRIVATE GLS_TESTING)
-endif()
 target_link_libraries(glissando_cli PRIVATE glissando)
 
 # Installation (GNUInstallDirs places), the man pages, pkg-config and

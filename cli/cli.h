@@ -69,8 +69,9 @@ void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,
                        size_t cap);
 
 /* Non-zero when this test build raises its test warning
- * (GLS_WARNING_TEST): built with GLS_TESTING and GLS_TEST_WARNING=1 in
- * the environment. Always 0 in other builds. */
+ * (GLS_WARNING_TEST): built with GLS_TESTING (the test build
+ * glissando_testhooks, tests/CMakeLists.txt) and GLS_TEST_WARNING=1 in
+ * the environment. Always 0 in the program as installed. */
 int cli_test_warning(void);
 
 /* ---- Options from a table (as git's parse-options) ----

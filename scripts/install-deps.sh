@@ -18,6 +18,7 @@ packages=(
   python3-pytest            # its tests
   groff-base man-db         # rendering the man pages in their test
   poppler-utils       # tests: pdftoppm, pdfimages, pdfinfo check the reports
+  jq                  # tests: the summaries' JSON in the warnings test
   chromium            # tests: index.html rendered headless (large, ~100 MB)
   slurm-wlm munge     # tests: a one-node Slurm runs a sharded batch (docs/cluster.md)
   snakemake           # tests: the workflow/Snakefile of a batch

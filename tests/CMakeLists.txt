@@ -130,11 +130,21 @@ target_link_libraries(pngtool PRIVATE glissando)
 gls_cli_test(test_cli_report $<TARGET_FILE:pngtool>)
 gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # Warnings as data: the test build's own warning in stderr, the summary
-# JSON, the report and the run's index (only a build with GLS_TESTING
-# raises it).
-if(GLS_TESTING)
-  gls_cli_test(test_cli_warnings)
-endif()
+# JSON, the report and the run's index. The test build is the program
+# built once more with GLS_TESTING (its test-only hook: GLS_TEST_WARNING=1
+# raises the table's test warning); the installed program has no such
+# hook.
+list(TRANSFORM GLS_CLI_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE GLS_CLI_PATHS)
+add_executable(glissando_testhooks ${GLS_CLI_PATHS})
+target_include_directories(glissando_testhooks PRIVATE
+                           ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(glissando_testhooks PRIVATE ${GLS_WARNINGS})
+target_compile_definitions(glissando_testhooks PRIVATE GLS_TESTING)
+target_link_libraries(glissando_testhooks PRIVATE glissando)
+add_test(NAME test_cli_warnings
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_warnings.sh
+                 $<TARGET_FILE:glissando_testhooks> $<TARGET_FILE:glissando_cli>)
+set_property(TEST test_cli_warnings PROPERTY LABELS cli)
 # What a user sees claims no more than the fit knows: the Q(t) figure,
 # the fit's verdict and the index, clips without a whole cycle, videos
 # without a calibration.
