@@ -202,6 +202,7 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/invert_warnings.c
   src/pipeline/measure_stage.c
   src/pipeline/contours_stage.c
+  src/pipeline/extract_stage.c
   src/pipeline/invert_outputs.c
   src/pipeline/invert_stage.c
   src/pipeline/ps_words.c

@@ -45,6 +45,16 @@ void cli_print_man_overview(FILE *fp, const cli_command *commands, size_t count)
 int cmd_simulate(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_extract(int argc, char **argv);
+
+/* The extract stage as cmd_extract runs it: the paths checked, then
+ * gls_pipeline_extract, its warnings and error printed and, done, what
+ * was found on stdout: for the report's pipeline too. Returns the exit
+ * code. */
+int extract_stage(const gls_pipeline_extract_options *o);
+
+/* Names in o's advice the options that extract, report and run share
+ * (--fps, --roi, --mask-offset, --mask). */
+void extract_name_options(gls_pipeline_extract_options *o);
 int cmd_render(int argc, char **argv);
 int cmd_invert(int argc, char **argv);
 

@@ -10,7 +10,6 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -347,34 +346,6 @@ void pipeline_part_drop(char *part)
 
 /* ---- The child: the stages ---- */
 
-/* Runs a subcommand in-process with the arguments args (NULL-ended).
- * Returns its exit code. */
-static int stage(int (*cmd)(int, char **), const char *const *args)
-{
-    char *argv[40];
-    int argc = 0;
-    while (args[argc] && argc < 39) {
-        argv[argc] = (char *)(uintptr_t)args[argc];
-        argc++;
-    }
-    argv[argc] = NULL;
-    const int rc = cmd(argc, argv);
-    fflush(stdout);
-    fflush(stderr);
-    return rc;
-}
-
-/* Appends "name value" to args at *n when value > 0. */
-static void add_number(const char **args, int *n, const char *name,
-                       double value, char *buf, size_t cap)
-{
-    if (!(value > 0.0))
-        return;
-    snprintf(buf, cap, "%.17g", value);
-    args[(*n)++] = name;
-    args[(*n)++] = buf;
-}
-
 /* The run's time measurement is not a result: it goes to the run's log
  * (glissando run), not into the folder, so that the folder's files depend
  * on the recording only. */
@@ -513,10 +484,8 @@ static void write_status(const char *stamp, const char *status,
 static int child_stages(const pipeline_input *in, const char *abs,
                         const char *masks, const char *stamp)
 {
-    const char *args[40];
-    char fps[40], mm[40];
     const char *failed = "";
-    int rc = CLI_OK, n = 0;
+    int rc = CLI_OK;
     const char *traj = abs;
     if (in->kind == PIPELINE_CONTOURS) {
         gls_pipeline_contours_options co = gls_pipeline_contours_default_options();
@@ -530,21 +499,20 @@ static int child_stages(const pipeline_input *in, const char *abs,
         failed = "import-contours";
         traj = "traj.csv";
     } else if (in->kind == PIPELINE_VIDEO) {
-        static const char *const head[] = {
-            "extract", NULL, "-o", "traj.csv", "--kymogram", "kymogram.png",
-            "--pvg", "pvg.csv", "--pvg-plot", "pvg.png", NULL};
-        for (size_t i = 0; head[i] || i == 1; i++)
-            args[n++] = i == 1 ? abs : head[i];
-        if (in->swap)
-            args[n++] = "--swap-sides";
-        if (masks && *masks) {
-            args[n++] = "--masks";
-            args[n++] = masks;
-        }
-        add_number(args, &n, "--fps", in->fps, fps, sizeof fps);
-        add_number(args, &n, "--mm-per-px", in->mm_per_px, mm, sizeof mm);
-        args[n] = NULL;
-        rc = stage(cmd_extract, args);
+        gls_pipeline_extract_options eo = gls_pipeline_extract_default_options();
+        eo.video = abs;
+        eo.masks = masks && *masks ? masks : NULL;
+        eo.fps_hz = in->fps > 0.0 ? in->fps : 0.0;
+        eo.mm_per_px = in->mm_per_px > 0.0 ? in->mm_per_px : 0.0;
+        eo.swap_sides = in->swap;
+        eo.trajectory = "traj.csv";
+        eo.kymogram = "kymogram.png";
+        eo.pvg = "pvg.csv";
+        eo.pvg_plot = "pvg.png";
+        extract_name_options(&eo);
+        rc = extract_stage(&eo);
+        fflush(stdout);
+        fflush(stderr);
         failed = "extract";
         traj = "traj.csv";
     } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap ||

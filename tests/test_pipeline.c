@@ -179,6 +179,60 @@ static void test_invert(const char *traj)
     gls_warning_list_free(w);
 }
 
+static void test_extract(const char *video)
+{
+    char traj[512], pvg[512], bad[512], empty[512];
+    gls_warning_list *w = gls_warning_list_alloc();
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    gls_pipeline_extract_options o = gls_pipeline_extract_default_options();
+    o.video = video;
+    o.fps_hz = 4000.0;
+    o.mm_per_px = 0.05;
+    o.trajectory = at(traj, "x.csv");
+    o.pvg = at(pvg, "pvg.csv");
+    gls_pipeline_extract_result r;
+    gls_status st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st == GLS_OK && exists(traj) && exists(pvg) && r.failed == GLS_PIPELINE_EXTRACT_NONE,
+          "extract: the trajectory and the phonovibrogram (%s)", diag.message);
+    CHECK(r.frames > 2 && r.width > 0 && r.fps_hz == 4000.0 &&
+              strcmp(r.fps_source, "given") == 0 && r.geometry.length_px > 0.0 &&
+              !r.have_agreement,
+          "what was found: %zu frames %zux%zu, %g fps (%s)", r.frames, r.width, r.height,
+          r.fps_hz, r.fps_source ? r.fps_source : "?");
+
+    o.trajectory = at(bad, "bad.csv");
+    o.pvg = NULL;
+    o.struct_size--;
+    st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st == GLS_EINVAL && !exists(bad), "options of another size refused, nothing written");
+    o = gls_pipeline_extract_default_options();
+    o.video = video;
+    st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st == GLS_EINVAL, "no trajectory to write: refused");
+    o.trajectory = bad;
+    o.glottis.have_roi = 1;
+    o.glottis.roi_w = o.glottis.roi_h = 4;
+    gls_diag_clear(&diag);
+    st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st != GLS_OK && r.failed == GLS_PIPELINE_EXTRACT_OPTIONS && !exists(bad),
+          "a ROI that does not fit the frames: OPTIONS, nothing written: '%s'", diag.message);
+    o.glottis = gls_glottis_default_options();
+    o.masks = at(empty, "nomasks");
+    mkdir(empty, 0755);
+    gls_diag_clear(&diag);
+    st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st != GLS_OK && r.failed == GLS_PIPELINE_EXTRACT_INPUT && !exists(bad) &&
+              strcmp(diag.file, empty) == 0 && !strstr(diag.message, "--"),
+          "a folder without masks: INPUT, its file named, no option named: '%s'",
+          diag.message);
+    o.masks = NULL;
+    o.video = "/nonexistent.mkv";
+    st = gls_pipeline_extract(&o, &r, w, &diag);
+    CHECK(st != GLS_OK && r.failed == GLS_PIPELINE_EXTRACT_INPUT, "a missing video: INPUT");
+    gls_warning_list_free(w);
+}
+
 int main(void)
 {
     tu_tmpdir_make(dir, sizeof dir, "test_pipeline");
@@ -189,6 +243,11 @@ int main(void)
     test_measure(traj);
     test_contours();
     test_invert(traj);
+    char video[512];
+    snprintf(cmd, sizeof cmd, "'%s' render '%s' -o '%s' >/dev/null 2>&1", GLS_CLI, traj,
+             at(video, "v.mkv"));
+    CHECK(system(cmd) == 0 && exists(video), "a rendered clip to extract");
+    test_extract(video);
     tu_tmpdir_remove(dir);
     return tu_finish();
 }

@@ -7,6 +7,7 @@
 #ifndef GLISSANDO_PIPELINE_H
 #define GLISSANDO_PIPELINE_H
 
+#include "glissando/glottis.h"
 #include "glissando/invert.h"
 #include "glissando/invert_traj.h"
 #include "glissando/params.h"
@@ -225,6 +226,89 @@ gls_pipeline_measure_options gls_pipeline_measure_default_options(void);
 gls_status gls_pipeline_measure(const char *input,
                                 const gls_pipeline_measure_options *o,
                                 const char *csv, const char *summary,
+                                gls_warning_list *warnings, gls_diag *diag);
+
+/* The extract stage's options: what to read, what the recording is, what
+ * to write. Make them with gls_pipeline_extract_default_options
+ * (struct_size set; a struct of another size is refused). */
+typedef struct {
+    size_t struct_size;
+    const char *video;       /* any file FFmpeg reads, or an image
+                                sequence's pattern; NULL: masks only */
+    const char *masks;       /* glottis masks made elsewhere (a mask video,
+                                PNG frames, a folder of BAGLS N_seg.png);
+                                NULL: glissando segments the video */
+    size_t mask_offset;      /* the video frame of the first mask */
+    int have_mask_offset;    /* 0: every video frame needs its mask */
+    double fps_hz;           /* > 0: the frame rate given; 0: the
+                                container's */
+    double mm_per_px;        /* > 0: the calibration; 0: distances in px */
+    double mm_per_px_rel_sd; /* its relative uncertainty; NaN (the
+                                default): the calibration source's */
+    int calibration;         /* where mm_per_px came from, a
+                                GLS_CALIBRATION_* (default assumed) */
+    int swap_sides;          /* exchange left and right */
+    gls_glottis_options glottis; /* the segmentation (ROI, midline, drift) */
+    /* The outputs (NULL: not written): the trajectory CSV (required),
+     * the kymogram PNG, the phonovibrogram's matrix CSV and image, a
+     * folder of overlay PNGs (overlay_frames of them spread over the
+     * clip, 0: every frame; default 12) and the masks (a lossless video
+     * or a PNG pattern). */
+    const char *trajectory, *kymogram, *pvg, *pvg_plot, *overlay, *mask;
+    size_t overlay_frames;
+    /* How the caller names its options in the messages' advice ("--fps
+     * HZ", "--roi x,y,w,h", "--mask-offset", "--midline", "--overlay",
+     * "--mask"); NULL: advice without them (and the quality warnings
+     * point at the kymogram). */
+    const char *fps_option, *roi_option, *mask_offset_option;
+    const char *midline_option, *overlay_option, *mask_option;
+} gls_pipeline_extract_options;
+
+/* Returns the defaults: no input, no outputs, the container's frame
+ * rate, no calibration, gls_glottis_default_options, 12 overlays. */
+gls_pipeline_extract_options gls_pipeline_extract_default_options(void);
+
+/* Where gls_pipeline_extract stopped. */
+typedef enum {
+    GLS_PIPELINE_EXTRACT_NONE = 0, /* no failure */
+    GLS_PIPELINE_EXTRACT_OPTIONS,  /* the segmentation's options do not fit
+                                      the frames (the caller's mistake) */
+    GLS_PIPELINE_EXTRACT_INPUT,    /* the video or the masks */
+    GLS_PIPELINE_EXTRACT_SEGMENT,  /* no glottis found */
+    GLS_PIPELINE_EXTRACT_FPS,      /* no frame rate */
+    GLS_PIPELINE_EXTRACT_OUTPUT    /* an output could not be written */
+} gls_pipeline_extract_failure;
+
+/* What gls_pipeline_extract found: plain values, nothing to free. */
+typedef struct {
+    gls_pipeline_extract_failure failed;
+    size_t frames, width, height; /* the frames measured */
+    char codec[32];               /* the decoder's name */
+    int colour;                   /* the source frames had colour */
+    double fps_hz;                /* the frame rate used */
+    const char *fps_source;       /* "given" or "container" (static) */
+    double fps_container;         /* what the container states; 0: none */
+    int have_agreement;           /* masks compared with the video's own
+                                     segmentation */
+    gls_glottis_agreement agreement;
+    gls_glottis_geometry geometry; /* the glottis over the clip */
+} gls_pipeline_extract_result;
+
+/* The extract stage (seed §2.2): reads o's video (checking the
+ * segmentation's options against its first frame first) or masks, finds
+ * the glottis in every frame (or reads it from the masks, checked
+ * against the video's own segmentation where there is a video), and
+ * writes the trajectory CSV (gls_glottis_to_traj with o's calibration,
+ * sides and sources), then the kymogram, the overlays, the masks and the
+ * phonovibrogram asked for. What is doubtful goes to warnings (NULL: not
+ * said): masks of several blobs, masks not checked, a container's slow
+ * frame rate, and after the outputs low contrast, few frames segmented,
+ * an unstable midline. Fills *r (failed says where it stopped). Returns
+ * GLS_OK; GLS_EINVAL for NULL arguments, options of another size or no
+ * input or trajectory; otherwise the failing step's status, diag's
+ * message saying what is wrong (its file, where set, the file concerned). */
+gls_status gls_pipeline_extract(const gls_pipeline_extract_options *o,
+                                gls_pipeline_extract_result *r,
                                 gls_warning_list *warnings, gls_diag *diag);
 
 /* The import-contours stage's options. Make them with
