@@ -207,6 +207,7 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/invert_stage.c
   src/pipeline/ps_words.c
   src/pipeline/report.c
+  src/pipeline/run.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
@@ -307,7 +308,6 @@ set(GLS_CLI_SOURCES
   cli/cmd_measure.c
   cli/pipeline.c
   cli/pipeline_kind.c
-  cli/report_pdf.c
   cli/cmd_report.c
   cli/cmd_run.c
   cli/run_summary.c

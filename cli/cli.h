@@ -18,6 +18,10 @@ enum { CLI_OK = 0, CLI_DATA = 1, CLI_USAGE = 2 };
 /* cli_parse's "go on": neither help was shown nor a usage error found. */
 enum { CLI_CONTINUE = -1 };
 
+/* The last line cli_error printed (without "glissando: "), "" before
+ * any. */
+const char *cli_last_error(void);
+
 /* Prints "glissando: <message>" as one line on stderr. */
 void cli_error(const char *fmt, ...)
 #if defined(__GNUC__)
@@ -32,10 +36,6 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context);
 /* Maps a library status to an exit code (data errors are 1). */
 int cli_exit_for(gls_status st);
 
-/* Non-zero in the worker of report and run, whose stages take only the
- * options report and run pass on: a stage's advice names none of its own
- * (set once in the forked worker, pipeline.c; the parent never sees it). */
-extern int cli_in_pipeline;
 
 /* ---- Warnings and notes (glissando/warning.h) ----
  *
@@ -62,6 +62,10 @@ void cli_warnings_print(size_t from);
 
 /* Prints the process's warnings from the from-th to before the to-th. */
 void cli_warnings_print_range(size_t from, size_t to);
+
+/* Prints l's warnings from the from-th to before the to-th, one line each
+ * as cli_warnings_print does. */
+void cli_warnings_print_list(const gls_warning_list *l, size_t from, size_t to);
 
 /* l's warnings as "warning: MESSAGE" (or "note: ...") into buf, sep
  * between them; l may be NULL (""). */

@@ -211,7 +211,7 @@ static gls_glottis_options glottis_options(const extract_args *a)
     return go;
 }
 
-int extract_stage(const gls_pipeline_extract_options *o)
+static int extract_stage(const gls_pipeline_extract_options *o)
 {
     const cli_path paths[] = {
         CLI_IN("VIDEO", o->video),
@@ -238,37 +238,37 @@ int extract_stage(const gls_pipeline_extract_options *o)
     const size_t said = gls_warning_list_count(cli_warnings());
     const gls_status st = gls_pipeline_extract(o, &r, cli_warnings(), &diag);
     cli_warnings_print(said);
+    extract_print(o, &r, st, &diag);
+    return st == GLS_OK ? CLI_OK
+           : r.failed == GLS_PIPELINE_EXTRACT_OPTIONS ? CLI_USAGE : CLI_DATA;
+}
+
+void extract_print(const gls_pipeline_extract_options *o,
+                   const gls_pipeline_extract_result *r, gls_status st,
+                   const gls_diag *diag)
+{
     if (st != GLS_OK) {
-        cli_diag_error(st, &diag, NULL);
-        return r.failed == GLS_PIPELINE_EXTRACT_OPTIONS ? CLI_USAGE : CLI_DATA;
+        cli_diag_error(st, diag, NULL);
+        return;
     }
-    const gls_glottis_geometry *geo = &r.geometry;
+    const gls_glottis_geometry *geo = &r->geometry;
     printf("extract: %s: %zu frames %zux%zu (%s, %s), %.10g fps (%s)",
-           o->video ? o->video : o->masks, r.frames, r.width, r.height, r.codec,
-           r.colour ? "colour" : "grey", r.fps_hz, r.fps_source);
-    if (o->fps_hz > 0.0 && r.fps_container > 0.0)
-        printf(" (the container states %.6g)", r.fps_container);
+           o->video ? o->video : o->masks, r->frames, r->width, r->height, r->codec,
+           r->colour ? "colour" : "grey", r->fps_hz, r->fps_source);
+    if (o->fps_hz > 0.0 && r->fps_container > 0.0)
+        printf(" (the container states %.6g)", r->fps_container);
     if (o->masks)
         printf("\nextract: segmentation from the masks %s%s", o->masks,
-               r.have_agreement ? "" : " (not compared with the video's)");
-    if (r.have_agreement)
+               r->have_agreement ? "" : " (not compared with the video's)");
+    if (r->have_agreement)
         printf(" (against glissando's own: area r %.3f, edges %.2f/%.2f "
-               "px median, midline %.2f deg)", r.agreement.area_r,
-               r.agreement.left_median_px, r.agreement.right_median_px,
-               r.agreement.angle_deg);
+               "px median, midline %.2f deg)", r->agreement.area_r,
+               r->agreement.left_median_px, r->agreement.right_median_px,
+               r->agreement.angle_deg);
     printf("\nextract: midline %.2f deg, glottal length %.1f px, "
            "open in %zu frames, drift %.2f px; distances in %s -> %s\n",
            geo->angle_deg, geo->length_px, geo->open_frames, geo->drift_px,
            o->mm_per_px > 0.0 ? "mm" : "PIXELS (no --mm-per-px)", o->trajectory);
-    return CLI_OK;
-}
-
-void extract_name_options(gls_pipeline_extract_options *o)
-{
-    o->fps_option = "--fps HZ";
-    o->roi_option = "--roi x,y,w,h";
-    o->mask_offset_option = "--mask-offset";
-    o->mask_option = "--mask";
 }
 
 int cmd_extract(int argc, char **argv)
@@ -297,7 +297,10 @@ int cmd_extract(int argc, char **argv)
     o.overlay = a.overlay;
     o.overlay_frames = a.overlay_frames;
     o.mask = a.mask;
-    extract_name_options(&o);
+    o.fps_option = "--fps HZ";
+    o.roi_option = "--roi x,y,w,h";
+    o.mask_offset_option = "--mask-offset";
+    o.mask_option = "--mask";
     o.midline_option = "--midline"; /* not the pipeline's advice */
     o.overlay_option = "--overlay";
     return extract_stage(&o);

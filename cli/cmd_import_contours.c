@@ -26,7 +26,7 @@ static const char import_contours_description[] =
     "left_mm is the fold at the image's left (smaller x); whether that is the\n"
     "patient's left depends on the endoscope's view.\n";
 
-int contours_stage(const char *input, const gls_pipeline_contours_options *o,
+static int contours_stage(const char *input, const gls_pipeline_contours_options *o,
                    const char *output)
 {
     gls_diag diag;

@@ -268,7 +268,35 @@ static void on_progress(void *user, double f)
     cli_progress("invert", f);
 }
 
-int invert_stage(const char *input, const gls_pipeline_invert_options *o,
+/* The files of the invert stage (NULL: not written). */
+typedef struct {
+    const char *params, *fit, *summary, *plot_dir, *wav;
+} invert_files;
+
+void invert_print_failure(const char *input, gls_status st,
+                          const gls_pipeline_invert_run_result *r, const gls_diag *diag)
+{
+    if (r->failed == GLS_PIPELINE_INVERT_READ) {
+        cli_diag_error(st, diag, NULL);
+    } else if (r->failed == GLS_PIPELINE_INVERT_OBSERVABLE) {
+        cli_error("%s: %s; give --observable", input, diag->message);
+    } else if (r->failed == GLS_PIPELINE_INVERT_FIT && r->stage == GLS_INVERT_STAGE_SIDE &&
+               st == GLS_EINVAL) {
+        cli_error("%s: %s (--side)", input, diag->message);
+    } else {
+        gls_diag d = *diag;
+        if (r->stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
+            /* The library names no flags: the hint. */
+            const size_t len = strlen(d.message);
+            snprintf(d.message + len, sizeof d.message - len, " (--window S, --fmax HZ)");
+        }
+        /* The options were checked before any work: what the analysis
+         * cannot work with is the recording's rate. */
+        cli_diag_error(st, &d, input);
+    }
+}
+
+static int invert_stage(const char *input, const gls_pipeline_invert_options *o,
                  const invert_files *f)
 {
     const cli_path paths[] = {
@@ -281,7 +309,7 @@ int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) != CLI_CONTINUE)
         return CLI_USAGE;
     invert_outputs out = {f->params, f->fit, f->summary, f->plot_dir, f->wav,
-                          input, "left", o->method, NULL, NULL, 0};
+                          input, "left", o->method, NULL, NULL, 0, 0};
     int rc = invert_check_extras(&out);
     if (rc != CLI_OK)
         return rc;
@@ -294,24 +322,7 @@ int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     const gls_status st = gls_pipeline_invert_run(input, &po, &r, cli_warnings(), &diag);
     cli_progress_done();
     if (st != GLS_OK) {
-        if (r.failed == GLS_PIPELINE_INVERT_READ) {
-            cli_diag_error(st, &diag, NULL);
-        } else if (r.failed == GLS_PIPELINE_INVERT_OBSERVABLE) {
-            cli_error("%s: %s; give --observable", input, diag.message);
-        } else if (r.failed == GLS_PIPELINE_INVERT_FIT && r.stage == GLS_INVERT_STAGE_SIDE &&
-                   st == GLS_EINVAL) {
-            cli_error("%s: %s (--side)", input, diag.message);
-        } else {
-            if (r.stage == GLS_INVERT_STAGE_ANALYSIS && st == GLS_ENODATA) {
-                /* The library names no flags: the hint. */
-                const size_t len = strlen(diag.message);
-                snprintf(diag.message + len, sizeof diag.message - len,
-                         " (--window S, --fmax HZ)");
-            }
-            /* The options were checked before any work: what the analysis
-             * cannot work with is the recording's rate. */
-            cli_diag_error(st, &diag, input);
-        }
+        invert_print_failure(input, st, &r, &diag);
         gls_pipeline_invert_clear(&r);
         return CLI_DATA;
     }
@@ -354,7 +365,7 @@ int cmd_invert(int argc, char **argv)
     o.side_option = "--side";
     o.method_option = "--method";
     /* invert's own option for more passes (report and run have none) */
-    o.more_passes_option = cli_in_pipeline ? NULL : "--max-passes";
+    o.more_passes_option = "--max-passes";
     const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav};
     return invert_stage(a.input, &o, &f);
 }

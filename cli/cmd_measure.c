@@ -87,8 +87,19 @@ static int parse_args(int argc, char **argv, measure_args *a)
     return CLI_CONTINUE;
 }
 
-int measure_stage(const char *input, const gls_pipeline_measure_options *o,
-                  const char *csv, const char *summary)
+void measure_print_failure(const char *input, const char *column, gls_status st,
+                           const gls_diag *diag)
+{
+    if (diag->file[0]) /* the input's table, or an output */
+        cli_diag_error(st, diag, NULL);
+    else
+        cli_error("measure: %s: %s%s", input,
+                  diag->message[0] ? diag->message : gls_strerror(st),
+                  st == GLS_EFORMAT && !column ? "; give --column" : "");
+}
+
+static int measure_stage(const char *input, const gls_pipeline_measure_options *o,
+                         const char *csv, const char *summary)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -98,12 +109,7 @@ int measure_stage(const char *input, const gls_pipeline_measure_options *o,
     cli_warnings_print(said);
     if (st == GLS_OK)
         return CLI_OK;
-    if (diag.file[0]) /* the input's table, or an output */
-        cli_diag_error(st, &diag, NULL);
-    else
-        cli_error("measure: %s: %s%s", input,
-                  diag.message[0] ? diag.message : gls_strerror(st),
-                  st == GLS_EFORMAT && !o->column ? "; give --column" : "");
+    measure_print_failure(input, o->column, st, &diag);
     return cli_exit_for(st);
 }
 

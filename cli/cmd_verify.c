@@ -224,7 +224,7 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         const double vals[] = {scores->med_q, scores->p95_q, scores->med_ps, scores->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
-                            "left", gls_invert_method_name(method), NULL, NULL, 0};
+                            "left", gls_invert_method_name(method), NULL, NULL, 0, 0};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);

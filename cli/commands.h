@@ -46,45 +46,31 @@ int cmd_simulate(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_extract(int argc, char **argv);
 
-/* The extract stage as cmd_extract runs it: the paths checked, then
- * gls_pipeline_extract, its warnings and error printed and, done, what
- * was found on stdout: for the report's pipeline too. Returns the exit
- * code. */
-int extract_stage(const gls_pipeline_extract_options *o);
-
-/* Names in o's advice the options that extract, report and run share
- * (--fps, --roi, --mask-offset, --mask). */
-void extract_name_options(gls_pipeline_extract_options *o);
+/* What the extract stage (gls_pipeline_extract with o) ended with, as
+ * cmd_extract prints it: the error (st not GLS_OK), else what was found,
+ * on stdout. For the report's worker too (its warnings printed before). */
+void extract_print(const gls_pipeline_extract_options *o,
+                   const gls_pipeline_extract_result *r, gls_status st,
+                   const gls_diag *diag);
 int cmd_render(int argc, char **argv);
 int cmd_invert(int argc, char **argv);
 
-/* The files of the invert stage (NULL: not written). */
-typedef struct {
-    const char *params, *fit, *summary, *plot_dir, *wav;
-} invert_files;
-
-/* The invert stage as cmd_invert runs it: the paths checked and the
- * figures' folder made, then gls_pipeline_invert_run and the library's
- * writers, the warnings and errors printed (with the options that would
- * help): for the report's pipeline too. Returns the exit code. */
-int invert_stage(const char *input, const gls_pipeline_invert_options *o,
-                 const invert_files *f);
+/* Prints why gls_pipeline_invert_run of input failed with st (r and diag
+ * its), with the options that would help, as cmd_invert says it. For the
+ * report's worker too. */
+void invert_print_failure(const char *input, gls_status st,
+                          const gls_pipeline_invert_run_result *r, const gls_diag *diag);
 int cmd_verify(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_import_contours(int argc, char **argv);
 
-/* The import-contours stage as cmd_import_contours runs it
- * (gls_pipeline_import_contours), its notes and error printed: for the
- * report's pipeline too. Returns the exit code. */
-int contours_stage(const char *input, const gls_pipeline_contours_options *o,
-                   const char *output);
 int cmd_measure(int argc, char **argv);
 
-/* The measure stage as cmd_measure runs it (gls_pipeline_measure), its
- * note and error printed: for the report's pipeline too. Returns the exit
- * code. */
-int measure_stage(const char *input, const gls_pipeline_measure_options *o,
-                  const char *csv, const char *summary);
+/* Prints why gls_pipeline_measure of input failed with st and diag, as
+ * cmd_measure says it (column: the column asked for, NULL: none). For the
+ * report's worker too. */
+void measure_print_failure(const char *input, const char *column, gls_status st,
+                           const gls_diag *diag);
 int cmd_report(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 

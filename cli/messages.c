@@ -11,6 +11,14 @@
 #include "glissando/columns.h"
 #include "glissando/traj.h"
 
+/* The last error line said (cli_last_error). */
+static char last_error[1024];
+
+const char *cli_last_error(void)
+{
+    return last_error;
+}
+
 void cli_error(const char *fmt, ...)
 {
     char msg[1024];
@@ -23,6 +31,7 @@ void cli_error(const char *fmt, ...)
         if (*c == '\n' || *c == '\r')
             *c = ' ';
     fprintf(stderr, "glissando: %s\n", msg);
+    memcpy(last_error, msg, sizeof last_error);
 }
 
 void cli_diag_error(gls_status st, const gls_diag *diag, const char *context)
@@ -52,7 +61,6 @@ void cli_diag_error(gls_status st, const gls_diag *diag, const char *context)
         cli_error("%s%s", where, msg);
 }
 
-int cli_in_pipeline = 0;
 
 static gls_warning_list *process_warnings;
 
@@ -70,7 +78,11 @@ void cli_warnings_print(size_t from)
 
 void cli_warnings_print_range(size_t from, size_t to)
 {
-    const gls_warning_list *l = cli_warnings();
+    cli_warnings_print_list(cli_warnings(), from, to);
+}
+
+void cli_warnings_print_list(const gls_warning_list *l, size_t from, size_t to)
+{
     for (size_t i = from; i < to && i < gls_warning_list_count(l); i++) {
         const gls_warning *w = gls_warning_list_get(l, i);
         fprintf(stderr, "glissando: %s: %s\n",

@@ -4,7 +4,6 @@
 
 #include "glissando/video.h"
 
-#include <cjson/cJSON.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -22,7 +21,6 @@
 #include "commands.h"
 #include "glissando/output.h"
 #include "glissando_version.h"
-#include "report.h"
 
 pipeline_kind pipeline_classify(const char *path)
 {
@@ -65,34 +63,6 @@ static const char *side_of(const pipeline_input *in)
                                                                    : "both";
 }
 
-/* The absolute form of path into abs (PATH_MAX bytes): its realpath, or
- * for an image sequence (a pattern with '%', '*' or '?', which names no
- * one file) its folder's realpath and the pattern. Returns 0, or -1 with
- * errno set. */
-static int resolve_input(const char *path, char *abs)
-{
-    if (realpath(path, abs))
-        return 0;
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    if (!strpbrk(base, "%*?"))
-        return -1;
-    char dir[PATH_MAX];
-    snprintf(dir, sizeof dir, "%.*s", base == path ? 1 : (int)(base - path), base == path ? "." : path);
-    char rdir[PATH_MAX];
-    if (!realpath(dir, rdir))
-        return -1;
-    if (strlen(rdir) + 1 + strlen(base) >= PATH_MAX) {
-        errno = ENAMETOOLONG;
-        return -1;
-    }
-    const size_t n = strlen(rdir);
-    memcpy(abs, rdir, n);
-    abs[n] = '/';
-    memcpy(abs + n + 1, base, strlen(base) + 1);
-    return 0;
-}
-
 /* stat of what abs names: the file, or an image sequence's folder (its
  * time of change moves as frames come and go). */
 static int stat_input(const char *abs, struct stat *sb)
@@ -111,7 +81,7 @@ int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap)
 {
     char abs[PATH_MAX];
     struct stat sb;
-    if (resolve_input(in->input, abs) != 0 || stat_input(abs, &sb) != 0) {
+    if (gls_pipeline_resolve_input(in->input, abs, sizeof abs) != 0 || stat_input(abs, &sb) != 0) {
         snprintf(buf, cap, "%s: %s", in->input, strerror(errno));
         return -1;
     }
@@ -346,120 +316,10 @@ void pipeline_part_drop(char *part)
 
 /* ---- The child: the stages ---- */
 
-/* The run's time measurement is not a result: it goes to the run's log
- * (glissando run), not into the folder, so that the folder's files depend
- * on the recording only. */
-static void strip_elapsed(const char *path)
-{
-    cJSON *j = report_read_json(path);
-    if (!j)
-        return;
-    cJSON_DeleteItemFromObject(j, "elapsed_s");
-    char *out = cJSON_Print(j);
-    cJSON_Delete(j);
-    gls_output o;
-    gls_diag diag;
-    gls_diag_clear(&diag);
-    if (out && gls_output_open(&o, path, &diag) == GLS_OK) {
-        fprintf(o.fp, "%s\n", out);
-        gls_output_commit(&o, &diag);
-    }
-    free(out);
-}
-
-/* The files the stages write in the work folder, by the names the stages
- * print. */
-static const char *const stage_files[] = {
-    "traj.csv", "params.csv", "fit.csv", "invert.json", "measures.csv",
-    "measures.json", "kymogram.png", "pvg.csv", "pvg.png", "figures", NULL};
-
-/* The length of the stage file name at p that stands as a word of its own
- * (at the start or after a blank, before an end, blank or ':,;'); 0 for
- * none. */
-static size_t stage_file_at(const char *line, const char *p)
-{
-    if (p != line && p[-1] != ' ')
-        return 0;
-    for (size_t i = 0; stage_files[i]; i++) {
-        const size_t n = strlen(stage_files[i]);
-        if (strncmp(p, stage_files[i], n) == 0 && strchr(" :,;\n", p[n]))
-            return n;
-    }
-    return 0;
-}
-
 void pipeline_name_files(char *out, size_t cap, const char *line, const char *dir,
                          const char *input)
 {
-    size_t o = 0;
-    for (const char *p = line; *p && o + 1 < cap;) {
-        const size_t n = stage_file_at(line, p);
-        if (!n) {
-            out[o++] = *p++;
-            continue;
-        }
-        int k;
-        if (dir)
-            k = snprintf(out + o, cap - o, "%s/%.*s", dir, (int)n, p);
-        else if (strncmp(p, "traj.csv", n) == 0)
-            k = snprintf(out + o, cap - o, "%s's trajectory", input);
-        else
-            k = snprintf(out + o, cap - o, "%s's %.*s", input, (int)n, p);
-        o += k > 0 ? ((size_t)k < cap - o ? (size_t)k : cap - o - 1) : 0;
-        p += n;
-    }
-    out[o < cap ? o : cap - 1] = '\0';
-}
-
-/* From the log: the last error line (without "glissando: ") into reason,
- * the stages' files named as input's (pipeline_name_files). Warnings and
- * notes are not read here: they are data (run_warnings). */
-static void scan_log(const char *input, char *reason, size_t rcap)
-{
-    reason[0] = '\0';
-    FILE *fp = fopen(PIPELINE_LOG, "r");
-    if (!fp)
-        return;
-    char raw[2048], line[4096];
-    while (fgets(raw, sizeof raw, fp)) {
-        raw[strcspn(raw, "\n")] = '\0';
-        if (strncmp(raw, "glissando: ", 11) != 0)
-            continue;
-        pipeline_name_files(line, sizeof line, raw, NULL, input);
-        const char *msg = line + 11;
-        if (strncmp(msg, "warning: ", 9) != 0 && strncmp(msg, "note: ", 6) != 0) {
-            size_t m = strlen(msg);
-            m = m < rcap ? m : rcap - 1;
-            memcpy(reason, msg, m);
-            reason[m] = '\0';
-        }
-    }
-    fclose(fp);
-}
-
-/* The text of what a run's list may hold: as many as this many bytes of
- * its lines ("warning: MESSAGE\n"). */
-enum { RUN_WARNINGS_TEXT = 8192 };
-
-gls_warning_list *pipeline_run_warnings(const gls_warning_list *all, const char *input)
-{
-    gls_warning_list *run = gls_warning_list_alloc();
-    char text[RUN_WARNINGS_TEXT] = "", msg[4096], line[4200];
-    size_t len = 0;
-    for (size_t i = 0; run && i < gls_warning_list_count(all); i++) {
-        const gls_warning *w = gls_warning_list_get(all, i);
-        pipeline_name_files(msg, sizeof msg, w->message, NULL, input);
-        snprintf(line, sizeof line, "%s: %s", gls_warning_severity_name(w->severity), msg);
-        if (strstr(text, line)) /* the same message from two stages */
-            continue;
-        const int k = snprintf(text + len, sizeof text - len, "%s\n", line);
-        if (k > 0 && (size_t)k < sizeof text - len &&
-            gls_warning_list_add_message(run, w->code, w->t0_s, w->t1_s, msg) == GLS_OK)
-            len += (size_t)k;
-        else
-            text[len] = '\0';
-    }
-    return run;
+    gls_pipeline_name_files(out, cap, line, NULL, dir, input);
 }
 
 static void write_status(const char *stamp, const char *status,
@@ -473,95 +333,108 @@ static void write_status(const char *stamp, const char *status,
         return;
     char r[2100];
     /* One line: the warnings joined by " | ". */
-    char w[RUN_WARNINGS_TEXT + 1024];
+    char w[GLS_PIPELINE_WARNINGS_TEXT + 1024];
     cli_warnings_text(warnings, " | ", w, sizeof w);
     fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=%s\n", stamp,
             status, stage_name, cli_meta_text(reason, r, sizeof r), w);
     gls_output_commit(&o, &diag);
 }
 
-/* The stages, in dir (the current folder). Returns the exit code. */
-static int child_stages(const pipeline_input *in, const char *abs,
-                        const char *masks, const char *stamp)
+/* The worker's log of the run: each stage's messages as its subcommand
+ * prints them (the library prints none). */
+typedef struct {
+    const gls_pipeline_result *r;
+} child_log;
+
+static void print_warnings(const gls_pipeline_event *e, size_t from, size_t to)
 {
-    const char *failed = "";
-    int rc = CLI_OK;
-    const char *traj = abs;
-    if (in->kind == PIPELINE_CONTOURS) {
-        gls_pipeline_contours_options co = gls_pipeline_contours_default_options();
-        co.fps_hz = in->fps > 0.0 ? in->fps : 0.0;
-        co.mm_per_px = in->mm_per_px > 0.0 ? in->mm_per_px : 0.0;
-        co.fps_name = "--fps"; /* report's and run's options, as the note says */
-        co.mm_per_px_name = "--mm-per-px";
-        rc = contours_stage(abs, &co, "traj.csv");
-        fflush(stdout);
-        fflush(stderr);
-        failed = "import-contours";
-        traj = "traj.csv";
-    } else if (in->kind == PIPELINE_VIDEO) {
-        gls_pipeline_extract_options eo = gls_pipeline_extract_default_options();
-        eo.video = abs;
-        eo.masks = masks && *masks ? masks : NULL;
-        eo.fps_hz = in->fps > 0.0 ? in->fps : 0.0;
-        eo.mm_per_px = in->mm_per_px > 0.0 ? in->mm_per_px : 0.0;
-        eo.swap_sides = in->swap;
-        eo.trajectory = "traj.csv";
-        eo.kymogram = "kymogram.png";
-        eo.pvg = "pvg.csv";
-        eo.pvg_plot = "pvg.png";
-        extract_name_options(&eo);
-        rc = extract_stage(&eo);
-        fflush(stdout);
-        fflush(stderr);
-        failed = "extract";
-        traj = "traj.csv";
-    } else if (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap ||
-               (in->masks && *in->masks)) {
-        cli_warn(GLS_WARNING_TRAJECTORY_OWN, in->input);
-    }
-    if (rc == CLI_OK) {
-        gls_pipeline_invert_options io = gls_pipeline_invert_default_options();
-        if (strcmp(side_of(in), "both") != 0 &&
-            gls_invert_side_parse(in->side, &io.side) != GLS_OK) {
-            cli_error("invert: --side '%s': give left, right or mean", in->side);
-            rc = CLI_USAGE;
+    cli_warnings_print_list(e->warnings, from, to);
+}
+
+static void on_stage(void *ctx, const gls_pipeline_event *e)
+{
+    (void)ctx;
+    switch (e->stage) {
+    case GLS_PIPELINE_STAGE_INPUT:
+        print_warnings(e, e->from, e->to);
+        if (e->status != GLS_OK)
+            cli_error("%s", e->diag->message);
+        break;
+    case GLS_PIPELINE_STAGE_IMPORT:
+        if (e->status != GLS_OK)
+            cli_diag_error(e->status, e->diag, NULL);
+        print_warnings(e, e->from, e->to);
+        break;
+    case GLS_PIPELINE_STAGE_EXTRACT:
+        print_warnings(e, e->from, e->to);
+        extract_print(e->extract_options, e->extract, e->status, e->diag);
+        break;
+    case GLS_PIPELINE_STAGE_INVERT:
+        if (e->invert->failed != GLS_PIPELINE_INVERT_NONE) {
+            invert_print_failure(e->input, e->status, e->invert, e->diag);
+        } else if (!e->invert->result) { /* before the fit: its figures' folder */
+            cli_diag_error(e->status, e->diag, "--plot");
+        } else {
+            /* The sides' warnings, and what the outputs say of the fit once
+             * they are written. */
+            print_warnings(e, e->from, e->invert->post_fit);
+            if (e->status != GLS_OK)
+                cli_diag_error(e->status, e->diag, NULL);
+            else
+                print_warnings(e, e->invert->post_fit, e->to);
         }
-        io.side_option = "--side"; /* report's and run's options too */
-        io.method_option = "--method";
-        const invert_files files = {"params.csv", "fit.csv", "invert.json", "figures",
-                                    NULL};
-        if (rc == CLI_OK)
-            rc = invert_stage(traj, &io, &files);
-        fflush(stdout);
-        fflush(stderr);
-        failed = "invert";
-        if (rc == CLI_OK)
-            strip_elapsed("invert.json");
+        break;
+    case GLS_PIPELINE_STAGE_MEASURE:
+        print_warnings(e, e->from, e->to);
+        if (e->status != GLS_OK)
+            measure_print_failure(e->input, NULL, e->status, e->diag);
+        break;
+    case GLS_PIPELINE_STAGE_REPORT:
+        if (e->status != GLS_OK)
+            cli_diag_error(e->status, e->diag, "report");
+        break;
+    case GLS_PIPELINE_STAGE_NONE:
+        break;
     }
-    if (rc == CLI_OK) {
-        const gls_pipeline_measure_options mo = gls_pipeline_measure_default_options();
-        rc = measure_stage(traj, &mo, "measures.csv", "measures.json");
-        fflush(stdout);
-        fflush(stderr);
-        failed = "measure";
-    }
-    /* Every stage's warnings and notes, as data. */
-    gls_warning_list *warn = pipeline_run_warnings(cli_warnings(), in->input);
-    if (rc == CLI_OK) {
-        rc = report_write(in, abs, traj, warn, PIPELINE_REPORT);
-        fflush(stdout);
-        fflush(stderr);
-        failed = "report";
-    }
+    fflush(stdout);
+    fflush(stderr);
+}
+
+/* The test build's warning (GLS_TESTING): one over the whole recording,
+ * to show that a warning of the table reaches every output. */
+static void on_fit(void *ctx, const gls_invert_result *res, gls_warning_list *w)
+{
+    const child_log *log = ctx;
+    if (cli_test_warning())
+        gls_warning_list_add(w, GLS_WARNING_TEST, 0.0, (double)res->n / res->fs_hz,
+                             log->r->trajectory, 0.0, (double)res->n / res->fs_hz);
+}
+
+/* The stages, in the current folder (in->input resolved to abs before the
+ * worker changed into it). Returns the exit code. */
+static int child_stages(const pipeline_input *in, const char *abs, const char *stamp)
+{
+    gls_pipeline_result r;
+    child_log log = {&r};
+    gls_pipeline_options o = gls_pipeline_default_options();
+    o.input = *in;
+    o.input_path = abs;
+    o.on_stage = on_stage;
+    o.on_fit = on_fit;
+    o.ctx = &log;
+    const gls_status st = gls_pipeline_run(&o, &r);
+    fflush(stdout);
+    fflush(stderr);
     char reason[1024];
-    scan_log(in->input, reason, sizeof reason);
-    if (rc == CLI_OK)
-        write_status(stamp, "ok", "", "", warn);
+    gls_pipeline_name_files(reason, sizeof reason, cli_last_error(), NULL, NULL, in->input);
+    if (st == GLS_OK)
+        write_status(stamp, "ok", "", "", r.warnings);
     else
-        write_status(stamp, "failed", failed,
-                     reason[0] ? reason : "failed without a message", warn);
-    gls_warning_list_free(warn);
-    return rc;
+        write_status(stamp, "failed", gls_pipeline_stage_name(r.failed),
+                     reason[0] ? reason : "failed without a message", r.warnings);
+    gls_pipeline_clear(&r);
+    return st == GLS_OK ? CLI_OK
+           : r.failed == GLS_PIPELINE_STAGE_NONE ? CLI_USAGE : CLI_DATA;
 }
 
 pid_t pipeline_start(const pipeline_input *in, const char *dir,
@@ -577,12 +450,11 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
      * next, so the hold ends now (nothing is held yet). */
     gls_output_release(1, NULL);
     signal(SIGPIPE, SIG_DFL);
-    cli_in_pipeline = 1;
     /* The recording's warnings are its stages' only, not what the parent
      * said before the fork (a shard's note). */
     gls_warning_list_truncate(cli_warnings(), 0);
     char abs[PATH_MAX];
-    const int found = resolve_input(in->input, abs) == 0;
+    const int found = gls_pipeline_resolve_input(in->input, abs, sizeof abs) == 0;
     const int err = errno;
     /* The masks from the folder the run began in (a pattern has no
      * realpath). */
@@ -613,17 +485,18 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     }
     int rc;
     if (!found) {
-        fprintf(stderr, "glissando: %s: %s\n", in->input, strerror(err));
+        cli_error("%s: %s", in->input, strerror(err));
         fflush(stderr);
         char reason[1024];
-        scan_log(in->input, reason, sizeof reason);
+        gls_pipeline_name_files(reason, sizeof reason, cli_last_error(), NULL, NULL,
+                                in->input);
         write_status(stamp, "failed", "input", reason, NULL);
         rc = CLI_DATA;
     } else {
-        rc = child_stages(in, abs, masks, stamp);
+        pipeline_input at = *in;
+        at.masks = masks;
+        rc = child_stages(&at, abs, stamp);
     }
-    if (rc != CLI_OK)
-        (void)rmdir("figures"); /* a failed recording's, where left empty */
     fflush(stdout);
     fflush(stderr);
     _exit(rc);

@@ -3,9 +3,10 @@
  * the report, as 'glissando report' and 'glissando run' do it. Each
  * recording is worked on in a child process of its own (fork), inside its
  * folder, with its messages in the folder's log.txt: the stages are the
- * subcommands themselves, called in-process there, and everything they
- * write names files relative to the folder, so that two runs into
- * different folders write the same bytes.
+ * library's gls_pipeline_run there, its stages' messages printed as the
+ * subcommands print them, and everything they write names files relative
+ * to the folder, so that two runs into different folders write the same
+ * bytes.
  *
  * The folder (all names relative to it; figures/ as invert --plot makes
  * them):
@@ -126,12 +127,6 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
  * end normally (killed, crashed), writes its status.txt itself saying so.
  * Returns 0 when dir's status says ok, 1 when it failed. */
 int pipeline_finish(const char *dir, const char *stamp, int wstatus);
-
-/* The run's warnings and notes from all (every stage's, in the order
- * said): each message with the stages' files named as input's
- * (pipeline_name_files), each once, as many as 8 KB of text hold. Free
- * with gls_warning_list_free; NULL when out of memory. */
-gls_warning_list *pipeline_run_warnings(const gls_warning_list *all, const char *input);
 
 /* A recording's status.txt as read back. */
 typedef struct {

@@ -15,7 +15,6 @@
 #include "glissando/output.h"
 #include "glissando/params.h"
 #include "pipeline/ps_words.h"
-#include "report.h"
 #include "run.h"
 
 /* The summary's columns. */
@@ -40,6 +39,18 @@ typedef struct {
     char ps_calibration[200];          /* its calibration's leverage ("") */
     int has_log, has_kymogram; /* a failed input's folder holds them */
 } row;
+
+/* Returns the JSON file at path parsed (free with cJSON_Delete), or
+ * NULL if it cannot be read or parsed. */
+static cJSON *read_json(const char *path)
+{
+    char *text = cli_read_text(path);
+    if (!text)
+        return NULL;
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    return j;
+}
 
 static void number(char *cell, double v, const char *fmt)
 {
@@ -143,14 +154,14 @@ static void results(const char *dir, row *r)
         gls_params_free(p);
     }
     snprintf(path, sizeof path, "%s/invert.json", dir);
-    cJSON *inv = report_read_json(path);
+    cJSON *inv = read_json(path);
     /* The rest opening, where the inversion estimates one. */
     number(r->cell[13], json_number(inv, "rest_opening_mm2"), "%.4f");
     number(r->cell[17], json_number(inv, "correlation"), "%.4f");
     fit_status(inv, r->cell[3], 4200);
     cJSON_Delete(inv);
     snprintf(path, sizeof path, "%s/measures.json", dir);
-    cJSON *m = report_read_json(path);
+    cJSON *m = read_json(path);
     number(r->cell[14], json_number(m, gls_column_name(GLS_COLUMN_OPEN_QUOTIENT)), "%.4f");
     number(r->cell[15], json_number(m, gls_column_name(GLS_COLUMN_AMPLITUDE_SYMMETRY_INDEX)), "%.4f");
     number(r->cell[16], json_number(m, gls_column_name(GLS_COLUMN_PHASE_ASYMMETRY_INDEX)), "%.4f");

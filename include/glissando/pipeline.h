@@ -148,7 +148,8 @@ void gls_pipeline_invert_clear(gls_pipeline_invert_run_result *r);
  * "source"), the fitted side's name (left, right, mean or both) and the
  * method's, the recording read (its carried metadata, glissando/traj.h;
  * NULL: none), and the warnings the summary carries as its "warnings"
- * array: warnings' from warnings_from on (warnings NULL: no such array). */
+ * array: warnings' from warnings_from on (warnings NULL: no such array).
+ * Set the fields by name: those not named are 0. */
 typedef struct {
     const char *params;   /* the parameter table (gls_params_write) */
     const char *fit;      /* the fit CSV (gls_params_fit_write) */
@@ -161,6 +162,9 @@ typedef struct {
     const gls_traj *recording;
     const gls_warning_list *warnings;
     size_t warnings_from;
+    int timeless; /* non-zero: the summary leaves out the time the fit
+                     took (elapsed_s), so that it depends on the
+                     recording only */
 } gls_pipeline_invert_outputs;
 
 /* Writes o's parameter table, fit and summary of r (those named),
@@ -346,6 +350,129 @@ gls_status gls_pipeline_import_contours(const char *input,
                                         const gls_pipeline_contours_options *o,
                                         const char *output,
                                         gls_warning_list *warnings, gls_diag *diag);
+
+/* ---- One recording, every stage: gls_pipeline_run ---- */
+
+/* The stages of one recording, in the order they run. */
+typedef enum {
+    GLS_PIPELINE_STAGE_NONE = 0, /* no stage (no failure) */
+    GLS_PIPELINE_STAGE_INPUT,    /* the recording itself: found, its kind */
+    GLS_PIPELINE_STAGE_IMPORT,   /* contours to a trajectory */
+    GLS_PIPELINE_STAGE_EXTRACT,  /* a video to a trajectory */
+    GLS_PIPELINE_STAGE_INVERT,   /* the fit, its tables and figures */
+    GLS_PIPELINE_STAGE_MEASURE,  /* the glottal area waveform's measures */
+    GLS_PIPELINE_STAGE_REPORT    /* the PDF */
+} gls_pipeline_stage;
+
+/* Returns the stage's name as the command line says it ("input",
+ * "import-contours", "extract", "invert", "measure", "report"; "" for
+ * NONE; static). */
+const char *gls_pipeline_stage_name(gls_pipeline_stage stage);
+
+/* The files gls_pipeline_run writes in its folder, by these names
+ * (figures/ as gls_pipeline_invert_write_figures makes it; traj.csv
+ * only for a video or contours; kymogram.png, pvg.csv and pvg.png only
+ * for a video). NULL-terminated. */
+extern const char *const gls_pipeline_files[];
+
+/* What a stage did, told to the caller as it ends (for a log of the run:
+ * the library prints nothing). */
+typedef struct {
+    gls_pipeline_stage stage;
+    gls_status status;             /* GLS_OK, or the stage's failure */
+    const gls_diag *diag;          /* what went wrong (status not GLS_OK) */
+    const char *input;             /* the file the stage read */
+    const gls_warning_list *warnings; /* the run's list */
+    size_t from, to;               /* the stage's warnings in it */
+    /* The stage's own result (NULL for the other stages): */
+    const gls_pipeline_extract_options *extract_options; /* EXTRACT */
+    const gls_pipeline_extract_result *extract;          /* EXTRACT */
+    const gls_pipeline_invert_run_result *invert;        /* INVERT: also
+        where the fit failed (invert->failed); on a failure to write its
+        outputs invert->failed is NONE and status says it */
+} gls_pipeline_event;
+
+/* The options of gls_pipeline_run. Make them with
+ * gls_pipeline_default_options (struct_size set; a struct of another
+ * size is refused). */
+typedef struct {
+    size_t struct_size;
+    gls_pipeline_input input;  /* the recording (input NULL: refused) */
+    const char *input_path;    /* input.input's absolute path, where the
+                                  caller resolved it before changing
+                                  folder; NULL: resolved here
+                                  (gls_pipeline_resolve_input) */
+    const char *dir;           /* the folder written into (it exists);
+                                  NULL: the current folder */
+    const char *report;        /* the PDF's name in dir; NULL: report.pdf */
+    gls_pipeline_invert_options invert; /* the fit (its side from
+                                  input.side; its progress callback) */
+    /* Called as each stage ends (NULL: not told). */
+    void (*on_stage)(void *ctx, const gls_pipeline_event *e);
+    /* Called after a successful fit, before its outputs are written: the
+     * caller's own judgements of the fit go into w and then into the
+     * summary, the report and the result (NULL: none). */
+    void (*on_fit)(void *ctx, const gls_invert_result *r, gls_warning_list *w);
+    void *ctx;
+} gls_pipeline_options;
+
+/* Returns the defaults: no input, the current folder, report.pdf,
+ * gls_pipeline_invert_default_options with the options named as the
+ * program's report and run name them (--side, --method). */
+gls_pipeline_options gls_pipeline_default_options(void);
+
+/* A run's warnings (gls_pipeline_result's) hold as many as this many
+ * bytes of their lines ("warning: MESSAGE\n"), as the report's first page
+ * and a batch's status line carry them. */
+#define GLS_PIPELINE_WARNINGS_TEXT 8192
+
+/* What gls_pipeline_run leaves: the caller's until gls_pipeline_clear. */
+typedef struct {
+    gls_pipeline_stage failed; /* NONE: every stage ran */
+    gls_status status;         /* GLS_OK, or the failing stage's */
+    gls_diag diag;             /* its diagnosis */
+    gls_warning_list *all;     /* every stage's warnings and notes, in
+                                  the order found, as the stages said them */
+    gls_warning_list *warnings; /* the run's: each of all once, the
+                                  folder's files named as the input's
+                                  (gls_pipeline_name_files); what the
+                                  report and the summary carry */
+    char trajectory[4200];     /* the trajectory inverted: dir/traj.csv,
+                                  or a trajectory input's absolute path */
+} gls_pipeline_result;
+
+/* One recording through every stage, into the folder o->dir: a video
+ * extracted (trajectory, kymogram, phonovibrogram) or contours imported,
+ * or a trajectory read where it is; then inverted (params.csv, fit.csv,
+ * invert.json without the time it took, so that the folder depends on
+ * the recording only; figures/), measured (measures.csv, measures.json)
+ * and reported (o->report). Each stage's outputs are in place before the
+ * next begins; a stage that fails ends the run (its earlier outputs
+ * stay). The input is resolved to its absolute path (an image sequence's
+ * pattern by its folder) and its time of change dates the report.
+ * Fills *r. Returns GLS_OK; GLS_EINVAL for NULL arguments or options of
+ * another size (r->failed NONE); otherwise the failing stage's status,
+ * r->failed and r->diag saying which and why. Clear *r with
+ * gls_pipeline_clear whatever it returns. */
+gls_status gls_pipeline_run(const gls_pipeline_options *o, gls_pipeline_result *r);
+
+/* Frees what r holds and zeroes it; NULL is allowed. */
+void gls_pipeline_clear(gls_pipeline_result *r);
+
+/* line (a message of the stages) into out (cap bytes), with each file
+ * gls_pipeline_run writes in its folder (gls_pipeline_files) named where
+ * the user finds it: as a word of its own, or after work and '/' (work
+ * the folder the stages wrote into; NULL: names alone), it becomes
+ * keep/NAME where keep is not NULL (the folder is kept), else input's
+ * ("clip.mp4's trajectory", "clip.mp4's fit.csv"). */
+void gls_pipeline_name_files(char *out, size_t cap, const char *line, const char *work,
+                             const char *keep, const char *input);
+
+/* The absolute form of path into abs (cap bytes): its realpath, or for
+ * an image sequence (a pattern with '%', '*' or '?', which names no one
+ * file) its folder's realpath and the pattern. Returns 0, or -1 with
+ * errno set. */
+int gls_pipeline_resolve_input(const char *path, char *abs, size_t cap);
 
 #ifdef __cplusplus
 }

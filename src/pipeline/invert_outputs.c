@@ -54,17 +54,22 @@ static char *summary_text(const gls_pipeline_invert_outputs *o, const gls_invert
     const gls_params_info info = {o->source, o->side, o->method, NCARRIED,
                                   gls_traj_carried_keys, values};
     char *text = gls_params_summary_json(r, &info, extra);
-    if (!text || !o->warnings)
+    if (!text || (!o->warnings && !o->timeless))
         return text;
-    /* The warnings after the library's fields, as one array. */
-    char *array = gls_warning_list_json(o->warnings, o->warnings_from);
-    cJSON *j = array ? cJSON_Parse(text) : NULL;
+    cJSON *j = cJSON_Parse(text);
     gls_params_summary_free(text);
-    cJSON *all = j ? cJSON_Parse(array) : NULL;
-    gls_warning_json_free(array);
-    const int added = all && cJSON_AddItemToObject(j, "warnings", all);
-    if (!added)
-        cJSON_Delete(all);
+    if (j && o->timeless)
+        cJSON_DeleteItemFromObject(j, "elapsed_s");
+    int added = j != NULL;
+    if (j && o->warnings) {
+        /* The warnings after the library's fields, as one array. */
+        char *array = gls_warning_list_json(o->warnings, o->warnings_from);
+        cJSON *all = array ? cJSON_Parse(array) : NULL;
+        gls_warning_json_free(array);
+        added = all && cJSON_AddItemToObject(j, "warnings", all);
+        if (!added)
+            cJSON_Delete(all);
+    }
     text = added ? cJSON_Print(j) : NULL;
     cJSON_Delete(j);
     return text;
