@@ -484,34 +484,20 @@ static int read_manifest(run_list *l, const char *file, const pipeline_input *ba
  * after a name already taken (in input order). */
 static int name_items(run_list *l)
 {
+    const char **taken = malloc((l->n ? l->n : 1) * sizeof *taken);
+    if (!taken)
+        return -1;
     for (size_t i = 0; i < l->n; i++) {
-        const char *base = strrchr(l->items[i].input, '/');
-        base = base ? base + 1 : l->items[i].input;
-        char name[256];
-        snprintf(name, sizeof name, "%s", *base ? base : "input");
-        char *dot = strrchr(name, '.');
-        if (dot && dot != name)
-            *dot = '\0';
-        for (char *p = name; *p; p++)
-            if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
-                  (*p >= '0' && *p <= '9') || *p == '.' || *p == '-' || *p == '_'))
-                *p = '_';
-        if (name[0] == '.')
-            name[0] = '_';
         char unique[300];
-        snprintf(unique, sizeof unique, "%s", name);
-        for (unsigned k = 2;; k++) {
-            size_t j = 0;
-            while (j < i && strcmp(l->items[j].name, unique) != 0)
-                j++;
-            if (j == i)
-                break;
-            snprintf(unique, sizeof unique, "%s-%u", name, k);
-        }
+        gls_pipeline_folder_name(l->items[i].input, taken, i, unique, sizeof unique);
         l->items[i].name = strdup(unique);
-        if (!l->items[i].name)
+        if (!l->items[i].name) {
+            free(taken);
             return -1;
+        }
+        taken[i] = l->items[i].name;
     }
+    free(taken);
     return 0;
 }
 

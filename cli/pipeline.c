@@ -24,15 +24,7 @@
 
 pipeline_kind pipeline_classify(const char *path)
 {
-    const char *dot = strrchr(path, '.');
-    const char *slash = strrchr(path, '/');
-    if (!dot || (slash && dot < slash))
-        return PIPELINE_VIDEO;
-    if (strcasecmp(dot, ".csv") == 0)
-        return PIPELINE_TRAJECTORY;
-    if (strcasecmp(dot, ".txt") == 0)
-        return PIPELINE_CONTOURS;
-    return PIPELINE_VIDEO;
+    return gls_pipeline_kind_of(path);
 }
 
 int pipeline_needs_calibration(const pipeline_input *in)

@@ -44,6 +44,10 @@ typedef enum {
     GLS_PIPELINE_CONTOURS    /* a .txt of segmented contours (GIE_segdata) */
 } gls_pipeline_kind;
 
+/* Returns the kind of path by its extension: .csv a trajectory, .txt
+ * contours, anything else (no extension too) a video. */
+gls_pipeline_kind gls_pipeline_kind_of(const char *path);
+
 /* Returns kind's name: "video", "trajectory" or "contours" (static). */
 const char *gls_pipeline_kind_name(gls_pipeline_kind kind);
 
@@ -96,6 +100,8 @@ typedef struct {
      * "--method", "--max-passes"); NULL: advice without them (the
      * verdict asks for no more passes). */
     const char *side_option, *method_option, *more_passes_option;
+    const char *source; /* how the warnings name the recording; NULL: the
+                           input as given */
 } gls_pipeline_invert_options;
 
 /* Returns the defaults: gls_invert_default_options, the analysis's
@@ -207,6 +213,8 @@ typedef struct {
     double level;       /* open/closed threshold, a fraction of each
                            cycle's range above its trough, in [0, 0.5) */
     double fmin_hz, fmax_hz; /* the f0 range looked for */
+    const char *source; /* how the outputs and the note name the input
+                           (their "source"); NULL: the input as given */
 } gls_pipeline_measure_options;
 
 /* Returns the defaults: the library's measures options (level 0.05, f0
@@ -467,6 +475,14 @@ void gls_pipeline_clear(gls_pipeline_result *r);
  * ("clip.mp4's trajectory", "clip.mp4's fit.csv"). */
 void gls_pipeline_name_files(char *out, size_t cap, const char *line, const char *work,
                              const char *keep, const char *input);
+
+/* The folder name of a batch's recording input into buf (cap bytes):
+ * its file name without the extension, each character other than
+ * letters, digits, '.', '-' and '_' as '_' (a leading '.' too), and
+ * "-2", "-3", ... after it where one of the ntaken names taken already
+ * has it ("input" for an empty name). */
+void gls_pipeline_folder_name(const char *input, const char *const *taken, size_t ntaken,
+                              char *buf, size_t cap);
 
 /* The absolute form of path into abs (cap bytes): its realpath, or for
  * an image sequence (a pattern with '%', '*' or '?', which names no one

@@ -60,7 +60,7 @@ def _warn(message, depth=1):
 __all__ = ["Error", "Warning", "Record", "InvertResult", "simulate", "analyze",
            "invert", "extract", "measure", "read_csv", "read_trajectory",
            "write_trajectory", "read_params", "write_params", "methods",
-           "library_path", "PA_PER_CMH2O"]
+           "library_path", "PA_PER_CMH2O", "report", "run", "Outcome"]
 
 library_path = _lib.library_path
 try:
@@ -1123,3 +1123,191 @@ def read_params(path):
     frame has no value) with the metadata (side, method, converged, ...)
     in .meta."""
     return read_csv(path)
+
+
+# ---- one recording through every stage: report and run -------------------
+
+
+class Outcome:
+    """What report or run did with one recording: input (as given), folder
+    (where its stages' files are: traj.csv, params.csv, fit.csv,
+    invert.json, measures.csv, measures.json, figures/, report.pdf, and for
+    a video kymogram.png, pvg.csv, pvg.png), report (the PDF written, or
+    None), ok, stage (the stage that failed: 'input', 'import-contours',
+    'extract', 'invert', 'measure' or 'report'; '' when ok), reason (its
+    message) and warnings (a list of dicts: code, severity, message, t0_s,
+    t1_s; every stage's, each once, with the folder's files named as the
+    input's)."""
+
+    def __init__(self, input, folder, report, stage, reason, warnings):
+        self.input, self.folder, self.report = input, folder, report
+        self.stage, self.reason, self.warnings = stage, reason, warnings
+        self.ok = not stage
+
+    def __repr__(self):
+        return "<Outcome %s: %s, %d warnings>" % (
+            self.input, "ok" if self.ok else "failed in %s" % self.stage,
+            len(self.warnings))
+
+
+def _pipeline_input(path, fps, mm_per_px, side, swap_sides, masks, keep):
+    """The gls_pipeline_input of path (keep holds the bytes it points to)."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise TypeError("the recording must be a path, not %s" % type(path).__name__)
+    path = os.fspath(path)
+    path = path.decode() if isinstance(path, bytes) else path
+    if side not in (None, "both", "left", "right", "mean"):
+        raise ValueError("side %r: give 'left', 'right', 'mean' or 'both' (None: both)"
+                         % (side,))
+    for name, v in (("fps", fps), ("mm_per_px", mm_per_px)):
+        if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError("%s %r must be a number > 0" % (name, v))
+    kind = lib.gls_pipeline_kind_of(_b(path))
+    if kind == 0 and mm_per_px is None:  # GLS_PIPELINE_VIDEO
+        raise Error("%s: no calibration: give mm_per_px, the mm per pixel of the "
+                    "video (from a ruler, grid or laser projection in view): the model "
+                    "needs the folds' distances in mm" % path, _EINVAL, path)
+    inp = _lib.PipelineInput()
+    keep.extend([_b(path), _b(side or "both"), _b(os.path.abspath(masks)) if masks else None])
+    inp.input, inp.side, inp.masks = keep[-3], keep[-2], keep[-1]
+    inp.kind = kind
+    inp.fps = float(fps or 0.0)
+    inp.mm_per_px = float(mm_per_px or 0.0)
+    inp.swap = 1 if swap_sides else 0
+    return path, inp
+
+
+def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks):
+    """gls_pipeline_run of path into folder: (path, stage, error, warnings),
+    error the glissando.Error of the failing stage (None when all went
+    well), its message "STAGE: what is wrong"."""
+    keep = []
+    path, inp = _pipeline_input(path, fps, mm_per_px, side, swap_sides, masks, keep)
+    o = lib.gls_pipeline_default_options()
+    o.input = inp
+    keep.append(_b(folder))
+    o.dir = keep[-1]
+    r = _lib.PipelineResult()
+    status = lib.gls_pipeline_run(byref(o), byref(r))
+    try:
+        found = []
+        if r.warnings:
+            p = lib.gls_warning_list_json(r.warnings, 0)
+            if p:
+                try:
+                    found = json.loads(string_at(p).decode())
+                finally:
+                    lib.gls_warning_json_free(p)
+        stage, error = "", None
+        if status:
+            stage = _s(lib.gls_pipeline_stage_name(r.failed)) or "options"
+            d = r.diag
+            error = Error("%s: %s" % (stage, _s(d.message) or _s(lib.gls_strerror(status))),
+                          status, _s(d.file), d.line, d.column, _s(d.column_name))
+    finally:
+        lib.gls_pipeline_clear(byref(r))
+    return path, stage, error, found
+
+
+def report(path, output, fps=None, mm_per_px=None, side=None, swap_sides=False,
+           masks=None, dir=None):
+    """The report of one recording (`glissando report`): a video, a
+    trajectory CSV or segmented contours (.txt) through every stage
+    (extract or import, invert, measure) to a multi-page PDF at output,
+    the same PDF as the program's. fps: the camera's frame rate (Hz;
+    None: the container's, or the contour file name's convention).
+    mm_per_px: the calibration (required for a video). side: 'left',
+    'right', 'mean' or None (both sides). swap_sides: the video's sides
+    exchanged. masks: glottis masks made elsewhere. dir: a folder to keep
+    the stages' files in (made if missing; None: a temporary one, removed).
+    A trajectory carries its own rate and calibration (fps, mm_per_px
+    left out, with a note). Every warning and note of the run is also
+    issued as glissando.Warning. Returns an Outcome; raises glissando.Error
+    naming the stage that failed (nothing is written at output then)."""
+    import shutil
+    import tempfile
+    output = os.fspath(output)
+    folder = dir
+    if folder is None:
+        folder = tempfile.mkdtemp(prefix="glissando-report-")
+    else:
+        folder = os.fspath(folder)
+        os.makedirs(folder, exist_ok=True)
+    try:
+        path, stage, error, found = _pipeline_run(
+            path, folder, fps, mm_per_px, side, swap_sides, masks)
+        for w in found:
+            _warn("%s: %s" % (w["severity"], w["message"]))
+        if error is not None:
+            raise error
+        tmp = "%s.tmp-%d" % (output, os.getpid())
+        try:
+            shutil.copyfile(os.path.join(folder, "report.pdf"), tmp)
+            os.replace(tmp, output)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    finally:
+        if dir is None:
+            shutil.rmtree(folder, ignore_errors=True)
+    return Outcome(path, folder if dir is not None else None, output, "", "", found)
+
+
+def _run_one(args):
+    """One recording of run, in a worker process: its Outcome's fields."""
+    path, folder, fps, mm_per_px, side, swap_sides = args
+    os.makedirs(folder, exist_ok=True)
+    try:
+        path, stage, error, found = _pipeline_run(
+            path, folder, fps, mm_per_px, side, swap_sides, None)
+    except (Error, ValueError, TypeError) as e:
+        return (os.fspath(path), folder, None, "input", str(e), [])
+    pdf = os.path.join(folder, "report.pdf") if error is None else None
+    return (path, folder, pdf, stage, str(error) if error else "", found)
+
+
+def run(inputs, out, jobs=1, fps=None, mm_per_px=None, side=None, swap_sides=False):
+    """A batch (`glissando run`): each recording of inputs (paths of
+    videos, trajectory CSVs or contour files) through every stage into a
+    folder of its own in out, named as the program names them (the file's
+    name without its extension, made unique with -2, -3, ...), jobs
+    recordings at a time in worker processes (a recording that fails or
+    crashes does not stop the others). The options as for report, the same
+    for every recording. Each folder holds the same files as the program's
+    folders (without their log.txt and status.txt; the program's run also
+    writes summary.csv and index.html, keeps going after an interruption
+    and splits batches over a cluster). Returns a list of Outcome, in the
+    order of inputs; warnings are not issued (they are in each Outcome)."""
+    import concurrent.futures
+    import multiprocessing
+    if isinstance(inputs, (str, bytes, os.PathLike)):
+        inputs = [inputs]
+    inputs = [os.fspath(p) for p in inputs]
+    if not inputs:
+        raise ValueError("run: no inputs")
+    if not (isinstance(jobs, int) and jobs >= 1):
+        raise ValueError("jobs %r must be an integer >= 1" % (jobs,))
+    out = os.fspath(out)
+    os.makedirs(out, exist_ok=True)
+    names = []
+    buf = create_string_buffer(320)
+    for p in inputs:
+        taken = (c_char_p * max(1, len(names)))(*[_b(n) for n in names])
+        lib.gls_pipeline_folder_name(_b(p), taken, len(names), buf, len(buf))
+        names.append(buf.value.decode())
+    work = [(p, os.path.join(out, n), fps, mm_per_px, side, swap_sides)
+            for p, n in zip(inputs, names)]
+    if jobs == 1:
+        done = [_run_one(w) for w in work]
+    else:
+        ctx = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+            futures = [pool.submit(_run_one, w) for w in work]
+            done = []
+            for w, f in zip(work, futures):
+                try:
+                    done.append(f.result())
+                except concurrent.futures.process.BrokenProcessPool as e:
+                    done.append((w[0], w[1], None, "worker",
+                                 "the worker ended without a result: %s" % e, []))
+    return [Outcome(*d) for d in done]

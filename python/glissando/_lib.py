@@ -416,13 +416,48 @@ MEASURE_JITTER_PERCENT = 10  # GLS_MEASURE_JITTER_PERCENT (measures.h)
 MEASURE_SHIMMER_PERCENT = 11  # GLS_MEASURE_SHIMMER_PERCENT
 
 
+# ---- one recording through every stage (glissando/pipeline.h) -----------
+
+
+class PipelineInput(Structure):
+    _c_name_ = "gls_pipeline_input"
+    _fields_ = [("input", c_char_p), ("kind", c_int), ("fps", c_double),
+                ("mm_per_px", c_double), ("side", c_char_p), ("swap", c_int),
+                ("masks", c_char_p)]
+
+
+class PipelineInvertOptions(Structure):
+    _c_name_ = "gls_pipeline_invert_options"
+    _fields_ = [("struct_size", c_size_t), ("invert", InvertOptions),
+                ("analysis", SignalOptions), ("side", c_int),
+                ("observable_given", c_int), ("method", c_char_p),
+                ("side_option", c_char_p), ("method_option", c_char_p),
+                ("more_passes_option", c_char_p), ("source", c_char_p)]
+
+
+class PipelineOptions(Structure):
+    _c_name_ = "gls_pipeline_options"
+    _fields_ = [("struct_size", c_size_t), ("input", PipelineInput),
+                ("input_path", c_char_p), ("dir", c_char_p), ("report", c_char_p),
+                ("invert", PipelineInvertOptions), ("on_stage", c_void_p),
+                ("on_fit", c_void_p), ("ctx", c_void_p)]
+
+
+class PipelineResult(Structure):
+    _c_name_ = "gls_pipeline_result"
+    _fields_ = [("failed", c_int), ("status", c_int), ("diag", Diag),
+                ("all", c_void_p), ("warnings", c_void_p),
+                ("trajectory", c_char * 4200)]
+
+
 STRUCTURES = [ModelParams, Rk4Stats, SimulateOptions, SimulateOutput,
               SimulateStats, SignalOptions, SignalTrack, SignalCycle,
               SignalCycles, Traj, TrajColumn, Table, InvertFastOptions,
               InvertPaperOptions, PsScaleOptions, InvertOptions, InvertResult, ParamsInfo,
               Params, MeasuresOptions, MeasuresCycle, MeasuresResult, Clip,
               GlottisOptions, GlottisSeries, GlottisMasksInfo,
-              GlottisTrajOptions, GlottisTraj, Diag]
+              GlottisTrajOptions, GlottisTraj, Diag, PipelineInput,
+              PipelineInvertOptions, PipelineOptions, PipelineResult]
 
 # ---- prototypes ----------------------------------------------------------
 
@@ -583,6 +618,15 @@ PROTOTYPES = [
     ("gls_glottis_traj_write", _STATUS, [c_char_p, _P(GlottisTraj), _DIAG]),
     ("gls_glottis_traj_free", None, [_P(GlottisTraj)]),
     ("gls_glottis_free", None, [c_void_p]),
+    # one recording through every stage
+    ("gls_pipeline_kind_of", c_int, [c_char_p]),
+    ("gls_pipeline_kind_name", c_char_p, [c_int]),
+    ("gls_pipeline_stage_name", c_char_p, [c_int]),
+    ("gls_pipeline_default_options", PipelineOptions, []),
+    ("gls_pipeline_run", _STATUS, [_P(PipelineOptions), _P(PipelineResult)]),
+    ("gls_pipeline_clear", None, [_P(PipelineResult)]),
+    ("gls_pipeline_folder_name", None,
+     [c_char_p, _P(c_char_p), c_size_t, c_char_p, c_size_t]),
 ]
 for _name, _res, _args in PROTOTYPES:
     _proto(_name, _res, *_args)

@@ -111,10 +111,11 @@ gls_status gls_pipeline_invert_run(const char *input, const gls_pipeline_invert_
     /* Said before anything is written, then what the outputs say of the
      * fit (from post_fit on). */
     r->failed = GLS_PIPELINE_INVERT_NONE;
-    st = side_warnings(input, o, r, warnings);
+    const char *where = o->source ? o->source : input;
+    st = side_warnings(where, o, r, warnings);
     r->post_fit = gls_warning_list_count(warnings);
     if (st == GLS_OK)
-        st = gls_pipeline_invert_warnings(r->result, r->recording, input, o->method,
+        st = gls_pipeline_invert_warnings(r->result, r->recording, where, o->method,
                                           o->more_passes_option, warnings);
     if (st != GLS_OK)
         gls_diag_set(diag, "out of memory for the warnings");

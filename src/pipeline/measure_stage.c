@@ -264,6 +264,7 @@ gls_status gls_pipeline_measure(const char *input, const gls_pipeline_measure_op
         gls_diag_set(diag, "the open/closed level %g is outside [0, 0.5)", o->level);
         return GLS_ERANGE;
     }
+    const char *source = o->source ? o->source : input;
     measure_input in;
     memset(&in, 0, sizeof in);
     gls_status st = read_input(input, o, &in, diag);
@@ -287,17 +288,17 @@ gls_status gls_pipeline_measure(const char *input, const gls_pipeline_measure_op
         char note[400];
         jitter_note(r, note, sizeof note);
         if (note[0] && warnings)
-            st = gls_warning_list_add(warnings, GLS_WARNING_JITTER, NAN, NAN, input, note);
+            st = gls_warning_list_add(warnings, GLS_WARNING_JITTER, NAN, NAN, source, note);
         if (st == GLS_OK)
-            st = write_file(csv, NULL, input, o->level, &in, r, diag);
+            st = write_file(csv, NULL, source, o->level, &in, r, diag);
     }
     if (st == GLS_OK && summary) {
-        char *text = summary_text(input, o->level, &in, r);
+        char *text = summary_text(source, o->level, &in, r);
         if (!text) {
             gls_diag_set(diag, "out of memory for the summary");
             st = GLS_ENOMEM;
         } else {
-            st = write_file(summary, text, input, o->level, &in, r, diag);
+            st = write_file(summary, text, source, o->level, &in, r, diag);
         }
         free(text);
     }

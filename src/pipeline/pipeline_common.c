@@ -3,6 +3,9 @@
 
 #include "glissando/pipeline.h"
 
+#include <string.h>
+#include <strings.h>
+
 gls_status gls__pipeline_options_own(size_t got, size_t want, const char *what,
                                      const char *maker, gls_diag *diag)
 {
@@ -12,6 +15,19 @@ gls_status gls__pipeline_options_own(size_t got, size_t want, const char *what,
                  "(a program built against another version of glissando?)",
                  what, got, want, maker);
     return GLS_EINVAL;
+}
+
+gls_pipeline_kind gls_pipeline_kind_of(const char *path)
+{
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    const char *slash = path ? strrchr(path, '/') : NULL;
+    if (!dot || (slash && dot < slash))
+        return GLS_PIPELINE_VIDEO;
+    if (strcasecmp(dot, ".csv") == 0)
+        return GLS_PIPELINE_TRAJECTORY;
+    if (strcasecmp(dot, ".txt") == 0)
+        return GLS_PIPELINE_CONTOURS;
+    return GLS_PIPELINE_VIDEO;
 }
 
 const char *gls_pipeline_kind_name(gls_pipeline_kind kind)

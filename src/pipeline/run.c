@@ -81,6 +81,35 @@ int gls_pipeline_resolve_input(const char *path, char *abs, size_t cap)
     return 0;
 }
 
+void gls_pipeline_folder_name(const char *input, const char *const *taken, size_t ntaken,
+                              char *buf, size_t cap)
+{
+    if (!buf || cap == 0)
+        return;
+    const char *base = input ? strrchr(input, '/') : NULL;
+    base = base ? base + 1 : input ? input : "";
+    char name[256];
+    snprintf(name, sizeof name, "%s", *base ? base : "input");
+    char *dot = strrchr(name, '.');
+    if (dot && dot != name)
+        *dot = '\0';
+    for (char *p = name; *p; p++)
+        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+              (*p >= '0' && *p <= '9') || *p == '.' || *p == '-' || *p == '_'))
+            *p = '_';
+    if (name[0] == '.')
+        name[0] = '_';
+    snprintf(buf, cap, "%s", name);
+    for (unsigned k = 2;; k++) {
+        size_t j = 0;
+        while (j < ntaken && !(taken[j] && strcmp(taken[j], buf) == 0))
+            j++;
+        if (j == ntaken)
+            return;
+        snprintf(buf, cap, "%s-%u", name, k);
+    }
+}
+
 /* ---- The folder's files named where the user finds them ---- */
 
 /* The length of the folder file's name at p, which stands as a word of
@@ -276,6 +305,7 @@ static gls_status invert_stage(run_state *s)
 {
     const gls_pipeline_input *in = &s->o->input;
     gls_pipeline_invert_options io = s->o->invert;
+    io.source = traj_source(s);
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_pipeline_invert_run_result ir;
@@ -309,7 +339,8 @@ static gls_status invert_stage(run_state *s)
 
 static gls_status measure_stage(run_state *s)
 {
-    const gls_pipeline_measure_options mo = gls_pipeline_measure_default_options();
+    gls_pipeline_measure_options mo = gls_pipeline_measure_default_options();
+    mo.source = traj_source(s);
     gls_diag diag;
     gls_diag_clear(&diag);
     const size_t from = gls_warning_list_count(s->r->all);
