@@ -130,12 +130,12 @@ target_link_libraries(pngtool PRIVATE glissando)
 gls_cli_test(test_cli_report $<TARGET_FILE:pngtool>)
 gls_cli_test(test_cli_run_html $<TARGET_FILE:pngtool>)
 # Warnings as data: the test build's own warning in stderr, the summary
-# JSON, the report and the run's index. The test build is the program
-# built once more with GLS_TESTING (its test-only hook: GLS_TEST_WARNING=1
-# raises the table's test warning); the installed program has no such
-# hook.
-list(TRANSFORM GLS_CLI_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE GLS_CLI_PATHS)
-add_executable(glissando_testhooks ${GLS_CLI_PATHS})
+# JSON, the report and the run's index. The test build is the program's
+# objects linked once more with cli/messages.c built with GLS_TESTING (its
+# test-only hook: GLS_TEST_WARNING=1 raises the table's test warning);
+# the installed program has no such hook.
+add_executable(glissando_testhooks ${CMAKE_SOURCE_DIR}/cli/messages.c
+               $<FILTER:$<TARGET_OBJECTS:glissando_cli>,EXCLUDE,/messages\.c\.o$>)
 target_include_directories(glissando_testhooks PRIVATE
                            ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(glissando_testhooks PRIVATE ${GLS_WARNINGS})
