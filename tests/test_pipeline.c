@@ -233,6 +233,128 @@ static void test_extract(const char *video)
     gls_warning_list_free(w);
 }
 
+/* What the caller of gls_pipeline_run hears: each stage once, in order,
+ * with its range of the warnings. */
+typedef struct {
+    char stages[128];
+    size_t last_to;
+    int ranges_follow; /* each stage's warnings begin where the last's end */
+    int fit_seen;
+} heard;
+
+static void on_stage(void *ctx, const gls_pipeline_event *e)
+{
+    heard *h = ctx;
+    const size_t n = strlen(h->stages);
+    snprintf(h->stages + n, sizeof h->stages - n, "%s%s", n ? "," : "",
+             gls_pipeline_stage_name(e->stage));
+    if (e->from != h->last_to || e->to < e->from)
+        h->ranges_follow = 0;
+    h->last_to = e->to;
+    if (e->stage == GLS_PIPELINE_STAGE_INVERT && e->invert && e->invert->result)
+        h->fit_seen = 1;
+}
+
+static void on_fit(void *ctx, const gls_invert_result *r, gls_warning_list *w)
+{
+    (void)ctx;
+    gls_warning_list_add(w, GLS_WARNING_TEST, 0.0, (double)r->n / r->fs_hz, "the fit",
+                         0.0, (double)r->n / r->fs_hz);
+}
+
+static void test_run(const char *traj, const char *video)
+{
+    char out[512], path[600];
+    at(out, "run");
+    mkdir(out, 0777);
+    heard h = {"", 0, 1, 0};
+    gls_pipeline_options o = gls_pipeline_default_options();
+    o.input.input = traj;
+    o.input.kind = gls_pipeline_kind_of(traj);
+    o.dir = out;
+    o.on_stage = on_stage;
+    o.on_fit = on_fit;
+    o.ctx = &h;
+    gls_pipeline_result r;
+    gls_status st = gls_pipeline_run(&o, &r);
+    CHECK(st == GLS_OK && r.failed == GLS_PIPELINE_STAGE_NONE, "a trajectory: every stage (%s)",
+          r.diag.message);
+    CHECK(strcmp(h.stages, "input,invert,measure,report") == 0 && h.ranges_follow && h.fit_seen,
+          "told each stage once, in order, the warnings' ranges following (%s)", h.stages);
+    const char *files[] = {"params.csv", "fit.csv", "invert.json", "measures.csv",
+                           "measures.json", "report.pdf", "figures/fit.png"};
+    int all = 1;
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", out, files[i]);
+        all &= exists(path);
+    }
+    snprintf(path, sizeof path, "%s/traj.csv", out);
+    CHECK(all && !exists(path), "its folder holds the stages' files (the trajectory is read "
+          "where it is)");
+    char codes_[256];
+    codes(r.warnings, 0, codes_, sizeof codes_);
+    CHECK(strncmp(codes_, "test,", 5) == 0, "the caller's judgement of the fit is the "
+          "run's (%s)", codes_);
+    snprintf(path, sizeof path, "%s/invert.json", out);
+    FILE *fp = fopen(path, "r");
+    char text[65536] = "";
+    if (fp) {
+        text[fread(text, 1, sizeof text - 1, fp)] = '\0';
+        fclose(fp);
+    }
+    CHECK(strstr(text, "\"code\":\t\"test\"") && !strstr(text, "elapsed_s"),
+          "and the summary's, which leaves out the time the fit took");
+    gls_pipeline_clear(&r);
+    CHECK(r.all == NULL && r.warnings == NULL, "cleared");
+
+    /* A video through extract; masks of nothing: the extract stage fails. */
+    gls_pipeline_options v = gls_pipeline_default_options();
+    v.input.input = video;
+    v.input.kind = gls_pipeline_kind_of(video);
+    v.input.fps = 4000.0;
+    v.input.mm_per_px = 0.05;
+    at(out, "runv");
+    mkdir(out, 0777);
+    v.dir = out;
+    st = gls_pipeline_run(&v, &r);
+    snprintf(path, sizeof path, "%s/kymogram.png", out);
+    CHECK(st == GLS_OK && exists(path), "a video: extracted, inverted, reported (%s)",
+          r.diag.message);
+    CHECK(strcmp(r.trajectory + strlen(r.trajectory) - 8, "traj.csv") == 0,
+          "its trajectory in the folder");
+    gls_pipeline_clear(&r);
+
+    v.input.input = "/nonexistent/clip.mp4";
+    st = gls_pipeline_run(&v, &r);
+    CHECK(st != GLS_OK && r.failed == GLS_PIPELINE_STAGE_INPUT &&
+          strstr(r.diag.message, "/nonexistent/clip.mp4") && !strstr(r.diag.message, "--"),
+          "a missing input: the input stage, named (%s)", r.diag.message);
+    gls_pipeline_clear(&r);
+    at(path, "bad.csv");
+    fp = fopen(path, "w");
+    if (fp) {
+        fputs("time_s,left_mm\n0,abc\n", fp);
+        fclose(fp);
+    }
+    o.input.input = path;
+    o.input.kind = gls_pipeline_kind_of(path);
+    at(out, "runbad");
+    mkdir(out, 0777);
+    o.dir = out;
+    h = (heard){"", 0, 1, 0};
+    st = gls_pipeline_run(&o, &r);
+    snprintf(text, sizeof text, "%s/report.pdf", out);
+    CHECK(st == GLS_EFORMAT && r.failed == GLS_PIPELINE_STAGE_INVERT && r.diag.line == 2 &&
+          strcmp(h.stages, "input,invert") == 0 && !exists(text),
+          "a malformed trajectory: the invert stage fails, the run ends there (%s: %s)",
+          h.stages, r.diag.message);
+    gls_pipeline_clear(&r);
+    o.struct_size--;
+    CHECK(gls_pipeline_run(&o, &r) == GLS_EINVAL && strstr(r.diag.message, "another version"),
+          "options of another size refused");
+    gls_pipeline_clear(&r);
+}
+
 int main(void)
 {
     tu_tmpdir_make(dir, sizeof dir, "test_pipeline");
@@ -248,6 +370,7 @@ int main(void)
              at(video, "v.mkv"));
     CHECK(system(cmd) == 0 && exists(video), "a rendered clip to extract");
     test_extract(video);
+    test_run(traj, video);
     tu_tmpdir_remove(dir);
     return tu_finish();
 }
