@@ -208,6 +208,7 @@ set(GLS_PIPELINE_SOURCES
   src/pipeline/ps_words.c
   src/pipeline/report.c
   src/pipeline/run.c
+  src/pipeline/folder.c
 )
 add_library(glissando_objects OBJECT
   ${GLS_IO_SOURCES}
@@ -287,6 +288,9 @@ set_property(TARGET glissando_shared APPEND PROPERTY LINK_DEPENDS ${GLS_ABI_MAP}
 add_library(glissando::glissando ALIAS glissando_shared)
 
 # The program's version, from project() above, as a configured header.
+# The library's version (gls_version, the folders' stamps).
+set_source_files_properties(src/pipeline/folder.c PROPERTIES
+                            COMPILE_DEFINITIONS GLS_VERSION_TEXT="${PROJECT_VERSION}")
 configure_file(cli/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/glissando_version.h @ONLY)
 set(GLS_CLI_SOURCES

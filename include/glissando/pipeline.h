@@ -484,6 +484,50 @@ void gls_pipeline_name_files(char *out, size_t cap, const char *line, const char
 void gls_pipeline_folder_name(const char *input, const char *const *taken, size_t ntaken,
                               char *buf, size_t cap);
 
+/* ---- A recording's folder: its stamp and status.txt ---- */
+
+/* Returns the library's version ("0.1.0"; static). */
+const char *gls_version(void);
+
+/* The time of change (seconds since the epoch) of what the absolute path
+ * abs names: the file, or an image sequence's folder. Returns 0, or -1
+ * with errno set. */
+int gls_pipeline_input_time(const char *abs, long long *seconds);
+
+/* Writes into buf (cap bytes) the stamp of in: the key=value lines that
+ * say what was asked (the input's absolute path, size and time of change,
+ * its kind, fps, mm_per_px, side, swap_sides, the library's version, and
+ * masks where given). A folder whose status.txt begins with the same
+ * stamp is complete (gls_pipeline_complete). Returns 0, or -1 when the
+ * input cannot be found (buf then says so in one line). */
+int gls_pipeline_stamp(const gls_pipeline_input *in, char *buf, size_t cap);
+
+/* Returns 1 if the status file at path begins with stamp, else 0. */
+int gls_pipeline_complete(const char *path, const char *stamp);
+
+/* Writes a recording's status file at path (status.txt), atomically:
+ * stamp, then "status=" status ("ok" or "failed"), "stage=" the stage
+ * that failed (NULL: ""), "reason=" why (NULL: ""; a line break written
+ * as \n) and "warnings=" every warning and note of warnings (NULL: none)
+ * on one line, joined by " | ". Returns GLS_OK, GLS_EINVAL or the
+ * output's status with diag. */
+gls_status gls_pipeline_status_write(const char *path, const char *stamp,
+                                     const char *status, const char *stage,
+                                     const char *reason, const gls_warning_list *warnings,
+                                     gls_diag *diag);
+
+/* A status file as read back. */
+typedef struct {
+    char status[16];     /* "ok" or "failed" */
+    char stage[32];      /* the stage that failed, or "" */
+    char reason[1024];   /* why, or "" */
+    char warnings[4096]; /* every warning and note, joined by " | " */
+} gls_pipeline_status;
+
+/* Reads the status file at path into *s. Returns GLS_OK, GLS_EINVAL, GLS_EIO
+ * (none there) or GLS_EFORMAT (no status line). */
+gls_status gls_pipeline_status_read(const char *path, gls_pipeline_status *s);
+
 /* The absolute form of path into abs (cap bytes): its realpath, or for
  * an image sequence (a pattern with '%', '*' or '?', which names no one
  * file) its folder's realpath and the pattern. Returns 0, or -1 with
