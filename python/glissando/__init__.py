@@ -1177,12 +1177,17 @@ def _pipeline_input(path, fps, mm_per_px, side, swap_sides, masks, keep):
     return path, inp
 
 
-def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks):
+def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks, status=False):
     """gls_pipeline_run of path into folder: (path, stage, error, warnings),
     error the glissando.Error of the failing stage (None when all went
-    well), its message "STAGE: what is wrong"."""
+    well), its message "STAGE: what is wrong". status: also the folder's
+    status.txt, as the program's run writes it (the stamp of what was
+    asked, how it went, the warnings)."""
     keep = []
     path, inp = _pipeline_input(path, fps, mm_per_px, side, swap_sides, masks, keep)
+    stamp = create_string_buffer(8192)
+    if status and lib.gls_pipeline_stamp(byref(inp), stamp, len(stamp)) != 0:
+        raise Error(stamp.value.decode("utf-8", "replace"), _EINVAL, path)
     o = lib.gls_pipeline_default_options()
     o.input = inp
     keep.append(_b(folder))
@@ -1204,6 +1209,14 @@ def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks):
             d = r.diag
             error = Error("%s: %s" % (stage, _s(d.message) or _s(lib.gls_strerror(status))),
                           status, _s(d.file), d.line, d.column, _s(d.column_name))
+        if stamp.value:
+            reason = str(error)[len(stage) + 2:] if error is not None and str(
+                error).startswith(stage + ": ") else (str(error) if error else "")
+            d = _lib.diag()
+            check(lib.gls_pipeline_status_write(
+                _b(os.path.join(folder, "status.txt")), stamp.value,
+                b"failed" if error is not None else b"ok", _b(stage), _b(reason),
+                r.warnings, byref(d)), d)
     finally:
         lib.gls_pipeline_clear(byref(r))
     return path, stage, error, found
@@ -1259,7 +1272,7 @@ def _run_one(args):
     os.makedirs(folder, exist_ok=True)
     try:
         path, stage, error, found = _pipeline_run(
-            path, folder, fps, mm_per_px, side, swap_sides, None)
+            path, folder, fps, mm_per_px, side, swap_sides, None, status=True)
     except (Error, ValueError, TypeError) as e:
         return (os.fspath(path), folder, None, "input", str(e), [])
     pdf = os.path.join(folder, "report.pdf") if error is None else None
@@ -1274,9 +1287,11 @@ def run(inputs, out, jobs=1, fps=None, mm_per_px=None, side=None, swap_sides=Fal
     recordings at a time in worker processes (a recording that fails or
     crashes does not stop the others). The options as for report, the same
     for every recording. Each folder holds the same files as the program's
-    folders (without their log.txt and status.txt; the program's run also
-    writes summary.csv and index.html, keeps going after an interruption
-    and splits batches over a cluster). Returns a list of Outcome, in the
+    folders, status.txt too (the stamp of what was asked, how it went, the
+    warnings), without the program's log.txt (the warnings are in each
+    Outcome); the program's run also writes summary.csv and index.html,
+    keeps going after an interruption and splits batches over a cluster.
+    Returns a list of Outcome, in the
     order of inputs; warnings are not issued (they are in each Outcome)."""
     import concurrent.futures
     import multiprocessing

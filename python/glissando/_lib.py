@@ -625,6 +625,10 @@ PROTOTYPES = [
     ("gls_pipeline_default_options", PipelineOptions, []),
     ("gls_pipeline_run", _STATUS, [_P(PipelineOptions), _P(PipelineResult)]),
     ("gls_pipeline_clear", None, [_P(PipelineResult)]),
+    ("gls_pipeline_stamp", c_int, [_P(PipelineInput), c_char_p, c_size_t]),
+    ("gls_pipeline_status_write", _STATUS,
+     [c_char_p, c_char_p, c_char_p, c_char_p, c_char_p, c_void_p, _DIAG]),
+    ("gls_version", c_char_p, []),
     ("gls_pipeline_folder_name", None,
      [c_char_p, _P(c_char_p), c_size_t, c_char_p, c_size_t]),
 ]
