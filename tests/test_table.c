@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "glissando/model.h"
 #include "glissando/output.h"
@@ -222,6 +223,74 @@ static void test_output(void)
           "an output in a missing folder: GLS_EIO (%s)", diag.message);
 }
 
+/* Batches (gls_output_batch): the caller's, several at once, each all or
+ * nothing, its folders gone again where it fails. */
+static void test_output_batch(void)
+{
+    char a1[400], a2[400], dir[400], b1[400], c1[400];
+    snprintf(a1, sizeof a1, "%s/batch_a1.txt", tmpdir);
+    snprintf(a2, sizeof a2, "%s/batch_a2.txt", tmpdir);
+    snprintf(dir, sizeof dir, "%s/batch_dir", tmpdir);
+    snprintf(b1, sizeof b1, "%s/batch_dir/b1.txt", tmpdir);
+    snprintf(c1, sizeof c1, "%s/batch_c1.txt", tmpdir);
+    gls_diag diag;
+    gls_diag_clear(&diag);
+    CHECK(gls_output_batch_end(NULL, 1, &diag) == GLS_OK &&
+              gls_output_batch_end(NULL, 0, &diag) == GLS_OK,
+          "ending no batch: GLS_OK");
+    gls_output_folder_made(NULL, tmpdir); /* nothing recorded */
+    gls_output_batch *a = gls_output_batch_new(), *b = gls_output_batch_new();
+    CHECK(a && b, "two batches at once");
+    if (!a || !b) {
+        gls_output_batch_end(a, 0, NULL);
+        gls_output_batch_end(b, 0, NULL);
+        return;
+    }
+    gls_output o;
+    CHECK(gls_output_open_in(&o, a, a1, &diag) == GLS_OK && o.batch == a,
+          "an output opened in a");
+    fputs("one\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK && tu_file_size(a1) < 0,
+          "its commit leaves nothing at the destination yet");
+    CHECK(mkdir(dir, 0777) == 0, "a folder made for b");
+    gls_output_folder_made(b, dir);
+    CHECK(gls_output_open_in(&o, b, b1, &diag) == GLS_OK, "an output of b in it");
+    fputs("b\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK, "b's output committed");
+    CHECK(gls_output_open_in(&o, a, a2, &diag) == GLS_OK, "a second output of a");
+    fputs("two\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK, "committed");
+    CHECK(gls_output_open(&o, c1, &diag) == GLS_OK && !o.batch, "an output of none");
+    fputs("c\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK && tu_file_size(c1) == 2,
+          "... renamed by its commit, whatever batches are open");
+    CHECK(gls_output_batch_end(b, 0, &diag) == GLS_OK && tu_file_size(b1) < 0 &&
+              tu_file_size(dir) < 0,
+          "b failed: its output removed, its folder too");
+    CHECK(tu_file_size(a1) < 0 && tu_file_size(a2) < 0, "a's outputs still wait");
+    CHECK(gls_output_batch_end(a, 1, &diag) == GLS_OK && tu_file_size(a1) == 4 &&
+              tu_file_size(a2) == 4 && tu_no_tmp_files(tmpdir),
+          "a succeeded: both in place, no temporary left");
+    /* A rename that fails: the batch says which file, the rest go. */
+    a = gls_output_batch_new();
+    char gone[500] = "";
+    CHECK(a && gls_output_open_in(&o, a, a1, &diag) == GLS_OK, "a new batch");
+    if (!a)
+        return;
+    snprintf(gone, sizeof gone, "%s", o.tmp_path);
+    fputs("replaced\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK, "committed");
+    CHECK(gls_output_open_in(&o, a, a2, &diag) == GLS_OK, "another");
+    fputs("replaced\n", o.fp);
+    CHECK(gls_output_commit(&o, &diag) == GLS_OK, "committed");
+    remove(gone);
+    gls_diag_clear(&diag);
+    CHECK(gls_output_batch_end(a, 1, &diag) == GLS_EIO && strcmp(diag.file, a1) == 0 &&
+              tu_file_size(a1) == 4 && tu_file_size(a2) == 4 && tu_no_tmp_files(tmpdir),
+          "a rename failed: GLS_EIO naming it, the older files kept (%s)",
+          diag.message);
+}
+
 static void test_schedule_csv(void)
 {
     const char *path = put_file("sched.csv",
@@ -259,6 +328,7 @@ int main(void)
     test_stream_and_errors();
     test_many_rows();
     test_output();
+    test_output_batch();
     test_schedule_csv();
     tu_tmpdir_remove(tmpdir);
     return tu_finish();

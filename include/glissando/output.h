@@ -12,58 +12,92 @@
 extern "C" {
 #endif
 
+/* A batch of outputs written together, all or none (a command's run):
+ * the outputs opened in it (gls_output_open_in) are only closed by
+ * gls_output_commit, and gls_output_batch_end renames them all or removes
+ * them all. The caller owns it; one thread at a time. */
+typedef struct gls_output_batch gls_output_batch;
+
 /* An output file written to a temporary name beside its destination and
- * renamed over it only on gls_output_commit. */
+ * renamed over it on gls_output_commit, or when its batch ends. */
 typedef struct {
-    FILE *fp;             /* write here */
-    char *path;           /* destination */
-    char *tmp_path;       /* temporary file */
+    FILE *fp;                /* write here */
+    char *path;              /* destination */
+    char *tmp_path;          /* temporary file */
+    gls_output_batch *batch; /* the batch it belongs to; NULL: none */
 } gls_output;
+
+/* Returns a new, empty batch, or NULL when out of memory. Outputs join it
+ * through gls_output_open_in (and the library's writers that take a
+ * batch), folders through gls_output_folder_made. Pair with
+ * gls_output_batch_end. */
+gls_output_batch *gls_output_batch_new(void);
+
+/* Ends b and frees it. commit non-zero: renames the temporaries of b's
+ * committed outputs over their destinations in the order committed
+ * (GLS_EIO with diag naming the file if one fails; the rest are then
+ * removed, and the folders as for commit 0) and forgets b's folders.
+ * commit 0: removes the temporaries, and the folders recorded for b
+ * (gls_output_folder_made) where they are still empty, the latest made
+ * first. A signal waits until all are renamed or removed. NULL b: nothing
+ * to do, GLS_OK. Returns GLS_OK or GLS_EIO. */
+gls_status gls_output_batch_end(gls_output_batch *b, int commit,
+                                gls_diag *diag);
 
 /* Opens a temporary file for destination path (path.tmp-XXXXXX beside it,
  * or .gls-tmp-XXXXXX in its folder where path's name is too long for
- * that), mode 0666 less the umask. Returns GLS_OK or GLS_EIO (diag says
- * why; also when path exists and is not a regular file: a FIFO, device or
- * folder is never replaced). Pair with gls_output_commit or gls_output_abort. */
+ * that), mode 0666 less the umask, as an output of batch b (NULL: of
+ * none, renamed by gls_output_commit itself). Returns GLS_OK or GLS_EIO
+ * (diag says why; also when path exists and is not a regular file: a
+ * FIFO, device or folder is never replaced). Pair with gls_output_commit
+ * or gls_output_abort. */
+gls_status gls_output_open_in(gls_output *o, gls_output_batch *b,
+                              const char *path, gls_diag *diag);
+
+/* gls_output_open_in with no batch: the output is renamed into place by
+ * its own gls_output_commit. */
 gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag);
 
-/* Flushes, closes and renames the temporary file to its destination
- * (under gls_output_hold: closes it, and gls_output_release renames it).
- * Returns GLS_OK or GLS_EIO (the temporary file is then removed). */
+/* Flushes and closes the temporary file and renames it to its
+ * destination; for an output of a batch, hands the complete temporary to
+ * the batch instead, which renames it when it ends. Returns GLS_OK or
+ * GLS_EIO (the temporary file is then removed). */
 gls_status gls_output_commit(gls_output *o, gls_diag *diag);
 
 /* Closes and removes the temporary file; safe after a failed open. */
 void gls_output_abort(gls_output *o);
 
-/* Holds the renames of every output committed from now on (a run whose
- * outputs are all written or none): gls_output_commit then only closes the
- * complete temporary file, and gls_output_release renames them all
- * (commit non-zero) or removes them all (commit 0). Process-wide, for a
- * program's run; not for use from several threads. */
+/* Holds the renames of every output committed from now on outside a
+ * batch of its own, in the process's batch (a run whose outputs are all
+ * written or none), and records gls_output_folder_made's folders of no
+ * batch for it; gls_output_release ends it as gls_output_batch_end does.
+ * Process-wide, for a program's run; not for use from several threads. */
 void gls_output_hold(void);
-
-/* Ends gls_output_hold: renames the held temporaries over their
- * destinations in the order committed (commit non-zero; GLS_EIO with diag
- * naming the file if one fails, the rest then removed) or removes them
- * (commit 0), and removes the empty folders of gls_output_folder_made on
- * failure. Returns GLS_OK or GLS_EIO. */
 gls_status gls_output_release(int commit, gls_diag *diag);
 
-/* Removes every temporary file of an output not yet committed or
- * released, and every registered temporary folder with its files.
- * Async-signal-safe (unlink(2), and for folders open, getdents64,
- * unlinkat, rmdir): for a SIGINT or SIGTERM
- * handler, so that an interrupted run leaves no temporary behind while the
- * older outputs stay intact. */
+/* The cleanup on a signal. The one process-wide state of the library: a
+ * SIGINT or SIGTERM handler has no other way to reach what is to be
+ * removed, so the temporaries (and the temporary folders, and the folders
+ * made for a batch) are registered in the process while they exist, and
+ * gls_output_remove_temporaries removes what is registered. */
+
+/* Removes every temporary file of an output not yet renamed into place
+ * (those of a batch not yet ended too), every registered temporary
+ * folder with its files, and the folders made for a batch not yet ended
+ * where they are empty. Async-signal-safe (unlink(2), and for folders
+ * open, getdents64, unlinkat, rmdir): for a SIGINT or SIGTERM handler, so
+ * that an interrupted run leaves no temporary behind while the older
+ * outputs stay intact. */
 void gls_output_remove_temporaries(void);
 
-/* Records that folder dir was made for this run's outputs (a figure
- * folder, a batch's per-recording folder; the name is copied): where it
- * is still empty, gls_output_release(0) and gls_output_remove_temporaries
- * remove it (the latest made first, so a folder inside another goes
- * first), and gls_output_release(1) forgets it. A failed or interrupted
- * run leaves no empty folder behind. */
-void gls_output_folder_made(const char *dir);
+/* Records that folder dir was made for the outputs of batch b (a figure
+ * folder, say; the name is copied): where it is still empty,
+ * gls_output_batch_end(b, 0) and gls_output_remove_temporaries remove it
+ * (the latest made first, so a folder inside another goes first), and
+ * gls_output_batch_end(b, 1) forgets it. A failed or interrupted run
+ * leaves no empty folder behind. NULL b, or out of memory: nothing is
+ * recorded (the folder stays whatever happens). */
+void gls_output_folder_made(gls_output_batch *b, const char *dir);
 
 /* Writers with temporaries of their own (video encoding) make them here,
  * so that gls_output_remove_temporaries removes them too. The temporary

@@ -56,7 +56,7 @@ gls_status gls_plot_prepare_dir(const char *dir, gls_diag *diag)
                          strerror(errno));
             return GLS_EIO;
         }
-        gls_output_folder_made(dir); /* gone again if the run fails */
+        gls_output_folder_made(NULL, dir); /* gone again if the run fails */
         return GLS_OK;
     }
     if (!S_ISDIR(sb.st_mode)) {

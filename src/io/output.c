@@ -19,7 +19,12 @@
 
 #include "common/grow.h"
 
-/* The temporaries that exist now, for gls_output_remove_temporaries (a
+/* The registry for the cleanup on a signal, the one process-wide state of
+ * the library (a handler reaches nothing else): the temporary files and
+ * folders, and the folders made for a batch, below. Everything else,
+ * what a batch holds among it, is the caller's (gls_output_batch).
+ *
+ * The temporaries that exist now, for gls_output_remove_temporaries (a
  * signal handler's): lock-free atomic slots, so that the handler may read
  * them while the program adds or removes one. A program has a handful of
  * outputs open at a time; past MAX_TEMPS they are still written, only not
@@ -248,8 +253,9 @@ static void remove_folder(const char *dir)
     (void)rmdir(dir);
 }
 
-/* Folders made for outputs (gls_output_folder_made): removed where they
- * are still empty when a run fails or is interrupted, latest first. */
+/* Folders made for a batch's outputs (gls_output_folder_made), for
+ * gls_output_remove_temporaries: removed where they are still empty when
+ * a run is interrupted, latest first. The names are the batches'. */
 enum { MAX_FOLDERS = 1024 };
 static char *_Atomic folders[MAX_FOLDERS];
 
@@ -259,36 +265,6 @@ static void remove_empty_folders(void)
         char *p = atomic_exchange(&folders[i], NULL);
         if (p)
             (void)rmdir(p); /* only an empty one goes */
-    }
-}
-
-void gls_output_folder_made(const char *dir)
-{
-    char *p = dir ? strdup(dir) : NULL;
-    if (!p)
-        return;
-    sigset_t old;
-    hold_signals(&old);
-    for (size_t i = 0; i < MAX_FOLDERS; i++) {
-        char *expected = NULL;
-        if (atomic_compare_exchange_strong(&folders[i], &expected, p)) {
-            p = NULL;
-            break;
-        }
-    }
-    pthread_sigmask(SIG_SETMASK, &old, NULL);
-    free(p);
-}
-
-/* The folders no longer to be removed (a run's success); their names
- * are freed, outside a signal handler. */
-static void forget_folders(int remove)
-{
-    for (size_t i = MAX_FOLDERS; i-- > 0;) {
-        char *p = atomic_exchange(&folders[i], NULL);
-        if (p && remove)
-            (void)rmdir(p);
-        free(p);
     }
 }
 
@@ -308,13 +284,29 @@ void gls_output_remove_temporaries(void)
     remove_empty_folders();
 }
 
-/* Outputs committed while held (gls_output_hold): their temporaries,
- * renamed by gls_output_release. Process-wide, as the temporaries are. */
+/* A batch: its committed outputs' temporaries, renamed when it ends, and
+ * the folders made for it, in the order made. The state is the caller's;
+ * only the registrations above (for the signal handler) are the
+ * process's. */
 typedef struct {
     char *path, *tmp_path;
-} held_output;
-static held_output *held;
-static size_t nheld, held_cap;
+} batch_output;
+
+struct gls_output_batch {
+    batch_output *outs;
+    size_t nouts, outs_cap;
+    char **dirs;
+    size_t ndirs, dirs_cap;
+};
+
+gls_output_batch *gls_output_batch_new(void)
+{
+    return calloc(1, sizeof(gls_output_batch));
+}
+
+/* The process's batch under gls_output_hold, until the program passes
+ * batches of its own. */
+static gls_output_batch held;
 static int holding;
 
 void gls_output_hold(void)
@@ -322,34 +314,77 @@ void gls_output_hold(void)
     holding = 1;
 }
 
-gls_status gls_output_release(int commit, gls_diag *diag)
+void gls_output_folder_made(gls_output_batch *b, const char *dir)
 {
+    if (!b && holding)
+        b = &held;
+    if (!b || !dir)
+        return;
+    char **d = gls_grow(b->dirs, &b->dirs_cap, b->ndirs + 1, sizeof *b->dirs);
+    if (!d)
+        return;
+    b->dirs = d;
+    char *p = strdup(dir);
+    if (!p)
+        return;
+    b->dirs[b->ndirs++] = p;
+    sigset_t old;
+    hold_signals(&old);
+    add_slot(folders, MAX_FOLDERS, p);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+}
+
+gls_status gls_output_batch_end(gls_output_batch *b, int commit, gls_diag *diag)
+{
+    if (!b)
+        return GLS_OK;
     /* The renames are not interrupted half-way: a signal waits until all
      * are done (or all removed). */
     sigset_t old;
     hold_signals(&old);
     gls_status st = GLS_OK;
-    for (size_t i = 0; i < nheld; i++) {
-        if (commit && st == GLS_OK && rename(held[i].tmp_path, held[i].path) != 0) {
-            gls_diag_at(diag, held[i].path, 0, 0, NULL);
+    for (size_t i = 0; i < b->nouts; i++) {
+        batch_output *h = &b->outs[i];
+        if (commit && st == GLS_OK && rename(h->tmp_path, h->path) != 0) {
+            gls_diag_at(diag, h->path, 0, 0, NULL);
             gls_diag_set(diag, "cannot write output: %s", strerror(errno));
             st = GLS_EIO;
         }
         if (!commit || st != GLS_OK)
-            gls_output_temporary_drop(held[i].tmp_path);
+            gls_output_temporary_drop(h->tmp_path);
         else
-            gls_output_temporary_remove(held[i].tmp_path);
-        free(held[i].tmp_path);
-        free(held[i].path);
+            gls_output_temporary_remove(h->tmp_path);
+        free(h->tmp_path);
+        free(h->path);
     }
-    free(held);
-    held = NULL;
-    nheld = held_cap = 0;
-    /* A failed run's folders go where it left them empty. */
-    forget_folders(!commit || st != GLS_OK);
-    holding = 0;
+    /* A failed run's folders go where it left them empty, the latest
+     * first (a folder inside another before it). */
+    const int remove = !commit || st != GLS_OK;
+    for (size_t i = b->ndirs; i-- > 0;) {
+        char *p = b->dirs[i];
+        for (size_t k = 0; k < MAX_FOLDERS; k++) {
+            char *expected = p;
+            if (atomic_compare_exchange_strong(&folders[k], &expected, NULL))
+                break;
+        }
+        if (remove)
+            (void)rmdir(p); /* only an empty one goes */
+        free(p);
+    }
     pthread_sigmask(SIG_SETMASK, &old, NULL);
+    free(b->outs);
+    free(b->dirs);
+    if (b == &held)
+        memset(b, 0, sizeof *b);
+    else
+        free(b);
     return st;
+}
+
+gls_status gls_output_release(int commit, gls_diag *diag)
+{
+    holding = 0;
+    return gls_output_batch_end(&held, commit, diag);
 }
 
 /* The temporary's name for path (gls_output_temporary_name). NULL when
@@ -366,6 +401,12 @@ static char *temporary_name(const char *path)
 }
 
 gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
+{
+    return gls_output_open_in(o, NULL, path, diag);
+}
+
+gls_status gls_output_open_in(gls_output *o, gls_output_batch *b,
+                              const char *path, gls_diag *diag)
 {
     memset(o, 0, sizeof *o);
     struct stat sb;
@@ -408,6 +449,7 @@ gls_status gls_output_open(gls_output *o, const char *path, gls_diag *diag)
         gls_output_abort(o);
         return GLS_EIO;
     }
+    o->batch = b;
     return GLS_OK;
 }
 
@@ -418,11 +460,15 @@ gls_status gls_output_commit(gls_output *o, gls_diag *diag)
     bad |= fsync(fileno(o->fp)) != 0 && errno != EINVAL;
     bad |= fclose(o->fp) != 0;
     o->fp = NULL;
-    if (!bad && holding) {
-        held_output *h = gls_grow(held, &held_cap, nheld + 1, sizeof *held);
+    gls_output_batch *b = o->batch;
+    if (!b && holding)
+        b = &held;
+    if (!bad && b) {
+        batch_output *h = gls_grow(b->outs, &b->outs_cap, b->nouts + 1,
+                                   sizeof *b->outs);
         if (h) {
-            held = h;
-            held[nheld++] = (held_output){o->path, o->tmp_path};
+            b->outs = h;
+            b->outs[b->nouts++] = (batch_output){o->path, o->tmp_path};
             memset(o, 0, sizeof *o);
             return GLS_OK;
         }
