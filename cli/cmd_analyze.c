@@ -347,7 +347,7 @@ static int plot_analysis(const analyze_args *a, const inputs *in,
     gls_diag diag;
     gls_diag_clear(&diag);
     const gls_status st =
-        gls_plot_save_analysis(&d, a->plot_dir, GLS_PLOT_ALL_FORMATS, &diag);
+        gls_plot_save_analysis(&d, a->plot_dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     free(t);
     free(x);
     if (st != GLS_OK) {
@@ -365,7 +365,7 @@ int cmd_analyze(int argc, char **argv)
         return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (a.plot_dir && gls_plot_prepare_dir(a.plot_dir, &diag) != GLS_OK) {
+    if (a.plot_dir && gls_plot_prepare_dir(a.plot_dir, NULL, &diag) != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, "--plot");
         return CLI_DATA;
     }

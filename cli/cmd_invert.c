@@ -281,7 +281,7 @@ int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) != CLI_CONTINUE)
         return CLI_USAGE;
     invert_outputs out = {f->params, f->fit, f->summary, f->plot_dir, f->wav,
-                          input, "left", o->method, NULL, NULL, 0};
+                          input, "left", o->method, NULL, NULL, 0, NULL};
     int rc = invert_check_extras(&out);
     if (rc != CLI_OK)
         return rc;

@@ -154,7 +154,7 @@ static int save(gls_figure *fig, gls_status built, const plot_args *a,
 {
     gls_status st = built;
     if (st == GLS_OK)
-        st = gls_figure_save(fig, a->out, a->formats, diag);
+        st = gls_figure_save(fig, a->out, a->formats, NULL, diag);
     if (st == GLS_OK) {
         (*count)++;
         printf("wrote %s/%s (%s)\n", a->out, gls_figure_name(fig),
@@ -404,7 +404,7 @@ static int plot_frames(const plot_args *a, const params_file *pf, int *count)
         gls_diag diag;
         gls_diag_clear(&diag);
         const gls_status st =
-            gls_plot_save_analysis(&d, a->out, a->formats, &diag);
+            gls_plot_save_analysis(&d, a->out, a->formats, NULL, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "plot");
             rc = 1;
@@ -545,7 +545,7 @@ int cmd_plot(int argc, char **argv)
         return parsed;
     gls_diag diag;
     gls_diag_clear(&diag);
-    const gls_status st = gls_plot_prepare_dir(a.out, &diag);
+    const gls_status st = gls_plot_prepare_dir(a.out, NULL, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "plot");
         return CLI_DATA;

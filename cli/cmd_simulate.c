@@ -255,7 +255,7 @@ static gls_status write_csv(const char *path, const simulate_args *a,
     info.seed = a->seed;
     info.observable = a->observable;
     const double *const sides[2] = {edge_mm[0], edge_mm[1]};
-    return gls_simulate_csv_write(path, out, sides, st, &p, &info, diag);
+    return gls_simulate_csv_write(path, out, sides, st, &p, &info, NULL, diag);
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */
@@ -284,7 +284,7 @@ static int plot_simulation(const char *dir, const gls_simulate_output *out,
     gls_figure *fig = NULL;
     gls_status st = gls_plot_simulation(&d, &fig, &diag);
     if (st == GLS_OK)
-        st = gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+        st = gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     gls_figure_free(fig);
     free(edge_m);
     if (st != GLS_OK) {
@@ -382,7 +382,7 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
     if (rc == CLI_OK && a->wav) {
         const gls_model_params p = model_params(a);
         const gls_status st =
-            gls_wav_simulate_voice(a->wav, &p, s, &a->options, &diag);
+            gls_wav_simulate_voice(a->wav, &p, s, &a->options, NULL, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "--wav");
             rc = CLI_DATA;
@@ -403,7 +403,7 @@ int cmd_simulate(int argc, char **argv)
     gls_diag_clear(&diag);
     gls_status st;
     if (a.plot_dir) {
-        st = gls_plot_prepare_dir(a.plot_dir, &diag);
+        st = gls_plot_prepare_dir(a.plot_dir, NULL, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "--plot");
             return CLI_DATA;

@@ -89,7 +89,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
     gls_status st = gls_plot_verify(&figure_data, &f, &diag);
     if (st == GLS_OK)
         st = gls_figure_save(f, dir, GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF,
-                             &diag);
+                             NULL, &diag);
     gls_figure_free(f);
     free(truth_q);
     if (st != GLS_OK) {
@@ -224,7 +224,8 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         const double vals[] = {scores->med_q, scores->p95_q, scores->med_ps, scores->p95_ps};
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
-                            "left", gls_invert_method_name(method), NULL, NULL, 0};
+                            "left", gls_invert_method_name(method), NULL, NULL, 0,
+                            NULL};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);

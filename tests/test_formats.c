@@ -123,7 +123,7 @@ static void extract_round_trip(void)
           GLS_GLOTTIS_TRAJ_MAX_COLUMNS, d.message);
     const char *mm = path_of("extract_mm.csv");
     if (st == GLS_OK)
-        st = gls_glottis_traj_write(mm, x, &d);
+        st = gls_glottis_traj_write(mm, x, NULL, &d);
     CHECK(st == GLS_OK, "and is written (%s)", d.message);
     gls_traj *t = NULL;
     if (st == GLS_OK) {
@@ -193,7 +193,7 @@ static void extract_round_trip(void)
     st = gls_glottis_to_traj(g, c, &o, &x, &d);
     const char *px = path_of("extract_px.csv");
     if (st == GLS_OK)
-        st = gls_glottis_traj_write(px, x, &d);
+        st = gls_glottis_traj_write(px, x, NULL, &d);
     CHECK(st == GLS_OK && !x->traj->side_m[0] && !x->traj->side_m[1],
           "in pixels: no side in m, all columns extra, written (%s)", d.message);
     t = NULL;
@@ -274,7 +274,7 @@ static void simulate_round_trip(void)
     info.theta = "hard";
     info.observable = GLS_OBSERVABLE_LOWER;
     const char *path = path_of("sim.csv");
-    st = gls_simulate_csv_write(path, out, sides, &stats, &p, &info, &d);
+    st = gls_simulate_csv_write(path, out, sides, &stats, &p, &info, NULL, &d);
     CHECK(st == GLS_OK, "simulate's CSV is written (%s)", d.message);
     gls_traj *t = NULL;
     if (st == GLS_OK && gls_traj_read(path, &t, &d) == GLS_OK) {
@@ -590,11 +590,11 @@ static void pixels_only(void)
     const gls_traj_column col = {"left_px", v, "%.3f"};
     gls_diag d;
     gls_diag_clear(&d);
-    CHECK(gls_traj_write_columns(path_of("noside.csv"), t, NULL, 0, &col, 1, &d) ==
+    CHECK(gls_traj_write_columns(path_of("noside.csv"), t, NULL, 0, &col, 1, NULL, &d) ==
               GLS_EINVAL,
           "no side and no units=px: refused (%s)", d.message);
     const char *units[] = {"units=px"};
-    CHECK(gls_traj_write_columns(path_of("px.csv"), t, units, 1, &col, 1, &d) == GLS_OK,
+    CHECK(gls_traj_write_columns(path_of("px.csv"), t, units, 1, &col, 1, NULL, &d) == GLS_OK,
           "no side with units=px: written (%s)", d.message);
     t->side_m[0] = keep;
     gls_traj_free(t);

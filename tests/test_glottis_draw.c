@@ -167,7 +167,7 @@ static void check_kymogram(size_t n, double fps, double mm_per_px)
     gls_glottis_draw_options o = gls_glottis_draw_default_options();
     o.fps = fps;
     o.mm_per_px = mm_per_px;
-    gls_status st = gls_glottis_draw_kymogram(path, g, c, &o, &d);
+    gls_status st = gls_glottis_draw_kymogram(path, g, c, &o, NULL, &d);
     picture p = {0, 0, NULL};
     CHECK(st == GLS_OK && read_png(path, &p) == 0, "kymogram drawn (%s)",
           d.message);
@@ -245,7 +245,7 @@ static void check_long_kymogram(void)
     gls_glottis_draw_options o = gls_glottis_draw_default_options();
     o.fps = 4000.0;
     picture p = {0, 0, NULL};
-    CHECK(g && gls_glottis_draw_kymogram(path, g, c, &o, &d) == GLS_OK &&
+    CHECK(g && gls_glottis_draw_kymogram(path, g, c, &o, NULL, &d) == GLS_OK &&
               read_png(path, &p) == 0,
           "long kymogram drawn (%s)", d.message);
     int x0, y0, W, H;
@@ -287,24 +287,24 @@ static void test_refusals(void)
     snprintf(path, sizeof path, "%s/bad.png", tmpdir);
     gls_glottis_draw_options o = gls_glottis_draw_default_options();
     o.fps = -1.0;
-    CHECK(gls_glottis_draw_kymogram(path, g, c, &o, &d) == GLS_EINVAL &&
+    CHECK(gls_glottis_draw_kymogram(path, g, c, &o, NULL, &d) == GLS_EINVAL &&
               access(path, F_OK) != 0,
           "a negative frame rate is refused, nothing drawn");
-    CHECK(gls_glottis_draw_kymogram(path, g, other, NULL, &d) == GLS_EINVAL &&
+    CHECK(gls_glottis_draw_kymogram(path, g, other, NULL, NULL, &d) == GLS_EINVAL &&
               access(path, F_OK) != 0,
           "another clip's extraction is refused");
-    CHECK(gls_glottis_draw_overlay(path, g, c, 60, &d) == GLS_EINVAL &&
+    CHECK(gls_glottis_draw_overlay(path, g, c, 60, NULL, &d) == GLS_EINVAL &&
               access(path, F_OK) != 0,
           "an overlay past the last frame is refused");
     snprintf(path, sizeof path, "%s/no/such/dir/ky.png", tmpdir);
     gls_diag_clear(&d);
-    CHECK(gls_glottis_draw_kymogram(path, g, c, NULL, &d) == GLS_EIO &&
+    CHECK(gls_glottis_draw_kymogram(path, g, c, NULL, NULL, &d) == GLS_EIO &&
               d.message[0],
           "an unwritable kymogram: %s", d.message);
     /* The overlay: a PNG of the frame, magnified by a whole factor. */
     snprintf(path, sizeof path, "%s/ov.png", tmpdir);
     picture p = {0, 0, NULL};
-    CHECK(gls_glottis_draw_overlay(path, g, c, 7, &d) == GLS_OK &&
+    CHECK(gls_glottis_draw_overlay(path, g, c, 7, NULL, &d) == GLS_OK &&
               read_png(path, &p) == 0 && p.w >= 16 && p.h >= 16,
           "overlay of frame 7 drawn: %dx%d", p.w, p.h);
     free(p.rgb);
@@ -337,7 +337,7 @@ int main(void)
 {
     gls_diag d;
     CHECK(!gls_glottis_draw_available(), "this build has no cairo");
-    CHECK(gls_glottis_draw_kymogram("x.png", NULL, NULL, NULL, &d) ==
+    CHECK(gls_glottis_draw_kymogram("x.png", NULL, NULL, NULL, NULL, &d) ==
               GLS_EUNSUPPORTED,
           "without cairo, drawing is refused: %s", d.message);
     return tu_finish();

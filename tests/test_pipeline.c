@@ -145,7 +145,7 @@ static void test_invert(const char *traj)
     const gls_pipeline_invert_outputs out = {at(params, "p.csv"), NULL, at(sum, "s.json"),
                                              NULL, NULL, traj,
                                              gls_invert_side_name(r.fitted), o.method,
-                                             r.recording, w, 0};
+                                             r.recording, w, 0, NULL};
     if (st == GLS_OK)
         st = gls_pipeline_invert_write_tables(r.result, &out, NULL, &diag);
     char *text = NULL;

@@ -287,7 +287,7 @@ static void test_known_curves(void)
     td.edge[1] = (gls_plot_curve){NB, bt, flat};
     td.f0[0] = (gls_plot_curve){NB, bt, bump_f0};
     CHECK(gls_plot_trajectories(&td, &fig, &diag) == GLS_OK, "trajectories built");
-    CHECK(gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) ==
+    CHECK(gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) ==
               (gls_plot_available() ? GLS_OK : GLS_EUNSUPPORTED),
           "trajectories saved (or unsupported without cairo)");
     if (gls_plot_available()) {
@@ -310,7 +310,7 @@ static void test_known_curves(void)
     pd.ps_mean_pa = bump_ps_mean; /* flat, so it does not hide Ps */
     CHECK(gls_plot_f0(&pd, &fig, &diag) == GLS_OK, "f0 built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         check_files(fig, dir);
         check_peak(fig, dir, 0, 0, BLUE, tp_ms, bump_f0[k], 0, "f0 model");
     }
@@ -318,7 +318,7 @@ static void test_known_curves(void)
     CHECK(gls_plot_mass_tension(&pd, &fig, &diag) == GLS_OK,
           "mass_tension built from Q");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         const gls_model_params p0 = gls_model_params_standard();
         check_files(fig, dir);
         check_peak(fig, dir, 0, 1, VERMILLION, tp_ms,
@@ -329,7 +329,7 @@ static void test_known_curves(void)
     gls_figure_free(fig);
     CHECK(gls_plot_pressure(&pd, &fig, &diag) == GLS_OK, "pressure built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         check_files(fig, dir);
         check_peak(fig, dir, 0, 0, VERMILLION, tp_ms,
                    bump_ps[k] / GLS_PA_PER_CMH2O, 0, "pressure Ps");
@@ -349,7 +349,7 @@ static void test_known_curves(void)
     fd.side = "left";
     CHECK(gls_plot_fit(&fd, &fig, &diag) == GLS_OK, "fit built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         check_files(fig, dir);
         check_peak(fig, dir, 0, 0, BLUE, tp_ms, bump[k] * 1e3, 0, "fit a) whole");
         check_peak(fig, dir, 1, 0, BLUE, tp_ms, bump[k] * 1e3, 0, "fit b) zoom");
@@ -371,7 +371,7 @@ static void test_known_curves(void)
     vd.est_ps = (gls_plot_curve){NB, bt, bump_ps};
     CHECK(gls_plot_verify(&vd, &fig, &diag) == GLS_OK, "verify built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         check_files(fig, dir);
         check_peak(fig, dir, 0, 0, BLUE, tp_ms, bump_f0[k], 0,
                    "verify a) f0 estimate");
@@ -391,7 +391,7 @@ static void test_known_curves(void)
     sd.ps_pa = bump_ps;
     CHECK(gls_plot_simulation(&sd, &fig, &diag) == GLS_OK, "simulation built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         check_files(fig, dir);
         check_peak(fig, dir, 0, 0, BLUE, tp_ms, bump[k] * 1e3, 0,
                    "simulation a) left edge");
@@ -438,12 +438,12 @@ static void test_layout(void)
           "a legend that does not fit beside the title gets its own line: "
           "frame top %.0f vs %.0f px", top_long, top_short);
     if (gls_plot_available()) {
-        CHECK(gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, &diag) == GLS_OK,
+        CHECK(gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, NULL, &diag) == GLS_OK,
               "long-legend figure written");
         const char *keep = getenv("GLS_PLOT_KEEP");
         if (keep && keep[0]) {
             mkdir(keep, 0755);
-            gls_figure_save(fig, keep, GLS_PLOT_PNG, &diag);
+            gls_figure_save(fig, keep, GLS_PLOT_PNG, NULL, &diag);
         }
     }
     gls_figure_free(fig);
@@ -462,7 +462,7 @@ static void test_layout(void)
     td.edge[0] = (gls_plot_curve){NL, t, x};
     CHECK(gls_plot_trajectories(&td, &fig, &diag) == GLS_OK, "long series built");
     if (gls_plot_available() &&
-        gls_figure_save(fig, tmpdir, GLS_PLOT_ALL_FORMATS, &diag) == GLS_OK) {
+        gls_figure_save(fig, tmpdir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == GLS_OK) {
         const size_t k = argmax(x, NL);
         check_peak(fig, tmpdir, 0, 0, BLUE, t[k] * 1e3, x[k] * 1e3, 0,
                    "200001-point series");
@@ -497,7 +497,7 @@ static void test_errors(void)
           "pressure without Ps: ENODATA");
     CHECK(gls_plot_mass_tension(&pd, &fig, &diag) == GLS_ENODATA,
           "mass_tension without Q: ENODATA");
-    CHECK(gls_plot_save_params(&pd, tmpdir, GLS_PLOT_PNG, &diag) == GLS_ENODATA,
+    CHECK(gls_plot_save_params(&pd, tmpdir, GLS_PLOT_PNG, NULL, &diag) == GLS_ENODATA,
           "save_params with nothing to plot: ENODATA");
     gls_plot_sim_data sd;
     memset(&sd, 0, sizeof sd);
@@ -533,17 +533,17 @@ static void test_errors(void)
     char path[400];
     snprintf(path, sizeof path, "%s/empty.png", tmpdir);
     const gls_status want = gls_plot_available() ? GLS_ENODATA : GLS_EUNSUPPORTED;
-    CHECK(gls_figure_write(fig, path, GLS_PLOT_PNG, &diag) == want &&
+    CHECK(gls_figure_write(fig, path, GLS_PLOT_PNG, NULL, &diag) == want &&
               tu_file_size(path) < 0,
           "writing an empty figure fails and writes nothing");
     CHECK(gls_figure_add_series(fig, 0, "x", bt, bump, NB, &st) == GLS_OK,
           "series added");
     snprintf(path, sizeof path, "%s/no/such/dir/x.png", tmpdir);
-    const gls_status st_io = gls_figure_write(fig, path, GLS_PLOT_PNG, &diag);
+    const gls_status st_io = gls_figure_write(fig, path, GLS_PLOT_PNG, NULL, &diag);
     CHECK(st_io == (gls_plot_available() ? GLS_EIO : GLS_EUNSUPPORTED),
           "writing into a missing folder: %s (%s)", gls_strerror(st_io),
           diag.message);
-    CHECK(gls_figure_write(fig, path, (gls_plot_format)3, &diag) == GLS_EINVAL,
+    CHECK(gls_figure_write(fig, path, (gls_plot_format)3, NULL, &diag) == GLS_EINVAL,
           "two formats at once for one file: EINVAL");
     gls_figure_free(fig);
     gls_figure_free(NULL);
@@ -604,7 +604,7 @@ static void keep_realistic(const char *dir)
     td.f0[0] = (gls_plot_curve){nf, ft, f0e};
     td.f0[1] = (gls_plot_curve){nf, ft, f0m};
     if (gls_plot_trajectories(&td, &fig, &diag) == GLS_OK)
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     gls_figure_free(fig);
     gls_plot_params_data pd;
     memset(&pd, 0, sizeof pd);
@@ -614,7 +614,7 @@ static void keep_realistic(const char *dir)
     pd.f0_model_hz = f0m;
     pd.q = fq;
     pd.ps_pa = fps;
-    if (gls_plot_save_params(&pd, dir, GLS_PLOT_ALL_FORMATS, &diag) != GLS_OK)
+    if (gls_plot_save_params(&pd, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) != GLS_OK)
         printf("note: params figures: %s\n", diag.message);
     gls_plot_fit_data fd;
     memset(&fd, 0, sizeof fd);
@@ -626,7 +626,7 @@ static void keep_realistic(const char *dir)
     fd.zoom_start_s = NAN;
     fd.side = "left";
     if (gls_plot_fit(&fd, &fig, &diag) == GLS_OK)
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     gls_figure_free(fig);
     gls_plot_verify_data vd;
     memset(&vd, 0, sizeof vd);
@@ -637,7 +637,7 @@ static void keep_realistic(const char *dir)
     vd.truth_ps = (gls_plot_curve){n, out->t_s, out->ps_pa};
     vd.est_ps = (gls_plot_curve){nf, ft, fps};
     if (gls_plot_verify(&vd, &fig, &diag) == GLS_OK)
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     gls_figure_free(fig);
     gls_plot_sim_data sd;
     memset(&sd, 0, sizeof sd);
@@ -649,7 +649,7 @@ static void keep_realistic(const char *dir)
     sd.q = out->q;
     sd.ps_pa = out->ps_pa;
     if (gls_plot_simulation(&sd, &fig, &diag) == GLS_OK)
-        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, &diag);
+        gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
     gls_figure_free(fig);
     printf("note: realistic figures kept in %s\n", dir);
     free(cam[0]);
@@ -772,7 +772,7 @@ static void test_short_clips(void)
     /* The sliding mean (50 ms) of a 15 ms clip would be flat: not drawn;
      * on the 300 ms bump (six windows) it is. */
     if (gls_plot_available() &&
-        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, &diag) == GLS_OK) {
+        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, NULL, &diag) == GLS_OK) {
         const long n = black_pixels(fig, tmpdir, 0);
         CHECK(n == 0, "15 ms Ps: no sliding mean drawn (%ld black pixels)", n);
     }
@@ -782,7 +782,7 @@ static void test_short_clips(void)
     pd.t_s = bt;
     pd.ps_pa = bump_ps;
     if (gls_plot_available() && gls_plot_pressure(&pd, &fig, &diag) == GLS_OK &&
-        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, &diag) == GLS_OK) {
+        gls_figure_save(fig, tmpdir, GLS_PLOT_PNG, NULL, &diag) == GLS_OK) {
         const long n = black_pixels(fig, tmpdir, 0);
         CHECK(n > 500, "300 ms Ps: the sliding mean drawn (%ld black pixels)", n);
     }
@@ -804,7 +804,7 @@ static void test_short_clips(void)
     snprintf(dir, sizeof dir, "%s/analysis", tmpdir);
     mkdir(dir, 0755);
     const gls_status want = gls_plot_available() ? GLS_OK : GLS_EUNSUPPORTED;
-    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, &diag) == want,
+    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) == want,
           "analysis figures saved (%s)", diag.message);
     if (gls_plot_available()) {
         char path[700];
@@ -826,7 +826,7 @@ static void test_short_clips(void)
           "envelopes alone drawn; their f0 panel spans %.2f Hz", yr[1] - yr[0]);
     gls_figure_free(fig);
     memset(&ad, 0, sizeof ad);
-    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, &diag) ==
+    CHECK(gls_plot_save_analysis(&ad, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag) ==
               GLS_ENODATA, "an analysis with nothing: GLS_ENODATA");
 }
 

@@ -127,7 +127,7 @@ static void test_csv_png(void)
           "CSV metadata");
     gls_table_free(t);
     strcat(path, ".png");
-    const gls_status st = gls_pvg_draw_png(p, gls_pvg_max(p), "mm", path, &d);
+    const gls_status st = gls_pvg_draw_png(p, gls_pvg_max(p), "mm", path, NULL, &d);
 #ifdef GLS_HAVE_CAIRO
     cairo_surface_t *s = cairo_image_surface_create_from_png(path);
     CHECK(st == GLS_OK && cairo_surface_status(s) == CAIRO_STATUS_SUCCESS &&

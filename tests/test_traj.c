@@ -226,7 +226,7 @@ static void round_trip(const char *tmp)
     const char *comments[] = {"written by test_traj", "note=round trip"};
     gls_diag d;
     gls_diag_clear(&d);
-    gls_status st = gls_traj_write(out, a, comments, 2, &d);
+    gls_status st = gls_traj_write(out, a, comments, 2, NULL, &d);
     CHECK(st == GLS_OK, "write: %s %s", gls_strerror(st), d.message);
     if (st == GLS_OK && read_ok(out, &b)) {
         int same = b->n == a->n && b->fs_hz == a->fs_hz;
@@ -288,43 +288,43 @@ static void writer_refusals(const char *tmp, gls_traj *c, const double *extra1,
         gls_diag_clear(&d);
         st = gls_traj_write_columns(bad_out, c, cases[i].comments,
                                     cases[i].ncomments, cases[i].cols,
-                                    cases[i].ncols, &d);
+                                    cases[i].ncols, NULL, &d);
         CHECK(st == GLS_EINVAL && !exists(bad_out) && d.message[0],
               "refused: %s (%s)", cases[i].what, d.message);
     }
     c->side_m[1][500] = -1e-6;
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out), "refused: negative distance");
     c->side_m[1][500] = NAN;
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out), "refused: NaN distance");
     c->side_m[1][500] = 0.0;
     c->t_s[10] = c->t_s[9];
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out), "refused: time not increasing");
     c->t_s[10] = 10.0 / 30000.0;
     c->n = 1;
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out), "refused: a single sample");
     c->n = 1000;
     char nodir[1024];
     snprintf(nodir, sizeof nodir, "%s/no/such/dir/x.csv", tmp);
-    st = gls_traj_write(nodir, c, NULL, 0, &d);
+    st = gls_traj_write(nodir, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EIO && strstr(d.message, "cannot create"),
           "unwritable destination: %s", d.message);
 
     /* The writer never writes what the reader refuses. */
     c->t_s[10] += 0.5 / 30000.0;
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out), "refused: a 50 %% gap in time");
     c->t_s[10] = 10.0 / 30000.0;
     c->fs_hz = 29000.0;
-    st = gls_traj_write(bad_out, c, NULL, 0, &d);
+    st = gls_traj_write(bad_out, c, NULL, 0, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out),
           "refused: fs_hz 3 %% off the time column");
     c->fs_hz = 30000.0;
     const char *fs_unit[] = {"fs_hz=30000 Hz"};
-    st = gls_traj_write(bad_out, c, fs_unit, 1, &d);
+    st = gls_traj_write(bad_out, c, fs_unit, 1, NULL, &d);
     CHECK(st == GLS_EINVAL && !exists(bad_out),
           "refused: a comment 'fs_hz=30000 Hz' the reader would not parse");
 }
@@ -347,7 +347,7 @@ static void writer_edges(const char *tmp)
             e->side_m[0][k] = k == 7 ? 1e297 : 1e-4;
         }
         gls_diag_clear(&d);
-        st = gls_traj_write(out, e, NULL, 0, &d);
+        st = gls_traj_write(out, e, NULL, 0, NULL, &d);
         gls_traj *f = NULL;
         CHECK(st == GLS_OK && read_ok(out, &f) && f->n == 64 &&
                   f->side_m[0][7] == 1e297,
@@ -382,7 +382,7 @@ static void extra_columns(const char *tmp)
     }
     const gls_traj_column cols[] = {{"frame", extra1, "%.0f"},
                                     {"area_mm2", extra2, NULL}};
-    st = gls_traj_write_columns(out, c, NULL, 0, cols, 2, &d);
+    st = gls_traj_write_columns(out, c, NULL, 0, cols, 2, NULL, &d);
     CHECK(st == GLS_OK, "write_columns: %s %s", gls_strerror(st), d.message);
     if (st == GLS_OK && read_ok(out, &b)) {
         double worst = 0.0;

@@ -33,7 +33,7 @@ static void check_voice(double q, double ps_cmh2o, double f0_want)
     o.duration_s = 0.6;
     o.warmup_s = 0.4;
     const gls_model_params p = gls_model_params_standard();
-    const gls_status st = gls_wav_simulate_voice(path, &p, s, &o, &diag);
+    const gls_status st = gls_wav_simulate_voice(path, &p, s, &o, NULL, &diag);
     CHECK(st == GLS_OK, "voice Q=%g Ps=%g written (%s)", q, ps_cmh2o,
           st == GLS_OK ? "ok" : diag.message);
     gls_schedule_free(s);
@@ -103,24 +103,24 @@ static void test_wav(void)
     snprintf(path, sizeof path, "%s/bad.wav", tmpdir);
     double x[4] = {0.0, 1.0, NAN, 0.0};
     const double *ch[1] = {x};
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, &diag) == GLS_ERANGE &&
+    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, NULL, &diag) == GLS_ERANGE &&
               tu_file_size(path) < 0,
           "a NaN sample is refused and nothing written (%s)", diag.message);
     x[2] = 0.0;
-    CHECK(gls_wav_write(path, 44100.5, ch, 1, 4, 0.9, &diag) == GLS_ERANGE,
+    CHECK(gls_wav_write(path, 44100.5, ch, 1, 4, 0.9, NULL, &diag) == GLS_ERANGE,
           "a fractional rate is refused");
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 1.5, &diag) == GLS_ERANGE,
+    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 1.5, NULL, &diag) == GLS_ERANGE,
           "a peak above full scale is refused");
-    CHECK(gls_wav_write_voice(path, x, 2, 44100.0, &diag) == GLS_ENODATA,
+    CHECK(gls_wav_write_voice(path, x, 2, 44100.0, NULL, &diag) == GLS_ENODATA,
           "a voice of two samples is refused");
     snprintf(path, sizeof path, "%s/no/dir/v.wav", tmpdir);
-    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, &diag) == GLS_EIO,
+    CHECK(gls_wav_write(path, 44100.0, ch, 1, 4, 0.9, NULL, &diag) == GLS_EIO,
           "a WAV in a missing folder: GLS_EIO (%s)", diag.message);
     /* A silent channel stays silent (no division by zero). */
     double z[8] = {0};
     const double *zc[1] = {z};
     snprintf(path, sizeof path, "%s/silent.wav", tmpdir);
-    CHECK(gls_wav_write(path, 8000.0, zc, 1, 8, 0.9, &diag) == GLS_OK,
+    CHECK(gls_wav_write(path, 8000.0, zc, 1, 8, 0.9, NULL, &diag) == GLS_OK,
           "a silent channel is written");
     CHECK(tu_no_tmp_files(tmpdir), "no temporary WAV files left");
 }

@@ -16,6 +16,7 @@
 
 #include <stddef.h>
 
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -31,15 +32,18 @@ typedef struct {
      * environment's SOURCE_DATE_EPOCH if set, else the time of writing
      * (cairo's), in which case two documents of the same content differ. */
     const char *date;
+    /* The batch the PDF joins (glissando/output.h: renamed into place
+     * when the batch ends); NULL: by gls_doc_close. */
+    gls_output_batch *batch;
 } gls_doc_options;
 
-/* Returns the options: no title, subject or date. */
+/* Returns the options: no title, subject, date or batch. */
 gls_doc_options gls_doc_default_options(void);
 
-/* Starts a document to be written to path (through a temporary file,
- * renamed only by gls_doc_close) in *out, its first page begun. o may be
- * NULL for the defaults. Returns GLS_OK, GLS_EINVAL, GLS_EIO (diag says
- * why), GLS_ENOMEM or GLS_EUNSUPPORTED (no cairo). Pair with
+/* Starts a document to be written to path (through a temporary file, renamed
+ * only by gls_doc_close, or when o's batch ends) in *out, its first page
+ * begun. o may be NULL for the defaults. Returns GLS_OK, GLS_EINVAL, GLS_EIO
+ * (diag says why), GLS_ENOMEM or GLS_EUNSUPPORTED (no cairo). Pair with
  * gls_doc_close or gls_doc_abort. */
 gls_status gls_doc_open(gls_doc **out, const char *path,
                         const gls_doc_options *o, gls_diag *diag);

@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "glissando/glottis.h"
+#include "glissando/output.h"
 #include "glissando/status.h"
 #include "glissando/video.h"
 
@@ -45,11 +46,12 @@ gls_glottis_draw_options gls_glottis_draw_default_options(void);
  * background is (250, 250, 245), never a grey. o may be NULL (defaults).
  * Returns GLS_OK, GLS_EINVAL (g not finished, or of another clip; a rate
  * or scale below 0), GLS_EUNSUPPORTED (no cairo), GLS_EIO or
- * GLS_ENOMEM. */
+ * GLS_ENOMEM. The PNG joins batch (glissando/output.h: renamed into
+ * place when the batch ends; NULL: at once). */
 gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
                                      const gls_clip *c,
                                      const gls_glottis_draw_options *o,
-                                     gls_diag *diag);
+                                     gls_output_batch *batch, gls_diag *diag);
 
 /* Writes frame k of clip c to path (PNG) with the extraction g drawn over
  * it: the ROI (blue), the midline of that frame between the glottal ends
@@ -61,7 +63,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
  * gls_glottis_draw_kymogram. */
 gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
                                     const gls_clip *c, size_t k,
-                                    gls_diag *diag);
+                                    gls_output_batch *batch, gls_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,7 @@
 #include <stddef.h>
 
 #include "glissando/glottis.h"
+#include "glissando/output.h"
 #include "glissando/status.h"
 #include "glissando/traj.h"
 #include "glissando/video.h"
@@ -96,9 +97,10 @@ void gls_glottis_traj_free(gls_glottis_traj *x);
 /* Writes x to path, atomically, through gls_traj_write_columns: the
  * title, x->traj's metadata in its order (fs_hz among it), the line on
  * the columns, the header and the rows (time with 9 decimals, distances
- * and areas with 6). Returns as gls_traj_write_columns. */
+ * and areas with 6), as an output of batch (NULL: none). Returns as
+ * gls_traj_write_columns. */
 gls_status gls_glottis_traj_write(const char *path, const gls_glottis_traj *x,
-                                  gls_diag *diag);
+                                  gls_output_batch *batch, gls_diag *diag);
 
 #ifdef __cplusplus
 }

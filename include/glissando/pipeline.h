@@ -10,6 +10,7 @@
 #include "glissando/glottis.h"
 #include "glissando/invert.h"
 #include "glissando/invert_traj.h"
+#include "glissando/output.h"
 #include "glissando/params.h"
 #include "glissando/status.h"
 #include "glissando/signal.h"
@@ -148,7 +149,9 @@ void gls_pipeline_invert_clear(gls_pipeline_invert_run_result *r);
  * "source"), the fitted side's name (left, right, mean or both) and the
  * method's, the recording read (its carried metadata, glissando/traj.h;
  * NULL: none), and the warnings the summary carries as its "warnings"
- * array: warnings' from warnings_from on (warnings NULL: no such array). */
+ * array: warnings' from warnings_from on (warnings NULL: no such array);
+ * and the batch the files join (NULL: each renamed into place as soon as
+ * it is written). */
 typedef struct {
     const char *params;   /* the parameter table (gls_params_write) */
     const char *fit;      /* the fit CSV (gls_params_fit_write) */
@@ -161,14 +164,15 @@ typedef struct {
     const gls_traj *recording;
     const gls_warning_list *warnings;
     size_t warnings_from;
+    gls_output_batch *batch;
 } gls_pipeline_invert_outputs;
 
-/* Writes o's parameter table, fit and summary of r (those named),
- * atomically as one: each to a temporary first, all renamed only when
- * all are written (none is left on failure); extra's numbers go into the
- * summary (NULL: none). Returns GLS_OK; GLS_EINVAL for NULL arguments or
- * a missing side or method; GLS_EIO or the output's status with diag
- * (its file the output's, except for a stream error, whose message names
+/* Writes o's parameter table, fit and summary of r (those named), atomically
+ * as one: each to a temporary first, all renamed only when all are written
+ * (none is left on failure; in o->batch, when it ends); extra's numbers go
+ * into the summary (NULL: none). Returns GLS_OK; GLS_EINVAL for NULL
+ * arguments or a missing side or method; GLS_EIO or the output's status with
+ * diag (its file the output's, except for a stream error, whose message names
  * it); GLS_ENOMEM. */
 gls_status gls_pipeline_invert_write_tables(const gls_invert_result *r,
                                             const gls_pipeline_invert_outputs *o,
@@ -203,6 +207,9 @@ typedef struct {
     double level;       /* open/closed threshold, a fraction of each
                            cycle's range above its trough, in [0, 0.5) */
     double fmin_hz, fmax_hz; /* the f0 range looked for */
+    gls_output_batch *batch; /* the batch the outputs join
+                                (glissando/output.h); NULL (the default):
+                                each renamed into place when written */
 } gls_pipeline_measure_options;
 
 /* Returns the defaults: the library's measures options (level 0.05, f0
@@ -262,6 +269,10 @@ typedef struct {
      * point at the kymogram). */
     const char *fps_option, *roi_option, *mask_offset_option;
     const char *midline_option, *overlay_option, *mask_option;
+    /* The batch the trajectory, kymogram, overlays and phonovibrogram
+     * join (glissando/output.h); NULL (the default): each renamed into
+     * place when written. The masks' video is written on its own. */
+    gls_output_batch *batch;
 } gls_pipeline_extract_options;
 
 /* Returns the defaults: no input, no outputs, the container's frame
@@ -322,6 +333,9 @@ typedef struct {
     /* How the caller names these two in the notes of what was assumed
      * ("--fps", "fps="); NULL: "the frame rate", "the pixel size". */
     const char *fps_name, *mm_per_px_name;
+    gls_output_batch *batch; /* the batch the trajectory joins
+                                (glissando/output.h); NULL (the default):
+                                renamed into place when written */
 } gls_pipeline_contours_options;
 
 /* Returns the defaults: the rate from the file name, 0.1 mm assumed. */

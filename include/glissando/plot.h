@@ -39,6 +39,7 @@
 
 #include <stddef.h>
 
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -71,8 +72,11 @@ int gls_plot_available(void);
  * dir is a folder (created, one level deep, if missing). Call it before
  * long work, so that a bad --plot fails at once. Returns GLS_OK,
  * GLS_EUNSUPPORTED without cairo (diag says how to get it), or GLS_EIO
- * (diag says why). */
-gls_status gls_plot_prepare_dir(const char *dir, gls_diag *diag);
+ * (diag says why). A folder it makes is recorded for batch
+ * (gls_output_folder_made: removed again, where left empty, when the
+ * batch fails; NULL: kept). */
+gls_status gls_plot_prepare_dir(const char *dir, gls_output_batch *batch,
+                                gls_diag *diag);
 
 /* Returns the file name extension of format f without a dot ("png"), or
  * NULL if f is not exactly one format. */
@@ -197,18 +201,21 @@ gls_status gls_figure_add_xspan(gls_figure *f, size_t panel,
                                 const char *label, double x0, double x1,
                                 unsigned rgb, double alpha);
 
-/* Writes f to path in format fmt, whole or not at all (temporary file,
- * then rename). Returns GLS_OK, GLS_EUNSUPPORTED without cairo (or
- * without its SVG/PDF backend), GLS_ENODATA if a panel has no data, GLS_EIO
- * with diag naming the file, or GLS_ENOMEM. */
+/* Writes f to path in format fmt, whole or not at all (temporary file, then
+ * rename; for an output of batch, the rename when the batch ends; batch NULL:
+ * at once, glissando/output.h). Returns GLS_OK, GLS_EUNSUPPORTED without
+ * cairo (or without its SVG/PDF backend), GLS_ENODATA if a panel has no data,
+ * GLS_EIO with diag naming the file, or GLS_ENOMEM. */
 gls_status gls_figure_write(const gls_figure *f, const char *path,
-                            gls_plot_format fmt, gls_diag *diag);
+                            gls_plot_format fmt, gls_output_batch *batch,
+                            gls_diag *diag);
 
 /* Writes f as DIR/NAME.png, .svg and .pdf, for the formats flagged (NAME
- * from gls_figure_name). dir must exist. Returns as gls_figure_write, after
- * the first failure. */
+ * from gls_figure_name), as outputs of batch (NULL: none). dir must exist.
+ * Returns as gls_figure_write, after the first failure. */
 gls_status gls_figure_save(const gls_figure *f, const char *dir,
-                           unsigned formats, gls_diag *diag);
+                           unsigned formats, gls_output_batch *batch,
+                           gls_diag *diag);
 
 /* Maps data point (x, y) of panel (against its second y axis if y2) to
  * image coordinates (px from the left, py from the top of the PNG), as the
@@ -395,10 +402,12 @@ gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
                                gls_diag *diag);
 
 /* Convenience for invert: builds and saves f0, mass_tension and pressure
- * (those whose inputs d has) into dir. Returns GLS_OK if at least one was
- * written and no write failed, else the first failure. */
+ * (those whose inputs d has) into dir, as outputs of batch (NULL: none).
+ * Returns GLS_OK if at least one was written and no write failed, else the
+ * first failure. */
 gls_status gls_plot_save_params(const gls_plot_params_data *d,
                                 const char *dir, unsigned formats,
+                                gls_output_batch *batch,
                                 gls_diag *diag);
 
 /* An analysis (glissando analyze): per-frame f0 and envelope of each
@@ -414,12 +423,14 @@ typedef struct {
     const char *caption;      /* NULL: none */
 } gls_plot_analysis_data;
 
-/* The figures of an analysis, into dir: trajectories (the signal with
- * its envelopes, f0 of each side in panel b) and f0 (f0 of each side), as
- * far as d has their inputs; what glissando analyze --plot and glissando
- * plot --params FRAMES.csv write. Returns as gls_plot_save_params. */
+/* The figures of an analysis, into dir: trajectories (the signal with its
+ * envelopes, f0 of each side in panel b) and f0 (f0 of each side), as far as
+ * d has their inputs; what glissando analyze --plot and glissando plot
+ * --params FRAMES.csv write; as outputs of batch (NULL: none). Returns as
+ * gls_plot_save_params. */
 gls_status gls_plot_save_analysis(const gls_plot_analysis_data *d,
                                   const char *dir, unsigned formats,
+                                  gls_output_batch *batch,
                                   gls_diag *diag);
 
 #ifdef __cplusplus

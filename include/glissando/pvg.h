@@ -21,6 +21,7 @@
 #include <stdio.h>
 
 #include "glissando/glottis.h"
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -82,9 +83,11 @@ void gls_pvg_color(double u, uint8_t rgb[3]);
 /* Draws p as a PNG at path: the raster stretched to at least 800 x 400
  * pixels, a time axis (s), the fold labels and a colour bar in unit.
  * Returns GLS_OK; GLS_EIO with diag on a write error; GLS_EUNSUPPORTED
- * without cairo; GLS_ENOMEM. */
+ * without cairo; GLS_ENOMEM. The file joins batch (glissando/output.h:
+ * renamed into place when the batch ends; NULL: at once). */
 gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
-                            const char *path, gls_diag *diag);
+                            const char *path, gls_output_batch *batch,
+                            gls_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -11,6 +11,7 @@
 
 #include "glissando/model.h"
 #include "glissando/simulate.h"
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -54,14 +55,15 @@ gls_status gls_simulate_csv_column_values(const gls_simulate_output *out,
  * of info->observable, gls_camera_apply), the columns above, and as
  * metadata the rate and the integrator's work (stats), info's settings
  * and the tissue p. Returns GLS_OK, GLS_EINVAL (NULL arguments, or what
- * gls_traj_write_columns refuses), GLS_ENOMEM or GLS_EIO, with diag set. */
+ * gls_traj_write_columns refuses), GLS_ENOMEM or GLS_EIO, with diag set.
+ * The file joins batch (glissando/output.h; NULL: renamed at once). */
 gls_status gls_simulate_csv_write(const char *path,
                                   const gls_simulate_output *out,
                                   const double *const side_mm[2],
                                   const gls_simulate_stats *stats,
                                   const gls_model_params *p,
                                   const gls_simulate_csv_info *info,
-                                  gls_diag *diag);
+                                  gls_output_batch *batch, gls_diag *diag);
 
 #ifdef __cplusplus
 }

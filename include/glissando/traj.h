@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -134,17 +135,20 @@ typedef struct {
  * right_px), which the reader refuses with a hint. Returns GLS_OK,
  * GLS_EINVAL (no side, non-finite values, a line break in a comment or
  * metadata, an extra name clashing with time_s, left_mm, right_mm or
- * another extra column) or GLS_EIO with diag set. */
+ * another extra column) or GLS_EIO with diag set. The file joins batch
+ * (glissando/output.h: renamed into place when the batch ends; NULL:
+ * at once). */
 gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
                                   const char *const *comment_lines,
                                   size_t ncomment,
                                   const gls_traj_column *extra, size_t nextra,
+                                  gls_output_batch *batch,
                                   gls_diag *diag);
 
 /* gls_traj_write_columns without extra columns. */
 gls_status gls_traj_write(const char *path, const gls_traj *t,
                           const char *const *comment_lines, size_t ncomment,
-                          gls_diag *diag);
+                          gls_output_batch *batch, gls_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -17,6 +17,7 @@
 #include "glissando/model.h"
 #include "glissando/schedule.h"
 #include "glissando/simulate.h"
+#include "glissando/output.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -32,10 +33,13 @@ extern "C" {
  * 16-bit PCM WAV file at rate_hz, each channel scaled by peak / max|x|
  * (0 < peak <= 1; an all-zero channel stays zero). Non-finite samples are
  * an error. Returns GLS_OK, GLS_EINVAL, GLS_ERANGE (bad rate, peak or a
- * non-finite sample), GLS_ENOMEM, or GLS_EIO with diag naming the file. */
+ * non-finite sample), GLS_ENOMEM, or GLS_EIO with diag naming the file.
+ * The file joins batch (glissando/output.h: renamed into place when the
+ * batch ends; NULL: at once). */
 gls_status gls_wav_write(const char *path, double rate_hz,
                          const double *const *channels, size_t nch, size_t n,
-                         double peak, gls_diag *diag);
+                         double peak, gls_output_batch *batch,
+                         gls_diag *diag);
 
 /* Computes the two voice channels from n >= 3 flow samples (m^3/s) at
  * fs_hz into ac (flow minus its mean) and dudt (central differences,
@@ -48,17 +52,20 @@ gls_status gls_wav_voice_channels(const double *flow_m3_per_s, size_t n,
  * should be GLS_WAV_RATE_HZ for a file that plays at the right pitch.
  * Returns as gls_wav_write. */
 gls_status gls_wav_write_voice(const char *path, const double *flow_m3_per_s,
-                               size_t n, double fs_hz, gls_diag *diag);
+                               size_t n, double fs_hz, gls_output_batch *batch,
+                               gls_diag *diag);
 
-/* Simulates model p under schedule s with options o, but at the output
- * rate GLS_WAV_RATE_HZ and its default RK4 step (o->fs_hz and
- * o->steps_per_sample are ignored; duration, warm-up, Theta, dm/dt term
- * and initial state are kept), and writes the voice file to path. So the
- * sound is the model itself at 44.1 kHz, not a resampled recording.
- * Returns as gls_simulate or gls_wav_write. */
+/* Simulates model p under schedule s with options o, but at the output rate
+ * GLS_WAV_RATE_HZ and its default RK4 step (o->fs_hz and
+ * o->steps_per_sample are ignored; duration, warm-up, Theta, dm/dt term and
+ * initial state are kept), and writes the voice file to path. So the sound
+ * is the model itself at 44.1 kHz, not a resampled recording. The file
+ * joins batch, as for gls_wav_write. Returns as gls_simulate or
+ * gls_wav_write. */
 gls_status gls_wav_simulate_voice(const char *path, const gls_model_params *p,
                                   const gls_schedule *s,
-                                  const gls_simulate_options *o, gls_diag *diag);
+                                  const gls_simulate_options *o,
+                                  gls_output_batch *batch, gls_diag *diag);
 
 #ifdef __cplusplus
 }

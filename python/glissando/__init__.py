@@ -923,7 +923,7 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
             file_meta = {_s(tr.meta_key[j]): _s(tr.meta_value[j])
                          for j in range(tr.nmeta)}
             if output is not None:
-                _lib.check(lib.gls_glottis_traj_write(_b(output), x,
+                _lib.check(lib.gls_glottis_traj_write(_b(output), x, None,
                                                       byref(d)), d)
         finally:
             lib.gls_glottis_traj_free(x)
@@ -1114,7 +1114,7 @@ def write_trajectory(path, x, comments=()):
         d = _lib.diag()
         _lib.check(lib.gls_traj_write_columns(_b(path), tr.ptr, lines,
                                               len(comments), cols, len(extra),
-                                              byref(d)), d)
+                                              None, byref(d)), d)
 
 
 def read_params(path):

@@ -517,7 +517,7 @@ PROTOTYPES = [
     ("gls_traj_read", _STATUS, [c_char_p, _P(_P(Traj)), _DIAG]),
     ("gls_traj_write_columns", _STATUS,
      [c_char_p, _P(Traj), _P(c_char_p), c_size_t, _P(TrajColumn), c_size_t,
-      _DIAG]),
+      c_void_p, _DIAG]),
     ("gls_table_read", _STATUS,
      [c_char_p, _P(c_char_p), _P(c_int), c_size_t, _P(_P(Table)), _DIAG]),
     ("gls_table_free", None, [_P(Table)]),
@@ -580,7 +580,8 @@ PROTOTYPES = [
     ("gls_glottis_to_traj", _STATUS,
      [c_void_p, _P(Clip), _P(GlottisTrajOptions), _P(_P(GlottisTraj)),
       _DIAG]),
-    ("gls_glottis_traj_write", _STATUS, [c_char_p, _P(GlottisTraj), _DIAG]),
+    ("gls_glottis_traj_write", _STATUS,
+     [c_char_p, _P(GlottisTraj), c_void_p, _DIAG]),
     ("gls_glottis_traj_free", None, [_P(GlottisTraj)]),
     ("gls_glottis_free", None, [c_void_p]),
 ]

@@ -27,12 +27,12 @@ int gls_glottis_draw_available(void)
     return 1;
 }
 
-/* Writes surf to path atomically. */
+/* Writes surf to path atomically (as an output of batch, NULL: none). */
 static gls_status save_png(cairo_surface_t *surf, const char *path,
-                           gls_diag *diag)
+                           gls_output_batch *batch, gls_diag *diag)
 {
     gls_output o;
-    gls_status st = gls_output_open(&o, path, diag);
+    gls_status st = gls_output_open_in(&o, batch, path, diag);
     if (st != GLS_OK)
         return st;
     if (gls__png_write_surface(surf, o.fp) != GLS_OK) {
@@ -237,6 +237,7 @@ static uint8_t *kymogram_image(const gls_glottis *g, const ky_layout *L)
 gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
                                      const gls_clip *c,
                                      const gls_glottis_draw_options *o,
+                                     gls_output_batch *batch,
                                      gls_diag *diag)
 {
     const gls_glottis_draw_options opt =
@@ -295,7 +296,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
         draw_legend(cr, &L);
         cairo_destroy(cr);
         cairo_surface_flush(out);
-        st = save_png(out, path, diag);
+        st = save_png(out, path, batch, diag);
     }
     cairo_surface_destroy(src);
     cairo_surface_destroy(out);
@@ -305,6 +306,7 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
 
 gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
                                     const gls_clip *c, size_t k,
+                                    gls_output_batch *batch,
                                     gls_diag *diag)
 {
     const gls_glottis_geometry *geo = gls_glottis_get_geometry(g);
@@ -399,7 +401,7 @@ gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
         }
         cairo_destroy(cr);
         cairo_surface_flush(out);
-        st = save_png(out, path, diag);
+        st = save_png(out, path, batch, diag);
     }
     cairo_surface_destroy(src);
     cairo_surface_destroy(out);
@@ -418,12 +420,14 @@ int gls_glottis_draw_available(void)
 gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
                                      const gls_clip *c,
                                      const gls_glottis_draw_options *o,
+                                     gls_output_batch *batch,
                                      gls_diag *diag)
 {
     (void)path;
     (void)g;
     (void)c;
     (void)o;
+    (void)batch;
     gls_diag_at(diag, path, 0, 0, NULL);
     gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
     return GLS_EUNSUPPORTED;
@@ -431,12 +435,14 @@ gls_status gls_glottis_draw_kymogram(const char *path, const gls_glottis *g,
 
 gls_status gls_glottis_draw_overlay(const char *path, const gls_glottis *g,
                                     const gls_clip *c, size_t k,
+                                    gls_output_batch *batch,
                                     gls_diag *diag)
 {
     (void)path;
     (void)g;
     (void)c;
     (void)k;
+    (void)batch;
     gls_diag_at(diag, path, 0, 0, NULL);
     gls_diag_set(diag, "this build has no cairo: it cannot draw PNG images");
     return GLS_EUNSUPPORTED;

@@ -287,6 +287,7 @@ gls_status gls_glottis_to_traj(const gls_glottis *g, const gls_clip *c,
 }
 
 gls_status gls_glottis_traj_write(const char *path, const gls_glottis_traj *x,
+                                  gls_output_batch *batch,
                                   gls_diag *diag)
 {
     if (!x || !x->traj) {
@@ -323,7 +324,7 @@ gls_status gls_glottis_traj_write(const char *path, const gls_glottis_traj *x,
         /* With a calibration the sides are the trajectory's own. */
         const size_t skip = t->side_m[0] ? 2 : 0;
         st = gls_traj_write_columns(path, &view, lines, nl, x->columns + skip,
-                                    x->ncolumns - skip, diag);
+                                    x->ncolumns - skip, batch, diag);
     } else {
         gls_diag_at(diag, path, 0, 0, NULL);
         gls_diag_set(diag, "out of memory");

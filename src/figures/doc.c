@@ -11,7 +11,7 @@
 
 gls_doc_options gls_doc_default_options(void)
 {
-    gls_doc_options o = {NULL, NULL, NULL};
+    gls_doc_options o = {NULL, NULL, NULL, NULL};
     return o;
 }
 
@@ -204,7 +204,7 @@ gls_status gls_doc_open(gls_doc **out, const char *path,
         return GLS_ENOMEM;
     }
     strcpy(d->title, title);
-    gls_status st = gls_output_open(&d->out, path, diag);
+    gls_status st = gls_output_open_in(&d->out, o->batch, path, diag);
     if (st != GLS_OK) {
         free(d->title);
         free(d);

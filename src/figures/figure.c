@@ -38,11 +38,13 @@ int gls_plot_available(void)
 #endif
 }
 
-gls_status gls_plot_prepare_dir(const char *dir, gls_diag *diag)
+gls_status gls_plot_prepare_dir(const char *dir, gls_output_batch *batch,
+                                gls_diag *diag)
 {
     if (!dir || !dir[0])
         return GLS_EINVAL;
 #ifndef GLS_HAVE_CAIRO
+    (void)batch;
     gls_diag_set(diag, "figures need cairo, and this glissando was built "
                  "without it: install libcairo2-dev (bash "
                  "scripts/install-deps.sh) and rebuild");
@@ -56,7 +58,7 @@ gls_status gls_plot_prepare_dir(const char *dir, gls_diag *diag)
                          strerror(errno));
             return GLS_EIO;
         }
-        gls_output_folder_made(NULL, dir); /* gone again if the run fails */
+        gls_output_folder_made(batch, dir); /* gone again if b fails */
         return GLS_OK;
     }
     if (!S_ISDIR(sb.st_mode)) {

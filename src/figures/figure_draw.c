@@ -455,11 +455,13 @@ static cairo_status_t write_stream(void *closure, const unsigned char *data,
 #endif /* GLS_HAVE_CAIRO */
 
 gls_status gls_figure_write(const gls_figure *f, const char *path,
-                            gls_plot_format fmt, gls_diag *diag)
+                            gls_plot_format fmt, gls_output_batch *batch,
+                            gls_diag *diag)
 {
     if (!f || !path || !gls_plot_format_ext(fmt))
         return GLS_EINVAL;
 #ifndef GLS_HAVE_CAIRO
+    (void)batch;
     gls_diag_set(diag, "this glissando was built without cairo, so it cannot "
                  "draw %s; install libcairo2-dev and rebuild", path);
     return GLS_EUNSUPPORTED;
@@ -487,7 +489,7 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
         return st;
     }
     gls_output o;
-    st = gls_output_open(&o, path, diag);
+    st = gls_output_open_in(&o, batch, path, diag);
     if (st != GLS_OK)
         return st;
     cairo_surface_t *surf = NULL;
@@ -555,7 +557,8 @@ gls_status gls_figure_write(const gls_figure *f, const char *path,
 }
 
 gls_status gls_figure_save(const gls_figure *f, const char *dir,
-                           unsigned formats, gls_diag *diag)
+                           unsigned formats, gls_output_batch *batch,
+                           gls_diag *diag)
 {
     if (!f || !dir || formats == 0 || (formats & ~(unsigned)GLS_PLOT_ALL_FORMATS))
         return GLS_EINVAL;
@@ -569,7 +572,7 @@ gls_status gls_figure_save(const gls_figure *f, const char *dir,
             return GLS_ENOMEM;
         snprintf(path, n, "%s/%s.%s", dir, gls_figure_name(f),
                  gls_plot_format_ext(order[k]));
-        const gls_status st = gls_figure_write(f, path, order[k], diag);
+        const gls_status st = gls_figure_write(f, path, order[k], batch, diag);
         free(path);
         if (st != GLS_OK)
             return st;

@@ -103,7 +103,8 @@ static void decorate(cairo_t *cr, const gls_pvg *p, double vmax,
 }
 
 gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
-                            const char *path, gls_diag *diag)
+                            const char *path, gls_output_batch *batch,
+                            gls_diag *diag)
 {
     if (!p || !unit || !path || !(vmax > 0.0))
         return GLS_EINVAL;
@@ -140,7 +141,7 @@ gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
         decorate(cr, p, vmax, unit, x0, y0, w, h);
         cairo_surface_flush(surf);
         gls_output o;
-        st = gls_output_open(&o, path, diag);
+        st = gls_output_open_in(&o, batch, path, diag);
         if (st == GLS_OK) {
             if (gls__png_write_surface(surf, o.fp) != GLS_OK) {
                 gls_output_abort(&o);
@@ -161,12 +162,14 @@ gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
 #else
 
 gls_status gls_pvg_draw_png(const gls_pvg *p, double vmax, const char *unit,
-                            const char *path, gls_diag *diag)
+                            const char *path, gls_output_batch *batch,
+                            gls_diag *diag)
 {
     (void)p;
     (void)vmax;
     (void)unit;
     (void)path;
+    (void)batch;
     gls_diag_set(diag, "the phonovibrogram figure needs cairo, and this "
                        "glissando was built without it");
     return GLS_EUNSUPPORTED;

@@ -815,7 +815,8 @@ gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
 #undef TRY
 
 gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
-                                unsigned formats, gls_diag *diag)
+                                unsigned formats, gls_output_batch *batch,
+                                gls_diag *diag)
 {
     if (!d || !dir)
         return GLS_EINVAL;
@@ -836,7 +837,7 @@ gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
         if (st == GLS_OK && d->caption && k != 2)
             st = gls_figure_caption(fig, d->caption);
         if (st == GLS_OK)
-            st = gls_figure_save(fig, dir, formats, diag);
+            st = gls_figure_save(fig, dir, formats, batch, diag);
         gls_figure_free(fig);
         if (st != GLS_OK)
             return st;
@@ -852,6 +853,7 @@ gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
 
 gls_status gls_plot_save_analysis(const gls_plot_analysis_data *d,
                                   const char *dir, unsigned formats,
+                                  gls_output_batch *batch,
                                   gls_diag *diag)
 {
     if (!d || !dir)
@@ -884,7 +886,7 @@ gls_status gls_plot_save_analysis(const gls_plot_analysis_data *d,
         if (st == GLS_OK && d->caption)
             st = gls_figure_caption(figs[k], d->caption);
         if (st == GLS_OK)
-            st = gls_figure_save(figs[k], dir, formats, diag);
+            st = gls_figure_save(figs[k], dir, formats, batch, diag);
         gls_figure_free(figs[k]);
         written += st == GLS_OK;
     }

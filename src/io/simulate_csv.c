@@ -140,6 +140,7 @@ gls_status gls_simulate_csv_write(const char *path,
                                   const gls_simulate_stats *stats,
                                   const gls_model_params *p,
                                   const gls_simulate_csv_info *info,
+                                  gls_output_batch *batch,
                                   gls_diag *diag)
 {
     if (!out || !side_mm || !side_mm[0] || !side_mm[1] || !stats || !p ||
@@ -186,7 +187,7 @@ gls_status gls_simulate_csv_write(const char *path,
             t.side_m[s][k] = side_mm[s][k] * 1e-3;
     }
     const gls_status rc =
-        gls_traj_write_columns(path, &t, comments, nl, cols, NEXTRA, diag);
+        gls_traj_write_columns(path, &t, comments, nl, cols, NEXTRA, batch, diag);
     free(block);
     free(lines);
     return rc;

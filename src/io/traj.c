@@ -569,6 +569,7 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
                                   const char *const *comment_lines,
                                   size_t ncomment,
                                   const gls_traj_column *extra, size_t nextra,
+                                  gls_output_batch *batch,
                                   gls_diag *diag)
 {
     if (!t || t->n < 2)
@@ -652,7 +653,7 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
                                    "not be read back)");
 
     gls_output o;
-    gls_status st = gls_output_open(&o, path, diag);
+    gls_status st = gls_output_open_in(&o, batch, path, diag);
     if (st != GLS_OK)
         return st;
     FILE *fp = o.fp;
@@ -691,8 +692,9 @@ gls_status gls_traj_write_columns(const char *path, const gls_traj *t,
 
 gls_status gls_traj_write(const char *path, const gls_traj *t,
                           const char *const *comment_lines, size_t ncomment,
+                          gls_output_batch *batch,
                           gls_diag *diag)
 {
     return gls_traj_write_columns(path, t, comment_lines, ncomment, NULL, 0,
-                                  diag);
+                                  batch, diag);
 }

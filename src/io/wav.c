@@ -15,7 +15,8 @@
 
 gls_status gls_wav_write(const char *path, double rate_hz,
                          const double *const *channels, size_t nch, size_t n,
-                         double peak, gls_diag *diag)
+                         double peak, gls_output_batch *batch,
+                         gls_diag *diag)
 {
     if (!path || !channels || nch < 1 || nch > MAX_CHANNELS || n == 0)
         return GLS_EINVAL;
@@ -59,7 +60,7 @@ gls_status gls_wav_write(const char *path, double rate_hz,
         return GLS_ENOMEM;
 
     gls_output o;
-    gls_status st = gls_output_open(&o, path, diag);
+    gls_status st = gls_output_open_in(&o, batch, path, diag);
     if (st != GLS_OK) {
         free(buf);
         return st;
@@ -125,7 +126,8 @@ gls_status gls_wav_voice_channels(const double *flow, size_t n, double fs_hz,
 }
 
 gls_status gls_wav_write_voice(const char *path, const double *flow, size_t n,
-                               double fs_hz, gls_diag *diag)
+                               double fs_hz, gls_output_batch *batch,
+                               gls_diag *diag)
 {
     if (!path || !flow)
         return GLS_EINVAL;
@@ -141,7 +143,7 @@ gls_status gls_wav_write_voice(const char *path, const double *flow, size_t n,
     gls_status st = gls_wav_voice_channels(flow, n, fs_hz, ch, ch + n);
     if (st == GLS_OK) {
         const double *chans[2] = {ch, ch + n};
-        st = gls_wav_write(path, fs_hz, chans, 2, n, GLS_WAV_PEAK, diag);
+        st = gls_wav_write(path, fs_hz, chans, 2, n, GLS_WAV_PEAK, batch, diag);
     }
     free(ch);
     return st;
@@ -149,7 +151,8 @@ gls_status gls_wav_write_voice(const char *path, const double *flow, size_t n,
 
 gls_status gls_wav_simulate_voice(const char *path, const gls_model_params *p,
                                   const gls_schedule *s,
-                                  const gls_simulate_options *o, gls_diag *diag)
+                                  const gls_simulate_options *o,
+                                  gls_output_batch *batch, gls_diag *diag)
 {
     if (!path || !p || !s || !o)
         return GLS_EINVAL;
@@ -169,7 +172,7 @@ gls_status gls_wav_simulate_voice(const char *path, const gls_model_params *p,
     st = gls_simulate(p, s, &a, out, NULL, diag);
     if (st == GLS_OK)
         st = gls_wav_write_voice(path, out->flow_m3_per_s, out->n, out->fs_hz,
-                                 diag);
+                                 batch, diag);
     gls_simulate_output_free(out);
     return st;
 }

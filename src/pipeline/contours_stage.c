@@ -119,7 +119,8 @@ gls_status gls_pipeline_import_contours(const char *input,
         "0-based image rows; left_mm is the fold at smaller image x",
         source_comment,
     };
-    st = gls_traj_write(output, t, comments, sizeof comments / sizeof comments[0], diag);
+    st = gls_traj_write(output, t, comments, sizeof comments / sizeof comments[0], o->batch,
+                        diag);
     /* What was assumed, once the trajectory holds it. */
     if (st == GLS_OK && !have_fps && warnings)
         st = gls_warning_list_add(warnings, GLS_WARNING_FPS_ASSUMED, NAN, NAN,

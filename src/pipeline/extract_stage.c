@@ -407,7 +407,7 @@ static gls_status write_csv(const extract_run *r)
     gls_glottis_traj *x = NULL;
     gls_status st = gls_glottis_to_traj(r->g, r->c, &o, &x, r->diag);
     if (st == GLS_OK)
-        st = gls_glottis_traj_write(a->trajectory, x, r->diag);
+        st = gls_glottis_traj_write(a->trajectory, x, a->batch, r->diag);
     gls_glottis_traj_free(x);
     return st;
 }
@@ -473,7 +473,7 @@ static gls_status write_pvg(const extract_run *r)
     }
     if (st == GLS_OK && o->pvg) {
         gls_output out;
-        st = gls_output_open(&out, o->pvg, diag);
+        st = gls_output_open_in(&out, o->batch, o->pvg, diag);
         if (st == GLS_OK) {
             char source[4200];
             fprintf(out.fp, "# glissando extract: phonovibrogram of %s\n"
@@ -490,7 +490,8 @@ static gls_status write_pvg(const extract_run *r)
     }
     if (st == GLS_OK && o->pvg_plot) {
         const double vmax = gls_pvg_max(p);
-        st = gls_pvg_draw_png(p, vmax > 0.0 ? vmax : 1.0, unit, o->pvg_plot, diag);
+        st = gls_pvg_draw_png(p, vmax > 0.0 ? vmax : 1.0, unit, o->pvg_plot, o->batch,
+                              diag);
     }
     gls_pvg_free(p);
     return st == GLS_OK ? GLS_OK : in_context(st, diag, "phonovibrogram");
@@ -506,7 +507,8 @@ static gls_status write_extras(const extract_run *r)
         gls_glottis_draw_options dro = gls_glottis_draw_default_options();
         dro.fps = r->fps;
         dro.mm_per_px = o->mm_per_px > 0.0 ? o->mm_per_px : 0.0;
-        const gls_status st = gls_glottis_draw_kymogram(o->kymogram, r->g, c, &dro, diag);
+        const gls_status st =
+            gls_glottis_draw_kymogram(o->kymogram, r->g, c, &dro, o->batch, diag);
         if (st != GLS_OK)
             return in_context(st, diag, "kymogram");
     }
@@ -520,7 +522,8 @@ static gls_status write_extras(const extract_run *r)
             const size_t k = want > 1 ? j * (c->n - 1) / (want - 1) : 0;
             char path[4200];
             snprintf(path, sizeof path, "%s/overlay_%06zu.png", o->overlay, k);
-            const gls_status st = gls_glottis_draw_overlay(path, r->g, c, k, diag);
+            const gls_status st =
+                gls_glottis_draw_overlay(path, r->g, c, k, o->batch, diag);
             if (st != GLS_OK)
                 return in_context(st, diag, "overlay");
         }

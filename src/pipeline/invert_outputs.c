@@ -84,7 +84,7 @@ gls_status gls_pipeline_invert_write_tables(const gls_invert_result *r,
     for (int i = 0; i < 3 && st == GLS_OK; i++) {
         if (!paths[i])
             continue;
-        if ((st = gls_output_open(&outs[i], paths[i], diag)) != GLS_OK)
+        if ((st = gls_output_open_in(&outs[i], o->batch, paths[i], diag)) != GLS_OK)
             break;
         opened[i] = 1;
     }
@@ -255,17 +255,17 @@ gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
     if (st == GLS_OK)
         st = gls_figure_caption(f, caption);
     if (st == GLS_OK)
-        st = gls_figure_save(f, o->plot_dir, formats, diag);
+        st = gls_figure_save(f, o->plot_dir, formats, o->batch, diag);
     gls_figure_free(f);
     f = NULL;
     if (st == GLS_OK)
-        st = gls_plot_save_params(&pd, o->plot_dir, formats, diag);
+        st = gls_plot_save_params(&pd, o->plot_dir, formats, o->batch, diag);
     if (st == GLS_OK)
         st = gls_plot_fit(&fd, &f, diag);
     if (st == GLS_OK)
         st = gls_figure_caption(f, caption);
     if (st == GLS_OK)
-        st = gls_figure_save(f, o->plot_dir, formats, diag);
+        st = gls_figure_save(f, o->plot_dir, formats, o->batch, diag);
     gls_figure_free(f);
     free(t);
     free(q_right);
@@ -300,7 +300,7 @@ gls_status gls_pipeline_invert_write_voice(const gls_invert_result *r,
         gls_simulate_options so = gls_simulate_default_options();
         so.duration_s = (double)r->n / r->fs_hz;
         so.warmup_s = 0.1;
-        st = gls_wav_simulate_voice(o->wav, &p, s, &so, diag);
+        st = gls_wav_simulate_voice(o->wav, &p, s, &so, o->batch, diag);
     }
     gls_schedule_free(s);
     free(buf);

@@ -226,13 +226,15 @@ static char *summary_text(const char *input, double level, const measure_input *
     return text;
 }
 
-/* Writes text (or the CSV when text is NULL) to path atomically. */
+/* Writes text (or the CSV when text is NULL) to path atomically, as an
+ * output of batch (NULL: none). */
 static gls_status write_file(const char *path, const char *text, const char *input,
                              double level, const measure_input *in,
-                             const gls_measures_result *r, gls_diag *diag)
+                             const gls_measures_result *r, gls_output_batch *batch,
+                             gls_diag *diag)
 {
     gls_output out;
-    gls_status st = gls_output_open(&out, path, diag);
+    gls_status st = gls_output_open_in(&out, batch, path, diag);
     if (st != GLS_OK)
         return st;
     if (text) {
@@ -289,7 +291,7 @@ gls_status gls_pipeline_measure(const char *input, const gls_pipeline_measure_op
         if (note[0] && warnings)
             st = gls_warning_list_add(warnings, GLS_WARNING_JITTER, NAN, NAN, input, note);
         if (st == GLS_OK)
-            st = write_file(csv, NULL, input, o->level, &in, r, diag);
+            st = write_file(csv, NULL, input, o->level, &in, r, o->batch, diag);
     }
     if (st == GLS_OK && summary) {
         char *text = summary_text(input, o->level, &in, r);
@@ -297,7 +299,7 @@ gls_status gls_pipeline_measure(const char *input, const gls_pipeline_measure_op
             gls_diag_set(diag, "out of memory for the summary");
             st = GLS_ENOMEM;
         } else {
-            st = write_file(summary, text, input, o->level, &in, r, diag);
+            st = write_file(summary, text, input, o->level, &in, r, o->batch, diag);
         }
         free(text);
     }

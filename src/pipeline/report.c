@@ -105,7 +105,7 @@ static gls_status area_figure(const char *dir, const gls_table *t, gls_diag *dia
         char figs[4200];
         if (st == GLS_OK)
             st = gls_figure_save(f, in_dir(dir, "figures", figs, sizeof figs),
-                                 GLS_PLOT_ALL_FORMATS, diag);
+                                 GLS_PLOT_ALL_FORMATS, NULL, diag);
         gls_figure_free(f);
     }
     free(time);
@@ -194,7 +194,7 @@ static gls_status tension_figure(const char *dir, double t0_s, double t1_s, int 
         out = gls_plot_tension(&d, &f, diag);
         if (out == GLS_OK)
             out = gls_figure_save(f, in_dir(dir, "figures", path, sizeof path),
-                                  GLS_PLOT_ALL_FORMATS, diag);
+                                  GLS_PLOT_ALL_FORMATS, NULL, diag);
         gls_figure_free(f);
     }
     for (size_t i = 0; i < NCOL; i++)

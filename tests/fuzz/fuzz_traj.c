@@ -31,7 +31,7 @@ static void check_round_trip(const gls_traj *a)
     }
     gls_diag d;
     gls_diag_clear(&d);
-    if (gls_traj_write(out_path, a, NULL, 0, &d) != GLS_OK) {
+    if (gls_traj_write(out_path, a, NULL, 0, NULL, &d) != GLS_OK) {
         fprintf(stderr, "round trip: write refused a read trajectory: %s\n",
                 d.message);
         abort();
