@@ -17,6 +17,7 @@
 typedef struct {
     const char *input, *output, *cycles, *plot_dir;
     double window_s, hop_s, fmin_hz, fmax_hz;
+    gls_output_batch *batch; /* the command's outputs (main.c's) */
 } analyze_args;
 
 static const char analyze_usage[] =
@@ -347,7 +348,7 @@ static int plot_analysis(const analyze_args *a, const inputs *in,
     gls_diag diag;
     gls_diag_clear(&diag);
     const gls_status st =
-        gls_plot_save_analysis(&d, a->plot_dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
+        gls_plot_save_analysis(&d, a->plot_dir, GLS_PLOT_ALL_FORMATS, a->batch, &diag);
     free(t);
     free(x);
     if (st != GLS_OK) {
@@ -357,15 +358,16 @@ static int plot_analysis(const analyze_args *a, const inputs *in,
     return CLI_OK;
 }
 
-int cmd_analyze(int argc, char **argv)
+int cmd_analyze(int argc, char **argv, gls_output_batch *batch)
 {
     analyze_args a;
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
+    a.batch = batch;
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (a.plot_dir && gls_plot_prepare_dir(a.plot_dir, NULL, &diag) != GLS_OK) {
+    if (a.plot_dir && gls_plot_prepare_dir(a.plot_dir, batch, &diag) != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, "--plot");
         return CLI_DATA;
     }
@@ -445,10 +447,10 @@ int cmd_analyze(int argc, char **argv)
     gls_output of, oc;
     int of_open = 0, oc_open = 0;
     if (rc == CLI_OK) {
-        st = gls_output_open(&of, a.output, &diag);
+        st = gls_output_open_in(&of, batch, a.output, &diag);
         of_open = st == GLS_OK;
         if (st == GLS_OK && a.cycles) {
-            st = gls_output_open(&oc, a.cycles, &diag);
+            st = gls_output_open_in(&oc, batch, a.cycles, &diag);
             oc_open = st == GLS_OK;
         }
         if (st != GLS_OK) {

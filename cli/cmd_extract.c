@@ -271,7 +271,7 @@ void extract_name_options(gls_pipeline_extract_options *o)
     o->mask_option = "--mask";
 }
 
-int cmd_extract(int argc, char **argv)
+int cmd_extract(int argc, char **argv, gls_output_batch *batch)
 {
     extract_args a;
     const int parsed = parse_args(argc, argv, &a);
@@ -300,5 +300,6 @@ int cmd_extract(int argc, char **argv)
     extract_name_options(&o);
     o.midline_option = "--midline"; /* not the pipeline's advice */
     o.overlay_option = "--overlay";
+    o.batch = batch;
     return extract_stage(&o);
 }

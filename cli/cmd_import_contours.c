@@ -40,7 +40,7 @@ int contours_stage(const char *input, const gls_pipeline_contours_options *o,
     return st == GLS_OK ? CLI_OK : CLI_DATA;
 }
 
-int cmd_import_contours(int argc, char **argv)
+int cmd_import_contours(int argc, char **argv, gls_output_batch *batch)
 {
     const char *input = NULL, *output = NULL;
     double fps = 0.0, mm_per_px = 0.1; /* the library's assumption */
@@ -99,5 +99,6 @@ int cmd_import_contours(int argc, char **argv)
     o.mm_per_px = have_mm ? mm_per_px : 0.0;
     o.fps_name = "--fps";
     o.mm_per_px_name = "--mm-per-px";
+    o.batch = batch;
     return contours_stage(input, &o, output);
 }

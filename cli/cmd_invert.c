@@ -281,7 +281,7 @@ int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) != CLI_CONTINUE)
         return CLI_USAGE;
     invert_outputs out = {f->params, f->fit, f->summary, f->plot_dir, f->wav,
-                          input, "left", o->method, NULL, NULL, 0, NULL};
+                          input, "left", o->method, NULL, NULL, 0, f->batch};
     int rc = invert_check_extras(&out);
     if (rc != CLI_OK)
         return rc;
@@ -337,7 +337,7 @@ int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     return rc;
 }
 
-int cmd_invert(int argc, char **argv)
+int cmd_invert(int argc, char **argv, gls_output_batch *batch)
 {
     invert_args a;
     const int parsed = parse_args(argc, argv, &a);
@@ -355,6 +355,6 @@ int cmd_invert(int argc, char **argv)
     o.method_option = "--method";
     /* invert's own option for more passes (report and run have none) */
     o.more_passes_option = cli_in_pipeline ? NULL : "--max-passes";
-    const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav};
+    const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav, batch};
     return invert_stage(a.input, &o, &f);
 }

@@ -107,7 +107,7 @@ int measure_stage(const char *input, const gls_pipeline_measure_options *o,
     return cli_exit_for(st);
 }
 
-int cmd_measure(int argc, char **argv)
+int cmd_measure(int argc, char **argv, gls_output_batch *batch)
 {
     measure_args a;
     const int rc = parse_args(argc, argv, &a);
@@ -118,5 +118,6 @@ int cmd_measure(int argc, char **argv)
     o.level = a.level;
     o.fmin_hz = a.fmin_hz;
     o.fmax_hz = a.fmax_hz;
+    o.batch = batch;
     return measure_stage(a.input, &o, a.output, a.summary);
 }

@@ -19,6 +19,7 @@ typedef struct {
     unsigned formats;
     int have_zoom;
     double zoom_ms[2];
+    gls_output_batch *batch; /* the command's outputs (main.c's) */
 } plot_args;
 
 static const char plot_usage[] =
@@ -154,7 +155,7 @@ static int save(gls_figure *fig, gls_status built, const plot_args *a,
 {
     gls_status st = built;
     if (st == GLS_OK)
-        st = gls_figure_save(fig, a->out, a->formats, NULL, diag);
+        st = gls_figure_save(fig, a->out, a->formats, a->batch, diag);
     if (st == GLS_OK) {
         (*count)++;
         printf("wrote %s/%s (%s)\n", a->out, gls_figure_name(fig),
@@ -404,7 +405,7 @@ static int plot_frames(const plot_args *a, const params_file *pf, int *count)
         gls_diag diag;
         gls_diag_clear(&diag);
         const gls_status st =
-            gls_plot_save_analysis(&d, a->out, a->formats, NULL, &diag);
+            gls_plot_save_analysis(&d, a->out, a->formats, a->batch, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "plot");
             rc = 1;
@@ -537,15 +538,16 @@ static int plot_fit(const plot_args *a, int *count)
     return rc;
 }
 
-int cmd_plot(int argc, char **argv)
+int cmd_plot(int argc, char **argv, gls_output_batch *batch)
 {
     plot_args a;
     const int parsed = parse_args(argc, argv, &a);
     if (parsed != CLI_CONTINUE)
         return parsed;
+    a.batch = batch;
     gls_diag diag;
     gls_diag_clear(&diag);
-    const gls_status st = gls_plot_prepare_dir(a.out, NULL, &diag);
+    const gls_status st = gls_plot_prepare_dir(a.out, batch, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "plot");
         return CLI_DATA;

@@ -138,12 +138,12 @@ static int contour_output(const char *output)
 static int write_contours(const char *output, const char *input,
                           const gls_synth_options *o, const double *left_px,
                           const double *right_px, size_t n, double fps,
-                          double mm_per_px)
+                          double mm_per_px, gls_output_batch *batch)
 {
     gls_output out;
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (gls_output_open(&out, output, &diag) != GLS_OK) {
+    if (gls_output_open_in(&out, batch, output, &diag) != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, NULL);
         return CLI_DATA;
     }
@@ -208,7 +208,7 @@ static void on_encode_progress(void *user, double f)
     cli_progress("render", 0.5 + 0.5 * f);
 }
 
-int cmd_render(int argc, char **argv)
+int cmd_render(int argc, char **argv, gls_output_batch *batch)
 {
     const char *input = NULL, *output = NULL, *codec_name = NULL;
     double mm_per_px = 0.04;
@@ -309,7 +309,7 @@ int cmd_render(int argc, char **argv)
     double *right_px = left_px + n;
     if (contour_output(output)) {
         const int rc = write_contours(output, input, &synth, left_px, right_px,
-                                      n, fps, mm_per_px);
+                                      n, fps, mm_per_px, batch);
         free(left_px);
         return rc;
     }

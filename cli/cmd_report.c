@@ -54,8 +54,8 @@ static void replay_log(const char *work, const char *dir, const char *input)
     fclose(fp);
 }
 
-/* Copies file src to dst through a temporary file. */
-static int copy_file(const char *src, const char *dst)
+/* Copies file src to dst through a temporary file, an output of batch. */
+static int copy_file(const char *src, const char *dst, gls_output_batch *batch)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -65,7 +65,7 @@ static int copy_file(const char *src, const char *dst)
         return CLI_DATA;
     }
     gls_output o;
-    if (gls_output_open(&o, dst, &diag) != GLS_OK) {
+    if (gls_output_open_in(&o, batch, dst, &diag) != GLS_OK) {
         fclose(in);
         cli_diag_error(GLS_EIO, &diag, NULL);
         return CLI_DATA;
@@ -99,7 +99,7 @@ static void remove_folder(const char *dir)
     rmdir(dir);
 }
 
-int cmd_report(int argc, char **argv)
+int cmd_report(int argc, char **argv, gls_output_batch *batch)
 {
     const char *input = NULL, *output = NULL, *dir = NULL;
     pipeline_input in;
@@ -185,13 +185,13 @@ int cmd_report(int argc, char **argv)
         cli_error("report: cannot start the work: %s", strerror(errno));
         return CLI_DATA;
     }
-    const int failed = pipeline_finish(work, stamp, wstatus);
+    const int failed = pipeline_finish(work, stamp, wstatus, batch);
     replay_log(work, dir, input);
     int out = CLI_DATA;
     if (!failed) {
         char pdf[PATH_MAX];
         snprintf(pdf, sizeof pdf, "%s/%s", work, PIPELINE_REPORT);
-        out = copy_file(pdf, output);
+        out = copy_file(pdf, output, batch);
         if (out == CLI_OK)
             printf("report: %s -> %s%s%s\n", input, output,
                    dir ? "; every output in " : "", dir ? dir : "");

@@ -610,7 +610,7 @@ static int finish(const run_item *it, run_state *s, int wstatus)
         s->interrupted = 1;
         return 1;
     }
-    const int failed = pipeline_finish(s->part, it->stamp, wstatus);
+    const int failed = pipeline_finish(s->part, it->stamp, wstatus, NULL);
     if (pipeline_part_commit(s->part, s->dir) != 0) {
         cli_error("%s: cannot put the recording's folder in place: %s", s->dir,
                   strerror(errno));
@@ -749,8 +749,12 @@ static int merge(const char *dir, const run_item *items, size_t n,
     return failed || unfinished ? CLI_DATA : CLI_OK;
 }
 
-int cmd_run(int argc, char **argv)
+int cmd_run(int argc, char **argv, gls_output_batch *batch)
 {
+    /* run puts each recording's folder, the summary and the index in
+     * place as it goes, so that an interrupted batch resumes: none of its
+     * outputs joins the command's batch. */
+    (void)batch;
     const char *out = NULL, *manifest = NULL, *shard_text = NULL, *merge_dir = NULL,
                *only = NULL;
     unsigned long jobs = 1;
@@ -875,8 +879,7 @@ int cmd_run(int argc, char **argv)
                       "batch's INPUT... or --manifest to merge it without", merge_dir);
         if (got != 0)
             return CLI_USAGE;
-        /* Its output is the merge's; the hold of main.c ends here. */
-        gls_output_release(1, NULL);
+        /* Its outputs are the merge's, each in place when written. */
         rc = merge(merge_dir, items, n, nshards, log);
         run_items_free(items, n);
         free(log);
@@ -930,7 +933,6 @@ int cmd_run(int argc, char **argv)
                          l.items[i].input);
             l.items[i].stamp = strdup(stamp);
         }
-        gls_output_release(1, NULL);
         rc = merge(merge_dir, l.items, l.n, 0, NULL);
         list_free(&l);
         return rc;
@@ -953,10 +955,9 @@ int cmd_run(int argc, char **argv)
         list_free(&l);
         return CLI_USAGE;
     }
-    /* Each recording's folder is committed as it goes, so the command's
-     * hold on its outputs (main.c) ends here: a batch with failures still
+    /* Each recording's folder is committed as it goes, outside the
+     * command's batch (main.c's, unused): a batch with failures still
      * keeps its summary. */
-    gls_output_release(1, NULL);
     if (mkdir(out, 0777) != 0 && errno != EEXIST) {
         cli_error("%s: cannot make the folder: %s", out, strerror(errno));
         list_free(&l);

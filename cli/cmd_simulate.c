@@ -31,6 +31,7 @@ typedef struct {
     const char *q_text, *ps_text;
     gls_ramp ramp_shape;
     gls_simulate_options options; /* theta and steps_per_sample from the above */
+    gls_output_batch *batch; /* the command's outputs (main.c's) */
 } simulate_args;
 
 static const char *const theta_names[] = {"hard", "smooth", NULL};
@@ -255,12 +256,12 @@ static gls_status write_csv(const char *path, const simulate_args *a,
     info.seed = a->seed;
     info.observable = a->observable;
     const double *const sides[2] = {edge_mm[0], edge_mm[1]};
-    return gls_simulate_csv_write(path, out, sides, st, &p, &info, NULL, diag);
+    return gls_simulate_csv_write(path, out, sides, st, &p, &info, a->batch, diag);
 }
 
 /* Draws DIR/simulation.{png,svg,pdf}; edges in mm as written. */
 static int plot_simulation(const char *dir, const gls_simulate_output *out,
-                           const double *edge_mm[2])
+                           const double *edge_mm[2], gls_output_batch *batch)
 {
     double *edge_m = malloc(2 * out->n * sizeof *edge_m);
     if (!edge_m) {
@@ -284,7 +285,7 @@ static int plot_simulation(const char *dir, const gls_simulate_output *out,
     gls_figure *fig = NULL;
     gls_status st = gls_plot_simulation(&d, &fig, &diag);
     if (st == GLS_OK)
-        st = gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, NULL, &diag);
+        st = gls_figure_save(fig, dir, GLS_PLOT_ALL_FORMATS, batch, &diag);
     gls_figure_free(fig);
     free(edge_m);
     if (st != GLS_OK) {
@@ -378,11 +379,11 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
     }
     /* What the CSV holds: the camera's edges, the clean flow. */
     if (rc == CLI_OK && a->plot_dir)
-        rc = plot_simulation(a->plot_dir, out, cols);
+        rc = plot_simulation(a->plot_dir, out, cols, a->batch);
     if (rc == CLI_OK && a->wav) {
         const gls_model_params p = model_params(a);
         const gls_status st =
-            gls_wav_simulate_voice(a->wav, &p, s, &a->options, NULL, &diag);
+            gls_wav_simulate_voice(a->wav, &p, s, &a->options, a->batch, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "--wav");
             rc = CLI_DATA;
@@ -393,17 +394,18 @@ static int write_outputs(const simulate_args *a, const gls_schedule *s,
     return rc;
 }
 
-int cmd_simulate(int argc, char **argv)
+int cmd_simulate(int argc, char **argv, gls_output_batch *batch)
 {
     simulate_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc != CLI_CONTINUE)
         return rc;
+    a.batch = batch;
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_status st;
     if (a.plot_dir) {
-        st = gls_plot_prepare_dir(a.plot_dir, NULL, &diag);
+        st = gls_plot_prepare_dir(a.plot_dir, batch, &diag);
         if (st != GLS_OK) {
             cli_diag_error(st, &diag, "--plot");
             return CLI_DATA;

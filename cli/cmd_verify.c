@@ -58,9 +58,10 @@ static int make_dir(const char *path)
     return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode) ? 0 : -1;
 }
 
-/* Seed Fig. 3: truth against estimate for f0, Q and Ps, into dir. */
+/* Seed Fig. 3: truth against estimate for f0, Q and Ps, into dir (its
+ * files in batch). */
 static int verify_figure(const char *dir, const gls_schedule *truth,
-                         const gls_invert_result *r)
+                         const gls_invert_result *r, gls_output_batch *batch)
 {
     const size_t n = r->nframes;
     double *truth_q = malloc(2 * n * sizeof *truth_q);
@@ -89,7 +90,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
     gls_status st = gls_plot_verify(&figure_data, &f, &diag);
     if (st == GLS_OK)
         st = gls_figure_save(f, dir, GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF,
-                             NULL, &diag);
+                             batch, &diag);
     gls_figure_free(f);
     free(truth_q);
     if (st != GLS_OK) {
@@ -101,7 +102,7 @@ static int verify_figure(const char *dir, const gls_schedule *truth,
 
 static int run_case(const verify_case *c, const gls_invert_method_type *method,
                     int observable, unsigned long seed, const char *out_dir, int plot,
-                    verify_result *scores)
+                    gls_output_batch *batch, verify_result *scores)
 {
     gls_diag diag;
     gls_diag_clear(&diag);
@@ -225,14 +226,14 @@ static int run_case(const verify_case *c, const gls_invert_method_type *method,
         const invert_extra extra = {4, keys, vals};
         invert_outputs o = {params, fit, sum, plot ? dir : NULL, NULL, rec,
                             "left", gls_invert_method_name(method), NULL, NULL, 0,
-                            NULL};
+                            batch};
         rc = invert_write_outputs(&o, res, &extra);
         if (rc == CLI_OK && plot)
             rc = invert_check_extras(&o);
         if (rc == CLI_OK && plot)
             rc = invert_write_extras(&o, res);
         if (rc == CLI_OK && plot)
-            rc = verify_figure(dir, truth, res);
+            rc = verify_figure(dir, truth, res, batch);
     }
 out:
     free(work);
@@ -252,7 +253,7 @@ static const char verify_description[] =
     "central 90 % of each recording. Prints a table; exits 1 if a case\n"
     "misses its bars (median |dQ|/Q, median |dPs|/Ps, correlation).\n";
 
-int cmd_verify(int argc, char **argv)
+int cmd_verify(int argc, char **argv, gls_output_batch *batch)
 {
     const char *only = NULL, *out_dir = NULL, *method_name = "fast", *obs_name = NULL;
     unsigned long seed = 1;
@@ -306,7 +307,8 @@ int cmd_verify(int argc, char **argv)
             continue;
         verify_result scores;
         memset(&scores, 0, sizeof scores);
-        if (run_case(&cases[i], method, observable, seed, out_dir, plot, &scores) != CLI_OK)
+        if (run_case(&cases[i], method, observable, seed, out_dir, plot, batch,
+                     &scores) != CLI_OK)
             return CLI_DATA;
         printf("%-11s %8.3f%% %8.3f%% %8.3f%% %8.3f%% %8.4f %6.2f %7.2f %6lu %9.1f  %s%s\n",
                cases[i].name, 100 * scores.med_q, 100 * scores.p95_q, 100 * scores.med_ps,

@@ -50,7 +50,7 @@ int invert_check_extras(const invert_outputs *o)
                   "scripts/install-deps.sh) and rebuild");
         return CLI_USAGE;
     }
-    const gls_status st = gls_plot_prepare_dir(o->plot_dir, NULL, &diag);
+    const gls_status st = gls_plot_prepare_dir(o->plot_dir, o->batch, &diag);
     if (st != GLS_OK) {
         cli_diag_error(st, &diag, "--plot");
         return CLI_DATA;

@@ -29,8 +29,9 @@ typedef gls_params_extra invert_extra;
 int invert_write_outputs(const invert_outputs *o, const gls_invert_result *r,
                          const invert_extra *extra);
 
-/* Checks, before any work, that the figures o asks for can be made (and
- * makes the folder). Returns a CLI exit code, with the error printed. */
+/* Checks, before any work, that the figures o asks for can be made (and makes
+ * the folder, recorded for o->batch). Returns a CLI exit code, with the error
+ * printed. */
 int invert_check_extras(const invert_outputs *o);
 
 /* Writes the figures and the voice o asks for. Returns a CLI exit code. */

@@ -73,8 +73,9 @@ static void on_signal(int sig)
     raise(sig);
 }
 
-/* Runs c: its outputs are renamed into place together when it succeeds
- * and removed when it fails (a run writes all of its outputs or none). */
+/* Runs c with a batch for its outputs: renamed into place together when
+ * it succeeds and removed when it fails (a command writes all of its
+ * outputs or none). */
 static int run_command(const cli_command *c, int argc, char **argv)
 {
     main_pid = getpid();
@@ -93,11 +94,15 @@ static int run_command(const cli_command *c, int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    gls_output_hold();
-    int rc = c->run(argc, argv);
+    gls_output_batch *batch = gls_output_batch_new();
+    if (!batch) {
+        cli_error("%s: out of memory", c->name);
+        return CLI_DATA;
+    }
+    int rc = c->run(argc, argv, batch);
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (gls_output_release(rc == CLI_OK, &diag) != GLS_OK) {
+    if (gls_output_batch_end(batch, rc == CLI_OK, &diag) != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, NULL);
         rc = CLI_DATA;
     }
@@ -135,7 +140,7 @@ static int run_help(int argc, char **argv)
     /* The command prints its own help, from its option table. */
     char help_flag[] = "--help";
     char *help_argv[] = {argv[0], help_flag, NULL};
-    return c->run(2, help_argv);
+    return c->run(2, help_argv, NULL);
 }
 
 int main(int argc, char **argv)

@@ -528,10 +528,20 @@ static int child_stages(const pipeline_input *in, const char *abs,
         }
         io.side_option = "--side"; /* report's and run's options too */
         io.method_option = "--method";
+        /* The stage's own batch, ended (its files renamed) before the next
+         * stage reads them: so that its figure folder goes again, where
+         * empty, if the worker is interrupted. */
+        gls_output_batch *batch = gls_output_batch_new();
         const invert_files files = {"params.csv", "fit.csv", "invert.json", "figures",
-                                    NULL};
+                                    NULL, batch};
         if (rc == CLI_OK)
             rc = invert_stage(traj, &io, &files);
+        gls_diag diag;
+        gls_diag_clear(&diag);
+        if (gls_output_batch_end(batch, 1, &diag) != GLS_OK && rc == CLI_OK) {
+            cli_diag_error(GLS_EIO, &diag, NULL);
+            rc = CLI_DATA;
+        }
         fflush(stdout);
         fflush(stderr);
         failed = "invert";
@@ -572,10 +582,10 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     const pid_t pid = fork();
     if (pid != 0)
         return pid;
-    /* The child. The program's run holds its outputs' renames until it
-     * ends (main.c); here each stage's outputs must be in place for the
-     * next, so the hold ends now (nothing is held yet). */
-    gls_output_release(1, NULL);
+    /* The child. Each stage's outputs must be in place for the next: they
+     * join none of the program's batch (the parent's, main.c), each is
+     * renamed into place when written or when its stage's own batch ends
+     * (invert's, child_stages). */
     signal(SIGPIPE, SIG_DFL);
     cli_in_pipeline = 1;
     /* The recording's warnings are its stages' only, not what the parent
@@ -629,7 +639,8 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     _exit(rc);
 }
 
-int pipeline_finish(const char *dir, const char *stamp, int wstatus)
+int pipeline_finish(const char *dir, const char *stamp, int wstatus,
+                    gls_output_batch *batch)
 {
     if (!(WIFEXITED(wstatus) && pipeline_complete(dir, stamp))) {
         /* The child ended without its status (a crash, a kill). */
@@ -643,8 +654,9 @@ int pipeline_finish(const char *dir, const char *stamp, int wstatus)
         gls_output o;
         gls_diag diag;
         gls_diag_clear(&diag);
-        if (gls_output_open(&o, join(path, sizeof path, dir, PIPELINE_STATUS),
-                            &diag) == GLS_OK) {
+        if (gls_output_open_in(&o, batch,
+                               join(path, sizeof path, dir, PIPELINE_STATUS),
+                               &diag) == GLS_OK) {
             fprintf(o.fp, "%sstatus=failed\nstage=worker\nreason=%s\n"
                           "warnings=\n", stamp, reason);
             gls_output_commit(&o, &diag);

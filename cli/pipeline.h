@@ -123,9 +123,11 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
                      const char *stamp);
 
 /* After waitpid gave wstatus for the child of dir: if the child did not
- * end normally (killed, crashed), writes its status.txt itself saying so.
- * Returns 0 when dir's status says ok, 1 when it failed. */
-int pipeline_finish(const char *dir, const char *stamp, int wstatus);
+ * end normally (killed, crashed), writes its status.txt itself saying so
+ * (an output of batch; NULL: at once). Returns 0 when dir's status says
+ * ok, 1 when it failed. */
+int pipeline_finish(const char *dir, const char *stamp, int wstatus,
+                    gls_output_batch *batch);
 
 /* The run's warnings and notes from all (every stage's, in the order
  * said): each message with the stages' files named as input's

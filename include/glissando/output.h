@@ -67,14 +67,6 @@ gls_status gls_output_commit(gls_output *o, gls_diag *diag);
 /* Closes and removes the temporary file; safe after a failed open. */
 void gls_output_abort(gls_output *o);
 
-/* Holds the renames of every output committed from now on outside a
- * batch of its own, in the process's batch (a run whose outputs are all
- * written or none), and records gls_output_folder_made's folders of no
- * batch for it; gls_output_release ends it as gls_output_batch_end does.
- * Process-wide, for a program's run; not for use from several threads. */
-void gls_output_hold(void);
-gls_status gls_output_release(int commit, gls_diag *diag);
-
 /* The cleanup on a signal. The one process-wide state of the library: a
  * SIGINT or SIGTERM handler has no other way to reach what is to be
  * removed, so the temporaries (and the temporary folders, and the folders

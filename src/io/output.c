@@ -304,20 +304,8 @@ gls_output_batch *gls_output_batch_new(void)
     return calloc(1, sizeof(gls_output_batch));
 }
 
-/* The process's batch under gls_output_hold, until the program passes
- * batches of its own. */
-static gls_output_batch held;
-static int holding;
-
-void gls_output_hold(void)
-{
-    holding = 1;
-}
-
 void gls_output_folder_made(gls_output_batch *b, const char *dir)
 {
-    if (!b && holding)
-        b = &held;
     if (!b || !dir)
         return;
     char **d = gls_grow(b->dirs, &b->dirs_cap, b->ndirs + 1, sizeof *b->dirs);
@@ -374,17 +362,8 @@ gls_status gls_output_batch_end(gls_output_batch *b, int commit, gls_diag *diag)
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     free(b->outs);
     free(b->dirs);
-    if (b == &held)
-        memset(b, 0, sizeof *b);
-    else
-        free(b);
+    free(b);
     return st;
-}
-
-gls_status gls_output_release(int commit, gls_diag *diag)
-{
-    holding = 0;
-    return gls_output_batch_end(&held, commit, diag);
 }
 
 /* The temporary's name for path (gls_output_temporary_name). NULL when
@@ -461,8 +440,6 @@ gls_status gls_output_commit(gls_output *o, gls_diag *diag)
     bad |= fclose(o->fp) != 0;
     o->fp = NULL;
     gls_output_batch *b = o->batch;
-    if (!b && holding)
-        b = &held;
     if (!bad && b) {
         batch_output *h = gls_grow(b->outs, &b->outs_cap, b->nouts + 1,
                                    sizeof *b->outs);
