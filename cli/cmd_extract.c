@@ -271,7 +271,7 @@ void extract_print(const gls_pipeline_extract_options *o,
            o->mm_per_px > 0.0 ? "mm" : "PIXELS (no --mm-per-px)", o->trajectory);
 }
 
-int cmd_extract(int argc, char **argv)
+int cmd_extract(int argc, char **argv, gls_output_batch *batch)
 {
     extract_args a;
     const int parsed = parse_args(argc, argv, &a);
@@ -303,5 +303,6 @@ int cmd_extract(int argc, char **argv)
     o.mask_option = "--mask";
     o.midline_option = "--midline"; /* not the pipeline's advice */
     o.overlay_option = "--overlay";
+    o.batch = batch;
     return extract_stage(&o);
 }

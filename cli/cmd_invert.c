@@ -268,9 +268,11 @@ static void on_progress(void *user, double f)
     cli_progress("invert", f);
 }
 
-/* The files of the invert stage (NULL: not written). */
+/* The files of the invert stage (NULL: not written), and the batch they
+ * join (NULL: each renamed into place when written). */
 typedef struct {
     const char *params, *fit, *summary, *plot_dir, *wav;
+    gls_output_batch *batch;
 } invert_files;
 
 void invert_print_failure(const char *input, gls_status st,
@@ -309,7 +311,7 @@ static int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     if (cli_check_paths("invert", paths, sizeof paths / sizeof paths[0]) != CLI_CONTINUE)
         return CLI_USAGE;
     invert_outputs out = {f->params, f->fit, f->summary, f->plot_dir, f->wav,
-                          input, "left", o->method, NULL, NULL, 0, 0};
+                          input, "left", o->method, NULL, NULL, 0, f->batch, 0};
     int rc = invert_check_extras(&out);
     if (rc != CLI_OK)
         return rc;
@@ -348,7 +350,7 @@ static int invert_stage(const char *input, const gls_pipeline_invert_options *o,
     return rc;
 }
 
-int cmd_invert(int argc, char **argv)
+int cmd_invert(int argc, char **argv, gls_output_batch *batch)
 {
     invert_args a;
     const int parsed = parse_args(argc, argv, &a);
@@ -366,6 +368,6 @@ int cmd_invert(int argc, char **argv)
     o.method_option = "--method";
     /* invert's own option for more passes (report and run have none) */
     o.more_passes_option = "--max-passes";
-    const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav};
+    const invert_files f = {a.output, a.fit, a.summary, a.plot_dir, a.wav, batch};
     return invert_stage(a.input, &o, &f);
 }

@@ -49,49 +49,9 @@ double pipeline_nominal_fps(const pipeline_input *in)
     return fps;
 }
 
-static const char *side_of(const pipeline_input *in)
-{
-    return in->side && *in->side && strcmp(in->side, "both") != 0 ? in->side
-                                                                   : "both";
-}
-
-/* stat of what abs names: the file, or an image sequence's folder (its
- * time of change moves as frames come and go). */
-static int stat_input(const char *abs, struct stat *sb)
-{
-    if (stat(abs, sb) == 0)
-        return 0;
-    const char *base = strrchr(abs, '/');
-    if (!base || !strpbrk(base, "%*?"))
-        return -1;
-    char dir[PATH_MAX];
-    snprintf(dir, sizeof dir, "%.*s", (int)(base - abs), abs);
-    return stat(dir, sb);
-}
-
 int pipeline_stamp(const pipeline_input *in, char *buf, size_t cap)
 {
-    char abs[PATH_MAX];
-    struct stat sb;
-    if (gls_pipeline_resolve_input(in->input, abs, sizeof abs) != 0 || stat_input(abs, &sb) != 0) {
-        snprintf(buf, cap, "%s: %s", in->input, strerror(errno));
-        return -1;
-    }
-    char text[PATH_MAX + 8];
-    snprintf(buf, cap,
-             "input=%s\nsize=%lld\nmtime=%lld.%09ld\nkind=%s\nfps=%.17g\n"
-             "mm_per_px=%.17g\nside=%s\nswap_sides=%d\nversion=%s\n",
-             cli_meta_text(abs, text, sizeof text), (long long)sb.st_size,
-             (long long)sb.st_mtim.tv_sec, (long)sb.st_mtim.tv_nsec,
-             pipeline_kind_name(in->kind), in->fps > 0.0 ? in->fps : 0.0,
-             in->mm_per_px > 0.0 ? in->mm_per_px : 0.0, side_of(in), in->swap,
-             GLISSANDO_VERSION);
-    if (in->masks && *in->masks) { /* a stamp without masks as before */
-        const size_t len = strlen(buf);
-        snprintf(buf + len, cap > len ? cap - len : 0, "masks=%s\n",
-                 cli_meta_text(in->masks, text, sizeof text));
-    }
-    return 0;
+    return gls_pipeline_stamp(in, buf, cap);
 }
 
 /* dir/name into buf. */
@@ -105,16 +65,7 @@ static const char *join(char *buf, size_t cap, const char *dir,
 int pipeline_complete(const char *dir, const char *stamp)
 {
     char path[PATH_MAX];
-    FILE *fp = fopen(join(path, sizeof path, dir, PIPELINE_STATUS), "r");
-    if (!fp)
-        return 0;
-    const size_t n = strlen(stamp);
-    char *head = malloc(n + 1);
-    const int same = head && fread(head, 1, n, fp) == n &&
-                     memcmp(head, stamp, n) == 0;
-    free(head);
-    fclose(fp);
-    return same;
+    return gls_pipeline_complete(join(path, sizeof path, dir, PIPELINE_STATUS), stamp);
 }
 
 /* Removes the regular files of dir (not its folders). */
@@ -314,22 +265,15 @@ void pipeline_name_files(char *out, size_t cap, const char *line, const char *di
     gls_pipeline_name_files(out, cap, line, NULL, dir, input);
 }
 
+/* The folder's status.txt (the current folder's: the worker's). */
 static void write_status(const char *stamp, const char *status,
                          const char *stage_name, const char *reason,
                          const gls_warning_list *warnings)
 {
-    gls_output o;
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (gls_output_open(&o, PIPELINE_STATUS, &diag) != GLS_OK)
-        return;
-    char r[2100];
-    /* One line: the warnings joined by " | ". */
-    char w[GLS_PIPELINE_WARNINGS_TEXT + 1024];
-    cli_warnings_text(warnings, " | ", w, sizeof w);
-    fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=%s\n", stamp,
-            status, stage_name, cli_meta_text(reason, r, sizeof r), w);
-    gls_output_commit(&o, &diag);
+    (void)gls_pipeline_status_write(PIPELINE_STATUS, stamp, status, stage_name, reason,
+                                    warnings, NULL, &diag);
 }
 
 /* The worker's log of the run: each stage's messages as its subcommand
@@ -437,10 +381,10 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     const pid_t pid = fork();
     if (pid != 0)
         return pid;
-    /* The child. The program's run holds its outputs' renames until it
-     * ends (main.c); here each stage's outputs must be in place for the
-     * next, so the hold ends now (nothing is held yet). */
-    gls_output_release(1, NULL);
+    /* The child. Each stage's outputs must be in place for the next: they
+     * join none of the program's batch (the parent's, main.c), each is
+     * renamed into place when written or when its stage's own batch ends
+     * (invert's, gls_pipeline_run). */
     signal(SIGPIPE, SIG_DFL);
     /* The recording's warnings are its stages' only, not what the parent
      * said before the fork (a shard's note). */
@@ -469,10 +413,10 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     /* Every PDF of the folder (figures, report) dated by the recording's
      * time of change, not the time of writing (SOURCE_DATE_EPOCH, the
      * reproducible-builds convention), unless the caller set one. */
-    struct stat sb;
-    if (found && !getenv("SOURCE_DATE_EPOCH") && stat_input(abs, &sb) == 0) {
+    long long mtime;
+    if (found && !getenv("SOURCE_DATE_EPOCH") && gls_pipeline_input_time(abs, &mtime) == 0) {
         char epoch[32];
-        snprintf(epoch, sizeof epoch, "%lld", (long long)sb.st_mtime);
+        snprintf(epoch, sizeof epoch, "%lld", mtime);
         setenv("SOURCE_DATE_EPOCH", epoch, 1);
     }
     int rc;
@@ -494,7 +438,8 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
     _exit(rc);
 }
 
-int pipeline_finish(const char *dir, const char *stamp, int wstatus)
+int pipeline_finish(const char *dir, const char *stamp, int wstatus,
+                    gls_output_batch *batch)
 {
     if (!(WIFEXITED(wstatus) && pipeline_complete(dir, stamp))) {
         /* The child ended without its status (a crash, a kill). */
@@ -505,15 +450,10 @@ int pipeline_finish(const char *dir, const char *stamp, int wstatus)
         else
             snprintf(reason, sizeof reason, "the worker ended (exit %d) "
                      "without a status", WEXITSTATUS(wstatus));
-        gls_output o;
         gls_diag diag;
         gls_diag_clear(&diag);
-        if (gls_output_open(&o, join(path, sizeof path, dir, PIPELINE_STATUS),
-                            &diag) == GLS_OK) {
-            fprintf(o.fp, "%sstatus=failed\nstage=worker\nreason=%s\n"
-                          "warnings=\n", stamp, reason);
-            gls_output_commit(&o, &diag);
-        }
+        (void)gls_pipeline_status_write(join(path, sizeof path, dir, PIPELINE_STATUS), stamp,
+                                        "failed", "worker", reason, NULL, batch, &diag);
     }
     pipeline_status s;
     return pipeline_status_read(dir, &s) == 0 && strcmp(s.status, "ok") == 0
@@ -522,28 +462,7 @@ int pipeline_finish(const char *dir, const char *stamp, int wstatus)
 
 int pipeline_status_read(const char *dir, pipeline_status *s)
 {
-    memset(s, 0, sizeof *s);
     char path[PATH_MAX];
-    FILE *fp = fopen(join(path, sizeof path, dir, PIPELINE_STATUS), "r");
-    if (!fp)
-        return -1;
-    char line[8192];
-    while (fgets(line, sizeof line, fp)) {
-        line[strcspn(line, "\n")] = '\0';
-        char *eq = strchr(line, '=');
-        if (!eq)
-            continue;
-        *eq = '\0';
-        const char *v = eq + 1;
-        if (strcmp(line, "status") == 0)
-            snprintf(s->status, sizeof s->status, "%s", v);
-        else if (strcmp(line, "stage") == 0)
-            snprintf(s->stage, sizeof s->stage, "%s", v);
-        else if (strcmp(line, "reason") == 0)
-            snprintf(s->reason, sizeof s->reason, "%s", v);
-        else if (strcmp(line, "warnings") == 0)
-            snprintf(s->warnings, sizeof s->warnings, "%s", v);
-    }
-    fclose(fp);
-    return s->status[0] ? 0 : -1;
+    return gls_pipeline_status_read(join(path, sizeof path, dir, PIPELINE_STATUS), s) == GLS_OK
+               ? 0 : -1;
 }

@@ -124,17 +124,14 @@ pid_t pipeline_start(const pipeline_input *in, const char *dir,
                      const char *stamp);
 
 /* After waitpid gave wstatus for the child of dir: if the child did not
- * end normally (killed, crashed), writes its status.txt itself saying so.
- * Returns 0 when dir's status says ok, 1 when it failed. */
-int pipeline_finish(const char *dir, const char *stamp, int wstatus);
+ * end normally (killed, crashed), writes its status.txt itself saying so
+ * (an output of batch; NULL: at once). Returns 0 when dir's status says
+ * ok, 1 when it failed. */
+int pipeline_finish(const char *dir, const char *stamp, int wstatus,
+                    gls_output_batch *batch);
 
 /* A recording's status.txt as read back. */
-typedef struct {
-    char status[16];     /* "ok" or "failed" */
-    char stage[32];      /* the stage that failed, or "" */
-    char reason[1024];   /* why, or "" */
-    char warnings[4096]; /* every warning and note, joined by " | " */
-} pipeline_status;
+typedef gls_pipeline_status pipeline_status; /* the library's */
 
 /* Reads dir/status.txt into *s. Returns 0, or -1 if there is none. */
 int pipeline_status_read(const char *dir, pipeline_status *s);

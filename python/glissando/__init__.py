@@ -923,7 +923,7 @@ def extract(path, fps=None, mm_per_px=None, roi=None, midline=None,
             file_meta = {_s(tr.meta_key[j]): _s(tr.meta_value[j])
                          for j in range(tr.nmeta)}
             if output is not None:
-                _lib.check(lib.gls_glottis_traj_write(_b(output), x,
+                _lib.check(lib.gls_glottis_traj_write(_b(output), x, None,
                                                       byref(d)), d)
         finally:
             lib.gls_glottis_traj_free(x)
@@ -1114,7 +1114,7 @@ def write_trajectory(path, x, comments=()):
         d = _lib.diag()
         _lib.check(lib.gls_traj_write_columns(_b(path), tr.ptr, lines,
                                               len(comments), cols, len(extra),
-                                              byref(d)), d)
+                                              None, byref(d)), d)
 
 
 def read_params(path):
@@ -1213,10 +1213,10 @@ def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks, status=
             reason = str(error)[len(stage) + 2:] if error is not None and str(
                 error).startswith(stage + ": ") else (str(error) if error else "")
             d = _lib.diag()
-            check(lib.gls_pipeline_status_write(
+            _lib.check(lib.gls_pipeline_status_write(
                 _b(os.path.join(folder, "status.txt")), stamp.value,
                 b"failed" if error is not None else b"ok", _b(stage), _b(reason),
-                r.warnings, byref(d)), d)
+                r.warnings, None, byref(d)), d)
     finally:
         lib.gls_pipeline_clear(byref(r))
     return path, stage, error, found

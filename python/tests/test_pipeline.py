@@ -100,8 +100,10 @@ def test_run_folders_are_the_programs(tmp_path, cli, monkeypatch):
     assert got[1].stage == "invert" and "not a number" in got[1].reason
     assert got[1].report is None
     for name in ("params.csv", "fit.csv", "invert.json", "measures.csv",
-                 "measures.json", "report.pdf"):
+                 "measures.json", "report.pdf", "status.txt"):
         assert _same(os.path.join("py", "pitch_raise", name),
                      os.path.join("cli", "pitch_raise", name)), name
-    with open("cli/bad/status.txt") as f:
-        assert "stage=invert\n" in f.read()
+    for side in ("cli", "py"):
+        with open(os.path.join(side, "bad", "status.txt")) as f:
+            text = f.read()
+        assert "status=failed\nstage=invert\n" in text and "not a number" in text, side

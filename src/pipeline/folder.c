@@ -91,7 +91,7 @@ int gls_pipeline_complete(const char *path, const char *stamp)
 gls_status gls_pipeline_status_write(const char *path, const char *stamp,
                                      const char *status, const char *stage,
                                      const char *reason, const gls_warning_list *warnings,
-                                     gls_diag *diag)
+                                     gls_output_batch *batch, gls_diag *diag)
 {
     if (!path || !stamp || !status)
         return GLS_EINVAL;
@@ -106,7 +106,7 @@ gls_status gls_pipeline_status_write(const char *path, const char *stamp,
     }
     char r[2100];
     gls_output o;
-    gls_status st = gls_output_open(&o, path, diag);
+    gls_status st = gls_output_open_in(&o, batch, path, diag);
     if (st != GLS_OK)
         return st;
     fprintf(o.fp, "%sstatus=%s\nstage=%s\nreason=%s\nwarnings=%s\n", stamp, status,

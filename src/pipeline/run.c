@@ -288,13 +288,13 @@ static const char *traj_source(const run_state *s)
 /* Writes the fit's outputs: the tables (with the warnings from mark on)
  * and the figures. */
 static gls_status invert_write(run_state *s, const gls_pipeline_invert_run_result *ir,
-                               size_t mark, gls_diag *diag)
+                               size_t mark, gls_output_batch *batch, gls_diag *diag)
 {
     const gls_pipeline_invert_options *io = &s->o->invert;
     gls_pipeline_invert_outputs out = {s->params, s->fit, s->summary, s->figures, NULL,
                                        traj_source(s), gls_invert_side_name(ir->fitted),
                                        io->method ? io->method : "fast", ir->recording,
-                                       s->r->all, mark, 1 /* timeless */};
+                                       s->r->all, mark, batch, 1 /* timeless */};
     gls_status st = gls_pipeline_invert_write_tables(ir->result, &out, NULL, diag);
     if (st == GLS_OK)
         st = gls_pipeline_invert_write_figures(ir->result, &out, diag);
@@ -323,15 +323,29 @@ static gls_status invert_stage(run_state *s)
         gls_diag_set(&diag, "figures need cairo, and this glissando was built without it");
         st = GLS_EUNSUPPORTED;
     }
+    /* The stage's own batch, ended (its files renamed) before the next
+     * stage reads them: its figures' folder goes again, where empty, if
+     * the process is interrupted meanwhile. */
+    gls_output_batch *batch = st == GLS_OK ? gls_output_batch_new() : NULL;
+    if (st == GLS_OK && !batch) {
+        gls_diag_set(&diag, "out of memory");
+        st = GLS_ENOMEM;
+    }
     if (st == GLS_OK)
-        st = gls_plot_prepare_dir(s->figures, &diag);
+        st = gls_plot_prepare_dir(s->figures, batch, &diag);
     if (st == GLS_OK)
         st = gls_pipeline_invert_run(s->traj, &io, &ir, s->r->all, &diag);
     if (st == GLS_OK && s->o->on_fit)
         s->o->on_fit(s->o->ctx, ir.result, s->r->all);
-    if (st == GLS_OK && (st = invert_write(s, &ir, from, &diag)) != GLS_OK)
+    if (st == GLS_OK && (st = invert_write(s, &ir, from, batch, &diag)) != GLS_OK)
         /* said only of outputs written */
         gls_warning_list_truncate(s->r->all, ir.post_fit);
+    gls_diag end;
+    gls_diag_clear(&end);
+    if (gls_output_batch_end(batch, 1, &end) != GLS_OK && st == GLS_OK) {
+        diag = end;
+        st = GLS_EIO;
+    }
     told(s, &e, GLS_PIPELINE_STAGE_INVERT, st, &diag, s->traj, from);
     gls_pipeline_invert_clear(&ir);
     return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_INVERT, st, &diag);
