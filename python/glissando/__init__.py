@@ -1222,11 +1222,11 @@ def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks, status=
     return path, stage, error, found
 
 
-def report(path, output, fps=None, mm_per_px=None, side=None, swap_sides=False,
+def report(path, out, fps=None, mm_per_px=None, side=None, swap_sides=False,
            masks=None, dir=None):
     """The report of one recording (`glissando report`): a video, a
     trajectory CSV or segmented contours (.txt) through every stage
-    (extract or import, invert, measure) to a multi-page PDF at output,
+    (extract or import, invert, measure) to a multi-page PDF at out,
     the same PDF as the program's. fps: the camera's frame rate (Hz;
     None: the container's, or the contour file name's convention).
     mm_per_px: the calibration (required for a video). side: 'left',
@@ -1236,10 +1236,10 @@ def report(path, output, fps=None, mm_per_px=None, side=None, swap_sides=False,
     A trajectory carries its own rate and calibration (fps, mm_per_px
     left out, with a note). Every warning and note of the run is also
     issued as glissando.Warning. Returns an Outcome; raises glissando.Error
-    naming the stage that failed (nothing is written at output then)."""
+    naming the stage that failed (nothing is written at out then)."""
     import shutil
     import tempfile
-    output = os.fspath(output)
+    output = os.fspath(out)
     folder = dir
     if folder is None:
         folder = tempfile.mkdtemp(prefix="glissando-report-")

@@ -51,7 +51,7 @@ def test_report_of_contours_is_the_programs_pdf(tmp_path, cli, monkeypatch):
     monkeypatch.chdir(tmp_path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        got = glissando.report(contours, "py.pdf", dir="kept")
+        got = glissando.report(contours, out="py.pdf", dir="kept")
     cli("report", contours, "-o", "cli.pdf", "--dir", "cli")
     assert got.ok and got.folder == "kept"
     assert _same("py.pdf", "cli.pdf")
