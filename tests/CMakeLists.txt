@@ -214,7 +214,8 @@ set(gls_slow_tests test_cli_ux test_bcm_scale test_cli_run test_glottis
     test_cli_real_clips test_cli_invert_a02 test_cli_real_invert
     test_cli_options test_invert test_cli_extract_masks test_cli_extract
     test_verify_paper test_cli_report test_cli_bad_input test_cli_video_e2e
-    test_cli_newuser test_cli_run_shard test_cli_run_slurm test_cli_run_snakemake)
+    test_cli_newuser test_cli_run_shard test_cli_run_slurm test_cli_run_snakemake
+    test_python_installed test_man test_cli_run_html)
 foreach(t ${gls_all_tests})
   get_test_property(${t} LABELS labels)
   if(NOT labels)
