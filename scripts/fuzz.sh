@@ -23,7 +23,12 @@ case "$target" in
     seeds=("$build/seeds_contours") ;;
   *) echo "fuzz.sh: unknown target '$target' (fuzz_traj or fuzz_contours)" >&2; exit 2 ;;
 esac
-CC=clang cmake -S "$root" -B "$build" -DGLS_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# The plain build's similarity table where there is one (the generator
+# instrumented for fuzzing takes a minute; the table is the same).
+table=()
+[ -f "$root/build/similarity_table.c" ] && table=(-DGLS_SIMILARITY_TABLE="$root/build/similarity_table.c")
+CC=clang cmake -S "$root" -B "$build" -DGLS_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "${table[@]+"${table[@]}"}" >/dev/null
 cmake --build "$build" --target "$target" -j"$(nproc 2>/dev/null || echo 2)"
 # New inputs go to a corpus of our own, never into the source tree.
 mkdir -p "$build/corpus_$target" "$build/artifacts"

@@ -10,11 +10,17 @@
 #     binary renders its own; the videos are compared too) and extracted;
 #     and, if the real data are beside the checkout, the first
 #     ../shared/data/real/video/*.mp4 with --fps from its .meta file (or the
-#     data README).
+#     data README);
+#   - report of a trajectory, a rendered video and rendered contours (each
+#     with --dir, so that every file of the folder is compared), and run on
+#     the README's batch (the video and the contours, --jobs 2), with the
+#     inputs made by the old binary and dated alike (the PDFs' dates are the
+#     inputs').
 # Each job runs in the same folder for both binaries (so that paths written
 # into the outputs agree); its exit status, stdout, stderr and every file it
 # writes are compared, ignoring only timing fields: "elapsed_s" in JSON
-# summaries and the "time ms" column of verify's table.
+# summaries, the "time ms" column of verify's table, the times of a run's
+# run.log and of its closing line.
 # Prints per output "same" or the first differing line; exits 1 if any
 # output differs, 2 on bad usage.
 # Usage: tools/compare_builds.sh OLD_GLISSANDO NEW_GLISSANDO
@@ -39,7 +45,8 @@ normalise() { # FILE
       # verify's table: case, 4 errors, corr, 2 coverages, sims, time ms,
       # result.
       awk '$1 ~ /^(fig3|female|stationary|coarse)$/ && NF >= 11 { $10 = "T" } { print }' "$1" ;;
-    *) cat "$1" ;;
+    */run.log) sed -E 's/^[0-9T:-]+Z //; s/[0-9.]+ s$/T s/; s/in [0-9.]+ s$/in T s/' "$1" ;;
+    *) sed -E 's/\([0-9.]+ s, --jobs/(T s, --jobs/' "$1" ;;
   esac
 }
 
@@ -85,7 +92,7 @@ job() {
     [ "$side" = new ] && bin=$new
     rm -rf "$work/run"
     mkdir -p "$work/run"
-    [ -d "$work/in/$name" ] && cp -r "$work/in/$name/." "$work/run/"
+    [ -d "$work/in/$name" ] && cp -rp "$work/in/$name/." "$work/run/"
     if [ "$1" = sh ]; then
       (cd "$work/run" && G="$bin" "$@" >"$work/run.stdout" 2>"$work/run.stderr"
        echo "$?" >"$work/run.exit")
@@ -143,6 +150,23 @@ if [ -d "$real/video" ]; then
 else
   echo "extract_real: $real/video not found; skipped"
 fi
+
+# report and run: one recording to a folder and a PDF, and a batch.
+mkdir -p "$work/in/pipeline"
+cp "$example" "$work/in/pipeline/pitch_raise.csv"
+"$old" simulate --duration 0.3 --fs 3704 --q 1:2 --ps 8:15 --ramp cosine --noise 0.01 \
+  --quant 0.02 -o "$work/in/pipeline/raise.csv" 2>/dev/null
+"$old" render "$work/in/pipeline/raise.csv" -o "$work/in/pipeline/clip.mp4" >/dev/null 2>&1
+"$old" render "$work/in/pipeline/raise.csv" -o "$work/in/pipeline/glide_segdata.txt" \
+  >/dev/null 2>&1
+touch -d 2026-01-01T00:00:00Z "$work/in/pipeline"/*
+for j in report_trajectory report_video report_contours run_batch; do
+  cp -rp "$work/in/pipeline" "$work/in/$j"
+done
+job report_trajectory report pitch_raise.csv -o r.pdf --dir d
+job report_video report clip.mp4 --mm-per-px 0.04 -o r.pdf --dir d
+job report_contours report glide_segdata.txt --fps 3704 --mm-per-px 0.04 -o r.pdf --dir d
+job run_batch run clip.mp4 glide_segdata.txt --fps 3704 --mm-per-px 0.04 --out batch --jobs 2
 
 echo "compare_builds: $compared outputs compared, $differ differ"
 [ "$differ" -eq 0 ]
