@@ -358,4 +358,8 @@ add_subdirectory(tests)
 if(GLS_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
-add_subdirectory(bench)
+# Benchmarks print figures and are never run as tests: the sanitizer and
+# fuzzing builds, which only run tests, leave them out.
+if(NOT GLS_SANITIZE AND NOT GLS_FUZZ)
+  add_subdirectory(bench)
+endif()
