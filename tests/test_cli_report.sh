@@ -2,8 +2,10 @@
 # glissando report: a video's and a trajectory's report open (pdftoppm
 # renders every page), have the pages their contents need (the facts and
 # measures on page 1, then two figures a page: 9 figures for a video, 7
-# for a trajectory), no page is blank, and every image in the PDF is,
-# pixel for pixel, one of the PNG figures written beside it; a bad input
+# for a trajectory), no page is blank, every figure of the folder is drawn
+# into it as vectors (its title in the page text, no image of it), and
+# every image in the PDF (the kymogram and the phonovibrogram, raster by
+# nature) is, pixel for pixel, a PNG written beside it; a bad input
 # gives exit 1, one error line and no PDF; two reports of the same input
 # are the same bytes.
 bin="$1" pngtool="$2"
@@ -33,9 +35,10 @@ if ! command -v pdftoppm >/dev/null || ! command -v pdfimages >/dev/null; then
   echo "skip the PDF checks: pdftoppm and pdfimages (poppler-utils) not installed; scripts/install-deps.sh installs them"
   finish
 fi
-# pdf_checks PDF DIR PAGES FIGURES
+# pdf_checks PDF DIR PAGES FIGURES IMAGES WHAT
 pdf_checks() {
-  local pdf="$1" dir="$2" want="$3" nfig="$4" what="$5" pages p n=0 blank="" img miss=""
+  local pdf="$1" dir="$2" want="$3" nfig="$4" nimg="$5" what="$6" pages p n=0 blank="" img miss=""
+  local f title nvec=0 novec=""
   pages=$(pdfinfo "$pdf" 2>/dev/null | awk '/^Pages:/ { print $2 }')
   check "$what: $pages pages (1 + $nfig figures two a page = $want)" [ "$pages" = "$want" ]
   rm -rf "$tmp/pages" && mkdir "$tmp/pages"
@@ -52,14 +55,27 @@ pdf_checks() {
   find "$dir" -name "*.png" -exec "$pngtool" sum {} + | awk '{ print $1 }' | sort -u >"$tmp/figsums"
   n=0
   for img in "$tmp/img"/i-*.png; do
+    [ -e "$img" ] || continue  # none (a trajectory's report)
     n=$((n + 1))
     grep -qx "$("$pngtool" sum "$img" | awk '{ print $1 }')" "$tmp/figsums" || miss="$miss $(basename "$img")"
   done
-  check "$what: $n images in the PDF ($nfig figures)" [ "$n" = "$nfig" ]
-  check "$what: each image is pixel for pixel a PNG figure of the folder${miss:+; not:$miss}" [ -z "$miss" ]
+  check "$what: $n images in the PDF (the $nimg raster ones of its $nfig figures)" [ "$n" = "$nimg" ]
+  check "$what: each image is pixel for pixel a PNG of the folder${miss:+; not:$miss}" [ -z "$miss" ]
+  # The figures as vectors: each figure's title (its PDF's) in the text.
+  pdftotext "$pdf" "$tmp/text" 2>/dev/null
+  for f in "$dir"/figures/*.pdf; do
+    title=$(pdfinfo "$f" 2>/dev/null | sed -n 's/^Title: *//p')
+    if [ -n "$title" ] && grep -qF "$title" "$tmp/text"; then
+      nvec=$((nvec + 1))
+    else
+      novec="$novec $(basename "$f")"
+    fi
+  done
+  check "$what: $nvec figures drawn as vectors, each titled in the text ($((nfig - nimg)) wanted)${novec:+; missing:$novec}" \
+    [ "$nvec" = "$((nfig - nimg))" ] && [ -z "$novec" ]
 }
-pdf_checks "$tmp/v.pdf" "$tmp/V" 6 9 "video report"
-pdf_checks "$tmp/t.pdf" "$tmp/T" 5 7 "trajectory report"
+pdf_checks "$tmp/v.pdf" "$tmp/V" 6 9 2 "video report"
+pdf_checks "$tmp/t.pdf" "$tmp/T" 5 7 0 "trajectory report"
 check "the page text names the frame rate and its source" \
   sh -c "pdftotext '$tmp/v.pdf' - | grep -q 'source: container'"
 # Page 1 says the scale Ps is on and what it rests on (SPEC section 1,

@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "glissando/output.h"
+#include "glissando/plot.h"
 #include "glissando/status.h"
 
 #ifdef __cplusplus
@@ -72,6 +73,13 @@ gls_status gls_doc_table(gls_doc *d, size_t rows, size_t cols,
  * GLS_EINVAL, GLS_EIO with diag when the PNG cannot be read. */
 gls_status gls_doc_image(gls_doc *d, const char *png_path,
                          const char *caption, gls_diag *diag);
+
+/* Adds the figure f (glissando/plot.h) as gls_doc_image places a PNG of
+ * it, drawn as vectors: sharp at any zoom, and no image to compress.
+ * Returns GLS_OK, GLS_EINVAL, or GLS_ENODATA with diag for a figure with
+ * a panel without data. */
+gls_status gls_doc_figure(gls_doc *d, const gls_figure *f, const char *caption,
+                          gls_diag *diag);
 
 /* Ends the page (the next block starts a new one, unless the page is
  * still empty). Returns GLS_OK or GLS_EINVAL. */

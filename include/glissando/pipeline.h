@@ -12,6 +12,7 @@
 #include "glissando/invert_traj.h"
 #include "glissando/output.h"
 #include "glissando/params.h"
+#include "glissando/plot.h"
 #include "glissando/status.h"
 #include "glissando/signal.h"
 #include "glissando/traj.h"
@@ -74,13 +75,19 @@ typedef struct {
  * PDF's date (the report carries no time of its own, so that it depends
  * on the recording only; SOURCE_DATE_EPOCH, where set, dates the PDF as
  * for every PDF of the library). warnings (NULL: none) are the run's, one
- * a line on the first page. Returns GLS_OK, GLS_EINVAL for NULL
- * arguments, or the first failing reader's or writer's status with diag
- * (nothing is left at pdf on failure). */
+ * a line on the first page. The figures are drawn into the PDF as vectors
+ * where it has them: its own two, and figures (nfigures of them, NULL
+ * slots skipped; NULL: none), the folder's figures as the invert stage
+ * built them (gls_pipeline_invert_figures), each standing for the PNG of
+ * its name in figures/; the others are the folder's PNGs (the kymogram,
+ * the phonovibrogram, a figure not given). Returns GLS_OK, GLS_EINVAL for
+ * NULL arguments, or the first failing reader's or writer's status with
+ * diag (nothing is left at pdf on failure). */
 gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *in,
                                      const char *abs, const char *traj,
-                                     const gls_warning_list *warnings, const char *pdf,
-                                     gls_diag *diag);
+                                     const gls_warning_list *warnings,
+                                     gls_figure *const *figures, size_t nfigures,
+                                     const char *pdf, gls_diag *diag);
 
 /* The invert stage's options. Make them with
  * gls_pipeline_invert_default_options (struct_size set). */
@@ -195,6 +202,28 @@ gls_status gls_pipeline_invert_write_tables(const gls_invert_result *r,
 gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
                                              const gls_pipeline_invert_outputs *o,
                                              gls_diag *diag);
+
+/* The figures gls_pipeline_invert_write_figures writes, how many and in
+ * which order: trajectories, f0, mass_tension, pressure, fit (a slot NULL
+ * where the fit has nothing to draw). */
+#define GLS_PIPELINE_INVERT_FIGURES 5
+
+/* Builds the figures of r into figs without writing them (o's side,
+ * recording and captions as gls_pipeline_invert_write_figures draws
+ * them; o->plot_dir may be NULL). Free each with gls_figure_free.
+ * Returns GLS_OK, GLS_EINVAL, GLS_ENOMEM or the plotting's status with
+ * diag (figs then all NULL). */
+gls_status gls_pipeline_invert_figures(const gls_invert_result *r,
+                                       const gls_pipeline_invert_outputs *o,
+                                       gls_figure *figs[GLS_PIPELINE_INVERT_FIGURES],
+                                       gls_diag *diag);
+
+/* Writes figs (those not NULL) into o->plot_dir as PNG, SVG and PDF, as
+ * outputs of o->batch. Returns GLS_OK, GLS_EINVAL or the first write's
+ * status with diag. */
+gls_status gls_pipeline_invert_save_figures(gls_figure *const figs[GLS_PIPELINE_INVERT_FIGURES],
+                                            const gls_pipeline_invert_outputs *o,
+                                            gls_diag *diag);
 
 /* Writes the fitted model's voice to o->wav: the knot schedule of r
  * simulated again at 44.1 kHz (gls_wav_simulate_voice). Returns GLS_OK,

@@ -401,6 +401,15 @@ gls_status gls_plot_verify(const gls_plot_verify_data *d, gls_figure **out,
 gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
                                gls_diag *diag);
 
+/* Builds f0, mass_tension and pressure (those whose inputs d has; NULL in
+ * out where not), each with d's caption (the pressure figure puts its
+ * scale first), into out[0..2]: the figures gls_plot_save_params saves.
+ * Free each with gls_figure_free. Returns GLS_OK if at least one was
+ * built, GLS_ENODATA with diag if none could be, or the first failure
+ * (out then all NULL). */
+gls_status gls_plot_params_figures(const gls_plot_params_data *d, gls_figure *out[3],
+                                   gls_diag *diag);
+
 /* Convenience for invert: builds and saves f0, mass_tension and pressure
  * (those whose inputs d has) into dir, as outputs of batch (NULL: none).
  * Returns GLS_OK if at least one was written and no write failed, else the

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "common/source_date.h"
+#include "figures/figure_impl.h"
 #include "glissando/output.h"
 
 gls_doc_options gls_doc_default_options(void)
@@ -377,6 +378,38 @@ gls_status gls_doc_table(gls_doc *d, size_t rows, size_t cols,
     return GLS_OK;
 }
 
+/* Where a picture of iw x ih (px) goes with its caption: the text's width,
+ * or less so that two such blocks fit a page; begins its block. Into *w
+ * and *h its size (pt) at (MARGIN, d->y). */
+static void place(gls_doc *d, double iw, double ih, const char *caption, double *w,
+                  double *h)
+{
+    const double cap_h = caption ? SIZE_SMALL * LEAD * 2.0 + 4.0 : 4.0;
+    *w = TEXT_W;
+    *h = *w * ih / iw;
+    /* Half a page with a heading and a caption: two figures to a page. */
+    const double hmax = 0.5 * (BODY_BOTTOM - MARGIN) - cap_h - HEADING_H - 8.0;
+    if (*h > hmax) {
+        *h = hmax;
+        *w = *h * iw / ih;
+    }
+    begin_block(d, *h + cap_h);
+}
+
+/* Below a picture of height h: its caption, and the space after. */
+static void picture_caption(gls_doc *d, double h, const char *caption)
+{
+    d->y += h + 4.0;
+    if (caption) {
+        font(d, SIZE_SMALL, 0);
+        const double lead = SIZE_SMALL * LEAD;
+        line_pen pen = {MARGIN, d->y + SIZE_SMALL, lead};
+        const size_t lines = wrap(d, caption, TEXT_W, show_line, &pen);
+        d->y += (double)lines * lead + 4.0;
+    }
+    d->y += 6.0;
+}
+
 gls_status gls_doc_image(gls_doc *d, const char *png_path, const char *caption,
                          gls_diag *diag)
 {
@@ -392,15 +425,8 @@ gls_status gls_doc_image(gls_doc *d, const char *png_path, const char *caption,
     }
     const double iw = cairo_image_surface_get_width(img),
                  ih = cairo_image_surface_get_height(img);
-    const double cap_h = caption ? SIZE_SMALL * LEAD * 2.0 + 4.0 : 4.0;
-    double w = TEXT_W, h = w * ih / iw;
-    /* Half a page with a heading and a caption: two figures to a page. */
-    const double hmax = 0.5 * (BODY_BOTTOM - MARGIN) - cap_h - HEADING_H - 8.0;
-    if (h > hmax) {
-        h = hmax;
-        w = h * iw / ih;
-    }
-    begin_block(d, h + cap_h);
+    double w, h;
+    place(d, iw, ih, caption, &w, &h);
     cairo_save(d->cr);
     cairo_rectangle(d->cr, MARGIN, d->y, w, h);
     cairo_clip(d->cr);
@@ -411,15 +437,29 @@ gls_status gls_doc_image(gls_doc *d, const char *png_path, const char *caption,
     cairo_paint(d->cr);
     cairo_restore(d->cr);
     cairo_surface_destroy(img);
-    d->y += h + 4.0;
-    if (caption) {
-        font(d, SIZE_SMALL, 0);
-        const double lead = SIZE_SMALL * LEAD;
-        line_pen pen = {MARGIN, d->y + SIZE_SMALL, lead};
-        const size_t lines = wrap(d, caption, TEXT_W, show_line, &pen);
-        d->y += (double)lines * lead + 4.0;
+    picture_caption(d, h, caption);
+    return GLS_OK;
+}
+
+gls_status gls_doc_figure(gls_doc *d, const gls_figure *f, const char *caption,
+                          gls_diag *diag)
+{
+    if (!d || !f)
+        return GLS_EINVAL;
+    const double iw = GLS_PLOT_WIDTH_PX, ih = GLS_PLOT_HEIGHT_PX;
+    double w, h;
+    place(d, iw, ih, caption, &w, &h);
+    cairo_save(d->cr);
+    cairo_translate(d->cr, MARGIN, d->y);
+    cairo_scale(d->cr, w / iw, h / ih);
+    const gls_status st = gls__figure_render(f, d->cr);
+    cairo_restore(d->cr);
+    if (st != GLS_OK) {
+        gls_diag_set(diag, "figure %s cannot be drawn: %s", gls_figure_name(f),
+                     st == GLS_ENODATA ? "a panel without data" : "too many panels");
+        return st;
     }
-    d->y += 6.0;
+    picture_caption(d, h, caption);
     return GLS_OK;
 }
 
@@ -529,6 +569,16 @@ gls_status gls_doc_image(gls_doc *d, const char *png_path, const char *caption,
 {
     (void)d;
     (void)png_path;
+    (void)caption;
+    (void)diag;
+    return GLS_EUNSUPPORTED;
+}
+
+gls_status gls_doc_figure(gls_doc *d, const gls_figure *f, const char *caption,
+                          gls_diag *diag)
+{
+    (void)d;
+    (void)f;
     (void)caption;
     (void)diag;
     return GLS_EUNSUPPORTED;

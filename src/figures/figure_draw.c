@@ -444,6 +444,20 @@ static void draw_figure(cairo_t *cr, const gls_figure *f, const layout *Lo)
     }
 }
 
+gls_status gls__figure_render(const gls_figure *f, cairo_t *cr)
+{
+    layout L;
+    const gls_status st = f && cr ? gls_fig_layout(f, &L) : GLS_EINVAL;
+    if (st != GLS_OK)
+        return st;
+    cairo_save(cr);
+    cairo_rectangle(cr, 0.0, 0.0, GLS_PLOT_WIDTH_PX, GLS_PLOT_HEIGHT_PX);
+    cairo_clip(cr);
+    draw_figure(cr, f, &L);
+    cairo_restore(cr);
+    return GLS_OK;
+}
+
 static cairo_status_t write_stream(void *closure, const unsigned char *data,
                                    unsigned int length)
 {

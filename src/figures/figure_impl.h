@@ -129,6 +129,12 @@ void gls_fig_set_font(cairo_t *cr, double size, int bold);
 
 /* Unhinted metrics, so text is as wide on every surface. */
 void gls_fig_set_font_options(cairo_t *cr);
+
+/* Draws f into cr as on its own surface: GLS_PLOT_WIDTH_PX x
+ * GLS_PLOT_HEIGHT_PX units of cr's user space from its origin (scale cr
+ * first to place it), as vectors on a vector surface. Returns GLS_OK,
+ * GLS_ENODATA (a panel without data) or GLS_EINVAL (too many panels). */
+gls_status gls__figure_render(const gls_figure *f, cairo_t *cr);
 #endif
 
 /* Width (px) of s in the figure font at size px: measured with cairo

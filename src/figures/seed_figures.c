@@ -814,11 +814,13 @@ gls_status gls_plot_simulation(const gls_plot_sim_data *d, gls_figure **out,
 
 #undef TRY
 
-gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
-                                unsigned formats, gls_output_batch *batch,
-                                gls_diag *diag)
+gls_status gls_plot_params_figures(const gls_plot_params_data *d, gls_figure *out[3],
+                                   gls_diag *diag)
 {
-    if (!d || !dir)
+    if (!out)
+        return GLS_EINVAL;
+    out[0] = out[1] = out[2] = NULL;
+    if (!d)
         return GLS_EINVAL;
     gls_status (*const build[3])(const gls_plot_params_data *, gls_figure **,
                                  gls_diag *) = {gls_plot_f0,
@@ -827,27 +829,43 @@ gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
     const int wanted[3] = {d->f0_exp_hz || d->f0_model_hz ||
                                d->f0_side_hz[0] || d->f0_side_hz[1],
                            (d->m1_kg && d->k1_n_per_m) || d->q, d->ps_pa != NULL};
-    int written = 0;
-    for (int k = 0; k < 3; k++) {
+    int built = 0;
+    gls_status st = GLS_OK;
+    for (int k = 0; st == GLS_OK && k < 3; k++) {
         if (!wanted[k])
             continue;
-        gls_figure *fig = NULL;
-        gls_status st = build[k](d, &fig, diag);
+        st = build[k](d, &out[k], diag);
         /* The pressure figure sets its own caption: the scale, then this. */
         if (st == GLS_OK && d->caption && k != 2)
-            st = gls_figure_caption(fig, d->caption);
-        if (st == GLS_OK)
-            st = gls_figure_save(fig, dir, formats, batch, diag);
-        gls_figure_free(fig);
-        if (st != GLS_OK)
-            return st;
-        written++;
+            st = gls_figure_caption(out[k], d->caption);
+        built += st == GLS_OK;
     }
-    if (!written) {
+    if (st == GLS_OK && !built) {
         gls_diag_set(diag, "no f0, Q or Ps to plot");
-        return GLS_ENODATA;
+        st = GLS_ENODATA;
     }
-    return GLS_OK;
+    if (st != GLS_OK)
+        for (int k = 0; k < 3; k++) {
+            gls_figure_free(out[k]);
+            out[k] = NULL;
+        }
+    return st;
+}
+
+gls_status gls_plot_save_params(const gls_plot_params_data *d, const char *dir,
+                                unsigned formats, gls_output_batch *batch,
+                                gls_diag *diag)
+{
+    if (!d || !dir)
+        return GLS_EINVAL;
+    gls_figure *figs[3];
+    gls_status st = gls_plot_params_figures(d, figs, diag);
+    for (int k = 0; k < 3; k++) {
+        if (st == GLS_OK && figs[k])
+            st = gls_figure_save(figs[k], dir, formats, batch, diag);
+        gls_figure_free(figs[k]);
+    }
+    return st;
 }
 
 

@@ -181,11 +181,16 @@ static void figure_caption(const gls_pipeline_invert_outputs *o, const gls_inver
         snprintf(buf + n, cap - (size_t)n, "; %s", r->reach_text);
 }
 
-gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
-                                             const gls_pipeline_invert_outputs *o,
-                                             gls_diag *diag)
+gls_status gls_pipeline_invert_figures(const gls_invert_result *r,
+                                       const gls_pipeline_invert_outputs *o,
+                                       gls_figure *figs[GLS_PIPELINE_INVERT_FIGURES],
+                                       gls_diag *diag)
 {
-    if (!r || !o || !o->plot_dir || !o->side)
+    if (!figs)
+        return GLS_EINVAL;
+    for (size_t i = 0; i < GLS_PIPELINE_INVERT_FIGURES; i++)
+        figs[i] = NULL;
+    if (!r || !o || !o->side)
         return GLS_EINVAL;
     double *t = malloc(r->n * sizeof *t);
     if (!t) {
@@ -194,7 +199,6 @@ gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
     }
     for (size_t k = 0; k < r->n; k++)
         t[k] = (double)k / r->fs_hz;
-    const unsigned formats = GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF;
     const int side = strcmp(o->side, "right") == 0 ? GLS_SIDE_RIGHT : GLS_SIDE_LEFT;
     char caption[1024];
     figure_caption(o, r, caption, sizeof caption);
@@ -255,25 +259,53 @@ gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
         fd.exp_right_m = r->exp_right_m;
         fd.model_right_m = r->fit_right_m;
     }
-    gls_figure *f = NULL;
-    gls_status st = gls_plot_trajectories(&td, &f, diag);
+    /* In the order they are written: trajectories, f0, mass_tension,
+     * pressure, fit. */
+    gls_status st = gls_plot_trajectories(&td, &figs[0], diag);
     if (st == GLS_OK)
-        st = gls_figure_caption(f, caption);
+        st = gls_figure_caption(figs[0], caption);
     if (st == GLS_OK)
-        st = gls_figure_save(f, o->plot_dir, formats, o->batch, diag);
-    gls_figure_free(f);
-    f = NULL;
+        st = gls_plot_params_figures(&pd, figs + 1, diag);
     if (st == GLS_OK)
-        st = gls_plot_save_params(&pd, o->plot_dir, formats, o->batch, diag);
+        st = gls_plot_fit(&fd, &figs[4], diag);
     if (st == GLS_OK)
-        st = gls_plot_fit(&fd, &f, diag);
-    if (st == GLS_OK)
-        st = gls_figure_caption(f, caption);
-    if (st == GLS_OK)
-        st = gls_figure_save(f, o->plot_dir, formats, o->batch, diag);
-    gls_figure_free(f);
+        st = gls_figure_caption(figs[4], caption);
     free(t);
     free(q_right);
+    if (st != GLS_OK)
+        for (size_t i = 0; i < GLS_PIPELINE_INVERT_FIGURES; i++) {
+            gls_figure_free(figs[i]);
+            figs[i] = NULL;
+        }
+    return st;
+}
+
+gls_status gls_pipeline_invert_save_figures(gls_figure *const figs[GLS_PIPELINE_INVERT_FIGURES],
+                                            const gls_pipeline_invert_outputs *o,
+                                            gls_diag *diag)
+{
+    if (!figs || !o || !o->plot_dir)
+        return GLS_EINVAL;
+    const unsigned formats = GLS_PLOT_PNG | GLS_PLOT_SVG | GLS_PLOT_PDF;
+    gls_status st = GLS_OK;
+    for (size_t i = 0; st == GLS_OK && i < GLS_PIPELINE_INVERT_FIGURES; i++)
+        if (figs[i])
+            st = gls_figure_save(figs[i], o->plot_dir, formats, o->batch, diag);
+    return st;
+}
+
+gls_status gls_pipeline_invert_write_figures(const gls_invert_result *r,
+                                             const gls_pipeline_invert_outputs *o,
+                                             gls_diag *diag)
+{
+    if (!r || !o || !o->plot_dir || !o->side)
+        return GLS_EINVAL;
+    gls_figure *figs[GLS_PIPELINE_INVERT_FIGURES];
+    gls_status st = gls_pipeline_invert_figures(r, o, figs, diag);
+    if (st == GLS_OK)
+        st = gls_pipeline_invert_save_figures(figs, o, diag);
+    for (size_t i = 0; i < GLS_PIPELINE_INVERT_FIGURES; i++)
+        gls_figure_free(figs[i]);
     return st;
 }
 

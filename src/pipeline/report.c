@@ -75,7 +75,8 @@ static double *column_of(const gls_table *t, size_t c)
 }
 
 /* figures/area.*: the area, or the glottal width where there is none. */
-static gls_status area_figure(const char *dir, const gls_table *t, gls_diag *diag)
+static gls_status area_figure(const char *dir, const gls_table *t, gls_figure **keep,
+                              gls_diag *diag)
 {
     const int mm = t->present[T_AREA_MM] || !t->present[T_AREA_PX];
     double *time = column_of(t, T_TIME);
@@ -106,7 +107,10 @@ static gls_status area_figure(const char *dir, const gls_table *t, gls_diag *dia
         if (st == GLS_OK)
             st = gls_figure_save(f, in_dir(dir, "figures", figs, sizeof figs),
                                  GLS_PLOT_ALL_FORMATS, NULL, diag);
-        gls_figure_free(f);
+        if (st == GLS_OK)
+            *keep = f; /* drawn again into the PDF */
+        else
+            gls_figure_free(f);
     }
     free(time);
     free(area);
@@ -160,7 +164,7 @@ static int constant_fit(const char *dir, const gls_table *t, char *why, size_t c
  * resolve a change; *banded 1 where Q has an interval, *constant 1 where
  * drawn as one value. */
 static gls_status tension_figure(const char *dir, double t0_s, double t1_s, int *banded,
-                                 int *constant, gls_diag *diag)
+                                 int *constant, gls_figure **keep, gls_diag *diag)
 {
     enum { NCOL = 10 };
     static const int ids[NCOL] = {
@@ -195,7 +199,10 @@ static gls_status tension_figure(const char *dir, double t0_s, double t1_s, int 
         if (out == GLS_OK)
             out = gls_figure_save(f, in_dir(dir, "figures", path, sizeof path),
                                   GLS_PLOT_ALL_FORMATS, NULL, diag);
-        gls_figure_free(f);
+        if (out == GLS_OK)
+            *keep = f; /* drawn again into the PDF */
+        else
+            gls_figure_free(f);
     }
     for (size_t i = 0; i < NCOL; i++)
         free(v[i]);
@@ -437,21 +444,48 @@ static void whole_measures(const cJSON *meas, char *buf, size_t cap)
                  "and sources in docs/measures.md.");
 }
 
-/* An image with its caption if its PNG is there. */
-static gls_status figure(const char *dir, gls_doc *d, const char *heading,
-                         const char *name, const char *caption, gls_diag *diag)
+/* The figures the report draws as vectors, by the name of their PNG in
+ * the folder ("figures/fit.png"): those it was given, and its own. */
+typedef struct {
+    gls_figure *const *given;
+    size_t ngiven;
+    const gls_figure *own[2]; /* area, tension */
+} vector_figures;
+
+/* The figure of v whose PNG is name, or NULL. */
+static const gls_figure *vector_of(const vector_figures *v, const char *name)
+{
+    char want[300];
+    for (size_t i = 0; i < v->ngiven + 2; i++) {
+        const gls_figure *f = i < v->ngiven ? v->given[i] : v->own[i - v->ngiven];
+        if (!f)
+            continue;
+        snprintf(want, sizeof want, "figures/%s.png", gls_figure_name(f));
+        if (strcmp(want, name) == 0)
+            return f;
+    }
+    return NULL;
+}
+
+/* A figure with its caption: drawn as vectors where v has it, else the
+ * image at name if its PNG is there (the kymogram, the phonovibrogram). */
+static gls_status figure(const char *dir, gls_doc *d, const vector_figures *v,
+                         const char *heading, const char *name, const char *caption,
+                         gls_diag *diag)
 {
     char buf[4200];
+    const gls_figure *f = vector_of(v, name);
     const char *png = in_dir(dir, name, buf, sizeof buf);
-    if (!exists(png))
+    if (!f && !exists(png))
         return GLS_OK;
     gls_status st = heading ? gls_doc_heading(d, heading) : GLS_OK;
     if (st == GLS_OK)
-        st = gls_doc_image(d, png, caption, diag);
+        st = f ? gls_doc_figure(d, f, caption, diag) : gls_doc_image(d, png, caption, diag);
     return st;
 }
 
-static gls_status pages(const char *dir, gls_doc *d, const gls_pipeline_input *in,
+static gls_status pages(const char *dir, gls_doc *d, const vector_figures *v,
+                        const gls_pipeline_input *in,
                         const char *date, const gls_table *t,
                         const cJSON *inv, const cJSON *meas,
                         const char *warnings, int banded, int constant, gls_diag *diag)
@@ -503,14 +537,15 @@ static gls_status pages(const char *dir, gls_doc *d, const gls_pipeline_input *i
         {"Ps(t)", "figures/pressure.png", NULL},
     };
     for (size_t i = 0; st == GLS_OK && i < sizeof figs / sizeof figs[0]; i++)
-        st = figure(dir, d, figs[i].heading, figs[i].png, figs[i].caption, diag);
+        st = figure(dir, d, v, figs[i].heading, figs[i].png, figs[i].caption, diag);
     return st;
 }
 
 gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *in,
                                      const char *abs, const char *traj,
-                                     const gls_warning_list *warnings, const char *pdf,
-                                     gls_diag *diag_out)
+                                     const gls_warning_list *warnings,
+                                     gls_figure *const *figures, size_t nfigures,
+                                     const char *pdf, gls_diag *diag_out)
 {
     if (!in || !in->input || !abs || !traj || !pdf)
         return GLS_EINVAL;
@@ -533,6 +568,7 @@ gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *
     }
     gls_diag diag;
     gls_diag_clear(&diag);
+    gls_figure *own[2] = {NULL, NULL}; /* the report's area and tension figures */
     int req[T_COLS];
     for (size_t i = 0; i < T_COLS; i++)
         req[i] = i == T_TIME ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
@@ -546,13 +582,13 @@ gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *
         st = GLS_ENODATA;
     }
     if (st == GLS_OK)
-        st = area_figure(dir, t, &diag);
+        st = area_figure(dir, t, &own[0], &diag);
     int banded = 0, constant = 0;
     if (st == GLS_OK) {
         /* The recording's span: a constant Q is drawn across it. */
         const double t0 = t->data[0], t1 = t->data[(t->rows - 1) * t->cols];
         st = tension_figure(dir, t0, t1 + (t1 - t0) / (double)(t->rows - 1), &banded,
-                            &constant, &diag);
+                            &constant, &own[1], &diag);
     }
     cJSON *inv = st == GLS_OK ? read_json(in_dir(dir, "invert.json", path, sizeof path))
                               : NULL;
@@ -574,8 +610,10 @@ gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *
                     "area-waveform measures, two-mass model inversion";
         st = gls_doc_open(&d, pdf, &o, &diag);
     }
-    if (st == GLS_OK)
-        st = pages(dir, d, in, date, t, inv, meas, said, banded, constant, &diag);
+    if (st == GLS_OK) {
+        const vector_figures v = {figures, figures ? nfigures : 0, {own[0], own[1]}};
+        st = pages(dir, d, &v, in, date, t, inv, meas, said, banded, constant, &diag);
+    }
     if (st == GLS_OK) {
         st = gls_doc_close(d, &diag);
     } else {
@@ -584,6 +622,8 @@ gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *
     cJSON_Delete(inv);
     cJSON_Delete(meas);
     gls_table_free(t);
+    gls_figure_free(own[0]);
+    gls_figure_free(own[1]);
     if (st != GLS_OK && diag_out)
         *diag_out = diag;
     return st;

@@ -190,9 +190,10 @@ typedef struct {
     gls_pipeline_result *r;
     char abs[PATH_MAX];  /* the input's absolute path */
     char traj[PATH_MAX + 16], params[PATH_MAX + 16], fit[PATH_MAX + 16];
-    char summary[PATH_MAX + 16], figures[PATH_MAX + 16], measures[PATH_MAX + 16];
+    char summary[PATH_MAX + 16], figures_dir[PATH_MAX + 16], measures[PATH_MAX + 16];
     char measures_json[PATH_MAX + 16], kymogram[PATH_MAX + 16], pvg[PATH_MAX + 16];
     char pvg_plot[PATH_MAX + 16], report[PATH_MAX + 16];
+    gls_figure *figures[GLS_PIPELINE_INVERT_FIGURES]; /* the fit's, for the report */
 } run_state;
 
 /* dir/name into buf (name alone for the current folder). */
@@ -291,13 +292,16 @@ static gls_status invert_write(run_state *s, const gls_pipeline_invert_run_resul
                                size_t mark, gls_output_batch *batch, gls_diag *diag)
 {
     const gls_pipeline_invert_options *io = &s->o->invert;
-    gls_pipeline_invert_outputs out = {s->params, s->fit, s->summary, s->figures, NULL,
+    gls_pipeline_invert_outputs out = {s->params, s->fit, s->summary, s->figures_dir, NULL,
                                        traj_source(s), gls_invert_side_name(ir->fitted),
                                        io->method ? io->method : "fast", ir->recording,
                                        s->r->all, mark, batch, 1 /* timeless */};
     gls_status st = gls_pipeline_invert_write_tables(ir->result, &out, NULL, diag);
+    /* The figures, kept for the report to draw again as vectors. */
     if (st == GLS_OK)
-        st = gls_pipeline_invert_write_figures(ir->result, &out, diag);
+        st = gls_pipeline_invert_figures(ir->result, &out, s->figures, diag);
+    if (st == GLS_OK)
+        st = gls_pipeline_invert_save_figures(s->figures, &out, diag);
     return st;
 }
 
@@ -332,7 +336,7 @@ static gls_status invert_stage(run_state *s)
         st = GLS_ENOMEM;
     }
     if (st == GLS_OK)
-        st = gls_plot_prepare_dir(s->figures, batch, &diag);
+        st = gls_plot_prepare_dir(s->figures_dir, batch, &diag);
     if (st == GLS_OK)
         st = gls_pipeline_invert_run(s->traj, &io, &ir, s->r->all, &diag);
     if (st == GLS_OK && s->o->on_fit)
@@ -371,7 +375,8 @@ static gls_status report_stage(run_state *s)
     gls_diag_clear(&diag);
     const size_t from = gls_warning_list_count(s->r->all);
     const gls_status st = gls_pipeline_report_write(s->o->dir, &s->o->input, s->abs,
-                                                    s->traj, s->r->warnings, s->report,
+                                                    s->traj, s->r->warnings, s->figures,
+                                                    GLS_PIPELINE_INVERT_FIGURES, s->report,
                                                     &diag);
     gls_pipeline_event e = {0};
     told(s, &e, GLS_PIPELINE_STAGE_REPORT, st, &diag, s->traj, from);
@@ -411,7 +416,7 @@ static void name_folder(run_state *s)
     in_folder(s->params, sizeof s->params, dir, "params.csv");
     in_folder(s->fit, sizeof s->fit, dir, "fit.csv");
     in_folder(s->summary, sizeof s->summary, dir, "invert.json");
-    in_folder(s->figures, sizeof s->figures, dir, "figures");
+    in_folder(s->figures_dir, sizeof s->figures_dir, dir, "figures");
     in_folder(s->measures, sizeof s->measures, dir, "measures.csv");
     in_folder(s->measures_json, sizeof s->measures_json, dir, "measures.json");
     in_folder(s->kymogram, sizeof s->kymogram, dir, "kymogram.png");
@@ -462,8 +467,10 @@ gls_status gls_pipeline_run(const gls_pipeline_options *o, gls_pipeline_result *
     }
     if (st == GLS_OK)
         st = report_stage(s);
-    if (st != GLS_OK && s->figures[0])
-        (void)rmdir(s->figures); /* a failed recording's, where left empty */
+    if (st != GLS_OK && s->figures_dir[0])
+        (void)rmdir(s->figures_dir); /* a failed recording's, where left empty */
+    for (size_t i = 0; i < GLS_PIPELINE_INVERT_FIGURES; i++)
+        gls_figure_free(s->figures[i]);
     free(s);
     return st;
 }
