@@ -44,7 +44,8 @@ normalise() { # FILE
     */stdout)
       # verify's table: case, 4 errors, corr, 2 coverages, sims, time ms,
       # result.
-      awk '$1 ~ /^(fig3|female|stationary|coarse)$/ && NF >= 11 { $10 = "T" } { print }' "$1" ;;
+      awk '$1 ~ /^(fig3|female|stationary|coarse)$/ && NF >= 11 { $10 = "T" } { print }' "$1" |
+        sed -E 's/\([0-9.]+ s, --jobs/(T s, --jobs/' ;;
     */run.log) sed -E 's/^[0-9T:-]+Z //; s/[0-9.]+ s$/T s/; s/in [0-9.]+ s$/in T s/' "$1" ;;
     *) sed -E 's/\([0-9.]+ s, --jobs/(T s, --jobs/' "$1" ;;
   esac
