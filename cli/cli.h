@@ -67,11 +67,6 @@ void cli_warnings_print_range(size_t from, size_t to);
  * as cli_warnings_print does. */
 void cli_warnings_print_list(const gls_warning_list *l, size_t from, size_t to);
 
-/* l's warnings as "warning: MESSAGE" (or "note: ...") into buf, sep
- * between them; l may be NULL (""). */
-void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,
-                       size_t cap);
-
 /* Non-zero when this test build raises its test warning
  * (GLS_WARNING_TEST): built with GLS_TESTING (the test build
  * glissando_testhooks, tests/CMakeLists.txt) and GLS_TEST_WARNING=1 in

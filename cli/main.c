@@ -61,9 +61,15 @@ static const cli_command *find_command(const char *name)
 static char interrupted[600];
 static size_t interrupted_len;
 static pid_t main_pid;
+/* Set once the command's outputs are in place: a signal that came while
+ * they were renamed (held until the renames were done) finds the run
+ * finished, and is let pass (saying "nothing written" would be false). */
+static volatile sig_atomic_t outputs_placed;
 
 static void on_signal(int sig)
 {
+    if (outputs_placed)
+        return;
     gls_output_remove_temporaries();
     /* What was left as it was, said once: by the program, not by the
      * workers it forked (run), which get the same Ctrl-C. */
@@ -102,7 +108,16 @@ static int run_command(const cli_command *c, int argc, char **argv)
     int rc = c->run(argc, argv, batch);
     gls_diag diag;
     gls_diag_clear(&diag);
-    if (gls_output_batch_end(batch, rc == CLI_OK, &diag) != GLS_OK) {
+    /* The renames and their outcome as one step for the signals. */
+    sigset_t hold, old;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigprocmask(SIG_BLOCK, &hold, &old);
+    const gls_status st = gls_output_batch_end(batch, rc == CLI_OK, &diag);
+    outputs_placed = rc == CLI_OK && st == GLS_OK;
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    if (st != GLS_OK) {
         cli_diag_error(GLS_EIO, &diag, NULL);
         rc = CLI_DATA;
     }

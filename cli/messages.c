@@ -118,19 +118,6 @@ static void warn(int print, gls_warning_code code, double t0_s, double t1_s,
     va_end(again);
 }
 
-void cli_warnings_text(const gls_warning_list *l, const char *sep, char *buf,
-                            size_t cap)
-{
-    size_t len = 0;
-    buf[0] = '\0';
-    for (size_t i = 0; i < gls_warning_list_count(l) && len < cap; i++) {
-        const gls_warning *w = gls_warning_list_get(l, i);
-        const int k = snprintf(buf + len, cap - len, "%s%s: %s", i ? sep : "",
-                               gls_warning_severity_name(w->severity), w->message);
-        len += k > 0 ? (size_t)k : 0;
-    }
-}
-
 void cli_warn(gls_warning_code code, ...)
 {
     va_list ap;

@@ -153,6 +153,12 @@ const gls_warning *gls_warning_list_get(const gls_warning_list *l, size_t i);
 /* Drops the warnings of l from the n-th on (n >= count: none). */
 void gls_warning_list_truncate(gls_warning_list *l, size_t n);
 
+/* Writes l's warnings as "warning: MESSAGE" (or "note: ...") into buf
+ * (cap bytes, cut there), sep between them; l may be NULL (""). Returns
+ * buf. */
+char *gls_warning_list_text(const gls_warning_list *l, const char *sep, char *buf,
+                            size_t cap);
+
 /* Returns l's warnings from the from-th on as a JSON array of objects
  * {"code", "severity", "message", "t0_s", "t1_s"} (the times null for
  * the whole recording): what summaries carry as "warnings". The text is

@@ -1210,8 +1210,9 @@ def _pipeline_run(path, folder, fps, mm_per_px, side, swap_sides, masks, status=
             error = Error("%s: %s" % (stage, _s(d.message) or _s(lib.gls_strerror(status))),
                           status, _s(d.file), d.line, d.column, _s(d.column_name))
         if stamp.value:
-            reason = str(error)[len(stage) + 2:] if error is not None and str(
-                error).startswith(stage + ": ") else (str(error) if error else "")
+            reason = str(error) if error is not None else ""
+            if reason.startswith(stage + ": "):  # status.txt's stage= says it
+                reason = reason[len(stage) + 2:]
             d = _lib.diag()
             _lib.check(lib.gls_pipeline_status_write(
                 _b(os.path.join(folder, "status.txt")), stamp.value,

@@ -144,3 +144,19 @@ void gls_warning_list_truncate(gls_warning_list *l, size_t n)
     while (l->n > n)
         free((char *)(uintptr_t)l->item[--l->n].message);
 }
+
+char *gls_warning_list_text(const gls_warning_list *l, const char *sep, char *buf,
+                            size_t cap)
+{
+    if (!buf || cap == 0)
+        return buf;
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < gls_warning_list_count(l) && len < cap; i++) {
+        const gls_warning *w = gls_warning_list_get(l, i);
+        const int k = snprintf(buf + len, cap - len, "%s%s: %s", i ? sep : "",
+                               gls_warning_severity_name(w->severity), w->message);
+        len += k > 0 ? (size_t)k : 0;
+    }
+    return buf;
+}

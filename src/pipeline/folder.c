@@ -96,14 +96,8 @@ gls_status gls_pipeline_status_write(const char *path, const char *stamp,
     if (!path || !stamp || !status)
         return GLS_EINVAL;
     /* The warnings on one line, joined by " | ". */
-    char w[GLS_PIPELINE_WARNINGS_TEXT + 1024] = "";
-    size_t len = 0;
-    for (size_t i = 0; i < gls_warning_list_count(warnings) && len < sizeof w; i++) {
-        const gls_warning *x = gls_warning_list_get(warnings, i);
-        const int k = snprintf(w + len, sizeof w - len, "%s%s: %s", i ? " | " : "",
-                               gls_warning_severity_name(x->severity), x->message);
-        len += k > 0 ? (size_t)k : 0;
-    }
+    char w[GLS_PIPELINE_WARNINGS_TEXT + 1024];
+    gls_warning_list_text(warnings, " | ", w, sizeof w);
     char r[2100];
     gls_output o;
     gls_status st = gls_output_open_in(&o, batch, path, diag);

@@ -3,6 +3,7 @@
 
 #include "glissando/pipeline.h"
 
+#include <stdio.h>
 #include <string.h>
 #include <strings.h>
 
@@ -28,6 +29,14 @@ gls_pipeline_kind gls_pipeline_kind_of(const char *path)
     if (strcasecmp(dot, ".txt") == 0)
         return GLS_PIPELINE_CONTOURS;
     return GLS_PIPELINE_VIDEO;
+}
+
+const char *gls__pipeline_in_dir(const char *dir, const char *name, char *buf, size_t cap)
+{
+    if (!dir || !*dir || strcmp(dir, ".") == 0)
+        return name;
+    snprintf(buf, cap, "%s/%s", dir, name);
+    return buf;
 }
 
 const char *gls_pipeline_kind_name(gls_pipeline_kind kind)

@@ -12,4 +12,8 @@
 gls_status gls__pipeline_options_own(size_t got, size_t want, const char *what,
                                      const char *maker, gls_diag *diag);
 
+/* dir/name into buf (cap bytes), or name alone for the current folder
+ * (dir NULL, "" or "."); returns what names the file (buf or name). */
+const char *gls__pipeline_in_dir(const char *dir, const char *name, char *buf, size_t cap);
+
 #endif

@@ -4,6 +4,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "glissando/pipeline.h"
 
+#include "pipeline/pipeline_impl.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdarg.h>
@@ -21,16 +23,6 @@
 #include "glissando/plot_record.h"
 #include "glissando/table.h"
 #include "pipeline/ps_words.h"
-
-/* dir/name into buf, or name itself for the current folder (dir NULL or
- * "."), so that what the report says of its files reads the same. */
-static const char *in_dir(const char *dir, const char *name, char *buf, size_t cap)
-{
-    if (!dir || strcmp(dir, ".") == 0)
-        return name;
-    snprintf(buf, cap, "%s/%s", dir, name);
-    return buf;
-}
 
 /* The column names of ids (GLS_COLUMN_*). */
 static void column_names(const int *ids, size_t n, const char **names)
@@ -105,7 +97,7 @@ static gls_status area_figure(const char *dir, const gls_table *t, gls_figure **
         st = gls_plot_area(&d, &f, diag);
         char figs[4200];
         if (st == GLS_OK)
-            st = gls_figure_save(f, in_dir(dir, "figures", figs, sizeof figs),
+            st = gls_figure_save(f, gls__pipeline_in_dir(dir, "figures", figs, sizeof figs),
                                  GLS_PLOT_ALL_FORMATS, NULL, diag);
         if (st == GLS_OK)
             *keep = f; /* drawn again into the PDF */
@@ -147,7 +139,7 @@ static int constant_fit(const char *dir, const gls_table *t, char *why, size_t c
         return 1;
     }
     char path[4200];
-    cJSON *inv = read_json(in_dir(dir, "invert.json", path, sizeof path));
+    cJSON *inv = read_json(gls__pipeline_in_dir(dir, "invert.json", path, sizeof path));
     const double whole = json_number(inv, "whole_cycles"),
                  per_frame = json_number(inv, "cycles_per_frame");
     cJSON_Delete(inv);
@@ -178,8 +170,8 @@ static gls_status tension_figure(const char *dir, double t0_s, double t1_s, int 
         req[i] = i == 0 ? GLS_COL_REQUIRED : GLS_COL_OPTIONAL_NAN;
     gls_table *t = NULL;
     char path[4200];
-    gls_status st = gls_table_read(in_dir(dir, "params.csv", path, sizeof path), names, req,
-                                   NCOL, &t, diag);
+    gls_status st = gls_table_read(gls__pipeline_in_dir(dir, "params.csv", path, sizeof path),
+                                   names, req, NCOL, &t, diag);
     if (st != GLS_OK)
         return st;
     double *v[NCOL];
@@ -197,7 +189,7 @@ static gls_status tension_figure(const char *dir, double t0_s, double t1_s, int 
         gls_figure *f = NULL;
         out = gls_plot_tension(&d, &f, diag);
         if (out == GLS_OK)
-            out = gls_figure_save(f, in_dir(dir, "figures", path, sizeof path),
+            out = gls_figure_save(f, gls__pipeline_in_dir(dir, "figures", path, sizeof path),
                                   GLS_PLOT_ALL_FORMATS, NULL, diag);
         if (out == GLS_OK)
             *keep = f; /* drawn again into the PDF */
@@ -267,7 +259,8 @@ static void pressure_facts(const char *dir, cells *c)
     gls_diag diag;
     gls_diag_clear(&diag);
     gls_params *p = NULL;
-    if (gls_params_read(in_dir(dir, "params.csv", path, sizeof path), &p, &diag) != GLS_OK)
+    if (gls_params_read(gls__pipeline_in_dir(dir, "params.csv", path, sizeof path), &p,
+                        &diag) != GLS_OK)
         return;
     gls__ps_words w;
     gls__ps_words_of(p, &w);
@@ -397,8 +390,8 @@ static gls_status measures_table(const char *dir, cells *c, const cJSON *meas,
         req[m + 1] = GLS_COL_OPTIONAL_NAN;
     }
     gls_table *t = NULL;
-    gls_status st = gls_table_read(in_dir(dir, "measures.csv", path, sizeof path), names, req,
-                                   GLS_MEASURE_COUNT + 1, &t, diag);
+    gls_status st = gls_table_read(gls__pipeline_in_dir(dir, "measures.csv", path, sizeof path),
+                                   names, req, GLS_MEASURE_COUNT + 1, &t, diag);
     if (st != GLS_OK)
         return st;
     cell_add(c, "measure");
@@ -475,7 +468,7 @@ static gls_status figure(const char *dir, gls_doc *d, const vector_figures *v,
 {
     char buf[4200];
     const gls_figure *f = vector_of(v, name);
-    const char *png = in_dir(dir, name, buf, sizeof buf);
+    const char *png = gls__pipeline_in_dir(dir, name, buf, sizeof buf);
     if (!f && !exists(png))
         return GLS_OK;
     gls_status st = heading ? gls_doc_heading(d, heading) : GLS_OK;
@@ -590,10 +583,12 @@ gls_status gls_pipeline_report_write(const char *dir, const gls_pipeline_input *
         st = tension_figure(dir, t0, t1 + (t1 - t0) / (double)(t->rows - 1), &banded,
                             &constant, &own[1], &diag);
     }
-    cJSON *inv = st == GLS_OK ? read_json(in_dir(dir, "invert.json", path, sizeof path))
-                              : NULL;
-    cJSON *meas = st == GLS_OK ? read_json(in_dir(dir, "measures.json", path, sizeof path))
-                               : NULL;
+    cJSON *inv = st == GLS_OK
+                     ? read_json(gls__pipeline_in_dir(dir, "invert.json", path, sizeof path))
+                     : NULL;
+    cJSON *meas = st == GLS_OK
+                      ? read_json(gls__pipeline_in_dir(dir, "measures.json", path, sizeof path))
+                      : NULL;
     if (st == GLS_OK && (!inv || !meas)) {
         gls_diag_set(&diag, "cannot read %s", inv ? "measures.json" : "invert.json");
         st = GLS_EIO;

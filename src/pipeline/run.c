@@ -199,15 +199,25 @@ typedef struct {
 /* dir/name into buf (name alone for the current folder). */
 static void in_folder(char *buf, size_t cap, const char *dir, const char *name)
 {
-    if (dir && *dir && strcmp(dir, ".") != 0)
-        snprintf(buf, cap, "%s/%s", dir, name);
-    else
-        snprintf(buf, cap, "%s", name);
+    const char *path = gls__pipeline_in_dir(dir, name, buf, cap);
+    if (path != buf)
+        snprintf(buf, cap, "%s", path);
 }
 
-/* Tells the caller that stage ended with st, its warnings from..now. */
-static void told(const run_state *s, gls_pipeline_event *e, gls_pipeline_stage stage,
-                 gls_status st, const gls_diag *diag, const char *input, size_t from)
+/* Ends the run at stage with st and diag. */
+static void fail(run_state *s, gls_pipeline_stage stage, gls_status st,
+                 const gls_diag *diag)
+{
+    s->r->failed = stage;
+    s->r->status = st;
+    if (diag)
+        s->r->diag = *diag;
+}
+
+/* Tells the caller that stage ended with st, its warnings from..now, and
+ * ends the run there if st is a failure. Returns st. */
+static gls_status told(run_state *s, gls_pipeline_event *e, gls_pipeline_stage stage,
+                       gls_status st, const gls_diag *diag, const char *input, size_t from)
 {
     e->stage = stage;
     e->status = st;
@@ -218,16 +228,8 @@ static void told(const run_state *s, gls_pipeline_event *e, gls_pipeline_stage s
     e->to = gls_warning_list_count(s->r->all);
     if (s->o->on_stage)
         s->o->on_stage(s->o->ctx, e);
-}
-
-/* Ends the run at stage with st and diag. Returns st. */
-static gls_status fail(run_state *s, gls_pipeline_stage stage, gls_status st,
-                       const gls_diag *diag)
-{
-    s->r->failed = stage;
-    s->r->status = st;
-    if (diag)
-        s->r->diag = *diag;
+    if (st != GLS_OK)
+        fail(s, stage, st, diag);
     return st;
 }
 
@@ -244,8 +246,7 @@ static gls_status import_stage(run_state *s)
     const size_t from = gls_warning_list_count(s->r->all);
     const gls_status st = gls_pipeline_import_contours(s->abs, &co, s->traj, s->r->all, &diag);
     gls_pipeline_event e = {0};
-    told(s, &e, GLS_PIPELINE_STAGE_IMPORT, st, &diag, s->abs, from);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_IMPORT, st, &diag);
+    return told(s, &e, GLS_PIPELINE_STAGE_IMPORT, st, &diag, s->abs, from);
 }
 
 static gls_status extract_stage(run_state *s)
@@ -274,8 +275,7 @@ static gls_status extract_stage(run_state *s)
     gls_pipeline_event e = {0};
     e.extract_options = &eo;
     e.extract = &er;
-    told(s, &e, GLS_PIPELINE_STAGE_EXTRACT, st, &diag, s->abs, from);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_EXTRACT, st, &diag);
+    return told(s, &e, GLS_PIPELINE_STAGE_EXTRACT, st, &diag, s->abs, from);
 }
 
 /* The name the folder's trajectory goes by in the fit's outputs (its
@@ -350,9 +350,9 @@ static gls_status invert_stage(run_state *s)
         diag = end;
         st = GLS_EIO;
     }
-    told(s, &e, GLS_PIPELINE_STAGE_INVERT, st, &diag, s->traj, from);
+    st = told(s, &e, GLS_PIPELINE_STAGE_INVERT, st, &diag, s->traj, from);
     gls_pipeline_invert_clear(&ir);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_INVERT, st, &diag);
+    return st;
 }
 
 static gls_status measure_stage(run_state *s)
@@ -365,8 +365,7 @@ static gls_status measure_stage(run_state *s)
     const gls_status st =
         gls_pipeline_measure(s->traj, &mo, s->measures, s->measures_json, s->r->all, &diag);
     gls_pipeline_event e = {0};
-    told(s, &e, GLS_PIPELINE_STAGE_MEASURE, st, &diag, s->traj, from);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_MEASURE, st, &diag);
+    return told(s, &e, GLS_PIPELINE_STAGE_MEASURE, st, &diag, s->traj, from);
 }
 
 static gls_status report_stage(run_state *s)
@@ -379,8 +378,7 @@ static gls_status report_stage(run_state *s)
                                                     GLS_PIPELINE_INVERT_FIGURES, s->report,
                                                     &diag);
     gls_pipeline_event e = {0};
-    told(s, &e, GLS_PIPELINE_STAGE_REPORT, st, &diag, s->traj, from);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_REPORT, st, &diag);
+    return told(s, &e, GLS_PIPELINE_STAGE_REPORT, st, &diag, s->traj, from);
 }
 
 /* The input's own stage: found, and what it carries of its own. */
@@ -399,10 +397,8 @@ static gls_status input_stage(run_state *s)
     if (st == GLS_OK && in->kind == GLS_PIPELINE_TRAJECTORY &&
         (in->fps > 0.0 || in->mm_per_px > 0.0 || in->swap || (in->masks && *in->masks)))
         st = gls_warning_list_add(s->r->all, GLS_WARNING_TRAJECTORY_OWN, NAN, NAN, in->input);
-    const size_t from = 0;
     gls_pipeline_event e = {0};
-    told(s, &e, GLS_PIPELINE_STAGE_INPUT, st, &diag, in->input, from);
-    return st == GLS_OK ? GLS_OK : fail(s, GLS_PIPELINE_STAGE_INPUT, st, &diag);
+    return told(s, &e, GLS_PIPELINE_STAGE_INPUT, st, &diag, in->input, 0);
 }
 
 /* The folder's file names. */
@@ -463,7 +459,8 @@ gls_status gls_pipeline_run(const gls_pipeline_options *o, gls_pipeline_result *
     r->warnings = run_warnings(r->all, o->dir, o->input.input);
     if (!r->warnings && st == GLS_OK) {
         gls_diag_set(&r->diag, "out of memory");
-        st = fail(s, GLS_PIPELINE_STAGE_REPORT, GLS_ENOMEM, NULL);
+        st = GLS_ENOMEM;
+        fail(s, GLS_PIPELINE_STAGE_REPORT, st, NULL);
     }
     if (st == GLS_OK)
         st = report_stage(s);
