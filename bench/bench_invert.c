@@ -1,8 +1,9 @@
 /* Inversion speed: a 1000-frame recording (270 ms at 3704 Hz), fast and
  * paper methods side by side, the fast method on both sides (q_asym 0.9),
- * both sides with a rest opening that is fitted (a01 = a02 = 2.5 mm^2)
- * with and without the rest shape's refits of the uncertainty (Ps in two
- * parts), and the fast method on 0.27, 2.7 and 27 s
+ * both sides with a rest opening that is fitted (a01 = a02 = 2.5 mm^2),
+ * each as the fit alone and with its uncertainty ensemble (the rest
+ * shape's refits and the noise refits, as glissando invert runs it), and
+ * the fast method on 0.27, 2.7 and 27 s
  * (the cost should grow linearly). One core; prints figures. An argument
  * runs only the cases whose label contains it (`bench_invert fast`). */
 #include <gsl/gsl_errno.h>
@@ -102,7 +103,11 @@ static void run_sides(const char *label, double dur,
     sp.hop_s = 0.0; /* the method's frames */
     gls_invert_options o = gls_invert_default_options();
     o.method = method;
+    /* The fit alone, or with its uncertainty ensemble (the rest shape's
+     * refits and the noise refits, as glissando invert runs it). */
     o.ps_scale.rest_ensemble = ensemble;
+    if (!ensemble)
+        o.ps_scale.noise_refits = 0;
 
     const double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     gls_invert_result *r = NULL;
@@ -125,7 +130,7 @@ static void run_sides(const char *label, double dur,
 
 static void run(const char *label, double dur, const gls_invert_method_type *method)
 {
-    run_sides(label, dur, method, 0, 1);
+    run_sides(label, dur, method, 0, 0);
 }
 
 int main(int argc, char **argv)
@@ -137,10 +142,12 @@ int main(int argc, char **argv)
     printf("%-22s %8s %8s %10s %8s %12s %6s %8s %s\n", "case", "rec s", "samples",
            "wall ms", "cpu ms", "ms per rec s", "sims", "corr", "converged");
     run("fast, 1000 frames", 0.27, gls_invert_method_fast);
-    run_sides("fast, both sides, 1000", 0.27, gls_invert_method_fast, 1, 1);
+    run_sides("fast, 1000, ensemble", 0.27, gls_invert_method_fast, 0, 1);
+    run_sides("fast, both sides, 1000", 0.27, gls_invert_method_fast, 1, 0);
+    run_sides("both sides, ensemble", 0.27, gls_invert_method_fast, 1, 1);
     rest_a0_m2 = 2.5e-6;
-    run_sides("both, a0 2.5, refits", 0.27, gls_invert_method_fast, 1, 1);
-    run_sides("both, a0 2.5, no refits", 0.27, gls_invert_method_fast, 1, 0);
+    run_sides("both, a0 2.5, ensemble", 0.27, gls_invert_method_fast, 1, 1);
+    run_sides("both, a0 2.5, fit alone", 0.27, gls_invert_method_fast, 1, 0);
     rest_a0_m2 = 5e-6;
     run("paper, 1000 frames", 0.27, gls_invert_method_paper);
     run("fast", 2.7, gls_invert_method_fast);

@@ -95,6 +95,7 @@ add_test(NAME test_verify_paper COMMAND glissando_cli verify --method paper --ca
 gls_cli_test(test_cli_invert)
 gls_cli_test(test_cli_invert_rest)
 gls_cli_test(test_cli_invert_a02)
+gls_cli_test(test_cli_coverage)
 gls_cli_test(test_cli_invert_asym)
 gls_cli_test(test_cli_bad_input ${CMAKE_SOURCE_DIR} analyze invert)
 gls_cli_test(test_cli_real_invert ${GLS_SHARED_DATA})

@@ -178,6 +178,12 @@ typedef struct {
     int rest_ensemble;         /* non-zero (default): refit with the rest
                                   openings at their interval's ends so that
                                   Q and Ps intervals cover the rest shape */
+    unsigned noise_refits;     /* time-dependent fits to the fit's own model
+                                  with the recording's noise (4 by default;
+                                  0: none), whose spread about the fit
+                                  widens the Q, Ps and ps_rel intervals by
+                                  what the method makes of the noise
+                                  (docs/inversion.md, "Uncertainty") */
 } gls_ps_scale_options;
 
 typedef struct {

@@ -228,7 +228,8 @@ class PsScaleOptions(Structure):
                 ("reference_rel_sd", c_double), ("reference_t0_s", c_double),
                 ("reference_t1_s", c_double), ("tissue_scale", c_double),
                 ("mass_rule", c_int), ("calibration", c_int),
-                ("calibration_rel_sd", c_double), ("rest_ensemble", c_int)]
+                ("calibration_rel_sd", c_double), ("rest_ensemble", c_int),
+                ("noise_refits", c_uint)]
 
 
 class InvertOptions(Structure):

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "glissando/camera.h"
 #include "glissando/model.h"
 #include "inversion/invert_impl.h"
 
@@ -535,6 +536,124 @@ static void rest_spread(double fs_hz, size_t n, const double *left, const double
     gls_invert_result_free(r[1]);
 }
 
+/* Noise refits beyond this are refused (each is a whole fit). */
+#define NOISE_REFITS_MAX 32
+
+/* The camera noise of a recording x against its fit y (n samples): the
+ * residual's first differences, where either is open, over sqrt(2) (a
+ * smooth miss of the model's waveform changes little from sample to
+ * sample, the noise fully). NaN with too few samples. */
+static double residual_noise(const double *x, const double *y, size_t n)
+{
+    double s = 0.0;
+    size_t m = 0;
+    for (size_t i = 1; i < n; i++) {
+        if (!(x[i] > 0.0 || y[i] > 0.0 || x[i - 1] > 0.0 || y[i - 1] > 0.0))
+            continue;
+        const double d = (x[i] - y[i]) - (x[i - 1] - y[i - 1]);
+        if (isfinite(d)) {
+            s += d * d;
+            m++;
+        }
+    }
+    return m >= 16 ? sqrt(0.5 * s / (double)m) : NAN;
+}
+
+/* What the method makes of the recording's noise, into sp's noise
+ * arrays: o->ps_scale.noise_refits fits (time-dependent, the rest shape
+ * held at the fit's) to the fit's own model, res->fit_m (and its right
+ * side), with Gaussian noise of the recording's level (residual_noise),
+ * as the camera gives it (clipped at the midline); per frame the root
+ * mean square of their ln Ps, ln ps_rel and ln Q about the fit's. The
+ * model the fit found is the truth of these recordings, so their spread
+ * holds the method's own errors at that truth (its bias over a glide and
+ * its smoothing of the noise) where the analytic variances hold the
+ * noise alone. Seeds 1, 2, ...: the same recording gives the same
+ * intervals. Leaves NaN for stationary fits (their intervals are their
+ * grid's), the paper method (no intervals) and where a refit fails. */
+static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
+                         const gls_signal_options *analysis, gls_invert_result *res,
+                         gls__invert_rest_spread *sp)
+{
+    const size_t nk = res->nframes;
+    for (size_t k = 0; k < nk; k++)
+        sp->noise_ln_ps_sd[k] = sp->noise_ln_ps_rel_sd[k] = sp->noise_ln_q_sd[k] = NAN;
+    const unsigned refits = o->ps_scale.noise_refits;
+    const int two = res->fit_right_m != NULL && res->exp_right_m != NULL;
+    if (refits == 0 || res->fit_kind != GLS_FIT_KIND_TIME_DEPENDENT || !res->q_lo ||
+        res->n != n)
+        return;
+    const double sl = residual_noise(res->exp_m, res->fit_m, n);
+    const double sr = two ? residual_noise(res->exp_right_m, res->fit_right_m, n) : 0.0;
+    if (!(sl > 0.0) || !(sr >= 0.0))
+        return;
+    double *x = malloc((two ? 2 : 1) * n * sizeof *x);
+    double *acc = calloc(3 * nk, sizeof *acc);
+    unsigned *cnt = calloc(nk, sizeof *cnt);
+    if (!x || !acc || !cnt) {
+        free(x);
+        free(acc);
+        free(cnt);
+        return;
+    }
+    double *xr = two ? x + n : NULL;
+    gls_invert_options oo = *o;
+    oo.fit_kind = GLS_FIT_KIND_TIME_DEPENDENT;
+    oo.rest_opening_m2 = res->rest_opening_m2;
+    oo.rest_opening_a02_m2 = res->rest_opening_a02_m2;
+    oo.progress = NULL;
+    unsigned done = 0;
+    for (unsigned j = 0; j < refits; j++) {
+        memcpy(x, res->fit_m, n * sizeof *x);
+        if (two)
+            memcpy(xr, res->fit_right_m, n * sizeof *xr);
+        gls_invert_result *r = NULL;
+        gls_diag dd;
+        gls_diag_clear(&dd);
+        if (gls_camera_apply(x, n, sl, 0.0, 2 * j + 1) != GLS_OK ||
+            (two && gls_camera_apply(xr, n, sr, 0.0, 2 * j + 2) != GLS_OK) ||
+            fit_signal(fs_hz, n, x, xr, &oo, analysis, &r, NULL, &dd) != GLS_OK ||
+            r->nframes != nk) {
+            gls_invert_result_free(r);
+            continue;
+        }
+        res->simulations += r->simulations;
+        /* ln ps_rel's deviation: ln Ps's less its mean over the frames
+         * both fitted. */
+        double mean = 0.0;
+        size_t m = 0;
+        for (size_t k = 0; k < nk; k++)
+            if (r->ps_pa[k] > 0.0 && res->ps_pa[k] > 0.0) {
+                mean += log(r->ps_pa[k] / res->ps_pa[k]);
+                m++;
+            }
+        mean = m ? mean / (double)m : 0.0;
+        for (size_t k = 0; k < nk; k++) {
+            if (!(r->ps_pa[k] > 0.0 && res->ps_pa[k] > 0.0 && r->q[k] > 0.0 && res->q[k] > 0.0))
+                continue;
+            const double dp = log(r->ps_pa[k] / res->ps_pa[k]);
+            const double dq = log(r->q[k] / res->q[k]);
+            acc[k] += dp * dp;
+            acc[nk + k] += (dp - mean) * (dp - mean);
+            acc[2 * nk + k] += dq * dq;
+            cnt[k]++;
+        }
+        gls_invert_result_free(r);
+        done++;
+    }
+    /* Half the refits or more: a spread; fewer would say little. */
+    for (size_t k = 0; 2 * done >= refits && k < nk; k++) {
+        if (2 * cnt[k] < done || cnt[k] == 0)
+            continue;
+        sp->noise_ln_ps_sd[k] = sqrt(acc[k] / cnt[k]);
+        sp->noise_ln_ps_rel_sd[k] = sqrt(acc[nk + k] / cnt[k]);
+        sp->noise_ln_q_sd[k] = sqrt(acc[2 * nk + k] / cnt[k]);
+    }
+    free(x);
+    free(acc);
+    free(cnt);
+}
+
 /* The fit, the rest shape's refits and Ps's scale (length_m: the
  * recording's vibrating length per sample, or NULL). */
 static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
@@ -545,20 +664,30 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
                                 gls_diag *diag)
 {
     const gls_invert_options opt = o ? *o : gls_invert_default_options();
+    if (opt.ps_scale.noise_refits > NOISE_REFITS_MAX) {
+        *out = NULL;
+        gls_diag_set(diag, "%u noise refits asked for; at most %d", opt.ps_scale.noise_refits,
+                     NOISE_REFITS_MAX);
+        if (stage)
+            *stage = GLS_INVERT_STAGE_INPUT;
+        return GLS_EINVAL;
+    }
     gls_status st = fit_signal(fs_hz, n, left, right, &opt, analysis, out, stage, diag);
     if (st != GLS_OK)
         return st;
     gls_invert_result *res = *out;
     const size_t nk = res->nframes;
-    double *buf = malloc(3 * nk * sizeof *buf);
+    double *buf = malloc(6 * nk * sizeof *buf);
     if (!buf) {
         gls_invert_result_free(res);
         *out = NULL;
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
-    gls__invert_rest_spread sp = {buf, buf + nk, buf + 2 * nk};
+    gls__invert_rest_spread sp = {buf,          buf + nk,     buf + 2 * nk,
+                                  buf + 3 * nk, buf + 4 * nk, buf + 5 * nk};
     rest_spread(fs_hz, n, left, right, &opt, analysis, res, &sp);
+    noise_spread(fs_hz, n, &opt, analysis, res, &sp);
     st = gls__invert_scale(res, length_m, n, fs_hz, &opt, &sp, diag);
     free(buf);
     if (st != GLS_OK) {

@@ -83,6 +83,7 @@ gls_invert_options gls_invert_default_options(void)
     o.ps_scale.calibration = GLS_CALIBRATION_AUTO;
     o.ps_scale.calibration_rel_sd = NAN;
     o.ps_scale.rest_ensemble = 1;
+    o.ps_scale.noise_refits = 4;
     for (size_t i = 0; i < N_METHODS; i++)
         (*methods[i])->default_options(&o);
     return o;

@@ -394,8 +394,15 @@ static double frame_variances(split *sp, const gls__invert_rest_spread *rest)
         }
         const double rs = rest ? rest->ln_ps_sd[k] : NAN;
         const double rr = rest ? rest->ln_ps_rel_sd[k] : NAN;
-        sp->vrel[k] = v + (isfinite(rr) ? rr * rr : 0.0) + sp->vrule[k];
-        sp->vn[k] = v + (isfinite(rs) ? rs * rs : 0.0) + sp->vrule[k];
+        /* The noise refits' spread is the method's whole error at the
+         * fit's parameters (the noise's share and its bias): the larger
+         * of it and the noise's analytic variance counts. */
+        const double ns = rest ? rest->noise_ln_ps_sd[k] : NAN;
+        const double nr = rest ? rest->noise_ln_ps_rel_sd[k] : NAN;
+        sp->vrel[k] = fmax(v, isfinite(nr) ? nr * nr : 0.0) + (isfinite(rr) ? rr * rr : 0.0) +
+                      sp->vrule[k];
+        sp->vn[k] = fmax(v, isfinite(ns) ? ns * ns : 0.0) + (isfinite(rs) ? rs * rs : 0.0) +
+                    sp->vrule[k];
         if (isfinite(res->ps_pa[k]) && res->ps_pa[k] > 0.0) {
             sum += g * res->ps_pa[k];
             used++;
