@@ -244,8 +244,76 @@ out:
     return rc;
 }
 
+/* The median of n values (sorted in place). */
+static int cmp_dbl(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_of(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_dbl);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Case c over draws camera draws (seeds seed, seed + 1, ...) into *out:
+ * per draw as run_case, then the medians of the errors, the correlation,
+ * the simulations and the time, the mean of the coverage (pooled over the
+ * draws' frames, which are as many each), and the bars on the medians. */
+static int run_draws(const verify_case *c, const gls_invert_method_type *method,
+                     int observable, unsigned long seed, size_t draws, const char *out_dir,
+                     int plot, gls_output_batch *batch, verify_result *out)
+{
+    memset(out, 0, sizeof *out);
+    if (draws == 1)
+        return run_case(c, method, observable, seed, out_dir, plot, batch, out);
+    double *v = malloc(8 * draws * sizeof *v);
+    if (!v) {
+        cli_error("verify: out of memory");
+        return CLI_DATA;
+    }
+    double cov_ps = 0.0, cov_rel = 0.0;
+    int converged = 1;
+    for (size_t d = 0; d < draws; d++) {
+        verify_result r;
+        memset(&r, 0, sizeof r);
+        if (run_case(c, method, observable, seed + d, NULL, 0, batch, &r) != CLI_OK) {
+            free(v);
+            return CLI_DATA;
+        }
+        v[d] = r.med_q;
+        v[draws + d] = r.p95_q;
+        v[2 * draws + d] = r.med_ps;
+        v[3 * draws + d] = r.p95_ps;
+        v[4 * draws + d] = r.corr;
+        v[5 * draws + d] = (double)r.sims;
+        v[6 * draws + d] = r.elapsed_s;
+        cov_ps += r.cov_ps;
+        cov_rel += r.cov_rel;
+        converged &= r.converged;
+    }
+    out->med_q = median_of(v, draws);
+    out->p95_q = median_of(v + draws, draws);
+    out->med_ps = median_of(v + 2 * draws, draws);
+    out->p95_ps = median_of(v + 3 * draws, draws);
+    out->corr = median_of(v + 4 * draws, draws);
+    out->sims = (unsigned long)lround(median_of(v + 5 * draws, draws));
+    out->elapsed_s = median_of(v + 6 * draws, draws);
+    out->cov_ps = cov_ps / (double)draws;
+    out->cov_rel = cov_rel / (double)draws;
+    out->converged = converged;
+    out->pass = method == gls_invert_method_fast
+                    ? out->med_q <= c->bar_q && out->med_ps <= c->bar_ps &&
+                          out->corr >= c->bar_corr
+                    : out->corr >= 0.96;
+    free(v);
+    return CLI_OK;
+}
+
 static const char verify_usage[] =
-    "usage: glissando verify [--case NAME] [--method fast|paper] [--out DIR [--plot]]\n";
+    "usage: glissando verify [--case NAME] [--method fast|paper] [--draws N]\n"
+    "                        [--out DIR [--plot]]\n";
 
 static const char verify_description[] =
     "Simulates known glides with camera-like noise and pixel quantisation,\n"
@@ -256,7 +324,7 @@ static const char verify_description[] =
 int cmd_verify(int argc, char **argv, gls_output_batch *batch)
 {
     const char *only = NULL, *out_dir = NULL, *method_name = "fast", *obs_name = NULL;
-    unsigned long seed = 1;
+    unsigned long seed = 1, draws = 1;
     int plot = 0;
     const cli_option options[] = {
         {CLI_OPTION("--case", CLI_OPT_STRING, &only, "NAME",
@@ -267,6 +335,10 @@ int cmd_verify(int argc, char **argv, gls_output_batch *batch)
          "what the recordings are and the fit compares: gap (default) or lower "
          "(the seed's lower-mass edge)")},
         {CLI_OPTION("--seed", CLI_OPT_ULONG, &seed, "N", "noise seed (default 1)")},
+        {CLI_OPTION("--draws", CLI_OPT_ULONG, &draws, "N",
+         "camera draws per case, seeds N.. on (default 1): the errors, correlation "
+         "and bars are the draws' medians, the coverage their mean (one draw's "
+         "coverage is no calibration: its errors are a smooth wave over the glide)")},
         {CLI_OPTION("--out", CLI_OPT_STRING, &out_dir, "DIR",
          "write each case's parameters, fit and summary into DIR/NAME/")},
         {CLI_OPTION("--plot", CLI_OPT_FLAG, &plot, NULL,
@@ -284,6 +356,14 @@ int cmd_verify(int argc, char **argv, gls_output_batch *batch)
     int observable = gls_invert_default_options().observable;
     if (obs_name && gls_observable_parse(obs_name, &observable) != GLS_OK) {
         cli_error("--observable '%s': give gap or lower", obs_name);
+        return CLI_USAGE;
+    }
+    if (draws < 1 || draws > 1000) {
+        cli_error("--draws %lu: give 1 to 1000", draws);
+        return CLI_USAGE;
+    }
+    if (draws > 1 && out_dir) {
+        cli_error("verify: --out writes one draw's files; it takes no --draws");
         return CLI_USAGE;
     }
     if (plot && !out_dir) {
@@ -306,9 +386,8 @@ int cmd_verify(int argc, char **argv, gls_output_batch *batch)
         if (only && strcmp(only, cases[i].name) != 0)
             continue;
         verify_result scores;
-        memset(&scores, 0, sizeof scores);
-        if (run_case(&cases[i], method, observable, seed, out_dir, plot, batch,
-                     &scores) != CLI_OK)
+        if (run_draws(&cases[i], method, observable, seed, (size_t)draws, out_dir, plot,
+                      batch, &scores) != CLI_OK)
             return CLI_DATA;
         printf("%-11s %8.3f%% %8.3f%% %8.3f%% %8.3f%% %8.4f %6.2f %7.2f %6lu %9.1f  %s%s\n",
                cases[i].name, 100 * scores.med_q, 100 * scores.p95_q, 100 * scores.med_ps,

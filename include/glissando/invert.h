@@ -440,6 +440,11 @@ typedef struct {
     char length_warning[240];
     /* Where the rest opening came from: GLS_REST_SOURCE_*. */
     int rest_source;
+    /* The noise refits (gls_ps_scale_options.noise_refits) that entered
+     * the intervals, and their spread of ln Ps (the median over the
+     * frames; NaN: none). */
+    unsigned noise_refits;
+    double ps_noise_rel_sd;
 } gls_invert_result;
 
 /* How far the calibration moves r's absolute Ps, in words, into buf (cap

@@ -293,7 +293,8 @@ class InvertResult(Structure):
                 ("ps_scale_hi", c_double), ("length_median_m", c_double),
                 ("ps_rest_rel_sd", c_double), ("ps_scale_text", c_char * 400),
                 ("mass_rule_text", c_char * 240),
-                ("length_warning", c_char * 240), ("rest_source", c_int)]
+                ("length_warning", c_char * 240), ("rest_source", c_int),
+                ("noise_refits", c_uint), ("ps_noise_rel_sd", c_double)]
 
 
 class ParamsInfo(Structure):

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "glissando/camera.h"
 #include "glissando/model.h"
@@ -642,6 +643,8 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
         done++;
     }
     /* Half the refits or more: a spread; fewer would say little. */
+    if (2 * done >= refits)
+        res->noise_refits = done;
     for (size_t k = 0; 2 * done >= refits && k < nk; k++) {
         if (2 * cnt[k] < done || cnt[k] == 0)
             continue;
@@ -663,6 +666,8 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
                                 gls_invert_result **out, gls_invert_stage *stage,
                                 gls_diag *diag)
 {
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     const gls_invert_options opt = o ? *o : gls_invert_default_options();
     if (opt.ps_scale.noise_refits > NOISE_REFITS_MAX) {
         *out = NULL;
@@ -690,6 +695,10 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
     noise_spread(fs_hz, n, &opt, analysis, res, &sp);
     st = gls__invert_scale(res, length_m, n, fs_hz, &opt, &sp, diag);
     free(buf);
+    /* The fit's time with its refits. */
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    res->elapsed_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     if (st != GLS_OK) {
         gls_invert_result_free(res);
         *out = NULL;

@@ -68,7 +68,7 @@ gls_invert_result *gls__invert_result_alloc(size_t nframes, size_t n, int two_si
     r->mass_rule = GLS_MASS_RULE_SEED;
     r->calibration = GLS_CALIBRATION_UNKNOWN;
     r->calibration_rel_sd = r->ps_scale_factor = r->ps_scale_lo = r->ps_scale_hi = NAN;
-    r->length_median_m = r->ps_rest_rel_sd = NAN;
+    r->length_median_m = r->ps_rest_rel_sd = r->ps_noise_rel_sd = NAN;
     r->flags = (unsigned *)(d + nd);
     r->n = n;
     return r;

@@ -629,6 +629,7 @@ static void finish(split *sp, const gls__invert_rest_spread *rest, double window
         res->q_hi[k] = res->q[k] * exp(h);
     }
     res->ps_rest_rel_sd = rest ? median_finite(rest->ln_ps_sd, nk, sp->work) : NAN;
+    res->ps_noise_rel_sd = rest ? median_finite(rest->noise_ln_ps_sd, nk, sp->work) : NAN;
     if (nk > 1 && gls_signal_sliding_mean(res->t_s, res->ps_pa, nk, window_s,
                                           res->ps_mean_pa) != GLS_OK)
         for (size_t k = 0; k < nk; k++)

@@ -142,6 +142,9 @@ static void add_scale_fields(cJSON *j, const gls_invert_result *r)
         cJSON_AddStringToObject(j, "glottal_length_warning", r->length_warning);
     if (isfinite(r->ps_rest_rel_sd))
         cJSON_AddNumberToObject(j, "ps_rest_shape_rel_sd", r->ps_rest_rel_sd);
+    cJSON_AddNumberToObject(j, "ps_noise_refits", r->noise_refits);
+    if (isfinite(r->ps_noise_rel_sd))
+        cJSON_AddNumberToObject(j, "ps_noise_refits_rel_sd", r->ps_noise_rel_sd);
     /* The median interval widths (hi / lo) of Ps and ps_rel (NaN where a
      * frame has none: the median skips it). */
     const size_t n = r->nframes;
