@@ -412,9 +412,11 @@ static double frame_variances(split *sp, const gls__invert_rest_spread *rest)
 }
 
 /* ps_rel and its interval from g Ps over its mean; a fold's recording (no
- * stated tissue: not the model's own) adds SD_FOLD and SD_GAIN's share to
- * both variances. */
-static void fill_ps_rel(split *sp, double mean_rel)
+ * stated tissue: not the model's own) adds SD_GAIN's share to both
+ * variances, and SD_FOLD where the noise refits did not measure the
+ * method's own error at the frame (SD_FOLD is its size on the model's own
+ * glides, standing in for it). */
+static void fill_ps_rel(split *sp, double mean_rel, const gls__invert_rest_spread *rest)
 {
     gls_invert_result *res = sp->res;
     const int fold = !(sp->so->tissue_scale > 0.0);
@@ -423,8 +425,15 @@ static void fill_ps_rel(split *sp, double mean_rel)
         res->ps_rel[k] = x;
         if (fold && isfinite(x) && x > 0.0) {
             const double g = SD_GAIN * log(x);
-            sp->vrel[k] += SD_FOLD * SD_FOLD + g * g;
-            sp->vn[k] += SD_FOLD * SD_FOLD + g * g;
+            /* The refits' share counted in the variances already, up to
+             * SD_FOLD's (a floor: the refits know the model's errors,
+             * not the fold's wander). */
+            const double nr = rest ? rest->noise_ln_ps_rel_sd[k] : NAN;
+            const double ns = rest ? rest->noise_ln_ps_sd[k] : NAN;
+            const double wr = SD_FOLD * SD_FOLD - (isfinite(nr) ? nr * nr : 0.0);
+            const double wn = SD_FOLD * SD_FOLD - (isfinite(ns) ? ns * ns : 0.0);
+            sp->vrel[k] += fmax(0.0, wr) + g * g;
+            sp->vn[k] += fmax(0.0, wn) + g * g;
         }
         res->ps_rel_lo[k] = res->ps_rel_hi[k] = NAN;
         if (isfinite(x) && x > 0.0 && res->ps_lo_pa) {
@@ -671,7 +680,7 @@ gls_status gls__invert_scale(gls_invert_result *res, const double *length_m, siz
     absolute ab;
     const int source = choose_source(&sp);
     if (st == GLS_OK) {
-        fill_ps_rel(&sp, frame_variances(&sp, rest));
+        fill_ps_rel(&sp, frame_variances(&sp, rest), rest);
         st = absolute_scale(&sp, source, &ab, diag);
     }
     if (st == GLS_OK) {
