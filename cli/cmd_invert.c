@@ -141,7 +141,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
     a->options = gls_invert_default_options();
     a->analysis = gls_signal_default_options();
     unsigned long passes = a->options.fast.max_passes,
-                  iterations = a->options.paper.max_iterations;
+                  iterations = a->options.paper.max_iterations,
+                  refits = a->options.ps_scale.noise_refits;
     int have_window = 0;
     const cli_option options[] = {
         {CLI_OPTION("--method", CLI_OPT_STRING, &a->method, "M",
@@ -201,6 +202,11 @@ static int parse_args(int argc, char **argv, invert_args *a)
          "the fitted model's voice (flow and its derivative)")},
         {CLI_OPTION("--max-passes", CLI_OPT_ULONG, &passes, "N",
          "fast: refinement simulations at most (default 12)")},
+        {CLI_OPTION("--noise-refits", CLI_OPT_ULONG, &refits, "N",
+         "fast, time-dependent: fits to the fit's own model with the "
+         "recording's noise whose spread widens the Ps and ps_rel intervals "
+         "(default 4; 0: the noise's analytic variance alone, about five "
+         "times faster; at most 32)")},
         {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
          "paper: iterations at most (default 4000)")},
         {CLI_OPTION("--window", CLI_OPT_DOUBLE, &a->analysis.window_s, "S",
@@ -233,7 +239,12 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
         return CLI_USAGE;
     }
+    if (refits > 32) {
+        cli_error("--noise-refits %lu: use 0 to 32", refits);
+        return CLI_USAGE;
+    }
     a->options.fast.max_passes = (unsigned)passes;
+    a->options.ps_scale.noise_refits = (unsigned)refits;
     a->options.fit_kind = a->fit_kind;
     if (a->observable &&
         gls_observable_parse(a->observable, &a->options.observable) != GLS_OK) {

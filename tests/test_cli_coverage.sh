@@ -43,6 +43,16 @@ if "$bin" simulate --duration 0.3 --q 1:1.3 --ps 8:11 --noise 0.01 --quant 0.02 
 else
   bad "simulate or invert of a glide failed"
 fi
+# --noise-refits 0: the noise's analytic variance alone, said so.
+if "$bin" invert "$tmp/g.csv" -o "$tmp/p0.csv" --summary "$tmp/s0.json" --noise-refits 0 \
+     >/dev/null 2>&1; then
+  check "--noise-refits 0: the summary says none entered" \
+    grep -q '"ps_noise_refits":[[:space:]]*0' "$tmp/s0.json"
+else
+  bad "invert --noise-refits 0 failed"
+fi
+expect_fail 2 "--noise-refits 33: use 0 to 32" "$tmp/p33.csv" -- \
+  "$bin" invert "$tmp/g.csv" -o "$tmp/p33.csv" --noise-refits 33
 expect_fail 2 "--draws 0: give 1 to 1000" -- "$bin" verify --draws 0
 expect_fail 2 "takes no --draws" "$tmp/vo" -- "$bin" verify --draws 2 --out "$tmp/vo"
 finish
