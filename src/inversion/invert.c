@@ -278,8 +278,10 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     }
 }
 
-gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
-                      gls_invert_result **out, gls_diag *diag)
+/* gls_invert; with params_only, the final model is not simulated again
+ * (gls__invert_params). */
+static gls_status invert_run(const gls_invert_input *in, const gls_invert_options *o,
+                             int params_only, gls_invert_result **out, gls_diag *diag)
 {
     *out = NULL;
     const double t_start = now_s();
@@ -297,9 +299,9 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     if (st == GLS_OK)
         st = o->method->run(&w, res, diag);
     /* The final model: simulate the parameters reported. */
-    if (st == GLS_OK)
+    if (st == GLS_OK && !params_only)
         st = gls__invert_simulate(&w, diag);
-    if (st == GLS_OK)
+    if (st == GLS_OK && !params_only)
         st = gls__invert_analyze_model(&w);
     if (st == GLS_OK)
         finish(&w, res);
@@ -314,4 +316,16 @@ gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
     res->elapsed_s = now_s() - t_start;
     *out = res;
     return GLS_OK;
+}
+
+gls_status gls_invert(const gls_invert_input *in, const gls_invert_options *o,
+                      gls_invert_result **out, gls_diag *diag)
+{
+    return invert_run(in, o, 0, out, diag);
+}
+
+gls_status gls__invert_params(const gls_invert_input *in, const gls_invert_options *o,
+                              gls_invert_result **out, gls_diag *diag)
+{
+    return invert_run(in, o, 1, out, diag);
 }

@@ -410,6 +410,13 @@ typedef struct {
     double *noise_ln_ps_sd, *noise_ln_ps_rel_sd, *noise_ln_q_sd;
 } gls__invert_rest_spread;
 
+/* gls_invert without the final model: the result's parameters, flags and
+ * intervals are gls_invert's, its model trajectory, model f0 and envelope
+ * and correlation those of the last pass's simulation, not of the
+ * parameters reported (for refits that need the parameters alone). */
+gls_status gls__invert_params(const gls_invert_input *in, const gls_invert_options *o,
+                              gls_invert_result **out, gls_diag *diag);
+
 /* Splits res's Ps into ps_rel and the absolute scale o->ps_scale asks for
  * (scale.c; docs/inversion.md, "What the trajectories determine"), with
  * the recording's vibrating length length_m (n samples at fs_hz; NULL:

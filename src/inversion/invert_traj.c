@@ -293,7 +293,7 @@ static gls_status keep_better(const gls_invert_input *in, const gls_invert_optio
  * rest-shape refits and the scale. */
 static gls_status fit_signal(double fs_hz, size_t n, const double *left,
                              const double *right, const gls_invert_options *o,
-                             const gls_signal_options *analysis,
+                             const gls_signal_options *analysis, int params_only,
                              gls_invert_result **out, gls_invert_stage *stage,
                              gls_diag *diag)
 {
@@ -362,7 +362,10 @@ static gls_status fit_signal(double fs_hz, size_t n, const double *left,
         const gls_invert_input in = {n, fs_hz, left, nk, knots,
                                      gls_invert_analyzer_run, analyzer,
                                      gls_invert_analyzer_local, right};
-        st = invert_rest_shape(&in, &opt, out, diag);
+        /* Parameters alone (the noise refits: rest shape held, so one
+         * fit), or the fit with its rest shape. */
+        st = params_only ? gls__invert_params(&in, &opt, out, diag)
+                         : invert_rest_shape(&in, &opt, out, diag);
     }
     gls_invert_analyzer_free(analyzer);
     if (st == GLS_ENODATA && automatic && cycles >= 1 && diag &&
@@ -492,7 +495,7 @@ static void rest_spread(double fs_hz, size_t n, const double *left, const double
         oo.rest_opening_a02_m2 = res->rest_opening_a02_m2 + sg * d2;
         gls_diag dd;
         gls_diag_clear(&dd);
-        if (fit_signal(fs_hz, n, left, right, &oo, analysis, &r[j], NULL, &dd) != GLS_OK ||
+        if (fit_signal(fs_hz, n, left, right, &oo, analysis, 0, &r[j], NULL, &dd) != GLS_OK ||
             r[j]->nframes != nk) {
             gls_invert_result_free(r[0]);
             gls_invert_result_free(r[1]);
@@ -613,7 +616,7 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
         gls_diag_clear(&dd);
         if (gls_camera_apply(x, n, sl, 0.0, 2 * j + 1) != GLS_OK ||
             (two && gls_camera_apply(xr, n, sr, 0.0, 2 * j + 2) != GLS_OK) ||
-            fit_signal(fs_hz, n, x, xr, &oo, analysis, &r, NULL, &dd) != GLS_OK ||
+            fit_signal(fs_hz, n, x, xr, &oo, analysis, 1, &r, NULL, &dd) != GLS_OK ||
             r->nframes != nk) {
             gls_invert_result_free(r);
             continue;
@@ -677,7 +680,7 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
             *stage = GLS_INVERT_STAGE_INPUT;
         return GLS_EINVAL;
     }
-    gls_status st = fit_signal(fs_hz, n, left, right, &opt, analysis, out, stage, diag);
+    gls_status st = fit_signal(fs_hz, n, left, right, &opt, analysis, 0, out, stage, diag);
     if (st != GLS_OK)
         return st;
     gls_invert_result *res = *out;
