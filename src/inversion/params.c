@@ -345,9 +345,11 @@ gls_status gls_params_write(FILE *fp, const gls_invert_result *r,
         gls_invert_calibration_words(r, carried(info, "mm_per_px"), words, sizeof words);
         if (words[0])
             fprintf(fp, "# calibration_sensitivity=%s\n", words);
+        fprintf(fp, "# ps_noise_refits=%u\n", r->noise_refits);
         fprintf(fp, "# Ps in two parts: ps_rel = Ps / its mean over the fitted frames (what "
                     "the trajectories determine, with ps_rel_lo/hi); ps_cmH2O the absolute "
                     "Ps on the scale ps_scale names, ps_lo/hi its 95 %% interval (noise, "
+                    "the method's own error from ps_noise_refits fits to its own model, "
                     "rest shape, mass rule, calibration and scale); ps_model_cmH2O the "
                     "fitted model's own Ps (SH95's tissue, the seed's rule); ps_scale = "
                     "ps_cmH2O / ps_model_cmH2O: the masses and stiffnesses are the "
