@@ -205,7 +205,7 @@ static int parse_args(int argc, char **argv, invert_args *a)
         {CLI_OPTION("--noise-refits", CLI_OPT_ULONG, &refits, "N",
          "fast, time-dependent: fits to the fit's own model with the "
          "recording's noise whose spread widens the Ps and ps_rel intervals "
-         "(default 4; 0: the noise's analytic variance alone, about five "
+         "(default 4; 0: the noise's analytic variance alone, about four "
          "times faster; at most 32)")},
         {CLI_OPTION("--max-iterations", CLI_OPT_ULONG, &iterations, "N",
          "paper: iterations at most (default 4000)")},
