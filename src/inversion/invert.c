@@ -278,8 +278,24 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
     }
 }
 
+/* The parameters alone (gls__invert_params): the frames' times, Q, Ps
+ * and q_asym as fill_frames gives them, the flags and the simulations;
+ * nothing of the model's reach or the rest shape's report. */
+static void finish_params(gls_invert_work *w, gls_invert_result *res)
+{
+    res->fs_hz = w->in->fs_hz;
+    memcpy(res->t_s, w->in->t_s, w->nk * sizeof(double));
+    for (size_t k = 0; k < w->nk; k++) {
+        res->q[k] = w->usable[k] ? w->q[k] : NAN;
+        res->ps_pa[k] = w->usable[k] ? w->ps[k] : NAN;
+        res->q_asym[k] = w->usable[k] ? w->qa[k] : NAN;
+    }
+    memcpy(res->flags, w->flags, w->nk * sizeof(unsigned));
+    res->simulations = w->simulations;
+}
+
 /* gls_invert; with params_only, the final model is not simulated again
- * (gls__invert_params). */
+ * and the result holds the parameters alone (gls__invert_params). */
 static gls_status invert_run(const gls_invert_input *in, const gls_invert_options *o,
                              int params_only, gls_invert_result **out, gls_diag *diag)
 {
@@ -303,8 +319,10 @@ static gls_status invert_run(const gls_invert_input *in, const gls_invert_option
         st = gls__invert_simulate(&w, diag);
     if (st == GLS_OK && !params_only)
         st = gls__invert_analyze_model(&w);
-    if (st == GLS_OK)
+    if (st == GLS_OK && !params_only)
         finish(&w, res);
+    if (st == GLS_OK && params_only)
+        finish_params(&w, res);
     if (res) {
         gls__rest_free(&w);
         gls__invert_work_free(&w);

@@ -410,10 +410,10 @@ typedef struct {
     double *noise_ln_ps_sd, *noise_ln_ps_rel_sd, *noise_ln_q_sd;
 } gls__invert_rest_spread;
 
-/* gls_invert without the final model: the result's parameters, flags and
- * intervals are gls_invert's, its model trajectory, model f0 and envelope
- * and correlation those of the last pass's simulation, not of the
- * parameters reported (for refits that need the parameters alone). */
+/* gls_invert without the final model, for refits that need the
+ * parameters alone: the result's frame times, Q, Ps, q_asym, flags and
+ * simulations are gls_invert's; nothing else of it is filled in (no
+ * model trajectory, intervals, rest report or reach). */
 gls_status gls__invert_params(const gls_invert_input *in, const gls_invert_options *o,
                               gls_invert_result **out, gls_diag *diag);
 
