@@ -244,19 +244,6 @@ out:
     return rc;
 }
 
-/* The median of n values (sorted in place). */
-static int cmp_dbl(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median_of(double *v, size_t n)
-{
-    qsort(v, n, sizeof *v, cmp_dbl);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* Case c over draws camera draws (seeds seed, seed + 1, ...) into *out:
  * per draw as run_case, then the medians of the errors, the correlation,
  * the simulations and the time, the mean of the coverage (pooled over the
@@ -293,13 +280,17 @@ static int run_draws(const verify_case *c, const gls_invert_method_type *method,
         cov_rel += r.cov_rel;
         converged &= r.converged;
     }
-    out->med_q = median_of(v, draws);
-    out->p95_q = median_of(v + draws, draws);
-    out->med_ps = median_of(v + 2 * draws, draws);
-    out->p95_ps = median_of(v + 3 * draws, draws);
-    out->corr = median_of(v + 4 * draws, draws);
-    out->sims = (unsigned long)lround(median_of(v + 5 * draws, draws));
-    out->elapsed_s = median_of(v + 6 * draws, draws);
+    double med[7];
+    for (size_t i = 0; i < 7; i++)
+        if (gls_signal_median(v + i * draws, draws, v + 7 * draws, &med[i]) != GLS_OK)
+            med[i] = NAN;
+    out->med_q = med[0];
+    out->p95_q = med[1];
+    out->med_ps = med[2];
+    out->p95_ps = med[3];
+    out->corr = med[4];
+    out->sims = isfinite(med[5]) ? (unsigned long)lround(med[5]) : 0;
+    out->elapsed_s = med[6];
     out->cov_ps = cov_ps / (double)draws;
     out->cov_rel = cov_rel / (double)draws;
     out->converged = converged;
