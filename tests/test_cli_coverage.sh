@@ -51,6 +51,17 @@ if "$bin" invert "$tmp/g.csv" -o "$tmp/p0.csv" --summary "$tmp/s0.json" --noise-
 else
   bad "invert --noise-refits 0 failed"
 fi
+# On a terminal the progress covers the refits: it never falls, and
+# reaches past half before 100 % (the fit alone is the first seventh).
+if command -v script >/dev/null && [ -s "$tmp/g.csv" ]; then
+  script -qec "'$bin' invert '$tmp/g.csv' -o '$tmp/pt.csv'" /dev/null >"$tmp/pt.out" 2>&1
+  tr '\r' '\n' <"$tmp/pt.out" | sed -n 's/^invert *\([0-9]*\)%.*/\1/p' >"$tmp/pct"
+  check "invert's progress on a terminal rises to 100 % through the refits ($(tr '\n' ' ' <"$tmp/pct" | cut -c1-80))" \
+    awk 'BEGIN {prev = -1; ok = 1; past = 0} {if ($1 < prev) ok = 0; if ($1 > 50 && $1 < 100) past = 1; prev = $1}
+         END {exit !(ok && past && prev == 100)}' "$tmp/pct"
+else
+  echo "skip progress: no 'script' to give invert a terminal"
+fi
 expect_fail 2 "--noise-refits 33: use 0 to 32" "$tmp/p33.csv" -- \
   "$bin" invert "$tmp/g.csv" -o "$tmp/p33.csv" --noise-refits 33
 expect_fail 2 "--draws 0: give 1 to 1000" -- "$bin" verify --draws 0

@@ -467,13 +467,40 @@ static int rest_axis(const gls_invert_result *res, double *d1, double *d2)
     return 1;
 }
 
+/* The whole inversion's progress over its fits: the fit and each refit
+ * one part of `parts` (the caller's progress callback, fraction of the
+ * whole). */
+typedef struct {
+    void (*report)(void *user, double fraction);
+    void *user;
+    double base; /* the fraction before the first part */
+    double unit; /* a part's share */
+    double done; /* parts finished since base */
+} progress_parts;
+
+static void part_progress(void *user, double f)
+{
+    const progress_parts *pp = user;
+    const double g = isfinite(f) ? fmin(fmax(f, 0.0), 1.0) : 0.0;
+    pp->report(pp->user, fmin(1.0, pp->base + (pp->done + g) * pp->unit));
+}
+
+/* Options o with their progress reported as the next part of pp (none
+ * where pp has no callback). */
+static void progress_part_of(gls_invert_options *o, progress_parts *pp)
+{
+    o->progress = pp && pp->report ? part_progress : NULL;
+    o->progress_user = pp && pp->report ? pp : NULL;
+}
+
 /* The rest shape's spread of res (fitted from left, right): two refits
  * with the openings one sigma either way along the main axis of their
  * estimates' covariance, held, the same fit kind. Leaves the spread NaN
  * where the openings were given or a refit fails. */
 static void rest_spread(double fs_hz, size_t n, const double *left, const double *right,
                         const gls_invert_options *o, const gls_signal_options *analysis,
-                        gls_invert_result *res, gls__invert_rest_spread *sp)
+                        gls_invert_result *res, gls__invert_rest_spread *sp,
+                        progress_parts *pp)
 {
     const size_t nk = res->nframes;
     for (size_t k = 0; k < nk; k++)
@@ -487,9 +514,9 @@ static void rest_spread(double fs_hz, size_t n, const double *left, const double
         return;
     gls_invert_options oo = *o;
     oo.fit_kind = res->fit_kind;
-    oo.progress = NULL;
+    progress_part_of(&oo, pp);
     gls_invert_result *r[2] = {NULL, NULL};
-    for (int j = 0; j < 2; j++) {
+    for (int j = 0; j < 2; j++, pp->done += 1.0) {
         const double sg = j ? -1.0 : 1.0;
         oo.rest_opening_m2 = res->rest_opening_m2 + sg * d1;
         oo.rest_opening_a02_m2 = res->rest_opening_a02_m2 + sg * d2;
@@ -577,7 +604,7 @@ static double residual_noise(const double *x, const double *y, size_t n)
  * grid's), the paper method (no intervals) and where a refit fails. */
 static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
                          const gls_signal_options *analysis, gls_invert_result *res,
-                         gls__invert_rest_spread *sp)
+                         gls__invert_rest_spread *sp, progress_parts *pp)
 {
     const size_t nk = res->nframes;
     for (size_t k = 0; k < nk; k++)
@@ -605,9 +632,9 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
     oo.fit_kind = GLS_FIT_KIND_TIME_DEPENDENT;
     oo.rest_opening_m2 = res->rest_opening_m2;
     oo.rest_opening_a02_m2 = res->rest_opening_a02_m2;
-    oo.progress = NULL;
+    progress_part_of(&oo, pp);
     unsigned done = 0;
-    for (unsigned j = 0; j < refits; j++) {
+    for (unsigned j = 0; j < refits; j++, pp->done += 1.0) {
         memcpy(x, res->fit_m, n * sizeof *x);
         if (two)
             memcpy(xr, res->fit_right_m, n * sizeof *xr);
@@ -680,10 +707,28 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
             *stage = GLS_INVERT_STAGE_INPUT;
         return GLS_EINVAL;
     }
-    gls_status st = fit_signal(fs_hz, n, left, right, &opt, analysis, 0, out, stage, diag);
+    /* The fit, the rest shape's two refits (where they run) and the
+     * noise refits: one part of the progress each. */
+    double rest_parts = 0.0;
+    const double parts = 1.0 + (opt.ps_scale.rest_ensemble ? 2.0 : 0.0) +
+                         (double)opt.ps_scale.noise_refits;
+    progress_parts pp = {opt.progress, opt.progress_user, 0.0, 1.0 / parts, 0.0};
+    gls_invert_options fo = opt;
+    progress_part_of(&fo, &pp);
+    gls_status st = fit_signal(fs_hz, n, left, right, &fo, analysis, 0, out, stage, diag);
     if (st != GLS_OK)
         return st;
     gls_invert_result *res = *out;
+    /* The refits that will run share the rest. */
+    {
+        const int rest = res->rest_fitted && isnan(opt.rest_opening_m2) &&
+                         opt.ps_scale.rest_ensemble;
+        const int noise = res->fit_kind == GLS_FIT_KIND_TIME_DEPENDENT && res->q_lo;
+        const double left_parts = (rest ? 2.0 : 0.0) + (noise ? opt.ps_scale.noise_refits : 0.0);
+        pp.base = pp.unit;
+        pp.unit = left_parts > 0.0 ? (1.0 - pp.base) / left_parts : 0.0;
+        rest_parts = rest ? 2.0 : 0.0;
+    }
     const size_t nk = res->nframes;
     double *buf = malloc(6 * nk * sizeof *buf);
     if (!buf) {
@@ -694,8 +739,11 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
     }
     gls__invert_rest_spread sp = {buf,          buf + nk,     buf + 2 * nk,
                                   buf + 3 * nk, buf + 4 * nk, buf + 5 * nk};
-    rest_spread(fs_hz, n, left, right, &opt, analysis, res, &sp);
-    noise_spread(fs_hz, n, &opt, analysis, res, &sp);
+    rest_spread(fs_hz, n, left, right, &opt, analysis, res, &sp, &pp);
+    pp.done = rest_parts; /* also where the rest refits stopped short */
+    noise_spread(fs_hz, n, &opt, analysis, res, &sp, &pp);
+    if (pp.report)
+        pp.report(pp.user, 1.0);
     st = gls__invert_scale(res, length_m, n, fs_hz, &opt, &sp, diag);
     free(buf);
     /* The fit's time with its refits. */
