@@ -616,7 +616,8 @@ def _ps_scale_options(o, ps_reference, ps_scale, mass_rule, calibration):
 def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
            window=None, hop=None, fmin=80.0, fmax=1000.0, observable=None,
            rest_opening="fit", fit_kind="auto", ps_reference=None,
-           ps_scale="auto", mass_rule="auto", calibration="auto"):
+           ps_scale="auto", mass_rule="auto", calibration="auto",
+           noise_refits=4):
     """Fits the time-dependent two-mass model to a recording (`glissando
     invert`) and returns an InvertResult: Q(t), Ps(t) (cm H2O), the masses
     (g) and stiffnesses (N/m) per analysis frame, the fit and the summary.
@@ -647,7 +648,9 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
     'reference', 'stated', 'length' or 'prior'. mass_rule: 'auto', 'seed'
     or 'length'. calibration: where the mm per px came from ('auto': the
     recording's mm_per_px_source; 'unknown', 'assumed', 'estimated',
-    'measured', 'exact').
+    'measured', 'exact'). noise_refits: fits to the fit's own model with
+    the recording's noise whose spread widens the Ps and ps_rel intervals
+    (0 to 32; 0: the noise's analytic variance alone).
     """
     o = lib.gls_invert_default_options()
     _ps_scale_options(o, ps_reference, ps_scale, mass_rule, calibration)
@@ -675,6 +678,9 @@ def invert(x, method="fast", side=None, max_passes=12, max_iterations=4000,
                                 (max_iterations, 1, 1000000, "max_iterations")):
         if not (isinstance(value, (int, np.integer)) and lo <= value <= hi):
             _fail(_ERANGE, "%s %s: use %d to %d" % (what, value, lo, hi))
+    if not (isinstance(noise_refits, (int, np.integer)) and 0 <= noise_refits <= 32):
+        _fail(_ERANGE, "noise_refits %s: use 0 to 32" % (noise_refits,))
+    o.ps_scale.noise_refits = int(noise_refits)
     o.fast.max_passes = int(max_passes)
     o.paper.max_iterations = int(max_iterations)
     sp = _signal_options(window, 0.005 if hop is None else hop, fmin, fmax)

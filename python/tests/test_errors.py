@@ -66,6 +66,8 @@ def test_bad_options_say_what_the_library_says():
         glissando.analyze(GOOD, fmin=900, fmax=100)
     with pytest.raises(glissando.Error):
         glissando.invert(GOOD, max_passes=0)
+    with pytest.raises(glissando.Error, match="noise_refits 33: use 0 to 32"):
+        glissando.invert(GOOD, noise_refits=33)
 
 
 def test_bad_files_name_line_and_column(tmp_path):

@@ -79,6 +79,13 @@ def test_synthetic_glide_inverts_to_its_truth():
     ps_true = np.interp(p.time_s[ok], rec.time_s, rec.ps_cmH2O)
     assert np.median(abs(p.Q[ok] / q_true - 1)) <= 0.003
     assert np.median(abs(p.ps_cmH2O[ok] / ps_true - 1)) <= 0.015
+    # The noise refits widen the intervals, never narrow them, and leave
+    # the estimate as it is; without them the summary says so.
+    bare = glissando.invert(rec, side="left", noise_refits=0)
+    assert p.summary["ps_noise_refits"] == 4 and bare.summary["ps_noise_refits"] == 0
+    np.testing.assert_array_equal(p.ps_cmH2O, bare.ps_cmH2O)
+    w, w0 = p.ps_hi_cmH2O / p.ps_lo_cmH2O, bare.ps_hi_cmH2O / bare.ps_lo_cmH2O
+    assert np.all(w[ok] >= w0[ok] * (1 - 1e-12)) and np.any(w[ok] > w0[ok] * 1.01)
 
 
 def test_both_sides_and_paper_method():
