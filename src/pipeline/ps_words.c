@@ -83,6 +83,10 @@ void gls__ps_words_of(const gls_params *p, gls__ps_words *w)
     snprintf(w->rests_on, sizeof w->rests_on, "%s", on ? on : "");
     const char *cal = gls_table_meta(p->table, "calibration_sensitivity");
     snprintf(w->calibration, sizeof w->calibration, "%s", cal ? cal : "");
+    const char *nr = gls_table_meta(p->table, "ps_noise_refits");
+    char *end = NULL;
+    const long v = nr ? strtol(nr, &end, 10) : -1;
+    w->noise_refits = nr && end != nr && *end == '\0' && v >= 0 && v <= 1000 ? (int)v : -1;
 }
 
 int gls__ps_words_known(const gls__ps_words *w)

@@ -20,6 +20,7 @@ typedef struct {
                                   Ps given (NaN: not said) */
     char rests_on[512];        /* '# ps_scale_rests_on=' ("" if absent) */
     char calibration[200];     /* '# calibration_sensitivity=' ("") */
+    int noise_refits;          /* '# ps_noise_refits=' (-1: not said) */
 } gls__ps_words;
 
 /* Fills w from the parameter table p. */

@@ -274,9 +274,13 @@ static void pressure_facts(const char *dir, cells *c)
     if (w.rests_on[0])
         snprintf(on, sizeof on, "; it rests on %s", w.rests_on);
     cell_add(c, "subglottal pressure Ps");
+    char refits[96] = "";
+    if (w.noise_refits > 0)
+        snprintf(refits, sizeof refits, ", the noise's with the method's own error from %d "
+                 "refits", w.noise_refits);
     if (gls__ps_words_known(&w))
         cell_add(c, "%s cm H\xE2\x82\x82O: the median over the frames (95 %% "
-                 "interval); %s%s", value, scale, on);
+                 "interval%s); %s%s", value, refits, scale, on);
     else
         cell_add(c, "%s; on that scale only: %s cm H\xE2\x82\x82O%s", scale, value, on);
 }
