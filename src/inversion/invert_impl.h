@@ -405,9 +405,10 @@ double gls__open_quotient_floor(int observable);
 typedef struct {
     double *ln_ps_sd, *ln_ps_rel_sd, *ln_q_sd;
     /* The noise refits' spread (invert_traj.c, noise_spread): the root
-     * mean square of ln Ps, ln ps_rel and ln Q of fits to the fit's own
-     * model with the recording's noise, about the fit; NaN: none. */
-    double *noise_ln_ps_sd, *noise_ln_ps_rel_sd, *noise_ln_q_sd;
+     * mean square of ln Ps and ln ps_rel of fits to the fit's own model
+     * with the recording's noise, about the fit; NaN: none. Q keeps the
+     * phase step's interval. */
+    double *noise_ln_ps_sd, *noise_ln_ps_rel_sd;
 } gls__invert_rest_spread;
 
 /* gls_invert without the final model, for refits that need the

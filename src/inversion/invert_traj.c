@@ -595,7 +595,7 @@ static double residual_noise(const double *x, const double *y, size_t n)
  * held at the fit's) to the fit's own model, res->fit_m (and its right
  * side), with Gaussian noise of the recording's level (residual_noise),
  * as the camera gives it (clipped at the midline); per frame the root
- * mean square of their ln Ps, ln ps_rel and ln Q about the fit's. The
+ * mean square of their ln Ps and ln ps_rel about the fit's. The
  * model the fit found is the truth of these recordings, so their spread
  * holds the method's own errors at that truth (its bias over a glide and
  * its smoothing of the noise) where the analytic variances hold the
@@ -608,7 +608,7 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
 {
     const size_t nk = res->nframes;
     for (size_t k = 0; k < nk; k++)
-        sp->noise_ln_ps_sd[k] = sp->noise_ln_ps_rel_sd[k] = sp->noise_ln_q_sd[k] = NAN;
+        sp->noise_ln_ps_sd[k] = sp->noise_ln_ps_rel_sd[k] = NAN;
     const unsigned refits = o->ps_scale.noise_refits;
     const int two = res->fit_right_m != NULL && res->exp_right_m != NULL;
     if (refits == 0 || res->fit_kind != GLS_FIT_KIND_TIME_DEPENDENT || !res->q_lo ||
@@ -619,7 +619,7 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
     if (!(sl > 0.0) || !(sr >= 0.0))
         return;
     double *x = malloc((two ? 2 : 1) * n * sizeof *x);
-    double *acc = calloc(3 * nk, sizeof *acc);
+    double *acc = calloc(2 * nk, sizeof *acc);
     unsigned *cnt = calloc(nk, sizeof *cnt);
     if (!x || !acc || !cnt) {
         free(x);
@@ -660,13 +660,11 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
             }
         mean = m ? mean / (double)m : 0.0;
         for (size_t k = 0; k < nk; k++) {
-            if (!(r->ps_pa[k] > 0.0 && res->ps_pa[k] > 0.0 && r->q[k] > 0.0 && res->q[k] > 0.0))
+            if (!(r->ps_pa[k] > 0.0 && res->ps_pa[k] > 0.0))
                 continue;
             const double dp = log(r->ps_pa[k] / res->ps_pa[k]);
-            const double dq = log(r->q[k] / res->q[k]);
             acc[k] += dp * dp;
             acc[nk + k] += (dp - mean) * (dp - mean);
-            acc[2 * nk + k] += dq * dq;
             cnt[k]++;
         }
         gls_invert_result_free(r);
@@ -680,7 +678,6 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
             continue;
         sp->noise_ln_ps_sd[k] = sqrt(acc[k] / cnt[k]);
         sp->noise_ln_ps_rel_sd[k] = sqrt(acc[nk + k] / cnt[k]);
-        sp->noise_ln_q_sd[k] = sqrt(acc[2 * nk + k] / cnt[k]);
     }
     free(x);
     free(acc);
@@ -730,15 +727,14 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
         rest_parts = rest ? 2.0 : 0.0;
     }
     const size_t nk = res->nframes;
-    double *buf = malloc(6 * nk * sizeof *buf);
+    double *buf = malloc(5 * nk * sizeof *buf);
     if (!buf) {
         gls_invert_result_free(res);
         *out = NULL;
         gls_diag_set(diag, "out of memory");
         return GLS_ENOMEM;
     }
-    gls__invert_rest_spread sp = {buf,          buf + nk,     buf + 2 * nk,
-                                  buf + 3 * nk, buf + 4 * nk, buf + 5 * nk};
+    gls__invert_rest_spread sp = {buf, buf + nk, buf + 2 * nk, buf + 3 * nk, buf + 4 * nk};
     rest_spread(fs_hz, n, left, right, &opt, analysis, res, &sp, &pp);
     pp.done = rest_parts; /* also where the rest refits stopped short */
     noise_spread(fs_hz, n, &opt, analysis, res, &sp, &pp);
