@@ -239,8 +239,8 @@ static int parse_args(int argc, char **argv, invert_args *a)
         cli_error("--max-iterations %lu: use 1 to 1000000", iterations);
         return CLI_USAGE;
     }
-    if (refits > 32) {
-        cli_error("--noise-refits %lu: use 0 to 32", refits);
+    if (refits > GLS_NOISE_REFITS_MAX) {
+        cli_error("--noise-refits %lu: use 0 to %d", refits, GLS_NOISE_REFITS_MAX);
         return CLI_USAGE;
     }
     a->options.fast.max_passes = (unsigned)passes;

@@ -183,8 +183,12 @@ typedef struct {
                                   0: none), whose spread about the fit
                                   widens the Q, Ps and ps_rel intervals by
                                   what the method makes of the noise
-                                  (docs/inversion.md, "Uncertainty") */
+                                  (docs/inversion.md, "Uncertainty"); at
+                                  most GLS_NOISE_REFITS_MAX */
 } gls_ps_scale_options;
+
+/* The most noise refits an inversion takes (each is a whole fit). */
+#define GLS_NOISE_REFITS_MAX 32
 
 typedef struct {
     /* sizeof(gls_invert_options) as this library was built, set by

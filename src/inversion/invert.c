@@ -15,7 +15,7 @@
  * in 100 ms changes f0 by 3.5 % between 5 ms frames). */
 #define JUMP_RATIO 1.25
 
-static double now_s(void)
+double gls__invert_now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -164,6 +164,17 @@ static gls_status prepare(gls_invert_work *w, gls_diag *diag)
     return gls__invert_work_plan(w, diag);
 }
 
+/* The fitted parameters per frame: Q, Ps and q_asym where usable, NaN
+ * elsewhere. */
+static void frame_params(const gls_invert_work *w, gls_invert_result *res)
+{
+    for (size_t k = 0; k < w->nk; k++) {
+        res->q[k] = w->usable[k] ? w->q[k] : NAN;
+        res->ps_pa[k] = w->usable[k] ? w->ps[k] : NAN;
+        res->q_asym[k] = w->usable[k] ? w->qa[k] : NAN;
+    }
+}
+
 /* The per-frame results and their RMS errors; frames the method does not
  * count as fitted are flagged. */
 static void fill_frames(gls_invert_work *w, gls_invert_result *res)
@@ -171,14 +182,12 @@ static void fill_frames(gls_invert_work *w, gls_invert_result *res)
     const gls_invert_options *o = w->o;
     double sf = 0.0, se = 0.0;
     size_t nf = 0;
+    frame_params(w, res);
     for (size_t k = 0; k < w->nk; k++) {
         res->f0_exp_hz[k] = w->f0_exp[k];
         res->env_exp_m[k] = w->env_exp[k];
         res->f0_model_hz[k] = w->f0_mod[k];
         res->env_model_m[k] = w->env_mod[k];
-        res->q[k] = w->usable[k] ? w->q[k] : NAN;
-        res->ps_pa[k] = w->usable[k] ? w->ps[k] : NAN;
-        res->q_asym[k] = w->usable[k] ? w->qa[k] : NAN;
         if (w->usable[k] && isfinite(w->f0_mod[k]) && isfinite(w->env_mod[k])) {
             const double df = (w->f0_mod[k] - w->f0_exp[k]) / w->f0_exp[k];
             const double de = (w->env_mod[k] - w->env_exp[k]) / w->env_exp[k];
@@ -279,17 +288,13 @@ static void finish(gls_invert_work *w, gls_invert_result *res)
 }
 
 /* The parameters alone (gls__invert_params): the frames' times, Q, Ps
- * and q_asym as fill_frames gives them, the flags and the simulations;
+ * and q_asym (frame_params), the flags and the simulations;
  * nothing of the model's reach or the rest shape's report. */
 static void finish_params(gls_invert_work *w, gls_invert_result *res)
 {
     res->fs_hz = w->in->fs_hz;
     memcpy(res->t_s, w->in->t_s, w->nk * sizeof(double));
-    for (size_t k = 0; k < w->nk; k++) {
-        res->q[k] = w->usable[k] ? w->q[k] : NAN;
-        res->ps_pa[k] = w->usable[k] ? w->ps[k] : NAN;
-        res->q_asym[k] = w->usable[k] ? w->qa[k] : NAN;
-    }
+    frame_params(w, res);
     memcpy(res->flags, w->flags, w->nk * sizeof(unsigned));
     res->simulations = w->simulations;
 }
@@ -300,7 +305,7 @@ static gls_status invert_run(const gls_invert_input *in, const gls_invert_option
                              int params_only, gls_invert_result **out, gls_diag *diag)
 {
     *out = NULL;
-    const double t_start = now_s();
+    const double t_start = gls__invert_now_s();
     gls_status st = check_input(in, o, diag);
     if (st != GLS_OK)
         return st;
@@ -331,7 +336,7 @@ static gls_status invert_run(const gls_invert_input *in, const gls_invert_option
         gls_invert_result_free(res);
         return st;
     }
-    res->elapsed_s = now_s() - t_start;
+    res->elapsed_s = gls__invert_now_s() - t_start;
     *out = res;
     return GLS_OK;
 }

@@ -411,6 +411,9 @@ typedef struct {
     double *noise_ln_ps_sd, *noise_ln_ps_rel_sd;
 } gls__invert_rest_spread;
 
+/* The monotonic clock (s), for the results' elapsed_s. */
+double gls__invert_now_s(void);
+
 /* gls_invert without the final model, for refits that need the
  * parameters alone: the result's frame times, Q, Ps, q_asym, flags and
  * simulations are gls_invert's; nothing else of it is filled in (no

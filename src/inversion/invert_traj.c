@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "glissando/camera.h"
 #include "glissando/model.h"
@@ -493,6 +492,23 @@ static void progress_part_of(gls_invert_options *o, progress_parts *pp)
     o->progress_user = pp && pp->report ? pp : NULL;
 }
 
+/* Whether the rest shape's refits run for fit res under o: the openings
+ * fitted (not given, not kept at the standard by rest.c's gate) and the
+ * ensemble asked for. */
+static int rest_refits_run(const gls_invert_result *res, const gls_invert_options *o)
+{
+    return res->rest_fitted && isnan(o->rest_opening_m2) && o->ps_scale.rest_ensemble;
+}
+
+/* Whether the noise refits run for fit res under o: asked for, and a
+ * time-dependent fit with intervals (stationary fits keep their grid's;
+ * the paper method has none). */
+static int noise_refits_run(const gls_invert_result *res, const gls_invert_options *o)
+{
+    return o->ps_scale.noise_refits > 0 && res->fit_kind == GLS_FIT_KIND_TIME_DEPENDENT &&
+           res->q_lo != NULL;
+}
+
 /* The rest shape's spread of res (fitted from left, right): two refits
  * with the openings one sigma either way along the main axis of their
  * estimates' covariance, held, the same fit kind. Leaves the spread NaN
@@ -507,7 +523,7 @@ static void rest_spread(double fs_hz, size_t n, const double *left, const double
         sp->ln_ps_sd[k] = sp->ln_ps_rel_sd[k] = sp->ln_q_sd[k] = NAN;
     /* Given, or kept at the standard because the recording's closure
      * matches it (rest.c, the gate): the rest shape is taken as known. */
-    if (!res->rest_fitted || !isnan(o->rest_opening_m2) || !o->ps_scale.rest_ensemble)
+    if (!rest_refits_run(res, o))
         return;
     double d1, d2;
     if (!rest_axis(res, &d1, &d2))
@@ -567,9 +583,6 @@ static void rest_spread(double fs_hz, size_t n, const double *left, const double
     gls_invert_result_free(r[1]);
 }
 
-/* Noise refits beyond this are refused (each is a whole fit). */
-#define NOISE_REFITS_MAX 32
-
 /* The camera noise of a recording x against its fit y (n samples): the
  * residual's first differences, where either is open, over sqrt(2) (a
  * smooth miss of the model's waveform changes little from sample to
@@ -611,8 +624,7 @@ static void noise_spread(double fs_hz, size_t n, const gls_invert_options *o,
         sp->noise_ln_ps_sd[k] = sp->noise_ln_ps_rel_sd[k] = NAN;
     const unsigned refits = o->ps_scale.noise_refits;
     const int two = res->fit_right_m != NULL && res->exp_right_m != NULL;
-    if (refits == 0 || res->fit_kind != GLS_FIT_KIND_TIME_DEPENDENT || !res->q_lo ||
-        res->n != n)
+    if (!noise_refits_run(res, o) || res->n != n)
         return;
     const double sl = residual_noise(res->exp_m, res->fit_m, n);
     const double sr = two ? residual_noise(res->exp_right_m, res->fit_right_m, n) : 0.0;
@@ -693,13 +705,12 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
                                 gls_invert_result **out, gls_invert_stage *stage,
                                 gls_diag *diag)
 {
-    struct timespec t0;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    const double t0 = gls__invert_now_s();
     const gls_invert_options opt = o ? *o : gls_invert_default_options();
-    if (opt.ps_scale.noise_refits > NOISE_REFITS_MAX) {
+    if (opt.ps_scale.noise_refits > GLS_NOISE_REFITS_MAX) {
         *out = NULL;
         gls_diag_set(diag, "%u noise refits asked for; at most %d", opt.ps_scale.noise_refits,
-                     NOISE_REFITS_MAX);
+                     GLS_NOISE_REFITS_MAX);
         if (stage)
             *stage = GLS_INVERT_STAGE_INPUT;
         return GLS_EINVAL;
@@ -718,9 +729,8 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
     gls_invert_result *res = *out;
     /* The refits that will run share the rest. */
     {
-        const int rest = res->rest_fitted && isnan(opt.rest_opening_m2) &&
-                         opt.ps_scale.rest_ensemble;
-        const int noise = res->fit_kind == GLS_FIT_KIND_TIME_DEPENDENT && res->q_lo;
+        const int rest = rest_refits_run(res, &opt);
+        const int noise = noise_refits_run(res, &opt);
         const double left_parts = (rest ? 2.0 : 0.0) + (noise ? opt.ps_scale.noise_refits : 0.0);
         pp.base = pp.unit;
         pp.unit = left_parts > 0.0 ? (1.0 - pp.base) / left_parts : 0.0;
@@ -742,10 +752,7 @@ static gls_status invert_scaled(double fs_hz, size_t n, const double *left,
         pp.report(pp.user, 1.0);
     st = gls__invert_scale(res, length_m, n, fs_hz, &opt, &sp, diag);
     free(buf);
-    /* The fit's time with its refits. */
-    struct timespec t1;
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    res->elapsed_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    res->elapsed_s = gls__invert_now_s() - t0; /* the fit with its refits */
     if (st != GLS_OK) {
         gls_invert_result_free(res);
         *out = NULL;
